@@ -1,0 +1,423 @@
+"""One operator console's interaction: modes, the fusion window and the dialogue.
+
+:class:`InteractionSession` is synchronous and knows nothing of Django: the
+host feeds it utterances (``on_text``), stable posture detections
+(``on_posture``), console actions (``on_mode``, ``confirm``, ``cancel``) and
+clock ticks (``tick``); each call returns the :class:`Event` list the host
+acts on. A ``dispatch`` event carries a complete Command for the host to plan
+and send to the robot; the session decides what is dispatched and when.
+
+Behaviour
+---------
+Modes (:class:`~interaction.fusion.modes.Mode`), shown by every event's ``mode``:
+
+- **posture**: silent. A stable command posture becomes ``posture_command(id)``
+  and is dispatched (deictic ones too: ``1Left`` turns left). Speech is ignored,
+  except an utterance that switches the mode.
+- **speech**: utterances are parsed and dispatched. Postures are ignored, except
+  ``Four`` (switch mode) and the intention postures (dialogue acts). A Command
+  that needs a direction is rejected, since no pointing can answer it.
+- **combined**: utterances are parsed; when one has a demonstrative and needs a
+  direction, the best-scoring deictic posture seen inside its fusion window
+  (``t0 - window_before_s`` … ``t1 + window_after_s``) fills the slot by the
+  part-of-speech rule (:func:`~interaction.fusion.slots.fuse`). Deictic
+  postures are held for fusion, never dispatched alone; other command postures
+  are dispatched as in posture mode.
+
+Switching: ``Four`` cycles posture → speech → combined → posture; an utterance
+recognised by ``interaction.language.mode_switch`` (切换到手势模式 / 语音模式 /
+组合模式) or the console (``on_mode``) sets a mode. A change of mode cancels
+whatever is pending.
+
+Dialogue:
+
+- A Command whose ``needs`` a pointing can fill (``direction``, ``object.dir``,
+  ``target.dir``) and that the window did not fill makes the session ``ask``
+  (请指向目标方向) and wait up to ``needs_timeout_s`` for a deictic posture; the
+  posture then fills the slot (``answer``), or on timeout the Command is
+  ``rejected`` with the reason. Needs no posture can fill (``object``,
+  ``target``) are rejected at once, naming the missing slot.
+- With ``confirm_destructive`` (default on) a Command that cuts or releases
+  (the verbs of ``data/dialogue.json`` ``confirm.verbs``: Cut, Loosen) first
+  emits ``confirm_request`` (确认剪断电线？) and waits up to
+  ``confirm_timeout_s`` (default ``needs_timeout_s``).
+- Intention postures: ``OK`` confirms, ``ThumbDown`` cancels, ``Rock`` repeats
+  the last dispatched command (through the same confirmation), ``Pinch`` asks
+  the pending question again (and restarts its wait), ``ThumbUp``
+  acknowledges. Spoken 确认/好的 … and 取消/算了 … (``data/dialogue.json``) and
+  the console's ``confirm()``/``cancel()`` do the same as OK and ThumbDown.
+- A new Command (from any channel) while something is pending cancels the
+  pending one (``cancelled``, superseded) and is handled instead; an utterance
+  that is no instruction is rejected and leaves the pending one waiting.
+- Holding a posture is one act: the same posture again within ``hold_gap_s``
+  of its last sighting continues the hold (it still refreshes the fusion
+  window) and is not acted on twice.
+"""
+from __future__ import annotations
+
+import json
+import re
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Optional
+
+from interaction.command import Command
+from interaction.fusion.modes import Mode
+from interaction.fusion.slots import (DEICTIC_DIRECTIONS, DIRECTIONAL_NEEDS, answer, copy_command,
+                                      fuse, posture_id)
+from interaction.fusion.window import FusionWindow
+
+_DIALOGUE = json.loads((Path(__file__).with_name("data") / "dialogue.json").read_text(encoding="utf-8"))
+_MSG = _DIALOGUE["messages"]
+
+EVENT_KINDS = ("dispatch", "ask", "confirm_request", "rejected", "cancelled", "mode", "ack", "info")
+DESTRUCTIVE_VERBS = tuple(_DIALOGUE["confirm"]["verbs"])
+
+# Replies are matched whole, after dropping punctuation and polite fillers.
+_REPLY_STRIP = re.compile(r"[\s，。！？、,.!?;；:：~～]+|^请|吧$|啊$|呀$")
+
+
+@dataclass
+class Event:
+    """What the session tells the host to do or show.
+
+    ``kind`` is one of :data:`EVENT_KINDS`; ``mode`` is the session's mode after
+    the event (stored with each interaction record); ``text`` is the console
+    line (prompt, reason, message); ``command`` the Command concerned (for
+    ``dispatch`` the complete one to plan); ``parsed`` the spoken Command before
+    fusion, when fusion changed it; ``awaiting`` the slots an ``ask`` waits for;
+    ``source`` what caused it (``speech``, ``posture``, ``console``, ``timeout``);
+    ``posture`` the posture id involved; ``t`` the session clock.
+    """
+
+    kind: str
+    mode: Mode
+    text: str = ""
+    command: Optional[Command] = None
+    parsed: Optional[Command] = None
+    awaiting: list[str] = field(default_factory=list)
+    source: Optional[str] = None
+    posture: Optional[str] = None
+    t: Optional[float] = None
+
+    def __post_init__(self):
+        if self.kind not in EVENT_KINDS:
+            raise ValueError(f"unknown event kind {self.kind!r}")
+        self.mode = Mode(self.mode)
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "kind": self.kind, "mode": self.mode.value, "text": self.text,
+            "command": self.command.to_json() if self.command else None,
+            "brackets": self.command.to_brackets() if self.command else None,
+            "parsed": self.parsed.to_json() if self.parsed else None,
+            "awaiting": list(self.awaiting), "source": self.source,
+            "posture": self.posture, "t": self.t,
+        }
+
+
+@dataclass
+class _Pending:
+    command: Command
+    stage: str                 # "ask": waiting for a pointing; "confirm": waiting for a yes
+    deadline: float
+    source: str
+    parsed: Optional[Command] = None
+    posture: Optional[str] = None
+
+
+def _language():
+    from interaction import language
+    return language
+
+
+def _postures():
+    from interaction import postures
+    return postures
+
+
+class InteractionSession:
+    """The interaction state of one operator console (see the module docstring)."""
+
+    def __init__(self, mode: Mode = Mode.COMBINED, *, window_before_s: float = 2.0,
+                 window_after_s: float = 2.0, needs_timeout_s: float = 10.0,
+                 confirm_destructive: bool = True, confirm_timeout_s: Optional[float] = None,
+                 hold_gap_s: float = 1.0, history: int = 64,
+                 clock: Callable[[], float] = time.monotonic,
+                 parse: Optional[Callable[[str], Command]] = None):
+        self.mode = Mode(mode)
+        self.window = FusionWindow(window_before_s, window_after_s, maxlen=history)
+        self.needs_timeout_s = float(needs_timeout_s)
+        self.confirm_destructive = bool(confirm_destructive)
+        self.confirm_timeout_s = float(needs_timeout_s if confirm_timeout_s is None else confirm_timeout_s)
+        self.hold_gap_s = float(hold_gap_s)
+        self._clock = clock
+        self._parse = parse
+        self._pending: Optional[_Pending] = None
+        self._last: Optional[Command] = None
+        self._held: Optional[tuple[str, float]] = None
+
+    # ---- what the console shows -------------------------------------------------
+    @property
+    def pending(self) -> Optional[dict[str, Any]]:
+        """The question waiting for an answer (stage, command, awaiting, deadline), or None."""
+        p = self._pending
+        if p is None:
+            return None
+        return {"stage": p.stage, "command": p.command.to_json(), "deadline": p.deadline,
+                "awaiting": [n for n in p.command.needs if n in DIRECTIONAL_NEEDS]}
+
+    @property
+    def last_command(self) -> Optional[Command]:
+        """The last dispatched Command (what ``Rock`` repeats)."""
+        return self._last
+
+    # ---- inputs -----------------------------------------------------------------
+    def on_text(self, text: str, t0: Optional[float] = None, t1: Optional[float] = None) -> list[Event]:
+        """Handle an utterance (typed, or ASR's transcript spoken from t0 to t1).
+
+        Without times the utterance is taken as said now; with only ``t0`` it is
+        taken to end now.
+        """
+        now = self._clock()
+        events = self._expire(now)
+        t0, t1 = _span(t0, t1, now)
+        switch = _language().mode_switch(text)
+        if switch is not None:
+            return events + self._switch(Mode(switch), "speech")
+        if self.mode is Mode.POSTURE:
+            return events + [self._event("info", _MSG["ignored_speech"].format(text=text), source="speech")]
+        reply = _reply(text)
+        if self._pending is not None and reply == "cancel":
+            return events + self._cancel("speech")
+        if self._pending is not None and reply == "confirm":
+            return events + self._confirm("speech")
+        parsed = self._parse_text(text)
+        if parsed.error is not None:
+            return events + [self._rejected(parsed, "speech")]
+        command, used = parsed, None
+        if self.mode is Mode.COMBINED and parsed.deixis is not None:
+            sighting = self.window.select(t0, t1)
+            if sighting is not None:
+                command, used = fuse(parsed, sighting.posture), sighting.posture
+        events += self._supersede()
+        return events + self._submit(command, "speech", parsed=parsed, posture=used)
+
+    def on_posture(self, detection, t: float) -> list[Event]:
+        """Handle one stable posture detection (id, PostureDetection or its dict) seen at ``t``."""
+        events = self._expire(self._clock())
+        pid = posture_id(detection)
+        if pid is None:
+            return events
+        holding = self._held is not None and self._held[0] == pid and t - self._held[1] <= self.hold_gap_s
+        self._held = (pid, t)
+        sighting = self.window.add(detection, t)
+        if holding:
+            return events
+        act = _postures().INTENTIONS.get(pid)
+        if act is not None:
+            return events + self._act(act, "posture", pid)
+        if self.mode is Mode.SPEECH:
+            return events
+        if self.mode is Mode.COMBINED and sighting is not None:
+            p = self._pending
+            if p is not None and p.stage == "ask":
+                self._pending = None
+                return events + self._submit(answer(p.command, pid), "posture", parsed=p.parsed, posture=pid)
+            return events
+        command = _postures().posture_command(pid)
+        if command is None:
+            return events
+        events += self._supersede()
+        return events + self._submit(command, "posture", posture=pid)
+
+    def on_mode(self, mode: Mode) -> list[Event]:
+        """The console's mode switch."""
+        return self._expire(self._clock()) + self._switch(Mode(mode), "console")
+
+    def tick(self) -> list[Event]:
+        """Reject what waited past its timeout; call it periodically (e.g. every 0.5 s)."""
+        return self._expire(self._clock())
+
+    def confirm(self) -> list[Event]:
+        """The console's confirm button (the same as the OK posture)."""
+        return self._expire(self._clock()) + self._confirm("console")
+
+    def cancel(self) -> list[Event]:
+        """The console's cancel button (the same as the ThumbDown posture)."""
+        return self._expire(self._clock()) + self._cancel("console")
+
+    # ---- the dialogue -----------------------------------------------------------
+    def _act(self, act: str, source: str, posture: Optional[str] = None) -> list[Event]:
+        if act == "switch_mode":
+            return self._switch(self.mode.next(), source, posture)
+        if act == "confirm":
+            return self._confirm(source, posture)
+        if act == "cancel":
+            return self._cancel(source, posture)
+        if act == "repeat":
+            if self._last is None:
+                return [self._event("info", _MSG["nothing_to_repeat"], source=source, posture=posture)]
+            return self._supersede() + self._submit(copy_command(self._last), source, posture=posture)
+        if act == "ask_again":
+            return self._ask_again(source, posture)
+        if act == "acknowledge":
+            return [self._event("ack", _MSG["ack"], command=self._last, source=source, posture=posture)]
+        raise ValueError(f"unknown dialogue act {act!r}")
+
+    def _submit(self, command: Command, source: str, *, parsed: Optional[Command] = None,
+                posture: Optional[str] = None) -> list[Event]:
+        """Decide what a new Command needs: a pointing, a confirmation, or nothing more."""
+        parsed = parsed if parsed is not None and parsed.to_json() != command.to_json() else None
+        now = self._clock()
+        if command.needs:
+            pointable = [n for n in command.needs if n in DIRECTIONAL_NEEDS]
+            missing = [n for n in command.needs if n not in DIRECTIONAL_NEEDS]
+            if missing or self.mode is not Mode.COMBINED:
+                if not missing and self.mode is Mode.SPEECH and command.deixis is not None:
+                    reason = _MSG["rejected_speech_mode"].format(word=command.deixis.word)
+                else:
+                    reason = _MSG["rejected_missing"].format(slots=_slot_names(missing or pointable))
+                return [self._event("rejected", reason, command=command, parsed=parsed,
+                                    source=source, posture=posture)]
+            self._pending = _Pending(command, "ask", now + self.needs_timeout_s, source, parsed, posture)
+            return [self._prompt_event(self._pending, source, posture)]
+        if self.confirm_destructive and is_destructive(command):
+            self._pending = _Pending(command, "confirm", now + self.confirm_timeout_s, source, parsed, posture)
+            return [self._prompt_event(self._pending, source, posture)]
+        return [self._dispatch(command, source, parsed, posture)]
+
+    def _dispatch(self, command: Command, source: str, parsed: Optional[Command],
+                  posture: Optional[str]) -> Event:
+        self._last = copy_command(command)
+        return self._event("dispatch", command.text, command=command, parsed=parsed,
+                           source=source, posture=posture)
+
+    def _confirm(self, source: str, posture: Optional[str] = None) -> list[Event]:
+        p = self._pending
+        if p is None:
+            return [self._event("info", _MSG["nothing_to_confirm"], source=source, posture=posture)]
+        if p.stage == "ask":
+            return [self._event("info", _MSG["confirm_needs_slot"], command=p.command,
+                                awaiting=_pointable(p.command), source=source, posture=posture)]
+        self._pending = None
+        return [self._dispatch(p.command, source, p.parsed, p.posture)]
+
+    def _cancel(self, source: str, posture: Optional[str] = None) -> list[Event]:
+        p = self._pending
+        if p is None:
+            return [self._event("info", _MSG["nothing_to_cancel"], source=source, posture=posture)]
+        self._pending = None
+        return [self._event("cancelled", _MSG["cancelled"].format(text=p.command.text),
+                            command=p.command, source=source, posture=posture)]
+
+    def _ask_again(self, source: str, posture: Optional[str]) -> list[Event]:
+        p = self._pending
+        if p is None:
+            return [self._event("info", _MSG["nothing_to_ask"], command=self._last,
+                                source=source, posture=posture)]
+        p.deadline = self._clock() + (self.needs_timeout_s if p.stage == "ask" else self.confirm_timeout_s)
+        return [self._prompt_event(p, source, posture)]
+
+    def _supersede(self) -> list[Event]:
+        p = self._pending
+        if p is None:
+            return []
+        self._pending = None
+        return [self._event("cancelled", _MSG["superseded"].format(text=p.command.text),
+                            command=p.command, source=p.source)]
+
+    def _switch(self, mode: Mode, source: str, posture: Optional[str] = None) -> list[Event]:
+        events = []
+        if mode is not self.mode and self._pending is not None:
+            p, self._pending = self._pending, None
+            events.append(self._event("cancelled", _MSG["mode_change_cancel"].format(text=p.command.text),
+                                      command=p.command, source=source, posture=posture))
+        self.mode = mode
+        events.append(self._event("mode", _MSG["mode"].format(mode=mode.label), source=source, posture=posture))
+        return events
+
+    def _expire(self, now: float) -> list[Event]:
+        p = self._pending
+        if p is None or now < p.deadline:
+            return []
+        self._pending = None
+        if p.stage == "ask":
+            reason = _MSG["rejected_ask_timeout"].format(timeout=_fmt(self.needs_timeout_s),
+                                                         slots=_slot_names(_pointable(p.command)))
+        else:
+            reason = _MSG["rejected_confirm_timeout"].format(timeout=_fmt(self.confirm_timeout_s))
+        return [self._event("rejected", reason, command=p.command, parsed=p.parsed, source="timeout")]
+
+    # ---- helpers ----------------------------------------------------------------
+    def _parse_text(self, text: str) -> Command:
+        return (self._parse or _language().parse)(text)
+
+    def _rejected(self, command: Command, source: str) -> Event:
+        reason = _MSG["rejected_empty"] if command.error == "empty" else _MSG["rejected_no_action"]
+        return self._event("rejected", reason, command=command, source=source)
+
+    def _prompt_event(self, p: _Pending, source: str, posture: Optional[str]) -> Event:
+        if p.stage == "ask":
+            awaiting = _pointable(p.command)
+            return self._event("ask", _DIALOGUE["prompts"][awaiting[0]], command=p.command,
+                               parsed=p.parsed, awaiting=awaiting, source=source, posture=posture)
+        return self._event("confirm_request", confirm_prompt(p.command), command=p.command,
+                           parsed=p.parsed, source=source, posture=posture)
+
+    def _event(self, kind: str, text: str = "", **fields) -> Event:
+        return Event(kind=kind, mode=self.mode, text=text, t=self._clock(), **fields)
+
+
+def is_destructive(command: Command) -> bool:
+    """True when the Command cuts or releases something (it waits for a confirmation)."""
+    return any(a.verb in DESTRUCTIVE_VERBS for a in command.actions)
+
+
+def confirm_prompt(command: Command) -> str:
+    """The confirmation question for a destructive Command, e.g. 确认剪断电线？ or 确认松开夹钳？."""
+    conf = _DIALOGUE["confirm"]
+    action = next(a for a in command.actions if a.verb in DESTRUCTIVE_VERBS)
+    if action.object is not None:
+        thing = action.object.name
+    elif action.use is not None:
+        thing = conf["uses"].get(action.use, action.use)
+    else:
+        thing = conf["default_thing"]
+    return conf["template"].format(verb=conf["verbs"][action.verb], thing=thing)
+
+
+def _span(t0: Optional[float], t1: Optional[float], now: float) -> tuple[float, float]:
+    if t0 is None and t1 is None:
+        return now, now
+    if t0 is None:
+        return t1, t1
+    if t1 is None:
+        return t0, max(t0, now)
+    return t0, t1
+
+
+def _reply(text: str) -> Optional[str]:
+    word = _REPLY_STRIP.sub("", text or "")
+    if word in _DIALOGUE["confirm_words"]:
+        return "confirm"
+    if word in _DIALOGUE["cancel_words"]:
+        return "cancel"
+    return None
+
+
+def _pointable(command: Command) -> list[str]:
+    return [n for n in command.needs if n in DIRECTIONAL_NEEDS]
+
+
+def _slot_names(needs: list[str]) -> str:
+    return "、".join(_DIALOGUE["missing"].get(n, n) for n in needs)
+
+
+def _fmt(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() else str(x)
+
+
+__all__ = ["Event", "EVENT_KINDS", "InteractionSession", "DEICTIC_DIRECTIONS", "confirm_prompt",
+           "is_destructive"]

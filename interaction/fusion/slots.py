@@ -1,0 +1,166 @@
+"""The task slot: filling what speech left open with the direction a deictic posture shows.
+
+Section 4.2 of the paper, as the part-of-speech rule of spec/commands.md:
+
+- a demonstrative **pronoun** (去那边, 检查那里) goes with the first verb, so the
+  posture's direction fills ``direction`` of the **first** action;
+- a demonstrative **adjective** (那边的电线, 那边的门缝) qualifies a noun, so the
+  direction fills ``dir`` of that noun: ``object.dir`` or ``target.dir`` as the
+  Command's ``needs`` says, the noun being the one written right after the
+  demonstrative (and every later mention of the same thing that ellipsis copied).
+
+With no demonstrative, with a Command that needs no direction, or with a
+posture that points nowhere, fusion changes nothing. Fusion never guesses: an
+essential slot it cannot fill stays in ``needs``.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Optional, Union
+
+from interaction.command import Action, Command
+
+_DATA = Path(__file__).with_name("data")
+
+DEICTIC_DIRECTIONS: dict[str, str] = json.loads(
+    (_DATA / "deictic.json").read_text(encoding="utf-8"))["directions"]
+DEICTIC_POSTURES = tuple(DEICTIC_DIRECTIONS)
+
+# The needs a pointing hand can answer; "object"/"target" need a name, which no posture gives.
+DIRECTIONAL_NEEDS = ("direction", "object.dir", "target.dir")
+
+
+def posture_id(posture) -> Optional[str]:
+    """The posture id of a str id, a PostureDetection (``.posture``) or its JSON dict; None for None."""
+    if posture is None:
+        return None
+    if isinstance(posture, str):
+        return posture
+    if isinstance(posture, dict):
+        return posture.get("posture")
+    return getattr(posture, "posture", None)
+
+
+def posture_direction(posture) -> Optional[str]:
+    """The operator-frame direction a deictic posture points to, or None for any other posture."""
+    return DEICTIC_DIRECTIONS.get(posture_id(posture) or "")
+
+
+def copy_command(command: Command) -> Command:
+    """A deep copy, so fusion never edits the Command it was given."""
+    return Command.from_json(command.to_json())
+
+
+def fuse(command: Command, posture: Union[str, object, None]) -> Command:
+    """Fuse a spoken Command with one posture (an id, a PostureDetection, or None).
+
+    Returns a new Command: with the posture's direction placed by the
+    part-of-speech rule and the filled slots removed from ``needs`` when the
+    Command has a demonstrative and needs a direction; otherwise an unchanged copy.
+    ``deixis`` is always kept.
+    """
+    fused = copy_command(command)
+    direction = posture_direction(posture)
+    if direction is None or fused.deixis is None or fused.error is not None or not fused.actions:
+        return fused
+    wanted = [n for n in fused.needs if n in DIRECTIONAL_NEEDS]
+    if not wanted:
+        return fused
+    order = _rule_order(fused.deixis.pos, wanted)
+    filled = [need for need in order if _fill(fused, need, direction, by_rule=True)]
+    fused.needs = [n for n in fused.needs if n not in filled]
+    return fused
+
+
+def answer(command: Command, posture) -> Command:
+    """Fill a Command's directional needs with a posture given in answer to a question.
+
+    This is the dialogue's path (the session asked 请指向目标方向): unlike
+    :func:`fuse` it also fills a direction that is missing without any
+    demonstrative (``转`` → Turn needs a direction). With a demonstrative it
+    follows the same part-of-speech rule as :func:`fuse`.
+    """
+    answered = copy_command(command)
+    direction = posture_direction(posture)
+    if direction is None or answered.error is not None or not answered.actions:
+        return answered
+    wanted = [n for n in answered.needs if n in DIRECTIONAL_NEEDS]
+    pos = answered.deixis.pos if answered.deixis else None
+    by_rule = answered.deixis is not None
+    filled = [need for need in _rule_order(pos, wanted) if _fill(answered, need, direction, by_rule)]
+    answered.needs = [n for n in answered.needs if n not in filled]
+    return answered
+
+
+def _rule_order(pos: Optional[str], wanted: list[str]) -> list[str]:
+    """The needs in the order the part of speech puts first: the pronoun's slot or the adjective's."""
+    first = ("direction",) if pos == "pronoun" else ("object.dir", "target.dir")
+    return [n for n in wanted if n in first] + [n for n in wanted if n not in first]
+
+
+def _fill(command: Command, need: str, direction: str, by_rule: bool) -> bool:
+    """Put ``direction`` into the slot ``need`` names; True when a slot was filled."""
+    if need == "direction":
+        action = _direction_action(command, by_rule)
+        if action is None:
+            return False
+        action.direction = direction
+        return True
+    role = need.split(".", 1)[0]          # "object" | "target"
+    nouns = [(i, a) for i, a in enumerate(command.actions)
+             if getattr(a, role) is not None and getattr(a, role).dir is None]
+    if not nouns:
+        return False
+    i, qualified = _qualified_noun(command, nouns, role)
+    getattr(qualified, role).dir = direction
+    # Ellipsis (spec rule 5) copies the noun into later actions: it is the same thing, lying the same way.
+    first = getattr(qualified, role)
+    for a in command.actions[i + 1:]:
+        other = getattr(a, role)
+        if other is not None and other.dir is None and _same_thing(first, other):
+            other.dir = direction
+    return True
+
+
+def _direction_action(command: Command, by_rule: bool) -> Optional[Action]:
+    """The action whose direction a pointing fills.
+
+    By the pronoun rule it is the first action. Answering a question for a
+    Command without a demonstrative, it is the first action that lacks one of
+    the verbs that need a direction (spec rule 9), else the first lacking any.
+    """
+    if by_rule:
+        first = command.actions[0]
+        return first if first.direction is None else None
+    lacking = [a for a in command.actions if a.direction is None]
+    for a in lacking:
+        if a.verb == "Turn" or (a.verb in ("Move", "MoveIn") and a.target is None and a.distance is None):
+            return a
+    return lacking[0] if lacking else None
+
+
+def _qualified_noun(command: Command, nouns: list[tuple[int, Action]], role: str) -> tuple[int, Action]:
+    """Of the candidate actions, the one whose noun follows the demonstrative in the text.
+
+    The demonstrative stands right before the noun it qualifies (那边的电线), so
+    the noun written first after it is the one; when the text does not show
+    it (a paraphrase, a name normalised away), the first candidate.
+    """
+    text = (command.text or "").lower()  # room codes are normalised to lower case
+    start = text.find(command.deixis.word.lower()) if command.deixis and command.deixis.word else -1
+    if start >= 0:
+        after = start + len(command.deixis.word)
+        placed = []
+        for i, a in nouns:
+            at = text.find(getattr(a, role).name.lower(), after)
+            if at >= 0:
+                placed.append((at, i, a))
+        if placed:
+            _, i, a = min(placed, key=lambda p: (p[0], p[1]))
+            return i, a
+    return nouns[0]
+
+
+def _same_thing(a, b) -> bool:
+    return a.to_json() | {"dir": None} == b.to_json() | {"dir": None}
