@@ -1,0 +1,248 @@
+"""From an operator's input to the robot: understand, plan, record, send; and the robot's reports back.
+
+All functions here are async and never do CPU work on the loop: parsing and
+planning go to the worker pool (``workers.run_cpu``), database writes through
+``database_sync_to_async``. The outbox is the database itself: an action is
+``pending`` until the robot acknowledges it, and every pending action is resent
+when the robot (re)connects, so nothing is lost across reconnects or restarts.
+"""
+from __future__ import annotations
+
+import logging
+import time
+
+from channels.db import database_sync_to_async
+from channels.layers import get_channel_layer
+from django.core.cache import cache
+from django.db import transaction
+from django.utils import timezone
+
+from interaction.command import Command
+from robotsim.link import FINAL_STATUSES
+
+from .models import ActionOutcome, Interaction, Robot
+from .workers import run_cpu
+
+log = logging.getLogger(__name__)
+
+CONSOLES = "consoles"
+
+
+def robot_group(robot_id: str) -> str:
+    return f"robot.{robot_id}"
+
+
+# --- understanding and planning (pure, on the pool) -------------------------------------------
+
+def understand(text: str) -> Command:
+    from interaction.language import parse
+
+    return parse(text)
+
+
+def make_plan(command_json: dict, state: dict | None) -> tuple[dict | None, str | None]:
+    """The Plan JSON for a Command, or ``(None, reason)`` when it cannot be planned."""
+    from planning.tasks import PlanningError, plan
+
+    try:
+        return plan(command_json, state).to_json(), None
+    except PlanningError as exc:
+        return None, str(exc)
+
+
+# --- robot state (latest wins, in the cache so every worker sees it) ---------------------------
+
+def telemetry_key(robot_id: str) -> str:
+    return f"hex:telemetry:{robot_id}"
+
+
+def seen_key(robot_id: str) -> str:
+    return f"hex:seen:{robot_id}"
+
+
+def latest_telemetry(robot_id: str) -> dict | None:
+    return cache.get(telemetry_key(robot_id))
+
+
+def is_connected(robot_id: str) -> bool:
+    from django.conf import settings
+
+    seen = cache.get(seen_key(robot_id))
+    return seen is not None and time.time() - seen < settings.HEX_ROBOT_STALE_S
+
+
+def mark_seen(robot_id: str) -> None:
+    cache.set(seen_key(robot_id), time.time(), timeout=3600)
+
+
+def mark_gone(robot_id: str) -> None:
+    cache.delete(seen_key(robot_id))
+
+
+# --- submitting ---------------------------------------------------------------------------------
+
+async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: str = "combined",
+                      transcript: dict | None = None) -> dict:
+    """Parse ``text``, plan it and send it to ``robot_id``; returns the interaction record."""
+    command = await run_cpu(understand, text)
+    return await submit_command(robot_id, command, text=text, source=source, mode=mode,
+                                transcript=transcript)
+
+
+async def submit_command(robot_id: str, command: Command, *, text: str | None = None,
+                         source: str = "text", mode: str = "combined", fused: Command | None = None,
+                         posture: dict | None = None, transcript: dict | None = None) -> dict:
+    """Plan a Command (the fused one, when given) and send it; store one interaction record."""
+    executable = fused or command
+    cmd_json = executable.to_json()
+    plan_json, reason = None, None
+    if command.error:
+        reason = {"empty": "empty input", "no_action": "no robot instruction understood"}.get(
+            command.error, command.error)
+    elif executable.needs:
+        reason = "missing: " + ", ".join(executable.needs)
+    else:
+        plan_json, reason = await run_cpu(make_plan, cmd_json, latest_telemetry(robot_id))
+    record = await _record(robot_id, text if text is not None else command.text, source, mode,
+                           command.to_json(), fused.to_json() if fused else None, posture,
+                           transcript, plan_json, reason)
+    if plan_json:
+        await send_plan(robot_id, plan_json)
+    await broadcast({"type": "interaction", "interaction": record})
+    return record
+
+
+@database_sync_to_async
+def _record(robot_id, text, source, mode, command, fused, posture, transcript, plan, reason) -> dict:
+    with transaction.atomic():
+        robot = Robot.objects.get(pk=robot_id)
+        status = Interaction.Status.QUEUED if plan else Interaction.Status.REJECTED
+        rec = Interaction.objects.create(
+            robot=robot, source=source, mode=mode, text=text, command=command,
+            fused_command=fused, posture=posture, transcript=transcript, plan=plan,
+            status=status, reason=reason or "")
+        if plan:
+            if plan.get("immediate"):
+                _cancel_pending(robot_id, reason="pre-empted by " + (text or "an immediate command"))
+            ActionOutcome.objects.bulk_create([
+                ActionOutcome(interaction=rec, robot=robot, action_id=a["id"], index=i, action=a)
+                for i, a in enumerate(plan["actions"])
+            ])
+    return rec.to_json()
+
+
+def _cancel_pending(robot_id: str, reason: str) -> list[int]:
+    """Mark every action the robot has not started as cancelled; returns the touched interactions."""
+    touched = set()
+    for o in ActionOutcome.objects.filter(robot_id=robot_id, status__in=("pending", "acked")):
+        o.status = "cancelled"
+        o.result = {"reason": reason}
+        o.save(update_fields=["status", "result", "updated"])
+        touched.add(o.interaction_id)
+    for iid in touched:
+        _refresh_interaction_status(iid)
+    return sorted(touched)
+
+
+async def send_plan(robot_id: str, plan: dict) -> None:
+    layer = get_channel_layer()
+    await layer.group_send(robot_group(robot_id), {"type": "link.plan", "plan": plan,
+                                                   "preempt": bool(plan.get("immediate"))})
+
+
+async def stop_robot(robot_id: str, reason: str = "operator stop") -> list[dict]:
+    """Stop now: the agent pre-empts everything; queued actions are cancelled here too."""
+    layer = get_channel_layer()
+    await layer.group_send(robot_group(robot_id), {"type": "link.stop"})
+    touched = await database_sync_to_async(_cancel_pending)(robot_id, reason)
+    records = []
+    for iid in touched:
+        rec = await get_interaction(iid)
+        records.append(rec)
+        await broadcast({"type": "interaction", "interaction": rec})
+    return records
+
+
+@database_sync_to_async
+def get_interaction(iid: int) -> dict | None:
+    rec = Interaction.objects.filter(pk=iid).first()
+    return rec.to_json() if rec else None
+
+
+# --- the robot's side of the conversation -------------------------------------------------------
+
+@database_sync_to_async
+def resend_list(robot_id: str, held: list[str], last_done: str | None) -> list[dict]:
+    """Actions to (re)send after a hello: not final, and not already held by the agent."""
+    robot = Robot.objects.get(pk=robot_id)
+    if last_done:
+        robot.last_done_action = last_done
+    robot.last_seen = timezone.now()
+    robot.save(update_fields=["last_done_action", "last_seen"])
+    out = []
+    for o in ActionOutcome.objects.filter(robot_id=robot_id).exclude(status__in=FINAL_STATUSES):
+        if o.action_id not in held:
+            out.append(o.action)
+    return out
+
+
+@database_sync_to_async
+def mark_acked(action_ids: list[str]) -> None:
+    ActionOutcome.objects.filter(action_id__in=action_ids, status="pending").update(
+        status="acked", updated=timezone.now())
+
+
+@database_sync_to_async
+def apply_report(robot_id: str, report: dict) -> dict | None:
+    """Store an action's progress or outcome; idempotent (a final status is never overwritten)."""
+    with transaction.atomic():
+        o = ActionOutcome.objects.select_for_update().filter(
+            action_id=report.get("action_id"), robot_id=robot_id).first()
+        if o is None:
+            return None
+        if o.status in FINAL_STATUSES:
+            return o.interaction.to_json()
+        status = report.get("status")
+        if status in ("running", *FINAL_STATUSES):
+            o.status = status
+        if isinstance(report.get("progress"), (int, float)):
+            o.progress = max(0.0, min(1.0, float(report["progress"])))
+        if status == "done":
+            o.progress = 1.0
+        if report.get("result") is not None:
+            o.result = report["result"]
+        o.save()
+        if status in FINAL_STATUSES:
+            Robot.objects.filter(pk=robot_id).update(last_done_action=o.action_id)
+        _refresh_interaction_status(o.interaction_id)
+        return o.interaction.to_json()
+
+
+def _refresh_interaction_status(iid: int) -> None:
+    rec = Interaction.objects.get(pk=iid)
+    statuses = list(rec.outcomes.values_list("status", flat=True))
+    if not statuses:
+        return
+    if any(s == "failed" for s in statuses):
+        new = "failed"
+        reasons = [o.result.get("reason") for o in rec.outcomes.filter(status="failed") if o.result]
+        rec.reason = "; ".join(r for r in reasons if r) or rec.reason
+    elif all(s == "done" for s in statuses):
+        new = "done"
+    elif all(s in FINAL_STATUSES for s in statuses):
+        new = "cancelled" if any(s in ("stopped", "cancelled") for s in statuses) else "done"
+        if new == "cancelled" and not rec.reason:
+            rec.reason = "stopped"
+    elif any(s in ("running", "done", "stopped") for s in statuses):
+        new = "running"
+    else:
+        new = "queued"
+    if new != rec.status:
+        rec.status = new
+        rec.save(update_fields=["status", "reason", "updated"])
+
+
+async def broadcast(event: dict) -> None:
+    """Tell every open console (latest wins on their side)."""
+    layer = get_channel_layer()
+    await layer.group_send(CONSOLES, {"type": "console.event", "event": event})

@@ -1,0 +1,125 @@
+"""The OpenAPI 3 description of the REST API, served at /api/openapi.json."""
+from __future__ import annotations
+
+import json
+from functools import lru_cache
+from pathlib import Path
+
+SPEC_SCHEMA = Path(__file__).resolve().parent / "data" / "commands.schema.json"
+
+
+def _err(desc):
+    return {"description": desc, "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}}
+
+
+def _ok(desc, ref):
+    return {"description": desc, "content": {"application/json": {"schema": {"$ref": f"#/components/schemas/{ref}"}}}}
+
+
+AUTH_ERRORS = {"401": _err("missing or bad token")}
+
+
+@lru_cache(maxsize=1)
+def schema() -> dict:
+    command = json.loads(SPEC_SCHEMA.read_text(encoding="utf-8"))
+    defs = command.pop("$defs")
+    command.pop("$schema", None)
+    # OpenAPI 3.1 takes JSON Schema 2020-12; point the Command's refs into components.
+    text = json.dumps(command).replace("#/$defs/", "#/components/schemas/")
+    defs_text = json.dumps(defs).replace("#/$defs/", "#/components/schemas/")
+    components = json.loads(defs_text)
+    components["Command"] = json.loads(text)
+    components.update({
+        "Error": {"type": "object", "required": ["error"], "properties": {"error": {"type": "string"}}},
+        "Plan": {"type": ["object", "null"], "properties": {
+            "id": {"type": "string"}, "immediate": {"type": "boolean"}, "estimate_s": {"type": "number"},
+            "actions": {"type": "array", "items": {"type": "object", "required": ["id", "type"], "properties": {
+                "id": {"type": "string"}, "type": {"enum": [
+                    "walk", "turn", "set_gait", "body_height", "body_rotate", "limb_lift", "limb_lower",
+                    "limb_reach", "tool", "observe", "follow_path", "wait", "stop"]}}}}}},
+        "ActionOutcome": {"type": "object", "properties": {
+            "id": {"type": "string"}, "index": {"type": "integer"}, "type": {"type": "string"},
+            "status": {"enum": ["pending", "acked", "running", "done", "failed", "stopped", "cancelled"]},
+            "progress": {"type": "number"}, "result": {"type": ["object", "null"]}}},
+        "CommandRequest": {"type": "object", "required": ["text", "robot"], "properties": {
+            "text": {"type": "string", "maxLength": 500}, "robot": {"type": "string"}}},
+        "Interaction": {"type": "object", "required": ["id", "command", "plan", "status"], "properties": {
+            "id": {"type": "integer"},
+            "command": {"$ref": "#/components/schemas/Command"},
+            "fused_command": {"oneOf": [{"type": "null"}, {"$ref": "#/components/schemas/Command"}]},
+            "plan": {"$ref": "#/components/schemas/Plan"},
+            "status": {"enum": ["queued", "running", "done", "failed", "rejected", "waiting", "cancelled"]},
+            "reason": {"type": ["string", "null"]}, "mode": {"type": "string"},
+            "actions": {"type": "array", "items": {"$ref": "#/components/schemas/ActionOutcome"}}}},
+        "Pose": {"type": "object", "properties": {k: {"type": "number"} for k in ("x", "y", "z", "yaw")}},
+        "Robot": {"type": "object", "required": ["id", "connected"], "properties": {
+            "id": {"type": "string"}, "connected": {"type": "boolean"},
+            "pose": {"$ref": "#/components/schemas/Pose"}, "gait": {"type": "string"},
+            "speed_mm_s": {"type": "number"}, "joints": {"type": "object"}, "limbs": {"type": "object"},
+            "tools": {"type": "object"}, "holding": {"type": ["string", "null"]}}},
+        "Health": {"type": "object", "properties": {"status": {"const": "ok"}, "robots": {
+            "type": "array", "items": {"type": "object", "properties": {
+                "id": {"type": "string"}, "connected": {"type": "boolean"}}}}}},
+        "Detections": {"type": "object", "properties": {"detections": {"type": "array", "items": {
+            "type": "object", "properties": {"posture": {"type": "string"}, "score": {"type": "number"},
+                                             "box": {"type": "array", "items": {"type": "number"}},
+                                             "hand": {"enum": ["left", "right", None]}}}}}},
+    })
+    robot_param = {"name": "robot_id", "in": "path", "required": True, "schema": {"type": "string"}}
+    return {
+        "openapi": "3.1.0",
+        "info": {"title": "HexCommand API", "version": "1.0",
+                 "description": "Command an integrated leg–arm hexapod robot with Chinese text, speech and "
+                                "hand postures. Authenticate with 'Authorization: Token <token>'."},
+        "servers": [{"url": "/"}],
+        "components": {"schemas": components, "securitySchemes": {
+            "token": {"type": "apiKey", "in": "header", "name": "Authorization",
+                      "description": "'Token <token>' (manage.py issue_token NAME)"}}},
+        "security": [{"token": []}],
+        "paths": {
+            "/api/health": {"get": {"summary": "Service and robot link state", "security": [],
+                                    "responses": {"200": _ok("ok", "Health")}}},
+            "/api/commands": {
+                "post": {"summary": "Understand a Chinese instruction, plan it and send it to a robot",
+                         "requestBody": {"required": True, "content": {"application/json": {
+                             "schema": {"$ref": "#/components/schemas/CommandRequest"}}}},
+                         "responses": {"201": _ok("the interaction record", "Interaction"),
+                                       "400": _err("bad body"), "404": _err("unknown robot"),
+                                       "413": _err("too large"), **AUTH_ERRORS}},
+                "get": {"summary": "Recent interaction records",
+                        "parameters": [{"name": "limit", "in": "query", "schema": {"type": "integer"}}],
+                        "responses": {"200": {"description": "records"}, **AUTH_ERRORS}}},
+            "/api/commands/{id}": {"get": {
+                "summary": "One interaction record with per-action outcomes",
+                "parameters": [{"name": "id", "in": "path", "required": True, "schema": {"type": "integer"}}],
+                "responses": {"200": _ok("the record", "Interaction"), "404": _err("no such record"),
+                              **AUTH_ERRORS}}},
+            "/api/robots": {"get": {"summary": "All robots with their latest telemetry",
+                                    "responses": {"200": {"description": "robots"}, **AUTH_ERRORS}}},
+            "/api/robots/{robot_id}": {"get": {
+                "summary": "Latest telemetry of a robot", "parameters": [robot_param],
+                "responses": {"200": _ok("telemetry", "Robot"), "404": _err("unknown robot"), **AUTH_ERRORS}}},
+            "/api/robots/{robot_id}/stop": {"post": {
+                "summary": "Stop at once, pre-empting the running plan", "parameters": [robot_param],
+                "responses": {"200": {"description": "stopped"}, "404": _err("unknown robot"), **AUTH_ERRORS}}},
+            "/api/speech": {"post": {
+                "summary": "Audio (WAV, FLAC, webm/opus, ogg) → transcript → Command → Plan → robot",
+                "parameters": [{"name": "robot", "in": "query", "required": True, "schema": {"type": "string"}},
+                               {"name": "format", "in": "query", "schema": {"type": "string"}}],
+                "requestBody": {"required": True, "content": {"audio/*": {"schema": {
+                    "type": "string", "format": "binary"}}}},
+                "responses": {"201": {"description": "transcripts and interactions"},
+                              "400": _err("bad audio"), "413": _err("too large"), **AUTH_ERRORS}}},
+            "/api/postures": {"post": {
+                "summary": "An image → hand posture detections",
+                "requestBody": {"required": True, "content": {"image/*": {"schema": {
+                    "type": "string", "format": "binary"}}}},
+                "responses": {"200": _ok("detections", "Detections"), "400": _err("bad image"), **AUTH_ERRORS}}},
+            "/api/parse": {"get": {
+                "summary": "Understanding only: text → Command",
+                "parameters": [{"name": "text", "in": "query", "required": True, "schema": {"type": "string"}}],
+                "responses": {"200": {"description": "the Command"}, **AUTH_ERRORS}}},
+            "/api/world": {"get": {"summary": "The world: floors, places, objects, roads",
+                                   "responses": {"200": {"description": "the world"}, **AUTH_ERRORS}}},
+        },
+    }

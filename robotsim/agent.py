@@ -1,0 +1,361 @@
+"""The robot agent: connects out to the host, executes plans on the simulated robot, reports back.
+
+    python -m robotsim.agent --host ws://HOST:PORT --robot ID --token T
+
+Reliability (ARCHITECTURE.md, "Robot link"): plans and stops from the host are
+acknowledged by seq; actions are idempotent by id (a resent action that already
+ran is answered with its stored outcome, never run twice); reports to the host
+are kept until the host acknowledges them and resent after a reconnect. The
+agent reconnects with backoff and says in its hello which action it finished
+last and which it still holds, so the host resends only what is missing. When
+the host's heartbeat is missing for longer than the watchdog limit, the robot
+stops and the queue is dropped: a robot that cannot hear its operator must not
+keep walking. ``stop`` jumps every queue.
+"""
+from __future__ import annotations
+
+import argparse
+import asyncio
+import collections
+import json
+import logging
+import os
+import random
+import signal
+import sys
+import threading
+import time
+from pathlib import Path
+
+from . import link
+
+log = logging.getLogger("robotsim.agent")
+
+FATAL_CLOSE = {link.CLOSE_BAD_TOKEN: "bad token", link.CLOSE_UNKNOWN_ROBOT: "unknown robot"}
+
+
+class ActionQueue:
+    """The actions waiting to run, shared by the network loop and the executor thread."""
+
+    def __init__(self):
+        self._items: collections.deque[dict] = collections.deque()
+        self._cond = threading.Condition()
+
+    def put(self, action: dict) -> None:
+        with self._cond:
+            self._items.append(action)
+            self._cond.notify()
+
+    def get(self, timeout: float) -> dict | None:
+        with self._cond:
+            if not self._items:
+                self._cond.wait(timeout)
+            return self._items.popleft() if self._items else None
+
+    def drain(self) -> list[dict]:
+        with self._cond:
+            items = list(self._items)
+            self._items.clear()
+            return items
+
+    def ids(self) -> list[str]:
+        with self._cond:
+            return [a["id"] for a in self._items]
+
+
+class Agent:
+    def __init__(self, host: str, robot_id: str, token: str, robot, *, watchdog_s: float = 1.0,
+                 telemetry_hz: float = 10.0, camera_hz: float = 5.0, state_file: Path | None = None):
+        self.url = host.rstrip("/") + "/ws/robot/"
+        self.robot_id = robot_id
+        self.token = token
+        self.robot = robot
+        self.watchdog_s = watchdog_s
+        self.telemetry_period = 1.0 / telemetry_hz
+        self.camera_period = 1.0 / camera_hz if camera_hz > 0 else 0
+        self.state_file = state_file
+        self.queue = ActionQueue()
+        self.running: dict | None = None
+        self.cancel = threading.Event()
+        self.finished: collections.OrderedDict[str, dict] = collections.OrderedDict()
+        self.last_done: str | None = None
+        self.outbox: dict[int, dict] = {}
+        self.seq = 0
+        self.ws = None
+        self.last_heartbeat = time.monotonic()
+        self.watchdog_tripped = False
+        self.stopping = False
+        self._load_state()
+
+    # --- persistence of what finished (so a restarted agent never reruns an action) ---
+
+    def _load_state(self):
+        if self.state_file and self.state_file.exists():
+            try:
+                data = json.loads(self.state_file.read_text())
+                self.finished.update(data.get("finished", {}))
+                self.last_done = data.get("last_done")
+            except (ValueError, OSError) as exc:
+                log.warning("ignoring unreadable state file %s: %s", self.state_file, exc)
+
+    def _save_state(self):
+        if not self.state_file:
+            return
+        while len(self.finished) > 500:
+            self.finished.popitem(last=False)
+        tmp = self.state_file.with_suffix(".tmp")
+        tmp.write_text(json.dumps({"finished": self.finished, "last_done": self.last_done}))
+        tmp.replace(self.state_file)
+
+    # --- the executor thread ---
+
+    def executor_loop(self):
+        while not self.stopping:
+            action = self.queue.get(timeout=0.02)
+            if action is None:
+                self.robot.idle(0.02)
+                continue
+            self.running = action
+            self.cancel.clear()
+            aid = action["id"]
+            self._report_threadsafe(aid, "running", 0.0, None)
+
+            def progress(fraction, info=None, aid=aid):
+                self._report_threadsafe(aid, "running", float(fraction), info or None, reliable=False)
+
+            try:
+                result = self.robot.execute(action, progress=progress, cancel=self.cancel)
+                status = result.get("status", "done")
+            except Exception as exc:  # ActionRefused and any executor fault: the robot reports, never dies
+                reason = getattr(exc, "reason", None) or str(exc) or type(exc).__name__
+                status, result = "failed", {"status": "failed", "reason": reason}
+                log.warning("action %s %s failed: %s", aid, action.get("type"), reason)
+            self.running = None
+            self._report_threadsafe(aid, status, 1.0 if status == "done" else None, result)
+
+    def _report_threadsafe(self, aid, status, progress, result, reliable=True):
+        self.loop.call_soon_threadsafe(self._report, aid, status, progress, result, reliable)
+
+    def _report(self, aid, status, progress, result, reliable=True):
+        msg = {"type": "report", "action_id": aid, "status": status, "progress": progress, "result": result}
+        if status in link.FINAL_STATUSES:
+            self.finished[aid] = msg
+            self.last_done = aid
+            self._save_state()
+        if reliable:
+            self._send_reliable(msg)
+        else:
+            self._send(msg)
+
+    # --- network ---
+
+    def _send(self, msg):
+        if self.ws is not None:
+            asyncio.ensure_future(self._send_now(msg))
+
+    async def _send_now(self, msg):
+        try:
+            await self.ws.send(link.dumps(msg))
+        except Exception:  # the connection dropped: reliable messages stay in the outbox
+            pass
+
+    def _send_reliable(self, msg):
+        self.seq += 1
+        msg = dict(msg, seq=self.seq)
+        self.outbox[self.seq] = msg
+        self._send(msg)
+
+    async def run(self):
+        self.loop = asyncio.get_running_loop()
+        threading.Thread(target=self.executor_loop, name="executor", daemon=True).start()
+        tasks = [asyncio.create_task(self._telemetry()), asyncio.create_task(self._watchdog())]
+        if self.camera_period:
+            tasks.append(asyncio.create_task(self._camera()))
+        backoff = 0.5
+        try:
+            while not self.stopping:
+                try:
+                    code = await self._session()
+                    backoff = 0.5
+                except (OSError, asyncio.TimeoutError) as exc:
+                    log.info("cannot reach %s (%s); retrying in %.1f s", self.url, exc, backoff)
+                    code = None
+                except Exception as exc:  # websockets' own errors: treat as a dropped link
+                    log.info("link dropped (%s: %s); retrying in %.1f s", type(exc).__name__, exc, backoff)
+                    code = None
+                if code in FATAL_CLOSE:
+                    raise SystemExit(f"host refused robot {self.robot_id!r}: {FATAL_CLOSE[code]}")
+                if self.stopping:
+                    break
+                await asyncio.sleep(backoff * (1 + random.random() * 0.2))
+                backoff = min(backoff * 2, 8.0)
+        finally:
+            self.stopping = True
+            for t in tasks:
+                t.cancel()
+            self.robot.stop()
+
+    async def _session(self):
+        from websockets.asyncio.client import connect
+        from websockets.exceptions import ConnectionClosed
+
+        async with connect(self.url, max_size=link.MAX_MESSAGE_BYTES, open_timeout=5,
+                           ping_interval=5, ping_timeout=10) as ws:
+            held = self.queue.ids() + ([self.running["id"]] if self.running else [])
+            await ws.send(link.dumps({"type": "hello", "robot": self.robot_id, "token": self.token,
+                                      "protocol": link.PROTOCOL_VERSION, "last_done": self.last_done,
+                                      "held": held}))
+            try:
+                first = link.Envelope.parse(await asyncio.wait_for(ws.recv(), timeout=10))
+            except ConnectionClosed as exc:
+                log.warning("host closed the link: %s %s", exc.rcvd.code if exc.rcvd else "", 
+                            exc.rcvd.reason if exc.rcvd else "")
+                return exc.rcvd.code if exc.rcvd else None
+            if first.type != "welcome":
+                log.warning("host answered %s instead of welcome", first.type)
+                return None
+            log.info("connected to %s as %s", self.url, self.robot_id)
+            self.ws = ws
+            self.last_heartbeat = time.monotonic()
+            self.watchdog_tripped = False
+            for msg in list(self.outbox.values()):  # reports the host has not acknowledged yet
+                await ws.send(link.dumps(msg))
+            resend = asyncio.create_task(self._resend_unacked())
+            try:
+                async for raw in ws:
+                    try:
+                        env = link.Envelope.parse(raw)
+                    except link.LinkError as exc:
+                        log.warning("ignoring bad message from host: %s", exc)
+                        continue
+                    self._on_message(env)
+            except ConnectionClosed:
+                pass
+            finally:
+                resend.cancel()
+                self.ws = None
+            close = ws.close_code
+            if close and close != 1000:
+                log.warning("link closed: %s %s", close, ws.close_reason)
+            return close
+
+    async def _resend_unacked(self):
+        while True:
+            await asyncio.sleep(2.0)
+            for msg in list(self.outbox.values()):
+                await self._send_now(msg)
+
+    def _on_message(self, env: link.Envelope):
+        body = env.body
+        if env.type == "heartbeat":
+            self.last_heartbeat = time.monotonic()
+            self.watchdog_tripped = False
+        elif env.type == "ack":
+            self.outbox.pop(body.get("ack"), None)
+        elif env.type == "plan":
+            plan = body.get("plan") or {}
+            actions = [a for a in plan.get("actions") or [] if isinstance(a, dict) and "id" in a and "type" in a]
+            self._send({"type": "ack", "ack": body.get("seq"), "actions": [a["id"] for a in actions]})
+            if body.get("preempt") or any(a["type"] == "stop" for a in actions):
+                self._preempt("pre-empted by an immediate command")
+            self._enqueue(actions)
+        elif env.type == "stop":
+            self._send({"type": "ack", "ack": body.get("seq"), "actions": []})
+            self._preempt("stopped by the operator")
+            self.robot.stop()
+        elif env.type == "error":
+            log.warning("host reported: %s", body.get("reason"))
+
+    def _enqueue(self, actions):
+        held = set(self.queue.ids()) | ({self.running["id"]} if self.running else set())
+        for a in actions:
+            if a["id"] in self.finished:  # idempotent: answer with what happened, do not run again
+                self._send_reliable({k: v for k, v in self.finished[a["id"]].items() if k != "seq"})
+            elif a["id"] not in held:
+                self.queue.put(a)
+
+    def _preempt(self, reason):
+        for a in self.queue.drain():
+            self._report(a["id"], "cancelled", None, {"status": "cancelled", "reason": reason})
+        if self.running is not None:
+            self.cancel.set()
+
+    async def _watchdog(self):
+        while True:
+            await asyncio.sleep(0.05)
+            silent = time.monotonic() - self.last_heartbeat
+            if silent > self.watchdog_s and not self.watchdog_tripped:
+                if self.running is not None or self.queue.ids():
+                    log.warning("no heartbeat for %.1f s: stopping the robot", silent)
+                self.watchdog_tripped = True
+                self._preempt(f"link lost: no heartbeat for {silent:.1f} s")
+                self.robot.stop()
+
+    async def _telemetry(self):
+        while True:
+            await asyncio.sleep(self.telemetry_period)
+            if self.ws is not None:
+                tel = self.robot.telemetry()
+                tel["running"] = self.running["id"] if self.running else None
+                tel["queued"] = len(self.queue.ids())
+                tel["watchdog"] = self.watchdog_tripped
+                await self._send_now({"type": "telemetry", "telemetry": tel})
+
+    async def _camera(self):
+        import base64
+
+        while True:
+            await asyncio.sleep(self.camera_period)
+            if self.ws is not None:
+                jpeg = self.robot.camera_jpeg()
+                if jpeg:
+                    await self._send_now({"type": "camera", "jpeg": base64.b64encode(jpeg).decode("ascii")})
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="python -m robotsim.agent", description=__doc__.split("\n")[0])
+    p.add_argument("--host", required=True, help="the host's base URL, e.g. ws://127.0.0.1:8000")
+    p.add_argument("--robot", required=True, help="this robot's id (manage.py add_robot ID)")
+    p.add_argument("--token", default=os.environ.get("HEX_ROBOT_TOKEN"),
+                   help="the robot's token (or HEX_ROBOT_TOKEN)")
+    p.add_argument("--watchdog", type=float, default=1.0, help="stop when the host is silent this long (s)")
+    p.add_argument("--realtime-factor", type=float, default=1.0,
+                   help="simulated seconds per wall second (0: as fast as possible)")
+    p.add_argument("--telemetry-hz", type=float, default=10.0)
+    p.add_argument("--camera-hz", type=float, default=5.0, help="0 turns the camera stream off")
+    p.add_argument("--no-render", action="store_true", help="no offscreen rendering (no camera)")
+    p.add_argument("--state", type=Path, help="file that remembers finished actions across restarts")
+    p.add_argument("--log-level", default="INFO")
+    args = p.parse_args(argv)
+    if not args.token:
+        p.error("--token (or HEX_ROBOT_TOKEN) is required")
+    logging.basicConfig(level=args.log_level, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    os.environ.setdefault("MUJOCO_GL", "egl")
+
+    from .executor import Robot
+
+    robot = Robot(render=not args.no_render and args.camera_hz > 0, realtime_factor=args.realtime_factor)
+    agent = Agent(args.host, args.robot, args.token, robot, watchdog_s=args.watchdog,
+                  telemetry_hz=args.telemetry_hz, camera_hz=0 if args.no_render else args.camera_hz,
+                  state_file=args.state)
+
+    async def runner():
+        loop = asyncio.get_running_loop()
+        task = asyncio.current_task()
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            loop.add_signal_handler(sig, task.cancel)
+        try:
+            await agent.run()
+        except asyncio.CancelledError:
+            log.info("agent stopping")
+
+    try:
+        asyncio.run(runner())
+    except SystemExit as exc:
+        print(exc, file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

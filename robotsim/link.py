@@ -1,0 +1,60 @@
+"""The robot link protocol, shared by the host (hexweb) and the agent.
+
+WebSocket, JSON envelopes ``{"type": ..., "seq": n, ...}``. Reliable messages
+(plans, stop, reports) carry a ``seq`` and are acknowledged with
+``{"type": "ack", "ack": seq}``; telemetry and camera frames carry none and may
+be dropped (latest wins). Actions are idempotent by id.
+
+Host → agent: ``welcome``, ``plan`` {plan, preempt}, ``stop``, ``heartbeat``, ``ack``.
+Agent → host: ``hello`` {robot, token, last_done, held}, ``ack`` {ack, actions},
+``report`` {action_id, status, progress, result}, ``telemetry``, ``camera``.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+
+PROTOCOL_VERSION = 1
+
+# Close codes (4000–4999 are the application's own).
+CLOSE_BAD_MESSAGE = 4400   # not JSON, no hello first, malformed envelope
+CLOSE_BAD_TOKEN = 4401     # robot known, token wrong
+CLOSE_UNKNOWN_ROBOT = 4404
+CLOSE_HELLO_TIMEOUT = 4408
+CLOSE_REPLACED = 4409      # another agent connected with the same robot id
+CLOSE_TOO_LARGE = 1009
+
+MAX_MESSAGE_BYTES = 4 * 1024 * 1024
+
+REPORT_STATUSES = ("running", "done", "failed", "stopped", "cancelled")
+FINAL_STATUSES = ("done", "failed", "stopped", "cancelled")
+
+
+class LinkError(Exception):
+    """A malformed or out-of-protocol message on the robot link."""
+
+
+@dataclass
+class Envelope:
+    type: str
+    body: dict
+
+    @classmethod
+    def parse(cls, raw: str | bytes) -> "Envelope":
+        if isinstance(raw, bytes):
+            if len(raw) > MAX_MESSAGE_BYTES:
+                raise LinkError("message too large")
+            raw = raw.decode("utf-8", errors="replace")
+        if len(raw) > MAX_MESSAGE_BYTES:
+            raise LinkError("message too large")
+        try:
+            body = json.loads(raw)
+        except ValueError as exc:
+            raise LinkError(f"not JSON: {exc}") from None
+        if not isinstance(body, dict) or not isinstance(body.get("type"), str):
+            raise LinkError("an envelope is a JSON object with a string 'type'")
+        return cls(body["type"], body)
+
+
+def dumps(msg: dict) -> str:
+    return json.dumps(msg, ensure_ascii=False, separators=(",", ":"))

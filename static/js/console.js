@@ -1,0 +1,177 @@
+// The operator console: one WebSocket to the host, the views it updates, and the inputs it sends.
+import { Link } from "./link.js";
+import { MapView } from "./mapview.js";
+import { Webcam } from "./webcam.js";
+import { Microphone } from "./microphone.js";
+
+const $ = (id) => document.getElementById(id);
+const state = { robot: $("robot").value || null, mode: "combined", plan: null, interaction: null };
+const map = new MapView($("map"));
+const link = new Link(`${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/ws/console/`);
+
+const POSTURES = ["1Up", "1Left", "1Right", "PalmLeft", "PalmRight", "Stop", "BackUp", "BackDown", "Three",
+  "LUpLeft", "LDownLeft", "LUpRight", "LDownRight", "Spread", "Fist", "TwoTogether", "Victory", "ILY",
+  "Shaka", "OK", "ThumbUp", "Pinch", "Rock", "Four", "ThumbDown"];
+for (const p of POSTURES) $("capture-label").append(new Option(p, p));
+
+function say(text, cls = "") {
+  const el = document.createElement("div");
+  el.textContent = text;
+  if (cls) el.className = cls;
+  $("messages").replaceChildren(el);
+}
+
+function setLink(connected) {
+  const el = $("link");
+  el.textContent = connected ? "已连接" : "未连接";
+  el.className = "pill " + (connected ? "on" : "off");
+  el.dataset.state = connected ? "on" : "off";
+}
+
+function setMode(mode) {
+  state.mode = mode;
+  document.querySelectorAll(".mode").forEach((b) => b.classList.toggle("active", b.dataset.mode === mode));
+}
+
+const fmt = (x, d = 3) => (typeof x === "number" ? x.toFixed(d) : "–");
+
+function showTelemetry(t) {
+  const p = t.pose || {};
+  $("pose").textContent = `x ${fmt(p.x)} m · y ${fmt(p.y)} m · z ${fmt(p.z)} m · 航向 ${fmt(p.yaw, 1)}°`;
+  $("pose").dataset.x = p.x; $("pose").dataset.y = p.y; $("pose").dataset.yaw = p.yaw;
+  $("gait").textContent = t.gait || "–";
+  $("speed").textContent = t.speed_mm_s != null ? `${t.speed_mm_s} mm/s` : "–";
+  $("limbs").textContent = t.limbs ? Object.entries(t.limbs).map(([k, v]) => `${k}: ${v}`).join(" · ") : "–";
+  $("tools").textContent = t.tools ? Object.entries(t.tools).map(([k, v]) => `${k}: ${v}`).join(" · ") : "–";
+  const s = t.stability;
+  $("stability").textContent = s ? `${s.stable ? "稳定" : "不稳定"} (裕度 ${fmt(s.margin_m, 3)} m)` : "–";
+  map.setPose(p);
+}
+
+function showInteraction(rec) {
+  if (!rec) return;
+  state.interaction = rec;
+  const cmd = rec.fused_command || rec.command;
+  $("command-json").textContent = JSON.stringify(cmd, null, 1);
+  $("brackets").textContent = rec.brackets || brackets(cmd);
+  $("command-status").textContent = rec.status + (rec.reason ? ` · ${rec.reason}` : "");
+  $("command-status").className = `status s-${rec.status}`;
+  $("command-status").dataset.status = rec.status;
+  const ol = $("plan");
+  ol.replaceChildren();
+  for (const a of rec.actions || []) {
+    const li = document.createElement("li");
+    const params = Object.entries(a.action).filter(([k]) => !["id", "type", "source", "estimate_s"].includes(k))
+      .map(([k, v]) => `${k}=${typeof v === "object" ? JSON.stringify(v).slice(0, 60) : v}`).join(" ");
+    li.innerHTML = `<code></code> <span class="bar-outer"><span class="bar-inner"></span></span> <small></small>`;
+    li.querySelector("code").textContent = `${a.type} ${params}`;
+    li.querySelector(".bar-inner").style.width = `${Math.round((a.progress || 0) * 100)}%`;
+    li.querySelector("small").textContent = a.status + (a.result && a.result.reason ? ` · ${a.result.reason}` : "");
+    li.dataset.status = a.status;
+    ol.append(li);
+    if (a.type === "follow_path" && a.action.waypoints) map.setPath(a.action.waypoints);
+  }
+  if (!rec.plan && rec.reason) say(`未执行：${rec.reason}`, "error");
+  addHistory(rec);
+}
+
+function addHistory(rec) {
+  let li = document.querySelector(`#history li[data-id="${rec.id}"]`);
+  if (!li) {
+    li = document.createElement("li");
+    li.dataset.id = rec.id;
+    $("history").prepend(li);
+    while ($("history").children.length > 50) $("history").lastChild.remove();
+  }
+  li.textContent = `#${rec.id} [${rec.mode}/${rec.source}] ${rec.text || "(手势)"} → ${rec.status}`;
+  li.className = `s-${rec.status}`;
+}
+
+// The paper's bracket notation, for display (the host sends its own rendering with dispatches).
+function brackets(cmd) {
+  if (!cmd || !cmd.actions) return "";
+  const q = (s) => `'${s}'`;
+  return "[" + cmd.actions.map((a) => {
+    const mods = [];
+    if (a.direction) mods.push(`[${q("towards")},${q("pre")}],[${q(a.direction)},${q("dir")}]`);
+    if (a.distance) { const [k, v] = Object.entries(a.distance)[0]; mods.push(`[${q(v)},${q("dis")}],[${q(k)},${q("unit")}]`); }
+    if (a.angle_deg) mods.push(`[${q(a.angle_deg)},${q("dis")}],[${q("deg")},${q("unit")}]`);
+    if (a.target) mods.push(`[${q(a.target.name)},${q("dis_g")}]`);
+    const obj = a.object ? `[[[${q(a.object.name)},${q("obj")}]${a.object.dir ? `,[${q(a.object.dir)},${q("dir")}]` : ""}]]` : "0";
+    const use = a.use ? `[[${q(a.use)},${q("use")}]]` : "0";
+    return `[${q(a.verb)},${mods.length ? `[[${mods.join(",")}]]` : "0"},${obj},${use}]`;
+  }).join(",") + "]";
+}
+
+function prompt(text, withConfirm) {
+  $("prompt").hidden = false;
+  $("prompt-text").textContent = text;
+  $("confirm").hidden = !withConfirm;
+}
+function clearPrompt() { $("prompt").hidden = true; }
+
+link.on("open", () => say("已连接到主机"));
+link.on("close", () => { say("与主机断开，正在重连…", "error"); });
+link.on("state", (m) => {
+  if (m.mode) setMode(m.mode);
+  if (m.robots) for (const r of m.robots) if (r.id === (state.robot || m.robot)) setLink(r.connected);
+  if (m.robot && !state.robot) state.robot = m.robot;
+});
+link.on("link", (m) => { if (m.robot === state.robot) setLink(m.connected); });
+link.on("telemetry", (m) => { if (m.robot === state.robot) { setLink(true); showTelemetry(m.telemetry); } });
+link.on("camera", (m) => { if (m.robot === state.robot) $("camera").src = `data:image/jpeg;base64,${m.jpeg}`; });
+link.on("interaction", (m) => { if (!state.interaction || m.interaction.id >= state.interaction.id) showInteraction(m.interaction); else addHistory(m.interaction); });
+link.on("dispatched", (m) => { clearPrompt(); showInteraction({ ...m.interaction, brackets: m.brackets }); });
+link.on("ask", (m) => prompt(m.text || m.prompt || "请指向目标方向", false));
+link.on("confirm_request", (m) => prompt(m.text || m.prompt || "确认执行？", true));
+link.on("rejected", (m) => { clearPrompt(); say(`已拒绝：${m.reason}`, "error"); });
+link.on("cancelled", (m) => { clearPrompt(); say(m.text || "已取消"); });
+link.on("mode", (m) => { setMode(m.mode); say(`模式：${m.mode}`); });
+link.on("ack", (m) => say(m.text || "好的"));
+link.on("info", (m) => say(m.text));
+link.on("error", (m) => say(m.reason, "error"));
+link.on("transcript", (m) => { $("command-text").value = m.transcript.text; say(`识别：${m.transcript.text}`); });
+link.on("posture", (m) => { $("posture-now").textContent = `${m.posture.posture} (${m.posture.hand || "?"})`; });
+link.on("detections", (m) => {
+  $("detections").replaceChildren(...m.detections.slice(0, 3).map((d) => {
+    const li = document.createElement("li");
+    li.textContent = `${d.posture} ${(d.score * 100).toFixed(0)}% ${d.hand || ""}`;
+    return li;
+  }));
+});
+link.on("captured", (m) => say(`已保存样本 ${m.posture}`));
+
+$("command-form").addEventListener("submit", (e) => {
+  e.preventDefault();
+  const text = $("command-text").value.trim();
+  if (!text) return;
+  link.send({ type: "command", text, robot: state.robot });
+  say(`发送：${text}`);
+});
+$("stop").addEventListener("click", () => link.send({ type: "stop", robot: state.robot }));
+document.addEventListener("keydown", (e) => { if (e.key === "Escape") link.send({ type: "stop", robot: state.robot }); });
+$("robot").addEventListener("change", () => { state.robot = $("robot").value; link.send({ type: "robot", robot: state.robot }); });
+document.querySelectorAll(".mode").forEach((b) => b.addEventListener("click", () => link.send({ type: "mode", mode: b.dataset.mode })));
+$("confirm").addEventListener("click", () => link.send({ type: "confirm" }));
+$("cancel").addEventListener("click", () => link.send({ type: "cancel" }));
+$("follow").addEventListener("change", (e) => link.send({ type: "follow", on: e.target.checked }));
+$("capture").addEventListener("click", () => link.send({ type: "capture", posture: $("capture-label").value }));
+
+const webcam = new Webcam($("webcam"), (jpeg, t) => link.sendBinary(1, { t }, jpeg));
+$("cam-toggle").addEventListener("click", async () => {
+  try {
+    const on = await webcam.toggle();
+    $("cam-toggle").textContent = on ? "关闭摄像头" : "开启摄像头";
+  } catch (err) { say(`摄像头不可用：${err.message}`, "error"); }
+});
+
+const mic = new Microphone((blob, fmt) => link.sendBinary(2, { fmt }, blob));
+const micBtn = $("mic");
+const startMic = async () => { try { await mic.start(); micBtn.classList.add("active"); say("正在听…"); } catch (err) { say(`麦克风不可用：${err.message}`, "error"); } };
+const stopMic = () => { mic.stop(); micBtn.classList.remove("active"); };
+micBtn.addEventListener("mousedown", startMic);
+micBtn.addEventListener("mouseup", stopMic);
+micBtn.addEventListener("mouseleave", () => mic.recording && stopMic());
+
+fetch("/api/world", { credentials: "same-origin" }).then((r) => (r.ok ? r.json() : null)).then((w) => w && map.setWorld(w)).catch(() => {});
+link.connect();

@@ -1,0 +1,147 @@
+"""The REST API and the robot link against a real host on loopback: contract and every bad input."""
+import asyncio
+import json
+
+import jsonschema
+import pytest
+from websockets.asyncio.client import connect
+from websockets.exceptions import ConnectionClosed
+
+from robotsim import link
+
+
+def test_health_lists_robots_without_auth(host):
+    status, body = host.request("GET", "/api/health", auth=False)
+    assert status == 200
+    assert body["status"] == "ok"
+    assert {"id": "sim-1", "connected": False} in body["robots"] or any(
+        r["id"] == "sim-1" for r in body["robots"])
+
+
+def test_openapi_describes_every_endpoint(host):
+    status, schema = host.request("GET", "/api/openapi.json", auth=False)
+    assert status == 200
+    assert schema["openapi"].startswith("3.")
+    for p in ("/api/health", "/api/commands", "/api/commands/{id}", "/api/robots/{robot_id}",
+              "/api/robots/{robot_id}/stop", "/api/speech"):
+        assert p in schema["paths"], p
+    # The Command schema inside it is the contract's own, usable as JSON Schema.
+    cmd = schema["components"]["schemas"]["Command"]
+    assert set(cmd["required"]) == {"text", "actions", "deixis", "needs", "error"}
+
+
+@pytest.mark.parametrize("headers", [{}, {"Authorization": "Token nope"}, {"Authorization": "Bearer x"}])
+def test_no_or_bad_token_is_401(host, headers):
+    status, body = host.request("POST", "/api/commands", {"text": "停下", "robot": "sim-1"}, auth=False,
+                                headers=headers)
+    assert status == 401
+    assert "token" in body["error"]
+
+
+def test_not_json_is_400(host):
+    status, body = host.request("POST", "/api/commands", raw=b"{not json", headers={"Content-Type": "application/json"})
+    assert status == 400 and "JSON" in body["error"]
+
+
+def test_json_but_not_an_object_is_400(host):
+    status, body = host.request("POST", "/api/commands", ["向前走"])
+    assert status == 400 and "object" in body["error"]
+
+
+@pytest.mark.parametrize("body,word", [({"robot": "sim-1"}, "text"), ({"text": "向前走1米"}, "robot"),
+                                       ({"text": 5, "robot": "sim-1"}, "text")])
+def test_missing_or_wrong_fields_are_400(host, body, word):
+    status, reply = host.request("POST", "/api/commands", body)
+    assert status == 400 and word in reply["error"]
+
+
+def test_megabyte_text_is_413(host):
+    status, body = host.request("POST", "/api/commands", {"text": "走" * (1024 * 1024), "robot": "sim-1"})
+    assert status == 413 and "large" in body["error"]
+
+
+def test_long_text_under_body_cap_is_413(host):
+    status, body = host.request("POST", "/api/commands", {"text": "向前走" * 400, "robot": "sim-1"})
+    assert status == 413 and "long" in body["error"]
+
+
+def test_unknown_robot_is_404(host):
+    status, body = host.request("POST", "/api/commands", {"text": "向前走1米", "robot": "nobody"})
+    assert status == 404 and "nobody" in body["error"]
+    status, body = host.request("GET", "/api/robots/nobody")
+    assert status == 404
+    status, body = host.request("POST", "/api/robots/nobody/stop")
+    assert status == 404
+
+
+def test_unknown_interaction_and_endpoint_are_404_json(host):
+    status, body = host.request("GET", "/api/commands/999999")
+    assert status == 404 and "999999" in body["error"]
+    status, body = host.request("GET", "/api/nothing-here")
+    assert status == 404 and "error" in body
+
+
+def test_wrong_method_is_405(host):
+    status, body = host.request("DELETE", "/api/commands")
+    assert status == 405
+
+
+def test_non_command_is_recorded_as_rejected_with_reason(host):
+    status, rec = host.request("POST", "/api/commands", {"text": "今天天气怎么样", "robot": "sim-1"})
+    assert status == 201
+    assert rec["status"] == "rejected"
+    assert rec["command"]["error"] == "no_action"
+    assert rec["plan"] is None and rec["reason"]
+    status, again = host.request("GET", f"/api/commands/{rec['id']}")
+    assert status == 200 and again["text"] == "今天天气怎么样" and again["status"] == "rejected"
+
+
+def test_command_record_matches_the_contract(host):
+    schema = json.loads((__import__("pathlib").Path(__file__).resolve().parents[2]
+                         / "hexweb" / "data" / "commands.schema.json").read_text())
+    status, rec = host.request("POST", "/api/commands", {"text": "左转90度", "robot": "sim-1"})
+    assert status == 201
+    jsonschema.validate(rec["command"], schema)
+    assert rec["command"]["actions"][0]["verb"] == "Turn"
+    assert rec["plan"]["actions"][0]["type"] == "turn"
+    assert rec["status"] in ("queued", "running", "done")
+
+
+async def _close_of(url, first_message):
+    async with connect(url) as ws:
+        if first_message is not None:
+            await ws.send(first_message)
+        try:
+            while True:
+                await asyncio.wait_for(ws.recv(), timeout=10)
+        except ConnectionClosed as exc:
+            return exc.rcvd.code, exc.rcvd.reason
+
+
+@pytest.mark.parametrize("message,code,word", [
+    (json.dumps({"type": "hello", "robot": "ghost", "token": "x"}), link.CLOSE_UNKNOWN_ROBOT, "unknown robot"),
+    (json.dumps({"type": "hello", "robot": "sim-1", "token": "wrong"}), link.CLOSE_BAD_TOKEN, "bad token"),
+    ("this is not json", link.CLOSE_BAD_MESSAGE, "JSON"),
+    (json.dumps({"type": "telemetry"}), link.CLOSE_BAD_MESSAGE, "hello"),
+])
+def test_robot_link_refuses_with_clear_close_code(host, message, code, word):
+    got_code, reason = asyncio.run(_close_of(host.ws + "/ws/robot/", message))
+    assert got_code == code
+    assert word in reason
+    assert host.request("GET", "/api/health", auth=False)[0] == 200  # the host keeps serving
+
+
+def test_console_socket_requires_login(host):
+    async def attempt():
+        async with connect(host.ws + "/ws/console/", origin=host.url) as ws:
+            try:
+                await asyncio.wait_for(ws.recv(), timeout=10)
+            except ConnectionClosed as exc:
+                return exc.rcvd.code if exc.rcvd else None
+        return None
+
+    try:
+        code = asyncio.run(attempt())
+    except Exception as exc:  # refused during the handshake is also a refusal
+        code = getattr(getattr(exc, "response", None), "status_code", 403)
+    assert code in (4401, 403)
