@@ -23,12 +23,9 @@ def _parse(text: str):
 
 def _detect_image(path: str):
     """The best posture the detector finds in an image file, or None."""
-    import cv2
+    from pathlib import Path
     from interaction.postures import detect
-    frame = cv2.imread(path)
-    if frame is None:
-        raise SystemExit(f"cannot read image {path}")
-    found = detect(frame)
+    found = detect(Path(path).read_bytes())
     return found[0] if found else None
 
 

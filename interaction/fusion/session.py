@@ -49,9 +49,12 @@ Dialogue:
 - A new Command (from any channel) while something is pending cancels the
   pending one (``cancelled``, superseded) and is handled instead; an utterance
   that is no instruction is rejected and leaves the pending one waiting.
-- Holding a posture is one act: the same posture again within ``hold_gap_s``
-  of its last sighting continues the hold (it still refreshes the fusion
-  window) and is not acted on twice.
+
+Postures come in two ways. ``on_frame`` takes every processed camera frame's
+detections, runs ``interaction.postures.StableFilter`` itself (a posture acts
+once when held for ``stable_k`` frames) and keeps a deictic posture's hold
+alive in the fusion window for as long as the frames go on showing it.
+``on_posture`` takes a detection that is already stable (one act per call).
 """
 from __future__ import annotations
 
@@ -143,7 +146,7 @@ class InteractionSession:
     def __init__(self, mode: Mode = Mode.COMBINED, *, window_before_s: float = 2.0,
                  window_after_s: float = 2.0, needs_timeout_s: float = 10.0,
                  confirm_destructive: bool = True, confirm_timeout_s: Optional[float] = None,
-                 hold_gap_s: float = 1.0, history: int = 64,
+                 stable_k: int = 5, min_score: float = 0.5, history: int = 64,
                  clock: Callable[[], float] = time.monotonic,
                  parse: Optional[Callable[[str], Command]] = None):
         self.mode = Mode(mode)
@@ -151,12 +154,12 @@ class InteractionSession:
         self.needs_timeout_s = float(needs_timeout_s)
         self.confirm_destructive = bool(confirm_destructive)
         self.confirm_timeout_s = float(needs_timeout_s if confirm_timeout_s is None else confirm_timeout_s)
-        self.hold_gap_s = float(hold_gap_s)
+        self._stable = _postures().StableFilter(k=stable_k, min_score=min_score)
         self._clock = clock
         self._parse = parse
         self._pending: Optional[_Pending] = None
         self._last: Optional[Command] = None
-        self._held: Optional[tuple[str, float]] = None
+        self._held: Optional[str] = None    # the stable posture the frames go on showing
 
     # ---- what the console shows -------------------------------------------------
     @property
@@ -204,17 +207,32 @@ class InteractionSession:
         events += self._supersede()
         return events + self._submit(command, "speech", parsed=parsed, posture=used)
 
+    def on_frame(self, detections, t: float) -> list[Event]:
+        """Handle one camera frame's detections (best first) seen at ``t``.
+
+        The posture acts (as :meth:`on_posture`) in the frame where it becomes
+        stable; while later frames go on showing it, a deictic one stays seen
+        in the fusion window.
+        """
+        detections = list(detections)
+        stable = self._stable.update(detections, t)
+        if stable is not None:
+            self._held = stable.posture
+            return self.on_posture(stable, t)
+        best = next((d for d in detections if d.score >= self._stable.min_score), None)
+        if best is not None and best.posture == self._held:
+            self.window.add(best, t)
+        else:
+            self._held = None
+        return self._expire(self._clock())
+
     def on_posture(self, detection, t: float) -> list[Event]:
         """Handle one stable posture detection (id, PostureDetection or its dict) seen at ``t``."""
         events = self._expire(self._clock())
         pid = posture_id(detection)
         if pid is None:
             return events
-        holding = self._held is not None and self._held[0] == pid and t - self._held[1] <= self.hold_gap_s
-        self._held = (pid, t)
         sighting = self.window.add(detection, t)
-        if holding:
-            return events
         act = _postures().INTENTIONS.get(pid)
         if act is not None:
             return events + self._act(act, "posture", pid)

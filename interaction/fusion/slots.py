@@ -15,16 +15,14 @@ essential slot it cannot fill stays in ``needs``.
 """
 from __future__ import annotations
 
-import json
-from pathlib import Path
 from typing import Optional, Union
 
 from interaction.command import Action, Command
+from interaction.postures import vocab
 
-_DATA = Path(__file__).with_name("data")
-
-DEICTIC_DIRECTIONS: dict[str, str] = json.loads(
-    (_DATA / "deictic.json").read_text(encoding="utf-8"))["directions"]
+# The one posture vocabulary (interaction/postures/data/postures.json) says which postures point where:
+# 1Left/PalmLeft → left, 1Right/PalmRight → right, in the operator's own frame.
+DEICTIC_DIRECTIONS: dict[str, str] = dict(vocab.DEICTIC)
 DEICTIC_POSTURES = tuple(DEICTIC_DIRECTIONS)
 
 # The needs a pointing hand can answer; "object"/"target" need a name, which no posture gives.

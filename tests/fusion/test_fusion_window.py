@@ -56,10 +56,22 @@ def test_custom_edges():
 def test_history_is_bounded_in_length_and_age():
     w = FusionWindow(maxlen=8, horizon_s=10.0)
     for i in range(100):
-        w.add("1Left", float(i))
+        w.add("1Left" if i % 2 else "1Right", float(i))
     assert len(w) == 8
     w.add("1Right", 1000.0)
     assert len(w) == 1
+
+
+def test_a_held_posture_is_one_sighting_spanning_its_frames():
+    w = FusionWindow(merge_gap_s=0.5)
+    for i in range(50):                      # 1Left held from t=0 to t=4.9, 10 frames/s
+        w.add({"posture": "1Left", "score": 0.5 + i / 100}, i / 10)
+    assert len(w) == 1
+    held = w.select(6.0, 7.0)                # the window opens at 4.0: the hold reaches into it
+    assert (held.t, held.t_end, held.score) == (0.0, 4.9, 0.99)
+    assert w.select(7.0, 8.0) is None        # opens at 5.0, after the hand came down
+    w.add("1Left", 6.0)                      # 1.1 s later: a new pointing, not the same hold
+    assert len(w) == 2
 
 
 def test_bad_windows_raise():

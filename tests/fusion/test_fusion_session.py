@@ -1,0 +1,338 @@
+"""InteractionSession: the window in time, modes and their switching, every dialogue act.
+
+Runs the real language parser and the real posture vocabulary; only the clock
+is the test's own, so timeouts are exact.
+"""
+import pytest
+
+from interaction.fusion import EVENT_KINDS, InteractionSession, Mode
+from interaction.postures.detection import PostureDetection
+
+
+class Clock:
+    def __init__(self, now=100.0):
+        self.now = now
+
+    def __call__(self):
+        return self.now
+
+
+@pytest.fixture
+def clock():
+    return Clock()
+
+
+def session(clock, **kw):
+    return InteractionSession(clock=clock, **kw)
+
+
+def kinds(events):
+    return [e.kind for e in events]
+
+
+def only(events, kind="dispatch"):
+    assert kinds(events) == [kind], [e.to_json() for e in events]
+    return events[0]
+
+
+# ---- fusion in time ---------------------------------------------------------------
+
+def test_posture_before_the_utterance_fills_the_pronoun(clock):
+    s = session(clock)
+    assert s.on_posture("1Left", t=99.0) == []          # held for fusion, not dispatched
+    clock.now = 101.0
+    e = only(s.on_text("去那边", t0=100.0, t1=100.8))
+    assert e.command.actions[0].direction == "left" and e.command.needs == []
+    assert e.parsed.needs == ["direction"] and e.posture == "1Left"
+    assert e.source == "speech" and e.mode is Mode.COMBINED
+
+
+@pytest.mark.parametrize("t, fused", [(98.0, True), (97.99, False)])
+def test_window_start_edge(clock, t, fused):
+    s = session(clock)
+    s.on_posture("1Right", t=t)
+    clock.now = 101.0
+    events = s.on_text("去那边", t0=100.0, t1=101.0)
+    assert kinds(events) == (["dispatch"] if fused else ["ask"])
+
+
+@pytest.mark.parametrize("t, fused", [(103.0, True), (103.01, False)])
+def test_window_end_edge_when_the_transcript_comes_late(clock, t, fused):
+    # ASR hands the text over 2.5 s after the utterance ended: the posture is already in the history.
+    s = session(clock)
+    clock.now = t
+    s.on_posture("PalmRight", t=t)
+    clock.now = 103.5
+    events = s.on_text("去那边", t0=100.0, t1=101.0)
+    assert kinds(events) == (["dispatch"] if fused else ["ask"])
+
+
+def test_best_scoring_posture_in_the_window_wins(clock):
+    s = session(clock)
+    s.on_posture(PostureDetection("1Left", 0.6, [0, 0, 10, 10]), t=99.0)
+    s.on_posture(PostureDetection("1Right", 0.9, [0, 0, 10, 10]), t=99.5)
+    s.on_posture(PostureDetection("PalmLeft", 0.99, [0, 0, 10, 10]), t=90.0)   # outside
+    e = only(s.on_text("去那边", t0=100.0, t1=100.5))
+    assert e.command.actions[0].direction == "right"
+
+
+def test_without_a_demonstrative_the_posture_changes_nothing(clock):
+    s = session(clock)
+    s.on_posture("1Left", t=99.5)
+    e = only(s.on_text("向前快速走5米", t0=100.0, t1=100.5))
+    assert e.command.actions[0].direction == "forward" and e.parsed is None
+
+
+def test_adjective_fills_the_object_and_cutting_waits_for_ok(clock):
+    s = session(clock)
+    s.on_posture("1Right", t=99.5)
+    e = only(s.on_text("剪断那边的电线", t0=100.0, t1=101.0), "confirm_request")
+    assert e.text == "确认剪断电线？" and e.command.actions[0].object.dir == "right"
+    d = only(s.on_posture("OK", t=101.5))
+    assert d.command.actions[0].object.dir == "right" and d.source == "posture"
+    assert s.pending is None
+
+
+def test_destructive_confirmation_is_a_setting(clock):
+    s = session(clock, confirm_destructive=False)
+    s.on_posture("1Right", t=99.5)
+    only(s.on_text("剪断那边的电线", t0=100.0, t1=101.0))
+
+
+def test_utterance_without_times_is_taken_as_now(clock):
+    s = session(clock)
+    s.on_posture("PalmLeft", t=clock.now - 1.0)
+    e = only(s.on_text("去那边"))
+    assert e.command.actions[0].direction == "left"
+
+
+# ---- asking for the missing posture ------------------------------------------------
+
+def test_missing_posture_is_asked_for_and_the_answer_fills_it(clock):
+    s = session(clock)
+    a = only(s.on_text("去那里，然后剪断电线", t0=100.0, t1=101.0), "ask")
+    assert a.text == "请指向目标方向" and a.awaiting == ["direction"]
+    assert s.pending["stage"] == "ask"
+    clock.now = 105.0
+    c = only(s.on_posture("1Left", t=105.0), "confirm_request")   # the Cut still waits for a yes
+    assert c.command.actions[0].direction == "left"
+    d = only(s.confirm())
+    assert d.source == "console" and d.command.needs == []
+
+
+def test_ask_times_out_with_a_reason(clock):
+    s = session(clock, needs_timeout_s=10.0)
+    only(s.on_text("去那边"), "ask")
+    clock.now += 9.9
+    assert s.tick() == []
+    clock.now += 0.1
+    r = only(s.tick(), "rejected")
+    assert "超时" in r.text and "方向" in r.text and r.source == "timeout"
+    assert s.pending is None
+    assert s.on_posture("1Left", t=clock.now) == []       # too late: nothing is waiting now
+
+
+def test_pinch_asks_again_and_restarts_the_wait(clock):
+    s = session(clock, needs_timeout_s=10.0)
+    only(s.on_text("去那边"), "ask")
+    clock.now += 8.0
+    again = only(s.on_posture("Pinch", t=clock.now), "ask")
+    assert again.text == "请指向目标方向"
+    clock.now += 8.0
+    assert s.tick() == []
+    clock.now += 2.0
+    only(s.tick(), "rejected")
+
+
+def test_pinch_with_nothing_pending_is_info(clock):
+    only(session(clock).on_posture("Pinch", t=1.0), "info")
+
+
+def test_ok_while_a_direction_is_missing_does_not_dispatch(clock):
+    s = session(clock)
+    only(s.on_text("去那边"), "ask")
+    only(s.on_posture("OK", t=clock.now), "info")
+    assert s.pending["stage"] == "ask"
+
+
+def test_slot_no_posture_can_fill_is_rejected_at_once(clock):
+    s = session(clock)
+    r = only(s.on_text("剪断"), "rejected")
+    assert "操作对象" in r.text
+
+
+def test_non_instruction_is_rejected_and_keeps_the_question(clock):
+    s = session(clock)
+    only(s.on_text("去那边"), "ask")
+    only(s.on_text("今天天气怎么样"), "rejected")
+    assert s.pending["stage"] == "ask"
+    only(s.on_posture("1Right", t=clock.now))
+
+
+def test_new_command_supersedes_the_pending_one(clock):
+    s = session(clock)
+    only(s.on_text("去那边"), "ask")
+    events = s.on_text("停下")
+    assert kinds(events) == ["cancelled", "dispatch"]
+    assert events[1].command.actions[0].verb == "Stop"
+
+
+# ---- dialogue acts ----------------------------------------------------------------
+
+def test_thumbdown_cancels_and_then_there_is_nothing_to_confirm(clock):
+    s = session(clock)
+    only(s.on_text("张开夹钳"), "confirm_request").text == "确认松开夹钳？"
+    c = only(s.on_posture("ThumbDown", t=1.0), "cancelled")
+    assert c.command.actions[0].verb == "Loosen"
+    only(s.on_posture("OK", t=2.0), "info")
+    only(s.on_posture("ThumbDown", t=3.0), "info")
+
+
+def test_confirmation_times_out(clock):
+    s = session(clock, needs_timeout_s=10.0, confirm_timeout_s=3.0)
+    only(s.on_text("张开夹钳"), "confirm_request")
+    clock.now += 3.0
+    r = only(s.tick(), "rejected")
+    assert "确认超时" in r.text
+
+
+def test_spoken_and_console_replies(clock):
+    s = session(clock)
+    only(s.on_text("张开夹钳"), "confirm_request")
+    only(s.on_text("确认"))
+    only(s.on_text("张开夹钳"), "confirm_request")
+    only(s.on_text("取消"), "cancelled")
+    only(s.on_text("张开夹钳"), "confirm_request")
+    only(s.cancel(), "cancelled")
+    only(s.confirm(), "info")
+
+
+def test_rock_repeats_the_last_command(clock):
+    s = session(clock)
+    only(s.on_posture("Rock", t=1.0), "info")
+    first = only(s.on_text("向前快速走5米"))
+    again = only(s.on_posture("Rock", t=2.0))
+    assert again.command.to_json() == first.command.to_json()
+    assert s.last_command.to_json() == first.command.to_json()
+
+
+def test_rock_repeats_a_cut_only_after_a_new_confirmation(clock):
+    s = session(clock)
+    s.on_posture("1Right", t=clock.now)
+    only(s.on_text("剪断那边的电线"), "confirm_request")
+    only(s.on_posture("OK", t=clock.now + 0.5))
+    only(s.on_posture("Rock", t=clock.now + 1.0), "confirm_request")
+
+
+def test_thumbup_acknowledges_the_last_command(clock):
+    s = session(clock)
+    only(s.on_text("停下"))
+    ack = only(s.on_posture("ThumbUp", t=1.0), "ack")
+    assert ack.command.actions[0].verb == "Stop"
+
+
+# ---- modes ------------------------------------------------------------------------
+
+def test_four_cycles_the_modes(clock):
+    s = session(clock, mode=Mode.POSTURE)
+    seen = []
+    for t in (1.0, 2.0, 3.0):
+        seen.append(only(s.on_posture("Four", t=t), "mode").mode)
+    assert seen == [Mode.SPEECH, Mode.COMBINED, Mode.POSTURE]
+
+
+@pytest.mark.parametrize("text, mode", [("切换到手势模式", Mode.POSTURE), ("切换到语音模式", Mode.SPEECH),
+                                        ("切换到组合模式", Mode.COMBINED)])
+def test_speech_switches_the_mode_from_any_mode(clock, text, mode):
+    for start in Mode:
+        s = session(clock, mode=start)
+        e = only(s.on_text(text), "mode")
+        assert e.mode is mode and s.mode is mode and e.source == "speech"
+
+
+def test_console_switches_the_mode_and_the_label_shows_it(clock):
+    s = session(clock)
+    e = only(s.on_mode(Mode.SPEECH), "mode")
+    assert e.text == "当前为语音模式" and e.source == "console"
+
+
+def test_mode_change_cancels_the_pending_question(clock):
+    s = session(clock)
+    only(s.on_text("去那边"), "ask")
+    assert kinds(s.on_mode(Mode.SPEECH)) == ["cancelled", "mode"]
+    assert s.pending is None
+
+
+def test_posture_mode_ignores_speech_and_dispatches_postures(clock):
+    s = session(clock, mode=Mode.POSTURE)
+    only(s.on_text("向前快速走5米"), "info")
+    move = only(s.on_posture("1Up", t=1.0))
+    assert move.command.actions[0].verb == "Move" and move.command.actions[0].direction == "forward"
+    turn = only(s.on_posture("1Left", t=2.0))
+    assert turn.command.actions[0].verb == "Turn" and turn.command.actions[0].direction == "left"
+    assert all(e.mode is Mode.POSTURE for e in (move, turn))
+
+
+def test_posture_mode_confirms_a_release_silently(clock):
+    s = session(clock, mode=Mode.POSTURE)
+    only(s.on_posture("Spread", t=1.0), "confirm_request").text == "确认松开夹钳？"
+    d = only(s.on_posture("OK", t=2.0))
+    assert d.command.actions[0].verb == "Loosen" and d.command.actions[0].use == "clamp"
+
+
+def test_speech_mode_ignores_postures_but_not_dialogue_acts(clock):
+    s = session(clock, mode=Mode.SPEECH)
+    assert s.on_posture("1Up", t=1.0) == []
+    assert s.on_posture("1Left", t=clock.now - 0.5) == []
+    r = only(s.on_text("去那边"), "rejected")          # no pointing can answer in speech mode
+    assert "语音模式" in r.text
+    only(s.on_text("张开夹钳"), "confirm_request")
+    only(s.on_posture("OK", t=2.0))
+
+
+def test_combined_mode_dispatches_non_deictic_postures(clock):
+    s = session(clock)
+    assert s.on_posture("PalmLeft", t=1.0) == []
+    stop = only(s.on_posture("Stop", t=2.0))
+    assert stop.command.actions[0].verb == "Stop"
+
+
+# ---- frames, events ---------------------------------------------------------------
+
+def det(posture, score=0.9):
+    return PostureDetection(posture, score, [10.0, 10.0, 60.0, 80.0], "right")
+
+
+def test_frames_act_once_when_stable_and_a_held_pointing_stays_in_the_window(clock):
+    s = session(clock, stable_k=3)
+    events = []
+    for i in range(100):                   # 1Left held from t=0 to t=9.9 at 10 frames/s
+        clock.now = i / 10
+        events += s.on_frame([det("1Left")], clock.now)
+    assert events == []                     # combined mode: a pointing alone sends nothing
+    clock.now = 10.0
+    # The pointing became stable at t=0.2, long before the window opens at 6.5; its hold counts.
+    e = only(s.on_text("去那边", t0=8.5, t1=9.5))
+    assert e.command.actions[0].direction == "left"
+
+
+def test_frames_below_the_score_or_flickering_do_not_act(clock):
+    s = session(clock, mode=Mode.POSTURE, stable_k=3)
+    out = []
+    for i, p in enumerate(["1Up", "Stop", "1Up", "Stop", "1Up"]):
+        out += s.on_frame([det(p)], i * 0.1)
+    out += s.on_frame([det("Stop", 0.2)] * 3, 0.6)
+    assert out == []
+    for i in range(3):
+        out += s.on_frame([det("Stop")], 1.0 + i * 0.1)
+    assert kinds(out) == ["dispatch"] and out[0].command.actions[0].verb == "Stop"
+
+
+def test_event_json_carries_mode_and_command(clock):
+    s = session(clock)
+    s.on_posture("1Right", t=clock.now)
+    e = s.on_text("去那边")[0].to_json()
+    assert e["kind"] in EVENT_KINDS and e["mode"] == "combined" and e["posture"] == "1Right"
+    assert e["command"]["actions"][0]["direction"] == "right"
+    assert e["parsed"]["needs"] == ["direction"]
+    assert e["brackets"].startswith("[['Move'")
