@@ -31,7 +31,9 @@ from . import link
 
 log = logging.getLogger("robotsim.agent")
 
-FATAL_CLOSE = {link.CLOSE_BAD_TOKEN: "bad token", link.CLOSE_UNKNOWN_ROBOT: "unknown robot"}
+# Closes after which retrying cannot help; a replaced agent must not fight its successor.
+FATAL_CLOSE = {link.CLOSE_BAD_TOKEN: "bad token", link.CLOSE_UNKNOWN_ROBOT: "unknown robot",
+               link.CLOSE_REPLACED: "another agent connected as this robot"}
 
 
 class ActionQueue:
@@ -77,6 +79,7 @@ class Agent:
         self.queue = ActionQueue()
         self.running: dict | None = None
         self.cancel = threading.Event()
+        self.cancel_reason: str | None = None
         self.finished: collections.OrderedDict[str, dict] = collections.OrderedDict()
         self.last_done: str | None = None
         self.outbox: dict[int, dict] = {}
@@ -117,6 +120,7 @@ class Agent:
                 continue
             self.running = action
             self.cancel.clear()
+            self.cancel_reason = None
             aid = action["id"]
             self._report_threadsafe(aid, "running", 0.0, None)
 
@@ -124,8 +128,10 @@ class Agent:
                 self._report_threadsafe(aid, "running", float(fraction), info or None, reliable=False)
 
             try:
-                result = self.robot.execute(action, progress=progress, cancel=self.cancel)
+                result = dict(self.robot.execute(action, progress=progress, cancel=self.cancel))
                 status = result.get("status", "done")
+                if status == "stopped" and self.cancel_reason:
+                    result["reason"] = self.cancel_reason
             except Exception as exc:  # ActionRefused and any executor fault: the robot reports, never dies
                 reason = getattr(exc, "reason", None) or str(exc) or type(exc).__name__
                 status, result = "failed", {"status": "failed", "reason": reason}
@@ -278,6 +284,7 @@ class Agent:
         for a in self.queue.drain():
             self._report(a["id"], "cancelled", None, {"status": "cancelled", "reason": reason})
         if self.running is not None:
+            self.cancel_reason = reason
             self.cancel.set()
 
     async def _watchdog(self):

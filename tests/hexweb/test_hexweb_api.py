@@ -105,6 +105,10 @@ def test_command_record_matches_the_contract(host):
     assert rec["command"]["actions"][0]["verb"] == "Turn"
     assert rec["plan"]["actions"][0]["type"] == "turn"
     assert rec["status"] in ("queued", "running", "done")
+    # The robot is not connected: the plan waits. Stopping cancels it, so it never runs later.
+    status, stopped = host.request("POST", "/api/robots/sim-1/stop")
+    assert status == 200 and rec["id"] in stopped["cancelled"]
+    assert host.request("GET", f"/api/commands/{rec['id']}")[1]["status"] == "cancelled"
 
 
 async def _close_of(url, first_message):

@@ -1,0 +1,147 @@
+"""The robot agent's link behaviour: idempotent actions, stop ahead of the queue, the watchdog, refusals."""
+import asyncio
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from robotsim import link
+from robotsim.agent import Agent
+from robotsim.executor import Robot
+
+
+class Recorder(Agent):
+    """The real Agent with the socket replaced by a list, to see exactly what it would send."""
+
+    def __init__(self, robot):
+        super().__init__("ws://127.0.0.1:9", "unit", "t", robot)
+        self.sent = []
+        self.ws = object()
+
+    def _send(self, msg):
+        self.sent.append(msg)
+
+
+def plan_msg(seq, *actions, preempt=False):
+    return link.Envelope("plan", {"type": "plan", "seq": seq, "preempt": preempt,
+                                  "plan": {"id": "p", "actions": list(actions)}})
+
+
+@pytest.fixture(scope="module")
+def sim():
+    return Robot(render=False, realtime_factor=0)
+
+
+def test_plan_is_acknowledged_and_a_finished_action_is_never_rerun(sim):
+    async def go():
+        agent = Recorder(sim)
+        agent.loop = asyncio.get_running_loop()
+        agent.finished["a1"] = {"type": "report", "action_id": "a1", "status": "done", "progress": 1.0,
+                                "result": {"distance_m": 1.0}}
+        agent._on_message(plan_msg(7, {"id": "a1", "type": "walk", "distance_m": 1.0},
+                                   {"id": "a2", "type": "wait", "duration_s": 0.1}))
+        return agent
+
+    agent = asyncio.run(go())
+    acks = [m for m in agent.sent if m["type"] == "ack"]
+    assert acks == [{"type": "ack", "ack": 7, "actions": ["a1", "a2"]}]
+    assert agent.queue.ids() == ["a2"]                      # a1 already ran: not queued again
+    replay = [m for m in agent.sent if m["type"] == "report"]
+    assert replay and replay[0]["action_id"] == "a1" and replay[0]["result"] == {"distance_m": 1.0}
+    assert replay[0]["seq"] in agent.outbox                  # kept until the host acknowledges it
+
+
+def test_the_same_action_twice_is_queued_once(sim):
+    async def go():
+        agent = Recorder(sim)
+        agent.loop = asyncio.get_running_loop()
+        a = {"id": "x1", "type": "wait", "duration_s": 0.1}
+        agent._on_message(plan_msg(1, a))
+        agent._on_message(plan_msg(2, a))
+        return agent
+
+    assert asyncio.run(go()).queue.ids() == ["x1"]
+
+
+def test_stop_cancels_everything_queued(sim):
+    async def go():
+        agent = Recorder(sim)
+        agent.loop = asyncio.get_running_loop()
+        agent._on_message(plan_msg(1, {"id": "q1", "type": "wait", "duration_s": 5},
+                                   {"id": "q2", "type": "wait", "duration_s": 5}))
+        agent._on_message(link.Envelope("stop", {"type": "stop", "seq": 2}))
+        return agent
+
+    agent = asyncio.run(go())
+    assert agent.queue.ids() == []
+    cancelled = [m["action_id"] for m in agent.sent if m.get("status") == "cancelled"]
+    assert cancelled == ["q1", "q2"]
+    assert agent.outbox  # the cancellations are reliable reports
+
+
+def test_preempting_plan_replaces_the_queue(sim):
+    async def go():
+        agent = Recorder(sim)
+        agent.loop = asyncio.get_running_loop()
+        agent._on_message(plan_msg(1, {"id": "w1", "type": "wait", "duration_s": 5}))
+        agent._on_message(plan_msg(2, {"id": "s1", "type": "stop"}, preempt=True))
+        return agent
+
+    agent = asyncio.run(go())
+    assert agent.queue.ids() == ["s1"]
+    assert any(m.get("action_id") == "w1" and m.get("status") == "cancelled" for m in agent.sent)
+
+
+def test_finished_actions_survive_an_agent_restart(sim, tmp_path):
+    state = tmp_path / "agent.json"
+
+    async def go(agent):
+        agent.loop = asyncio.get_running_loop()
+        agent._report("done-1", "done", 1.0, {"ok": True})
+
+    first = Recorder(sim)
+    first.state_file = state
+    asyncio.run(go(first))
+    second = Agent("ws://127.0.0.1:9", "unit", "t", sim, state_file=state)
+    assert second.last_done == "done-1" and "done-1" in second.finished
+
+
+def test_watchdog_stops_the_robot_when_the_host_goes_silent(host):
+    """Freeze the host mid-walk: the agent stops the robot itself; the report arrives after the thaw."""
+    from hostproc import manage
+
+    token = manage(host.env, "add_robot", "sim-2")
+    host.robot_tokens["sim-2"] = token
+    agent = host.start_agent("sim-2", "--camera-hz", "0", "--no-render", realtime_factor="1")
+    try:
+        status, rec = host.request("POST", "/api/commands", {"text": "向前走3米", "robot": "sim-2"})
+        assert status == 201
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            if host.request("GET", f"/api/commands/{rec['id']}")[1]["actions"][0]["status"] == "running":
+                break
+            time.sleep(0.05)
+        os.kill(host.proc.pid, signal.SIGSTOP)
+        time.sleep(2.5)
+        os.kill(host.proc.pid, signal.SIGCONT)
+        final = host.wait_status(rec["id"], timeout=60)
+        walk = final["actions"][0]
+        assert walk["status"] == "stopped", final
+        assert "link lost" in (walk["result"] or {}).get("reason", "")
+        assert (walk["result"] or {}).get("distance_m", 0) < 1.0   # 3 m takes 50 s; it stopped long before
+    finally:
+        os.kill(host.proc.pid, signal.SIGCONT)
+        agent.terminate()
+        agent.wait(timeout=15)
+
+
+def test_agent_with_a_wrong_token_exits_with_the_reason(host):
+    proc = subprocess.run([sys.executable, "-m", "robotsim.agent", "--host", host.ws, "--robot", "sim-1",
+                           "--token", "not-the-token", "--no-render"],
+                          capture_output=True, text=True, timeout=60,
+                          env=dict(host.env))
+    assert proc.returncode == 2
+    assert "bad token" in proc.stderr

@@ -1,0 +1,100 @@
+"""The whole path on loopback: text → Command → Plan → the real agent → MuJoCo → telemetry back."""
+import math
+import time
+
+import pytest
+
+pytestmark = pytest.mark.e2e
+
+
+def pose(host):
+    status, tel = host.request("GET", "/api/robots/sim-1")
+    assert status == 200 and tel["connected"], tel
+    return tel["pose"]
+
+
+def run(host, text, timeout=120):
+    status, rec = host.request("POST", "/api/commands", {"text": text, "robot": "sim-1"})
+    assert status == 201, rec
+    assert rec["plan"], rec
+    return host.wait_status(rec["id"], timeout=timeout)
+
+
+def settle(host):
+    """Telemetry after the last action has been reported: let one more telemetry tick arrive."""
+    time.sleep(0.5)
+    return pose(host)
+
+
+def test_walk_forward_one_metre(robot):
+    host = robot
+    p0 = pose(host)
+    rec = run(host, "向前走1米")
+    assert rec["status"] == "done", rec
+    p1 = settle(host)
+    yaw = math.radians(p0["yaw"])
+    dx, dy = p1["x"] - p0["x"], p1["y"] - p0["y"]
+    forward = dx * math.cos(yaw) + dy * math.sin(yaw)
+    lateral = -dx * math.sin(yaw) + dy * math.cos(yaw)
+    assert forward == pytest.approx(1.0, abs=0.15), (p0, p1)
+    assert abs(lateral) < 0.2
+    walk = rec["actions"][0]
+    assert walk["type"] == "walk" and walk["status"] == "done"
+    assert walk["result"]["distance_m"] == pytest.approx(1.0, abs=0.15)
+    assert p1["z"] > 0.05  # standing, not fallen
+
+
+def test_turn_left_ninety_degrees(robot):
+    host = robot
+    p0 = pose(host)
+    rec = run(host, "左转90度")
+    assert rec["status"] == "done", rec
+    p1 = settle(host)
+    turned = (p1["yaw"] - p0["yaw"] + 180) % 360 - 180
+    assert turned == pytest.approx(90, abs=10), (p0, p1)
+    assert math.hypot(p1["x"] - p0["x"], p1["y"] - p0["y"]) < 0.2  # in place
+
+
+def test_record_keeps_text_command_plan_and_outcomes(robot):
+    host = robot
+    rec = run(host, "向后退半米")
+    assert rec["text"] == "向后退半米"
+    assert rec["command"]["actions"][0]["verb"] == "MoveBack"
+    assert rec["plan"]["actions"][0]["type"] == "walk"
+    assert [a["status"] for a in rec["actions"]] == ["done"]
+    _, listing = host.request("GET", "/api/commands?limit=5")
+    assert any(r["id"] == rec["id"] for r in listing["results"])
+
+
+def test_stop_preempts_a_running_walk(robot):
+    host = robot
+    status, rec = host.request("POST", "/api/commands", {"text": "向前走10米", "robot": "sim-1"})
+    assert status == 201
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        _, now = host.request("GET", f"/api/commands/{rec['id']}")
+        if now["actions"][0]["status"] == "running":
+            break
+        time.sleep(0.05)
+    status, body = host.request("POST", "/api/robots/sim-1/stop")
+    assert status == 200 and body["stopped"]
+    final = host.wait_status(rec["id"], timeout=60)
+    assert final["status"] in ("cancelled", "done")
+    walked = final["actions"][0]["result"] or {}
+    assert final["actions"][0]["status"] == "stopped", final
+    assert walked.get("distance_m", 0) < 9.0
+    p1 = settle(host)
+    time.sleep(1.0)
+    p2 = pose(host)
+    assert math.hypot(p2["x"] - p1["x"], p2["y"] - p1["y"]) < 0.05  # it stays stopped
+
+
+def test_command_sent_while_robot_offline_is_delivered_on_reconnect(host):
+    """Nothing is lost: a plan queued for a disconnected robot runs once the agent connects."""
+    host.stop_agents()
+    host.wait_connected("sim-1", connected=False, timeout=30)
+    status, rec = host.request("POST", "/api/commands", {"text": "右转45度", "robot": "sim-1"})
+    assert status == 201 and rec["status"] == "queued"
+    host.start_agent("sim-1", "--camera-hz", "0")
+    final = host.wait_status(rec["id"], timeout=120)
+    assert final["status"] == "done", final
