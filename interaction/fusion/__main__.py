@@ -85,8 +85,12 @@ def _cmd_session(args) -> int:
 
 
 def _cmd_eval(args) -> int:
-    from interaction.fusion.evaluation import evaluate, format_table
-    report = evaluate(per_instruction=args.images, seed=args.seed)
+    from interaction.fusion.evaluation import FusionEvalError, evaluate, format_table
+    try:
+        report = evaluate(per_instruction=args.images, seed=args.seed, synth_dir=args.synth)
+    except FusionEvalError as e:
+        print(f"eval: {e}", file=sys.stderr)
+        return 2
     if args.json:
         print(json.dumps(report, ensure_ascii=False, indent=1))
     else:
@@ -112,6 +116,7 @@ def main(argv=None) -> int:
     e = sub.add_parser("eval", help="posture–speech fusion accuracy, like the paper's Tables 13–14")
     e.add_argument("--images", type=int, default=12, help="posture images per instruction")
     e.add_argument("--seed", type=int, default=0)
+    e.add_argument("--synth", help="synthetic data set folder (default: where `interaction.postures generate` writes)")
     e.add_argument("--json", action="store_true")
     e.set_defaults(run=_cmd_eval)
     args = ap.parse_args(argv)

@@ -1,0 +1,213 @@
+"""Posture–speech fusion accuracy, like the paper's Tables 13–14.
+
+Ten deictic instructions (``data/eval_instructions.jsonl``: five whose
+demonstrative is a pronoun, five an adjective, the paper's own list) are each
+combined with ``per_instruction`` (default 12) images of the four deictic
+postures. For every pair the fused Command must equal, field by field, the
+instruction's reference parse with the posture's direction in the slot its
+``needs`` names. Three accuracies per instruction:
+
+- **posture**: the detector's best posture in the image is the image's label;
+- **fused, posture given**: ``fuse(parse(text), label)``, i.e. language + the
+  slot rule with a perfect posture (the paper's Table 14 setting for the text);
+- **fused, posture recognised**: ``fuse(parse(text), detect(image))``.
+
+Images: the synthetic test split of ``interaction.postures`` (rendered hands
+of all four deictic postures) and real photos. No public set shows a
+sideways-pointing hand, so the real ones are the hands-dataset test-split
+photos of one raised forefinger (``1-hand`` ≈ ``1Up``) turned a quarter turn:
+clockwise the finger points to the image's right, which is the operator's
+left (``1Left``); counter-clockwise ``1Right``. Per instruction the images
+cycle 1Left, 1Right, PalmLeft, PalmRight; half of the 1Left/1Right ones are
+real photos (as many as there are), the rest synthetic. Draws are seeded.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Optional
+
+import numpy as np
+
+from interaction.command import Command
+from interaction.fusion.slots import DEICTIC_DIRECTIONS, copy_command, fuse
+
+_DATA = Path(__file__).with_name("data")
+TYPES = ("1Left", "1Right", "PalmLeft", "PalmRight")
+# A quarter turn of a raised forefinger: np.rot90 k=-1 is clockwise (finger to the image's right).
+REAL_TURNS = {"1Left": -1, "1Right": 1}
+
+
+class FusionEvalError(RuntimeError):
+    """The evaluation's inputs are missing (e.g. the synthetic test split was not generated)."""
+
+
+@dataclass
+class Instruction:
+    pos: str
+    en: str
+    text: str
+    parsed: Command                 # the reference parse (spec/commands.md)
+
+    def expected(self, posture: str) -> Command:
+        """The reference fused Command: the posture's direction in the slot ``needs`` names."""
+        direction = DEICTIC_DIRECTIONS[posture]
+        out = copy_command(self.parsed)
+        first = out.actions[0]
+        for need in out.needs:
+            if need == "direction":
+                first.direction = direction
+            elif need == "object.dir":
+                first.object.dir = direction
+            elif need == "target.dir":
+                first.target.dir = direction
+        out.needs = []
+        return out
+
+
+@dataclass
+class ImageCase:
+    posture: str                    # the label
+    rgb: np.ndarray
+    source: str                     # "synthetic" | "real"
+    name: str
+
+
+def instructions() -> list[Instruction]:
+    rows = [json.loads(line) for line in (_DATA / "eval_instructions.jsonl").read_text(encoding="utf-8").splitlines()
+            if line.strip()]
+    return [Instruction(r["pos"], r["en"], r["text"], Command.from_json(r["parsed"])) for r in rows]
+
+
+def real_photos(posture: str, seed: int = 0) -> list[ImageCase]:
+    """Every usable real photo of ``posture`` (1Left or 1Right), in a seeded order."""
+    from PIL import Image
+    from interaction.postures.realdata import hands_dataset
+
+    photos = [p for p in hands_dataset("test") if len(p.objects) == 1 and p.objects[0].posture == "1Up"]
+    order = np.random.default_rng(seed).permutation(len(photos))
+    out = []
+    for i in order:
+        p = photos[int(i)]
+        rgb = np.asarray(Image.open(p.path).convert("RGB"))
+        out.append(ImageCase(posture, np.ascontiguousarray(np.rot90(rgb, REAL_TURNS[posture])), "real",
+                             f"{p.path.name}:rot{'cw' if REAL_TURNS[posture] < 0 else 'ccw'}"))
+    return out
+
+
+def default_synth_dir() -> Path:
+    """Where ``python -m interaction.postures generate`` writes the synthetic data set."""
+    from interaction.postures.realdata import CACHE_DIR
+    return CACHE_DIR / "synth"
+
+
+def synthetic_images(posture: str, n: int, seed: int = 0, synth_dir: Optional[Path] = None) -> list[ImageCase]:
+    """``n`` images of ``posture`` (one hand each) from the posture module's synthetic test split."""
+    from PIL import Image
+    from interaction.postures.evaluate import synthetic_image_items
+
+    root = Path(synth_dir) if synth_dir is not None else default_synth_dir()
+    if not (root / "test.jsonl").exists():
+        raise FusionEvalError(f"no synthetic test split in {root}: run `python -m interaction.postures generate` first")
+    paths = [p for p, objs in synthetic_image_items(root, "test") if [o[0] for o in objs] == [posture]]
+    if len(paths) < n:
+        raise FusionEvalError(f"the synthetic test split in {root} has {len(paths)} images of {posture}, {n} wanted")
+    order = np.random.default_rng(seed).permutation(len(paths))[:n]
+    return [ImageCase(posture, np.asarray(Image.open(paths[int(i)]).convert("RGB")), "synthetic", paths[int(i)].name)
+            for i in order]
+
+
+def image_sets(n_instructions: int, per_instruction: int, seed: int = 0,
+               synth_dir: Optional[Path] = None) -> list[list[ImageCase]]:
+    """Distinct images for each instruction: labels cycle over the four types (see the module doc)."""
+    labels = [[TYPES[j % len(TYPES)] for j in range(per_instruction)] for _ in range(n_instructions)]
+    need = {t: sum(row.count(t) for row in labels) for t in TYPES}
+    real = {t: real_photos(t, seed) for t in REAL_TURNS}
+    n_real = {t: min(len(real[t]), need[t] // 2) for t in REAL_TURNS}
+    synth = {t: synthetic_images(t, need[t] - n_real.get(t, 0), seed, synth_dir) for t in TYPES}
+    pools = {t: real.get(t, [])[:n_real.get(t, 0)] + synth[t] for t in TYPES}
+    # Interleave so each instruction gets its share of real photos.
+    rng = np.random.default_rng(seed)
+    for t in TYPES:
+        pools[t] = [pools[t][int(i)] for i in rng.permutation(len(pools[t]))]
+    return [[pools[t].pop() for t in row] for row in labels]
+
+
+def _recognise(detect: Callable, rgb: np.ndarray) -> Optional[str]:
+    found = detect(rgb)
+    return found[0].posture if found else None
+
+
+def evaluate(per_instruction: int = 12, seed: int = 0, *, parse: Optional[Callable[[str], Command]] = None,
+             detect: Optional[Callable] = None, images: Optional[list[list[ImageCase]]] = None,
+             synth_dir: Optional[Path] = None) -> dict:
+    """Run the evaluation; returns ``{"rows": [...], "average": {...}, "by_source": {...}}``.
+
+    ``parse`` defaults to ``interaction.language.parse`` and ``detect`` to
+    ``interaction.postures.detect``; ``images`` to :func:`image_sets`.
+    """
+    if parse is None:
+        from interaction.language import parse
+    if detect is None:
+        from interaction.postures import detect
+    items = instructions()
+    images = images if images is not None else image_sets(len(items), per_instruction, seed, synth_dir)
+    recognised_cache: dict[int, Optional[str]] = {}
+    rows, by_source = [], {}
+    for ins, cases in zip(items, images):
+        parsed = parse(ins.text)
+        hits = {"posture": 0, "given": 0, "recognised": 0}
+        failures = []
+        for case in cases:
+            key = id(case)
+            if key not in recognised_cache:
+                recognised_cache[key] = _recognise(detect, case.rgb)
+            seen = recognised_cache[key]
+            want = ins.expected(case.posture).to_json()
+            ok = {"posture": seen == case.posture,
+                  "given": fuse(parsed, case.posture).to_json() == want,
+                  "recognised": fuse(parsed, seen).to_json() == want}
+            for k, v in ok.items():
+                hits[k] += v
+            src = by_source.setdefault(case.source, {"n": 0, "posture": 0, "given": 0, "recognised": 0})
+            src["n"] += 1
+            for k, v in ok.items():
+                src[k] += v
+            if not ok["recognised"]:
+                failures.append({"image": case.name, "label": case.posture, "recognised": seen})
+        n = len(cases)
+        rows.append({"pos": ins.pos, "text": ins.text, "en": ins.en, "n": n,
+                     "parse_ok": parsed.to_json() == ins.parsed.to_json(),
+                     **{k: hits[k] / n for k in hits}, "failures": failures})
+    total = sum(r["n"] for r in rows)
+    average = {k: sum(r[k] * r["n"] for r in rows) / total for k in ("posture", "given", "recognised")}
+    for src in by_source.values():
+        for k in ("posture", "given", "recognised"):
+            src[k] = src[k] / src["n"]
+    return {"rows": rows, "average": average, "n": total, "by_source": by_source}
+
+
+def format_table(report: dict) -> str:
+    """The report as the paper's Table 13/14 layout, accuracies in percent."""
+    head = f"{'POS':<10} {'instruction':<26} {'N':>3} {'posture %':>9} {'fused,given %':>13} {'fused,recognised %':>18}  parse"
+    lines = [head, "-" * len(head)]
+    for r in report["rows"]:
+        lines.append(f"{r['pos']:<10} {_pad(r['text'], 26)} {r['n']:>3} {100 * r['posture']:>9.1f} {100 * r['given']:>13.1f} "
+                     f"{100 * r['recognised']:>18.1f}  {'ok' if r['parse_ok'] else 'differs'}")
+    a = report["average"]
+    lines.append("-" * len(head))
+    lines.append(f"{'average':<37} {report['n']:>3} {100 * a['posture']:>9.1f} {100 * a['given']:>13.1f} "
+                 f"{100 * a['recognised']:>18.1f}")
+    for name, s in sorted(report["by_source"].items()):
+        lines.append(f"{'  ' + name + ' images':<37} {s['n']:>3} {100 * s['posture']:>9.1f} "
+                     f"{100 * s['given']:>13.1f} {100 * s['recognised']:>18.1f}")
+    lines.append("paper (Table 14, text + posture images): posture 98.3, fused 98.3; "
+                 "(Table 13, voice + posture images): fused 83.3")
+    return "\n".join(lines)
+
+
+def _pad(text: str, width: int) -> str:
+    """``text`` padded to ``width`` terminal columns, CJK characters taking two."""
+    cols = sum(2 if ord(ch) > 0x2E80 else 1 for ch in text)
+    return text + " " * max(0, width - cols)

@@ -1,0 +1,45 @@
+"""The command line: fuse one pair, fuse JSON lines in order, replay a scripted session."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+SPEC = ROOT.parent / "shared" / "spec"
+FUSION = [json.loads(line) for line in (SPEC / "fusion_examples.jsonl").read_text(encoding="utf-8").splitlines()
+          if line.strip()]
+
+
+def run(*args, stdin=""):
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    out = subprocess.run([sys.executable, "-m", "interaction.fusion", *args], input=stdin, capture_output=True,
+                         text=True, cwd=ROOT, env=env, timeout=120)
+    assert out.returncode == 0, out.stderr
+    return out.stdout
+
+
+def test_fuse_one_pair_prints_the_fused_command():
+    got = json.loads(run("fuse", "--text", "剪断那边的电线", "--posture", "1Right"))
+    assert got == FUSION[1]["expected"]
+
+
+def test_fuse_jsonl_answers_each_line_in_order():
+    stdin = "".join(json.dumps({"text": c["text"], "posture": c["posture"]}, ensure_ascii=False) + "\n"
+                    for c in FUSION)
+    stdin += json.dumps({"text": "向前快速走5米", "posture": None}) + "\n"
+    lines = run("fuse", "--jsonl", stdin=stdin).splitlines()
+    assert len(lines) == len(FUSION) + 1
+    for line, case in zip(lines, FUSION):
+        assert json.loads(line) == case["expected"], case["text"]
+    assert json.loads(lines[-1])["actions"][0]["direction"] == "forward"
+
+
+def test_session_replay_prints_one_event_per_line():
+    script = [{"now": 1.0, "posture": "Spread"}, {"now": 2.0, "posture": "OK"},
+              {"now": 3.0, "posture": "Four"}, {"now": 4.0, "text": "去那边"}, {"now": 20.0, "tick": True}]
+    stdin = "".join(json.dumps(s, ensure_ascii=False) + "\n" for s in script)
+    events = [json.loads(line) for line in run("session", "--mode", "posture", stdin=stdin).splitlines()]
+    assert [e["kind"] for e in events] == ["confirm_request", "dispatch", "mode", "rejected"]
+    assert events[1]["command"]["actions"][0]["verb"] == "Loosen"
+    assert events[2]["mode"] == "speech" and events[3]["mode"] == "speech"
