@@ -112,6 +112,15 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
     return record
 
 
+async def record_rejection(robot_id: str, command: Command, reason: str, *, source: str, mode: str,
+                           transcript: dict | None = None) -> dict:
+    """Store an input the dialogue turned down (timeout, missing slot, cancelled) with its reason."""
+    record = await _record(robot_id, command.text, source, mode, command.to_json(), None, None,
+                           transcript, None, reason)
+    await broadcast({"type": "interaction", "interaction": record})
+    return record
+
+
 @database_sync_to_async
 def _record(robot_id, text, source, mode, command, fused, posture, transcript, plan, reason) -> dict:
     with transaction.atomic():

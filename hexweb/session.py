@@ -56,6 +56,7 @@ class ConsoleSession:
         self.follow = False
         self._frame: tuple[bytes, float] | None = None
         self._frame_event = asyncio.Event()
+        self._lock = asyncio.Lock()
         self._tasks: list[asyncio.Task] = []
         self._last_jpeg: bytes | None = None
         self.last_detections: list[dict] = []
@@ -72,6 +73,11 @@ class ConsoleSession:
             tel = dispatch.latest_telemetry(self.robot_id)
             if tel:
                 await self.send({"type": "telemetry", "robot": self.robot_id, "telemetry": tel})
+
+    async def _call(self, fn, *args):
+        """Run a fusion-session step on the pool (it may parse text), one step at a time."""
+        async with self._lock:
+            return await run_cpu(fn, *args)
 
     async def close(self):
         for t in self._tasks:
@@ -93,18 +99,18 @@ class ConsoleSession:
                     return
                 await self._select(msg.get("robot"))
                 now = time.monotonic()
-                await self._events(self.fusion.on_text(text, now, now), source="text", text=text)
+                await self._events(await self._call(self.fusion.on_text, text, now, now), source="text")
             elif kind == "stop":
                 await self._select(msg.get("robot"))
                 await self._require_robot()
                 await dispatch.stop_robot(self.robot_id)
                 await self.send({"type": "info", "text": "已停止"})
             elif kind == "mode":
-                await self._events(self.fusion.on_mode(self.Mode(msg.get("mode"))))
+                await self._events(await self._call(self.fusion.on_mode, self.Mode(msg.get("mode"))))
             elif kind == "confirm":
-                await self._events(self.fusion.confirm())
+                await self._events(await self._call(self.fusion.confirm))
             elif kind == "cancel":
-                await self._events(self.fusion.cancel())
+                await self._events(await self._call(self.fusion.cancel))
             elif kind == "robot":
                 await self._select(msg.get("robot"))
                 await self.send({"type": "state", "robot": self.robot_id, "mode": self.fusion.mode.value})
@@ -155,9 +161,6 @@ class ConsoleSession:
     # --- camera frames → postures ---
 
     async def _frames(self):
-        from interaction.postures import StableFilter
-
-        stable = StableFilter(k=settings.HEX_POSTURE_STABLE_FRAMES)
         while True:
             await self._frame_event.wait()
             self._frame_event.clear()
@@ -175,10 +178,12 @@ class ConsoleSession:
             await self.send({"type": "detections", "detections": self.last_detections})
             if self.follow and dets and dets[0].posture in ("Spread", "Fist"):
                 await self._follow(dets[0], jpeg)
-            hit = stable.update(dets, t)
-            if hit is not None:
-                await self.send({"type": "posture", "posture": hit.to_json()})
-                await self._events(self.fusion.on_posture(hit, t), source="posture", posture=hit.to_json())
+            events = await self._call(self.fusion.on_frame, dets, t)
+            posture = next((e.posture for e in events if e.posture), None)
+            if posture:
+                await self.send({"type": "posture", "posture": {"posture": posture,
+                                                                 "hand": dets[0].hand if dets else None}})
+            await self._events(events, source="posture")
 
     async def _follow(self, det, jpeg):
         from interaction.postures import follow_target
@@ -220,7 +225,7 @@ class ConsoleSession:
             t0 = now - duration + tr.t0
             t1 = now - duration + tr.t1
             await self.send({"type": "transcript", "transcript": tr.to_json()})
-            await self._events(self.fusion.on_text(tr.text, t0, t1), source="speech", text=tr.text,
+            await self._events(await self._call(self.fusion.on_text, tr.text, t0, t1), source="speech",
                                transcript=tr.to_json())
 
     # --- timeouts ---
@@ -228,29 +233,31 @@ class ConsoleSession:
     async def _ticks(self):
         while True:
             await asyncio.sleep(TICK_S)
-            events = self.fusion.tick()
+            events = await self._call(self.fusion.tick)
             if events:
                 await self._events(events)
 
     # --- fusion events → robot and console ---
 
-    async def _events(self, events, *, source="text", text=None, posture=None, transcript=None):
+    async def _events(self, events, *, source="text", text=None, transcript=None):
         for ev in events:
             data = ev.to_json()
             if ev.kind == "dispatch":
                 await self._require_robot()
-                command = ev.command
-                original = getattr(ev, "original", None) or command
-                fused = command if original is not command else None
+                fused = ev.command if ev.parsed is not None else None
+                spoken = ev.parsed or ev.command
                 record = await dispatch.submit_command(
-                    self.robot_id, original, text=command.text, source="fused" if fused else source,
-                    mode=self.fusion.mode.value, fused=fused, posture=posture, transcript=transcript)
+                    self.robot_id, spoken, text=ev.command.text, source=ev.source or source,
+                    mode=ev.mode.value, fused=fused, transcript=transcript,
+                    posture={"posture": ev.posture} if ev.posture else None)
                 await self.send({"type": "dispatched", "interaction": record,
-                                 "brackets": (fused or original).to_brackets()})
-            elif ev.kind == "stop":
-                await self._require_robot()
-                await dispatch.stop_robot(self.robot_id)
+                                 "brackets": ev.command.to_brackets(), "event": data})
+            elif ev.kind == "rejected" and ev.command is not None and self.robot_id:
+                record = await dispatch.record_rejection(
+                    self.robot_id, ev.parsed or ev.command, ev.text, source=ev.source or source,
+                    mode=ev.mode.value, transcript=transcript)
                 await self.send(data)
+                await self.send({"type": "interaction", "interaction": record})
             else:
                 await self.send(data)
 

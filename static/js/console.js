@@ -124,7 +124,7 @@ link.on("interaction", (m) => { if (!state.interaction || m.interaction.id >= st
 link.on("dispatched", (m) => { clearPrompt(); showInteraction({ ...m.interaction, brackets: m.brackets }); });
 link.on("ask", (m) => prompt(m.text || m.prompt || "请指向目标方向", false));
 link.on("confirm_request", (m) => prompt(m.text || m.prompt || "确认执行？", true));
-link.on("rejected", (m) => { clearPrompt(); say(`已拒绝：${m.reason}`, "error"); });
+link.on("rejected", (m) => { clearPrompt(); say(`已拒绝：${m.text || m.reason}`, "error"); });
 link.on("cancelled", (m) => { clearPrompt(); say(m.text || "已取消"); });
 link.on("mode", (m) => { setMode(m.mode); say(`模式：${m.mode}`); });
 link.on("ack", (m) => say(m.text || "好的"));
