@@ -91,7 +91,8 @@ class Event:
     ``dispatch`` the complete one to plan); ``parsed`` the spoken Command before
     fusion, when fusion changed it; ``awaiting`` the slots an ``ask`` waits for;
     ``source`` what caused it (``speech``, ``posture``, ``console``, ``timeout``);
-    ``posture`` the posture id involved; ``t`` the session clock.
+    ``posture`` the posture id involved and ``detection`` its PostureDetection JSON
+    (score, box, hand) when it came from the detector; ``t`` the session clock.
     """
 
     kind: str
@@ -102,6 +103,7 @@ class Event:
     awaiting: list[str] = field(default_factory=list)
     source: Optional[str] = None
     posture: Optional[str] = None
+    detection: Optional[dict] = None
     t: Optional[float] = None
 
     def __post_init__(self):
@@ -116,7 +118,7 @@ class Event:
             "brackets": self.command.to_brackets() if self.command else None,
             "parsed": self.parsed.to_json() if self.parsed else None,
             "awaiting": list(self.awaiting), "source": self.source,
-            "posture": self.posture, "t": self.t,
+            "posture": self.posture, "detection": self.detection, "t": self.t,
         }
 
 
@@ -128,6 +130,7 @@ class _Pending:
     source: str
     parsed: Optional[Command] = None
     posture: Optional[str] = None
+    detection: Optional[dict] = None
 
 
 def _language():
@@ -201,11 +204,12 @@ class InteractionSession:
             return events + [self._rejected(parsed, "speech")]
         command, used = parsed, None
         if self.mode is Mode.COMBINED and parsed.deixis is not None:
-            sighting = self.window.select(t0, t1)
-            if sighting is not None:
-                command, used = fuse(parsed, sighting.posture), sighting.posture
+            used = self.window.select(t0, t1)
+            if used is not None:
+                command = fuse(parsed, used.posture)
         events += self._supersede()
-        return events + self._submit(command, "speech", parsed=parsed, posture=used)
+        return events + self._submit(command, "speech", parsed=parsed, posture=used.posture if used else None,
+                                     detection=_detection_json(used.detection) if used else None)
 
     def on_frame(self, detections, t: float) -> list[Event]:
         """Handle one camera frame's detections (best first) seen at ``t``.
@@ -242,13 +246,14 @@ class InteractionSession:
             p = self._pending
             if p is not None and p.stage == "ask":
                 self._pending = None
-                return events + self._submit(answer(p.command, pid), "posture", parsed=p.parsed, posture=pid)
+                return events + self._submit(answer(p.command, pid), "posture", parsed=p.parsed, posture=pid,
+                                             detection=_detection_json(detection))
             return events
         command = _postures().posture_command(pid)
         if command is None:
             return events
         events += self._supersede()
-        return events + self._submit(command, "posture", posture=pid)
+        return events + self._submit(command, "posture", posture=pid, detection=_detection_json(detection))
 
     def on_mode(self, mode: Mode) -> list[Event]:
         """The console's mode switch."""
@@ -285,7 +290,7 @@ class InteractionSession:
         raise ValueError(f"unknown dialogue act {act!r}")
 
     def _submit(self, command: Command, source: str, *, parsed: Optional[Command] = None,
-                posture: Optional[str] = None) -> list[Event]:
+                posture: Optional[str] = None, detection: Optional[dict] = None) -> list[Event]:
         """Decide what a new Command needs: a pointing, a confirmation, or nothing more."""
         parsed = parsed if parsed is not None and parsed.to_json() != command.to_json() else None
         now = self._clock()
@@ -299,18 +304,19 @@ class InteractionSession:
                     reason = _MSG["rejected_missing"].format(slots=_slot_names(missing or pointable))
                 return [self._event("rejected", reason, command=command, parsed=parsed,
                                     source=source, posture=posture)]
-            self._pending = _Pending(command, "ask", now + self.needs_timeout_s, source, parsed, posture)
+            self._pending = _Pending(command, "ask", now + self.needs_timeout_s, source, parsed, posture, detection)
             return [self._prompt_event(self._pending, source, posture)]
         if self.confirm_destructive and is_destructive(command):
-            self._pending = _Pending(command, "confirm", now + self.confirm_timeout_s, source, parsed, posture)
+            self._pending = _Pending(command, "confirm", now + self.confirm_timeout_s, source, parsed, posture,
+                                     detection)
             return [self._prompt_event(self._pending, source, posture)]
-        return [self._dispatch(command, source, parsed, posture)]
+        return [self._dispatch(command, source, parsed, posture, detection)]
 
     def _dispatch(self, command: Command, source: str, parsed: Optional[Command],
-                  posture: Optional[str]) -> Event:
+                  posture: Optional[str], detection: Optional[dict] = None) -> Event:
         self._last = copy_command(command)
         return self._event("dispatch", command.text, command=command, parsed=parsed,
-                           source=source, posture=posture)
+                           source=source, posture=posture, detection=detection)
 
     def _confirm(self, source: str, posture: Optional[str] = None) -> list[Event]:
         p = self._pending
@@ -320,7 +326,7 @@ class InteractionSession:
             return [self._event("info", _MSG["confirm_needs_slot"], command=p.command,
                                 awaiting=_pointable(p.command), source=source, posture=posture)]
         self._pending = None
-        return [self._dispatch(p.command, source, p.parsed, p.posture)]
+        return [self._dispatch(p.command, source, p.parsed, p.posture, p.detection)]
 
     def _cancel(self, source: str, posture: Optional[str] = None) -> list[Event]:
         p = self._pending
@@ -404,6 +410,15 @@ def confirm_prompt(command: Command) -> str:
     else:
         thing = conf["default_thing"]
     return conf["template"].format(verb=conf["verbs"][action.verb], thing=thing)
+
+
+def _detection_json(detection) -> Optional[dict]:
+    """The JSON of a PostureDetection (or its dict); None for a bare posture id."""
+    if detection is None or isinstance(detection, str):
+        return None
+    if isinstance(detection, dict):
+        return dict(detection)
+    return detection.to_json()
 
 
 def _span(t0: Optional[float], t1: Optional[float], now: float) -> tuple[float, float]:

@@ -74,6 +74,7 @@ def test_best_scoring_posture_in_the_window_wins(clock):
     s.on_posture(PostureDetection("PalmLeft", 0.99, [0, 0, 10, 10]), t=90.0)   # outside
     e = only(s.on_text("去那边", t0=100.0, t1=100.5))
     assert e.command.actions[0].direction == "right"
+    assert e.detection == {"posture": "1Right", "score": 0.9, "box": [0.0, 0.0, 10.0, 10.0], "hand": None}
 
 
 def test_without_a_demonstrative_the_posture_changes_nothing(clock):
