@@ -1,0 +1,334 @@
+"""HPA*: hierarchical path-finding A* (Botea, Müller and Schaeffer 2004) on an 8-connected grid.
+
+The grid is cut into square clusters; each maximal free run along a cluster border is an entrance
+with one transition (short runs: its middle) or two (long runs: both ends). Transition cells are the
+abstract nodes; inter-edges cross borders (cost 1), intra-edges join nodes of one cluster at their
+in-cluster shortest distance, whose paths are cached as predecessor arrays. A query links start and
+goal into their clusters, searches the abstract graph with A*, refines through the cached paths,
+and smooths the result. Changing cells updates only the clusters around them.
+"""
+from __future__ import annotations
+
+import heapq
+import math
+
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from .astar import GridPath, astar
+from .errors import PathError
+from .grid import MOVE_COST, MOVES, SQRT2, Grid, octile
+from .smoothing import expand_corners, path_length, polyline_length, smooth_octile
+
+_GOAL = -1
+_START = -2
+
+
+class _Cluster:
+    __slots__ = ("r0", "c0", "h", "w", "graph", "nodes", "index", "dist", "pred")
+
+    def __init__(self, r0: int, c0: int, h: int, w: int):
+        self.r0, self.c0, self.h, self.w = r0, c0, h, w
+        self.graph = None
+        self.nodes: list[int] = []          # node ids r * W + c of the cluster's transition cells
+        self.index: dict[int, int] = {}     # node id -> row in dist/pred
+        self.dist = None                    # (k, h*w) in-cluster distances from each node
+        self.pred = None                    # (k, h*w) predecessors (local index, -9999 = none)
+
+
+class HPAStar:
+    """A hierarchical planner over one grid. ``find(start, goal)`` returns a smoothed GridPath."""
+
+    ENTRANCE_SPLIT = 6  # runs at least this long get a transition at each end (Botea et al.)
+
+    def __init__(self, grid: Grid | np.ndarray, cluster_size: int = 16, smooth: bool = True,
+                 local_limit: int | None = None):
+        self.grid = grid if isinstance(grid, Grid) else Grid(grid)
+        self.C = int(cluster_size)
+        if self.C < 2:
+            raise ValueError("cluster_size must be at least 2")
+        self.smooth = smooth
+        self.local_limit = local_limit if local_limit is not None else 4 * self.C * self.C
+        H, W = self.grid.height, self.grid.width
+        self.ncr = math.ceil(H / self.C)
+        self.ncc = math.ceil(W / self.C)
+        self.clusters: list[_Cluster] = []
+        for cr in range(self.ncr):
+            for cc in range(self.ncc):
+                r0, c0 = cr * self.C, cc * self.C
+                self.clusters.append(_Cluster(r0, c0, min(self.C, H - r0), min(self.C, W - c0)))
+        self.borders: dict[tuple[int, int], list[tuple[int, int]]] = {}
+        self.adj: dict[int, list[tuple[int, float]]] = {}
+        for k in range(len(self.clusters)):
+            for key in self._borders_of(k):
+                if key not in self.borders:
+                    self.borders[key] = self._transitions(key)
+        for k in range(len(self.clusters)):
+            self._build_cluster(k)
+        self._link(range(len(self.clusters)))
+
+    # --- structure -----------------------------------------------------------------------------
+    def cluster_of(self, r: int, c: int) -> int:
+        return (r // self.C) * self.ncc + (c // self.C)
+
+    def _neighbours(self, k: int) -> list[int]:
+        cr, cc = divmod(k, self.ncc)
+        out = []
+        for dr, dc in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            a, b = cr + dr, cc + dc
+            if 0 <= a < self.ncr and 0 <= b < self.ncc:
+                out.append(a * self.ncc + b)
+        return out
+
+    def _borders_of(self, k: int) -> list[tuple[int, int]]:
+        return [(min(k, n), max(k, n)) for n in self._neighbours(k)]
+
+    def _transitions(self, key: tuple[int, int]) -> list[tuple[int, int]]:
+        """Transition pairs (node in the lower cluster, node in the higher) on one border."""
+        a, b = key
+        ca, cb = self.clusters[a], self.clusters[b]
+        blocked = self.grid.blocked
+        W = self.grid.width
+        if cb.r0 != ca.r0:       # b is below a: border between rows cb.r0-1 and cb.r0
+            ra, rb = cb.r0 - 1, cb.r0
+            span = range(ca.c0, ca.c0 + ca.w)
+            ok = ~blocked[ra, ca.c0:ca.c0 + ca.w] & ~blocked[rb, ca.c0:ca.c0 + ca.w]
+            pair = lambda t: (ra * W + t, rb * W + t)  # noqa: E731
+        else:                    # b is right of a
+            cl, cr_ = cb.c0 - 1, cb.c0
+            span = range(ca.r0, ca.r0 + ca.h)
+            ok = ~blocked[ca.r0:ca.r0 + ca.h, cl] & ~blocked[ca.r0:ca.r0 + ca.h, cr_]
+            pair = lambda t: (t * W + cl, t * W + cr_)  # noqa: E731
+        out = []
+        if not ok.any():
+            return out
+        edges = np.diff(np.concatenate(([0], ok.astype(np.int8), [0])))
+        starts = np.flatnonzero(edges == 1)
+        ends = np.flatnonzero(edges == -1) - 1
+        base = span.start
+        for s, e in zip(starts.tolist(), ends.tolist()):
+            if e - s + 1 >= self.ENTRANCE_SPLIT:
+                out.append(pair(base + s))
+                out.append(pair(base + e))
+            else:
+                out.append(pair(base + (s + e) // 2))
+        return out
+
+    def _local_graph(self, cl: _Cluster) -> csr_matrix:
+        h, w = cl.h, cl.w
+        m = self.grid.mask_array[cl.r0:cl.r0 + h, cl.c0:cl.c0 + w]
+        local = np.arange(h * w).reshape(h, w)
+        src, dst, wts = [], [], []
+        for k, (dr, dc) in enumerate(MOVES):
+            rs = slice(max(0, -dr), h - max(0, dr))
+            cs = slice(max(0, -dc), w - max(0, dc))
+            sel = ((m[rs, cs] >> k) & 1).astype(bool)
+            if not sel.any():
+                continue
+            s = local[rs, cs][sel]
+            src.append(s)
+            dst.append(s + dr * w + dc)
+            wts.append(np.full(s.shape, MOVE_COST[k]))
+        n = h * w
+        if not src:
+            return csr_matrix((n, n))
+        return csr_matrix((np.concatenate(wts), (np.concatenate(src), np.concatenate(dst))), shape=(n, n))
+
+    def _build_cluster(self, k: int) -> None:
+        cl = self.clusters[k]
+        cl.graph = self._local_graph(cl)
+        W = self.grid.width
+        nodes = set()
+        for key in self._borders_of(k):
+            for a, b in self.borders[key]:
+                nodes.add(a if key[0] == k else b)
+        cl.nodes = sorted(nodes)
+        cl.index = {n: i for i, n in enumerate(cl.nodes)}
+        if cl.nodes:
+            loc = [self._local(cl, n, W) for n in cl.nodes]
+            cl.dist, cl.pred = dijkstra(cl.graph, directed=True, indices=loc, return_predecessors=True)
+        else:
+            cl.dist = cl.pred = None
+
+    @staticmethod
+    def _local(cl: _Cluster, node: int, W: int) -> int:
+        r, c = divmod(node, W)
+        return (r - cl.r0) * cl.w + (c - cl.c0)
+
+    def _link(self, ks) -> None:
+        """(Re)build abstract adjacency of the nodes of clusters ``ks``."""
+        W = self.grid.width
+        for k in ks:
+            cl = self.clusters[k]
+            inter: dict[int, list[int]] = {n: [] for n in cl.nodes}
+            for key in self._borders_of(k):
+                for a, b in self.borders[key]:
+                    if key[0] == k:
+                        inter[a].append(b)
+                    else:
+                        inter[b].append(a)
+            locs = [self._local(cl, n, W) for n in cl.nodes]
+            for i, n in enumerate(cl.nodes):
+                row = cl.dist[i]
+                edges = [(m, float(row[locs[j]])) for j, m in enumerate(cl.nodes)
+                         if j != i and row[locs[j]] < np.inf]
+                edges.extend((m, 1.0) for m in inter[n])
+                self.adj[n] = edges
+
+    def update(self, cells, blocked: bool = True) -> set[int]:
+        """Block (or free) cells and repair the abstract graph locally; returns the rebuilt clusters."""
+        r0, c0, r1, c1 = self.grid.set_blocked(cells, blocked)
+        if r1 < r0:
+            return set()
+        H, W = self.grid.height, self.grid.width
+        touched = set()
+        for r in range(max(r0 - 1, 0) // self.C, min(r1 + 1, H - 1) // self.C + 1):
+            for c in range(max(c0 - 1, 0) // self.C, min(c1 + 1, W - 1) // self.C + 1):
+                touched.add(r * self.ncc + c)
+        rebuild = set(touched)
+        for k in touched:
+            rebuild.update(self._neighbours(k))
+        for k in rebuild:
+            for n in self.clusters[k].nodes:
+                self.adj.pop(n, None)
+        for k in touched:
+            for key in self._borders_of(k):
+                self.borders[key] = self._transitions(key)
+        for k in rebuild:
+            self._build_cluster(k)
+        self._link(rebuild)
+        return rebuild
+
+    # --- queries -------------------------------------------------------------------------------
+    @property
+    def node_count(self) -> int:
+        return len(self.adj)
+
+    @property
+    def edge_count(self) -> int:
+        return sum(len(v) for v in self.adj.values())
+
+    def _from_cell(self, k: int, cell: tuple[int, int]):
+        cl = self.clusters[k]
+        loc = (cell[0] - cl.r0) * cl.w + (cell[1] - cl.c0)
+        dist, pred = dijkstra(cl.graph, directed=True, indices=loc, return_predecessors=True)
+        return loc, dist, pred
+
+    @staticmethod
+    def _walk(cl: _Cluster, pred_row, to_local: int, from_local: int) -> list[tuple[int, int]]:
+        """Cells from ``to_local`` back to ``from_local`` along a predecessor row (inclusive)."""
+        out = []
+        v = to_local
+        while True:
+            r, c = divmod(v, cl.w)
+            out.append((cl.r0 + r, cl.c0 + c))
+            if v == from_local:
+                return out
+            v = int(pred_row[v])
+
+    def find(self, start: tuple[int, int], goal: tuple[int, int]) -> GridPath:
+        """A path from ``start`` to ``goal`` (row, col); raises PathError as A* does."""
+        g = self.grid
+        g.check_endpoints(start, goal)
+        start, goal = (int(start[0]), int(start[1])), (int(goal[0]), int(goal[1]))
+        if start == goal:
+            return GridPath([start], 0.0, 0, [start])
+        expanded = 0
+        if octile(*start, *goal) <= self.C:
+            near = astar(g, start, goal, max_expanded=self.local_limit)
+            if near is not None:
+                near.corners = smooth_octile(g, near.cells) if self.smooth else list(near.cells)
+                return near
+            expanded += self.local_limit
+        W = g.width
+        ks, kg = self.cluster_of(*start), self.cluster_of(*goal)
+        cs, cg = self.clusters[ks], self.clusters[kg]
+        sloc, sdist, spred = self._from_cell(ks, start)
+        gloc, gdist, gpred = self._from_cell(kg, goal)
+        goal_edges = {}
+        for n in cg.nodes:
+            d = gdist[self._local(cg, n, W)]
+            if d < np.inf:
+                goal_edges[n] = float(d)
+        gr, gc = goal
+        diag = SQRT2 - 2.0
+        gcost: dict[int, float] = {}
+        parent: dict[int, int] = {}
+        heap: list = []
+        push, pop = heapq.heappush, heapq.heappop
+        if ks == kg and sdist[gloc] < np.inf:
+            gcost[_GOAL] = float(sdist[gloc])
+            parent[_GOAL] = _START
+            push(heap, (gcost[_GOAL], 0.0, _GOAL))
+        for n in cs.nodes:
+            d = sdist[self._local(cs, n, W)]
+            if d < np.inf:
+                d = float(d)
+                if d < gcost.get(n, np.inf):
+                    gcost[n] = d
+                    parent[n] = _START
+                    r, c = divmod(n, W)
+                    dr, dc = abs(r - gr), abs(c - gc)
+                    h = dr + dc + diag * min(dr, dc)
+                    push(heap, (d + h, h, n))
+        adj = self.adj
+        closed = set()
+        while heap:
+            _f, _h, u = pop(heap)
+            if u == _GOAL:
+                break
+            if u in closed:
+                continue
+            closed.add(u)
+            expanded += 1
+            gu = gcost[u]
+            if u in goal_edges:
+                nv = gu + goal_edges[u]
+                if nv < gcost.get(_GOAL, np.inf):
+                    gcost[_GOAL] = nv
+                    parent[_GOAL] = u
+                    push(heap, (nv, 0.0, _GOAL))
+            for v, w in adj[u]:
+                if v in closed:
+                    continue
+                nv = gu + w
+                if nv < gcost.get(v, np.inf):
+                    gcost[v] = nv
+                    parent[v] = u
+                    r, c = divmod(v, W)
+                    dr = r - gr if r > gr else gr - r
+                    dc = c - gc if c > gc else gc - c
+                    h = dr + dc + diag * (dr if dr < dc else dc)
+                    push(heap, (nv + h, h, v))
+        else:
+            raise PathError("unreachable", f"no path from {start} to {goal}")
+        chain = [_GOAL]
+        while chain[-1] != _START:
+            chain.append(parent[chain[-1]])
+        chain.reverse()
+        cells = self._refine(chain, start, goal, cs, sloc, spred, cg, gloc, gpred)
+        corners = smooth_octile(g, cells) if self.smooth else cells
+        length = polyline_length(corners) if self.smooth else path_length(cells)
+        if self.smooth:
+            cells = expand_corners(corners)
+        return GridPath(cells, length, expanded, corners)
+
+    def _refine(self, chain, start, goal, cs, sloc, spred, cg, gloc, gpred) -> list[tuple[int, int]]:
+        W = self.grid.width
+        if len(chain) == 2:     # start and goal in one cluster, joined directly
+            return self._walk(cs, spred, gloc, sloc)[::-1]
+        first = chain[1]
+        cells = self._walk(cs, spred, self._local(cs, first, W), sloc)[::-1]
+        for a, b in zip(chain[1:-2], chain[2:-1]):
+            ka, kb = self.cluster_of(*divmod(a, W)), self.cluster_of(*divmod(b, W))
+            if ka != kb:
+                cells.append(divmod(b, W))
+                continue
+            cl = self.clusters[ka]
+            seg = self._walk(cl, cl.pred[cl.index[a]], self._local(cl, b, W), self._local(cl, a, W))
+            cells.extend(seg[::-1][1:])
+        last = chain[-2]
+        tail = self._walk(cg, gpred, self._local(cg, last, W), gloc)
+        cells.extend(tail[1:])
+        return [(int(r), int(c)) for r, c in cells]

@@ -1,0 +1,383 @@
+"""The default world: indoor floors as occupancy grids, named places, objects, the outdoor road graph.
+
+Everything is read from ``data/world.json`` (geometry) and ``data/places.json`` (the one place
+lexicon); users edit those files, not code. Frame: metres, x east, y north, yaw 0 along +x,
+counterclockwise positive. Floor grids: cell (row, col) covers
+``x in origin_x + [col, col+1) * res``, ``y in origin_y + [row, row+1) * res``; row 0 is the
+southernmost row. Floor number 0 means outdoors (the campus road graph, same x/y frame).
+"""
+from __future__ import annotations
+
+import base64
+import io
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Optional
+
+import numpy as np
+from scipy import ndimage
+
+from .places import DATA_DIR, PlaceEntry, find_place, load_places
+
+OUTDOOR = 0
+
+
+class WorldError(ValueError):
+    """The world data is inconsistent (unknown place name, bad rectangle, missing floor ...)."""
+
+
+Rect = tuple[float, float, float, float]
+
+
+@dataclass
+class Floor:
+    """One indoor floor: ``grid`` is a (rows, cols) uint8 occupancy array, 1 = blocked."""
+
+    number: int
+    grid: np.ndarray
+    resolution_m: float
+    origin_xy: tuple[float, float]
+    walls: list[Rect] = field(default_factory=list)
+    obstacles: list[Rect] = field(default_factory=list)
+    clearance_m: float = 0.0
+    _inflated: Optional[np.ndarray] = field(default=None, repr=False)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.grid.shape
+
+    def to_cell(self, x: float, y: float) -> tuple[int, int]:
+        """(row, col) of the cell containing map point (x, y); may lie outside the grid."""
+        return (int(math.floor((y - self.origin_xy[1]) / self.resolution_m)),
+                int(math.floor((x - self.origin_xy[0]) / self.resolution_m)))
+
+    def to_xy(self, row: float, col: float) -> tuple[float, float]:
+        """Map point (x, y) of the centre of cell (row, col) (fractional cells allowed)."""
+        return (self.origin_xy[0] + (col + 0.5) * self.resolution_m,
+                self.origin_xy[1] + (row + 0.5) * self.resolution_m)
+
+    def in_bounds(self, row: int, col: int) -> bool:
+        return 0 <= row < self.grid.shape[0] and 0 <= col < self.grid.shape[1]
+
+    @property
+    def inflated(self) -> np.ndarray:
+        """The grid the robot plans on: obstacles grown by the robot's radius (bool, True = blocked)."""
+        if self._inflated is None:
+            r = int(math.ceil(self.clearance_m / self.resolution_m))
+            blocked = self.grid.astype(bool)
+            if r > 0:
+                yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
+                disk = xx * xx + yy * yy <= r * r
+                blocked = ndimage.binary_dilation(blocked, structure=disk)
+            self._inflated = blocked
+        return self._inflated
+
+    def set_cells(self, cells, blocked: bool = True) -> None:
+        """Change occupancy of (row, col) cells (e.g. from a map update); the inflated grid is recomputed."""
+        arr = np.asarray(list(cells), dtype=np.int64).reshape(-1, 2)
+        self.grid[arr[:, 0], arr[:, 1]] = 1 if blocked else 0
+        self._inflated = None
+
+    def rle(self) -> list[int]:
+        """Run lengths of the row-major grid (row 0 first), starting with a run of free cells."""
+        flat = self.grid.ravel().astype(np.int8)
+        change = np.flatnonzero(np.diff(flat)) + 1
+        bounds = np.concatenate(([0], change, [flat.size]))
+        runs = np.diff(bounds).tolist()
+        if flat[0] != 0:
+            runs.insert(0, 0)
+        return runs
+
+    def png(self) -> bytes:
+        """The grid as a PNG (north up: the last row is drawn at the top; black = blocked)."""
+        from PIL import Image
+        img = Image.fromarray(np.where(self.grid[::-1] > 0, 0, 255).astype(np.uint8), mode="L")
+        buf = io.BytesIO()
+        img.save(buf, format="PNG", optimize=True)
+        return buf.getvalue()
+
+    def to_json(self, png: bool = False) -> dict[str, Any]:
+        d = {"floor": self.number, "resolution_m": self.resolution_m, "origin_xy": list(self.origin_xy),
+             "rows": int(self.grid.shape[0]), "cols": int(self.grid.shape[1]),
+             "encoding": "rle-row-major-free-first", "rle": self.rle(),
+             "walls": [list(w) for w in self.walls], "obstacles": [list(o) for o in self.obstacles]}
+        if png:
+            d["png_base64"] = base64.b64encode(self.png()).decode("ascii")
+        return d
+
+
+@dataclass
+class Location:
+    """Where a place is on one floor (or outdoors, floor 0): its goal point and its area."""
+
+    floor: int
+    x: float
+    y: float
+    rect: Optional[Rect] = None
+    node: Optional[str] = None
+
+    def to_json(self) -> dict[str, Any]:
+        return {"floor": self.floor, "x": self.x, "y": self.y,
+                "rect": list(self.rect) if self.rect else None, "node": self.node}
+
+
+@dataclass
+class WorldPlace:
+    """A lexicon place with its locations on the map (several for 电梯, 楼梯, 走廊; none for 室内)."""
+
+    entry: PlaceEntry
+    locations: list[Location] = field(default_factory=list)
+
+    @property
+    def name(self) -> str:
+        return self.entry.name
+
+    @property
+    def kind(self) -> str:
+        return self.entry.kind
+
+    @property
+    def floor(self) -> Optional[int]:
+        return self.locations[0].floor if self.locations else None
+
+    @property
+    def x(self) -> Optional[float]:
+        return self.locations[0].x if self.locations else None
+
+    @property
+    def y(self) -> Optional[float]:
+        return self.locations[0].y if self.locations else None
+
+    @property
+    def node(self) -> Optional[str]:
+        return self.locations[0].node if self.locations else None
+
+    def location_on(self, floor: int) -> Optional[Location]:
+        for loc in self.locations:
+            if loc.floor == floor:
+                return loc
+        return None
+
+    def to_json(self) -> dict[str, Any]:
+        e = self.entry
+        return {"name": e.name, "kind": e.kind, "aliases": list(e.aliases), "in": list(e.in_),
+                "category": e.category, "floor": self.floor, "x": self.x, "y": self.y,
+                "locations": [loc.to_json() for loc in self.locations]}
+
+
+@dataclass
+class RoadGraph:
+    """The outdoor campus: nodes {id: (x, y)} in metres, undirected edges with lengths, spots by place."""
+
+    nodes: dict[str, tuple[float, float]]
+    edges: list[tuple[str, str, float]]
+    spots: dict[str, str]
+
+    def neighbours(self) -> dict[str, list[tuple[str, float]]]:
+        adj: dict[str, list[tuple[str, float]]] = {n: [] for n in self.nodes}
+        for a, b, w in self.edges:
+            adj[a].append((b, w))
+            adj[b].append((a, w))
+        return adj
+
+    def to_json(self) -> dict[str, Any]:
+        return {"nodes": [{"id": k, "x": x, "y": y} for k, (x, y) in self.nodes.items()],
+                "edges": [[a, b, w] for a, b, w in self.edges], "spots": dict(self.spots)}
+
+
+@dataclass
+class World:
+    """The whole default world; ``load_world()`` builds it from the data files."""
+
+    floors: dict[int, Floor]
+    places: dict[str, WorldPlace]
+    objects: list[dict[str, Any]]
+    roads: RoadGraph
+    start: dict[str, float]
+    elevator: dict[str, Any]
+    exits: list[dict[str, Any]]
+    building: str
+    robot_radius_m: float
+    planners: dict[Any, Any] = field(default_factory=dict, repr=False)
+
+    def place(self, name: str) -> Optional[WorldPlace]:
+        """The place whose name or alias is ``name`` (room codes case-insensitive), or None."""
+        key = name.strip()
+        if key in self.places:
+            return self.places[key]
+        entry = find_place(key)
+        if entry is not None and entry.name in self.places:
+            return self.places[entry.name]
+        low = key.lower()
+        for wp in self.places.values():
+            if low in (n.lower() for n in wp.entry.names):
+                return wp
+        return None
+
+    def objects_named(self, name: str) -> list[dict[str, Any]]:
+        """Objects whose name is ``name`` (e.g. every 电线 in the building)."""
+        return [o for o in self.objects if o["name"] == name.strip()]
+
+    def set_cells(self, floor: int, cells, blocked: bool = True) -> None:
+        """Change occupancy on a floor and drop that floor's cached planner (it is rebuilt on demand)."""
+        self.floors[floor].set_cells(cells, blocked)
+        self.planners.pop(floor, None)
+
+    def to_json(self, png: bool = False) -> dict[str, Any]:
+        """JSON for the console and the API: grids run-length encoded (optionally PNG), places, roads."""
+        return {"frame": {"units": "m", "x": "east", "y": "north", "yaw": "deg, 0 = +x, ccw positive",
+                          "row0": "south", "outdoor_floor": OUTDOOR},
+                "building": self.building, "start": dict(self.start),
+                "floors": [f.to_json(png=png) for _, f in sorted(self.floors.items())],
+                "places": [p.to_json() for p in self.places.values()],
+                "objects": [dict(o) for o in self.objects], "roads": self.roads.to_json(),
+                "elevator": dict(self.elevator), "exits": [dict(e) for e in self.exits],
+                "robot_radius_m": self.robot_radius_m}
+
+
+# --- building the world from data -------------------------------------------------------------
+_SIDES = ("south", "north", "west", "east")
+
+
+def _wall_rects(rect: Rect, doors: list[dict], t: float) -> list[Rect]:
+    """Wall rectangles of a room's four sides (thickness ``t``, centred on the outline), minus doors."""
+    x0, y0, x1, y1 = rect
+    h = t / 2
+    sides = {"south": (y0, x0 - h, x1 + h, True), "north": (y1, x0 - h, x1 + h, True),
+             "west": (x0, y0 - h, y1 + h, False), "east": (x1, y0 - h, y1 + h, False)}
+    out: list[Rect] = []
+    for side, (at, lo, hi, horizontal) in sides.items():
+        gaps = sorted((d["at"] - d["width"] / 2, d["at"] + d["width"] / 2) for d in doors if d["side"] == side)
+        pos = lo
+        for g0, g1 in gaps:
+            if g0 > pos:
+                out.append((pos, at - h, g0, at + h) if horizontal else (at - h, pos, at + h, g0))
+            pos = max(pos, g1)
+        if pos < hi:
+            out.append((pos, at - h, hi, at + h) if horizontal else (at - h, pos, at + h, hi))
+    return out
+
+
+def _fill(grid: np.ndarray, rect: Rect, origin: tuple[float, float], res: float, value: int = 1) -> None:
+    """Set the cells whose centres lie inside ``rect`` (x0, y0, x1, y1)."""
+    x0, y0, x1, y1 = rect
+    c0 = max(int(math.ceil((x0 - origin[0]) / res - 0.5)), 0)
+    c1 = min(int(math.floor((x1 - origin[0]) / res - 0.5)), grid.shape[1] - 1)
+    r0 = max(int(math.ceil((y0 - origin[1]) / res - 0.5)), 0)
+    r1 = min(int(math.floor((y1 - origin[1]) / res - 0.5)), grid.shape[0] - 1)
+    if r1 >= r0 and c1 >= c0:
+        grid[r0:r1 + 1, c0:c1 + 1] = value
+
+
+def _rect(v, what: str) -> Rect:
+    if not (isinstance(v, (list, tuple)) and len(v) == 4):
+        raise WorldError(f"{what}: a rectangle is [x0, y0, x1, y1], got {v!r}")
+    x0, y0, x1, y1 = (float(a) for a in v)
+    if x1 <= x0 or y1 <= y0:
+        raise WorldError(f"{what}: empty rectangle {v!r}")
+    return (x0, y0, x1, y1)
+
+
+def _entry(lexicon: dict[str, PlaceEntry], name: str, what: str) -> PlaceEntry:
+    e = lexicon.get(name)
+    if e is None:
+        raise WorldError(f"{what}: place {name!r} is not in the place lexicon (places.json)")
+    return e
+
+
+def load_world(path: Optional[str | Path] = None, places_path: Optional[str | Path] = None) -> World:
+    """Build the world from ``data/world.json`` (or ``path``) and the place lexicon.
+
+    Raises WorldError when the data is inconsistent.
+    """
+    p = Path(path) if path else DATA_DIR / "world.json"
+    try:
+        raw = json.loads(p.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as exc:
+        raise WorldError(f"{p}: cannot read world data: {exc}") from exc
+    lexicon = {e.name: e for e in load_places(str(places_path) if places_path else None)}
+    res = float(raw.get("resolution_m", 0.05))
+    t = float(raw.get("wall_thickness_m", 0.2))
+    radius = float(raw.get("robot", {}).get("radius_m", 0.3))
+    located: dict[str, list[Location]] = {}
+    floors: dict[int, Floor] = {}
+    for fd in raw["floors"]:
+        n = int(fd["floor"])
+        origin = (float(fd["origin_xy"][0]), float(fd["origin_xy"][1]))
+        wm, hm = (float(v) for v in fd["size_m"])
+        grid = np.zeros((int(round(hm / res)), int(round(wm / res))), dtype=np.uint8)
+        rooms = fd.get("rooms", [])
+        walls: list[Rect] = []
+        if rooms:
+            # everything outside the building outline (the first room) is not floor
+            outline = _rect(rooms[0]["rect"], f"floor {n} outline")
+            grid[:] = 1
+            _fill(grid, outline, origin, res, 0)
+        for k, room in enumerate(rooms):
+            what = f"floor {n} room {room.get('place') or k}"
+            rect = _rect(room["rect"], what)
+            for d in room.get("doors", []):
+                if d.get("side") not in _SIDES:
+                    raise WorldError(f"{what}: door side must be one of {_SIDES}, got {d.get('side')!r}")
+            walls.extend(_wall_rects(rect, room.get("doors", []), t))
+            if room.get("place"):
+                _entry(lexicon, room["place"], what)
+                pt = room.get("point") or [(rect[0] + rect[2]) / 2, (rect[1] + rect[3]) / 2]
+                located.setdefault(room["place"], []).append(Location(n, float(pt[0]), float(pt[1]), rect))
+        for area in fd.get("areas", []):
+            what = f"floor {n} area {area.get('place')}"
+            rect = _rect(area["rect"], what)
+            _entry(lexicon, area["place"], what)
+            pt = area.get("point") or [(rect[0] + rect[2]) / 2, (rect[1] + rect[3]) / 2]
+            located.setdefault(area["place"], []).append(Location(n, float(pt[0]), float(pt[1]), rect))
+        walls.extend(_rect(w, f"floor {n} wall") for w in fd.get("walls", []))
+        for w in walls:
+            _fill(grid, w, origin, res)
+        floors[n] = Floor(n, grid, res, origin, walls, [], radius)
+    objects = []
+    for o in raw.get("objects", []):
+        f = int(o["floor"])
+        if f not in floors:
+            raise WorldError(f"object {o['name']}: no floor {f}")
+        if o.get("place"):
+            _entry(lexicon, o["place"], f"object {o['name']}")
+        size = [float(s) for s in o.get("size", [0.1, 0.1, 0.1])]
+        obj = {"name": o["name"], "place": o.get("place"), "floor": f, "x": float(o["x"]), "y": float(o["y"]),
+               "z": float(o.get("z", 0.0)), "size": size, "obstacle": bool(o.get("obstacle", False))}
+        if obj["obstacle"]:
+            r = (obj["x"] - size[0] / 2, obj["y"] - size[1] / 2, obj["x"] + size[0] / 2, obj["y"] + size[1] / 2)
+            floors[f].obstacles.append(r)
+            _fill(floors[f].grid, r, floors[f].origin_xy, res)
+        objects.append(obj)
+    od = raw.get("outdoor", {"nodes": [], "edges": [], "spots": []})
+    nodes = {nd["id"]: (float(nd["x"]), float(nd["y"])) for nd in od["nodes"]}
+    edges = []
+    for a, b, *w in od["edges"]:
+        if a not in nodes or b not in nodes:
+            raise WorldError(f"road edge {a}-{b}: unknown node")
+        length = float(w[0]) if w else math.dist(nodes[a], nodes[b])
+        edges.append((a, b, length))
+    spots = {}
+    for s in od.get("spots", []):
+        _entry(lexicon, s["place"], "outdoor spot")
+        if s["node"] not in nodes:
+            raise WorldError(f"spot {s['place']}: unknown node {s['node']!r}")
+        spots[s["place"]] = s["node"]
+        x, y = nodes[s["node"]]
+        located.setdefault(s["place"], []).append(Location(OUTDOOR, x, y, None, s["node"]))
+    elevator = dict(raw.get("elevator", {}))
+    if elevator:
+        for f in elevator.get("floors", []):
+            if f not in floors:
+                raise WorldError(f"elevator serves floor {f}, which has no grid")
+    exits = [dict(e) for e in raw.get("exits", [])]
+    for e in exits:
+        if e["node"] not in nodes or int(e["floor"]) not in floors:
+            raise WorldError(f"exit {e}: unknown node or floor")
+    places = {name: WorldPlace(entry, located.get(name, [])) for name, entry in lexicon.items()}
+    start = {k: float(v) for k, v in raw["start"].items()}
+    start["floor"] = int(start["floor"])
+    return World(floors, places, objects, RoadGraph(nodes, edges, spots), start, elevator, exits,
+                 raw.get("building", ""), radius)
