@@ -163,6 +163,7 @@ class InteractionSession:
         self._pending: Optional[_Pending] = None
         self._last: Optional[Command] = None
         self._held: Optional[str] = None    # the stable posture the frames go on showing
+        self._last_frame_t: Optional[float] = None
 
     # ---- what the console shows -------------------------------------------------
     @property
@@ -216,19 +217,25 @@ class InteractionSession:
 
         The posture acts (as :meth:`on_posture`) in the frame where it becomes
         stable; while later frames go on showing it, a deictic one stays seen
-        in the fusion window.
+        in the fusion window, and answers a question asked meanwhile (the
+        operator was already pointing when the session asked).
         """
         detections = list(detections)
+        if self._last_frame_t is not None and not 0.0 <= t - self._last_frame_t <= self._stable.max_gap_s:
+            self._held = None               # a stalled stream holds nothing (the filter starts over too)
+        self._last_frame_t = t
         stable = self._stable.update(detections, t)
         if stable is not None:
             self._held = stable.posture
             return self.on_posture(stable, t)
+        events = self._expire(self._clock())
         best = next((d for d in detections if d.score >= self._stable.min_score), None)
-        if best is not None and best.posture == self._held:
-            self.window.add(best, t)
-        else:
+        if best is None or best.posture != self._held:
             self._held = None
-        return self._expire(self._clock())
+            return events
+        if self.window.add(best, t) is not None and self.mode is Mode.COMBINED:
+            events += self._answer_pending(best)
+        return events
 
     def on_posture(self, detection, t: float) -> list[Event]:
         """Handle one stable posture detection (id, PostureDetection or its dict) seen at ``t``."""
@@ -243,12 +250,7 @@ class InteractionSession:
         if self.mode is Mode.SPEECH:
             return events
         if self.mode is Mode.COMBINED and sighting is not None:
-            p = self._pending
-            if p is not None and p.stage == "ask":
-                self._pending = None
-                return events + self._submit(answer(p.command, pid), "posture", parsed=p.parsed, posture=pid,
-                                             detection=_detection_json(detection))
-            return events
+            return events + self._answer_pending(detection)
         command = _postures().posture_command(pid)
         if command is None:
             return events
@@ -272,6 +274,16 @@ class InteractionSession:
         return self._expire(self._clock()) + self._cancel("console")
 
     # ---- the dialogue -----------------------------------------------------------
+    def _answer_pending(self, detection) -> list[Event]:
+        """A deictic posture answers the pending question, if one asks for a pointing."""
+        p = self._pending
+        if p is None or p.stage != "ask":
+            return []
+        self._pending = None
+        pid = posture_id(detection)
+        return self._submit(answer(p.command, pid), "posture", parsed=p.parsed, posture=pid,
+                            detection=_detection_json(detection))
+
     def _act(self, act: str, source: str, posture: Optional[str] = None) -> list[Event]:
         if act == "switch_mode":
             return self._switch(self.mode.next(), source, posture)

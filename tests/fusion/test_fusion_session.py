@@ -317,6 +317,28 @@ def test_frames_act_once_when_stable_and_a_held_pointing_stays_in_the_window(clo
     assert e.command.actions[0].direction == "left"
 
 
+def test_a_pointing_already_held_answers_the_question(clock):
+    s = session(clock, stable_k=3)
+    clock.now = 10.0
+    only(s.on_text("去那边", t0=5.0, t1=6.0), "ask")     # the transcript came late; nothing in its window
+    out = []
+    for i in range(3):                                   # the pointing becomes stable while asked: answered
+        out += s.on_frame([det("1Right")], 10.0 + i / 10)
+    assert kinds(out) == ["dispatch"] and out[0].command.actions[0].direction == "right"
+    only(s.on_text("去那边"), "dispatch")                 # still held: it fills the next one from the window
+    s2 = session(clock, stable_k=3)
+    for i in range(11):                                  # held from 24.0: after the window [18, 23] closed
+        clock.now = 24.0 + i / 10
+        assert s2.on_frame([det("PalmLeft")], clock.now) == []
+    only(s2.on_text("去那边", t0=20.0, t1=21.0), "ask")
+    e = only(s2.on_frame([det("PalmLeft")], 25.1))       # still held when asked: the next frame answers
+    assert e.command.actions[0].direction == "left" and e.source == "posture"
+    s2.on_frame([], 25.2)                                # the hand comes down
+    clock.now = 30.0
+    only(s2.on_text("去那边"), "ask")                     # the window [28, 30] holds no pointing
+    assert s2.on_frame([det("PalmLeft")], 30.1) == []     # a new pointing must first become stable again
+
+
 def test_frames_below_the_score_or_flickering_do_not_act(clock):
     s = session(clock, mode=Mode.POSTURE, stable_k=3)
     out = []
