@@ -1,0 +1,205 @@
+% What each of the 24 verb types asks for: a primitive to perform (kind/2),
+% fluents that must hold when the Command action is done (goal/2), fluents that
+% must hold before its primitive (pre/2), and the reasons it cannot be planned
+% at all (error/2).  Facts cmd*/N describe the Command; object/2, place/1 ...
+% describe the world.
+#program base.
+
+v2("Change"; "IncreaseSpeed"; "IncreaseSpeedTo"; "Stop"; "ReduceSpeed"; "ReduceSpeedTo").
+move_verb("Move"; "MoveIn"; "MoveBack"; "Leave").
+
+% ---- targets and objects --------------------------------------------------
+place_target(I, P) :- cmd_target(I, P, K, _), K != "object".
+object_target(I, N) :- cmd_target(I, N, "object", _).
+% a place word that names no spot ("室内": where the robot is) means "here".
+real_place_target(I, P) :- place_target(I, P), not generic_place(P).
+
+% Candidates for a named object: the one held, else the world's objects with
+% that name, filtered by the place and the side the Command gives, nearest first.
+cand(I, O) :- cmd_object(I, N), object(O, N).
+bad(I, O) :- cand(I, O), cmd_object_at(I, P), not object_in(O, P), not generic_place(P).
+bad(I, O) :- cand(I, O), cmd_object_dir(I, D), side(D), not object_side(O, D).
+bad(I, O) :- cand(I, O), object_target(I, T), cmd(I, "TakeOut"), not object_in(O, T).
+ok(I, O) :- cand(I, O), not bad(I, O).
+obj(I, O) :- cmd_object(I, N), held(O, N).
+obj(I, O) :- ok(I, O), not obj_held(I), object_rank(O, R), R = #min { R2 : ok(I, O2), object_rank(O2, R2) }.
+obj_held(I) :- cmd_object(I, N), held(O, N).
+held(O, N) :- init(holding(O)), object(O, N).
+side("forward"; "backward"; "left"; "right").
+
+tgt(I, O) :- object_target(I, N), object(O, N), object_rank(O, R),
+             R = #min { R2 : object(O2, N), object_rank(O2, R2) }.
+
+% Ellipsis that the language stage leaves to the planner: Take/PutDown of the held thing.
+obj(I, O) :- cmd(I, V), V = ("Take"; "PutDown"), not cmd_object(I, _), init(holding(O)).
+
+needs_object(I) :- cmd(I, V), V = ("Cut"; "Clamp"; "PickUp"; "Take"; "TakeOut").
+error(I, missing("object")) :- needs_object(I), not cmd_object(I, _), not obj(I, _).
+error(I, object_not_found(N)) :- cmd_object(I, N), needs_object(I), not obj(I, _).
+error(I, object_not_found(N)) :- object_target(I, N), not tgt(I, _).
+error(I, unknown_place(P)) :- place_target(I, P), not place(P), not generic_place(P).
+error(I, unknown_place(P)) :- cmd_object_at(I, P), not place(P), not generic_place(P).
+error(I, missing("target")) :- cmd(I, "Take"), not cmd_target(I, _, _, _).
+error(I, missing("target")) :- cmd(I, "TakeOut"), not cmd_target(I, _, _, _).
+error(I, missing("target")) :- cmd(I, "MoveIn"), not cmd_target(I, _, _, _), not cmd_dir(I, _), not has_dist(I).
+error(I, missing("target")) :- cmd(I, "Move"), not cmd_target(I, _, _, _), not cmd_dir(I, _), not has_dist(I).
+
+% ---- speed ----------------------------------------------------------------
+req_speed(I, S) :- cmd_speed_level(I, L), speed_level(L, S).
+req_speed(I, S) :- cmd_speed_mm(I, S).
+error(I, speed_over_limit(S, M)) :- req_speed(I, S), speed_max(M), S > M.
+error(I, speed_not_positive(S)) :- req_speed(I, S), S <= 0.
+
+% ---- walking (Move, MoveBack, MoveIn, Leave without a place) ---------------
+has_dist(I) :- cmd_dist_mm(I, _).
+has_dist(I) :- cmd_dist_steps(I, _).
+has_dist(I) :- cmd_dist_little(I).
+walkish(I) :- cmd(I, V), move_verb(V), not cmd_target(I, _, _, _).
+
+rel_heading("forward", 0). rel_heading("backward", 1800).
+rel_heading("left", 900).  rel_heading("right", -900).
+heading(I, 1800) :- walkish(I), cmd(I, "MoveBack").
+heading(I, 1800) :- walkish(I), cmd(I, "Leave"), not cmd_dir(I, _).
+heading(I, H) :- walkish(I), not cmd(I, "MoveBack"), cmd_dir(I, D), rel_heading(D, H).
+heading(I, H) :- walkish(I), not cmd(I, "MoveBack"), cmd_dir(I, D), compass(D, H).
+heading(I, 0) :- walkish(I), not cmd(I, "MoveBack"), not cmd(I, "Leave"), not cmd_dir(I, _).
+error(I, bad_direction(V, D)) :- walkish(I), cmd(I, V), cmd_dir(I, D), not cmd(I, "MoveBack"),
+                                 not rel_heading(D, _), not compass(D, _).
+
+dist(I, D) :- walkish(I), cmd_dist_mm(I, D).
+dist(I, D * N) :- walkish(I), cmd_dist_steps(I, N), step_mm(D).
+dist(I, D) :- walkish(I), cmd_dist_little(I), little_mm(D).
+dist(I, D) :- walkish(I), not has_dist(I), default_move_mm(D).
+kind(I, walk) :- walkish(I).
+
+% ---- turning ----------------------------------------------------------------
+turn_sign("left", 1). turn_sign("counterclockwise", 1).
+turn_sign("right", -1). turn_sign("clockwise", -1).
+body_turn(I) :- cmd(I, "Turn"), cmd_use(I, "body").
+turn_mag(I, A) :- cmd(I, "Turn"), cmd_angle(I, A).
+turn_mag(I, A) :- cmd(I, "Turn"), not cmd_angle(I, _), body_turn(I), body_rotate_max(A).
+turn_mag(I, A) :- cmd(I, "Turn"), not cmd_angle(I, _), not body_turn(I), default_turn(A).
+signed_turn(I, S * A) :- cmd(I, "Turn"), cmd_dir(I, D), turn_sign(D, S), turn_mag(I, A).
+signed_turn(I, A) :- cmd(I, "Turn"), not cmd_dir(I, _), turn_mag(I, A).
+signed_turn(I, 1800) :- cmd(I, "Turn"), not body_turn(I), cmd_dir(I, "backward").
+signed_turn(I, H) :- cmd(I, "Turn"), not body_turn(I), cmd_dir(I, D), compass(D, H).
+signed_turn(I, 1800) :- cmd(I, "TurnAround").
+error(I, bad_direction("Turn", D)) :- cmd(I, "Turn"), cmd_dir(I, D), not body_turn(I),
+    not turn_sign(D, _), not compass(D, _), D != "backward".
+error(I, bad_direction("Turn", D)) :- body_turn(I), cmd_dir(I, D), not turn_sign(D, _).
+error(I, turn_target) :- cmd(I, "Turn"), cmd_target(I, _, _, _).
+kind(I, turn) :- cmd(I, ("Turn"; "TurnAround")), not body_turn(I).
+kind(I, body_rotate) :- body_turn(I).
+error(I, rotate_over_limit(A, M)) :- body_turn(I), signed_turn(I, A), body_rotate_max(M), |A| > M.
+
+% ---- going to places and objects --------------------------------------------
+goal(I, at(P)) :- cmd(I, ("Move"; "MoveIn")), real_place_target(I, P).
+goal(I, in_reach(O)) :- cmd(I, ("Move"; "MoveIn")), tgt(I, O).
+goal(I, left(P)) :- cmd(I, "Leave"), real_place_target(I, P).
+error(I, leave_object) :- cmd(I, "Leave"), object_target(I, _).
+
+% ---- the body and the limbs ---------------------------------------------------
+% A tool stands for the limb that carries it; leg_1/leg_2 are the integrated limbs.
+use_limb(I, L) :- cmd_use(I, U), leg_limb(U, L).
+use_limb(I, L) :- cmd_use(I, T), tool_on(T, L).
+error(I, leg_not_liftable(U)) :- cmd(I, ("PutUp"; "PutDown"; "Stretch"; "TakeBack"; "Keep")), cmd_use(I, U), leg(U).
+
+goal(I, height("stand")) :- cmd(I, "PutUp"), cmd_use(I, "body").
+goal(I, height("hunker")) :- cmd(I, "PutDown"), cmd_use(I, "body").
+goal(I, limb(L, "lifted")) :- cmd(I, "PutUp"), use_limb(I, L).
+goal(I, limb("left_limb", "lifted")) :- cmd(I, "PutUp"), not cmd_use(I, _), init(holding(_)).
+error(I, missing("use")) :- cmd(I, "PutUp"), not cmd_use(I, _), not init(holding(_)).
+
+% PutDown lowers a limb and so restores the gait; what the clamp holds is set down first.
+putdown_limb(I, L) :- cmd(I, "PutDown"), use_limb(I, L).
+putdown_limb(I, "left_limb") :- cmd(I, "PutDown"), not cmd_use(I, _), obj(I, _).
+putdown_limb(I, "left_limb") :- cmd(I, "PutDown"), not cmd_use(I, _), init(holding(_)).
+putdown_limb(I, L) :- cmd(I, "PutDown"), not cmd_use(I, _), not init(holding(_)), not obj(I, _), init(limb(L, "lifted")).
+putdown_any(I) :- cmd(I, "PutDown"), not cmd_use(I, _), not init(holding(_)), not obj(I, _), not init_lifted.
+goal(I, limb(L, "down")) :- putdown_limb(I, L).
+goal(I, gait_ok) :- putdown_limb(I, _).
+goal(I, limb(L, "down")) :- putdown_any(I), limb(L).
+goal(I, gait_ok) :- putdown_any(I).
+goal(I, placed(O, "ground")) :- cmd(I, "PutDown"), obj(I, O).
+may_release(I, O) :- cmd(I, "PutDown"), obj(I, O).
+may_release(I, O) :- putdown_limb(I, "left_limb"), init(holding(O)).
+
+% TakeBack restores a limb (its tools to their rest state, the limb down, the gait back).
+takeback_limb(I, L) :- cmd(I, "TakeBack"), use_limb(I, L).
+takeback_limb(I, L) :- cmd(I, "TakeBack"), not cmd_use(I, _), limb(L).
+goal(I, limb(L, "down")) :- takeback_limb(I, L), not cmd_use(I, "speculum").
+goal(I, tool(T, S)) :- takeback_limb(I, L), tool_on(T, L), tool_default(T, S).
+goal(I, gait_ok) :- takeback_limb(I, _).
+goal(I, limb("right_limb", "down")) :- cmd(I, "TakeBack"), cmd_use(I, "speculum").
+error(I, limb_busy("left_limb", N)) :- takeback_limb(I, "left_limb"), init(holding(O)), object(O, N).
+
+goal(I, tool(T, "open")) :- cmd(I, "Loosen"), cmd_use(I, T), T = ("clamp"; "scissors").
+goal(I, tool("clamp", "open")) :- cmd(I, "Loosen"), cmd_use(I, "left_limb").
+goal(I, tool("scissors", "open")) :- cmd(I, "Loosen"), cmd_use(I, "right_limb").
+goal(I, tool("clamp", "open")) :- cmd(I, "Loosen"), not cmd_use(I, _).
+may_release(I, O) :- cmd(I, "Loosen"), goal(I, tool("clamp", "open")), init(holding(O)).
+may_release(I, O) :- cmd(I, "Loosen"), goal(I, tool("clamp", "open")), object(O, _).
+error(I, bad_use(V, U)) :- cmd(I, V), V = "Loosen", cmd_use(I, U), not goal(I, tool(_, "open")).
+
+% Grasping is the clamp's job (left limb); cutting is the scissors' (right limb).
+grasp(I) :- cmd(I, ("Clamp"; "PickUp"; "TakeOut")).
+goal(I, holding(O)) :- grasp(I), obj(I, O).
+goal(I, reached("left_limb", "carry")) :- cmd(I, ("PickUp"; "TakeOut")), obj(I, O), not held(O, _).
+error(I, bad_use(V, U)) :- grasp(I), cmd(I, V), cmd_use(I, U), not use_limb(I, "left_limb").
+error(I, bad_use(V, U)) :- cmd(I, V), V = "Take", cmd_use(I, U), not use_limb(I, "left_limb").
+goal(I, cut(O)) :- cmd(I, "Cut"), obj(I, O).
+error(I, bad_use("Cut", U)) :- cmd(I, "Cut"), cmd_use(I, U), U != "scissors", U != "right_limb", U != "leg_2".
+goal(I, placed(O, T)) :- cmd(I, "Take"), obj(I, O), tgt(I, T).
+may_release(I, O) :- cmd(I, "Take"), obj(I, O).
+
+% Stretch: the speculum (default) or a limb reaches out, into the target when given.
+stretch_speculum(I) :- cmd(I, "Stretch"), cmd_use(I, "speculum").
+stretch_speculum(I) :- cmd(I, "Stretch"), not cmd_use(I, _).
+goal(I, tool("speculum", "extended")) :- stretch_speculum(I).
+goal(I, reached("right_limb", T)) :- stretch_speculum(I), tgt(I, T).
+goal(I, reached("right_limb", "front")) :- stretch_speculum(I), not cmd_target(I, _, _, _).
+goal(I, reached(L, T)) :- cmd(I, "Stretch"), not stretch_speculum(I), use_limb(I, L), tgt(I, T).
+goal(I, reached(L, "front")) :- cmd(I, "Stretch"), not stretch_speculum(I), use_limb(I, L), not cmd_target(I, _, _, _).
+error(I, bad_use("Stretch", U)) :- cmd(I, "Stretch"), cmd_use(I, U), not use_limb(I, _), not leg(U).
+error(I, stretch_place(P)) :- cmd(I, "Stretch"), real_place_target(I, P).
+
+% Keep holds the present posture for a while: a wait.
+kind(I, wait) :- cmd(I, "Keep").
+wait_ms(I, D) :- cmd(I, "Keep"), cmd_duration(I, D).
+wait_ms(I, D) :- cmd(I, "Keep"), not cmd_duration(I, _), default_keep(D).
+
+% ---- observation ----------------------------------------------------------------
+kind(I, observe) :- cmd(I, "Observe").
+pre(I, at(P)) :- cmd(I, "Observe"), real_place_target(I, P).
+pre(I, at(P)) :- cmd(I, "Observe"), cmd_object_at(I, P), not generic_place(P), not real_place_target(I, _).
+pre(I, in_reach(T)) :- cmd(I, "Observe"), tgt(I, T), not cmd_use(I, "speculum").
+pre(I, reached("right_limb", T)) :- cmd(I, "Observe"), tgt(I, T), cmd_use(I, "speculum").
+pre(I, tool("speculum", "extended")) :- cmd(I, "Observe"), cmd_use(I, "speculum").
+% the side the object (or the Command) points at: face it before looking
+face_turn(I, H) :- cmd(I, "Observe"), cmd_object_dir(I, D), rel_heading(D, H), H != 0.
+face_turn(I, H) :- cmd(I, "Observe"), cmd_dir(I, D), rel_heading(D, H), H != 0.
+face_turn(I, H) :- cmd(I, "Observe"), cmd_dir(I, D), compass(D, H), H != 0.
+pre(I, faced(I)) :- face_turn(I, _).
+observe_what(I, N) :- cmd(I, "Observe"), cmd_object(I, N).
+observe_what(I, "") :- cmd(I, "Observe"), not cmd_object(I, _).
+
+% ---- v2: executed at once ---------------------------------------------------------
+kind(I, stop) :- cmd(I, "Stop").
+goal(I, gait_ok) :- cmd(I, "Change"), cmd_gait(I, _).
+kind(I, set_speed) :- cmd(I, ("IncreaseSpeed"; "ReduceSpeed"; "IncreaseSpeedTo"; "ReduceSpeedTo")).
+kind(I, set_speed) :- cmd(I, "Change"), req_speed(I, _).
+error(I, missing("gait")) :- cmd(I, "Change"), not cmd_gait(I, _), not req_speed(I, _).
+error(I, missing("speed")) :- cmd(I, ("IncreaseSpeedTo"; "ReduceSpeedTo")), not req_speed(I, _).
+
+% The gait the operator prefers while every limb is down: the last Change or
+% Move-with-gait so far, else the robot's own.
+gait_cmd(I, G) :- cmd_gait(I, G), cmd(I, ("Change"; "Move"; "MoveBack"; "MoveIn"; "Leave")).
+pref_of(I, G) :- cmd(I, _), gait_cmd(J, G), J <= I, not later_gait_cmd(J, I).
+later_gait_cmd(J, I) :- gait_cmd(J, _), gait_cmd(K, _), J < K, K <= I, cmd(I, _).
+gait_cmd_by(I) :- cmd(I, _), gait_cmd(J, _), J <= I.
+pref_of(I, G) :- cmd(I, _), base_gait(G), not gait_cmd_by(I).
+last_cmd(N) :- N = #max { I : cmd(I, _) }.
+
+% Command actions with a primitive of their own are done once it is performed.
+goal(I, performed(I)) :- kind(I, _).
+locomotion_kind(walk; turn).

@@ -1,0 +1,183 @@
+% Fluents over time: holds(F, t).  derive(t) reads the state at t (which
+% Command action is next, which gait is wanted, what is blocked); step(t)
+% chooses at most one action at t, checks its preconditions against t-1 and
+% writes its effects at t.
+#program base.
+
+holds(F, 0) :- init(F).
+rel_obj(O) :- obj(_, O).
+rel_obj(O) :- tgt(_, O).
+grasp_obj(O) :- grasp(I), obj(I, O).
+
+action(do(I)) :- kind(I, _).
+action(face(I)) :- face_turn(I, _).
+action(set_gait(G)) :- gait(G).
+action(limb_lift(L)) :- limb(L).
+action(limb_lower(L)) :- limb(L).
+action(tool(T, Op)) :- tool_op(T, Op, _).
+action(approach(O)) :- rel_obj(O).
+action(reach(L, X)) :- limb(L), reach_point(X).
+action(reach(L, O)) :- limb(L), rel_obj(O).
+action(goto(P)) :- goal(_, at(P)).
+action(goto(P)) :- pre(_, at(P)).
+action(leave(P)) :- goal(_, left(P)).
+action(body_height(H)) :- goal(_, height(H)).
+
+loco(do(I)) :- kind(I, K), locomotion_kind(K).
+loco(face(I)) :- action(face(I)).
+loco(approach(O)) :- action(approach(O)).
+loco(goto(P)) :- action(goto(P)).
+loco(leave(P)) :- action(leave(P)).
+
+speed_val(S) :- level(S).
+speed_val(S) :- init(speed(S)).
+speed_val(S) :- req_speed(_, S).
+between_up(S, S2) :- speed_val(S), level(S2), level(S3), S < S3, S3 < S2.
+level_up(S, S2) :- speed_val(S), level(S2), S2 > S, not between_up(S, S2).
+between_down(S, S2) :- speed_val(S), level(S2), level(S3), S2 < S3, S3 < S.
+level_down(S, S2) :- speed_val(S), level(S2), S2 < S, not between_down(S, S2).
+
+#program derive(t).
+
+lifted_any(t) :- holds(limb(_, "lifted"), t).
+reached_any(L, t) :- holds(reached(L, _), t).
+refused_any(t) :- holds(refused(_, _), t).
+
+prev_done(0, t) :- cmd(0, _).
+prev_done(I, t) :- cmd(I, _), I > 0, done(I - 1, t).
+goal_holds(I, F, t) :- goal(I, F), holds(F, t).
+goal_holds(I, gait_ok, t) :- goal(I, gait_ok), holds(gait(G), t), wanted(I, G, t).
+goal_holds(I, left(P), t) :- goal(I, left(P)), not holds(at(P), t).
+unmet(I, t) :- goal(I, F), not goal_holds(I, F, t).
+done(I, t) :- cmd(I, _), prev_done(I, t), not unmet(I, t).
+done(I, t) :- holds(refused(I, _), t).
+done(I, t) :- cmd(I, _), prev_done(I, t), refused_any(t).
+done(I, t) :- done(I, t - 1), t > 0.
+next(I, t) :- cmd(I, _), prev_done(I, t), not done(I, t).
+undone(t) :- cmd(I, _), not done(I, t).
+all_done(t) :- not undone(t).
+pre_holds(I, F, t) :- pre(I, F), holds(F, t).
+
+% Any lifted limb forces the stable gait; otherwise the operator's preference.
+wanted(I, G, t) :- cmd(I, _), lifted_any(t), lifted_gait(G).
+wanted(I, G, t) :- pref_of(I, G), not lifted_any(t).
+cur_wanted(G, t) :- next(I, t), wanted(I, G, t).
+
+walk_speed(I, S, t) :- next(I, t), req_speed(I, S).
+walk_speed(I, S, t) :- next(I, t), not req_speed(I, _), holds(speed(S), t).
+cur_speed(S, t) :- next(I, t), walk_speed(I, S, t).
+
+new_speed(I, S, t) :- next(I, t), kind(I, set_speed), req_speed(I, S).
+new_speed(I, S2, t) :- next(I, t), cmd(I, "IncreaseSpeed"), not req_speed(I, _),
+                       holds(speed(S), t), level_up(S, S2).
+new_speed(I, S2, t) :- next(I, t), cmd(I, "ReduceSpeed"), not req_speed(I, _),
+                       holds(speed(S), t), level_down(S, S2).
+
+% What the planner may not fix by itself: it never drops what the clamp holds,
+% never lowers a limb the operator did not ask to lower.
+blocked(I, at_speed_limit(V, S), t) :- next(I, t), kind(I, set_speed), cmd(I, V),
+                                       not new_speed(I, _, t), holds(speed(S), t).
+blocked(I, limb_busy("left_limb", N), t) :- next(I, t), grasp(I), obj(I, O),
+                                            holds(holding(O2), t), O2 != O, object(O2, N).
+blocked(I, limb_busy("left_limb", N), t) :- next(I, t), cmd(I, "Take"), obj(I, O),
+                                            holds(holding(O2), t), O2 != O, object(O2, N).
+blocked(I, limb_busy("left_limb", N), t) :- next(I, t), takeback_limb(I, "left_limb"),
+                                            holds(holding(O), t), object(O, N).
+blocked(I, unstable_gait(G, L), t) :- next(I, t), gait_cmd(I, G), not lifted_gait(G),
+                                      holds(limb(L, "lifted"), t).
+blocked(I, not_holding(N), t) :- next(I, t), cmd(I, "PutDown"), obj(I, O), object(O, N),
+                                 not holds(holding(O), t), not holds(placed(O, _), t).
+
+#program step(t).
+
+{ occurs(A, t) : action(A) } 1.
+1 { occurs(refuse(I, R), t) : blocked(I, R, t - 1) } 1 :- next(I, t - 1), blocked(I, _, t - 1).
+:- occurs(refuse(_, _), t), occurs(A, t), action(A).
+occupied(t) :- occurs(_, t).
+% plans are compact: no idle step before an action; nothing after the last goal.
+:- occupied(t), t > 1, not occupied(t - 1).
+:- occupied(t), all_done(t - 1).
+src(t, I) :- occupied(t), next(I, t - 1).
+moving(t) :- occurs(A, t), loco(A).
+
+holds(refused(I, R), t) :- occurs(refuse(I, R), t).
+
+% -- the Command action's own primitive
+:- occurs(do(I), t), not next(I, t - 1).
+:- occurs(do(I), t), pre(I, F), not pre_holds(I, F, t - 1).
+:- occurs(do(I), t), blocked(I, _, t - 1).
+holds(performed(I), t) :- occurs(do(I), t).
+:- occurs(face(I), t), not next(I, t - 1).
+:- occurs(face(I), t), holds(faced(I), t - 1).
+holds(faced(I), t) :- occurs(face(I), t).
+
+% -- locomotion needs the wanted gait and the speculum in
+:- occurs(A, t), loco(A), holds(gait(G), t - 1), not cur_wanted(G, t - 1).
+:- moving(t), holds(tool("speculum", "extended"), t - 1).
+
+% -- gait
+:- occurs(set_gait(G), t), holds(gait(G), t - 1).
+:- occurs(set_gait(G), t), lifted_any(t - 1), not lifted_gait(G).
+holds(gait(G), t) :- occurs(set_gait(G), t).
+ab(gait(G), t) :- holds(gait(G), t - 1), occurs(set_gait(_), t).
+
+% -- limbs: lift only in the stable gait; lower only on request, tools at rest
+:- occurs(limb_lift(L), t), not holds(limb(L, "down"), t - 1).
+:- occurs(limb_lift(L), t), holds(gait(G), t - 1), not lifted_gait(G).
+:- occurs(limb_lower(L), t), not holds(limb(L, "lifted"), t - 1).
+:- occurs(limb_lower(L), t), tool_on(T, L), tool_default(T, S), not holds(tool(T, S), t - 1).
+:- occurs(limb_lower("left_limb"), t), holds(holding(_), t - 1).
+:- occurs(limb_lower(L), t), next(I, t - 1), not goal(I, limb(L, "down")).
+holds(limb(L, "lifted"), t) :- occurs(limb_lift(L), t).
+ab(limb(L, "down"), t) :- occurs(limb_lift(L), t).
+holds(limb(L, "down"), t) :- occurs(limb_lower(L), t).
+ab(limb(L, "lifted"), t) :- occurs(limb_lower(L), t).
+
+% -- tools work on a lifted limb
+:- occurs(tool(T, _), t), tool_on(T, L), not holds(limb(L, "lifted"), t - 1).
+:- occurs(tool(T, Op), t), tool_op(T, Op, S), holds(tool(T, S), t - 1).
+holds(tool(T, S), t) :- occurs(tool(T, Op), t), tool_op(T, Op, S).
+ab(tool(T, S), t) :- holds(tool(T, S), t - 1), occurs(tool(T, _), t).
+
+holds(holding(O), t) :- occurs(tool("clamp", "close"), t), holds(reached("left_limb", O), t - 1), grasp_obj(O).
+released(O, t) :- occurs(tool("clamp", "open"), t), holds(holding(O), t - 1).
+:- released(O, t), next(I, t - 1), not may_release(I, O).
+holds(placed(O, X), t) :- released(O, t), holds(reached("left_limb", X), t - 1).
+holds(placed(O, "here"), t) :- released(O, t), not reached_any("left_limb", t - 1).
+ab(holding(O), t) :- released(O, t).
+ab(placed(O, X), t) :- holds(placed(O, X), t - 1), holds(holding(O), t).
+holds(cut(O), t) :- occurs(tool("scissors", "close"), t), holds(reached("right_limb", O), t - 1).
+
+% -- getting an object within reach of the front limbs
+:- occurs(approach(O), t), holds(in_reach(O), t - 1).
+:- occurs(approach(O), t), holds(holding(O), t - 1).
+holds(in_reach(O), t) :- occurs(approach(O), t).
+ab(in_reach(O), t) :- holds(in_reach(O), t - 1), moving(t).
+
+% -- placing a lifted limb
+:- occurs(reach(L, _), t), not holds(limb(L, "lifted"), t - 1).
+:- occurs(reach(L, X), t), holds(reached(L, X), t - 1).
+:- occurs(reach(L, O), t), rel_obj(O), not holds(in_reach(O), t - 1).
+:- occurs(reach(L, O), t), holds(holding(O), t - 1).
+holds(reached(L, X), t) :- occurs(reach(L, X), t).
+ab(reached(L, X), t) :- holds(reached(L, X), t - 1), occurs(reach(L, _), t).
+ab(reached(L, X), t) :- holds(reached(L, X), t - 1), occurs(limb_lower(L), t).
+ab(reached(L, X), t) :- holds(reached(L, X), t - 1), moving(t), X != "carry".
+
+% -- places
+:- occurs(goto(P), t), holds(at(P), t - 1).
+:- occurs(leave(P), t), not holds(at(P), t - 1).
+holds(at(P), t) :- occurs(goto(P), t).
+ab(at(P), t) :- holds(at(P), t - 1), occurs(goto(P2), t), P2 != P.
+ab(at(P), t) :- holds(at(P), t - 1), occurs(leave(P), t).
+
+% -- body
+:- occurs(body_height(H), t), holds(height(H), t - 1).
+holds(height(H), t) :- occurs(body_height(H), t).
+ab(height(H), t) :- holds(height(H), t - 1), occurs(body_height(_), t).
+
+% -- speed (v2)
+holds(speed(S), t) :- occurs(do(I), t), kind(I, set_speed), new_speed(I, S, t - 1).
+ab(speed(S), t) :- holds(speed(S), t - 1), occurs(do(I), t), kind(I, set_speed).
+
+holds(F, t) :- holds(F, t - 1), not ab(F, t).

@@ -1,0 +1,52 @@
+% The plan read back by Python: act(T, Primitive, Source), the goal test, and
+% the optimisation (fewest actions first, then least estimated time).
+#program step(t).
+
+act(t, walk(H, D, S, G), I) :- occurs(do(I), t), kind(I, walk), heading(I, H), dist(I, D),
+                               cur_speed(S, t - 1), holds(gait(G), t - 1).
+act(t, turn(A, G), I) :- occurs(do(I), t), kind(I, turn), signed_turn(I, A), holds(gait(G), t - 1).
+act(t, turn(H, G), I) :- occurs(face(I), t), face_turn(I, H), holds(gait(G), t - 1).
+act(t, body_rotate(A), I) :- occurs(do(I), t), kind(I, body_rotate), signed_turn(I, A).
+act(t, wait(D), I) :- occurs(do(I), t), kind(I, wait), wait_ms(I, D).
+act(t, observe(N), I) :- occurs(do(I), t), kind(I, observe), observe_what(I, N).
+act(t, stop, I) :- occurs(do(I), t), kind(I, stop).
+act(t, set_speed(S), I) :- occurs(do(I), t), kind(I, set_speed), new_speed(I, S, t - 1).
+act(t, set_gait(G), I) :- occurs(set_gait(G), t), src(t, I).
+act(t, limb_lift(L), I) :- occurs(limb_lift(L), t), src(t, I).
+act(t, limb_lower(L), I) :- occurs(limb_lower(L), t), src(t, I).
+act(t, tool(T, Op), I) :- occurs(tool(T, Op), t), src(t, I).
+act(t, body_height(H), I) :- occurs(body_height(H), t), src(t, I).
+act(t, reach(L, X), I) :- occurs(reach(L, X), t), src(t, I).
+act(t, approach(O, S, G), I) :- occurs(approach(O), t), src(t, I), cur_speed(S, t - 1), holds(gait(G), t - 1).
+act(t, goto(P, S, G), I) :- occurs(goto(P), t), src(t, I), cur_speed(S, t - 1), holds(gait(G), t - 1).
+act(t, leave(P, S, G), I) :- occurs(leave(P), t), src(t, I), cur_speed(S, t - 1), holds(gait(G), t - 1).
+act(t, refuse(R), I) :- occurs(refuse(I, R), t).
+
+% Estimated time in ms: a walk goes no faster than its gait allows.
+eff_speed(S, G, S) :- gait_max(G, M), speed_val(S), S <= M.
+eff_speed(S, G, M) :- gait_max(G, M), speed_val(S), S > M.
+cost(t, D * 1000 / V) :- act(t, walk(_, D, S, G), _), eff_speed(S, G, V), V > 0.
+cost(t, |A| * 100 / R) :- act(t, turn(A, G), _), turn_rate(G, R).
+cost(t, |A| * 100 / R) :- act(t, body_rotate(A), _), body_rotate_rate(R).
+cost(t, D) :- act(t, wait(D), _).
+cost(t, D * 1000 / V) :- act(t, approach(O, S, G), _), approach_dist(O, D), eff_speed(S, G, V), V > 0.
+cost(t, D * 1000 / V) :- act(t, goto(P, S, G), _), route_len(P, D), eff_speed(S, G, V), V > 0.
+cost(t, D * 1000 / V) :- act(t, leave(P, S, G), _), leave_len(P, D), eff_speed(S, G, V), V > 0.
+cost(t, C) :- act(t, A, _), prim_name(A, N), dur(N, C).
+prim_name(observe(X), observe) :- act(t, observe(X), _).
+prim_name(set_gait(X), set_gait) :- act(t, set_gait(X), _).
+prim_name(limb_lift(X), limb_lift) :- act(t, limb_lift(X), _).
+prim_name(limb_lower(X), limb_lower) :- act(t, limb_lower(X), _).
+prim_name(tool(X, Y), tool) :- act(t, tool(X, Y), _).
+prim_name(body_height(X), body_height) :- act(t, body_height(X), _).
+prim_name(reach(X, Y), limb_reach) :- act(t, reach(X, Y), _).
+
+#minimize { 1@2, t : occupied(t) }.
+#minimize { C@1, t : cost(t, C) }.
+
+#program check(t).
+#external query(t).
+:- query(t), not all_done(t).
+
+#show act/3.
+#show error/2.

@@ -1,0 +1,265 @@
+"""Turn a Command, the robot state and the world into the facts the encodings read.
+
+Only facts are built here; every rule lives in ``encodings/*.lp``. Units in facts are
+integers: millimetres, tenths of a degree, milliseconds, mm/s."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Optional
+
+from clingo import Function, Number, String, Symbol
+
+from .errors import PlanningError
+from .robot import robot_data
+
+VERBS = ("TakeOut", "MoveBack", "PickUp", "PutDown", "Leave", "Keep", "Take", "Turn", "Loosen",
+         "PutUp", "MoveIn", "Clamp", "Cut", "TurnAround", "Move", "Observe", "TakeBack", "Stretch",
+         "Change", "IncreaseSpeed", "IncreaseSpeedTo", "Stop", "ReduceSpeed", "ReduceSpeedTo")
+V2_VERBS = ("Change", "IncreaseSpeed", "IncreaseSpeedTo", "Stop", "ReduceSpeed", "ReduceSpeedTo")
+COMPASS_DEG = {"east": 0, "northeast": 45, "north": 90, "northwest": 135, "west": 180,
+               "southwest": -135, "south": -90, "southeast": -45}
+OTHER_FLOOR_M = 30.0   # what a floor change adds to a distance estimate (elevator ride and walk)
+
+
+def _sym(v: Any) -> Symbol:
+    if isinstance(v, Symbol):
+        return v
+    if isinstance(v, bool):
+        raise TypeError("no booleans in facts")
+    if isinstance(v, int):
+        return Number(v)
+    return String(str(v))
+
+
+def fact(name: str, *args: Any) -> Symbol:
+    return Function(name, [_sym(a) for a in args])
+
+
+def norm_deg(a: float) -> float:
+    """An angle in (-180, 180]."""
+    a = math.fmod(a, 360.0)
+    if a <= -180.0:
+        a += 360.0
+    elif a > 180.0:
+        a -= 360.0
+    return a
+
+
+def mm(m: float) -> int:
+    return int(round(float(m) * 1000))
+
+
+def ddeg(d: float) -> int:
+    return int(round(float(d) * 10))
+
+
+@dataclass
+class Scene:
+    """What realisation needs besides the solver's atoms: the world view and the objects by id."""
+
+    state: dict[str, Any]
+    world: Any = None
+    objects: dict[str, dict[str, Any]] = field(default_factory=dict)
+    containers: set[str] = field(default_factory=set)
+
+    @property
+    def floor(self) -> Optional[int]:
+        return self.state.get("floor")
+
+
+def command_actions(command: Any) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    """The Command JSON dict and its actions, checked for what planning cannot take at all."""
+    if hasattr(command, "to_json"):
+        command = command.to_json()
+    if not isinstance(command, dict):
+        raise PlanningError("bad_value", "a Command is a JSON object")
+    needs = command.get("needs") or []
+    if needs:
+        raise PlanningError("needs", f"the command is incomplete: {', '.join(needs)} still unfilled")
+    actions = command.get("actions") or []
+    if not actions:
+        raise PlanningError("no_action", "the command holds no executable action")
+    for a in actions:
+        if a.get("verb") not in VERBS:
+            raise PlanningError("unknown_verb", f"unknown verb {a.get('verb')!r}")
+    return command, actions
+
+
+def needs_world(actions: list[dict[str, Any]], state: dict[str, Any]) -> bool:
+    return bool(state.get("holding")) or any(
+        a.get("object") or a.get("target") for a in actions)
+
+
+def robot_facts() -> list[Symbol]:
+    r = robot_data()
+    out = [fact("preferred_gait", r["preferred_gait"]), fact("lifted_gait", r["lifted_gait"]),
+           fact("speed_max", r["speed_mm_s"]["max"]),
+           fact("little_mm", mm(r["distance_m"]["little"])), fact("step_mm", mm(r["distance_m"]["step"])),
+           fact("default_move_mm", mm(r["distance_m"]["default_move"])),
+           fact("default_turn", ddeg(r["default_turn_deg"])),
+           fact("default_keep", int(r["default_keep_s"] * 1000)),
+           fact("body_rotate_max", ddeg(r["body_rotate"]["max_deg"])),
+           fact("body_rotate_rate", int(r["body_rotate"]["rate_deg_s"]))]
+    for level in ("fast", "slow"):
+        out.append(fact("speed_level", level, int(r["speed_mm_s"][level])))
+    out += [fact("level", int(s)) for s in r["speed_mm_s"]["levels"]]
+    out += [fact("gait_max", g, int(v)) for g, v in r["gait_max_speed_mm_s"].items()]
+    out += [fact("turn_rate", g, int(v)) for g, v in r["turn_rate_deg_s"].items()]
+    out += [fact("dur", Function(k), int(round(v * 1000))) for k, v in r["duration_s"].items()]
+    return out
+
+
+def state_facts(state: dict[str, Any]) -> list[Symbol]:
+    out = [fact("init", fact("gait", state["gait"])),
+           fact("init", fact("speed", int(round(state["speed_mm_s"])))),
+           fact("init", fact("height", state["body"].get("height", "stand")))]
+    out += [fact("init", fact("limb", limb, st)) for limb, st in state["limbs"].items()]
+    out += [fact("init", fact("tool", tool, st)) for tool, st in state["tools"].items()]
+    yaw = state["pose"]["yaw"]
+    out += [fact("compass", d, ddeg(norm_deg(a - yaw))) for d, a in COMPASS_DEG.items()]
+    return out
+
+
+def _distance_facts(i: int, dist: Optional[dict]) -> list[Symbol]:
+    if not dist:
+        return []
+    if "m" in dist:
+        return [fact("cmd_dist_mm", i, mm(dist["m"]))]
+    if "steps" in dist:
+        return [fact("cmd_dist_steps", i, int(dist["steps"]))]
+    if dist.get("amount") == "little":
+        return [fact("cmd_dist_little", i)]
+    raise PlanningError("bad_value", f"distance {dist!r} is not one of m/steps/amount", i)
+
+
+def command_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
+    out: list[Symbol] = []
+    canon = (lambda n: n) if scene.world is None else scene.world.canonical
+    for i, a in enumerate(actions):
+        out.append(fact("cmd", i, a["verb"]))
+        for key, name in (("use", "cmd_use"), ("direction", "cmd_dir"), ("gait", "cmd_gait")):
+            if a.get(key):
+                out.append(fact(name, i, a[key]))
+        out += _distance_facts(i, a.get("distance"))
+        try:
+            if a.get("angle_deg") is not None:
+                out.append(fact("cmd_angle", i, ddeg(abs(float(a["angle_deg"])))))
+            if a.get("duration_s") is not None:
+                out.append(fact("cmd_duration", i, int(round(float(a["duration_s"]) * 1000))))
+            speed = a.get("speed") or {}
+            if "mm_s" in speed:
+                out.append(fact("cmd_speed_mm", i, int(round(float(speed["mm_s"])))))
+            elif speed.get("level"):
+                out.append(fact("cmd_speed_level", i, speed["level"]))
+        except (TypeError, ValueError) as exc:
+            raise PlanningError("bad_value", f"action {i}: {exc}", i) from exc
+        obj = a.get("object")
+        if obj:
+            out.append(fact("cmd_object", i, obj["name"]))
+            if obj.get("dir"):
+                out.append(fact("cmd_object_dir", i, obj["dir"]))
+            if obj.get("at"):
+                out.append(fact("cmd_object_at", i, canon(obj["at"]["name"])))
+        tgt = a.get("target")
+        if tgt:
+            name = tgt["name"] if tgt.get("kind") == "object" else canon(tgt["name"])
+            out.append(fact("cmd_target", i, name, tgt.get("kind") or "indoor", tgt.get("relation") or "to"))
+    return out
+
+
+def _bearing(state: dict[str, Any], x: float, y: float) -> tuple[float, float]:
+    p = state["pose"]
+    dx, dy = x - p["x"], y - p["y"]
+    return math.hypot(dx, dy), norm_deg(math.degrees(math.atan2(dy, dx)) - p["yaw"])
+
+
+def _sides(b: float) -> list[str]:
+    out = []
+    if abs(b) < 90:
+        out.append("forward")
+    if abs(b) > 90:
+        out.append("backward")
+    if 0 < b < 180:
+        out.append("left")
+    if -180 < b < 0:
+        out.append("right")
+    return out
+
+
+def stop_distance(o: dict[str, Any]) -> float:
+    """How far from an object's centre the robot stands to work on it."""
+    size = o.get("size") or [0.1, 0.1, 0.1]
+    return robot_data()["reach"]["standoff_m"] + max(size[0], size[1]) / 2
+
+
+def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
+    """Facts for the places and the objects the Command names, seen from the robot's pose."""
+    state, wv = scene.state, scene.world
+    if wv is None:
+        return []
+    reach = robot_data()["reach"]
+    floor = scene.floor if scene.floor is not None else wv.world.start.get("floor")
+    pose = state["pose"]
+    out: list[Symbol] = []
+    out += [fact("place", p) for p in wv.located_places()]
+    out += [fact("generic_place", p) for p in wv.generic_places()]
+    out += [fact("init", fact("at", p)) for p in wv.places_at(pose["x"], pose["y"], floor)]
+
+    def est_m(x: float, y: float, f: Optional[int]) -> float:
+        return math.hypot(x - pose["x"], y - pose["y"]) + (OTHER_FLOOR_M if f != floor else 0.0)
+
+    names = set()
+    containers = set()
+    for a in actions:
+        if a.get("object"):
+            names.add(a["object"]["name"])
+        tgt = a.get("target")
+        if tgt and tgt.get("kind") == "object":
+            names.add(tgt["name"])
+            containers.add(tgt["name"])
+        elif tgt:
+            loc = wv.location(wv.canonical(tgt["name"]), floor)
+            if loc is not None:
+                p = wv.canonical(tgt["name"])
+                out.append(fact("route_len", p, mm(est_m(loc.x, loc.y, loc.floor))))
+                corridor = wv.location("走廊", loc.floor)
+                if corridor is not None:
+                    out.append(fact("leave_len", p, mm(est_m(corridor.x, corridor.y, corridor.floor))))
+    found: list[tuple[Symbol, dict[str, Any]]] = []
+    for k, o in enumerate(wv.objects()):
+        if o["name"] in names:
+            found.append((Function("o", [Number(k)]), o))
+    # TakeOut from a container: what is inside is not on the map, it is where the container is.
+    for i, a in enumerate(actions):
+        tgt = a.get("target")
+        if a["verb"] == "TakeOut" and a.get("object") and tgt and tgt.get("kind") == "object":
+            for k, o in enumerate(wv.objects()):
+                if o["name"] == tgt["name"]:
+                    inner = dict(o, name=a["object"]["name"], place=tgt["name"],
+                                 size=[0.1, 0.1, 0.1], inside=o["name"])
+                    inner["x"], inner["y"], inner["z"] = o["x"], o["y"], o["z"] + o["size"][2] / 2
+                    found.append((Function("inside", [Number(i), Number(k)]), inner))
+    if state.get("holding"):
+        found.append((Function("held"), {"name": state["holding"], "held": True}))
+        out.append(fact("init", fact("holding", Function("held"))))
+    for oid, o in found:
+        key = str(oid)
+        scene.objects[key] = o
+        out.append(fact("object", oid, o["name"]))
+        if o.get("held"):
+            out.append(fact("object_rank", oid, 0))
+            continue
+        if o.get("place"):
+            out.append(fact("object_in", oid, o["place"] if o.get("inside") else wv.canonical(o["place"])))
+        d, b = _bearing(state, o["x"], o["y"])
+        same_floor = o["floor"] == floor
+        out.append(fact("object_rank", oid, mm(est_m(o["x"], o["y"], o["floor"]))))
+        stop = stop_distance(o)
+        out.append(fact("approach_dist", oid, mm(max(est_m(o["x"], o["y"], o["floor"]) - stop, 0.0))))
+        if same_floor:
+            out += [fact("object_side", oid, s) for s in _sides(b)]
+            if d <= reach["radius_m"] + stop - reach["standoff_m"] and abs(b) <= reach["sector_deg"]:
+                out.append(fact("init", fact("in_reach", oid)))
+    scene.containers = containers
+    return out

@@ -1,0 +1,90 @@
+"""plan(): Command + robot state + world -> Plan, by answer-set programming (clingo)."""
+from __future__ import annotations
+
+import json
+import uuid
+from functools import lru_cache
+from typing import Any, Optional
+
+from clingo import Symbol
+
+from .errors import PlanningError
+from .facts import (V2_VERBS, Scene, command_actions, command_facts, needs_world, robot_facts,
+                    state_facts, world_facts)
+from .model import Plan, PlannedAction
+from .realise import Realiser
+from .robot import DATA_DIR, normalise_state
+from .solver import MAX_STEPS, solve
+from .worldview import WorldView, default_world
+
+
+@lru_cache(maxsize=1)
+def _reasons() -> dict[str, str]:
+    return json.loads((DATA_DIR / "reasons.json").read_text(encoding="utf-8"))
+
+
+def _arg(s: Symbol) -> str:
+    if s.type.name == "String":
+        return s.string
+    if s.type.name == "Number":
+        return str(s.number)
+    return str(s)
+
+
+def reason_error(source: int, reason: Symbol, actions: list[dict[str, Any]]) -> PlanningError:
+    """The PlanningError for a reason term of the encodings (``unknown_place("a999")`` ...)."""
+    code = reason.name
+    args = [_arg(a) for a in reason.arguments]
+    if code in ("speed_over_limit", "rotate_over_limit"):
+        args = args if code == "speed_over_limit" else [str(int(a) / 10) for a in args]
+    template = _reasons().get(code, code)
+    verb = actions[source]["verb"] if 0 <= source < len(actions) else "?"
+    return PlanningError(code, f"{verb} (action {source + 1}): {template.format(*args)}", source)
+
+
+def describe(kind: str, p: dict[str, Any]) -> str:
+    """One action in a few words, for the console."""
+    if kind == "walk":
+        return f"walk {p['distance_m']:g} m heading {p['heading_deg']:g}° ({p['speed_mm_s']} mm/s, {p['gait']})"
+    if kind == "turn":
+        return f"turn {p['angle_deg']:g}° ({p['gait']})"
+    if kind == "follow_path":
+        end = p["waypoints"][-1]
+        return f"follow path of {len(p['waypoints'])} points to ({end[0]:.1f}, {end[1]:.1f}) ({p['gait']})"
+    if kind == "limb_reach":
+        return f"reach {p['limb']} to ({p['x']:g}, {p['y']:g}, {p['z']:g})"
+    if kind == "observe":
+        return f"observe {p['object'] or 'surroundings'}"
+    vals = " ".join(str(v) for v in p.values())
+    return f"{kind} {vals}".strip()
+
+
+def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None) -> Plan:
+    """Plan a Command (its JSON dict, or anything with ``to_json()``) from the robot ``state``
+    (telemetry dict; None: the default standing state) in ``world`` (planning.world.World; None:
+    the shipped world, loaded only when the Command names places or objects).
+
+    Returns a Plan whose actions are the executable actions of spec/robot.md. Raises
+    PlanningError with a reason when the Command cannot be planned; never a partial plan."""
+    command, actions = command_actions(command)
+    st = normalise_state(state)
+    if world is None and needs_world(actions, st):
+        world = default_world()
+    scene = Scene(st, WorldView(world) if world is not None else None)
+    facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
+    sol = solve(facts)
+    if sol.errors:
+        raise reason_error(sol.errors[0][0], sol.errors[0][1], actions)
+    if sol.steps < 0:
+        raise PlanningError("no_plan", f"no plan of at most {MAX_STEPS} actions reaches every goal")
+    realiser = Realiser(scene)
+    for _, prim, source in sol.acts:
+        if prim.name == "refuse":
+            raise reason_error(source, prim.arguments[0], actions)
+        realiser.act(prim, source)
+    pid = uuid.uuid4().hex[:12]
+    planned = [PlannedAction(f"{pid}-{k + 1}", kind, params, source, est)
+               for k, (kind, params, source, est) in enumerate(realiser.out)]
+    text = "; ".join(describe(a.type, a.params) for a in planned) or "nothing to do: every goal already holds"
+    immediate = any(a["verb"] in V2_VERBS for a in actions)
+    return Plan(pid, immediate, planned, text)

@@ -1,0 +1,100 @@
+"""What the planner reads from the world (planning.world) and how it asks for routes (planning.paths).
+
+Both are imported lazily: a Command that only walks and turns never loads the maps."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any, Optional
+
+from .errors import PlanningError
+
+Point = tuple[float, float, int]   # x, y (metres, map frame), floor (0 = outdoors)
+
+
+@lru_cache(maxsize=1)
+def default_world():
+    """The shipped world, loaded once per process."""
+    from planning.world import load_world
+
+    return load_world()
+
+
+@dataclass
+class RouteView:
+    waypoints: list[list[float]]
+    length_m: float
+
+
+class WorldView:
+    """Places, objects and routes of one World object, in the terms the planner needs."""
+
+    def __init__(self, world: Any):
+        self.world = world
+
+    # -- places --------------------------------------------------------------------------
+    def place(self, name: str):
+        return self.world.place(name)
+
+    def canonical(self, name: str) -> str:
+        """The lexicon name of a place word (aliases, room-code case folded); the word itself if unknown."""
+        wp = self.world.place(name)
+        if wp is not None:
+            return wp.name
+        from planning.world import find_place
+
+        entry = find_place(name)
+        return entry.name if entry is not None else name
+
+    def location(self, name: str, floor: Optional[int]):
+        """The location of a place, on ``floor`` when it has one there, else its first."""
+        wp = self.world.place(name)
+        if wp is None or not wp.locations:
+            return None
+        if floor is not None:
+            loc = wp.location_on(floor)
+            if loc is not None:
+                return loc
+        return wp.locations[0]
+
+    def located_places(self) -> list[str]:
+        return [name for name, wp in self.world.places.items() if wp.locations]
+
+    def generic_places(self) -> list[str]:
+        return [name for name, wp in self.world.places.items() if not wp.locations]
+
+    def places_at(self, x: float, y: float, floor: int) -> list[str]:
+        """Places whose area contains the point (rooms and areas), or outdoor spots within 5 m."""
+        out = []
+        for name, wp in self.world.places.items():
+            for loc in wp.locations:
+                if loc.floor != floor:
+                    continue
+                if loc.rect is not None:
+                    x0, y0, x1, y1 = loc.rect
+                    if x0 <= x <= x1 and y0 <= y <= y1:
+                        out.append(name)
+                elif math.hypot(loc.x - x, loc.y - y) <= 5.0:
+                    out.append(name)
+        return out
+
+    # -- objects -------------------------------------------------------------------------
+    def objects(self) -> list[dict[str, Any]]:
+        return list(getattr(self.world, "objects", []) or [])
+
+    # -- routes --------------------------------------------------------------------------
+    def route(self, start: Point, goal: Point, goal_name: str) -> RouteView:
+        """The route planning.paths finds from ``start`` to ``goal``; PlanningError when there is none."""
+        from planning import paths
+        from planning.paths.errors import PathError
+
+        route_fn = getattr(paths, "route", None)
+        if route_fn is None:   # the path-planning issue has not landed yet: a straight line
+            length = math.hypot(goal[0] - start[0], goal[1] - start[1])
+            return RouteView([list(start), list(goal)], length)
+        try:
+            r = route_fn(self.world, list(start), list(goal))
+        except PathError as exc:
+            raise PlanningError("no_route", f"no route to {goal_name}: {exc.detail}") from exc
+        return RouteView([list(w) for w in r.waypoints], float(r.length_m))
