@@ -1,0 +1,58 @@
+"""The Tables 13–14 evaluation: its reference data, its images, its table."""
+import numpy as np
+
+from interaction.fusion import DEICTIC_DIRECTIONS, fuse
+from interaction.fusion.evaluation import (TYPES, ImageCase, evaluate, format_table, instructions, real_photos)
+
+
+def test_ten_instructions_five_per_part_of_speech():
+    items = instructions()
+    assert len(items) == 10
+    assert [i.pos for i in items].count("pronoun") == 5 and [i.pos for i in items].count("adjective") == 5
+    for i in items:
+        assert i.parsed.deixis.pos == i.pos and i.parsed.needs
+
+
+def test_reference_parses_fuse_to_the_reference_answers():
+    for ins in instructions():
+        for posture in TYPES:
+            got = fuse(ins.parsed, posture)
+            assert got.to_json() == ins.expected(posture).to_json(), (ins.text, posture)
+            assert got.needs == [] and got.deixis is not None
+
+
+def test_real_photos_are_quarter_turned_raised_forefingers():
+    left, right = real_photos("1Left")[:3], real_photos("1Right")[:3]
+    assert len(real_photos("1Left")) >= 40
+    for a, b in zip(left, right):
+        assert a.source == b.source == "real"
+        h, w, _ = a.rgb.shape
+        assert (h, w) == (400, 300)                 # the 400x300 photos stand on their side
+    assert {c.name.split(":")[1] for c in left} == {"rotcw"} and {c.name.split(":")[1] for c in right} == {"rotccw"}
+
+
+def test_evaluation_on_real_photos_through_the_detector():
+    items = instructions()
+    left, right = real_photos("1Left", seed=1), real_photos("1Right", seed=1)
+    images = [[left[2 * k], right[2 * k], left[2 * k + 1], right[2 * k + 1]] for k in range(len(items))]
+    reference = {i.text: i.parsed for i in items}
+    report = evaluate(parse=lambda text: reference[text], images=images)
+    assert report["n"] == 40 and set(report["by_source"]) == {"real"}
+    assert report["average"]["given"] == 1.0          # the slot rule, with the posture known
+    assert report["average"]["posture"] >= 0.8
+    # With a recognised posture the fused result is wrong exactly when the direction is.
+    for row in report["rows"]:
+        for f in row["failures"]:
+            assert DEICTIC_DIRECTIONS.get(f["recognised"]) != DEICTIC_DIRECTIONS[f["label"]]
+    table = format_table(report)
+    assert table.count("\n") >= 13 and "average" in table and "剪断那边的电线" in table
+
+
+def test_a_missed_posture_fails_only_the_recognised_column():
+    ins = instructions()[0]
+    blank = ImageCase("1Left", np.full((240, 320, 3), 127, np.uint8), "synthetic", "blank")
+    report = evaluate(parse=lambda text: ins.parsed if text == ins.text else None,
+                      detect=lambda rgb: [], images=[[blank]])
+    row = report["rows"][0]
+    assert (row["posture"], row["given"], row["recognised"]) == (0.0, 1.0, 0.0)
+    assert row["failures"] == [{"image": "blank", "label": "1Left", "recognised": None}]
