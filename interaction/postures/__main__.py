@@ -1,0 +1,145 @@
+"""Command line of the posture stage.
+
+    python -m interaction.postures detect IMAGE...            # one JSON line per image
+    python -m interaction.postures detect --jsonl < paths.txt  # paths on stdin, one line each, in order
+    python -m interaction.postures generate [--out DIR] [--per-cell 50]
+    python -m interaction.postures train --backend landmarks|cornernet [--config cpu] [--dataset DIR]
+    python -m interaction.postures eval --backend landmarks|cornernet [--config cpu]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+from interaction.postures.realdata import CACHE_DIR
+
+DEFAULT_SYNTH = CACHE_DIR / "synth"
+
+
+def _detect_line(path: str, backend) -> dict:
+    from interaction.postures import PostureError, detect
+
+    try:
+        data = Path(path).read_bytes()
+    except OSError as e:
+        return {"path": path, "detections": [], "error": f"cannot read: {e.strerror or e}"}
+    try:
+        dets = detect(data, backend=backend)
+    except PostureError as e:
+        return {"path": path, "detections": [], "error": str(e)}
+    return {"path": path, "detections": [d.to_json() for d in dets]}
+
+
+def cmd_detect(a) -> int:
+    paths = list(a.images)
+    if a.jsonl:
+        for line in sys.stdin:
+            p = line.strip()
+            if p:
+                print(json.dumps(_detect_line(p, a.backend), ensure_ascii=False), flush=True)
+        return 0
+    if not paths:
+        print("detect: give IMAGE paths or --jsonl", file=sys.stderr)
+        return 2
+    bad = 0
+    for p in paths:
+        r = _detect_line(p, a.backend)
+        bad += "error" in r
+        print(json.dumps(r, ensure_ascii=False), flush=True)
+    return 1 if bad else 0
+
+
+def _threads(n: int) -> None:
+    import torch
+
+    torch.set_num_threads(n)
+
+
+def cmd_generate(a) -> int:
+    from interaction.postures import synth
+
+    synth.generate(Path(a.out), per_cell=a.per_cell, seed=a.seed, width=a.width, height=a.height,
+                   keypoint_samples=a.keypoint_samples)
+    return 0
+
+
+def cmd_train(a) -> int:
+    _threads(a.threads)
+    if a.backend == "landmarks":
+        from interaction.postures import train_landmarks
+
+        train_landmarks.train(seed=a.seed, dataset_dir=a.dataset)
+        return 0
+    from interaction.postures.cornernet import train as cn_train
+
+    cn_train.train(a.config, Path(a.synth), seed=a.seed, budget_s=a.budget_s, dataset_dir=a.dataset)
+    return 0
+
+
+def cmd_eval(a) -> int:
+    _threads(a.threads)
+    from interaction.postures import evaluate, realdata
+
+    if a.backend == "landmarks":
+        from interaction.postures import train_landmarks
+        from interaction.postures.keypoints import KeypointClassifier
+        from interaction.postures.landmarks import LandmarkDetector
+
+        clf = KeypointClassifier.load()
+        x, y, _, _ = train_landmarks.synthetic_keypoints("test", 30, seed=clf.meta.get("seed", 0))
+        evaluate.report_classification("synthetic keypoint test split (hand model, 25 x 2 hands x 30)",
+                                       y, clf.proba(x).argmax(1), with_confusion=True)
+        det = LandmarkDetector(clf, lazy_hands=True)
+        if (Path(a.synth) / "test.jsonl").exists():
+            evaluate.eval_images(evaluate.synthetic_image_items(Path(a.synth)), evaluate.landmark_detect_fn(det),
+                                 "synthetic image test split through MediaPipe")
+        evaluate.eval_hand_keypoints(clf)
+        ph = realdata.hands_dataset("test")
+        evaluate.eval_hands_dataset(evaluate.landmark_detect_fn(det, "hands-dataset", ph))
+        ph = realdata.sign_digits("test")
+        evaluate.eval_sign_digits(evaluate.landmark_detect_fn(det, "sign-language-digits", ph))
+        return 0
+    from interaction.postures.cornernet import evaluate as cn_eval
+
+    cn_eval.run(a.config, Path(a.synth))
+    return 0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m interaction.postures", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    d = sub.add_parser("detect", help="postures in images (JSON lines)")
+    d.add_argument("images", nargs="*")
+    d.add_argument("--jsonl", action="store_true", help="read image paths from stdin")
+    d.add_argument("--backend", default=None, help="landmarks | cornernet (default: $HEX_POSTURE_BACKEND or landmarks)")
+    d.set_defaults(fn=cmd_detect)
+    g = sub.add_parser("generate", help="write the synthetic data set")
+    g.add_argument("--out", default=str(DEFAULT_SYNTH))
+    g.add_argument("--per-cell", type=int, default=50, help="images per posture x scene x hand (paper: 50)")
+    g.add_argument("--seed", type=int, default=0)
+    g.add_argument("--width", type=int, default=320)
+    g.add_argument("--height", type=int, default=240)
+    g.add_argument("--keypoint-samples", type=int, default=300, help="keypoint samples per posture x hand")
+    g.set_defaults(fn=cmd_generate)
+    for name, fn in (("train", cmd_train), ("eval", cmd_eval)):
+        t = sub.add_parser(name)
+        t.add_argument("--backend", default=os.environ.get("HEX_POSTURE_BACKEND", "landmarks"),
+                       choices=["landmarks", "cornernet"])
+        t.add_argument("--config", default="cpu", choices=["cpu", "paper"])
+        t.add_argument("--synth", default=str(DEFAULT_SYNTH), help="synthetic data set folder")
+        t.add_argument("--seed", type=int, default=0)
+        t.add_argument("--threads", type=int, default=2)
+        if name == "train":
+            t.add_argument("--dataset", default=None, help="a capture dataset folder to add (capture.py layout)")
+            t.add_argument("--budget-s", type=float, default=1800.0, help="cornernet: training time budget")
+        t.set_defaults(fn=fn)
+    a = ap.parse_args(argv)
+    return a.fn(a)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

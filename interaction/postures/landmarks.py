@@ -1,0 +1,109 @@
+"""The ``landmarks`` backend: MediaPipe Hands (legacy solutions API, models inside the
+mediapipe wheel) -> 21 keypoints + handedness per hand -> the keypoint posture classifier.
+
+Handedness: MediaPipe labels hands as if the image were a mirrored selfie. Frames here are raw
+camera frames (the operator's left is the image's right), so its label is swapped to give the
+hand the operator actually uses. A frame that is already mirrored (``HEX_POSTURE_MIRRORED=1``)
+is flipped back first, so deictic postures always come out in the operator's directions.
+"""
+from __future__ import annotations
+
+import os
+import threading
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+
+from interaction.postures.detection import PostureDetection
+from interaction.postures.keypoints import NONE, KeypointClassifier
+
+# Box calibration: MediaPipe keypoints span the fingers and palm; annotated hand boxes (the
+# hands-dataset convention) add a margin and part of the wrist. Fractions of the keypoint box
+# side (left, top, right, bottom), fitted on the hands-dataset train split by `train`.
+DEFAULT_BOX_MARGIN = (0.12, 0.12, 0.12, 0.12)
+
+
+@dataclass
+class HandLandmarks:
+    """One hand found by MediaPipe: 21x2 pixel keypoints, the operator's hand, its confidence."""
+    keypoints: np.ndarray
+    hand: Optional[str]
+    hand_score: float
+
+
+class MediaPipeHands:
+    """A MediaPipe Hands graph in static-image mode (every frame is detected afresh, so frames
+    from different sessions can share one instance). Not thread-safe: calls are serialised."""
+
+    def __init__(self, max_hands: int = 2, min_confidence: float = 0.4, model_complexity: int = 1):
+        import mediapipe as mp
+
+        self._hands = mp.solutions.hands.Hands(static_image_mode=True, max_num_hands=max_hands,
+                                               model_complexity=model_complexity,
+                                               min_detection_confidence=min_confidence)
+        self._lock = threading.Lock()
+
+    def process(self, rgb: np.ndarray) -> list[HandLandmarks]:
+        h, w = rgb.shape[:2]
+        with self._lock:
+            res = self._hands.process(np.ascontiguousarray(rgb))
+        out = []
+        for lm, hd in zip(res.multi_hand_landmarks or [], res.multi_handedness or []):
+            kp = np.array([[p.x * w, p.y * h] for p in lm.landmark], dtype=np.float64)
+            c = hd.classification[0]
+            hand = {"Left": "right", "Right": "left"}.get(c.label)
+            out.append(HandLandmarks(kp, hand, float(c.score)))
+        return out
+
+
+def keypoint_box(kp: np.ndarray, margin=DEFAULT_BOX_MARGIN, size: Optional[tuple[int, int]] = None) -> list[float]:
+    """The hand box from 21 keypoints, widened by ``margin`` (fractions of the longer side)."""
+    x0, y0 = kp.min(axis=0)
+    x1, y1 = kp.max(axis=0)
+    side = max(x1 - x0, y1 - y0)
+    b = [x0 - margin[0] * side, y0 - margin[1] * side, x1 + margin[2] * side, y1 + margin[3] * side]
+    if size is not None:
+        w, h = size
+        b = [max(0.0, b[0]), max(0.0, b[1]), min(float(w), b[2]), min(float(h), b[3])]
+    return b
+
+
+class LandmarkDetector:
+    """MediaPipe + keypoint classifier behind ``detect(rgb) -> [PostureDetection]``."""
+
+    def __init__(self, classifier: Optional[KeypointClassifier] = None, hands: Optional[MediaPipeHands] = None,
+                 mirrored: Optional[bool] = None, lazy_hands: bool = False):
+        self.classifier = classifier or KeypointClassifier.load()
+        self._hands = hands
+        if self._hands is None and not lazy_hands:
+            self._hands = MediaPipeHands()
+        self.margin = tuple(self.classifier.meta.get("box_margin", DEFAULT_BOX_MARGIN))
+        if mirrored is None:
+            mirrored = os.environ.get("HEX_POSTURE_MIRRORED", "0").lower() in ("1", "true", "yes")
+        self.mirrored = mirrored
+
+    @property
+    def hands(self) -> MediaPipeHands:
+        if self._hands is None:
+            self._hands = MediaPipeHands()
+        return self._hands
+
+    def detect(self, rgb: np.ndarray) -> list[PostureDetection]:
+        h, w = rgb.shape[:2]
+        img = rgb[:, ::-1] if self.mirrored else rgb
+        return self.from_landmarks(self.hands.process(img), w, h)
+
+    def from_landmarks(self, hands: list[HandLandmarks], w: int, h: int) -> list[PostureDetection]:
+        """Classify hands MediaPipe found in a (w x h) frame into detections, best first."""
+        out = []
+        for hl in hands:
+            name, p, _ = self.classifier.predict_canonical(hl.keypoints, hl.hand)
+            if name == NONE:
+                continue
+            box = keypoint_box(hl.keypoints, self.margin, (w, h))
+            if self.mirrored:
+                box = [w - box[2], box[1], w - box[0], box[3]]
+            out.append(PostureDetection(name, p * (0.5 + 0.5 * hl.hand_score), box, hl.hand))
+        out.sort(key=lambda d: -d.score)
+        return out

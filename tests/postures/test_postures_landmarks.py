@@ -1,0 +1,90 @@
+"""The landmarks backend end to end on real photos (shared/data/hands-dataset test split):
+MediaPipe Hands + the shipped keypoint classifier, orientation and handedness, the CLI."""
+import io
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from interaction.postures import PostureError, detect, realdata
+
+ROOT = Path(__file__).resolve().parents[2]
+pytestmark = pytest.mark.skipif(not (realdata.data_root() / "hands-dataset").exists(),
+                                reason="shared/data not present")
+
+
+def _one_hand(label, n):
+    ph = [p for p in realdata.hands_dataset("test") if len(p.objects) == 1 and p.objects[0].label == label]
+    return ph[:n]
+
+
+def _rgb(p):
+    return np.asarray(Image.open(p.path).convert("RGB"))
+
+
+def test_detects_real_hands_with_box_score_and_hand():
+    from interaction.postures.train_landmarks import iou
+
+    ok = 0
+    photos = _one_hand("5-hand", 3) + _one_hand("0-hand", 3) + _one_hand("2-hand", 3)
+    for p in photos:
+        dets = detect(p.path.read_bytes(), backend="landmarks")
+        assert all(0 <= d.score <= 1 and d.hand in ("left", "right") for d in dets)
+        assert [d.score for d in dets] == sorted((d.score for d in dets), reverse=True)
+        if dets and iou(dets[0].box, p.objects[0].box) >= 0.5 and dets[0].posture == p.objects[0].posture:
+            ok += 1
+    assert ok >= 8
+
+
+def test_direction_is_the_operators_and_follows_the_finger():
+    # A real forefinger-up photo turned a quarter clockwise points to the image's right, which is
+    # the operator's left in a raw camera frame: 1Left; counterclockwise: 1Right.
+    hits = {"orig": 0, "cw": 0, "ccw": 0}
+    photos = _one_hand("1-hand", 6)
+    for p in photos:
+        im = _rgb(p)
+        for name, a, want in (("orig", im, "1Up"), ("cw", np.rot90(im, -1), "1Left"), ("ccw", np.rot90(im, 1), "1Right")):
+            d = detect(np.ascontiguousarray(a), backend="landmarks")
+            hits[name] += bool(d) and d[0].posture == want
+    assert all(v >= 5 for v in hits.values()), hits
+
+
+def test_mirroring_swaps_the_hand_and_the_direction():
+    swapped = 0
+    for p in _one_hand("1-hand", 6):
+        im = np.ascontiguousarray(np.rot90(_rgb(p), -1))
+        a = detect(im, backend="landmarks")
+        b = detect(np.ascontiguousarray(im[:, ::-1]), backend="landmarks")
+        if a and b and a[0].posture == "1Left" and b[0].posture == "1Right" and a[0].hand != b[0].hand:
+            swapped += 1
+    assert swapped >= 5
+
+
+def test_no_hand_gives_no_detection_and_bad_bytes_raise():
+    blank = np.full((240, 320, 3), 128, np.uint8)
+    assert detect(blank, backend="landmarks") == []
+    with pytest.raises(PostureError):
+        detect(b"\xff\xd8\xff\xe0garbage", backend="landmarks")
+    with pytest.raises(PostureError):
+        detect(blank, backend="nonsense")
+
+
+def test_cli_detect_jsonl_keeps_order_and_reports_errors(tmp_path):
+    photos = _one_hand("5-hand", 2)
+    bad = tmp_path / "bad.jpg"
+    bad.write_bytes(b"")
+    paths = [str(photos[0].path), str(bad), str(photos[1].path)]
+    r = subprocess.run([sys.executable, "-m", "interaction.postures", "detect", "--jsonl"], cwd=ROOT,
+                       input="\n".join(paths) + "\n", capture_output=True, text=True, timeout=120,
+                       env={"OMP_NUM_THREADS": "1", "PATH": "/usr/bin:/bin", "HOME": str(tmp_path),
+                            "PYTHONPATH": str(ROOT)})
+    assert r.returncode == 0, r.stderr[-2000:]
+    lines = [json.loads(line) for line in r.stdout.splitlines()]
+    assert [x["path"] for x in lines] == paths
+    assert "error" in lines[1] and lines[1]["detections"] == []
+    d = lines[0]["detections"][0]
+    assert set(d) == {"posture", "score", "box", "hand"} and len(d["box"]) == 4
