@@ -187,10 +187,11 @@ def _sides(b: float) -> list[str]:
     return out
 
 
-def stop_distance(o: dict[str, Any]) -> float:
-    """How far from an object's centre the robot stands to work on it."""
+def footprint_point(o: dict[str, Any], x: float, y: float) -> tuple[float, float]:
+    """The point of an object's (axis-aligned) footprint nearest to (x, y): where a limb works on it."""
     size = o.get("size") or [0.1, 0.1, 0.1]
-    return robot_data()["reach"]["standoff_m"] + max(size[0], size[1]) / 2
+    hx, hy = size[0] / 2, size[1] / 2
+    return (min(max(x, o["x"] - hx), o["x"] + hx), min(max(y, o["y"] - hy), o["y"] + hy))
 
 
 def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
@@ -217,7 +218,8 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
         tgt = a.get("target")
         if tgt and tgt.get("kind") == "object":
             names.add(tgt["name"])
-            containers.add(tgt["name"])
+            if a["verb"] == "Take":
+                containers.add(tgt["name"])
         elif tgt:
             loc = wv.location(wv.canonical(tgt["name"]), floor)
             if loc is not None:
@@ -236,30 +238,33 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
         if a["verb"] == "TakeOut" and a.get("object") and tgt and tgt.get("kind") == "object":
             for k, o in enumerate(wv.objects()):
                 if o["name"] == tgt["name"]:
-                    inner = dict(o, name=a["object"]["name"], place=tgt["name"],
-                                 size=[0.1, 0.1, 0.1], inside=o["name"])
-                    inner["x"], inner["y"], inner["z"] = o["x"], o["y"], o["z"] + o["size"][2] / 2
+                    # reached over the container's rim, just under its top
+                    sx, sy, sz = o["size"]
+                    inner = dict(o, name=a["object"]["name"], place=tgt["name"], inside=o["name"],
+                                 size=[sx, sy, 0.1], z=o["z"] + max(sz - 0.15, 0.0),
+                                 room=wv.canonical(o["place"]) if o.get("place") else None)
                     found.append((Function("inside", [Number(i), Number(k)]), inner))
     if state.get("holding"):
         found.append((Function("held"), {"name": state["holding"], "held": True}))
         out.append(fact("init", fact("holding", Function("held"))))
     for oid, o in found:
-        key = str(oid)
-        scene.objects[key] = o
+        if "room" not in o:
+            o = dict(o, room=wv.canonical(o["place"]) if o.get("place") else None)
+        scene.objects[str(oid)] = o
         out.append(fact("object", oid, o["name"]))
         if o.get("held"):
             out.append(fact("object_rank", oid, 0))
             continue
         if o.get("place"):
             out.append(fact("object_in", oid, o["place"] if o.get("inside") else wv.canonical(o["place"])))
-        d, b = _bearing(state, o["x"], o["y"])
-        same_floor = o["floor"] == floor
+        qx, qy = footprint_point(o, pose["x"], pose["y"])
+        d, b = _bearing(state, qx, qy)
+        _, side = _bearing(state, o["x"], o["y"])
         out.append(fact("object_rank", oid, mm(est_m(o["x"], o["y"], o["floor"]))))
-        stop = stop_distance(o)
-        out.append(fact("approach_dist", oid, mm(max(est_m(o["x"], o["y"], o["floor"]) - stop, 0.0))))
-        if same_floor:
-            out += [fact("object_side", oid, s) for s in _sides(b)]
-            if d <= reach["radius_m"] + stop - reach["standoff_m"] and abs(b) <= reach["sector_deg"]:
+        out.append(fact("approach_dist", oid, mm(max(est_m(qx, qy, o["floor"]) - reach["standoff_m"], 0.0))))
+        if o["floor"] == floor:
+            out += [fact("object_side", oid, s) for s in _sides(side)]
+            if d <= reach["radius_m"] and abs(b) <= reach["sector_deg"]:
                 out.append(fact("init", fact("in_reach", oid)))
     scene.containers = containers
     return out

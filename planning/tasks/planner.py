@@ -70,6 +70,13 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     st = normalise_state(state)
     if world is None and needs_world(actions, st):
         world = default_world()
+    if world is not None:
+        # a state without a pose (or floor) stands where the world's robot starts
+        start = world.start
+        if not (state or {}).get("pose"):
+            st["pose"].update({"x": start["x"], "y": start["y"], "yaw": start.get("yaw", 0.0)})
+        if st.get("floor") is None:
+            st["floor"] = int(start["floor"])
     scene = Scene(st, WorldView(world) if world is not None else None)
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
     sol = solve(facts)

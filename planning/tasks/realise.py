@@ -13,11 +13,11 @@ from typing import Any, Optional
 from clingo import Symbol
 
 from .errors import PlanningError
-from .facts import Scene, norm_deg, stop_distance
+from .facts import Scene, footprint_point, norm_deg
 from .robot import robot_data
 
 FACE_TOLERANCE_DEG = 3.0
-MIN_WALK_M = 0.02
+MIN_WALK_M = 0.05    # shorter steps are within the limb's reach anyway
 
 
 @dataclass
@@ -48,6 +48,28 @@ def estimate_s(kind: str, p: dict[str, Any]) -> float:
     if kind == "limb_reach":
         return r["duration_s"]["limb_reach"]
     return float(r["duration_s"].get(kind, 0.0))
+
+
+def _cut_short(route, o: dict[str, Any], standoff: float):
+    """The route up to the first point (on the object's floor, every 5 cm along it) from which
+    the object lies within ``standoff``; the rest of the way is a short straight step."""
+    from .worldview import RouteView
+
+    wps = route.waypoints
+    for k in range(1, len(wps)):
+        a, b = wps[k - 1], wps[k]
+        if len(b) > 2 and (int(b[2]) != o["floor"] or int(a[2]) != int(b[2])):
+            continue
+        seg = math.hypot(b[0] - a[0], b[1] - a[1])
+        n = max(int(seg / 0.05), 1)
+        for j in range(n + 1):
+            x, y = a[0] + (b[0] - a[0]) * j / n, a[1] + (b[1] - a[1]) * j / n
+            qx, qy = footprint_point(o, x, y)
+            if math.hypot(qx - x, qy - y) <= standoff:
+                kept = [list(w) for w in wps[:k]] + [[round(x, 3), round(y, 3)] + list(b[2:])]
+                length = sum(math.hypot(q[0] - p[0], q[1] - p[1]) for p, q in zip(kept, kept[1:]))
+                return RouteView(kept, length)
+    return route
 
 
 class Realiser:
@@ -95,42 +117,31 @@ class Realiser:
         dx, dy = x - self.pose.x, y - self.pose.y
         return math.hypot(dx, dy), norm_deg(math.degrees(math.atan2(dy, dx)) - self.pose.yaw)
 
-    def _route_to(self, name: str, x: float, y: float, floor: int):
-        wv = self.scene.world
-        return wv.route((self.pose.x, self.pose.y, self.pose.floor), (x, y, floor), name)
+    def _route_to(self, goal, name: str):
+        return self.scene.world.route((self.pose.x, self.pose.y, self.pose.floor), goal, name)
 
     def approach(self, oid: str, speed: int, gait: str, source: int) -> None:
+        """Bring an object within reach of the front limbs: a route when it is far or on another
+        floor (cut short where the object comes within reach), then face it and step up to it."""
         o = self.scene.objects[oid]
-        wv = self.scene.world
-        reach = robot_data()["reach"]
-        d, _ = self._bearing(o["x"], o["y"])
-        here = wv.places_at(self.pose.x, self.pose.y, self.pose.floor) if self.pose.floor is not None else []
-        far = o["floor"] != self.pose.floor or (d > reach["walk_limit_m"] and o.get("place") not in here)
-        if far:
-            room = o.get("inside_place") or o.get("place")
-            loc = wv.location(room, o["floor"]) if room else None
-            gx, gy = (loc.x, loc.y) if loc is not None else (o["x"], o["y"])
-            self.follow(self._route_to(room or o["name"], gx, gy, o["floor"]), speed, gait, source)
-        d, b = self._bearing(o["x"], o["y"])
+        standoff = robot_data()["reach"]["standoff_m"]
+        d, _ = self._bearing(*footprint_point(o, self.pose.x, self.pose.y))
+        if o["floor"] != self.pose.floor or d > robot_data()["reach"]["walk_limit_m"]:
+            # an obstacle's centre is blocked: the router finds a free cell beside it by name
+            goal = (o.get("inside") or o["name"]) if o.get("obstacle") else (o["x"], o["y"], o["floor"])
+            r = self._route_to(goal, o["name"])
+            self.follow(_cut_short(r, o, standoff), speed, gait, source)
+        qx, qy = footprint_point(o, self.pose.x, self.pose.y)
+        d, b = self._bearing(qx, qy)
         if abs(b) > FACE_TOLERANCE_DEG:
             self.turn(b, gait, source)
-        step = d - stop_distance(o)
-        if step > MIN_WALK_M:
-            self.walk(0.0, step, speed, gait, source)
+        if d - standoff > MIN_WALK_M:
+            self.walk(0.0, d - standoff, speed, gait, source)
 
     def goto(self, place: str, speed: int, gait: str, source: int, leave: bool = False) -> None:
-        wv = self.scene.world
-        floor = self.pose.floor
-        if leave:
-            loc = wv.location("走廊", floor)
-            if loc is None:
-                raise PlanningError("no_route", f"no route out of {place}: no corridor on floor {floor}",
-                                    source)
-        else:
-            loc = wv.location(place, floor)
-            if loc is None:
-                raise PlanningError("unknown_place", f"unknown place {place}", source)
-        self.follow(self._route_to(place, loc.x, loc.y, loc.floor), speed, gait, source)
+        # leaving a room ends in the corridor of its floor
+        goal = "走廊" if leave else place
+        self.follow(self._route_to(goal, goal), speed, gait, source)
 
     def reach(self, limb: str, target: str, source: int) -> None:
         r = robot_data()
@@ -138,13 +149,14 @@ class Realiser:
             x, y, z = r["reach_points"][target]
         else:
             o = self.scene.objects[target]
-            d, b = self._bearing(o["x"], o["y"])
+            d, b = self._bearing(*footprint_point(o, self.pose.x, self.pose.y))
             size = o.get("size") or [0.1, 0.1, 0.1]
-            near = max(d - min(size[0], size[1]) / 2, 0.0)
-            x, y = near * math.cos(math.radians(b)), near * math.sin(math.radians(b))
-            top = o["z"] + size[2]
-            into = o["name"] in self.scene.containers
-            z = (top + 0.05 if into else o["z"] + size[2] / 2) - r["body_height_m"][self.height]
+            x, y = d * math.cos(math.radians(b)), d * math.sin(math.radians(b))
+            if o["name"] in self.scene.containers:     # put into: over the top
+                z_world = o["z"] + size[2] + 0.05
+            else:                                      # work low on it, where a limb gets
+                z_world = o["z"] + min(size[2] / 2, 0.15)
+            z = z_world - r["body_height_m"][self.height]
         self.emit("limb_reach", {"limb": limb, "x": round(x, 3), "y": round(y, 3), "z": round(z, 3)},
                   source)
 

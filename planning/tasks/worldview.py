@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any, Optional
+from typing import Any, Optional, Union
 
 from .errors import PlanningError
 
@@ -84,17 +84,14 @@ class WorldView:
         return list(getattr(self.world, "objects", []) or [])
 
     # -- routes --------------------------------------------------------------------------
-    def route(self, start: Point, goal: Point, goal_name: str) -> RouteView:
-        """The route planning.paths finds from ``start`` to ``goal``; PlanningError when there is none."""
-        from planning import paths
-        from planning.paths.errors import PathError
+    def route(self, start: Point, goal: Union[str, Point], goal_name: str) -> RouteView:
+        """The route planning.paths finds from ``start`` to ``goal`` (a place name, resolved on the
+        start's floor, or a point); PlanningError when there is none."""
+        from planning.paths import PathError, route
 
-        route_fn = getattr(paths, "route", None)
-        if route_fn is None:   # the path-planning issue has not landed yet: a straight line
-            length = math.hypot(goal[0] - start[0], goal[1] - start[1])
-            return RouteView([list(start), list(goal)], length)
+        g = goal if isinstance(goal, str) else {"x": goal[0], "y": goal[1], "floor": goal[2]}
         try:
-            r = route_fn(self.world, list(start), list(goal))
+            r = route(self.world, {"x": start[0], "y": start[1], "floor": start[2]}, g)
         except PathError as exc:
             raise PlanningError("no_route", f"no route to {goal_name}: {exc.detail}") from exc
         return RouteView([list(w) for w in r.waypoints], float(r.length_m))

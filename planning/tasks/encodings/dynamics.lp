@@ -8,6 +8,17 @@ holds(F, 0) :- init(F).
 rel_obj(O) :- obj(_, O).
 rel_obj(O) :- tgt(_, O).
 grasp_obj(O) :- grasp(I), obj(I, O).
+grasp_obj(O) :- cmd(I, "Take"), obj(I, O).
+
+% The limbs a Command action works with: the planner lifts no other.
+uses_limb(I, L) :- goal(I, limb(L, "lifted")).
+uses_limb(I, L) :- goal(I, tool(T, _)), tool_on(T, L).
+uses_limb(I, L) :- pre(I, tool(T, _)), tool_on(T, L).
+uses_limb(I, L) :- goal(I, reached(L, _)).
+uses_limb(I, L) :- pre(I, reached(L, _)).
+uses_limb(I, "left_limb") :- goal(I, holding(_)).
+uses_limb(I, "left_limb") :- goal(I, placed(_, _)).
+uses_limb(I, "right_limb") :- goal(I, cut(_)).
 
 action(do(I)) :- kind(I, _).
 action(face(I)) :- face_turn(I, _).
@@ -124,6 +135,7 @@ ab(gait(G), t) :- holds(gait(G), t - 1), occurs(set_gait(_), t).
 % -- limbs: lift only in the stable gait; lower only on request, tools at rest
 :- occurs(limb_lift(L), t), not holds(limb(L, "down"), t - 1).
 :- occurs(limb_lift(L), t), holds(gait(G), t - 1), not lifted_gait(G).
+:- occurs(limb_lift(L), t), next(I, t - 1), not uses_limb(I, L).
 :- occurs(limb_lower(L), t), not holds(limb(L, "lifted"), t - 1).
 :- occurs(limb_lower(L), t), tool_on(T, L), tool_default(T, S), not holds(tool(T, S), t - 1).
 :- occurs(limb_lower("left_limb"), t), holds(holding(_), t - 1).

@@ -1,5 +1,11 @@
 % The plan read back by Python: act(T, Primitive, Source), the goal test, and
 % the optimisation (fewest actions first, then least estimated time).
+#program base.
+#show act/3.
+#show error/2.
+eff_speed(S, G, S) :- gait_max(G, M), speed_val(S), S <= M.
+eff_speed(S, G, M) :- gait_max(G, M), speed_val(S), S > M.
+
 #program step(t).
 
 act(t, walk(H, D, S, G), I) :- occurs(do(I), t), kind(I, walk), heading(I, H), dist(I, D),
@@ -22,9 +28,7 @@ act(t, goto(P, S, G), I) :- occurs(goto(P), t), src(t, I), cur_speed(S, t - 1), 
 act(t, leave(P, S, G), I) :- occurs(leave(P), t), src(t, I), cur_speed(S, t - 1), holds(gait(G), t - 1).
 act(t, refuse(R), I) :- occurs(refuse(I, R), t).
 
-% Estimated time in ms: a walk goes no faster than its gait allows.
-eff_speed(S, G, S) :- gait_max(G, M), speed_val(S), S <= M.
-eff_speed(S, G, M) :- gait_max(G, M), speed_val(S), S > M.
+% Estimated time in ms: a walk goes no faster than its gait allows (eff_speed/3).
 cost(t, D * 1000 / V) :- act(t, walk(_, D, S, G), _), eff_speed(S, G, V), V > 0.
 cost(t, |A| * 100 / R) :- act(t, turn(A, G), _), turn_rate(G, R).
 cost(t, |A| * 100 / R) :- act(t, body_rotate(A), _), body_rotate_rate(R).
@@ -32,21 +36,20 @@ cost(t, D) :- act(t, wait(D), _).
 cost(t, D * 1000 / V) :- act(t, approach(O, S, G), _), approach_dist(O, D), eff_speed(S, G, V), V > 0.
 cost(t, D * 1000 / V) :- act(t, goto(P, S, G), _), route_len(P, D), eff_speed(S, G, V), V > 0.
 cost(t, D * 1000 / V) :- act(t, leave(P, S, G), _), leave_len(P, D), eff_speed(S, G, V), V > 0.
-cost(t, C) :- act(t, A, _), prim_name(A, N), dur(N, C).
-prim_name(observe(X), observe) :- act(t, observe(X), _).
-prim_name(set_gait(X), set_gait) :- act(t, set_gait(X), _).
-prim_name(limb_lift(X), limb_lift) :- act(t, limb_lift(X), _).
-prim_name(limb_lower(X), limb_lower) :- act(t, limb_lower(X), _).
-prim_name(tool(X, Y), tool) :- act(t, tool(X, Y), _).
-prim_name(body_height(X), body_height) :- act(t, body_height(X), _).
-prim_name(reach(X, Y), limb_reach) :- act(t, reach(X, Y), _).
+cost(t, C) :- act(t, observe(_), _), dur(observe, C).
+cost(t, C) :- act(t, set_gait(_), _), dur(set_gait, C).
+cost(t, C) :- act(t, limb_lift(_), _), dur(limb_lift, C).
+cost(t, C) :- act(t, limb_lower(_), _), dur(limb_lower, C).
+cost(t, C) :- act(t, tool(_, _), _), dur(tool, C).
+cost(t, C) :- act(t, body_height(_), _), dur(body_height, C).
+cost(t, C) :- act(t, reach(_, _), _), dur(limb_reach, C).
 
 #minimize { 1@2, t : occupied(t) }.
 #minimize { C@1, t : cost(t, C) }.
+% among plans equally short and fast, travel with the limbs down
+#minimize { 1@0, t : moving(t), lifted_any(t - 1) }.
 
 #program check(t).
 #external query(t).
 :- query(t), not all_done(t).
 
-#show act/3.
-#show error/2.
