@@ -29,10 +29,20 @@ LIFTED_POSE = (0.35, 0.75, -1.35, 0.6)
 
 @dataclass
 class LimbState:
-    """An integrated limb's goal: down (walking) or lifted, with its joint goal when lifted."""
+    """An integrated limb: down (walking) or lifted; when lifted, its commanded and goal joints."""
 
     lifted: bool = False
-    joints: tuple[float, float, float, float] = LIFTED_POSE
+    joints: tuple[float, float, float, float] = LIFTED_POSE      # commanded now (ramped)
+    goal: tuple[float, float, float, float] = LIFTED_POSE
+    rate: float = 1.2                                            # rad/s
+
+    def ramp(self, dt: float) -> None:
+        step = self.rate * dt
+        self.joints = tuple(j + float(np.clip(g - j, -step, step)) for j, g in zip(self.joints, self.goal))
+
+    @property
+    def settled(self) -> bool:
+        return max(abs(g - j) for j, g in zip(self.joints, self.goal)) < 1e-4
 
 
 @dataclass
@@ -98,11 +108,17 @@ class Controller:
         return (not np.any(np.abs(self.twist) > 1e-4) and self.lift <= 1e-4 and self.transition is None
                 and abs(self.height - self.height_goal) < 1e-4 and abs(self.rotate - self.rotate_goal) < 1e-4)
 
-    def begin_transition(self, gait: Gait, down: tuple[int, ...], duration_per_leg: float = 0.5) -> None:
-        """Step the feet to the neutral stance of ``gait`` on ``down`` one leg at a time, then use it."""
+    def begin_transition(self, gait: Gait, down: tuple[int, ...], duration_per_leg: float = 0.5,
+                         first: tuple[int, ...] = ()) -> None:
+        """Step the feet to the neutral stance of ``gait`` on ``down`` one leg at a time, then use it.
+
+        Feet not in ``down`` (a limb about to lift) stay where they are; ``first`` step first.
+        """
         start = dict(self.feet)
         goal = self._neutral_feet(down)
-        order = gaits.swing_order(tuple(i for i in down if i in start))
+        for i in start:
+            goal.setdefault(i, start[i])
+        order = tuple(first) + tuple(i for i in gaits.swing_order(tuple(start)) if i not in first)
         self.gait = gait
         self._spec = gaits.gait_spec(gait, down)
         movers = [i for i in order if np.linalg.norm(np.subtract(start[i], goal[i])) > 0.005]
@@ -116,13 +132,17 @@ class Controller:
     def step(self, dt: float) -> dict[int, Vec3]:
         """Advance the gait by ``dt`` and return the body-frame foot targets of the standing legs."""
         self._ramp(dt)
+        for limb in self.limbs.values():
+            if limb.lifted:
+                limb.ramp(dt)
         if self.transition is not None:
             tr = self.transition
             tr.t += dt
             u = min(1.0, tr.t / tr.duration)
             feet = gaits.reposition_targets(tr.start, tr.goal, u, tr.order, self.LIFT)
             for i in list(feet):
-                feet[i] = (feet[i][0], feet[i][1], feet[i][2] - tr.goal[i][2] - self.height)
+                base = tr.goal[i][2] if i in tr.order else feet[i][2]
+                feet[i] = (feet[i][0], feet[i][1], feet[i][2] - base - self.height)
             if tr.done:
                 self.transition = None
                 self.phase = 0.0

@@ -27,9 +27,9 @@ ACTION_TYPES = ("walk", "turn", "set_gait", "body_height", "body_rotate", "limb_
 SPEED_LIMITS_MM_S = (0.0, 200.0)
 DEFAULT_SPEED_MM_S = 60.0
 MAX_BODY_ROTATE_DEG = 15.0
-TURN_RATE = {Gait.TRIPOD: 0.45, Gait.TETRAPOD: 0.4, Gait.WAVE: 0.35, Gait.CRAWL: 0.15}
+TURN_RATE = {Gait.TRIPOD: 0.45, Gait.TETRAPOD: 0.4, Gait.WAVE: 0.35, Gait.CRAWL: 0.04}
 # The fastest each stance walks: beyond it the swing legs cannot keep up (mm/s).
-MAX_SPEED_BY_LEGS = {6: 200.0, 5: 100.0, 4: 40.0}
+MAX_SPEED_BY_LEGS = {6: 200.0, 5: 100.0, 4: 10.0}
 PROGRESS_PERIOD_S = 0.25
 
 
@@ -88,7 +88,9 @@ class Robot:
         self._objects = [(o, mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, f"obj{k}"))
                          for k, o in enumerate(self.world.objects)]
         self.holding: Optional[str] = None
+        self._held: Optional[tuple[int, int]] = None
         self._held_offset: Optional[np.ndarray] = None
+        self.cut: set[str] = set()
         self._speed_mm_s = DEFAULT_SPEED_MM_S
         self._current: Optional[str] = None
         self._report = stability.StabilityReport(True, 0.0, (0.0, 0.0, 0.0))
@@ -353,6 +355,7 @@ class Robot:
 
         def run(progress, cancel):
             self._speed_mm_s = speed
+            self._reset_body_rotation(cancel)
             self._change_gait(gait, cancel)
             x0, y0, _, yaw0 = self._pose()
             res = self._walk_line(np.array([x0, y0]), math.radians(yaw0 + heading), dist, v, math.radians(yaw0),
@@ -389,7 +392,11 @@ class Robot:
             return dist, 0.0
 
         state = {"s": 0.0, "lat": 0.0}
-        speed_cap = min(0.25, max(1.6 * v, v + 0.03))
+        # Feedback may ask for a little more than v to make up for slip, within what the gait can do.
+        v_max = MAX_SPEED_BY_LEGS[len(self.ctl.down())] / 1000.0
+        speed_cap = min(1.25 * v_max, max(1.4 * v, v + 0.1 * v_max))
+        lat_cap = max(0.3 * v, 0.1 * v_max)
+        w_cap = min(0.3, 0.5 * TURN_RATE[self.ctl.gait])
 
         def done() -> bool:
             x, y, _, yaw = self._pose()
@@ -400,10 +407,10 @@ class Robot:
             sr, vr = s_ref(t)
             if t >= t_total and (abs(dist - s) < 0.01 or t > t_total + 4.0):
                 return True
-            v_along = float(np.clip(vr + 1.5 * (sr - s), -0.05, speed_cap))
-            v_lat = float(np.clip(-1.5 * lat, -0.05, 0.05))
+            v_along = float(np.clip(vr + 1.5 * (sr - s), -lat_cap, speed_cap))
+            v_lat = float(np.clip(-1.5 * lat, -lat_cap, lat_cap))
             target_yaw = yaw_hold if yaw_goal is None else yaw_goal
-            wz = float(np.clip(2.0 * _wrap_rad(target_yaw - math.radians(yaw)), -0.3, 0.3))
+            wz = float(np.clip(2.0 * _wrap_rad(target_yaw - math.radians(yaw)), -w_cap, w_cap))
             world_v = v_along * u + v_lat * n
             c, s_ = math.cos(-math.radians(yaw)), math.sin(-math.radians(yaw))
             self.ctl.set_twist(c * world_v[0] - s_ * world_v[1], s_ * world_v[0] + c * world_v[1], wz)
@@ -430,6 +437,7 @@ class Robot:
         self._check_margin(gait, (0.0, 0.0, math.copysign(rate, angle or 1.0)), "turning")
 
         def run(progress, cancel):
+            self._reset_body_rotation(cancel)
             self._change_gait(gait, cancel)
             x0, y0, _, yaw0 = self._pose()
             goal = math.radians(yaw0 + angle)
@@ -446,8 +454,9 @@ class Robot:
                 w = math.copysign(min(rate, math.sqrt(2 * 0.8 * self.ctl.MAX_ANG_ACCEL * abs(err)), 3.0 * abs(err)), err)
                 c, s = math.cos(-math.radians(yaw)), math.sin(-math.radians(yaw))
                 ex, ey = -1.0 * (x - x0), -1.0 * (y - y0)
-                self.ctl.set_twist(float(np.clip(c * ex - s * ey, -0.03, 0.03)),
-                                   float(np.clip(s * ex + c * ey, -0.03, 0.03)), w)
+                hold = 0.15 * MAX_SPEED_BY_LEGS[len(self.ctl.down())] / 1000.0
+                self.ctl.set_twist(float(np.clip(c * ex - s * ey, -hold, hold)),
+                                   float(np.clip(s * ex + c * ey, -hold, hold)), w)
                 return False
 
             ok = self._run(done, abs(angle) / math.degrees(rate) * 1.5 + 8.0, cancel, progress,
@@ -485,6 +494,372 @@ class Robot:
                       lambda: {"waited_s": round(self.data.time - t0, 2)})
             return {"status": "done", "reason": None, "waited_s": round(self.data.time - t0, 3)}
         return run
+
+    # --- body ----------------------------------------------------------------------------------
+    def _do_body_height(self, action: dict, progress, cancel, prepare: bool = False):
+        level = action.get("level")
+        if level not in gaits.HEIGHTS:
+            raise ActionRefused(f"bad params: body_height level must be one of {', '.join(gaits.HEIGHTS)}, got {level!r}")
+        goal = gaits.HEIGHTS[level]
+        self._check_reach(height=goal)
+
+        def run(progress, cancel):
+            self._settle(cancel)
+            z0 = self._pose()[2]
+            self.ctl.height_goal = goal
+            ok = self._run(lambda: self.ctl.standing and abs(self.ctl.height - goal) < 1e-4, 5.0, cancel, progress,
+                           lambda: 1.0 - abs(self.ctl.height - goal) / max(1e-6, abs(goal - gaits.HEIGHTS["stand"]) or 1.0),
+                           lambda: {"height_m": round(self._pose()[2], 4)})
+            self._run(lambda: False, 0.3, cancel, None, lambda: 1.0, dict)
+            z1 = self._pose()[2]
+            return {"status": "done" if ok else "failed", "reason": None if ok else "height not reached",
+                    "level": level, "height_m": round(z1 - self.dims.foot_radius, 4),
+                    "height_change_m": round(z1 - z0, 4), **self._pose_result()}
+        return run
+
+    def _do_body_rotate(self, action: dict, progress, cancel, prepare: bool = False):
+        angle = _num(action, "angle_deg", required=True)
+        if abs(angle) > MAX_BODY_ROTATE_DEG:
+            raise ActionRefused(f"over limits: body rotation {angle:g}° exceeds ±{MAX_BODY_ROTATE_DEG:g}°")
+        goal = math.radians(angle)
+        self._check_reach(rotate=goal)
+
+        def run(progress, cancel):
+            self._settle(cancel)
+            yaw0 = self._pose()[3]
+            start = self.ctl.rotate
+            self.ctl.rotate_goal = goal
+            ok = self._run(lambda: abs(self.ctl.rotate - goal) < 1e-4, 5.0, cancel, progress,
+                           lambda: (self.ctl.rotate - start) / (goal - start) if goal != start else 1.0,
+                           lambda: {"rotate_deg": round(math.degrees(self.ctl.rotate), 2)})
+            self._run(lambda: False, 0.3, cancel, None, lambda: 1.0, dict)
+            turned = _wrap_deg(self._pose()[3] - yaw0)
+            return {"status": "done" if ok else "failed", "reason": None if ok else "rotation not reached",
+                    "rotate_deg": round(math.degrees(self.ctl.rotate), 2), "angle_deg": round(turned, 2),
+                    **self._pose_result()}
+        return run
+
+    def _check_reach(self, height: Optional[float] = None, rotate: Optional[float] = None) -> None:
+        """Refuse a body pose whose feet (at the current stance) the legs cannot reach."""
+        st = self.ctl.stance(height=height)
+        feet = {i: (x, y, -st.height) for i, (x, y) in st.feet.items()}
+        feet = gaits.rotate_feet(feet, self.ctl.rotate if rotate is None else rotate)
+        for leg, p in feet.items():
+            try:
+                gaits.leg_ik(leg, p, self.dims)
+            except IKError as e:
+                raise ActionRefused(f"over limits: {e}") from None
+
+    def _reset_body_rotation(self, cancel) -> None:
+        """Walking starts from an unrotated body: rotate back to the feet first."""
+        if abs(self.ctl.rotate_goal) > 1e-6 or abs(self.ctl.rotate) > 1e-6:
+            self._settle(cancel)
+            self.ctl.rotate_goal = 0.0
+            self._run(lambda: abs(self.ctl.rotate) < 1e-4, 5.0, cancel, None, lambda: 1.0, dict)
+
+    # --- limbs and tools -----------------------------------------------------------------------
+    def _limb(self, action: dict) -> tuple[str, int]:
+        name = action.get("limb")
+        if name not in LIMB_LEGS:
+            raise ActionRefused(f"bad params: limb must be left_limb or right_limb, got {name!r}")
+        return name, LIMB_LEGS[name]
+
+    def _limb_pose(self, leg: int) -> dict:
+        """Measured pose of an integrated limb: joint angles and tool tip (body frame)."""
+        with self._lock:
+            names = [f"leg{leg}_yaw", f"leg{leg}_pitch", f"leg{leg}_knee", f"leg{leg}_wrist"]
+            joints = {n: round(float(self.data.qpos[self._jnt_qpos[n]]), 4) for n in names}
+            site = self._sites["clamp" if leg == 1 else "scissors"]
+            tip = self._to_body(self.data.site_xpos[site])
+        return {"joints": joints, "tip": [round(float(v), 4) for v in tip],
+                "state": "lifted" if self.ctl.limbs[leg].lifted else "down"}
+
+    def _to_body(self, p) -> np.ndarray:
+        """A map-frame point in the body frame (yaw only: the body stays level)."""
+        rel = np.asarray(p, dtype=float) - self.data.xpos[self._body]
+        x, y, z, yaw = self._pose()
+        c, s = math.cos(-math.radians(yaw)), math.sin(-math.radians(yaw))
+        return np.array([c * rel[0] - s * rel[1], s * rel[0] + c * rel[1], rel[2]])
+
+    def _do_limb_lift(self, action: dict, progress, cancel, prepare: bool = False):
+        name, leg = self._limb(action)
+        if self.ctl.limbs[leg].lifted:
+            return lambda progress, cancel: {"status": "done", "reason": None, "limb": name,
+                                             "limb_pose": self._limb_pose(leg)}
+        new_down = tuple(i for i in self.ctl.down() if i != leg)
+        if self.ctl.gait not in (Gait.WAVE, Gait.CRAWL):
+            raise ActionRefused(f"unstable: lifting {name} leaves {len(new_down)} legs, on which gait "
+                                f"{self.ctl.gait.value} is not statically stable; set_gait 1+5 first")
+        gait = Gait.WAVE if len(new_down) == 5 else Gait.CRAWL
+        st = self.ctl.stance(new_down)
+        m = stability.stance_margin(st.feet.values(), self._com_body_xy())
+        if m < stability.MIN_MARGIN:
+            raise ActionRefused(f"unstable: standing on {len(new_down)} legs leaves a margin of {m * 1000:.0f} mm")
+
+        def run(progress, cancel):
+            self._reset_body_rotation(cancel)
+            self._settle(cancel)
+            self.ctl.begin_transition(gait, new_down)
+            self._run(lambda: self.ctl.transition is None, 10.0, cancel, progress, lambda: 0.5 *
+                      (self.ctl.transition.t / self.ctl.transition.duration if self.ctl.transition else 1.0), dict)
+            limb = self.ctl.limbs[leg]
+            limb.joints = tuple(float(self.data.qpos[self._jnt_qpos[f"leg{leg}_{j}"]])
+                                for j in ("yaw", "pitch", "knee", "wrist"))
+            limb.goal = LIFTED_POSE
+            limb.lifted = True
+            self.ctl.feet.pop(leg, None)
+            ok = self._run(lambda: limb.settled, 6.0, cancel, progress, lambda: 0.9, dict)
+            self._run(lambda: False, 0.3, cancel, None, lambda: 1.0, dict)
+            rep = self._report
+            status = "done" if ok and rep.stable else "failed"
+            return {"status": status, "reason": None if status == "done" else "limb did not reach its lifted pose",
+                    "limb": name, "limb_pose": self._limb_pose(leg), "gait": self.ctl.gait.value,
+                    "stability": rep.to_json()}
+        return run
+
+    def _do_limb_lower(self, action: dict, progress, cancel, prepare: bool = False):
+        name, leg = self._limb(action)
+        if not self.ctl.limbs[leg].lifted:
+            return lambda progress, cancel: {"status": "done", "reason": None, "limb": name,
+                                             "limb_pose": self._limb_pose(leg)}
+        if self.holding is not None and leg == 1:
+            raise ActionRefused(f"bad params: the clamp holds {self.holding}; open it before lowering {name}")
+        new_down = tuple(sorted(self.ctl.down() + (leg,)))
+        gait = Gait.WAVE
+
+        def run(progress, cancel):
+            self._reset_body_rotation(cancel)
+            self._settle(cancel)
+            st = self.ctl.stance(new_down)
+            x, y = st.feet[leg]
+            above = (x, y, -st.height + 0.03)
+            limb = self.ctl.limbs[leg]
+            limb.goal = gaits.leg_ik(leg, above, self.dims) + (0.0,)
+            self._run(lambda: limb.settled, 6.0, cancel, progress, lambda: 0.4, dict)
+            self._run(lambda: False, 0.2, cancel, None, lambda: 1.0, dict)
+            limb.lifted = False
+            self.ctl.feet[leg] = above
+            self.ctl.begin_transition(gait, new_down, first=(leg,))
+            self._run(lambda: self.ctl.transition is None, 10.0, cancel, progress, lambda: 0.8, dict)
+            self._run(lambda: False, 0.3, cancel, None, lambda: 1.0, dict)
+            rep = self._report
+            status = "done" if leg in rep.feet_down else "failed"
+            return {"status": status, "reason": None if status == "done" else f"{name} is not on the ground",
+                    "limb": name, "limb_pose": self._limb_pose(leg), "gait": self.ctl.gait.value,
+                    "stability": rep.to_json()}
+        return run
+
+    def _do_limb_reach(self, action: dict, progress, cancel, prepare: bool = False):
+        name, leg = self._limb(action)
+        target = tuple(_num(action, k, required=True) for k in ("x", "y", "z"))
+        if not self.ctl.limbs[leg].lifted:
+            raise ActionRefused(f"bad params: {name} is down (walking); limb_lift {name} first")
+        try:
+            goal = gaits.leg_ik(leg, target, self.dims, tool=TOOL_REACH[leg])
+        except IKError as e:
+            raise ActionRefused(f"over limits: {name} cannot reach {target}: {e}") from None
+
+        def run(progress, cancel):
+            limb = self.ctl.limbs[leg]
+            limb.goal = goal
+            ok = self._run(lambda: limb.settled, 8.0, cancel, progress, lambda: 0.5, dict)
+            self._run(lambda: False, 0.4, cancel, None, lambda: 1.0, dict)
+            pose = self._limb_pose(leg)
+            err = float(np.linalg.norm(np.subtract(pose["tip"], target)))
+            status = "done" if ok and err < 0.03 else "failed"
+            return {"status": status, "reason": None if status == "done" else f"tool tip {err * 1000:.0f} mm from target",
+                    "limb": name, "limb_pose": pose, "error_m": round(err, 4)}
+        return run
+
+    def _do_tool(self, action: dict, progress, cancel, prepare: bool = False):
+        tool, op = action.get("tool"), action.get("op")
+        ops = {"clamp": {"open": "open", "close": "closed"}, "scissors": {"open": "open", "close": "closed"},
+               "speculum": {"extend": "extended", "retract": "retracted", "open": "extended", "close": "retracted"}}
+        if tool not in ops:
+            raise ActionRefused(f"bad params: tool must be clamp, scissors or speculum, got {tool!r}")
+        if op not in ops[tool]:
+            raise ActionRefused(f"bad params: {tool} cannot {op!r}; it can {', '.join(ops[tool])}")
+        leg = 1 if tool == "clamp" else 2
+        limb = "left_limb" if leg == 1 else "right_limb"
+        if not self.ctl.limbs[leg].lifted:
+            raise ActionRefused(f"bad params: the {tool} is on {limb}, which is down (walking); limb_lift {limb} first")
+        state = ops[tool][op]
+
+        def run(progress, cancel):
+            self.ctl.tools[tool] = state
+            jid = self._jnt_qpos[tool]
+            goal = TOOL_CTRL[tool][state]
+            ok = self._run(lambda: abs(float(self.data.qpos[jid]) - goal) < 0.02 * (1 if tool != "speculum" else 0.1),
+                           3.0, cancel, progress, lambda: 0.5, dict)
+            result = {"status": "done", "reason": None, "tool": tool, "state": state,
+                      "position": round(float(self.data.qpos[jid]), 4)}
+            if tool == "clamp" and state == "closed":
+                result["holding"] = self._grasp()
+            elif tool == "clamp" and state == "open" and self.holding is not None:
+                result["released"] = self._release()
+            elif tool == "scissors" and state == "closed":
+                result["cut"] = self._cut()
+            if not ok:
+                result.update(status="failed", reason=f"{tool} did not reach {state}")
+            return result
+        return run
+
+    def _near_tool(self, site: str, reach: float) -> Optional[int]:
+        """Index of the nearest object within ``reach`` metres of the tool site, or None."""
+        p = self.data.site_xpos[self._sites[site]]
+        best, best_d = None, reach
+        for k, (obj, bid) in enumerate(self._objects):
+            d = self._surface_distance(p, k)
+            if d <= best_d:
+                best, best_d = k, d
+        return best
+
+    def _surface_distance(self, p, k: int) -> float:
+        obj, bid = self._objects[k]
+        rel = np.abs(np.asarray(p) - self.data.xpos[bid]) - np.array([obj.hx, obj.hy, obj.hz])
+        return float(np.linalg.norm(np.maximum(rel, 0.0)))
+
+    def _grasp(self) -> Optional[str]:
+        k = self._near_tool("clamp", 0.04)
+        if k is None:
+            return None
+        obj, bid = self._objects[k]
+        if max(obj.hx, obj.hy, obj.hz) > 0.08:
+            return None
+        with self._lock:
+            mocap = int(self.model.body_mocapid[bid])
+            self.holding = obj.name
+            self._held = (k, mocap)
+            self._held_offset = self._to_body(self.data.mocap_pos[mocap]) - self._to_body(self.data.site_xpos[self._sites["clamp"]])
+        return obj.name
+
+    def _carry_held(self) -> None:
+        """Keep the held object at the clamp (called under the lock each control step)."""
+        k, mocap = self._held
+        self.data.mocap_pos[mocap] = self.data.site_xpos[self._sites["clamp"]]
+
+    def _release(self) -> Optional[str]:
+        if self.holding is None:
+            return None
+        with self._lock:
+            k, mocap = self._held
+            obj, _ = self._objects[k]
+            self.data.mocap_pos[mocap][2] = obj.hz
+            name, self.holding, self._held = self.holding, None, None
+        return name
+
+    def _cut(self) -> Optional[str]:
+        k = self._near_tool("scissors", 0.04)
+        if k is None:
+            return None
+        obj, bid = self._objects[k]
+        if min(obj.hx, obj.hy, obj.hz) > 0.02:
+            return None
+        self.cut.add(obj.name)
+        return obj.name
+
+    # --- perception ----------------------------------------------------------------------------
+    def _do_observe(self, action: dict, progress, cancel, prepare: bool = False):
+        what = action.get("object")
+        if what is not None and not isinstance(what, str):
+            raise ActionRefused(f"bad params: object must be a name, got {what!r}")
+
+        def run(progress, cancel):
+            self._settle(cancel)
+            from .camera import detect_objects
+            with self._lock:
+                dets = detect_objects(self.model, self.data, self.world, "head")
+            found = [d for d in dets if what is None or _matches(d, what)]
+            result = {"status": "done", "reason": None, "object": what, "detections": dets,
+                      "found": bool(found), "matches": found}
+            if what is not None and not found:
+                result.update(status="failed", reason=f"no {what} in view")
+            return result
+        return run
+
+    # --- paths ---------------------------------------------------------------------------------
+    def _do_follow_path(self, action: dict, progress, cancel, prepare: bool = False):
+        pts = action.get("waypoints")
+        try:
+            wps = [(float(p["x"]), float(p["y"])) if isinstance(p, dict) else (float(p[0]), float(p[1])) for p in pts]
+        except (TypeError, KeyError, IndexError, ValueError):
+            raise ActionRefused("bad params: waypoints must be a list of [x, y] or {x, y} (map frame, m)") from None
+        if not wps:
+            raise ActionRefused("bad params: follow_path needs at least one waypoint")
+        speed = self._speed(action)
+        gait = self._check_gait(action.get("gait"))
+        v = speed / 1000.0
+        self._check_margin(gait, (v, 0.0, 0.0), f"walking at {speed:g} mm/s")
+        self._check_margin(gait, (v * 0.7, 0.0, 0.3), "turning while walking")
+
+        def run(progress, cancel):
+            self._speed_mm_s = speed
+            self._reset_body_rotation(cancel)
+            self._change_gait(gait, cancel)
+            return self._follow(wps, v, progress, cancel)
+        return run
+
+    def _follow(self, wps: list[tuple[float, float]], v: float, progress, cancel) -> dict:
+        """Pure pursuit along ``wps``: walk towards a look-ahead point, turning the body into the path."""
+        x0, y0, _, _ = self._pose()
+        path = [np.array([x0, y0])] + [np.array(p) for p in wps]
+        seg_len = [float(np.linalg.norm(b - a)) for a, b in zip(path, path[1:])]
+        total = sum(seg_len)
+        state = {"seg": 0, "walked": 0.0, "last": np.array([x0, y0]), "progress": 0.0}
+        look = 0.25
+
+        def done() -> bool:
+            x, y, _, yaw = self._pose()
+            p = np.array([x, y])
+            state["walked"] += float(np.linalg.norm(p - state["last"]))
+            state["last"] = p
+            # Advance past waypoints whose segment we have run to the end of.
+            while state["seg"] < len(seg_len) - 1:
+                a, b = path[state["seg"]], path[state["seg"] + 1]
+                d = b - a
+                if seg_len[state["seg"]] < 1e-6 or float((p - a) @ d) / seg_len[state["seg"]] ** 2 >= 1.0 \
+                        or np.linalg.norm(p - b) < look:
+                    state["seg"] += 1
+                else:
+                    break
+            a, b = path[state["seg"]], path[state["seg"] + 1]
+            d = b - a
+            L = max(seg_len[state["seg"]], 1e-6)
+            t = float(np.clip((p - a) @ d / L ** 2, 0.0, 1.0))
+            state["progress"] = (sum(seg_len[:state["seg"]]) + t * L) / total if total > 0 else 1.0
+            goal = path[-1]
+            to_goal = float(np.linalg.norm(goal - p))
+            if state["seg"] == len(seg_len) - 1 and to_goal < 0.03:
+                return True
+            tl = min(1.0, t + look / L)
+            aim = a + d * tl
+            if state["seg"] == len(seg_len) - 1 and to_goal < look:
+                aim = goal
+            vec = aim - p
+            bearing = math.atan2(vec[1], vec[0])
+            speed = min(v, max(0.02, 1.2 * to_goal)) if state["seg"] == len(seg_len) - 1 else v
+            yaw_r = math.radians(yaw)
+            err = _wrap_rad(math.atan2(d[1], d[0]) - yaw_r)
+            wz = float(np.clip(1.5 * err, -TURN_RATE[self.ctl.gait], TURN_RATE[self.ctl.gait]))
+            rel = _wrap_rad(bearing - yaw_r)
+            self.ctl.set_twist(speed * math.cos(rel), speed * math.sin(rel), wz if to_goal > 0.1 else 0.0)
+            return False
+
+        t_budget = total / max(v, 0.01) * 2.0 + 10.0
+        ok = self._run(done, t_budget, cancel, progress, lambda: state["progress"],
+                       lambda: {"distance_m": round(state["walked"], 3), "waypoint": state["seg"]})
+        self._settle(cancel)
+        x, y, _, _ = self._pose()
+        err = float(np.linalg.norm(path[-1] - np.array([x, y])))
+        status = "done" if ok and err < 0.1 else "failed"
+        return {"status": status, "reason": None if status == "done" else f"ended {err:.2f} m from the last waypoint",
+                "distance_m": round(state["walked"], 4), "error_m": round(err, 4), "waypoints": len(wps),
+                **self._pose_result()}
+
+
+def _matches(detection: dict, what: str) -> bool:
+    """True when a detection is the object ``what`` (by name or by category)."""
+    return what == detection["object"] or what in detection.get("categories", ())
 
 
 def _wrap_rad(a: float) -> float:

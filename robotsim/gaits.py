@@ -39,6 +39,8 @@ class GaitSpec:
     sequence: tuple[tuple[int, ...], ...]
     sway: float = 0.0               # fraction of each slot spent shifting the body, feet down
     sway_gain: float = 0.0          # how far towards the next support centroid the body shifts
+    stride: float = 0.08            # nominal stride of the fastest foot (m)
+    t_min: float = 0.6              # shortest cycle period (s)
 
     @property
     def duty(self) -> float:
@@ -94,7 +96,8 @@ def gait_spec(gait: Gait | str, down: tuple[int, ...]) -> GaitSpec:
     if n == 4:
         if gait not in (Gait.WAVE, Gait.CRAWL):
             raise GaitError(f"gait {gait.value} is not statically stable on four legs; only the crawl is")
-        return GaitSpec(Gait.CRAWL, down, ((5,), (6,), (4,), (3,)), sway=0.45, sway_gain=0.75)
+        return GaitSpec(Gait.CRAWL, down, ((5,), (6,), (4,), (3,)), sway=0.5, sway_gain=0.8,
+                        stride=0.03, t_min=4.0)
     raise GaitError(f"cannot walk on {n} legs")
 
 
@@ -104,7 +107,7 @@ def gait_spec(gait: Gait | str, down: tuple[int, ...]) -> GaitSpec:
 _NEUTRAL_YAW = {
     6: {1: 0.17, 2: -0.17, 3: 0.0, 4: 0.17, 5: -0.17, 6: 0.0},
     5: {2: 0.35, 3: 0.45, 4: -0.05, 5: -0.10, 6: -0.55},
-    4: {3: 0.55, 4: -0.05, 5: 0.05, 6: -0.55},
+    4: {3: 0.65, 4: 0.5, 5: -0.5, 6: -0.65},
 }
 _NEUTRAL_YAW_5_RIGHT_UP = {1: -0.35, 6: -0.45, 5: 0.05, 4: 0.10, 3: 0.55}
 NEUTRAL_REACH = 0.105
@@ -137,9 +140,10 @@ def stance_displacement(p: tuple[float, float], twist: Vec3, duration: float) ->
     return np.array([vx - wz * p[1], vy + wz * p[0]]) * duration
 
 
-def cycle_period(spec: GaitSpec, twist: Vec3, stance: Stance, stride: float = 0.08,
-                 t_min: float = 0.6, t_max: float = 2.5) -> float:
-    """Cycle period (s) that keeps the stride of the fastest-moving foot near ``stride`` metres."""
+def cycle_period(spec: GaitSpec, twist: Vec3, stance: Stance, t_max: float = 4.0) -> float:
+    """Cycle period (s) that keeps the stride of the fastest-moving foot near ``spec.stride`` metres."""
+    stride, t_min = spec.stride, spec.t_min
+    t_max = max(t_max, t_min)
     fastest = max(np.linalg.norm(stance_displacement(p, twist, 1.0)) for p in stance.feet.values())
     if fastest < 1e-6:
         return t_max

@@ -35,7 +35,7 @@ class HexapodDimensions:
     body_thickness: float = 0.05
     coxa_length: float = 0.05
     femur_length: float = 0.10
-    tibia_length: float = 0.14
+    tibia_length: float = 0.16
     foot_radius: float = 0.015
     wrist_length: float = 0.04
     body_mass: float = 1.6
@@ -44,7 +44,7 @@ class HexapodDimensions:
     tibia_mass: float = 0.06
     wrist_mass: float = 0.04
     tool_mass: float = 0.03
-    yaw_range: tuple[float, float] = (-0.9, 0.9)
+    yaw_range: tuple[float, float] = (-1.4, 1.4)
     pitch_range: tuple[float, float] = (-1.2, 1.6)
     knee_range: tuple[float, float] = (-2.6, 0.3)
     wrist_range: tuple[float, float] = (-1.6, 1.6)
@@ -67,15 +67,18 @@ class HexapodDimensions:
 
 @dataclass(frozen=True)
 class SceneObject:
-    """A world object placed in the scene (a small static body; the clamp can pick it up)."""
+    """A world object in the scene: a small static (mocap) body the camera sees and the clamp can lift."""
 
     name: str
     x: float
     y: float
-    size: float = 0.05                  # half-extent (m)
-    height: float = 0.05                # half-height (m)
+    hx: float = 0.05                    # half extents (m)
+    hy: float = 0.05
+    hz: float = 0.05
     rgba: tuple[float, float, float, float] = (0.8, 0.3, 0.1, 1.0)
-    shape: str = "box"
+    shape: str = "box"                  # box | cylinder (radius hx)
+    categories: tuple[str, ...] = ()    # broader names it answers to (危险品 for 易燃物 …)
+    z: float = 0.0                      # height of its base above the floor
 
 
 @dataclass(frozen=True)
@@ -105,10 +108,10 @@ def default_world() -> WorldScene:
     return WorldScene(
         name="flat",
         objects=[
-            SceneObject("箱子", 1.5, 0.0, 0.10, 0.10, (0.6, 0.4, 0.2, 1.0)),
-            SceneObject("可疑包裹", 1.2, 0.8, 0.03, 0.03, (0.2, 0.2, 0.7, 1.0)),
-            SceneObject("防爆罐", -1.0, 1.0, 0.12, 0.20, (0.3, 0.3, 0.3, 1.0), "cylinder"),
-            SceneObject("电线", 0.45, -0.05, 0.02, 0.015, (0.9, 0.1, 0.1, 1.0)),
+            SceneObject("箱子", 2.0, 0.0, 0.15, 0.15, 0.15, (0.6, 0.4, 0.2, 1.0)),
+            SceneObject("可疑包裹", 1.5, 0.9, 0.03, 0.03, 0.03, (0.2, 0.2, 0.7, 1.0), categories=("危险品",)),
+            SceneObject("防爆罐", -1.5, 1.0, 0.12, 0.12, 0.20, (0.3, 0.3, 0.3, 1.0), "cylinder"),
+            SceneObject("电线", 3.0, -1.0, 0.3, 0.01, 0.01, (0.9, 0.1, 0.1, 1.0)),
         ],
     )
 
@@ -204,8 +207,8 @@ def _world_xml(world: WorldScene) -> str:
         parts.append(f'<geom name="wall{k}" type="box" pos="{_f(w.x, w.y, w.h / 2)}" '
                      f'size="{_f(w.hx, w.hy, w.h / 2)}" class="wall"/>')
     for k, o in enumerate(world.objects):
-        size = _f(o.size, o.height) if o.shape == "cylinder" else _f(o.size, o.size, o.height)
-        parts.append(f'<body name="obj{k}" mocap="true" pos="{_f(o.x, o.y, o.height)}">'
+        size = _f(o.hx, o.hz) if o.shape == "cylinder" else _f(o.hx, o.hy, o.hz)
+        parts.append(f'<body name="obj{k}" mocap="true" pos="{_f(o.x, o.y, o.z + o.hz)}">'
                      f'<geom name="obj{k}" type="{o.shape}" size="{size}" rgba="{_f(*o.rgba)}" class="object"/>'
                      f'</body>')
     return "\n    ".join(parts)
@@ -234,12 +237,12 @@ def build_mjcf(dims: Optional[HexapodDimensions] = None, world: Optional[WorldSc
   <visual><global offwidth="640" offheight="480"/><quality shadowsize="0"/></visual>
   <default>
     <joint damping="0.05" armature="0.002"/>
-    <geom contype="0" conaffinity="0" rgba="0.25 0.3 0.35 1"/>
+    <geom contype="0" conaffinity="0" group="1" rgba="0.25 0.3 0.35 1"/>
     <default class="link"><geom rgba="0.85 0.6 0.1 1"/></default>
     <default class="shell"><geom contype="2" conaffinity="0" rgba="0.2 0.25 0.3 1"/></default>
     <default class="foot"><geom contype="2" conaffinity="0" condim="3" friction="{d.friction} 0.01 0.001" rgba="0.1 0.1 0.1 1"/></default>
-    <default class="wall"><geom contype="1" conaffinity="2" rgba="0.8 0.8 0.75 1"/></default>
-    <default class="object"><geom contype="0" conaffinity="0"/></default>
+    <default class="wall"><geom contype="1" conaffinity="2" group="0" rgba="0.8 0.8 0.75 1"/></default>
+    <default class="object"><geom contype="0" conaffinity="0" group="0"/></default>
   </default>
   <asset>
     <texture name="grid" type="2d" builtin="checker" width="256" height="256" rgb1="0.45 0.45 0.42" rgb2="0.55 0.55 0.52"/>
@@ -247,7 +250,7 @@ def build_mjcf(dims: Optional[HexapodDimensions] = None, world: Optional[WorldSc
   </asset>
   <worldbody>
     <light name="sun" pos="0 0 6" dir="0 0 -1" directional="true" diffuse="0.8 0.8 0.8"/>
-    <geom name="floor" type="plane" size="{_f(fs, fs, 0.1)}" material="floor" contype="1" conaffinity="2"
+    <geom name="floor" type="plane" size="{_f(fs, fs, 0.1)}" material="floor" contype="1" conaffinity="2" group="0"
           friction="{d.friction} 0.01 0.001"/>
     {_world_xml(world)}
     <body name="body" pos="{_f(sx, sy, z0)}" euler="0 0 {math.radians(syaw):.5g}">

@@ -17,7 +17,7 @@ from .gaits import GaitSpec, Stance
 from .model import LEG_IDS, HexapodDimensions
 
 # The smallest static margin (m) the controller accepts for a planned motion.
-MIN_MARGIN = 0.02
+MIN_MARGIN = 0.015
 # Body height (m, hip plane above the floor) and tilt (deg) beyond which the robot has fallen.
 MIN_BODY_HEIGHT = 0.04
 MAX_TILT_DEG = 20.0
