@@ -63,7 +63,7 @@ def main(argv=None) -> int:
     s.add_argument("--scen", required=True)
     s.add_argument("--algo", choices=("astar", "hpa"), default="hpa")
     s.add_argument("--limit", type=int, default=None, help="N scenarios at indices floor(i*S/N)")
-    s.add_argument("--cluster", type=int, default=16, help="HPA* cluster size in cells")
+    s.add_argument("--cluster", type=int, default=32, help="HPA* cluster size in cells")
     s.add_argument("--no-smooth", action="store_true", help="HPA* without path smoothing")
     r = sub.add_parser("route", help="plan a route in the default world")
     r.add_argument("--to", required=True, help="place name/alias/object, or JSON {floor, x, y}")

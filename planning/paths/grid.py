@@ -152,30 +152,30 @@ class Grid:
         w = self.width
         return flat[base + r1 * w + c1] == flat[base + r2 * w + c2]
 
-    def octile_clear(self, r1: int, c1: int, r2, c2) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def octile_clear(self, r1: int, c1: int, r2: np.ndarray, c2: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """For one source and many targets: is a shortest empty-grid path free, and via which corner?
 
-        Tries "diagonal first" and "straight first". Returns (ok, corner_row, corner_col, length).
+        Tries "diagonal first" (corner A) and "straight first" (corner B). Returns (ok, corner_row,
+        corner_col); ``r2``/``c2`` are int64 arrays.
         """
-        r2 = np.asarray(r2, dtype=np.int64)
-        c2 = np.asarray(c2, dtype=np.int64)
-        n = r2.shape[0]
         dr, dc = r2 - r1, c2 - c1
         adr, adc = np.abs(dr), np.abs(dc)
         k = np.minimum(adr, adc)
         kr, kc = np.sign(dr) * k, np.sign(dc) * k
-        # corner A: k diagonal steps from the source, then straight; corner B: straight, then diagonal
         ar, ac = r1 + kr, c1 + kc
         br, bc = r2 - kr, c2 - kc
-        rs = np.concatenate((np.full(2 * n, r1), ar, br))
-        cs = np.concatenate((np.full(2 * n, c1), ac, bc))
-        re_ = np.concatenate((ar, br, r2, r2))
-        ce = np.concatenate((ac, bc, c2, c2))
-        ok = self.segments_clear(rs, cs, re_, ce)
-        ok_a = ok[:n] & ok[2 * n:3 * n]
-        ok_b = ok[n:2 * n] & ok[3 * n:]
-        length = np.maximum(adr, adc) + (SQRT2 - 1.0) * k
-        return ok_a | ok_b, np.where(ok_a, ar, br), np.where(ok_a, ac, bc), length
+        plane, w, flat = self._plane, self.width, self._segcum
+        # the diagonal legs are type 2 (down-right/up-left) or 3; the straight legs type 1 or 0
+        t_diag = np.where((dr > 0) == (dc > 0), 2 * plane, 3 * plane)
+        t_str = np.where(adr > adc, plane, 0)
+        here_d = flat[t_diag + (r1 * w + c1)]
+        here_s = flat[t_str + (r1 * w + c1)]
+        a_idx = ar * w + ac
+        b_idx = br * w + bc
+        goal = r2 * w + c2
+        ok_a = (here_d == flat[t_diag + a_idx]) & (flat[t_str + a_idx] == flat[t_str + goal])
+        ok_b = (here_s == flat[t_str + b_idx]) & (flat[t_diag + b_idx] == flat[t_diag + goal])
+        return ok_a | ok_b, np.where(ok_a, ar, br), np.where(ok_a, ac, bc)
 
     def line_of_sight(self, r1: float, c1: float, r2: float, c2: float, step: float = 0.25) -> bool:
         """Any-angle check: does the straight line between two cell centres stay in free cells?"""

@@ -42,7 +42,7 @@ class HPAStar:
 
     ENTRANCE_SPLIT = 6  # runs at least this long get a transition at each end (Botea et al.)
 
-    def __init__(self, grid: Grid | np.ndarray, cluster_size: int = 16, smooth: bool = True,
+    def __init__(self, grid: Grid | np.ndarray, cluster_size: int = 32, smooth: bool = True,
                  local_limit: int | None = None):
         self.grid = grid if isinstance(grid, Grid) else Grid(grid)
         self.C = int(cluster_size)
@@ -59,7 +59,7 @@ class HPAStar:
                 r0, c0 = cr * self.C, cc * self.C
                 self.clusters.append(_Cluster(r0, c0, min(self.C, H - r0), min(self.C, W - c0)))
         self.borders: dict[tuple[int, int], list[tuple[int, int]]] = {}
-        self.adj: dict[int, list[tuple[int, float]]] = {}
+        self.adj: dict[int, list[tuple[int, float, int, int]]] = {}  # node -> (nbr, cost, row, col)
         for k in range(len(self.clusters)):
             for key in self._borders_of(k):
                 if key not in self.borders:
@@ -169,11 +169,12 @@ class HPAStar:
                     else:
                         inter[b].append(a)
             locs = [self._local(cl, n, W) for n in cl.nodes]
+            # edges carry the neighbour's (row, col) so the search needs no divmod per relaxation
             for i, n in enumerate(cl.nodes):
                 row = cl.dist[i]
-                edges = [(m, float(row[locs[j]])) for j, m in enumerate(cl.nodes)
+                edges = [(m, float(row[locs[j]])) + divmod(m, W) for j, m in enumerate(cl.nodes)
                          if j != i and row[locs[j]] < np.inf]
-                edges.extend((m, 1.0) for m in inter[n])
+                edges.extend((m, 1.0) + divmod(m, W) for m in inter[n])
                 self.adj[n] = edges
 
     def update(self, cells, blocked: bool = True) -> set[int]:
@@ -273,6 +274,7 @@ class HPAStar:
                     h = dr + dc + diag * min(dr, dc)
                     push(heap, (d + h, h, n))
         adj = self.adj
+        inf = math.inf
         closed = set()
         while heap:
             _f, _h, u = pop(heap)
@@ -289,14 +291,13 @@ class HPAStar:
                     gcost[_GOAL] = nv
                     parent[_GOAL] = u
                     push(heap, (nv, 0.0, _GOAL))
-            for v, w in adj[u]:
+            for v, w, r, c in adj[u]:
                 if v in closed:
                     continue
                 nv = gu + w
-                if nv < gcost.get(v, np.inf):
+                if nv < gcost.get(v, inf):
                     gcost[v] = nv
                     parent[v] = u
-                    r, c = divmod(v, W)
                     dr = r - gr if r > gr else gr - r
                     dc = c - gc if c > gc else gc - c
                     h = dr + dc + diag * (dr if dr < dc else dc)

@@ -48,7 +48,7 @@ def smooth_octile(grid: Grid, cells, window: int = 128) -> list[tuple[int, int]]
     i = 0
     while i < n - 1:
         hi = min(n, i + 1 + window)
-        ok, cr, cc, _ = grid.octile_clear(int(pr[i]), int(pc[i]), pr[i + 1:hi], pc[i + 1:hi])
+        ok, cr, cc = grid.octile_clear(int(pr[i]), int(pc[i]), pr[i + 1:hi], pc[i + 1:hi])
         k = int(np.flatnonzero(ok)[-1])
         j = i + 1 + k
         corner = (int(cr[k]), int(cc[k]))

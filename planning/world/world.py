@@ -220,10 +220,27 @@ class World:
         """Objects whose name is ``name`` (e.g. every 电线 in the building)."""
         return [o for o in self.objects if o["name"] == name.strip()]
 
-    def set_cells(self, floor: int, cells, blocked: bool = True) -> None:
-        """Change occupancy on a floor and drop that floor's cached planner (it is rebuilt on demand)."""
-        self.floors[floor].set_cells(cells, blocked)
-        self.planners.pop(floor, None)
+    def set_cells(self, floor: int, cells, blocked: bool = True) -> int:
+        """Change occupancy on a floor (e.g. a map update from SLAM); returns how many planning cells changed.
+
+        A cached planner of that floor (anything with ``update(cells, blocked)``, such as HPA*) is
+        repaired locally with the cells whose inflated occupancy changed.
+        """
+        if floor not in self.floors:
+            raise WorldError(f"there is no floor {floor}")
+        f = self.floors[floor]
+        before = f.inflated.copy()
+        f.set_cells(cells, blocked)
+        after = f.inflated
+        now_blocked = np.argwhere(after & ~before)
+        now_free = np.argwhere(~after & before)
+        planner = self.planners.get(floor)
+        if planner is not None:
+            if len(now_blocked):
+                planner.update(now_blocked.tolist(), True)
+            if len(now_free):
+                planner.update(now_free.tolist(), False)
+        return int(len(now_blocked) + len(now_free))
 
     def to_json(self, png: bool = False) -> dict[str, Any]:
         """JSON for the console and the API: grids run-length encoded (optionally PNG), places, roads."""

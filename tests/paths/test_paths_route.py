@@ -107,3 +107,23 @@ def test_blocked_start_and_unreachable_goal():
     with pytest.raises(PathError) as exc:
         route(w, w.start, "a301")
     assert exc.value.reason == "unreachable"
+
+
+def test_map_update_reroutes_with_the_repaired_planner():
+    w = load_world()
+    before = route(w, w.start, "a303")
+    # a crate dropped in the corridor in front of a303's door
+    f = w.floors[3]
+    r0, c0 = f.to_cell(20.0, 7.3)
+    r1, c1 = f.to_cell(21.0, 8.7)
+    assert not f.grid[r0:r1 + 1, c0:c1 + 1].any()
+    w.set_cells(3, [(r, c) for r in range(r0, r1 + 1) for c in range(c0, c1 + 1)], blocked=True)
+    planner = w.planners[3]
+    with pytest.raises(PathError) as exc:
+        route(w, w.start, "a303")
+    assert exc.value.reason == "unreachable"
+    w.set_cells(3, [(r, c) for r in range(r0, r1 + 1) for c in range(c0, c1 + 1)], blocked=False)
+    again = route(w, w.start, "a303")
+    assert w.planners[3] is planner
+    assert again.length_m == pytest.approx(before.length_m, rel=1e-6)
+

@@ -102,12 +102,25 @@ def test_bad_world_data_raises(tmp_path):
         load_world(tmp_path / "missing.json")
 
 
-def test_set_cells_changes_the_grid_and_drops_the_planner(world):
+def test_set_cells_changes_the_grid_and_repairs_the_planner():
+    class Recorder:
+        def __init__(self):
+            self.calls = []
+
+        def update(self, cells, blocked):
+            self.calls.append((len(cells), blocked))
+
     w = load_world()
     f = w.floors[3]
-    w.planners[3] = object()
+    rec = Recorder()
+    w.planners[3] = rec
     r, c = f.to_cell(25.0, 8.0)
     assert not f.inflated[r, c]
-    w.set_cells(3, [(r, c)], blocked=True)
+    changed = w.set_cells(3, [(r, c)], blocked=True)
     assert f.grid[r, c] == 1 and f.inflated[r, c]
-    assert 3 not in w.planners
+    # one blocked cell blocks a disc of the robot's radius in the planning grid
+    assert changed > 100 and rec.calls == [(changed, True)]
+    assert w.set_cells(3, [(r, c)], blocked=False) == changed
+    assert rec.calls[-1] == (changed, False)
+    with pytest.raises(WorldError):
+        w.set_cells(9, [(0, 0)])
