@@ -128,10 +128,39 @@ class _Spot:
     node: Optional[str] = None
 
 
+LEAVE_M = 1.0  # how far outside a door "leave the room" ends
+_OUTWARD = {"south": (0.0, -1.0), "north": (0.0, 1.0), "west": (-1.0, 0.0), "east": (1.0, 0.0)}
+
+
+def leave_point(world, name: str, near_floor: Optional[int] = None) -> dict:
+    """Where "leave <place>" ends: LEAVE_M outside the place's first door, or outside the building.
+
+    Returns {"floor", "x", "y", "name"}; raises PathError for unknown places and doorless areas.
+    """
+    place = world.place(name)
+    if place is None:
+        raise PathError("unknown_place", f"{name!r} is not a place in the lexicon")
+    if place.name == world.building:
+        ex = _exit(world)
+        x, y = world.roads.nodes[ex["node"]]
+        return {"floor": OUTDOOR, "x": x, "y": y, "name": f"{place.name}外"}
+    loc = (place.location_on(near_floor) if near_floor is not None else None) or \
+        next((loc for loc in place.locations if loc.doors), None)
+    if loc is None or not loc.doors:
+        raise PathError("no_location", f"{place.name} has no door to leave by")
+    x, y, side = loc.doors[0]
+    dx, dy = _OUTWARD[side]
+    return {"floor": loc.floor, "x": x + dx * LEAVE_M, "y": y + dy * LEAVE_M, "name": f"{place.name}外"}
+
+
 def _as_spot(world, where: Union[str, dict], near_floor: Optional[int], what: str) -> _Spot:
+    if isinstance(where, dict) and "leave" in where:
+        where = leave_point(world, str(where["leave"]), near_floor)
+    elif isinstance(where, dict) and "x" not in where and where.get("name"):
+        where = str(where["name"])      # a Command Place: resolve by its name
     if isinstance(where, dict):
         try:
-            floor = int(where.get("floor", OUTDOOR))
+            floor = int(where["floor"] if "floor" in where or near_floor is None else near_floor)
             x, y = float(where["x"]), float(where["y"])
         except (KeyError, TypeError, ValueError) as exc:
             raise PathError("bad_request", f"{what} must be {{'floor', 'x', 'y'}}: {exc}") from exc
@@ -200,8 +229,10 @@ def _indoor_legs(world, a: _Spot, b: _Spot) -> list[Segment]:
 def route(world, start: Union[dict, str], goal: Union[str, dict]) -> Route:
     """Plan from ``start`` ({"floor", "x", "y"}; floor 0 = outdoors; or a place name) to ``goal``.
 
-    ``goal`` is a place name or alias (room, 电梯, 走廊, an outdoor spot), an object name, or
-    {"floor", "x", "y"}. Multi-floor places (电梯, 楼梯, 走廊) resolve on the start's floor.
+    ``goal`` is a place name or alias (room, 电梯, 走廊, an outdoor spot), an object name (the route
+    ends beside it), {"floor", "x", "y"} (floor defaults to the start's), a Command Place
+    {"name": ...}, or {"leave": name} (outside that place's door, see ``leave_point``).
+    Multi-floor places (电梯, 楼梯, 走廊) resolve on the start's floor.
     Raises PathError with a reason code.
     """
     a = _as_spot(world, start, None, "start")

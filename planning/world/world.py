@@ -117,10 +117,14 @@ class Location:
     y: float
     rect: Optional[Rect] = None
     node: Optional[str] = None
+    cell: Optional[tuple[int, int]] = None          # (row, col) of (x, y) on the floor grid
+    doors: list[tuple[float, float, str]] = field(default_factory=list)  # door centres (x, y, side)
 
     def to_json(self) -> dict[str, Any]:
         return {"floor": self.floor, "x": self.x, "y": self.y,
-                "rect": list(self.rect) if self.rect else None, "node": self.node}
+                "rect": list(self.rect) if self.rect else None, "node": self.node,
+                "cell": list(self.cell) if self.cell else None,
+                "doors": [[x, y, side] for x, y, side in self.doors]}
 
 
 @dataclass
@@ -153,6 +157,10 @@ class WorldPlace:
     @property
     def node(self) -> Optional[str]:
         return self.locations[0].node if self.locations else None
+
+    @property
+    def cell(self) -> Optional[tuple[int, int]]:
+        return self.locations[0].cell if self.locations else None
 
     def location_on(self, floor: int) -> Optional[Location]:
         for loc in self.locations:
@@ -288,6 +296,18 @@ def _fill(grid: np.ndarray, rect: Rect, origin: tuple[float, float], res: float,
         grid[r0:r1 + 1, c0:c1 + 1] = value
 
 
+def _door_centre(rect: Rect, door: dict) -> tuple[float, float, str]:
+    x0, y0, x1, y1 = rect
+    at = float(door["at"])
+    side = door["side"]
+    x, y = {"south": (at, y0), "north": (at, y1), "west": (x0, at), "east": (x1, at)}[side]
+    return (x, y, side)
+
+
+def _cell(origin: tuple[float, float], res: float, pt) -> tuple[int, int]:
+    return (int(math.floor((float(pt[1]) - origin[1]) / res)), int(math.floor((float(pt[0]) - origin[0]) / res)))
+
+
 def _rect(v, what: str) -> Rect:
     if not (isinstance(v, (list, tuple)) and len(v) == 4):
         raise WorldError(f"{what}: a rectangle is [x0, y0, x1, y1], got {v!r}")
@@ -342,13 +362,16 @@ def load_world(path: Optional[str | Path] = None, places_path: Optional[str | Pa
             if room.get("place"):
                 _entry(lexicon, room["place"], what)
                 pt = room.get("point") or [(rect[0] + rect[2]) / 2, (rect[1] + rect[3]) / 2]
-                located.setdefault(room["place"], []).append(Location(n, float(pt[0]), float(pt[1]), rect))
+                doors = [_door_centre(rect, d) for d in room.get("doors", [])]
+                located.setdefault(room["place"], []).append(
+                    Location(n, float(pt[0]), float(pt[1]), rect, None, _cell(origin, res, pt), doors))
         for area in fd.get("areas", []):
             what = f"floor {n} area {area.get('place')}"
             rect = _rect(area["rect"], what)
             _entry(lexicon, area["place"], what)
             pt = area.get("point") or [(rect[0] + rect[2]) / 2, (rect[1] + rect[3]) / 2]
-            located.setdefault(area["place"], []).append(Location(n, float(pt[0]), float(pt[1]), rect))
+            located.setdefault(area["place"], []).append(
+                Location(n, float(pt[0]), float(pt[1]), rect, None, _cell(origin, res, pt)))
         walls.extend(_rect(w, f"floor {n} wall") for w in fd.get("walls", []))
         for w in walls:
             _fill(grid, w, origin, res)

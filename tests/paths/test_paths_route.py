@@ -127,3 +127,30 @@ def test_map_update_reroutes_with_the_repaired_planner():
     assert w.planners[3] is planner
     assert again.length_m == pytest.approx(before.length_m, rel=1e-6)
 
+
+def test_leave_a_room_ends_outside_its_door(world):
+    from planning.paths import leave_point
+
+    pt = leave_point(world, "a306")
+    room = world.place("a306").locations[0]
+    x0, y0, x1, y1 = room.rect
+    assert pt["floor"] == 3 and not (x0 <= pt["x"] <= x1 and y0 <= pt["y"] <= y1)
+    inside = {"floor": 3, "x": room.x, "y": room.y}
+    r = route(world, inside, {"leave": "a306"})
+    assert r.floors == [3] and r.waypoints[-1] == [pt["x"], pt["y"], 3]
+    out = route(world, world.start, {"leave": "新主楼"})
+    assert out.kind == "mixed" and out.floors[-1] == OUTDOOR
+    with pytest.raises(PathError) as exc:
+        leave_point(world, "走廊")
+    assert exc.value.reason == "no_location"
+
+
+def test_command_place_json_and_floorless_points(world):
+    place = {"name": "A506", "kind": "indoor", "relation": "to", "in": ["新主楼"], "dir": None}
+    assert route(world, world.start, place).goal == "a506"
+    r = route(world, world.start, {"x": 30.0, "y": 3.0})
+    assert r.waypoints[-1] == [30.0, 3.0, 3]
+    with pytest.raises(PathError) as exc:
+        route(world, {"x": 7.0, "y": 8.0}, "a301")
+    assert exc.value.reason == "bad_request"
+
