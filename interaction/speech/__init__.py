@@ -1,0 +1,24 @@
+"""interaction.speech: Chinese speech in, Transcript (and Command) out, with no network.
+
+Public face::
+
+    decode_audio(data, fmt=None) -> np.ndarray          # float32, 16 kHz mono; SpeechError on bad input
+    transcribe(audio, t_start=0.0) -> Transcript        # bytes or samples; corrected + raw text, t0/t1
+    understand(audio) -> (Transcript, Command)          # through interaction.language.parse
+    UtteranceSegmenter(16000).feed(chunk, t) / .flush() # streaming VAD → [(audio, t0, t1)]
+    SpeechStream(fmt).feed(bytes) / .close()            # WebSocket frames (webm/opus or PCM) → utterances
+    prepare_model() -> Path                             # joins the bundled Whisper base, checked
+
+Settings from the environment: HEX_ASR_ENGINE (faster-whisper), HEX_ASR_MODEL_PATH.
+"""
+from .audio import decode_audio, encode_wav
+from .correction import correct
+from .errors import SpeechError
+from .model import prepare_model
+from .recognizer import Transcript, transcribe, understand
+from .settings import SpeechSettings
+from .stream import SpeechStream
+from .vad import UtteranceSegmenter
+
+__all__ = ["SpeechError", "SpeechSettings", "SpeechStream", "Transcript", "UtteranceSegmenter",
+           "correct", "decode_audio", "encode_wav", "prepare_model", "transcribe", "understand"]

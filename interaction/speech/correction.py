@@ -1,0 +1,390 @@
+"""Domain correction of ASR transcripts: traditional → simplified, then homophone repair by pinyin.
+
+Whisper base hears commands well but writes the wrong characters for them
+(然后 → 燃後, 米 → 迷, 站住 → 珍珠). The fix matches the transcript against the
+command lexicon by sound: every span that sounds like a lexicon term (same
+syllables up to confusable initials/finals and tones) is rewritten as that term;
+a dynamic programme picks the cheapest cover of the whole transcript, so exact
+lexicon words hold their place and near-homophones are replaced only where the
+sound is close. Terms come from the language package's lexicon
+(``interaction/language/data/lexicon.json``, read-only), the place lexicon
+(``planning.world.load_places()``) and numeral × unit pairs; thresholds and the
+confusion table are in ``data/correction.json``.
+"""
+from __future__ import annotations
+
+import json
+import re
+import threading
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+from typing import Iterable, Optional
+
+import opencc
+from pypinyin import Style, lazy_pinyin
+
+from .settings import DATA_DIR, PACKAGE_DIR
+
+LANGUAGE_LEXICON = PACKAGE_DIR.parent / "language" / "data" / "lexicon.json"
+CORRECTION_DATA = DATA_DIR / "correction.json"
+
+_INITIALS = ("zh", "ch", "sh", "b", "p", "m", "f", "d", "t", "n", "l", "g", "k", "h",
+             "j", "q", "x", "r", "z", "c", "s", "y", "w")
+_Y_FINALS = {"i": "i", "a": "ia", "e": "ie", "ao": "iao", "ou": "iou", "an": "ian", "ang": "iang",
+             "in": "in", "ing": "ing", "ong": "iong", "u": "v", "ue": "ve", "uan": "van", "un": "vn",
+             "o": "io"}
+_W_FINALS = {"u": "u", "a": "ua", "o": "uo", "ai": "uai", "ei": "uei", "an": "uan", "en": "uen",
+             "ang": "uang", "eng": "ueng"}
+_CJK = re.compile(r"[\u3400-\u9fff]")
+_CJK_TERM = re.compile(r"^[\u3400-\u9fff]+$")
+_t2s = opencc.OpenCC("t2s")
+_t2s_lock = threading.Lock()
+
+
+@dataclass(frozen=True)
+class Syllable:
+    """One toneless-split pinyin syllable: initial ('' for none), final (y/w folded in), tone 1–5."""
+
+    initial: str
+    final: str
+    tone: int
+
+    @property
+    def toneless(self) -> str:
+        return self.initial + self.final
+
+
+@lru_cache(maxsize=4096)
+def split_syllable(tone3: str) -> Optional[Syllable]:
+    """``zhuang4`` → Syllable('zh', 'uang', 4); y/w spellings folded into their finals
+    (``wu3`` → ('', 'u', 3), ``yan2`` → ('', 'ian', 2)); None for a non-syllable."""
+    if not tone3 or not tone3[-1].isdigit():
+        return None
+    body, tone = tone3[:-1].replace("ü", "v"), int(tone3[-1])
+    initial = next((i for i in _INITIALS if body.startswith(i) and len(body) > len(i)), "")
+    final = body[len(initial):]
+    if initial == "y":
+        initial, final = "", _Y_FINALS.get(final, "i" + final)
+    elif initial == "w":
+        initial, final = "", _W_FINALS.get(final, "u" + final)
+    elif initial in ("j", "q", "x") and final.startswith("u"):
+        final = "v" + final[1:]
+    final = {"iu": "iou", "ui": "uei", "un": "uen"}.get(final, final)
+    return Syllable(initial, final, tone)
+
+
+def syllables(text: str) -> list[Optional[Syllable]]:
+    """One entry per character of ``text``: its syllable in context (phrase-aware, so 行 in 行走 and
+    in 银行 differ), or None for anything that is not a Chinese character."""
+    out: list[Optional[Syllable]] = []
+    for ch, py in zip(text, _char_pinyin(text)):
+        out.append(split_syllable(py) if _CJK.match(ch) else None)
+    return out
+
+
+def _char_pinyin(text: str) -> list[str]:
+    items = lazy_pinyin(text, style=Style.TONE3, neutral_tone_with_five=True,
+                        errors=lambda s: ["" for _ in s])
+    # Non-CJK runs come back one item per character with the callback above, so
+    # the list aligns with the text; guard anyway so a library change cannot shift it.
+    if len(items) != len(text):
+        items = [(lazy_pinyin(c, style=Style.TONE3, neutral_tone_with_five=True,
+                              errors=lambda s: [""]) or [""])[0] for c in text]
+    return items
+
+
+def _coda(final: str) -> str:
+    return "ng" if final.endswith("ng") else ("n" if final.endswith("n") else "")
+
+
+class PinyinDistance:
+    """Distance in [0, 1] between two syllables, from the confusion table and costs in correction.json."""
+
+    def __init__(self, data: dict):
+        self.costs = data["costs"]
+        self.confusable = {frozenset(p) for p in data["initial_confusions"]}
+        self.final_confusable = {frozenset(p) for p in data.get("final_confusions", ())}
+
+    @lru_cache(maxsize=65536)
+    def __call__(self, a: Syllable, b: Syllable) -> float:
+        c = self.costs
+        if a.initial == b.initial:
+            d = 0.0
+        elif frozenset((a.initial, b.initial)) in self.confusable:
+            d = c["initial_confusable"]
+        else:
+            d = c["initial_other"]
+        if a.final != b.final:
+            if _coda(a.final) != _coda(b.final) and a.final.rstrip("gn") == b.final.rstrip("gn"):
+                d += c["final_coda"]
+            elif frozenset((a.final, b.final)) in self.final_confusable:
+                d += c["final_confusable"]
+            elif _coda(a.final) == _coda(b.final):
+                d += c["final_nucleus"]
+            else:
+                d += c["final_other"]
+        if a.tone != b.tone:
+            d += c["tone"]
+        return min(d, 1.0)
+
+
+@dataclass(frozen=True)
+class Term:
+    text: str
+    category: str
+    sylls: tuple[Syllable, ...]
+
+
+@dataclass(frozen=True)
+class Correction:
+    """One replacement made: the span heard, the term written, why (category) and how far it sounded."""
+
+    start: int
+    heard: str
+    written: str
+    category: str
+    distance: float
+
+    def to_json(self) -> dict:
+        return {"start": self.start, "heard": self.heard, "written": self.written,
+                "category": self.category, "distance": round(self.distance, 3)}
+
+
+@dataclass
+class CorrectionResult:
+    text: str
+    raw: str
+    corrections: list[Correction] = field(default_factory=list)
+
+
+def _strings(node, category: str) -> Iterable[tuple[str, str]]:
+    """Every string in a nested JSON lexicon (values, and the keys of word→value maps), with the
+    top-level section it came from as its category."""
+    if isinstance(node, str):
+        yield node, category
+    elif isinstance(node, list):
+        for v in node:
+            yield from _strings(v, category)
+    elif isinstance(node, dict):
+        for k, v in node.items():
+            if k.startswith("_"):
+                continue
+            if isinstance(v, str) and _CJK_TERM.match(k):
+                yield k, category
+            yield from _strings(v, category)
+
+
+def language_terms(path: Path = LANGUAGE_LEXICON) -> list[tuple[str, str]]:
+    """(word, category) pairs from the language package's lexicon; empty when it is not there yet."""
+    if not path.exists():
+        return []
+    data = json.loads(path.read_text(encoding="utf-8"))
+    out = []
+    for section, node in data.items():
+        if section.startswith("_"):
+            continue
+        out.extend(_strings(node, section))
+    return out
+
+
+def place_terms() -> list[tuple[str, str]]:
+    from planning.world import load_places
+
+    return [(n, "places") for p in load_places() for n in p.names]
+
+
+def room_codes() -> dict[str, str]:
+    """Digits → room code, for the codes on the place lexicon whose digits are unique (506 → a506)."""
+    from planning.world import load_places
+
+    by_digits: dict[str, list[str]] = {}
+    for p in load_places():
+        m = re.fullmatch(r"([a-z])(\d{3,4})", p.name)
+        if m:
+            by_digits.setdefault(m.group(2), []).append(p.name)
+    return {d: codes[0] for d, codes in by_digits.items() if len(codes) == 1}
+
+
+class Corrector:
+    """The lexicon, indexed by length and by (position, toneless syllable), and the correction rules."""
+
+    def __init__(self, lexicon_path: Path = LANGUAGE_LEXICON, data_path: Path = CORRECTION_DATA):
+        self.data = json.loads(data_path.read_text(encoding="utf-8"))
+        self.distance = PinyinDistance(self.data)
+        self.numerals = tuple(self.data["numerals"])
+        self.units = tuple(sorted(self.data["units"], key=len, reverse=True))
+        words = language_terms(lexicon_path) + place_terms()
+        words += [(n + u, "numbers") for n in self.numerals for u in self.units]
+        words += [(u, "units") for u in self.units if len(u) > 1]
+        self.terms: dict[str, Term] = {}
+        # One-character words are never rewritten (too ambiguous alone) but are cheaper to keep.
+        self.known_chars = {w for w, _ in words if len(w) == 1 and _CJK_TERM.match(w)} | set(self.numerals)
+        for text, category in words:
+            if len(text) < 2 or not _CJK_TERM.match(text) or text in self.terms:
+                continue
+            sylls = syllables(text)
+            if all(sylls):
+                self.terms[text] = Term(text, category, tuple(sylls))
+        self.index: dict[tuple[int, int, str], list[Term]] = {}
+        for t in self.terms.values():
+            for j, s in enumerate(t.sylls):
+                self.index.setdefault((len(t.text), j, s.toneless), []).append(t)
+        self.lengths = sorted({len(t) for t in self.terms})
+        self.rooms = room_codes()
+        self.unit_sylls = [(u, syllables(u)[0]) for u in self.units if len(u) == 1]
+        self.numeral_by_sound = {}
+        for n in self.numerals:
+            s = syllables(n)[0]
+            self.numeral_by_sound.setdefault(s.toneless, n)
+
+    def threshold(self, length: int, category: str) -> float:
+        """Largest mean syllable distance at which a span of ``length`` is rewritten as a term."""
+        by_category = self.data.get("max_mean_distance_by_category", {})
+        if category in by_category:
+            return float(by_category[category])
+        table = self.data["max_mean_distance"]
+        return float(table.get(str(length), table["default"]))
+
+    def correct(self, raw: str) -> CorrectionResult:
+        """Simplify, repair homophones and room codes; returns the corrected text, the raw text and the
+        list of replacements made."""
+        text = normalise(raw)
+        text, fixes = self._lexicon_pass(text)
+        text, more = self._numbers_pass(text)
+        text = self._rooms_pass(text)
+        return CorrectionResult(text=text, raw=raw, corrections=fixes + more)
+
+    def _lexicon_pass(self, text: str) -> tuple[str, list[Correction]]:
+        n = len(text)
+        syl = syllables(text)
+        keep_other = float(self.data["keep_cost"])
+        keep_known = float(self.data["keep_cost_known_char"])
+        inf = float("inf")
+        best = [inf] * (n + 1)
+        back: list[Optional[tuple[int, Optional[Term], float]]] = [None] * (n + 1)
+        best[0] = 0.0
+        for i in range(n):
+            if best[i] == inf:
+                continue
+            keep = keep_known if text[i] in self.known_chars else keep_other
+            if best[i] + keep < best[i + 1]:
+                best[i + 1], back[i + 1] = best[i] + keep, (i, None, 0.0)
+            if syl[i] is None:
+                continue
+            for length in self.lengths:
+                j = i + length
+                if j > n or any(s is None for s in syl[i:j]):
+                    break
+                span = text[i:j]
+                seen: set[str] = set()
+                for k in range(length):
+                    for term in self.index.get((length, k, syl[i + k].toneless), ()):
+                        if term.text in seen:
+                            continue
+                        seen.add(term.text)
+                        d = 0.0 if term.text == span else sum(
+                            self.distance(a, b) for a, b in zip(syl[i:j], term.sylls))
+                        if d > self.threshold(length, term.category) * length:
+                            continue
+                        # Longer terms win ties: one long match is more evidence than two short ones.
+                        cost = best[i] + d - 1e-3 * length
+                        if cost < best[j]:
+                            best[j], back[j] = cost, (i, term, d)
+        pieces: list[str] = []
+        fixes: list[Correction] = []
+        j = n
+        while j > 0:
+            i, term, d = back[j]
+            span = text[i:j]
+            if term is None:
+                pieces.append(span)
+            else:
+                pieces.append(term.text)
+                if term.text != span:
+                    fixes.append(Correction(i, span, term.text, term.category, d))
+            j = i
+        return "".join(reversed(pieces)), list(reversed(fixes))
+
+    def _numbers_pass(self, text: str) -> tuple[str, list[Correction]]:
+        """A unit misheard after a number (5迷 → 5米), a numeral misheard before a unit (物米 → 五米)."""
+        chars = list(text)
+        fixes: list[Correction] = []
+        syl = syllables(text)
+        is_num = [c.isdigit() or c in self.numerals for c in chars]
+        for i in range(1, len(chars)):
+            if not is_num[i - 1] or syl[i] is None or chars[i] in self.numerals:
+                continue
+            if any(text.startswith(u, i) for u in self.units):
+                continue
+            for unit, us in self.unit_sylls:
+                d = self.distance(syl[i], us)
+                if d <= 0.2:
+                    fixes.append(Correction(i, chars[i], unit, "units", d))
+                    chars[i] = unit
+                    break
+        text = "".join(chars)
+        syl = syllables(text)
+        for i in range(len(chars) - 1):
+            if is_num[i] or syl[i] is None or i > 0 and is_num[i - 1]:
+                continue
+            if not any(text.startswith(u, i + 1) for u in self.units) or any(text.startswith(u, i) for u in self.units):
+                continue
+            numeral = self.numeral_by_sound.get(syl[i].toneless)
+            if numeral and numeral != chars[i]:
+                fixes.append(Correction(i, chars[i], numeral, "numbers", self.distance(syl[i], syllables(numeral)[0])))
+                chars[i] = numeral
+        return "".join(chars), fixes
+
+    def _rooms_pass(self, text: str) -> str:
+        """Room codes as heard (A506, 诶五零六, 506房间) → the place lexicon's code (a506)."""
+        text = re.sub(r"(?<![\d零一二三四五六七八九])([零一二三四五六七八九]{3,4})(?=号?房间|室|号房)",
+                      lambda m: "".join(str("零一二三四五六七八九".index(c)) for c in m.group(1)), text)
+
+        letter_finals = set(self.data.get("letter_finals", ()))
+
+        def is_letter(ch: str) -> bool:
+            if ch.isascii():
+                return ch.isalpha()
+            syl = syllables(ch)[0]
+            return syl is not None and syl.initial == "" and syl.final in letter_finals
+
+        def fix(m: re.Match) -> str:
+            lead, digits = m.group(1) or "", m.group(2)
+            code = self.rooms.get(digits)
+            if code is None:
+                return m.group(0)
+            return code if not lead or is_letter(lead) else lead + code
+
+        text = re.sub(r"([a-zA-Z\u3400-\u9fff]?)\s*(\d{3,4})(?=\s*(?:号?房间|室|号房))", fix, text)
+        return re.sub(r"(房间)\s*([a-zA-Z]?)\s*(\d{3,4})",
+                      lambda m: m.group(1) + self.rooms.get(m.group(3), m.group(2) + m.group(3)), text)
+
+
+def normalise(raw: str) -> str:
+    """Traditional → simplified, full-width ASCII → half-width, spaces between Chinese removed,
+    ASCII sentence punctuation → Chinese."""
+    with _t2s_lock:
+        text = _t2s.convert(raw)
+    text = "".join(chr(ord(c) - 0xFEE0) if 0xFF10 <= ord(c) <= 0xFF5A else c for c in text)
+    text = re.sub(r"(?<=[\u3400-\u9fff])\s+(?=[\u3400-\u9fff\d])|(?<=\d)\s+(?=[\u3400-\u9fff])", "", text)
+    text = text.replace(",", "，").replace("?", "？").replace("!", "！")
+    return text.strip()
+
+
+_corrector: Optional[Corrector] = None
+_corrector_lock = threading.Lock()
+
+
+def corrector() -> Corrector:
+    """The shared Corrector, built once (reads the lexicons on first use)."""
+    global _corrector
+    with _corrector_lock:
+        if _corrector is None:
+            _corrector = Corrector()
+        return _corrector
+
+
+def correct(raw: str) -> CorrectionResult:
+    """Correct one transcript against the domain lexicon (see module docstring)."""
+    return corrector().correct(raw)

@@ -1,0 +1,145 @@
+"""Audio → Transcript: decode, find the speech, recognise, drop hallucinations, correct to the domain."""
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass, field
+from functools import lru_cache
+from typing import Any, Optional, Union
+
+import numpy as np
+
+from .audio import decode_audio
+from .correction import correct, normalise
+from .engines import get_recognizer
+from .errors import SpeechError
+from .settings import DATA_DIR, SAMPLE_RATE, SpeechSettings
+from .vad import speech_spans
+
+AudioInput = Union[bytes, bytearray, memoryview, np.ndarray]
+
+
+@dataclass
+class Transcript:
+    """One utterance as text.
+
+    text: the corrected transcript (simplified Chinese, domain homophones repaired), what
+    language understanding reads; raw: what the engine wrote; t0/t1: start and end of the
+    speech in seconds (the caller's clock, from ``t_start``), for the fusion window;
+    language: the decoding language; confidence: the engine's, in [0, 1] (0 when nothing
+    was heard); corrections: the replacements made; warnings: ``no_speech``, ``clipped``,
+    ``hallucination``, ``truncated``.
+    """
+
+    text: str
+    raw: str
+    t0: float
+    t1: float
+    language: str
+    confidence: float
+    corrections: list[dict] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+
+    @property
+    def empty(self) -> bool:
+        return not self.text.strip()
+
+    def to_json(self) -> dict[str, Any]:
+        return {"text": self.text, "raw": self.raw, "t0": round(self.t0, 3), "t1": round(self.t1, 3),
+                "language": self.language, "confidence": self.confidence,
+                "corrections": list(self.corrections), "warnings": list(self.warnings)}
+
+    @classmethod
+    def from_json(cls, d: dict) -> "Transcript":
+        return cls(text=d["text"], raw=d.get("raw", d["text"]), t0=float(d.get("t0", 0.0)),
+                   t1=float(d.get("t1", 0.0)), language=d.get("language", "zh"),
+                   confidence=float(d.get("confidence", 0.0)), corrections=list(d.get("corrections") or []),
+                   warnings=list(d.get("warnings") or []))
+
+
+@lru_cache(maxsize=1)
+def _asr_data() -> dict:
+    return json.loads((DATA_DIR / "asr.json").read_text(encoding="utf-8"))
+
+
+_PUNCT = re.compile(r"[\s，。、！？,.!?;；:：]")
+_LOOP = re.compile(r"(.{1,4}?)(?:[，,\s]*\1){3,}")
+_CJK = re.compile(r"[\u3400-\u9fff]")
+
+
+def strip_hallucinations(raw: str, prompt: str = "") -> tuple[str, bool]:
+    """Remove the phrases Whisper invents on silence and noise, and an echo of the prompt.
+    Returns the remaining text and whether anything was removed."""
+    data = _asr_data()
+    text = normalise(raw)
+    before = text
+    bare = _PUNCT.sub("", text)
+    prompt = _PUNCT.sub("", normalise(prompt or data["prompt"]))
+    if len(bare) >= 4 and bare in prompt:
+        text = ""
+    for phrase in sorted(data["hallucinations"], key=len, reverse=True):
+        text = text.replace(normalise(phrase), "")
+    # Decoder loops (铁铁铁铁, 夹钳夹钳夹钳) are what Whisper writes for sound it cannot read.
+    text = _LOOP.sub("", text)
+    text = re.sub(r"^[，。、！？:：\s]+|[，、:：\s]+$", "", text)
+    if not _CJK.search(text):
+        text = ""
+    return text, text != before
+
+
+def clipped_fraction(x: np.ndarray) -> float:
+    """Share of samples at full scale (|x| ≥ 0.99)."""
+    return float(np.mean(np.abs(x) >= 0.99)) if x.size else 0.0
+
+
+def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = None,
+               settings: Optional[SpeechSettings] = None) -> Transcript:
+    """Turn one utterance (encoded bytes in any accepted format, or float32 16 kHz mono samples)
+    into a Transcript. Silence and noise give an empty Transcript (``warnings`` says why)
+    without running the model; undecodable or over-long input raises SpeechError."""
+    s = settings or SpeechSettings.from_env()
+    if isinstance(audio, np.ndarray):
+        x = np.asarray(audio, dtype=np.float32).reshape(-1)
+        if x.size > s.max_seconds * SAMPLE_RATE:
+            raise SpeechError("too_long", f"the audio lasts {x.size / SAMPLE_RATE:.1f} s; "
+                                          f"the limit is {s.max_seconds:g} s")
+        x = np.nan_to_num(np.clip(x, -1.0, 1.0))
+    else:
+        x = decode_audio(bytes(audio), fmt, settings=s)
+    duration = x.size / SAMPLE_RATE
+    warnings: list[str] = []
+    if clipped_fraction(x) > 0.01:
+        warnings.append("clipped")
+    spans = speech_spans(x)
+    if not spans:
+        return Transcript(text="", raw="", t0=t_start, t1=t_start + duration, language=s.language,
+                          confidence=0.0, warnings=warnings + ["no_speech"])
+    t0, t1 = spans[0][1], spans[-1][2]
+    a = max(0, int((t0 - 0.25) * SAMPLE_RATE))
+    b = min(x.size, int((t1 + 0.35) * SAMPLE_RATE))
+    rec = get_recognizer(s).recognize(x[a:b])
+    heard, removed = strip_hallucinations(rec.text, s.prompt)
+    if removed:
+        warnings.append("hallucination")
+    if s.correction:
+        fixed = correct(heard)
+        text, corrections = fixed.text, [c.to_json() for c in fixed.corrections]
+    else:
+        text, corrections = heard, []
+    if len(text) > s.max_text_chars:
+        text = text[: s.max_text_chars]
+        warnings.append("truncated")
+    if not text:
+        warnings.append("no_speech")
+    return Transcript(text=text, raw=rec.text, t0=t_start + t0, t1=t_start + t1, language=rec.language,
+                      confidence=rec.confidence if text else 0.0, corrections=corrections, warnings=warnings)
+
+
+def understand(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = None,
+               settings: Optional[SpeechSettings] = None):
+    """Audio → (Transcript, Command): the corrected transcript parsed by ``interaction.language``;
+    the Command's ``text`` is the corrected transcript."""
+    from interaction.language import parse
+
+    tr = transcribe(audio, t_start=t_start, fmt=fmt, settings=settings)
+    return tr, parse(tr.text)

@@ -1,0 +1,84 @@
+"""Domain correction: homophones repaired against the command lexicon, correct text left alone."""
+import json
+
+import pytest
+
+from interaction.speech import correct
+from interaction.speech.correction import (LANGUAGE_LEXICON, Corrector, language_terms, normalise,
+                                           split_syllable, syllables)
+
+
+@pytest.mark.parametrize("heard,meant", [
+    ("左轉，燃後向前走兩步", "左转，然后向前走两步"),       # traditional script and 然后 → 燃後
+    ("向前快速走5迷", "向前快速走5米"),                  # 米 → 迷 after a number
+    ("向前快速走物迷", "向前快速走五米"),                 # numeral and unit both misheard
+    ("珍珠", "站住"),                                     # the Stop verb heard as "pearl"
+    ("急身顺时真选转无度", "机身顺时针旋转五度"),
+    ("抬起五号退", "抬起五号腿"),
+    ("用三架三部太前进", "用三加三步态前进"),
+    ("把那边的包裹快速放进防暴关", "把那边的包裹快速放进防爆罐"),
+    ("向前走直到到达威士酒店", "向前走直到到达维视酒店"),   # a place from planning.world
+])
+def test_homophones_are_repaired(heard, meant):
+    r = correct(heard)
+    assert r.text == meant
+    assert r.raw == heard
+
+
+@pytest.mark.parametrize("heard,meant", [
+    ("检查A506房间有没有危险品", "检查a506房间有没有危险品"),
+    ("检查506房间有没有危险品", "检查a506房间有没有危险品"),
+    ("进入诶五零一房间", "进入a501房间"),
+    ("去为三零六房间", "去a306房间"),
+])
+def test_room_codes_come_back_from_the_place_lexicon(heard, meant):
+    assert correct(heard).text == meant
+
+
+def test_each_replacement_is_reported():
+    r = correct("燃後向前走物迷")
+    assert [(c.heard, c.written, c.category) for c in r.corrections] == \
+        [("燃后", "然后", "connectors"), ("物迷", "五米", "numbers")]
+    assert r.corrections[0].to_json()["distance"] == 0.0
+
+
+def test_every_example_instruction_is_left_as_written(manifest):
+    for text in sorted({m["text"] for m in manifest}):
+        assert correct(text).text == text, text
+
+
+@pytest.mark.parametrize("text", ["今天天气怎么样", "我想喝一杯咖啡", "明天下午开会", "你好", ""])
+def test_ordinary_sentences_are_not_turned_into_commands(text):
+    assert correct(text).text == text
+
+
+def test_normalise_simplifies_and_tidies():
+    assert normalise("轉身, 停下!") == "转身， 停下！"
+    assert normalise("向前 走 ５ 米") == "向前走5米"
+
+
+def test_syllable_split_folds_spellings():
+    assert split_syllable("zhuang4") == split_syllable("zhuang4")
+    s = split_syllable("wu3")
+    assert (s.initial, s.final, s.tone) == ("", "u", 3)
+    s = split_syllable("yan2")
+    assert (s.initial, s.final) == ("", "ian")
+    s = split_syllable("xue2")
+    assert (s.initial, s.final) == ("x", "ve")
+    assert split_syllable("") is None
+    assert [x is None for x in syllables("a5米")] == [True, True, False]
+
+
+def test_terms_come_from_the_language_lexicon():
+    data = json.loads(LANGUAGE_LEXICON.read_text(encoding="utf-8"))
+    terms = {w for w, _ in language_terms()}
+    assert set(data["verbs"]["Stop"]["words"]) <= terms
+    c = Corrector()
+    assert "防爆罐" in c.terms and "维视酒店" in c.terms
+    assert c.terms["五米"].category == "numbers"
+
+
+def test_missing_language_lexicon_leaves_places_and_numbers(tmp_path):
+    c = Corrector(lexicon_path=tmp_path / "absent.json")
+    assert "站住" not in c.terms
+    assert c.correct("向前走物迷").text == "向前走五米"
