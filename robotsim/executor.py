@@ -22,7 +22,7 @@ from .world import load_world
 
 log = logging.getLogger(__name__)
 
-ACTION_TYPES = ("walk", "turn", "set_gait", "body_height", "body_rotate", "limb_lift", "limb_lower",
+ACTION_TYPES = ("walk", "turn", "set_gait", "set_speed", "body_height", "body_rotate", "limb_lift", "limb_lower",
                 "limb_reach", "tool", "observe", "follow_path", "wait", "stop")
 SPEED_LIMITS_MM_S = (0.0, 200.0)
 DEFAULT_SPEED_MM_S = 60.0
@@ -204,7 +204,7 @@ class Robot:
             finally:
                 self._busy.release()
         handler = getattr(self, f"_do_{kind}")
-        plan = handler(action, None, None, prepare=True)
+        plan = handler(action)
         if not self._busy.acquire(blocking=False):
             raise ActionRefused(f"busy executing {self._current}")
         try:
@@ -328,21 +328,22 @@ class Robot:
         self._run(lambda: self.ctl.transition is None, 10.0, cancel, None, lambda: 1.0, dict)
 
     # --- actions ---------------------------------------------------------------------------------
-    # Each _do_<type>(action, ..., prepare=True) validates the action (raising ActionRefused) and
+    # Each _do_<type>(action) validates the action (raising ActionRefused) before anything moves and
     # returns a callable (progress, cancel) -> result that runs it.
 
     def _speed(self, action: dict) -> float:
-        v = _num(action, "speed_mm_s", self._speed_mm_s)
+        cap = MAX_SPEED_BY_LEGS[len(self.ctl.down())]
+        # An action without a speed walks at the set speed, or as fast as the stance allows.
+        v = _num(action, "speed_mm_s", min(self._speed_mm_s, cap))
         lo, hi = SPEED_LIMITS_MM_S
         if not lo <= v <= hi:
             raise ActionRefused(f"over limits: speed {v:g} mm/s is outside {lo:g}–{hi:g} mm/s")
-        cap = MAX_SPEED_BY_LEGS[len(self.ctl.down())]
         if v > cap:
             raise ActionRefused(f"over limits: with {len(self.ctl.down())} legs down the robot walks at most "
                                 f"{cap:g} mm/s, asked {v:g}")
         return v
 
-    def _do_walk(self, action: dict, progress, cancel, prepare: bool = False):
+    def _do_walk(self, action: dict) -> Callable:
         heading = _num(action, "heading_deg", 0.0)
         dist = _num(action, "distance_m", required=True)
         if dist < 0:
@@ -430,7 +431,7 @@ class Robot:
                 "distance_m": round(moved, 4), "along_m": round(state["s"], 4), "lateral_m": round(state["lat"], 4),
                 "speed_mm_s": round(self._speed_mm_s, 1), "gait": self.ctl.gait.value, **self._pose_result()}
 
-    def _do_turn(self, action: dict, progress, cancel, prepare: bool = False):
+    def _do_turn(self, action: dict) -> Callable:
         angle = _num(action, "angle_deg", required=True)
         gait = self._check_gait(action.get("gait"))
         rate = TURN_RATE[gait]
@@ -471,7 +472,7 @@ class Robot:
                     "angle_deg": round(state["turned"], 2), "gait": self.ctl.gait.value, **self._pose_result()}
         return run
 
-    def _do_set_gait(self, action: dict, progress, cancel, prepare: bool = False):
+    def _do_set_gait(self, action: dict) -> Callable:
         if action.get("gait") is None:
             raise ActionRefused("bad params: set_gait needs 'gait'")
         gait = self._check_gait(action.get("gait"))
@@ -481,7 +482,17 @@ class Robot:
             return {"status": "done", "reason": None, "gait": self.ctl.gait.value}
         return run
 
-    def _do_wait(self, action: dict, progress, cancel, prepare: bool = False):
+    def _do_set_speed(self, action: dict) -> Callable:
+        if action.get("speed_mm_s") is None:
+            raise ActionRefused("bad params: set_speed needs 'speed_mm_s'")
+        speed = self._speed(action)
+
+        def run(progress, cancel):
+            self._speed_mm_s = speed
+            return {"status": "done", "reason": None, "speed_mm_s": speed}
+        return run
+
+    def _do_wait(self, action: dict) -> Callable:
         dur = _num(action, "duration_s", required=True)
         if dur < 0 or dur > 3600:
             raise ActionRefused("bad params: duration_s must be within 0–3600 s")
@@ -496,7 +507,7 @@ class Robot:
         return run
 
     # --- body ----------------------------------------------------------------------------------
-    def _do_body_height(self, action: dict, progress, cancel, prepare: bool = False):
+    def _do_body_height(self, action: dict) -> Callable:
         level = action.get("level")
         if level not in gaits.HEIGHTS:
             raise ActionRefused(f"bad params: body_height level must be one of {', '.join(gaits.HEIGHTS)}, got {level!r}")
@@ -517,7 +528,7 @@ class Robot:
                     "height_change_m": round(z1 - z0, 4), **self._pose_result()}
         return run
 
-    def _do_body_rotate(self, action: dict, progress, cancel, prepare: bool = False):
+    def _do_body_rotate(self, action: dict) -> Callable:
         angle = _num(action, "angle_deg", required=True)
         if abs(angle) > MAX_BODY_ROTATE_DEG:
             raise ActionRefused(f"over limits: body rotation {angle:g}° exceeds ±{MAX_BODY_ROTATE_DEG:g}°")
@@ -581,7 +592,7 @@ class Robot:
         c, s = math.cos(-math.radians(yaw)), math.sin(-math.radians(yaw))
         return np.array([c * rel[0] - s * rel[1], s * rel[0] + c * rel[1], rel[2]])
 
-    def _do_limb_lift(self, action: dict, progress, cancel, prepare: bool = False):
+    def _do_limb_lift(self, action: dict) -> Callable:
         name, leg = self._limb(action)
         if self.ctl.limbs[leg].lifted:
             return lambda progress, cancel: {"status": "done", "reason": None, "limb": name,
@@ -617,7 +628,7 @@ class Robot:
                     "stability": rep.to_json()}
         return run
 
-    def _do_limb_lower(self, action: dict, progress, cancel, prepare: bool = False):
+    def _do_limb_lower(self, action: dict) -> Callable:
         name, leg = self._limb(action)
         if not self.ctl.limbs[leg].lifted:
             return lambda progress, cancel: {"status": "done", "reason": None, "limb": name,
@@ -649,9 +660,13 @@ class Robot:
                     "stability": rep.to_json()}
         return run
 
-    def _do_limb_reach(self, action: dict, progress, cancel, prepare: bool = False):
+    def _do_limb_reach(self, action: dict) -> Callable:
         name, leg = self._limb(action)
         target = tuple(_num(action, k, required=True) for k in ("x", "y", "z"))
+        # The tools have no contacts: a target under the floor is reached at the floor instead.
+        floor_z = -(self.ctl.height + self.dims.foot_radius) + 0.015
+        clamped = target[2] < floor_z
+        target = (target[0], target[1], max(target[2], floor_z))
         if not self.ctl.limbs[leg].lifted:
             raise ActionRefused(f"bad params: {name} is down (walking); limb_lift {name} first")
         try:
@@ -668,10 +683,11 @@ class Robot:
             err = float(np.linalg.norm(np.subtract(pose["tip"], target)))
             status = "done" if ok and err < 0.03 else "failed"
             return {"status": status, "reason": None if status == "done" else f"tool tip {err * 1000:.0f} mm from target",
-                    "limb": name, "limb_pose": pose, "error_m": round(err, 4)}
+                    "limb": name, "limb_pose": pose, "target": list(target), "at_floor": clamped,
+                    "error_m": round(err, 4)}
         return run
 
-    def _do_tool(self, action: dict, progress, cancel, prepare: bool = False):
+    def _do_tool(self, action: dict) -> Callable:
         tool, op = action.get("tool"), action.get("op")
         ops = {"clamp": {"open": "open", "close": "closed"}, "scissors": {"open": "open", "close": "closed"},
                "speculum": {"extend": "extended", "retract": "retracted", "open": "extended", "close": "retracted"}}
@@ -724,7 +740,7 @@ class Robot:
         if k is None:
             return None
         obj, bid = self._objects[k]
-        if max(obj.hx, obj.hy, obj.hz) > 0.08:
+        if min(obj.hx, obj.hy, obj.hz) > 0.04 or obj.obstacle:
             return None
         with self._lock:
             mocap = int(self.model.body_mocapid[bid])
@@ -759,7 +775,7 @@ class Robot:
         return obj.name
 
     # --- perception ----------------------------------------------------------------------------
-    def _do_observe(self, action: dict, progress, cancel, prepare: bool = False):
+    def _do_observe(self, action: dict) -> Callable:
         what = action.get("object")
         if what is not None and not isinstance(what, str):
             raise ActionRefused(f"bad params: object must be a name, got {what!r}")
@@ -778,7 +794,7 @@ class Robot:
         return run
 
     # --- paths ---------------------------------------------------------------------------------
-    def _do_follow_path(self, action: dict, progress, cancel, prepare: bool = False):
+    def _do_follow_path(self, action: dict) -> Callable:
         pts = action.get("waypoints")
         try:
             wps = [(float(p["x"]), float(p["y"])) if isinstance(p, dict) else (float(p[0]), float(p[1])) for p in pts]

@@ -251,15 +251,29 @@ class IKError(ValueError):
 def leg_ik(leg: int, target: Vec3, dims: HexapodDimensions, tool: float = 0.0) -> tuple[float, ...]:
     """Joint angles (yaw, pitch, knee) that put the foot of ``leg`` at ``target`` (body frame).
 
-    With ``tool`` > 0 the target is the tool tip of an integrated limb held horizontal, ``tool``
-    metres beyond the wrist, and a fourth angle (wrist) is returned. Raises :class:`IKError`.
+    With ``tool`` > 0 the target is the tool tip of an integrated limb, ``tool`` metres beyond
+    the wrist, and a fourth angle (wrist) is returned: the tool is held level where it can be,
+    else tilted as little as it takes. Raises :class:`IKError`.
     """
+    if tool <= 0.0:
+        return _leg_ik(leg, target, dims, 0.0, 0.0)
+    error: Optional[IKError] = None
+    for tilt in (0.0, -0.3, 0.3, -0.6, 0.6, -0.9, 0.9, -1.2, 1.2):
+        try:
+            return _leg_ik(leg, target, dims, tool, tilt)
+        except IKError as e:
+            error = error or e
+    raise error
+
+
+def _leg_ik(leg: int, target: Vec3, dims: HexapodDimensions, tool: float, tilt: float) -> tuple[float, ...]:
     hx, hy = hip_position(leg, dims)
     dx, dy, dz = target[0] - hx, target[1] - hy, target[2]
     a_abs = math.atan2(dy, dx)
     if tool > 0.0:
-        dx -= tool * math.cos(a_abs)
-        dy -= tool * math.sin(a_abs)
+        dx -= tool * math.cos(tilt) * math.cos(a_abs)
+        dy -= tool * math.cos(tilt) * math.sin(a_abs)
+        dz -= tool * math.sin(tilt)
     yaw = _wrap(a_abs - math.radians(HIP_ANGLE_DEG[leg]))
     r = math.hypot(dx, dy) - dims.coxa_length
     l1, l2 = dims.femur_length, dims.tibia_length
@@ -272,7 +286,7 @@ def leg_ik(leg: int, target: Vec3, dims: HexapodDimensions, tool: float = 0.0) -
     angles = [yaw, pitch, knee]
     ranges = [dims.yaw_range, dims.pitch_range, dims.knee_range]
     if tool > 0.0:
-        angles.append(-(pitch + knee))
+        angles.append(tilt - (pitch + knee))
         ranges.append(dims.wrist_range)
     for name, v, (lo, hi) in zip(("yaw", "pitch", "knee", "wrist"), angles, ranges):
         if not lo - 1e-6 <= v <= hi + 1e-6:

@@ -79,6 +79,7 @@ class SceneObject:
     shape: str = "box"                  # box | cylinder (radius hx)
     categories: tuple[str, ...] = ()    # broader names it answers to (危险品 for 易燃物 …)
     z: float = 0.0                      # height of its base above the floor
+    obstacle: bool = False              # large furniture the robot bumps into (has contacts)
 
 
 @dataclass(frozen=True)
@@ -101,6 +102,8 @@ class WorldScene:
     walls: list[Wall] = field(default_factory=list)
     objects: list[SceneObject] = field(default_factory=list)
     start: tuple[float, float, float] = (0.0, 0.0, 0.0)   # x, y, yaw (deg)
+    floor: Optional[int] = None                          # indoor floor number, 0 outdoors
+    centre: tuple[float, float] = (0.0, 0.0)             # centre of the floor plane
 
 
 def default_world() -> WorldScene:
@@ -208,8 +211,9 @@ def _world_xml(world: WorldScene) -> str:
                      f'size="{_f(w.hx, w.hy, w.h / 2)}" class="wall"/>')
     for k, o in enumerate(world.objects):
         size = _f(o.hx, o.hz) if o.shape == "cylinder" else _f(o.hx, o.hy, o.hz)
+        cls = "wall" if o.obstacle else "object"
         parts.append(f'<body name="obj{k}" mocap="true" pos="{_f(o.x, o.y, o.z + o.hz)}">'
-                     f'<geom name="obj{k}" type="{o.shape}" size="{size}" rgba="{_f(*o.rgba)}" class="object"/>'
+                     f'<geom name="obj{k}" type="{o.shape}" size="{size}" rgba="{_f(*o.rgba)}" class="{cls}"/>'
                      f'</body>')
     return "\n    ".join(parts)
 
@@ -246,11 +250,11 @@ def build_mjcf(dims: Optional[HexapodDimensions] = None, world: Optional[WorldSc
   </default>
   <asset>
     <texture name="grid" type="2d" builtin="checker" width="256" height="256" rgb1="0.45 0.45 0.42" rgb2="0.55 0.55 0.52"/>
-    <material name="floor" texture="grid" texrepeat="40 40"/>
+    <material name="floor" texture="grid" texrepeat="{fs:.0f} {fs:.0f}"/>
   </asset>
   <worldbody>
     <light name="sun" pos="0 0 6" dir="0 0 -1" directional="true" diffuse="0.8 0.8 0.8"/>
-    <geom name="floor" type="plane" size="{_f(fs, fs, 0.1)}" material="floor" contype="1" conaffinity="2" group="0"
+    <geom name="floor" type="plane" pos="{_f(world.centre[0], world.centre[1], 0)}" size="{_f(fs, fs, 0.1)}" material="floor" contype="1" conaffinity="2" group="0"
           friction="{d.friction} 0.01 0.001"/>
     {_world_xml(world)}
     <body name="body" pos="{_f(sx, sy, z0)}" euler="0 0 {math.radians(syaw):.5g}">
@@ -276,8 +280,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p = argparse.ArgumentParser(prog="python -m robotsim.model", description=__doc__.splitlines()[0])
     p.add_argument("--xml", action="store_true", help="print the MJCF model")
     p.add_argument("--check", action="store_true", help="load the model in MuJoCo and print its size")
+    p.add_argument("--world", default="flat", help="flat, indoor, floorN or outdoor (default: flat)")
     args = p.parse_args(argv)
-    xml = build_mjcf()
+    from .world import load_world
+    xml = build_mjcf(world=load_world(args.world))
     if args.check or not args.xml:
         import mujoco
         m = mujoco.MjModel.from_xml_string(xml)

@@ -10,6 +10,7 @@ from robotsim import ActionRefused, Robot
 
 @pytest.fixture(scope="module")
 def robot():
+    # The default world: floor 3 of the 新主楼, starting in the corridor.
     return Robot(render=False, realtime_factor=0)
 
 
@@ -54,7 +55,7 @@ def test_turn_right_then_walk_sideways(robot):
 
 
 def test_stop_from_another_thread_brings_a_quick_stand():
-    robot = Robot(render=False, realtime_factor=4.0)
+    robot = Robot("flat", render=False, realtime_factor=4.0)
     out = {}
 
     def go():
@@ -78,7 +79,7 @@ def test_stop_from_another_thread_brings_a_quick_stand():
 
 
 def test_cancel_event_stops_and_refusals_carry_reasons():
-    robot = Robot(render=False, realtime_factor=0)
+    robot = Robot("flat", render=False, realtime_factor=0)
     cancel = threading.Event()
     calls = []
 
@@ -103,7 +104,7 @@ def test_cancel_event_stops_and_refusals_carry_reasons():
 
 
 def test_telemetry_is_safe_while_walking_in_a_worker_thread():
-    robot = Robot(render=False, realtime_factor=0)
+    robot = Robot("flat", render=False, realtime_factor=0)
     done = threading.Event()
     snaps = []
 
