@@ -139,9 +139,18 @@ class Realiser:
             self.walk(0.0, d - standoff, speed, gait, source)
 
     def goto(self, place: str, speed: int, gait: str, source: int, leave: bool = False) -> None:
-        # leaving a room ends in the corridor of its floor
-        goal = "走廊" if leave else place
-        self.follow(self._route_to(goal, goal), speed, gait, source)
+        goal: Any = place
+        if leave:
+            # leaving a room ends on the corridor's centre line, at the point nearest the robot
+            loc = self.scene.world.location("走廊", self.pose.floor)
+            if loc is None or loc.rect is None:
+                raise PlanningError("no_route", f"no route out of {place}: no corridor on this floor", source)
+            x0, y0, x1, y1 = loc.rect
+            if x1 - x0 >= y1 - y0:
+                goal = (min(max(self.pose.x, x0 + 0.5), x1 - 0.5), (y0 + y1) / 2, loc.floor)
+            else:
+                goal = ((x0 + x1) / 2, min(max(self.pose.y, y0 + 0.5), y1 - 0.5), loc.floor)
+        self.follow(self._route_to(goal, "走廊" if leave else place), speed, gait, source)
 
     def reach(self, limb: str, target: str, source: int) -> None:
         r = robot_data()

@@ -60,11 +60,16 @@ goal_holds(I, F, t) :- goal(I, F), holds(F, t).
 goal_holds(I, gait_ok, t) :- goal(I, gait_ok), holds(gait(G), t), wanted(I, G, t).
 goal_holds(I, left(P), t) :- goal(I, left(P)), not holds(at(P), t).
 unmet(I, t) :- goal(I, F), not goal_holds(I, F, t).
-done(I, t) :- cmd(I, _), prev_done(I, t), not unmet(I, t).
+active(I, t) :- cmd(I, _), prev_done(I, t), not done(I, t - 1).
+done(I, t) :- active(I, t), not unmet(I, t), not is_blocked(I, t).
 done(I, t) :- holds(refused(I, _), t).
 done(I, t) :- cmd(I, _), prev_done(I, t), refused_any(t).
 done(I, t) :- done(I, t - 1), t > 0.
-next(I, t) :- cmd(I, _), prev_done(I, t), not done(I, t).
+next(I, t) :- active(I, t), not done(I, t).
+is_blocked(I, t) :- blocked(I, _, t).
+% what blocks a Command action is judged in the state where its turn comes
+starts(I, t) :- prev_done(I, t), t = 0.
+starts(I, t) :- prev_done(I, t), t > 0, not prev_done(I, t - 1).
 undone(t) :- cmd(I, _), not done(I, t).
 all_done(t) :- not undone(t).
 pre_holds(I, F, t) :- pre(I, F), holds(F, t).
@@ -78,25 +83,25 @@ walk_speed(I, S, t) :- next(I, t), req_speed(I, S).
 walk_speed(I, S, t) :- next(I, t), not req_speed(I, _), holds(speed(S), t).
 cur_speed(S, t) :- next(I, t), walk_speed(I, S, t).
 
-new_speed(I, S, t) :- next(I, t), kind(I, set_speed), req_speed(I, S).
-new_speed(I, S2, t) :- next(I, t), cmd(I, "IncreaseSpeed"), not req_speed(I, _),
+new_speed(I, S, t) :- active(I, t), kind(I, set_speed), req_speed(I, S).
+new_speed(I, S2, t) :- active(I, t), cmd(I, "IncreaseSpeed"), not req_speed(I, _),
                        holds(speed(S), t), level_up(S, S2).
-new_speed(I, S2, t) :- next(I, t), cmd(I, "ReduceSpeed"), not req_speed(I, _),
+new_speed(I, S2, t) :- active(I, t), cmd(I, "ReduceSpeed"), not req_speed(I, _),
                        holds(speed(S), t), level_down(S, S2).
 
 % What the planner may not fix by itself: it never drops what the clamp holds,
 % never lowers a limb the operator did not ask to lower.
-blocked(I, at_speed_limit(V, S), t) :- next(I, t), kind(I, set_speed), cmd(I, V),
+blocked(I, at_speed_limit(V, S), t) :- starts(I, t), kind(I, set_speed), cmd(I, V),
                                        not new_speed(I, _, t), holds(speed(S), t).
-blocked(I, limb_busy("left_limb", N), t) :- next(I, t), grasp(I), obj(I, O),
+blocked(I, limb_busy("left_limb", N), t) :- starts(I, t), grasp(I), obj(I, O),
                                             holds(holding(O2), t), O2 != O, object(O2, N).
-blocked(I, limb_busy("left_limb", N), t) :- next(I, t), cmd(I, "Take"), obj(I, O),
+blocked(I, limb_busy("left_limb", N), t) :- starts(I, t), cmd(I, "Take"), obj(I, O),
                                             holds(holding(O2), t), O2 != O, object(O2, N).
-blocked(I, limb_busy("left_limb", N), t) :- next(I, t), takeback_limb(I, "left_limb"),
+blocked(I, limb_busy("left_limb", N), t) :- starts(I, t), takeback_limb(I, "left_limb"),
                                             holds(holding(O), t), object(O, N).
-blocked(I, unstable_gait(G, L), t) :- next(I, t), gait_cmd(I, G), not lifted_gait(G),
+blocked(I, unstable_gait(G, L), t) :- starts(I, t), gait_cmd(I, G), not lifted_gait(G),
                                       holds(limb(L, "lifted"), t).
-blocked(I, not_holding(N), t) :- next(I, t), cmd(I, "PutDown"), obj(I, O), object(O, N),
+blocked(I, not_holding(N), t) :- starts(I, t), cmd(I, "PutDown"), obj(I, O), object(O, N),
                                  not holds(holding(O), t), not holds(placed(O, _), t).
 
 #program step(t).
@@ -170,7 +175,9 @@ ab(in_reach(O), t) :- holds(in_reach(O), t - 1), moving(t).
 :- occurs(reach(L, _), t), not holds(limb(L, "lifted"), t - 1).
 :- occurs(reach(L, X), t), holds(reached(L, X), t - 1).
 :- occurs(reach(L, O), t), rel_obj(O), not holds(in_reach(O), t - 1).
-:- occurs(reach(L, O), t), holds(holding(O), t - 1).
+:- occurs(reach("left_limb", O), t), holds(holding(O), t - 1).
+% the rod goes out once the limb is in place: moving the arm with it out would bend it
+:- occurs(reach("right_limb", _), t), holds(tool("speculum", "extended"), t - 1).
 holds(reached(L, X), t) :- occurs(reach(L, X), t).
 ab(reached(L, X), t) :- holds(reached(L, X), t - 1), occurs(reach(L, _), t).
 ab(reached(L, X), t) :- holds(reached(L, X), t - 1), occurs(limb_lower(L), t).

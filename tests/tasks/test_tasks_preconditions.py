@@ -1,0 +1,174 @@
+"""The steps the operator leaves out, and what the planner must refuse with a reason."""
+import pytest
+from helpers_tasks import act, cmd, in_front_of, kinds, lifted, obj, place
+
+from planning.tasks import PlanningError, plan
+from planning.world import load_world
+
+SPEC_PARAMS = {
+    "walk": {"heading_deg", "distance_m", "speed_mm_s", "gait"}, "turn": {"angle_deg", "gait"},
+    "set_gait": {"gait"}, "body_height": {"level"}, "body_rotate": {"angle_deg"},
+    "limb_lift": {"limb"}, "limb_lower": {"limb"}, "limb_reach": {"limb", "x", "y", "z"},
+    "tool": {"tool", "op"}, "observe": {"object"}, "follow_path": {"waypoints", "speed_mm_s", "gait"},
+    "wait": {"duration_s"}, "stop": set(), "set_speed": {"speed_mm_s"},
+}
+
+
+@pytest.fixture(scope="module")
+def world():
+    return load_world()
+
+
+def actions(c, state=None, world=None):
+    return plan(c, state, world).to_json()["actions"]
+
+
+def refused(c, state=None, world=None) -> PlanningError:
+    with pytest.raises(PlanningError) as err:
+        plan(c, state, world)
+    assert str(err.value)
+    return err.value
+
+
+# ---- inserted steps ---------------------------------------------------------------------------
+
+def test_cut_out_of_reach_approaches_first_with_all_legs_down(world):
+    got = actions(cmd(act("Cut", object=obj("电线"))), None, world)
+    ks = [a["type"] for a in got]
+    assert ks[0] == "follow_path" and ks.index("limb_lift") > max(
+        k for k, t in enumerate(ks) if t in ("follow_path", "walk", "turn"))
+    assert all(a["gait"] == "3+3" for a in got if a["type"] in ("follow_path", "walk", "turn"))
+    assert {a["source"] for a in got} == {0}
+
+
+def test_cut_when_already_prepared_only_reaches_and_cuts(world):
+    st = dict(in_front_of(world, "电线", floor=3), **lifted("right_limb", tools={"scissors": "open"}))
+    assert kinds(plan(cmd(act("Cut", object=obj("电线"))), st, world)) == ["limb_reach", "tool"]
+
+
+def test_a_lifted_limb_walks_in_the_wave_gait_without_a_change():
+    (a,) = actions(cmd(act("Move", direction="forward", distance={"m": 1})), lifted("left_limb"))
+    assert a["gait"] == "1+5"
+
+
+def test_walking_with_the_speculum_out_pulls_it_in_first():
+    st = lifted("right_limb", tools={"speculum": "extended"})
+    got = actions(cmd(act("Move", direction="forward", distance={"m": 1})), st)
+    assert [(a["type"], a.get("op")) for a in got] == [("tool", "retract"), ("walk", None)]
+
+
+def test_put_down_what_the_clamp_holds_releases_it_then_restores_the_limb():
+    st = lifted("left_limb", holding="可疑包裹")
+    got = actions(cmd(act("PutDown", use="left_limb")), st)
+    assert [(a["type"], a.get("op") or a.get("limb") or a.get("gait")) for a in got] == [
+        ("limb_reach", "left_limb"), ("tool", "open"), ("tool", "close"),
+        ("limb_lower", "left_limb"), ("set_gait", "3+3")]
+    assert got[0]["z"] < 0       # set down on the ground
+
+
+def test_put_down_returns_to_the_gait_the_operator_chose():
+    got = actions(cmd(act("Change", gait="2+4"), act("PutUp", use="left_limb"),
+                      act("Move", direction="forward"), act("PutDown", use="left_limb"),
+                      act("Move", direction="forward")))
+    assert [(a["type"], a.get("gait")) for a in got] == [
+        ("set_gait", "2+4"), ("set_gait", "1+5"), ("limb_lift", None), ("walk", "1+5"),
+        ("limb_lower", None), ("set_gait", "2+4"), ("walk", "2+4")]
+
+
+def test_clamp_then_cut_the_same_wire(world):
+    st = in_front_of(world, "电线", floor=3)
+    got = actions(cmd(act("Clamp", object=obj("电线")), act("Cut", object=obj("电线"))), st, world)
+    lifts = [a["limb"] for a in got if a["type"] == "limb_lift"]
+    assert lifts == ["left_limb", "right_limb"]
+    assert [a["source"] for a in got] == sorted(a["source"] for a in got)
+
+
+def test_three_verbs_with_preconditions(world):
+    c = cmd(act("Move", target=place("a309")), act("Cut", object=obj("电线")),
+            act("TakeBack", use="scissors"))
+    got = actions(c, None, world)
+    assert got[0]["type"] == "follow_path" and got[0]["source"] == 0
+    assert [a["type"] for a in got][-2:] == ["limb_lower", "set_gait"] and got[-1]["gait"] == "3+3"
+
+
+def test_action_params_are_exactly_those_of_robot_md(world):
+    c = cmd(act("Move", target=place("a309")), act("Cut", object=obj("电线")),
+            act("Observe", object=obj("电线")), act("Keep", duration_s=1),
+            act("TakeBack", use="scissors"), act("Turn", use="body", angle_deg=5, direction="left"),
+            act("PutDown", use="body"), act("IncreaseSpeed"), act("Stop"))
+    p = plan(c, None, world).to_json()
+    ids = [a["id"] for a in p["actions"]]
+    assert len(set(ids)) == len(ids) and all(i.startswith(p["id"] + "-") for i in ids)
+    for a in p["actions"]:
+        extra = set(a) - {"id", "type", "source", "estimate_s"}
+        assert extra == SPEC_PARAMS[a["type"]], a
+    assert p["estimate_s"] == pytest.approx(sum(a["estimate_s"] for a in p["actions"]), abs=0.05)
+    assert p["text"]
+
+
+# ---- reasons ----------------------------------------------------------------------------------
+
+def test_unknown_place(world):
+    e = refused(cmd(act("Move", target=place("a999"))), None, world)
+    assert e.reason == "unknown_place" and "a999" in e.detail and e.source == 0
+
+
+def test_object_not_found(world):
+    e = refused(cmd(act("Cut", object=obj("钢筋"))), None, world)
+    assert e.reason == "object_not_found" and "钢筋" in e.detail
+
+
+def test_object_on_the_wrong_side_is_not_found(world):
+    st = {"pose": {"x": 7.0, "y": 8.0, "z": 0, "yaw": 0.0}, "floor": 3}   # 电线 of a309 lies to the right
+    assert actions(cmd(act("Cut", object=obj("电线", dir="right"))), st, world)
+    assert refused(cmd(act("Cut", object=obj("电线", dir="left"))), st, world).reason == "object_not_found"
+
+
+def test_limb_busy(world):
+    st = lifted("left_limb", holding="可疑包裹")
+    e = refused(cmd(act("Clamp", object=obj("电线"))), st, world)
+    assert e.reason == "limb_busy" and "可疑包裹" in e.detail
+
+
+def test_speed_over_the_limit():
+    e = refused(cmd(act("Move", direction="forward", speed={"mm_s": 250})))
+    assert e.reason == "speed_over_limit" and "250" in e.detail
+    assert refused(cmd(act("IncreaseSpeedTo", speed={"mm_s": 300}))).reason == "speed_over_limit"
+    assert refused(cmd(act("IncreaseSpeed")), {"speed_mm_s": 200}).reason == "at_speed_limit"
+
+
+def test_needs_not_empty():
+    e = refused(cmd(act("Move"), needs=["direction"]))
+    assert e.reason == "needs" and "direction" in e.detail
+
+
+def test_no_action_and_unknown_verb():
+    assert refused(cmd()).reason == "no_action"
+    assert refused(cmd(act("Fly"))).reason == "unknown_verb"
+
+
+def test_unstable_gait_with_a_lifted_limb():
+    e = refused(cmd(act("Move", direction="forward", gait="3+3")), lifted("left_limb"))
+    assert e.reason == "unstable_gait"
+    e = refused(cmd(act("PutUp", use="right_limb"), act("Change", gait="2+4")))
+    assert e.reason == "unstable_gait" and e.source == 1
+
+
+def test_a_late_failure_gives_no_partial_plan(world):
+    e = refused(cmd(act("Move", direction="forward"), act("Turn", direction="left"),
+                    act("Cut", object=obj("钢筋"))), None, world)
+    assert e.source == 2
+
+
+def test_other_reasons():
+    assert refused(cmd(act("PutUp", use="leg_5"))).reason == "leg_not_liftable"
+    assert refused(cmd(act("Turn", use="body", angle_deg=30, direction="left"))).reason == "rotate_over_limit"
+    assert refused(cmd(act("Cut", object=None))).reason == "missing"
+    assert refused(cmd(act("Move", direction="up", distance={"m": 1}))).reason == "bad_direction"
+    assert refused(cmd(act("PutDown", object=obj("箱子")))).reason in ("not_holding", "object_not_found")
+
+
+def test_planning_error_serialises():
+    e = refused(cmd(act("Move", direction="forward", speed={"mm_s": 250})))
+    assert e.to_json() == {"error": "PlanningError", "reason": "speed_over_limit", "detail": e.detail,
+                           "source": 0}

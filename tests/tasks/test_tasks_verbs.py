@@ -1,0 +1,301 @@
+"""Each of the 24 verb types plans to the executable actions of spec/robot.md."""
+import math
+
+import pytest
+from helpers_tasks import act, cmd, in_front_of, kinds, lifted, obj, place
+
+from planning.paths import route
+from planning.tasks import plan
+from planning.world import load_world
+
+
+@pytest.fixture(scope="module")
+def world():
+    return load_world()
+
+
+def actions(c, state=None, world=None):
+    return plan(c, state, world).to_json()["actions"]
+
+
+# ---- whole-robot motion -------------------------------------------------------------------
+
+@pytest.mark.parametrize("distance, metres", [({"amount": "little"}, 0.3), ({"steps": 2}, 0.3),
+                                              ({"m": 5}, 5.0), (None, 1.0)])
+def test_move_forward_distances(distance, metres):
+    (a,) = actions(cmd(act("Move", direction="forward", distance=distance)))
+    assert a["type"] == "walk" and a["distance_m"] == pytest.approx(metres) and a["heading_deg"] == 0
+
+
+@pytest.mark.parametrize("speed, mm_s", [({"level": "fast"}, 150), ({"level": "slow"}, 30),
+                                         ({"mm_s": 100}, 100)])
+def test_move_speed(speed, mm_s):
+    (a,) = actions(cmd(act("Move", direction="forward", distance={"m": 5}, speed=speed)))
+    assert a["speed_mm_s"] == mm_s
+    assert a["estimate_s"] == pytest.approx(5000 / mm_s, rel=0.01)
+
+
+@pytest.mark.parametrize("direction, heading", [("left", 90), ("right", -90), ("backward", 180)])
+def test_move_sideways_and_back(direction, heading):
+    (a,) = actions(cmd(act("Move", direction=direction, distance={"m": 1})))
+    assert a["heading_deg"] == heading
+
+
+def test_move_compass_direction_is_relative_to_yaw():
+    c = cmd(act("Move", direction="southeast", distance={"m": 3}, speed={"mm_s": 100}))
+    (a,) = actions(c, {"pose": {"x": 0, "y": 0, "z": 0, "yaw": 90.0}})
+    assert a["heading_deg"] == -135    # southeast is -45 in the map; the robot faces north (+90)
+
+
+def test_move_with_a_gait_changes_gait_first():
+    got = actions(cmd(act("Move", direction="forward", gait="3+3")), {"gait": "2+4"})
+    assert [(a["type"], a["gait"]) for a in got] == [("set_gait", "3+3"), ("walk", "3+3")]
+
+
+def test_move_back_default_distance():
+    (a,) = actions(cmd(act("MoveBack", direction="backward")))
+    assert (a["type"], a["heading_deg"], a["distance_m"]) == ("walk", 180, 1.0)
+
+
+def test_move_to_a_room_follows_the_path_planning_route(world):
+    c = cmd(act("Move", target=place("a306")))
+    (a,) = actions(c, None, world)
+    assert a["type"] == "follow_path" and a["gait"] == "3+3" and a["speed_mm_s"] == 60
+    s = world.start
+    r = route(world, {"x": s["x"], "y": s["y"], "floor": int(s["floor"])}, "a306")
+    assert a["waypoints"] == [list(w) for w in r.waypoints]
+    assert a["estimate_s"] == pytest.approx(r.length_m / 0.06, rel=0.01)
+
+
+def test_move_to_an_outdoor_spot_and_move_in_to_another_floor(world):
+    (a,) = actions(cmd(act("Move", target=place("图书馆", kind="outdoor"))), None, world)
+    lib = world.place("图书馆")
+    assert a["waypoints"][-1][:2] == pytest.approx([lib.x, lib.y]) and a["waypoints"][-1][2] == 0
+    (b,) = actions(cmd(act("MoveIn", target=place("a501", relation="into"))), None, world)
+    assert b["type"] == "follow_path" and b["waypoints"][-1][2] == 5
+
+
+def test_leave_a_room_ends_in_the_corridor(world):
+    inside = {"pose": {"x": 44.0, "y": 12.0, "z": 0, "yaw": 0}, "floor": 3}
+    (a,) = actions(cmd(act("Leave", target=place("会议室", relation="from"))), inside, world)
+    x, y, f = a["waypoints"][-1]
+    assert a["type"] == "follow_path" and f == 3
+    assert "a305" not in world.place("a305").name or not (41 <= x <= 50 and 9 <= y <= 16)
+    assert 7.0 <= y <= 9.0
+
+
+def test_leave_a_room_the_robot_is_not_in_needs_nothing(world):
+    p = plan(cmd(act("Leave", target=place("会议室", relation="from"))), None, world)
+    assert p.actions == [] and "nothing to do" in p.text
+
+
+def test_turns():
+    assert actions(cmd(act("Turn", direction="left", angle_deg=90)))[0]["angle_deg"] == 90
+    assert actions(cmd(act("Turn", direction="right")))[0]["angle_deg"] == -90
+    assert actions(cmd(act("Turn", direction="clockwise", angle_deg=60)))[0]["angle_deg"] == -60
+    assert actions(cmd(act("Turn", direction="counterclockwise", angle_deg=30)))[0]["angle_deg"] == 30
+    assert actions(cmd(act("TurnAround")))[0]["angle_deg"] == 180
+
+
+def test_turn_to_a_compass_direction():
+    (a,) = actions(cmd(act("Turn", direction="north")), {"pose": {"x": 0, "y": 0, "z": 0, "yaw": 0}})
+    assert a["angle_deg"] == 90
+
+
+def test_body_turn_rotates_the_body_only():
+    got = actions(cmd(act("Turn", use="body", direction="clockwise", angle_deg=5),
+                      act("Move", direction="forward", distance={"amount": "little"})))
+    assert [(a["type"], a["source"]) for a in got] == [("body_rotate", 0), ("walk", 1)]
+    assert got[0]["angle_deg"] == -5
+
+
+# ---- body and limbs -----------------------------------------------------------------------
+
+def test_put_up_a_limb_switches_to_the_wave_gait_first():
+    got = actions(cmd(act("PutUp", use="left_limb")))
+    assert [(a["type"], a.get("gait"), a.get("limb")) for a in got] == [
+        ("set_gait", "1+5", None), ("limb_lift", None, "left_limb")]
+
+
+def test_leg_1_and_leg_2_are_the_integrated_limbs():
+    assert actions(cmd(act("PutUp", use="leg_2")))[-1]["limb"] == "right_limb"
+
+
+def test_put_down_a_limb_restores_the_gait():
+    got = actions(cmd(act("PutDown", use="left_limb")), lifted("left_limb"))
+    assert [(a["type"], a.get("limb") or a.get("gait")) for a in got] == [
+        ("limb_lower", "left_limb"), ("set_gait", "3+3")]
+
+
+def test_put_down_one_of_two_lifted_limbs_keeps_the_stable_gait():
+    st = {"gait": "1+5", "limbs": {"left_limb": "lifted", "right_limb": "lifted"}}
+    assert kinds(plan(cmd(act("PutDown", use="right_limb")), st)) == ["limb_lower"]
+
+
+def test_body_up_and_down():
+    got = actions(cmd(act("PutDown", use="body")))
+    assert [(a["type"], a["level"]) for a in got] == [("body_height", "hunker")]
+    got = actions(cmd(act("PutUp", use="body")), {"body": {"height": "hunker"}})
+    assert [(a["type"], a["level"]) for a in got] == [("body_height", "stand")]
+
+
+def test_keep_becomes_a_wait():
+    got = actions(cmd(act("PutUp", use="left_limb"), act("Keep", use="left_limb", duration_s=5),
+                      act("PutDown", use="left_limb")))
+    assert [a["type"] for a in got] == ["set_gait", "limb_lift", "wait", "limb_lower", "set_gait"]
+    assert got[2]["duration_s"] == 5 and [a["source"] for a in got] == [0, 0, 1, 2, 2]
+    assert got[-1]["gait"] == "3+3"
+    (a,) = actions(cmd(act("Keep")))
+    assert (a["type"], a["duration_s"]) == ("wait", 5)
+
+
+def test_paper_example_lift_left_hand_then_walk_a_little():
+    got = actions(cmd(act("PutUp", use="left_limb"),
+                      act("Move", direction="forward", distance={"amount": "little"})))
+    assert [a["type"] for a in got] == ["set_gait", "limb_lift", "walk"]
+    assert got[2]["gait"] == "1+5" and got[2]["distance_m"] == 0.3 and got[2]["source"] == 1
+
+
+def test_loosen_the_clamp():
+    got = actions(cmd(act("Loosen", use="clamp")))
+    assert [a["type"] for a in got] == ["set_gait", "limb_lift", "tool"]
+    assert (got[2]["tool"], got[2]["op"]) == ("clamp", "open")
+
+
+def test_take_back_the_speculum_restores_the_right_limb():
+    st = lifted("right_limb", tools={"speculum": "extended"})
+    got = actions(cmd(act("TakeBack", use="speculum")), st)
+    assert [(a["type"], a.get("op") or a.get("limb") or a.get("gait")) for a in got] == [
+        ("tool", "retract"), ("limb_lower", "right_limb"), ("set_gait", "3+3")]
+
+
+# ---- manipulation ---------------------------------------------------------------------------
+
+def test_cut_in_reach_lifts_the_right_limb_and_opens_the_scissors(world):
+    got = actions(cmd(act("Cut", object=obj("电线"))), in_front_of(world, "电线", floor=3), world)
+    assert [a["type"] for a in got] == ["set_gait", "limb_lift", "tool", "limb_reach", "tool"] or \
+        [a["type"] for a in got] == ["set_gait", "limb_lift", "limb_reach", "tool", "tool"]
+    assert got[1]["limb"] == "right_limb"
+    ops = [(a["tool"], a["op"]) for a in got if a["type"] == "tool"]
+    assert ops == [("scissors", "open"), ("scissors", "close")]
+    reach = next(a for a in got if a["type"] == "limb_reach")
+    assert reach["limb"] == "right_limb" and math.hypot(reach["x"], reach["y"]) <= 0.45
+
+
+def test_clamp_and_pick_up(world):
+    st = in_front_of(world, "可疑包裹", floor=3)
+    got = actions(cmd(act("Clamp", use="clamp", object=obj("可疑包裹"))), st, world)
+    assert [a["type"] for a in got][:2] == ["set_gait", "limb_lift"] and got[1]["limb"] == "left_limb"
+    assert [(a["tool"], a["op"]) for a in got if a["type"] == "tool"] == [("clamp", "open"), ("clamp", "close")]
+    assert got[-1]["type"] == "tool" and got[-1]["op"] == "close"
+    got = actions(cmd(act("PickUp", object=obj("可疑包裹"))), st, world)
+    assert got[-1]["type"] == "limb_reach" and got[-2]["op"] == "close"   # lifted to carry
+
+
+def test_take_puts_the_object_into_the_tank(world):
+    c = cmd(act("Take", object=obj("危险品"), target=place("防爆罐", kind="object", relation="into")))
+    got = actions(c, in_front_of(world, "危险品", floor=5), world)
+    assert got[-1]["type"] == "tool" and got[-1]["op"] == "open"
+    closes = [k for k, a in enumerate(got) if a["type"] == "tool" and a["op"] == "close"]
+    assert len(closes) == 1
+    moves = [k for k, a in enumerate(got) if a["type"] in ("walk", "turn", "follow_path")]
+    assert moves and min(moves) > closes[0]         # carried to the tank after the grasp
+    assert all(a["gait"] == "1+5" for a in got if a["type"] in ("walk", "turn", "follow_path"))
+
+
+def test_take_out_of_the_box(world):
+    c = cmd(act("TakeOut", object=obj("钥匙"), target=place("箱子", kind="object", relation="from")))
+    got = actions(c, None, world)
+    ks = [a["type"] for a in got]
+    assert ks[0] == "follow_path" and "limb_lift" in ks and got[-1]["type"] == "limb_reach"
+    assert ks.index("follow_path") < ks.index("limb_lift")      # walks with all six legs
+
+
+def test_stretch_the_speculum_into_the_crevice(world):
+    c = cmd(act("Stretch", use="speculum", target=place("门缝", kind="object", relation="into"),
+                speed={"level": "slow"}))
+    got = actions(c, in_front_of(world, "门缝", floor=3), world)
+    assert [a["type"] for a in got] == ["set_gait", "limb_lift", "limb_reach", "tool"]
+    assert (got[-1]["tool"], got[-1]["op"]) == ("speculum", "extend")
+
+
+# ---- observation ----------------------------------------------------------------------------
+
+def test_observe_here_and_in_a_room(world):
+    (a,) = actions(cmd(act("Observe", object=obj("危险品"))), None, world)
+    assert a == {**a, "type": "observe", "object": "危险品"}
+    got = actions(cmd(act("Observe", object=obj("危险品"), target=place("a506", relation="in"))), None, world)
+    assert [a["type"] for a in got] == ["follow_path", "observe"] and got[0]["waypoints"][-1][2] == 5
+    (a,) = actions(cmd(act("Observe", target=place("室内", relation="in"))), None, world)
+    assert a["type"] == "observe" and a["object"] is None
+
+
+def test_observe_the_side_pointed_at():
+    got = actions(cmd(act("Observe", object=obj("危险品", dir="right"))))
+    assert [(a["type"], a.get("angle_deg")) for a in got] == [("turn", -90), ("observe", None)]
+
+
+# ---- v2 -----------------------------------------------------------------------------------
+
+def test_v2_commands_are_immediate():
+    p = plan(cmd(act("Change", gait="2+4"))).to_json()
+    assert p["immediate"] and [(a["type"], a["gait"]) for a in p["actions"]] == [("set_gait", "2+4")]
+    p = plan(cmd(act("IncreaseSpeedTo", speed={"mm_s": 150}))).to_json()
+    assert p["immediate"] and [(a["type"], a["speed_mm_s"]) for a in p["actions"]] == [("set_speed", 150)]
+    p = plan(cmd(act("ReduceSpeedTo", speed={"mm_s": 30}))).to_json()
+    assert p["actions"][0]["speed_mm_s"] == 30
+
+
+@pytest.mark.parametrize("verb, now, then", [("IncreaseSpeed", 60, 100), ("IncreaseSpeed", 150, 200),
+                                              ("ReduceSpeed", 60, 30), ("ReduceSpeed", 100, 60)])
+def test_speed_steps(verb, now, then):
+    (a,) = actions(cmd(act(verb)), {"speed_mm_s": now})
+    assert (a["type"], a["speed_mm_s"]) == ("set_speed", then)
+
+
+def test_a_speed_change_applies_to_later_walks_of_the_same_plan():
+    got = actions(cmd(act("IncreaseSpeedTo", speed={"mm_s": 150}),
+                      act("Move", direction="forward", distance={"m": 2})))
+    assert got[-1]["speed_mm_s"] == 150
+
+
+def test_v2_stop_before_moving_back():
+    p = plan(cmd(act("Stop"), act("MoveBack", direction="backward", distance={"m": 0.5}))).to_json()
+    assert p["immediate"] and [a["type"] for a in p["actions"]] == ["stop", "walk"]
+
+
+def test_every_verb_type_has_a_plan(world):
+    st = in_front_of(world, "电线", floor=3)
+    verbs = {
+        "TakeOut": act("TakeOut", object=obj("钥匙"), target=place("箱子", kind="object", relation="from")),
+        "MoveBack": act("MoveBack", direction="backward"),
+        "PickUp": act("PickUp", object=obj("电线")),
+        "PutDown": act("PutDown", use="right_limb"),
+        "Leave": act("Leave", direction="backward"),
+        "Keep": act("Keep", duration_s=2),
+        "Take": act("Take", object=obj("电线"), target=place("防爆罐", kind="object", relation="into")),
+        "Turn": act("Turn", direction="left"),
+        "Loosen": act("Loosen", use="scissors"),
+        "PutUp": act("PutUp", use="right_limb"),
+        "MoveIn": act("MoveIn", target=place("a306", relation="into")),
+        "Clamp": act("Clamp", object=obj("电线")),
+        "Cut": act("Cut", object=obj("电线")),
+        "TurnAround": act("TurnAround"),
+        "Move": act("Move", direction="forward"),
+        "Observe": act("Observe", object=obj("电线")),
+        "TakeBack": act("TakeBack", use="right_limb"),
+        "Stretch": act("Stretch", use="right_limb"),
+        "Change": act("Change", gait="2+4"),
+        "IncreaseSpeed": act("IncreaseSpeed"),
+        "IncreaseSpeedTo": act("IncreaseSpeedTo", speed={"mm_s": 120}),
+        "Stop": act("Stop"),
+        "ReduceSpeed": act("ReduceSpeed"),
+        "ReduceSpeedTo": act("ReduceSpeedTo", speed={"mm_s": 40}),
+    }
+    assert len(verbs) == 24
+    for verb, a in verbs.items():
+        state = lifted("right_limb", **st) if verb in ("PutDown", "TakeBack") else st
+        p = plan(cmd(a), state, world).to_json()
+        assert p["actions"], verb
+        assert p["immediate"] == (verb in ("Change", "IncreaseSpeed", "IncreaseSpeedTo", "Stop",
+                                            "ReduceSpeed", "ReduceSpeedTo")), verb
