@@ -1,0 +1,49 @@
+"""The ``cornernet`` backend: a trained CornerNet-Squeeze behind ``detect(rgb)``."""
+from __future__ import annotations
+
+import threading
+
+import numpy as np
+import torch
+
+from interaction.postures import vocab
+from interaction.postures.cornernet.decode import decode, letterbox
+from interaction.postures.cornernet.train import load, model_path
+from interaction.postures.detection import PostureDetection
+from interaction.postures.errors import PostureError
+
+
+class CornerNetDetector:
+    def __init__(self, model, score_threshold: float | None = None):
+        self.model = model.eval()
+        self.cfg = model.cfg
+        self.score_threshold = self.cfg.score_threshold if score_threshold is None else score_threshold
+        self._lock = threading.Lock()
+
+    @classmethod
+    def load(cls, config: str = "cpu", **kw) -> "CornerNetDetector":
+        path = model_path(config)
+        if not path.exists():
+            raise PostureError(f"no trained cornernet model for config {config!r} ({path}); "
+                               f"run `python -m interaction.postures train --backend cornernet --config {config}`")
+        return cls(load(path), **kw)
+
+    def raw(self, rgb: np.ndarray, min_score: float = 0.05) -> list[tuple[int, float, list[float], float]]:
+        """(class, score, box in frame px, p(right)) for every grouped box above ``min_score``."""
+        img, s, _ = letterbox(rgb, self.cfg.input_size)
+        x = torch.from_numpy(img).permute(2, 0, 1)[None].float()
+        with self._lock, torch.no_grad():
+            tl, br = self.model(x)[-1]
+        out = []
+        h, w = rgb.shape[:2]
+        for c, score, box, p_right in decode(tl, br, k=self.cfg.top_k, min_score=min_score):
+            b = [min(max(box[0] / s, 0), w), min(max(box[1] / s, 0), h), min(max(box[2] / s, 0), w),
+                 min(max(box[3] / s, 0), h)]
+            if b[2] > b[0] and b[3] > b[1]:
+                out.append((c, score, b, p_right))
+        return out
+
+    def detect(self, rgb: np.ndarray, min_score: float | None = None) -> list[PostureDetection]:
+        thr = self.score_threshold if min_score is None else min_score
+        return [PostureDetection(vocab.POSTURES[c], s, b, "right" if p >= 0.5 else "left")
+                for c, s, b, p in self.raw(rgb, min_score=thr)]
