@@ -69,11 +69,43 @@ def bench_map(path: Path, limit: int, cluster: int) -> dict:
             "speedup_cpu": statistics.mean(a_cpu) / statistics.mean(h_cpu)}
 
 
+def bench_world() -> list[str]:
+    """Default world: load time, planner build, and HPA* against A* between all located indoor places."""
+    from planning.paths.route import CLUSTER_SIZE
+    from planning.world import load_world
+
+    t0 = time.perf_counter()
+    world = load_world()
+    load_ms = 1000 * (time.perf_counter() - t0)
+    lines = [f"world load {load_ms:.0f} ms (floors {sorted(world.floors)}, {len(world.places)} places)"]
+    for n, f in sorted(world.floors.items()):
+        t0 = time.perf_counter()
+        grid = Grid(f.inflated)
+        hpa = HPAStar(grid, CLUSTER_SIZE)
+        build_ms = 1000 * (time.perf_counter() - t0)
+        cells = [loc.cell for p in world.places.values() for loc in p.locations if loc.floor == n and loc.cell]
+        pairs = [(a, b) for i, a in enumerate(cells) for b in cells[i + 1:]]
+        ratio, h_ms, a_ms = [], [], []
+        for a, b in pairs:
+            t0 = time.perf_counter()
+            hp = hpa.find(a, b)
+            h_ms.append(1000 * (time.perf_counter() - t0))
+            t0 = time.perf_counter()
+            ap = astar(grid, a, b)
+            a_ms.append(1000 * (time.perf_counter() - t0))
+            ratio.append(hp.length / ap.length if ap.length else 1.0)
+        lines.append(f"floor {n}: planner build {build_ms:.0f} ms; {len(pairs)} place pairs: ratio mean "
+                     f"{statistics.mean(ratio):.4f} max {max(ratio):.4f}; HPA* median {statistics.median(h_ms):.2f} ms, "
+                     f"A* median {statistics.median(a_ms):.1f} ms, speed-up {statistics.mean(a_ms) / statistics.mean(h_ms):.1f}x")
+    return lines
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--limit", type=int, default=50, help="scenarios per map, at indices floor(i*S/N)")
     ap.add_argument("--cluster", type=int, default=32)
     ap.add_argument("--maps", default="den312d,8room_000,32room_000")
+    ap.add_argument("--no-world", action="store_true", help="skip the default-world section")
     args = ap.parse_args(argv)
     data = _data_dir()
     rows = [bench_map(data / f"{m}.map", args.limit, args.cluster) for m in args.maps.split(",")]
@@ -89,6 +121,10 @@ def main(argv=None) -> int:
                           f"{r['speedup_cpu']:.1f}x"]))
     print(f"\ncluster {args.cluster}; ratio = path length / optimal length in the .scen; "
           "speed-up = mean A* ms / mean HPA* ms on the same queries in this run")
+    if not args.no_world:
+        print()
+        for line in bench_world():
+            print(line)
     return 0
 
 
