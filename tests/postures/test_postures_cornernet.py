@@ -1,0 +1,98 @@
+"""CornerNet-Squeeze: corner pooling, shapes of both configs, losses, grouping, and a short
+overfit that must find the box it was trained on."""
+import numpy as np
+import pytest
+import torch
+
+from interaction.postures.cornernet import decode as D
+from interaction.postures.cornernet.losses import build_targets, corner_loss, gaussian_radius
+from interaction.postures.cornernet.model import (CONFIGS, CornerNetSqueeze, bottom_pool, left_pool, param_count,
+                                                  right_pool, top_pool)
+
+torch.set_num_threads(1)
+
+
+def test_corner_pooling_matches_its_definition():
+    x = torch.randn(1, 2, 5, 6)
+    tp, lp, bp, rp = top_pool(x), left_pool(x), bottom_pool(x), right_pool(x)
+    for i in range(5):
+        for j in range(6):
+            assert torch.allclose(tp[0, :, i, j], x[0, :, i:, j].max(dim=1).values)
+            assert torch.allclose(lp[0, :, i, j], x[0, :, i, j:].max(dim=1).values)
+            assert torch.allclose(bp[0, :, i, j], x[0, :, :i + 1, j].max(dim=1).values)
+            assert torch.allclose(rp[0, :, i, j], x[0, :, i, :j + 1].max(dim=1).values)
+
+
+def test_configs_shapes_and_sizes():
+    cpu = CornerNetSqueeze(CONFIGS["cpu"]).eval()
+    w, h = CONFIGS["cpu"].input_size
+    assert max(w, h) <= 256
+    with torch.no_grad():
+        tl, br = cpu(torch.zeros(1, 3, h, w))[-1]
+    assert tl["heat"].shape == (1, 25, h // 8, w // 8) and br["emb"].shape == (1, 1, h // 8, w // 8)
+    assert tl["off"].shape[1] == 2 and tl["hand"].shape[1] == 1
+    assert param_count(cpu) * 2 < 20e6   # shipped as fp16
+    paper = CornerNetSqueeze(CONFIGS["paper"]).eval()
+    assert CONFIGS["paper"].stacks == 2 and CONFIGS["paper"].input_size == (512, 512)
+    assert 25e6 < param_count(paper) < 40e6        # CornerNet-Squeeze is ~32M parameters
+    with torch.no_grad():
+        outs = paper(torch.zeros(1, 3, 256, 256), all_stacks=True)
+    assert len(outs) == 2 and outs[0][0]["heat"].shape == (1, 25, 32, 32)
+
+
+def test_targets_and_gaussian_radius():
+    assert gaussian_radius(10, 10) > gaussian_radius(4, 4) > 0
+    t = build_targets([(3, [16, 24, 80, 100], 1.0)], 24, 20, 25)
+    assert t["heat"][0, 3, 3, 2] == 1.0 and t["heat"][1, 3, 12, 10] == 1.0
+    assert t["heat"][:, 4].max() == 0
+    assert t["idx"][0, 0] == 3 * 24 + 2 and t["mask"][0] == 1 and t["mask"][1] == 0
+    assert np.allclose(t["off"][1, 0], [0.0, 0.5])
+
+
+def test_decode_groups_matching_corners_only():
+    c, h, w = 25, 20, 24
+    heads = []
+    for (y, x), emb in (((2, 3), 0.2), ((12, 15), 0.25)):
+        heat = torch.full((1, c, h, w), -10.0)
+        heat[0, 7, y, x] = 5.0
+        e = torch.zeros(1, 1, h, w)
+        e[0, 0, y, x] = emb
+        heads.append({"heat": heat, "emb": e, "off": torch.zeros(1, 2, h, w), "hand": torch.full((1, 1, h, w), 3.0)})
+    out = D.decode(heads[0], heads[1])
+    assert len(out) == 1
+    cls, score, box, p_right = out[0]
+    assert cls == 7 and score > 0.9 and box == [24.0, 16.0, 120.0, 96.0] and p_right > 0.9
+    heads[1]["emb"][0, 0, 12, 15] = 3.0    # embeddings too far apart: not one object
+    assert D.decode(heads[0], heads[1]) == []
+
+
+def test_short_overfit_finds_the_trained_box():
+    torch.manual_seed(0)
+    cfg = CONFIGS["cpu"]
+    w, h = cfg.input_size
+    model = CornerNetSqueeze(cfg)
+    img = np.full((h, w, 3), 90, np.float32)
+    img[40:104, 64:112] = (220, 180, 150)
+    x = torch.from_numpy(img).permute(2, 0, 1)[None]
+    tg = {k: torch.from_numpy(v[None]) for k, v in build_targets([(5, [64, 40, 112, 104], 1.0)], w // 8, h // 8, 25).items()}
+    opt = torch.optim.Adam(model.parameters(), 2e-3)
+    first = None
+    for _ in range(60):
+        loss, _ = corner_loss(model(x, all_stacks=True), tg)
+        first = first or float(loss.detach())
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    assert float(loss) < first / 3
+    model.eval()
+    with torch.no_grad():
+        tl, br = model(x)[-1]
+    out = D.decode(tl, br)
+    assert out and out[0][0] == 5
+    iou = D.box_iou(np.array([out[0][2]]), np.array([[64, 40, 112, 104]]))[0, 0]
+    assert iou > 0.5
+
+
+def test_letterbox_keeps_aspect():
+    img, s, _ = D.letterbox(np.zeros((480, 640, 3), np.uint8), (192, 160))
+    assert img.shape == (160, 192, 3) and s == pytest.approx(0.3)

@@ -1,0 +1,93 @@
+"""The kinematic hand model, the keypoint classifier on its samples, and the image generator."""
+import json
+
+import numpy as np
+
+from interaction.postures import handmodel, keypoints, synth, vocab
+from interaction.postures.keypoints import KeypointClassifier
+
+
+def test_hand_model_keypoints_are_anatomical():
+    rng = np.random.default_rng(0)
+    pose = handmodel.pose_hand("Spread", rng, jitter=0)
+    pts = pose.local
+    assert pts.shape == (21, 3)
+    # straight fingers: tips far from the wrist; a fist: tips curled back near the palm
+    fist = handmodel.pose_hand("Fist", rng, jitter=0).local
+    assert np.linalg.norm(pts[12]) > 17 and np.linalg.norm(fist[12]) < 12
+    # OK and Pinch: thumb tip meets the forefinger tip / the tips' centre
+    ok = handmodel.pose_hand("OK", rng, jitter=0).local
+    assert np.linalg.norm(ok[4] - ok[8]) < 1.5
+    r = pose.rotation
+    assert np.allclose(r.T @ r, np.eye(3), atol=1e-9) and np.isclose(np.linalg.det(r), 1)
+
+
+def test_directions_are_the_operators_in_a_raw_frame():
+    rng = np.random.default_rng(1)
+    for hand in ("left", "right"):
+        for posture, sign in (("1Left", 1), ("1Right", -1), ("PalmLeft", 1), ("PalmRight", -1)):
+            kp = handmodel.sample_keypoints(posture, hand, rng, noise=0)
+            v = kp[12 if posture.startswith("Palm") else 8] - kp[0]
+            # operator's left is the image's right (+x) when the camera faces the operator
+            assert np.sign(v[0]) == sign, (posture, hand)
+        kp = handmodel.sample_keypoints("1Up", hand, rng, noise=0)
+        assert kp[8, 1] < kp[0, 1]
+    # palm forward, fingers up: a right hand's thumb is on the image's right, a left hand's on its left
+    for hand, sign in (("right", 1), ("left", -1)):
+        kp = handmodel.sample_keypoints("Stop", hand, np.random.default_rng(3), noise=0)
+        assert np.sign(kp[4, 0] - kp[20, 0]) == sign
+
+
+def test_shipped_classifier_on_synthetic_keypoints_and_orientation():
+    clf = KeypointClassifier.load()
+    rng = np.random.default_rng(123)
+    correct = 0
+    n = 0
+    for p in vocab.POSTURES:
+        for hand in ("left", "right"):
+            for _ in range(4):
+                kp = handmodel.sample_keypoints(p, hand, rng)
+                name, score, _ = clf.predict_canonical(kp, hand)
+                correct += name == p
+                n += 1
+    assert correct / n >= 0.97
+    # the same forefinger shape turned a quarter: 1Up -> 1Left / 1Right
+    kp = handmodel.sample_keypoints("1Up", "right", np.random.default_rng(5), noise=0)
+    c = kp[0]
+    rot = lambda k, a: (k - c) @ np.array([[np.cos(a), np.sin(a)], [-np.sin(a), np.cos(a)]]) + c  # noqa: E731
+    names = {clf.predict_canonical(rot(kp, a), "right")[0] for a in (np.pi / 2, -np.pi / 2)}
+    assert names == {"1Left", "1Right"}
+
+
+def test_features_keep_orientation_and_mirror_hands():
+    kp = handmodel.sample_keypoints("1Left", "right", np.random.default_rng(2), noise=0)
+    mirrored = kp.copy()
+    mirrored[:, 0] = -mirrored[:, 0]
+    assert np.allclose(keypoints.features(kp, "right"), keypoints.features(mirrored, "left"))
+    assert not np.allclose(keypoints.features(kp, "right"), keypoints.features(kp, "left"))
+
+
+def test_generator_writes_images_boxes_labels_and_keypoints(tmp_path):
+    counts = synth.generate(tmp_path, per_cell=5, seed=3, width=160, height=120, keypoint_samples=3, log=lambda *_: None)
+    # 25 postures x 3 scenes x 2 hands x 5 = 750, split 3/1/1 per cell like the paper's 30/10/10
+    assert counts == {"train": 450, "val": 150, "test": 150}
+    rows = [json.loads(x) for x in (tmp_path / "test.jsonl").read_text().splitlines()]
+    assert {r["scene"] for r in rows} == set(synth.SCENES)
+    assert {o["posture"] for r in rows for o in r["objects"]} == set(vocab.POSTURES)
+    assert {o["hand"] for r in rows for o in r["objects"]} == {"left", "right"}
+    from PIL import Image
+
+    for r in rows[:20]:
+        im = Image.open(tmp_path / r["file"])
+        assert im.size == (160, 120)
+        x0, y0, x1, y1 = r["objects"][0]["box"]
+        assert 0 <= x0 < x1 <= 160 and 0 <= y0 < y1 <= 120
+    z = np.load(tmp_path / "keypoints.npz")
+    assert z["train_keypoints"].shape == (25 * 2 * 3, 21, 2)
+    assert set(z["train_labels"]) == set(vocab.POSTURES)
+
+
+def test_generator_is_reproducible_from_the_seed():
+    a = synth.render_sample("ILY", "lab", "left", np.random.default_rng([7, 1]))
+    b = synth.render_sample("ILY", "lab", "left", np.random.default_rng([7, 1]))
+    assert np.array_equal(a[0], b[0]) and a[1] == b[1]
