@@ -1,0 +1,13 @@
+"""interaction.language: Chinese robot instruction → Command (paper section 4.1).
+
+    from interaction.language import parse
+    parse("向前快速走5米")        # -> interaction.command.Command
+
+``Language`` is the pipeline object (named stages over one ``Utterance``);
+``mode_switch`` detects interaction-mode switches (手势模式/语音模式/组合模式),
+which are not robot actions and so never appear as Command verbs.
+"""
+from .pipeline import Language, ParseError, default_language, mode_switch, parse
+from .utterance import Utterance
+
+__all__ = ["Language", "ParseError", "Utterance", "default_language", "mode_switch", "parse"]

@@ -1,0 +1,277 @@
+"""Stage 4: verb frames → Actions, then the Command (spec rules 1–9).
+
+Each clause's verb picks a frame: which chunks fill which slots, which
+relation a place takes, and which slots are essential. Ellipsis (rule 5),
+deixis and ``needs`` (rule 9) are decided over the whole instruction.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Optional
+
+from interaction.command import (LIMB_VERBS, OBJECT_ELLIPSIS_VERBS, Action, Command, Deixis,
+                                 Entity, Place)
+
+from .lexicon import Lexicon
+from .relations import RelationModel, arrange
+from .utterance import Chunk, Clause, Span, Utterance
+
+NOUNS = ("obj", "dis_s", "dis_g")
+FRAMES_PATH = Path(__file__).resolve().parent / "data" / "frames.json"
+_LOC_REL = {"in": "in", "on": "on", "under": "under", "beside": "beside"}
+
+
+def load_frames(path: Path = FRAMES_PATH) -> dict:
+    """The 24 verb frames (slots, essential slots, default place relation) from ``data/frames.json``."""
+    return json.loads(path.read_text(encoding="utf-8"))["frames"]
+
+
+class FrameBuilder:
+    """Clauses → Actions → Command."""
+
+    name = "frame"
+
+    def __init__(self, lexicon: Lexicon, relate: Optional[RelationModel] = None,
+                 frames: Optional[dict] = None):
+        self.lexicon = lexicon
+        self.relate = relate or RelationModel()
+        self.frames = frames or load_frames()
+
+    def __call__(self, utt: Utterance) -> Utterance:
+        actions: list[Action] = []
+        clause_of: list[int] = []
+        deixis: Optional[Deixis] = None
+        deixis_need: list[tuple[int, str]] = []
+        for ci, clause in enumerate(utt.clauses):
+            built = self.clause_action(clause, utt)
+            if built is None:
+                continue
+            action, dx, need = built
+            if actions and _mergeable(actions[-1], action):
+                _merge(actions[-1], action)
+            else:
+                actions.append(action)
+                clause_of.append(ci)
+            if dx is not None and deixis is None:
+                deixis = dx
+                deixis_need.append((len(actions) - 1, need))
+        _ellipsis(actions)
+        needs: list[str] = []
+        for k, need in deixis_need:
+            if need == "direction" and actions[k].direction is not None:
+                continue
+            if need == "object.dir" and actions[k].object is not None and actions[k].object.dir:
+                continue
+            if need == "target.dir" and actions[k].target is not None and actions[k].target.dir:
+                continue
+            needs.append(need)
+        for a in actions:
+            for slot in self._missing(a):
+                if slot not in needs:
+                    needs.append(slot)
+        cmd = Command(text=utt.text, actions=actions, deixis=deixis, needs=needs)
+        if not actions:
+            cmd.error = "no_action"
+            cmd.deixis, cmd.needs = None, []
+        utt.command = cmd
+        return utt
+
+    def _missing(self, a: Action) -> list[str]:
+        frame = self.frames[a.verb]
+        out = []
+        for slot in frame.get("essential", []):
+            alts = slot.split("|")
+            if all(getattr(a, s) is None for s in alts):
+                out.append(frame.get("need_name", alts[0]))
+        return out
+
+    def clause_action(self, clause: Clause, utt: Utterance):
+        """The Action of one clause, its deixis and the slot the deixis leaves open; None if no verb."""
+        verbs = [s for c in clause.chunks if c.label == "V" for s in c.spans if s.cls in ("v1", "v2")]
+        if not verbs:
+            return None
+        main = _main_verb(verbs)
+        vtype = main.value
+        a = Action(verb=vtype)
+        frame = self.frames[vtype]
+        if main.info.get("direction"):
+            a.direction = main.info["direction"]
+        for v in verbs:
+            if v is main:
+                continue
+            if v.value in ("IncreaseSpeed",) and a.speed is None:
+                a.speed = {"level": "fast"}
+            elif v.value in ("ReduceSpeed",) and a.speed is None:
+                a.speed = {"level": "slow"}
+            elif v.info.get("direction") and a.direction is None and vtype != "TurnAround":
+                a.direction = v.info["direction"]
+        dx: Optional[Deixis] = None
+        need = "direction"
+        after_ex = False
+        groups: list[tuple[Chunk, bool, bool]] = []   # chunk, after main verb, after 有没有
+        all_spans = [s for c in clause.chunks for s in c.spans]
+        for c in clause.chunks:
+            if c.label == "O":
+                if any(s.cls == "ex" for s in c.spans):
+                    after_ex = True
+                continue
+            for s in c.spans:
+                if s.cls == "dir" and a.direction is None:
+                    a.direction = s.value
+                elif s.cls == "ang" and a.angle_deg is None:
+                    a.angle_deg = s.value
+                elif s.cls == "dis" and a.distance is None and "mm_s" not in (s.value or {}):
+                    a.distance = dict(s.value)
+                elif s.cls == "t" and a.duration_s is None:
+                    a.duration_s = s.value
+                elif s.cls == "ve" and a.speed is None:
+                    a.speed = dict(s.value)
+                elif s.cls == "fb" and a.gait is None:
+                    a.gait = s.value
+                elif s.cls == "use" and a.use is None:
+                    a.use = s.value
+            if any(s.cls in NOUNS for s in c.spans):
+                groups.append((c, c.start > main.start, after_ex))
+            dems = [s for s in c.spans if s.cls == "dem"]
+            if dems and dx is None:
+                if any(s.cls in NOUNS for s in c.spans) and any(
+                        s.cls in NOUNS and s.start > dems[0].start for s in c.spans):
+                    dx = Deixis(dems[0].text, "adjective")
+                    need = "object.dir" if c.label == "OBJ" else "target.dir"
+                else:
+                    dx = Deixis(dems[0].text, "pronoun")
+        for c, after_verb, after_exist in groups:
+            self._fill_group(a, c, vtype, frame, after_verb, after_exist, clause, all_spans)
+        if dx is not None and dx.pos == "adjective":
+            if need == "object.dir" and a.object is None and a.target is not None:
+                need = "target.dir"
+            elif need == "target.dir" and a.target is None and a.object is not None:
+                need = "object.dir"
+        _verb_rules(a, vtype)
+        if vtype in ("Change",) and a.gait is None and a.speed is None:
+            return None
+        return a, dx, need
+
+    def _fill_group(self, a: Action, c: Chunk, vtype: str, frame: dict, after_verb: bool,
+                    after_exist: bool, clause: Clause, all_spans: list[Span]) -> None:
+        spans = c.spans
+        ordered, _ = arrange(spans, self.relate)
+        if not ordered:
+            return
+        head = ordered[-1]
+        mods = ordered[:-1]
+        head_name = "和".join(self._name(h) for h in head)
+        if not head_name:
+            return
+        rel = self._relation_after(spans, head[-1])
+        as_target = c.label == "DIS"
+        if vtype == "Observe":
+            as_target = c.label == "DIS" and not after_exist
+            if after_exist:
+                as_target = False
+        if not frame.get("object") and not as_target:
+            as_target = True
+        if not frame.get("target") and as_target:
+            if a.object is None and frame.get("object"):
+                as_target = False
+            else:
+                return
+        if as_target:
+            if a.target is not None:
+                if a.object is None and frame.get("object") and vtype not in ("Move", "MoveIn", "Leave"):
+                    as_target = False
+                else:
+                    return
+        if as_target:
+            prefix = spans[0]
+            relation = frame.get("relation", "to")
+            if prefix.cls == "pre" and prefix.value == "from":
+                relation = "from"
+            elif relation not in ("from", "in") and rel is not None:
+                relation = "into" if rel == "in" else rel
+            kind = self.lexicon.place_kind(head_name) if head[-1].cls != "obj" else "object"
+            a.target = Place(name=head_name, kind=kind, relation=relation,
+                             in_=[self._name(m[-1]) for m in mods])
+        else:
+            if a.object is not None:
+                return
+            at = None
+            if mods:
+                inner = mods[-1][-1]
+                r = self._relation_after(spans, inner) or "in"
+                kind = self.lexicon.place_kind(self._name(inner)) if inner.cls != "obj" else "object"
+                at = Place(name=self._name(inner), kind=kind, relation=r,
+                           in_=[self._name(m[-1]) for m in mods[:-1]])
+            a.object = Entity(name=head_name, at=at)
+
+    def _relation_after(self, spans: list[Span], noun: Span) -> Optional[str]:
+        for k, s in enumerate(spans):
+            if s is noun and k + 1 < len(spans) and spans[k + 1].cls == "loc":
+                return _LOC_REL.get(spans[k + 1].value)
+        return None
+
+    def _name(self, s: Span) -> str:
+        """A noun as the spec writes it: room codes lower-case, other names as written."""
+        if s.info.get("room"):
+            return str(s.value)
+        name = s.text
+        for w in self.lexicon.no_object:
+            if name.endswith(w) and len(name) > len(w):
+                name = name[:-len(w)]
+        if name[-1:] in ("里", "内", "中") and name.lower() in self.lexicon.place_by_name and s.cls != "obj":
+            return self.lexicon.place_by_name[name.lower()].name
+        return name
+
+
+def _main_verb(verbs: list[Span]) -> Span:
+    """The verb that names the clause's action: a v1 over a speed-adjusting v2 (走快一点)."""
+    for v in verbs:
+        if v.value not in ("IncreaseSpeed", "ReduceSpeed"):
+            return v
+    return verbs[0]
+
+
+def _verb_rules(a: Action, vtype: str) -> None:
+    if vtype == "MoveBack":
+        a.direction = "backward"
+    if vtype == "TurnAround":
+        a.direction, a.angle_deg = None, None
+    if vtype == "IncreaseSpeed" and a.speed and "mm_s" in a.speed:
+        a.verb = "IncreaseSpeedTo"
+    if vtype == "ReduceSpeed" and a.speed and "mm_s" in a.speed:
+        a.verb = "ReduceSpeedTo"
+    if vtype in ("IncreaseSpeed", "ReduceSpeed", "Stop") and a.speed and "level" in a.speed:
+        a.speed = None
+    if vtype == "Change" and a.gait is None and a.speed is not None:
+        a.verb = "IncreaseSpeedTo" if a.speed.get("level") != "slow" else "ReduceSpeedTo"
+        if "mm_s" not in a.speed:
+            a.verb = "IncreaseSpeed" if a.speed.get("level") == "fast" else "ReduceSpeed"
+            a.speed = None
+
+
+def _empty(a: Action) -> bool:
+    return all(getattr(a, f) is None for f in ("use", "object", "target", "direction", "distance",
+                                                "angle_deg", "duration_s", "speed", "gait"))
+
+
+def _mergeable(prev: Action, cur: Action) -> bool:
+    """到a306房间去: two motion verbs of one action (spec rule 6) → one Move."""
+    moves = ("Move",)
+    return prev.verb in moves and cur.verb in moves and (_empty(cur) or _empty(prev))
+
+
+def _merge(prev: Action, cur: Action) -> None:
+    for f in ("use", "object", "target", "direction", "distance", "angle_deg", "duration_s",
+              "speed", "gait"):
+        if getattr(prev, f) is None:
+            setattr(prev, f, getattr(cur, f))
+
+
+def _ellipsis(actions: list[Action]) -> None:
+    """Spec rule 5: a limb action without ``use``/``object`` inherits them from the one before."""
+    for prev, a in zip(actions, actions[1:]):
+        if a.verb in LIMB_VERBS and prev.verb in LIMB_VERBS and a.use is None:
+            a.use = prev.use
+        if a.verb in OBJECT_ELLIPSIS_VERBS and a.object is None and prev.object is not None:
+            a.object = Entity(prev.object.name, prev.object.dir, prev.object.at)

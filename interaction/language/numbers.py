@@ -1,0 +1,169 @@
+"""Chinese and Arabic numerals and the quantities built from them (spec rule 1 and 2).
+
+``find_quantities`` scans normalised text for distances, durations, angles,
+speeds, leg numbers and gaits; each hit is a ``Quantity`` with its class
+(the layer-1 class it will carry) and its normalised value.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from typing import Any, Optional
+
+_DIGITS = {"零": 0, "〇": 0, "一": 1, "二": 2, "两": 2, "俩": 2, "三": 3, "四": 4, "五": 5,
+           "六": 6, "七": 7, "八": 8, "九": 9}
+_UNITS = {"十": 10, "百": 100, "千": 1000, "万": 10000}
+
+CN_INT = "[零〇一二两俩三四五六七八九十百千万]+"
+CN_NUM = f"(?:{CN_INT}(?:点[零〇一二三四五六七八九]+)?)"
+AR_NUM = r"(?:\d+(?:\.\d+)?)"
+NUM = f"(?:{AR_NUM}|{CN_NUM}|半)"
+
+
+def cn_int(s: str) -> Optional[int]:
+    """Value of a Chinese integer numeral (``三十五``, ``两百``, ``一零五``), or None."""
+    if not s:
+        return None
+    if all(c in _DIGITS for c in s):
+        if len(s) == 1:
+            return _DIGITS[s]
+        return int("".join(str(_DIGITS[c]) for c in s))  # digit-by-digit reading: 一零五 = 105
+    total, section, digit = 0, 0, None
+    for c in s:
+        if c in _DIGITS:
+            if digit is not None:
+                return None
+            digit = _DIGITS[c]
+        elif c in _UNITS:
+            u = _UNITS[c]
+            if u == 10000:
+                total = (total + section + (digit or 0)) * u
+                section, digit = 0, None
+            else:
+                section += (1 if digit is None else digit) * u
+                digit = None
+        else:
+            return None
+    return total + section + (digit or 0)
+
+
+def parse_number(s: str) -> Optional[float]:
+    """Value of an Arabic or Chinese numeral, decimals (``零点五``) and ``半`` included."""
+    s = s.strip()
+    if not s:
+        return None
+    if s == "半":
+        return 0.5
+    if re.fullmatch(AR_NUM, s):
+        return float(s)
+    if "点" in s:
+        whole, frac = s.split("点", 1)
+        w = cn_int(whole) if whole else 0
+        if w is None or not frac or any(c not in _DIGITS for c in frac):
+            return None
+        return float(f"{w}." + "".join(str(_DIGITS[c]) for c in frac))
+    v = cn_int(s)
+    return None if v is None else float(v)
+
+
+def clean(x: float) -> Any:
+    """5.0 → 5, 0.30000000000000004 → 0.3: the spec's examples print plain numbers."""
+    x = round(x, 6)
+    return int(x) if float(x).is_integer() else x
+
+
+@dataclass
+class Quantity:
+    start: int
+    end: int
+    cls: str          # dis | t | ang | ve | use | fb
+    value: Any        # {"m": ..} / seconds / degrees / {"mm_s": ..} / "leg_3" / "3+3"
+
+
+_LEN = {"米": 1.0, "公尺": 1.0, "m": 1.0, "厘米": 0.01, "公分": 0.01, "cm": 0.01, "毫米": 0.001,
+        "mm": 0.001, "分米": 0.1, "公里": 1000.0, "千米": 1000.0, "km": 1000.0}
+_LEN_RE = "公尺|厘米|公分|毫米|分米|公里|千米|米|cm|mm|km|m"
+_TIME = {"秒钟": 1.0, "秒": 1.0, "s": 1.0, "分钟": 60.0, "分": 60.0, "min": 60.0, "小时": 3600.0,
+         "钟头": 3600.0, "h": 3600.0}
+_TIME_RE = "秒钟|秒|分钟|钟头|小时|min|s|h"
+_SPEED_LEN = "毫米|厘米|米|mm|cm|m"
+_PER_S = "每秒钟|每秒|/秒|/s|每一秒"
+
+_PATTERNS: list[tuple[str, re.Pattern]] = [
+    ("speed_per_first", re.compile(f"(?:{_PER_S})(?P<n>{NUM})(?P<u>{_SPEED_LEN})")),
+    ("speed_unit_first", re.compile(f"(?P<n>{NUM})(?P<u>{_SPEED_LEN})(?:{_PER_S})")),
+    ("leg_no", re.compile(f"(?P<n>{NUM})(?:号)(?:腿|足|肢|脚)")),
+    ("leg_ord", re.compile(f"第(?P<n>{NUM})(?:条|只|号)?(?:腿|足|肢|脚)")),
+    ("turns", re.compile(f"(?P<n>{NUM}|一个)(?P<half>个半|半)?(?P<u>圈)")),
+    ("angle", re.compile(f"(?P<n>{NUM})(?P<u>度)")),
+    ("time", re.compile(f"(?P<n>{NUM})(?:个)?(?P<half>半)?(?P<u>{_TIME_RE})(?P<half2>半)?")),
+    ("steps", re.compile(f"(?P<n>{NUM})(?:个)?(?P<u>步)(?!态)")),
+    ("length", re.compile(f"(?P<n>{NUM})(?:个)?(?P<u>{_LEN_RE})(?P<tail>半|[一二三四五六七八九](?![米步秒度分号]))?")),
+]
+_GAIT_RE = re.compile(r"(?P<g>[123一二两三]\s*(?:\+|加|＋)\s*[345三四五])(?:的)?(?:步态|步行模式|步法|走法|步)?")
+_GAIT_MAP = {"3+3": "3+3", "2+4": "2+4", "1+5": "1+5"}
+
+
+def _gait(s: str) -> Optional[str]:
+    s = s.replace(" ", "").replace("加", "+").replace("＋", "+")
+    a, _, b = s.partition("+")
+    av, bv = parse_number(a), parse_number(b)
+    if av is None or bv is None:
+        return None
+    return _GAIT_MAP.get(f"{int(av)}+{int(bv)}")
+
+
+def find_quantities(text: str) -> list[Quantity]:
+    """All non-overlapping quantities in ``text``, leftmost-longest first."""
+    found: list[Quantity] = []
+    for kind, pat in _PATTERNS:
+        for m in pat.finditer(text):
+            q = _to_quantity(kind, m)
+            if q is not None:
+                found.append(q)
+    for m in _GAIT_RE.finditer(text):
+        g = _gait(m.group("g"))
+        if g:
+            found.append(Quantity(m.start(), m.end(), "fb", g))
+    found.sort(key=lambda q: (q.start, -(q.end - q.start)))
+    out: list[Quantity] = []
+    last = 0
+    for q in found:
+        if q.start >= last:
+            out.append(q)
+            last = q.end
+    return out
+
+
+def _to_quantity(kind: str, m: re.Match) -> Optional[Quantity]:
+    n = m.group("n")
+    v = 1.0 if n == "一个" else parse_number(n)
+    if v is None or v <= 0:
+        return None
+    s, e = m.start(), m.end()
+    if kind.startswith("speed"):
+        return Quantity(s, e, "ve", {"mm_s": clean(v * _LEN[m.group("u")] * 1000)})
+    if kind.startswith("leg"):
+        return Quantity(s, e, "use", f"leg_{int(v)}") if 1 <= v <= 6 and v == int(v) else None
+    if kind == "turns":
+        if m.group("half"):
+            v += 0.5
+        return Quantity(s, e, "ang", clean(v * 360))
+    if kind == "angle":
+        return Quantity(s, e, "ang", clean(v))
+    if kind == "time":
+        if m.group("half") or m.group("half2"):
+            v += 0.5
+        return Quantity(s, e, "t", clean(v * _TIME[m.group("u")]))
+    if kind == "steps":
+        if v != int(v):
+            return None
+        return Quantity(s, e, "dis", {"steps": int(v)})
+    if kind == "length":
+        tail = m.group("tail")
+        if tail == "半":
+            v += 0.5
+        elif tail:
+            v += _DIGITS[tail] / 10.0   # 一米五 = 1.5 m
+        return Quantity(s, e, "dis", {"m": clean(v * _LEN[m.group("u")])})
+    return None

@@ -1,0 +1,160 @@
+"""The ``Language`` pipeline: named stages over one ``Utterance`` (spaCy-style).
+
+    preprocess → classes (layer-1 CRF over the lexicon floor) → chunks (layer-2 CRF)
+    → clauses (layer-3 CRF) → relate (SVM inside the frame stage) → frame → Command
+
+Each learned stage loads its model file from ``models/``; with a model file
+missing (or ``use_crf=False``) a stage runs its rule floor alone, which the
+ablation benchmark and the first-load path both use.
+"""
+from __future__ import annotations
+
+import logging
+import re
+import threading
+from pathlib import Path
+from typing import Callable, Optional
+
+from interaction.command import Command
+
+from .chunks import group_chunks, make_clauses, rule_chunk_labels, rule_clauses
+from .classes import lexicon_spans, pos_nouns
+from .frames import FrameBuilder
+from .lexicon import Lexicon, default_lexicon
+from .preprocess import HAN, Preprocessor, normalise
+from .relations import RelationModel
+from .utterance import Utterance
+
+MODELS_DIR = Path(__file__).resolve().parent / "models"
+# Utterances are short; longer input is not one spoken instruction (and must answer fast).
+MAX_CHARS = 200
+log = logging.getLogger(__name__)
+
+
+class ParseError(ValueError):
+    """Raised by ``Language.parse_strict`` when the text holds no robot instruction."""
+
+
+class Language:
+    """The instruction-understanding pipeline; ``__call__(text) -> Utterance``."""
+
+    def __init__(self, lexicon: Optional[Lexicon] = None, models_dir: Path = MODELS_DIR,
+                 layers: tuple[str, ...] = ("l1", "l2", "l3", "svm")):
+        self.lexicon = lexicon or default_lexicon()
+        self.models_dir = Path(models_dir)
+        self.layers = layers
+        self.preprocess = Preprocessor(self.lexicon)
+        self.tagger = None
+        if any(x in layers for x in ("l1", "l2", "l3")) and \
+                any(self.models_dir.glob("*.crfsuite")):
+            from .crf import CascadedTagger
+            self.tagger = CascadedTagger.load(self.models_dir, self.lexicon, layers)
+        relate = RelationModel.load(self.models_dir / "relation_svm.joblib") if "svm" in layers \
+            else RelationModel()
+        self.frame = FrameBuilder(self.lexicon, relate)
+        self.pipeline: list[tuple[str, Callable[[Utterance], Utterance]]] = [
+            ("preprocess", self.preprocess), ("classes", self.tag_classes),
+            ("chunks", self.tag_chunks), ("clauses", self.tag_clauses), ("frame", self.frame)]
+
+    @property
+    def pipe_names(self) -> list[str]:
+        return [n for n, _ in self.pipeline]
+
+    def tag_classes(self, utt: Utterance) -> Utterance:
+        spans = lexicon_spans(utt, self.lexicon)
+        if self.tagger is not None and self.tagger.has("l1"):
+            spans = self.tagger.classes(utt, spans)
+        else:
+            spans = pos_nouns(utt, spans, self.lexicon)
+        utt.spans = spans
+        return utt
+
+    def tag_chunks(self, utt: Utterance) -> Utterance:
+        labels = rule_chunk_labels(utt.spans)
+        starts = None
+        if self.tagger is not None and self.tagger.has("l2"):
+            labels, starts = self.tagger.chunks(utt, labels)
+        utt.chunks = group_chunks(utt.spans, labels, starts)
+        return utt
+
+    def tag_clauses(self, utt: Utterance) -> Utterance:
+        starts = rule_clauses(utt.chunks)
+        if self.tagger is not None and self.tagger.has("l3"):
+            starts = self.tagger.clauses(utt, starts)
+        utt.clauses = make_clauses(utt.chunks, starts)
+        return utt
+
+    def __call__(self, text: str) -> Utterance:
+        utt = Utterance(text=text if isinstance(text, str) else str(text))
+        if not utt.text.strip() or not normalise(utt.text):
+            utt.command = Command(text=utt.text, error="empty")
+            return utt
+        if len(utt.text) > MAX_CHARS or not HAN.search(utt.text) or mode_switch(utt.text, self.lexicon):
+            utt.command = Command(text=utt.text, error="no_action")
+            return utt
+        for _, stage in self.pipeline:
+            utt = stage(utt)
+        return utt
+
+    def parse(self, text: str) -> Command:
+        """The Command for ``text``; never raises (bad input gives ``error`` set)."""
+        try:
+            return self(text).command
+        except (ValueError, KeyError, IndexError, TypeError, AttributeError):
+            # A pipeline bug on odd input must not take the caller down; the text holds no action we can trust.
+            log.exception("language pipeline failed on %r", text)
+            return Command(text=text if isinstance(text, str) else str(text), error="no_action")
+
+    def parse_strict(self, text: str) -> Command:
+        """Like ``parse`` but raises ``ParseError`` when ``error`` is set."""
+        cmd = self(text).command
+        if cmd.error:
+            raise ParseError(f"{cmd.error}: {text!r}")
+        return cmd
+
+
+_default: Optional[Language] = None
+_lock = threading.Lock()
+
+
+def default_language() -> Language:
+    """The shared pipeline with the shipped models, built once (thread-safe)."""
+    global _default
+    if _default is None:
+        with _lock:
+            if _default is None:
+                lang = Language()
+                lang("向前走")    # warms jieba and the CRF taggers
+                _default = lang
+    return _default
+
+
+def parse(text: str) -> Command:
+    """Chinese instruction → Command (shared/spec/commands.md). Loads models lazily, once."""
+    return default_language().parse(text)
+
+
+_MODE_RE_CACHE: dict[int, re.Pattern] = {}
+
+
+def mode_switch(text: str, lexicon: Optional[Lexicon] = None) -> Optional[str]:
+    """``"posture"|"speech"|"combined"`` when ``text`` asks to switch interaction mode, else None."""
+    lex = lexicon or default_lexicon()
+    key = id(lex)
+    if key not in _MODE_RE_CACHE:
+        phrases = sorted(((p, m) for m, ps in lex.mode_phrases.items() for p in ps),
+                         key=lambda x: -len(x[0]))
+        verbs = sorted(lex.mode_verbs, key=len, reverse=True)
+        alt = "|".join(re.escape(p) for p, _ in phrases)
+        _MODE_RE_CACHE[key] = re.compile(
+            f"^(?:{'|'.join(re.escape(v) for v in verbs)})?(?P<p>{alt})(?:吧|了|啊)?$")
+        _MODE_RE_CACHE[-key] = dict(phrases)     # type: ignore[assignment]
+    t = normalise(text)
+    for w in sorted(lex.stop_words, key=len, reverse=True):
+        if t.startswith(w):
+            t = t[len(w):]
+    t = t.replace(",", "")
+    m = _MODE_RE_CACHE[key].match(t)
+    if not m:
+        return None
+    return _MODE_RE_CACHE[-key][m.group("p")]     # type: ignore[index]

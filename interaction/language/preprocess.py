@@ -1,0 +1,85 @@
+"""Stage 1: normalisation, stop-word removal, jieba segmentation and POS tagging.
+
+jieba runs with the language lexicon and the world's places loaded as a user
+dictionary, on a private tokenizer so other users of jieba are not affected.
+"""
+from __future__ import annotations
+
+import logging
+import re
+import threading
+import unicodedata
+
+from .lexicon import Lexicon
+from .utterance import Utterance
+
+_SPACE_BETWEEN_HAN = re.compile(r"(?<=[^\x00-\x7f])\s+|\s+(?=[^\x00-\x7f])")
+_PUNCT_MAP = str.maketrans({"。": ",", "，": ",", "！": ",", "？": ",", "；": ",", "、": ",",
+                            "!": ",", "?": ",", ";": ",", "…": ",", "～": ",", "~": ","})
+HAN = re.compile(r"[\u4e00-\u9fff]")
+
+
+def normalise(text: str) -> str:
+    """NFKC (full-width → ASCII), lower case, no control characters, ASR punctuation as commas."""
+    t = unicodedata.normalize("NFKC", text)
+    t = "".join(c for c in t if unicodedata.category(c)[0] != "C" or c in "\t\n")
+    t = t.lower().translate(_PUNCT_MAP)
+    t = _SPACE_BETWEEN_HAN.sub("", t)
+    t = re.sub(r"\s+", " ", t).strip()
+    t = re.sub(r",+", ",", t).strip(",")
+    return t
+
+
+class Preprocessor:
+    """normalise → remove stop words → jieba words with POS (offsets into the cleaned text)."""
+
+    name = "preprocess"
+
+    def __init__(self, lexicon: Lexicon):
+        self.lexicon = lexicon
+        self._lock = threading.RLock()
+        self._pos = None
+
+    def _tokenizer(self):
+        if self._pos is None:
+            with self._lock:
+                if self._pos is None:
+                    import jieba
+                    import jieba.posseg
+                    jieba.setLogLevel(logging.WARNING)
+                    tk = jieba.Tokenizer()
+                    tk.initialize()
+                    for w in self.lexicon.words():
+                        if len(w) > 1 and HAN.search(w):
+                            tk.add_word(w, freq=20000, tag=self.lexicon.pos_hint(w))
+                    pos = jieba.posseg.POSTokenizer(tk)
+                    list(pos.cut("向前走"))     # loads the user tags before first real use
+                    self._pos = pos
+        return self._pos
+
+    def __call__(self, utt: Utterance) -> Utterance:
+        utt.norm = normalise(utt.text)
+        kept = []
+        for m in self.lexicon.match(utt.norm):
+            if m.cls == "stop":
+                utt.stop_removed.append(utt.norm[m.start:m.end])
+        # Rebuild the text without stop words (spaces between ASCII words kept as separators).
+        pos = 0
+        for m in self.lexicon.match(utt.norm):
+            if m.cls == "stop":
+                kept.append(utt.norm[pos:m.start])
+                pos = m.end
+        kept.append(utt.norm[pos:])
+        utt.clean = "".join(kept).replace(" ", "") if HAN.search(utt.norm) else utt.norm
+        utt.tokens = self.segment(utt.clean)
+        return utt
+
+    def segment(self, text: str) -> list[tuple[str, str, int, int]]:
+        """jieba words with POS tags and character offsets."""
+        out, i = [], 0
+        with self._lock:
+            pairs = [(p.word, p.flag) for p in self._tokenizer().cut(text)] if text else []
+        for w, f in pairs:
+            out.append((w, f, i, i + len(w)))
+            i += len(w)
+        return out
