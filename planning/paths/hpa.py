@@ -258,42 +258,38 @@ class HPAStar:
         parent: dict[int, int] = {}
         heap: list = []
         push, pop = heapq.heappush, heapq.heappop
+        # heap entries (f, h, g, node); the heuristic is consistent, so a node popped with its best g
+        # is final and stale entries are recognised by their g alone (no closed set)
         if ks == kg and sdist[gloc] < np.inf:
             gcost[_GOAL] = float(sdist[gloc])
             parent[_GOAL] = _START
-            push(heap, (gcost[_GOAL], 0.0, _GOAL))
+            push(heap, (gcost[_GOAL], 0.0, gcost[_GOAL], _GOAL))
         for n in cs.nodes:
             d = sdist[self._local(cs, n, W)]
             if d < np.inf:
                 d = float(d)
-                if d < gcost.get(n, np.inf):
-                    gcost[n] = d
-                    parent[n] = _START
-                    r, c = divmod(n, W)
-                    dr, dc = abs(r - gr), abs(c - gc)
-                    h = dr + dc + diag * min(dr, dc)
-                    push(heap, (d + h, h, n))
+                gcost[n] = d
+                parent[n] = _START
+                r, c = divmod(n, W)
+                dr, dc = abs(r - gr), abs(c - gc)
+                h = dr + dc + diag * min(dr, dc)
+                push(heap, (d + h, h, d, n))
         adj = self.adj
         inf = math.inf
-        closed = set()
         while heap:
-            _f, _h, u = pop(heap)
+            _f, _h, gu, u = pop(heap)
             if u == _GOAL:
                 break
-            if u in closed:
+            if gu > gcost[u]:
                 continue
-            closed.add(u)
             expanded += 1
-            gu = gcost[u]
             if u in goal_edges:
                 nv = gu + goal_edges[u]
-                if nv < gcost.get(_GOAL, np.inf):
+                if nv < gcost.get(_GOAL, inf):
                     gcost[_GOAL] = nv
                     parent[_GOAL] = u
-                    push(heap, (nv, 0.0, _GOAL))
+                    push(heap, (nv, 0.0, nv, _GOAL))
             for v, w, r, c in adj[u]:
-                if v in closed:
-                    continue
                 nv = gu + w
                 if nv < gcost.get(v, inf):
                     gcost[v] = nv
@@ -301,7 +297,7 @@ class HPAStar:
                     dr = r - gr if r > gr else gr - r
                     dc = c - gc if c > gc else gc - c
                     h = dr + dc + diag * (dr if dr < dc else dc)
-                    push(heap, (nv + h, h, v))
+                    push(heap, (nv + h, h, nv, v))
         else:
             raise PathError("unreachable", f"no path from {start} to {goal}")
         chain = [_GOAL]

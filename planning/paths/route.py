@@ -4,6 +4,7 @@ the building exit, and the outdoor road graph. ``route(world, start, goal) -> Ro
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 from typing import Any, Optional, Union
 
@@ -77,6 +78,19 @@ def _planner(world, floor: int) -> HPAStar:
         p = HPAStar(Grid(world.floors[floor].inflated), CLUSTER_SIZE)
         world.planners[floor] = p
     return p
+
+
+def prepare(world, floors=None) -> dict[int, float]:
+    """Build the floors' planners now (e.g. at server start) instead of on the first route.
+
+    Returns the build time in seconds per floor.
+    """
+    out = {}
+    for n in sorted(world.floors) if floors is None else floors:
+        t0 = time.perf_counter()
+        _planner(world, n)
+        out[n] = time.perf_counter() - t0
+    return out
 
 
 def _free_cell(world, floor: int, x: float, y: float, what: str) -> tuple[int, int]:

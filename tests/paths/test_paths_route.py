@@ -154,3 +154,14 @@ def test_command_place_json_and_floorless_points(world):
         route(world, {"x": 7.0, "y": 8.0}, "a301")
     assert exc.value.reason == "bad_request"
 
+
+def test_prepare_builds_every_floor_planner_once():
+    from planning.paths import prepare
+
+    w = load_world()
+    times = prepare(w)
+    assert set(times) == set(w.floors) and set(w.planners) == set(w.floors)
+    planner = w.planners[3]
+    route(w, w.start, "a306")
+    assert w.planners[3] is planner
+
