@@ -156,8 +156,10 @@ class Robot:
             if self.data.time >= t_end:
                 return False
             self._control_step()
+            # A few calls a second of sim time, and never more than ten a second of wall time
+            # when paced (as fast as possible, the sim-time rate alone keeps them few per action).
             if progress is not None and self.data.time - last_sim >= PROGRESS_PERIOD_S and \
-                    time.perf_counter() - last_wall >= 0.1:
+                    (self.realtime_factor == 0 or time.perf_counter() - last_wall >= 0.1):
                 last_sim, last_wall = self.data.time, time.perf_counter()
                 progress(float(min(1.0, max(0.0, fraction()))), info())
 

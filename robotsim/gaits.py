@@ -91,8 +91,10 @@ def gait_spec(gait: Gait | str, down: tuple[int, ...]) -> GaitSpec:
     if n == 5:
         if gait is not Gait.WAVE:
             raise GaitError(f"gait {gait.value} is not statically stable on five legs; only 1+5 (wave) is")
-        order = [i for i in (4, 3, 2, 5, 6, 1) if i in down]
-        return GaitSpec(gait, down, tuple((i,) for i in order))
+        # The right-limb-up stance mirrors the left-limb-up one, and so does its swing order.
+        order = (4, 3, 2, 5, 6) if 1 not in down else (5, 6, 1, 4, 3)
+        # Shorter strides than on six legs: the pentagon of feet leaves less margin.
+        return GaitSpec(gait, down, tuple((i,) for i in order), stride=0.05)
     if n == 4:
         if gait not in (Gait.WAVE, Gait.CRAWL):
             raise GaitError(f"gait {gait.value} is not statically stable on four legs; only the crawl is")
@@ -106,10 +108,10 @@ def gait_spec(gait: Gait | str, down: tuple[int, ...]) -> GaitSpec:
 # swings still holds the centre of mass.
 _NEUTRAL_YAW = {
     6: {1: 0.17, 2: -0.17, 3: 0.0, 4: 0.17, 5: -0.17, 6: 0.0},
-    5: {2: 0.35, 3: 0.45, 4: -0.05, 5: -0.10, 6: -0.55},
+    5: {2: 0.8, 3: 0.525, 4: 0.1, 5: -0.4, 6: -0.7},
     4: {3: 0.65, 4: 0.5, 5: -0.5, 6: -0.65},
 }
-_NEUTRAL_YAW_5_RIGHT_UP = {1: -0.35, 6: -0.45, 5: 0.05, 4: 0.10, 3: 0.55}
+_NEUTRAL_YAW_5_RIGHT_UP = {1: -0.8, 6: -0.525, 5: -0.1, 4: 0.4, 3: 0.7}
 NEUTRAL_REACH = 0.105
 HEIGHTS = {"stand": 0.11, "hunker": 0.07}
 
