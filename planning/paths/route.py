@@ -167,7 +167,30 @@ def leave_point(world, name: str, near_floor: Optional[int] = None) -> dict:
     return {"floor": loc.floor, "x": x + dx * LEAVE_M, "y": y + dy * LEAVE_M, "name": f"{place.name}外"}
 
 
-def _as_spot(world, where: Union[str, dict], near_floor: Optional[int], what: str) -> _Spot:
+def _object_spot(world, name: str, place: Optional[str], near: Optional[_Spot]) -> _Spot:
+    """Beside the object called ``name`` (in ``place`` if given), the nearest one to ``near``."""
+    objs = world.objects_named(name)
+    if place:
+        wp = world.place(place)
+        objs = [o for o in objs if wp is not None and o["place"] == wp.name]
+    if not objs:
+        where = f" in {place}" if place else ""
+        raise PathError("unknown_place", f"no object {name!r}{where} on the map")
+
+    def key(o):
+        if near is None:
+            return (0, o["floor"], 0.0)
+        return (o["floor"] != near.floor, o["floor"], math.dist((o["x"], o["y"]), (near.x, near.y)))
+
+    o = min(objs, key=key)
+    x, y = _approach(world, o)
+    return _Spot(o["floor"], x, y, o["name"])
+
+
+def _as_spot(world, where: Union[str, dict], near: Optional[_Spot], what: str) -> _Spot:
+    near_floor = near.floor if near is not None else None
+    if isinstance(where, dict) and "object" in where:
+        return _object_spot(world, str(where["object"]), where.get("place"), near)
     if isinstance(where, dict) and "leave" in where:
         where = leave_point(world, str(where["leave"]), near_floor)
     elif isinstance(where, dict) and "x" not in where and where.get("name"):
@@ -185,11 +208,8 @@ def _as_spot(world, where: Union[str, dict], near_floor: Optional[int], what: st
         raise PathError("bad_request", f"{what} must be a place name or {{'floor', 'x', 'y'}}")
     place = world.place(where)
     if place is None:
-        objs = world.objects_named(where)
-        if objs:
-            o = min(objs, key=lambda o: (o["floor"] != near_floor, o["floor"]))
-            x, y = _approach(world, o)
-            return _Spot(o["floor"], x, y, o["name"])
+        if world.objects_named(where):
+            return _object_spot(world, where, None, near)
         raise PathError("unknown_place", f"{where!r} is neither a place in the lexicon nor an object")
     if not place.locations:
         raise PathError("no_location", f"{place.name} has no location on the map")
@@ -244,13 +264,14 @@ def route(world, start: Union[dict, str], goal: Union[str, dict]) -> Route:
     """Plan from ``start`` ({"floor", "x", "y"}; floor 0 = outdoors; or a place name) to ``goal``.
 
     ``goal`` is a place name or alias (room, 电梯, 走廊, an outdoor spot), an object name (the route
-    ends beside it), {"floor", "x", "y"} (floor defaults to the start's), a Command Place
-    {"name": ...}, or {"leave": name} (outside that place's door, see ``leave_point``).
+    ends beside the nearest one), {"object": name, "place": room} (that room's one),
+    {"floor", "x", "y"} (floor defaults to the start's), a Command Place {"name": ...}, or
+    {"leave": name} (outside that place's door, see ``leave_point``).
     Multi-floor places (电梯, 楼梯, 走廊) resolve on the start's floor.
     Raises PathError with a reason code.
     """
     a = _as_spot(world, start, None, "start")
-    b = _as_spot(world, goal, a.floor, "goal")
+    b = _as_spot(world, goal, a, "goal")
     segs: list[Segment] = []
     if a.floor != OUTDOOR and b.floor != OUTDOOR:
         segs = _indoor_legs(world, a, b)

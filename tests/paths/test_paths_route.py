@@ -165,3 +165,15 @@ def test_prepare_builds_every_floor_planner_once():
     route(w, w.start, "a306")
     assert w.planners[3] is planner
 
+
+def test_object_goals_pick_the_room_or_the_nearest(world):
+    lab = route(world, world.start, {"object": "危险品", "place": "实验室"})
+    assert lab.floors == [3, 5]
+    near = route(world, world.start, "危险品")
+    assert near.floors == [3]
+    tank = [o for o in world.objects if o["name"] == "危险品" and o["floor"] == 3][0]
+    assert math.dist(near.waypoints[-1][:2], (tank["x"], tank["y"])) < 1.0
+    with pytest.raises(PathError) as exc:
+        route(world, world.start, {"object": "火焰", "place": "a301"})
+    assert exc.value.reason == "unknown_place"
+
