@@ -86,6 +86,29 @@ def command_actions(command: Any) -> tuple[dict[str, Any], list[dict[str, Any]]]
     return command, actions
 
 
+MANIPULATION_VERBS = ("PutUp", "PutDown", "Take", "TakeOut", "TakeBack", "Clamp", "Cut", "Loosen",
+                      "Stretch", "PickUp")
+
+
+def concerns(actions: list[dict[str, Any]], state: dict[str, Any]) -> tuple[str, ...]:
+    """The program parts besides base this Command needs: ``places`` (objects and places of the
+    world) and ``manipulation`` (limbs and tools). Fewer parts, less grounding."""
+    out = []
+    if needs_world(actions, state):
+        out.append("places")
+    rest = {"clamp": "closed", "scissors": "closed", "speculum": "retracted"}
+    if (any(a["verb"] in MANIPULATION_VERBS or a.get("use") == "speculum" for a in actions)
+            or state.get("holding") or any(state["tools"].get(t) != s for t, s in rest.items())):
+        out.append("manipulation")
+    return tuple(out)
+
+
+def horizon_hint(actions: list[dict[str, Any]]) -> int:
+    """A guess at the plan length, so that one ground call usually covers the whole plan."""
+    hint = robot_data()["plan_length_hint"]
+    return sum(hint.get(a["verb"], 1) for a in actions)
+
+
 def needs_world(actions: list[dict[str, Any]], state: dict[str, Any]) -> bool:
     return bool(state.get("holding")) or any(
         a.get("object") or a.get("target") for a in actions)

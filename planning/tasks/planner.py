@@ -9,8 +9,8 @@ from typing import Any, Optional
 from clingo import Symbol
 
 from .errors import PlanningError
-from .facts import (V2_VERBS, Scene, command_actions, command_facts, needs_world, robot_facts,
-                    state_facts, world_facts)
+from .facts import (V2_VERBS, Scene, command_actions, command_facts, concerns, horizon_hint,
+                    needs_world, robot_facts, state_facts, world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser
 from .robot import DATA_DIR, normalise_state
@@ -79,7 +79,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
             st["floor"] = int(start["floor"])
     scene = Scene(st, WorldView(world) if world is not None else None)
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
-    sol = solve(facts)
+    sol = solve(facts, concerns(actions, st), horizon_hint(actions))
     if sol.errors:
         raise reason_error(sol.errors[0][0], sol.errors[0][1], actions)
     if sol.steps < 0:

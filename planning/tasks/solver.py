@@ -1,17 +1,20 @@
-"""The incremental clingo loop: ground base once, then step(t)/derive(t)/check(t) for t = 1, 2, ...
-until the goal query holds; within the first satisfiable horizon clingo optimises the
-``#minimize`` statements (plan length, then estimated time)."""
+"""The incremental clingo loop: ground base once, then step(t)/derive(t)/check(t) for a growing
+horizon (4, 8, 16, ... steps, each batch in one ground call) until the goal query at the horizon
+holds. Plans are a prefix of busy steps, so minimising the busy steps (``#minimize`` priority 2)
+finds the shortest plan within the horizon, and then the fastest (priority 1)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable
+from typing import Iterable, Sequence
 
 import clingo
+from clingo import ast
 
 ENCODINGS = Path(__file__).resolve().parent / "encodings"
 PROGRAM_FILES = ("robot.lp", "command.lp", "dynamics.lp", "plan.lp")
 MAX_STEPS = 40
+FIRST_HORIZON = 4
 
 
 @dataclass
@@ -25,11 +28,16 @@ class Solution:
     cost: list[int]
 
 
-def _program_text() -> str:
-    return "\n".join((ENCODINGS / name).read_text(encoding="utf-8") for name in PROGRAM_FILES)
+def _parse_program() -> list[ast.AST]:
+    """The encodings parsed once per process; each solve adds the parsed statements (text parsing
+    would cost more than the solving of a one-verb Command)."""
+    stmts: list[ast.AST] = []
+    for name in PROGRAM_FILES:
+        ast.parse_string((ENCODINGS / name).read_text(encoding="utf-8"), stmts.append)
+    return stmts
 
 
-_PROGRAM = _program_text()
+_PROGRAM = _parse_program()
 
 
 def _errors(ctl: clingo.Control) -> list[tuple[int, clingo.Symbol]]:
@@ -40,23 +48,37 @@ def _errors(ctl: clingo.Control) -> list[tuple[int, clingo.Symbol]]:
     return sorted(out, key=lambda e: (e[0], str(e[1])))
 
 
-def solve(facts: Iterable[clingo.Symbol], max_steps: int = MAX_STEPS) -> Solution:
-    """Plan for the given facts. Returns a Solution with ``acts`` empty and ``errors`` set when the
-    Command has static errors; ``steps == -1`` when no plan of at most ``max_steps`` exists."""
+def solve(facts: Iterable[clingo.Symbol], concerns: Sequence[str] = ("places", "manipulation"),
+          first_horizon: int = FIRST_HORIZON, max_steps: int = MAX_STEPS) -> Solution:
+    """Plan for the given facts, grounding the program parts of ``concerns`` besides base, from
+    ``first_horizon`` steps (a guess at the plan length: too short costs a second ground call).
+
+    Returns a Solution with ``acts`` empty and ``errors`` set when the Command has static errors;
+    ``steps == -1`` when no plan of at most ``max_steps`` exists."""
     ctl = clingo.Control(["--opt-mode=opt", "--warn=none"])
-    ctl.add("base", [], _PROGRAM)
-    ctl.add("facts", [], "".join(f"{s}.\n" for s in facts))
-    ctl.ground([("base", []), ("facts", [])])
+    with ast.ProgramBuilder(ctl) as builder:
+        for stmt in _PROGRAM:
+            builder.add(stmt)
+    ctl.add("base", [], "".join(f"{s}.\n" for s in facts))
+    ctl.ground([("base", [])] + [(c, []) for c in concerns])
     errors = _errors(ctl)
     if errors:
         return Solution([], errors, 0, True, [])
-    for t in range(0, max_steps + 1):
-        parts = [("derive", [clingo.Number(t)]), ("check", [clingo.Number(t)])]
-        if t > 0:
-            parts.insert(0, ("step", [clingo.Number(t)]))
-            ctl.release_external(clingo.Function("query", [clingo.Number(t - 1)]))
+    horizon, grounded = max(first_horizon, 1), -1
+    while grounded < max_steps:
+        horizon = min(horizon, max_steps)
+        parts = []
+        for t in range(grounded + 1, horizon + 1):
+            n = [clingo.Number(t)]
+            if t > 0:
+                parts += [("step", n)] + [(f"{c}_step", n) for c in concerns]
+            parts += [("derive", n)] + [(f"{c}_derive", n) for c in concerns] + [("check", n)]
+        if grounded >= 0:
+            ctl.release_external(clingo.Function("query", [clingo.Number(grounded)]))
+        # one ground call for several steps: clingo's cost is per call far more than per step
         ctl.ground(parts)
-        ctl.assign_external(clingo.Function("query", [clingo.Number(t)]), True)
+        grounded = horizon
+        ctl.assign_external(clingo.Function("query", [clingo.Number(horizon)]), True)
         best: list[clingo.Symbol] = []
         cost: list[int] = []
         proven = False
@@ -69,5 +91,6 @@ def solve(facts: Iterable[clingo.Symbol], max_steps: int = MAX_STEPS) -> Solutio
         if result.satisfiable:
             acts = sorted(((s.arguments[0].number, s.arguments[1], s.arguments[2].number)
                            for s in best if s.name == "act"), key=lambda a: a[0])
-            return Solution(acts, [], t, proven or result.exhausted, cost)
+            return Solution(acts, [], len(acts), proven or result.exhausted, cost)
+        horizon *= 2
     return Solution([], [], -1, False, [])

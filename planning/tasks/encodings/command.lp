@@ -3,46 +3,20 @@
 % must hold before its primitive (pre/2), and the reasons it cannot be planned
 % at all (error/2).  Facts cmd*/N describe the Command; object/2, place/1 ...
 % describe the world.
+% The rules come in three program parts, one per concern: base (motion, turns,
+% speed, waiting, looking), places (objects and places of the world) and
+% manipulation (limbs and tools); Python grounds a part only when the Command or
+% the state concerns it.
 #program base.
 
 v2("Change"; "IncreaseSpeed"; "IncreaseSpeedTo"; "Stop"; "ReduceSpeed"; "ReduceSpeedTo").
 move_verb("Move"; "MoveIn"; "MoveBack"; "Leave").
 
-% ---- targets and objects --------------------------------------------------
+% ---- targets ---------------------------------------------------------------
 place_target(I, P) :- cmd_target(I, P, K, _), K != "object".
 object_target(I, N) :- cmd_target(I, N, "object", _).
 % a place word that names no spot ("室内": where the robot is) means "here".
 real_place_target(I, P) :- place_target(I, P), not generic_place(P).
-
-% Candidates for a named object: the one held, else the world's objects with
-% that name, filtered by the place and the side the Command gives, nearest first.
-cand(I, O) :- cmd_object(I, N), object(O, N).
-bad(I, O) :- cand(I, O), cmd_object_at(I, P), not object_in(O, P), not generic_place(P).
-bad(I, O) :- cand(I, O), cmd_object_dir(I, D), side(D), not object_side(O, D).
-bad(I, O) :- cand(I, O), object_target(I, T), cmd(I, "TakeOut"), not object_in(O, T).
-ok(I, O) :- cand(I, O), not bad(I, O).
-obj(I, O) :- cmd_object(I, N), held(O, N).
-obj(I, O) :- ok(I, O), not obj_held(I), object_rank(O, R), R = #min { R2 : ok(I, O2), object_rank(O2, R2) }.
-obj_held(I) :- cmd_object(I, N), held(O, N).
-held(O, N) :- init(holding(O)), object(O, N).
-side("forward"; "backward"; "left"; "right").
-
-tgt(I, O) :- object_target(I, N), object(O, N), object_rank(O, R),
-             R = #min { R2 : object(O2, N), object_rank(O2, R2) }.
-
-% Ellipsis that the language stage leaves to the planner: Take/PutDown of the held thing.
-obj(I, O) :- cmd(I, V), V = ("Take"; "PutDown"), not cmd_object(I, _), init(holding(O)).
-
-needs_object(I) :- cmd(I, V), V = ("Cut"; "Clamp"; "PickUp"; "Take"; "TakeOut").
-error(I, missing("object")) :- needs_object(I), not cmd_object(I, _), not obj(I, _).
-error(I, object_not_found(N)) :- cmd_object(I, N), needs_object(I), not obj(I, _).
-error(I, object_not_found(N)) :- object_target(I, N), not tgt(I, _).
-error(I, unknown_place(P)) :- place_target(I, P), not place(P), not generic_place(P).
-error(I, unknown_place(P)) :- cmd_object_at(I, P), not place(P), not generic_place(P).
-error(I, missing("target")) :- cmd(I, "Take"), not cmd_target(I, _, _, _).
-error(I, missing("target")) :- cmd(I, "TakeOut"), not cmd_target(I, _, _, _).
-error(I, missing("target")) :- cmd(I, "MoveIn"), not cmd_target(I, _, _, _), not cmd_dir(I, _), not has_dist(I).
-error(I, missing("target")) :- cmd(I, "Move"), not cmd_target(I, _, _, _), not cmd_dir(I, _), not has_dist(I).
 
 % ---- speed ----------------------------------------------------------------
 req_speed(I, S) :- cmd_speed_level(I, L), speed_level(L, S).
@@ -72,6 +46,9 @@ dist(I, D) :- walkish(I), cmd_dist_little(I), little_mm(D).
 dist(I, D) :- walkish(I), not has_dist(I), default_move_mm(D).
 kind(I, walk) :- walkish(I).
 
+error(I, missing("target")) :- cmd(I, "MoveIn"), not cmd_target(I, _, _, _), not cmd_dir(I, _), not has_dist(I).
+error(I, missing("target")) :- cmd(I, "Move"), not cmd_target(I, _, _, _), not cmd_dir(I, _), not has_dist(I).
+
 % ---- turning ----------------------------------------------------------------
 turn_sign("left", 1). turn_sign("counterclockwise", 1).
 turn_sign("right", -1). turn_sign("clockwise", -1).
@@ -92,11 +69,87 @@ kind(I, turn) :- cmd(I, ("Turn"; "TurnAround")), not body_turn(I).
 kind(I, body_rotate) :- body_turn(I).
 error(I, rotate_over_limit(A, M)) :- body_turn(I), signed_turn(I, A), body_rotate_max(M), |A| > M.
 
+% Keep holds the present posture for a while: a wait.
+kind(I, wait) :- cmd(I, "Keep").
+wait_ms(I, D) :- cmd(I, "Keep"), cmd_duration(I, D).
+wait_ms(I, D) :- cmd(I, "Keep"), not cmd_duration(I, _), default_keep(D).
+
+% ---- observation ----------------------------------------------------------------
+kind(I, observe) :- cmd(I, "Observe").
+% the side the object (or the Command) points at: face it before looking
+face_turn(I, H) :- cmd(I, "Observe"), cmd_object_dir(I, D), rel_heading(D, H), H != 0.
+face_turn(I, H) :- cmd(I, "Observe"), cmd_dir(I, D), rel_heading(D, H), H != 0.
+face_turn(I, H) :- cmd(I, "Observe"), cmd_dir(I, D), compass(D, H), H != 0.
+pre(I, faced(I)) :- face_turn(I, _).
+observe_what(I, N) :- cmd(I, "Observe"), cmd_object(I, N).
+observe_what(I, "") :- cmd(I, "Observe"), not cmd_object(I, _).
+
+% ---- v2: executed at once ---------------------------------------------------------
+kind(I, stop) :- cmd(I, "Stop").
+goal(I, gait_ok) :- cmd(I, "Change"), cmd_gait(I, _).
+kind(I, set_speed) :- cmd(I, ("IncreaseSpeed"; "ReduceSpeed"; "IncreaseSpeedTo"; "ReduceSpeedTo")).
+kind(I, set_speed) :- cmd(I, "Change"), req_speed(I, _).
+error(I, missing("gait")) :- cmd(I, "Change"), not cmd_gait(I, _), not req_speed(I, _).
+error(I, missing("speed")) :- cmd(I, ("IncreaseSpeedTo"; "ReduceSpeedTo")), not req_speed(I, _).
+
+% The gait the operator prefers while every limb is down: the last Change or
+% Move-with-gait so far, else the robot's own.
+gait_cmd(I, G) :- cmd_gait(I, G), cmd(I, ("Change"; "Move"; "MoveBack"; "MoveIn"; "Leave")).
+pref_of(I, G) :- cmd(I, _), gait_cmd(J, G), J <= I, not later_gait_cmd(J, I).
+later_gait_cmd(J, I) :- gait_cmd(J, _), gait_cmd(K, _), J < K, K <= I, cmd(I, _).
+gait_cmd_by(I) :- cmd(I, _), gait_cmd(J, _), J <= I.
+pref_of(I, G) :- cmd(I, _), base_gait(G), not gait_cmd_by(I).
+last_cmd(N) :- N = #max { I : cmd(I, _) }.
+
+% Command actions with a primitive of their own are done once it is performed.
+goal(I, performed(I)) :- kind(I, _).
+locomotion_kind(walk; turn).
+
+#program places.
+
+% ---- objects -----------------------------------------------------------------
+
+% Candidates for a named object: the one held, else the world's objects with
+% that name, filtered by the place and the side the Command gives, nearest first.
+cand(I, O) :- cmd_object(I, N), object(O, N).
+bad(I, O) :- cand(I, O), cmd_object_at(I, P), not object_in(O, P), not generic_place(P).
+bad(I, O) :- cand(I, O), cmd_object_dir(I, D), side(D), not object_side(O, D).
+bad(I, O) :- cand(I, O), object_target(I, T), cmd(I, "TakeOut"), not object_in(O, T).
+ok(I, O) :- cand(I, O), not bad(I, O).
+obj(I, O) :- cmd_object(I, N), held(O, N).
+obj(I, O) :- ok(I, O), not obj_held(I), object_rank(O, R), R = #min { R2 : ok(I, O2), object_rank(O2, R2) }.
+obj_held(I) :- cmd_object(I, N), held(O, N).
+held(O, N) :- init(holding(O)), object(O, N).
+side("forward"; "backward"; "left"; "right").
+
+tgt(I, O) :- object_target(I, N), object(O, N), object_rank(O, R),
+             R = #min { R2 : object(O2, N), object_rank(O2, R2) }.
+
+% Ellipsis that the language stage leaves to the planner: Take/PutDown of the held thing.
+obj(I, O) :- cmd(I, V), V = ("Take"; "PutDown"), not cmd_object(I, _), init(holding(O)).
+
+error(I, object_not_found(N)) :- cmd_object(I, N), needs_object(I), not obj(I, _).
+error(I, object_not_found(N)) :- object_target(I, N), not tgt(I, _).
+error(I, unknown_place(P)) :- place_target(I, P), not place(P), not generic_place(P).
+error(I, unknown_place(P)) :- cmd_object_at(I, P), not place(P), not generic_place(P).
+
+error(I, missing("target")) :- cmd(I, "Take"), not cmd_target(I, _, _, _).
+error(I, missing("target")) :- cmd(I, "TakeOut"), not cmd_target(I, _, _, _).
+
 % ---- going to places and objects --------------------------------------------
 goal(I, at(P)) :- cmd(I, ("Move"; "MoveIn")), real_place_target(I, P).
 goal(I, in_reach(O)) :- cmd(I, ("Move"; "MoveIn")), tgt(I, O).
 goal(I, left(P)) :- cmd(I, "Leave"), real_place_target(I, P).
 error(I, leave_object) :- cmd(I, "Leave"), object_target(I, _).
+
+pre(I, at(P)) :- cmd(I, "Observe"), real_place_target(I, P).
+pre(I, at(P)) :- cmd(I, "Observe"), cmd_object_at(I, P), not generic_place(P), not real_place_target(I, _).
+pre(I, in_reach(T)) :- cmd(I, "Observe"), tgt(I, T), not cmd_use(I, "speculum").
+
+#program manipulation.
+
+needs_object(I) :- cmd(I, V), V = ("Cut"; "Clamp"; "PickUp"; "Take"; "TakeOut").
+error(I, missing("object")) :- needs_object(I), not cmd_object(I, _), not obj(I, _).
 
 % ---- the body and the limbs ---------------------------------------------------
 % A tool stands for the limb that carries it; leg_1/leg_2 are the integrated limbs.
@@ -163,43 +216,5 @@ goal(I, reached(L, "front")) :- cmd(I, "Stretch"), not stretch_speculum(I), use_
 error(I, bad_use("Stretch", U)) :- cmd(I, "Stretch"), cmd_use(I, U), not use_limb(I, _), not leg(U).
 error(I, stretch_place(P)) :- cmd(I, "Stretch"), real_place_target(I, P).
 
-% Keep holds the present posture for a while: a wait.
-kind(I, wait) :- cmd(I, "Keep").
-wait_ms(I, D) :- cmd(I, "Keep"), cmd_duration(I, D).
-wait_ms(I, D) :- cmd(I, "Keep"), not cmd_duration(I, _), default_keep(D).
-
-% ---- observation ----------------------------------------------------------------
-kind(I, observe) :- cmd(I, "Observe").
-pre(I, at(P)) :- cmd(I, "Observe"), real_place_target(I, P).
-pre(I, at(P)) :- cmd(I, "Observe"), cmd_object_at(I, P), not generic_place(P), not real_place_target(I, _).
-pre(I, in_reach(T)) :- cmd(I, "Observe"), tgt(I, T), not cmd_use(I, "speculum").
 pre(I, reached("right_limb", T)) :- cmd(I, "Observe"), tgt(I, T), cmd_use(I, "speculum").
 pre(I, tool("speculum", "extended")) :- cmd(I, "Observe"), cmd_use(I, "speculum").
-% the side the object (or the Command) points at: face it before looking
-face_turn(I, H) :- cmd(I, "Observe"), cmd_object_dir(I, D), rel_heading(D, H), H != 0.
-face_turn(I, H) :- cmd(I, "Observe"), cmd_dir(I, D), rel_heading(D, H), H != 0.
-face_turn(I, H) :- cmd(I, "Observe"), cmd_dir(I, D), compass(D, H), H != 0.
-pre(I, faced(I)) :- face_turn(I, _).
-observe_what(I, N) :- cmd(I, "Observe"), cmd_object(I, N).
-observe_what(I, "") :- cmd(I, "Observe"), not cmd_object(I, _).
-
-% ---- v2: executed at once ---------------------------------------------------------
-kind(I, stop) :- cmd(I, "Stop").
-goal(I, gait_ok) :- cmd(I, "Change"), cmd_gait(I, _).
-kind(I, set_speed) :- cmd(I, ("IncreaseSpeed"; "ReduceSpeed"; "IncreaseSpeedTo"; "ReduceSpeedTo")).
-kind(I, set_speed) :- cmd(I, "Change"), req_speed(I, _).
-error(I, missing("gait")) :- cmd(I, "Change"), not cmd_gait(I, _), not req_speed(I, _).
-error(I, missing("speed")) :- cmd(I, ("IncreaseSpeedTo"; "ReduceSpeedTo")), not req_speed(I, _).
-
-% The gait the operator prefers while every limb is down: the last Change or
-% Move-with-gait so far, else the robot's own.
-gait_cmd(I, G) :- cmd_gait(I, G), cmd(I, ("Change"; "Move"; "MoveBack"; "MoveIn"; "Leave")).
-pref_of(I, G) :- cmd(I, _), gait_cmd(J, G), J <= I, not later_gait_cmd(J, I).
-later_gait_cmd(J, I) :- gait_cmd(J, _), gait_cmd(K, _), J < K, K <= I, cmd(I, _).
-gait_cmd_by(I) :- cmd(I, _), gait_cmd(J, _), J <= I.
-pref_of(I, G) :- cmd(I, _), base_gait(G), not gait_cmd_by(I).
-last_cmd(N) :- N = #max { I : cmd(I, _) }.
-
-% Command actions with a primitive of their own are done once it is performed.
-goal(I, performed(I)) :- kind(I, _).
-locomotion_kind(walk; turn).

@@ -1,14 +1,48 @@
 % Fluents over time: holds(F, t).  derive(t) reads the state at t (which
 % Command action is next, which gait is wanted, what is blocked); step(t)
 % chooses at most one action at t, checks its preconditions against t-1 and
-% writes its effects at t.
+% writes its effects at t.  As in command.lp, places_* and manipulation_* parts
+% hold what only Commands about the world or about limbs and tools need.
 #program base.
 
 holds(F, 0) :- init(F).
+
+action(do(I)) :- kind(I, _).
+action(face(I)) :- face_turn(I, _).
+action(set_gait(G)) :- gait(G).
+action(body_height(H)) :- goal(_, height(H)).
+loco(do(I)) :- kind(I, K), locomotion_kind(K).
+loco(face(I)) :- action(face(I)).
+
+speed_val(S) :- level(S).
+speed_val(S) :- init(speed(S)).
+speed_val(S) :- req_speed(_, S).
+between_up(S, S2) :- speed_val(S), level(S2), level(S3), S < S3, S3 < S2.
+level_up(S, S2) :- speed_val(S), level(S2), S2 > S, not between_up(S, S2).
+between_down(S, S2) :- speed_val(S), level(S2), level(S3), S2 < S3, S3 < S.
+level_down(S, S2) :- speed_val(S), level(S2), S2 < S, not between_down(S, S2).
+
+#program places.
+
 rel_obj(O) :- obj(_, O).
 rel_obj(O) :- tgt(_, O).
+action(approach(O)) :- rel_obj(O).
+action(goto(P)) :- goal(_, at(P)).
+action(goto(P)) :- pre(_, at(P)).
+action(leave(P)) :- goal(_, left(P)).
+loco(approach(O)) :- action(approach(O)).
+loco(goto(P)) :- action(goto(P)).
+loco(leave(P)) :- action(leave(P)).
+
+#program manipulation.
+
 grasp_obj(O) :- grasp(I), obj(I, O).
 grasp_obj(O) :- cmd(I, "Take"), obj(I, O).
+action(limb_lift(L)) :- limb(L).
+action(limb_lower(L)) :- limb(L).
+action(tool(T, Op)) :- tool_op(T, Op, _).
+action(reach(L, X)) :- limb(L), reach_point(X).
+action(reach(L, O)) :- limb(L), rel_obj(O).
 
 % The limbs a Command action works with: the planner lifts no other.
 uses_limb(I, L) :- goal(I, limb(L, "lifted")).
@@ -20,45 +54,15 @@ uses_limb(I, "left_limb") :- goal(I, holding(_)).
 uses_limb(I, "left_limb") :- goal(I, placed(_, _)).
 uses_limb(I, "right_limb") :- goal(I, cut(_)).
 
-action(do(I)) :- kind(I, _).
-action(face(I)) :- face_turn(I, _).
-action(set_gait(G)) :- gait(G).
-action(limb_lift(L)) :- limb(L).
-action(limb_lower(L)) :- limb(L).
-action(tool(T, Op)) :- tool_op(T, Op, _).
-action(approach(O)) :- rel_obj(O).
-action(reach(L, X)) :- limb(L), reach_point(X).
-action(reach(L, O)) :- limb(L), rel_obj(O).
-action(goto(P)) :- goal(_, at(P)).
-action(goto(P)) :- pre(_, at(P)).
-action(leave(P)) :- goal(_, left(P)).
-action(body_height(H)) :- goal(_, height(H)).
-
-loco(do(I)) :- kind(I, K), locomotion_kind(K).
-loco(face(I)) :- action(face(I)).
-loco(approach(O)) :- action(approach(O)).
-loco(goto(P)) :- action(goto(P)).
-loco(leave(P)) :- action(leave(P)).
-
-speed_val(S) :- level(S).
-speed_val(S) :- init(speed(S)).
-speed_val(S) :- req_speed(_, S).
-between_up(S, S2) :- speed_val(S), level(S2), level(S3), S < S3, S3 < S2.
-level_up(S, S2) :- speed_val(S), level(S2), S2 > S, not between_up(S, S2).
-between_down(S, S2) :- speed_val(S), level(S2), level(S3), S2 < S3, S3 < S.
-level_down(S, S2) :- speed_val(S), level(S2), S2 < S, not between_down(S, S2).
-
 #program derive(t).
 
 lifted_any(t) :- holds(limb(_, "lifted"), t).
-reached_any(L, t) :- holds(reached(L, _), t).
 refused_any(t) :- holds(refused(_, _), t).
 
 prev_done(0, t) :- cmd(0, _).
 prev_done(I, t) :- cmd(I, _), I > 0, done(I - 1, t).
 goal_holds(I, F, t) :- goal(I, F), holds(F, t).
 goal_holds(I, gait_ok, t) :- goal(I, gait_ok), holds(gait(G), t), wanted(I, G, t).
-goal_holds(I, left(P), t) :- goal(I, left(P)), not holds(at(P), t).
 unmet(I, t) :- goal(I, F), not goal_holds(I, F, t).
 active(I, t) :- cmd(I, _), prev_done(I, t), not done(I, t - 1).
 done(I, t) :- active(I, t), not unmet(I, t), not is_blocked(I, t).
@@ -66,13 +70,13 @@ done(I, t) :- holds(refused(I, _), t).
 done(I, t) :- cmd(I, _), prev_done(I, t), refused_any(t).
 done(I, t) :- done(I, t - 1), t > 0.
 next(I, t) :- active(I, t), not done(I, t).
+undone(t) :- cmd(I, _), not done(I, t).
+all_done(t) :- not undone(t).
+pre_holds(I, F, t) :- pre(I, F), holds(F, t).
 is_blocked(I, t) :- blocked(I, _, t).
 % what blocks a Command action is judged in the state where its turn comes
 starts(I, t) :- prev_done(I, t), t = 0.
 starts(I, t) :- prev_done(I, t), t > 0, not prev_done(I, t - 1).
-undone(t) :- cmd(I, _), not done(I, t).
-all_done(t) :- not undone(t).
-pre_holds(I, F, t) :- pre(I, F), holds(F, t).
 
 % Any lifted limb forces the stable gait; otherwise the operator's preference.
 wanted(I, G, t) :- cmd(I, _), lifted_any(t), lifted_gait(G).
@@ -93,14 +97,22 @@ new_speed(I, S2, t) :- active(I, t), cmd(I, "ReduceSpeed"), not req_speed(I, _),
 % never lowers a limb the operator did not ask to lower.
 blocked(I, at_speed_limit(V, S), t) :- starts(I, t), kind(I, set_speed), cmd(I, V),
                                        not new_speed(I, _, t), holds(speed(S), t).
+blocked(I, unstable_gait(G, L), t) :- starts(I, t), gait_cmd(I, G), not lifted_gait(G),
+                                      holds(limb(L, "lifted"), t).
+
+#program places_derive(t).
+
+goal_holds(I, left(P), t) :- goal(I, left(P)), not holds(at(P), t).
+
+#program manipulation_derive(t).
+
+reached_any(L, t) :- holds(reached(L, _), t).
 blocked(I, limb_busy("left_limb", N), t) :- starts(I, t), grasp(I), obj(I, O),
                                             holds(holding(O2), t), O2 != O, object(O2, N).
 blocked(I, limb_busy("left_limb", N), t) :- starts(I, t), cmd(I, "Take"), obj(I, O),
                                             holds(holding(O2), t), O2 != O, object(O2, N).
 blocked(I, limb_busy("left_limb", N), t) :- starts(I, t), takeback_limb(I, "left_limb"),
                                             holds(holding(O), t), object(O, N).
-blocked(I, unstable_gait(G, L), t) :- starts(I, t), gait_cmd(I, G), not lifted_gait(G),
-                                      holds(limb(L, "lifted"), t).
 blocked(I, not_holding(N), t) :- starts(I, t), cmd(I, "PutDown"), obj(I, O), object(O, N),
                                  not holds(holding(O), t), not holds(placed(O, _), t).
 
@@ -137,6 +149,34 @@ holds(faced(I), t) :- occurs(face(I), t).
 holds(gait(G), t) :- occurs(set_gait(G), t).
 ab(gait(G), t) :- holds(gait(G), t - 1), occurs(set_gait(_), t).
 
+% -- body
+:- occurs(body_height(H), t), holds(height(H), t - 1).
+holds(height(H), t) :- occurs(body_height(H), t).
+ab(height(H), t) :- holds(height(H), t - 1), occurs(body_height(_), t).
+
+% -- speed (v2)
+holds(speed(S), t) :- occurs(do(I), t), kind(I, set_speed), new_speed(I, S, t - 1).
+ab(speed(S), t) :- holds(speed(S), t - 1), occurs(do(I), t), kind(I, set_speed).
+
+holds(F, t) :- holds(F, t - 1), not ab(F, t).
+
+#program places_step(t).
+
+% -- getting an object within reach of the front limbs
+:- occurs(approach(O), t), holds(in_reach(O), t - 1).
+:- occurs(approach(O), t), holds(holding(O), t - 1).
+holds(in_reach(O), t) :- occurs(approach(O), t).
+ab(in_reach(O), t) :- holds(in_reach(O), t - 1), moving(t).
+
+% -- places
+:- occurs(goto(P), t), holds(at(P), t - 1).
+:- occurs(leave(P), t), not holds(at(P), t - 1).
+holds(at(P), t) :- occurs(goto(P), t).
+ab(at(P), t) :- holds(at(P), t - 1), occurs(goto(P2), t), P2 != P.
+ab(at(P), t) :- holds(at(P), t - 1), occurs(leave(P), t).
+
+#program manipulation_step(t).
+
 % -- limbs: lift only in the stable gait; lower only on request, tools at rest
 :- occurs(limb_lift(L), t), not holds(limb(L, "down"), t - 1).
 :- occurs(limb_lift(L), t), holds(gait(G), t - 1), not lifted_gait(G).
@@ -165,12 +205,6 @@ ab(holding(O), t) :- released(O, t).
 ab(placed(O, X), t) :- holds(placed(O, X), t - 1), holds(holding(O), t).
 holds(cut(O), t) :- occurs(tool("scissors", "close"), t), holds(reached("right_limb", O), t - 1).
 
-% -- getting an object within reach of the front limbs
-:- occurs(approach(O), t), holds(in_reach(O), t - 1).
-:- occurs(approach(O), t), holds(holding(O), t - 1).
-holds(in_reach(O), t) :- occurs(approach(O), t).
-ab(in_reach(O), t) :- holds(in_reach(O), t - 1), moving(t).
-
 % -- placing a lifted limb
 :- occurs(reach(L, _), t), not holds(limb(L, "lifted"), t - 1).
 :- occurs(reach(L, X), t), holds(reached(L, X), t - 1).
@@ -182,21 +216,3 @@ holds(reached(L, X), t) :- occurs(reach(L, X), t).
 ab(reached(L, X), t) :- holds(reached(L, X), t - 1), occurs(reach(L, _), t).
 ab(reached(L, X), t) :- holds(reached(L, X), t - 1), occurs(limb_lower(L), t).
 ab(reached(L, X), t) :- holds(reached(L, X), t - 1), moving(t), X != "carry".
-
-% -- places
-:- occurs(goto(P), t), holds(at(P), t - 1).
-:- occurs(leave(P), t), not holds(at(P), t - 1).
-holds(at(P), t) :- occurs(goto(P), t).
-ab(at(P), t) :- holds(at(P), t - 1), occurs(goto(P2), t), P2 != P.
-ab(at(P), t) :- holds(at(P), t - 1), occurs(leave(P), t).
-
-% -- body
-:- occurs(body_height(H), t), holds(height(H), t - 1).
-holds(height(H), t) :- occurs(body_height(H), t).
-ab(height(H), t) :- holds(height(H), t - 1), occurs(body_height(_), t).
-
-% -- speed (v2)
-holds(speed(S), t) :- occurs(do(I), t), kind(I, set_speed), new_speed(I, S, t - 1).
-ab(speed(S), t) :- holds(speed(S), t - 1), occurs(do(I), t), kind(I, set_speed).
-
-holds(F, t) :- holds(F, t - 1), not ab(F, t).

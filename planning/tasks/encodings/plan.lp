@@ -18,14 +18,7 @@ act(t, observe(N), I) :- occurs(do(I), t), kind(I, observe), observe_what(I, N).
 act(t, stop, I) :- occurs(do(I), t), kind(I, stop).
 act(t, set_speed(S), I) :- occurs(do(I), t), kind(I, set_speed), new_speed(I, S, t - 1).
 act(t, set_gait(G), I) :- occurs(set_gait(G), t), src(t, I).
-act(t, limb_lift(L), I) :- occurs(limb_lift(L), t), src(t, I).
-act(t, limb_lower(L), I) :- occurs(limb_lower(L), t), src(t, I).
-act(t, tool(T, Op), I) :- occurs(tool(T, Op), t), src(t, I).
 act(t, body_height(H), I) :- occurs(body_height(H), t), src(t, I).
-act(t, reach(L, X), I) :- occurs(reach(L, X), t), src(t, I).
-act(t, approach(O, S, G), I) :- occurs(approach(O), t), src(t, I), cur_speed(S, t - 1), holds(gait(G), t - 1).
-act(t, goto(P, S, G), I) :- occurs(goto(P), t), src(t, I), cur_speed(S, t - 1), holds(gait(G), t - 1).
-act(t, leave(P, S, G), I) :- occurs(leave(P), t), src(t, I), cur_speed(S, t - 1), holds(gait(G), t - 1).
 act(t, refuse(R), I) :- occurs(refuse(I, R), t).
 
 % Estimated time in ms: a walk goes no faster than its gait allows (eff_speed/3).
@@ -33,21 +26,34 @@ cost(t, D * 1000 / V) :- act(t, walk(_, D, S, G), _), eff_speed(S, G, V), V > 0.
 cost(t, |A| * 100 / R) :- act(t, turn(A, G), _), turn_rate(G, R).
 cost(t, |A| * 100 / R) :- act(t, body_rotate(A), _), body_rotate_rate(R).
 cost(t, D) :- act(t, wait(D), _).
-cost(t, D * 1000 / V) :- act(t, approach(O, S, G), _), approach_dist(O, D), eff_speed(S, G, V), V > 0.
-cost(t, D * 1000 / V) :- act(t, goto(P, S, G), _), route_len(P, D), eff_speed(S, G, V), V > 0.
-cost(t, D * 1000 / V) :- act(t, leave(P, S, G), _), leave_len(P, D), eff_speed(S, G, V), V > 0.
 cost(t, C) :- act(t, observe(_), _), dur(observe, C).
 cost(t, C) :- act(t, set_gait(_), _), dur(set_gait, C).
-cost(t, C) :- act(t, limb_lift(_), _), dur(limb_lift, C).
-cost(t, C) :- act(t, limb_lower(_), _), dur(limb_lower, C).
-cost(t, C) :- act(t, tool(_, _), _), dur(tool, C).
 cost(t, C) :- act(t, body_height(_), _), dur(body_height, C).
-cost(t, C) :- act(t, reach(_, _), _), dur(limb_reach, C).
 
 #minimize { 1@2, t : occupied(t) }.
 #minimize { C@1, t : cost(t, C) }.
 % among plans equally short and fast, travel with the limbs down
 #minimize { 1@0, t : moving(t), lifted_any(t - 1) }.
+
+#program places_step(t).
+
+act(t, approach(O, S, G), I) :- occurs(approach(O), t), src(t, I), cur_speed(S, t - 1), holds(gait(G), t - 1).
+act(t, goto(P, S, G), I) :- occurs(goto(P), t), src(t, I), cur_speed(S, t - 1), holds(gait(G), t - 1).
+act(t, leave(P, S, G), I) :- occurs(leave(P), t), src(t, I), cur_speed(S, t - 1), holds(gait(G), t - 1).
+cost(t, D * 1000 / V) :- act(t, approach(O, S, G), _), approach_dist(O, D), eff_speed(S, G, V), V > 0.
+cost(t, D * 1000 / V) :- act(t, goto(P, S, G), _), route_len(P, D), eff_speed(S, G, V), V > 0.
+cost(t, D * 1000 / V) :- act(t, leave(P, S, G), _), leave_len(P, D), eff_speed(S, G, V), V > 0.
+
+#program manipulation_step(t).
+
+act(t, limb_lift(L), I) :- occurs(limb_lift(L), t), src(t, I).
+act(t, limb_lower(L), I) :- occurs(limb_lower(L), t), src(t, I).
+act(t, tool(T, Op), I) :- occurs(tool(T, Op), t), src(t, I).
+act(t, reach(L, X), I) :- occurs(reach(L, X), t), src(t, I).
+cost(t, C) :- act(t, limb_lift(_), _), dur(limb_lift, C).
+cost(t, C) :- act(t, limb_lower(_), _), dur(limb_lower, C).
+cost(t, C) :- act(t, tool(_, _), _), dur(tool, C).
+cost(t, C) :- act(t, reach(_, _), _), dur(limb_reach, C).
 
 #program check(t).
 #external query(t).
