@@ -87,7 +87,7 @@ def _cmd_session(args) -> int:
 def _cmd_eval(args) -> int:
     from interaction.fusion.evaluation import FusionEvalError, evaluate, format_table
     try:
-        report = evaluate(per_instruction=args.images, seed=args.seed, synth_dir=args.synth)
+        report = evaluate(per_instruction=args.images, seed=args.seed, synth_dir=args.synth, backend=args.backend)
     except FusionEvalError as e:
         print(f"eval: {e}", file=sys.stderr)
         return 2
@@ -117,6 +117,8 @@ def main(argv=None) -> int:
     e.add_argument("--images", type=int, default=12, help="posture images per instruction")
     e.add_argument("--seed", type=int, default=0)
     e.add_argument("--synth", help="synthetic data set folder (default: where `interaction.postures generate` writes)")
+    e.add_argument("--backend", choices=["landmarks", "cornernet"],
+                   help="posture detector backend (default: HEX_POSTURE_BACKEND, else landmarks)")
     e.add_argument("--json", action="store_true")
     e.set_defaults(run=_cmd_eval)
     args = ap.parse_args(argv)

@@ -141,16 +141,20 @@ def _recognise(detect: Callable, rgb: np.ndarray) -> Optional[str]:
 
 def evaluate(per_instruction: int = 12, seed: int = 0, *, parse: Optional[Callable[[str], Command]] = None,
              detect: Optional[Callable] = None, images: Optional[list[list[ImageCase]]] = None,
-             synth_dir: Optional[Path] = None) -> dict:
+             synth_dir: Optional[Path] = None, backend: Optional[str] = None) -> dict:
     """Run the evaluation; returns ``{"rows": [...], "average": {...}, "by_source": {...}}``.
 
     ``parse`` defaults to ``interaction.language.parse`` and ``detect`` to
-    ``interaction.postures.detect``; ``images`` to :func:`image_sets`.
+    ``interaction.postures.detect`` on ``backend`` (its default when None);
+    ``images`` to :func:`image_sets`.
     """
     if parse is None:
         from interaction.language import parse
     if detect is None:
-        from interaction.postures import detect
+        from interaction.postures import detect as detect_any
+
+        def detect(rgb):
+            return detect_any(rgb, backend=backend)
     items = instructions()
     images = images if images is not None else image_sets(len(items), per_instruction, seed, synth_dir)
     recognised_cache: dict[int, Optional[str]] = {}
@@ -185,7 +189,7 @@ def evaluate(per_instruction: int = 12, seed: int = 0, *, parse: Optional[Callab
     for src in by_source.values():
         for k in ("posture", "given", "recognised"):
             src[k] = src[k] / src["n"]
-    return {"rows": rows, "average": average, "n": total, "by_source": by_source}
+    return {"rows": rows, "average": average, "n": total, "by_source": by_source, "backend": backend}
 
 
 def format_table(report: dict) -> str:
