@@ -90,30 +90,28 @@ class HPAStar:
         ca, cb = self.clusters[a], self.clusters[b]
         blocked = self.grid.blocked
         W = self.grid.width
-        if cb.r0 != ca.r0:       # b is below a: border between rows cb.r0-1 and cb.r0
-            ra, rb = cb.r0 - 1, cb.r0
-            span = range(ca.c0, ca.c0 + ca.w)
-            ok = ~blocked[ra, ca.c0:ca.c0 + ca.w] & ~blocked[rb, ca.c0:ca.c0 + ca.w]
-            pair = lambda t: (ra * W + t, rb * W + t)  # noqa: E731
-        else:                    # b is right of a
-            cl, cr_ = cb.c0 - 1, cb.c0
-            span = range(ca.r0, ca.r0 + ca.h)
-            ok = ~blocked[ca.r0:ca.r0 + ca.h, cl] & ~blocked[ca.r0:ca.r0 + ca.h, cr_]
-            pair = lambda t: (t * W + cl, t * W + cr_)  # noqa: E731
-        out = []
+        if cb.r0 != ca.r0:       # b is below a: the border runs between rows cb.r0-1 and cb.r0
+            along = np.arange(ca.c0, ca.c0 + ca.w)
+            side_a = (cb.r0 - 1) * W + along
+            side_b = cb.r0 * W + along
+        else:                    # b is right of a: the border runs between columns cb.c0-1 and cb.c0
+            along = np.arange(ca.r0, ca.r0 + ca.h)
+            side_a = along * W + cb.c0 - 1
+            side_b = along * W + cb.c0
+        flat = blocked.ravel()
+        ok = ~flat[side_a] & ~flat[side_b]
         if not ok.any():
-            return out
+            return []
         edges = np.diff(np.concatenate(([0], ok.astype(np.int8), [0])))
-        starts = np.flatnonzero(edges == 1)
-        ends = np.flatnonzero(edges == -1) - 1
-        base = span.start
-        for s, e in zip(starts.tolist(), ends.tolist()):
-            if e - s + 1 >= self.ENTRANCE_SPLIT:
-                out.append(pair(base + s))
-                out.append(pair(base + e))
+        starts = np.flatnonzero(edges == 1).tolist()
+        ends = (np.flatnonzero(edges == -1) - 1).tolist()
+        picks = []
+        for s_, e in zip(starts, ends):
+            if e - s_ + 1 >= self.ENTRANCE_SPLIT:
+                picks.extend((s_, e))
             else:
-                out.append(pair(base + (s + e) // 2))
-        return out
+                picks.append((s_ + e) // 2)
+        return [(int(side_a[t]), int(side_b[t])) for t in picks]
 
     def _local_graph(self, cl: _Cluster) -> csr_matrix:
         h, w = cl.h, cl.w

@@ -177,3 +177,15 @@ def test_object_goals_pick_the_room_or_the_nearest(world):
         route(world, world.start, {"object": "火焰", "place": "a301"})
     assert exc.value.reason == "unknown_place"
 
+
+
+def test_floor_planner_is_near_optimal_between_rooms(world):
+    from planning.paths import astar, prepare
+
+    prepare(world, [3])
+    planner = world.planners[3]
+    rooms = [world.place(f"a3{k:02d}").cell for k in (1, 3, 5, 6, 8, 10)]
+    for a, b in zip(rooms, rooms[1:] + rooms[:1]):
+        fast = planner.find(a, b)
+        best = astar(planner.grid, a, b)
+        assert best.length <= fast.length <= 1.02 * best.length
