@@ -2,7 +2,8 @@
 
 Frames are real photos (JPEG bytes, as the console sends them) through the real
 detector; the text goes through the real parser; the dispatched Command is
-planned by ``planning.tasks`` and executed by the MuJoCo robot. The web host
+planned by ``planning.tasks`` and executed by the MuJoCo robot, on the flat
+world so that a walk of a metre meets no wall whatever the start. The web host
 wraps exactly these calls (hexweb/session.py); its own end-to-end test drives
 them over the WebSocket.
 """
@@ -68,7 +69,7 @@ def test_pointing_and_go_there_moves_the_robot_left(pointing_left):
     assert command.actions[0].verb == "Move" and command.actions[0].direction == "left"
     assert events[0].parsed.needs == ["direction"] and events[0].posture == "1Left"
 
-    robot = Robot(render=False, realtime_factor=0)
+    robot = Robot("flat", render=False, realtime_factor=0)
     start = robot.telemetry()["pose"]
     p, results = run_plan(robot, command)
     assert p["actions"][0]["type"] == "walk" and p["actions"][0]["heading_deg"] == 90
@@ -103,7 +104,7 @@ def test_posture_mode_drives_the_robot_from_frames_alone(pointing_left):
     assert [e.kind for e in events] == ["dispatch"] and events[0].source == "posture"
     turn = events[0].command.actions[0]
     assert (turn.verb, turn.direction) == ("Turn", "left")
-    robot = Robot(render=False, realtime_factor=0)
+    robot = Robot("flat", render=False, realtime_factor=0)
     yaw0 = robot.telemetry()["pose"]["yaw"]
     _, results = run_plan(robot, events[0].command)
     assert all(r["status"] == "done" for r in results)
