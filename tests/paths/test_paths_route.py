@@ -188,4 +188,4 @@ def test_floor_planner_is_near_optimal_between_rooms(world):
     for a, b in zip(rooms, rooms[1:] + rooms[:1]):
         fast = planner.find(a, b)
         best = astar(planner.grid, a, b)
-        assert best.length <= fast.length <= 1.02 * best.length
+        assert best.length - 1e-6 <= fast.length <= 1.02 * best.length
