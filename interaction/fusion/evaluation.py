@@ -1,7 +1,10 @@
 """Posture–speech fusion accuracy, like the paper's Tables 13–14.
 
-Ten deictic instructions (``data/eval_instructions.jsonl``: five whose
-demonstrative is a pronoun, five an adjective, the paper's own list) are each
+Ten deictic instructions (``data/eval_instructions.jsonl``: the paper's own
+list, five in its pronoun group and five in its adjective group; ``pos`` is
+the paper's group, the reference parse follows spec/commands.md, so in
+检查那边的环境 and 查看那边的情况, where 环境/情况 name no object (rule 7),
+那边 stands for the place and is a pronoun filling ``direction``) are each
 combined with ``per_instruction`` (default 12) images of the four deictic
 postures. For every pair the fused Command must equal, field by field, the
 instruction's reference parse with the posture's direction in the slot its

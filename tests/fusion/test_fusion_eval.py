@@ -10,7 +10,9 @@ def test_ten_instructions_five_per_part_of_speech():
     assert len(items) == 10
     assert [i.pos for i in items].count("pronoun") == 5 and [i.pos for i in items].count("adjective") == 5
     for i in items:
-        assert i.parsed.deixis.pos == i.pos and i.parsed.needs
+        assert i.parsed.needs and i.parsed.deixis is not None
+        # 那边的环境/情况 qualify no object (spec rule 7): the demonstrative stands for the place.
+        assert i.parsed.deixis.pos == ("pronoun" if i.text[-2:] in ("环境", "情况") else i.pos)
 
 
 def test_reference_parses_fuse_to_the_reference_answers():
