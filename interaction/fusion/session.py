@@ -44,8 +44,10 @@ Dialogue:
 - Intention postures: ``OK`` confirms, ``ThumbDown`` cancels, ``Rock`` repeats
   the last dispatched command (through the same confirmation), ``Pinch`` asks
   the pending question again (and restarts its wait), ``ThumbUp``
-  acknowledges. Spoken 确认/好的 … and 取消/算了 … (``data/dialogue.json``) and
-  the console's ``confirm()``/``cancel()`` do the same as OK and ThumbDown.
+  acknowledges. Spoken 确认/好的 … and 取消/算了 … (``data/dialogue.json``; the
+  whole utterance, so 确认一下 is still parsed) and the console's
+  ``confirm()``/``cancel()`` do the same as OK and ThumbDown; with nothing
+  pending they answer ``info``, never a robot action.
 - A new Command (from any channel) while something is pending cancels the
   pending one (``cancelled``, superseded) and is handled instead; an utterance
   that is no instruction is rejected and leaves the pending one waiting.
@@ -196,9 +198,9 @@ class InteractionSession:
         if self.mode is Mode.POSTURE:
             return events + [self._event("info", _MSG["ignored_speech"].format(text=text), source="speech")]
         reply = _reply(text)
-        if self._pending is not None and reply == "cancel":
+        if reply == "cancel":
             return events + self._cancel("speech")
-        if self._pending is not None and reply == "confirm":
+        if reply == "confirm":
             return events + self._confirm("speech")
         parsed = self._parse_text(text)
         if parsed.error is not None:

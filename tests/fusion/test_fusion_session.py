@@ -206,6 +206,8 @@ def test_spoken_and_console_replies(clock):
     only(s.on_text("张开夹钳"), "confirm_request")
     only(s.cancel(), "cancelled")
     only(s.confirm(), "info")
+    only(s.on_text("确认"), "info")             # a bare reply is never an instruction
+    only(s.on_text("好的。"), "info")
 
 
 def test_rock_repeats_the_last_command(clock):
