@@ -15,6 +15,7 @@ ENCODINGS = Path(__file__).resolve().parent / "encodings"
 PROGRAM_FILES = ("robot.lp", "command.lp", "dynamics.lp", "plan.lp")
 MAX_STEPS = 40
 FIRST_HORIZON = 4
+CONCERNS = ("places", "manipulation")
 
 
 @dataclass
@@ -28,13 +29,23 @@ class Solution:
     cost: list[int]
 
 
-def _parse_program() -> list[ast.AST]:
-    """The encodings parsed once per process; each solve adds the parsed statements (text parsing
-    would cost more than the solving of a one-verb Command)."""
-    stmts: list[ast.AST] = []
+def _parse_program() -> dict[str, list[ast.AST]]:
+    """The encodings parsed once per process, by concern: ``""`` for base/derive/step/check,
+    ``"places"`` and ``"manipulation"`` for their parts. Each solve adds the parsed statements it
+    needs (parsing text again would cost more than solving a one-verb Command)."""
+    by_concern: dict[str, list[ast.AST]] = {}
+    current = ""
+
+    def keep(stmt: ast.AST) -> None:
+        nonlocal current
+        if stmt.ast_type == ast.ASTType.Program:
+            current = next((c for c in CONCERNS if stmt.name.startswith(c)), "")
+        by_concern.setdefault(current, []).append(stmt)
+
     for name in PROGRAM_FILES:
-        ast.parse_string((ENCODINGS / name).read_text(encoding="utf-8"), stmts.append)
-    return stmts
+        current = ""
+        ast.parse_string((ENCODINGS / name).read_text(encoding="utf-8"), keep)
+    return by_concern
 
 
 _PROGRAM = _parse_program()
@@ -48,7 +59,7 @@ def _errors(ctl: clingo.Control) -> list[tuple[int, clingo.Symbol]]:
     return sorted(out, key=lambda e: (e[0], str(e[1])))
 
 
-def solve(facts: Iterable[clingo.Symbol], concerns: Sequence[str] = ("places", "manipulation"),
+def solve(facts: Iterable[clingo.Symbol], concerns: Sequence[str] = CONCERNS,
           first_horizon: int = FIRST_HORIZON, max_steps: int = MAX_STEPS) -> Solution:
     """Plan for the given facts, grounding the program parts of ``concerns`` besides base, from
     ``first_horizon`` steps (a guess at the plan length: too short costs a second ground call).
@@ -57,8 +68,9 @@ def solve(facts: Iterable[clingo.Symbol], concerns: Sequence[str] = ("places", "
     ``steps == -1`` when no plan of at most ``max_steps`` exists."""
     ctl = clingo.Control(["--opt-mode=opt", "--warn=none"])
     with ast.ProgramBuilder(ctl) as builder:
-        for stmt in _PROGRAM:
-            builder.add(stmt)
+        for concern in ("", *concerns):
+            for stmt in _PROGRAM.get(concern, ()):
+                builder.add(stmt)
     ctl.add("base", [], "".join(f"{s}.\n" for s in facts))
     ctl.ground([("base", [])] + [(c, []) for c in concerns])
     errors = _errors(ctl)

@@ -1,0 +1,361 @@
+"""Benchmark: clingo task planning (planning.tasks) solve time and plan optimality.
+
+    python bench/planning.py [--repeat 30]
+
+1. Solve time (facts -> optimal act/3 atoms, wall clock and process CPU) and whole ``plan()``
+   time, median and p95, for one-verb Commands and for three-verb Commands with preconditions.
+   Targets on 2 cores: one verb <= 20 ms, three verbs <= 100 ms. The baseline, measured in the
+   same run on the same Commands, is the unspecialised loop: every program part grounded and a
+   horizon grown from one step (one ground call per doubling).
+2. Optimality: on small Commands, a brute-force uniform-cost search over sequences of primitive
+   actions, written here apart from the encodings from the rules of spec/robot.md (stable gait
+   for a lifted limb, tools work on a lifted limb, a limb lowers with its tools at rest, walking
+   with the speculum in, Command actions in order), gives the fewest actions and then the least
+   estimated time; the planner's plan must match both.
+"""
+from __future__ import annotations
+
+import argparse
+import heapq
+import itertools
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from planning.tasks import plan  # noqa: E402
+from planning.tasks import facts as F  # noqa: E402
+from planning.tasks.robot import normalise_state, robot_data  # noqa: E402
+from planning.tasks.solver import solve  # noqa: E402
+from planning.tasks.worldview import WorldView, default_world  # noqa: E402
+
+SLOTS = ("verb", "use", "object", "target", "direction", "distance", "angle_deg", "duration_s",
+         "speed", "gait")
+
+
+def act(verb, **slots):
+    d = dict.fromkeys(SLOTS)
+    d["verb"] = verb
+    d.update(slots)
+    return d
+
+
+def cmd(*actions):
+    return {"text": "", "actions": list(actions), "deixis": None, "needs": [], "error": None}
+
+
+def obj(name):
+    return {"name": name, "dir": None, "at": None}
+
+
+def place(name, kind="indoor", relation="to"):
+    return {"name": name, "kind": kind, "relation": relation, "in": [], "dir": None}
+
+
+def wire_in_reach():
+    o = next(o for o in default_world().objects if o["name"] == "电线" and o["floor"] == 3)
+    return {"pose": {"x": o["x"], "y": o["y"] - 0.31, "z": 0.0, "yaw": 90.0}, "floor": 3}
+
+
+LIFTED_L = {"gait": "1+5", "limbs": {"left_limb": "lifted"}}
+
+ONE_VERB = [
+    ("walk 1 m", cmd(act("Move", direction="forward", distance={"m": 1})), None),
+    ("turn left 90", cmd(act("Turn", direction="left", angle_deg=90)), None),
+    ("move back", cmd(act("MoveBack", direction="backward")), None),
+    ("turn around", cmd(act("TurnAround")), None),
+    ("stop", cmd(act("Stop")), None),
+    ("change gait", cmd(act("Change", gait="2+4")), None),
+    ("speed up", cmd(act("IncreaseSpeed")), None),
+    ("keep 5 s", cmd(act("Keep", duration_s=5)), None),
+    ("put up left", cmd(act("PutUp", use="left_limb")), None),
+    ("loosen clamp", cmd(act("Loosen", use="clamp")), None),
+]
+THREE_VERB = [
+    ("lift, keep, lower", cmd(act("PutUp", use="left_limb"), act("Keep", duration_s=5),
+                              act("PutDown", use="left_limb")), None),
+    ("lift, walk, lower", cmd(act("PutUp", use="right_limb"), act("Move", direction="forward"),
+                              act("PutDown", use="right_limb")), None),
+    ("2+4, lift, walk", cmd(act("Change", gait="2+4"), act("PutUp", use="left_limb"),
+                            act("Move", direction="forward", distance={"amount": "little"})), None),
+    ("clamp, cut, back", cmd(act("Clamp", object=obj("电线")), act("Cut", object=obj("电线")),
+                             act("TakeBack", use="scissors")), "wire"),
+    ("cut, back, turn", cmd(act("Cut", object=obj("电线")), act("TakeBack", use="scissors"),
+                            act("TurnAround")), "wire"),
+    ("put down held, turn, walk", cmd(act("PutDown", use="left_limb"), act("Turn", direction="right"),
+                                      act("Move", direction="forward")),
+     "held"),
+]
+
+
+def state_for(tag):
+    if tag == "wire":
+        return wire_in_reach()
+    if tag == "held":
+        return dict(LIFTED_L, holding="可疑包裹")
+    return None
+
+
+def solver_inputs(command, state):
+    """What plan() hands to the solver, built the same way (so solve time is measured alone)."""
+    _, actions = F.command_actions(command)
+    st = normalise_state(state)
+    world = default_world() if F.needs_world(actions, st) else None
+    scene = F.Scene(st, WorldView(world) if world is not None else None)
+    if world is not None:
+        if st.get("floor") is None:
+            st["floor"] = int(world.start["floor"])
+    facts = (F.robot_facts() + F.state_facts(st) + F.command_facts(actions, scene)
+             + F.world_facts(actions, scene))
+    return facts, F.concerns(actions, st), F.horizon_hint(actions)
+
+
+def pct(xs, q):
+    xs = sorted(xs)
+    return xs[min(len(xs) - 1, int(round(q * (len(xs) - 1))))]
+
+
+def time_group(cases, repeat):
+    ours, ours_cpu, base, whole = [], [], [], []
+    for _, command, tag in cases:
+        state = state_for(tag)
+        facts, concerns, hint = solver_inputs(command, state)
+        plan(command, state)                         # warm caches (world, routes)
+        for _ in range(repeat):
+            t0, c0 = time.perf_counter(), time.process_time()
+            solve(facts, concerns, hint)
+            ours.append(1000 * (time.perf_counter() - t0))
+            ours_cpu.append(1000 * (time.process_time() - c0))
+            t0 = time.perf_counter()
+            solve(facts, ("places", "manipulation"), 1)
+            base.append(1000 * (time.perf_counter() - t0))
+            t0 = time.perf_counter()
+            plan(command, state)
+            whole.append(1000 * (time.perf_counter() - t0))
+    return ours, ours_cpu, base, whole
+
+
+# ---- brute force -------------------------------------------------------------------------------
+
+REST = {"clamp": "closed", "scissors": "closed", "speculum": "retracted"}
+TOOL_LIMB = {"clamp": "left_limb", "scissors": "right_limb", "speculum": "right_limb"}
+OPS = {("clamp", "open"): "open", ("clamp", "close"): "closed", ("scissors", "open"): "open",
+       ("scissors", "close"): "closed", ("speculum", "extend"): "extended",
+       ("speculum", "retract"): "retracted"}
+STABLE = "1+5"
+
+
+def brute_force(command, state, target="O"):
+    """Fewest actions, then least estimated seconds, over every sequence of primitive actions.
+
+    The one object (``target``) is within reach from the start, as in the cases given."""
+    r = robot_data()
+    st = normalise_state(state)
+    acts = command["actions"]
+    pref0 = st["gait"] if all(v == "down" for v in st["limbs"].values()) else r["preferred_gait"]
+
+    def pref_at(i):
+        for a in reversed(acts[:i + 1]):
+            if a.get("gait") and a["verb"] in ("Change", "Move", "MoveBack"):
+                return a["gait"]
+        return pref0
+
+    def wanted(s, i):
+        return STABLE if "lifted" in dict(s["limbs"]).values() else pref_at(i)
+
+    def limb_of(a):
+        u = a.get("use")
+        return {"leg_1": "left_limb", "leg_2": "right_limb", "clamp": "left_limb",
+                "scissors": "right_limb", "speculum": "right_limb"}.get(u, u)
+
+    def goals_hold(s, i):
+        a, v = acts[i], acts[i]["verb"]
+        limbs, tools = dict(s["limbs"]), dict(s["tools"])
+        gait_ok = s["gait"] == wanted(s, i)
+        if v in ("Move", "MoveBack", "Turn", "TurnAround", "Keep"):
+            return i in s["done_prims"]
+        if v == "Change":
+            return gait_ok
+        if v == "PutUp":
+            return limbs[limb_of(a)] == "lifted"
+        if v == "PutDown":
+            return limbs[limb_of(a)] == "down" and gait_ok
+        if v == "Loosen":
+            return tools[a.get("use") or "clamp"] == "open"
+        if v == "TakeBack":
+            L = limb_of(a)
+            return (limbs[L] == "down" and gait_ok
+                    and all(tools[t] == REST[t] for t, l in TOOL_LIMB.items() if l == L))
+        if v == "Cut":
+            return target in s["cut"]
+        if v == "Clamp":
+            return s["holding"] == target
+        raise ValueError(v)
+
+    def uses(i, L):
+        v = acts[i]["verb"]
+        return (v in ("PutUp", "Loosen") and limb_of(acts[i]) == L
+                or v == "Loosen" and acts[i].get("use") is None and L == "left_limb"
+                or v == "Cut" and L == "right_limb" or v == "Clamp" and L == "left_limb")
+
+    def lowers(i, L):
+        v = acts[i]["verb"]
+        return v in ("PutDown", "TakeBack") and limb_of(acts[i]) == L
+
+    def advance(s):
+        i = s["next"]
+        while i < len(acts) and goals_hold(s, i):
+            i += 1
+        s["next"] = i
+        return s
+
+    def freeze(s):
+        return (s["gait"], s["limbs"], s["tools"], s["holding"], s["reached"], s["cut"],
+                s["done_prims"], s["next"])
+
+    def prim_time(kind, a, gait, speed):
+        if kind == "walk":
+            dist = a.get("distance") or {}
+            d = (dist["m"] if "m" in dist else dist["steps"] * r["distance_m"]["step"] if "steps" in dist
+                 else r["distance_m"]["little"] if dist else r["distance_m"]["default_move"])
+            return d / (min(speed, r["gait_max_speed_mm_s"][gait]) / 1000)
+        if kind == "turn":
+            ang = a.get("angle_deg") or (180 if a["verb"] == "TurnAround" else r["default_turn_deg"])
+            return ang / r["turn_rate_deg_s"][gait]
+        if kind == "wait":
+            return a.get("duration_s") or r["default_keep_s"]
+        return r["duration_s"][kind]
+
+    def successors(s):
+        i = s["next"]
+        limbs, tools = dict(s["limbs"]), dict(s["tools"])
+        reached = dict(s["reached"])
+        lifted = [L for L, v in limbs.items() if v == "lifted"]
+        a = acts[i]
+        v = a["verb"]
+        if v in ("Move", "MoveBack", "Turn", "TurnAround", "Keep") and i not in s["done_prims"]:
+            loco = v != "Keep"
+            if not loco or (s["gait"] == wanted(s, i) and tools["speculum"] == "retracted"):
+                kind = {"Keep": "wait", "Turn": "turn", "TurnAround": "turn"}.get(v, "walk")
+                yield kind, prim_time(kind, a, s["gait"], st["speed_mm_s"]), dict(
+                    s, done_prims=s["done_prims"] | {i}, reached=tuple(sorted(
+                        (L, x) for L, x in reached.items() if not loco or x == "carry")))
+        for g in ("3+3", "2+4", "1+5"):
+            if g != s["gait"] and (not lifted or g == STABLE):
+                yield "set_gait", r["duration_s"]["set_gait"], dict(s, gait=g)
+        for L in ("left_limb", "right_limb"):
+            if limbs[L] == "down" and s["gait"] == STABLE and uses(i, L):
+                yield "limb_lift", r["duration_s"]["limb_lift"], dict(
+                    s, limbs=tuple(sorted({**limbs, L: "lifted"}.items())))
+            if (limbs[L] == "lifted" and lowers(i, L) and not (L == "left_limb" and s["holding"])
+                    and all(tools[t] == REST[t] for t, l in TOOL_LIMB.items() if l == L)):
+                yield "limb_lower", r["duration_s"]["limb_lower"], dict(
+                    s, limbs=tuple(sorted({**limbs, L: "down"}.items())),
+                    reached=tuple(sorted((k, x) for k, x in reached.items() if k != L)))
+            if limbs[L] == "lifted":
+                for x in (target, "ground", "carry", "front"):
+                    if reached.get(L) == x or (L == "right_limb" and tools["speculum"] == "extended"):
+                        continue
+                    if L == "left_limb" and x == target and s["holding"] == target:
+                        continue
+                    yield "limb_reach", r["duration_s"]["limb_reach"], dict(
+                        s, reached=tuple(sorted({**reached, L: x}.items())))
+        for (t, op), res in OPS.items():
+            if limbs[TOOL_LIMB[t]] != "lifted" or tools[t] == res:
+                continue
+            ns = dict(s, tools=tuple(sorted({**tools, t: res}.items())))
+            if t == "clamp" and op == "close" and reached.get("left_limb") == target \
+                    and acts[i]["verb"] == "Clamp":
+                ns["holding"] = target
+            if t == "clamp" and op == "open" and s["holding"]:
+                if acts[i]["verb"] not in ("PutDown", "Loosen"):
+                    continue
+                if acts[i]["verb"] == "PutDown" and reached.get("left_limb") != "ground":
+                    continue                 # PutDown sets what it holds down, it does not drop it
+                ns["holding"] = None
+            if t == "scissors" and op == "close" and reached.get("right_limb") == target:
+                ns["cut"] = s["cut"] | {target}
+            yield "tool", r["duration_s"]["tool"], ns
+
+    start = advance({"gait": st["gait"], "limbs": tuple(sorted(st["limbs"].items())),
+                     "tools": tuple(sorted(st["tools"].items())), "holding": st.get("holding"),
+                     "reached": (), "cut": frozenset(), "done_prims": frozenset(), "next": 0})
+    tie = itertools.count()
+    frontier = [((0, 0.0), next(tie), start)]
+    seen = {}
+    while frontier:
+        (n, secs), _, s = heapq.heappop(frontier)
+        if s["next"] == len(acts):
+            return n, secs
+        key = freeze(s)
+        if key in seen:
+            continue
+        seen[key] = (n, secs)
+        if n >= 14:
+            continue
+        for _, dt, ns in successors(s):
+            ns = advance(ns)
+            if freeze(ns) not in seen:
+                heapq.heappush(frontier, ((n + 1, round(secs + dt, 6)), next(tie), ns))
+    return None
+
+
+OPTIMALITY = [
+    ("put up left", cmd(act("PutUp", use="left_limb")), None),
+    ("put down left", cmd(act("PutDown", use="left_limb")), LIFTED_L),
+    ("put down held", cmd(act("PutDown", use="left_limb")), dict(LIFTED_L, holding="可疑包裹")),
+    ("take back speculum", cmd(act("TakeBack", use="speculum")),
+     {"gait": "1+5", "limbs": {"right_limb": "lifted"}, "tools": {"speculum": "extended"}}),
+    ("lift, keep, lower", THREE_VERB[0][1], None),
+    ("lift, walk, lower", THREE_VERB[1][1], None),
+    ("2+4, lift, walk", THREE_VERB[2][1], None),
+    ("walk with speculum out", cmd(act("Move", direction="forward")),
+     {"gait": "1+5", "limbs": {"right_limb": "lifted"}, "tools": {"speculum": "extended"}}),
+    ("cut in reach", cmd(act("Cut", object=obj("电线"))), "wire"),
+    ("clamp, cut, back", THREE_VERB[3][1], "wire"),
+    ("loosen, then walk", cmd(act("Loosen", use="scissors"), act("Move", direction="forward")), None),
+]
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeat", type=int, default=30)
+    args = ap.parse_args()
+    print(f"load average at start: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores "
+          "(the machine is shared: CPU ms is the steadier figure)")
+    print()
+    print(f"{'group':<12}{'cases':>6}{'solve med':>11}{'solve p95':>11}{'cpu med':>9}"
+          f"{'plan() med':>12}{'plan() p95':>12}{'baseline med':>14}{'speed-up':>10}{'target':>8}")
+    ok = True
+    for name, cases, target in (("one verb", ONE_VERB, 20.0), ("three verbs", THREE_VERB, 100.0)):
+        ours, cpu, base, whole = time_group(cases, args.repeat)
+        med = statistics.median(ours)
+        hit = pct(ours, 0.95) <= target
+        ok &= hit
+        print(f"{name:<12}{len(cases):>6}{med:>9.1f}ms{pct(ours, 0.95):>9.1f}ms"
+              f"{statistics.median(cpu):>7.1f}ms{statistics.median(whole):>10.1f}ms"
+              f"{pct(whole, 0.95):>10.1f}ms{statistics.median(base):>12.1f}ms"
+              f"{statistics.median(base) / med:>9.2f}x{'ok' if hit else 'MISS':>8}")
+    print()
+    print(f"{'optimality case':<26}{'planner n':>10}{'brute n':>9}{'planner s':>11}{'brute s':>9}  ")
+    for name, command, st in OPTIMALITY:
+        state = state_for(st) if isinstance(st, str) or st is None else st
+        p = plan(command, state)
+        bf = brute_force(command, state)
+        n, secs = len(p.actions), p.estimate_s
+        good = bf is not None and n == bf[0] and abs(secs - bf[1]) < 0.05
+        ok &= good
+        bn, bs = bf if bf else (None, None)
+        print(f"{name:<26}{n:>10}{bn!s:>9}{secs:>10.2f}s{bs if bs is None else round(bs, 2)!s:>8}s"
+              f"  {'optimal' if good else 'NOT OPTIMAL'}")
+    print()
+    print("all targets met and every plan optimal" if ok else "some target or optimality check FAILED")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
