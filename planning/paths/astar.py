@@ -23,7 +23,8 @@ class GridPath:
         return {"cells": [list(c) for c in self.cells], "length": self.length, "expanded": self.expanded}
 
 
-def astar(grid: Grid, start: tuple[int, int], goal: tuple[int, int], max_expanded: int | None = None) -> GridPath:
+def astar(grid: Grid, start: tuple[int, int], goal: tuple[int, int],
+          max_expanded: int | None = None) -> GridPath | None:
     """Shortest path from ``start`` to ``goal`` (row, col).
 
     Raises PathError (off_map, start_blocked, goal_blocked, unreachable). With ``max_expanded``,

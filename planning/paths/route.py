@@ -10,13 +10,14 @@ from typing import Any, Optional, Union
 
 import numpy as np
 
+from planning.world.world import OUTDOOR
+
 from .errors import PathError
 from .grid import Grid
 from .hpa import HPAStar
 from .roads import road_route
 from .smoothing import string_pull
 
-OUTDOOR = 0
 CLUSTER_SIZE = 32
 SNAP_M = 0.5  # a start or goal inside the robot's clearance margin is moved at most this far
 
