@@ -414,16 +414,21 @@ def is_destructive(command: Command) -> bool:
 
 
 def confirm_prompt(command: Command) -> str:
-    """The confirmation question for a destructive Command, e.g. 确认剪断电线？ or 确认松开夹钳？."""
+    """The confirmation question for a destructive Command.
+
+    About its first cutting/releasing action: the thing it acts on (确认剪断电线？),
+    else the tool that opens (确认松开夹钳？) or that cuts (确认用剪刀剪断？).
+    """
     conf = _DIALOGUE["confirm"]
     action = next(a for a in command.actions if a.verb in DESTRUCTIVE_VERBS)
+    verb = conf["verbs"][action.verb]
+    use = conf["uses"].get(action.use, action.use) if action.use else None
     if action.object is not None:
-        thing = action.object.name
-    elif action.use is not None:
-        thing = conf["uses"].get(action.use, action.use)
-    else:
-        thing = conf["default_thing"]
-    return conf["template"].format(verb=conf["verbs"][action.verb], thing=thing)
+        return conf["templates"]["object"].format(verb=verb, object=action.object.name)
+    if use is not None:
+        kind = "release" if action.verb in conf["release_verbs"] else "tool"
+        return conf["templates"][kind].format(verb=verb, use=use)
+    return conf["templates"]["bare"].format(verb=verb)
 
 
 def _detection_json(detection) -> Optional[dict]:

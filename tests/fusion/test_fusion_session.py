@@ -94,6 +94,18 @@ def test_adjective_fills_the_object_and_cutting_waits_for_ok(clock):
     assert s.pending is None
 
 
+def test_confirmation_questions_name_the_thing_or_the_tool():
+    from interaction.command import Action, Command
+    from interaction.fusion import confirm_prompt, is_destructive
+    from interaction.postures import posture_command
+
+    assert confirm_prompt(posture_command("Spread")) == "确认松开夹钳？"
+    assert confirm_prompt(posture_command("Victory")) == "确认松开剪刀？"
+    assert confirm_prompt(posture_command("TwoTogether")) == "确认用剪刀剪断？"
+    assert confirm_prompt(Command("剪断", [Action("Cut")])) == "确认剪断？"
+    assert not is_destructive(posture_command("Fist")) and not is_destructive(posture_command("1Up"))
+
+
 def test_destructive_confirmation_is_a_setting(clock):
     s = session(clock, confirm_destructive=False)
     s.on_posture("1Right", t=99.5)
@@ -182,7 +194,7 @@ def test_new_command_supersedes_the_pending_one(clock):
 
 def test_thumbdown_cancels_and_then_there_is_nothing_to_confirm(clock):
     s = session(clock)
-    only(s.on_text("张开夹钳"), "confirm_request").text == "确认松开夹钳？"
+    assert only(s.on_text("张开夹钳"), "confirm_request").text == "确认松开夹钳？"
     c = only(s.on_posture("ThumbDown", t=1.0), "cancelled")
     assert c.command.actions[0].verb == "Loosen"
     only(s.on_posture("OK", t=2.0), "info")
@@ -278,7 +290,7 @@ def test_posture_mode_ignores_speech_and_dispatches_postures(clock):
 
 def test_posture_mode_confirms_a_release_silently(clock):
     s = session(clock, mode=Mode.POSTURE)
-    only(s.on_posture("Spread", t=1.0), "confirm_request").text == "确认松开夹钳？"
+    assert only(s.on_posture("Spread", t=1.0), "confirm_request").text == "确认松开夹钳？"
     d = only(s.on_posture("OK", t=2.0))
     assert d.command.actions[0].verb == "Loosen" and d.command.actions[0].use == "clamp"
 
