@@ -71,11 +71,13 @@ def cmd_train(a) -> int:
     if a.backend == "landmarks":
         from interaction.postures import train_landmarks
 
-        train_landmarks.train(seed=a.seed, dataset_dir=a.dataset)
+        kw = {"out": Path(a.out)} if a.out else {}
+        train_landmarks.train(seed=a.seed, dataset_dir=a.dataset, **kw)
         return 0
     from interaction.postures.cornernet import train as cn_train
 
-    cn_train.train(a.config, Path(a.synth), seed=a.seed, budget_s=a.budget_s, dataset_dir=a.dataset)
+    cn_train.train(a.config, Path(a.synth), seed=a.seed, budget_s=a.budget_s, dataset_dir=a.dataset,
+                   out=Path(a.out) if a.out else None, resume=a.resume)
     return 0
 
 
@@ -136,6 +138,9 @@ def main(argv=None) -> int:
         if name == "train":
             t.add_argument("--dataset", default=None, help="a capture dataset folder to add (capture.py layout)")
             t.add_argument("--budget-s", type=float, default=1800.0, help="cornernet: training time budget")
+            t.add_argument("--resume", action="store_true", help="cornernet: continue from the saved model")
+            t.add_argument("--out", default=None, help="model file to write (default: the shipped model; "
+                           "point HEX_POSTURE_LANDMARKS_MODEL at a landmarks model written elsewhere)")
         t.set_defaults(fn=fn)
     a = ap.parse_args(argv)
     return a.fn(a)

@@ -12,6 +12,7 @@ are one ``.npz`` file.
 from __future__ import annotations
 
 import json
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
@@ -27,7 +28,12 @@ TIPS = (4, 8, 12, 16, 20)
 PAIRS = tuple((a, b) for i, a in enumerate(TIPS) for b in TIPS[i + 1:])
 FEATURE_VERSION = 1
 N_FEATURES = 42 + len(PAIRS) + len(TIPS) + 4
-DEFAULT_MODEL = vocab.MODELS_DIR / "landmarks_classifier.npz"
+SHIPPED_MODEL = vocab.MODELS_DIR / "landmarks_classifier.npz"
+
+
+def default_model_path() -> Path:
+    """``HEX_POSTURE_LANDMARKS_MODEL`` (a model retrained with user captures) or the shipped one."""
+    return Path(os.environ.get("HEX_POSTURE_LANDMARKS_MODEL") or SHIPPED_MODEL)
 
 
 def canonical(kp: np.ndarray, hand: Optional[str]) -> np.ndarray:
@@ -107,8 +113,8 @@ class KeypointClassifier:
         np.savez_compressed(path, meta=np.array(json.dumps(meta)), **arrays)
 
     @classmethod
-    def load(cls, path: Path = DEFAULT_MODEL) -> "KeypointClassifier":
-        path = Path(path)
+    def load(cls, path: Optional[Path] = None) -> "KeypointClassifier":
+        path = Path(path) if path is not None else default_model_path()
         if not path.exists():
             raise PostureError(f"keypoint classifier model {path} not found (run `python -m interaction.postures train --backend landmarks`)")
         z = np.load(path, allow_pickle=False)

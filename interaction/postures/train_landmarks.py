@@ -216,7 +216,7 @@ def capture_samples(dataset_dir: Path):
 
 
 def train(seed: int = 0, per_class_hand: int = 300, use_real: bool = True, dataset_dir: Optional[Path] = None,
-          out: Path = keypoints.DEFAULT_MODEL, log=print) -> keypoints.KeypointClassifier:
+          out: Path = keypoints.SHIPPED_MODEL, log=print) -> keypoints.KeypointClassifier:
     """Build the training set and fit the classifier; saves it to ``out`` and returns it."""
     from interaction.postures import mpcache, realdata
 

@@ -37,3 +37,17 @@ def test_bad_captures_are_refused(tmp_path):
     assert not (tmp_path / "Stop").exists()
     with pytest.raises(PostureError):
         list(read_dataset(tmp_path / "nothing"))
+
+
+def test_captures_become_training_samples(tmp_path):
+    from interaction.postures import realdata
+    from interaction.postures.keypoints import CLASSES
+    from interaction.postures.train_landmarks import capture_samples
+
+    if not (realdata.data_root() / "hands-dataset").exists():
+        pytest.skip("shared/data not present")
+    photo = next(p for p in realdata.hands_dataset("test") if len(p.objects) == 1 and p.objects[0].label == "5-hand")
+    save_labelled_frame(tmp_path, "Spread", photo.path.read_bytes(), hand=None)
+    save_labelled_frame(tmp_path, "Stop", _jpeg())          # no hand in it: skipped
+    x, y = capture_samples(tmp_path)
+    assert x.shape[0] == 1 and CLASSES[int(y[0])] == "Spread"

@@ -48,9 +48,9 @@ CONFIGS = {
     # The paper's network: 511 input (padded to 512), two hourglass stacks, CornerNet-Squeeze widths.
     "paper": CornerNetConfig("paper", (512, 512), (128, 256, 256), (256, 256, 384, 384, 512),
                              (2, 2, 2, 2, 2, 4), stacks=2, cnv_dim=256, pool_dim=128),
-    # Trains on two CPU cores: one slim stack, 192 x 160 input (a 4:3 frame letterboxed).
-    "cpu": CornerNetConfig("cpu", (192, 160), (24, 48, 64), (64, 96, 128), (1, 1, 2), stacks=1,
-                           cnv_dim=64, pool_dim=32),
+    # Trains on two shared CPU cores: one slim stack, 192 x 160 input (a 4:3 frame letterboxed).
+    "cpu": CornerNetConfig("cpu", (192, 160), (16, 32, 48), (48, 64, 96), (1, 1, 2), stacks=1,
+                           cnv_dim=48, pool_dim=24),
 }
 
 

@@ -136,7 +136,7 @@ def load(path: Path) -> CornerNetSqueeze:
 
 
 def train(config: str, synth_dir: Path, seed: int = 0, budget_s: float = 1800.0, batch: int = 16,
-          lr: float = 1.5e-3, dataset_dir: Optional[Path] = None, use_real: bool = True,
+          lr: float = 2.5e-3, dataset_dir: Optional[Path] = None, use_real: bool = True,
           out: Optional[Path] = None, resume: bool = False, log=print) -> CornerNetSqueeze:
     """Train ``config`` for ``budget_s`` seconds of wall clock; saves to models/cornernet_<config>.pt."""
     cfg = CONFIGS[config]

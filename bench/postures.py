@@ -1,0 +1,133 @@
+"""Posture detection speed per 640x480 frame on 2 cores, per backend and config.
+
+    python bench/postures.py [--frames 60] [--warmup 5]
+
+Each backend runs in its own process (so peak memory is its own) over the same frames:
+hands-dataset test photos and synthetic test images, upscaled to 640x480 and JPEG-encoded,
+through the public ``detect(bytes)`` (decode + detector). The baseline, measured in the same
+run, is the frame decode alone. Targets: landmarks <= 40 ms, cornernet cpu <= 150 ms.
+The ``paper`` config has no shipped weights (it does not train on this machine); it is timed
+with random weights, which costs the same.
+"""
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import os
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+RUNS = [("decode only (baseline)", "decode", None), ("landmarks", "landmarks", None),
+        ("cornernet cpu", "cornernet", "cpu"), ("cornernet paper (random weights)", "cornernet", "paper")]
+TARGET_MS = {"landmarks": 40.0, "cornernet cpu": 150.0}
+
+
+def frames(n: int) -> list[bytes]:
+    from PIL import Image
+
+    from interaction.postures import realdata
+
+    paths = [p.path for p in realdata.hands_dataset("test")[: n // 2]]
+    synth = ROOT / "var" / "postures" / "synth" / "test.jsonl"
+    if synth.exists():
+        rows = [json.loads(x) for x in synth.read_text().splitlines()]
+        paths += [synth.parent / r["file"] for r in rows[:: max(1, len(rows) // (n - len(paths)))]]
+    out = []
+    for p in paths[:n]:
+        b = io.BytesIO()
+        Image.open(p).convert("RGB").resize((640, 480), Image.BILINEAR).save(b, "JPEG", quality=90)
+        out.append(b.getvalue())
+    return out
+
+
+def run_one(kind: str, config: str | None, n: int, warmup: int) -> dict:
+    import numpy as np
+    import torch
+
+    torch.set_num_threads(2)
+    from interaction.postures.image import decode_frame
+
+    data = frames(n)
+    size_mb = None
+    if kind == "decode":
+        fn = decode_frame
+    elif kind == "landmarks":
+        from interaction.postures import detect
+        from interaction.postures.keypoints import default_model_path
+
+        import mediapipe
+
+        fn = lambda b: detect(b, backend="landmarks")  # noqa: E731
+        hand_models = Path(mediapipe.__file__).parent / "modules"
+        size_mb = (default_model_path().stat().st_size
+                   + sum(f.stat().st_size for f in hand_models.rglob("hand_*.tflite"))
+                   + sum(f.stat().st_size for f in hand_models.rglob("palm_*.tflite"))) / 1e6
+    else:
+        from interaction.postures.cornernet.detector import CornerNetDetector
+        from interaction.postures.cornernet.model import CONFIGS, CornerNetSqueeze
+        from interaction.postures.cornernet.train import model_path
+
+        path = model_path(config)
+        if path.exists():
+            det = CornerNetDetector.load(config)
+            size_mb = path.stat().st_size / 1e6
+        else:
+            det = CornerNetDetector(CornerNetSqueeze(CONFIGS[config]))
+            size_mb = sum(p.numel() for p in det.model.parameters()) * 2 / 1e6
+        fn = lambda b: det.detect(decode_frame(b).rgb)  # noqa: E731
+    for b in data[:warmup]:
+        fn(b)
+    ms = []
+    for b in data:
+        t = time.perf_counter()
+        fn(b)
+        ms.append((time.perf_counter() - t) * 1000)
+    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    return {"median_ms": float(np.median(ms)), "p95_ms": float(np.percentile(ms, 95)), "frames": len(ms),
+            "peak_mb": peak_mb, "model_mb": size_mb}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--frames", type=int, default=60)
+    ap.add_argument("--warmup", type=int, default=5)
+    ap.add_argument("--one", nargs=2, metavar=("KIND", "CONFIG"))
+    a = ap.parse_args()
+    if a.one:
+        kind, config = a.one
+        print(json.dumps(run_one(kind, None if config == "-" else config, a.frames, a.warmup)))
+        return 0
+    env = dict(os.environ, OMP_NUM_THREADS="2", PYTHONPATH=str(ROOT))
+    results = {}
+    for name, kind, config in RUNS:
+        r = subprocess.run([sys.executable, __file__, "--frames", str(a.frames), "--warmup", str(a.warmup),
+                            "--one", kind, config or "-"], capture_output=True, text=True, env=env, cwd=ROOT)
+        if r.returncode != 0:
+            print(f"{name}: failed\n{r.stderr[-1500:]}", file=sys.stderr)
+            continue
+        results[name] = json.loads(r.stdout.strip().splitlines()[-1])
+    base = results.get("decode only (baseline)", {}).get("median_ms")
+    lm = results.get("landmarks", {}).get("median_ms")
+    print(f"posture detection per 640x480 JPEG frame, 2 threads, {a.frames} frames")
+    print(f"{'backend':<34}{'median ms':>10}{'p95 ms':>9}{'fps':>7}{'peak MB':>9}{'model MB':>9}"
+          f"{'x decode':>9}{'x landm.':>9}{'target':>9}")
+    for name, r in results.items():
+        fps = 1000 / r["median_ms"] if r["median_ms"] > 0 else float("inf")
+        tgt = TARGET_MS.get(name)
+        verdict = "" if tgt is None else ("ok" if r["median_ms"] <= tgt else "MISS") + f" {tgt:.0f}"
+        model = "-" if r["model_mb"] is None else f"{r['model_mb']:.2f}"
+        print(f"{name:<34}{r['median_ms']:>10.1f}{r['p95_ms']:>9.1f}{fps:>7.1f}{r['peak_mb']:>9.0f}{model:>9}"
+              f"{r['median_ms'] / base if base else float('nan'):>9.1f}"
+              f"{r['median_ms'] / lm if lm else float('nan'):>9.2f}{verdict:>9}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
