@@ -146,7 +146,11 @@ def _postures():
 
 
 class InteractionSession:
-    """The interaction state of one operator console (see the module docstring)."""
+    """The interaction state of one operator console (see the module docstring).
+
+    Not thread-safe: the host makes one call at a time (and runs them off its event loop,
+    since ``on_text`` parses).
+    """
 
     def __init__(self, mode: Mode = Mode.COMBINED, *, window_before_s: float = 2.0,
                  window_after_s: float = 2.0, needs_timeout_s: float = 10.0,
@@ -181,6 +185,14 @@ class InteractionSession:
     def last_command(self) -> Optional[Command]:
         """The last dispatched Command (what ``Rock`` repeats)."""
         return self._last
+
+    def to_json(self) -> dict[str, Any]:
+        """What the console shows of the session: mode, the pending question, the last command."""
+        p = self._pending
+        prompt = self._prompt_event(p, p.source, p.posture).text if p is not None else None
+        return {"mode": self.mode.value, "mode_label": self.mode.label,
+                "pending": None if p is None else {**self.pending, "prompt": prompt},
+                "last_command": self._last.to_json() if self._last else None}
 
     # ---- inputs -----------------------------------------------------------------
     def on_text(self, text: str, t0: Optional[float] = None, t1: Optional[float] = None) -> list[Event]:

@@ -365,6 +365,17 @@ def test_frames_below_the_score_or_flickering_do_not_act(clock):
     assert kinds(out) == ["dispatch"] and out[0].command.actions[0].verb == "Stop"
 
 
+def test_session_json_shows_mode_question_and_last_command(clock):
+    s = session(clock)
+    assert s.to_json() == {"mode": "combined", "mode_label": "组合模式", "pending": None, "last_command": None}
+    s.on_text("剪断那边的电线")
+    state = s.to_json()
+    assert state["pending"]["stage"] == "ask" and state["pending"]["prompt"] == "请指向目标方向"
+    assert state["pending"]["awaiting"] == ["object.dir"] and state["pending"]["deadline"] == clock.now + 10.0
+    s.on_text("停下")
+    assert s.to_json()["last_command"]["actions"][0]["verb"] == "Stop" and s.to_json()["pending"] is None
+
+
 def test_event_json_carries_mode_and_command(clock):
     s = session(clock)
     s.on_posture("1Right", t=clock.now)
