@@ -115,7 +115,7 @@ def group_chunks(spans: list[Span], labels: list[str], starts: list[bool] | None
             chunks.append(Chunk("O", [s]))
             continue
         if chunks and chunks[-1].label == lab and lab != "V" and not new \
-                and chunks[-1].end == s.start:
+                and chunks[-1].end == s.start and s.cls != "pre":
             chunks[-1].spans.append(s)
         else:
             chunks.append(Chunk(lab, [s]))
@@ -131,40 +131,49 @@ def rule_clauses(chunks: list[Chunk]) -> list[bool]:
     starts = [False] * n
     if n:
         starts[0] = True
-    seen_verb = False
+    last_verb = -1
     for k, c in enumerate(chunks):
         first = c.spans[0]
         if c.label == "O" and first.cls in ("wj", "cj"):
             if k + 1 < n:
                 starts[k + 1] = True
-            seen_verb = False
+            last_verb = -1
             continue
-        if starts[k]:
-            seen_verb = False
+        if starts[k] and c.label != "V":
+            last_verb = -1
         if c.label == "V":
             prev = chunks[k - 1] if k else None
-            until = prev is not None and any(s.cls == "pre" and s.value == "until" for s in prev.spans)
-            if seen_verb and not until:
+            # 直到到达X: the second verb only names the end of the first one's motion.
+            until = prev is not None and prev.spans[-1].cls == "pre" and prev.spans[-1].value == "until"
+            if last_verb >= 0 and not until:
                 b = k
-                # Modifiers right before the verb belong to it (向前走, 快速走); a part or an
-                # object only when introduced by 用/把 (用夹钳夹住, 把包裹放进).
-                while b - 1 >= 0 and not starts[b - 1] and (
-                        chunks[b - 1].label in _PRE_VERB and chunks[b - 1].label != "USE"
-                        or chunks[b - 1].label in ("OBJ", "USE")
-                        and chunks[b - 1].spans[0].cls == "pre"):
+                # Modifiers right before the verb belong to it (向前走, 快速走, 用夹钳夹住,
+                # 把包裹放进), unless they sit right after the previous verb (抬起左手, 切换到2+4步态).
+                while b - 1 > last_verb and not starts[b - 1]:
+                    cand = chunks[b - 1]
+                    introduced = cand.spans[0].cls == "pre" and cand.label in ("DIR", "OBJ", "USE", "BT", "VE")
+                    if cand.label not in _PRE_VERB and not introduced:
+                        break
+                    if b - 1 == last_verb + 1 and not introduced:
+                        break
                     b -= 1
                 starts[b] = True
-            seen_verb = True
+            last_verb = k
     return starts
 
 
 def make_clauses(chunks: list[Chunk], starts: list[bool]) -> list[Clause]:
     """Clauses from chunk-start flags, dropping punctuation and connectors."""
     clauses: list[Clause] = []
+    sep = True
     for c, st in zip(chunks, starts):
-        if st or not clauses:
-            clauses.append(Clause([]))
         if c.label == "O" and c.spans[0].cls in ("wj", "cj"):
+            sep = True
+            if clauses and clauses[-1].chunks:
+                clauses.append(Clause([], True))
             continue
+        if (st and clauses and clauses[-1].chunks) or not clauses:
+            clauses.append(Clause([], sep))
+        sep = False
         clauses[-1].chunks.append(c)
     return [cl for cl in clauses if cl.chunks]

@@ -48,7 +48,7 @@ class FrameBuilder:
             if built is None:
                 continue
             action, dx, need = built
-            if actions and _mergeable(actions[-1], action):
+            if actions and not clause.separated and _mergeable(actions[-1], action):
                 _merge(actions[-1], action)
             else:
                 actions.append(action)
@@ -91,11 +91,14 @@ class FrameBuilder:
         verbs = [s for c in clause.chunks if c.label == "V" for s in c.spans if s.cls in ("v1", "v2")]
         if not verbs:
             return None
+        if any(s.cls == "o" and s.value == "talk" for c in clause.chunks for s in c.spans):
+            return None     # 他去哪儿了, 好的收到: talk about actions is not an instruction
         main = _main_verb(verbs)
         vtype = main.value
         a = Action(verb=vtype)
         frame = self.frames[vtype]
-        if main.info.get("direction"):
+        said_dir = [s for c in clause.chunks for s in c.spans if s.cls == "dir"]
+        if main.info.get("direction") and not said_dir:
             a.direction = main.info["direction"]
         for v in verbs:
             if v is main:
@@ -161,7 +164,7 @@ class FrameBuilder:
             return
         head = ordered[-1]
         mods = ordered[:-1]
-        head_name = "和".join(self._name(h) for h in head)
+        head_name = self._joined(head, spans)
         if not head_name:
             return
         rel = self._relation_after(spans, head[-1])
@@ -205,6 +208,16 @@ class FrameBuilder:
                            in_=[self._name(m[-1]) for m in mods[:-1]])
             a.object = Entity(name=head_name, at=at)
 
+    def _joined(self, nouns: list[Span], spans: list[Span]) -> str:
+        """Juxtaposed nouns keep the conjunction as written (钥匙和手机)."""
+        if len(nouns) == 1:
+            return self._name(nouns[0])
+        out = self._name(nouns[0])
+        for a, b in zip(nouns, nouns[1:]):
+            link = "".join(s.text for s in spans if a.end <= s.start and s.end <= b.start)
+            out += link + self._name(b)
+        return out
+
     def _relation_after(self, spans: list[Span], noun: Span) -> Optional[str]:
         for k, s in enumerate(spans):
             if s is noun and k + 1 < len(spans) and spans[k + 1].cls == "loc":
@@ -219,8 +232,6 @@ class FrameBuilder:
         for w in self.lexicon.no_object:
             if name.endswith(w) and len(name) > len(w):
                 name = name[:-len(w)]
-        if name[-1:] in ("里", "内", "中") and name.lower() in self.lexicon.place_by_name and s.cls != "obj":
-            return self.lexicon.place_by_name[name.lower()].name
         return name
 
 

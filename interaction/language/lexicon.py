@@ -111,6 +111,9 @@ class Lexicon:
         self.stop_words = set(raw["stop_words"])
         for w in raw["stop_words"]:
             self._add(w, "stop", w)
+        for kind in ("questions", "subjects", "phrases"):
+            for w in raw["non_command"][kind]:
+                self._add(w, "o", "talk")
         for w in raw["fillers"]:
             self._add(w, "o", "filler")
         self._add("的", "o", "de")
@@ -160,11 +163,13 @@ class Lexicon:
             return "object"
         return best[0]
 
-    def match(self, text: str) -> list[Match]:
+    def match(self, text: str, breaks: frozenset = frozenset()) -> list[Match]:
         """Lexicon facts in ``text`` (already normalised), leftmost-longest, non-overlapping.
 
         Quantities (numbers with units, gaits, leg numbers) and room codes
         compete with words by length, so 一点五米 beats 一点 and 停车场 beats 停.
+        No word crosses a position in ``breaks`` (where a stop word was removed:
+        走一下进到 must not become 走进).
         """
         cands: dict[int, list[Match]] = {}
         for q in find_quantities(text):
@@ -182,11 +187,15 @@ class Lexicon:
             best: Optional[Match] = None
             for L in range(min(self.max_len, n - i), 0, -1):
                 w = text[i:i + L]
+                if breaks and any(i < b < i + L for b in breaks):
+                    continue
                 if w in self.entries:
                     cls, value, info = self._best(w)
                     best = Match(i, i + L, cls, value, dict(info))
                     break
             for q in cands.get(i, ()):
+                if breaks and any(q.start < b < q.end for b in breaks):
+                    continue
                 if best is None or q.text_len >= best.text_len:
                     best = q
             if best is None:

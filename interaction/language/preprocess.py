@@ -59,18 +59,26 @@ class Preprocessor:
 
     def __call__(self, utt: Utterance) -> Utterance:
         utt.norm = normalise(utt.text)
-        kept = []
+        kept: list[str] = []
+        breaks: set[int] = set()
+        pos, length = 0, 0
+        han = bool(HAN.search(utt.norm))
         for m in self.lexicon.match(utt.norm):
-            if m.cls == "stop":
-                utt.stop_removed.append(utt.norm[m.start:m.end])
-        # Rebuild the text without stop words (spaces between ASCII words kept as separators).
-        pos = 0
-        for m in self.lexicon.match(utt.norm):
-            if m.cls == "stop":
-                kept.append(utt.norm[pos:m.start])
+            if m.cls == "stop" or (han and m.cls == "wj" and utt.norm[m.start] == " "):
+                piece = utt.norm[pos:m.start]
+                kept.append(piece)
+                length += len(piece)
+                if m.cls == "stop":
+                    utt.stop_removed.append(utt.norm[m.start:m.end])
+                    breaks.add(length)
+                else:
+                    kept.append(",")       # a pause in ASR output separates clauses
+                    length += 1
                 pos = m.end
         kept.append(utt.norm[pos:])
-        utt.clean = "".join(kept).replace(" ", "") if HAN.search(utt.norm) else utt.norm
+        utt.clean = "".join(kept).replace(" ", "") if han else utt.norm
+        utt.clean = re.sub(",+", ",", utt.clean).strip(",") if han else utt.clean
+        utt.breaks = frozenset(b for b in breaks if 0 < b < len(utt.clean))
         utt.tokens = self.segment(utt.clean)
         return utt
 

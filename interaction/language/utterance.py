@@ -48,6 +48,7 @@ class Chunk:
 class Clause:
     """A layer-3 clause: the chunks of one action."""
     chunks: list[Chunk]
+    separated: bool = True      # punctuation or a connector before it (False: same stretch of words)
 
     def to_json(self) -> dict:
         return {"chunks": [c.to_json() for c in self.chunks]}
@@ -60,6 +61,7 @@ class Utterance:
     norm: str = ""
     clean: str = ""
     stop_removed: list[str] = field(default_factory=list)
+    breaks: frozenset = frozenset()      # positions in ``clean`` where a stop word was removed
     tokens: list[tuple[str, str, int, int]] = field(default_factory=list)   # word, POS, start, end
     lexicon: list[Match] = field(default_factory=list)
     l1: list[str] = field(default_factory=list)     # per character, BMEWO-class (e.g. "B-v1")
