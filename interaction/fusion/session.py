@@ -1,10 +1,10 @@
 """One operator console's interaction: modes, the fusion window and the dialogue.
 
 :class:`InteractionSession` is synchronous and knows nothing of Django: the
-host feeds it utterances (``on_text``), stable posture detections
-(``on_posture``), console actions (``on_mode``, ``confirm``, ``cancel``) and
-clock ticks (``tick``); each call returns the :class:`Event` list the host
-acts on. A ``dispatch`` event carries a complete Command for the host to plan
+host feeds it utterances (``on_text``), camera frames' detections
+(``on_frame``) or stable posture detections (``on_posture``), console
+actions (``on_mode``, ``confirm``, ``cancel``) and clock ticks (``tick``);
+each call returns the :class:`Event` list the host acts on. A ``dispatch`` event carries a complete Command for the host to plan
 and send to the robot; the session decides what is dispatched and when.
 
 Behaviour
@@ -69,8 +69,7 @@ from typing import Any, Callable, Optional
 
 from interaction.command import Command
 from interaction.fusion.modes import Mode
-from interaction.fusion.slots import (DEICTIC_DIRECTIONS, DIRECTIONAL_NEEDS, answer, copy_command,
-                                      fuse, posture_id)
+from interaction.fusion.slots import DIRECTIONAL_NEEDS, answer, copy_command, fuse, posture_id
 from interaction.fusion.window import FusionWindow
 
 _DIALOGUE = json.loads((Path(__file__).with_name("data") / "dialogue.json").read_text(encoding="utf-8"))
@@ -483,5 +482,4 @@ def _fmt(x: float) -> str:
     return str(int(x)) if float(x).is_integer() else str(x)
 
 
-__all__ = ["Event", "EVENT_KINDS", "InteractionSession", "DEICTIC_DIRECTIONS", "confirm_prompt",
-           "is_destructive"]
+__all__ = ["Event", "EVENT_KINDS", "InteractionSession", "confirm_prompt", "is_destructive"]
