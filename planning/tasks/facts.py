@@ -127,7 +127,7 @@ def robot_facts() -> list[Symbol]:
     for level in ("fast", "slow"):
         out.append(fact("speed_level", level, int(r["speed_mm_s"][level])))
     out += [fact("level", int(s)) for s in r["speed_mm_s"]["levels"]]
-    out += [fact("gait_max", g, int(v)) for g, v in r["gait_max_speed_mm_s"].items()]
+    out += [fact("speed_cap", int(n), int(v)) for n, v in r["speed_mm_s"]["max_by_lifted_limbs"].items()]
     out += [fact("turn_rate", g, int(v)) for g, v in r["turn_rate_deg_s"].items()]
     out += [fact("dur", Function(k), int(round(v * 1000))) for k, v in r["duration_s"].items()]
     return out

@@ -37,7 +37,7 @@ def estimate_s(kind: str, p: dict[str, Any]) -> float:
     r = robot_data()
     if kind in ("walk", "follow_path"):
         length = p["distance_m"] if kind == "walk" else p["length_m"]
-        v = min(float(p["speed_mm_s"]), r["gait_max_speed_mm_s"][p["gait"]]) / 1000.0
+        v = float(p["speed_mm_s"]) / 1000.0
         return length / v if v > 0 else 0.0
     if kind == "turn":
         return abs(p["angle_deg"]) / r["turn_rate_deg_s"][p["gait"]]

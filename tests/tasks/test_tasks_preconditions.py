@@ -172,3 +172,13 @@ def test_planning_error_serialises():
     e = refused(cmd(act("Move", direction="forward", speed={"mm_s": 250})))
     assert e.to_json() == {"error": "PlanningError", "reason": "speed_over_limit", "detail": e.detail,
                            "source": 0}
+
+
+def test_walking_speed_follows_the_legs_down():
+    both = {"gait": "1+5", "limbs": {"left_limb": "lifted", "right_limb": "lifted"}}
+    (a,) = actions(cmd(act("Move", direction="forward", distance={"m": 0.1})), both)
+    assert (a["gait"], a["speed_mm_s"]) == ("1+5", 10)          # the crawl on four legs
+    (a,) = actions(cmd(act("Move", direction="forward")), lifted("left_limb", speed_mm_s=150))
+    assert a["speed_mm_s"] == 100                               # five legs: as fast as they allow
+    e = refused(cmd(act("Move", direction="forward", speed={"level": "fast"})), lifted("left_limb"))
+    assert e.reason == "speed_over_stance" and "150" in e.detail

@@ -83,8 +83,14 @@ wanted(I, G, t) :- cmd(I, _), lifted_any(t), lifted_gait(G).
 wanted(I, G, t) :- pref_of(I, G), not lifted_any(t).
 cur_wanted(G, t) :- next(I, t), wanted(I, G, t).
 
-walk_speed(I, S, t) :- next(I, t), req_speed(I, S).
-walk_speed(I, S, t) :- next(I, t), not req_speed(I, _), holds(speed(S), t).
+% Fewer legs down, slower walking (the controller's caps): a speed a Move asks for over the
+% cap is refused below; any other speed is cut to the cap, as the robot itself would.
+lifted_count(N, t) :- N = #count { L : holds(limb(L, "lifted"), t) }.
+stance_cap(C, t) :- lifted_count(N, t), speed_cap(N, C).
+asked_speed(I, S, t) :- next(I, t), req_speed(I, S).
+asked_speed(I, S, t) :- next(I, t), not req_speed(I, _), holds(speed(S), t).
+walk_speed(I, S, t) :- asked_speed(I, S, t), stance_cap(C, t), S <= C.
+walk_speed(I, C, t) :- asked_speed(I, S, t), stance_cap(C, t), S > C.
 cur_speed(S, t) :- next(I, t), walk_speed(I, S, t).
 
 new_speed(I, S, t) :- active(I, t), kind(I, set_speed), req_speed(I, S).
@@ -99,6 +105,8 @@ blocked(I, at_speed_limit(V, S), t) :- starts(I, t), kind(I, set_speed), cmd(I, 
                                        not new_speed(I, _, t), holds(speed(S), t).
 blocked(I, unstable_gait(G, L), t) :- starts(I, t), gait_cmd(I, G), not lifted_gait(G),
                                       holds(limb(L, "lifted"), t).
+blocked(I, speed_over_stance(S, C), t) :- starts(I, t), cmd(I, V), move_verb(V), req_speed(I, S),
+                                          stance_cap(C, t), S > C.
 
 #program places_derive(t).
 

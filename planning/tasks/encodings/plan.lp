@@ -3,8 +3,6 @@
 #program base.
 #show act/3.
 #show error/2.
-eff_speed(S, G, S) :- gait_max(G, M), speed_val(S), S <= M.
-eff_speed(S, G, M) :- gait_max(G, M), speed_val(S), S > M.
 
 #program step(t).
 
@@ -21,8 +19,8 @@ act(t, set_gait(G), I) :- occurs(set_gait(G), t), src(t, I).
 act(t, body_height(H), I) :- occurs(body_height(H), t), src(t, I).
 act(t, refuse(R), I) :- occurs(refuse(I, R), t).
 
-% Estimated time in ms: a walk goes no faster than its gait allows (eff_speed/3).
-cost(t, D * 1000 / V) :- act(t, walk(_, D, S, G), _), eff_speed(S, G, V), V > 0.
+% Estimated time in ms.
+cost(t, D * 1000 / S) :- act(t, walk(_, D, S, _), _), S > 0.
 cost(t, |A| * 100 / R) :- act(t, turn(A, G), _), turn_rate(G, R).
 cost(t, |A| * 100 / R) :- act(t, body_rotate(A), _), body_rotate_rate(R).
 cost(t, D) :- act(t, wait(D), _).
@@ -40,9 +38,9 @@ cost(t, C) :- act(t, body_height(_), _), dur(body_height, C).
 act(t, approach(O, S, G), I) :- occurs(approach(O), t), src(t, I), cur_speed(S, t - 1), holds(gait(G), t - 1).
 act(t, goto(P, S, G), I) :- occurs(goto(P), t), src(t, I), cur_speed(S, t - 1), holds(gait(G), t - 1).
 act(t, leave(P, S, G), I) :- occurs(leave(P), t), src(t, I), cur_speed(S, t - 1), holds(gait(G), t - 1).
-cost(t, D * 1000 / V) :- act(t, approach(O, S, G), _), approach_dist(O, D), eff_speed(S, G, V), V > 0.
-cost(t, D * 1000 / V) :- act(t, goto(P, S, G), _), route_len(P, D), eff_speed(S, G, V), V > 0.
-cost(t, D * 1000 / V) :- act(t, leave(P, S, G), _), leave_len(P, D), eff_speed(S, G, V), V > 0.
+cost(t, D * 1000 / S) :- act(t, approach(O, S, _), _), approach_dist(O, D), S > 0.
+cost(t, D * 1000 / S) :- act(t, goto(P, S, _), _), route_len(P, D), S > 0.
+cost(t, D * 1000 / S) :- act(t, leave(P, S, _), _), leave_len(P, D), S > 0.
 
 #program manipulation_step(t).
 

@@ -1,6 +1,6 @@
 % The integrated leg-arm hexapod (shared/spec/robot.md): parts, tool states and
 % the stability rule.  Numeric limits and durations come from data/robot.json
-% as facts (speed_level/2, gait_max/2, dur/2, ...).
+% as facts (speed_level/2, speed_cap/2, dur/2, ...).
 #program base.
 
 limb("left_limb"; "right_limb").
