@@ -19,7 +19,7 @@ from typing import Any, Optional
 import numpy as np
 from scipy import ndimage
 
-from .places import DATA_DIR, PlaceEntry, find_place, load_places
+from .places import DATA_DIR, PlaceEntry, load_places
 
 OUTDOOR = 0
 
@@ -210,19 +210,18 @@ class World:
     robot_radius_m: float
     planners: dict[Any, Any] = field(default_factory=dict, repr=False)
 
+    def __post_init__(self) -> None:
+        # names and aliases, case folded (room codes: A506 = a506); a name wins over another's alias
+        self._index: dict[str, WorldPlace] = {}
+        for wp in self.places.values():
+            for alias in wp.entry.aliases:
+                self._index.setdefault(alias.lower(), wp)
+        for wp in self.places.values():
+            self._index[wp.name.lower()] = wp
+
     def place(self, name: str) -> Optional[WorldPlace]:
         """The place whose name or alias is ``name`` (room codes case-insensitive), or None."""
-        key = name.strip()
-        if key in self.places:
-            return self.places[key]
-        entry = find_place(key)
-        if entry is not None and entry.name in self.places:
-            return self.places[entry.name]
-        low = key.lower()
-        for wp in self.places.values():
-            if low in (n.lower() for n in wp.entry.names):
-                return wp
-        return None
+        return self._index.get(name.strip().lower())
 
     def objects_named(self, name: str) -> list[dict[str, Any]]:
         """Objects whose name is ``name`` (e.g. every 电线 in the building)."""
