@@ -252,9 +252,19 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
                 if corridor is not None:
                     out.append(fact("leave_len", p, mm(est_m(corridor.x, corridor.y, corridor.floor))))
     found: list[tuple[Symbol, dict[str, Any]]] = []
-    for k, o in enumerate(wv.objects()):
+    objects = wv.objects()
+    exact = {o["name"] for o in objects} & names
+    aliases: list[tuple[Symbol, str]] = []
+    for k, o in enumerate(objects):
+        oid = Function("o", [Number(k)])
         if o["name"] in names:
-            found.append((Function("o", [Number(k)]), o))
+            found.append((oid, o))
+        # a word the world does not know by itself names the objects it is part of (包裹: 可疑包裹)
+        words = [w for w in names - exact if w in o["name"] or o["name"] in w]
+        if words:
+            if o["name"] not in names:
+                found.append((oid, o))
+            aliases += [(oid, w) for w in words]
     # TakeOut from a container: what is inside is not on the map, it is where the container is.
     for i, a in enumerate(actions):
         tgt = a.get("target")
@@ -289,5 +299,6 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
             out += [fact("object_side", oid, s) for s in _sides(side)]
             if d <= reach["radius_m"] and abs(b) <= reach["sector_deg"]:
                 out.append(fact("init", fact("in_reach", oid)))
+    out += [fact("object", oid, w) for oid, w in aliases]
     scene.containers = containers
     return out
