@@ -182,3 +182,10 @@ def test_walking_speed_follows_the_legs_down():
     assert a["speed_mm_s"] == 100                               # five legs: as fast as they allow
     e = refused(cmd(act("Move", direction="forward", speed={"level": "fast"})), lifted("left_limb"))
     assert e.reason == "speed_over_stance" and "150" in e.detail
+
+
+def test_an_object_is_looked_for_where_the_robot_was_sent(world):
+    c = cmd(act("Move", target=place("a506")), act("Cut", object=obj("电线")))
+    got = actions(c, None, world)
+    assert got[0]["waypoints"][-1][2] == 5
+    assert all(a["waypoints"][-1][2] == 5 for a in got if a["type"] == "follow_path")

@@ -116,8 +116,16 @@ bad(I, O) :- cand(I, O), cmd_object_at(I, P), not object_in(O, P), not generic_p
 bad(I, O) :- cand(I, O), cmd_object_dir(I, D), side(D), not object_side(O, D).
 bad(I, O) :- cand(I, O), object_target(I, T), cmd(I, "TakeOut"), not object_in(O, T).
 ok(I, O) :- cand(I, O), not bad(I, O).
+% after "go to a306", "pick up the 易燃物" means the one in a306 when there is one there
+dest_before(I, P) :- cmd(I, _), goto_target(J, P), J < I, not later_dest(J, I).
+later_dest(J, I) :- goto_target(J, _), goto_target(K, _), J < K, K < I, cmd(I, _).
+goto_target(J, P) :- cmd(J, ("Move"; "MoveIn")), real_place_target(J, P).
+local(I, O) :- ok(I, O), dest_before(I, P), object_in(O, P).
+has_local(I) :- local(I, _).
+pick(I, O) :- local(I, O).
+pick(I, O) :- ok(I, O), not has_local(I).
 obj(I, O) :- cmd_object(I, N), held(O, N).
-obj(I, O) :- ok(I, O), not obj_held(I), object_rank(O, R), R = #min { R2 : ok(I, O2), object_rank(O2, R2) }.
+obj(I, O) :- pick(I, O), not obj_held(I), object_rank(O, R), R = #min { R2 : pick(I, O2), object_rank(O2, R2) }.
 obj_held(I) :- cmd_object(I, N), held(O, N).
 held(O, N) :- init(holding(O)), object(O, N).
 side("forward"; "backward"; "left"; "right").
