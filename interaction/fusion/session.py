@@ -16,7 +16,7 @@ Modes (:class:`~interaction.fusion.modes.Mode`), shown by every event's ``mode``
   except an utterance that switches the mode.
 - **speech**: utterances are parsed and dispatched. Postures are ignored, except
   ``Four`` (switch mode) and the intention postures (dialogue acts). A Command
-  that needs a direction is rejected, since no pointing can answer it.
+  that needs a direction asks for it to be said (请说出目标方向).
 - **combined**: utterances are parsed; when one has a demonstrative and needs a
   direction, the best-scoring deictic posture seen inside its fusion window
   (``t0 - window_before_s`` … ``t1 + window_after_s``) fills the slot by the
@@ -31,11 +31,13 @@ whatever is pending.
 
 Dialogue:
 
-- A Command whose ``needs`` a pointing can fill (``direction``, ``object.dir``,
+- A Command whose ``needs`` a direction can fill (``direction``, ``object.dir``,
   ``target.dir``) and that the window did not fill makes the session ``ask``
-  (请指向目标方向) and wait up to ``needs_timeout_s`` for a deictic posture; the
-  posture then fills the slot (``answer``), or on timeout the Command is
-  ``rejected`` with the reason. Needs no posture can fill (``object``,
+  (请指向目标方向; in speech mode 请说出目标方向) and wait up to
+  ``needs_timeout_s`` for a deictic posture (combined mode) or a spoken
+  direction (左边, 向右 …: the language lexicon's direction words, in either
+  mode); the answer fills the slot (``answer``), or on timeout the Command is
+  ``rejected`` with the reason. Needs no direction can fill (``object``,
   ``target``) are rejected at once, naming the missing slot.
 - With ``confirm_destructive`` (default on) a Command that cuts or releases
   (the verbs of ``data/dialogue.json`` ``confirm.verbs``: Cut, Loosen) first
@@ -213,6 +215,10 @@ class InteractionSession:
             return events + self._cancel("speech")
         if reply == "confirm":
             return events + self._confirm("speech")
+        said = _spoken_direction(text)
+        if said is not None and self._pending is not None and self._pending.stage == "ask":
+            p, self._pending = self._pending, None
+            return events + self._submit(answer(p.command, direction=said), "speech", parsed=p.parsed or p.command)
         parsed = self._parse_text(text)
         if parsed.error is not None:
             return events + [self._rejected(parsed, "speech")]
@@ -294,7 +300,7 @@ class InteractionSession:
             return []
         self._pending = None
         pid = posture_id(detection)
-        return self._submit(answer(p.command, pid), "posture", parsed=p.parsed, posture=pid,
+        return self._submit(answer(p.command, pid), "posture", parsed=p.parsed or p.command, posture=pid,
                             detection=_detection_json(detection))
 
     def _act(self, act: str, source: str, posture: Optional[str] = None) -> list[Event]:
@@ -322,11 +328,8 @@ class InteractionSession:
         if command.needs:
             pointable = [n for n in command.needs if n in DIRECTIONAL_NEEDS]
             missing = [n for n in command.needs if n not in DIRECTIONAL_NEEDS]
-            if missing or self.mode is not Mode.COMBINED:
-                if not missing and self.mode is Mode.SPEECH and command.deixis is not None:
-                    reason = _MSG["rejected_speech_mode"].format(word=command.deixis.word)
-                else:
-                    reason = _MSG["rejected_missing"].format(slots=_slot_names(missing or pointable))
+            if missing or self.mode is Mode.POSTURE:
+                reason = _MSG["rejected_missing"].format(slots=_slot_names(missing or pointable))
                 return [self._event("rejected", reason, command=command, parsed=parsed,
                                     source=source, posture=posture)]
             self._pending = _Pending(command, "ask", now + self.needs_timeout_s, source, parsed, posture, detection)
@@ -410,7 +413,8 @@ class InteractionSession:
     def _prompt_event(self, p: _Pending, source: str, posture: Optional[str]) -> Event:
         if p.stage == "ask":
             awaiting = _pointable(p.command)
-            return self._event("ask", _DIALOGUE["prompts"][awaiting[0]], command=p.command,
+            prompt = _DIALOGUE["spoken_prompt"] if self.mode is Mode.SPEECH else _DIALOGUE["prompts"][awaiting[0]]
+            return self._event("ask", prompt, command=p.command,
                                parsed=p.parsed, awaiting=awaiting, source=source, posture=posture)
         return self._event("confirm_request", confirm_prompt(p.command), command=p.command,
                            parsed=p.parsed, source=source, posture=posture)
@@ -467,6 +471,19 @@ def _reply(text: str) -> Optional[str]:
         return "confirm"
     if word in _DIALOGUE["cancel_words"]:
         return "cancel"
+    return None
+
+
+def _spoken_direction(text: str) -> Optional[str]:
+    """The direction an utterance that is nothing but a direction names (左边, 向右, 往东北方向), else None."""
+    from interaction.language.lexicon import default_lexicon
+
+    words = default_lexicon().dir_words
+    said = _REPLY_STRIP.sub("", text or "")
+    if said in words:
+        return words[said]
+    if said[:1] in _DIALOGUE["direction_answer_prefixes"] and said[1:] in words:
+        return words[said[1:]]
     return None
 
 

@@ -71,16 +71,17 @@ def fuse(command: Command, posture: Union[str, object, None]) -> Command:
     return fused
 
 
-def answer(command: Command, posture) -> Command:
-    """Fill a Command's directional needs with a posture given in answer to a question.
+def answer(command: Command, posture=None, *, direction: Optional[str] = None) -> Command:
+    """Fill a Command's directional needs with the direction given in answer to a question.
 
-    This is the dialogue's path (the session asked 请指向目标方向): unlike
-    :func:`fuse` it also fills a direction that is missing without any
+    The direction is a deictic posture's, or one said (``direction=``, e.g. "left"
+    for 左边). This is the dialogue's path (the session asked 请指向目标方向):
+    unlike :func:`fuse` it also fills a direction that is missing without any
     demonstrative (``转`` → Turn needs a direction). With a demonstrative it
     follows the same part-of-speech rule as :func:`fuse`.
     """
     answered = copy_command(command)
-    direction = posture_direction(posture)
+    direction = direction if direction is not None else posture_direction(posture)
     if direction is None or answered.error is not None or not answered.actions:
         return answered
     wanted = [n for n in answered.needs if n in DIRECTIONAL_NEEDS]

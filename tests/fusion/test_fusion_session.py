@@ -129,6 +129,7 @@ def test_missing_posture_is_asked_for_and_the_answer_fills_it(clock):
     clock.now = 105.0
     c = only(s.on_posture("1Left", t=105.0), "confirm_request")   # the Cut still waits for a yes
     assert c.command.actions[0].direction == "left"
+    assert c.parsed.needs == ["direction"]                        # the spoken Command, before the answer
     d = only(s.confirm())
     assert d.source == "console" and d.command.needs == []
 
@@ -299,10 +300,30 @@ def test_speech_mode_ignores_postures_but_not_dialogue_acts(clock):
     s = session(clock, mode=Mode.SPEECH)
     assert s.on_posture("1Up", t=1.0) == []
     assert s.on_posture("1Left", t=clock.now - 0.5) == []
-    r = only(s.on_text("去那边"), "rejected")          # no pointing can answer in speech mode
-    assert "语音模式" in r.text
-    only(s.on_text("张开夹钳"), "confirm_request")
+    a = only(s.on_text("去那边"), "ask")               # no pointing can answer in speech mode
+    assert a.text == "请说出目标方向（如：左边、右边）"
+    assert s.on_posture("1Right", t=clock.now) == []
+    assert s.pending["stage"] == "ask"
+    events = s.on_text("张开夹钳")
+    assert kinds(events) == ["cancelled", "confirm_request"]
     only(s.on_posture("OK", t=2.0))
+
+
+@pytest.mark.parametrize("mode", [Mode.SPEECH, Mode.COMBINED])
+def test_a_spoken_direction_answers_the_question(clock, mode):
+    s = session(clock, mode=mode)
+    only(s.on_text("剪断那边的电线"), "ask")
+    c = only(s.on_text("右边"), "confirm_request")
+    assert c.command.actions[0].object.dir == "right" and c.source == "speech"
+    assert c.parsed.needs == ["object.dir"]
+    only(s.on_text("好的"))
+    only(s.on_text("转"), "ask")                          # no demonstrative: the answer still fills it
+    d = only(s.on_text("向左。"))
+    assert d.command.actions[0].verb == "Turn" and d.command.actions[0].direction == "left"
+
+
+def test_a_bare_direction_with_nothing_asked_is_just_parsed(clock):
+    only(session(clock).on_text("左边"), "rejected")      # the parser finds no instruction in it
 
 
 def test_combined_mode_dispatches_non_deictic_postures(clock):
