@@ -217,6 +217,24 @@ def footprint_point(o: dict[str, Any], x: float, y: float) -> tuple[float, float
     return (min(max(x, o["x"] - hx), o["x"] + hx), min(max(y, o["y"] - hy), o["y"] + hy))
 
 
+def limbs_reaching(state: dict[str, Any], o: dict[str, Any]) -> list[str]:
+    """The integrated limbs that reach the object from where they are mounted (body frame
+    shoulders of data/robot.json), within the reach radius and the forward sector."""
+    reach = robot_data()["reach"]
+    p = state["pose"]
+    yaw = math.radians(p["yaw"])
+    out = []
+    for limb, (sx, sy) in reach["shoulders"].items():
+        x = p["x"] + sx * math.cos(yaw) - sy * math.sin(yaw)
+        y = p["y"] + sx * math.sin(yaw) + sy * math.cos(yaw)
+        qx, qy = footprint_point(o, x, y)
+        d = math.hypot(qx - x, qy - y)
+        b = norm_deg(math.degrees(math.atan2(qy - y, qx - x)) - p["yaw"])
+        if d <= reach["radius_m"] and abs(b) <= reach["sector_deg"]:
+            out.append(limb)
+    return out
+
+
 def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
     """Facts for the places and the objects the Command names, seen from the robot's pose."""
     state, wv = scene.state, scene.world
@@ -291,14 +309,12 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
         if o.get("place"):
             out.append(fact("object_in", oid, o["place"] if o.get("inside") else wv.canonical(o["place"])))
         qx, qy = footprint_point(o, pose["x"], pose["y"])
-        d, b = _bearing(state, qx, qy)
         _, side = _bearing(state, o["x"], o["y"])
         out.append(fact("object_rank", oid, mm(est_m(o["x"], o["y"], o["floor"]))))
         out.append(fact("approach_dist", oid, mm(max(est_m(qx, qy, o["floor"]) - reach["standoff_m"], 0.0))))
         if o["floor"] == floor:
             out += [fact("object_side", oid, s) for s in _sides(side)]
-            if d <= reach["radius_m"] and abs(b) <= reach["sector_deg"]:
-                out.append(fact("init", fact("in_reach", oid)))
+            out += [fact("init", fact("in_reach", limb, oid)) for limb in limbs_reaching(state, o)]
     out += [fact("object", oid, w) for oid, w in aliases]
     scene.containers = containers
     return out

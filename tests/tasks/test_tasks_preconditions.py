@@ -189,3 +189,22 @@ def test_an_object_is_looked_for_where_the_robot_was_sent(world):
     got = actions(c, None, world)
     assert got[0]["waypoints"][-1][2] == 5
     assert all(a["waypoints"][-1][2] == 5 for a in got if a["type"] == "follow_path")
+
+
+def test_what_each_limb_reaches(world):
+    from planning.tasks.facts import limbs_reaching
+
+    o = next(o for o in world.objects if o["name"] == "可疑包裹" and o["floor"] == 3)
+    # the robot faces north, south of the parcel, shifted east until only the left limb reaches it
+    state = None
+    for k in range(1, 60):
+        st = {"pose": {"x": o["x"] + 0.01 * k, "y": o["y"] - 0.15 - 0.25, "z": 0.0, "yaw": 90.0},
+              "floor": 3}
+        if limbs_reaching(st, o) == ["left_limb"]:
+            state = st
+            break
+    assert state is not None
+    clamp = actions(cmd(act("Clamp", object=obj("可疑包裹"))), state, world)
+    assert not any(a["type"] in ("walk", "turn", "follow_path") for a in clamp)
+    cut = actions(cmd(act("Cut", object=obj("可疑包裹"))), state, world)
+    assert [a["type"] for a in cut][0] in ("walk", "turn")       # the right limb must be brought up

@@ -146,13 +146,13 @@ error(I, missing("target")) :- cmd(I, "TakeOut"), not cmd_target(I, _, _, _).
 
 % ---- going to places and objects --------------------------------------------
 goal(I, at(P)) :- cmd(I, ("Move"; "MoveIn")), real_place_target(I, P).
-goal(I, in_reach(O)) :- cmd(I, ("Move"; "MoveIn")), tgt(I, O).
+goal(I, in_reach(L, O)) :- cmd(I, ("Move"; "MoveIn")), tgt(I, O), limb(L).
 goal(I, left(P)) :- cmd(I, "Leave"), real_place_target(I, P).
 error(I, leave_object) :- cmd(I, "Leave"), object_target(I, _).
 
 pre(I, at(P)) :- cmd(I, "Observe"), real_place_target(I, P).
 pre(I, at(P)) :- cmd(I, "Observe"), cmd_object_at(I, P), not generic_place(P), not real_place_target(I, _).
-pre(I, in_reach(T)) :- cmd(I, "Observe"), tgt(I, T), not cmd_use(I, "speculum").
+pre(I, in_reach(L, T)) :- cmd(I, "Observe"), tgt(I, T), not cmd_use(I, "speculum"), limb(L).
 
 #program manipulation.
 

@@ -170,11 +170,11 @@ holds(F, t) :- holds(F, t - 1), not ab(F, t).
 
 #program places_step(t).
 
-% -- getting an object within reach of the front limbs
-:- occurs(approach(O), t), holds(in_reach(O), t - 1).
+% -- getting an object within reach of the front limbs (in_reach(L, O): limb L reaches O)
+:- occurs(approach(O), t), holds(in_reach(L, O), t - 1) : limb(L).
 :- occurs(approach(O), t), holds(holding(O), t - 1).
-holds(in_reach(O), t) :- occurs(approach(O), t).
-ab(in_reach(O), t) :- holds(in_reach(O), t - 1), moving(t).
+holds(in_reach(L, O), t) :- occurs(approach(O), t), limb(L).
+ab(in_reach(L, O), t) :- holds(in_reach(L, O), t - 1), moving(t).
 
 % -- places
 :- occurs(goto(P), t), holds(at(P), t - 1).
@@ -216,7 +216,7 @@ holds(cut(O), t) :- occurs(tool("scissors", "close"), t), holds(reached("right_l
 % -- placing a lifted limb
 :- occurs(reach(L, _), t), not holds(limb(L, "lifted"), t - 1).
 :- occurs(reach(L, X), t), holds(reached(L, X), t - 1).
-:- occurs(reach(L, O), t), rel_obj(O), not holds(in_reach(O), t - 1).
+:- occurs(reach(L, O), t), rel_obj(O), not holds(in_reach(L, O), t - 1).
 :- occurs(reach("left_limb", O), t), holds(holding(O), t - 1).
 % the rod goes out once the limb is in place: moving the arm with it out would bend it
 :- occurs(reach("right_limb", _), t), holds(tool("speculum", "extended"), t - 1).
