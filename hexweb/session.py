@@ -179,10 +179,9 @@ class ConsoleSession:
             if self.follow and dets and dets[0].posture in ("Spread", "Fist"):
                 await self._follow(dets[0], jpeg)
             events = await self._call(self.fusion.on_frame, dets, t)
-            posture = next((e.posture for e in events if e.posture), None)
-            if posture:
-                await self.send({"type": "posture", "posture": {"posture": posture,
-                                                                 "hand": dets[0].hand if dets else None}})
+            acted = next((e for e in events if e.posture), None)
+            if acted is not None:
+                await self.send({"type": "posture", "posture": acted.detection or {"posture": acted.posture}})
             await self._events(events, source="posture")
 
     async def _follow(self, det, jpeg):
@@ -249,7 +248,7 @@ class ConsoleSession:
                 record = await dispatch.submit_command(
                     self.robot_id, spoken, text=ev.command.text, source=ev.source or source,
                     mode=ev.mode.value, fused=fused, transcript=transcript,
-                    posture={"posture": ev.posture} if ev.posture else None)
+                    posture=ev.detection or ({"posture": ev.posture} if ev.posture else None))
                 await self.send({"type": "dispatched", "interaction": record,
                                  "brackets": ev.command.to_brackets(), "event": data})
             elif ev.kind == "rejected" and ev.command is not None and self.robot_id:
