@@ -40,6 +40,7 @@ def test_session_replay_prints_one_event_per_line():
               {"now": 3.0, "posture": "Four"}, {"now": 4.0, "text": "去那边"}, {"now": 20.0, "tick": True}]
     stdin = "".join(json.dumps(s, ensure_ascii=False) + "\n" for s in script)
     events = [json.loads(line) for line in run("session", "--mode", "posture", stdin=stdin).splitlines()]
-    assert [e["kind"] for e in events] == ["confirm_request", "dispatch", "mode", "rejected"]
+    assert [e["kind"] for e in events] == ["confirm_request", "dispatch", "mode", "ask", "rejected"]
     assert events[1]["command"]["actions"][0]["verb"] == "Loosen"
-    assert events[2]["mode"] == "speech" and events[3]["mode"] == "speech"
+    assert events[2]["mode"] == "speech" and events[3]["text"] == "请说出目标方向（如：左边、右边）"
+    assert "超时" in events[4]["text"] and events[4]["source"] == "timeout"
