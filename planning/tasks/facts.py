@@ -296,8 +296,10 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
                                  room=wv.canonical(o["place"]) if o.get("place") else None)
                     found.append((Function("inside", [Number(i), Number(k)]), inner))
     if state.get("holding"):
-        found.append((Function("held"), {"name": state["holding"], "held": True}))
-        out.append(fact("init", fact("holding", Function("held"))))
+        held = Function("held")
+        found.append((held, {"name": state["holding"], "held": True}))
+        out.append(fact("init", fact("holding", held)))
+        aliases += [(held, w) for w in names if w != state["holding"] and w in state["holding"]]
     for oid, o in found:
         if "room" not in o:
             o = dict(o, room=wv.canonical(o["place"]) if o.get("place") else None)

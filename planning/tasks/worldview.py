@@ -34,9 +34,6 @@ class WorldView:
         self.world = world
 
     # -- places --------------------------------------------------------------------------
-    def place(self, name: str):
-        return self.world.place(name)
-
     def canonical(self, name: str) -> str:
         """The lexicon name of a place word (aliases, room-code case folded); the word itself if unknown."""
         wp = self.world.place(name)

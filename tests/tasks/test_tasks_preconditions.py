@@ -208,3 +208,8 @@ def test_what_each_limb_reaches(world):
     assert not any(a["type"] in ("walk", "turn", "follow_path") for a in clamp)
     cut = actions(cmd(act("Cut", object=obj("可疑包裹"))), state, world)
     assert [a["type"] for a in cut][0] in ("walk", "turn")       # the right limb must be brought up
+
+
+def test_put_down_the_held_thing_by_a_shorter_name():
+    got = actions(cmd(act("PutDown", object=obj("包裹"))), lifted("left_limb", holding="可疑包裹"))
+    assert [a["type"] for a in got][:2] == ["limb_reach", "tool"] and got[-1]["type"] == "set_gait"

@@ -125,13 +125,15 @@ has_local(I) :- local(I, _).
 pick(I, O) :- local(I, O).
 pick(I, O) :- ok(I, O), not has_local(I).
 obj(I, O) :- cmd_object(I, N), held(O, N).
-obj(I, O) :- pick(I, O), not obj_held(I), object_rank(O, R), R = #min { R2 : pick(I, O2), object_rank(O2, R2) }.
+obj(I, O) :- pick(I, O), not obj_held(I), not nearer_pick(I, O).
+nearer_pick(I, O) :- pick(I, O), object_rank(O, R), pick(I, O2), object_rank(O2, R2), (R2, O2) < (R, O).
 obj_held(I) :- cmd_object(I, N), held(O, N).
 held(O, N) :- init(holding(O)), object(O, N).
 side("forward"; "backward"; "left"; "right").
 
-tgt(I, O) :- object_target(I, N), object(O, N), object_rank(O, R),
-             R = #min { R2 : object(O2, N), object_rank(O2, R2) }.
+tgt(I, O) :- object_target(I, N), object(O, N), not nearer_tgt(I, O).
+nearer_tgt(I, O) :- object_target(I, N), object(O, N), object_rank(O, R),
+                    object(O2, N), object_rank(O2, R2), (R2, O2) < (R, O).
 
 % Ellipsis that the language stage leaves to the planner: Take/PutDown of the held thing.
 obj(I, O) :- cmd(I, V), V = ("Take"; "PutDown"), not cmd_object(I, _), init(holding(O)).
