@@ -209,6 +209,7 @@ def format_table(report: dict) -> str:
     for name, s in sorted(report["by_source"].items()):
         lines.append(f"{'  ' + name + ' images':<37} {s['n']:>3} {100 * s['posture']:>9.1f} "
                      f"{100 * s['given']:>13.1f} {100 * s['recognised']:>18.1f}")
+    lines.append(f"posture backend: {report.get('backend') or 'default (HEX_POSTURE_BACKEND, else landmarks)'}")
     lines.append("paper (Table 14, text + posture images): posture 98.3, fused 98.3; "
                  "(Table 13, voice + posture images): fused 83.3")
     return "\n".join(lines)
