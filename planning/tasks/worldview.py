@@ -91,4 +91,4 @@ class WorldView:
             r = route(self.world, {"x": start[0], "y": start[1], "floor": start[2]}, g)
         except PathError as exc:
             raise PlanningError("no_route", f"no route to {goal_name}: {exc.detail}") from exc
-        return RouteView([list(w) for w in r.waypoints], float(r.length_m))
+        return RouteView([[round(w[0], 3), round(w[1], 3), *w[2:]] for w in r.waypoints], float(r.length_m))

@@ -63,7 +63,8 @@ def test_move_to_a_room_follows_the_path_planning_route(world):
     assert a["type"] == "follow_path" and a["gait"] == "3+3" and a["speed_mm_s"] == 60
     s = world.start
     r = route(world, {"x": s["x"], "y": s["y"], "floor": int(s["floor"])}, "a306")
-    assert a["waypoints"] == [list(w) for w in r.waypoints]
+    assert a["waypoints"] == [[pytest.approx(w[0], abs=1e-3), pytest.approx(w[1], abs=1e-3), w[2]]
+                              for w in r.waypoints]
     assert a["estimate_s"] == pytest.approx(r.length_m / 0.06, rel=0.01)
 
 
@@ -299,3 +300,11 @@ def test_every_verb_type_has_a_plan(world):
         assert p["actions"], verb
         assert p["immediate"] == (verb in ("Change", "IncreaseSpeed", "IncreaseSpeedTo", "Stop",
                                             "ReduceSpeed", "ReduceSpeedTo")), verb
+
+
+def test_move_to_an_object_and_look_into_it_with_the_speculum(world):
+    got = actions(cmd(act("Move", target=place("桌子", kind="object", relation="beside"))), None, world)
+    assert got[0]["type"] == "follow_path" and not any(a["type"] == "limb_lift" for a in got)
+    c = cmd(act("Observe", use="speculum", target=place("门缝", kind="object", relation="in")))
+    got = actions(c, in_front_of(world, "门缝", floor=3), world)
+    assert [a["type"] for a in got] == ["set_gait", "limb_lift", "limb_reach", "tool", "observe"]
