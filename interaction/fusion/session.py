@@ -20,9 +20,10 @@ Modes (:class:`~interaction.fusion.modes.Mode`), shown by every event's ``mode``
 - **combined**: utterances are parsed; when one has a demonstrative and needs a
   direction, the best-scoring deictic posture seen inside its fusion window
   (``t0 - window_before_s`` … ``t1 + window_after_s``) fills the slot by the
-  part-of-speech rule (:func:`~interaction.fusion.slots.fuse`). Deictic
-  postures are held for fusion, never dispatched alone; other command postures
-  are dispatched as in posture mode.
+  part-of-speech rule (:func:`~interaction.fusion.slots.fuse`); a posture seen
+  after the window closed (a late transcript) does not count, and when none
+  counts the session asks (below). Deictic postures are held for fusion, never
+  dispatched alone; other command postures are dispatched as in posture mode.
 
 Switching: ``Four`` cycles posture → speech → combined → posture; an utterance
 recognised by ``interaction.language.mode_switch`` (切换到手势模式 / 语音模式 /
