@@ -150,7 +150,8 @@ def glue_compass(out: list[Span], utt: Utterance, lexicon: Lexicon) -> list[Span
     for s in out:
         if res and s.cls in NOUNS and res[-1].cls == "dir" and res[-1].end == s.start and \
                 len(res[-1].text) == 1 and res[-1].text in "东南西北" and \
-                not (len(res) >= 2 and res[-2].cls == "pre" and res[-2].end == res[-1].start):
+                not (len(res) >= 2 and res[-2].cls == "pre" and res[-2].value == "toward"
+                     and res[-2].end == res[-1].start):
             d = res.pop()
             s = _noun_span(utt.clean, d.start, s.end, lexicon, "pos")
         res.append(s)

@@ -180,6 +180,9 @@ class Generator:
         else:
             surface = self.pick(e.names) if self.chance(0.3) else e.name
             name = surface
+            for w in self.lex.no_object:       # 室内环境: 环境 names nothing (spec rule 7)
+                if name.endswith(w) and len(name) > len(w):
+                    name = name[:-len(w)]
         if e.in_ and self.chance(0.35):
             outer = self.pick([e.in_[0]])
             toks.append((outer, "dis_g"))
@@ -282,7 +285,7 @@ class Generator:
 
     def t_gait_move(self) -> ClauseGen:
         g = self.pick(["3+3", "2+4", "1+5"])
-        surf = self.pick([g, self.pick(self.lex.raw["gaits"][g][:3])]) + self.pick(["步态", "步态", ""])
+        surf = self.pick([g + self.pick(["步态", "步态", ""]), self.pick(self.lex.raw["gaits"][g][:3])])
         pieces = [Piece("BT", [(self.pick(["用", "以", "采用"]), "pre"), (surf, "fb")])]
         a = _act("Move", gait=g)
         if self.chance(0.5):
@@ -327,8 +330,12 @@ class Generator:
         dtoks, d = self.direction(("forward", "left", "right"))
         ptoks, pl, rels = self.place()
         pl.relation = "to"
-        pieces = [Piece("DIR", dtoks), Piece("V", [(self.pick(["走", "移动", "前进"]), "v1")]),
-                  Piece("DIS", [(self.pick(["直到", "一直到", "直至"]), "pre")] + ptoks)]
+        pieces = [Piece("DIR", dtoks), Piece("V", [(self.pick(["走", "移动", "前进"]), "v1")])]
+        if self.chance(0.4):
+            pieces += [Piece("DIS", [(self.pick(["直到", "直至"]), "pre")]),
+                       Piece("V", [(self.pick(["到达", "走到", "抵达", "到"]), "v1")]), Piece("DIS", ptoks)]
+        else:
+            pieces.append(Piece("DIS", [(self.pick(["直到", "一直到", "直至"]), "pre")] + ptoks))
         return ClauseGen(pieces, _act("Move", direction=d, target=pl), rels=rels)
 
     def t_enter(self) -> ClauseGen:
@@ -534,7 +541,7 @@ class Generator:
 
     def t_change(self) -> ClauseGen:
         g = self.pick(["3+3", "2+4", "1+5"])
-        surf = self.pick([g, self.pick(self.lex.raw["gaits"][g][:3])]) + self.pick(["步态", "步态", "的步态"])
+        surf = self.pick([g + self.pick(["步态", "步态", "的步态"]), self.pick(self.lex.raw["gaits"][g][:3])])
         toks = [(surf, "fb")]
         if surf.endswith("的步态"):
             toks = [(surf[:-3], "fb"), ("的步态", "o")]
@@ -602,6 +609,8 @@ def generate(n_per_split: dict[str, int], seed: int = 13, lexicon: Optional[Lexi
         else:
             names = ["chitchat"]
         joiner = rng.choice(JOINERS) if len(names) > 1 else ("", [])
+        if names[0] == "t_speed" and len(names) > 1 and not joiner[0].strip():
+            joiner = JOINERS[2]     # 慢一点转身 is one action; a separate 慢一点 needs a pause
         pattern = "+".join(n[2:] if n.startswith("t_") else n for n in names)
         if len(names) > 1:
             pattern += "|" + ("punct" if joiner[0].startswith(("，", "。")) else

@@ -114,6 +114,11 @@ class Lexicon:
         for kind in ("questions", "subjects", "phrases"):
             for w in raw["non_command"][kind]:
                 self._add(w, "o", "talk")
+        for w in raw["conjunctions"]:
+            self._add(w, "o", "conj")
+        for g, words in raw["gaits"].items():
+            for w in words:
+                self._add(w, "fb", g)
         for w in raw["fillers"]:
             self._add(w, "o", "filler")
         self._add("的", "o", "de")

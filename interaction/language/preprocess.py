@@ -13,7 +13,6 @@ import unicodedata
 from .lexicon import Lexicon
 from .utterance import Utterance
 
-_SPACE_BETWEEN_HAN = re.compile(r"(?<=[^\x00-\x7f])\s+|\s+(?=[^\x00-\x7f])")
 _PUNCT_MAP = str.maketrans({"。": ",", "，": ",", "！": ",", "？": ",", "；": ",", "、": ",",
                             "!": ",", "?": ",", ";": ",", "…": ",", "～": ",", "~": ","})
 HAN = re.compile(r"[\u4e00-\u9fff]")
@@ -24,7 +23,6 @@ def normalise(text: str) -> str:
     t = unicodedata.normalize("NFKC", text)
     t = "".join(c for c in t if unicodedata.category(c)[0] != "C" or c in "\t\n")
     t = t.lower().translate(_PUNCT_MAP)
-    t = _SPACE_BETWEEN_HAN.sub("", t)
     t = re.sub(r"\s+", " ", t).strip()
     t = re.sub(r",+", ",", t).strip(",")
     return t
@@ -70,10 +68,8 @@ class Preprocessor:
                 length += len(piece)
                 if m.cls == "stop":
                     utt.stop_removed.append(utt.norm[m.start:m.end])
-                    breaks.add(length)
-                else:
-                    kept.append(",")       # a pause in ASR output separates clauses
-                    length += 1
+                # No word spans a removed stop word or an ASR pause (走 进到 is not 走进).
+                breaks.add(length)
                 pos = m.end
         kept.append(utt.norm[pos:])
         utt.clean = "".join(kept).replace(" ", "") if han else utt.norm
