@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Optional
+from typing import Callable, Optional
 
 import numpy as np
 
@@ -54,6 +54,7 @@ class Transition:
     order: tuple[int, ...]
     duration: float
     t: float = 0.0
+    lift: Optional[int] = None      # the limb to lift when the feet have spread
 
     @property
     def done(self) -> bool:
@@ -66,6 +67,9 @@ class Controller:
     MAX_ACCEL = 0.4         # m/s^2
     MAX_ANG_ACCEL = 2.0     # rad/s^2
     LIFT = 0.035            # swing foot height (m)
+    LIFT_DT = 0.01          # a transition with no foot to move still takes one control step
+    SWAY_RAMP_S = 1.0       # time to ease the body into (or out of) a swaying gait
+    SWING_MARGIN = 0.012    # measured margin (m) a swaying gait needs before it lifts a leg
 
     def __init__(self, model, dims: HexapodDimensions):
         import mujoco
@@ -83,10 +87,16 @@ class Controller:
         self.twist = np.zeros(3)
         self.phase = 0.0
         self.lift = 0.0
+        self.sway_on = 0.0                  # how far a swaying gait's body shift is eased in
+        self.body_shift = (0.0, 0.0)        # the sway's body offset over the feet now (body frame)
         self.stepping_time = 0.0            # time left stepping after the twist went to zero
         self.transition: Optional[Transition] = None
+        self.com_xy = (0.0, 0.0)            # measured centre of mass, body frame (set each step)
+        # Measured static margin over the given standing legs (set by whoever owns the physics).
+        self.support_margin: Optional[Callable[[tuple[int, ...]], float]] = None
         self.feet: dict[int, Vec3] = {}
-        self._spec = self.spec()
+        self._spec_key: Optional[tuple] = None
+        self._spec_cache: Optional[GaitSpec] = None
         self.feet = self._gait_feet()
 
     # --- goals -----------------------------------------------------------------------------
@@ -96,8 +106,23 @@ class Controller:
     def spec(self, gait: Optional[Gait] = None, down: Optional[tuple[int, ...]] = None) -> GaitSpec:
         return gaits.gait_spec(gait or self.gait, down or self.down())
 
+    @property
+    def _spec(self) -> GaitSpec:
+        """The running gait on the legs down now; falls back to the wave where the gait cannot run."""
+        key = (self.gait, self.down())
+        if key != self._spec_key:
+            try:
+                spec = gaits.gait_spec(*key)
+            except gaits.GaitError:
+                self.gait = Gait.WAVE
+                spec = gaits.gait_spec(Gait.WAVE, key[1])
+                self.gait = spec.gait
+            self._spec_key, self._spec_cache = (self.gait, key[1]), spec
+        return self._spec_cache
+
     def stance(self, down: Optional[tuple[int, ...]] = None, height: Optional[float] = None) -> Stance:
-        return gaits.neutral_stance(down or self.down(), self.height if height is None else height, self.dims)
+        return gaits.neutral_stance(down or self.down(), self.height if height is None else height, self.dims,
+                                    self.com_xy)
 
     def set_twist(self, vx: float, vy: float, wz: float) -> None:
         self.twist_goal = np.array([vx, vy, wz], dtype=float)
@@ -106,13 +131,16 @@ class Controller:
     def standing(self) -> bool:
         """True when the feet are still: no twist, no stepping, no transition."""
         return (not np.any(np.abs(self.twist) > 1e-4) and self.lift <= 1e-4 and self.transition is None
+                and self.sway_on <= 0.0
                 and abs(self.height - self.height_goal) < 1e-4 and abs(self.rotate - self.rotate_goal) < 1e-4)
 
     def begin_transition(self, gait: Gait, down: tuple[int, ...], duration_per_leg: float = 0.5,
-                         first: tuple[int, ...] = ()) -> None:
+                         first: tuple[int, ...] = (), lift: Optional[int] = None) -> None:
         """Step the feet to the neutral stance of ``gait`` on ``down`` one leg at a time, then use it.
 
-        Feet not in ``down`` (a limb about to lift) stay where they are; ``first`` step first.
+        Feet not in ``down`` stay where they are; ``first`` step first. With ``lift`` (an integrated
+        limb's leg, not in ``down``) that limb is lifted when the others have spread, so a stop in
+        between still ends on a stance that matches the legs down.
         """
         start = dict(self.feet)
         goal = self._neutral_feet(down)
@@ -120,9 +148,20 @@ class Controller:
             goal.setdefault(i, start[i])
         order = tuple(first) + tuple(i for i in gaits.swing_order(tuple(start)) if i not in first)
         self.gait = gait
-        self._spec = gaits.gait_spec(gait, down)
         movers = [i for i in order if np.linalg.norm(np.subtract(start[i], goal[i])) > 0.005]
-        self.transition = Transition(start, goal, order, duration_per_leg * max(1, len(movers)))
+        self.transition = Transition(start, goal, order, duration_per_leg * len(movers) or self.LIFT_DT, lift=lift)
+
+    def _lift_limb(self, leg: int) -> None:
+        """Hand ``leg`` from the gait to the limb controller, starting from where its foot stands."""
+        limb = self.limbs[leg]
+        foot = self.feet.get(leg)
+        try:
+            y, p, k = gaits.leg_ik(leg, foot, self.dims) if foot is not None else LIFTED_POSE[:3]
+        except gaits.IKError:
+            y, p, k = LIFTED_POSE[:3]
+        limb.joints = (y, p, k, float(np.clip(-(p + k) + 0.6, *self.dims.wrist_range)))
+        limb.goal = LIFTED_POSE
+        limb.lifted = True
 
     def _neutral_feet(self, down: tuple[int, ...]) -> dict[int, Vec3]:
         st = self.stance(down)
@@ -146,6 +185,9 @@ class Controller:
             if tr.done:
                 self.transition = None
                 self.phase = 0.0
+                if tr.lift is not None:
+                    self._lift_limb(tr.lift)
+                    feet.pop(tr.lift, None)
             self.feet = feet
             return feet
         moving = bool(np.any(np.abs(self.twist) > 1e-4) or np.any(np.abs(self.twist_goal) > 1e-4))
@@ -156,21 +198,51 @@ class Controller:
             self.stepping_time = 0.5 * period
         else:
             self.stepping_time = max(0.0, self.stepping_time - dt)
-        lift_goal = self.LIFT if (moving or self.stepping_time > 0) else 0.0
+        stepping = moving or self.stepping_time > 0
+        if spec.sway > 0:
+            # A swaying gait first eases the body over its first support triangle, feet still,
+            # and eases it back only once the feet are down again.
+            if stepping or self.lift > 1e-4:
+                self.sway_on = min(1.0, self.sway_on + dt / self.SWAY_RAMP_S)
+            else:
+                self.sway_on = max(0.0, self.sway_on - dt / self.SWAY_RAMP_S)
+            if self.sway_on < 1.0:
+                self.twist = np.zeros(3)
+                stepping = False
+        else:
+            self.sway_on = 0.0
+        lift_goal = self.LIFT if stepping else 0.0
         self.lift += float(np.clip(lift_goal - self.lift, -dt * self.LIFT / 0.25, dt * self.LIFT / 0.25))
-        if self.lift > 1e-4 or moving or spec.sway > 0 and self.stepping_time > 0:
+        if (self.lift > 1e-4 or stepping) and not self._hold_swing(spec, dt / period):
             self.phase = (self.phase + dt / period) % 1.0
         self.feet = self._gait_feet(period)
         return self.feet
 
+    def _hold_swing(self, spec: GaitSpec, dphase: float) -> bool:
+        """True to hold a swaying gait's phase before a leg lifts, until the measured COM is over the
+        feet that stay down (the sway is open loop; the body may lag it)."""
+        if spec.sway <= 0.0 or self.support_margin is None:
+            return False
+        n = len(spec.sequence)
+        k = int(math.floor(self.phase * n)) % n
+        u = self.phase * n - math.floor(self.phase * n)
+        if not u < spec.sway <= u + dphase * n:
+            return False
+        staying = tuple(i for i in spec.legs if i not in spec.sequence[k])
+        return self.support_margin(staying) < self.SWING_MARGIN
+
     def _gait_feet(self, period: Optional[float] = None) -> dict[int, Vec3]:
         spec, st = self._spec, self.stance()
         period = period or gaits.cycle_period(spec, tuple(self.twist), st)
-        sway_on = self.lift / self.LIFT if self.LIFT > 0 else 0.0
         feet = gaits.foot_targets(spec, self.phase, tuple(self.twist), period, st, self.lift)
-        if spec.sway > 0 and sway_on < 1.0:
-            shift = gaits.sway_offset(spec, self.phase, st) * (1.0 - sway_on)
-            feet = {i: (x + shift[0], y + shift[1], z) for i, (x, y, z) in feet.items()}
+        self.body_shift = (0.0, 0.0)
+        if spec.sway > 0:
+            eased = gaits._smooth(self.sway_on)
+            shift = gaits.sway_offset(spec, self.phase, st)
+            if eased < 1.0:
+                back = shift * (1.0 - eased)
+                feet = {i: (x + back[0], y + back[1], z) for i, (x, y, z) in feet.items()}
+            self.body_shift = (float(shift[0] * eased), float(shift[1] * eased))
         return feet
 
     def _ramp(self, dt: float) -> None:

@@ -15,7 +15,7 @@ from typing import Any, Callable, Optional
 import numpy as np
 
 from . import gaits, stability
-from .controller import LIFTED_POSE, TOOL_CTRL, TOOL_REACH, Controller
+from .controller import TOOL_CTRL, TOOL_REACH, Controller
 from .gaits import Gait, GaitError, IKError
 from .model import LEG_IDS, LIMB_LEGS, HexapodDimensions, WorldScene, build_mjcf, joint_names
 from .world import load_world
@@ -27,7 +27,7 @@ ACTION_TYPES = ("walk", "turn", "set_gait", "set_speed", "body_height", "body_ro
 SPEED_LIMITS_MM_S = (0.0, 200.0)
 DEFAULT_SPEED_MM_S = 60.0
 MAX_BODY_ROTATE_DEG = 15.0
-TURN_RATE = {Gait.TRIPOD: 0.45, Gait.TETRAPOD: 0.4, Gait.WAVE: 0.35, Gait.CRAWL: 0.04}
+TURN_RATE = {Gait.TRIPOD: 0.45, Gait.TETRAPOD: 0.4, Gait.WAVE: 0.35, Gait.CRAWL: 0.03}
 # The fastest each stance walks: beyond it the swing legs cannot keep up (mm/s).
 MAX_SPEED_BY_LEGS = {6: 200.0, 5: 100.0, 4: 10.0}
 PROGRESS_PERIOD_S = 0.25
@@ -80,6 +80,7 @@ class Robot:
         self._n_sub = max(1, int(round(self.CONTROL_DT / self.model.opt.timestep)))
         self.ctl = Controller(self.model, self.dims)
         self.monitor = stability.StabilityMonitor(self.model, self.dims)
+        self.ctl.support_margin = self._support_margin
         self._body = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "body")
         self._jnt_qpos = {n: int(self.model.jnt_qposadr[mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, n)])
                           for n in joint_names()}
@@ -121,6 +122,7 @@ class Robot:
     # --- the control loop --------------------------------------------------------------------
     def _control_step(self, pace: bool = True) -> None:
         with self._lock:
+            self.ctl.com_xy = self._com_body_xy()
             feet = self.ctl.step(self.CONTROL_DT)
             self.ctl.apply(self.data, self.ctl.joint_targets(feet))
             for _ in range(self._n_sub):
@@ -186,6 +188,13 @@ class Robot:
         q = self.data.qpos[3:7]
         yaw = math.degrees(math.atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] ** 2 + q[3] ** 2)))
         return float(self.data.qpos[0]), float(self.data.qpos[1]), float(self.data.qpos[2]), yaw
+
+    def _gait_pose(self) -> tuple[float, float, float]:
+        """(x, y, yaw_deg) of the body less the crawl's sway: where the walk has got to."""
+        x, y, _, yaw = self._pose()
+        sx, sy = self.ctl.body_shift
+        c, s = math.cos(math.radians(yaw)), math.sin(math.radians(yaw))
+        return x - (c * sx - s * sy), y - (s * sx + c * sy), yaw
 
     # --- public API --------------------------------------------------------------------------
     def execute(self, action: dict, progress=None, cancel: Optional[threading.Event] = None) -> dict:
@@ -309,25 +318,41 @@ class Robot:
 
     def _check_margin(self, gait: Gait, twist, what: str) -> None:
         spec = gaits.gait_spec(gait, self.ctl.down())
-        m = stability.gait_margin(spec, twist, self.ctl.stance(), self._com_body_xy())
+        m = stability.gait_margin(spec, twist, self.ctl.stance())
         if m < stability.MIN_MARGIN:
             raise ActionRefused(f"unstable: {what} with gait {gait.value} would leave a static margin of "
                                 f"{m * 1000:.0f} mm (< {stability.MIN_MARGIN * 1000:.0f} mm)")
 
+    def _support_margin(self, legs: tuple[int, ...]) -> float:
+        """Measured static margin (m) of the COM over the feet of ``legs`` (call under the lock)."""
+        feet = [self.data.site_xpos[self.monitor.foot_site(i)][:2] for i in legs]
+        return stability.stance_margin(feet, self.data.subtree_com[self._body][:2])
+
     def _com_body_xy(self) -> tuple[float, float]:
+        """The centre of mass in the body frame (xy), from the last forward pass."""
         with self._lock:
             com = self.data.subtree_com[self._body] - self.data.xpos[self._body]
-            yaw = math.radians(self._pose()[3])
-        c, s = math.cos(-yaw), math.sin(-yaw)
-        return (c * com[0] - s * com[1], s * com[0] + c * com[1])
+            m = self.data.xmat[self._body]
+        # Body x and y axes are the first two columns of xmat (row-major 3x3).
+        return (float(m[0] * com[0] + m[3] * com[1] + m[6] * com[2]),
+                float(m[1] * com[0] + m[4] * com[1] + m[7] * com[2]))
 
     def _change_gait(self, gait: Gait, cancel) -> None:
         """Switch the controller to ``gait`` smoothly: stop stepping, re-centre the feet, restart."""
-        if gait is self.ctl.gait and self.ctl.transition is None:
+        if gait is self.ctl.gait and self.ctl.transition is None and self._at_neutral():
             return
         self._settle(cancel)
         self.ctl.begin_transition(gait, self.ctl.down())
         self._run(lambda: self.ctl.transition is None, 10.0, cancel, None, lambda: 1.0, dict)
+
+    def _at_neutral(self) -> bool:
+        """True when every standing foot's target is on its neutral point (or stepping will bring it)."""
+        st = self.ctl.stance()
+        if set(self.ctl.feet) != set(st.feet):
+            return False
+        if not self.ctl.standing:
+            return True
+        return all(math.hypot(self.ctl.feet[i][0] - x, self.ctl.feet[i][1] - y) < 0.005 for i, (x, y) in st.feet.items())
 
     # --- actions ---------------------------------------------------------------------------------
     # Each _do_<type>(action) validates the action (raising ActionRefused) before anything moves and
@@ -395,22 +420,31 @@ class Robot:
             return dist, 0.0
 
         state = {"s": 0.0, "lat": 0.0}
+        # Time to close the remaining gap after the reference ends: two gait cycles at least.
+        t_extra = max(4.0, 2.0 * gaits.cycle_period(self.ctl._spec, (v, 0.0, 0.0), self.ctl.stance()))
         # Feedback may ask for a little more than v to make up for slip, within what the gait can do.
         v_max = MAX_SPEED_BY_LEGS[len(self.ctl.down())] / 1000.0
         speed_cap = min(1.25 * v_max, max(1.4 * v, v + 0.1 * v_max))
         lat_cap = max(0.3 * v, 0.1 * v_max)
         w_cap = min(0.3, 0.5 * TURN_RATE[self.ctl.gait])
+        if self.ctl.gait is Gait.CRAWL:
+            # The crawl's sway uses up the legs' reach: no overspeed, hardly any steering.
+            speed_cap, lat_cap, w_cap = v_max, 0.1 * v_max, TURN_RATE[Gait.CRAWL]
 
         def done() -> bool:
-            x, y, _, yaw = self._pose()
+            x, y, yaw = self._gait_pose()
             rel = np.array([x, y]) - p0
             s, lat = float(rel @ u), float(rel @ n)
             state["s"], state["lat"] = s, lat
             t = self.data.time - t0
             sr, vr = s_ref(t)
-            if t >= t_total and (abs(dist - s) < 0.01 or t > t_total + 4.0):
+            # Done on the goal once nearly stopped: the feet then settle by a tiny stride only.
+            slow = float(np.hypot(self.ctl.twist[0], self.ctl.twist[1])) < 0.006
+            if (abs(dist - s) < 0.004 and slow) or t > t_total + t_extra:
                 return True
-            v_along = float(np.clip(vr + 1.5 * (sr - s), -lat_cap, speed_cap))
+            # Never faster than lets the ramp-limited twist stop on the goal.
+            v_stop = math.sqrt(2 * 0.6 * self.ctl.MAX_ACCEL * max(0.0, dist - s))
+            v_along = float(np.clip(min(vr + 1.5 * (sr - s), v_stop), -lat_cap, speed_cap))
             v_lat = float(np.clip(-1.5 * lat, -lat_cap, lat_cap))
             target_yaw = yaw_hold if yaw_goal is None else yaw_goal
             wz = float(np.clip(2.0 * _wrap_rad(target_yaw - math.radians(yaw)), -w_cap, w_cap))
@@ -422,13 +456,13 @@ class Robot:
         def info() -> dict:
             return {"distance_m": round(state["s"], 3)}
 
-        ok = self._run(done, t_total + 8.0, cancel, progress, lambda: state["s"] / dist if dist > 0 else 1.0, info)
+        ok = self._run(done, t_total + t_extra + 4.0, cancel, progress, lambda: state["s"] / dist if dist > 0 else 1.0, info)
         self._settle(cancel)
         done()
         x, y, _, yaw = self._pose()
         moved = float(np.hypot(x - p0[0], y - p0[1]))
         err = abs(dist - state["s"])
-        status = "done" if ok and err <= max(0.05, 0.05 * dist) else "failed"
+        status = "done" if ok and err <= max(0.015, 0.05 * dist) else "failed"
         return {"status": status, "reason": None if status == "done" else f"walked {state['s']:.3f} m of {dist:.3f} m",
                 "distance_m": round(moved, 4), "along_m": round(state["s"], 4), "lateral_m": round(state["lat"], 4),
                 "speed_mm_s": round(self._speed_mm_s, 1), "gait": self.ctl.gait.value, **self._pose_result()}
@@ -605,22 +639,17 @@ class Robot:
                                 f"{self.ctl.gait.value} is not statically stable; set_gait 1+5 first")
         gait = Gait.WAVE if len(new_down) == 5 else Gait.CRAWL
         st = self.ctl.stance(new_down)
-        m = stability.stance_margin(st.feet.values(), self._com_body_xy())
+        m = stability.stance_margin(st.feet.values(), self.ctl.com_xy)
         if m < stability.MIN_MARGIN:
             raise ActionRefused(f"unstable: standing on {len(new_down)} legs leaves a margin of {m * 1000:.0f} mm")
 
         def run(progress, cancel):
             self._reset_body_rotation(cancel)
             self._settle(cancel)
-            self.ctl.begin_transition(gait, new_down)
+            self.ctl.begin_transition(gait, new_down, lift=leg)
             self._run(lambda: self.ctl.transition is None, 10.0, cancel, progress, lambda: 0.5 *
                       (self.ctl.transition.t / self.ctl.transition.duration if self.ctl.transition else 1.0), dict)
             limb = self.ctl.limbs[leg]
-            limb.joints = tuple(float(self.data.qpos[self._jnt_qpos[f"leg{leg}_{j}"]])
-                                for j in ("yaw", "pitch", "knee", "wrist"))
-            limb.goal = LIFTED_POSE
-            limb.lifted = True
-            self.ctl.feet.pop(leg, None)
             ok = self._run(lambda: limb.settled, 6.0, cancel, progress, lambda: 0.9, dict)
             self._run(lambda: False, 0.3, cancel, None, lambda: 1.0, dict)
             rep = self._report

@@ -38,7 +38,7 @@ class GaitSpec:
     legs: tuple[int, ...]
     sequence: tuple[tuple[int, ...], ...]
     sway: float = 0.0               # fraction of each slot spent shifting the body, feet down
-    sway_gain: float = 0.0          # how far towards the next support centroid the body shifts
+    sway_margin: float = 0.0        # how far inside each support triangle the sway puts the COM (m)
     stride: float = 0.08            # nominal stride of the fastest foot (m)
     t_min: float = 0.6              # shortest cycle period (s)
 
@@ -64,6 +64,7 @@ class Stance:
 
     feet: Mapping[int, tuple[float, float]]
     height: float
+    com: tuple[float, float] = (0.0, 0.0)      # centre of mass (body frame xy) the sway aims with
 
 
 def legs_down(lifted: Iterable[str]) -> tuple[int, ...]:
@@ -98,7 +99,7 @@ def gait_spec(gait: Gait | str, down: tuple[int, ...]) -> GaitSpec:
     if n == 4:
         if gait not in (Gait.WAVE, Gait.CRAWL):
             raise GaitError(f"gait {gait.value} is not statically stable on four legs; only the crawl is")
-        return GaitSpec(Gait.CRAWL, down, ((5,), (6,), (4,), (3,)), sway=0.5, sway_gain=0.8,
+        return GaitSpec(Gait.CRAWL, down, ((5,), (6,), (4,), (3,)), sway=0.5, sway_margin=0.045,
                         stride=0.03, t_min=4.0)
     raise GaitError(f"cannot walk on {n} legs")
 
@@ -109,10 +110,12 @@ def gait_spec(gait: Gait | str, down: tuple[int, ...]) -> GaitSpec:
 _NEUTRAL_YAW = {
     6: {1: 0.17, 2: -0.17, 3: 0.0, 4: 0.17, 5: -0.17, 6: 0.0},
     5: {2: 0.8, 3: 0.525, 4: 0.1, 5: -0.4, 6: -0.7},
-    4: {3: 0.65, 4: 0.5, 5: -0.5, 6: -0.65},
 }
+# On four legs the feet stand as a rectangle centred a little ahead of the body centre, where
+# the centre of mass is with both limbs raised forward, so that the crawl's sway stays small.
+_NEUTRAL_FEET_4 = {3: (0.145, -0.25), 4: (-0.1, -0.25), 5: (-0.1, 0.25), 6: (0.145, 0.25)}
 _NEUTRAL_YAW_5_RIGHT_UP = {1: -0.8, 6: -0.525, 5: -0.1, 4: 0.4, 3: 0.7}
-NEUTRAL_REACH = 0.105
+NEUTRAL_REACH = {6: 0.105, 5: 0.105}
 HEIGHTS = {"stand": 0.11, "hunker": 0.07}
 
 
@@ -121,8 +124,11 @@ def hip_position(leg: int, dims: HexapodDimensions) -> tuple[float, float]:
     return dims.body_radius * math.cos(a), dims.body_radius * math.sin(a)
 
 
-def neutral_stance(down: tuple[int, ...], height: float, dims: HexapodDimensions) -> Stance:
+def neutral_stance(down: tuple[int, ...], height: float, dims: HexapodDimensions,
+                   com: tuple[float, float] = (0.0, 0.0)) -> Stance:
     """The neutral feet of the legs ``down`` at body ``height`` (hip plane above the foot centres)."""
+    if len(down) == 4:
+        return Stance(dict(_NEUTRAL_FEET_4), height, (float(com[0]), float(com[1])))
     if len(down) == 5 and 2 not in down:
         yaw = _NEUTRAL_YAW_5_RIGHT_UP
     else:
@@ -131,9 +137,9 @@ def neutral_stance(down: tuple[int, ...], height: float, dims: HexapodDimensions
     for i in down:
         hx, hy = hip_position(i, dims)
         a = math.radians(HIP_ANGLE_DEG[i]) + yaw[i]
-        r = dims.coxa_length + NEUTRAL_REACH
+        r = dims.coxa_length + NEUTRAL_REACH[len(down)]
         feet[i] = (hx + r * math.cos(a), hy + r * math.sin(a))
-    return Stance(feet, height)
+    return Stance(feet, height, (float(com[0]), float(com[1])))
 
 
 def stance_displacement(p: tuple[float, float], twist: Vec3, duration: float) -> np.ndarray:
@@ -170,16 +176,35 @@ def leg_phase(spec: GaitSpec, leg: int, phase: float) -> tuple[bool, float]:
 
 
 def sway_offset(spec: GaitSpec, phase: float, stance: Stance) -> np.ndarray:
-    """Body shift (body frame xy) at ``phase``: towards the centroid of each coming support polygon."""
+    """Body shift (body frame xy) at ``phase``: the COM moved inside each coming support triangle.
+
+    Before each swing the body eases over so that the centre of mass lies ``spec.sway_margin``
+    inside the polygon of the feet that stay down (the smallest move that does it).
+    """
     if spec.sway <= 0.0:
         return np.zeros(2)
     n = len(spec.sequence)
     slot = int(math.floor((phase % 1.0) * n)) % n
     u = (phase % 1.0) * n - math.floor((phase % 1.0) * n)
+    com = np.array(stance.com)
 
     def target(k: int) -> np.ndarray:
         support = [np.array(stance.feet[i]) for i in spec.legs if i not in spec.sequence[k % n]]
-        return spec.sway_gain * np.mean(support, axis=0)
+        centre = np.mean(support, axis=0)
+        support.sort(key=lambda p: math.atan2(p[1] - centre[1], p[0] - centre[0]))
+        shift = np.zeros(2)
+        for _ in range(3):
+            worst, normal = math.inf, None
+            for a, b in zip(support, support[1:] + support[:1]):
+                e = b - a
+                nrm = np.array([-e[1], e[0]]) / np.linalg.norm(e)
+                d = float((com + shift - a) @ nrm)
+                if d < worst:
+                    worst, normal = d, nrm
+            if worst >= spec.sway_margin - 1e-9:
+                break
+            shift = shift + (spec.sway_margin - worst) * normal
+        return shift
 
     a, b = target(slot - 1), target(slot)
     return a + (b - a) * _smooth(u / spec.sway)
@@ -246,6 +271,10 @@ def reposition_targets(start: Mapping[int, Vec3], goal: Mapping[int, Vec3], u: f
     return out
 
 
+# The steepest a standing tibia may point: just past vertical, never folded back under the hip.
+MAX_TIBIA_TUCK = math.radians(105)
+
+
 class IKError(ValueError):
     """A foot or tool target outside the leg's workspace or joint ranges."""
 
@@ -287,6 +316,9 @@ def _leg_ik(leg: int, target: Vec3, dims: HexapodDimensions, tool: float, tilt: 
     pitch = math.atan2(dz, r) - math.atan2(l2 * math.sin(knee), l1 + l2 * math.cos(knee))
     angles = [yaw, pitch, knee]
     ranges = [dims.yaw_range, dims.pitch_range, dims.knee_range]
+    if tool <= 0.0 and pitch + knee < -MAX_TIBIA_TUCK:
+        # A tibia folded in under the hip cannot carry the body.
+        raise IKError(f"leg {leg}: target {tuple(round(v, 3) for v in target)} is tucked under the hip")
     if tool > 0.0:
         angles.append(tilt - (pitch + knee))
         ranges.append(dims.wrist_range)

@@ -34,7 +34,7 @@ class HexapodDimensions:
     body_radius: float = 0.12          # centre to hip
     body_thickness: float = 0.05
     coxa_length: float = 0.05
-    femur_length: float = 0.10
+    femur_length: float = 0.12
     tibia_length: float = 0.16
     foot_radius: float = 0.015
     wrist_length: float = 0.04
@@ -44,7 +44,7 @@ class HexapodDimensions:
     tibia_mass: float = 0.06
     wrist_mass: float = 0.04
     tool_mass: float = 0.03
-    yaw_range: tuple[float, float] = (-1.4, 1.4)
+    yaw_range: tuple[float, float] = (-1.5, 1.5)
     pitch_range: tuple[float, float] = (-1.2, 1.6)
     knee_range: tuple[float, float] = (-2.6, 0.3)
     wrist_range: tuple[float, float] = (-1.6, 1.6)

@@ -98,6 +98,10 @@ class StabilityMonitor:
         self._body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "body")
         self._floor_z = 0.0
 
+    def foot_site(self, leg: int) -> int:
+        """MuJoCo site id of the foot of ``leg``."""
+        return self._foot_sites[leg - 1]
+
     def measure(self, data) -> StabilityReport:
         """The report for the current ``data`` (reads only; call under the simulation lock)."""
         thresh = self._floor_z + self._dims.foot_radius + 0.006
@@ -116,12 +120,15 @@ class StabilityMonitor:
                                hull, tuple(down), float(data.xpos[self._body][2]), tilt)
 
 
-def gait_margin(spec: GaitSpec, twist, stance: Stance, com_xy=(0.0, 0.0), samples: int = 48) -> float:
+def gait_margin(spec: GaitSpec, twist, stance: Stance, com_xy=None, samples: int = 48) -> float:
     """Smallest static margin (m) over one cycle of ``spec`` at ``twist``, COM at ``com_xy`` (body frame).
+
+    ``com_xy`` defaults to the stance's own ``com``.
 
     Uses the gait's own foot targets, so it is what the controller will command.
     """
     period = gaits.cycle_period(spec, twist, stance)
+    com_xy = stance.com if com_xy is None else com_xy
     worst = math.inf
     for k in range(samples):
         phase = (k + 0.5) / samples

@@ -87,8 +87,11 @@ def test_every_gait_keeps_the_com_inside_the_support_polygon(gait, lifted, speed
     down = gaits.legs_down(lifted)
     spec = gaits.gait_spec(gait, down)
     st = stance(lifted)
+    # The centre of mass sits a little ahead of the body centre (head; limbs raised forward).
+    com = (0.03, 0.0) if len(lifted) == 2 else (0.01, 0.0)
+    st = gaits.neutral_stance(down, STAND, DIMS, com)
     for twist in ((speed, 0, 0), (-speed, 0, 0), (0, speed, 0), (0, 0, 0.0)):
-        assert stability.gait_margin(spec, twist, st, (0.01, 0.0)) > stability.MIN_MARGIN
+        assert stability.gait_margin(spec, twist, st) > stability.MIN_MARGIN
 
 
 def test_crawl_sways_the_body_towards_each_support_triangle():
@@ -116,12 +119,18 @@ def test_leg_ik_inverts_forward_kinematics():
     rng = np.random.default_rng(0)
     for leg in LEG_IDS:
         for _ in range(20):
-            angles = (rng.uniform(-0.8, 0.8), rng.uniform(-0.3, 1.0), rng.uniform(-2.2, -0.6))
+            pitch = rng.uniform(-0.3, 1.0)
+            # Standing postures only: the tibia no steeper than MAX_TIBIA_TUCK.
+            knee_min = max(DIMS.knee_range[0], -gaits.MAX_TIBIA_TUCK - pitch) + 0.05
+            angles = (rng.uniform(-0.8, 0.8), pitch, rng.uniform(knee_min, -0.6))
             p = gaits.leg_fk(leg, angles, DIMS)
             back = gaits.leg_ik(leg, p, DIMS)
             assert np.allclose(gaits.leg_fk(leg, back, DIMS), p, atol=1e-9)
-    with pytest.raises(gaits.IKError):
+    with pytest.raises(gaits.IKError, match="out of reach"):
         gaits.leg_ik(1, (1.0, 1.0, -0.1), DIMS)
+    hx, hy = gaits.hip_position(3, DIMS)
+    with pytest.raises(gaits.IKError, match="tucked"):
+        gaits.leg_ik(3, (hx + 0.03, hy - 0.03, -0.11), DIMS)
 
 
 def test_support_polygon_and_margin():
