@@ -118,6 +118,14 @@ def decode_audio(data: bytes, fmt: str | None = None, *, max_seconds: float | No
     if len(data) > s.max_bytes:
         raise SpeechError("too_large", f"the audio is {len(data)} bytes; the limit is {s.max_bytes}")
     af = parse_format(fmt) or sniff_format(data)
+    if not af.is_pcm and af.container != "mp3":
+        # The bytes decide: a client's label (file extension, Content-Type) is often wrong,
+        # and WAV, FLAC, ogg and webm all open with a signature.
+        try:
+            af = sniff_format(data)
+        except SpeechError:
+            raise SpeechError("unsupported_format", f"the data is not a {fmt or af.container} file "
+                                                    f"(no WAV, FLAC, ogg or webm signature)") from None
     if af.is_pcm:
         seconds = len(data) / (np.dtype(af.pcm_dtype).itemsize * af.channels * af.rate)
         if seconds > limit_s:

@@ -206,17 +206,30 @@ def room_codes() -> dict[str, str]:
     return {d: codes[0] for d, codes in by_digits.items() if len(codes) == 1}
 
 
+def gait_terms(readings: dict[str, list[str]]) -> list[tuple[str, str]]:
+    """The gaits of interaction.command as spoken: 3+3 → 三加三, 2+4 → 二加四 / 两加四."""
+    from interaction.command import GAITS
+
+    out = []
+    for gait in GAITS:
+        a, b = gait.split("+")
+        out += [(x + "加" + y, "gaits") for x in readings.get(a, []) for y in readings.get(b, [])]
+    return out
+
+
 class Corrector:
     """The lexicon, indexed by length and by (position, toneless syllable), and the correction rules."""
 
     def __init__(self, lexicon_path: Path = LANGUAGE_LEXICON, data_path: Path = CORRECTION_DATA):
         self.data = json.loads(data_path.read_text(encoding="utf-8"))
         self.distance = PinyinDistance(self.data)
+        self.clause_verb_max = float(self.data.get("clause_verb_max_distance", self.data["costs"]["tone"]))
         self.numerals = tuple(self.data["numerals"])
         self.units = tuple(sorted(self.data["units"], key=len, reverse=True))
         words = language_terms(lexicon_path) + place_terms()
         words += [(n + u, "numbers") for n in self.numerals for u in self.units]
         words += [(u, "units") for u in self.units if len(u) > 1]
+        words += gait_terms(self.data["gait_digit_readings"])
         self.terms: dict[str, Term] = {}
         # One-character words are never rewritten (too ambiguous alone) but are cheaper to keep.
         self.known_chars = {w for w, _ in words if len(w) == 1 and _CJK_TERM.match(w)} | set(self.numerals)
@@ -232,6 +245,9 @@ class Corrector:
                 self.index.setdefault((len(t.text), j, s.toneless), []).append(t)
         self.lengths = sorted({len(t) for t in self.terms})
         self.rooms = room_codes()
+        self.single_verbs = [(w, syllables(w)[0]) for w, cat in words
+                             if cat == "verbs" and len(w) == 1 and _CJK_TERM.match(w)]
+        self.connectors = sorted({w for w, cat in words if cat == "connectors"}, key=len, reverse=True)
         self.unit_sylls = [(u, syllables(u)[0]) for u in self.units if len(u) == 1]
         self.numeral_by_sound = {}
         for n in self.numerals:
@@ -250,16 +266,38 @@ class Corrector:
         """Simplify, repair homophones and room codes; returns the corrected text, the raw text and the
         list of replacements made."""
         text = normalise(raw)
-        text, fixes = self._lexicon_pass(text)
-        text, more = self._numbers_pass(text)
+        # Room codes first: the spoken letter (诶/为) must not be taken for part of a word.
         text = self._rooms_pass(text)
-        return CorrectionResult(text=text, raw=raw, corrections=fixes + more)
+        text, fixes = self._lexicon_pass(text)
+        text, first = self._clause_verb_pass(text)
+        text, more = self._numbers_pass(text)
+        more = first + more
+        return CorrectionResult(text=text, raw=raw, corrections=sorted(fixes + more, key=lambda c: c.start))
+
+    def coverage(self, text: str) -> float:
+        """Share of the Chinese characters of ``text`` that lie in lexicon words (greedy longest
+        match; one-character lexicon words count): how much a transcript reads like a command."""
+        n_cjk = sum(1 for c in text if _CJK.match(c))
+        if n_cjk == 0:
+            return 0.0
+        covered, i, longest = 0, 0, max(self.lengths, default=1)
+        while i < len(text):
+            for length in range(min(longest, len(text) - i), 1, -1):
+                if text[i:i + length] in self.terms:
+                    covered += length
+                    i += length
+                    break
+            else:
+                covered += text[i] in self.known_chars
+                i += 1
+        return covered / n_cjk
 
     def _lexicon_pass(self, text: str) -> tuple[str, list[Correction]]:
         n = len(text)
         syl = syllables(text)
         keep_other = float(self.data["keep_cost"])
         keep_known = float(self.data["keep_cost_known_char"])
+        bonus = float(self.data.get("non_word_bonus", 0.0))
         inf = float("inf")
         best = [inf] * (n + 1)
         back: list[Optional[tuple[int, Optional[Term], float]]] = [None] * (n + 1)
@@ -285,7 +323,8 @@ class Corrector:
                         seen.add(term.text)
                         d = 0.0 if term.text == span else sum(
                             self.distance(a, b) for a, b in zip(syl[i:j], term.sylls))
-                        if d > self.threshold(length, term.category) * length:
+                        limit = self.threshold(length, term.category) * length
+                        if d > limit + 1e-9 and (d > limit + bonus * length + 1e-9 or _is_word(span)):
                             continue
                         # Longer terms win ties: one long match is more evidence than two short ones.
                         cost = best[i] + d - 1e-3 * length
@@ -305,6 +344,29 @@ class Corrector:
                     fixes.append(Correction(i, span, term.text, term.category, d))
             j = i
         return "".join(reversed(pieces)), list(reversed(fixes))
+
+    def _clause_verb_pass(self, text: str) -> tuple[str, list[Correction]]:
+        """A clause opens with its verb; a first character that sounds like a one-character verb
+        (区 → 去, 虚 → 去) is that verb, unless it starts an ordinary word (今天 stays, not 进天)."""
+        chars = list(text)
+        fixes: list[Correction] = []
+        syl = syllables(text)
+        starts = {0} | {m.end() for m in re.finditer(r"[，。、！？,;；:：\s]", text)}
+        for c in self.connectors:
+            starts |= {m.end() for m in re.finditer(re.escape(c), text)}
+        for i in sorted(starts):
+            if i >= len(chars) - 1 or syl[i] is None or chars[i] in self.known_chars:
+                continue
+            if _starts_word(text, i):
+                continue
+            near = [(self.distance(syl[i], vs), verb) for verb, vs in self.single_verbs]
+            near = [(d, verb) for d, verb in near if d <= self.clause_verb_max + 1e-9]
+            if near:
+                # Between verbs that sound alike (去/取), the commoner word is the likelier one.
+                d, verb = min(near, key=lambda dv: (dv[0], -_word_freq(dv[1])))
+                fixes.append(Correction(i, chars[i], verb, "verbs", d))
+                chars[i] = verb
+        return "".join(chars), fixes
 
     def _numbers_pass(self, text: str) -> tuple[str, list[Correction]]:
         """A unit misheard after a number (5迷 → 5米), a numeral misheard before a unit (物米 → 五米)."""
@@ -359,6 +421,37 @@ class Corrector:
         text = re.sub(r"([a-zA-Z\u3400-\u9fff]?)\s*(\d{3,4})(?=\s*(?:号?房间|室|号房))", fix, text)
         return re.sub(r"(房间)\s*([a-zA-Z]?)\s*(\d{3,4})",
                       lambda m: m.group(1) + self.rooms.get(m.group(3), m.group(2) + m.group(3)), text)
+
+
+_jieba_ready = threading.Lock()
+
+
+def _jieba():
+    import logging
+
+    import jieba
+
+    with _jieba_ready:
+        if not jieba.dt.initialized:
+            jieba.setLogLevel(logging.WARNING)
+            jieba.initialize()
+    return jieba
+
+
+def _word_freq(word: str) -> int:
+    return _jieba().get_FREQ(word) or 0
+
+
+@lru_cache(maxsize=8192)
+def _is_word(span: str) -> bool:
+    """Whether ``span`` is a word in jieba's general dictionary."""
+    return bool(_jieba().get_FREQ(span))
+
+
+def _starts_word(text: str, i: int) -> bool:
+    """Whether ``text[i]`` opens a word of two or more characters in jieba's general dictionary."""
+    jieba = _jieba()
+    return any(jieba.get_FREQ(text[i:i + n]) for n in (2, 3, 4) if i + n <= len(text))
 
 
 def normalise(raw: str) -> str:

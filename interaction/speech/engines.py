@@ -21,12 +21,22 @@ from .settings import DATA_DIR, SpeechSettings
 
 
 @dataclass(frozen=True)
+class Hypothesis:
+    """One decoding of the utterance and the engine's mean log-probability per token for it."""
+
+    text: str
+    avg_logprob: float
+
+
+@dataclass(frozen=True)
 class Recognition:
-    """What an engine heard: raw text, the language it decoded in and a confidence in [0, 1]."""
+    """What an engine heard: raw text (its best hypothesis), the language it decoded in, a
+    confidence in [0, 1], and its n-best list (best first) for domain rescoring."""
 
     text: str
     language: str
     confidence: float
+    hypotheses: tuple[Hypothesis, ...] = ()
 
 
 class Recognizer(ABC):
@@ -35,8 +45,8 @@ class Recognizer(ABC):
     name: str
 
     @abstractmethod
-    def recognize(self, audio: np.ndarray) -> Recognition:
-        """Transcribe one utterance."""
+    def recognize(self, audio: np.ndarray, n_best: int = 1) -> Recognition:
+        """Transcribe one utterance; with ``n_best`` > 1 also return up to that many hypotheses."""
 
 
 class FasterWhisperRecognizer(Recognizer):
@@ -60,13 +70,55 @@ class FasterWhisperRecognizer(Recognizer):
                                   cpu_threads=settings.cpu_threads, num_workers=1)
         self.prompt = settings.prompt or json.loads((DATA_DIR / "asr.json").read_text(encoding="utf-8"))["prompt"]
 
-    def recognize(self, audio: np.ndarray) -> Recognition:
+    def recognize(self, audio: np.ndarray, n_best: int = 1) -> Recognition:
+        # An utterance that fits one 30 s Whisper window is decoded directly, so the beam's
+        # n-best list comes back; longer audio (an uploaded file) takes the windowed path.
+        if n_best > 1 and audio.size <= 30 * 16000:
+            return self._recognize_window(audio, n_best)
+        return self._recognize_long(audio)
+
+    def _recognize_window(self, audio: np.ndarray, n_best: int) -> Recognition:
+        from faster_whisper.audio import pad_or_trim
+        from faster_whisper.tokenizer import Tokenizer
+        from faster_whisper.transcribe import get_suppressed_tokens
+
+        s = self.settings
+        m = self.model
+        tokenizer = Tokenizer(m.hf_tokenizer, m.model.is_multilingual, task="transcribe",
+                              language=s.language or "zh")
+        features = pad_or_trim(m.feature_extractor(audio)[..., : m.feature_extractor.nb_max_frames])
+        encoded = m.encode(features)
+        prompt = m.get_prompt(tokenizer, tokenizer.encode(" " + self.prompt.strip()), without_timestamps=True)
+        beam = max(s.beam_size, n_best)
+        result = m.model.generate(
+            encoded, [prompt], beam_size=beam, num_hypotheses=n_best, length_penalty=1.0,
+            repetition_penalty=1.0, no_repeat_ngram_size=0, max_length=len(prompt) + s.max_new_tokens,
+            return_scores=True, return_no_speech_prob=True, suppress_blank=True,
+            suppress_tokens=get_suppressed_tokens(tokenizer, [-1]))[0]
+        hyps = []
+        for ids, score in zip(result.sequences_ids, result.scores):
+            # ctranslate2 returns the cumulative log-probability over the length (penalty 1).
+            avg = score * len(ids) / (len(ids) + 1)
+            hyps.append(Hypothesis(tokenizer.decode(ids).strip(), float(avg)))
+        if not hyps:
+            return Recognition(text="", language=s.language, confidence=0.0)
+        no_speech = float(result.no_speech_prob)
+        if no_speech > 0.6 and hyps[0].avg_logprob < -1.0:
+            return Recognition(text="", language=s.language, confidence=0.0)
+        best = hyps[0]
+        conf = math.exp(best.avg_logprob) * (1.0 - no_speech)
+        return Recognition(text=best.text, language=s.language, confidence=round(conf, 4),
+                           hypotheses=tuple(hyps))
+
+    def _recognize_long(self, audio: np.ndarray) -> Recognition:
         s = self.settings
         segments, info = self.model.transcribe(
             audio, language=s.language or None, task="transcribe", beam_size=s.beam_size,
             initial_prompt=self.prompt, condition_on_previous_text=False,
             without_timestamps=True, max_new_tokens=s.max_new_tokens, vad_filter=False,
-            temperature=(0.0, 0.4, 0.8), compression_ratio_threshold=2.4,
+            # One fallback, two samples: enough to escape a decoder loop, and it bounds the
+            # time spent on audio that is not speech to a couple of decodes.
+            temperature=(0.0, 0.6), best_of=2, compression_ratio_threshold=2.4,
             log_prob_threshold=-1.0, no_speech_threshold=0.6)
         texts, scores = [], []
         for seg in segments:
@@ -76,7 +128,9 @@ class FasterWhisperRecognizer(Recognizer):
             texts.append(seg.text.strip())
             scores.append(math.exp(seg.avg_logprob) * (1.0 - seg.no_speech_prob))
         conf = float(np.mean(scores)) if scores else 0.0
-        return Recognition(text="".join(texts), language=info.language, confidence=round(conf, 4))
+        text = "".join(texts)
+        return Recognition(text=text, language=info.language, confidence=round(conf, 4),
+                           hypotheses=(Hypothesis(text, math.log(max(conf, 1e-6))),))
 
 
 ENGINES: dict[str, type[Recognizer]] = {

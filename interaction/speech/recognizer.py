@@ -10,13 +10,14 @@ from typing import Any, Optional, Union
 import numpy as np
 
 from .audio import decode_audio
-from .correction import correct, normalise
-from .engines import get_recognizer
+from .correction import corrector, normalise
+from .engines import Hypothesis, Recognition, get_recognizer
 from .errors import SpeechError
 from .settings import DATA_DIR, SAMPLE_RATE, SpeechSettings
 from .vad import speech_spans
 
 AudioInput = Union[bytes, bytearray, memoryview, np.ndarray]
+CLIPPED_REFUSE = 0.1  # share of full-scale samples above which the transcript is withheld
 
 
 @dataclass
@@ -87,6 +88,43 @@ def strip_hallucinations(raw: str, prompt: str = "") -> tuple[str, bool]:
     return text, text != before
 
 
+def choose_hypothesis(rec: Recognition, s: SpeechSettings):
+    """Pick, from the engine's n-best list, the hypothesis that best reads as a command:
+    its log-probability, plus a bonus for the share of it made of lexicon words after
+    correction, minus the correction distance it needed (weights in data/asr.json).
+    Returns (raw text, text after hallucination removal, whether anything was removed,
+    CorrectionResult or None when correction is off)."""
+    hyps = list(rec.hypotheses) or [Hypothesis(rec.text, 0.0)]
+    if not s.correction:
+        heard, removed = strip_hallucinations(hyps[0].text, s.prompt)
+        return hyps[0].text, heard, removed, None
+    weights = _asr_data()["rescoring"]
+    fixer = corrector()
+    best = None
+    for rank, h in enumerate(hyps):
+        heard, removed = strip_hallucinations(h.text, s.prompt)
+        fixed = fixer.correct(heard)
+        n = max(1, len(fixed.text))
+        score = (h.avg_logprob + weights["coverage"] * fixer.coverage(fixed.text)
+                 - weights["correction"] * sum(c.distance for c in fixed.corrections) / n)
+        if not heard:
+            score = float("-inf")
+        if best is None or score > best[0]:
+            best = (score, h.text, heard, removed, fixed)
+    _, raw, heard, removed, fixed = best
+    return raw, heard, removed, fixed
+
+
+def confirm_speech(x: np.ndarray) -> bool:
+    """Second opinion from Silero VAD (bundled with faster-whisper, ONNX, a few ms per second of
+    audio): rumble and brown noise pass the energy detector but are not voices, and Whisper
+    spends seconds of fallback decoding on them before writing nothing."""
+    from faster_whisper.vad import VadOptions, get_speech_timestamps
+
+    opts = VadOptions(threshold=0.5, min_speech_duration_ms=150, min_silence_duration_ms=300, speech_pad_ms=100)
+    return bool(get_speech_timestamps(x, opts))
+
+
 def clipped_fraction(x: np.ndarray) -> float:
     """Share of samples at full scale (|x| ≥ 0.99)."""
     return float(np.mean(np.abs(x) >= 0.99)) if x.size else 0.0
@@ -108,7 +146,8 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
         x = decode_audio(bytes(audio), fmt, settings=s)
     duration = x.size / SAMPLE_RATE
     warnings: list[str] = []
-    if clipped_fraction(x) > 0.01:
+    clipped = clipped_fraction(x)
+    if clipped > 0.01:
         warnings.append("clipped")
     spans = speech_spans(x)
     if not spans:
@@ -117,21 +156,27 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
     t0, t1 = spans[0][1], spans[-1][2]
     a = max(0, int((t0 - 0.25) * SAMPLE_RATE))
     b = min(x.size, int((t1 + 0.35) * SAMPLE_RATE))
-    rec = get_recognizer(s).recognize(x[a:b])
-    heard, removed = strip_hallucinations(rec.text, s.prompt)
+    if not confirm_speech(x[a:b]):
+        return Transcript(text="", raw="", t0=t_start + t0, t1=t_start + t1, language=s.language,
+                          confidence=0.0, warnings=warnings + ["no_speech"])
+    rec = get_recognizer(s).recognize(x[a:b], n_best=s.n_best if s.correction else 1)
+    raw, heard, removed, fixed = choose_hypothesis(rec, s)
     if removed:
         warnings.append("hallucination")
-    if s.correction:
-        fixed = correct(heard)
+    if fixed is not None:
         text, corrections = fixed.text, [c.to_json() for c in fixed.corrections]
     else:
         text, corrections = heard, []
+    if clipped > CLIPPED_REFUSE and text:
+        # Speech this saturated comes out as confident nonsense; a wrong command is worse
+        # than none, so the operator is told (warning ``clipped``) and nothing is executed.
+        text, corrections = "", []
     if len(text) > s.max_text_chars:
         text = text[: s.max_text_chars]
         warnings.append("truncated")
     if not text:
         warnings.append("no_speech")
-    return Transcript(text=text, raw=rec.text, t0=t_start + t0, t1=t_start + t1, language=rec.language,
+    return Transcript(text=text, raw=raw, t0=t_start + t0, t1=t_start + t1, language=rec.language,
                       confidence=rec.confidence if text else 0.0, corrections=corrections, warnings=warnings)
 
 

@@ -36,6 +36,7 @@ class SpeechSettings:
     cpu_threads: int = 2
     compute_type: str = "int8"
     beam_size: int = 5
+    n_best: int = 5                   # hypotheses rescored against the lexicon (1: engine's best only)
     max_new_tokens: int = 96          # commands are short; a cap stops runaway hallucination
     max_text_chars: int = 120
     max_seconds: float = 120.0        # longest accepted input
@@ -52,6 +53,7 @@ class SpeechSettings:
             cpu_threads=_int("HEX_ASR_THREADS", 2),
             compute_type=os.environ.get("HEX_ASR_COMPUTE_TYPE", "") or "int8",
             beam_size=_int("HEX_ASR_BEAM_SIZE", 5),
+            n_best=_int("HEX_ASR_N_BEST", 5),
             max_new_tokens=_int("HEX_ASR_MAX_TOKENS", 96),
             max_text_chars=_int("HEX_ASR_MAX_CHARS", 120),
             max_seconds=_float("HEX_ASR_MAX_SECONDS", 120.0),
