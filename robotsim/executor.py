@@ -45,6 +45,10 @@ class _Stopped(Exception):
     """Raised inside an action loop when stop() or the cancel event asks it to end."""
 
 
+class _Unsafe(Exception):
+    """Raised inside an action loop when the measured body height or tilt leaves its limits."""
+
+
 def _num(action: dict, key: str, default: Any = None, *, required: bool = False) -> Optional[float]:
     v = action.get(key, default)
     if v is None:
@@ -158,6 +162,10 @@ class Robot:
             if self.data.time >= t_end:
                 return False
             self._control_step()
+            rep = self._report
+            if rep.tilt_deg > stability.MAX_TILT_DEG or rep.body_height < stability.MIN_BODY_HEIGHT:
+                raise _Unsafe(f"unstable: body tilt {rep.tilt_deg:.1f}° / height {rep.body_height:.3f} m "
+                              f"out of limits (±{stability.MAX_TILT_DEG:g}°, ≥ {stability.MIN_BODY_HEIGHT} m)")
             # A few calls a second of sim time, and never more than ten a second of wall time
             # when paced (as fast as possible, the sim-time rate alone keeps them few per action).
             if progress is not None and self.data.time - last_sim >= PROGRESS_PERIOD_S and \
@@ -227,6 +235,10 @@ class Robot:
             except _Stopped:
                 self._safe_stand()
                 result = {"status": "stopped", "reason": "stop requested", **self._pose_result()}
+            except _Unsafe as e:
+                log.warning("action %s: %s", self._current, e)
+                self._safe_stand()
+                result = {"status": "failed", "reason": str(e), **self._pose_result()}
             self._stop.clear()
             if progress is not None and result.get("status") == "done":
                 progress(1.0, {k: v for k, v in result.items() if k not in ("status", "reason")})

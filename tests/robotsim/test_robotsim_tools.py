@@ -1,0 +1,61 @@
+"""The clamp picks up and lets go of a small object, the scissors cut a wire, idle keeps standing."""
+import pytest
+
+from robotsim import ActionRefused, Robot
+from robotsim.model import SceneObject, WorldScene
+
+
+@pytest.fixture(scope="module")
+def robot():
+    scene = WorldScene(name="bench", objects=[
+        SceneObject("可疑包裹", 0.36, 0.15, 0.02, 0.02, 0.02, categories=("危险品",)),
+        SceneObject("电线", 0.36, -0.15, 0.10, 0.008, 0.008),
+    ])
+    return Robot(scene, render=False, realtime_factor=0)
+
+
+def run(robot, **action):
+    action.setdefault("id", action["type"])
+    return robot.execute(action)
+
+
+def test_clamp_grasps_carries_and_releases(robot):
+    run(robot, type="set_gait", gait="1+5")
+    run(robot, type="limb_lift", limb="left_limb")
+    run(robot, type="tool", tool="clamp", op="open")
+    res = run(robot, type="limb_reach", limb="left_limb", x=0.36, y=0.15, z=-0.20)
+    assert res["status"] == "done" and res["at_floor"]
+    res = run(robot, type="tool", tool="clamp", op="close")
+    assert res["holding"] == "可疑包裹" and robot.telemetry()["holding"] == "可疑包裹"
+    with pytest.raises(ActionRefused, match="holds"):
+        run(robot, type="limb_lower", limb="left_limb")
+    run(robot, type="limb_reach", limb="left_limb", x=0.35, y=0.12, z=0.02)
+    obj_z = float(robot.data.mocap_pos[0][2])
+    assert obj_z > 0.10                           # lifted off the floor with the clamp
+    res = run(robot, type="tool", tool="clamp", op="open")
+    assert res["released"] == "可疑包裹" and robot.telemetry()["holding"] is None
+    assert float(robot.data.mocap_pos[0][2]) == pytest.approx(0.02)
+    run(robot, type="tool", tool="clamp", op="close")
+    assert run(robot, type="limb_lower", limb="left_limb")["status"] == "done"
+
+
+def test_scissors_cut_a_wire_in_reach(robot):
+    run(robot, type="limb_lift", limb="right_limb")
+    run(robot, type="tool", tool="scissors", op="open")
+    res = run(robot, type="limb_reach", limb="right_limb", x=0.36, y=-0.15, z=-0.20)
+    assert res["status"] == "done"
+    res = run(robot, type="tool", tool="scissors", op="close")
+    assert res["status"] == "done" and res["cut"] == "电线"
+    assert robot.telemetry()["tools"]["scissors"] == "closed"
+    assert run(robot, type="limb_lower", limb="right_limb")["status"] == "done"
+    tel = robot.telemetry()
+    assert tel["limbs"] == {"left_limb": "down", "right_limb": "down"} and tel["stability"]["stable"]
+
+
+def test_idle_keeps_physics_running_standing(robot):
+    t0 = robot.telemetry()["t"]
+    p0 = robot.telemetry()["pose"]
+    robot.idle(1.0)
+    tel = robot.telemetry()
+    assert tel["t"] - t0 == pytest.approx(1.0, abs=0.02)
+    assert abs(tel["pose"]["x"] - p0["x"]) < 0.005 and not tel["busy"]
