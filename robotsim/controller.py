@@ -249,8 +249,8 @@ class Controller:
         dv = self.twist_goal - self.twist
         lim = np.array([self.MAX_ACCEL, self.MAX_ACCEL, self.MAX_ANG_ACCEL]) * dt
         self.twist = self.twist + np.clip(dv, -lim, lim)
-        self.height += float(np.clip(self.height_goal - self.height, -0.04 * dt, 0.04 * dt))
-        self.rotate += float(np.clip(self.rotate_goal - self.rotate, -0.3 * dt, 0.3 * dt))
+        self.height += min(0.04 * dt, max(-0.04 * dt, self.height_goal - self.height))
+        self.rotate += min(0.3 * dt, max(-0.3 * dt, self.rotate_goal - self.rotate))
 
     def joint_targets(self, feet: dict[int, Vec3]) -> dict[str, float]:
         """Joint position targets for ``feet`` (body frame), the lifted limbs and the tools."""
@@ -263,7 +263,8 @@ class Controller:
                 yaw, pitch, knee = self._clamped_ik(leg, target)
             out[f"leg{leg}_yaw"], out[f"leg{leg}_pitch"], out[f"leg{leg}_knee"] = yaw, pitch, knee
             if leg in self.limbs:
-                out[f"leg{leg}_wrist"] = float(np.clip(-(pitch + knee) + 0.6, *self.dims.wrist_range))
+                lo, hi = self.dims.wrist_range
+                out[f"leg{leg}_wrist"] = min(hi, max(lo, 0.6 - (pitch + knee)))
         for leg, limb in self.limbs.items():
             if limb.lifted:
                 y, p, k, w = limb.joints

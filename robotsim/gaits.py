@@ -12,6 +12,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from enum import Enum
+from functools import lru_cache
+from types import MappingProxyType
 from typing import Iterable, Mapping, Optional
 
 import numpy as np
@@ -119,7 +121,9 @@ NEUTRAL_REACH = {6: 0.105, 5: 0.105}
 HEIGHTS = {"stand": 0.11, "hunker": 0.07}
 
 
+@lru_cache(maxsize=64)
 def hip_position(leg: int, dims: HexapodDimensions) -> tuple[float, float]:
+    """Hip (yaw axis) position of ``leg`` in the body frame."""
     a = math.radians(HIP_ANGLE_DEG[leg])
     return dims.body_radius * math.cos(a), dims.body_radius * math.sin(a)
 
@@ -127,8 +131,13 @@ def hip_position(leg: int, dims: HexapodDimensions) -> tuple[float, float]:
 def neutral_stance(down: tuple[int, ...], height: float, dims: HexapodDimensions,
                    com: tuple[float, float] = (0.0, 0.0)) -> Stance:
     """The neutral feet of the legs ``down`` at body ``height`` (hip plane above the foot centres)."""
+    return Stance(_neutral_feet(tuple(down), dims), height, (float(com[0]), float(com[1])))
+
+
+@lru_cache(maxsize=64)
+def _neutral_feet(down: tuple[int, ...], dims: HexapodDimensions) -> Mapping[int, tuple[float, float]]:
     if len(down) == 4:
-        return Stance(dict(_NEUTRAL_FEET_4), height, (float(com[0]), float(com[1])))
+        return MappingProxyType(dict(_NEUTRAL_FEET_4))
     if len(down) == 5 and 2 not in down:
         yaw = _NEUTRAL_YAW_5_RIGHT_UP
     else:
@@ -139,7 +148,7 @@ def neutral_stance(down: tuple[int, ...], height: float, dims: HexapodDimensions
         a = math.radians(HIP_ANGLE_DEG[i]) + yaw[i]
         r = dims.coxa_length + NEUTRAL_REACH[len(down)]
         feet[i] = (hx + r * math.cos(a), hy + r * math.sin(a))
-    return Stance(feet, height, (float(com[0]), float(com[1])))
+    return MappingProxyType(feet)
 
 
 def stance_displacement(p: tuple[float, float], twist: Vec3, duration: float) -> np.ndarray:
@@ -152,7 +161,8 @@ def cycle_period(spec: GaitSpec, twist: Vec3, stance: Stance, t_max: float = 4.0
     """Cycle period (s) that keeps the stride of the fastest-moving foot near ``spec.stride`` metres."""
     stride, t_min = spec.stride, spec.t_min
     t_max = max(t_max, t_min)
-    fastest = max(np.linalg.norm(stance_displacement(p, twist, 1.0)) for p in stance.feet.values())
+    vx, vy, wz = twist
+    fastest = max(math.hypot(vx - wz * p[1], vy + wz * p[0]) for p in stance.feet.values())
     if fastest < 1e-6:
         return t_max
     return float(min(t_max, max(t_min, stride / (fastest * spec.duty))))
