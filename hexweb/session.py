@@ -27,6 +27,7 @@ log = logging.getLogger(__name__)
 TAG_FRAME = 1
 TAG_AUDIO = 2
 TICK_S = 0.25
+FOLLOW_POSTURES = ("Spread", "Fist")
 
 
 def unpack_binary(data: bytes) -> tuple[int, dict, bytes]:
@@ -176,8 +177,10 @@ class ConsoleSession:
                 continue
             self.last_detections = [d.to_json() for d in dets]
             await self.send({"type": "detections", "detections": self.last_detections})
-            if self.follow and dets and dets[0].posture in ("Spread", "Fist"):
+            if self.follow and dets and dets[0].posture in FOLLOW_POSTURES:
+                # Following: the hand steers the limb, so the held shape is not also a clamp command.
                 await self._follow(dets[0], jpeg)
+                continue
             events = await self._call(self.fusion.on_frame, dets, t)
             acted = next((e for e in events if e.posture), None)
             if acted is not None:
@@ -189,7 +192,7 @@ class ConsoleSession:
 
         w, h = _image_size(jpeg)
         target = follow_target(det.box, w, h)
-        limb = "left_limb" if det.posture in ("Spread", "Fist") else "right_limb"
+        limb = "left_limb"  # the clamp's limb: Spread/Fist are the clamp's postures
         await self._require_robot()
         await dispatch.send_plan(self.robot_id, {
             "id": f"follow-{time.time_ns()}", "immediate": False, "ephemeral": True,

@@ -331,6 +331,8 @@ def main(argv=None):
     p.add_argument("--telemetry-hz", type=float, default=10.0)
     p.add_argument("--camera-hz", type=float, default=5.0, help="0 turns the camera stream off")
     p.add_argument("--no-render", action="store_true", help="no offscreen rendering (no camera)")
+    p.add_argument("--world", default=None,
+                   help="the simulated world: flat, indoor, floorN or outdoor (default: the default world)")
     p.add_argument("--state", type=Path, help="file that remembers finished actions across restarts")
     p.add_argument("--log-level", default="INFO")
     args = p.parse_args(argv)
@@ -341,7 +343,8 @@ def main(argv=None):
 
     from .executor import Robot
 
-    robot = Robot(render=not args.no_render and args.camera_hz > 0, realtime_factor=args.realtime_factor)
+    robot = Robot(args.world, render=not args.no_render and args.camera_hz > 0,
+                  realtime_factor=args.realtime_factor)
     agent = Agent(args.host, args.robot, args.token, robot, watchdog_s=args.watchdog,
                   telemetry_hz=args.telemetry_hz, camera_hz=0 if args.no_render else args.camera_hz,
                   state_file=args.state)

@@ -26,7 +26,11 @@ def host(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def robot(host):
-    """The real robot agent process (MuJoCo simulation, as fast as the CPU allows) connected as sim-1."""
-    host.start_agent("sim-1", "--camera-hz", "2")
+    """The real robot agent process (MuJoCo simulation, as fast as the CPU allows) connected as sim-1.
+
+    On the flat world, so that the motions the tests measure meet no wall wherever earlier tests left
+    the robot; the default indoor world has its own test.
+    """
+    host.start_agent("sim-1", "--camera-hz", "2", "--world", "flat")
     yield host
     host.stop_agents()

@@ -89,3 +89,62 @@ def test_bad_console_messages_get_errors_and_the_socket_stays_open(robot):
             await c.expect("dispatched")
 
     asyncio.run(go())
+
+
+def _pointing_left_frames():
+    import io
+
+    from PIL import Image
+
+    from interaction.fusion.evaluation import real_photos
+
+    frames = []
+    for c in real_photos("1Left")[:8]:
+        buf = io.BytesIO()
+        Image.fromarray(c.rgb).save(buf, format="JPEG", quality=85)
+        frames.append(buf.getvalue())
+    return frames
+
+
+def test_spoken_deixis_and_camera_frames_fuse_into_a_plan_for_the_robot(robot):
+    """去那边 + frames of a hand pointing left → Move left, planned and run by the real agent."""
+    frames = _pointing_left_frames()
+
+    async def go():
+        async with Console(robot) as c:
+            await c.expect("state")
+            await c.send({"type": "mode", "mode": "combined"})
+            await c.expect("mode", where=lambda m: m["mode"] == "combined")
+            await c.send({"type": "command", "text": "去那边"})
+            ask = await c.expect("ask")
+            assert ask["awaiting"] == ["direction"]
+            for _ in range(3):
+                for f in frames:
+                    await c.send_frame(f)
+                    await asyncio.sleep(0.12)
+            sent = await c.expect("dispatched", timeout=60)
+            rec = sent["interaction"]
+            assert rec["fused_command"]["actions"][0]["direction"] == "left"
+            assert rec["command"]["needs"] == ["direction"]      # the spoken one, kept beside the fused one
+            assert rec["source"] == "posture" and rec["posture"]["posture"] in ("1Left", "PalmLeft")
+            assert rec["plan"]["actions"]
+            iid = rec["id"]
+            await c.expect("interaction", timeout=120, where=lambda m: m["interaction"]["id"] == iid
+                           and m["interaction"]["status"] in ("done", "failed"))
+
+    asyncio.run(go())
+
+
+def test_telemetry_streams_at_ten_hertz(robot):
+    async def go():
+        async with Console(robot) as c:
+            await c.expect("telemetry")
+            t0 = asyncio.get_running_loop().time()
+            n = 0
+            while asyncio.get_running_loop().time() - t0 < 3.0:
+                await c.expect("telemetry")
+                n += 1
+            return n / (asyncio.get_running_loop().time() - t0)
+
+    rate = asyncio.run(go())
+    assert rate >= 9.0, rate

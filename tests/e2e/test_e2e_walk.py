@@ -95,6 +95,6 @@ def test_command_sent_while_robot_offline_is_delivered_on_reconnect(host):
     host.wait_connected("sim-1", connected=False, timeout=30)
     status, rec = host.request("POST", "/api/commands", {"text": "右转45度", "robot": "sim-1"})
     assert status == 201 and rec["status"] == "queued"
-    host.start_agent("sim-1", "--camera-hz", "0")
+    host.start_agent("sim-1", "--camera-hz", "0", "--world", "flat")
     final = host.wait_status(rec["id"], timeout=120)
     assert final["status"] == "done", final

@@ -1,0 +1,44 @@
+"""The default world end to end: a room named in Chinese → HPA* route → follow_path on the MuJoCo floor."""
+import math
+
+import pytest
+
+pytestmark = pytest.mark.e2e
+
+
+@pytest.fixture(scope="module")
+def indoor(host):
+    from hostproc import manage
+
+    host.robot_tokens["indoor-1"] = manage(host.env, "add_robot", "indoor-1")
+    proc = host.start_agent("indoor-1", "--camera-hz", "0", "--no-render")
+    yield host
+    proc.terminate()
+    proc.wait(timeout=15)
+
+
+def test_go_into_a_room_follows_the_planned_path_through_the_door(indoor):
+    host = indoor
+    from planning.world import load_world
+
+    room = load_world().place("a301")
+    status, rec = host.request("POST", "/api/commands", {"text": "进入a301房间", "robot": "indoor-1"})
+    assert status == 201, rec
+    types = [a["type"] for a in rec["plan"]["actions"]]
+    assert "follow_path" in types, rec["plan"]
+    path = next(a for a in rec["plan"]["actions"] if a["type"] == "follow_path")
+    assert len(path["waypoints"]) >= 2
+    final = host.wait_status(rec["id"], timeout=240)
+    assert final["status"] == "done", final
+    _, tel = host.request("GET", "/api/robots/indoor-1")
+    end = path["waypoints"][-1]
+    assert math.hypot(tel["pose"]["x"] - end[0], tel["pose"]["y"] - end[1]) < 0.5, (tel["pose"], end)
+    assert tel["pose"]["y"] > 9.0  # north of the corridor wall: inside the room
+    assert abs(tel["pose"]["x"] - room.x) < 4.5
+
+
+def test_unknown_place_is_rejected_with_the_reason(indoor):
+    status, rec = indoor.request("POST", "/api/commands", {"text": "去火星基地", "robot": "indoor-1"})
+    assert status == 201
+    assert rec["status"] == "rejected"
+    assert rec["reason"]
