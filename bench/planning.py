@@ -58,7 +58,7 @@ def place(name, kind="indoor", relation="to"):
 
 def wire_in_reach():
     o = next(o for o in default_world().objects if o["name"] == "电线" and o["floor"] == 3)
-    return {"pose": {"x": o["x"], "y": o["y"] - 0.31, "z": 0.0, "yaw": 90.0}, "floor": 3}
+    return {"pose": {"x": o["x"], "y": o["y"] - 0.01 - 0.37, "z": 0.0, "yaw": 90.0}, "floor": 3}
 
 
 LIFTED_L = {"gait": "1+5", "limbs": {"left_limb": "lifted"}}

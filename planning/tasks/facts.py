@@ -217,22 +217,20 @@ def footprint_point(o: dict[str, Any], x: float, y: float) -> tuple[float, float
     return (min(max(x, o["x"] - hx), o["x"] + hx), min(max(y, o["y"] - hy), o["y"] + hy))
 
 
+def body_frame(x: float, y: float, yaw_deg: float, px: float, py: float) -> tuple[float, float]:
+    """Map point (px, py) in the body frame of a robot at (x, y) facing ``yaw_deg``."""
+    c, s = math.cos(math.radians(yaw_deg)), math.sin(math.radians(yaw_deg))
+    dx, dy = px - x, py - y
+    return dx * c + dy * s, -dx * s + dy * c
+
+
 def limbs_reaching(state: dict[str, Any], o: dict[str, Any]) -> list[str]:
-    """The integrated limbs that reach the object from where they are mounted (body frame
-    shoulders of data/robot.json), within the reach radius and the forward sector."""
-    reach = robot_data()["reach"]
+    """The integrated limbs whose workspace (body frame, data/robot.json) holds the nearest
+    point of the object's footprint."""
     p = state["pose"]
-    yaw = math.radians(p["yaw"])
-    out = []
-    for limb, (sx, sy) in reach["shoulders"].items():
-        x = p["x"] + sx * math.cos(yaw) - sy * math.sin(yaw)
-        y = p["y"] + sx * math.sin(yaw) + sy * math.cos(yaw)
-        qx, qy = footprint_point(o, x, y)
-        d = math.hypot(qx - x, qy - y)
-        b = norm_deg(math.degrees(math.atan2(qy - y, qx - x)) - p["yaw"])
-        if d <= reach["radius_m"] and abs(b) <= reach["sector_deg"]:
-            out.append(limb)
-    return out
+    bx, by = body_frame(p["x"], p["y"], p["yaw"], *footprint_point(o, p["x"], p["y"]))
+    return [limb for limb, box in robot_data()["reach"]["workspace_m"].items()
+            if box["x"][0] <= bx <= box["x"][1] and box["y"][0] <= by <= box["y"][1]]
 
 
 def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
@@ -240,7 +238,7 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
     state, wv = scene.state, scene.world
     if wv is None:
         return []
-    reach = robot_data()["reach"]
+    standoff = robot_data()["reach"]["standoff_m"]
     floor = scene.floor if scene.floor is not None else wv.world.start.get("floor")
     pose = state["pose"]
     out: list[Symbol] = []
@@ -313,7 +311,7 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
         qx, qy = footprint_point(o, pose["x"], pose["y"])
         _, side = _bearing(state, o["x"], o["y"])
         out.append(fact("object_rank", oid, mm(est_m(o["x"], o["y"], o["floor"]))))
-        out.append(fact("approach_dist", oid, mm(max(est_m(qx, qy, o["floor"]) - reach["standoff_m"], 0.0))))
+        out.append(fact("approach_dist", oid, mm(max(est_m(qx, qy, o["floor"]) - standoff, 0.0))))
         if o["floor"] == floor:
             out += [fact("object_side", oid, s) for s in _sides(side)]
             out += [fact("init", fact("in_reach", limb, oid)) for limb in limbs_reaching(state, o)]

@@ -13,7 +13,7 @@ from typing import Any, Optional
 from clingo import Symbol
 
 from .errors import PlanningError
-from .facts import Scene, footprint_point, norm_deg
+from .facts import Scene, body_frame, footprint_point, norm_deg
 from .robot import robot_data
 
 FACE_TOLERANCE_DEG = 3.0
@@ -82,7 +82,9 @@ class Realiser:
         if floor is None and scene.world is not None:
             floor = scene.world.world.start.get("floor")
         self.pose = Pose(st["pose"]["x"], st["pose"]["y"], st["pose"]["yaw"], floor)
-        self.height = st["body"].get("height", "stand")
+        # the body's height over the floor: the telemetry's, else the nominal one of its level
+        z = st["pose"].get("z") or 0.0
+        self.body_z = z if z > 0.05 else robot_data()["body_height_m"][st["body"].get("height", "stand")]
         self.out: list[tuple[str, dict[str, Any], int, float]] = []
 
     # -- emitting ------------------------------------------------------------------------
@@ -157,15 +159,20 @@ class Realiser:
         if target in r["reach_points"]:
             x, y, z = r["reach_points"][target]
         else:
+            # the nearest point of the object's surface, kept inside the limb's workspace (a
+            # target over it, such as a tall tank's rim, is reached as high as the limb goes)
             o = self.scene.objects[target]
-            d, b = self._bearing(*footprint_point(o, self.pose.x, self.pose.y))
+            x, y = body_frame(self.pose.x, self.pose.y, self.pose.yaw,
+                              *footprint_point(o, self.pose.x, self.pose.y))
             size = o.get("size") or [0.1, 0.1, 0.1]
-            x, y = d * math.cos(math.radians(b)), d * math.sin(math.radians(b))
             if o["name"] in self.scene.containers:     # put into: over the top
                 z_world = o["z"] + size[2] + 0.05
             else:                                      # work low on it, where a limb gets
                 z_world = o["z"] + min(size[2] / 2, 0.15)
-            z = z_world - r["body_height_m"][self.height]
+            box, zr = r["reach"]["workspace_m"][limb], r["reach"]["z_m"]
+            x = min(max(x, box["x"][0]), box["x"][1])
+            y = min(max(y, box["y"][0]), box["y"][1])
+            z = min(max(z_world - self.body_z, zr[0]), zr[1])
         self.emit("limb_reach", {"limb": limb, "x": round(x, 3), "y": round(y, 3), "z": round(z, 3)},
                   source)
 
@@ -195,8 +202,9 @@ class Realiser:
         elif name == "tool":
             self.emit("tool", {"tool": _str(args[0]), "op": _str(args[1])}, source)
         elif name == "body_height":
-            self.height = _str(args[0])
-            self.emit("body_height", {"level": self.height}, source)
+            level = _str(args[0])
+            self.body_z = robot_data()["body_height_m"][level]
+            self.emit("body_height", {"level": level}, source)
         elif name == "reach":
             self.reach(_str(args[0]), _str(args[1]), source)
         elif name == "approach":

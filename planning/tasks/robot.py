@@ -40,6 +40,8 @@ def normalise_state(state: Optional[dict[str, Any]]) -> dict[str, Any]:
     for key in ("gait", "speed_mm_s", "holding", "floor"):
         if key in state and (state[key] is not None or key == "holding"):
             out[key] = state[key]
+    # the four-leg crawl is the plan's "1+5" (spec/robot.md); telemetry may name it
+    out["gait"] = robot_data()["gait_aliases"].get(out["gait"], out["gait"])
     if out["gait"] not in GAITS:
         raise PlanningError("bad_value", f"unknown gait {out['gait']!r} in the robot state")
     for limb in LIMBS:

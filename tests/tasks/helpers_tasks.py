@@ -29,7 +29,7 @@ def kinds(plan) -> list[str]:
     return [a["type"] for a in plan.to_json()["actions"]]
 
 
-def in_front_of(world, name: str, floor=None, gap: float = 0.3, side: str = "south") -> dict:
+def in_front_of(world, name: str, floor=None, gap: float = 0.37, side: str = "south") -> dict:
     """A robot state standing ``gap`` metres from the named object's footprint, facing it."""
     o = next(o for o in world.objects if o["name"] == name and (floor is None or o["floor"] == floor))
     sx, sy = o["size"][0], o["size"][1]

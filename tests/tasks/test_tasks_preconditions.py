@@ -198,7 +198,7 @@ def test_what_each_limb_reaches(world):
     # the robot faces north, south of the parcel, shifted east until only the left limb reaches it
     state = None
     for k in range(1, 60):
-        st = {"pose": {"x": o["x"] + 0.01 * k, "y": o["y"] - 0.15 - 0.25, "z": 0.0, "yaw": 90.0},
+        st = {"pose": {"x": o["x"] + 0.01 * k, "y": o["y"] - 0.15 - 0.37, "z": 0.0, "yaw": 90.0},
               "floor": 3}
         if limbs_reaching(st, o) == ["left_limb"]:
             state = st
@@ -213,3 +213,23 @@ def test_what_each_limb_reaches(world):
 def test_put_down_the_held_thing_by_a_shorter_name():
     got = actions(cmd(act("PutDown", object=obj("包裹"))), lifted("left_limb", holding="可疑包裹"))
     assert [a["type"] for a in got][:2] == ["limb_reach", "tool"] and got[-1]["type"] == "set_gait"
+
+
+def test_telemetry_crawl_is_the_plans_wave_gait():
+    both = {"gait": "crawl", "limbs": {"left_limb": "lifted", "right_limb": "lifted"}}
+    (a,) = actions(cmd(act("Move", direction="forward", distance={"m": 0.1})), both)
+    assert a["gait"] == "1+5"
+
+
+def test_a_limb_lifted_for_work_goes_down_before_four_leg_travel(world):
+    c = cmd(act("Clamp", object=obj("电线")), act("Cut", object=obj("电线")),
+            act("Take", object=obj("电线"), target=place("防爆罐", kind="object", relation="into")))
+    got = actions(c, in_front_of(world, "电线", floor=3), world)
+    ks = [(a["type"], a.get("limb")) for a in got]
+    lower = ks.index(("limb_lower", "right_limb"))
+    first_move = min(k for k, a in enumerate(got) if a["type"] in ("walk", "turn", "follow_path"))
+    assert lower < first_move and got[lower]["source"] == 2
+    assert all(a["gait"] == "1+5" for a in got[first_move:] if "gait" in a)
+    # a limb the operator lifted stays up
+    both = {"gait": "1+5", "limbs": {"left_limb": "lifted", "right_limb": "lifted"}}
+    assert kinds(plan(cmd(act("Move", direction="forward", distance={"m": 0.1})), both)) == ["walk"]

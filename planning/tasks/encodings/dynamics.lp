@@ -115,6 +115,9 @@ goal_holds(I, left(P), t) :- goal(I, left(P)), not holds(at(P), t).
 #program manipulation_derive(t).
 
 reached_any(L, t) :- holds(reached(L, _), t).
+four_legs_idle(t) :- holds(limb("left_limb", "lifted"), t), holds(limb("right_limb", "lifted"), t),
+                     holds(raised(L), t), not busy_limb(L, t).
+busy_limb("left_limb", t) :- holds(holding(_), t).
 blocked(I, limb_busy("left_limb", N), t) :- starts(I, t), grasp(I), obj(I, O),
                                             holds(holding(O2), t), O2 != O, object(O2, N).
 blocked(I, limb_busy("left_limb", N), t) :- starts(I, t), cmd(I, "Take"), obj(I, O),
@@ -192,7 +195,13 @@ ab(at(P), t) :- holds(at(P), t - 1), occurs(leave(P), t).
 :- occurs(limb_lower(L), t), not holds(limb(L, "lifted"), t - 1).
 :- occurs(limb_lower(L), t), tool_on(T, L), tool_default(T, S), not holds(tool(T, S), t - 1).
 :- occurs(limb_lower("left_limb"), t), holds(holding(_), t - 1).
-:- occurs(limb_lower(L), t), next(I, t - 1), not goal(I, limb(L, "down")).
+:- occurs(limb_lower(L), t), next(I, t - 1), not goal(I, limb(L, "down")), not holds(raised(L), t - 1).
+:- occurs(limb_lower(L), t), next(I, t - 1), not goal(I, limb(L, "down")), uses_limb(I, L).
+% A limb the planner lifted for some work (not one the operator asked up) may go down again
+% when that work is done; travel on four legs (slow, and no turning on the move) waits for it.
+holds(raised(L), t) :- occurs(limb_lift(L), t), next(I, t - 1), not goal(I, limb(L, "lifted")).
+ab(raised(L), t) :- holds(raised(L), t - 1), occurs(limb_lower(L), t).
+:- occurs(A, t), loco(A), four_legs_idle(t - 1).
 holds(limb(L, "lifted"), t) :- occurs(limb_lift(L), t).
 ab(limb(L, "down"), t) :- occurs(limb_lift(L), t).
 holds(limb(L, "down"), t) :- occurs(limb_lower(L), t).
