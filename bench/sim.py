@@ -105,7 +105,7 @@ def main(argv=None) -> int:
     print("achieved vs commanded speed on flat ground (cruise = between 30 % and 80 % of the walk)")
     print(f"{'gait':<16}{'cmd mm/s':>9}{'cruise':>9}{'overall':>9}{'ratio':>8}  status")
     cases = [(g, v, ()) for g in ("3+3", "2+4", "1+5") for v in (30, 60, 150)]
-    cases += [("1+5", 60, ("left_limb",)), ("crawl", 10, ("left_limb", "right_limb"))]
+    cases += [("1+5", 60, ("left_limb",)), ("crawl", 20, ("left_limb", "right_limb"))]
     worst = 0.0
     for gait, v, lifted in cases:
         dist = 0.5 if lifted == ("left_limb", "right_limb") else (0.6 if args.quick else 1.0)

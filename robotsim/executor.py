@@ -29,7 +29,7 @@ DEFAULT_SPEED_MM_S = 60.0
 MAX_BODY_ROTATE_DEG = 15.0
 TURN_RATE = {Gait.TRIPOD: 0.45, Gait.TETRAPOD: 0.4, Gait.WAVE: 0.35, Gait.CRAWL: 0.03}
 # The fastest each stance walks: beyond it the swing legs cannot keep up (mm/s).
-MAX_SPEED_BY_LEGS = {6: 200.0, 5: 100.0, 4: 10.0}
+MAX_SPEED_BY_LEGS = {6: 200.0, 5: 100.0, 4: 20.0}
 PROGRESS_PERIOD_S = 0.25
 
 
@@ -287,6 +287,8 @@ class Robot:
                           "feet_down": list(rep.feet_down), "tilt_deg": round(rep.tilt_deg, 2)},
             "busy": self._current is not None,
             "action": self._current,
+            "floor": self.world.floor,
+            "world": self.world.name,
         }
 
     def camera_jpeg(self, quality: int = 70) -> Optional[bytes]:

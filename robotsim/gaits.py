@@ -102,7 +102,7 @@ def gait_spec(gait: Gait | str, down: tuple[int, ...]) -> GaitSpec:
         if gait not in (Gait.WAVE, Gait.CRAWL):
             raise GaitError(f"gait {gait.value} is not statically stable on four legs; only the crawl is")
         return GaitSpec(Gait.CRAWL, down, ((5,), (6,), (4,), (3,)), sway=0.5, sway_margin=0.045,
-                        stride=0.03, t_min=4.0)
+                        stride=0.04, t_min=2.5)
     raise GaitError(f"cannot walk on {n} legs")
 
 

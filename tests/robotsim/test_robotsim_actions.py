@@ -85,8 +85,9 @@ def test_both_limbs_lifted_crawl_and_lower(robot):
     assert robot.telemetry()["tools"]["speculum"] == "extended"
     with pytest.raises(ActionRefused, match="over limits"):
         run(robot, type="walk", distance_m=0.1, speed_mm_s=60)
-    res = run(robot, type="walk", distance_m=0.06)
-    assert res["status"] == "done" and abs(res["distance_m"] - 0.06) < 0.03
+    res = run(robot, type="walk", distance_m=0.15)
+    assert abs(res["along_m"] - 0.15) < 0.03 and res["speed_mm_s"] == 20
+    assert robot.telemetry()["stability"]["stable"]
     assert run(robot, type="tool", tool="speculum", op="retract")["position"] < 0.01
     for limb in ("right_limb", "left_limb"):
         res = run(robot, type="limb_lower", limb=limb)
