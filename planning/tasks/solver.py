@@ -20,12 +20,12 @@ CONCERNS = ("places", "manipulation")
 
 @dataclass
 class Solution:
-    """The optimal model's ``act/3`` atoms sorted by time, the static ``error/2`` atoms, and stats."""
+    """The optimal model's ``act/3`` atoms sorted by time, the static ``error/2`` atoms, the plan
+    length, and the optimisation cost (actions, estimated ms) of the optimal model."""
 
     acts: list[tuple[int, clingo.Symbol, int]]
     errors: list[tuple[int, clingo.Symbol]]
     steps: int
-    optimal: bool
     cost: list[int]
 
 
@@ -75,7 +75,7 @@ def solve(facts: Iterable[clingo.Symbol], concerns: Sequence[str] = CONCERNS,
     ctl.ground([("base", [])] + [(c, []) for c in concerns])
     errors = _errors(ctl)
     if errors:
-        return Solution([], errors, 0, True, [])
+        return Solution([], errors, 0, [])
     horizon, grounded = max(first_horizon, 1), -1
     while grounded < max_steps:
         horizon = min(horizon, max_steps)
@@ -93,16 +93,14 @@ def solve(facts: Iterable[clingo.Symbol], concerns: Sequence[str] = CONCERNS,
         ctl.assign_external(clingo.Function("query", [clingo.Number(horizon)]), True)
         best: list[clingo.Symbol] = []
         cost: list[int] = []
-        proven = False
         with ctl.solve(yield_=True) as handle:
-            for model in handle:
+            for model in handle:          # the last model of an optimising solve is the optimum
                 best = model.symbols(shown=True)
                 cost = list(model.cost)
-                proven = model.optimality_proven
             result = handle.get()
         if result.satisfiable:
             acts = sorted(((s.arguments[0].number, s.arguments[1], s.arguments[2].number)
                            for s in best if s.name == "act"), key=lambda a: a[0])
-            return Solution(acts, [], len(acts), proven or result.exhausted, cost)
+            return Solution(acts, [], len(acts), cost)
         horizon *= 2
-    return Solution([], [], -1, False, [])
+    return Solution([], [], -1, [])

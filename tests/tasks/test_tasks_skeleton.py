@@ -53,3 +53,17 @@ def test_cli_reads_command_and_state_on_stdin():
     assert out.returncode == 0, out.stderr
     p = json.loads(out.stdout)
     assert [a["type"] for a in p["actions"]] == ["turn"] and p["actions"][0]["angle_deg"] == -60
+
+
+def test_solver_reports_the_optimum_it_found():
+    from planning.tasks import facts as F
+    from planning.tasks.robot import normalise_state
+    from planning.tasks.solver import solve
+
+    c = cmd(act("PutUp", use="left_limb"), act("Keep", duration_s=5), act("PutDown", use="left_limb"))
+    _, actions = F.command_actions(c)
+    st = normalise_state(None)
+    facts = F.robot_facts() + F.state_facts(st) + F.command_facts(actions, F.Scene(st, None))
+    sol = solve(facts, F.concerns(actions, st), 1)     # from a one-step horizon: it must grow
+    assert sol.steps == 5 and len(sol.acts) == 5
+    assert sol.cost[0] == 5 and sol.cost[1] == 2000 + 1500 + 5000 + 1500 + 2000
