@@ -37,6 +37,7 @@ class Host:
     password: str = "operator-pass-1"
     proc: subprocess.Popen | None = None
     agents: list = field(default_factory=list)
+    servers: list = field(default_factory=list)
 
     @property
     def url(self) -> str:
@@ -54,23 +55,29 @@ class Host:
         manage(self.env, "shell", "-c",
                "from django.contrib.auth.models import User;"
                f"u=User.objects.create_user('operator', password='{self.password}')")
-        self.log = open(self.var / "host.log", "w")
-        self.proc = subprocess.Popen(
+        self.proc = self.serve(self.port)
+        return self
+
+    def serve(self, port: int) -> subprocess.Popen:
+        """One ASGI server process on ``port`` (several share the database and channel layer)."""
+        log = open(self.var / f"host-{port}.log", "w")
+        proc = subprocess.Popen(
             [sys.executable, "-m", "uvicorn", "hexweb.asgi:application", "--host", "127.0.0.1",
-             "--port", str(self.port), "--ws", "wsproto", "--log-level", "warning"],
-            cwd=ROOT, env=self.env, stdout=self.log, stderr=subprocess.STDOUT)
+             "--port", str(port), "--ws", "wsproto", "--log-level", "warning"],
+            cwd=ROOT, env=self.env, stdout=log, stderr=subprocess.STDOUT)
+        self.servers.append(proc)
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline:
-            assert self.proc.poll() is None, (self.var / "host.log").read_text()
+            assert proc.poll() is None, (self.var / f"host-{port}.log").read_text()
             try:
-                self.request("GET", "/api/health", auth=False)
-                return self
+                urllib.request.urlopen(f"http://127.0.0.1:{port}/api/health", timeout=2).read()
+                return proc
             except OSError:
                 time.sleep(0.2)
         raise RuntimeError("host did not start")
 
     def request(self, method, path, body=None, *, auth=True, token=None, raw: bytes | None = None,
-                headers=None, timeout=60):
+                headers=None, timeout=60, port=None):
         """(status, JSON) for one HTTP request; never raises on 4xx/5xx."""
         h = dict(headers or {})
         if auth:
@@ -79,7 +86,8 @@ class Host:
         if body is not None:
             data = json.dumps(body).encode()
             h.setdefault("Content-Type", "application/json")
-        req = urllib.request.Request(self.url + path, data=data, method=method, headers=h)
+        base = f"http://127.0.0.1:{port}" if port else self.url
+        req = urllib.request.Request(base + path, data=data, method=method, headers=h)
         try:
             with urllib.request.urlopen(req, timeout=timeout) as r:
                 return r.status, json.loads(r.read() or b"null")
@@ -118,7 +126,7 @@ class Host:
         raise RuntimeError(f"robot {robot} not {'connected' if connected else 'gone'}: " + self.agent_log())
 
     def agent_log(self) -> str:
-        return "\n".join(p.read_text()[-3000:] for p in sorted(self.var.glob("agent-*.log")))
+        return "\n".join(p.read_text()[-3000:] for p in sorted(self.var.glob("*.log")))
 
     def wait_status(self, iid, statuses=("done", "failed", "rejected", "cancelled"), timeout=120):
         deadline = time.monotonic() + timeout
@@ -143,9 +151,11 @@ class Host:
 
     def stop(self):
         self.stop_agents()
-        if self.proc and self.proc.poll() is None:
-            self.proc.terminate()
+        for proc in self.servers:
+            if proc.poll() is None:
+                proc.terminate()
+        for proc in self.servers:
             try:
-                self.proc.wait(timeout=15)
+                proc.wait(timeout=15)
             except subprocess.TimeoutExpired:
-                self.proc.kill()
+                proc.kill()
