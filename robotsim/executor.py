@@ -925,3 +925,43 @@ def _matches(detection: dict, what: str) -> bool:
 
 def _wrap_rad(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def main(argv=None) -> int:
+    """Command line: run actions (JSON objects, one per argument or per stdin line) and print results."""
+    import argparse
+    import json
+    import sys
+    p = argparse.ArgumentParser(prog="python -m robotsim.executor",
+                                description="Run spec/robot.md actions on the simulated hexapod.")
+    p.add_argument("actions", nargs="*", help='e.g. \'{"type": "walk", "distance_m": 1.0}\' (default: stdin lines)')
+    p.add_argument("--world", default=None, help="flat, indoor, floorN or outdoor (default: the indoor start floor)")
+    p.add_argument("--realtime-factor", type=float, default=0.0, help="0 = as fast as possible")
+    p.add_argument("--render", action="store_true", help="run the head camera and save the last frame")
+    p.add_argument("--frame", default="var/robotsim_frame.jpg", help="where --render saves the last JPEG")
+    args = p.parse_args(argv)
+    logging.basicConfig(level=logging.WARNING)
+    robot = Robot(args.world, render=args.render, realtime_factor=args.realtime_factor)
+    lines = args.actions or [line for line in sys.stdin if line.strip()]
+    rc = 0
+    try:
+        for k, line in enumerate(lines):
+            action = json.loads(line)
+            action.setdefault("id", f"a{k + 1}")
+            try:
+                result = robot.execute(action)
+            except ActionRefused as e:
+                result, rc = {"status": "refused", "reason": e.reason}, 1
+            print(json.dumps({"id": action["id"], "type": action.get("type"), **result}, ensure_ascii=False))
+        print(json.dumps({"telemetry": robot.telemetry()}, ensure_ascii=False))
+        if args.render and robot.camera is not None and robot.camera.wait_frame(10.0):
+            from pathlib import Path
+            Path(args.frame).parent.mkdir(parents=True, exist_ok=True)
+            Path(args.frame).write_bytes(robot.camera_jpeg())
+    finally:
+        robot.close()
+    return rc
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -238,7 +238,10 @@ def build_mjcf(dims: Optional[HexapodDimensions] = None, world: Optional[WorldSc
   <compiler angle="radian" autolimits="true"/>
   <option timestep="{d.timestep}" integrator="implicitfast" cone="pyramidal"/>
   <size memory="8M"/>
-  <visual><global offwidth="640" offheight="480"/><quality shadowsize="0"/></visual>
+  <visual>
+    <global offwidth="640" offheight="480"/><quality shadowsize="0"/>
+    <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1"/>
+  </visual>
   <default>
     <joint damping="0.05" armature="0.002"/>
     <geom contype="0" conaffinity="0" group="1" rgba="0.25 0.3 0.35 1"/>
@@ -249,8 +252,9 @@ def build_mjcf(dims: Optional[HexapodDimensions] = None, world: Optional[WorldSc
     <default class="object"><geom contype="0" conaffinity="0" group="0"/></default>
   </default>
   <asset>
-    <texture name="grid" type="2d" builtin="checker" width="256" height="256" rgb1="0.45 0.45 0.42" rgb2="0.55 0.55 0.52"/>
-    <material name="floor" texture="grid" texrepeat="{fs:.0f} {fs:.0f}"/>
+    <texture name="sky" type="skybox" builtin="gradient" width="64" height="64" rgb1="0.75 0.82 0.9" rgb2="0.35 0.45 0.55"/>
+    <texture name="grid" type="2d" builtin="checker" width="128" height="128" rgb1="0.62 0.62 0.58" rgb2="0.74 0.74 0.7"/>
+    <material name="floor" texture="grid" texrepeat="{2 * fs:.0f} {2 * fs:.0f}" emission="0.3"/>
   </asset>
   <worldbody>
     <light name="sun" pos="0 0 6" dir="0 0 -1" directional="true" diffuse="0.8 0.8 0.8"/>
