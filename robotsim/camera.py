@@ -37,6 +37,7 @@ class Camera:
         self._rgb: Optional[np.ndarray] = None
         self._depth: Optional[np.ndarray] = None
         self._jpeg: dict[int, bytes] = {}
+        self._pose: Optional[tuple[np.ndarray, np.ndarray]] = None
         self._frame_lock = threading.Lock()
         self._closed = threading.Event()
         self._thread: Optional[threading.Thread] = None
@@ -86,6 +87,8 @@ class Camera:
             d.time = robot.data.time
         self._mj.mj_kinematics(robot.model, d)
         self._mj.mj_camlight(robot.model, d)
+        cid = self._mj.mj_name2id(robot.model, self._mj.mjtObj.mjOBJ_CAMERA, self.camera)
+        cam_pos, cam_mat = d.cam_xpos[cid].copy(), d.cam_xmat[cid].reshape(3, 3).copy()
         renderer.update_scene(d, camera=self.camera)
         rgb = renderer.render().copy()
         renderer.enable_depth_rendering()
@@ -94,8 +97,31 @@ class Camera:
         renderer.disable_depth_rendering()
         with self._frame_lock:
             self._rgb, self._depth, self._jpeg = rgb, depth, {}
+            self._pose = (cam_pos, cam_mat)
             self.frames += 1
             self.frame_time = float(d.time)
+
+    def intrinsics(self) -> dict:
+        """Pinhole intrinsics of the rendered images (pixels): fx, fy, cx, cy, width, height."""
+        fovy = math.radians(float(self._robot.model.cam_fovy[
+            self._mj.mj_name2id(self._robot.model, self._mj.mjtObj.mjOBJ_CAMERA, self.camera)]))
+        f = self.height / 2 / math.tan(fovy / 2)
+        return {"fx": f, "fy": f, "cx": (self.width - 1) / 2, "cy": (self.height - 1) / 2,
+                "width": self.width, "height": self.height}
+
+    def frame(self) -> Optional[dict]:
+        """The latest RGB-D frame with the camera pose it was taken from, for mapping (or None).
+
+        Keys: ``t`` (sim time), ``rgb`` (H×W×3 uint8), ``depth`` (H×W float32, metres along the
+        optical axis), ``position`` (map frame), ``rotation`` (3×3, columns = camera x right,
+        y up, z backwards, the OpenGL convention MuJoCo uses) and the ``intrinsics``.
+        """
+        with self._frame_lock:
+            if self._rgb is None:
+                return None
+            rgb, depth, (pos, mat), t = self._rgb, self._depth, self._pose, self.frame_time
+        return {"t": t, "rgb": rgb, "depth": depth, "position": pos, "rotation": mat,
+                "intrinsics": self.intrinsics()}
 
     def rgb(self) -> Optional[np.ndarray]:
         with self._frame_lock:

@@ -271,13 +271,13 @@ class Robot:
             joints = {n: round(float(self.data.qpos[a]), 4) for n, a in self._jnt_qpos.items()}
             rep = self._report
             t = float(self.data.time)
-            twist = self.ctl.twist.copy()
+            speed = float(math.hypot(self.data.qvel[0], self.data.qvel[1]))
         return {
             "t": round(t, 3),
             "pose": {"x": round(x, 4), "y": round(y, 4), "z": round(z, 4), "yaw": round(yaw, 2)},
             "gait": self.ctl.gait.value,
             "speed_mm_s": self._speed_mm_s,
-            "velocity_mm_s": round(float(math.hypot(twist[0], twist[1]) * 1000), 1),
+            "velocity_mm_s": round(speed * 1000, 1),
             "joints": joints,
             "limbs": {name: ("lifted" if self.ctl.limbs[leg].lifted else "down") for name, leg in LIMB_LEGS.items()},
             "tools": dict(self.ctl.tools),
@@ -298,6 +298,10 @@ class Robot:
     def depth(self) -> Optional[np.ndarray]:
         """The latest depth image (metres, float32 H×W), or None when rendering is off or failed."""
         return self.camera.depth() if self.camera is not None else None
+
+    def camera_frame(self) -> Optional[dict]:
+        """The latest RGB-D frame with its camera pose and intrinsics (see ``Camera.frame``), or None."""
+        return self.camera.frame() if self.camera is not None else None
 
     def close(self) -> None:
         """Stop the camera thread."""

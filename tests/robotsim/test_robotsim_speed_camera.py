@@ -39,6 +39,12 @@ def test_camera_renders_rgb_and_depth_into_the_telemetry():
         assert depth.shape == (240, 320) and np.isfinite(depth).all()
         # The 箱子 straight ahead at about 1.9 m fills the middle of the depth image.
         assert 1.5 < float(np.median(depth[100:140, 150:170])) < 2.1
+        frame = robot.camera_frame()
+        k = frame["intrinsics"]
+        assert k["width"] == 320 and k["fy"] == pytest.approx(120 / np.tan(np.radians(30)))
+        # The camera looks along +x of the map from the head, 0.1 - 0.2 m above the floor.
+        assert -frame["rotation"][:, 2] == pytest.approx([1, 0, 0], abs=0.05)
+        assert 0.1 < frame["position"][2] < 0.25
         first = robot.camera.frames
         robot.execute({"id": "w", "type": "wait", "duration_s": 0.1})
         robot.camera._closed.wait(0.5)
