@@ -305,12 +305,26 @@ def repair_clauses(chunks, learned: list[bool], rule: list[bool]) -> list[bool]:
         else:
             for k in range(a, b):
                 out[k] = rule[k] or k == a
-    # A verbless clause joins the previous one (unless punctuation separates them).
-    bounds = [k for k in range(n) if out[k]] + [n]
-    for a, b in zip(bounds, bounds[1:]):
-        if a and not any(chunks[k].label == "V" for k in range(a, b)) and \
-                not (chunks[a - 1].label == "O" and chunks[a - 1].spans[0].cls in ("wj", "cj")):
-            out[a] = False
+    # A verbless clause joins its neighbour in the same stretch of words: the next one
+    # when it opens the stretch (用剪刀 | 把电线剪断), else the previous one.
+    def sep_before(k: int) -> bool:
+        return k == 0 or (chunks[k - 1].label == "O" and chunks[k - 1].spans[0].cls in ("wj", "cj"))
+
+    changed = True
+    while changed:
+        changed = False
+        bounds = [k for k in range(n) if out[k]] + [n]
+        for i, (a, b) in enumerate(zip(bounds, bounds[1:])):
+            if any(chunks[k].label == "V" for k in range(a, b)):
+                continue
+            if sep_before(a) and b < n and not sep_before(b):
+                out[b] = False
+                changed = True
+                break
+            if a and not sep_before(a):
+                out[a] = False
+                changed = True
+                break
     return out
 
 
