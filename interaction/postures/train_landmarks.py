@@ -215,7 +215,7 @@ def capture_samples(dataset_dir: Path):
     return np.stack(xs), np.array(ys)
 
 
-def train(seed: int = 0, per_class_hand: int = 300, use_real: bool = True, dataset_dir: Optional[Path] = None,
+def train(seed: int = 0, per_class_hand: int = 500, use_real: bool = True, dataset_dir: Optional[Path] = None,
           out: Path = keypoints.SHIPPED_MODEL, log=print) -> keypoints.KeypointClassifier:
     """Build the training set and fit the classifier; saves it to ``out`` and returns it."""
     from interaction.postures import mpcache, realdata
