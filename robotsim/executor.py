@@ -614,6 +614,9 @@ class Robot:
                 gaits.leg_ik(leg, p, self.dims)
             except IKError as e:
                 raise ActionRefused(f"over limits: {e}") from None
+        m = stability.stance_margin(feet.values(), self.ctl.com_xy)
+        if m < stability.MIN_MARGIN:
+            raise ActionRefused(f"unstable: that body pose leaves a static margin of {m * 1000:.0f} mm")
 
     def _reset_body_rotation(self, cancel) -> None:
         """Walking starts from an unrotated body: rotate back to the feet first."""
@@ -894,7 +897,8 @@ class Robot:
             state["progress"] = (sum(seg_len[:state["seg"]]) + t * L) / total if total > 0 else 1.0
             goal = path[-1]
             to_goal = float(np.linalg.norm(goal - p))
-            if state["seg"] == len(seg_len) - 1 and to_goal < 0.03:
+            slow = float(np.hypot(self.ctl.twist[0], self.ctl.twist[1])) < 0.006
+            if state["seg"] == len(seg_len) - 1 and to_goal < 0.01 and slow:
                 return True
             tl = min(1.0, t + look / L)
             aim = a + d * tl
@@ -902,7 +906,10 @@ class Robot:
                 aim = goal
             vec = aim - p
             bearing = math.atan2(vec[1], vec[0])
-            speed = min(v, max(0.02, 1.2 * to_goal)) if state["seg"] == len(seg_len) - 1 else v
+            if state["seg"] == len(seg_len) - 1:
+                speed = min(v, math.sqrt(2 * 0.6 * self.ctl.MAX_ACCEL * to_goal), 1.5 * to_goal)
+            else:
+                speed = v
             yaw_r = math.radians(yaw)
             err = _wrap_rad(math.atan2(d[1], d[0]) - yaw_r)
             wz = float(np.clip(1.5 * err, -TURN_RATE[self.ctl.gait], TURN_RATE[self.ctl.gait]))

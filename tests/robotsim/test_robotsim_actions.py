@@ -109,7 +109,10 @@ def test_wait_set_speed_follow_path_and_observe(robot):
     res = run(robot, type="follow_path", waypoints=[[p["x"] + 0.5, p["y"]], list(goal)], gait="3+3")
     end = robot.telemetry()["pose"]
     assert res["status"] == "done" and math.hypot(end["x"] - goal[0], end["y"] - goal[1]) < 0.1
-    assert res["distance_m"] > 0.7
+    assert res["distance_m"] > 0.7 and res["error_m"] < 0.03
+    # Turning while walking: the body ends facing along the last leg of the path (76° from the first).
+    yaw_turned = (end["yaw"] - p["yaw"] + 180) % 360 - 180
+    assert yaw_turned > 40
     with pytest.raises(ActionRefused, match="waypoints"):
         run(robot, type="follow_path", waypoints="home")
     run(robot, type="set_speed", speed_mm_s=60)
