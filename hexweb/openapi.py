@@ -36,7 +36,7 @@ def schema() -> dict:
             "actions": {"type": "array", "items": {"type": "object", "required": ["id", "type"], "properties": {
                 "id": {"type": "string"}, "type": {"enum": [
                     "walk", "turn", "set_gait", "body_height", "body_rotate", "limb_lift", "limb_lower",
-                    "limb_reach", "tool", "observe", "follow_path", "wait", "stop"]}}}}}},
+                    "limb_reach", "tool", "observe", "follow_path", "wait", "stop", "set_speed"]}}}}}},
         "ActionOutcome": {"type": "object", "properties": {
             "id": {"type": "string"}, "index": {"type": "integer"}, "type": {"type": "string"},
             "status": {"enum": ["pending", "acked", "running", "done", "failed", "stopped", "cancelled"]},

@@ -101,6 +101,9 @@ class Command(BaseCommand):
         except KeyboardInterrupt:
             self.stdout.write("stopping…")
         finally:
+            # Ctrl-C reached the children too (same process group); a second one must not
+            # interrupt their clean shutdown.
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
             for p in reversed(procs):
                 if p.poll() is None:
                     p.send_signal(signal.SIGINT)
