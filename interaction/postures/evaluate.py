@@ -63,7 +63,7 @@ def eval_images(items, detect_fn: Callable[[Path], list[PostureDetection]], titl
     found = float(np.mean([p != len(NAMES) for p in y_pred])) if y_pred else float("nan")
     ap = metrics.average_precision(agn_scores, agn_hits, n_gt)
     aps = [metrics.average_precision(cls_scores[n], cls_hits[n], cls_gt[n]) for n in NAMES if cls_gt[n]]
-    res.update(_pairs=list(zip(y_true, y_pred)), found=found, ap50_hand=ap, map50=float(np.mean(aps)) if aps else float("nan"))
+    res.update(pairs=list(zip(y_true, y_pred)), found=found, ap50_hand=ap, map50=float(np.mean(aps)) if aps else float("nan"))
     log(f"hands found (IoU>=0.5): {100 * found:.1f}%   box AP@0.5 (hand): {100 * ap:.1f}   "
         f"mAP@0.5 (postures): {100 * res['map50']:.1f}")
     return res
@@ -77,7 +77,7 @@ def eval_hands_dataset(detect_fn, log=print) -> dict:
     photos = realdata.hands_dataset("test")
     items = [(ph.path, [(o.posture, o.box) for o in ph.objects]) for ph in photos]
     res = eval_images(items, detect_fn, "hands-dataset test split (finger counts -> postures)", log)
-    hits = [(t, p) for t, p in res.pop("_pairs")]
+    hits = [(t, p) for t, p in res.pop("pairs")]
     found = [(t, p) for t, p in hits if p != len(NAMES)]
     res["posture_accuracy_found"] = float(np.mean([t == p for t, p in found])) if found else float("nan")
     log(f"finger-count class -> posture, among hands found: {100 * res['posture_accuracy_found']:.1f}% of {len(found)}")

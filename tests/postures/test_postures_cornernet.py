@@ -96,3 +96,25 @@ def test_short_overfit_finds_the_trained_box():
 def test_letterbox_keeps_aspect():
     img, s, _ = D.letterbox(np.zeros((480, 640, 3), np.uint8), (192, 160))
     assert img.shape == (160, 192, 3) and s == pytest.approx(0.3)
+
+
+def test_shipped_cpu_model_behind_detect():
+    from interaction.postures import PostureDetection, PostureError, detect
+    from interaction.postures import synth
+    from interaction.postures.cornernet.train import model_path
+
+    path = model_path("cpu")
+    assert path.exists() and path.stat().st_size < 20e6
+    img, box = synth.render_sample("Stop", "corridor", "right", np.random.default_rng([99, 1]), 640, 480)
+    dets = detect(img, backend="cornernet")
+    assert all(isinstance(d, PostureDetection) and d.hand in ("left", "right") for d in dets)
+    assert [d.score for d in dets] == sorted((d.score for d in dets), reverse=True)
+    for d in dets:
+        x0, y0, x1, y1 = d.box
+        assert 0 <= x0 < x1 <= 640 and 0 <= y0 < y1 <= 480
+    from interaction.postures.cornernet.detector import CornerNetDetector
+
+    raw = CornerNetDetector.load("cpu").raw(img, min_score=0.0)
+    assert raw, "grouping yields candidate boxes"
+    with pytest.raises(PostureError):
+        detect(b"\x00" * 100, backend="cornernet")
