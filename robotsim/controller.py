@@ -70,6 +70,7 @@ class Controller:
     LIFT_DT = 0.01          # a transition with no foot to move still takes one control step
     SWAY_RAMP_S = 1.0       # time to ease the body into (or out of) a swaying gait
     SWING_MARGIN = 0.012    # measured margin (m) a swaying gait needs before it lifts a leg
+    HALT_DROP_S = 0.15      # time for a foot in the air to come down on a halt
 
     def __init__(self, model, dims: HexapodDimensions):
         import mujoco
@@ -91,6 +92,7 @@ class Controller:
         self.body_shift = (0.0, 0.0)        # the sway's body offset over the feet now (body frame)
         self.stepping_time = 0.0            # time left stepping after the twist went to zero
         self.transition: Optional[Transition] = None
+        self.halted = False                 # stopped where the feet are (after a stop)
         self.com_xy = (0.0, 0.0)            # measured centre of mass, body frame (set each step)
         # Measured static margin over the given standing legs (set by whoever owns the physics).
         self.support_margin: Optional[Callable[[tuple[int, ...]], float]] = None
@@ -130,9 +132,27 @@ class Controller:
     @property
     def standing(self) -> bool:
         """True when the feet are still: no twist, no stepping, no transition."""
+        if self.halted:
+            return all(abs(z + self.height) < 1e-4 for _, _, z in self.feet.values()) and \
+                abs(self.height - self.height_goal) < 1e-4 and abs(self.rotate - self.rotate_goal) < 1e-4
         return (not np.any(np.abs(self.twist) > 1e-4) and self.lift <= 1e-4 and self.transition is None
                 and self.sway_on <= 0.0
                 and abs(self.height - self.height_goal) < 1e-4 and abs(self.rotate - self.rotate_goal) < 1e-4)
+
+    def halt(self) -> None:
+        """Stop now: every foot stays where it is and any foot in the air comes straight down.
+
+        The body stops within a control step; the next motion first steps the feet back to the
+        neutral stance (see :meth:`begin_transition`).
+        """
+        self.halted = True
+        self.transition = None
+        self.twist = np.zeros(3)
+        self.twist_goal = np.zeros(3)
+        self.lift = 0.0
+        self.stepping_time = 0.0
+        self.sway_on = 0.0
+        self.body_shift = (0.0, 0.0)
 
     def begin_transition(self, gait: Gait, down: tuple[int, ...], duration_per_leg: float = 0.5,
                          first: tuple[int, ...] = (), lift: Optional[int] = None) -> None:
@@ -142,6 +162,7 @@ class Controller:
         limb's leg, not in ``down``) that limb is lifted when the others have spread, so a stop in
         between still ends on a stance that matches the legs down.
         """
+        self.halted = False
         start = dict(self.feet)
         goal = self._neutral_feet(down)
         for i in start:
@@ -174,6 +195,13 @@ class Controller:
         for limb in self.limbs.values():
             if limb.lifted:
                 limb.ramp(dt)
+        if self.halted and np.any(np.abs(self.twist_goal) > 1e-4):
+            self.begin_transition(self.gait, self.down())
+        if self.halted:
+            drop = dt * self.LIFT / self.HALT_DROP_S
+            self.feet = {i: (x, y, max(-self.height, min(z - drop, -self.height + self.LIFT * 1.5))
+                             if z > -self.height else -self.height) for i, (x, y, z) in self.feet.items()}
+            return self.feet
         if self.transition is not None:
             tr = self.transition
             tr.t += dt

@@ -179,16 +179,15 @@ class Robot:
         return self._run(lambda: self.ctl.standing, timeout_s, cancel, None, lambda: 1.0, dict)
 
     def _safe_stand(self) -> None:
-        """Bring the robot to a stand quickly (after a stop); ignores further stop requests."""
-        self.ctl.set_twist(0.0, 0.0, 0.0)
-        saved = (self.ctl.MAX_ACCEL, self.ctl.MAX_ANG_ACCEL)
-        self.ctl.MAX_ACCEL, self.ctl.MAX_ANG_ACCEL = 1.0, 4.0
-        try:
-            t_end = self.data.time + 2.0
-            while not self.ctl.standing and self.data.time < t_end:
-                self._control_step()
-        finally:
-            self.ctl.MAX_ACCEL, self.ctl.MAX_ANG_ACCEL = saved
+        """Stand at once (after a stop): feet stay put, any foot in the air comes down; ignores
+        further stop requests. The next motion re-centres the feet first."""
+        with self._lock:
+            self.ctl.halt()
+        t_end = self.data.time + 1.0
+        while not self.ctl.standing and self.data.time < t_end:
+            self._control_step()
+        for _ in range(int(0.2 / self.CONTROL_DT)):
+            self._control_step()
 
     # --- pose --------------------------------------------------------------------------------
     def _pose(self) -> tuple[float, float, float, float]:
