@@ -18,7 +18,7 @@ from . import gaits, stability
 from .controller import TOOL_CTRL, TOOL_REACH, Controller
 from .gaits import Gait, GaitError, IKError
 from .model import LEG_IDS, LIMB_LEGS, HexapodDimensions, WorldScene, build_mjcf, joint_names
-from .world import load_world
+from .world import load_world, scene_exists
 
 log = logging.getLogger(__name__)
 
@@ -73,9 +73,7 @@ class Robot:
         import mujoco
         self._mj = mujoco
         self.dims = HexapodDimensions()
-        self.world: WorldScene = load_world(world)
-        self.model = mujoco.MjModel.from_xml_string(build_mjcf(self.dims, self.world))
-        self.data = mujoco.MjData(self.model)
+        self._load_scene(load_world(world))
         self.realtime_factor = float(realtime_factor)
         self._rng = np.random.default_rng(seed)
         self._lock = threading.RLock()
@@ -83,18 +81,8 @@ class Robot:
         self._stop = threading.Event()
         self._n_sub = max(1, int(round(self.CONTROL_DT / self.model.opt.timestep)))
         self.ctl = Controller(self.model, self.dims)
-        self.monitor = stability.StabilityMonitor(self.model, self.dims)
         self.ctl.support_margin = self._support_margin
-        self._body = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "body")
-        self._jnt_qpos = {n: int(self.model.jnt_qposadr[mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, n)])
-                          for n in joint_names()}
-        self._sites = {n: mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, n)
-                       for n in ("clamp", "scissors", "speculum", "leg1_foot", "leg2_foot")}
-        self._objects = [(o, mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, f"obj{k}"))
-                         for k, o in enumerate(self.world.objects)]
         self.holding: Optional[str] = None
-        self._held: Optional[tuple[int, int]] = None
-        self._held_offset: Optional[np.ndarray] = None
         self.cut: set[str] = set()
         self._speed_mm_s = DEFAULT_SPEED_MM_S
         self._current: Optional[str] = None
@@ -109,6 +97,23 @@ class Robot:
             self.camera.start()
 
     # --- set-up ------------------------------------------------------------------------------
+    def _load_scene(self, scene: WorldScene) -> None:
+        """Build the MuJoCo model and data of the robot in ``scene`` and index what we read."""
+        mujoco = self._mj
+        self.world = scene
+        self.model = mujoco.MjModel.from_xml_string(build_mjcf(self.dims, scene))
+        self.data = mujoco.MjData(self.model)
+        self.monitor = stability.StabilityMonitor(self.model, self.dims)
+        self._body = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "body")
+        self._jnt_qpos = {n: int(self.model.jnt_qposadr[mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, n)])
+                          for n in joint_names()}
+        self._sites = {n: mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, n)
+                       for n in ("clamp", "scissors", "speculum", "leg1_foot", "leg2_foot")}
+        self._objects = [(o, mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, f"obj{k}"))
+                         for k, o in enumerate(scene.objects)]
+        # An object carried to another floor stays in the clamp by name; its body stays behind.
+        self._held = None
+
     def _place_standing(self) -> None:
         """Put the robot in its neutral stand on the floor at the world's start, then let it settle."""
         m, d = self.model, self.data
@@ -131,7 +136,7 @@ class Robot:
             self.ctl.apply(self.data, self.ctl.joint_targets(feet))
             for _ in range(self._n_sub):
                 self._mj.mj_step(self.model, self.data)
-            if self.holding is not None:
+            if self._held is not None:
                 self._carry_held()
             self._report = self.monitor.measure(self.data)
         if pace and self.realtime_factor > 0:
@@ -797,7 +802,6 @@ class Robot:
             mocap = int(self.model.body_mocapid[bid])
             self.holding = obj.name
             self._held = (k, mocap)
-            self._held_offset = self._to_body(self.data.mocap_pos[mocap]) - self._to_body(self.data.site_xpos[self._sites["clamp"]])
         return obj.name
 
     def _carry_held(self) -> None:
@@ -809,9 +813,9 @@ class Robot:
         if self.holding is None:
             return None
         with self._lock:
-            k, mocap = self._held
-            obj, _ = self._objects[k]
-            self.data.mocap_pos[mocap][2] = obj.hz
+            if self._held is not None:
+                k, mocap = self._held
+                self.data.mocap_pos[mocap][2] = self._objects[k][0].z + self._objects[k][0].hz
             name, self.holding, self._held = self.holding, None, None
         return name
 
@@ -848,25 +852,89 @@ class Robot:
     def _do_follow_path(self, action: dict) -> Callable:
         pts = action.get("waypoints")
         try:
-            wps = [(float(p["x"]), float(p["y"])) if isinstance(p, dict) else (float(p[0]), float(p[1])) for p in pts]
+            wps = [_waypoint(p) for p in pts]
         except (TypeError, KeyError, IndexError, ValueError):
-            raise ActionRefused("bad params: waypoints must be a list of [x, y] or {x, y} (map frame, m)") from None
+            raise ActionRefused("bad params: waypoints must be a list of [x, y], [x, y, floor] or "
+                                "{x, y[, floor]} (map frame, m)") from None
         if not wps:
             raise ActionRefused("bad params: follow_path needs at least one waypoint")
+        floors = {f for _, _, f in wps if f is not None}
+        if floors - {self.world.floor} and self.world.floor is None:
+            raise ActionRefused(f"bad params: the {self.world.name} world has no floors to ride to")
+        for f in floors - {self.world.floor}:
+            if not scene_exists(f):
+                raise ActionRefused(f"bad params: there is no floor {f} in the world")
         speed = self._speed(action)
         gait = self._check_gait(action.get("gait"))
         v = speed / 1000.0
         self._check_margin(gait, (v, 0.0, 0.0), f"walking at {speed:g} mm/s")
-        self._check_margin(gait, (v * 0.7, 0.0, 0.3), "turning while walking")
+        self._check_margin(gait, (v * 0.7, 0.0, min(0.3, TURN_RATE[gait])), "turning while walking")
 
         def run(progress, cancel):
             self._speed_mm_s = speed
             self._reset_body_rotation(cancel)
             self._change_gait(gait, cancel)
-            return self._follow(wps, v, progress, cancel)
+            # One run of waypoints per floor; between runs the robot rides the elevator (or goes
+            # out of the door) into that floor's scene.
+            runs: list[tuple[Optional[int], list[tuple[float, float]]]] = []
+            for x, y, f in wps:
+                f = self.world.floor if f is None else f
+                if runs and runs[-1][0] == f:
+                    runs[-1][1].append((x, y))
+                else:
+                    runs.append((f, [(x, y)]))
+            lengths = []
+            here = np.array(self._pose()[:2])
+            for _, pts_ in runs:
+                path = [here] + [np.array(p) for p in pts_]
+                lengths.append(sum(float(np.linalg.norm(b - a)) for a, b in zip(path, path[1:])))
+                here = path[-1]
+            total = sum(lengths) or 1.0
+            walked, done_len, result = 0.0, 0.0, None
+            for (floor, pts_), length in zip(runs, lengths):
+                if floor != self.world.floor:
+                    self._settle(cancel)
+                    self._ride_to(floor, pts_[0])
+                result = self._follow(pts_, v, progress, cancel, done_len / total, length / total)
+                walked += result["distance_m"]
+                done_len += length
+                if result["status"] != "done":
+                    break
+            result["distance_m"] = round(walked, 4)
+            result["waypoints"] = len(wps)
+            result["floor"] = self.world.floor
+            return result
         return run
 
-    def _follow(self, wps: list[tuple[float, float]], v: float, progress, cancel) -> dict:
+    def _ride_to(self, floor: int, first: tuple[float, float]) -> None:
+        """Take the elevator (or the door outside) to ``floor``: the scene becomes that floor's.
+
+        The robot keeps its joints and heading; it stands where it is on the new floor, or at the
+        route's first point there when that is elsewhere (leaving the building by the door).
+        """
+        scene = load_world("outdoor" if floor == 0 else f"floor{floor}")
+        x, y, z, yaw = self._pose()
+        if math.hypot(first[0] - x, first[1] - y) > 0.5:
+            x, y = first
+        if self.camera is not None:
+            self.camera.close()
+        with self._lock:
+            joints = {n: float(self.data.qpos[a]) for n, a in self._jnt_qpos.items()}
+            quat = self.data.qpos[3:7].copy()
+            self._load_scene(scene)
+            for n, v in joints.items():
+                self.data.qpos[self._jnt_qpos[n]] = v
+            self.data.qpos[0:3] = (x, y, z)
+            self.data.qpos[3:7] = quat
+            self._mj.mj_forward(self.model, self.data)
+        log.info("rode to floor %s (%s)", floor, scene.name)
+        if self.camera is not None:
+            from .camera import Camera
+            self.camera = Camera(self)
+            self.camera.start()
+
+    def _follow(self, wps: list[tuple[float, float]], v: float, progress, cancel,
+                frac0: float = 0.0, frac_span: float = 1.0) -> dict:
         """Pure pursuit along ``wps``: walk towards a look-ahead point, turning the body into the path."""
         x0, y0, _, _ = self._pose()
         path = [np.array([x0, y0])] + [np.array(p) for p in wps]
@@ -917,7 +985,7 @@ class Robot:
             return False
 
         t_budget = total / max(v, 0.01) * 2.0 + 10.0
-        ok = self._run(done, t_budget, cancel, progress, lambda: state["progress"],
+        ok = self._run(done, t_budget, cancel, progress, lambda: frac0 + frac_span * state["progress"],
                        lambda: {"distance_m": round(state["walked"], 3), "waypoint": state["seg"]})
         self._settle(cancel)
         x, y, _, _ = self._pose()
@@ -926,6 +994,14 @@ class Robot:
         return {"status": status, "reason": None if status == "done" else f"ended {err:.2f} m from the last waypoint",
                 "distance_m": round(state["walked"], 4), "error_m": round(err, 4), "waypoints": len(wps),
                 **self._pose_result()}
+
+
+def _waypoint(p) -> tuple[float, float, Optional[int]]:
+    """(x, y, floor or None) of a waypoint given as [x, y], [x, y, floor] or {x, y[, floor]}."""
+    if isinstance(p, dict):
+        f = p.get("floor")
+        return float(p["x"]), float(p["y"]), None if f is None else int(f)
+    return float(p[0]), float(p[1]), (int(p[2]) if len(p) > 2 and p[2] is not None else None)
 
 
 def _matches(detection: dict, what: str) -> bool:

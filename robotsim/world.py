@@ -74,6 +74,7 @@ def grid_boxes(grid: np.ndarray) -> list[tuple[int, int, int, int]]:
     return boxes
 
 
+@lru_cache(maxsize=1)
 def _planning_world():
     try:
         from planning.world import load_world as load_map
@@ -137,6 +138,12 @@ def outdoor_scene(world_map) -> WorldScene:
     half = max(max(xs) - min(xs), max(ys) - min(ys)) / 2 + 20.0
     return WorldScene(name="outdoor", floor_half_size=half, objects=posts, start=(x, y - 1.0, -90.0), floor=0,
                       centre=((max(xs) + min(xs)) / 2, (max(ys) + min(ys)) / 2))
+
+
+def scene_exists(floor: int) -> bool:
+    """True when the map data has indoor floor ``floor`` (0: the outdoor campus)."""
+    world_map = _planning_world()
+    return world_map is not None and (floor == 0 or floor in world_map.floors)
 
 
 def load_world(world: Optional[Union[str, WorldScene]] = None) -> WorldScene:

@@ -75,3 +75,20 @@ def test_indoor_floor_from_planning_map_data():
     assert "图书馆" in {o.name for o in outdoor.objects}
     with pytest.raises(ValueError):
         world.load_world("mars")
+
+
+def test_follow_path_rides_the_elevator_to_another_floor():
+    pytest.importorskip("planning.world")
+    from robotsim import Robot
+    robot = Robot(render=False, realtime_factor=0)
+    assert robot.telemetry()["floor"] == 3
+    # Corridor → elevator car on floor 3 → the same car on floor 5 → out into the corridor.
+    wps = [[2.5, 8.0, 3], [2.5, 11.0, 3], [2.5, 11.0, 5], [2.5, 8.0, 5], [4.0, 8.0, 5]]
+    res = robot.execute({"id": "f", "type": "follow_path", "waypoints": wps, "speed_mm_s": 150})
+    assert res["status"] == "done" and res["floor"] == 5 and res["error_m"] < 0.05
+    tel = robot.telemetry()
+    assert tel["floor"] == 5 and tel["world"] == "floor5" and tel["stability"]["stable"]
+    assert abs(tel["pose"]["x"] - 4.0) < 0.05 and abs(tel["pose"]["y"] - 8.0) < 0.05
+    from robotsim import ActionRefused
+    with pytest.raises(ActionRefused, match="no floor 7"):
+        robot.execute({"id": "g", "type": "follow_path", "waypoints": [[1, 1, 7]]})
