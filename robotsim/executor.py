@@ -75,6 +75,7 @@ class Robot:
         self.dims = HexapodDimensions()
         self._load_scene(load_world(world))
         self.realtime_factor = float(realtime_factor)
+        self._seed = int(seed)
         self._rng = np.random.default_rng(seed)
         self._lock = threading.RLock()
         self._busy = threading.Lock()
@@ -123,6 +124,13 @@ class Robot:
             d.qpos[self._jnt_qpos[name]] = v
         self.ctl.apply(d, targets)
         d.qpos[2] = self.ctl.height + self.dims.foot_radius + 0.002
+        # The seed places the robot a few millimetres and a fraction of a degree off the
+        # nominal start, so runs with different seeds differ as real trials would.
+        if self._seed:
+            d.qpos[0:2] += self._rng.uniform(-0.005, 0.005, 2)
+            half = math.radians(self._rng.uniform(-0.5, 0.5)) / 2
+            w, z = d.qpos[3], d.qpos[6]
+            d.qpos[3], d.qpos[6] = w * math.cos(half) - z * math.sin(half), z * math.cos(half) + w * math.sin(half)
         self._mj.mj_forward(m, d)
         for _ in range(int(0.4 / self.CONTROL_DT)):
             self._control_step(pace=False)
