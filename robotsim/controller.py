@@ -7,14 +7,14 @@ nothing of actions: :mod:`robotsim.executor` sets its goals.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable, Optional
 
 import numpy as np
 
 from . import gaits
 from .gaits import Gait, GaitSpec, Stance, Vec3
-from .model import LEG_IDS, LIMB_LEGS, HexapodDimensions, joint_names
+from .model import LEG_IDS, HexapodDimensions, joint_names
 
 TOOL_CTRL = {
     "clamp": {"open": 0.9, "closed": 0.0},
@@ -104,9 +104,6 @@ class Controller:
     # --- goals -----------------------------------------------------------------------------
     def down(self) -> tuple[int, ...]:
         return tuple(i for i in LEG_IDS if not (i in self.limbs and self.limbs[i].lifted))
-
-    def spec(self, gait: Optional[Gait] = None, down: Optional[tuple[int, ...]] = None) -> GaitSpec:
-        return gaits.gait_spec(gait or self.gait, down or self.down())
 
     @property
     def _spec(self) -> GaitSpec:

@@ -17,7 +17,7 @@ import numpy as np
 from . import gaits, stability
 from .controller import TOOL_CTRL, TOOL_REACH, Controller
 from .gaits import Gait, GaitError, IKError
-from .model import LEG_IDS, LIMB_LEGS, HexapodDimensions, WorldScene, build_mjcf, joint_names
+from .model import LIMB_LEGS, HexapodDimensions, WorldScene, build_mjcf, joint_names
 from .world import load_world, scene_exists
 
 log = logging.getLogger(__name__)

@@ -246,14 +246,10 @@ def foot_targets(spec: GaitSpec, phase: float, twist: Vec3, period: float, stanc
     return out
 
 
-def rotate_feet(feet: Mapping[int, Vec3], angle: float, shift: tuple[float, float] = (0.0, 0.0)) -> dict[int, Vec3]:
-    """Feet targets seen from a body turned by ``angle`` (rad, about z) and moved by ``shift``."""
+def rotate_feet(feet: Mapping[int, Vec3], angle: float) -> dict[int, Vec3]:
+    """Feet targets seen from a body turned by ``angle`` (rad, about z) over them."""
     c, s = math.cos(-angle), math.sin(-angle)
-    out = {}
-    for i, (x, y, z) in feet.items():
-        x, y = x - shift[0], y - shift[1]
-        out[i] = (c * x - s * y, s * x + c * y, z)
-    return out
+    return {i: (c * x - s * y, s * x + c * y, z) for i, (x, y, z) in feet.items()}
 
 
 def reposition_targets(start: Mapping[int, Vec3], goal: Mapping[int, Vec3], u: float,
