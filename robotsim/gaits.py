@@ -295,7 +295,7 @@ def leg_ik(leg: int, target: Vec3, dims: HexapodDimensions, tool: float = 0.0) -
     if tool <= 0.0:
         return _leg_ik(leg, target, dims, 0.0, 0.0)
     error: Optional[IKError] = None
-    for tilt in (0.0, -0.3, 0.3, -0.6, 0.6, -0.9, 0.9, -1.2, 1.2):
+    for tilt in (0.0, -0.3, 0.3, -0.6, 0.6, -0.9, 0.9, -1.2, 1.2, -1.5, 1.5, 1.8, 2.1):
         try:
             return _leg_ik(leg, target, dims, tool, tilt)
         except IKError as e:
@@ -317,14 +317,14 @@ def _leg_ik(leg: int, target: Vec3, dims: HexapodDimensions, tool: float, tilt: 
     dist2 = r * r + dz * dz
     c = (dist2 - l1 * l1 - l2 * l2) / (2 * l1 * l2)
     if c > 1.0 or c < -1.0:
-        raise IKError(f"leg {leg}: target {tuple(round(v, 3) for v in target)} is out of reach")
+        raise IKError(f"leg {leg}: target {tuple(round(float(v), 3) for v in target)} is out of reach")
     knee = -math.acos(c)
     pitch = math.atan2(dz, r) - math.atan2(l2 * math.sin(knee), l1 + l2 * math.cos(knee))
     angles = [yaw, pitch, knee]
     ranges = [dims.yaw_range, dims.pitch_range, dims.knee_range]
     if tool <= 0.0 and pitch + knee < -MAX_TIBIA_TUCK:
         # A tibia folded in under the hip cannot carry the body.
-        raise IKError(f"leg {leg}: target {tuple(round(v, 3) for v in target)} is tucked under the hip")
+        raise IKError(f"leg {leg}: target {tuple(round(float(v), 3) for v in target)} is tucked under the hip")
     if tool > 0.0:
         angles.append(tilt - (pitch + knee))
         ranges.append(dims.wrist_range)

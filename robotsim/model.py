@@ -45,7 +45,7 @@ class HexapodDimensions:
     wrist_mass: float = 0.04
     tool_mass: float = 0.03
     yaw_range: tuple[float, float] = (-1.5, 1.5)
-    pitch_range: tuple[float, float] = (-1.2, 1.6)
+    pitch_range: tuple[float, float] = (-1.2, 2.4)
     knee_range: tuple[float, float] = (-2.6, 0.3)
     wrist_range: tuple[float, float] = (-1.6, 1.6)
     clamp_range: tuple[float, float] = (0.0, 0.9)       # 0 closed, 0.9 open
