@@ -105,6 +105,7 @@ class PinyinDistance:
         self.costs = data["costs"]
         self.confusable = {frozenset(p) for p in data["initial_confusions"]}
         self.final_confusable = {frozenset(p) for p in data.get("final_confusions", ())}
+        self.similar = {frozenset(p) for p in data.get("initial_similar", ())}
 
     @lru_cache(maxsize=65536)
     def __call__(self, a: Syllable, b: Syllable) -> float:
@@ -113,6 +114,8 @@ class PinyinDistance:
             d = 0.0
         elif frozenset((a.initial, b.initial)) in self.confusable:
             d = c["initial_confusable"]
+        elif frozenset((a.initial, b.initial)) in self.similar:
+            d = c["initial_similar"]
         else:
             d = c["initial_other"]
         if a.final != b.final:
@@ -223,6 +226,7 @@ class Corrector:
     def __init__(self, lexicon_path: Path = LANGUAGE_LEXICON, data_path: Path = CORRECTION_DATA):
         self.data = json.loads(data_path.read_text(encoding="utf-8"))
         self.distance = PinyinDistance(self.data)
+        self.strict_categories = set(self.data.get("max_mean_distance_by_category", {}))
         self.clause_verb_max = float(self.data.get("clause_verb_max_distance", self.data["costs"]["tone"]))
         self.numerals = tuple(self.data["numerals"])
         self.units = tuple(sorted(self.data["units"], key=len, reverse=True))
@@ -248,6 +252,7 @@ class Corrector:
         self.single_verbs = [(w, syllables(w)[0]) for w, cat in words
                              if cat == "verbs" and len(w) == 1 and _CJK_TERM.match(w)]
         self.connectors = sorted({w for w, cat in words if cat == "connectors"}, key=len, reverse=True)
+        self.object_terms = sorted({w for w, cat in words if cat in ("objects", "uses") and len(w) > 1})
         self.unit_sylls = [(u, syllables(u)[0]) for u in self.units if len(u) == 1]
         self.numeral_by_sound = {}
         for n in self.numerals:
@@ -274,9 +279,13 @@ class Corrector:
         more = first + more
         return CorrectionResult(text=text, raw=raw, corrections=sorted(fixes + more, key=lambda c: c.start))
 
+    def _is_number_char(self, ch: str) -> bool:
+        return ch.isdigit() or ch in self.numerals
+
     def coverage(self, text: str) -> float:
         """Share of the Chinese characters of ``text`` that lie in lexicon words (greedy longest
-        match; one-character lexicon words count): how much a transcript reads like a command."""
+        match; a one-character lexicon word counts half, being weaker evidence): how much a
+        transcript reads like a command."""
         n_cjk = sum(1 for c in text if _CJK.match(c))
         if n_cjk == 0:
             return 0.0
@@ -288,7 +297,7 @@ class Corrector:
                     i += length
                     break
             else:
-                covered += text[i] in self.known_chars
+                covered += 0.5 * (text[i] in self.known_chars)
                 i += 1
         return covered / n_cjk
 
@@ -323,8 +332,11 @@ class Corrector:
                         seen.add(term.text)
                         d = 0.0 if term.text == span else sum(
                             self.distance(a, b) for a, b in zip(syl[i:j], term.sylls))
+                        if term.category == "units" and d > 0 and not (i > 0 and self._is_number_char(text[i - 1])):
+                            continue  # a unit is only heard after a number
                         limit = self.threshold(length, term.category) * length
-                        if d > limit + 1e-9 and (d > limit + bonus * length + 1e-9 or _is_word(span)):
+                        room = 0.0 if term.category in self.strict_categories else bonus * length
+                        if d > limit + 1e-9 and (d > limit + room + 1e-9 or _is_word(span)):
                             continue
                         # Longer terms win ties: one long match is more evidence than two short ones.
                         cost = best[i] + d - 1e-3 * length
@@ -354,8 +366,11 @@ class Corrector:
         starts = {0} | {m.end() for m in re.finditer(r"[，。、！？,;；:：\s]", text)}
         for c in self.connectors:
             starts |= {m.end() for m in re.finditer(re.escape(c), text)}
+        # A character just before a thing the robot handles is in a verb's place too (哪易燃物 → 拿易燃物).
+        for term in self.object_terms:
+            starts |= {m.start() - 1 for m in re.finditer(re.escape(term), text) if m.start() > 0}
         for i in sorted(starts):
-            if i >= len(chars) - 1 or syl[i] is None or chars[i] in self.known_chars:
+            if i < 0 or i >= len(chars) - 1 or syl[i] is None or chars[i] in self.known_chars:
                 continue
             if _starts_word(text, i):
                 continue

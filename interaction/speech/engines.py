@@ -63,8 +63,11 @@ class FasterWhisperRecognizer(Recognizer):
             from .model import prepare_model
 
             path = prepare_model()
-        if not (path / "model.bin").exists():
-            raise SpeechError("model_missing", f"no CTranslate2 model.bin in {path} (HEX_ASR_MODEL_PATH)")
+        for name in ("model.bin", "tokenizer.json", "config.json"):
+            # Without tokenizer.json faster-whisper would fetch one from the network.
+            if not (path / name).exists():
+                raise SpeechError("model_missing", f"no {name} in {path} (HEX_ASR_MODEL_PATH must be a "
+                                                   f"CTranslate2 Whisper folder)")
         self.model_path = path
         self.model = WhisperModel(str(path), device="cpu", compute_type=settings.compute_type,
                                   cpu_threads=settings.cpu_threads, num_workers=1)

@@ -75,8 +75,13 @@ def strip_hallucinations(raw: str, prompt: str = "") -> tuple[str, bool]:
     text = normalise(raw)
     before = text
     bare = _PUNCT.sub("", text)
-    prompt = _PUNCT.sub("", normalise(prompt or data["prompt"]))
-    if len(bare) >= 4 and bare in prompt:
+    prompt = normalise(prompt or data["prompt"])
+    head = re.split(r"[：:]", prompt, maxsplit=1)
+    header = _PUNCT.sub("", head[0]) if len(head) == 2 else ""
+    prompt = _PUNCT.sub("", prompt)
+    # An echo of the prompt: its header (机器人指令), or most of it word for word. A short
+    # command that happens to occur in the prompt is not an echo.
+    if (header and header in bare) or (len(bare) >= 0.6 * len(prompt) and bare in prompt):
         text = ""
     for phrase in sorted(data["hallucinations"], key=len, reverse=True):
         text = text.replace(normalise(phrase), "")
@@ -85,7 +90,7 @@ def strip_hallucinations(raw: str, prompt: str = "") -> tuple[str, bool]:
     text = re.sub(r"^[，。、！？:：\s]+|[，、:：\s]+$", "", text)
     if not _CJK.search(text):
         text = ""
-    return text, text != before
+    return text, _PUNCT.sub("", text) != bare
 
 
 def choose_hypothesis(rec: Recognition, s: SpeechSettings):
@@ -101,10 +106,10 @@ def choose_hypothesis(rec: Recognition, s: SpeechSettings):
     weights = _asr_data()["rescoring"]
     fixer = corrector()
     best = None
-    for rank, h in enumerate(hyps):
+    for h in hyps:
         heard, removed = strip_hallucinations(h.text, s.prompt)
         fixed = fixer.correct(heard)
-        n = max(1, len(fixed.text))
+        n = max(1, len(_CJK.findall(fixed.text)))
         score = (h.avg_logprob + weights["coverage"] * fixer.coverage(fixed.text)
                  - weights["correction"] * sum(c.distance for c in fixed.corrections) / n)
         if not heard:

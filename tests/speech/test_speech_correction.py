@@ -18,6 +18,12 @@ from interaction.speech.correction import (LANGUAGE_LEXICON, Corrector, language
     ("用三架三部太前进", "用三加三步态前进"),
     ("把那边的包裹快速放进防暴关", "把那边的包裹快速放进防爆罐"),
     ("向前走直到到达威士酒店", "向前走直到到达维视酒店"),   # a place from planning.world
+    ("切换到耳加四步态", "切换到二加四步态"),             # gait names as spoken
+    ("用三夹三步态前进", "用三加三步态前进"),
+    ("排起左手，然后向前走一点", "抬起左手，然后向前走一点"),
+    ("区那边", "去那边"),                                 # a clause opens with its verb
+    ("然后虚那里", "然后去那里"),
+    ("去a306房间哪易燃物", "去a306房间拿易燃物"),         # a verb stands before its object
 ])
 def test_homophones_are_repaired(heard, meant):
     r = correct(heard)
@@ -47,7 +53,8 @@ def test_every_example_instruction_is_left_as_written(manifest):
         assert correct(text).text == text, text
 
 
-@pytest.mark.parametrize("text", ["今天天气怎么样", "我想喝一杯咖啡", "明天下午开会", "你好", ""])
+@pytest.mark.parametrize("text", ["今天天气怎么样", "我想喝一杯咖啡", "明天下午开会", "你好", "",
+                                  "区域经理明天来", "检查那个包裹"])
 def test_ordinary_sentences_are_not_turned_into_commands(text):
     assert correct(text).text == text
 

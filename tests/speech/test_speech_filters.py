@@ -1,0 +1,39 @@
+"""What never becomes a command: Whisper's inventions on noise, prompt echoes, decoder loops."""
+import pytest
+
+from interaction.speech.engines import Hypothesis, Recognition
+from interaction.speech.recognizer import choose_hypothesis, strip_hallucinations
+from interaction.speech.settings import SpeechSettings
+
+
+@pytest.mark.parametrize("raw", ["字幕由Amara.org社区提供", "谢谢观看", "铁铁铁铁铁铁铁", "夹钳夹钳夹钳夹钳",
+                                 "4-1-3-2-5-1-4-1", "机器人指令：向前走"])
+def test_inventions_are_removed(raw):
+    text, removed = strip_hallucinations(raw)
+    assert text == "" and removed
+
+
+def test_punctuation_alone_is_nothing():
+    assert strip_hallucinations("。。。。。。")[0] == ""
+
+
+@pytest.mark.parametrize("raw", ["停下。", "向前走五米，", "左转，右转", "今天天气怎么样？"])
+def test_real_speech_is_kept(raw):
+    text, removed = strip_hallucinations(raw)
+    assert text and not removed
+
+
+def test_rescoring_prefers_the_hypothesis_that_reads_as_a_command():
+    rec = Recognition(text="收回规定。", language="zh", confidence=0.5, hypotheses=(
+        Hypothesis("收回规定。", -0.57), Hypothesis("收回亏进。", -0.62), Hypothesis("收回规径", -0.78)))
+    raw, heard, removed, fixed = choose_hypothesis(rec, SpeechSettings())
+    assert raw == "收回亏进。" and fixed.text == "收回窥镜。"
+    raw, heard, removed, fixed = choose_hypothesis(rec, SpeechSettings(correction=False))
+    assert raw == heard == "收回规定。" and fixed is None
+
+
+def test_an_all_noise_n_best_list_gives_nothing():
+    rec = Recognition(text="铁铁铁铁", language="zh", confidence=0.2,
+                      hypotheses=(Hypothesis("铁铁铁铁", -0.3), Hypothesis("谢谢观看", -0.4)))
+    raw, heard, removed, fixed = choose_hypothesis(rec, SpeechSettings())
+    assert heard == "" and fixed.text == ""
