@@ -515,7 +515,8 @@ class Robot:
                 state["turned"] += _wrap_deg(yaw - state["last"])
                 state["last"] = yaw
                 err = math.radians(angle - state["turned"])
-                if abs(err) < math.radians(0.8) and abs(self.ctl.twist[2]) < 0.05:
+                # Done once nearly still on the goal: the feet then settle by a tiny stride only.
+                if abs(err) < math.radians(0.5) and abs(self.ctl.twist[2]) < 0.01:
                     return True
                 # Decelerate so the ramp-limited twist stops on the goal.
                 w = math.copysign(min(rate, math.sqrt(2 * 0.8 * self.ctl.MAX_ANG_ACCEL * abs(err)), 3.0 * abs(err)), err)
