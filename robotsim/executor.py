@@ -2,7 +2,10 @@
 
 :class:`Robot` owns the MuJoCo model and data. :meth:`Robot.execute` runs one action in the
 calling thread (physics paced to ``realtime_factor`` × real time), reports progress and returns
-measured results; :meth:`Robot.stop` and :meth:`Robot.telemetry` are safe from other threads.
+measured results; :meth:`Robot.stop` and :meth:`Robot.telemetry` are safe from other threads
+(a lock guards the MuJoCo data; each control step holds it briefly).
+
+``python -m robotsim.executor [--world W] ACTION_JSON ...`` runs actions and prints the results.
 """
 from __future__ import annotations
 
@@ -218,7 +221,16 @@ class Robot:
 
     # --- public API --------------------------------------------------------------------------
     def execute(self, action: dict, progress=None, cancel: Optional[threading.Event] = None) -> dict:
-        """Run ``action`` (spec/robot.md) to completion; see the package docs for the contract."""
+        """Run ``action`` (spec/robot.md) to completion in the calling thread and return its result.
+
+        ``action`` is ``{"id", "type", ...params flat as in spec/robot.md}``. Physics runs paced to
+        ``realtime_factor`` × real time (0: as fast as possible); ``progress(fraction, info)`` is
+        called a few times a second. Returns ``{"status": "done"|"failed"|"stopped", "reason",
+        ...measured results}`` (``distance_m``, ``angle_deg``, ``limb_pose``, ``detections`` …).
+        Raises :class:`ActionRefused` before anything moves when the action is unknown, has bad
+        parameters, exceeds a limit or would be statically unstable. When ``cancel`` is set or
+        :meth:`stop` is called the robot halts where it stands and the result is "stopped".
+        """
         if not isinstance(action, dict):
             raise ActionRefused(f"an action must be a dict, got {type(action).__name__}")
         kind = action.get("type")
@@ -277,7 +289,14 @@ class Robot:
             self._busy.release()
 
     def telemetry(self) -> dict:
-        """A snapshot of the robot's state (thread-safe, see the package docs for the keys)."""
+        """A snapshot of the robot's state (thread-safe).
+
+        Keys: ``t`` (sim s), ``pose`` {x, y, z, yaw} (map frame, m and deg, yaw 0 = +x, CCW +),
+        ``gait``, ``speed_mm_s`` (set), ``velocity_mm_s`` (measured), ``joints`` {name: rad},
+        ``limbs`` {left_limb, right_limb: down|lifted}, ``tools``, ``holding``, ``body``
+        {height: stand|hunker, rotate_deg}, ``stability`` {stable, margin_m, feet_down, tilt_deg},
+        ``busy``, ``action`` (id running), ``floor`` and ``world``.
+        """
         with self._lock:
             x, y, z, yaw = self._pose()
             joints = {n: round(float(self.data.qpos[a]), 4) for n, a in self._jnt_qpos.items()}
