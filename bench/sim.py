@@ -26,9 +26,9 @@ import mujoco  # noqa: E402
 from robotsim import Robot  # noqa: E402
 
 
-def rtf(sim_seconds: float) -> tuple[float, float]:
-    """(controlled RTF, bare-stepping RTF) over ``sim_seconds`` of tripod walking."""
-    robot = Robot("flat", render=False, realtime_factor=0)
+def rtf(sim_seconds: float, world: str = "flat") -> tuple[float, float]:
+    """(controlled RTF, bare-stepping RTF) over ``sim_seconds`` of tripod walking in ``world``."""
+    robot = Robot(world, render=False, realtime_factor=0)
     m, d = robot.model, robot.data
     robot.ctl.set_twist(0.06, 0.0, 0.0)
     t0, s0 = time.perf_counter(), d.time
@@ -88,12 +88,15 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     sim_s = 10.0 if args.quick else 30.0
     controlled, bare = rtf(sim_s)
+    indoor, indoor_bare = rtf(sim_s / 2, "indoor")
     print("real-time factor (physics + control, no rendering)")
-    print(f"{'run':<28}{'RTF':>10}")
-    print(f"{'bare mj_step (baseline)':<28}{bare:>10.1f}")
-    print(f"{'walking 3+3, control 100 Hz':<28}{controlled:>10.1f}")
+    print(f"{'run':<36}{'RTF':>10}")
+    print(f"{'bare mj_step, flat (baseline)':<36}{bare:>10.1f}")
+    print(f"{'walking 3+3, control 100 Hz, flat':<36}{controlled:>10.1f}")
+    print(f"{'bare mj_step, floor 3':<36}{indoor_bare:>10.1f}")
+    print(f"{'walking 3+3, control 100 Hz, floor 3':<36}{indoor:>10.1f}")
     print(f"control overhead ratio (controlled / bare): {controlled / bare:.2f}; target RTF >= 5: "
-          f"{'met' if controlled >= 5 else 'NOT met'}\n")
+          f"{'met' if min(controlled, indoor) >= 5 else 'NOT met'}\n")
     frame, jpeg, err = render_ms(10 if args.quick else 30)
     print("head camera rendering (320x240, offscreen)")
     if err:

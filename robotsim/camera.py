@@ -165,7 +165,8 @@ def detect_objects(model, data, world, camera: str = "head", max_range: float = 
 
     Each detection: ``object`` (name), ``categories``, ``distance_m`` (from the camera to the
     object's centre), ``bearing_deg`` (counterclockwise from the camera's axis, + = left),
-    ``elevation_deg`` and ``position`` (map frame x, y, z). Call under the simulation lock.
+    ``elevation_deg``, ``position`` (map frame x, y, z) and ``pixel`` (its centre in the
+    rendered image, u right and v down from the top-left). Call under the simulation lock.
     """
     import mujoco
     cid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, camera)
@@ -199,9 +200,13 @@ def detect_objects(model, data, world, camera: str = "head", max_range: float = 
             continue
         if not _line_of_sight(model, data, cam_pos, obj, centre, gid, world_only, geomid):
             continue
+        # Where the centre falls in the rendered image (pinhole, pixels from the top-left).
+        f = HEIGHT / 2 / math.tan(half_v)
+        u = (WIDTH - 1) / 2 + f * float(rel @ right) / ahead
+        v = (HEIGHT - 1) / 2 - f * float(rel @ up) / ahead
         out.append({"object": obj.name, "categories": list(obj.categories), "distance_m": round(dist, 3),
                     "bearing_deg": round(math.degrees(bearing), 2), "elevation_deg": round(math.degrees(elev), 2),
-                    "position": [round(float(v), 3) for v in centre]})
+                    "position": [round(float(v_), 3) for v_ in centre], "pixel": [round(u, 1), round(v, 1)]})
     out.sort(key=lambda d: d["distance_m"])
     return out
 

@@ -124,6 +124,7 @@ def test_observe_reports_objects_in_view_with_distance_and_bearing():
     assert res["status"] == "done" and res["found"]
     box = res["matches"][0]
     assert abs(box["bearing_deg"]) < 3 and 1.7 < box["distance_m"] < 2.0
+    assert abs(box["pixel"][0] - 159.5) < 5 and 100 < box["pixel"][1] < 140
     # 可疑包裹 is a 危险品 and lies ahead to the left.
     res = run(robot, type="observe", object="危险品")
     assert res["found"] and res["matches"][0]["object"] == "可疑包裹" and res["matches"][0]["bearing_deg"] > 10
