@@ -45,8 +45,10 @@ class Recognizer(ABC):
     name: str
 
     @abstractmethod
-    def recognize(self, audio: np.ndarray, n_best: int = 1) -> Recognition:
-        """Transcribe one utterance; with ``n_best`` > 1 also return up to that many hypotheses."""
+    def recognize(self, audio: np.ndarray, n_best: int = 1,
+                  settings: SpeechSettings | None = None) -> Recognition:
+        """Transcribe one utterance; with ``n_best`` > 1 also return up to that many hypotheses.
+        ``settings`` carries the decoding options (beam, prompt, caps); default: the engine's own."""
 
 
 class FasterWhisperRecognizer(Recognizer):
@@ -71,27 +73,29 @@ class FasterWhisperRecognizer(Recognizer):
         self.model_path = path
         self.model = WhisperModel(str(path), device="cpu", compute_type=settings.compute_type,
                                   cpu_threads=settings.cpu_threads, num_workers=1)
-        self.prompt = settings.prompt or json.loads((DATA_DIR / "asr.json").read_text(encoding="utf-8"))["prompt"]
+        self.default_prompt = json.loads((DATA_DIR / "asr.json").read_text(encoding="utf-8"))["prompt"]
 
-    def recognize(self, audio: np.ndarray, n_best: int = 1) -> Recognition:
+    def recognize(self, audio: np.ndarray, n_best: int = 1,
+                  settings: SpeechSettings | None = None) -> Recognition:
+        s = settings or self.settings
         # An utterance that fits one 30 s Whisper window is decoded directly, so the beam's
         # n-best list comes back; longer audio (an uploaded file) takes the windowed path.
         if n_best > 1 and audio.size <= 30 * 16000:
-            return self._recognize_window(audio, n_best)
-        return self._recognize_long(audio)
+            return self._recognize_window(audio, n_best, s)
+        return self._recognize_long(audio, s)
 
-    def _recognize_window(self, audio: np.ndarray, n_best: int) -> Recognition:
+    def _recognize_window(self, audio: np.ndarray, n_best: int, s: SpeechSettings) -> Recognition:
         from faster_whisper.audio import pad_or_trim
         from faster_whisper.tokenizer import Tokenizer
         from faster_whisper.transcribe import get_suppressed_tokens
 
-        s = self.settings
         m = self.model
         tokenizer = Tokenizer(m.hf_tokenizer, m.model.is_multilingual, task="transcribe",
                               language=s.language or "zh")
         features = pad_or_trim(m.feature_extractor(audio)[..., : m.feature_extractor.nb_max_frames])
         encoded = m.encode(features)
-        prompt = m.get_prompt(tokenizer, tokenizer.encode(" " + self.prompt.strip()), without_timestamps=True)
+        prompt = m.get_prompt(tokenizer, tokenizer.encode(" " + (s.prompt or self.default_prompt).strip()),
+                              without_timestamps=True)
         beam = max(s.beam_size, n_best)
         result = m.model.generate(
             encoded, [prompt], beam_size=beam, num_hypotheses=n_best, length_penalty=1.0,
@@ -113,11 +117,10 @@ class FasterWhisperRecognizer(Recognizer):
         return Recognition(text=best.text, language=s.language, confidence=round(conf, 4),
                            hypotheses=tuple(hyps))
 
-    def _recognize_long(self, audio: np.ndarray) -> Recognition:
-        s = self.settings
+    def _recognize_long(self, audio: np.ndarray, s: SpeechSettings) -> Recognition:
         segments, info = self.model.transcribe(
             audio, language=s.language or None, task="transcribe", beam_size=s.beam_size,
-            initial_prompt=self.prompt, condition_on_previous_text=False,
+            initial_prompt=s.prompt or self.default_prompt, condition_on_previous_text=False,
             without_timestamps=True, max_new_tokens=s.max_new_tokens, vad_filter=False,
             # One fallback, two samples: enough to escape a decoder loop, and it bounds the
             # time spent on audio that is not speech to a couple of decodes.
@@ -149,7 +152,8 @@ def get_recognizer(settings: SpeechSettings | None = None) -> Recognizer:
     s = settings or SpeechSettings.from_env()
     if s.engine not in ENGINES:
         raise SpeechError("engine_unknown", f"HEX_ASR_ENGINE={s.engine!r}; known engines: {sorted(ENGINES)}")
-    key = (s.engine, s.model_path, s.cpu_threads, s.compute_type, s.beam_size, s.max_new_tokens, s.language, s.prompt)
+    # One model per weights and threading; decoding options travel with each call.
+    key = (s.engine, s.model_path, s.cpu_threads, s.compute_type)
     with _lock:
         if key not in _loaded:
             _loaded[key] = ENGINES[s.engine](s)

@@ -164,7 +164,7 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
     if not confirm_speech(x[a:b]):
         return Transcript(text="", raw="", t0=t_start + t0, t1=t_start + t1, language=s.language,
                           confidence=0.0, warnings=warnings + ["no_speech"])
-    rec = get_recognizer(s).recognize(x[a:b], n_best=s.n_best if s.correction else 1)
+    rec = get_recognizer(s).recognize(x[a:b], n_best=s.n_best if s.correction else 1, settings=s)
     raw, heard, removed, fixed = choose_hypothesis(rec, s)
     if removed:
         warnings.append("hallucination")
