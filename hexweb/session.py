@@ -28,6 +28,7 @@ TAG_FRAME = 1
 TAG_AUDIO = 2
 TICK_S = 0.25
 FOLLOW_POSTURES = ("Spread", "Fist")
+FOLLOW_HZ = 4.0  # limb targets sent per second while following the hand
 
 
 def unpack_binary(data: bytes) -> tuple[int, dict, bytes]:
@@ -58,6 +59,7 @@ class ConsoleSession:
         self._frame: tuple[bytes, float] | None = None
         self._frame_event = asyncio.Event()
         self._lock = asyncio.Lock()
+        self._last_follow = 0.0
         self._tasks: list[asyncio.Task] = []
         self._last_jpeg: bytes | None = None
         self.last_detections: list[dict] = []
@@ -188,15 +190,25 @@ class ConsoleSession:
             await self._events(events, source="posture")
 
     async def _follow(self, det, jpeg):
+        """Demonstration mode: the hand's box steers the clamp limb's end effector (latest wins)."""
         from interaction.postures import follow_target
 
+        now = time.monotonic()
+        if now - self._last_follow < 1.0 / FOLLOW_HZ:
+            return
+        self._last_follow = now
+        await self._require_robot()
+        limb = "left_limb"  # the clamp's limb: Spread/Fist are the clamp's postures
+        tel = dispatch.latest_telemetry(self.robot_id) or {}
+        if (tel.get("limbs") or {}).get(limb) != "lifted":
+            await self.send({"type": "info", "text": "跟随模式：请先抬起左臂（LUpLeft 手势）"})
+            return
         w, h = _image_size(jpeg)
         target = follow_target(det.box, w, h)
-        limb = "left_limb"  # the clamp's limb: Spread/Fist are the clamp's postures
-        await self._require_robot()
-        await dispatch.send_plan(self.robot_id, {
-            "id": f"follow-{time.time_ns()}", "immediate": False, "ephemeral": True,
-            "actions": [{"id": f"follow-{time.time_ns()}", "type": "limb_reach", "limb": limb, **target}]})
+        aid = f"follow-{time.time_ns()}"
+        await dispatch.send_plan(self.robot_id, {"id": aid, "immediate": False, "actions": [
+            {"id": aid, "type": "limb_reach", "limb": limb, "ephemeral": True, **target}]})
+        await self.send({"type": "follow", "limb": limb, "target": target})
 
     async def _capture(self, msg):
         from interaction.postures.capture import save_labelled_frame

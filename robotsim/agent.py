@@ -36,6 +36,10 @@ FATAL_CLOSE = {link.CLOSE_BAD_TOKEN: "bad token", link.CLOSE_UNKNOWN_ROBOT: "unk
                link.CLOSE_REPLACED: "another agent connected as this robot"}
 
 
+def _no_report(*args, **kwargs):
+    return None
+
+
 class ActionQueue:
     """The actions waiting to run, shared by the network loop and the executor thread."""
 
@@ -59,6 +63,10 @@ class ActionQueue:
             items = list(self._items)
             self._items.clear()
             return items
+
+    def drop_ephemeral(self) -> None:
+        with self._cond:
+            self._items = collections.deque(a for a in self._items if not a.get("ephemeral"))
 
     def ids(self) -> list[str]:
         with self._cond:
@@ -122,10 +130,12 @@ class Agent:
             self.cancel.clear()
             self.cancel_reason = None
             aid = action["id"]
-            self._report_threadsafe(aid, "running", 0.0, None)
+            # Nobody waits for a follow target's outcome (the next one replaces it): no reports.
+            report = _no_report if action.get("ephemeral") else self._report_threadsafe
+            report(aid, "running", 0.0, None)
 
             def progress(fraction, info=None, aid=aid):
-                self._report_threadsafe(aid, "running", float(fraction), info or None, reliable=False)
+                report(aid, "running", float(fraction), info or None, reliable=False)
 
             try:
                 result = dict(self.robot.execute(action, progress=progress, cancel=self.cancel))
@@ -137,7 +147,7 @@ class Agent:
                 status, result = "failed", {"status": "failed", "reason": reason}
                 log.warning("action %s %s failed: %s", aid, action.get("type"), reason)
             self.running = None
-            self._report_threadsafe(aid, status, 1.0 if status == "done" else None, result)
+            report(aid, status, 1.0 if status == "done" else None, result)
 
     def _report_threadsafe(self, aid, status, progress, result, reliable=True):
         self.loop.call_soon_threadsafe(self._report, aid, status, progress, result, reliable)
@@ -273,6 +283,8 @@ class Agent:
             log.warning("host reported: %s", body.get("reason"))
 
     def _enqueue(self, actions):
+        if any(a.get("ephemeral") for a in actions):
+            self.queue.drop_ephemeral()  # follow-the-hand targets: only the newest matters
         held = set(self.queue.ids()) | ({self.running["id"]} if self.running else set())
         for a in actions:
             if a["id"] in self.finished:  # idempotent: answer with what happened, do not run again

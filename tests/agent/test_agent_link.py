@@ -145,3 +145,17 @@ def test_agent_with_a_wrong_token_exits_with_the_reason(host):
                           env=dict(host.env))
     assert proc.returncode == 2
     assert "bad token" in proc.stderr
+
+
+def test_follow_targets_are_latest_wins(sim):
+    async def go():
+        agent = Recorder(sim)
+        agent.loop = asyncio.get_running_loop()
+        agent._on_message(plan_msg(1, {"id": "keep", "type": "wait", "duration_s": 1}))
+        for i in range(5):
+            agent._on_message(plan_msg(2 + i, {"id": f"f{i}", "type": "limb_reach", "limb": "left_limb",
+                                               "x": 0.3, "y": 0.1, "z": 0.1, "ephemeral": True}))
+        return agent
+
+    agent = asyncio.run(go())
+    assert agent.queue.ids() == ["keep", "f4"]   # only the newest hand position is still waiting

@@ -148,3 +148,61 @@ def test_telemetry_streams_at_ten_hertz(robot):
 
     rate = asyncio.run(go())
     assert rate >= 9.0, rate
+
+
+def _spread_frames():
+    from interaction.postures.realdata import sign_digits
+
+    return [p.path.read_bytes() for p in sign_digits("test") if p.objects[0].posture == "Spread"][:6]
+
+
+def test_capture_records_a_labelled_frame_for_retraining(robot, tmp_path):
+    frame = _spread_frames()[0]
+
+    async def go():
+        async with Console(robot) as c:
+            await c.expect("state")
+            await c.send({"type": "capture", "posture": "Spread"})
+            assert "frame" in (await c.expect("error"))["reason"]    # nothing seen yet
+            await c.send_frame(frame)
+            await c.expect("detections")
+            await c.send({"type": "capture", "posture": "Spread", "hand": "right"})
+            return await c.expect("captured")
+
+    got = asyncio.run(go())
+    from pathlib import Path
+
+    saved = Path(got["path"])
+    assert saved.exists() and saved.read_bytes()[:2] == b"\xff\xd8"
+    assert "Spread" in str(saved)
+
+
+def test_follow_mode_steers_the_lifted_limb_with_the_hand(robot):
+    frames = _spread_frames()
+
+    async def go():
+        async with Console(robot) as c:
+            await c.expect("state")
+            await c.send({"type": "mode", "mode": "combined"})
+            await c.expect("mode", where=lambda m: m["mode"] == "combined")
+            await c.send({"type": "command", "text": "抬起左手"})
+            sent = await c.expect("dispatched")
+            iid = sent["interaction"]["id"]
+            await c.expect("interaction", timeout=120, where=lambda m: m["interaction"]["id"] == iid
+                           and m["interaction"]["status"] == "done")
+            await c.send({"type": "follow", "on": True})
+            for f in frames * 2:
+                await c.send_frame(f)
+                await asyncio.sleep(0.3)
+            follow = await c.expect("follow", timeout=30)
+            await c.send({"type": "follow", "on": False})
+            await c.send({"type": "command", "text": "放下左手"})
+            down = await c.expect("dispatched")
+            did = down["interaction"]["id"]
+            await c.expect("interaction", timeout=120, where=lambda m: m["interaction"]["id"] == did
+                           and m["interaction"]["status"] in ("done", "failed"))
+            return follow
+
+    follow = asyncio.run(go())
+    assert follow["limb"] == "left_limb"
+    assert set(follow["target"]) >= {"x", "y", "z"}
