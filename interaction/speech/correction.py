@@ -476,7 +476,7 @@ def normalise(raw: str) -> str:
         text = _t2s.convert(raw)
     text = "".join(chr(ord(c) - 0xFEE0) if 0xFF10 <= ord(c) <= 0xFF5A else c for c in text)
     text = re.sub(r"(?<=[\u3400-\u9fff])\s+(?=[\u3400-\u9fff\d])|(?<=\d)\s+(?=[\u3400-\u9fff])", "", text)
-    text = text.replace(",", "，").replace("?", "？").replace("!", "！")
+    text = text.replace(",", "，").replace("?", "？").replace("!", "！").replace("\ufffd", "")
     return text.strip()
 
 

@@ -17,6 +17,7 @@ from .settings import DATA_DIR, SAMPLE_RATE, SpeechSettings
 from .vad import speech_spans
 
 AudioInput = Union[bytes, bytearray, memoryview, np.ndarray]
+WINDOW_SAMPLES = 30 * SAMPLE_RATE  # one Whisper window
 CLIPPED_REFUSE = 0.1  # share of full-scale samples above which the transcript is withheld
 
 
@@ -164,14 +165,31 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
     if not confirm_speech(x[a:b]):
         return Transcript(text="", raw="", t0=t_start + t0, t1=t_start + t1, language=s.language,
                           confidence=0.0, warnings=warnings + ["no_speech"])
-    rec = get_recognizer(s).recognize(x[a:b], n_best=s.n_best if s.correction else 1, settings=s)
-    raw, heard, removed, fixed = choose_hypothesis(rec, s)
-    if removed:
-        warnings.append("hallucination")
-    if fixed is not None:
-        text, corrections = fixed.text, [c.to_json() for c in fixed.corrections]
-    else:
-        text, corrections = heard, []
+    engine = get_recognizer(s)
+    n_best = s.n_best if s.correction else 1
+    # One Whisper window holds the usual command; a longer upload is decoded utterance by
+    # utterance (the VAD's cuts), so each gets its own n-best rescoring.
+    pieces = [x[a:b]] if b - a <= WINDOW_SAMPLES else [u for u, _, _ in spans]
+    raws, texts, corrections, confidences = [], [], [], []
+    for piece in pieces:
+        rec = engine.recognize(piece, n_best=n_best, settings=s)
+        raw, heard, removed, fixed = choose_hypothesis(rec, s)
+        if removed:
+            warnings.append("hallucination")
+        offset = sum(len(t) + 1 for t in texts)
+        if fixed is not None:
+            piece_text = fixed.text
+            corrections += [{**c.to_json(), "start": c.start + offset} for c in fixed.corrections]
+        else:
+            piece_text = heard
+        raws.append(raw)
+        if piece_text:
+            texts.append(piece_text)
+            confidences.append(rec.confidence)
+    raw = "，".join(r for r in raws if r)
+    text = "，".join(t.rstrip("。，") for t in texts)
+    confidence = round(float(np.mean(confidences)), 4) if confidences else 0.0
+    warnings = list(dict.fromkeys(warnings))
     if clipped > CLIPPED_REFUSE and text:
         # Speech this saturated comes out as confident nonsense; a wrong command is worse
         # than none, so the operator is told (warning ``clipped``) and nothing is executed.
@@ -182,7 +200,7 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
     if not text:
         warnings.append("no_speech")
     return Transcript(text=text, raw=raw, t0=t_start + t0, t1=t_start + t1, language=rec.language,
-                      confidence=rec.confidence if text else 0.0, corrections=corrections, warnings=warnings)
+                      confidence=confidence if text else 0.0, corrections=corrections, warnings=warnings)
 
 
 def understand(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = None,

@@ -115,3 +115,14 @@ def test_recognised_commands_have_the_expected_frames(recognised):
 
     ok = sum(frame(language.parse(tr.text).to_json()) == frame(item["command"]) for item, tr in recognised)
     assert ok >= len(recognised) - 2
+
+
+def test_an_upload_longer_than_a_window_is_read_utterance_by_utterance(fixture_audio):
+    gap = np.zeros(16000 * 15, np.float32)  # three commands spread over more than 30 s
+    x = np.concatenate([fixture_audio("zh_21.wav"), gap, fixture_audio("zh_36.wav"), gap, fixture_audio("zh_34.wav")])
+    assert x.size > 30 * 16000
+    tr = transcribe(x)
+    parts = tr.text.split("，")
+    assert len(parts) == 3
+    assert parts[0].startswith("停") and "图书馆" in parts[1] and parts[2].startswith("慢")
+    assert tr.t0 < 1.0 and tr.t1 > 30.0
