@@ -233,8 +233,9 @@ class ConsoleSession:
         if not transcripts:
             await self.send({"type": "info", "text": "没有听到语音"})
             return
+        # The recording ended now; place each utterance on the session clock for the fusion window.
         now = time.monotonic()
-        duration = max(t.t1 for t in transcripts)
+        duration = float(header.get("duration_s") or max(t.t1 for t in transcripts))
         for tr in transcripts:
             t0 = now - duration + tr.t0
             t1 = now - duration + tr.t1
@@ -286,17 +287,27 @@ def _detect(jpeg: bytes):
     return detect(jpeg, backend=settings.HEX_POSTURE_BACKEND)
 
 
+SINGLE_UTTERANCE_S = 25.0   # Whisper's window is 30 s: shorter recordings go in whole
+UTTERANCE_PAD_S = 0.3
+
+
 def _transcribe_all(payload: bytes, fmt: str | None):
+    """Every utterance in a recording → its Transcript (with t0/t1 in the recording), in order."""
     from interaction.speech import UtteranceSegmenter, decode_audio, transcribe
 
     audio = decode_audio(payload, fmt)
-    seg = UtteranceSegmenter(sample_rate=16000)
-    pieces = seg.feed(audio, 0.0) + seg.flush()
+    rate = 16000
+    if len(audio) <= SINGLE_UTTERANCE_S * rate:
+        tr = transcribe(audio)
+        return [tr] if tr.text else []
+    seg = UtteranceSegmenter(sample_rate=rate)
     out = []
-    for chunk, t0, t1 in pieces:
-        tr = transcribe(chunk)
+    for _, t0, t1 in seg.feed(audio, 0.0) + seg.flush():
+        # Re-cut from the recording with a little margin: the VAD's cut is tight on soft onsets.
+        a = max(0, int((t0 - UTTERANCE_PAD_S) * rate))
+        b = min(len(audio), int((t1 + UTTERANCE_PAD_S) * rate))
+        tr = transcribe(audio[a:b], t_start=a / rate)
         if tr.text:
-            tr.t0, tr.t1 = t0, t1
             out.append(tr)
     return out
 

@@ -165,7 +165,7 @@ $("cam-toggle").addEventListener("click", async () => {
   } catch (err) { say(`摄像头不可用：${err.message}`, "error"); }
 });
 
-const mic = new Microphone((blob, fmt) => link.sendBinary(2, { fmt }, blob));
+const mic = new Microphone((blob, fmt, duration) => link.sendBinary(2, { fmt, duration_s: duration }, blob));
 const micBtn = $("mic");
 const startMic = async () => { try { await mic.start(); micBtn.classList.add("active"); say("正在听…"); } catch (err) { say(`麦克风不可用：${err.message}`, "error"); } };
 const stopMic = () => { mic.stop(); micBtn.classList.remove("active"); };

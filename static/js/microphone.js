@@ -15,8 +15,10 @@ export class Microphone {
     this.recorder.onstop = () => {
       for (const t of stream.getTracks()) t.stop();
       const blob = new Blob(this.chunks, { type: this.recorder.mimeType });
-      if (blob.size) this.onUtterance(blob, blob.type.includes("ogg") ? "ogg" : "webm");
+      const duration = (performance.now() - this.started) / 1000;
+      if (blob.size) this.onUtterance(blob, blob.type.includes("ogg") ? "ogg" : "webm", duration);
     };
+    this.started = performance.now();
     this.recorder.start();
     this.recording = true;
   }
