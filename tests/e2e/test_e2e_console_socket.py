@@ -206,3 +206,33 @@ def test_follow_mode_steers_the_lifted_limb_with_the_hand(robot):
     follow = asyncio.run(go())
     assert follow["limb"] == "left_limb"
     assert set(follow["target"]) >= {"x", "y", "z"}
+
+
+def test_microphone_recording_over_the_socket_becomes_a_command(robot, tmp_path):
+    """A webm/opus recording, as the console's MediaRecorder sends it → transcript → dispatched plan."""
+    import subprocess
+    from pathlib import Path
+
+    wav = Path(__file__).resolve().parents[1] / "speech" / "fixtures" / "zh_03.wav"
+    webm = tmp_path / "utterance.webm"
+    subprocess.run(["ffmpeg", "-loglevel", "error", "-i", str(wav), "-c:a", "libopus", str(webm)], check=True)
+
+    async def go():
+        async with Console(robot) as c:
+            await c.expect("state")
+            await c.send({"type": "mode", "mode": "speech"})
+            await c.expect("mode", where=lambda m: m["mode"] == "speech")
+            await c.send_audio(webm.read_bytes(), "webm")
+            tr = await c.expect("transcript", timeout=120)
+            sent = await c.expect("dispatched", timeout=60)
+            await c.send({"type": "stop"})
+            await c.send({"type": "mode", "mode": "combined"})
+            return tr, sent
+
+    tr, sent = asyncio.run(go())
+    assert "东南" in tr["transcript"]["text"]
+    rec = sent["interaction"]
+    assert rec["source"] == "speech" and rec["mode"] == "speech"
+    assert rec["transcript"]["raw"]
+    move = rec["command"]["actions"][0]
+    assert move["verb"] == "Move" and move["direction"] == "southeast"
