@@ -132,7 +132,21 @@ link.on("info", (m) => say(m.text));
 link.on("error", (m) => say(m.reason, "error"));
 link.on("transcript", (m) => { $("command-text").value = m.transcript.text; say(`识别：${m.transcript.text}`); });
 link.on("posture", (m) => { $("posture-now").textContent = `${m.posture.posture} (${m.posture.hand || "?"})`; });
+function drawBoxes(dets) {
+  const c = $("overlay"), v = $("webcam"), ctx = c.getContext("2d");
+  c.width = v.videoWidth || 640; c.height = v.videoHeight || 480;
+  ctx.clearRect(0, 0, c.width, c.height);
+  ctx.lineWidth = 3; ctx.font = "16px sans-serif";
+  for (const [i, d] of dets.slice(0, 2).entries()) {
+    const [x0, y0, x1, y1] = d.box;
+    ctx.strokeStyle = ctx.fillStyle = i === 0 ? "#3fb950" : "#d29922";
+    ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
+    ctx.fillText(`${d.posture} ${(d.score * 100).toFixed(0)}%`, x0 + 4, Math.max(16, y0 - 4));
+  }
+}
+
 link.on("detections", (m) => {
+  drawBoxes(m.detections);
   $("detections").replaceChildren(...m.detections.slice(0, 3).map((d) => {
     const li = document.createElement("li");
     li.textContent = `${d.posture} ${(d.score * 100).toFixed(0)}% ${d.hand || ""}`;
