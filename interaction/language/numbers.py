@@ -30,6 +30,8 @@ def cn_int(s: str) -> Optional[int]:
         return int("".join(str(_DIGITS[c]) for c in s))  # digit-by-digit reading: 一零五 = 105
     total, section, digit = 0, 0, None
     for c in s:
+        if c in "零〇":
+            continue            # 一百零五: the zero only marks an empty place
         if c in _DIGITS:
             if digit is not None:
                 return None

@@ -75,15 +75,19 @@ class Preprocessor:
         utt.clean = "".join(kept).replace(" ", "") if han else utt.norm
         utt.clean = re.sub(",+", ",", utt.clean).strip(",") if han else utt.clean
         utt.breaks = frozenset(b for b in breaks if 0 < b < len(utt.clean))
-        utt.tokens = self.segment(utt.clean)
+        utt.tokens = self.segment(utt.clean, utt.breaks)
         return utt
 
-    def segment(self, text: str) -> list[tuple[str, str, int, int]]:
-        """jieba words with POS tags and character offsets."""
-        out, i = [], 0
-        with self._lock:
-            pairs = [(p.word, p.flag) for p in self._tokenizer().cut(text)] if text else []
-        for w, f in pairs:
-            out.append((w, f, i, i + len(w)))
-            i += len(w)
+    def segment(self, text: str, breaks: frozenset = frozenset()) -> list[tuple[str, str, int, int]]:
+        """jieba words with POS tags and character offsets; no word crosses a break."""
+        out: list[tuple[str, str, int, int]] = []
+        cuts = [0] + sorted(b for b in breaks if 0 < b < len(text)) + [len(text)]
+        tok = self._tokenizer()
+        for a, b in zip(cuts, cuts[1:]):
+            with self._lock:
+                pairs = [(p.word, p.flag) for p in tok.cut(text[a:b])] if b > a else []
+            i = a
+            for w, f in pairs:
+                out.append((w, f, i, i + len(w)))
+                i += len(w)
         return out

@@ -1,0 +1,109 @@
+"""Stage 4: verb frames and the spec's normalisation rules, one behaviour per test."""
+import pytest
+
+from interaction.language import mode_switch, parse
+
+
+def verbs(text):
+    return [a.verb for a in parse(text).actions]
+
+
+def test_room_codes_lower_case_in_every_form():
+    for text in ("进入A506房间", "进入房间a506", "进入a506室", "进入Ａ５０６房间"):
+        t = parse(text).actions[0].target
+        assert (t.name, t.kind, t.relation) == ("a506", "indoor", "into"), text
+
+
+def test_alias_stays_as_written_and_in_lists_only_what_was_said():
+    t = parse("离开会议室").actions[0].target
+    assert (t.name, t.relation, t.in_) == ("会议室", "from", [])
+    t = parse("去新主楼的电梯").actions[0].target
+    assert (t.name, t.in_) == ("电梯", ["新主楼"])
+    assert parse("去a306房间").actions[0].target.in_ == []
+
+
+def test_observe_with_existence_question():
+    a = parse("检查a306房间有没有易燃物").actions[0]
+    assert (a.verb, a.object.name, a.target.name, a.target.relation) == ("Observe", "易燃物", "a306", "in")
+
+
+@pytest.mark.parametrize("word", ["情况", "状况", "环境"])
+def test_situation_words_name_no_object(word):
+    a = parse(f"查看走廊{word}").actions[0]
+    assert a.object is None and a.target.name == "走廊"
+
+
+def test_ellipsis_use_and_object():
+    acts = parse("举起右手保持三秒，然后放下").actions
+    assert [(a.verb, a.use) for a in acts] == [("PutUp", "right_limb"), ("Keep", "right_limb"),
+                                                ("PutDown", "right_limb")]
+    acts = parse("夹住电线然后剪断").actions
+    assert [(a.verb, a.object.name) for a in acts] == [("Clamp", "电线"), ("Cut", "电线")]
+    acts = parse("抬起左手，然后向前走一点").actions
+    assert acts[1].use is None
+
+
+def test_clauses_split_and_merge():
+    assert verbs("去a306房间拿危险品") == ["Move", "PickUp"]
+    acts = parse("向前走直到到达维视酒店").actions
+    assert len(acts) == 1 and acts[0].direction == "forward" and acts[0].target.name == "维视酒店"
+    assert verbs("到食堂去") == ["Move"]
+    assert verbs("向北走二十米然后右转") == ["Move", "Turn"]
+
+
+def test_direction_from_verb_and_turnaround():
+    assert parse("前进").actions[0].direction == "forward"
+    assert parse("倒退两米").actions[0].direction == "backward"
+    a = parse("向后转").actions[0]
+    assert (a.verb, a.direction, a.angle_deg) == ("TurnAround", None, None)
+
+
+def test_use_parts_and_legs():
+    assert parse("抬起第六条腿").actions[0].use == "leg_6"
+    assert parse("身体向左转三十度").actions[0].use == "body"
+    assert parse("用内窥镜观察管道").actions[0].use == "speculum"
+
+
+def test_speeds_and_immediate_verbs():
+    assert parse("慢慢地往左移动一米半").actions[0].speed == {"level": "slow"}
+    assert parse("减速到50毫米每秒").actions[0].verb == "ReduceSpeedTo"
+    assert parse("快一点").actions[0].verb == "IncreaseSpeed"
+    assert parse("走快一点").actions[0].speed == {"level": "fast"}
+    assert verbs("别动") == ["Stop"]
+    a = parse("换成三加三步态").actions[0]
+    assert (a.verb, a.gait) == ("Change", "3+3")
+
+
+def test_deixis_pronoun_and_adjective_needs():
+    c = parse("往这边走")
+    assert (c.deixis.word, c.deixis.pos, c.needs) == ("这边", "pronoun", ["direction"])
+    c = parse("拿起那个包裹")
+    assert (c.deixis.pos, c.needs) == ("adjective", ["object.dir"])
+    c = parse("去那边的房间")
+    assert (c.deixis.pos, c.needs) == ("adjective", ["target.dir"])
+
+
+def test_essential_slots():
+    assert parse("剪断").needs == ["object"]
+    assert parse("转").needs == ["direction"]
+    assert parse("走").needs == ["direction"]
+    assert parse("向前走5米").needs == []
+
+
+def test_stop_words_change_nothing():
+    assert parse("请帮我麻烦向左转90度吧").to_json()["actions"] == parse("向左转90度").to_json()["actions"]
+
+
+@pytest.mark.parametrize("text,mode", [
+    ("切换到手势模式", "posture"), ("请切换到语音模式", "speech"), ("换成组合模式", "combined"),
+    ("进入组合模式吧", "combined"), ("向前走", None), ("切换到2+4步态", None),
+])
+def test_mode_switch(text, mode):
+    assert mode_switch(text) == mode
+    if mode:
+        c = parse(text)
+        assert c.actions == [] and c.error == "no_action"
+
+
+def test_brackets_rendering():
+    assert parse("剪断电线").to_brackets() == "[['Cut',0,[[['电线','obj']]],0]]"

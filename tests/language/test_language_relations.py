@@ -1,0 +1,47 @@
+"""Stage 3: relations between the nouns of a chunk and the rearrangement (target last)."""
+from interaction.language import default_language, parse
+from interaction.language.relations import FEATURES, RelationModel, arrange, pair_features
+from interaction.language.utterance import Span
+
+
+def _spans(*items):
+    out, pos = [], 0
+    for text, cls in items:
+        out.append(Span(pos, pos + len(text), cls, text, "de" if text == "的" else None))
+        pos += len(text)
+    return out
+
+
+def test_table7_features():
+    spans = _spans(("a306房间", "dis_s"), ("里", "loc"), ("的", "o"), ("危险品", "obj"))
+    f = dict(zip(FEATURES, pair_features(spans, 0, 3)))
+    assert f["de_between"] and f["front_then_dir"] and f["front_dir_de"] and not f["front_then_in"]
+
+
+def test_former_modifies_latter_target_last():
+    spans = _spans(("新主楼", "dis_g"), ("a306房间", "dis_s"), ("里", "loc"), ("的", "o"), ("危险品", "obj"))
+    ordered, rels = arrange(spans, default_language().frame.relate)
+    assert [g[0].text for g in ordered] == ["新主楼", "a306房间", "危险品"]
+    assert {r for _, _, r in rels} == {"former_modifies_latter"}
+
+
+def test_latter_modifies_former_is_moved_before():
+    spans = _spans(("危险品", "obj"), ("在", "pre"), ("a306房间", "dis_s"), ("里", "loc"))
+    ordered, _ = arrange(spans, RelationModel())
+    assert [g[0].text for g in ordered] == ["a306房间", "危险品"]
+
+
+def test_juxtaposed_nouns_stay_together():
+    spans = _spans(("钥匙", "obj"), ("和", "o"), ("手机", "obj"))
+    ordered, _ = arrange(spans, default_language().frame.relate)
+    assert [[s.text for s in g] for g in ordered] == [["钥匙", "手机"]]
+    assert parse("拿起钥匙和手机").actions[0].object.name == "钥匙和手机"
+
+
+def test_object_location_becomes_at():
+    a = parse("把新主楼a306房间里的危险品放进防爆罐").actions[0]
+    assert a.object.name == "危险品"
+    assert (a.object.at.name, a.object.at.in_, a.object.at.relation) == ("a306", ["新主楼"], "in")
+    a = parse("拿起桌子上的杯子").actions[0]
+    assert (a.object.name, a.object.at.name, a.object.at.kind, a.object.at.relation) == \
+        ("杯子", "桌子", "object", "on")
