@@ -75,6 +75,19 @@ def run(settings: SpeechSettings, items: list[dict], parse) -> list[dict]:
     return rows
 
 
+def vad_rtf(items: list[dict]) -> float:
+    """Seconds of compute per second of audio for the streaming segmenter alone."""
+    from interaction.speech import UtteranceSegmenter
+
+    x = np.concatenate([decode_audio((MANIFEST.parent / i["file"]).read_bytes()) for i in items])
+    seg = UtteranceSegmenter()
+    start = time.perf_counter()
+    for i in range(0, x.size, FRAME):
+        seg.feed(x[i:i + FRAME], i / 16000)
+    seg.flush()
+    return (time.perf_counter() - start) / (x.size / 16000)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--limit", type=int, default=12)
@@ -112,6 +125,7 @@ def main() -> int:
         cer = float(np.mean([r["cer"] for r in ok])) if ok else float("nan")
         summary[name] = (sum(r["asr_s"] for r in ok) / max(speech, 1e-9), float(lat.mean()), float(np.percentile(lat, 90)), cer)
         print(f"{name:32s} {summary[name][0]:8.3f} {summary[name][1]:14.2f} {summary[name][2]:13.2f} {cer:6.3f}")
+    print(f"VAD alone (UtteranceSegmenter, 20 ms chunks): RTF {vad_rtf(items):.4f}")
     (d_rtf, d_lat, _, d_cer), (b_rtf, b_lat, _, b_cer) = summary.values()
     print(f"ratio default/baseline: RTF {d_rtf / b_rtf:.2f}x, latency {d_lat / b_lat:.2f}x, "
           f"CER {d_cer / max(b_cer, 1e-9):.2f}x")

@@ -8,6 +8,7 @@ Public face::
     UtteranceSegmenter(16000).feed(chunk, t) / .flush() # streaming VAD → [(audio, t0, t1)]
     SpeechStream(fmt).feed(bytes) / .close()            # WebSocket frames (webm/opus or PCM) → utterances
     prepare_model() -> Path                             # joins the bundled Whisper base, checked
+    warm_up()                                           # load model, VAD, lexicon at service start
 
 Settings from the environment: HEX_ASR_ENGINE (faster-whisper), HEX_ASR_MODEL_PATH.
 """
@@ -15,10 +16,11 @@ from .audio import decode_audio, encode_wav
 from .correction import correct
 from .errors import SpeechError
 from .model import prepare_model
-from .recognizer import Transcript, transcribe, understand
+from .recognizer import Transcript, transcribe, understand, warm_up
 from .settings import SpeechSettings
 from .stream import SpeechStream
 from .vad import UtteranceSegmenter
 
 __all__ = ["SpeechError", "SpeechSettings", "SpeechStream", "Transcript", "UtteranceSegmenter",
-           "correct", "decode_audio", "encode_wav", "prepare_model", "transcribe", "understand"]
+           "correct", "decode_audio", "encode_wav", "prepare_model", "transcribe", "understand",
+           "warm_up"]

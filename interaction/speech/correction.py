@@ -442,6 +442,7 @@ _jieba_ready = threading.Lock()
 
 
 def _jieba():
+    """jieba, initialised once (its dictionary loads in about a second)."""
     import logging
 
     import jieba

@@ -203,6 +203,18 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
                       confidence=confidence if text else 0.0, corrections=corrections, warnings=warnings)
 
 
+def warm_up(settings: Optional[SpeechSettings] = None) -> None:
+    """Load everything the first utterance would otherwise wait for: the model (joined if
+    needed), the Silero VAD, the lexicon index and jieba's dictionary. Call at service start."""
+    from .correction import _jieba
+
+    s = settings or SpeechSettings.from_env()
+    get_recognizer(s)
+    confirm_speech(np.zeros(SAMPLE_RATE, dtype=np.float32))
+    corrector()
+    _jieba()
+
+
 def understand(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = None,
                settings: Optional[SpeechSettings] = None):
     """Audio → (Transcript, Command): the corrected transcript parsed by ``interaction.language``;

@@ -4,7 +4,7 @@ import threading
 import numpy as np
 import pytest
 
-from interaction.speech import SpeechError, SpeechSettings, Transcript, encode_wav, transcribe
+from interaction.speech import SpeechError, SpeechSettings, Transcript, encode_wav, transcribe, warm_up
 from interaction.speech.engines import get_recognizer
 from interaction.speech.evaluate import canonical, edit_distance
 
@@ -88,6 +88,7 @@ def test_bad_bytes_raise_speech_error():
 
 
 def test_the_model_is_shared_and_safe_across_threads(fixtures_dir):
+    warm_up()
     assert get_recognizer() is get_recognizer()
     data = (fixtures_dir / "zh_34.wav").read_bytes()
     expected = transcribe(data).text
