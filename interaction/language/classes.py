@@ -41,6 +41,12 @@ def disambiguate(spans: list[Span], lexicon: Lexicon) -> list[Span]:
                 s.cls, s.value = "ve", {"level": _SPEED_VERBS[s.value]}
     for i, s in enumerate(spans):
         prev = spans[i - 1] if i else None
+        nxt = spans[i + 1] if i + 1 < len(spans) else None
+        # 前进2米后左转: 后 between an action and the next verb means "after", not backward.
+        if s.cls == "dir" and s.text == "后" and prev is not None and prev.cls != "pre" and \
+                nxt is not None and nxt.cls in ("v1", "v2", "pre", "dir", "use", "ve"):
+            s.cls, s.value = "cj", "后"
+            continue
         adjacent = prev is not None and prev.end == s.start
         if s.cls == "dir" and s.text in lexicon.loc_words and adjacent and prev.cls in NOUNS:
             s.cls, s.value = "loc", lexicon.loc_words[s.text]

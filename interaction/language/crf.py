@@ -257,6 +257,21 @@ class CascadedTagger:
                 lab = rule
             labels.append(lab)
             starts.append(tags[0].startswith(("B", "W")))
+        # A noun group of the rule floor (a306房间里的危险品, a508门口) stays one chunk: it takes
+        # the learned label most of its characters carry.
+        groups = rule_groups(utt.spans, rule_labels)
+        for g in groups:
+            if len(g) < 2:
+                continue
+            votes = [lab for k in g for lab in [labels[k]] * (utt.spans[k].end - utt.spans[k].start)
+                     if lab in ("OBJ", "DIS")]
+            if not votes:
+                continue
+            best = max(set(votes), key=votes.count)
+            for j, k in enumerate(g):
+                labels[k] = best
+                if j:
+                    starts[k] = False
         return labels, starts
 
     # ---- layer 3 -------------------------------------------------------------------
@@ -274,6 +289,20 @@ class CascadedTagger:
                     and utt.chunks[k - 1].spans[-1].value == "until":
                 learned[k] = False
         return repair_clauses(utt.chunks, learned, rule_starts)
+
+
+def rule_groups(spans: list[Span], rule_labels: list[str]) -> list[list[int]]:
+    """Indices of consecutive spans the rule chunker put into one OBJ/DIS noun group."""
+    from .chunks import _GROUP_INNER, _is_noun_link
+    groups: list[list[int]] = []
+    for k, (s, lab) in enumerate(zip(spans, rule_labels)):
+        inner = s.cls in _GROUP_INNER or _is_noun_link(s)
+        if inner and lab in ("OBJ", "DIS") and groups and groups[-1][-1] == k - 1 and \
+                rule_labels[k - 1] == lab and spans[k - 1].end == s.start:
+            groups[-1].append(k)
+        elif inner and lab in ("OBJ", "DIS"):
+            groups.append([k])
+    return groups
 
 
 def _clip(a: int, b: int, strong: list[Span]) -> tuple[int, int]:
@@ -317,7 +346,8 @@ def repair_clauses(chunks, learned: list[bool], rule: list[bool]) -> list[bool]:
         for i, (a, b) in enumerate(zip(bounds, bounds[1:])):
             if any(chunks[k].label == "V" for k in range(a, b)):
                 continue
-            if sep_before(a) and b < n and not sep_before(b):
+            forward = b < n and not sep_before(b) and (sep_before(a) or rule[a])
+            if forward:
                 out[b] = False
                 changed = True
                 break

@@ -244,6 +244,8 @@ def _main_verb(verbs: list[Span]) -> Span:
 
 
 def _verb_rules(a: Action, vtype: str) -> None:
+    if vtype in ("IncreaseSpeed", "ReduceSpeed", "Stop", "Change", "IncreaseSpeedTo", "ReduceSpeedTo"):
+        a.distance = None       # 放慢一点: 一点 is how much, not a distance to walk
     if vtype == "MoveBack":
         a.direction = "backward"
     if vtype == "TurnAround":

@@ -30,6 +30,7 @@ CLASSES = ("v1", "v2", "obj", "dis", "dis_g", "dis_s", "use", "pre", "dir", "t",
 ROOM_CODE = re.compile(r"(?:(?:房间|号房间|房|室)\s*)?([a-z])\s*(\d{2,4})(?:号房间|号房|号室|房间|室|号)?")
 # A bare number is a room only with a room word after it (302房间, 302室).
 ROOM_NUMBER = re.compile(r"(\d{3,4})(?:号房间|号房|号室|房间|室)")
+FLOOR = re.compile(r"[0-9零一二两三四五六七八九十]+(?:楼|层)")
 PUNCT = set("，,。.！!？?；;：:、…~～—-\"'“”‘’（）()[]【】《》<> \t")
 
 
@@ -157,7 +158,7 @@ class Lexicon:
         key = name.lower()
         if key in self.place_by_name:
             return self.place_by_name[key].kind
-        if ROOM_CODE.fullmatch(key) or ROOM_NUMBER.fullmatch(key) or key.isdigit():
+        if ROOM_CODE.fullmatch(key) or ROOM_NUMBER.fullmatch(key) or key.isdigit() or FLOOR.fullmatch(key):
             return "indoor"
         best = ("object", 0)
         for kind in ("indoor", "outdoor"):

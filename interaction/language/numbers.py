@@ -78,7 +78,7 @@ def clean(x: float) -> Any:
 class Quantity:
     start: int
     end: int
-    cls: str          # dis | t | ang | ve | use | fb
+    cls: str          # dis | t | ang | ve | use | fb | dis_s (a floor: 三楼)
     value: Any        # {"m": ..} / seconds / degrees / {"mm_s": ..} / "leg_3" / "3+3"
 
 
@@ -94,6 +94,7 @@ _PER_S = "每秒钟|每秒|/秒|/s|每一秒"
 _PATTERNS: list[tuple[str, re.Pattern]] = [
     ("speed_per_first", re.compile(f"(?:{_PER_S})(?P<n>{NUM})(?P<u>{_SPEED_LEN})")),
     ("speed_unit_first", re.compile(f"(?P<n>{NUM})(?P<u>{_SPEED_LEN})(?:{_PER_S})")),
+    ("floor", re.compile(f"(?P<n>{NUM})(?P<u>楼|层)(?!梯|道|房|顶)")),
     ("leg_no", re.compile(f"(?P<n>{NUM})(?:号)(?:腿|足|肢|脚)")),
     ("leg_ord", re.compile(f"第(?P<n>{NUM})(?:条|只|号)?(?:腿|足|肢|脚)")),
     ("turns", re.compile(f"(?P<n>{NUM}|一个)(?P<half>个半|半)?(?P<u>圈)")),
@@ -143,6 +144,8 @@ def _to_quantity(kind: str, m: re.Match) -> Optional[Quantity]:
     if v is None or v <= 0:
         return None
     s, e = m.start(), m.end()
+    if kind == "floor":
+        return Quantity(s, e, "dis_s", m.group(0)) if v == int(v) and v < 100 else None
     if kind.startswith("speed"):
         return Quantity(s, e, "ve", {"mm_s": clean(v * _LEN[m.group("u")] * 1000)})
     if kind.startswith("leg"):
