@@ -88,7 +88,7 @@ def _group_role(spans: list[Span], i: int, j: int, verbs: list[int]) -> str:
     nxt = spans[j + 1] if j + 1 < len(spans) else None
     head = [g for g in spans[i:j + 1] if g.cls in NOUNS][-1]
     if prev is not None and prev.cls == "pre":
-        if prev.value in ("from", "to", "at", "until", "toward"):
+        if prev.value in ("from", "to", "at", "until", "toward", "along"):
             return "DIS"
         if prev.value == "ba":
             return "OBJ"

@@ -180,6 +180,8 @@ class Generator:
         else:
             surface = self.pick(e.names) if self.chance(0.3) else e.name
             name = surface
+            if name[-1] in "里内中" and self.lex.place_kind(name[:-1]) != "object":
+                name = name[:-1]
             for w in self.lex.no_object:       # 室内环境: 环境 names nothing (spec rule 7)
                 if name.endswith(w) and len(name) > len(w):
                     name = name[:-len(w)]
@@ -456,6 +458,8 @@ class Generator:
         c = self.container()
         loc, rel = self.pick([("", "into"), ("里", "into"), ("中", "into"), ("", "into")])
         verb = self.pick(["放进", "放入", "装进", "放到"])
+        if verb == "放到" and not loc:
+            rel = "to"      # spec: into only for 放进/放入/装进 or …里/…中
         if self.chance(0.2):
             c = self.pick(self.g["surfaces"])
             verb, loc, rel = self.pick(["放到", "放在"]), "上", "on"

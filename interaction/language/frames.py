@@ -144,8 +144,13 @@ class FrameBuilder:
                     need = "object.dir" if c.label == "OBJ" else "target.dir"
                 else:
                     dx = Deixis(dems[0].text, "pronoun")
+        if main.info.get("use") and a.use is None:
+            a.use = main.info["use"]
+        # 沿着走廊走到电梯: the path (沿着) is the target only when nothing else is.
+        groups.sort(key=lambda g: g[0].spans[0].cls == "pre" and g[0].spans[0].value == "along")
         for c, after_verb, after_exist in groups:
-            self._fill_group(a, c, vtype, frame, after_verb, after_exist, clause, all_spans)
+            self._fill_group(a, c, vtype, dict(frame, relation=main.info.get("relation") or frame["relation"]),
+                             after_verb, after_exist, clause, all_spans)
         if dx is not None and dx.pos == "adjective":
             if need == "object.dir" and a.object is None and a.target is not None:
                 need = "target.dir"
@@ -232,6 +237,10 @@ class FrameBuilder:
         for w in self.lexicon.no_object:
             if name.endswith(w) and len(name) > len(w):
                 name = name[:-len(w)]
+        # 房间里, 屋内: the locative is not part of the place's name.
+        if s.cls != "obj" and len(name) > 1 and name[-1] in "里内中" and \
+                self.lexicon.place_kind(name[:-1]) != "object":
+            name = name[:-1]
         return name
 
 

@@ -67,8 +67,9 @@ class Lexicon:
             cls = "v2" if vtype in ("Change", "IncreaseSpeed", "IncreaseSpeedTo", "Stop",
                                     "ReduceSpeed", "ReduceSpeedTo") else "v1"
             for w in spec["words"]:
-                info = {"relation": spec.get("relation"),
-                        "direction": spec.get("direction") or spec.get("direction_words", {}).get(w)}
+                info = {"relation": spec.get("relation_words", {}).get(w, spec.get("relation")),
+                        "direction": spec.get("direction") or spec.get("direction_words", {}).get(w),
+                        "use": spec.get("use_words", {}).get(w)}
                 self._add(w, cls, vtype, info)
                 self.verb_type[w] = vtype
         for level, words in raw["speed_words"].items():
@@ -160,6 +161,9 @@ class Lexicon:
             return self.place_by_name[key].kind
         if ROOM_CODE.fullmatch(key) or ROOM_NUMBER.fullmatch(key) or key.isdigit() or FLOOR.fullmatch(key):
             return "indoor"
+        for kind in ("indoor", "outdoor"):
+            if len(key) >= 2 and key in self.place_suffixes[kind]:
+                return kind         # 房间, 走廊, 广场: a place word on its own
         best = ("object", 0)
         for kind in ("indoor", "outdoor"):
             for suf in self.place_suffixes[kind]:
