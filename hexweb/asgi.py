@@ -12,7 +12,10 @@ from channels.routing import ProtocolTypeRouter, URLRouter  # noqa: E402
 from channels.security.websocket import AllowedHostsOriginValidator  # noqa: E402
 from django.urls import path  # noqa: E402
 
+from hexweb import warmup  # noqa: E402
 from hexweb.consumers import ConsoleConsumer, RobotConsumer  # noqa: E402
+
+warmup.start()
 
 application = ProtocolTypeRouter({
     "http": django_asgi_app,

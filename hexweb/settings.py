@@ -145,3 +145,5 @@ LOGGING = {
 }
 # Frames the console's capture flow records, in the layout `python -m interaction.postures train` reads.
 HEX_POSTURE_DATASET_DIR = Path(os.environ.get("HEX_POSTURE_DATASET_DIR", VAR_DIR / "postures-dataset"))
+# Stages loaded at service start (in the background) rather than on their first use.
+HEX_WARM_UP = os.environ.get("HEX_WARM_UP", "language,planning,speech,postures")

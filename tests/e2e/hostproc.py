@@ -48,6 +48,8 @@ class Host:
         return f"ws://127.0.0.1:{self.port}"
 
     def start(self):
+        # Test hosts warm only the cheap stages: several hosts start in one run, on two cores.
+        self.env.setdefault("HEX_WARM_UP", "language,planning")
         self.env.update(HEX_VAR_DIR=str(self.var), PYTHONUNBUFFERED="1", DJANGO_SETTINGS_MODULE="hexweb.settings")
         manage(self.env, "migrate", "--verbosity", "0")
         self.robot_tokens["sim-1"] = manage(self.env, "add_robot", "sim-1")
