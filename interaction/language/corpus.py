@@ -500,6 +500,13 @@ class Generator:
         elif k == 2:
             ptoks, pl, rels = self.place()
             pl.relation = "in"
+            if self.chance(0.25) and not pl.in_:
+                qtoks, ql, _ = self.world_place()
+                if not ql.in_ and ql.name != pl.name:
+                    conj = self.pick(["和", "与", "或"])
+                    ptoks = ptoks + [(conj, "o")] + qtoks
+                    pl = Place(f"{pl.name}{conj}{ql.name}", ql.kind, "in")
+                    rels = ["juxtaposed"]
             pieces.append(Piece("DIS", ptoks))
             if self.chance(0.6):
                 pieces.append(Piece("O", [(self.pick(["情况", "状况", "环境"]), "o")]))

@@ -198,7 +198,7 @@ class FrameBuilder:
                 relation = "from"
             elif relation not in ("from", "in") and rel is not None:
                 relation = "into" if rel == "in" else rel
-            kind = self.lexicon.place_kind(head_name) if head[-1].cls != "obj" else "object"
+            kind = self.lexicon.place_kind(self._name(head[-1])) if head[-1].cls != "obj" else "object"
             a.target = Place(name=head_name, kind=kind, relation=relation,
                              in_=[self._name(m[-1]) for m in mods])
         else:

@@ -1,0 +1,53 @@
+"""Wordings the corpus generator does not produce: synonyms, spoken numbers, ASR noise, word order."""
+import pytest
+
+from interaction.language import parse
+
+
+def brief(text):
+    out = []
+    for a in parse(text).actions:
+        d = {k: v for k, v in a.to_json().items() if v is not None}
+        for k in ("object", "target"):
+            if k in d:
+                d[k] = d[k]["name"]
+        out.append(d)
+    return out
+
+
+CASES = [
+    ("那个你先往前走个五米然后呢再往左转", [{"verb": "Move", "direction": "forward", "distance": {"m": 5}},
+                                 {"verb": "Turn", "direction": "left"}]),
+    ("嗯向右转九十度吧", [{"verb": "Turn", "direction": "right", "angle_deg": 90}]),
+    ("往前走 然后停下", [{"verb": "Move", "direction": "forward"}, {"verb": "Stop"}]),
+    ("抬起左前腿", [{"verb": "PutUp", "use": "leg_1"}]),
+    ("放下右后腿", [{"verb": "PutDown", "use": "leg_4"}]),
+    ("前进2米后左转", [{"verb": "Move", "direction": "forward", "distance": {"m": 2}},
+                 {"verb": "Turn", "direction": "left"}]),
+    ("身体往下降低十厘米", [{"verb": "PutDown", "use": "body", "direction": "down", "distance": {"m": 0.1}}]),
+    ("把危险品从a306房间里拿出来", [{"verb": "TakeOut", "object": "危险品", "target": "a306"}]),
+    ("用剪刀把电线剪断", [{"verb": "Cut", "use": "scissors", "object": "电线"}]),
+    ("去那边把电线剪断", [{"verb": "Move"}, {"verb": "Cut", "object": "电线"}]),
+    ("用夹钳夹起钥匙放进箱子", [{"verb": "Clamp", "use": "clamp", "object": "钥匙"},
+                       {"verb": "Take", "use": "clamp", "object": "钥匙", "target": "箱子"}]),
+    ("速度放慢一点", [{"verb": "ReduceSpeed"}]),
+    ("把速度调到每秒100毫米", [{"verb": "IncreaseSpeedTo", "speed": {"mm_s": 100}}]),
+    ("步态切换为三加三", [{"verb": "Change", "gait": "3+3"}]),
+    ("以150mm/s的速度后退", [{"verb": "MoveBack", "direction": "backward", "speed": {"mm_s": 150}}]),
+    ("转90°", [{"verb": "Turn", "angle_deg": 90}]),
+    ("沿着走廊走到电梯", [{"verb": "Move", "target": "电梯"}]),
+    ("蹲下", [{"verb": "PutDown", "use": "body"}]),
+    ("机身向左倾斜十度", [{"verb": "Turn", "use": "body", "direction": "left", "angle_deg": 10}]),
+    ("向前走，到了维视酒店以后右转", [{"verb": "Move", "direction": "forward"},
+                          {"verb": "Move", "target": "维视酒店"}, {"verb": "Turn", "direction": "right"}]),
+    ("举起第二条腿保持十秒钟然后放下", [{"verb": "PutUp", "use": "leg_2"},
+                           {"verb": "Keep", "use": "leg_2", "duration_s": 10},
+                           {"verb": "PutDown", "use": "leg_2"}]),
+    ("把灭火毯放进防爆罐", [{"verb": "Take", "object": "灭火毯", "target": "防爆罐"}]),
+    ("检查新主楼三楼的走廊", [{"verb": "Observe", "target": "走廊"}]),
+]
+
+
+@pytest.mark.parametrize("text,want", CASES, ids=[c[0] for c in CASES])
+def test_paraphrase(text, want):
+    assert brief(text) == want
