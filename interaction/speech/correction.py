@@ -119,7 +119,7 @@ class PinyinDistance:
         else:
             d = c["initial_other"]
         if a.final != b.final:
-            if _coda(a.final) != _coda(b.final) and a.final.rstrip("gn") == b.final.rstrip("gn"):
+            if {_coda(a.final), _coda(b.final)} == {"n", "ng"} and a.final.rstrip("gn") == b.final.rstrip("gn"):
                 d += c["final_coda"]
             elif frozenset((a.final, b.final)) in self.final_confusable:
                 d += c["final_confusable"]
@@ -226,6 +226,7 @@ class Corrector:
     def __init__(self, lexicon_path: Path = LANGUAGE_LEXICON, data_path: Path = CORRECTION_DATA):
         self.data = json.loads(data_path.read_text(encoding="utf-8"))
         self.distance = PinyinDistance(self.data)
+        self.tone_cost = float(self.data["costs"]["tone"])
         self.strict_categories = set(self.data.get("max_mean_distance_by_category", {}))
         self.clause_verb_max = float(self.data.get("clause_verb_max_distance", self.data["costs"]["tone"]))
         self.numerals = tuple(self.data["numerals"])
@@ -311,6 +312,10 @@ class Corrector:
         best = [inf] * (n + 1)
         back: list[Optional[tuple[int, Optional[Term], float]]] = [None] * (n + 1)
         best[0] = 0.0
+        protect = self.data.get("protect_words", {})
+        no_cut = _inner_positions(text, int(protect.get("cross_freq", 0)), self.numerals) if protect else set()
+        whole_freq = int(protect.get("whole_freq", 0)) or None
+        margin = float(self.data.get("replace_margin", 0.0))
         for i in range(n):
             if best[i] == inf:
                 continue
@@ -324,12 +329,16 @@ class Corrector:
                 if j > n or any(s is None for s in syl[i:j]):
                     break
                 span = text[i:j]
+                all_known = all(c in self.known_chars for c in span)
+                locked = i in no_cut or j in no_cut or (whole_freq is not None and _word_freq(span) >= whole_freq)
                 seen: set[str] = set()
                 for k in range(length):
                     for term in self.index.get((length, k, syl[i + k].toneless), ()):
                         if term.text in seen:
                             continue
                         seen.add(term.text)
+                        if term.text != span and locked:
+                            continue
                         d = 0.0 if term.text == span else sum(
                             self.distance(a, b) for a, b in zip(syl[i:j], term.sylls))
                         if term.category == "units" and d > 0 and not (i > 0 and self._is_number_char(text[i - 1])):
@@ -339,7 +348,9 @@ class Corrector:
                         if d > limit + 1e-9 and (d > limit + room + 1e-9 or _is_word(span)):
                             continue
                         # Longer terms win ties: one long match is more evidence than two short ones.
-                        cost = best[i] + d - 1e-3 * length
+                        # Characters that are all lexicon words already (去看) are kept on a tie.
+                        tie = margin if d > 0 and all_known else 0.0
+                        cost = best[i] + d + tie - 1e-3 * length
                         if cost < best[j]:
                             best[j], back[j] = cost, (i, term, d)
         pieces: list[str] = []
@@ -366,16 +377,21 @@ class Corrector:
         starts = {0} | {m.end() for m in re.finditer(r"[，。、！？,;；:：\s]", text)}
         for c in self.connectors:
             starts |= {m.end() for m in re.finditer(re.escape(c), text)}
-        # A character just before a thing the robot handles is in a verb's place too (哪易燃物 → 拿易燃物).
+        clause_starts = set(starts)
+        # A character just before a thing the robot handles is in a verb's place too (哪易燃物 →
+        # 拿易燃物), but with less evidence than a clause start: only a tone may differ there.
+        before_object: set[int] = set()
         for term in self.object_terms:
-            starts |= {m.start() - 1 for m in re.finditer(re.escape(term), text) if m.start() > 0}
+            before_object |= {m.start() - 1 for m in re.finditer(re.escape(term), text) if m.start() > 0}
+        starts |= before_object
         for i in sorted(starts):
             if i < 0 or i >= len(chars) - 1 or syl[i] is None or chars[i] in self.known_chars:
                 continue
             if _starts_word(text, i):
                 continue
             near = [(self.distance(syl[i], vs), verb) for verb, vs in self.single_verbs]
-            near = [(d, verb) for d, verb in near if d <= self.clause_verb_max + 1e-9]
+            limit = self.clause_verb_max if i not in before_object or i in clause_starts else self.tone_cost
+            near = [(d, verb) for d, verb in near if d <= limit + 1e-9]
             if near:
                 # Between verbs that sound alike (去/取), the commoner word is the likelier one.
                 d, verb = min(near, key=lambda dv: (dv[0], -_word_freq(dv[1])))
@@ -462,6 +478,20 @@ def _word_freq(word: str) -> int:
 def _is_word(span: str) -> bool:
     """Whether ``span`` is a word in jieba's general dictionary."""
     return bool(_jieba().get_FREQ(span))
+
+
+def _inner_positions(text: str, min_freq: int, numerals: Iterable[str] = ()) -> set[int]:
+    """Positions strictly inside a word of jieba's dictionary with at least ``min_freq``
+    (a replacement may not start or end there); words opening with a numeral are exempt."""
+    jieba = _jieba()
+    inner: set[int] = set()
+    pos = 0
+    skip = set(numerals)
+    for token in jieba.cut(text, HMM=False):
+        if len(token) > 1 and token[0] not in skip and (jieba.get_FREQ(token) or 0) >= min_freq:
+            inner.update(range(pos + 1, pos + len(token)))
+        pos += len(token)
+    return inner
 
 
 def _starts_word(text: str, i: int) -> bool:

@@ -53,10 +53,13 @@ def test_every_example_instruction_is_left_as_written(manifest):
         assert correct(text).text == text, text
 
 
-@pytest.mark.parametrize("text", ["今天天气怎么样", "我想喝一杯咖啡", "明天下午开会", "你好", "",
-                                  "区域经理明天来", "检查那个包裹"])
-def test_ordinary_sentences_are_not_turned_into_commands(text):
-    assert correct(text).text == text
+def test_ordinary_sentences_are_not_turned_into_commands(fixtures_dir):
+    """Everyday Mandarin (fixtures/ordinary_sentences.txt) passes through untouched: the
+    correction must not invent commands (他开车 → 打开车) or units (老师布置 → 老十步置)."""
+    sentences = (fixtures_dir / "ordinary_sentences.txt").read_text(encoding="utf-8").split()
+    changed = {t: correct(t).text for t in sentences if correct(t).text != t}
+    assert changed == {}
+    assert correct("").text == ""
 
 
 def test_normalise_simplifies_and_tidies():
