@@ -90,10 +90,16 @@ class FrameBuilder:
         """The Action of one clause, its deixis and the slot the deixis leaves open; None if no verb."""
         verbs = [s for c in clause.chunks if c.label == "V" for s in c.spans if s.cls in ("v1", "v2")]
         if not verbs:
-            return None
+            ex = [s for c in clause.chunks for s in c.spans if s.cls == "ex" and s.text in ("有没有", "是否有", "有无")]
+            if not ex or not any(s.cls in NOUNS for c in clause.chunks for s in c.spans):
+                return None
+            # 那里有没有危险品: an existence question about a place or object asks to look.
+            verbs = [Span(ex[0].start, ex[0].start, "v1", "", "Observe", {"relation": "in"}, "rule")]
         if any(s.cls == "o" and s.value == "talk" for c in clause.chunks for s in c.spans):
             return None     # 他去哪儿了, 好的收到: talk about actions is not an instruction
         main = _main_verb(verbs)
+        if main.source == "rule":
+            clause = Clause([Chunk("V", [main])] + clause.chunks, clause.separated)
         vtype = main.value
         a = Action(verb=vtype)
         frame = self.frames[vtype]

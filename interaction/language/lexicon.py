@@ -116,6 +116,8 @@ class Lexicon:
         for kind in ("questions", "subjects", "phrases"):
             for w in raw["non_command"][kind]:
                 self._add(w, "o", "talk")
+        for w in raw["attributes"]:
+            self._add(w, "o", "attr")
         for w in raw["conjunctions"]:
             self._add(w, "o", "conj")
         for g, words in raw["gaits"].items():
