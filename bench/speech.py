@@ -116,7 +116,7 @@ def main() -> int:
                 continue
             print(f"{r['file']:10s} {r['speech_s']:8.2f} {r['vad_wait_s']:8.2f} {r['asr_s']:6.2f} "
                   f"{1000 * r['parse_s']:8.1f} {r['latency_s']:8.2f} {r['rtf']:6.3f} {r['cer']:6.2f}  {r['text']}")
-    print(f"\n{'configuration':32s} {'mean RTF':>8s} {'mean latency s':>14s} {'p90 latency s':>13s} {'CER':>6s}")
+    print(f"\n{'configuration':46s} {'mean RTF':>8s} {'mean latency s':>14s} {'p90 latency s':>13s} {'CER':>6s}")
     summary = {}
     for name, rows in results.items():
         ok = [r for r in rows if not r.get("missed")]
@@ -124,7 +124,7 @@ def main() -> int:
         speech = sum(r["speech_s"] for r in ok)
         cer = float(np.mean([r["cer"] for r in ok])) if ok else float("nan")
         summary[name] = (sum(r["asr_s"] for r in ok) / max(speech, 1e-9), float(lat.mean()), float(np.percentile(lat, 90)), cer)
-        print(f"{name:32s} {summary[name][0]:8.3f} {summary[name][1]:14.2f} {summary[name][2]:13.2f} {cer:6.3f}")
+        print(f"{name:46s} {summary[name][0]:8.3f} {summary[name][1]:14.2f} {summary[name][2]:13.2f} {cer:6.3f}")
     print(f"VAD alone (UtteranceSegmenter, 20 ms chunks): RTF {vad_rtf(items):.4f}")
     (d_rtf, d_lat, _, d_cer), (b_rtf, b_lat, _, b_cer) = summary.values()
     print(f"ratio default/baseline: RTF {d_rtf / b_rtf:.2f}x, latency {d_lat / b_lat:.2f}x, "
