@@ -177,7 +177,7 @@ async def speech(request):
     try:
         transcripts = await run_cpu(_transcribe_all, data, fmt)
     except SpeechError as exc:
-        raise ApiError(400, f"audio: {exc}") from None
+        raise ApiError(SPEECH_STATUS.get(exc.reason, 400), f"audio: {exc.message} ({exc.reason})") from None
     if not transcripts:
         return JsonResponse({"transcripts": [], "interactions": [], "reason": "no speech found"}, status=200)
     records = []
@@ -187,6 +187,12 @@ async def speech(request):
         records.append(_public(rec))
     return JsonResponse({"transcripts": [t.to_json() for t in transcripts], "interactions": records},
                         status=201)
+
+
+# What each SpeechError reason means for the client: its request, or our model.
+SPEECH_STATUS = {"too_large": 413, "too_long": 413, "unsupported_format": 415, "undecodable": 422,
+                 "no_audio_stream": 422, "empty": 400, "model_missing": 503, "model_corrupt": 503,
+                 "engine_unknown": 503}
 
 
 def _format_from_type(content_type: str) -> str | None:

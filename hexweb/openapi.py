@@ -109,7 +109,9 @@ def schema() -> dict:
                 "requestBody": {"required": True, "content": {"audio/*": {"schema": {
                     "type": "string", "format": "binary"}}}},
                 "responses": {"201": {"description": "transcripts and interactions"},
-                              "400": _err("bad audio"), "413": _err("too large"), **AUTH_ERRORS}}},
+                              "400": _err("no audio"), "413": _err("too large or too long"),
+                              "415": _err("not an audio format we read"), "422": _err("undecodable audio"),
+                              "503": _err("the speech model is missing"), **AUTH_ERRORS}}},
             "/api/postures": {"post": {
                 "summary": "An image → hand posture detections",
                 "requestBody": {"required": True, "content": {"image/*": {"schema": {

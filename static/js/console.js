@@ -130,7 +130,12 @@ link.on("mode", (m) => { setMode(m.mode); say(`模式：${m.mode}`); });
 link.on("ack", (m) => say(m.text || "好的"));
 link.on("info", (m) => say(m.text));
 link.on("error", (m) => say(m.reason, "error"));
-link.on("transcript", (m) => { $("command-text").value = m.transcript.text; say(`识别：${m.transcript.text}`); });
+link.on("transcript", (m) => {
+  const t = m.transcript;
+  $("command-text").value = t.text;
+  const warn = (t.warnings || []).includes("clipped") ? "（录音削波，请离麦克风远一点）" : "";
+  say(`识别：${t.text}` + (t.raw && t.raw !== t.text ? `  ← 原始：${t.raw}` : "") + warn, warn ? "error" : "");
+});
 link.on("posture", (m) => { $("posture-now").textContent = `${m.posture.posture} (${m.posture.hand || "?"})`; });
 function drawBoxes(dets) {
   const c = $("overlay"), v = $("webcam"), ctx = c.getContext("2d");
