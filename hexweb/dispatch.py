@@ -37,7 +37,11 @@ def robot_group(robot_id: str) -> str:
 def understand(text: str) -> Command:
     from interaction.language import parse
 
-    return parse(text)
+    try:
+        return parse(text)
+    except Exception:  # the parser promises never to raise; if it does, the input is refused, not the host
+        log.exception("parse failed for %r", text[:80])
+        return Command(text=text, error="no_action")
 
 
 def make_plan(command_json: dict, state: dict | None) -> tuple[dict | None, str | None]:
@@ -48,6 +52,9 @@ def make_plan(command_json: dict, state: dict | None) -> tuple[dict | None, str 
         return plan(command_json, state).to_json(), None
     except PlanningError as exc:
         return None, str(exc)
+    except Exception as exc:  # a planner fault must reject this command, never the service
+        log.exception("planning failed for %r", command_json.get("text"))
+        return None, f"planning failed ({type(exc).__name__}); the command was not sent"
 
 
 # --- robot state (latest wins, in the cache so every worker sees it) ---------------------------
