@@ -15,12 +15,27 @@ from .utterance import Utterance
 
 _PUNCT_MAP = str.maketrans({"。": ",", "，": ",", "！": ",", "？": ",", "；": ",", "、": ",",
                             "!": ",", "?": ",", ";": ",", "…": ",", "～": ",", "~": ","})
-HAN = re.compile(r"[\u4e00-\u9fff]")
+HAN = re.compile(r"[\u3400-\u9fff]")
+
+
+_T2S = None
+
+
+def _simplified(text: str) -> str:
+    """Traditional → simplified characters (ASR engines often write 樓/裡/劃)."""
+    global _T2S
+    if _T2S is None:
+        from opencc import OpenCC
+        _T2S = OpenCC("t2s")
+    return _T2S.convert(text)
 
 
 def normalise(text: str) -> str:
-    """NFKC (full-width → ASCII), lower case, no control characters, ASR punctuation as commas."""
+    """NFKC (full-width → ASCII), simplified characters, lower case, no control characters,
+    ASR punctuation as commas."""
     t = unicodedata.normalize("NFKC", text)
+    if HAN.search(t):
+        t = _simplified(t)
     t = "".join(c for c in t if unicodedata.category(c)[0] != "C" or c in "\t\n")
     t = t.lower().translate(_PUNCT_MAP)
     t = re.sub(r"\s+", " ", t).strip()
@@ -68,8 +83,11 @@ class Preprocessor:
                 length += len(piece)
                 if m.cls == "stop":
                     utt.stop_removed.append(utt.norm[m.start:m.end])
-                # No word spans a removed stop word or an ASR pause (走 进到 is not 走进).
-                breaks.add(length)
+                # No word spans a removed stop word or an ASR pause between two Chinese
+                # characters (走 进到 is not 走进); 5 米 and a306 房间 stay joined.
+                if m.cls == "stop" or (HAN.match(utt.norm[m.start - 1:m.start] or "x") and
+                                       HAN.match(utt.norm[m.end:m.end + 1] or "x")):
+                    breaks.add(length)
                 pos = m.end
         kept.append(utt.norm[pos:])
         utt.clean = "".join(kept).replace(" ", "") if han else utt.norm

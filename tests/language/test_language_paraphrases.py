@@ -45,6 +45,11 @@ CASES = [
                            {"verb": "PutDown", "use": "leg_2"}]),
     ("把灭火毯放进防爆罐", [{"verb": "Take", "object": "灭火毯", "target": "防爆罐"}]),
     ("检查新主楼三楼的走廊", [{"verb": "Observe", "target": "走廊"}]),
+    ("向前走 5 米", [{"verb": "Move", "direction": "forward", "distance": {"m": 5}}]),
+    ("把新主樓a306房間裡的危險品放進防爆罐", [{"verb": "Take", "object": "危险品", "target": "防爆罐"}]),
+    ("請幫我向左轉90度", [{"verb": "Turn", "direction": "left", "angle_deg": 90}]),
+    ("那里有没有危险品", [{"verb": "Observe", "object": "危险品"}]),
+    ("剪断那根红色的电线", [{"verb": "Cut", "object": "电线"}]),
 ]
 
 
