@@ -19,6 +19,7 @@ import asyncio
 import collections
 import json
 import logging
+import math
 import os
 import random
 import signal
@@ -73,10 +74,38 @@ class ActionQueue:
             return [a["id"] for a in self._items]
 
 
+def check_host_url(host: str) -> str:
+    """``host`` without a trailing slash when it is a ws:// or wss:// URL with a host name;
+    raises ValueError saying what is wrong otherwise (such a URL could never connect)."""
+    from urllib.parse import urlsplit
+    try:
+        parts = urlsplit(host)
+        _ = parts.port  # reading the port raises ValueError when it is not a number
+    except ValueError as exc:
+        raise ValueError(f"bad host URL {host!r}: {exc}") from None
+    if parts.scheme not in ("ws", "wss"):
+        raise ValueError(f"bad host URL {host!r}: it must start with ws:// or wss://, e.g. ws://127.0.0.1:8000")
+    if not parts.hostname:
+        raise ValueError(f"bad host URL {host!r}: it names no host, e.g. ws://127.0.0.1:8000")
+    return host.rstrip("/")
+
+
+def check_rates(telemetry_hz: float, camera_hz: float, watchdog_s: float) -> None:
+    """Raise ValueError unless the telemetry rate is > 0, the camera rate ≥ 0 (0 = off) and the
+    watchdog limit > 0, all finite."""
+    if not (math.isfinite(telemetry_hz) and telemetry_hz > 0):
+        raise ValueError(f"telemetry rate must be a number > 0 Hz, got {telemetry_hz!r}")
+    if not (math.isfinite(camera_hz) and camera_hz >= 0):
+        raise ValueError(f"camera rate must be a number ≥ 0 Hz (0 = off), got {camera_hz!r}")
+    if not (math.isfinite(watchdog_s) and watchdog_s > 0):
+        raise ValueError(f"watchdog limit must be a number > 0 s, got {watchdog_s!r}")
+
+
 class Agent:
     def __init__(self, host: str, robot_id: str, token: str, robot, *, watchdog_s: float = 1.0,
                  telemetry_hz: float = 10.0, camera_hz: float = 5.0, state_file: Path | None = None):
-        self.url = host.rstrip("/") + "/ws/robot/"
+        check_rates(telemetry_hz, camera_hz, watchdog_s)
+        self.url = check_host_url(host) + "/ws/robot/"
         self.robot_id = robot_id
         self.token = token
         self.robot = robot
@@ -350,12 +379,25 @@ def main(argv=None):
     args = p.parse_args(argv)
     if not args.token:
         p.error("--token (or HEX_ROBOT_TOKEN) is required")
-    logging.basicConfig(level=args.log_level, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    # Everything that can be wrong in the arguments is said now, before the robot is built, rather
+    # than as a traceback or as reconnect attempts that can never succeed.
+    try:
+        check_host_url(args.host)
+        check_rates(args.telemetry_hz, args.camera_hz, args.watchdog)
+        if not (math.isfinite(args.realtime_factor) and args.realtime_factor >= 0):
+            raise ValueError(f"realtime factor must be a number ≥ 0, got {args.realtime_factor!r}")
+        if not isinstance(logging.getLevelName(args.log_level.upper()), int):
+            raise ValueError(f"unknown log level {args.log_level!r}; use DEBUG, INFO, WARNING or ERROR")
+        from .world import load_world
+        scene = load_world(args.world)
+    except ValueError as exc:
+        p.error(str(exc))
+    logging.basicConfig(level=args.log_level.upper(), format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     os.environ.setdefault("MUJOCO_GL", "egl")
 
     from .executor import Robot
 
-    robot = Robot(args.world, render=not args.no_render and args.camera_hz > 0,
+    robot = Robot(scene, render=not args.no_render and args.camera_hz > 0,
                   realtime_factor=args.realtime_factor)
     agent = Agent(args.host, args.robot, args.token, robot, watchdog_s=args.watchdog,
                   telemetry_hz=args.telemetry_hz, camera_hz=0 if args.no_render else args.camera_hz,

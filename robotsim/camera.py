@@ -166,7 +166,10 @@ def detect_objects(model, data, world, camera: str = "head", max_range: float = 
     Each detection: ``object`` (name), ``categories``, ``distance_m`` (from the camera to the
     object's centre), ``bearing_deg`` (counterclockwise from the camera's axis, + = left),
     ``elevation_deg``, ``position`` (map frame x, y, z) and ``pixel`` (its centre in the
-    rendered image, u right and v down from the top-left). Call under the simulation lock.
+    rendered image, u right and v down from the top-left, always inside the image: an object only
+    partly in view gets the nearest point of its visible part) and ``bbox`` [u0, v0, u1, v1] (its
+    visible part). Objects no part of which falls inside the image are left out. Call under the
+    simulation lock.
     """
     import mujoco
     cid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, camera)
@@ -200,15 +203,43 @@ def detect_objects(model, data, world, camera: str = "head", max_range: float = 
             continue
         if not _line_of_sight(model, data, cam_pos, obj, centre, gid, world_only, geomid):
             continue
-        # Where the centre falls in the rendered image (pinhole, pixels from the top-left).
-        f = HEIGHT / 2 / math.tan(half_v)
-        u = (WIDTH - 1) / 2 + f * float(rel @ right) / ahead
-        v = (HEIGHT - 1) / 2 - f * float(rel @ up) / ahead
+        box = _image_box(obj, centre, cam_pos, fwd, right, up, HEIGHT / 2 / math.tan(half_v))
+        if box is None:
+            continue
+        u0, v0, u1, v1, (u, v) = box
         out.append({"object": obj.name, "categories": list(obj.categories), "distance_m": round(dist, 3),
                     "bearing_deg": round(math.degrees(bearing), 2), "elevation_deg": round(math.degrees(elev), 2),
-                    "position": [round(float(v_), 3) for v_ in centre], "pixel": [round(u, 1), round(v, 1)]})
+                    "position": [round(float(v_), 3) for v_ in centre], "pixel": [round(u, 1), round(v, 1)],
+                    "bbox": [round(u0, 1), round(v0, 1), round(u1, 1), round(v1, 1)]})
     out.sort(key=lambda d: d["distance_m"])
     return out
+
+
+def _image_box(obj, centre, cam_pos, fwd, right, up, f: float):
+    """The object's box as seen in the image, or None when none of it is inside the frame.
+
+    Returns (u0, v0, u1, v1, pixel): the projected bounding box of its corners cut to the image
+    (pixel-centre coordinates, u right and v down from the top-left, within 0..W-1 × 0..H-1) and
+    the pixel of its centre, moved into that visible box when the centre itself is out of frame.
+    Corners behind the camera project to the image edge on their side.
+    """
+    us, vs = [], []
+    for dx in (-obj.hx, obj.hx):
+        for dy in (-obj.hy, obj.hy):
+            for dz in (-obj.hz, obj.hz):
+                rel = centre + np.array([dx, dy, dz]) - cam_pos
+                ahead = max(float(rel @ fwd), 1e-3)
+                us.append((WIDTH - 1) / 2 + f * float(rel @ right) / ahead)
+                vs.append((HEIGHT - 1) / 2 - f * float(rel @ up) / ahead)
+    u0, u1 = max(min(us), 0.0), min(max(us), WIDTH - 1.0)
+    v0, v1 = max(min(vs), 0.0), min(max(vs), HEIGHT - 1.0)
+    if u0 > u1 or v0 > v1:
+        return None
+    rel = centre - cam_pos
+    ahead = float(rel @ fwd)
+    u = (WIDTH - 1) / 2 + f * float(rel @ right) / ahead
+    v = (HEIGHT - 1) / 2 - f * float(rel @ up) / ahead
+    return u0, v0, u1, v1, (min(max(u, u0), u1), min(max(v, v0), v1))
 
 
 def _line_of_sight(model, data, cam_pos, obj, centre, gid, groups, geomid) -> bool:

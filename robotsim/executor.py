@@ -30,10 +30,18 @@ ACTION_TYPES = ("walk", "turn", "set_gait", "set_speed", "body_height", "body_ro
 SPEED_LIMITS_MM_S = (0.0, 200.0)
 DEFAULT_SPEED_MM_S = 60.0
 MAX_BODY_ROTATE_DEG = 15.0
+# Bounds on what one action may ask for: beyond them an action would run for hours (or forever)
+# of sim time, so it is refused before anything moves.
+MAX_WALK_M = 1000.0
+MAX_TURN_DEG = 3600.0
+MAX_PATH_M = 10000.0
+MAX_REACH_M = 2.0
 TURN_RATE = {Gait.TRIPOD: 0.45, Gait.TETRAPOD: 0.4, Gait.WAVE: 0.35, Gait.CRAWL: 0.03}
 # The fastest each stance walks: beyond it the swing legs cannot keep up (mm/s).
 MAX_SPEED_BY_LEGS = {6: 200.0, 5: 100.0, 4: 20.0}
 PROGRESS_PERIOD_S = 0.25
+# Actions whose result says how long (sim time) they took.
+TIMED_ACTIONS = ("walk", "turn", "follow_path")
 
 
 class ActionRefused(Exception):
@@ -254,6 +262,7 @@ class Robot:
             self._stop.clear()
             self._current = action.get("id") or kind
             self._reset_pace()
+            t0 = float(self.data.time)
             try:
                 result = plan(progress, cancel)
             except _Stopped:
@@ -264,6 +273,8 @@ class Robot:
                 self._safe_stand()
                 result = {"status": "failed", "reason": str(e), **self._pose_result()}
             self._stop.clear()
+            if kind in TIMED_ACTIONS:
+                result["duration_s"] = round(float(self.data.time) - t0, 3)
             if progress is not None and result.get("status") == "done":
                 progress(1.0, {k: v for k, v in result.items() if k not in ("status", "reason")})
             return result
@@ -424,7 +435,13 @@ class Robot:
         dist = _num(action, "distance_m", required=True)
         if dist < 0:
             raise ActionRefused("bad params: distance_m must be ≥ 0")
+        if dist > MAX_WALK_M:
+            raise ActionRefused(f"over limits: walk distance {dist:g} m exceeds {MAX_WALK_M:g} m")
+        if abs(heading) > MAX_TURN_DEG:
+            raise ActionRefused(f"over limits: heading {heading:g}° exceeds ±{MAX_TURN_DEG:g}°")
         speed = self._speed(action)
+        if dist > 0 and speed <= 0:
+            raise ActionRefused("bad params: a walk at 0 mm/s never arrives; speed_mm_s must be > 0")
         gait = self._check_gait(action.get("gait"))
         v = speed / 1000.0
         h = math.radians(heading)
@@ -468,7 +485,8 @@ class Robot:
                 return dist - 0.5 * a_ref * r * r, a_ref * r
             return dist, 0.0
 
-        state = {"s": 0.0, "lat": 0.0}
+        # (t, s) at the first and last control step of the cruise phase, for the measured speed.
+        state = {"s": 0.0, "lat": 0.0, "cruise": None, "t_end": None}
         # Time to close the remaining gap after the reference ends: two gait cycles at least.
         t_extra = max(4.0, 2.0 * gaits.cycle_period(self.ctl._spec, (v, 0.0, 0.0), self.ctl.stance()))
         # Feedback may ask for a little more than v to make up for slip, within what the gait can do.
@@ -486,10 +504,15 @@ class Robot:
             s, lat = float(rel @ u), float(rel @ n)
             state["s"], state["lat"] = s, lat
             t = self.data.time - t0
+            if t_acc <= t <= t_acc + t_cruise:
+                first = state["cruise"][0] if state["cruise"] else (t, s)
+                state["cruise"] = (first, (t, s))
             sr, vr = s_ref(t)
             # Done on the goal once nearly stopped: the feet then settle by a tiny stride only.
             slow = float(np.hypot(self.ctl.twist[0], self.ctl.twist[1])) < 0.006
             if (abs(dist - s) < 0.004 and slow) or t > t_total + t_extra:
+                if state["t_end"] is None:
+                    state["t_end"] = t
                 return True
             # Never faster than lets the ramp-limited twist stop on the goal.
             v_stop = math.sqrt(2 * 0.6 * self.ctl.MAX_ACCEL * max(0.0, dist - s))
@@ -506,6 +529,7 @@ class Robot:
             return {"distance_m": round(state["s"], 3)}
 
         ok = self._run(done, t_total + t_extra + 4.0, cancel, progress, lambda: state["s"] / dist if dist > 0 else 1.0, info)
+        t_moving = state["t_end"] if state["t_end"] is not None else self.data.time - t0
         self._settle(cancel)
         done()
         x, y, _, yaw = self._pose()
@@ -514,10 +538,13 @@ class Robot:
         status = "done" if ok and err <= max(0.015, 0.05 * dist) else "failed"
         return {"status": status, "reason": None if status == "done" else f"walked {state['s']:.3f} m of {dist:.3f} m",
                 "distance_m": round(moved, 4), "along_m": round(state["s"], 4), "lateral_m": round(state["lat"], 4),
-                "speed_mm_s": round(self._speed_mm_s, 1), "gait": self.ctl.gait.value, **self._pose_result()}
+                "speed_mm_s": round(1000 * _measured_speed(state["cruise"], state["s"], t_moving), 1),
+                "commanded_speed_mm_s": round(v * 1000, 1), "gait": self.ctl.gait.value, **self._pose_result()}
 
     def _do_turn(self, action: dict) -> Callable:
         angle = _num(action, "angle_deg", required=True)
+        if abs(angle) > MAX_TURN_DEG:
+            raise ActionRefused(f"over limits: turn angle {angle:g}° exceeds ±{MAX_TURN_DEG:g}°")
         gait = self._check_gait(action.get("gait"))
         rate = TURN_RATE[gait]
         self._check_margin(gait, (0.0, 0.0, math.copysign(rate, angle or 1.0)), "turning")
@@ -747,6 +774,8 @@ class Robot:
     def _do_limb_reach(self, action: dict) -> Callable:
         name, leg = self._limb(action)
         target = tuple(_num(action, k, required=True) for k in ("x", "y", "z"))
+        if max(abs(c) for c in target) > MAX_REACH_M:
+            raise ActionRefused(f"over limits: {name} cannot reach {target}: beyond {MAX_REACH_M:g} m of the body")
         # The tools have no contacts: a target under the floor is reached at the floor instead.
         floor_z = -(self.ctl.height + self.dims.foot_radius) + 0.015
         clamped = target[2] < floor_z
@@ -879,13 +908,25 @@ class Robot:
     # --- paths ---------------------------------------------------------------------------------
     def _do_follow_path(self, action: dict) -> Callable:
         pts = action.get("waypoints")
+        if not isinstance(pts, (list, tuple)):
+            raise ActionRefused("bad params: waypoints must be a list of [x, y], [x, y, floor] or "
+                                "{x, y[, floor]} (map frame, m)")
         try:
             wps = [_waypoint(p) for p in pts]
-        except (TypeError, KeyError, IndexError, ValueError):
+        except (TypeError, KeyError, IndexError, ValueError) as e:
             raise ActionRefused("bad params: waypoints must be a list of [x, y], [x, y, floor] or "
-                                "{x, y[, floor]} (map frame, m)") from None
+                                f"{{x, y[, floor]}} (map frame, m): {e}") from None
         if not wps:
             raise ActionRefused("bad params: follow_path needs at least one waypoint")
+        x0, y0 = self._pose()[:2]
+        far = [(x, y) for x, y, _ in wps if max(abs(x), abs(y)) > MAX_PATH_M]
+        if far:
+            raise ActionRefused(f"over limits: waypoint {far[0]} is beyond ±{MAX_PATH_M:g} m of the map origin")
+        path_len = sum(math.hypot(b[0] - a[0], b[1] - a[1])
+                       for a, b in zip([(x0, y0)] + [w[:2] for w in wps], [w[:2] for w in wps]))
+        if path_len > MAX_PATH_M:
+            raise ActionRefused(f"over limits: the path is {path_len / 1000:.1f} km long, more than "
+                                f"{MAX_PATH_M / 1000:g} km")
         floors = {f for _, _, f in wps if f is not None}
         if floors - {self.world.floor} and self.world.floor is None:
             raise ActionRefused(f"bad params: the {self.world.name} world has no floors to ride to")
@@ -893,6 +934,8 @@ class Robot:
             if not scene_exists(f):
                 raise ActionRefused(f"bad params: there is no floor {f} in the world")
         speed = self._speed(action)
+        if speed <= 0:
+            raise ActionRefused("bad params: a path at 0 mm/s never arrives; speed_mm_s must be > 0")
         gait = self._check_gait(action.get("gait"))
         v = speed / 1000.0
         self._check_margin(gait, (v, 0.0, 0.0), f"walking at {speed:g} mm/s")
@@ -918,17 +961,21 @@ class Robot:
                 lengths.append(sum(float(np.linalg.norm(b - a)) for a, b in zip(path, path[1:])))
                 here = path[-1]
             total = sum(lengths) or 1.0
-            walked, done_len, result = 0.0, 0.0, None
+            walked, moving, done_len, result = 0.0, 0.0, 0.0, None
             for (floor, pts_), length in zip(runs, lengths):
                 if floor != self.world.floor:
                     self._settle(cancel)
                     self._ride_to(floor, pts_[0])
                 result = self._follow(pts_, v, progress, cancel, done_len / total, length / total)
                 walked += result["distance_m"]
+                moving += result.pop("moving_s")
                 done_len += length
                 if result["status"] != "done":
                     break
             result["distance_m"] = round(walked, 4)
+            # Measured: the distance walked over the time spent walking (not riding or settling).
+            result["speed_mm_s"] = round(1000 * walked / moving, 1) if moving > 0 else 0.0
+            result["commanded_speed_mm_s"] = round(speed, 1)
             result["waypoints"] = len(wps)
             result["floor"] = self.world.floor
             return result
@@ -1013,23 +1060,46 @@ class Robot:
             return False
 
         t_budget = total / max(v, 0.01) * 2.0 + 10.0
+        t0 = self.data.time
         ok = self._run(done, t_budget, cancel, progress, lambda: frac0 + frac_span * state["progress"],
                        lambda: {"distance_m": round(state["walked"], 3), "waypoint": state["seg"]})
+        t_moving = self.data.time - t0
         self._settle(cancel)
         x, y, _, _ = self._pose()
         err = float(np.linalg.norm(path[-1] - np.array([x, y])))
         status = "done" if ok and err < 0.1 else "failed"
         return {"status": status, "reason": None if status == "done" else f"ended {err:.2f} m from the last waypoint",
                 "distance_m": round(state["walked"], 4), "error_m": round(err, 4), "waypoints": len(wps),
-                **self._pose_result()}
+                "moving_s": t_moving, **self._pose_result()}
 
 
 def _waypoint(p) -> tuple[float, float, Optional[int]]:
-    """(x, y, floor or None) of a waypoint given as [x, y], [x, y, floor] or {x, y[, floor]}."""
+    """(x, y, floor or None) of a waypoint given as [x, y], [x, y, floor] or {x, y[, floor]}.
+
+    Raises ValueError for coordinates that are not finite numbers (strings, booleans, NaN, inf)
+    and floors that are not integers."""
     if isinstance(p, dict):
-        f = p.get("floor")
-        return float(p["x"]), float(p["y"]), None if f is None else int(f)
-    return float(p[0]), float(p[1]), (int(p[2]) if len(p) > 2 and p[2] is not None else None)
+        x, y, f = p["x"], p["y"], p.get("floor")
+    elif isinstance(p, (list, tuple)) and 2 <= len(p) <= 3:
+        x, y, f = p[0], p[1], (p[2] if len(p) > 2 else None)
+    else:
+        raise ValueError(f"a waypoint has 2 or 3 parts, got {p!r}")
+    for c in (x, y):
+        if isinstance(c, bool) or not isinstance(c, (int, float)) or not math.isfinite(c):
+            raise ValueError(f"coordinate {c!r} is not a finite number")
+    if f is not None and (isinstance(f, bool) or not isinstance(f, (int, float)) or not float(f).is_integer()):
+        raise ValueError(f"floor {f!r} is not an integer")
+    return float(x), float(y), None if f is None else int(f)
+
+
+def _measured_speed(cruise, along: float, t_moving: float) -> float:
+    """Average speed (m/s) over the cruise window ``((t0, s0), (t1, s1))`` when it lasts at least
+    half a second; otherwise (a short walk that never cruises) the distance over the time moving."""
+    if cruise is not None:
+        (ta, sa), (tb, sb) = cruise
+        if tb - ta >= 0.5:
+            return (sb - sa) / (tb - ta)
+    return along / t_moving if t_moving > 0 else 0.0
 
 
 def _matches(detection: dict, what: str) -> bool:
@@ -1055,13 +1125,25 @@ def main(argv=None) -> int:
     p.add_argument("--frame", default="var/robotsim_frame.jpg", help="where --render saves the last JPEG")
     args = p.parse_args(argv)
     logging.basicConfig(level=logging.WARNING)
-    robot = Robot(args.world, render=args.render, realtime_factor=args.realtime_factor)
     lines = args.actions or [line for line in sys.stdin if line.strip()]
+    # Every action is parsed before the robot is built: a bad line is a usage error, nothing runs.
+    actions = []
+    for k, line in enumerate(lines):
+        try:
+            action = json.loads(line)
+        except json.JSONDecodeError as e:
+            p.error(f"action {k + 1} is not JSON ({e}): {line.strip()[:80]!r}")
+        if not isinstance(action, dict):
+            p.error(f"action {k + 1} must be a JSON object, got {line.strip()[:80]!r}")
+        action.setdefault("id", f"a{k + 1}")
+        actions.append(action)
+    try:
+        robot = Robot(args.world, render=args.render, realtime_factor=args.realtime_factor)
+    except ValueError as e:
+        p.error(str(e))
     rc = 0
     try:
-        for k, line in enumerate(lines):
-            action = json.loads(line)
-            action.setdefault("id", f"a{k + 1}")
+        for action in actions:
             try:
                 result = robot.execute(action)
             except ActionRefused as e:

@@ -287,7 +287,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--world", default="flat", help="flat, indoor, floorN or outdoor (default: flat)")
     args = p.parse_args(argv)
     from .world import load_world
-    xml = build_mjcf(world=load_world(args.world))
+    try:
+        scene = load_world(args.world)
+    except ValueError as e:
+        p.error(str(e))
+    xml = build_mjcf(world=scene)
     if args.check or not args.xml:
         import mujoco
         m = mujoco.MjModel.from_xml_string(xml)

@@ -1,0 +1,44 @@
+"""The agent's command line refuses arguments that could never work, at once, with the reason."""
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from robotsim.agent import Agent, check_host_url
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.mark.parametrize("args, reason", [
+    (["--host", "notaurl"], "must start with ws:// or wss://"),
+    (["--host", "http://127.0.0.1:8000"], "must start with ws:// or wss://"),
+    (["--host", "ws://"], "names no host"),
+    (["--host", "ws://127.0.0.1:port"], "bad host URL"),
+    (["--host", "ws://127.0.0.1:9", "--telemetry-hz", "0"], "telemetry rate must be a number > 0"),
+    (["--host", "ws://127.0.0.1:9", "--telemetry-hz", "nan"], "telemetry rate must be a number > 0"),
+    (["--host", "ws://127.0.0.1:9", "--camera-hz", "-1"], "camera rate"),
+    (["--host", "ws://127.0.0.1:9", "--watchdog", "0"], "watchdog"),
+    (["--host", "ws://127.0.0.1:9", "--world", "bogus"], "unknown world 'bogus'"),
+    (["--host", "ws://127.0.0.1:9", "--world", "floor99"], "no floor 99"),
+    (["--host", "ws://127.0.0.1:9", "--log-level", "LOUD"], "unknown log level"),
+])
+def test_bad_arguments_exit_2_with_the_reason(args, reason):
+    out = subprocess.run([sys.executable, "-m", "robotsim.agent", "--robot", "r", "--token", "t", "--no-render", *args],
+                         cwd=ROOT, capture_output=True, text=True, timeout=30)
+    assert out.returncode == 2
+    assert reason in out.stderr and "Traceback" not in out.stderr
+
+
+def test_host_urls():
+    assert check_host_url("ws://127.0.0.1:8000/") == "ws://127.0.0.1:8000"
+    assert check_host_url("wss://robots.example.org") == "wss://robots.example.org"
+    with pytest.raises(ValueError, match="ws://"):
+        check_host_url("127.0.0.1:8000")
+
+
+def test_agent_refuses_a_zero_telemetry_rate():
+    with pytest.raises(ValueError, match="telemetry rate"):
+        Agent("ws://127.0.0.1:9", "r", "t", robot=None, telemetry_hz=0)
+    with pytest.raises(ValueError, match="must start with ws://"):
+        Agent("notaurl", "r", "t", robot=None)
