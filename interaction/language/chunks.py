@@ -13,7 +13,7 @@ NOUNS = ("obj", "dis_s", "dis_g")
 CHUNKS = ("V", "DIR", "DIS", "VE", "BT", "USE", "OBJ")
 # Which chunk labels each layer-1 class may carry.
 ALLOWED = {
-    "v1": ("V",), "v2": ("V",), "dir": ("DIR",), "ang": ("DIR",), "dis": ("DIS",), "t": ("DIS",),
+    "v1": ("V",), "v2": ("V",), "dir": ("DIR", "OBJ", "DIS"), "ang": ("DIR",), "dis": ("DIS",), "t": ("DIS",),
     "ve": ("VE",), "fb": ("BT",), "use": ("USE",), "obj": ("OBJ", "DIS"),
     "dis_s": ("DIS", "OBJ"), "dis_g": ("DIS", "OBJ"), "loc": ("DIS", "OBJ"),
     "dem": ("DIR", "OBJ", "DIS"), "pre": CHUNKS, "o": CHUNKS + ("O",), "ex": ("O",),
@@ -36,12 +36,18 @@ def rule_chunk_labels(spans: list[Span]) -> list[str]:
     n = len(spans)
     labels = ["O"] * n
     verbs = [i for i, s in enumerate(spans) if s.cls in ("v1", "v2")]
+    for i, s in enumerate(spans[:-2]):
+        # 左边的电线: the direction describes the noun, so it belongs to the noun's group.
+        prev = spans[i - 1] if i else None
+        if s.cls == "dir" and _is_de(spans[i + 1]) and spans[i + 2].cls in NOUNS and \
+                not (prev is not None and prev.cls == "pre" and prev.value in ("toward", "along")):
+            s.info["noun_dir"] = True
     i = 0
     while i < n:
         s = spans[i]
         if s.cls in ("v1", "v2"):
             labels[i] = "V"
-        elif s.cls in ("dir", "ang"):
+        elif s.cls in ("dir", "ang") and not s.info.get("noun_dir"):
             labels[i] = "DIR"
         elif s.cls in ("dis", "t"):
             labels[i] = "DIS"
@@ -51,9 +57,9 @@ def rule_chunk_labels(spans: list[Span]) -> list[str]:
             labels[i] = "BT"
         elif s.cls == "use":
             labels[i] = "USE"
-        elif s.cls in _GROUP_INNER:
+        elif s.cls in _GROUP_INNER or s.info.get("noun_dir"):
             j = i
-            while j + 1 < n and (spans[j + 1].cls in _GROUP_INNER or
+            while j + 1 < n and (spans[j + 1].cls in _GROUP_INNER or spans[j + 1].info.get("noun_dir") or
                                  (_is_noun_link(spans[j + 1]) and j + 2 < n and
                                   spans[j + 2].cls in _GROUP_INNER)):
                 j += 1

@@ -296,7 +296,7 @@ def rule_groups(spans: list[Span], rule_labels: list[str]) -> list[list[int]]:
     from .chunks import _GROUP_INNER, _is_noun_link
     groups: list[list[int]] = []
     for k, (s, lab) in enumerate(zip(spans, rule_labels)):
-        inner = s.cls in _GROUP_INNER or _is_noun_link(s)
+        inner = s.cls in _GROUP_INNER or _is_noun_link(s) or bool(s.info.get("noun_dir"))
         if inner and lab in ("OBJ", "DIS") and groups and groups[-1][-1] == k - 1 and \
                 rule_labels[k - 1] == lab and spans[k - 1].end == s.start:
             groups[-1].append(k)

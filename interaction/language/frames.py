@@ -120,12 +120,22 @@ class FrameBuilder:
         after_ex = False
         groups: list[tuple[Chunk, bool, bool]] = []   # chunk, after main verb, after 有没有
         all_spans = [s for c in clause.chunks for s in c.spans]
+        # 左边的电线, 右边的房间: a direction before 的 + noun says where that noun lies.
+        noun_dirs: dict[int, str] = {}
+        for k, s in enumerate(all_spans[:-2]):
+            prev = all_spans[k - 1] if k else None
+            if s.cls == "dir" and all_spans[k + 1].cls == "o" and all_spans[k + 1].value == "de" and \
+                    all_spans[k + 2].cls in NOUNS and not (prev is not None and prev.cls == "pre"
+                                                           and prev.value in ("toward", "along")):
+                noun_dirs[all_spans[k + 2].start] = s.value
         for c in clause.chunks:
             if c.label == "O":
                 if any(s.cls == "ex" for s in c.spans):
                     after_ex = True
                 continue
             for s in c.spans:
+                if s.cls == "dir" and s.end + 1 in noun_dirs:
+                    continue
                 if s.cls == "dir" and a.direction is None:
                     a.direction = s.value
                 elif s.cls == "ang" and a.angle_deg is None:
@@ -155,8 +165,15 @@ class FrameBuilder:
         # 沿着走廊走到电梯: the path (沿着) is the target only when nothing else is.
         groups.sort(key=lambda g: g[0].spans[0].cls == "pre" and g[0].spans[0].value == "along")
         for c, after_verb, after_exist in groups:
+            before = (a.object, a.target)
             self._fill_group(a, c, vtype, dict(frame, relation=main.info.get("relation") or frame["relation"]),
                              after_verb, after_exist, clause, all_spans)
+            d = next((noun_dirs[sp.start] for sp in c.spans if sp.start in noun_dirs), None)
+            if d is not None:
+                if a.object is not before[0] and a.object is not None:
+                    a.object.dir = d
+                elif a.target is not before[1] and a.target is not None:
+                    a.target.dir = d
         if dx is not None and dx.pos == "adjective":
             if need == "object.dir" and a.object is None and a.target is not None:
                 need = "target.dir"
@@ -185,6 +202,9 @@ class FrameBuilder:
             if after_exist:
                 as_target = False
         if not frame.get("object") and not as_target:
+            as_target = True
+        # 把X放进Y: with the object already said, a second noun after the verb is the place.
+        if not as_target and a.object is not None and frame.get("target") and a.target is None and after_verb:
             as_target = True
         if not frame.get("target") and as_target:
             if a.object is None and frame.get("object"):

@@ -107,3 +107,11 @@ def test_mode_switch(text, mode):
 
 def test_brackets_rendering():
     assert parse("剪断电线").to_brackets() == "[['Cut',0,[[['电线','obj']]],0]]"
+
+
+def test_direction_of_a_noun_goes_to_its_dir():
+    a = parse("剪断左边的电线").actions[0]
+    assert (a.object.name, a.object.dir, a.direction) == ("电线", "left", None)
+    a = parse("把左边的包裹放进右边的箱子").actions[0]
+    assert (a.object.dir, a.target.name, a.target.dir) == ("left", "箱子", "right")
+    assert parse("向左边走").actions[0].direction == "left"
