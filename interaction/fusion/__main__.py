@@ -11,9 +11,10 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from typing import Optional
 
 from interaction.fusion.modes import Mode
-from interaction.fusion.slots import fuse
+from interaction.fusion.slots import DEICTIC_DIRECTIONS, fuse, posture_id
 
 
 def _parse(text: str):
@@ -25,8 +26,38 @@ def _detect_image(path: str):
     """The best posture the detector finds in an image file, or None."""
     from pathlib import Path
     from interaction.postures import detect
-    found = detect(Path(path).read_bytes())
+    try:
+        data = Path(path).read_bytes()
+    except OSError as e:
+        raise SystemExit(f"fuse: cannot read --image {path}: {e.strerror}")
+    found = detect(data)
     return found[0] if found else None
+
+
+def posture_warning(posture) -> Optional[str]:
+    """Why a posture cannot fill a direction (unknown id, not deictic), or None when it can or is absent."""
+    from interaction.postures.vocab import POSTURES
+    pid = posture_id(posture)
+    if pid is None:
+        return None
+    if pid not in POSTURES:
+        return f"{pid} is not a posture"
+    if pid not in DEICTIC_DIRECTIONS:
+        return f"{pid} is not deictic"
+    return None
+
+
+def _error(n: int, message: str) -> None:
+    """One bad input line: a one-line JSON error in the output stream, in the line's place."""
+    print(json.dumps({"line": n, "error": message}, ensure_ascii=False), flush=True)
+
+
+def _fused_json(text: str, posture) -> dict:
+    out = fuse(_parse(text), posture).to_json()
+    warning = posture_warning(posture)
+    if warning is not None:
+        out["warning"] = warning
+    return out
 
 
 def _cmd_fuse(args) -> int:
@@ -37,16 +68,34 @@ def _cmd_fuse(args) -> int:
             try:
                 pair = json.loads(line)
             except json.JSONDecodeError as e:
-                raise SystemExit(f"line {n}: not JSON ({e})")
-            fused = fuse(_parse(pair.get("text", "")), pair.get("posture"))
-            print(json.dumps(fused.to_json(), ensure_ascii=False), flush=True)
+                _error(n, f"not JSON ({e})")
+                continue
+            if not isinstance(pair, dict):
+                _error(n, f'expected an object {{"text", "posture"}}, got {type(pair).__name__}')
+                continue
+            text, posture = pair.get("text", ""), pair.get("posture")
+            if not isinstance(text, str):
+                _error(n, f'"text" must be a string, got {type(text).__name__}')
+                continue
+            if posture is not None and not isinstance(posture, (str, dict)):
+                _error(n, f'"posture" must be a posture id or null, got {type(posture).__name__}')
+                continue
+            print(json.dumps(_fused_json(text, posture), ensure_ascii=False), flush=True)
         return 0
     if args.text is None:
         raise SystemExit("fuse needs --text (or --jsonl)")
-    posture = _detect_image(args.image) if args.image else args.posture
-    fused = fuse(_parse(args.text), posture)
-    print(json.dumps(fused.to_json(), ensure_ascii=False))
+    if args.image:
+        found = _detect_image(args.image)
+        out = _fused_json(args.text, found)
+        if found is None:
+            out["warning"] = f"no hand posture found in {args.image}"
+    else:
+        out = _fused_json(args.text, args.posture)
+    print(json.dumps(out, ensure_ascii=False))
     return 0
+
+
+_SESSION_KEYS = ("text", "posture", "mode", "tick", "confirm", "cancel")
 
 
 def _cmd_session(args) -> int:
@@ -54,6 +103,7 @@ def _cmd_session(args) -> int:
 
     Lines: {"now": s} sets the clock (any line may carry it); {"text", "t0"?, "t1"?};
     {"posture", "t"?, "score"?}; {"mode"}; {"tick": true}; {"confirm": true}; {"cancel": true}.
+    A line that cannot be replayed prints {"line": n, "error": ...} and the replay goes on.
     """
     from interaction.fusion.session import InteractionSession
     clock = {"now": 0.0}
@@ -62,26 +112,67 @@ def _cmd_session(args) -> int:
     for n, line in enumerate(sys.stdin, 1):
         if not line.strip():
             continue
-        step = json.loads(line)
-        clock["now"] = float(step.get("now", clock["now"]))
-        if "text" in step:
-            events = session.on_text(step["text"], step.get("t0"), step.get("t1"))
-        elif "posture" in step:
-            detection = {"posture": step["posture"], "score": step.get("score", 1.0)}
-            events = session.on_posture(detection, float(step.get("t", clock["now"])))
-        elif "mode" in step:
-            events = session.on_mode(Mode(step["mode"]))
-        elif step.get("confirm"):
-            events = session.confirm()
-        elif step.get("cancel"):
-            events = session.cancel()
-        elif step.get("tick") or "now" in step:
-            events = session.tick()
-        else:
-            raise SystemExit(f"line {n}: nothing to do in {line.strip()}")
+        try:
+            step = json.loads(line)
+        except json.JSONDecodeError as e:
+            _error(n, f"not JSON ({e})")
+            continue
+        try:
+            events = _replay(session, clock, step)
+        except _BadStep as e:
+            _error(n, str(e))
+            continue
         for e in events:
             print(json.dumps(e.to_json(), ensure_ascii=False), flush=True)
     return 0
+
+
+class _BadStep(ValueError):
+    """A session script line that names nothing the session can do."""
+
+
+def _number(step: dict, key: str, default=None):
+    value = step.get(key, default)
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise _BadStep(f'"{key}" must be a number, got {json.dumps(value, ensure_ascii=False)}')
+    return float(value)
+
+
+def _replay(session, clock: dict, step) -> list:
+    if not isinstance(step, dict):
+        raise _BadStep(f"expected an object, got {type(step).__name__}")
+    now = _number(step, "now", clock["now"])
+    if "text" in step:
+        if not isinstance(step["text"], str):
+            raise _BadStep('"text" must be a string')
+        t0, t1 = _number(step, "t0"), _number(step, "t1")
+        clock["now"] = now
+        return session.on_text(step["text"], t0, t1)
+    if "posture" in step:
+        if not isinstance(step["posture"], str):
+            raise _BadStep('"posture" must be a posture id')
+        from interaction.postures.vocab import POSTURES
+        if step["posture"] not in POSTURES:
+            raise _BadStep(f"{step['posture']} is not a posture")
+        t, score = _number(step, "t", now), _number(step, "score", 1.0)
+        clock["now"] = now
+        return session.on_posture({"posture": step["posture"], "score": score}, t)
+    if "mode" in step:
+        modes = [m.value for m in Mode]
+        if step["mode"] not in modes:
+            raise _BadStep(f"unknown mode {json.dumps(step['mode'], ensure_ascii=False)} (one of {', '.join(modes)})")
+        clock["now"] = now
+        return session.on_mode(Mode(step["mode"]))
+    clock["now"] = now
+    if step.get("confirm"):
+        return session.confirm()
+    if step.get("cancel"):
+        return session.cancel()
+    if step.get("tick") or "now" in step:
+        return session.tick()
+    raise _BadStep(f"nothing to do (a line carries one of {', '.join(_SESSION_KEYS)} or now)")
 
 
 def _cmd_eval(args) -> int:

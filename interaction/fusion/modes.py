@@ -13,7 +13,7 @@ class Mode(str, Enum):
 
     - ``POSTURE``: silent reconnaissance; postures alone drive the robot, speech is ignored
       (except an utterance that switches the mode).
-    - ``SPEECH``: speech drives the robot; postures only switch the mode (``Four``) or act
+    - ``SPEECH``: speech drives the robot; postures only switch the mode back (``Four``) or act
       in the dialogue (OK, ThumbDown, Rock, Pinch, ThumbUp).
     - ``COMBINED``: speech drives the robot and deictic postures fill the directions its
       demonstratives leave open; other command postures drive the robot as in posture mode.
@@ -28,7 +28,16 @@ class Mode(str, Enum):
         """The console's name for the mode (手势模式 / 语音模式 / 组合模式)."""
         return _DIALOGUE["mode_names"][self.value]
 
-    def next(self) -> "Mode":
-        """The mode the ``Four`` posture switches to: posture → speech → combined → posture."""
-        cycle = [Mode(m) for m in _DIALOGUE["mode_cycle"]]
-        return cycle[(cycle.index(self) + 1) % len(cycle)]
+    def after_four(self, before_speech: "Mode | None" = None) -> "Mode":
+        """The mode the ``Four`` posture ("switch to voice mode", spec/postures.md) switches to.
+
+        From posture or combined mode it is speech mode; in speech mode it goes
+        back to ``before_speech``, the mode that was active before speech (so the
+        operator can toggle), or to ``data/dialogue.json`` ``four.back_default``
+        when the session started in speech mode.
+        """
+        four = _DIALOGUE["four"]
+        if self is not Mode(four["to"]):
+            return Mode(four["to"])
+        back = before_speech if before_speech is not None else Mode(four["back_default"])
+        return back if back is not self else Mode(four["back_default"])

@@ -15,7 +15,7 @@ Modes (:class:`~interaction.fusion.modes.Mode`), shown by every event's ``mode``
   and is dispatched (deictic ones too: ``1Left`` turns left). Speech is ignored,
   except an utterance that switches the mode.
 - **speech**: utterances are parsed and dispatched. Postures are ignored, except
-  ``Four`` (switch mode) and the intention postures (dialogue acts). A Command
+  ``Four`` (back to the mode before speech) and the intention postures (dialogue acts). A Command
   that needs a direction asks for it to be said (请说出目标方向).
 - **combined**: utterances are parsed; when one has a demonstrative and needs a
   direction, the best-scoring deictic posture seen inside its fusion window
@@ -25,7 +25,10 @@ Modes (:class:`~interaction.fusion.modes.Mode`), shown by every event's ``mode``
   counts the session asks (below). Deictic postures are held for fusion, never
   dispatched alone; other command postures are dispatched as in posture mode.
 
-Switching: ``Four`` cycles posture → speech → combined → posture; an utterance
+Switching: ``Four`` means "switch to voice mode" (spec/postures.md): from posture
+or combined mode it switches to speech mode; in speech mode it switches back to
+the mode that was active before speech (combined when the session began in
+speech mode), so the operator toggles with one posture. An utterance
 recognised by ``interaction.language.mode_switch`` (切换到手势模式 / 语音模式 /
 组合模式) or the console (``on_mode``) sets a mode. A change of mode cancels
 whatever is pending.
@@ -172,6 +175,7 @@ class InteractionSession:
         self._last: Optional[Command] = None
         self._held: Optional[str] = None    # the stable posture the frames go on showing
         self._last_frame_t: Optional[float] = None
+        self._before_speech: Optional[Mode] = None   # where Four goes back to from speech mode
 
     # ---- what the console shows -------------------------------------------------
     @property
@@ -306,7 +310,7 @@ class InteractionSession:
 
     def _act(self, act: str, source: str, posture: Optional[str] = None) -> list[Event]:
         if act == "switch_mode":
-            return self._switch(self.mode.next(), source, posture)
+            return self._switch(self.mode.after_four(self._before_speech), source, posture)
         if act == "confirm":
             return self._confirm(source, posture)
         if act == "cancel":
@@ -387,6 +391,8 @@ class InteractionSession:
             p, self._pending = self._pending, None
             events.append(self._event("cancelled", _MSG["mode_change_cancel"].format(text=p.command.text),
                                       command=p.command, source=source, posture=posture))
+        if mode is Mode.SPEECH and self.mode is not Mode.SPEECH:
+            self._before_speech = self.mode
         self.mode = mode
         events.append(self._event("mode", _MSG["mode"].format(mode=mode.label), source=source, posture=posture))
         return events
@@ -433,7 +439,8 @@ def confirm_prompt(command: Command) -> str:
     """The confirmation question for a destructive Command.
 
     About its first cutting/releasing action: the thing it acts on (确认剪断电线？),
-    else the tool that opens (确认松开夹钳？) or that cuts (确认用剪刀剪断？).
+    else the tool alone, which only opens or closes and cuts nothing: 确认松开夹钳？,
+    确认合上剪刀？ (the TwoTogether posture's tool-only Cut).
     """
     conf = _DIALOGUE["confirm"]
     action = next(a for a in command.actions if a.verb in DESTRUCTIVE_VERBS)
@@ -442,8 +449,7 @@ def confirm_prompt(command: Command) -> str:
     if action.object is not None:
         return conf["templates"]["object"].format(verb=verb, object=action.object.name)
     if use is not None:
-        kind = "release" if action.verb in conf["release_verbs"] else "tool"
-        return conf["templates"][kind].format(verb=verb, use=use)
+        return conf["templates"]["tool"].format(verb=conf["tool_verbs"].get(action.verb, verb), use=use)
     return conf["templates"]["bare"].format(verb=verb)
 
 

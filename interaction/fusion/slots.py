@@ -2,8 +2,10 @@
 
 Section 4.2 of the paper, as the part-of-speech rule of spec/commands.md:
 
-- a demonstrative **pronoun** (去那边, 检查那里) goes with the first verb, so the
-  posture's direction fills ``direction`` of the **first** action;
+- a demonstrative **pronoun** (去那边, 检查那里) goes with its verb, so the
+  posture's direction fills ``direction`` of the first action it belongs to:
+  the action of the clause it is written in (剪断电线，然后去那边 → the Move),
+  else the first action without a direction whose verb can take one;
 - a demonstrative **adjective** (那边的电线, 那边的门缝) qualifies a noun, so the
   direction fills ``dir`` of that noun: ``object.dir`` or ``target.dir`` as the
   Command's ``needs`` says, the noun being the one written right after the
@@ -15,6 +17,7 @@ essential slot it cannot fill stays in ``needs``.
 """
 from __future__ import annotations
 
+import re
 from typing import Optional, Union
 
 from interaction.command import Action, Command
@@ -27,6 +30,13 @@ DEICTIC_POSTURES = tuple(DEICTIC_DIRECTIONS)
 
 # The needs a pointing hand can answer; "object"/"target" need a name, which no posture gives.
 DIRECTIONAL_NEEDS = ("direction", "object.dir", "target.dir")
+
+# Verbs whose action a demonstrative pronoun's direction can go with (去那边, 检查那边, 转向那边):
+# the others (剪断, 拿) act on a thing and point nowhere.
+DIRECTED_VERBS = ("Move", "MoveIn", "Turn", "Observe")
+
+# Where one clause of an instruction ends and the next begins.
+_CLAUSE_BREAK = re.compile(r"[，,。；;！!？?]+|然后|接着|之后|随后|再")
 
 
 def posture_id(posture) -> Optional[str]:
@@ -125,18 +135,48 @@ def _fill(command: Command, need: str, direction: str, by_rule: bool) -> bool:
 def _direction_action(command: Command, by_rule: bool) -> Optional[Action]:
     """The action whose direction a pointing fills.
 
-    By the pronoun rule it is the first action. Answering a question for a
-    Command without a demonstrative, it is the first action that lacks one of
-    the verbs that need a direction (spec rule 9), else the first lacking any.
+    By the pronoun rule it is the first action the demonstrative belongs to:
+    the action of the clause the demonstrative is written in (向前走2米，然后去那边
+    → the second Move; 去那里，然后剪断电线 → the Move), when the text's clauses
+    line up with the actions; else the first action still lacking a direction
+    whose verb can take one. Answering a question for a Command without a
+    demonstrative, it is the first action that lacks one of the verbs that need
+    a direction (spec rule 9), else the first lacking any.
     """
-    if by_rule:
-        first = command.actions[0]
-        return first if first.direction is None else None
     lacking = [a for a in command.actions if a.direction is None]
+    if not lacking:
+        return None
+    if by_rule:
+        k = _demonstrative_clause(command)
+        if k is not None and command.actions[k].direction is None:
+            return command.actions[k]
+        for a in lacking:
+            if a.verb in DIRECTED_VERBS and a.target is None:
+                return a
+        return lacking[0]
     for a in lacking:
         if a.verb == "Turn" or (a.verb in ("Move", "MoveIn") and a.target is None and a.distance is None):
             return a
-    return lacking[0] if lacking else None
+    return lacking[0]
+
+
+def _demonstrative_clause(command: Command) -> Optional[int]:
+    """The index of the action whose clause holds the demonstrative, or None when the text does not show it.
+
+    The text's clauses (split at commas and sequence words, 然后/接着/再) are taken
+    to be the actions in order only when there are as many clauses as actions;
+    otherwise (去那边拿: two verbs in one clause) the text cannot say.
+    """
+    word = command.deixis.word if command.deixis else None
+    if not word or not command.text:
+        return None
+    clauses = [c for c in _CLAUSE_BREAK.split(command.text) if c.strip()]
+    if len(clauses) != len(command.actions):
+        return None
+    for k, clause in enumerate(clauses):
+        if word in clause:
+            return k
+    return None
 
 
 def _qualified_noun(command: Command, nouns: list[tuple[int, Action]], role: str) -> tuple[int, Action]:

@@ -11,11 +11,12 @@ FUSION = [json.loads(line) for line in (SPEC / "fusion_examples.jsonl").read_tex
           if line.strip()]
 
 
-def run(*args, stdin=""):
+def run(*args, stdin="", rc=0):
     env = dict(os.environ, OMP_NUM_THREADS="1")
     out = subprocess.run([sys.executable, "-m", "interaction.fusion", *args], input=stdin, capture_output=True,
                          text=True, cwd=ROOT, env=env, timeout=120)
-    assert out.returncode == 0, out.stderr
+    assert out.returncode == rc, out.stderr
+    assert "Traceback" not in out.stderr, out.stderr
     return out.stdout
 
 
@@ -44,3 +45,40 @@ def test_session_replay_prints_one_event_per_line():
     assert events[1]["command"]["actions"][0]["verb"] == "Loosen"
     assert events[2]["mode"] == "speech" and events[3]["text"] == "请说出目标方向（如：左边、右边）"
     assert "超时" in events[4]["text"] and events[4]["source"] == "timeout"
+
+
+def lines_of(text, *rows):
+    return text + "".join((r if isinstance(r, str) else json.dumps(r, ensure_ascii=False)) + "\n" for r in rows)
+
+
+def test_fuse_jsonl_reports_each_bad_line_and_goes_on():
+    stdin = lines_of("", "[1,2]", "{oops", {"text": 5}, {"text": "去那边", "posture": 3},
+                     {"text": "去那边", "posture": "1Left"})
+    out = [json.loads(line) for line in run("fuse", "--jsonl", stdin=stdin).splitlines()]
+    assert len(out) == 5
+    assert [o.get("line") for o in out[:4]] == [1, 2, 3, 4] and all("error" in o for o in out[:4])
+    assert "object" in out[0]["error"] and "JSON" in out[1]["error"]
+    assert out[4]["actions"][0]["direction"] == "left" and "warning" not in out[4]
+
+
+def test_fuse_warns_about_unknown_and_non_deictic_postures():
+    got = json.loads(run("fuse", "--text", "去那边", "--posture", "Banana"))
+    assert got["warning"] == "Banana is not a posture" and got["needs"] == ["direction"]
+    got = json.loads(run("fuse", "--text", "去那边", "--posture", "1Up"))
+    assert got["warning"] == "1Up is not deictic" and got["actions"][0]["direction"] is None
+    stdin = lines_of("", {"text": "去那边", "posture": "Fist"})
+    assert json.loads(run("fuse", "--jsonl", stdin=stdin))["warning"] == "Fist is not deictic"
+
+
+def test_fuse_rejects_unusable_arguments_with_a_non_zero_exit():
+    run("fuse", rc=1)                                           # no --text, no --jsonl
+    run("fuse", "--text", "去那边", "--image", "/nonexistent/hand.jpg", rc=1)
+
+
+def test_session_replay_reports_bad_lines_and_goes_on():
+    stdin = lines_of("", "{oops", {"mode": "telepathy"}, [1], {"now": "soon"}, {"posture": "Banana"},
+                     {"nothing": True}, {"now": 1.0, "posture": "Four"})
+    out = [json.loads(line) for line in run("session", "--mode", "posture", stdin=stdin).splitlines()]
+    assert [o.get("line") for o in out[:6]] == [1, 2, 3, 4, 5, 6] and all("error" in o for o in out[:6])
+    assert "telepathy" in out[1]["error"] and out[4]["error"] == "Banana is not a posture"
+    assert out[6]["kind"] == "mode" and out[6]["mode"] == "speech"

@@ -101,7 +101,7 @@ def test_confirmation_questions_name_the_thing_or_the_tool():
 
     assert confirm_prompt(posture_command("Spread")) == "确认松开夹钳？"
     assert confirm_prompt(posture_command("Victory")) == "确认松开剪刀？"
-    assert confirm_prompt(posture_command("TwoTogether")) == "确认用剪刀剪断？"
+    assert confirm_prompt(posture_command("TwoTogether")) == "确认合上剪刀？"   # a tool-only Cut cuts nothing
     assert confirm_prompt(Command("剪断", [Action("Cut")])) == "确认剪断？"
     assert not is_destructive(posture_command("Fist")) and not is_destructive(posture_command("1Up"))
 
@@ -249,12 +249,27 @@ def test_thumbup_acknowledges_the_last_command(clock):
 
 # ---- modes ------------------------------------------------------------------------
 
-def test_four_cycles_the_modes(clock):
+@pytest.mark.parametrize("start", [Mode.POSTURE, Mode.COMBINED])
+def test_four_switches_to_voice_mode_and_back(clock, start):
+    # spec/postures.md: Four means "switch to voice mode"; in voice mode it toggles back.
+    s = session(clock, mode=start)
+    seen = [only(s.on_posture("Four", t=t), "mode").mode for t in (1.0, 2.0, 3.0, 4.0)]
+    assert seen == [Mode.SPEECH, start, Mode.SPEECH, start]
+
+
+def test_four_goes_back_to_the_mode_before_speech_however_speech_was_entered(clock):
     s = session(clock, mode=Mode.POSTURE)
-    seen = []
-    for t in (1.0, 2.0, 3.0):
-        seen.append(only(s.on_posture("Four", t=t), "mode").mode)
-    assert seen == [Mode.SPEECH, Mode.COMBINED, Mode.POSTURE]
+    only(s.on_text("切换到语音模式"), "mode")
+    assert only(s.on_posture("Four", t=1.0), "mode").mode is Mode.POSTURE
+    s = session(clock, mode=Mode.SPEECH)                  # began in speech: back to combined
+    assert only(s.on_posture("Four", t=1.0), "mode").mode is Mode.COMBINED
+
+
+def test_four_in_posture_mode_lets_the_operator_speak(clock):
+    s = session(clock, mode=Mode.POSTURE)
+    only(s.on_text("停下"), "info")                       # ignored in posture mode
+    only(s.on_posture("Four", t=1.0), "mode")
+    assert only(s.on_text("停下")).command.actions[0].verb == "Stop"
 
 
 @pytest.mark.parametrize("text, mode", [("切换到手势模式", Mode.POSTURE), ("切换到语音模式", Mode.SPEECH),
@@ -331,6 +346,31 @@ def test_combined_mode_dispatches_non_deictic_postures(clock):
     assert s.on_posture("PalmLeft", t=1.0) == []
     stop = only(s.on_posture("Stop", t=2.0))
     assert stop.command.actions[0].verb == "Stop"
+
+
+def test_posture_mode_tool_postures_ask_as_tool_moves(clock):
+    s = session(clock, mode=Mode.POSTURE)
+    c = only(s.on_posture("TwoTogether", t=1.0), "confirm_request")
+    assert c.text == "确认合上剪刀？" and "剪断" not in c.text
+    d = only(s.on_posture("OK", t=2.0))
+    assert d.command.actions[0].verb == "Cut" and d.command.actions[0].object is None
+    assert d.command.actions[0].use == "scissors"
+    fist = only(s.on_posture("Fist", t=3.0))              # closing the clamp needs no confirmation
+    assert fist.command.actions[0].verb == "Clamp" and fist.command.actions[0].use == "clamp"
+
+
+def test_a_pronoun_in_the_second_clause_is_answered_by_pointing_or_saying(clock):
+    s = session(clock)
+    a = only(s.on_text("向前走2米，然后去那边"), "ask")
+    assert a.awaiting == ["direction"]
+    d = only(s.on_posture("1Left", t=clock.now))
+    assert [x.direction for x in d.command.actions] == ["forward", "left"] and d.command.needs == []
+    only(s.on_text("向前走2米，然后去那边"), "dispatch")   # the pointing is still in the window
+    clock.now += 30.0
+    only(s.on_text("剪断电线，然后去那边"), "ask")
+    c = only(s.on_text("左边"), "confirm_request")
+    assert [(x.verb, x.direction) for x in c.command.actions] == [("Cut", None), ("Move", "left")]
+    assert c.text == "确认剪断电线？"
 
 
 # ---- frames, events ---------------------------------------------------------------

@@ -153,3 +153,43 @@ def test_answer_fills_a_direction_without_demonstrative():
 
 def test_answer_follows_the_part_of_speech_rule_with_a_demonstrative():
     assert answer(parsed("剪断那边的电线"), "1Right").to_json() == FUSION[1]["expected"]
+
+
+# ---- a pronoun among several actions: the action of its own clause --------------------
+
+def _real(text):
+    from interaction.language import parse
+    return parse(text)
+
+
+def test_pronoun_in_the_second_clause_fills_the_second_move():
+    cmd = _real("向前走2米，然后去那边")
+    assert [a.direction for a in cmd.actions] == ["forward", None] and cmd.needs == ["direction"]
+    fused = fuse(cmd, "1Left")
+    assert [a.direction for a in fused.actions] == ["forward", "left"]
+    assert fused.actions[0].distance == {"m": 2} and fused.needs == []
+
+
+def test_pronoun_after_a_cut_goes_on_the_move_not_the_cut():
+    for text in ("剪断电线，然后去那边", "剪断电线然后去那边"):
+        fused = fuse(_real(text), "1Left")
+        assert [(a.verb, a.direction) for a in fused.actions] == [("Cut", None), ("Move", "left")], text
+        assert fused.needs == []
+
+
+def test_pronoun_in_the_first_clause_still_fills_the_first_action():
+    fused = fuse(_real("去那里，然后剪断电线"), "PalmLeft")
+    assert [(a.verb, a.direction) for a in fused.actions] == [("Move", "left"), ("Cut", None)]
+
+
+def test_pronoun_with_clauses_not_lining_up_takes_the_first_verb_that_can_point():
+    # Two verbs in one clause: the text cannot say; 拿 points nowhere, 去 can.
+    cmd = Command(text="拿起包裹去那边", actions=[Action("PickUp", object=Entity("包裹")), Action("Move")],
+                  deixis=Deixis("那边", "pronoun"), needs=["direction"])
+    fused = fuse(cmd, "1Right")
+    assert [a.direction for a in fused.actions] == [None, "right"] and fused.needs == []
+
+
+def test_an_answer_fills_the_pronouns_own_action():
+    answered = answer(_real("剪断电线，然后去那边"), direction="left")
+    assert [a.direction for a in answered.actions] == [None, "left"] and answered.needs == []
