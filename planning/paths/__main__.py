@@ -14,13 +14,14 @@ from .astar import astar
 from .errors import MapFormatError, PathError
 from .grid import Grid
 from .hpa import HPAStar
-from .movingai import load_map, load_scenarios, sample_indices
+from .movingai import check_scenarios, load_map, load_scenarios, sample_indices
 from .route import route
 
 
 def _solve(args) -> int:
     blocked = load_map(args.map)
     scen = load_scenarios(args.scen)
+    check_scenarios(blocked, scen, args.map, args.scen)
     grid = Grid(blocked)
     if args.algo == "hpa":
         t0 = time.perf_counter()
@@ -45,14 +46,44 @@ def _solve(args) -> int:
     return 0
 
 
-def _route(args) -> int:
-    from planning.world import load_world
+class _UsageError(Exception):
+    """A command-line argument that cannot be used; the message says which and why."""
 
-    world = load_world(args.world)
-    start = json.loads(args.start) if args.start else world.start
-    goal = json.loads(args.to) if args.to.strip().startswith("{") else args.to
+
+def _json_arg(flag: str, text: str) -> dict:
+    try:
+        value = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise _UsageError(f"{flag} is not valid JSON ({exc}): {text!r}") from None
+    if not isinstance(value, dict):
+        raise _UsageError(f"{flag} must be a JSON object {{floor, x, y}}, got {text!r}")
+    return value
+
+
+def _route(args) -> int:
+    from planning.world import WorldError, load_world
+
+    try:
+        world = load_world(args.world)
+    except WorldError as exc:
+        raise _UsageError(f"--world: {exc}") from None
+    start = _json_arg("--from", args.start) if args.start else world.start
+    goal = _json_arg("--to", args.to) if args.to.strip().startswith(("{", "[")) else args.to
     print(json.dumps(route(world, start, goal).to_json(), ensure_ascii=False))
     return 0
+
+
+def _int_at_least(low: int):
+    """argparse type: an integer ≥ ``low``."""
+    def parse(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if v < low:
+            raise argparse.ArgumentTypeError(f"must be at least {low}, got {v}")
+        return v
+    return parse
 
 
 def main(argv=None) -> int:
@@ -62,8 +93,8 @@ def main(argv=None) -> int:
     s.add_argument("--map", required=True)
     s.add_argument("--scen", required=True)
     s.add_argument("--algo", choices=("astar", "hpa"), default="hpa")
-    s.add_argument("--limit", type=int, default=None, help="N scenarios at indices floor(i*S/N)")
-    s.add_argument("--cluster", type=int, default=32, help="HPA* cluster size in cells")
+    s.add_argument("--limit", type=_int_at_least(1), default=None, help="N scenarios at indices floor(i*S/N)")
+    s.add_argument("--cluster", type=_int_at_least(2), default=32, help="HPA* cluster size in cells (≥ 2)")
     s.add_argument("--no-smooth", action="store_true", help="HPA* without path smoothing")
     r = sub.add_parser("route", help="plan a route in the default world")
     r.add_argument("--to", required=True, help="place name/alias/object, or JSON {floor, x, y}")
@@ -72,6 +103,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     try:
         return _solve(args) if args.cmd == "solve" else _route(args)
+    except _UsageError as exc:
+        ap.error(str(exc))
     except MapFormatError as exc:
         print(f"map format error: {exc}", file=sys.stderr)
         return 2

@@ -119,6 +119,20 @@ def load_scenarios(path: str | Path) -> list[Scenario]:
     return out
 
 
+def check_scenarios(blocked: np.ndarray, scenarios: list[Scenario], map_path: str | Path | None = None,
+                    scen_path: str | Path | None = None) -> None:
+    """Raise MapFormatError when the scenarios were made for a map of another size.
+
+    Every scenario line names its map and that map's width and height; a file for another map
+    would otherwise give ``off_map`` (or wrong answers) on every line."""
+    h, w = blocked.shape
+    for n, s in enumerate(scenarios, 1):
+        if (s.width, s.height) != (w, h):
+            mine = f" ({Path(map_path).name})" if map_path else ""
+            raise MapFormatError(f"size mismatch: the scenarios are for {s.map_name} ({s.width}x{s.height}), "
+                                 f"the map{mine} is {w}x{h}", str(scen_path) if scen_path else None)
+
+
 def sample_indices(total: int, limit: int | None) -> list[int]:
     """Indices floor(i*S/N) for i = 0..N-1 (all of them when N is None or >= S)."""
     if limit is None or limit >= total:
