@@ -12,6 +12,7 @@ from clingo import Function, Number, String, Symbol
 
 from .errors import PlanningError
 from .robot import robot_data
+from .validate import check_command
 
 VERBS = ("TakeOut", "MoveBack", "PickUp", "PutDown", "Leave", "Keep", "Take", "Turn", "Loosen",
          "PutUp", "MoveIn", "Clamp", "Cut", "TurnAround", "Move", "Observe", "TakeBack", "Stretch",
@@ -69,21 +70,9 @@ class Scene:
 
 
 def command_actions(command: Any) -> tuple[dict[str, Any], list[dict[str, Any]]]:
-    """The Command JSON dict and its actions, checked for what planning cannot take at all."""
-    if hasattr(command, "to_json"):
-        command = command.to_json()
-    if not isinstance(command, dict):
-        raise PlanningError("bad_value", "a Command is a JSON object")
-    needs = command.get("needs") or []
-    if needs:
-        raise PlanningError("needs", f"the command is incomplete: {', '.join(needs)} still unfilled")
-    actions = command.get("actions") or []
-    if not actions:
-        raise PlanningError("no_action", "the command holds no executable action")
-    for a in actions:
-        if a.get("verb") not in VERBS:
-            raise PlanningError("unknown_verb", f"unknown verb {a.get('verb')!r}")
-    return command, actions
+    """The Command JSON dict and its actions, checked (validate.check_command) for what planning
+    cannot take at all: a wrong structure, a number out of range, unfilled slots, no action."""
+    return check_command(command)
 
 
 MANIPULATION_VERBS = ("PutUp", "PutDown", "Take", "TakeOut", "TakeBack", "Clamp", "Cut", "Loosen",

@@ -31,15 +31,22 @@ def _arg(s: Symbol) -> str:
     return str(s)
 
 
+# reason terms of the encodings that the API reports under a broader code
+PUBLIC_REASON = {"not_faster": "bad_value", "not_slower": "bad_value"}
+
+
 def reason_error(source: int, reason: Symbol, actions: list[dict[str, Any]]) -> PlanningError:
     """The PlanningError for a reason term of the encodings (``unknown_place("a999")`` ...)."""
     code = reason.name
     args = [_arg(a) for a in reason.arguments]
     if code in ("speed_over_limit", "rotate_over_limit"):
         args = args if code == "speed_over_limit" else [str(int(a) / 10) for a in args]
+    if code == "leg_not_liftable":
+        args.append(f"{args[0].removeprefix('leg_')}号腿")
     template = _reasons().get(code, code)
     verb = actions[source]["verb"] if 0 <= source < len(actions) else "?"
-    return PlanningError(code, f"{verb} (action {source + 1}): {template.format(*args)}", source)
+    return PlanningError(PUBLIC_REASON.get(code, code), f"{verb} (action {source + 1}): {template.format(*args)}",
+                         source)
 
 
 def describe(kind: str, p: dict[str, Any]) -> str:

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import copy
 import json
+import math
 from functools import lru_cache
 from pathlib import Path
 from typing import Any, Optional
@@ -27,33 +28,64 @@ def default_state() -> dict[str, Any]:
     return copy.deepcopy(robot_data()["default_state"])
 
 
-def normalise_state(state: Optional[dict[str, Any]]) -> dict[str, Any]:
+def normalise_state(state: Any) -> dict[str, Any]:
     """The telemetry dict with every field the planner reads filled from the default state.
 
-    Raises PlanningError on values outside spec/robot.md (an unknown gait, limb or tool state)."""
+    Raises PlanningError ``bad_state`` on a state that is not a JSON object or holds values
+    outside spec/robot.md (an unknown gait, limb or tool state, a speed outside 0..max, a pose
+    that is not a finite number)."""
     out = default_state()
+    if state is None:
+        return out
+    if not isinstance(state, dict):
+        raise PlanningError("bad_state", f"the robot state is a JSON object (telemetry), not {type(state).__name__}")
     if not state:
         return out
     for key in ("pose", "limbs", "tools", "body"):
+        if state.get(key) is not None and not isinstance(state[key], dict):
+            raise PlanningError("bad_state", f"robot state field {key!r} is {state[key]!r}, not an object")
         if isinstance(state.get(key), dict):
             out[key].update({k: v for k, v in state[key].items() if v is not None})
     for key in ("gait", "speed_mm_s", "holding", "floor"):
         if key in state and (state[key] is not None or key == "holding"):
             out[key] = state[key]
     # the four-leg crawl is the plan's "1+5" (spec/robot.md); telemetry may name it
+    if not isinstance(out["gait"], str):
+        raise PlanningError("bad_state", f"unknown gait {out['gait']!r} in the robot state")
     out["gait"] = robot_data()["gait_aliases"].get(out["gait"], out["gait"])
     if out["gait"] not in GAITS:
-        raise PlanningError("bad_value", f"unknown gait {out['gait']!r} in the robot state")
+        raise PlanningError("bad_state", f"unknown gait {out['gait']!r} in the robot state; one of {', '.join(GAITS)}")
     for limb in LIMBS:
         if out["limbs"].get(limb) not in ("down", "lifted"):
-            raise PlanningError("bad_value", f"{limb} is {out['limbs'].get(limb)!r}, not down/lifted")
+            raise PlanningError("bad_state", f"{limb} is {out['limbs'].get(limb)!r}, not down/lifted")
     for tool, values in TOOL_STATES.items():
         if out["tools"].get(tool) not in values:
-            raise PlanningError("bad_value", f"{tool} is {out['tools'].get(tool)!r}, not one of {values}")
+            raise PlanningError("bad_state", f"{tool} is {out['tools'].get(tool)!r}, not one of {values}")
+    if out["body"].get("height", "stand") not in robot_data()["body_height_m"]:
+        raise PlanningError("bad_state", f"body height {out['body'].get('height')!r} is not stand/hunker")
+    if out["holding"] is not None and not (isinstance(out["holding"], str) and out["holding"]):
+        raise PlanningError("bad_state", f"holding is {out['holding']!r}, not an object name or null")
+    if out["floor"] is not None:
+        f = out["floor"]
+        if isinstance(f, bool) or not isinstance(f, (int, float)) or not math.isfinite(f) or f != int(f):
+            raise PlanningError("bad_state", f"floor is {f!r}, not an integer")
+        out["floor"] = int(f)
     try:
-        out["speed_mm_s"] = float(out["speed_mm_s"])
+        out["speed_mm_s"] = _finite(out["speed_mm_s"])
         for k in ("x", "y", "z", "yaw"):
-            out["pose"][k] = float(out["pose"].get(k) or 0.0)
+            out["pose"][k] = _finite(out["pose"].get(k) or 0.0)
     except (TypeError, ValueError) as exc:
-        raise PlanningError("bad_value", f"robot state has a non-numeric pose or speed: {exc}") from exc
+        raise PlanningError("bad_state", f"robot state has a non-numeric pose or speed: {exc}") from exc
+    top = float(robot_data()["speed_mm_s"]["max"])
+    if not 0 <= out["speed_mm_s"] <= top:
+        raise PlanningError("bad_state", f"speed_mm_s {out['speed_mm_s']:g} is outside 0..{top:g} mm/s")
     return out
+
+
+def _finite(v: Any) -> float:
+    if isinstance(v, (bool, str)):
+        raise TypeError(f"{v!r} is not a number")
+    f = float(v)
+    if not math.isfinite(f):
+        raise ValueError(f"{v!r} is not finite")
+    return f

@@ -135,8 +135,11 @@ tgt(I, O) :- object_target(I, N), object(O, N), not nearer_tgt(I, O).
 nearer_tgt(I, O) :- object_target(I, N), object(O, N), object_rank(O, R),
                     object(O2, N), object_rank(O2, R2), (R2, O2) < (R, O).
 
-% Ellipsis that the language stage leaves to the planner: Take/PutDown of the held thing.
-obj(I, O) :- cmd(I, V), V = ("Take"; "PutDown"), not cmd_object(I, _), init(holding(O)).
+% Ellipsis that the language stage leaves to the planner: Take/PutDown of the held thing
+% (carried_into/2, in the manipulation part: what the clamp holds when the action's turn comes).
+obj(I, O) :- cmd(I, "Take"), not cmd_object(I, _), carried_into(I, O).
+obj(I, O) :- cmd(I, "PutDown"), not cmd_object(I, _), not cmd_use(I, _), carried_into(I, O).
+obj(I, O) :- cmd(I, "PutDown"), not cmd_object(I, _), use_limb(I, "left_limb"), carried_into(I, O).
 
 error(I, object_not_found(N)) :- cmd_object(I, N), needs_object(I), not obj(I, _).
 error(I, object_not_found(N)) :- object_target(I, N), not tgt(I, _).
@@ -159,7 +162,25 @@ pre(I, in_reach(L, T)) :- cmd(I, "Observe"), tgt(I, T), not cmd_use(I, "speculum
 #program manipulation.
 
 needs_object(I) :- cmd(I, V), V = ("Cut"; "Clamp"; "PickUp"; "Take"; "TakeOut").
-error(I, missing("object")) :- needs_object(I), not cmd_object(I, _), not obj(I, _).
+error(I, missing("object")) :- needs_object(I), not cmd_object(I, _), not obj(I, _), not tool_only(I, _, _).
+
+% The posture verbs name the tool and no object (Fist: "close the clamp", TwoTogether: "close
+% the scissors"): the tool operation itself, on its limb lifted in the stable gait.
+tool_only(I, "clamp", "closed") :- cmd(I, "Clamp"), cmd_use(I, "clamp"), not cmd_object(I, _).
+tool_only(I, "scissors", "closed") :- cmd(I, "Cut"), cmd_use(I, "scissors"), not cmd_object(I, _).
+goal(I, tool(T, S)) :- tool_only(I, T, S).
+
+% What the clamp holds when a Command action's turn comes: what the last grasp before it took,
+% unless an action in between may have set it down; else what it held at the start.
+hand_change(K) :- grasp(K).
+hand_change(K) :- cmd(K, "Take").
+hand_change(K) :- cmd(K, "PutDown"), not cmd_use(K, _).
+hand_change(K) :- cmd(K, "PutDown"), use_limb(K, "left_limb").
+hand_change(K) :- cmd(K, "Loosen"), goal(K, tool("clamp", "open")).
+changed_between(J, I) :- hand_change(J), hand_change(K), cmd(I, _), J < K, K < I.
+changed_before(I) :- cmd(I, _), hand_change(K), K < I.
+carried_into(I, O) :- cmd(I, _), grasp(J), J < I, obj(J, O), not changed_between(J, I).
+carried_into(I, O) :- cmd(I, _), init(holding(O)), not changed_before(I).
 
 % ---- the body and the limbs ---------------------------------------------------
 % A tool stands for the limb that carries it; leg_1/leg_2 are the integrated limbs.

@@ -93,16 +93,28 @@ walk_speed(I, S, t) :- asked_speed(I, S, t), stance_cap(C, t), S <= C.
 walk_speed(I, C, t) :- asked_speed(I, S, t), stance_cap(C, t), S > C.
 cur_speed(S, t) :- next(I, t), walk_speed(I, S, t).
 
-new_speed(I, S, t) :- active(I, t), kind(I, set_speed), req_speed(I, S).
-new_speed(I, S2, t) :- active(I, t), cmd(I, "IncreaseSpeed"), not req_speed(I, _),
+raw_speed(I, S, t) :- active(I, t), kind(I, set_speed), req_speed(I, S).
+raw_speed(I, S2, t) :- active(I, t), cmd(I, "IncreaseSpeed"), not req_speed(I, _),
                        holds(speed(S), t), level_up(S, S2).
-new_speed(I, S2, t) :- active(I, t), cmd(I, "ReduceSpeed"), not req_speed(I, _),
+raw_speed(I, S2, t) :- active(I, t), cmd(I, "ReduceSpeed"), not req_speed(I, _),
                        holds(speed(S), t), level_down(S, S2).
+% the stance caps set_speed as it caps walks: a step up stops at the cap; a speed the operator
+% names over the cap is refused (speed_over_stance below)
+new_speed(I, S, t) :- raw_speed(I, S, t), stance_cap(C, t), S <= C.
+new_speed(I, C, t) :- raw_speed(I, S, t), not req_speed(I, _), stance_cap(C, t), S > C,
+                      holds(speed(S0), t), S0 < C.
 
 % What the planner may not fix by itself: it never drops what the clamp holds,
 % never lowers a limb the operator did not ask to lower.
-blocked(I, at_speed_limit(V, S), t) :- starts(I, t), kind(I, set_speed), cmd(I, V),
+blocked(I, at_speed_limit(V, S), t) :- starts(I, t), kind(I, set_speed), cmd(I, V), not req_speed(I, _),
                                        not new_speed(I, _, t), holds(speed(S), t).
+blocked(I, speed_over_stance(S, C), t) :- starts(I, t), kind(I, set_speed), req_speed(I, S),
+                                          stance_cap(C, t), S > C.
+% "increase to" a lower speed (or "reduce to" a higher one) contradicts itself: refused
+blocked(I, not_faster(S, S0), t) :- starts(I, t), cmd(I, "IncreaseSpeedTo"), req_speed(I, S),
+                                    holds(speed(S0), t), S < S0.
+blocked(I, not_slower(S, S0), t) :- starts(I, t), cmd(I, "ReduceSpeedTo"), req_speed(I, S),
+                                    holds(speed(S0), t), S > S0.
 blocked(I, unstable_gait(G, L), t) :- starts(I, t), gait_cmd(I, G), not lifted_gait(G),
                                       holds(limb(L, "lifted"), t).
 blocked(I, speed_over_stance(S, C), t) :- starts(I, t), cmd(I, V), move_verb(V), req_speed(I, S),
