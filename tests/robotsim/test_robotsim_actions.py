@@ -86,7 +86,9 @@ def test_both_limbs_lifted_crawl_and_lower(robot):
     with pytest.raises(ActionRefused, match="over limits"):
         run(robot, type="walk", distance_m=0.1, speed_mm_s=60)
     res = run(robot, type="walk", distance_m=0.15)
-    assert abs(res["along_m"] - 0.15) < 0.03 and res["speed_mm_s"] == 20
+    # The crawl walks at the stance's cap (commanded); what it achieves while cruising is measured.
+    assert abs(res["along_m"] - 0.15) < 0.03 and res["commanded_speed_mm_s"] == 20
+    assert 5 < res["speed_mm_s"] <= 22
     assert robot.telemetry()["stability"]["stable"]
     assert run(robot, type="tool", tool="speculum", op="retract")["position"] < 0.01
     for limb in ("right_limb", "left_limb"):
