@@ -226,6 +226,10 @@ class Generator:
             pl.relation = rel
             toks = ptoks + ([(loc, "loc")] if loc else []) + [("的", "o"), (name, "obj")]
             return toks, Entity(name=name, at=pl), None, rels + ["former_modifies_latter"]
+        if k == 5:
+            d = self.pick(["left", "right", "forward", "backward"])
+            word = self.pick(self.lex.raw["directions"][d][1:4])
+            return [(word, "dir"), ("的", "o"), (name, "obj")], Entity(name=name, dir=d), None, []
         if k == 4 and located_ok:
             other = self.object_name()
             if other != name:
