@@ -4,7 +4,7 @@
     python -m interaction.fusion fuse --text "去那边" --image hand.jpg     # posture recognised from the photo
     python -m interaction.fusion fuse --jsonl < pairs.jsonl               # {"text", "posture"} per line
     python -m interaction.fusion session < script.jsonl                   # replay a console session
-    python -m interaction.fusion eval                                     # the paper's Tables 13–14
+    python -m interaction.fusion eval                                     # the paper's Tables 13–14 (voice too)
 """
 from __future__ import annotations
 
@@ -176,9 +176,11 @@ def _replay(session, clock: dict, step) -> list:
 
 
 def _cmd_eval(args) -> int:
-    from interaction.fusion.evaluation import FusionEvalError, evaluate, format_table
+    from interaction.fusion.evaluation import FusionEvalError, evaluate, format_table, voice_clips
     try:
-        report = evaluate(per_instruction=args.images, seed=args.seed, synth_dir=args.synth, backend=args.backend)
+        voice = None if args.no_voice else voice_clips(args.voice)
+        report = evaluate(per_instruction=args.images, seed=args.seed, synth_dir=args.synth, backend=args.backend,
+                          voice=voice)
     except FusionEvalError as e:
         print(f"eval: {e}", file=sys.stderr)
         return 2
@@ -210,6 +212,8 @@ def main(argv=None) -> int:
     e.add_argument("--synth", help="synthetic data set folder (default: where `interaction.postures generate` writes)")
     e.add_argument("--backend", choices=["landmarks", "cornernet"],
                    help="posture detector backend (default: HEX_POSTURE_BACKEND, else landmarks)")
+    e.add_argument("--voice", help="voice clips folder with manifest.jsonl (default: tests/fusion/data/voice)")
+    e.add_argument("--no-voice", action="store_true", help="skip the voice + posture column (Table 13)")
     e.add_argument("--json", action="store_true")
     e.set_defaults(run=_cmd_eval)
     args = ap.parse_args(argv)

@@ -15,6 +15,13 @@ instruction's reference parse with the posture's direction in the slot its
   slot rule with a perfect posture (the paper's Table 14 setting for the text);
 - **fused, posture recognised**: ``fuse(parse(text), detect(image))``.
 
+With voice clips (``voice=``; the CLI reads ``tests/fusion/data/voice``,
+written by ``tests/fusion/make_voice.py``) a fourth, the paper's Table 13 setting:
+
+- **voice + posture**: ``fuse(parse(transcribe(clip)), detect(image))`` for every
+  clip of the instruction with every image, compared with the reference as
+  above except ``text`` (the transcript's punctuation is not the instruction's).
+
 Images: the synthetic test split of ``interaction.postures`` (rendered hands
 of all four deictic postures) and real photos. No public set shows a
 sideways-pointing hand, so the real ones are the hands-dataset test-split
@@ -37,6 +44,8 @@ from interaction.command import Command
 from interaction.fusion.slots import DEICTIC_DIRECTIONS, copy_command, fuse
 
 _DATA = Path(__file__).with_name("data")
+# The voice clips of the ten instructions (tests/fusion/make_voice.py writes them; small enough to commit).
+VOICE_DIR = Path(__file__).resolve().parents[2] / "tests" / "fusion" / "data" / "voice"
 TYPES = ("1Left", "1Right", "PalmLeft", "PalmRight")
 # A quarter turn of a raised forefinger: np.rot90 k=-1 is clockwise (finger to the image's right).
 REAL_TURNS = {"1Left": -1, "1Right": 1}
@@ -75,6 +84,29 @@ class ImageCase:
     rgb: np.ndarray
     source: str                     # "synthetic" | "real"
     name: str
+
+
+@dataclass
+class VoiceClip:
+    text: str                       # the instruction it voices
+    audio: bytes                    # an encoded file (WAV) that interaction.speech.transcribe takes
+    voice: str
+    name: str
+
+
+def voice_clips(root: Optional[Path] = None) -> dict[str, list[VoiceClip]]:
+    """The voice clips of a folder's ``manifest.jsonl`` ({file, voice, text} rows), by instruction text."""
+    root = Path(root) if root is not None else VOICE_DIR
+    manifest = root / "manifest.jsonl"
+    if not manifest.exists():
+        raise FusionEvalError(f"no voice clips in {root} (manifest.jsonl): run tests/fusion/make_voice.py")
+    out: dict[str, list[VoiceClip]] = {}
+    for line in manifest.read_text(encoding="utf-8").splitlines():
+        if line.strip():
+            r = json.loads(line)
+            out.setdefault(r["text"], []).append(
+                VoiceClip(r["text"], (root / r["file"]).read_bytes(), r.get("voice", ""), r["file"]))
+    return out
 
 
 def instructions() -> list[Instruction]:
@@ -142,14 +174,23 @@ def _recognise(detect: Callable, rgb: np.ndarray) -> Optional[str]:
     return found[0].posture if found else None
 
 
+def _without_text(command: Command) -> dict:
+    return {k: v for k, v in command.to_json().items() if k != "text"}
+
+
 def evaluate(per_instruction: int = 12, seed: int = 0, *, parse: Optional[Callable[[str], Command]] = None,
              detect: Optional[Callable] = None, images: Optional[list[list[ImageCase]]] = None,
-             synth_dir: Optional[Path] = None, backend: Optional[str] = None) -> dict:
+             synth_dir: Optional[Path] = None, backend: Optional[str] = None,
+             voice: Optional[dict[str, list[VoiceClip]]] = None,
+             transcribe: Optional[Callable[[bytes], str]] = None) -> dict:
     """Run the evaluation; returns ``{"rows": [...], "average": {...}, "by_source": {...}}``.
 
     ``parse`` defaults to ``interaction.language.parse`` and ``detect`` to
     ``interaction.postures.detect`` on ``backend`` (its default when None);
-    ``images`` to :func:`image_sets`.
+    ``images`` to :func:`image_sets`. With ``voice`` (clips by instruction text,
+    :func:`voice_clips`) each row also has ``voice`` (voice + posture accuracy,
+    None for an instruction without clips), ``voice_n`` and ``transcripts``;
+    ``transcribe`` (audio bytes → text) defaults to ``interaction.speech.transcribe``.
     """
     if parse is None:
         from interaction.language import parse
@@ -158,6 +199,11 @@ def evaluate(per_instruction: int = 12, seed: int = 0, *, parse: Optional[Callab
 
         def detect(rgb):
             return detect_any(rgb, backend=backend)
+    if voice is not None and transcribe is None:
+        from interaction.speech import transcribe as speech_transcribe
+
+        def transcribe(audio):
+            return speech_transcribe(audio).text
     items = instructions()
     images = images if images is not None else image_sets(len(items), per_instruction, seed, synth_dir)
     recognised_cache: dict[int, Optional[str]] = {}
@@ -184,35 +230,79 @@ def evaluate(per_instruction: int = 12, seed: int = 0, *, parse: Optional[Callab
             if not ok["recognised"]:
                 failures.append({"image": case.name, "label": case.posture, "recognised": seen})
         n = len(cases)
-        rows.append({"pos": ins.pos, "text": ins.text, "en": ins.en, "n": n,
-                     "parse_ok": parsed.to_json() == ins.parsed.to_json(),
-                     **{k: hits[k] / n for k in hits}, "failures": failures})
+        row = {"pos": ins.pos, "text": ins.text, "en": ins.en, "n": n,
+               "parse_ok": parsed.to_json() == ins.parsed.to_json(),
+               **{k: hits[k] / n for k in hits}, "failures": failures}
+        if voice is not None:
+            row.update(_voice_row(ins, voice.get(ins.text, []), cases, recognised_cache, parse, transcribe))
+        rows.append(row)
     total = sum(r["n"] for r in rows)
     average = {k: sum(r[k] * r["n"] for r in rows) / total for k in ("posture", "given", "recognised")}
+    voiced = [r for r in rows if r.get("voice") is not None]
+    if voiced:
+        average["voice"] = sum(r["voice"] * r["voice_n"] for r in voiced) / sum(r["voice_n"] for r in voiced)
     for src in by_source.values():
         for k in ("posture", "given", "recognised"):
             src[k] = src[k] / src["n"]
-    return {"rows": rows, "average": average, "n": total, "by_source": by_source, "backend": backend}
+    return {"rows": rows, "average": average, "n": total, "by_source": by_source, "backend": backend,
+            "voiced": voice is not None}
+
+
+def _voice_row(ins: Instruction, clips: list[VoiceClip], cases: list[ImageCase], recognised: dict,
+               parse: Callable, transcribe: Callable) -> dict:
+    """One instruction's voice + posture accuracy: every clip's transcript with every image's posture."""
+    if not clips:
+        return {"voice": None, "voice_n": 0, "transcripts": []}
+    hits, n, transcripts = 0, 0, []
+    for clip in clips:
+        heard = transcribe(clip.audio)
+        spoken = parse(heard)
+        transcripts.append({"clip": clip.name, "voice": clip.voice, "text": heard,
+                            "parse_ok": _without_text(spoken) == _without_text(ins.parsed)})
+        for case in cases:
+            n += 1
+            hits += _without_text(fuse(spoken, recognised[id(case)])) == _without_text(ins.expected(case.posture))
+    return {"voice": hits / n, "voice_n": n, "transcripts": transcripts}
 
 
 def format_table(report: dict) -> str:
     """The report as the paper's Table 13/14 layout, accuracies in percent."""
-    head = f"{'POS':<10} {'instruction':<26} {'N':>3} {'posture %':>9} {'fused,given %':>13} {'fused,recognised %':>18}  parse"
+    voiced = bool(report.get("voiced"))
+    head = (f"{'POS':<10} {'instruction':<26} {'N':>3} {'posture %':>9} {'text+posture given %':>20} "
+            f"{'text+posture recognised %':>25}")
+    if voiced:
+        head += f" {'voice+posture %':>15}  transcript"
     lines = [head, "-" * len(head)]
     for r in report["rows"]:
-        lines.append(f"{r['pos']:<10} {_pad(r['text'], 26)} {r['n']:>3} {100 * r['posture']:>9.1f} {100 * r['given']:>13.1f} "
-                     f"{100 * r['recognised']:>18.1f}  {'ok' if r['parse_ok'] else 'differs'}")
+        line = (f"{r['pos']:<10} {_pad(r['text'], 26)} {r['n']:>3} {100 * r['posture']:>9.1f} "
+                f"{100 * r['given']:>20.1f} {100 * r['recognised']:>25.1f}")
+        if voiced:
+            v = r.get("voice")
+            heard = " / ".join(t["text"] for t in r.get("transcripts", []))
+            line += f" {_percent(v):>15}  {heard}"
+        lines.append(line)
     a = report["average"]
     lines.append("-" * len(head))
-    lines.append(f"{'average':<37} {report['n']:>3} {100 * a['posture']:>9.1f} {100 * a['given']:>13.1f} "
-                 f"{100 * a['recognised']:>18.1f}")
+    line = (f"{'average':<37} {report['n']:>3} {100 * a['posture']:>9.1f} {100 * a['given']:>20.1f} "
+            f"{100 * a['recognised']:>25.1f}")
+    if voiced:
+        line += f" {_percent(a.get('voice')):>15}"
+    lines.append(line)
     for name, s in sorted(report["by_source"].items()):
         lines.append(f"{'  ' + name + ' images':<37} {s['n']:>3} {100 * s['posture']:>9.1f} "
-                     f"{100 * s['given']:>13.1f} {100 * s['recognised']:>18.1f}")
+                     f"{100 * s['given']:>20.1f} {100 * s['recognised']:>25.1f}")
+    not_parsed = [r["text"] for r in report["rows"] if not r["parse_ok"]]
+    if not_parsed:
+        lines.append("parse differs from the reference: " + "、".join(not_parsed))
     lines.append(f"posture backend: {report.get('backend') or 'default (HEX_POSTURE_BACKEND, else landmarks)'}")
     lines.append("paper (Table 14, text + posture images): posture 98.3, fused 98.3; "
                  "(Table 13, voice + posture images): fused 83.3")
     return "\n".join(lines)
+
+
+def _percent(x: Optional[float]) -> str:
+    """An accuracy in percent, or a dash where there was nothing to measure."""
+    return "—" if x is None else f"{100 * x:.1f}"
 
 
 def _pad(text: str, width: int) -> str:

@@ -2,7 +2,8 @@
 import numpy as np
 
 from interaction.fusion import DEICTIC_DIRECTIONS, fuse
-from interaction.fusion.evaluation import (TYPES, ImageCase, evaluate, format_table, instructions, real_photos)
+from interaction.fusion.evaluation import (TYPES, VOICE_DIR, ImageCase, evaluate, format_table, instructions,
+                                           real_photos, voice_clips)
 
 
 def test_ten_instructions_five_per_part_of_speech():
@@ -58,3 +59,41 @@ def test_a_missed_posture_fails_only_the_recognised_column():
     row = report["rows"][0]
     assert (row["posture"], row["given"], row["recognised"]) == (0.0, 1.0, 0.0)
     assert row["failures"] == [{"image": "blank", "label": "1Left", "recognised": None}]
+
+
+# ---- voice + posture (Table 13) ----------------------------------------------------------
+
+def test_voice_clips_voice_the_ten_instructions_and_stay_small():
+    clips = voice_clips()
+    assert set(clips) == {i.text for i in instructions()}
+    assert all(len(c) >= 1 and c[0].audio[:4] == b"RIFF" for c in clips.values())
+    assert sum(p.stat().st_size for p in VOICE_DIR.iterdir()) <= 1_000_000
+
+
+def test_voice_column_transcribes_parses_and_fuses_each_clip():
+    from interaction.language import parse
+
+    items = instructions()
+    clips = voice_clips()
+    go_there = clips["去那里"]
+    # 快速去那边 is given the clip of 去那里: the transcript parses without the speed, so every pair fails.
+    voice = {items[0].text: go_there, items[1].text: go_there}
+    left, right = real_photos("1Left", seed=2), real_photos("1Right", seed=2)
+    images = [[left[0], right[0]], [left[1], right[1]]]
+    report = evaluate(parse=parse, images=images, voice=voice)
+    wrong, right_row = report["rows"]
+    assert wrong["voice"] == 0.0 and wrong["voice_n"] == 2
+    assert right_row["transcripts"][0]["text"].rstrip("。") == "去那里" and right_row["transcripts"][0]["parse_ok"]
+    # A transcript that parses as the text does: voice + posture is exactly text + recognised posture.
+    assert right_row["voice"] == right_row["recognised"]
+    table = format_table(report)
+    assert "voice+posture %" in table and "去那里" in table.splitlines()[3]
+
+
+def test_voice_column_is_absent_without_voice_and_dashed_without_clips():
+    ins = instructions()[0]
+    blank = ImageCase("1Left", np.full((240, 320, 3), 127, np.uint8), "synthetic", "blank")
+    plain = evaluate(parse=lambda text: ins.parsed, detect=lambda rgb: [], images=[[blank]])
+    assert "voice" not in plain["rows"][0] and "voice+posture" not in format_table(plain)
+    none = evaluate(parse=lambda text: ins.parsed, detect=lambda rgb: [], images=[[blank]], voice={})
+    assert none["rows"][0]["voice"] is None and "—" in format_table(none)
