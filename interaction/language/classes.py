@@ -93,7 +93,9 @@ def pos_nouns(utt: Utterance, spans: list[Span], lexicon: Lexicon) -> list[Span]
     for w, pos, a, b in utt.tokens:
         if any(covered[a:b]) or not HAN.search(w):
             continue
-        if pos.startswith(NOUN_POS) or pos in ("vn", "an", "s", "b"):
+        # An adjective glued to a known object is part of its name (可疑包裹).
+        before_obj = pos in ("a", "ad") and any(s.start == b and s.cls == "obj" for s in spans)
+        if pos.startswith(NOUN_POS) or pos in ("vn", "an", "s", "b") or before_obj:
             a, b = _trim(utt.clean, a, b)
             if b > a:
                 extra.append(_noun_span(utt.clean, a, b, lexicon, "pos"))
