@@ -45,7 +45,8 @@ Dialogue:
   ``target``) are rejected at once, naming the missing slot.
 - With ``confirm_destructive`` (default on) a Command that cuts or releases
   (the verbs of ``data/dialogue.json`` ``confirm.verbs``: Cut, Loosen) first
-  emits ``confirm_request`` (确认剪断电线？) and waits up to
+  emits ``confirm_request`` (确认剪断电线？; a tool alone cuts or frees nothing and
+  is asked about as a tool move: 确认合上剪刀？ for TwoTogether, 确认松开夹钳？) and waits up to
   ``confirm_timeout_s`` (default ``needs_timeout_s``).
 - Intention postures: ``OK`` confirms, ``ThumbDown`` cancels, ``Rock`` repeats
   the last dispatched command (through the same confirmation), ``Pinch`` asks
