@@ -291,6 +291,10 @@ def format_table(report: dict) -> str:
     for name, s in sorted(report["by_source"].items()):
         lines.append(f"{'  ' + name + ' images':<37} {s['n']:>3} {100 * s['posture']:>9.1f} "
                      f"{100 * s['given']:>20.1f} {100 * s['recognised']:>25.1f}")
+    if voiced:
+        heard = [t for r in report["rows"] for t in r.get("transcripts", [])]
+        lines.append(f"voice clips whose transcript parses as the reference: "
+                     f"{sum(t['parse_ok'] for t in heard)}/{len(heard)}")
     not_parsed = [r["text"] for r in report["rows"] if not r["parse_ok"]]
     if not_parsed:
         lines.append("parse differs from the reference: " + "、".join(not_parsed))
