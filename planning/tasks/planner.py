@@ -15,7 +15,7 @@ from .model import Plan, PlannedAction
 from .realise import Realiser
 from .robot import DATA_DIR, normalise_state
 from .solver import MAX_STEPS, solve
-from .worldview import WorldView, default_world
+from .worldview import default_world, view_of
 
 
 @lru_cache(maxsize=1)
@@ -84,7 +84,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
             st["pose"].update({"x": start["x"], "y": start["y"], "yaw": start.get("yaw", 0.0)})
         if st.get("floor") is None:
             st["floor"] = int(start["floor"])
-    scene = Scene(st, WorldView(world) if world is not None else None)
+    scene = Scene(st, view_of(world) if world is not None else None)
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
     sol = solve(facts, concerns(actions, st), horizon_hint(actions))
     if sol.errors:
@@ -102,3 +102,22 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     text = "; ".join(describe(a.type, a.params) for a in planned) or "nothing to do: every goal already holds"
     immediate = any(a["verb"] in V2_VERBS for a in actions)
     return Plan(pid, immediate, planned, text)
+
+
+def warm_up(world: Any = None) -> float:
+    """Do now, once per process, what the first Command that needs the world would otherwise pay
+    for (load the shipped world, build its floors' route planners, compile the Command schema,
+    ground the encodings once), e.g. at service start. Returns the seconds it took."""
+    import time
+
+    from planning.paths import prepare
+
+    from .validate import _validator
+
+    t0 = time.perf_counter()
+    _validator()
+    world = default_world() if world is None else world
+    prepare(world)
+    view_of(world).located_places()
+    plan({"actions": [{"verb": "Turn", "direction": "left", "angle_deg": 90}]}, None, world)
+    return time.perf_counter() - t0

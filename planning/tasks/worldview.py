@@ -4,6 +4,8 @@ Both are imported lazily: a Command that only walks and turns never loads the ma
 from __future__ import annotations
 
 import math
+import weakref
+from collections import OrderedDict
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any, Optional, Union
@@ -27,11 +29,34 @@ class RouteView:
     length_m: float
 
 
+ROUTE_CACHE = 256      # routes kept per world (start to the mm, goal): re-planning from a pose repeats them
+
+
+def view_of(world: Any) -> "WorldView":
+    """The WorldView of a World object, made once per world and process (with what it derives:
+    place lists, routes), so that only the first Command that needs the world pays for it."""
+    # keyed by identity (World is an unhashable dataclass); the entry goes with its world
+    hit = _VIEWS.get(id(world))
+    if hit is not None and hit[0]() is world:
+        return hit[1]
+    wv = WorldView(world)
+    try:
+        ref = weakref.ref(world)
+    except TypeError:          # a world that cannot be weakly referenced: a view of its own
+        return wv
+    _VIEWS[id(world)] = (ref, wv)
+    weakref.finalize(world, _VIEWS.pop, id(world), None)
+    return wv
+
+
 class WorldView:
     """Places, objects and routes of one World object, in the terms the planner needs."""
 
     def __init__(self, world: Any):
         self.world = world
+        self._located: Optional[list[str]] = None
+        self._generic: Optional[list[str]] = None
+        self._routes: OrderedDict[tuple, RouteView] = OrderedDict()
 
     # -- places --------------------------------------------------------------------------
     def canonical(self, name: str) -> str:
@@ -56,10 +81,14 @@ class WorldView:
         return wp.locations[0]
 
     def located_places(self) -> list[str]:
-        return [name for name, wp in self.world.places.items() if wp.locations]
+        if self._located is None:
+            self._located = [name for name, wp in self.world.places.items() if wp.locations]
+        return self._located
 
     def generic_places(self) -> list[str]:
-        return [name for name, wp in self.world.places.items() if not wp.locations]
+        if self._generic is None:
+            self._generic = [name for name, wp in self.world.places.items() if not wp.locations]
+        return self._generic
 
     def places_at(self, x: float, y: float, floor: int) -> list[str]:
         """Places whose area contains the point (rooms and areas), or outdoor spots within 5 m."""
@@ -86,9 +115,22 @@ class WorldView:
         start's floor, or a point); PlanningError when there is none."""
         from planning.paths import PathError, route
 
+        key = (round(start[0], 3), round(start[1], 3), start[2],
+               goal if isinstance(goal, str) else (round(goal[0], 3), round(goal[1], 3), goal[2]))
+        hit = self._routes.get(key)
+        if hit is not None:
+            self._routes.move_to_end(key)
+            return RouteView([list(w) for w in hit.waypoints], hit.length_m)
         g = goal if isinstance(goal, str) else {"x": goal[0], "y": goal[1], "floor": goal[2]}
         try:
             r = route(self.world, {"x": start[0], "y": start[1], "floor": start[2]}, g)
         except PathError as exc:
             raise PlanningError("no_route", f"no route to {goal_name}: {exc.detail}") from exc
-        return RouteView([[round(w[0], 3), round(w[1], 3), *w[2:]] for w in r.waypoints], float(r.length_m))
+        view = RouteView([[round(w[0], 3), round(w[1], 3), *w[2:]] for w in r.waypoints], float(r.length_m))
+        self._routes[key] = view
+        if len(self._routes) > ROUTE_CACHE:
+            self._routes.popitem(last=False)
+        return RouteView([list(w) for w in view.waypoints], view.length_m)
+
+
+_VIEWS: dict[int, tuple[weakref.ref, WorldView]] = {}
