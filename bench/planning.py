@@ -7,6 +7,9 @@
    Targets on 2 cores: one verb <= 20 ms, three verbs <= 100 ms. The baseline, measured in the
    same run on the same Commands, is the unspecialised loop: every program part grounded and a
    horizon grown from one step (one ground call per doubling).
+   The audited verbs (PickUp, Clamp, Stretch: one verb each, whole ``plan()``) are listed one
+   by one, and the first ``plan()`` that needs the world is timed in a fresh process, cold and
+   after ``warm_up()``.
 2. Optimality: on small Commands, a brute-force uniform-cost search over sequences of primitive
    actions, written here apart from the encodings from the rules of spec/robot.md (stable gait
    for a lifted limb, tools work on a lifted limb, a limb lowers with its tools at rest, walking
@@ -74,7 +77,12 @@ ONE_VERB = [
     ("keep 5 s", cmd(act("Keep", duration_s=5)), None),
     ("put up left", cmd(act("PutUp", use="left_limb")), None),
     ("loosen clamp", cmd(act("Loosen", use="clamp")), None),
+    ("pick up parcel", cmd(act("PickUp", object=obj("可疑包裹"))), None),
+    ("clamp wire", cmd(act("Clamp", object=obj("电线"))), "wire"),
+    ("stretch speculum", cmd(act("Stretch", use="speculum")), None),
 ]
+# the verbs the QA audit timed one by one (plan() CPU median each, target <= 20 ms)
+AUDITED = ("pick up parcel", "clamp wire", "stretch speculum")
 THREE_VERB = [
     ("lift, keep, lower", cmd(act("PutUp", use="left_limb"), act("Keep", duration_s=5),
                               act("PutDown", use="left_limb")), None),
@@ -119,10 +127,11 @@ def pct(xs, q):
     return xs[min(len(xs) - 1, int(round(q * (len(xs) - 1))))]
 
 
-def time_group(cases, repeat):
-    """Per solve: wall ms, CPU ms; baseline CPU ms; whole plan() wall ms."""
+def time_group(cases, repeat, per_case=None):
+    """Per solve: wall ms, CPU ms; baseline CPU ms; whole plan() wall ms. ``per_case`` (a dict)
+    gets each case's whole plan() CPU ms."""
     ours, ours_cpu, base_cpu, whole = [], [], [], []
-    for _, command, tag in cases:
+    for name, command, tag in cases:
         state = state_for(tag)
         facts, concerns, hint = solver_inputs(command, state)
         plan(command, state)                         # warm caches (world, routes)
@@ -134,10 +143,35 @@ def time_group(cases, repeat):
             c0 = time.process_time()
             solve(facts, ("places", "manipulation"), 1)
             base_cpu.append(1000 * (time.process_time() - c0))
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             plan(command, state)
             whole.append(1000 * (time.perf_counter() - t0))
+            if per_case is not None:
+                per_case.setdefault(name, []).append(1000 * (time.process_time() - c0))
     return ours, ours_cpu, base_cpu, whole
+
+
+FIRST_CALL = """
+import sys, time
+sys.path.insert(0, {root!r})
+t0 = time.perf_counter()
+from planning.tasks import plan, warm_up
+warm = warm_up() if {warm} else 0.0
+c = {command!r}
+t1 = time.perf_counter()
+plan(c)
+print(warm, time.perf_counter() - t1)
+"""
+
+
+def first_call(command, warm):
+    """(warm_up seconds, seconds of the first plan() that needs the world) in a fresh process."""
+    import subprocess
+
+    code = FIRST_CALL.format(root=str(ROOT), warm=warm, command=command)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    w, first = out.stdout.split()
+    return float(w), float(first)
 
 
 # ---- brute force -------------------------------------------------------------------------------
@@ -334,8 +368,9 @@ def main() -> int:
     print(f"{'group':<12}{'cases':>6}{'wall med':>10}{'wall p95':>10}{'cpu med':>9}{'cpu p95':>9}"
           f"{'plan() med':>12}{'base cpu':>10}{'speed-up':>10}{'target':>8}{'':>6}")
     ok = True
+    per_case: dict[str, list[float]] = {}
     for name, cases, target in (("one verb", ONE_VERB, 20.0), ("three verbs", THREE_VERB, 100.0)):
-        ours, cpu, base, whole = time_group(cases, args.repeat)
+        ours, cpu, base, whole = time_group(cases, args.repeat, per_case)
         hit = pct(cpu, 0.95) <= target
         ok &= hit
         print(f"{name:<12}{len(cases):>6}{statistics.median(ours):>8.1f}ms{pct(ours, 0.95):>8.1f}ms"
@@ -344,6 +379,20 @@ def main() -> int:
               f"{statistics.median(base) / statistics.median(cpu):>9.2f}x{target:>6.0f}ms"
               f"{'ok' if hit else 'MISS':>6}")
     print(f"(base: every program part grounded, horizon grown from one step; speed-up on CPU medians)")
+    print()
+    print(f"{'audited verb':<20}{'plan() cpu med':>16}{'p95':>9}{'target':>8}")
+    for name in AUDITED:
+        xs = per_case[name]
+        hit = statistics.median(xs) <= 20.0
+        ok &= hit
+        print(f"{name:<20}{statistics.median(xs):>14.1f}ms{pct(xs, 0.95):>7.1f}ms{20:>6}ms{'ok' if hit else 'MISS':>6}")
+    print()
+    pick = ONE_VERB[[n for n, _, _ in ONE_VERB].index("pick up parcel")][1]
+    _, cold = first_call(pick, False)
+    warm_s, warmed = first_call(pick, True)
+    print(f"first plan() that needs the world, fresh process: {1000 * cold:.0f} ms cold; "
+          f"{1000 * warmed:.0f} ms after warm_up() ({1000 * warm_s:.0f} ms at start): "
+          f"{cold / warmed:.1f}x")
     print()
     print(f"{'optimality case':<26}{'planner n':>10}{'brute n':>9}{'planner s':>11}{'brute s':>9}  ")
     for name, command, st in OPTIMALITY:
