@@ -156,6 +156,7 @@ class HPAStar:
 
     def _link(self, ks) -> None:
         """(Re)build abstract adjacency of the nodes of clusters ``ks``."""
+        self._packed = None
         W = self.grid.width
         for k in ks:
             cl = self.clusters[k]
@@ -167,13 +168,35 @@ class HPAStar:
                     else:
                         inter[b].append(a)
             locs = [self._local(cl, n, W) for n in cl.nodes]
+            keep = self._useful_intra_edges(cl.dist[:, locs]) if cl.nodes else None
             # edges carry the neighbour's (row, col) so the search needs no divmod per relaxation
             for i, n in enumerate(cl.nodes):
                 row = cl.dist[i]
-                edges = [(m, float(row[locs[j]])) + divmod(m, W) for j, m in enumerate(cl.nodes)
-                         if j != i and row[locs[j]] < np.inf]
+                edges = [(m, float(row[locs[j]])) + divmod(m, W) for j, m in enumerate(cl.nodes) if keep[i, j]]
                 edges.extend((m, 1.0) + divmod(m, W) for m in inter[n])
                 self.adj[n] = edges
+
+    @staticmethod
+    def _useful_intra_edges(d: np.ndarray) -> np.ndarray:
+        """(k, k) mask of the intra-cluster edges worth keeping, from the node-to-node distances ``d``.
+
+        An edge i→j is left out when some third node m of the cluster lies on a shortest in-cluster
+        path between them (d[i,m] + d[m,j] = d[i,j]): with positive costs the graph's distances stay
+        the same, and the abstract search relaxes far fewer edges (clusters whose borders cut through
+        open rooms have many collinear transitions). Refinement is unchanged: each kept edge still
+        follows its cached in-cluster path.
+        """
+        k = d.shape[0]
+        ok = np.isfinite(d)
+        np.fill_diagonal(ok, False)
+        if k < 3:
+            return ok
+        via = d[:, :, None] + d[None, :, :]            # via[i, m, j] = d[i, m] + d[m, j]
+        idx = np.arange(k)
+        via[idx, idx, :] = np.inf                       # m = i
+        via[:, idx, idx] = np.inf                       # m = j
+        best = via.min(axis=1)
+        return ok & ~(best <= d + 1e-9)
 
     def update(self, cells, blocked: bool = True) -> set[int]:
         """Block (or free) cells and repair the abstract graph locally; returns the rebuilt clusters."""
@@ -207,6 +230,20 @@ class HPAStar:
     @property
     def edge_count(self) -> int:
         return sum(len(v) for v in self.adj.values())
+
+    def _pack(self):
+        """The abstract graph indexed 0..N-1 for the search: (position of each node id, node ids,
+        their rows and columns as arrays, and per node a list of (neighbour index, cost)).
+
+        Lists indexed by position cost the search far less per relaxation than dicts keyed by cell
+        id; the packing is rebuilt lazily after the graph changes."""
+        if self._packed is None:
+            ids = list(self.adj)
+            pos = {n: i for i, n in enumerate(ids)}
+            nbrs = [[(pos[m], w) for m, w, _r, _c in self.adj[n]] for n in ids]
+            arr = np.asarray(ids, dtype=np.int64)
+            self._packed = (pos, ids, arr // self.grid.width, arr % self.grid.width, nbrs)
+        return self._packed
 
     def _from_cell(self, k: int, cell: tuple[int, int]):
         cl = self.clusters[k]
@@ -250,58 +287,58 @@ class HPAStar:
             d = gdist[self._local(cg, n, W)]
             if d < np.inf:
                 goal_edges[n] = float(d)
-        gr, gc = goal
-        diag = SQRT2 - 2.0
-        gcost: dict[int, float] = {}
-        parent: dict[int, int] = {}
+        pos, ids, rows, cols, nbrs = self._pack()
+        n_nodes = len(ids)
+        goal_i, start_i = n_nodes, n_nodes + 1
+        goal_edges = {pos[n]: d for n, d in goal_edges.items()}
+        # octile distance of every node to the goal, once per query (vectorised)
+        dr, dc = np.abs(rows - goal[0]), np.abs(cols - goal[1])
+        hs = (dr + dc + (SQRT2 - 2.0) * np.minimum(dr, dc)).tolist() + [0.0, 0.0]
+        inf = math.inf
+        gcost = [inf] * (n_nodes + 2)
+        parent = [-1] * (n_nodes + 2)
         heap: list = []
         push, pop = heapq.heappush, heapq.heappop
         # heap entries (f, h, g, node); the heuristic is consistent, so a node popped with its best g
         # is final and stale entries are recognised by their g alone (no closed set)
         if ks == kg and sdist[gloc] < np.inf:
-            gcost[_GOAL] = float(sdist[gloc])
-            parent[_GOAL] = _START
-            push(heap, (gcost[_GOAL], 0.0, gcost[_GOAL], _GOAL))
+            gcost[goal_i] = float(sdist[gloc])
+            parent[goal_i] = start_i
+            push(heap, (gcost[goal_i], 0.0, gcost[goal_i], goal_i))
         for n in cs.nodes:
             d = sdist[self._local(cs, n, W)]
             if d < np.inf:
+                i = pos[n]
                 d = float(d)
-                gcost[n] = d
-                parent[n] = _START
-                r, c = divmod(n, W)
-                dr, dc = abs(r - gr), abs(c - gc)
-                h = dr + dc + diag * min(dr, dc)
-                push(heap, (d + h, h, d, n))
-        adj = self.adj
-        inf = math.inf
+                gcost[i] = d
+                parent[i] = start_i
+                push(heap, (d + hs[i], hs[i], d, i))
         while heap:
             _f, _h, gu, u = pop(heap)
-            if u == _GOAL:
+            if u == goal_i:
                 break
             if gu > gcost[u]:
                 continue
             expanded += 1
             if u in goal_edges:
                 nv = gu + goal_edges[u]
-                if nv < gcost.get(_GOAL, inf):
-                    gcost[_GOAL] = nv
-                    parent[_GOAL] = u
-                    push(heap, (nv, 0.0, nv, _GOAL))
-            for v, w, r, c in adj[u]:
+                if nv < gcost[goal_i]:
+                    gcost[goal_i] = nv
+                    parent[goal_i] = u
+                    push(heap, (nv, 0.0, nv, goal_i))
+            for v, w in nbrs[u]:
                 nv = gu + w
-                if nv < gcost.get(v, inf):
+                if nv < gcost[v]:
                     gcost[v] = nv
                     parent[v] = u
-                    dr = r - gr if r > gr else gr - r
-                    dc = c - gc if c > gc else gc - c
-                    h = dr + dc + diag * (dr if dr < dc else dc)
+                    h = hs[v]
                     push(heap, (nv + h, h, nv, v))
         else:
             raise PathError("unreachable", f"no path from {start} to {goal}")
-        chain = [_GOAL]
-        while chain[-1] != _START:
-            chain.append(parent[chain[-1]])
-        chain.reverse()
+        back = [goal_i]
+        while back[-1] != start_i:
+            back.append(parent[back[-1]])
+        chain = [_START] + [ids[i] for i in reversed(back[1:-1])] + [_GOAL]
         cells = self._refine(chain, start, goal, cs, sloc, spred, cg, gloc, gpred)
         corners = smooth_octile(g, cells) if self.smooth else cells
         length = polyline_length(corners) if self.smooth else path_length(cells)
