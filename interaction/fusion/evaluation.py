@@ -16,8 +16,10 @@ instruction's reference parse with the posture's direction in the slot its
 - **fused, posture recognised**: ``fuse(parse(text), detect(image))``.
 
 With voice clips (``voice=``; the CLI reads ``tests/fusion/data/voice``,
-written by ``tests/fusion/make_voice.py``) a fourth, the paper's Table 13 setting:
+written by ``tests/fusion/make_voice.py``) two more, the second the paper's Table 13 setting:
 
+- **voice + posture given**: ``fuse(parse(transcribe(clip)), label)``, the speech
+  path alone;
 - **voice + posture**: ``fuse(parse(transcribe(clip)), detect(image))`` for every
   clip of the instruction with every image, compared with the reference as
   above except ``text`` (the transcript's punctuation is not the instruction's).
@@ -240,7 +242,8 @@ def evaluate(per_instruction: int = 12, seed: int = 0, *, parse: Optional[Callab
     average = {k: sum(r[k] * r["n"] for r in rows) / total for k in ("posture", "given", "recognised")}
     voiced = [r for r in rows if r.get("voice") is not None]
     if voiced:
-        average["voice"] = sum(r["voice"] * r["voice_n"] for r in voiced) / sum(r["voice_n"] for r in voiced)
+        for k in ("voice", "voice_given"):
+            average[k] = sum(r[k] * r["voice_n"] for r in voiced) / sum(r["voice_n"] for r in voiced)
     for src in by_source.values():
         for k in ("posture", "given", "recognised"):
             src[k] = src[k] / src["n"]
@@ -252,8 +255,8 @@ def _voice_row(ins: Instruction, clips: list[VoiceClip], cases: list[ImageCase],
                parse: Callable, transcribe: Callable) -> dict:
     """One instruction's voice + posture accuracy: every clip's transcript with every image's posture."""
     if not clips:
-        return {"voice": None, "voice_n": 0, "transcripts": []}
-    hits, n, transcripts = 0, 0, []
+        return {"voice": None, "voice_given": None, "voice_n": 0, "transcripts": []}
+    hits, given, n, transcripts = 0, 0, 0, []
     for clip in clips:
         heard = transcribe(clip.audio)
         spoken = parse(heard)
@@ -261,8 +264,10 @@ def _voice_row(ins: Instruction, clips: list[VoiceClip], cases: list[ImageCase],
                             "parse_ok": _without_text(spoken) == _without_text(ins.parsed)})
         for case in cases:
             n += 1
-            hits += _without_text(fuse(spoken, recognised[id(case)])) == _without_text(ins.expected(case.posture))
-    return {"voice": hits / n, "voice_n": n, "transcripts": transcripts}
+            want = _without_text(ins.expected(case.posture))
+            hits += _without_text(fuse(spoken, recognised[id(case)])) == want
+            given += _without_text(fuse(spoken, case.posture)) == want
+    return {"voice": hits / n, "voice_given": given / n, "voice_n": n, "transcripts": transcripts}
 
 
 def format_table(report: dict) -> str:
@@ -271,7 +276,7 @@ def format_table(report: dict) -> str:
     head = (f"{'POS':<10} {'instruction':<26} {'N':>3} {'posture %':>9} {'text+posture given %':>20} "
             f"{'text+posture recognised %':>25}")
     if voiced:
-        head += f" {'voice+posture %':>15}  transcript"
+        head += f" {'voice+posture given %':>21} {'voice+posture %':>15}  transcript"
     lines = [head, "-" * len(head)]
     for r in report["rows"]:
         line = (f"{r['pos']:<10} {_pad(r['text'], 26)} {r['n']:>3} {100 * r['posture']:>9.1f} "
@@ -279,14 +284,14 @@ def format_table(report: dict) -> str:
         if voiced:
             v = r.get("voice")
             heard = " / ".join(t["text"] for t in r.get("transcripts", []))
-            line += f" {_percent(v):>15}  {heard}"
+            line += f" {_percent(r.get('voice_given')):>21} {_percent(v):>15}  {heard}"
         lines.append(line)
     a = report["average"]
     lines.append("-" * len(head))
     line = (f"{'average':<37} {report['n']:>3} {100 * a['posture']:>9.1f} {100 * a['given']:>20.1f} "
             f"{100 * a['recognised']:>25.1f}")
     if voiced:
-        line += f" {_percent(a.get('voice')):>15}"
+        line += f" {_percent(a.get('voice_given')):>21} {_percent(a.get('voice')):>15}"
     lines.append(line)
     for name, s in sorted(report["by_source"].items()):
         lines.append(f"{'  ' + name + ' images':<37} {s['n']:>3} {100 * s['posture']:>9.1f} "

@@ -82,10 +82,10 @@ def test_voice_column_transcribes_parses_and_fuses_each_clip():
     images = [[left[0], right[0]], [left[1], right[1]]]
     report = evaluate(parse=parse, images=images, voice=voice)
     wrong, right_row = report["rows"]
-    assert wrong["voice"] == 0.0 and wrong["voice_n"] == 2
+    assert wrong["voice"] == wrong["voice_given"] == 0.0 and wrong["voice_n"] == 2
     assert right_row["transcripts"][0]["text"].rstrip("。") == "去那里" and right_row["transcripts"][0]["parse_ok"]
     # A transcript that parses as the text does: voice + posture is exactly text + recognised posture.
-    assert right_row["voice"] == right_row["recognised"]
+    assert right_row["voice"] == right_row["recognised"] and right_row["voice_given"] == 1.0
     table = format_table(report)
     assert "voice+posture %" in table and "去那里" in table.splitlines()[3]
 
