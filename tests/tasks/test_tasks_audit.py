@@ -239,3 +239,34 @@ def test_cli_prints_one_line_of_error_json_and_exits_2(stdin):
     assert len(lines) == 1
     err = json.loads(lines[0])
     assert err["error"] == "PlanningError" and err["reason"] in ("bad_request", "bad_command", "bad_state")
+
+
+# ---- 6. what derives from the world is made once per process ---------------------------------
+
+def test_one_world_view_per_world_and_cached_routes_are_copies():
+    from planning.tasks.worldview import default_world, view_of
+
+    world = default_world()
+    assert view_of(world) is view_of(world)
+    c = cmd(act("Move", target=place("a306")))
+    first = plan(c).to_json()["actions"][0]["waypoints"]
+    first.append([0.0, 0.0, 3])                      # a caller mutating its plan ...
+    again = plan(c).to_json()["actions"][0]["waypoints"]
+    assert again != first and again == first[:-1]    # ... leaves the cached route untouched
+
+
+def test_warm_up_builds_every_floor_planner_of_the_world():
+    from planning.tasks import warm_up
+    from planning.tasks.worldview import default_world
+
+    assert warm_up() > 0
+    world = default_world()
+    assert set(world.planners) == set(world.floors)
+
+
+def test_a_plan_longer_than_its_hint_still_plans():
+    # the speculum must come in and the limb go down before the walk: past PickUp's 7-step hint
+    st = lifted("right_limb", tools={"speculum": "extended"})
+    ks = kinds(plan(cmd(act("PickUp", object=obj("可疑包裹"))), st))
+    assert ks[0] == "tool" and "follow_path" in ks and ks[-2:] == ["tool", "limb_reach"]
+    assert len(ks) > robot_data()["plan_length_hint"]["PickUp"]
