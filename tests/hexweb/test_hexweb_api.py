@@ -14,8 +14,7 @@ def test_health_lists_robots_without_auth(host):
     status, body = host.request("GET", "/api/health", auth=False)
     assert status == 200
     assert body["status"] == "ok"
-    assert {"id": "sim-1", "connected": False} in body["robots"] or any(
-        r["id"] == "sim-1" for r in body["robots"])
+    assert any(r["id"] == "sim-1" and isinstance(r["connected"], bool) for r in body["robots"])
 
 
 def test_openapi_describes_every_endpoint(host):
@@ -96,18 +95,27 @@ def test_non_command_is_recorded_as_rejected_with_reason(host):
     assert status == 200 and again["text"] == "今天天气怎么样" and again["status"] == "rejected"
 
 
-def test_command_record_matches_the_contract(host):
+@pytest.fixture(scope="module")
+def offline_robot(host):
+    """A registered robot that no agent ever connects as: its plans wait in the outbox."""
+    from hostproc import manage
+
+    manage(host.env, "add_robot", "offline-1")
+    return "offline-1"
+
+
+def test_command_record_matches_the_contract(host, offline_robot):
     schema = json.loads((__import__("pathlib").Path(__file__).resolve().parents[2]
                          / "hexweb" / "data" / "commands.schema.json").read_text())
-    status, rec = host.request("POST", "/api/commands", {"text": "左转90度", "robot": "sim-1"})
+    status, rec = host.request("POST", "/api/commands", {"text": "左转90度", "robot": offline_robot})
     assert status == 201
     jsonschema.validate(rec["command"], schema)
     assert rec["command"]["actions"][0]["verb"] == "Turn"
     assert rec["plan"]["actions"][0]["type"] == "turn"
-    assert rec["status"] in ("queued", "running", "done")
+    assert rec["status"] == "queued"
     # The robot is not connected: the plan waits. Stopping cancels it, so it never runs later.
-    status, stopped = host.request("POST", "/api/robots/sim-1/stop")
-    assert status == 200 and rec["id"] in stopped["cancelled"]
+    status, stopped = host.request("POST", f"/api/robots/{offline_robot}/stop")
+    assert status == 200 and rec["id"] in stopped["cancelled"] and not stopped["connected"]
     assert host.request("GET", f"/api/commands/{rec['id']}")[1]["status"] == "cancelled"
 
 
