@@ -66,6 +66,16 @@ def describe(kind: str, p: dict[str, Any]) -> str:
     return f"{kind} {vals}".strip()
 
 
+def _check_floor(floor: int, world: Any) -> None:
+    from planning.world import OUTDOOR
+
+    floors = getattr(world, "floors", None)
+    if floors and floor != OUTDOOR and floor not in floors:
+        known = ", ".join(str(f) for f in sorted(floors))
+        raise PlanningError("bad_state", f"the robot state says floor {floor}; the world has floors "
+                                         f"{known} and {OUTDOOR} (outdoors)")
+
+
 def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None) -> Plan:
     """Plan a Command (its JSON dict, or anything with ``to_json()``) from the robot ``state``
     (telemetry dict; None: the default standing state) in ``world`` (planning.world.World; None:
@@ -84,6 +94,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
             st["pose"].update({"x": start["x"], "y": start["y"], "yaw": start.get("yaw", 0.0)})
         if st.get("floor") is None:
             st["floor"] = int(start["floor"])
+        _check_floor(st["floor"], world)
     scene = Scene(st, view_of(world) if world is not None else None)
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
     sol = solve(facts, concerns(actions, st), horizon_hint(actions))

@@ -77,8 +77,16 @@ def normalise_state(state: Any) -> dict[str, Any]:
     except (TypeError, ValueError) as exc:
         raise PlanningError("bad_state", f"robot state has a non-numeric pose or speed: {exc}") from exc
     top = float(robot_data()["speed_mm_s"]["max"])
-    if not 0 <= out["speed_mm_s"] <= top:
-        raise PlanningError("bad_state", f"speed_mm_s {out['speed_mm_s']:g} is outside 0..{top:g} mm/s")
+    if not 0 < out["speed_mm_s"] <= top:
+        raise PlanningError("bad_state", f"speed_mm_s {out['speed_mm_s']:g} is outside the set speeds "
+                                         f"0 < speed_mm_s <= {top:g} mm/s")
+    # the map is a few hundred metres across; farther poses are corrupt (and would overflow the
+    # solver's 32-bit millimetre arithmetic)
+    far = float(robot_data()["limits"]["pose_m"])
+    for k in ("x", "y"):
+        if abs(out["pose"][k]) > far:
+            raise PlanningError("bad_state", f"pose.{k} = {out['pose'][k]:g} m is off the map "
+                                             f"(|{k}| <= {far:g} m)")
     return out
 
 

@@ -49,7 +49,7 @@ def test_out_of_range_numbers_are_bad_values(c, field):
 
 def test_limits_live_in_robot_json_and_the_largest_values_still_plan():
     lim = robot_data()["limits"]
-    assert lim == {"walk_m": 1000.0, "wait_s": 3600.0, "turn_deg": 3600.0}
+    assert lim == {"walk_m": 1000.0, "wait_s": 3600.0, "turn_deg": 3600.0, "pose_m": 1000.0}
     (w,) = plan(forward({"m": 1000})).to_json()["actions"]
     assert w["distance_m"] == 1000.0
     (k,) = plan(cmd(act("Keep", duration_s=3600))).to_json()["actions"]
@@ -270,3 +270,21 @@ def test_a_plan_longer_than_its_hint_still_plans():
     ks = kinds(plan(cmd(act("PickUp", object=obj("可疑包裹"))), st))
     assert ks[0] == "tool" and "follow_path" in ks and ks[-2:] == ["tool", "limb_reach"]
     assert len(ks) > robot_data()["plan_length_hint"]["PickUp"]
+
+
+@pytest.mark.parametrize("state", [
+    {"pose": {"x": 1e9, "y": 0, "z": 0, "yaw": 0}, "floor": 3},      # overflowed the mm facts
+    {"speed_mm_s": 0},                                                 # a walk at 0 mm/s never arrives
+    {"floor": 99},
+])
+def test_states_that_would_make_wrong_plans_are_bad_states(state):
+    for c in (cmd(act("PickUp", object=obj("可疑包裹"))), cmd(act("Move", target=place("a306")))):
+        assert refused(c, state).reason == "bad_state"
+
+
+def test_outdoors_is_a_floor_of_the_world():
+    from planning.world import OUTDOOR
+
+    p = plan(cmd(act("Move", target=place("图书馆", kind="outdoor"))),
+             {"pose": {"x": 0.0, "y": -30.0, "z": 0, "yaw": 0}, "floor": OUTDOOR}).to_json()
+    assert p["actions"][0]["type"] == "follow_path"
