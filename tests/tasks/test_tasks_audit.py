@@ -131,6 +131,12 @@ def test_put_down_after_pick_up_in_the_same_plan(use):
     assert after[-1]["gait"] == "3+3"
 
 
+def test_closing_the_closed_clamp_in_between_keeps_what_it_holds():
+    p = plan(cmd(act("PickUp", object=obj("可疑包裹")), act("Clamp", use="clamp"), act("PutDown"))).to_json()
+    last = [a for a in p["actions"] if a["source"] == 2]
+    assert [a["type"] for a in last] == ["limb_reach", "tool", "tool", "limb_lower", "set_gait"]
+
+
 def test_put_down_of_the_right_limb_does_not_drop_the_clamps_load():
     p = plan(cmd(act("PickUp", object=obj("可疑包裹")), act("PutDown", use="right_limb"))).to_json()
     assert not [a for a in p["actions"] if a["source"] == 1 and a.get("tool") == "clamp"]

@@ -172,7 +172,7 @@ goal(I, tool(T, S)) :- tool_only(I, T, S).
 
 % What the clamp holds when a Command action's turn comes: what the last grasp before it took,
 % unless an action in between may have set it down; else what it held at the start.
-hand_change(K) :- grasp(K).
+hand_change(K) :- grasp(K), not tool_only(K, _, _).
 hand_change(K) :- cmd(K, "Take").
 hand_change(K) :- cmd(K, "PutDown"), not cmd_use(K, _).
 hand_change(K) :- cmd(K, "PutDown"), use_limb(K, "left_limb").
