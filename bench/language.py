@@ -60,7 +60,6 @@ def build(factory):
     obj = factory()
     warm = obj.parse if hasattr(obj, "parse") else obj
     warm("向前走5米")
-    _, peak = tracemalloc.get_traced_memory()
     cur, _ = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     return obj, cur / 2**20
@@ -84,6 +83,8 @@ def main() -> int:
 
     print(f"interaction.language on {len(records)} test instructions (patterns unseen in training), "
           f"1 thread, warm, {os.cpu_count()} CPUs")
+    print("MiB: Python memory allocated by building the pipeline (tracemalloc); the private jieba "
+          "dictionary is ~90 of it")
     print(f"{'pipeline':32s} {'median ms':>9s} {'p95 ms':>7s} {'instr/s':>8s} {'MiB':>6s} {'frame acc':>9s}")
     for r in rows:
         print(f"{r['name']:32s} {r['median_ms']:9.2f} {r['p95_ms']:7.2f} {r['ips']:8.0f} {r['mem']:6.1f} "
