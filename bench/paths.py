@@ -1,6 +1,6 @@
 """Benchmark: HPA* (with and without smoothing) against our A* on the movingai maps.
 
-    python bench/paths.py [--limit 50] [--cluster 32] [--maps den312d,8room_000,32room_000]
+    python bench/paths.py [--limit 50] [--cluster 32 | --cluster 16,20,24] [--maps den312d,8room_000,32room_000]
 
 Per map: mean and max ratio of path length to the optimal length in the .scen file, mean and
 median ms per query (wall clock, plus process CPU time since the machine is shared), and the
@@ -58,7 +58,7 @@ def bench_map(path: Path, limit: int, cluster: int) -> dict:
         return [ln / o for ln, o in zip(lengths, opt) if o > 0]
 
     a_err = max(abs(a - o) for a, o in zip(a_len, opt))
-    return {"map": path.stem, "size": f"{blocked.shape[0]}x{blocked.shape[1]}", "n": len(idx),
+    return {"map": path.stem, "cluster": cluster, "size": f"{blocked.shape[0]}x{blocked.shape[1]}", "n": len(idx),
             "build_s": build_s, "nodes": hpa.node_count,
             "ratio_mean": statistics.mean(ratios(h_len)), "ratio_max": max(ratios(h_len)),
             "raw_ratio_mean": statistics.mean(ratios(r_len)),
@@ -103,23 +103,29 @@ def bench_world() -> list[str]:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--limit", type=int, default=50, help="scenarios per map, at indices floor(i*S/N)")
-    ap.add_argument("--cluster", type=int, default=32)
+    ap.add_argument("--cluster", default="32", help="HPA* cluster size, or several: 16,20,24 (a row each)")
     ap.add_argument("--maps", default="den312d,8room_000,32room_000")
     ap.add_argument("--no-world", action="store_true", help="skip the default-world section")
     args = ap.parse_args(argv)
     data = _data_dir()
-    rows = [bench_map(data / f"{m}.map", args.limit, args.cluster) for m in args.maps.split(",")]
-    head = ("map", "size", "N", "build s", "nodes", "ratio mean", "ratio max", "no-smooth mean",
+    try:
+        clusters = [int(c) for c in args.cluster.split(",")]
+    except ValueError:
+        ap.error(f"--cluster takes integers, e.g. 32 or 16,20,24; got {args.cluster!r}")
+    if min(clusters) < 2:
+        ap.error("--cluster sizes must be at least 2")
+    rows = [bench_map(data / f"{m}.map", args.limit, c) for m in args.maps.split(",") for c in clusters]
+    head = ("map", "cluster", "size", "N", "build s", "nodes", "ratio mean", "ratio max", "no-smooth mean",
             "HPA* ms", "HPA* med", "HPA* cpu med", "A* ms", "A* |err|", "speed-up", "speed-up cpu")
     print(" | ".join(head))
     print(" | ".join("---" for _ in head))
     for r in rows:
-        print(" | ".join([r["map"], r["size"], str(r["n"]), f"{r['build_s']:.2f}", str(r["nodes"]),
+        print(" | ".join([r["map"], str(r["cluster"]), r["size"], str(r["n"]), f"{r['build_s']:.2f}", str(r["nodes"]),
                           f"{r['ratio_mean']:.4f}", f"{r['ratio_max']:.4f}", f"{r['raw_ratio_mean']:.4f}",
                           f"{r['hpa_ms']:.2f}", f"{r['hpa_med']:.2f}", f"{r['hpa_cpu_med']:.2f}",
                           f"{r['astar_ms']:.1f}", f"{r['astar_err']:.4f}", f"{r['speedup']:.1f}x",
                           f"{r['speedup_cpu']:.1f}x"]))
-    print(f"\ncluster {args.cluster}; ratio = path length / optimal length in the .scen; "
+    print(f"\ncluster size per row; ratio = path length / optimal length in the .scen; "
           "speed-up = mean A* ms / mean HPA* ms on the same queries in this run")
     if not args.no_world:
         print()

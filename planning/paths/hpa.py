@@ -6,6 +6,11 @@ abstract nodes; inter-edges cross borders (cost 1), intra-edges join nodes of on
 in-cluster shortest distance, whose paths are cached as predecessor arrays. A query links start and
 goal into their clusters, searches the abstract graph with A*, refines through the cached paths,
 and smooths the result. Changing cells updates only the clusters around them.
+
+Two things keep queries fast when clusters do not line up with a map's rooms (many short border
+runs, so many nodes): intra-edges that a third node of the cluster already covers at equal length
+are left out, and the A* heuristic is the larger of the octile distance and an ALT landmark bound
+on the abstract graph (both keep the abstract search optimal).
 """
 from __future__ import annotations
 
@@ -43,8 +48,9 @@ class HPAStar:
     ENTRANCE_SPLIT = 6  # runs at least this long get a transition at each end (Botea et al.)
 
     def __init__(self, grid: Grid | np.ndarray, cluster_size: int = 32, smooth: bool = True,
-                 local_limit: int | None = None):
+                 local_limit: int | None = None, landmarks: int = 8):
         self.grid = grid if isinstance(grid, Grid) else Grid(grid)
+        self.landmarks = int(landmarks)     # ALT landmarks for the abstract search (0: octile only)
         self.C = int(cluster_size)
         if self.C < 2:
             raise ValueError("cluster_size must be at least 2")
@@ -67,6 +73,7 @@ class HPAStar:
         for k in range(len(self.clusters)):
             self._build_cluster(k)
         self._link(range(len(self.clusters)))
+        self._pack()
 
     # --- structure -----------------------------------------------------------------------------
     def cluster_of(self, r: int, c: int) -> int:
@@ -220,6 +227,7 @@ class HPAStar:
         for k in rebuild:
             self._build_cluster(k)
         self._link(rebuild)
+        self._pack()
         return rebuild
 
     # --- queries -------------------------------------------------------------------------------
@@ -233,17 +241,45 @@ class HPAStar:
 
     def _pack(self):
         """The abstract graph indexed 0..N-1 for the search: (position of each node id, node ids,
-        their rows and columns as arrays, and per node a list of (neighbour index, cost)).
+        their rows and columns as arrays, per node a list of (neighbour index, cost), and the
+        landmark distances).
 
         Lists indexed by position cost the search far less per relaxation than dicts keyed by cell
-        id; the packing is rebuilt lazily after the graph changes."""
+        id. Built with the planner and again after each update (whose cost it adds to)."""
         if self._packed is None:
             ids = list(self.adj)
             pos = {n: i for i, n in enumerate(ids)}
             nbrs = [[(pos[m], w) for m, w, _r, _c in self.adj[n]] for n in ids]
             arr = np.asarray(ids, dtype=np.int64)
-            self._packed = (pos, ids, arr // self.grid.width, arr % self.grid.width, nbrs)
+            self._packed = (pos, ids, arr // self.grid.width, arr % self.grid.width, nbrs,
+                            self._landmark_distances(nbrs))
         return self._packed
+
+    def _landmark_distances(self, nbrs) -> np.ndarray | None:
+        """(L, N) abstract-graph distances from L landmark nodes (farthest-point picks), or None.
+
+        They give the search the ALT lower bound |d(l, v) − d(l, goal)| (Goldberg and Harrelson
+        2005): on maps of rooms and doors it is far tighter than the octile distance, so the
+        search expands a fraction of the nodes. The graph is undirected (moves are symmetric),
+        so the bound is consistent, and with the octile distance the heuristic is their maximum.
+        """
+        n = len(nbrs)
+        if self.landmarks <= 0 or n < 4 * self.landmarks:
+            return None
+        src = np.fromiter((i for i, e in enumerate(nbrs) for _ in e), dtype=np.int64)
+        dst = np.fromiter((j for e in nbrs for j, _w in e), dtype=np.int64)
+        wts = np.fromiter((w for e in nbrs for _j, w in e), dtype=float)
+        graph = csr_matrix((wts, (src, dst)), shape=(n, n))
+        rows, far = [], np.zeros(n)
+        pick = 0
+        for _ in range(self.landmarks):
+            d = dijkstra(graph, directed=True, indices=pick)
+            rows.append(d)
+            # the next landmark is the node farthest from all so far (within reach of them)
+            far = np.minimum(far, d) if len(rows) > 1 else d.copy()
+            reach = np.where(np.isfinite(far), far, -1.0)
+            pick = int(np.argmax(reach))
+        return np.vstack(rows)
 
     def _from_cell(self, k: int, cell: tuple[int, int]):
         cl = self.clusters[k]
@@ -287,13 +323,25 @@ class HPAStar:
             d = gdist[self._local(cg, n, W)]
             if d < np.inf:
                 goal_edges[n] = float(d)
-        pos, ids, rows, cols, nbrs = self._pack()
+        pos, ids, rows, cols, nbrs, marks = self._pack()
         n_nodes = len(ids)
         goal_i, start_i = n_nodes, n_nodes + 1
         goal_edges = {pos[n]: d for n, d in goal_edges.items()}
-        # octile distance of every node to the goal, once per query (vectorised)
+        # octile distance of every node to the goal, once per query (vectorised) ...
         dr, dc = np.abs(rows - goal[0]), np.abs(cols - goal[1])
-        hs = (dr + dc + (SQRT2 - 2.0) * np.minimum(dr, dc)).tolist() + [0.0, 0.0]
+        h_all = dr + dc + (SQRT2 - 2.0) * np.minimum(dr, dc)
+        if marks is not None and goal_edges:
+            # ... raised to the landmark bound; d(l, goal) is through the goal's cluster nodes
+            gi = np.fromiter(goal_edges, dtype=np.int64)
+            gd = np.fromiter(goal_edges.values(), dtype=float)
+            to_goal = (marks[:, gi] + gd[None, :]).min(axis=1)
+            ok = np.isfinite(to_goal)
+            if ok.any():
+                with np.errstate(invalid="ignore"):
+                    alt = np.abs(marks[ok] - to_goal[ok, None])
+                alt[~np.isfinite(alt)] = 0.0
+                h_all = np.maximum(h_all, alt.max(axis=0))
+        hs = h_all.tolist() + [0.0, 0.0]
         inf = math.inf
         gcost = [inf] * (n_nodes + 2)
         parent = [-1] * (n_nodes + 2)

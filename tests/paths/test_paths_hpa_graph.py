@@ -62,3 +62,21 @@ def test_search_graph_follows_updates():
     after = planner.find(s.start, s.goal)
     assert mid not in after.cells and after.length >= before.length - 1e-9
     assert after.length == pytest.approx(HPAStar(planner.grid.blocked, 16).find(s.start, s.goal).length)
+
+
+def test_landmark_heuristic_expands_fewer_nodes_for_the_same_paths():
+    blocked = load_map(DATA / "8room_000.map")
+    scen = load_scenarios(DATA / "8room_000.map.scen")
+    grid = Grid(blocked)
+    alt = HPAStar(grid, 20)
+    plain = HPAStar(grid, 20, landmarks=0)
+    exp_alt = exp_plain = 0
+    for i in sample_indices(len(scen), 12):
+        s = scen[i]
+        a, p = alt.find(s.start, s.goal), plain.find(s.start, s.goal)
+        # an admissible heuristic keeps the abstract search optimal: the same length up to how
+        # equal-cost abstract paths smooth (a fraction of a percent)
+        assert a.length == pytest.approx(p.length, rel=0.01) and a.length >= s.optimal - 1e-3
+        exp_alt += a.expanded
+        exp_plain += p.expanded
+    assert exp_alt < 0.6 * exp_plain
