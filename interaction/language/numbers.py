@@ -99,6 +99,7 @@ _PATTERNS: list[tuple[str, re.Pattern]] = [
     ("leg_ord", re.compile(f"第(?P<n>{NUM})(?:条|只|号)?(?:腿|足|肢|脚)")),
     ("turns", re.compile(f"(?P<n>{NUM}|一个)(?P<half>个半|半)?(?P<u>圈)")),
     ("angle", re.compile(f"(?P<n>{NUM})(?P<u>度|°)")),
+    ("minutes_half", re.compile(f"(?P<n>{NUM})(?:个)?分半(?:钟)?")),
     ("time", re.compile(f"(?P<n>{NUM})(?:个)?(?P<half>半)?(?P<u>{_TIME_RE})(?P<half2>半)?")),
     ("steps", re.compile(f"(?P<n>{NUM})(?:个)?(?P<u>步)(?!态)")),
     ("length", re.compile(f"(?P<n>{NUM})(?:个)?(?P<u>{_LEN_RE})(?P<tail>半|[一二三四五六七八九](?![米步秒度分号]))?")),
@@ -156,6 +157,8 @@ def _to_quantity(kind: str, m: re.Match) -> Optional[Quantity]:
         return Quantity(s, e, "ang", clean(v * 360))
     if kind == "angle":
         return Quantity(s, e, "ang", clean(v))
+    if kind == "minutes_half":
+        return Quantity(s, e, "t", clean((v + 0.5) * 60))
     if kind == "time":
         if m.group("half") or m.group("half2"):
             v += 0.5
