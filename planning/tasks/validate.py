@@ -58,6 +58,13 @@ def limits() -> dict[str, float]:
     return lim
 
 
+def _show(v: Any) -> str:
+    try:
+        return json.dumps(v, ensure_ascii=False, default=repr)
+    except (TypeError, ValueError):     # keys JSON cannot write (tuples ...), circular values
+        return repr(v)
+
+
 def _num(v: float) -> str:
     return f"{v:g}" if isinstance(v, float) else str(v)
 
@@ -81,17 +88,17 @@ def _structure_error(command: dict[str, Any]) -> PlanningError | None:
         where = ""
         if inner is not None and inner.relative_path:
             where = f" ({slot}.{'.'.join(str(p) for p in inner.relative_path)}: {inner.message})"
-        return PlanningError(reason, f"action {i + 1}: {slot} {json.dumps(value, ensure_ascii=False)} "
+        return PlanningError(reason, f"action {i + 1}: {slot} {_show(value)} "
                                      f"is not valid{where}; expected {form}", i)
     if len(path) >= 2 and path[0] == "actions":
         i = path[1]
         value = command["actions"][i]
-        return PlanningError("bad_command", f"action {i + 1} is {json.dumps(value, ensure_ascii=False)}, "
+        return PlanningError("bad_command", f"action {i + 1} is {_show(value)}, "
                                             "not an Action object", i)
     if path:
         key = path[0]
         return PlanningError("bad_command", f"Command field {key!r} is "
-                                            f"{json.dumps(command.get(key), ensure_ascii=False)}; "
+                                            f"{_show(command.get(key))}; "
                                             f"expected {FORMS.get(key, 'what the schema allows')}")
     return PlanningError("bad_command", f"the Command does not match its schema: {err.message}")
 

@@ -294,3 +294,9 @@ def test_outdoors_is_a_floor_of_the_world():
     p = plan(cmd(act("Move", target=place("图书馆", kind="outdoor"))),
              {"pose": {"x": 0.0, "y": -30.0, "z": 0, "yaw": 0}, "floor": OUTDOOR}).to_json()
     assert p["actions"][0]["type"] == "follow_path"
+
+
+def test_values_json_cannot_write_are_still_reported():
+    e = refused(forward({(1, 2): 3}))
+    assert e.reason == "bad_value" and "(1, 2)" in e.detail
+    assert refused(forward({1, 2})).reason == "bad_value"
