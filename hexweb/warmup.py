@@ -17,12 +17,9 @@ def _language():
 
 
 def _planning():
-    from planning.tasks import plan
+    from planning.tasks import warm_up
 
-    plan({"text": "", "actions": [{"verb": "Turn", "use": None, "object": None, "target": None,
-                                   "direction": "left", "distance": None, "angle_deg": 90,
-                                   "duration_s": None, "speed": None, "gait": None}],
-          "deixis": None, "needs": [], "error": None})
+    warm_up()  # the world, its routes and the encodings: the first command with a place is fast
 
 
 def _speech():
