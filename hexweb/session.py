@@ -65,8 +65,10 @@ class ConsoleSession:
         self.last_detections: list[dict] = []
 
     async def start(self):
-        robots = await database_sync_to_async(lambda: list(Robot.objects.values_list("id", flat=True)))()
-        self.robot_id = robots[0] if robots else None
+        robots = await database_sync_to_async(
+            lambda: list(Robot.objects.order_by("id").values_list("id", flat=True)))()
+        connected = [r for r in robots if dispatch.is_connected(r)]
+        self.robot_id = (connected or robots or [None])[0]  # a robot that can act, when there is one
         self._tasks = [asyncio.create_task(self._frames()), asyncio.create_task(self._ticks())]
         await self.send({"type": "state", "robots": [
             {"id": r, "connected": dispatch.is_connected(r)} for r in robots],

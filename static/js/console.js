@@ -114,8 +114,8 @@ link.on("open", () => say("已连接到主机"));
 link.on("close", () => { say("与主机断开，正在重连…", "error"); });
 link.on("state", (m) => {
   if (m.mode) setMode(m.mode);
-  if (m.robots) for (const r of m.robots) if (r.id === (state.robot || m.robot)) setLink(r.connected);
-  if (m.robot && !state.robot) state.robot = m.robot;
+  if (m.robot) { state.robot = m.robot; $("robot").value = m.robot; }
+  if (m.robots) for (const r of m.robots) if (r.id === state.robot) setLink(r.connected);
 });
 link.on("link", (m) => { if (m.robot === state.robot) setLink(m.connected); });
 link.on("telemetry", (m) => { if (m.robot === state.robot) { setLink(true); showTelemetry(m.telemetry); } });

@@ -35,8 +35,9 @@ def pack(tag: int, header: dict, payload: bytes) -> bytes:
 class Console:
     """``async with Console(host) as c:`` then ``await c.send({...})`` and ``await c.expect(kind)``."""
 
-    def __init__(self, host):
+    def __init__(self, host, robot: str = "sim-1"):
         self.host = host
+        self.robot = robot
         self.seen: list[dict] = []
 
     async def __aenter__(self):
@@ -44,6 +45,9 @@ class Console:
         self._cm = connect(self.host.ws + "/ws/console/", origin=self.host.url,
                            additional_headers={"Cookie": cookie}, max_size=8 * 1024 * 1024)
         self.ws = await self._cm.__aenter__()
+        # Other tests register robots too: talk to this one (the reply is the state the test reads).
+        await self.expect("state")
+        await self.send({"type": "robot", "robot": self.robot})
         return self
 
     async def __aexit__(self, *exc):
