@@ -19,6 +19,8 @@ from .utterance import Chunk, Clause, Span, Utterance
 
 NOUNS = ("obj", "dis_s", "dis_g")
 FRAMES_PATH = Path(__file__).resolve().parent / "data" / "frames.json"
+_PLACE_DEMS = ("那里", "这里", "那边", "这边", "那儿", "这儿", "那边儿", "这边儿", "那头", "这头", "那处", "此处")
+V2_VERBS = ("Change", "IncreaseSpeed", "IncreaseSpeedTo", "Stop", "ReduceSpeed", "ReduceSpeedTo")
 _LOC_REL = {"in": "in", "on": "on", "under": "under", "beside": "beside"}
 
 
@@ -56,6 +58,10 @@ class FrameBuilder:
             if dx is not None and deixis is None:
                 deixis = dx
                 deixis_need.append((len(actions) - 1, need))
+        keep = _collapse_repeats(actions)
+        remap = {old: new for new, old in enumerate(keep)}
+        actions = [actions[k] for k in keep]
+        deixis_need = [(remap[k], n) for k, n in deixis_need if k in remap]
         _ellipsis(actions)
         needs: list[str] = []
         for k, need in deixis_need:
@@ -152,7 +158,10 @@ class FrameBuilder:
                     a.use = s.value
             if any(s.cls in NOUNS for s in c.spans):
                 groups.append((c, c.start > main.start, after_ex))
-            dems = [s for s in c.spans if s.cls == "dem"]
+            # 楼梯那里, 电梯那边: a place demonstrative right after a noun only marks that place.
+            dems = [s for k, s in enumerate(c.spans) if s.cls == "dem" and not (
+                k and c.spans[k - 1].cls in NOUNS and c.spans[k - 1].end == s.start
+                and s.text in _PLACE_DEMS)]
             if dems and dx is None:
                 if any(s.cls in NOUNS for s in c.spans) and any(
                         s.cls in NOUNS and s.start > dems[0].start for s in c.spans):
@@ -279,6 +288,13 @@ def _main_verb(verbs: list[Span]) -> Span:
 
 
 def _verb_rules(a: Action, vtype: str) -> None:
+    if vtype == "Move" and a.speed and "level" in a.speed and all(
+            getattr(a, f) is None for f in ("use", "object", "target", "direction", "distance",
+                                            "angle_deg", "duration_s", "gait")):
+        # 快走, 走快点, 慢点走: a speed word on a bare 走 says how fast to go on, not where.
+        a.verb = "IncreaseSpeed" if a.speed["level"] == "fast" else "ReduceSpeed"
+        a.speed = None
+        return
     if vtype in ("IncreaseSpeed", "ReduceSpeed", "Stop", "Change", "IncreaseSpeedTo", "ReduceSpeedTo"):
         a.distance = None       # 放慢一点: 一点 is how much, not a distance to walk
     if vtype == "MoveBack":
@@ -314,6 +330,17 @@ def _merge(prev: Action, cur: Action) -> None:
               "speed", "gait"):
         if getattr(prev, f) is None:
             setattr(prev, f, getattr(cur, f))
+
+
+def _collapse_repeats(actions: list[Action]) -> list[int]:
+    """Indices of the actions to keep: an immediate (v2) order said again in a row is one order
+    (停停停, 快点快点)."""
+    keep: list[int] = []
+    for k, a in enumerate(actions):
+        if keep and a.verb in V2_VERBS and actions[keep[-1]].to_json() == a.to_json():
+            continue
+        keep.append(k)
+    return keep
 
 
 def _ellipsis(actions: list[Action]) -> None:

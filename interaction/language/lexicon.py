@@ -134,6 +134,14 @@ class Lexicon:
                 self.place_by_name[n.lower()] = e
                 if not ROOM_CODE.fullmatch(n.lower()):
                     self._add(n.lower(), "dis_s" if e.kind == "indoor" else "dis_g", e.name)
+        # 306房间: operators drop the building letter; the map's room with those digits is meant
+        # (only when exactly one room has them).
+        by_digits: dict[str, list[str]] = {}
+        for e in self.places:
+            m = ROOM_CODE.fullmatch(e.name.lower())
+            if m:
+                by_digits.setdefault(m.group(2), []).append(e.name.lower())
+        self.room_by_number = {k: v[0] for k, v in by_digits.items() if len(v) == 1}
         self.mode_phrases = raw["mode_switch"]
         self.mode_verbs = raw["mode_switch_verbs"]
         self.max_len = max(len(w) for w in self.entries)
@@ -191,7 +199,8 @@ class Lexicon:
             cands.setdefault(m.start(), []).append(Match(m.start(), m.end(), "dis_s", code,
                                                          {"room": True}))
         for m in ROOM_NUMBER.finditer(text):
-            cands.setdefault(m.start(), []).append(Match(m.start(), m.end(), "dis_s", m.group(1),
+            cands.setdefault(m.start(), []).append(Match(m.start(), m.end(), "dis_s",
+                                                         self.room_by_number.get(m.group(1), m.group(1)),
                                                          {"room": True}))
         out: list[Match] = []
         i, n = 0, len(text)

@@ -16,6 +16,8 @@ from .utterance import Utterance
 _PUNCT_MAP = str.maketrans({"。": ",", "，": ",", "！": ",", "？": ",", "；": ",", "、": ",",
                             "!": ",", "?": ",", ";": ",", "…": ",", "～": ",", "~": ","})
 HAN = re.compile(r"[\u3400-\u9fff]")
+# 那个 你往右转: a leading 那个/这个 followed by a pause is a hesitation, not a demonstrative.
+HESITATION = re.compile(r"^(?:(?:那个|这个|嗯+|呃+|额+|啊+)[ ,]+)+")
 
 
 _T2S = None
@@ -37,6 +39,8 @@ def normalise(text: str) -> str:
     if HAN.search(t):
         t = _simplified(t)
     t = "".join(c for c in t if unicodedata.category(c)[0] != "C" or c in "\t\n")
+    # 向前走...五米: an ASR ellipsis is a pause inside the clause, not a clause break.
+    t = re.sub(r"\.{2,}|…+|。{2,}", " ", t)
     t = t.lower().translate(_PUNCT_MAP)
     t = re.sub(r"\s+", " ", t).strip()
     t = re.sub(r",+", ",", t).strip(",")
@@ -71,7 +75,7 @@ class Preprocessor:
         return self._pos
 
     def __call__(self, utt: Utterance) -> Utterance:
-        utt.norm = normalise(utt.text)
+        utt.norm = HESITATION.sub("", normalise(utt.text))
         kept: list[str] = []
         breaks: set[int] = set()
         pos, length = 0, 0

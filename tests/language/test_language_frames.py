@@ -68,7 +68,11 @@ def test_speeds_and_immediate_verbs():
     assert parse("慢慢地往左移动一米半").actions[0].speed == {"level": "slow"}
     assert parse("减速到50毫米每秒").actions[0].verb == "ReduceSpeedTo"
     assert parse("快一点").actions[0].verb == "IncreaseSpeed"
-    assert parse("走快一点").actions[0].speed == {"level": "fast"}
+    # A speed word on a bare 走 changes the speed of what runs; with a direction it is a Move.
+    assert verbs("走快一点") == ["IncreaseSpeed"]
+    assert verbs("慢点走") == ["ReduceSpeed"]
+    a = parse("向前快走").actions[0]
+    assert (a.verb, a.direction, a.speed) == ("Move", "forward", {"level": "fast"})
     assert verbs("别动") == ["Stop"]
     a = parse("换成三加三步态").actions[0]
     assert (a.verb, a.gait) == ("Change", "3+3")
