@@ -19,7 +19,9 @@ def main(argv=None) -> int:
     t.add_argument("--corpus", default=None, help="corpus folder (default: data/corpus)")
     t.add_argument("--out", default=None, help="model folder (default: models/)")
     e = sub.add_parser("eval", help="per-layer P/R/F1 and frame accuracy on a corpus split")
-    e.add_argument("--split", default="test", choices=["train", "dev", "test"])
+    e.add_argument("--split", default="test", choices=["train", "dev", "test", "heldout"])
+    e.add_argument("--heldout", action="store_true",
+                   help="frame accuracy on the hand-written held-out set next to the test split")
     e.add_argument("--models", default=None, help="model folder (default: models/)")
     g = sub.add_parser("corpus", help="regenerate the annotated corpus files from templates + lexicon")
     g.add_argument("--out", default=None)
@@ -50,7 +52,7 @@ def main(argv=None) -> int:
         return 0
     if args.cmd == "eval":
         from .evaluate import main as eval_main
-        return eval_main(args.split, args.models)
+        return eval_main("heldout" if args.heldout else args.split, args.models)
     if args.cmd == "corpus":
         from .corpus import write_corpus
         write_corpus(args.out)

@@ -7,6 +7,7 @@ one (and per field, the share of gold actions with that field right).
 """
 from __future__ import annotations
 
+import json
 from collections import Counter
 from pathlib import Path
 from typing import Optional
@@ -17,6 +18,7 @@ from .crf import decode
 from .pipeline import MODELS_DIR, Language
 from .relations import NOUNS, RelationModel, pair_features
 
+HELDOUT_PATH = Path(__file__).resolve().parent / "data" / "heldout.jsonl"
 FIELDS = ("verb", "use", "object", "target", "direction", "distance", "angle_deg", "duration_s",
           "speed", "gait")
 
@@ -132,6 +134,36 @@ def report(split: str, models: Optional[str] = None) -> str:
     return "\n".join(lines)
 
 
+def read_heldout(path: Path = HELDOUT_PATH) -> list[dict]:
+    """The hand-written held-out instructions (never used for training): text, gold command, part."""
+    with open(path, encoding="utf-8") as f:
+        return [json.loads(line) for line in f if line.strip()]
+
+
+def heldout_report(models: Optional[str] = None, show_errors: bool = True) -> str:
+    """Frame accuracy on the held-out set (all, and per part) next to the corpus test split."""
+    lang = Language(models_dir=Path(models) if models else MODELS_DIR)
+    held = read_heldout()
+    test = frame_scores(lang, read_corpus("test"))
+    lines = [f"corpus test split   frame accuracy {test['frame_accuracy']:.3f}  (n={test['n']})"]
+    parts = sorted({r.get("part", "all") for r in held})
+    fs = frame_scores(lang, [{"text": r["text"], "command": r["command"]} for r in held])
+    lines.append(f"held-out (all)      frame accuracy {fs['frame_accuracy']:.3f}  (n={fs['n']})")
+    for part in parts:
+        sub = [{"text": r["text"], "command": r["command"]} for r in held if r.get("part", "all") == part]
+        ps = frame_scores(lang, sub)
+        lines.append(f"held-out ({part:6s})   frame accuracy {ps['frame_accuracy']:.3f}  (n={ps['n']})")
+    lines.append("held-out per field: " + "  ".join(f"{k} {v:.3f}" for k, v in fs["fields"].items()))
+    if show_errors:
+        for r in held:
+            got = lang.parse(r["text"]).to_json()
+            if got != r["command"]:
+                lines.append(f"  wrong: {r['text']!r}")
+                lines.append(f"    got  {json.dumps(got, ensure_ascii=False)}")
+                lines.append(f"    want {json.dumps(r['command'], ensure_ascii=False)}")
+    return "\n".join(lines)
+
+
 def main(split: str = "test", models: Optional[str] = None) -> int:
-    print(report(split, models))
+    print(heldout_report(models) if split == "heldout" else report(split, models))
     return 0

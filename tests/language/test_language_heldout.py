@@ -1,0 +1,39 @@
+"""Generalisation: frame accuracy on the hand-written held-out set (worded unlike the corpus)."""
+import json
+from pathlib import Path
+
+import jsonschema
+
+from interaction.language import default_language
+from interaction.language.evaluate import frame_scores, heldout_report, read_heldout
+from interaction.language.__main__ import main
+
+SCHEMA = Path("/work/shared/spec/commands.schema.json")
+
+
+def test_heldout_gold_is_valid_commands():
+    held = read_heldout()
+    assert len(held) >= 150
+    verbs = {a["verb"] for r in held for a in r["command"]["actions"]}
+    assert len(verbs) == 24
+    schema = json.loads(SCHEMA.read_text(encoding="utf-8"))
+    for r in held:
+        assert r["command"]["text"] == r["text"]
+        jsonschema.validate(r["command"], schema)
+
+
+def test_heldout_frame_accuracy_stays_high():
+    held = read_heldout()
+    recs = [{"text": r["text"], "command": r["command"]} for r in held]
+    fs = frame_scores(default_language(), recs)
+    # 1.000 when this test was written (the blind part was 0.953 before its fixes).
+    assert fs["frame_accuracy"] >= 0.97, heldout_report(show_errors=True)
+    for part in ("tuned", "blind"):
+        sub = [{"text": r["text"], "command": r["command"]} for r in held if r["part"] == part]
+        assert frame_scores(default_language(), sub)["frame_accuracy"] >= 0.95, part
+
+
+def test_eval_cli_prints_heldout_next_to_test(capsys):
+    assert main(["eval", "--heldout"]) == 0
+    out = capsys.readouterr().out
+    assert "corpus test split" in out and "held-out (all)" in out
