@@ -107,7 +107,9 @@ def main() -> int:
     env = dict(os.environ, OMP_NUM_THREADS="2", PYTHONPATH=str(ROOT))
     results = {}
     for name, kind, config in RUNS:
-        r = subprocess.run([sys.executable, __file__, "--frames", str(a.frames), "--warmup", str(a.warmup),
+        # the paper config takes seconds per frame on two cores: a few frames time it well enough
+        n = min(a.frames, 8) if config == "paper" else a.frames
+        r = subprocess.run([sys.executable, __file__, "--frames", str(n), "--warmup", str(min(a.warmup, 2) if config == "paper" else a.warmup),
                             "--one", kind, config or "-"], capture_output=True, text=True, env=env, cwd=ROOT)
         if r.returncode != 0:
             print(f"{name}: failed\n{r.stderr[-1500:]}", file=sys.stderr)
@@ -115,7 +117,7 @@ def main() -> int:
         results[name] = json.loads(r.stdout.strip().splitlines()[-1])
     base = results.get("decode only (baseline)", {}).get("median_ms")
     lm = results.get("landmarks", {}).get("median_ms")
-    print(f"posture detection per 640x480 JPEG frame, 2 threads, {a.frames} frames")
+    print(f"posture detection per 640x480 JPEG frame, 2 threads, {a.frames} frames (paper config: 8)")
     print(f"{'backend':<34}{'median ms':>10}{'p95 ms':>9}{'fps':>7}{'peak MB':>9}{'model MB':>9}"
           f"{'x decode':>9}{'x landm.':>9}{'target':>9}")
     for name, r in results.items():
