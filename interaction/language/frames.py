@@ -50,6 +50,9 @@ class FrameBuilder:
             if built is None:
                 continue
             action, dx, need = built
+            if actions and dx is None and not clause.separated and action.verb == "Move" and \
+                    _empty(action) and _only_complement(clause):
+                continue    # 退回去, 伸出去: 去/来 after a verb says which way, it is no second Move
             if actions and not clause.separated and _mergeable(actions[-1], action):
                 _merge(actions[-1], action)
             else:
@@ -319,10 +322,25 @@ def _empty(a: Action) -> bool:
                                                 "angle_deg", "duration_s", "speed", "gait"))
 
 
+_SLOTS = ("use", "object", "target", "direction", "distance", "angle_deg", "duration_s", "speed", "gait")
+_COMPLEMENTS = ("去", "来", "过去", "过来")
+
+
+def _only_complement(clause: Clause) -> bool:
+    verbs = [s for c in clause.chunks for s in c.spans if s.cls in ("v1", "v2")]
+    return bool(verbs) and all(v.text in _COMPLEMENTS for v in verbs)
+
+
 def _mergeable(prev: Action, cur: Action) -> bool:
-    """到a306房间去: two motion verbs of one action (spec rule 6) → one Move."""
+    """到a306房间去, 下楼去大厅: two motion verbs of one action (spec rule 6) → one Move,
+    when no slot is said twice."""
     moves = ("Move",)
-    return prev.verb in moves and cur.verb in moves and (_empty(cur) or _empty(prev))
+    if prev.verb not in moves or cur.verb not in moves:
+        return False
+    if _empty(cur) or _empty(prev):
+        return True
+    return prev.target is None and cur.target is not None and prev.distance is None and \
+        all(getattr(prev, f) is None or getattr(cur, f) is None for f in _SLOTS)
 
 
 def _merge(prev: Action, cur: Action) -> None:

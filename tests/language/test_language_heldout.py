@@ -26,9 +26,10 @@ def test_heldout_frame_accuracy_stays_high():
     held = read_heldout()
     recs = [{"text": r["text"], "command": r["command"]} for r in held]
     fs = frame_scores(default_language(), recs)
-    # 1.000 when this test was written (the blind part was 0.953 before its fixes).
+    # 1.000 when this test was written; each round was written before the parser saw it and
+    # scored 0.913 / 0.953 / 0.967 then (rounds 2 and 3 after the earlier rounds' fixes).
     assert fs["frame_accuracy"] >= 0.97, heldout_report(show_errors=True)
-    for part in ("tuned", "blind"):
+    for part in ("round1", "round2", "round3"):
         sub = [{"text": r["text"], "command": r["command"]} for r in held if r["part"] == part]
         assert frame_scores(default_language(), sub)["frame_accuracy"] >= 0.95, part
 
