@@ -5,15 +5,21 @@ from pathlib import Path
 import jsonschema
 
 from interaction.language import default_language
-from interaction.language.evaluate import frame_scores, heldout_report, read_heldout
 from interaction.language.__main__ import main
+from interaction.language.evaluate import frame_scores, heldout_report, read_heldout
 
 SCHEMA = Path("/work/shared/spec/commands.schema.json")
+ROUNDS = ("round1", "round2", "round3", "round4")
+
+
+def _recs(held):
+    return [{"text": r["text"], "command": r["command"]} for r in held]
 
 
 def test_heldout_gold_is_valid_commands():
     held = read_heldout()
     assert len(held) >= 150
+    assert {r["part"] for r in held} == set(ROUNDS)
     verbs = {a["verb"] for r in held for a in r["command"]["actions"]}
     assert len(verbs) == 24
     schema = json.loads(SCHEMA.read_text(encoding="utf-8"))
@@ -24,13 +30,12 @@ def test_heldout_gold_is_valid_commands():
 
 def test_heldout_frame_accuracy_stays_high():
     held = read_heldout()
-    recs = [{"text": r["text"], "command": r["command"]} for r in held]
-    fs = frame_scores(default_language(), recs)
+    fs = frame_scores(default_language(), _recs(held))
     # 1.000 when this test was written; each round was written before the parser saw it and
-    # scored 0.913 / 0.953 / 0.967 then (rounds 2 and 3 after the earlier rounds' fixes).
+    # scored 0.913 / 0.953 / 0.967 / 0.986 then (each after the earlier rounds' fixes).
     assert fs["frame_accuracy"] >= 0.97, heldout_report(show_errors=True)
-    for part in ("round1", "round2", "round3"):
-        sub = [{"text": r["text"], "command": r["command"]} for r in held if r["part"] == part]
+    for part in ROUNDS:
+        sub = _recs([r for r in held if r["part"] == part])
         assert frame_scores(default_language(), sub)["frame_accuracy"] >= 0.95, part
 
 
