@@ -61,7 +61,7 @@ class FrameBuilder:
             if dx is not None and deixis is None:
                 deixis = dx
                 deixis_need.append((len(actions) - 1, need))
-        keep = _collapse_repeats(actions)
+        keep = _collapse_repeats(actions, [utt.clauses[ci].separated for ci in clause_of])
         remap = {old: new for new, old in enumerate(keep)}
         actions = [actions[k] for k in keep]
         deixis_need = [(remap[k], n) for k, n in deixis_need if k in remap]
@@ -350,12 +350,13 @@ def _merge(prev: Action, cur: Action) -> None:
             setattr(prev, f, getattr(cur, f))
 
 
-def _collapse_repeats(actions: list[Action]) -> list[int]:
+def _collapse_repeats(actions: list[Action], separated: list[bool]) -> list[int]:
     """Indices of the actions to keep: an immediate (v2) order said again in a row is one order
-    (停停停, 快点快点)."""
+    (停停停, 快点快点), and so is any order repeated without a pause (前进前进)."""
     keep: list[int] = []
     for k, a in enumerate(actions):
-        if keep and a.verb in V2_VERBS and actions[keep[-1]].to_json() == a.to_json():
+        if keep and (a.verb in V2_VERBS or not separated[k]) and \
+                actions[keep[-1]].to_json() == a.to_json():
             continue
         keep.append(k)
     return keep

@@ -17,6 +17,8 @@ _PUNCT_MAP = str.maketrans({"。": ",", "，": ",", "！": ",", "？": ",", "；
                             "!": ",", "?": ",", ";": ",", "…": ",", "～": ",", "~": ","})
 HAN = re.compile(r"[\u3400-\u9fff]")
 # 那个 你往右转: a leading 那个/这个 followed by a pause is a hesitation, not a demonstrative.
+# 向前走五米吧谢谢, 左转好吗: a courtesy after the order is no talk that cancels it.
+POLITE_TAIL = re.compile(r"[ ,]*(?:谢谢(?:你|您|啦|了)?|好吗|好不好|行吗|行不行|可以吗|拜托了|辛苦了)[ ,]*$")
 HESITATION = re.compile(r"^(?:(?:那个|这个|嗯+|呃+|额+|啊+)[ ,]+)+")
 
 
@@ -76,6 +78,9 @@ class Preprocessor:
 
     def __call__(self, utt: Utterance) -> Utterance:
         utt.norm = HESITATION.sub("", normalise(utt.text))
+        rest = POLITE_TAIL.sub("", utt.norm)
+        if HAN.search(rest):
+            utt.norm = rest
         kept: list[str] = []
         breaks: set[int] = set()
         pos, length = 0, 0
