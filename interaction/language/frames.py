@@ -20,6 +20,8 @@ from .utterance import Chunk, Clause, Span, Utterance
 NOUNS = ("obj", "dis_s", "dis_g")
 FRAMES_PATH = Path(__file__).resolve().parent / "data" / "frames.json"
 _PLACE_DEMS = ("那里", "这里", "那边", "这边", "那儿", "这儿", "那边儿", "这边儿", "那头", "这头", "那处", "此处")
+_XIA_IS_ONCE = ("Observe", "Cut", "Clamp", "Loosen", "Stop", "Keep", "PickUp", "TakeBack", "Turn",
+                "TurnAround", "Change", "IncreaseSpeed", "ReduceSpeed", "Leave", "MoveIn")
 V2_VERBS = ("Change", "IncreaseSpeed", "IncreaseSpeedTo", "Stop", "ReduceSpeed", "ReduceSpeedTo")
 _LOC_REL = {"in": "in", "on": "on", "under": "under", "beside": "beside"}
 
@@ -145,6 +147,9 @@ class FrameBuilder:
             for s in c.spans:
                 if s.cls == "dir" and s.end + 1 in noun_dirs:
                     continue
+                if s.cls == "dir" and s.text == "下" and vtype in _XIA_IS_ONCE and any(
+                        v.end == s.start for v in verbs):
+                    continue    # 拍下, 剪下, 检查下: colloquial 一下, not the direction down
                 if s.cls == "dir" and a.direction is None:
                     a.direction = s.value
                 elif s.cls == "ang" and a.angle_deg is None:
@@ -213,6 +218,8 @@ class FrameBuilder:
             as_target = c.label == "DIS" and not after_exist
             if after_exist:
                 as_target = False
+            if spans[0].cls == "pre" and spans[0].value == "at":
+                as_target = True    # 在a306里找钥匙: 在 + noun is where to look
         if not frame.get("object") and not as_target:
             as_target = True
         # 把X放进Y: with the object already said, a second noun after the verb is the place.
