@@ -52,6 +52,11 @@ class FrameBuilder:
             if built is None:
                 continue
             action, dx, need = built
+            if need == "anaphor":
+                # 走五米然后在那里等: 那里 is where the previous action ended, not a pointing.
+                if actions and (actions[-1].target is not None or actions[-1].distance is not None):
+                    dx = None
+                need = "direction"
             if actions and dx is None and not clause.separated and action.verb == "Move" and \
                     _empty(action) and _only_complement(clause):
                 continue    # 退回去, 伸出去: 去/来 after a verb says which way, it is no second Move
@@ -101,11 +106,16 @@ class FrameBuilder:
         """The Action of one clause, its deixis and the slot the deixis leaves open; None if no verb."""
         verbs = [s for c in clause.chunks if c.label == "V" for s in c.spans if s.cls in ("v1", "v2")]
         if not verbs:
-            ex = [s for c in clause.chunks for s in c.spans if s.cls == "ex" and s.text in ("有没有", "是否有", "有无")]
-            if not ex or not any(s.cls in NOUNS for c in clause.chunks for s in c.spans):
+            flat = [s for c in clause.chunks for s in c.spans]
+            ex = [s for s in flat if s.cls == "ex" and s.text in ("有没有", "是否有", "有无")]
+            implied = _implied_verb(flat)
+            if ex and any(s.cls in NOUNS for s in flat):
+                # 那里有没有危险品: an existence question about a place or object asks to look.
+                verbs = [Span(ex[0].start, ex[0].start, "v1", "", "Observe", {"relation": "in"}, "rule")]
+            elif implied is not None:
+                verbs = [Span(flat[0].start, flat[0].start, "v1", "", implied, {}, "rule")]
+            else:
                 return None
-            # 那里有没有危险品: an existence question about a place or object asks to look.
-            verbs = [Span(ex[0].start, ex[0].start, "v1", "", "Observe", {"relation": "in"}, "rule")]
         if any(s.cls == "o" and s.value == "talk" for c in clause.chunks for s in c.spans):
             return None     # 他去哪儿了, 好的收到: talk about actions is not an instruction
         main = _main_verb(verbs)
@@ -177,6 +187,9 @@ class FrameBuilder:
                     need = "object.dir" if c.label == "OBJ" else "target.dir"
                 else:
                     dx = Deixis(dems[0].text, "pronoun")
+                    k = c.spans.index(dems[0])
+                    if k and c.spans[k - 1].cls == "pre" and c.spans[k - 1].value == "at":
+                        need = "anaphor"    # 在那里: may point back to the place just reached
         if main.info.get("use") and a.use is None:
             a.use = main.info["use"]
         # 沿着走廊走到电梯: the path (沿着) is the target only when nothing else is.
@@ -287,6 +300,23 @@ class FrameBuilder:
                 self.lexicon.place_kind(name[:-1]) != "object":
             name = name[:-1]
         return name
+
+
+def _implied_verb(spans: list[Span]) -> Optional[str]:
+    """The verb a terse verbless order means: 向前三米, 左一点 (Move); 向左九十度 (Turn);
+    1+5步态 (Change). None when the words name no motion."""
+    if any(s.cls in NOUNS or s.cls in ("use", "dem") for s in spans):
+        return None
+    has_dir = any(s.cls == "dir" for s in spans)
+    has_dis = any(s.cls == "dis" and "mm_s" not in (s.value or {}) for s in spans)
+    has_ang = any(s.cls == "ang" for s in spans)
+    if has_dir and has_dis:
+        return "Move"
+    if has_dir and has_ang:
+        return "Turn"
+    if any(s.cls == "fb" for s in spans) and not has_dir:
+        return "Change"
+    return None
 
 
 def _main_verb(verbs: list[Span]) -> Span:

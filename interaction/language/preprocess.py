@@ -17,6 +17,16 @@ _PUNCT_MAP = str.maketrans({"。": ",", "，": ",", "！": ",", "？": ",", "；
                             "!": ",", "?": ",", ";": ",", "…": ",", "～": ",", "~": ","})
 HAN = re.compile(r"[\u3400-\u9fff]")
 # 那个 你往右转: a leading 那个/这个 followed by a pause is a hesitation, not a demonstrative.
+_CN_DIGITS = {c: str(i) for i, c in enumerate("零一二三四五六七八九")}
+_CN_DIGITS["〇"] = "0"
+ROOM_LETTER_DIGITS = re.compile(r"(?<![a-z])([a-z]) ?([零〇一二三四五六七八九]{3,4})(?![十百千万点])")
+ROOM_DIGITS_WORD = re.compile(r"([零〇一二三四五六七八九]{3,4})(号房间|号房|号室|房间|室)")
+
+
+def _digits(cn: str) -> str:
+    return "".join(_CN_DIGITS[c] for c in cn)
+
+
 # 向前走五米吧谢谢, 左转好吗: a courtesy after the order is no talk that cancels it.
 POLITE_TAIL = re.compile(r"[ ,]*(?:谢谢(?:你|您|啦|了)?|好吗|好不好|行吗|行不行|可以吗|拜托了|辛苦了)[ ,]*$")
 HESITATION = re.compile(r"^(?:(?:那个|这个|嗯+|呃+|额+|啊+)[ ,]+)+")
@@ -44,6 +54,9 @@ def normalise(text: str) -> str:
     # 向前走...五米: an ASR ellipsis is a pause inside the clause, not a clause break.
     t = re.sub(r"\.{2,}|…+|。{2,}", " ", t)
     t = t.lower().translate(_PUNCT_MAP)
+    # a三零六, 五零二房间: ASR spells room digits out; a room code has them as digits.
+    t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
+    t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = re.sub(r"\s+", " ", t).strip()
     t = re.sub(r",+", ",", t).strip(",")
     return t
