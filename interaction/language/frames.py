@@ -143,19 +143,25 @@ class FrameBuilder:
         all_spans = [s for c in clause.chunks for s in c.spans]
         # 左边的电线, 右边的房间: a direction before 的 + noun says where that noun lies.
         noun_dirs: dict[int, str] = {}
+        dir_of_noun: set[int] = set()
         for k, s in enumerate(all_spans[:-2]):
             prev = all_spans[k - 1] if k else None
             if s.cls == "dir" and all_spans[k + 1].cls == "o" and all_spans[k + 1].value == "de" and \
                     all_spans[k + 2].cls in NOUNS and not (prev is not None and prev.cls == "pre"
                                                            and prev.value in ("toward", "along")):
                 noun_dirs[all_spans[k + 2].start] = s.value
+                dir_of_noun.add(s.start)
+            elif s.cls == "dir" and all_spans[k + 1].cls == "dem" and all_spans[k + 1].start == s.end and \
+                    all_spans[k + 2].cls in NOUNS:
+                noun_dirs[all_spans[k + 2].start] = s.value     # 右边那个瓶子: the dir says where it lies
+                dir_of_noun.add(s.start)
         for c in clause.chunks:
             if c.label == "O":
                 if any(s.cls == "ex" for s in c.spans):
                     after_ex = True
                 continue
             for s in c.spans:
-                if s.cls == "dir" and s.end + 1 in noun_dirs:
+                if s.cls == "dir" and s.start in dir_of_noun:
                     continue
                 if s.cls == "dir" and s.text == "下" and vtype in _XIA_IS_ONCE and any(
                         v.end == s.start for v in verbs):
