@@ -250,6 +250,9 @@ class FrameBuilder:
             else:
                 return
         if as_target:
+            if a.target is not None and a.target.relation == "from" and vtype in ("Move", "MoveIn") and \
+                    not (spans[0].cls == "pre" and spans[0].value == "from"):
+                a.target = None     # 从大厅走到电梯: where to go wins over where it starts
             if a.target is not None:
                 if a.object is None and frame.get("object") and vtype not in ("Move", "MoveIn", "Leave"):
                     as_target = False
@@ -382,11 +385,17 @@ def _mergeable(prev: Action, cur: Action) -> bool:
         return False
     if _empty(cur) or _empty(prev):
         return True
+    if prev.target is not None and prev.target.relation == "from" and cur.target is not None and \
+            cur.target.relation != "from" and _empty(Action(verb=prev.verb, target=None, use=prev.use,
+                                                             speed=prev.speed, gait=prev.gait)):
+        return True     # 从东门出发去图书馆: the start and the goal of one walk
     return prev.target is None and cur.target is not None and prev.distance is None and \
         all(getattr(prev, f) is None or getattr(cur, f) is None for f in _SLOTS)
 
 
 def _merge(prev: Action, cur: Action) -> None:
+    if prev.target is not None and prev.target.relation == "from" and cur.target is not None:
+        prev.target = cur.target
     for f in ("use", "object", "target", "direction", "distance", "angle_deg", "duration_s",
               "speed", "gait"):
         if getattr(prev, f) is None:
