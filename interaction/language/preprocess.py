@@ -54,6 +54,8 @@ def normalise(text: str) -> str:
     # 向前走...五米: an ASR ellipsis is a pause inside the clause, not a clause break.
     t = re.sub(r"\.{2,}|…+|。{2,}", " ", t)
     t = t.lower().translate(_PUNCT_MAP)
+    # 挪一挪, 转一转, 看一看: a reduplicated verb is the verb done a little.
+    t = re.sub(r"([\u4e00-\u9fff])一\1", r"\1", t)
     # a三零六, 五零二房间: ASR spells room digits out; a room code has them as digits.
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
