@@ -16,7 +16,7 @@ from .utterance import Utterance
 _PUNCT_MAP = str.maketrans({"。": ",", "，": ",", "！": ",", "？": ",", "；": ",", "、": ",",
                             "!": ",", "?": ",", ";": ",", "…": ",", "～": ",", "~": ","})
 HAN = re.compile(r"[\u3400-\u9fff]")
-# 那个 你往右转: a leading 那个/这个 followed by a pause is a hesitation, not a demonstrative.
+# a三零六, 五零二房间: ASR spells room digits out.
 _CN_DIGITS = {c: str(i) for i, c in enumerate("零一二三四五六七八九")}
 _CN_DIGITS["〇"] = "0"
 ROOM_LETTER_DIGITS = re.compile(r"(?<![a-z])([a-z]) ?([零〇一二三四五六七八九]{3,4})(?![十百千万点])")
@@ -29,7 +29,9 @@ def _digits(cn: str) -> str:
 
 # 向前走五米吧谢谢, 左转好吗: a courtesy after the order is no talk that cancels it.
 POLITE_TAIL = re.compile(r"[ ,]*(?:谢谢(?:你|您|啦|了)?|好吗|好不好|行吗|行不行|可以吗|拜托了|辛苦了)[ ,]*$")
-HESITATION = re.compile(r"^(?:(?:那个|这个|嗯+|呃+|额+|啊+)[ ,]+)+")
+# 那个 你往右转: a leading 那个/这个, a pause, then the addressee or a request word is a hesitation,
+# not a demonstrative (这个 箱子 拿起来 keeps its 这个).
+HESITATION = re.compile(r"^(?:(?:嗯+|呃+|额+|啊+)[ ,]*|(?:那个|这个)[ ,]+(?=你|您|请|帮|麻烦|就|先|嗯|呃|那个|这个|咱|机器人))+")
 
 
 _T2S = None

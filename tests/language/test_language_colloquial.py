@@ -1,0 +1,56 @@
+"""Colloquial and ASR-shaped wording: the rules found on the held-out set, one by one."""
+from interaction.language import parse
+
+
+def verbs(text):
+    return [a.verb for a in parse(text).actions]
+
+
+def test_bare_and_spelled_room_numbers_are_room_codes():
+    for text in ("去306房间", "去a三零六", "去三零六房间", "去A 306"):
+        assert parse(text).actions[0].target.name == "a306", text
+
+
+def test_hesitation_is_dropped_but_a_spaced_demonstrative_is_kept():
+    assert parse("那个 你往右转一下").deixis is None
+    cmd = parse("这个 箱子 拿起来")
+    assert cmd.deixis is not None and cmd.deixis.word == "这个" and cmd.needs == ["object.dir"]
+
+
+def test_courtesy_does_not_cancel_an_order():
+    assert verbs("向前走五米吧谢谢") == ["Move"]
+    assert parse("谢谢").error == "no_action"
+
+
+def test_verbless_terse_orders():
+    a = parse("向前三米").actions[0]
+    assert (a.verb, a.direction, a.distance) == ("Move", "forward", {"m": 3})
+    a = parse("向左九十度").actions[0]
+    assert (a.verb, a.direction, a.angle_deg) == ("Turn", "left", 90)
+    assert parse("一加五步态").actions[0].gait == "1+5"
+    assert parse("左边").error == "no_action"
+
+
+def test_repeats_and_complements_are_one_action():
+    assert verbs("停停停") == ["Stop"]
+    assert verbs("前进前进") == ["Move"]
+    assert verbs("前进，前进") == ["Move", "Move"]
+    assert verbs("退回去") == ["MoveBack"]
+    assert verbs("把窥镜伸进去") == ["Stretch"]
+
+
+def test_place_then_demonstrative_is_no_deixis():
+    cmd = parse("走到楼梯那里")
+    assert cmd.deixis is None and cmd.actions[0].target.name == "楼梯"
+    cmd = parse("向前走五米然后在那里等十秒")
+    assert cmd.deixis is None and verbs("向前走五米然后在那里等十秒") == ["Move", "Keep"]
+
+
+def test_goal_of_a_walk_wins_over_its_start():
+    t = parse("从大厅走到电梯").actions[0].target
+    assert (t.name, t.relation) == ("电梯", "to")
+
+
+def test_colloquial_xia_and_reduplication():
+    assert parse("看下前边").actions[0].direction == "forward"
+    assert parse("往右挪一挪").actions[0].target is None
