@@ -9,7 +9,7 @@ from interaction.language.__main__ import main
 from interaction.language.evaluate import frame_scores, heldout_report, read_heldout
 
 SCHEMA = Path("/work/shared/spec/commands.schema.json")
-ROUNDS = ("round1", "round2", "round3", "round4", "round5", "round6", "round7", "round8", "round9", "round10")
+ROUNDS = ("round1", "round2", "round3", "round4", "round5", "round6", "round7", "round8", "round9", "round10", "round11")
 
 
 def _recs(held):
@@ -36,7 +36,7 @@ def test_heldout_frame_accuracy_stays_high():
     # round 5 holds 11 probe sentences, 7 of them wrong at first, and 34 new ones, 33 right;
     # rounds 6-9 keep 44 sentences of four probes (47, 39, 26 and 28 sentences) that found 5, 6,
     # 2 and 3 more failure classes: verbless orders, spelled-out room digits, 在那里 anaphora, ...;
-    # round 10, written blind after all of that, scored 0.984 (60/61) at first).
+    # rounds 10 and 11, written blind after all of that, scored 0.984 (60/61) and 1.000 (46/46)).
     assert fs["frame_accuracy"] >= 0.97, heldout_report(show_errors=True)
     for part in ROUNDS:
         sub = _recs([r for r in held if r["part"] == part])
