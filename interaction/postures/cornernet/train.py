@@ -156,7 +156,10 @@ def train(config: str, synth_dir: Path, seed: int = 0, budget_s: float = 1800.0,
     opt = torch.optim.AdamW(model.parameters(), lr=lr, weight_decay=1e-4)
     t0 = time.time()
     step, epoch, last_save = 0, 0, t0
-    meta = {"seed": seed, "budget_s": budget_s, "batch": batch, "train_images": len(samples), "synthetic": n_synth}
+    meta = {"seed": seed, "budget_s": budget_s, "batch": batch, "lr": lr, "train_images": len(samples),
+            "synthetic": n_synth}
+    if resume and getattr(model, "meta", None):
+        meta["resumed_from"] = model.meta
     while time.time() - t0 < budget_s:
         order = rng.permutation(len(data))
         for s in range(0, len(order) - batch + 1, batch):
