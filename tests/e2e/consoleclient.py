@@ -53,6 +53,10 @@ class Console:
     async def __aexit__(self, *exc):
         await self._cm.__aexit__(*exc)
 
+    async def set_mode(self, mode: str):
+        await self.send({"type": "mode", "mode": mode})
+        await self.expect("mode", where=lambda m: m["mode"] == mode)
+
     async def send(self, msg: dict):
         await self.ws.send(json.dumps(msg, ensure_ascii=False))
 

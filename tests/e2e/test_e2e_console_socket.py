@@ -12,8 +12,7 @@ def test_text_command_is_planned_and_runs_on_the_robot(robot):
         async with Console(robot) as c:
             state = await c.expect("state")
             assert state["robot"] == "sim-1" and state["mode"] in ("posture", "speech", "combined")
-            await c.send({"type": "mode", "mode": "combined"})
-            await c.expect("mode", where=lambda m: m["mode"] == "combined")
+            await c.set_mode("combined")
             await c.send({"type": "command", "text": "向右转30度", "robot": "sim-1"})
             sent = await c.expect("dispatched")
             assert sent["interaction"]["plan"]["actions"][0]["type"] == "turn"
@@ -32,8 +31,7 @@ def test_missing_direction_asks_then_times_out_and_is_recorded(robot):
     async def go():
         async with Console(robot) as c:
             await c.expect("state")
-            await c.send({"type": "mode", "mode": "combined"})
-            await c.expect("mode")
+            await c.set_mode("combined")
             await c.send({"type": "command", "text": "去那边"})
             ask = await c.expect("ask")
             assert "指" in ask["text"] and ask["awaiting"] == ["direction"]
@@ -50,8 +48,7 @@ def test_speech_mode_switch_phrase_changes_the_mode(robot):
             await c.send({"type": "command", "text": "切换到手势模式"})
             m = await c.expect("mode")
             assert m["mode"] == "posture"
-            await c.send({"type": "mode", "mode": "combined"})
-            await c.expect("mode", where=lambda m: m["mode"] == "combined")
+            await c.set_mode("combined")
 
     asyncio.run(go())
 
@@ -60,8 +57,7 @@ def test_cut_waits_for_confirmation(robot):
     async def go():
         async with Console(robot) as c:
             await c.expect("state")
-            await c.send({"type": "mode", "mode": "combined"})
-            await c.expect("mode")
+            await c.set_mode("combined")
             await c.send({"type": "command", "text": "剪断电线"})
             req = await c.expect("confirm_request")
             assert "剪" in req["text"]
@@ -113,8 +109,7 @@ def test_spoken_deixis_and_camera_frames_fuse_into_a_plan_for_the_robot(robot):
     async def go():
         async with Console(robot) as c:
             await c.expect("state")
-            await c.send({"type": "mode", "mode": "combined"})
-            await c.expect("mode", where=lambda m: m["mode"] == "combined")
+            await c.set_mode("combined")
             await c.send({"type": "command", "text": "去那边"})
             ask = await c.expect("ask")
             assert ask["awaiting"] == ["direction"]
@@ -183,8 +178,7 @@ def test_follow_mode_steers_the_lifted_limb_with_the_hand(robot):
     async def go():
         async with Console(robot) as c:
             await c.expect("state")
-            await c.send({"type": "mode", "mode": "combined"})
-            await c.expect("mode", where=lambda m: m["mode"] == "combined")
+            await c.set_mode("combined")
             await c.send({"type": "command", "text": "抬起左手"})
             sent = await c.expect("dispatched")
             iid = sent["interaction"]["id"]
@@ -220,8 +214,7 @@ def test_microphone_recording_over_the_socket_becomes_a_command(robot, tmp_path)
     async def go():
         async with Console(robot) as c:
             await c.expect("state")
-            await c.send({"type": "mode", "mode": "speech"})
-            await c.expect("mode", where=lambda m: m["mode"] == "speech")
+            await c.set_mode("speech")
             await c.send_audio(webm.read_bytes(), "webm")
             tr = await c.expect("transcript", timeout=120)
             sent = await c.expect("dispatched", timeout=60)

@@ -1,24 +1,14 @@
 """Audio and images over the REST API: real recognisers behind /api/speech and /api/postures."""
-import io
-import struct
-import wave
 from pathlib import Path
 
+import numpy as np
 import pytest
+
+from interaction.speech import encode_wav
 
 pytestmark = pytest.mark.e2e
 
 FIXTURES = Path(__file__).resolve().parents[1] / "speech" / "fixtures"
-
-
-def wav_bytes(samples: bytes, rate=16000) -> bytes:
-    buf = io.BytesIO()
-    with wave.open(buf, "wb") as w:
-        w.setnchannels(1)
-        w.setsampwidth(2)
-        w.setframerate(rate)
-        w.writeframes(samples)
-    return buf.getvalue()
 
 
 def test_spoken_command_becomes_a_plan_for_the_robot(robot):
@@ -45,7 +35,8 @@ def test_bad_audio_is_a_clear_400(host, raw, ctype):
 
 
 def test_silence_gives_no_transcript_and_no_command(host):
-    status, body = host.request("POST", "/api/speech?robot=sim-1", raw=wav_bytes(b"\x00\x00" * 16000 * 2),
+    silence = encode_wav(np.zeros(16000 * 2, dtype=np.float32))
+    status, body = host.request("POST", "/api/speech?robot=sim-1", raw=silence,
                                 headers={"Content-Type": "audio/wav"}, timeout=120)
     assert status in (200, 422), body
     if status == 200:
