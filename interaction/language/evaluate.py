@@ -16,7 +16,7 @@ from .annotate import align
 from .corpus import read_corpus
 from .crf import decode
 from .pipeline import MODELS_DIR, Language
-from .relations import NOUNS, RelationModel, pair_features
+from .relations import RelationModel, gold_pairs
 
 HELDOUT_PATH = Path(__file__).resolve().parent / "data" / "heldout.jsonl"
 FIELDS = ("verb", "use", "object", "target", "direction", "distance", "angle_deg", "duration_s",
@@ -99,15 +99,9 @@ def layer_scores(lang: Language, records: list[dict]) -> dict:
                 if b - a > 1:
                     cl[b - 1] = "E-CL"
         p3.append(units(cl))
-        rels = list(gold.relations)
-        for cn in sorted(set(c for c in gold.chunk_of if c >= 0)):
-            spans = [s for s, c in zip(gold.spans, gold.chunk_of) if c == cn]
-            idx = [i for i, s in enumerate(spans) if s.cls in NOUNS]
-            for a, b in zip(idx, idx[1:]):
-                if not rels:
-                    break
-                rel_gold.append(rels.pop(0))
-                rel_pred.append(pair_features(spans, a, b))
+        for feats, rel in gold_pairs(gold):
+            rel_gold.append(rel)
+            rel_pred.append(feats)
     model = lang.frame.relate if isinstance(lang.frame.relate, RelationModel) else RelationModel()
     rp = model.predict(rel_pred)
     rel_acc = sum(a == b for a, b in zip(rel_gold, rp)) / max(1, len(rel_gold))

@@ -22,6 +22,18 @@ _CONJ = ("和", "或", "或者", "与", "及", "跟", "以及")
 _IN = ("在", "位于", "处于")
 
 
+def gold_pairs(gold):
+    """(features, gold relation) for each adjacent noun pair inside each chunk of an annotated record."""
+    rels = list(gold.relations)
+    for cn in sorted(set(c for c in gold.chunk_of if c >= 0)):
+        spans = [s for s, c in zip(gold.spans, gold.chunk_of) if c == cn]
+        idx = [i for i, s in enumerate(spans) if s.cls in NOUNS]
+        for a, b in zip(idx, idx[1:]):
+            if not rels:
+                return
+            yield pair_features(spans, a, b), rels.pop(0)
+
+
 def pair_features(spans: Sequence[Span], a: int, b: int) -> list[float]:
     """Table 7's five indicators (plus class and adjacency indicators) for nouns a < b."""
     between = spans[a + 1:b]

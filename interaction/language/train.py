@@ -17,7 +17,7 @@ from .classes import lexicon_spans
 from .lexicon import default_lexicon
 from .pipeline import MODELS_DIR
 from .preprocess import Preprocessor
-from .relations import NOUNS, pair_features
+from .relations import gold_pairs
 from .utterance import Utterance
 
 CRF_PARAMS = {"algorithm": "lbfgs", "c1": 0.05, "c2": 0.02, "max_iterations": 120,
@@ -46,15 +46,9 @@ def layer_data(records: list[dict], pre: Preprocessor, lexicon) -> dict:
         Y["l2"].append(gold.l2)
         X["l3"].append(upper_features(chars, gold.l1, gold.l2))
         Y["l3"].append(gold.l3)
-        rels = list(gold.relations)
-        for cn in sorted(set(c for c in gold.chunk_of if c >= 0)):
-            spans = [s for s, c in zip(gold.spans, gold.chunk_of) if c == cn]
-            idx = [i for i, s in enumerate(spans) if s.cls in NOUNS]
-            for a, b in zip(idx, idx[1:]):
-                if not rels:
-                    break
-                rel_X.append(pair_features(spans, a, b))
-                rel_y.append(rels.pop(0))
+        for feats, rel in gold_pairs(gold):
+            rel_X.append(feats)
+            rel_y.append(rel)
     return {"X": X, "Y": Y, "rel_X": rel_X, "rel_y": rel_y, "skipped": skipped}
 
 

@@ -57,6 +57,13 @@ class Console:
         await self.send({"type": "mode", "mode": mode})
         await self.expect("mode", where=lambda m: m["mode"] == mode)
 
+    async def until_status(self, iid: int, statuses=("done",), timeout: float = 120.0) -> dict:
+        """The broadcast record of interaction ``iid`` once its status is one of ``statuses``."""
+        msg = await self.expect("interaction", timeout=timeout,
+                                where=lambda m: m["interaction"]["id"] == iid
+                                and m["interaction"]["status"] in statuses)
+        return msg["interaction"]
+
     async def send(self, msg: dict):
         await self.ws.send(json.dumps(msg, ensure_ascii=False))
 

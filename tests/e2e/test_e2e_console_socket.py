@@ -18,10 +18,8 @@ def test_text_command_is_planned_and_runs_on_the_robot(robot):
             assert sent["interaction"]["plan"]["actions"][0]["type"] == "turn"
             assert sent["brackets"].startswith("[['Turn'")
             iid = sent["interaction"]["id"]
-            done = await c.expect("interaction", timeout=120,
-                                  where=lambda m: m["interaction"]["id"] == iid
-                                  and m["interaction"]["status"] == "done")
-            assert done["interaction"]["mode"] == "combined"
+            done = await c.until_status(iid)
+            assert done["mode"] == "combined"
             await c.expect("telemetry")
 
     asyncio.run(go())
@@ -124,8 +122,7 @@ def test_spoken_deixis_and_camera_frames_fuse_into_a_plan_for_the_robot(robot):
             assert rec["source"] == "posture" and rec["posture"]["posture"] in ("1Left", "PalmLeft")
             assert rec["plan"]["actions"]
             iid = rec["id"]
-            await c.expect("interaction", timeout=120, where=lambda m: m["interaction"]["id"] == iid
-                           and m["interaction"]["status"] in ("done", "failed"))
+            await c.until_status(iid, ("done", "failed"))
 
     asyncio.run(go())
 
@@ -182,8 +179,7 @@ def test_follow_mode_steers_the_lifted_limb_with_the_hand(robot):
             await c.send({"type": "command", "text": "抬起左手"})
             sent = await c.expect("dispatched")
             iid = sent["interaction"]["id"]
-            await c.expect("interaction", timeout=120, where=lambda m: m["interaction"]["id"] == iid
-                           and m["interaction"]["status"] == "done")
+            await c.until_status(iid)
             await c.send({"type": "follow", "on": True})
             for f in frames * 2:
                 await c.send_frame(f)
@@ -193,8 +189,7 @@ def test_follow_mode_steers_the_lifted_limb_with_the_hand(robot):
             await c.send({"type": "command", "text": "放下左手"})
             down = await c.expect("dispatched")
             did = down["interaction"]["id"]
-            await c.expect("interaction", timeout=120, where=lambda m: m["interaction"]["id"] == did
-                           and m["interaction"]["status"] in ("done", "failed"))
+            await c.until_status(did, ("done", "failed"))
             return follow
 
     follow = asyncio.run(go())
