@@ -10,8 +10,15 @@ Public face::
     prepare_model() -> Path                             # joins the bundled Whisper base, checked
     warm_up()                                           # load model, VAD, lexicon at service start
 
-Settings from the environment: HEX_ASR_ENGINE (faster-whisper), HEX_ASR_MODEL_PATH.
+Settings from the environment: HEX_ASR_ENGINE (faster-whisper), HEX_ASR_MODEL_PATH,
+HEX_ASR_CONSTRAINED (the grammar-constrained second pass, on by default).
 """
+import torch as _torch
+
+# torch's thread pool must start before CTranslate2 is loaded: started after it, the
+# constrained pass's decoder (plain torch) ran ten times slower, both OpenMP runtimes
+# spinning on the same cores. Setting the count (to its own default) starts the pool.
+_torch.set_num_threads(_torch.get_num_threads())
 from .audio import decode_audio, encode_wav
 from .correction import correct
 from .errors import SpeechError

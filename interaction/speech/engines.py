@@ -11,7 +11,8 @@ import json
 import math
 import threading
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Optional
 from pathlib import Path
 
 import numpy as np
@@ -31,12 +32,15 @@ class Hypothesis:
 @dataclass(frozen=True)
 class Recognition:
     """What an engine heard: raw text (its best hypothesis), the language it decoded in, a
-    confidence in [0, 1], and its n-best list (best first) for domain rescoring."""
+    confidence in [0, 1], its n-best list (best first) for domain rescoring, and the encoder output."""
 
     text: str
     language: str
     confidence: float
     hypotheses: tuple[Hypothesis, ...] = ()
+    # Whisper's encoder output (1, 1500, dim) when the utterance fit one window: the
+    # constrained second pass reads it instead of encoding the audio again.
+    encoded: Optional[np.ndarray] = field(default=None, compare=False, repr=False)
 
 
 class Recognizer(ABC):
@@ -102,20 +106,21 @@ class FasterWhisperRecognizer(Recognizer):
             repetition_penalty=1.0, no_repeat_ngram_size=0, max_length=len(prompt) + s.max_new_tokens,
             return_scores=True, return_no_speech_prob=True, suppress_blank=True,
             suppress_tokens=get_suppressed_tokens(tokenizer, [-1]))[0]
+        enc = np.asarray(encoded, dtype=np.float32)
         hyps = []
         for ids, score in zip(result.sequences_ids, result.scores):
             # ctranslate2 returns the cumulative log-probability over the length (penalty 1).
             avg = score * len(ids) / (len(ids) + 1)
             hyps.append(Hypothesis(tokenizer.decode(ids).strip(), float(avg)))
         if not hyps:
-            return Recognition(text="", language=s.language, confidence=0.0)
+            return Recognition(text="", language=s.language, confidence=0.0, encoded=enc)
         no_speech = float(result.no_speech_prob)
         if no_speech > 0.6 and hyps[0].avg_logprob < -1.0:
-            return Recognition(text="", language=s.language, confidence=0.0)
+            return Recognition(text="", language=s.language, confidence=0.0, encoded=enc)
         best = hyps[0]
         conf = math.exp(best.avg_logprob) * (1.0 - no_speech)
         return Recognition(text=best.text, language=s.language, confidence=round(conf, 4),
-                           hypotheses=tuple(hyps))
+                           hypotheses=tuple(hyps), encoded=enc)
 
     def _recognize_long(self, audio: np.ndarray, s: SpeechSettings) -> Recognition:
         segments, info = self.model.transcribe(

@@ -30,7 +30,8 @@ class Transcript:
     speech in seconds (the caller's clock, from ``t_start``), for the fusion window;
     language: the decoding language; confidence: the engine's, in [0, 1] (0 when nothing
     was heard); corrections: the replacements made; warnings: ``no_speech``, ``clipped``,
-    ``hallucination``, ``truncated``.
+    ``hallucination``, ``truncated``, ``constrained`` (the text is the grammar-constrained
+    second pass's choice, not the free transcript, which stays in ``raw``).
     """
 
     text: str
@@ -121,6 +122,36 @@ def choose_hypothesis(rec: Recognition, s: SpeechSettings):
     return raw, heard, removed, fixed
 
 
+def usable_command(text: str, prompt: str = "") -> bool:
+    """Whether a free transcript reads as an instruction: it parses into at least one action,
+    and it is not a piece of the decoding prompt (Whisper echoes it on sound it cannot read)."""
+    from interaction.language import parse
+
+    bare = _PUNCT.sub("", normalise(text))
+    if not bare:
+        return False
+    if bare in _PUNCT.sub("", normalise(prompt or _asr_data()["prompt"])):
+        return False
+    command = parse(text)
+    return bool(command.actions) and not command.error
+
+
+def constrained_pass(rec: Recognition, s: SpeechSettings):
+    """The best text of the command language for the utterance (``constrained.CommandSearch``),
+    or None when its calibrated score stays under the threshold in ``data/asr.json``."""
+    from .constrained import command_search
+
+    if rec.encoded is None:
+        return None
+    cfg = _asr_data()["constrained"]
+    search = command_search(get_recognizer(s))
+    cands = search.search(rec.encoded, beam=cfg["beam"], lam=cfg["lam"], lam_search=cfg["lam_search"],
+                          max_tokens=cfg["max_tokens"], keep=cfg["keep"])
+    if not cands or cands[0].score < cfg["threshold"]:
+        return None
+    return cands[0]
+
+
 def confirm_speech(x: np.ndarray) -> bool:
     """Second opinion from Silero VAD (bundled with faster-whisper, ONNX, a few ms per second of
     audio): rumble and brown noise pass the energy detector but are not voices, and Whisper
@@ -189,6 +220,14 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
     raw = "，".join(r for r in raws if r)
     text = "，".join(t.rstrip("。，") for t in texts)
     confidence = round(float(np.mean(confidences)), 4) if confidences else 0.0
+    if s.constrained and len(pieces) == 1 and not usable_command(text, s.prompt):
+        # Robotic or unclear speech: free decoding wandered off, but Whisper can still tell
+        # which instruction of the command language it heard (see constrained.py).
+        cand = constrained_pass(rec, s)
+        if cand is not None:
+            text, corrections = cand.text, []
+            confidence = round(float(np.exp(cand.audio)), 4)
+            warnings = [w for w in warnings if w != "hallucination"] + ["constrained"]
     warnings = list(dict.fromkeys(warnings))
     if clipped > CLIPPED_REFUSE and text:
         # Speech this saturated comes out as confident nonsense; a wrong command is worse

@@ -28,6 +28,8 @@ class SpeechSettings:
     engine: ``HEX_ASR_ENGINE`` (default ``faster-whisper``).
     model_path: ``HEX_ASR_MODEL_PATH``; empty means the bundled Whisper base
     prepared by ``prepare_model()`` under ``interaction/speech/models/whisper-base``.
+    constrained: ``HEX_ASR_CONSTRAINED`` (default on; ``0`` turns the grammar-constrained
+    second pass off).
     """
 
     engine: str = "faster-whisper"
@@ -43,6 +45,7 @@ class SpeechSettings:
     max_bytes: int = 32 * 1024 * 1024  # 120 s of 48 kHz stereo 16-bit WAV fits
     correction: bool = True
     prompt: str = ""                  # empty: the prompt in data/asr.json
+    constrained: bool = True          # second pass through the command grammar when the first yields no command
 
     @classmethod
     def from_env(cls) -> "SpeechSettings":
@@ -60,4 +63,5 @@ class SpeechSettings:
             max_bytes=_int("HEX_ASR_MAX_BYTES", 32 * 1024 * 1024),
             correction=os.environ.get("HEX_ASR_CORRECTION", "1") not in ("0", "false", "no"),
             prompt=os.environ.get("HEX_ASR_PROMPT", ""),
+            constrained=os.environ.get("HEX_ASR_CONSTRAINED", "1") not in ("0", "false", "no"),
         )

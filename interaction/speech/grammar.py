@@ -1,0 +1,151 @@
+"""The command language as a word graph, for the constrained recognition pass.
+
+Clause templates come from the language package's instruction generator
+(``interaction.language.corpus.Generator``: every clause template, drawn many
+times with a fixed seed), generalised into slots so that combinations the
+sample never drew are still in the language:
+
+* ``<OBJ>``   every noun the generator tags ``obj`` (objects, containers, surfaces,
+  gaps, both held-out word lists) and the lexicon's objects;
+* ``<PLACE>`` every place surface the generator writes (room codes in all their
+  forms, buildings and aliases) and the names and aliases of ``planning.world``;
+* ``<NUM>``   a number as Whisper may write it (digits, Chinese numerals, decimals)
+  inside a measure (``<NUM>米``, ``每秒<NUM>毫米``, ``第<NUM>条腿``…).
+
+A sentence is an optional politeness word, one clause, optionally a joiner (，
+然后 再 接着…) and a second clause (or an elliptic one: 放下, 剪断), and an optional
+final particle. Clauses are stored in a word trie; ``Grammar.next_words`` walks it.
+Nothing here is read from the public example instructions.
+"""
+from __future__ import annotations
+
+import random
+import re
+import threading
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+SLOTS = ("<OBJ>", "<PLACE>", "<NUM>")
+_CN_NUM = r"(?:\d+(?:\.\d+)?|[零一二两三四五六七八九十百]+(?:点[零一二三四五六七八九])?)"
+_MEASURE = re.compile(rf"^(每秒|第|以)?({_CN_NUM})(米半|米每秒|毫米每秒|厘米每秒|米|公尺|厘米|公分|毫米|步|度|秒钟|秒|分钟|号腿|条腿)$")
+POLITE = ("请", "麻烦", "帮我", "请你", "麻烦你", "请帮我")
+JOINERS = ("，然后", "然后", "，", "，再", "再", "，接着", "接着", "，之后", "")
+ENDINGS = ("吧", "一下")
+# Second clauses that lean on the first for their tool or object (抬起左手，然后放下).
+ELLIPTIC = ("放下", "放低", "收回", "剪断", "剪开")
+CLAUSES = ("t_move_dir", "t_move_speedvalue", "t_forward_back", "t_gait_move", "t_goto", "t_go_beside",
+           "t_until", "t_enter", "t_leave", "t_turn", "t_turnaround", "t_limb", "t_keep", "t_stretch_into",
+           "t_manip", "t_loosen", "t_put_into", "t_take_out", "t_observe", "t_go_there", "t_stop",
+           "t_speed", "t_speed_to", "t_change", "t_fetch")
+
+
+def numbers() -> list[str]:
+    """The spoken numbers of the command language, each as digits and as Chinese numerals."""
+    from interaction.language.corpus import cn_int
+
+    ints = list(range(1, 21)) + [25, 30, 40, 45, 50, 60, 70, 80, 90, 100, 120, 135, 150, 180, 200,
+                                 250, 270, 300, 360, 400, 500, 600, 800]
+    out = ["两"]
+    for n in ints:
+        out += [str(n), cn_int(n)]
+    digits = "零一二三四五六七八九"
+    for w in range(0, 4):
+        for d in range(1, 10):
+            out += [f"{w}.{d}", f"{cn_int(w) if w else '零'}点{digits[d]}"]
+    for h in (5, 8, 12, 15, 25):      # speeds in metres per second: 0.05, 0.08, 0.12…
+        out += [f"0.{h:02d}", "零点" + "".join(digits[int(c)] for c in f"{h:02d}")]
+    return list(dict.fromkeys(out))
+
+
+@dataclass(eq=False)
+class Node:
+    """A trie node (hashed by identity: grammar states hold nodes)."""
+
+    children: dict[str, "Node"] = field(default_factory=dict)
+    end: bool = False
+
+
+@dataclass
+class Grammar:
+    """Clause trie + slot fillers; ``sentence`` parts are module constants."""
+
+    clauses: Node
+    slots: dict[str, list[str]]
+    n_templates: int
+
+    def words(self, item: str) -> list[str]:
+        """The words an item of a template stands for (a slot's fillers, or the word itself)."""
+        return self.slots.get(item, [item])
+
+
+def _template(tokens: list[tuple[str, str]], objects: set, places: set) -> list[str]:
+    items: list[str] = []
+    for text, cls in tokens:
+        if cls == "obj":
+            objects.add(text)
+            items.append("<OBJ>")
+        elif cls in ("dis_s", "dis_g"):
+            places.add(text)
+            items.append("<PLACE>")
+        elif (m := _MEASURE.match(text)) and cls in ("dis", "t", "ang", "ve", "use"):
+            if m.group(1):
+                items.append(m.group(1))
+            items += ["<NUM>", m.group(3)]
+        elif text.strip():
+            items.append(text)
+    return items
+
+
+def build(samples_per_clause: int = 400, seed: int = 7) -> Grammar:
+    """Draw every clause template ``samples_per_clause`` times (train and held-out vocabularies)
+    and fold the drawings into a clause trie with slots."""
+    from interaction.language.corpus import Generator
+    from interaction.language.lexicon import default_lexicon
+    from planning.world import load_places
+
+    lex = default_lexicon()
+    objects: set[str] = set()
+    places: set[str] = set()
+    templates: set[tuple[str, ...]] = set()
+    for i, split in enumerate(("train", "test")):
+        g = Generator(random.Random(seed + i), lex, split)
+        for name in CLAUSES:
+            for _ in range(samples_per_clause):
+                clause = getattr(g, name)()
+                toks = [(t, c) for p in clause.pieces for t, c in p.tokens]
+                templates.add(tuple(_template(toks, objects, places)))
+    for word in ELLIPTIC:
+        templates.add((word,))
+    for p in load_places():
+        places.update((p.name, *p.aliases))
+        if p.category == "room":
+            places.update((f"{p.name}房间", f"{p.name.upper()}房间", p.name.upper()))
+    # One-character nouns (坑, 门) score well against almost any robotic sound; the
+    # generator's and the lexicon's longer nouns are enough to name things.
+    objects.update(w for w in lex.raw.get("objects", []) if isinstance(w, str) and len(w) > 1)
+    root = Node()
+    for t in templates:
+        node = root
+        for item in t:
+            node = node.children.setdefault(item, Node())
+        node.end = True
+    slots = {"<OBJ>": sorted(objects), "<PLACE>": sorted(places), "<NUM>": numbers()}
+    return Grammar(root, slots, len(templates))
+
+
+_grammar: Grammar | None = None
+_lock = threading.Lock()
+
+
+def grammar() -> Grammar:
+    """The shared command grammar, built on first use (about a second)."""
+    global _grammar
+    with _lock:
+        if _grammar is None:
+            _grammar = build()
+        return _grammar
+
+
+@lru_cache(maxsize=1)
+def sentence_parts() -> dict[str, tuple[str, ...]]:
+    return {"polite": POLITE, "joiners": JOINERS, "endings": ENDINGS}
