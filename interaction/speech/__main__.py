@@ -78,7 +78,8 @@ def cmd_eval(args) -> int:
     if args.verbose:
         for r in rows:
             mark = {True: "ok ", False: "BAD", None: "   "}[r.frame_ok]
-            print(f"{mark} {r.file:10s} {r.ref} | raw {r.raw} | corr {r.text}")
+            how = "2nd" if r.constrained else "corr"
+            print(f"{mark} {r.file:10s} {r.ref} | raw {r.raw} | {how} {r.text}")
     print(report(rows))
     return 0
 

@@ -157,9 +157,10 @@ class CommandSearch:
 
     @torch.inference_mode()
     def search(self, encoded: np.ndarray, beam: int = 8, lam: float = 1.0, max_tokens: int = 48,
-               keep: int = 6, lam_search: float | None = None) -> list[Candidate]:
+               keep: int = 6, lam_search: float | None = None, extra: tuple[str, ...] = ()) -> list[Candidate]:
         """The best texts of the command language for an encoder output, best first. ``lam``
-        weighs the null audio in the final score, ``lam_search`` (default ``lam``) in the beam."""
+        weighs the null audio in the final score, ``lam_search`` (default ``lam``) in the beam;
+        ``extra`` texts (the free transcript) are scored alongside the finished candidates."""
         ls = lam if lam_search is None else lam_search
         dec = self.decoder
         mems = (dec.memory(encoded), self.null_memory())
@@ -200,7 +201,7 @@ class CommandSearch:
             la, ln = lp[:k, -1].numpy(), lp[k:, -1].numpy()
         finished.sort(key=lambda f: -f[0])
         texts = list(dict.fromkeys(self._text(list(t)) for _, t in finished))[:keep]
-        return self.rescore(mems, texts, lam)
+        return self.rescore(mems, list(dict.fromkeys(texts + [t for t in extra if t])), lam)
 
     @torch.inference_mode()
     def rescore(self, mems: tuple[Memory, Memory], texts: list[str], lam: float) -> list[Candidate]:

@@ -62,6 +62,7 @@ class Row:
     frame_ok: Optional[bool]
     seconds: float
     audio_s: float
+    constrained: bool = False     # the grammar-constrained second pass chose the text
 
 
 def evaluate(manifest: Path, parse=None, limit: Optional[int] = None, voice: Optional[str] = None) -> list[Row]:
@@ -83,7 +84,7 @@ def evaluate(manifest: Path, parse=None, limit: Optional[int] = None, voice: Opt
         if parse is not None:
             ok = frame(parse(tr.text).to_json()) == frame(item["command"])
         rows.append(Row(item["file"], item["voice"], item["text"], tr.raw, tr.text, ok,
-                        time.perf_counter() - start, audio.size / 16000))
+                        time.perf_counter() - start, audio.size / 16000, "constrained" in tr.warnings))
     return rows
 
 
@@ -98,8 +99,9 @@ def cer(rows: Iterable[Row], field: str) -> float:
 
 
 def report(rows: list[Row]) -> str:
-    """The table: per voice and overall, CER raw, CER corrected, frame accuracy, real-time factor."""
-    lines = [f"{'voice':28s} {'n':>3s} {'CER raw':>8s} {'CER corr':>8s} {'frame acc':>9s} {'RTF':>6s}"]
+    """The table: per voice and overall, CER raw, CER corrected (the final text), frame accuracy,
+    how often the constrained second pass chose the text, real-time factor."""
+    lines = [f"{'voice':28s} {'n':>3s} {'CER raw':>8s} {'CER corr':>8s} {'frame acc':>9s} {'2nd pass':>8s} {'RTF':>6s}"]
     voices = sorted({r.voice for r in rows}) + ["all"]
     for v in voices:
         sel = [r for r in rows if v == "all" or r.voice == v]
@@ -107,6 +109,6 @@ def report(rows: list[Row]) -> str:
         acc = f"{100 * sum(r.frame_ok for r in judged) / len(judged):8.2f}%" if judged else "      n/a"
         rtf = sum(r.seconds for r in sel) / max(sum(r.audio_s for r in sel), 1e-9)
         lines.append(f"{v:28s} {len(sel):3d} {100 * cer(sel, 'raw'):7.2f}% {100 * cer(sel, 'text'):7.2f}% "
-                     f"{acc} {rtf:6.3f}")
+                     f"{acc} {sum(r.constrained for r in sel):8d} {rtf:6.3f}")
     lines.append("paper's speech mode (iFlytek dictation + parser): frame accuracy 88.75%")
     return "\n".join(lines)

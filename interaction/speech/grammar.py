@@ -10,7 +10,8 @@ sample never drew are still in the language:
 * ``<PLACE>`` every place surface the generator writes (room codes in all their
   forms, buildings and aliases) and the names and aliases of ``planning.world``;
 * ``<NUM>``   a number as Whisper may write it (digits, Chinese numerals, decimals)
-  inside a measure (``<NUM>米``, ``每秒<NUM>毫米``, ``第<NUM>条腿``…).
+  inside a measure (``<NUM>米``, ``每秒<NUM>毫米``, ``第<NUM>条腿``…);
+* ``<DIR>``, ``<SPEED>``, ``<USE>`` every direction, speed word and tool the generator writes.
 
 A sentence is an optional politeness word, one clause, optionally a joiner (，
 然后 再 接着…) and a second clause (or an elliptic one: 放下, 剪断), and an optional
@@ -25,7 +26,11 @@ import threading
 from dataclasses import dataclass, field
 from functools import lru_cache
 
-SLOTS = ("<OBJ>", "<PLACE>", "<NUM>")
+SLOTS = ("<OBJ>", "<PLACE>", "<NUM>", "<DIR>", "<SPEED>", "<USE>")
+# Word classes of the generator's tokens that become slots: any filler of the class may
+# stand wherever one was drawn (the generator draws far fewer combinations than it allows).
+_SLOT_OF = {"obj": "<OBJ>", "dis_s": "<PLACE>", "dis_g": "<PLACE>", "dir": "<DIR>", "ve": "<SPEED>",
+            "use": "<USE>"}
 _CN_NUM = r"(?:\d+(?:\.\d+)?|[零一二两三四五六七八九十百]+(?:点[零一二三四五六七八九])?)"
 _MEASURE = re.compile(rf"^(每秒|第|以)?({_CN_NUM})(米半|米每秒|毫米每秒|厘米每秒|米|公尺|厘米|公分|毫米|步|度|秒钟|秒|分钟|号腿|条腿)$")
 POLITE = ("请", "麻烦", "帮我", "请你", "麻烦你", "请帮我")
@@ -77,20 +82,50 @@ class Grammar:
         """The words an item of a template stands for (a slot's fillers, or the word itself)."""
         return self.slots.get(item, [item])
 
+    def clause_ends(self, text: str, start: int) -> set[int]:
+        """Positions where one clause of the language, read from ``text[start:]``, can end."""
+        out: set[int] = set()
+        stack = [(self.clauses, start)]
+        seen = set()
+        while stack:
+            node, i = stack.pop()
+            if (id(node), i) in seen:
+                continue
+            seen.add((id(node), i))
+            if node.end:
+                out.add(i)
+            for item, child in node.children.items():
+                for w in self.words(item):
+                    if text.startswith(w, i):
+                        stack.append((child, i + len(w)))
+        return out
 
-def _template(tokens: list[tuple[str, str]], objects: set, places: set) -> list[str]:
+    def accepts(self, text: str) -> bool:
+        """Whether ``text`` (final punctuation aside) is a sentence of the command language."""
+        text = text.rstrip("。！!")
+        starts = {0} | {len(w) for w in POLITE if text.startswith(w)}
+        for i in starts:
+            for j in self.clause_ends(text, i):
+                rest = [j]
+                for joiner in JOINERS:
+                    if text.startswith(joiner, j):
+                        rest += sorted(self.clause_ends(text, j + len(joiner)))
+                for k in rest:
+                    if text[k:] == "" or text[k:] in ENDINGS:
+                        return True
+        return False
+
+
+def _template(tokens: list[tuple[str, str]], fillers: dict[str, set]) -> list[str]:
     items: list[str] = []
     for text, cls in tokens:
-        if cls == "obj":
-            objects.add(text)
-            items.append("<OBJ>")
-        elif cls in ("dis_s", "dis_g"):
-            places.add(text)
-            items.append("<PLACE>")
-        elif (m := _MEASURE.match(text)) and cls in ("dis", "t", "ang", "ve", "use"):
+        if (m := _MEASURE.match(text)) and cls in ("dis", "t", "ang", "ve", "use"):
             if m.group(1):
                 items.append(m.group(1))
             items += ["<NUM>", m.group(3)]
+        elif cls in _SLOT_OF:
+            fillers[_SLOT_OF[cls]].add(text)
+            items.append(_SLOT_OF[cls])
         elif text.strip():
             items.append(text)
     return items
@@ -104,8 +139,8 @@ def build(samples_per_clause: int = 400, seed: int = 7) -> Grammar:
     from planning.world import load_places
 
     lex = default_lexicon()
-    objects: set[str] = set()
-    places: set[str] = set()
+    fillers: dict[str, set[str]] = {slot: set() for slot in set(_SLOT_OF.values())}
+    objects, places = fillers["<OBJ>"], fillers["<PLACE>"]
     templates: set[tuple[str, ...]] = set()
     for i, split in enumerate(("train", "test")):
         g = Generator(random.Random(seed + i), lex, split)
@@ -113,7 +148,7 @@ def build(samples_per_clause: int = 400, seed: int = 7) -> Grammar:
             for _ in range(samples_per_clause):
                 clause = getattr(g, name)()
                 toks = [(t, c) for p in clause.pieces for t, c in p.tokens]
-                templates.add(tuple(_template(toks, objects, places)))
+                templates.add(tuple(_template(toks, fillers)))
     for word in ELLIPTIC:
         templates.add((word,))
     for p in load_places():
@@ -129,7 +164,8 @@ def build(samples_per_clause: int = 400, seed: int = 7) -> Grammar:
         for item in t:
             node = node.children.setdefault(item, Node())
         node.end = True
-    slots = {"<OBJ>": sorted(objects), "<PLACE>": sorted(places), "<NUM>": numbers()}
+    slots = {slot: sorted(words) for slot, words in fillers.items()}
+    slots["<NUM>"] = numbers()
     return Grammar(root, slots, len(templates))
 
 

@@ -122,34 +122,41 @@ def choose_hypothesis(rec: Recognition, s: SpeechSettings):
     return raw, heard, removed, fixed
 
 
+def prompt_echo(text: str, prompt: str = "") -> bool:
+    """Whether a transcript is a piece of the decoding prompt (Whisper echoes it on sound it
+    cannot read: 检查前方，右转)."""
+    bare = _PUNCT.sub("", normalise(text))
+    return bool(bare) and bare in _PUNCT.sub("", normalise(prompt or _asr_data()["prompt"]))
+
+
 def usable_command(text: str, prompt: str = "") -> bool:
     """Whether a free transcript reads as an instruction: it parses into at least one action,
-    and it is not a piece of the decoding prompt (Whisper echoes it on sound it cannot read)."""
+    and it is not a piece of the decoding prompt."""
     from interaction.language import parse
 
-    bare = _PUNCT.sub("", normalise(text))
-    if not bare:
-        return False
-    if bare in _PUNCT.sub("", normalise(prompt or _asr_data()["prompt"])):
+    if not _PUNCT.sub("", normalise(text)) or prompt_echo(text, prompt):
         return False
     command = parse(text)
     return bool(command.actions) and not command.error
 
 
-def constrained_pass(rec: Recognition, s: SpeechSettings):
-    """The best text of the command language for the utterance (``constrained.CommandSearch``),
-    or None when its calibrated score stays under the threshold in ``data/asr.json``."""
+def constrained_pass(rec: Recognition, s: SpeechSettings, free_text: str = ""):
+    """Run the grammar-constrained search (``constrained.CommandSearch``) on the utterance, the
+    free transcript scored alongside. Returns (the best text of the command language, or None
+    when its calibrated score stays under the threshold in ``data/asr.json`` or the free
+    transcript does at least as well; the free transcript's calibrated score, or None)."""
     from .constrained import command_search
 
     if rec.encoded is None:
-        return None
+        return None, None
     cfg = _asr_data()["constrained"]
     search = command_search(get_recognizer(s))
     cands = search.search(rec.encoded, beam=cfg["beam"], lam=cfg["lam"], lam_search=cfg["lam_search"],
-                          max_tokens=cfg["max_tokens"], keep=cfg["keep"])
-    if not cands or cands[0].score < cfg["threshold"]:
-        return None
-    return cands[0]
+                          max_tokens=cfg["max_tokens"], keep=cfg["keep"], extra=(free_text,))
+    free_score = next((c.score for c in cands if c.text == free_text), None)
+    if not cands or cands[0].score < cfg["threshold"] or cands[0].text == free_text:
+        return None, free_score
+    return cands[0], free_score
 
 
 def confirm_speech(x: np.ndarray) -> bool:
@@ -220,14 +227,20 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
     raw = "，".join(r for r in raws if r)
     text = "，".join(t.rstrip("。，") for t in texts)
     confidence = round(float(np.mean(confidences)), 4) if confidences else 0.0
-    if s.constrained and len(pieces) == 1 and not usable_command(text, s.prompt):
+    cfg = _asr_data()["constrained"]
+    if (s.constrained and len(pieces) == 1
+            and (confidence < cfg["below_confidence"] or not usable_command(text, s.prompt))):
         # Robotic or unclear speech: free decoding wandered off, but Whisper can still tell
         # which instruction of the command language it heard (see constrained.py).
-        cand = constrained_pass(rec, s)
+        cand, free_score = constrained_pass(rec, s, text)
         if cand is not None:
             text, corrections = cand.text, []
             confidence = round(float(np.exp(cand.audio)), 4)
             warnings = [w for w in warnings if w != "hallucination"] + ["constrained"]
+        elif prompt_echo(text, s.prompt) and (free_score is None or free_score < cfg["threshold"]):
+            # A piece of the prompt that the audio does not support is an echo, not speech.
+            text, corrections = "", []
+            warnings.append("hallucination")
     warnings = list(dict.fromkeys(warnings))
     if clipped > CLIPPED_REFUSE and text:
         # Speech this saturated comes out as confident nonsense; a wrong command is worse

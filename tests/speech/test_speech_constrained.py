@@ -1,0 +1,92 @@
+"""The constrained second pass: its grammar, its torch decoder against CTranslate2, and real
+espeak-ng clips through it (Whisper base, the committed fixtures)."""
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from interaction.speech import SpeechSettings, transcribe
+from interaction.speech.engines import get_recognizer
+from interaction.speech.evaluate import frame
+
+
+@pytest.fixture(scope="module")
+def search():
+    from interaction.speech.constrained import command_search
+
+    return command_search(get_recognizer(SpeechSettings.from_env()))
+
+
+def test_grammar_generalises_beyond_the_sampled_sentences():
+    from interaction.speech.grammar import grammar
+
+    g = grammar()
+    # Numbers, places, objects and directions in combinations the generator need not have drawn.
+    for text in ["向前走十七米", "往西南方向快速移动3米", "进入a309房间", "用夹钳夹住铁丝",
+                 "检查a304房间有没有烟雾", "左转，然后后退两步", "请向右转45度", "抬起第三条腿"]:
+        assert g.accepts(text), text
+    for text in ["明天会下雨吗", "我想喝一杯咖啡", "向前", ""]:
+        assert not g.accepts(text), text
+
+
+def test_torch_decoder_matches_ctranslate2(search, fixture_audio):
+    import torch
+
+    m = search.model
+    x = fixture_audio("es_06.wav")
+    encoded = search.encode(x)
+    text = search.tok.encode("抬起左手") + [search.eot]
+    ref = m.model.align(m.encode(_features(m, x)), search.start, [text[:-1]], x.size // 160)[0].text_token_probs
+    lp, _ = search.decoder.step(torch.tensor([search.start + text[:-1]]), search.decoder.empty_state(),
+                                search.decoder.memory(encoded))
+    ours = [math.exp(lp[0, len(search.start) - 1 + i, t].item()) for i, t in enumerate(text[:-1])]
+    # CTranslate2 runs int8, the torch decoder float32: close, not equal.
+    assert np.allclose(ours, ref[:len(ours)], atol=0.06)
+
+
+def _features(m, x):
+    from faster_whisper.audio import pad_or_trim
+
+    return pad_or_trim(m.feature_extractor(x)[..., :3000])
+
+
+def test_search_stays_inside_the_language_and_prefers_what_was_said(search, fixture_audio):
+    from interaction.speech.grammar import grammar
+
+    cands = search.search(search.encode(fixture_audio("es_05.wav")), beam=16)
+    assert cands and all(grammar().accepts(c.text) for c in cands)
+    assert cands == sorted(cands, key=lambda c: -c.score)
+    assert "5号腿" in cands[0].text or "五号腿" in cands[0].text
+
+
+@pytest.mark.parametrize("name", ["es_05.wav", "es_36.wav"])
+def test_robotic_commands_are_recognised_by_the_second_pass(name, manifest, fixtures_dir):
+    from interaction.language import parse
+
+    item = {m["file"]: m for m in manifest}[name]
+    tr = transcribe((fixtures_dir / name).read_bytes())
+    assert frame(parse(tr.text).to_json()) == frame(item["command"])
+    if "constrained" in tr.warnings:
+        assert tr.raw != tr.text or tr.raw == ""
+
+
+@pytest.mark.parametrize("name", ["es_37.wav", "zh_37.wav"])
+def test_off_domain_speech_is_not_forced_into_a_command(name, manifest, fixtures_dir):
+    from interaction.speech import understand
+
+    item = {m["file"]: m for m in manifest}[name]
+    assert not item["command"]["actions"]          # 今天天气怎么样: talk, not an instruction
+    tr, command = understand((fixtures_dir / name).read_bytes())
+    assert not command.actions
+    assert "constrained" not in tr.warnings
+
+
+def test_the_second_pass_can_be_switched_off(fixtures_dir, monkeypatch):
+    monkeypatch.setenv("HEX_ASR_CONSTRAINED", "0")
+    s = SpeechSettings.from_env()
+    assert s.constrained is False
+    tr = transcribe((fixtures_dir / "es_05.wav").read_bytes(), settings=s)
+    assert "constrained" not in tr.warnings
+    on = replace(s, constrained=True)
+    assert on.constrained and SpeechSettings().constrained
