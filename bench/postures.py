@@ -78,6 +78,10 @@ def run_one(kind: str, config: str | None, n: int, warmup: int) -> dict:
         if path.exists():
             det = CornerNetDetector.load(config)
             size_mb = path.stat().st_size / 1e6
+            if det.refiner is not None:
+                from interaction.postures.cornernet.refine import refiner_path
+
+                size_mb += refiner_path().stat().st_size / 1e6
         else:
             det = CornerNetDetector(CornerNetSqueeze(CONFIGS[config]))
             size_mb = sum(p.numel() for p in det.model.parameters()) * 2 / 1e6

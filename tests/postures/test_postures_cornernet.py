@@ -118,3 +118,99 @@ def test_shipped_cpu_model_behind_detect():
     assert raw, "grouping yields candidate boxes"
     with pytest.raises(PostureError):
         detect(b"\x00" * 100, backend="cornernet")
+
+
+def test_square_crop_centres_the_box_and_repeats_the_border():
+    from interaction.postures.cornernet.refine import square_crop
+
+    img = np.zeros((100, 200, 3), np.uint8)
+    img[:, :100] = (200, 0, 0)
+    img[40:60, 0:20] = (0, 255, 0)
+    crop = square_crop(img, [0, 40, 20, 60], 2.0, 40)
+    assert crop.shape == (40, 40, 3)
+    assert tuple(crop[20, 20]) == (0, 255, 0)           # the box is in the middle
+    assert tuple(crop[20, 0]) == (0, 255, 0)            # past the frame's left edge: its edge pixels
+    assert tuple(crop[0, 30]) == (200, 0, 0)
+    wider = square_crop(img, [0, 40, 20, 60], 2.0, 40, jitter=(2.0, 0.0, 0.0))
+    assert (wider[:, :, 1] == 255).sum() < (crop[:, :, 1] == 255).sum()
+
+
+def _write_renders(root, postures, per, seed):
+    import json
+
+    from PIL import Image
+
+    from interaction.postures import synth
+
+    root.mkdir(parents=True, exist_ok=True)
+    for split in ("train", "val"):
+        with open(root / f"{split}.jsonl", "w") as f:
+            for i, posture in enumerate(postures):
+                for n in range(per):
+                    hand = ("left", "right")[n % 2]
+                    img, box = synth.render_sample(posture, "lab", hand, np.random.default_rng([seed, i, n, split == "val"]))
+                    name = f"{split}_{posture}_{n}.jpg"
+                    Image.fromarray(img).save(root / name)
+                    f.write(json.dumps({"file": name, "objects": [{"posture": posture, "hand": hand, "box": box}]}) + "\n")
+
+
+def test_crop_classifier_trains_and_mirrors_labels(tmp_path):
+    from interaction.postures import vocab
+    from interaction.postures.cornernet import refine
+
+    _write_renders(tmp_path, ["Fist", "Spread", "1Left"], 6, 5)
+    torch.manual_seed(0)
+    lines = []
+    model = refine.train(tmp_path, epochs=40, batch=6, use_real=False, out=tmp_path / "r.pt", log=lines.append)
+    losses = [float(line.split(" loss ")[1].split()[0]) for line in lines if " loss " in line]
+    assert len(losses) == 8 and losses[-1] < 0.8 * losses[0]
+    assert (tmp_path / "r.pt").exists() and model.meta["train_crops"] == 18
+    data = refine.CropSet([(tmp_path / "val_Fist_0.jpg", [("1Left", [0, 0, 40, 40], "left")])], log=lambda *a: None)
+    assert data.mirror[vocab.INDEX["1Left"]] == vocab.INDEX["1Right"]
+    x, y, hand = data.batch(np.array([0, 0, 0, 0, 0, 0, 0, 0]), np.random.default_rng(1))
+    assert x.shape == (8, 3, refine.CROP, refine.CROP)
+    flipped = y == vocab.INDEX["1Right"]
+    assert flipped.any() and (~flipped).any()          # mirrored crops swap the direction and the hand
+    assert torch.all(hand[flipped] == 1.0) and torch.all(hand[~flipped] == 0.0)
+    from interaction.postures.cornernet.train import synthetic_samples
+
+    seen = refine.CropSet(synthetic_samples(tmp_path, "train"), log=lambda *a: None)
+    assert refine.accuracy(model.net, seen) >= 0.5     # well above chance (1/3) on the crops it saw
+    assert 0.0 <= model.meta["val_accuracy"] <= 1.0
+
+
+def test_shipped_crop_classifier_names_fresh_renders():
+    """Renders from seeds no data split uses, through the whole cornernet backend."""
+    from interaction.postures import synth, vocab
+    from interaction.postures.cornernet.detector import CornerNetDetector
+    from interaction.postures.cornernet.refine import refiner_path
+
+    assert refiner_path().exists() and refiner_path().stat().st_size < 20e6
+    det = CornerNetDetector.load("cpu")
+    assert det.refiner is not None
+    right = total = 0
+    for i, posture in enumerate(vocab.POSTURES):
+        for hand in ("left", "right"):
+            img, box = synth.render_sample(posture, ("conference", "lab", "corridor")[i % 3], hand,
+                                           np.random.default_rng([4242, i, hand == "right"]))
+            dets = [d for d in det.detect(img) if D.box_iou(np.array([d.box]), np.array([box]))[0, 0] >= 0.5]
+            total += 1
+            right += bool(dets) and dets[0].posture == posture
+    assert right >= 0.9 * total, f"{right}/{total}"
+
+
+def test_crop_classifier_is_mirror_equivariant():
+    """Read with its mirror image, a flipped frame gives exactly the mirrored posture and the
+    other hand: the operator's direction never depends on which way the crop was read."""
+    from interaction.postures import synth, vocab
+    from interaction.postures.cornernet.refine import Refiner
+
+    ref = Refiner.load()
+    img, box = synth.render_sample("1Left", "lab", "right", np.random.default_rng([4243, 1]))
+    w = img.shape[1]
+    p, right = ref.classify(img, [box])
+    q, right_q = ref.classify(np.ascontiguousarray(img[:, ::-1]), [[w - box[2], box[1], w - box[0], box[3]]])
+    mirror = [vocab.INDEX[vocab.mirror(n)] for n in vocab.POSTURES]
+    np.testing.assert_allclose(q[0], p[0][mirror], atol=1e-4)
+    assert right_q[0] == pytest.approx(1.0 - right[0], abs=1e-4)
+    assert vocab.POSTURES[int(p[0].argmax())] == "1Left" and vocab.POSTURES[int(q[0].argmax())] == "1Right"

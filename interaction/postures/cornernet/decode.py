@@ -43,15 +43,19 @@ def box_iou(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def decode(tl: dict, br: dict, k: int = 20, emb_threshold: float = 0.5, nms_iou: float = 0.5,
-           min_score: float = 0.05) -> list[tuple[int, float, list[float], float]]:
+           min_score: float = 0.05, agnostic: bool = False) -> list[tuple[int, float, list[float], float]]:
     """Group corners of one image into boxes: (class, score, box in input px, p(right hand)).
 
     Top-k corners of each heatmap are paired when they have the same class, the bottom-right
     lies below and right of the top-left, and their embeddings are within ``emb_threshold``;
     a pair's score is the mean of its corners'. Overlapping boxes are suppressed across
-    classes (one hand shows one posture).
+    classes (one hand shows one posture). With ``agnostic`` the 25 heatmaps are merged (the
+    strongest class at each pixel) and every box has class 0: a hand whose corners the network
+    spreads over confusable classes still scores as a hand, for a classifier that names it later.
     """
     ht, hb = torch.sigmoid(tl["heat"][0]), torch.sigmoid(br["heat"][0])
+    if agnostic:
+        ht, hb = ht.max(0, keepdim=True).values, hb.max(0, keepdim=True).values
     st, ct, yt, xt = _topk(ht, k)
     sb, cb, yb, xb = _topk(hb, k)
     ot = tl["off"][0][:, yt, xt].T

@@ -1,4 +1,5 @@
-"""The ``cornernet`` backend: a trained CornerNet-Squeeze behind ``detect(rgb)``."""
+"""The ``cornernet`` backend: a trained CornerNet-Squeeze behind ``detect(rgb)``; its boxes are
+re-read by the crop classifier (refine.py) when that model ships beside it."""
 from __future__ import annotations
 
 import threading
@@ -8,25 +9,29 @@ import torch
 
 from interaction.postures import vocab
 from interaction.postures.cornernet.decode import decode, letterbox
+from interaction.postures.cornernet.refine import Refiner, refiner_path
 from interaction.postures.cornernet.train import load, model_path
 from interaction.postures.detection import PostureDetection
 from interaction.postures.errors import PostureError
 
 
 class CornerNetDetector:
-    def __init__(self, model, score_threshold: float | None = None):
+    def __init__(self, model, score_threshold: float | None = None, refiner: Refiner | None = None):
         self.model = model.eval()
         self.cfg = model.cfg
+        self.refiner = refiner
         self.score_threshold = self.cfg.score_threshold if score_threshold is None else score_threshold
         self._lock = threading.Lock()
 
     @classmethod
-    def load(cls, config: str = "cpu", **kw) -> "CornerNetDetector":
+    def load(cls, config: str = "cpu", refine: bool = True, **kw) -> "CornerNetDetector":
+        """The shipped model of ``config``; with ``refine``, its crop classifier too when trained."""
         path = model_path(config)
         if not path.exists():
             raise PostureError(f"no trained cornernet model for config {config!r} ({path}); "
                                f"run `python -m interaction.postures train --backend cornernet --config {config}`")
-        return cls(load(path), **kw)
+        refiner = Refiner.load() if refine and refiner_path().exists() else None
+        return cls(load(path), refiner=refiner, **kw)
 
     def raw(self, rgb: np.ndarray, min_score: float = 0.05) -> list[tuple[int, float, list[float], float]]:
         """(class, score, box in frame px, p(right)) for every grouped box above ``min_score``."""
@@ -36,11 +41,20 @@ class CornerNetDetector:
             tl, br = self.model(x)[-1]
         out = []
         h, w = rgb.shape[:2]
-        for c, score, box, p_right in decode(tl, br, k=self.cfg.top_k, min_score=min_score):
+        agnostic = self.refiner is not None
+        for c, score, box, p_right in decode(tl, br, k=self.cfg.top_k, min_score=min_score, agnostic=agnostic):
             b = [min(max(box[0] / s, 0), w), min(max(box[1] / s, 0), h), min(max(box[2] / s, 0), w),
                  min(max(box[3] / s, 0), h)]
             if b[2] > b[0] and b[3] > b[1]:
                 out.append((c, score, b, p_right))
+        if self.refiner is not None and out:
+            # The crop names the posture and the hand; the score keeps the box's confidence
+            # that a hand is there and the crop's confidence in what it shows.
+            with self._lock:
+                probs, right = self.refiner.classify(rgb, [b for _, _, b, _ in out])
+            out = [(int(p.argmax()), float(np.sqrt(score * p.max())), b, float(r))
+                   for (_, score, b, _), p, r in zip(out, probs, right)]
+            out.sort(key=lambda d: -d[1])
         return out
 
     def detect(self, rgb: np.ndarray, min_score: float | None = None) -> list[PostureDetection]:

@@ -16,9 +16,10 @@ def _detect_fn(det: CornerNetDetector, min_score: float):
     return lambda p: det.detect(np.asarray(Image.open(p).convert("RGB")), min_score=min_score)
 
 
-def run(config: str, synth_dir: Path, min_score: float = 0.05, log=print) -> dict:
-    det = CornerNetDetector.load(config)
+def run(config: str, synth_dir: Path, min_score: float = 0.05, refine: bool = True, log=print) -> dict:
+    det = CornerNetDetector.load(config, refine=refine)
     log(f"cornernet {config}: {det.model.meta}")
+    log(f"crop classifier: {det.refiner.meta if det.refiner else 'off (classes from the corner heatmaps)'}")
     res = {}
     if (Path(synth_dir) / "test.jsonl").exists():
         res["synthetic"] = evaluate.eval_images(evaluate.synthetic_image_items(Path(synth_dir)),

@@ -1,0 +1,265 @@
+"""The crop classifier that re-reads each CornerNet box at the frame's own resolution.
+
+CornerNet-Squeeze finds hands well (≥ 99 % of synthetic and real test hands at IoU ≥ 0.5) but
+its class comes from corner heatmaps of a 192 × 160 input, where a hand is ~25 px wide and
+Stop differs from BackUp by the shade of the palm and OK from Three by one fingertip. So each
+grouped box is cropped from the full frame (a square around the box, 96 × 96) and classified
+by a small SqueezeNet of fire modules; its posture and hand replace the corner class, and the
+detection score becomes the geometric mean of the box score and the crop's class probability.
+
+Training: synthetic train split, hands-dataset train photos (finger counts, hands with their
+side where MediaPipe matched one) and user captures, each crop seen with jittered boxes (the
+detector's boxes are never exact) and mirrored (posture mirrored, hand swapped). A fixed
+number of epochs from a seed, so the same command writes the same model.
+"""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+import torch
+import torch.nn as nn
+import torch.nn.functional as F
+
+from interaction.postures import vocab
+
+CROP = 96           # classifier input (square): a 320 x 240 frame's hand at about its own resolution
+BASE = 160          # stored crop, wide enough to jitter inside (box side 100 px)
+BASE_SPAN = 1.6     # stored crop side / box's longer side
+TIGHT_SPAN = 1.15   # crop side / box's longer side at inference
+HAND_CODE = {"right": 1.0, "left": 0.0, None: -1.0}
+_MIRROR = np.array([vocab.INDEX[vocab.mirror(p)] for p in vocab.POSTURES])  # class id of each id's mirror image
+
+
+def refiner_path() -> Path:
+    return vocab.MODELS_DIR / "cornernet_refine.pt"
+
+
+def square_crop(rgb: np.ndarray, box, span: float, size: int, jitter: Optional[tuple] = None) -> np.ndarray:
+    """A ``size`` × ``size`` crop of the square of side ``span`` × the box's longer side around
+    its centre (``jitter``: scale factor and centre shift in units of that side); the frame's
+    edge pixels are repeated past its border."""
+    import cv2
+
+    x0, y0, x1, y1 = (float(v) for v in box)
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    side = max(x1 - x0, y1 - y0, 2.0) * span
+    if jitter is not None:
+        k, dx, dy = jitter
+        cx, cy, side = cx + dx * side, cy + dy * side, side * k
+    scale = size / side
+    # Box coordinates are pixel edges, warpAffine's are pixel centres: map edge to edge, so a
+    # mirrored frame with its mirrored box gives exactly the mirrored crop.
+    m = np.float32([[scale, 0, (0.5 - cx) * scale + size / 2 - 0.5],
+                    [0, scale, (0.5 - cy) * scale + size / 2 - 0.5]])
+    interp = cv2.INTER_AREA if scale < 1 else cv2.INTER_LINEAR
+    return cv2.warpAffine(np.ascontiguousarray(rgb), m, (size, size), flags=interp, borderMode=cv2.BORDER_REPLICATE)
+
+
+class Fire(nn.Module):
+    """SqueezeNet's fire module: 1×1 squeeze, then 1×1 and 3×3 expands side by side."""
+
+    def __init__(self, cin: int, cout: int):
+        super().__init__()
+        sq = max(8, cout // 4)
+        self.squeeze = nn.Sequential(nn.Conv2d(cin, sq, 1, bias=False), nn.BatchNorm2d(sq), nn.ReLU(inplace=True))
+        self.e1 = nn.Conv2d(sq, cout // 2, 1, bias=False)
+        self.e3 = nn.Conv2d(sq, cout - cout // 2, 3, padding=1, bias=False)
+        self.bn = nn.BatchNorm2d(cout)
+
+    def forward(self, x):
+        s = self.squeeze(x)
+        return F.relu(self.bn(torch.cat([self.e1(s), self.e3(s)], 1)), inplace=True)
+
+
+class CropNet(nn.Module):
+    """``crop`` × ``crop`` RGB crop → 25 posture logits and one hand logit (right)."""
+
+    def __init__(self, widths=(32, 64, 96, 128), num_classes: int = len(vocab.POSTURES), crop: int = CROP):
+        super().__init__()
+        w0, w1, w2, w3 = widths
+        self.crop = crop
+        self.features = nn.Sequential(
+            nn.Conv2d(3, w0, 3, stride=2, padding=1, bias=False), nn.BatchNorm2d(w0), nn.ReLU(inplace=True),  # 1/2
+            Fire(w0, w1), nn.MaxPool2d(2),                 # 1/4
+            Fire(w1, w1), Fire(w1, w2), nn.MaxPool2d(2),   # 1/8
+            Fire(w2, w2), Fire(w2, w3), nn.MaxPool2d(2),   # 1/16
+            Fire(w3, w3))
+        self.drop = nn.Dropout(0.2)
+        self.cls = nn.Linear(w3, num_classes)
+        self.hand = nn.Linear(w3, 1)
+        self.widths = tuple(widths)
+
+    def forward(self, x):
+        x = (x - 128.0) / 64.0
+        f = self.features(x)
+        f = self.drop(F.adaptive_avg_pool2d(f, 1).flatten(1))
+        return self.cls(f), self.hand(f)[:, 0]
+
+
+class Refiner:
+    """The trained CropNet behind ``classify(rgb, boxes)``."""
+
+    def __init__(self, net: CropNet, meta: Optional[dict] = None):
+        self.net = net.eval()
+        self.meta = meta or {}
+
+    @classmethod
+    def load(cls, path: Optional[Path] = None) -> "Refiner":
+        ck = torch.load(path or refiner_path(), map_location="cpu", weights_only=True)
+        net = CropNet(tuple(ck["widths"]), crop=int(ck.get("crop", 80)))
+        net.load_state_dict({k: v.float() if v.is_floating_point() else v for k, v in ck["state_dict"].items()})
+        return cls(net, ck.get("meta", {}))
+
+    def classify(self, rgb: np.ndarray, boxes, mirror: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """(class probabilities (n, 25), p(right hand) (n,)) for the boxes of one frame.
+
+        With ``mirror`` each crop is also read flipped, its posture mirrored back and its hand
+        swapped back, and the two readings averaged: one more crop per hand (about a
+        millisecond) for a point of accuracy on the synthetic validation split."""
+        if not len(boxes):
+            return np.zeros((0, len(vocab.POSTURES)), np.float32), np.zeros(0, np.float32)
+        crops = np.stack([square_crop(rgb, b, TIGHT_SPAN, self.net.crop) for b in boxes])
+        if mirror:
+            crops = np.concatenate([crops, crops[:, :, ::-1]])
+        x = torch.from_numpy(np.ascontiguousarray(crops)).permute(0, 3, 1, 2).float()
+        with torch.no_grad():
+            logits, hand = self.net(x)
+        probs, right = torch.softmax(logits, 1).numpy(), torch.sigmoid(hand).numpy()
+        if mirror:
+            n = len(boxes)
+            probs = (probs[:n] + probs[n:][:, _MIRROR]) / 2
+            right = (right[:n] + 1.0 - right[n:]) / 2
+        return probs, right
+
+
+def save(net: CropNet, path: Path, meta: dict) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    state = {k: (v.half() if v.is_floating_point() else v) for k, v in net.state_dict().items()}
+    tmp = path.with_suffix(".part")
+    torch.save({"widths": list(net.widths), "crop": net.crop, "state_dict": state, "meta": meta}, tmp)
+    tmp.replace(path)
+
+
+class CropSet:
+    """Every object of the samples as a stored BASE × BASE crop, with its class and hand code."""
+
+    def __init__(self, samples, log=print):
+        from interaction.postures.cornernet.train import _load_rgb
+
+        crops, cls, hands = [], [], []
+        for n, (path, objs) in enumerate(samples):
+            rgb = _load_rgb(path)
+            for posture, box, hand in objs:
+                crops.append(square_crop(rgb, box, BASE_SPAN, BASE))
+                cls.append(vocab.INDEX[posture])
+                hands.append(HAND_CODE[hand])
+            if n and n % 2000 == 0:
+                log(f"  cropped {n}/{len(samples)}")
+        self.crops = np.stack(crops)
+        self.cls = np.array(cls, np.int64)
+        self.hands = np.array(hands, np.float32)
+        self.mirror = _MIRROR
+
+    def __len__(self):
+        return len(self.crops)
+
+    def batch(self, idx, rng: Optional[np.random.Generator]):
+        """Crops for ``idx``: jittered, mirrored and re-lit when ``rng`` is given, else the
+        inference crop (TIGHT_SPAN around the stored box)."""
+        import cv2
+
+        centre = BASE / 2
+        box_side = BASE / BASE_SPAN
+        box = (centre - box_side / 2, centre - box_side / 2, centre + box_side / 2, centre + box_side / 2)
+        xs, ys, hs = [], self.cls[idx].copy(), self.hands[idx].copy()
+        for n, i in enumerate(idx):
+            base = self.crops[i]
+            if rng is None:
+                xs.append(square_crop(base, box, TIGHT_SPAN, CROP))
+                continue
+            jit = (rng.uniform(0.85, 1.25), rng.uniform(-0.08, 0.08), rng.uniform(-0.08, 0.08))
+            im = square_crop(base, box, TIGHT_SPAN, CROP, jitter=jit).astype(np.float32)
+            if rng.random() < 0.5:
+                im = im[:, ::-1]
+                ys[n] = self.mirror[ys[n]]
+                hs[n] = 1.0 - hs[n] if hs[n] >= 0 else hs[n]
+            im = im * rng.uniform(0.7, 1.3) + rng.uniform(-25, 25)
+            im = im * rng.uniform(0.85, 1.15, size=3)  # colour cast
+            if rng.random() < 0.2:
+                im = cv2.GaussianBlur(im, (3, 3), rng.uniform(0.3, 1.2))
+            xs.append(np.clip(im, 0, 255))
+        x = torch.from_numpy(np.ascontiguousarray(np.stack(xs))).permute(0, 3, 1, 2).float()
+        return x, torch.from_numpy(ys), torch.from_numpy(hs)
+
+
+def accuracy(net: CropNet, data: CropSet, batch: int = 256) -> float:
+    net.eval()
+    right = 0
+    with torch.no_grad():
+        for s in range(0, len(data), batch):
+            idx = np.arange(s, min(len(data), s + batch))
+            x, y, _ = data.batch(idx, None)
+            right += int((net(x)[0].argmax(1) == y).sum())
+    return right / max(1, len(data))
+
+
+def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr: float = 3e-3,
+          dataset_dir: Optional[Path] = None, use_real: bool = True, out: Optional[Path] = None,
+          extra_synth: tuple = (), log=print) -> Refiner:
+    """Train the crop classifier for ``epochs`` epochs; writes models/cornernet_refine.pt.
+
+    ``extra_synth``: more synthetic sets rendered with other seeds (``generate --seed 1``);
+    all their splits train, since none of their images is in the test split of ``synth_dir``."""
+    from interaction.postures.cornernet import train as cn_train
+
+    out = Path(out) if out else refiner_path()
+    torch.manual_seed(seed)
+    rng = np.random.default_rng(seed)
+    samples = cn_train.synthetic_samples(synth_dir, "train")
+    for extra in extra_synth:
+        for split in ("train", "val", "test"):
+            samples += cn_train.synthetic_samples(Path(extra), split)
+    n_synth = len(samples)
+    if use_real:
+        samples += cn_train.hands_dataset_samples("train")
+    if dataset_dir is not None:
+        samples += cn_train.capture_samples(Path(dataset_dir))
+    data = CropSet(samples, log)
+    val = CropSet(cn_train.synthetic_samples(synth_dir, "val"), log)
+    log(f"refiner: {len(data)} training crops ({n_synth} synthetic images + "
+        f"{len(samples) - n_synth} real/captured), {len(val)} synthetic val crops")
+    net = CropNet()
+    opt = torch.optim.AdamW(net.parameters(), lr=lr, weight_decay=5e-4)
+    steps = epochs * (len(data) // batch)
+    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=lr, total_steps=steps, pct_start=0.1)
+    t0, step = time.time(), 0
+    for epoch in range(epochs):
+        net.train()
+        order = rng.permutation(len(data))
+        total = 0.0
+        for s in range(0, len(order) - batch + 1, batch):
+            x, y, hand = data.batch(order[s:s + batch], rng)
+            logits, hl = net(x)
+            loss = F.cross_entropy(logits, y, label_smoothing=0.05)
+            known = hand >= 0
+            if known.any():
+                loss = loss + 0.3 * F.binary_cross_entropy_with_logits(hl[known], hand[known])
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            sched.step()
+            step += 1
+            total += loss.item()
+        if epoch % 5 == 4 or epoch == epochs - 1:
+            log(f"  epoch {epoch + 1}/{epochs} {time.time() - t0:.0f}s loss {total / max(1, len(order) // batch):.3f} "
+                f"val acc {accuracy(net, val):.4f}")
+    meta = {"seed": seed, "epochs": epochs, "batch": batch, "lr": lr, "train_crops": len(data),
+            "synthetic_images": n_synth, "extra_synth": [Path(e).name for e in extra_synth], "val_accuracy": round(accuracy(net, val), 4),
+            "seconds": round(time.time() - t0)}
+    net.eval()
+    save(net, out, meta)
+    log(f"saved {out} ({out.stat().st_size // 1024} KB): {meta}")
+    return Refiner(net, meta)
