@@ -1,4 +1,5 @@
-"""Audio → Transcript: decode, find the speech, recognise, drop hallucinations, correct to the domain."""
+"""Audio → Transcript: decode, find the speech, recognise, drop hallucinations, correct to the domain,
+and, when the free transcript is no usable command, ask the grammar-constrained second pass."""
 from __future__ import annotations
 
 import json
@@ -31,7 +32,8 @@ class Transcript:
     language: the decoding language; confidence: the engine's, in [0, 1] (0 when nothing
     was heard); corrections: the replacements made; warnings: ``no_speech``, ``clipped``,
     ``hallucination``, ``truncated``, ``constrained`` (the text is the grammar-constrained
-    second pass's choice, not the free transcript, which stays in ``raw``).
+    second pass's choice, not the free transcript, which stays in ``raw``), ``unsupported``
+    (the second pass found the free transcript unsupported by the audio and withheld it).
     """
 
     text: str
@@ -123,10 +125,14 @@ def choose_hypothesis(rec: Recognition, s: SpeechSettings):
 
 
 def prompt_echo(text: str, prompt: str = "") -> bool:
-    """Whether a transcript is a piece of the decoding prompt (Whisper echoes it on sound it
-    cannot read: 检查前方，右转)."""
+    """Whether a transcript is made of pieces (two characters or more) of the decoding prompt:
+    Whisper echoes and recombines it on sound it cannot read (检查前方，右转 / 检查右转右转)."""
     bare = _PUNCT.sub("", normalise(text))
-    return bool(bare) and bare in _PUNCT.sub("", normalise(prompt or _asr_data()["prompt"]))
+    p = _PUNCT.sub("", normalise(prompt or _asr_data()["prompt"]))
+    ok = [True] + [False] * len(bare)
+    for i in range(2, len(bare) + 1):
+        ok[i] = any(ok[j] and bare[j:i] in p for j in range(0, i - 1))
+    return bool(bare) and ok[-1]
 
 
 def usable_command(text: str, prompt: str = "") -> bool:
@@ -178,7 +184,11 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
                settings: Optional[SpeechSettings] = None) -> Transcript:
     """Turn one utterance (encoded bytes in any accepted format, or float32 16 kHz mono samples)
     into a Transcript. Silence and noise give an empty Transcript (``warnings`` says why)
-    without running the model; undecodable or over-long input raises SpeechError."""
+    without running the model; undecodable or over-long input raises SpeechError. When the
+    free transcript of a one-window utterance does not parse into an instruction, is an echo
+    of the prompt, or has a confidence under ``below_confidence`` (``data/asr.json``), the
+    constrained pass (``constrained.py``) may replace ``text`` with a sentence of the command
+    language (warning ``constrained``; ``raw`` keeps the free transcript)."""
     s = settings or SpeechSettings.from_env()
     if isinstance(audio, np.ndarray):
         x = np.asarray(audio, dtype=np.float32).reshape(-1)
@@ -237,10 +247,13 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
             text, corrections = cand.text, []
             confidence = round(float(np.exp(cand.audio)), 4)
             warnings = [w for w in warnings if w != "hallucination"] + ["constrained"]
-        elif prompt_echo(text, s.prompt) and (free_score is None or free_score < cfg["threshold"]):
-            # A piece of the prompt that the audio does not support is an echo, not speech.
+        elif text and (free_score is None
+                       or free_score < cfg["threshold" if prompt_echo(text, s.prompt) else "free_floor"]):
+            # A transcript the audio does not support (scored the same way, it does worse than
+            # null audio would) is Whisper's invention, an echo of its prompt most often; no
+            # command is better than a wrong one.
             text, corrections = "", []
-            warnings.append("hallucination")
+            warnings.append("unsupported")
     warnings = list(dict.fromkeys(warnings))
     if clipped > CLIPPED_REFUSE and text:
         # Speech this saturated comes out as confident nonsense; a wrong command is worse

@@ -90,3 +90,15 @@ def test_the_second_pass_can_be_switched_off(fixtures_dir, monkeypatch):
     assert "constrained" not in tr.warnings
     on = replace(s, constrained=True)
     assert on.constrained and SpeechSettings().constrained
+
+
+def test_prompt_echoes_are_recognised_as_such():
+    from interaction.speech.recognizer import prompt_echo, usable_command
+
+    # The prompt (data/asr.json) is 机器人指令：检查前方，然后向后退三米，右转，举起右手，停止。
+    for text in ["检查前方，右转", "检查右转右转", "机器人指令：检查前方，", "右转"]:
+        assert prompt_echo(text), text
+    for text in ["去图书馆", "停下", "抬起5号腿", ""]:
+        assert not prompt_echo(text), text
+    assert not usable_command("检查前方，右转")         # parses, but is what Whisper writes on unreadable sound
+    assert usable_command("去图书馆") and not usable_command("今天天气怎么样")
