@@ -270,11 +270,16 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
 
 def warm_up(settings: Optional[SpeechSettings] = None) -> None:
     """Load everything the first utterance would otherwise wait for: the model (joined if
-    needed), the Silero VAD, the lexicon index and jieba's dictionary. Call at service start."""
+    needed), the Silero VAD, the lexicon index and jieba's dictionary, and with the second pass
+    on, its grammar, torch decoder and null-audio memory (a few seconds). Call at service start."""
     from .correction import _jieba
 
     s = settings or SpeechSettings.from_env()
-    get_recognizer(s)
+    engine = get_recognizer(s)
+    if s.constrained and hasattr(engine, "model_path"):
+        from .constrained import command_search
+
+        command_search(engine).null_memory()
     confirm_speech(np.zeros(SAMPLE_RATE, dtype=np.float32))
     corrector()
     _jieba()
