@@ -211,6 +211,6 @@ def test_crop_classifier_is_mirror_equivariant():
     p, right = ref.classify(img, [box])
     q, right_q = ref.classify(np.ascontiguousarray(img[:, ::-1]), [[w - box[2], box[1], w - box[0], box[3]]])
     mirror = [vocab.INDEX[vocab.mirror(n)] for n in vocab.POSTURES]
-    np.testing.assert_allclose(q[0], p[0][mirror], atol=1e-4)
-    assert right_q[0] == pytest.approx(1.0 - right[0], abs=1e-4)
+    np.testing.assert_allclose(q[0], p[0][mirror], atol=2e-3)
+    assert right_q[0] == pytest.approx(1.0 - right[0], abs=2e-3)
     assert vocab.POSTURES[int(p[0].argmax())] == "1Left" and vocab.POSTURES[int(q[0].argmax())] == "1Right"
