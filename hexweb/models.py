@@ -14,7 +14,12 @@ def hash_token(token: str) -> str:
 
 
 def new_token() -> str:
-    return secrets.token_urlsafe(32)
+    """A URL-safe secret that never starts with "-": pasted after ``--token`` on a command line,
+    such a token would be read as an option (argparse: "expected one argument")."""
+    while True:
+        token = secrets.token_urlsafe(32)
+        if not token.startswith("-"):
+            return token
 
 
 class Robot(models.Model):

@@ -22,6 +22,8 @@ ROOT = Path(__file__).resolve().parents[2]
     (["--host", "ws://127.0.0.1:9", "--world", "bogus"], "unknown world 'bogus'"),
     (["--host", "ws://127.0.0.1:9", "--world", "floor99"], "no floor 99"),
     (["--host", "ws://127.0.0.1:9", "--log-level", "LOUD"], "unknown log level"),
+    # a token that starts with "-" still parses in the --token=VALUE form (and gets as far as the world check)
+    (["--token=-Xy_z", "--host", "ws://127.0.0.1:9", "--world", "bogus"], "unknown world 'bogus'"),
 ])
 def test_bad_arguments_exit_2_with_the_reason(args, reason):
     out = subprocess.run([sys.executable, "-m", "robotsim.agent", "--robot", "r", "--token", "t", "--no-render", *args],

@@ -105,7 +105,7 @@ class Host:
         env = dict(self.env, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
         proc = subprocess.Popen(
             [sys.executable, "-m", "robotsim.agent", "--host", self.ws, "--robot", robot,
-             "--token", self.robot_tokens[robot], "--realtime-factor", realtime_factor, *extra],
+             f"--token={self.robot_tokens[robot]}", "--realtime-factor", realtime_factor, *extra],
             cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT)
         self.agents.append(proc)
         if wait:
