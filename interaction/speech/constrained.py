@@ -22,12 +22,13 @@ import numpy as np
 import torch
 
 from .decoder import Memory, WhisperDecoder, get_decoder
-from .grammar import ENDINGS, JOINERS, POLITE, Grammar, Node, grammar
+from .grammar import ENDINGS, JOINERS, MAX_CLAUSES, POLITE, Grammar, Node, grammar
 from .settings import SAMPLE_RATE
 
-# Phases of a sentence: before the politeness word, in clause 1, after it, in clause 2,
-# after it, after the final particle.
-_POLITE, _C1, _AFTER1, _C2, _AFTER2, _END = range(6)
+# Phases of a sentence: 0 before the opener, 2k - 1 in clause k, 2k after it, _END after
+# the final particle.
+_POLITE, _C1 = 0, 1
+_END = 2 * MAX_CLAUSES + 1
 
 
 @dataclass(frozen=True)
@@ -91,17 +92,15 @@ class CommandSearch:
             if ph == _POLITE:
                 out += [(w, _C1, self.grammar.clauses) for w in POLITE]
                 stack.append((_C1, self.grammar.clauses))
-            elif ph in (_C1, _C2):
+            elif ph < _END and ph % 2 == 1:
                 for item, child in nd.children.items():
                     out += [(w, ph, child) for w in self.grammar.words(item)]
                 if nd.end:
                     stack.append((ph + 1, None))
-            elif ph == _AFTER1:
-                out += [(w, _C2, self.grammar.clauses) for w in JOINERS if w]
-                stack.append((_C2, self.grammar.clauses))
-                out += [(w, _END, None) for w in ENDINGS]
-                can_end = True
-            elif ph == _AFTER2:
+            elif ph < _END:
+                if ph < 2 * MAX_CLAUSES:
+                    out += [(w, ph + 1, self.grammar.clauses) for w in JOINERS if w]
+                    stack.append((ph + 1, self.grammar.clauses))
                 out += [(w, _END, None) for w in ENDINGS]
                 can_end = True
             else:

@@ -13,9 +13,11 @@ sample never drew are still in the language:
   inside a measure (``<NUM>米``, ``每秒<NUM>毫米``, ``第<NUM>条腿``…);
 * ``<DIR>``, ``<SPEED>``, ``<USE>`` every direction, speed word and tool the generator writes.
 
-A sentence is an optional politeness word, one clause, optionally a joiner (，
-然后 再 接着…) and a second clause (or an elliptic one: 放下, 剪断), and an optional
-final particle. Clauses are stored in a word trie; ``Grammar.next_words`` walks it.
+A sentence is an optional opener (a politeness word, the addressee 机器人, or the
+first connector 先), one to three clauses with joiners between them (，然后 再 接着
+最后…; a later clause may be an elliptic one: 放下, 剪断), and an optional final
+particle. Clauses are stored in a word trie; ``Grammar.analyse`` reads a sentence into
+its parts, and the constrained search walks the trie token by token.
 Nothing here is read from the public example instructions.
 """
 from __future__ import annotations
@@ -33,8 +35,10 @@ _SLOT_OF = {"obj": "<OBJ>", "dis_s": "<PLACE>", "dis_g": "<PLACE>", "dir": "<DIR
             "use": "<USE>"}
 _CN_NUM = r"(?:\d+(?:\.\d+)?|[零一二两三四五六七八九十百]+(?:点[零一二三四五六七八九])?)"
 _MEASURE = re.compile(rf"^(每秒|第|以)?({_CN_NUM})(米半|米每秒|毫米每秒|厘米每秒|米|公尺|厘米|公分|毫米|步|度|秒钟|秒|分钟|号腿|条腿)$")
-POLITE = ("请", "麻烦", "帮我", "请你", "麻烦你", "请帮我")
-JOINERS = ("，然后", "然后", "，", "，再", "再", "，接着", "接着", "，之后", "")
+# Sentence openers: politeness words, the addressee, an order's first connector (先前进…).
+POLITE = ("请", "麻烦", "帮我", "请你", "麻烦你", "请帮我", "机器人，", "机器人", "先", "首先")
+JOINERS = ("，然后", "然后", "，", "，再", "再", "，接着", "接着", "，之后", "，最后", "最后", "，然后再", "")
+MAX_CLAUSES = 3
 ENDINGS = ("吧", "一下")
 # Second clauses that lean on the first for their tool or object (抬起左手，然后放下).
 ELLIPTIC = ("放下", "放低", "收回", "剪断", "剪开")
@@ -48,8 +52,8 @@ def numbers() -> list[str]:
     """The spoken numbers of the command language, each as digits and as Chinese numerals."""
     from interaction.language.corpus import cn_int
 
-    ints = list(range(1, 21)) + [25, 30, 40, 45, 50, 60, 70, 80, 90, 100, 120, 135, 150, 180, 200,
-                                 250, 270, 300, 360, 400, 500, 600, 800]
+    ints = list(range(1, 101)) + [105, 110, 120, 125, 130, 135, 140, 150, 160, 170, 180, 190, 200,
+                                  250, 270, 300, 360, 400, 450, 500, 600, 700, 800, 900]
     out = ["两"]
     for n in ints:
         out += [str(n), cn_int(n)]
@@ -100,20 +104,75 @@ class Grammar:
                         stack.append((child, i + len(w)))
         return out
 
+    def clause_paths(self, text: str, start: int, limit: int = 16) -> list[tuple[int, tuple[tuple[str, str], ...]]]:
+        """Ways one clause can be read from ``text[start:]``: (end position, (item, word) pairs),
+        at most ``limit`` of them."""
+        out: list[tuple[int, tuple[tuple[str, str], ...]]] = []
+        stack: list[tuple[Node, int, tuple]] = [(self.clauses, start, ())]
+        while stack and len(out) < limit:
+            node, i, path = stack.pop()
+            if node.end and path:
+                out.append((i, path))
+            for item, child in node.children.items():
+                for w in self.words(item):
+                    if w and text.startswith(w, i):
+                        stack.append((child, i + len(w), path + ((item, w),)))
+        return out
+
+    def analyse(self, text: str, max_clauses: int = MAX_CLAUSES, limit: int = 4) -> list["Analysis"]:
+        """Readings of ``text`` as a sentence of the language with up to ``max_clauses`` clauses
+        (at most ``limit``; empty when it is not one)."""
+        text = text.rstrip("。！!")
+        out: list[Analysis] = []
+
+        def rest(i: int, polite: str, clauses: tuple, joiners: tuple) -> None:
+            for j, path in self.clause_paths(text, i):
+                if len(out) >= limit:
+                    return
+                cl = clauses + (path,)
+                tail = text[j:]
+                if tail == "" or tail in ENDINGS:
+                    out.append(Analysis(polite, cl, joiners, tail))
+                if len(cl) < max_clauses and tail:
+                    for joiner in JOINERS:
+                        if text.startswith(joiner, j):
+                            rest(j + len(joiner), polite, cl, joiners + (joiner,))
+
+        for polite in ("",) + POLITE:
+            if text.startswith(polite) and len(out) < limit:
+                rest(len(polite), polite, (), ())
+        return out
+
     def accepts(self, text: str) -> bool:
         """Whether ``text`` (final punctuation aside) is a sentence of the command language."""
-        text = text.rstrip("。！!")
-        starts = {0} | {len(w) for w in POLITE if text.startswith(w)}
-        for i in starts:
-            for j in self.clause_ends(text, i):
-                rest = [j]
-                for joiner in JOINERS:
-                    if text.startswith(joiner, j):
-                        rest += sorted(self.clause_ends(text, j + len(joiner)))
-                for k in rest:
-                    if text[k:] == "" or text[k:] in ENDINGS:
-                        return True
-        return False
+        return bool(self.analyse(text, limit=1))
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """A sentence of the command language cut into its parts: the opener ("" for none), the
+    clauses as (item, word) pairs (an item is a slot name or the word itself), the joiner
+    before each clause after the first, and the final particle ("" for none)."""
+
+    polite: str
+    clauses: tuple[tuple[tuple[str, str], ...], ...]
+    joiners: tuple[str, ...]
+    ending: str
+
+    def words(self) -> list[str]:
+        """The sentence as its words, in order (empty parts left out)."""
+        out = [self.polite] if self.polite else []
+        for i, clause in enumerate(self.clauses):
+            if i and self.joiners[i - 1]:
+                out.append(self.joiners[i - 1])
+            out += [w for _, w in clause]
+        if self.ending:
+            out.append(self.ending)
+        return out
+
+    @property
+    def text(self) -> str:
+        return "".join(self.words())
 
 
 def _template(tokens: list[tuple[str, str]], fillers: dict[str, set]) -> list[str]:

@@ -146,11 +146,14 @@ def usable_command(text: str, prompt: str = "") -> bool:
     return bool(command.actions) and not command.error
 
 
-def constrained_pass(rec: Recognition, s: SpeechSettings, free_text: str = ""):
+def constrained_pass(rec: Recognition, s: SpeechSettings, free_text: str = "", free_usable: bool = False):
     """Run the grammar-constrained search (``constrained.CommandSearch``) on the utterance, the
     free transcript scored alongside. Returns (the best text of the command language, or None
     when its calibrated score stays under the threshold in ``data/asr.json`` or the free
-    transcript does at least as well; the free transcript's calibrated score, or None)."""
+    transcript, when it is a usable command (``free_usable``), does at least as well; the free
+    transcript's calibrated score, or None). A free transcript that is no command does not
+    compete: junk the audio seems to support (Whisper's best guess at robotic syllables) would
+    otherwise hide the command the grammar found."""
     from .constrained import command_search
 
     if rec.encoded is None:
@@ -160,9 +163,11 @@ def constrained_pass(rec: Recognition, s: SpeechSettings, free_text: str = ""):
     cands = search.search(rec.encoded, beam=cfg["beam"], lam=cfg["lam"], lam_search=cfg["lam_search"],
                           max_tokens=cfg["max_tokens"], keep=cfg["keep"], extra=(free_text,))
     free_score = next((c.score for c in cands if c.text == free_text), None)
-    if not cands or cands[0].score < cfg["threshold"] or cands[0].text == free_text:
+    best = next((c for c in cands if c.text != free_text), None)
+    if (best is None or best.score < cfg["threshold"]
+            or (free_usable and free_score is not None and free_score >= best.score)):
         return None, free_score
-    return cands[0], free_score
+    return best, free_score
 
 
 def confirm_speech(x: np.ndarray) -> bool:
@@ -238,11 +243,11 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
     text = "，".join(t.rstrip("。，") for t in texts)
     confidence = round(float(np.mean(confidences)), 4) if confidences else 0.0
     cfg = _asr_data()["constrained"]
-    if (s.constrained and len(pieces) == 1
-            and (confidence < cfg["below_confidence"] or not usable_command(text, s.prompt))):
+    usable = s.constrained and len(pieces) == 1 and usable_command(text, s.prompt)
+    if s.constrained and len(pieces) == 1 and (confidence < cfg["below_confidence"] or not usable):
         # Robotic or unclear speech: free decoding wandered off, but Whisper can still tell
         # which instruction of the command language it heard (see constrained.py).
-        cand, free_score = constrained_pass(rec, s, text)
+        cand, free_score = constrained_pass(rec, s, text, usable)
         if cand is not None:
             text, corrections = cand.text, []
             confidence = round(float(np.exp(cand.audio)), 4)

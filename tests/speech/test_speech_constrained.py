@@ -102,3 +102,35 @@ def test_prompt_echoes_are_recognised_as_such():
         assert not prompt_echo(text), text
     assert not usable_command("检查前方，右转")         # parses, but is what Whisper writes on unreadable sound
     assert usable_command("去图书馆") and not usable_command("今天天气怎么样")
+
+
+def test_grammar_reads_three_clauses_openers_and_any_number_to_a_hundred():
+    from interaction.speech.grammar import grammar
+
+    g = grammar()
+    for text in ["先前进两米再右转九十度最后后退一步", "机器人，左转", "左转，后退两步，右转",
+                 "维持二十八秒", "向前走一百零五米", "向前走73米"]:
+        assert g.accepts(text), text
+    (a,) = g.analyse("先前进两米再右转九十度最后后退一步", limit=1)
+    assert a.polite == "先" and a.joiners == ("再", "最后") and len(a.clauses) == 3
+    assert a.text == "先前进两米再右转九十度最后后退一步"
+    assert ("<NUM>", "九十") in a.clauses[1]
+    # Four clauses are beyond the language; so is talk.
+    assert not g.accepts("左转，后退两步，右转，前进三米")
+    assert not g.analyse("我想喝一杯咖啡")
+
+
+def test_junk_free_text_does_not_hide_the_grammar_candidate(fixture_audio):
+    from interaction.speech.grammar import grammar
+    from interaction.speech.recognizer import constrained_pass
+
+    s = SpeechSettings.from_env()
+    engine = get_recognizer(s)
+    rec = engine.recognize(fixture_audio("es_05.wav"), n_best=5, settings=s)
+    junk = "采钩地遘遭追努拍照秘"
+    cand, junk_score = constrained_pass(rec, s, junk, free_usable=False)
+    assert junk_score is not None
+    assert cand is not None and cand.text != junk and grammar().accepts(cand.text)
+    # A free transcript that is a command keeps competing: scored above the candidate, it wins.
+    same, score = constrained_pass(rec, s, cand.text, free_usable=True)
+    assert same is None or same.score > score
