@@ -4,7 +4,8 @@
     python -m interaction.postures detect --jsonl < paths.txt  # paths on stdin, one line each, in order
     python -m interaction.postures generate [--out DIR] [--per-cell 50]
     python -m interaction.postures train --backend landmarks|cornernet [--config cpu] [--dataset DIR]
-    python -m interaction.postures train --backend cornernet --stage refine [--epochs 30]
+    python -m interaction.postures train --backend cornernet --stage refine [--epochs 30] [--seed N] [--out F]
+    python -m interaction.postures train --backend cornernet --stage ensemble --member F --member G
     python -m interaction.postures eval --backend landmarks|cornernet [--config cpu] [--no-refine]
 """
 from __future__ import annotations
@@ -75,11 +76,17 @@ def cmd_train(a) -> int:
         kw = {"out": Path(a.out)} if a.out else {}
         train_landmarks.train(seed=a.seed, dataset_dir=a.dataset, **kw)
         return 0
+    if a.stage == "ensemble":
+        from interaction.postures.cornernet import refine
+
+        refine.ensemble([Path(m) for m in a.member], out=Path(a.out) if a.out else None)
+        return 0
     if a.stage == "refine":
         from interaction.postures.cornernet import refine
 
         refine.train(Path(a.synth), seed=a.seed, epochs=a.epochs, dataset_dir=a.dataset,
-                     out=Path(a.out) if a.out else None, extra_synth=tuple(Path(e) for e in a.extra_synth))
+                     out=Path(a.out) if a.out else None, extra_synth=tuple(Path(e) for e in a.extra_synth),
+                     widths=tuple(int(w) for w in a.widths.split(",")))
         return 0
     from interaction.postures.cornernet import train as cn_train
 
@@ -148,11 +155,15 @@ def main(argv=None) -> int:
             t.add_argument("--resume", action="store_true", help="cornernet: continue from the saved model")
             t.add_argument("--out", default=None, help="model file to write (default: the shipped model; "
                            "point HEX_POSTURE_LANDMARKS_MODEL at a landmarks model written elsewhere)")
-            t.add_argument("--stage", default="corners", choices=["corners", "refine"],
+            t.add_argument("--stage", default="corners", choices=["corners", "refine", "ensemble"],
                            help="cornernet: the corner network, or the crop classifier that re-reads its boxes")
             t.add_argument("--epochs", type=int, default=30, help="cornernet --stage refine: epochs")
             t.add_argument("--extra-synth", action="append", default=[],
                            help="cornernet --stage refine: another synthetic set (generate --seed N) to train on")
+            t.add_argument("--member", action="append", default=[],
+                           help="cornernet --stage ensemble: a trained crop classifier to join (repeat)")
+            t.add_argument("--widths", default="32,64,128,256",
+                           help="cornernet --stage refine: channels of the crop classifier's four stages")
         else:
             t.add_argument("--no-refine", action="store_true",
                            help="cornernet: classes from the corner heatmaps alone, without the crop classifier")

@@ -214,3 +214,25 @@ def test_crop_classifier_is_mirror_equivariant():
     np.testing.assert_allclose(q[0], p[0][mirror], atol=2e-3)
     assert right_q[0] == pytest.approx(1.0 - right[0], abs=2e-3)
     assert vocab.POSTURES[int(p[0].argmax())] == "1Left" and vocab.POSTURES[int(q[0].argmax())] == "1Right"
+
+
+def test_crop_classifier_ensemble_averages_its_members(tmp_path):
+    """``--stage ensemble`` joins trained classifiers into one file; the joined model's
+    probabilities are the mean of its members' and it loads like a single one."""
+    from interaction.postures import synth
+    from interaction.postures.cornernet import refine
+
+    torch.manual_seed(3)
+    other = refine.CropNet((16, 32, 48, 64))           # a second member of another shape
+    refine.save(other, tmp_path / "other.pt", {"seed": 3})
+    joined = refine.ensemble([refine.refiner_path(), tmp_path / "other.pt"], tmp_path / "joined.pt", log=lambda *a: None)
+    assert len(joined.nets) == 2 and len(joined.meta["ensemble"]) == 2
+    img, box = synth.render_sample("Spread", "corridor", "left", np.random.default_rng([4244, 2]))
+    p_a, r_a = refine.Refiner.load().classify(img, [box])
+    p_b, r_b = refine.Refiner.load(tmp_path / "other.pt").classify(img, [box])
+    p, r = joined.classify(img, [box])
+    np.testing.assert_allclose(p, (p_a + p_b) / 2, atol=1e-5)
+    np.testing.assert_allclose(r, (r_a + r_b) / 2, atol=1e-5)
+    assert p.sum() == pytest.approx(1.0, abs=1e-4)
+    with pytest.raises(ValueError):
+        refine.ensemble([], tmp_path / "none.pt")

@@ -29,6 +29,7 @@ CROP = 96           # classifier input (square): a 320 x 240 frame's hand at abo
 BASE = 160          # stored crop, wide enough to jitter inside (box side 100 px)
 BASE_SPAN = 1.6     # stored crop side / box's longer side
 TIGHT_SPAN = 1.15   # crop side / box's longer side at inference
+WIDTHS = (32, 64, 128, 256)  # wide late stages: at 12 x 12 and 6 x 6 they add capacity for ~10 % more time
 HAND_CODE = {"right": 1.0, "left": 0.0, None: -1.0}
 _MIRROR = np.array([vocab.INDEX[vocab.mirror(p)] for p in vocab.POSTURES])  # class id of each id's mirror image
 
@@ -77,7 +78,7 @@ class Fire(nn.Module):
 class CropNet(nn.Module):
     """``crop`` × ``crop`` RGB crop → 25 posture logits and one hand logit (right)."""
 
-    def __init__(self, widths=(32, 64, 96, 128), num_classes: int = len(vocab.POSTURES), crop: int = CROP):
+    def __init__(self, widths=WIDTHS, num_classes: int = len(vocab.POSTURES), crop: int = CROP):
         super().__init__()
         w0, w1, w2, w3 = widths
         self.crop = crop
@@ -100,34 +101,47 @@ class CropNet(nn.Module):
 
 
 class Refiner:
-    """The trained CropNet behind ``classify(rgb, boxes)``."""
+    """The trained CropNet(s) behind ``classify(rgb, boxes)``: one network, or several trained
+    from different seeds and data whose probabilities are averaged (``ensemble``)."""
 
-    def __init__(self, net: CropNet, meta: Optional[dict] = None):
-        self.net = net.eval()
+    def __init__(self, nets, meta: Optional[dict] = None):
+        self.nets = [n.eval() for n in (nets if isinstance(nets, (list, tuple)) else [nets])]
+        if len({n.crop for n in self.nets}) != 1:
+            raise ValueError("the members of a crop-classifier ensemble must read the same crop size")
+        self.net = self.nets[0]
         self.meta = meta or {}
+
+    @staticmethod
+    def _net(member: dict) -> CropNet:
+        net = CropNet(tuple(member["widths"]), crop=int(member.get("crop", 80)))
+        net.load_state_dict({k: v.float() if v.is_floating_point() else v for k, v in member["state_dict"].items()})
+        return net
 
     @classmethod
     def load(cls, path: Optional[Path] = None) -> "Refiner":
         ck = torch.load(path or refiner_path(), map_location="cpu", weights_only=True)
-        net = CropNet(tuple(ck["widths"]), crop=int(ck.get("crop", 80)))
-        net.load_state_dict({k: v.float() if v.is_floating_point() else v for k, v in ck["state_dict"].items()})
-        return cls(net, ck.get("meta", {}))
+        members = ck["members"] if "members" in ck else [ck]
+        return cls([cls._net(m) for m in members], ck.get("meta", {}))
 
     def classify(self, rgb: np.ndarray, boxes, mirror: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """(class probabilities (n, 25), p(right hand) (n,)) for the boxes of one frame.
 
         With ``mirror`` each crop is also read flipped, its posture mirrored back and its hand
         swapped back, and the two readings averaged: one more crop per hand (about a
-        millisecond) for a point of accuracy on the synthetic validation split."""
+        millisecond) for a point of accuracy on the synthetic validation split. An ensemble's
+        members read the same crops and their probabilities are averaged."""
         if not len(boxes):
             return np.zeros((0, len(vocab.POSTURES)), np.float32), np.zeros(0, np.float32)
         crops = np.stack([square_crop(rgb, b, TIGHT_SPAN, self.net.crop) for b in boxes])
         if mirror:
             crops = np.concatenate([crops, crops[:, :, ::-1]])
         x = torch.from_numpy(np.ascontiguousarray(crops)).permute(0, 3, 1, 2).float()
+        probs, right = 0.0, 0.0
         with torch.no_grad():
-            logits, hand = self.net(x)
-        probs, right = torch.softmax(logits, 1).numpy(), torch.sigmoid(hand).numpy()
+            for net in self.nets:
+                logits, hand = net(x)
+                probs = probs + torch.softmax(logits, 1).numpy() / len(self.nets)
+                right = right + torch.sigmoid(hand).numpy() / len(self.nets)
         if mirror:
             n = len(boxes)
             probs = (probs[:n] + probs[n:][:, _MIRROR]) / 2
@@ -135,12 +149,35 @@ class Refiner:
         return probs, right
 
 
-def save(net: CropNet, path: Path, meta: dict) -> None:
+def _member(net: CropNet, meta: dict) -> dict:
+    return {"widths": list(net.widths), "crop": net.crop, "meta": meta,
+            "state_dict": {k: (v.half() if v.is_floating_point() else v) for k, v in net.state_dict().items()}}
+
+
+def _write(obj: dict, path: Path) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
-    state = {k: (v.half() if v.is_floating_point() else v) for k, v in net.state_dict().items()}
     tmp = path.with_suffix(".part")
-    torch.save({"widths": list(net.widths), "crop": net.crop, "state_dict": state, "meta": meta}, tmp)
+    torch.save(obj, tmp)
     tmp.replace(path)
+
+
+def save(net: CropNet, path: Path, meta: dict) -> None:
+    _write(_member(net, meta), path)
+
+
+def ensemble(paths, out: Optional[Path] = None, log=print) -> Refiner:
+    """Join trained crop classifiers (``train --stage refine --seed N --out ...``) into one model
+    file whose probabilities are the members' mean; writes ``out`` (default: the shipped model)."""
+    members = []
+    for p in paths:
+        ck = torch.load(p, map_location="cpu", weights_only=True)
+        members += ck["members"] if "members" in ck else [ck]
+    if not members:
+        raise ValueError("an ensemble needs at least one trained crop classifier")
+    out = Path(out) if out else refiner_path()
+    _write({"members": members, "meta": {"ensemble": [m.get("meta", {}) for m in members]}}, out)
+    log(f"saved {out} ({out.stat().st_size // 1024} KB): {len(members)} members")
+    return Refiner.load(out)
 
 
 class CropSet:
@@ -208,7 +245,7 @@ def accuracy(net: CropNet, data: CropSet, batch: int = 256) -> float:
 
 def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr: float = 3e-3,
           dataset_dir: Optional[Path] = None, use_real: bool = True, out: Optional[Path] = None,
-          extra_synth: tuple = (), log=print) -> Refiner:
+          extra_synth: tuple = (), widths: tuple = WIDTHS, log=print) -> Refiner:
     """Train the crop classifier for ``epochs`` epochs; writes models/cornernet_refine.pt.
 
     ``extra_synth``: more synthetic sets rendered with other seeds (``generate --seed 1``);
@@ -231,7 +268,7 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
     val = CropSet(cn_train.synthetic_samples(synth_dir, "val"), log)
     log(f"refiner: {len(data)} training crops ({n_synth} synthetic images + "
         f"{len(samples) - n_synth} real/captured), {len(val)} synthetic val crops")
-    net = CropNet()
+    net = CropNet(tuple(widths))
     opt = torch.optim.AdamW(net.parameters(), lr=lr, weight_decay=5e-4)
     steps = epochs * (len(data) // batch)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=lr, total_steps=steps, pct_start=0.1)
