@@ -161,7 +161,8 @@ def test_crop_classifier_trains_and_mirrors_labels(tmp_path):
     _write_renders(tmp_path, ["Fist", "Spread", "1Left"], 6, 5)
     torch.manual_seed(0)
     lines = []
-    model = refine.train(tmp_path, epochs=40, batch=6, use_real=False, out=tmp_path / "r.pt", log=lines.append)
+    model = refine.train(tmp_path, epochs=40, batch=6, use_real=False, out=tmp_path / "r.pt",
+                         widths=(16, 32, 48, 64), log=lines.append)  # small: 18 crops train it in seconds
     losses = [float(line.split(" loss ")[1].split()[0]) for line in lines if " loss " in line]
     assert len(losses) == 8 and losses[-1] < 0.8 * losses[0]
     assert (tmp_path / "r.pt").exists() and model.meta["train_crops"] == 18
