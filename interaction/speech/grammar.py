@@ -86,24 +86,6 @@ class Grammar:
         """The words an item of a template stands for (a slot's fillers, or the word itself)."""
         return self.slots.get(item, [item])
 
-    def clause_ends(self, text: str, start: int) -> set[int]:
-        """Positions where one clause of the language, read from ``text[start:]``, can end."""
-        out: set[int] = set()
-        stack = [(self.clauses, start)]
-        seen = set()
-        while stack:
-            node, i = stack.pop()
-            if (id(node), i) in seen:
-                continue
-            seen.add((id(node), i))
-            if node.end:
-                out.add(i)
-            for item, child in node.children.items():
-                for w in self.words(item):
-                    if text.startswith(w, i):
-                        stack.append((child, i + len(w)))
-        return out
-
     def clause_paths(self, text: str, start: int, limit: int = 16) -> list[tuple[int, tuple[tuple[str, str], ...]]]:
         """Ways one clause can be read from ``text[start:]``: (end position, (item, word) pairs),
         at most ``limit`` of them."""
