@@ -39,6 +39,9 @@ _W_FINALS = {"u": "u", "a": "ua", "o": "uo", "ai": "uai", "ei": "uei", "an": "ua
 _CJK = re.compile(r"[\u3400-\u9fff]")
 _CJK_TERM = re.compile(r"^[\u3400-\u9fff]+$")
 _t2s = opencc.OpenCC("t2s")
+_ZERO_CN = re.compile(r"(?<![\d零一二两三四五六七八九十百点.])零([一二三四五六七八九]+)(?=米|毫米|厘米|公尺)")
+_ZERO_DIGIT = re.compile(r"(?<![\d.])0(\d+)(?=米|毫米|厘米|公尺)")
+_ZHE = re.compile(r"(?<![显卓昭土巨原名编论])著(?![名作称述书录者])")
 _t2s_lock = threading.Lock()
 
 
@@ -298,7 +301,10 @@ class Corrector:
                     i += length
                     break
             else:
-                covered += 0.5 * (text[i] in self.known_chars)
+                # 点 between numerals is part of the number (零点三), as known as they are
+                point = text[i] == "点" and 0 < i < len(text) - 1 and all(
+                    self._is_number_char(c) for c in (text[i - 1], text[i + 1]))
+                covered += 1.0 if point else 0.5 * (text[i] in self.known_chars)
                 i += 1
         return covered / n_cjk
 
@@ -427,7 +433,14 @@ class Corrector:
             if numeral and numeral != chars[i]:
                 fixes.append(Correction(i, chars[i], numeral, "numbers", self.distance(syl[i], syllables(numeral)[0])))
                 chars[i] = numeral
-        return "".join(chars), fixes
+        text = "".join(chars)
+        # A number that opens with zero is a decimal whose 点 Whisper dropped (零点三米每秒 ->
+        # 零三米每秒, 0.5 -> 05): Mandarin says no other number that way.
+        for pattern, point in ((_ZERO_CN, "零点"), (_ZERO_DIGIT, "0.")):
+            for m in reversed(list(pattern.finditer(text))):
+                fixes.append(Correction(m.start(), m.group(0), point + m.group(1), "numbers", 0.0))
+                text = text[:m.start()] + point + m.group(1) + text[m.end():]
+        return text, fixes
 
     def _rooms_pass(self, text: str) -> str:
         """Room codes as heard (A506, 诶五零六, 506房间) → the place lexicon's code (a506)."""
@@ -505,6 +518,9 @@ def normalise(raw: str) -> str:
     ASCII sentence punctuation → Chinese."""
     with _t2s_lock:
         text = _t2s.convert(raw)
+    # OpenCC keeps 著, a simplified character too (著名); after a verb it is the particle 着
+    # (接著 -> 接着, 沿著 -> 沿着), which is what a command means.
+    text = _ZHE.sub("着", text)
     text = "".join(chr(ord(c) - 0xFEE0) if 0xFF10 <= ord(c) <= 0xFF5A else c for c in text)
     text = re.sub(r"(?<=[\u3400-\u9fff])\s+(?=[\u3400-\u9fff\d])|(?<=\d)\s+(?=[\u3400-\u9fff])", "", text)
     text = text.replace(",", "，").replace("?", "？").replace("!", "！").replace("\ufffd", "")

@@ -11,13 +11,17 @@ sample never drew are still in the language:
   forms, buildings and aliases) and the names and aliases of ``planning.world``;
 * ``<NUM>``   a number as Whisper may write it (digits, Chinese numerals, decimals)
   inside a measure (``<NUM>米``, ``每秒<NUM>毫米``, ``第<NUM>条腿``…);
-* ``<DIR>``, ``<SPEED>``, ``<USE>`` every direction, speed word and tool the generator writes.
+* ``<DIR>``, ``<SPEED>``, ``<USE>`` every direction, speed word and tool the generator writes;
+* ``<DEM>``, ``<HERE>``, ``<LITTLE>`` a demonstrative before a noun (那个, 那边的), one that
+  stands for the place pointed at (那边, 这里), a small amount (一点, 一些); every object may
+  take a ``<DEM>``, and ``<HERE>`` may follow 向/往/朝 wherever a direction does.
 
 A sentence is an optional opener (a politeness word, the addressee 机器人, or the
 first connector 先), one to three clauses with joiners between them (，然后 再 接着
 最后…; a later clause may be an elliptic one: 放下, 剪断), and an optional final
 particle. Clauses are stored in a word trie; ``Grammar.analyse`` reads a sentence into
-its parts, and the constrained search walks the trie token by token.
+its parts, ``Grammar.nearest`` finds the sentence a transcript sounds most like, and the
+constrained search walks the trie token by token.
 Nothing here is read from the public example instructions.
 """
 from __future__ import annotations
@@ -27,8 +31,9 @@ import re
 import threading
 from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import Optional
 
-SLOTS = ("<OBJ>", "<PLACE>", "<NUM>", "<DIR>", "<SPEED>", "<USE>")
+SLOTS = ("<OBJ>", "<PLACE>", "<NUM>", "<DIR>", "<SPEED>", "<USE>", "<DEM>", "<HERE>", "<LITTLE>")
 # Word classes of the generator's tokens that become slots: any filler of the class may
 # stand wherever one was drawn (the generator draws far fewer combinations than it allows).
 _SLOT_OF = {"obj": "<OBJ>", "dis_s": "<PLACE>", "dis_g": "<PLACE>", "dir": "<DIR>", "ve": "<SPEED>",
@@ -129,6 +134,78 @@ class Grammar:
         """Whether ``text`` (final punctuation aside) is a sentence of the command language."""
         return bool(self.analyse(text, limit=1))
 
+    def nearest(self, text: str, distance, budget: float = 0.5,
+                max_clauses: int = MAX_CLAUSES) -> "Optional[tuple[float, str]]":
+        """The sentence of the language that sounds most like ``text`` character by character:
+        (cost, sentence) with the cost the sum of ``distance`` (syllable -> syllable in [0, 1])
+        over the characters that differ, at most ``budget``; None when none is that close.
+
+        A transcript of in-domain speech that the grammar does not accept is mostly one or two
+        homophones off (取新主楼的电梯 for 去…, a tone apart); reading it against the grammar
+        rather than the lexicon alone puts each character where the sentence needs it. Only
+        substitutions: a character added or dropped is no homophone."""
+        from .correction import syllables
+
+        t = re.sub(r"\s+", "", text).rstrip("。！!？?，,")
+        t = re.sub(r"[。；;,]", "，", t)
+        if not t:
+            return None
+        sy = syllables(t)
+        best: list = [budget + 1e-9, None]
+
+        def cost(word: str, i: int, limit: float) -> float:
+            if t.startswith(word, i):
+                return 0.0
+            if i + len(word) > len(t):
+                return float("inf")
+            c = 0.0
+            for k, (a, b) in enumerate(zip(t[i:i + len(word)], word)):
+                if a == b:
+                    continue
+                ws = _word_syllables(word)
+                if sy[i + k] is None or ws[k] is None:
+                    return float("inf")
+                c += distance(sy[i + k], ws[k])
+                if c > limit:
+                    return float("inf")
+            return c
+
+        def clause(node: Node, i: int, spent: float, path: tuple, cont) -> None:
+            if node.end and path:
+                cont(i, spent, path)
+            for item, child in node.children.items():
+                for w in self.words(item):
+                    if not w:
+                        continue
+                    c = cost(w, i, best[0] - spent)
+                    if spent + c < best[0]:
+                        clause(child, i + len(w), spent + c, path + (w,), cont)
+
+        def sentence(i: int, spent: float, words: tuple, n: int) -> None:
+            def after_clause(j: int, spent2: float, path: tuple) -> None:
+                done = words + path
+                for tail in ("",) + ENDINGS:
+                    if j + len(tail) == len(t):
+                        c = cost(tail, j, best[0] - spent2) if tail else 0.0
+                        if spent2 + c < best[0]:
+                            best[0], best[1] = spent2 + c, "".join(done) + tail
+                if n + 1 < max_clauses and j < len(t):
+                    for joiner in JOINERS:
+                        if joiner:
+                            c = cost(joiner, j, best[0] - spent2)
+                            if spent2 + c < best[0]:
+                                sentence(j + len(joiner), spent2 + c, done + (joiner,), n + 1)
+                        else:
+                            sentence(j, spent2, done, n + 1)
+            clause(self.clauses, i, spent, (), after_clause)
+
+        sentence(0, 0.0, (), 0)
+        for polite in POLITE:
+            c = cost(polite, 0, best[0])
+            if c < best[0]:
+                sentence(len(polite), c, (polite,), 0)
+        return None if best[1] is None else (round(best[0], 4), best[1])
+
 
 @dataclass(frozen=True)
 class Analysis:
@@ -157,9 +234,33 @@ class Analysis:
         return "".join(self.words())
 
 
-def _template(tokens: list[tuple[str, str]], fillers: dict[str, set]) -> list[str]:
+def _template(tokens: list[tuple[str, str]], fillers: dict[str, set], little: frozenset = frozenset(),
+              generalise: bool = True) -> list[str]:
     items: list[str] = []
-    for text, cls in tokens:
+    skip = False
+    for k, (text, cls) in enumerate(tokens):
+        if skip:
+            skip = False
+            continue
+        nxt = tokens[k + 1] if k + 1 < len(tokens) else ("", "")
+        if cls == "dem" and generalise:
+            # A demonstrative before a noun (那个, 那边的) qualifies it; alone it is the place
+            # pointed at (去那边, 向这里走). Either kind may stand wherever one was drawn.
+            if nxt[0] == "的":
+                fillers["<DEM>"].add(text + "的")
+                items.append("<DEM>")
+                skip = True
+            elif nxt[1] == "obj":
+                fillers["<DEM>"].add(text)
+                items.append("<DEM>")
+            else:
+                fillers["<HERE>"].add(text)
+                items.append("<HERE>")
+            continue
+        if cls == "dis" and generalise and text in little:
+            fillers["<LITTLE>"].add(text)
+            items.append("<LITTLE>")
+            continue
         if (m := _MEASURE.match(text)) and cls in ("dis", "t", "ang", "ve", "use"):
             if m.group(1):
                 items.append(m.group(1))
@@ -172,15 +273,22 @@ def _template(tokens: list[tuple[str, str]], fillers: dict[str, set]) -> list[st
     return items
 
 
-def build(samples_per_clause: int = 400, seed: int = 7) -> Grammar:
+def build(samples_per_clause: int = 400, seed: int = 7, generalise: bool = True) -> Grammar:
     """Draw every clause template ``samples_per_clause`` times (train and held-out vocabularies)
-    and fold the drawings into a clause trie with slots."""
+    and fold the drawings into a clause trie with slots.
+
+    With ``generalise``, three more slots: a demonstrative before a noun (``<DEM>``: 那个,
+    那边的), one standing for a place (``<HERE>``: 那边, 这里), and a small amount (``<LITTLE>``:
+    一点, 一些); every object may take a demonstrative (剪断那边的电线 once 剪断电线 and
+    拿起那个箱子 were drawn): the generator qualifies a fifth of its objects so, verb by verb,
+    and 400 draws leave holes; and a place pointed at may stand for a direction after 向/往/朝."""
     from interaction.language.corpus import Generator
     from interaction.language.lexicon import default_lexicon
     from planning.world import load_places
 
     lex = default_lexicon()
-    fillers: dict[str, set[str]] = {slot: set() for slot in set(_SLOT_OF.values())}
+    fillers: dict[str, set[str]] = {slot: set() for slot in set(_SLOT_OF.values()) | {"<DEM>", "<HERE>", "<LITTLE>"}}
+    little = frozenset(lex.raw.get("little", ()))
     objects, places = fillers["<OBJ>"], fillers["<PLACE>"]
     templates: set[tuple[str, ...]] = set()
     for i, split in enumerate(("train", "test")):
@@ -189,7 +297,13 @@ def build(samples_per_clause: int = 400, seed: int = 7) -> Grammar:
             for _ in range(samples_per_clause):
                 clause = getattr(g, name)()
                 toks = [(t, c) for p in clause.pieces for t, c in p.tokens]
-                templates.add(tuple(_template(toks, fillers)))
+                templates.add(tuple(_template(toks, fillers, little, generalise)))
+    if generalise:
+        templates |= {t[:k] + ("<DEM>",) + t[k:] for t in templates for k, item in enumerate(t)
+                      if item == "<OBJ>" and (k == 0 or t[k - 1] not in ("<DEM>", "的"))}
+        # 往那边 is a direction pointed at: it goes where 往前 goes (往那边走三米, 向这边转)
+        templates |= {t[:k] + ("<HERE>",) + t[k + 1:] for t in templates for k, item in enumerate(t)
+                      if item == "<DIR>" and k and t[k - 1] in ("向", "往", "朝")}
     for word in ELLIPTIC:
         templates.add((word,))
     for p in load_places():
@@ -205,9 +319,16 @@ def build(samples_per_clause: int = 400, seed: int = 7) -> Grammar:
         for item in t:
             node = node.children.setdefault(item, Node())
         node.end = True
-    slots = {slot: sorted(words) for slot, words in fillers.items()}
+    slots = {slot: sorted(words) for slot, words in fillers.items() if words}
     slots["<NUM>"] = numbers()
     return Grammar(root, slots, len(templates))
+
+
+@lru_cache(maxsize=65536)
+def _word_syllables(word: str) -> tuple:
+    from .correction import syllables
+
+    return tuple(syllables(word))
 
 
 _grammar: Grammar | None = None

@@ -1,4 +1,5 @@
 """Audio → Transcript: decode, find the speech, recognise, drop hallucinations, correct to the domain,
+snap a transcript a homophone or two off the command language onto the sentence it sounds like,
 and, when the free transcript is no usable command, ask the grammar-constrained second pass."""
 from __future__ import annotations
 
@@ -33,7 +34,9 @@ class Transcript:
     was heard); corrections: the replacements made; warnings: ``no_speech``, ``clipped``,
     ``hallucination``, ``truncated``, ``constrained`` (the text is the grammar-constrained
     second pass's choice, not the free transcript, which stays in ``raw``), ``unsupported``
-    (the second pass found the free transcript unsupported by the audio and withheld it).
+    (the second pass found the free transcript unsupported by the audio and withheld it),
+    ``snapped`` (the corrected transcript was no sentence of the command language and one that
+    sounds nearly the same replaced it; corrections holds the change, category ``grammar``).
     """
 
     text: str
@@ -170,6 +173,24 @@ def constrained_pass(rec: Recognition, s: SpeechSettings, free_text: str = "", f
     return best, free_score
 
 
+def snap_to_grammar(text: str, heard: str, budget: float) -> Optional[tuple[float, str]]:
+    """(cost, sentence): the sentence of the command language that sounds closest to the
+    corrected transcript or to the one Whisper wrote (``Grammar.nearest``), when ``text`` is no
+    sentence of it and one is within ``budget`` (summed syllable distances); else None.
+
+    The lexicon pass repairs words one by one and can pick the wrong homophone where two terms
+    sound alike (电路板 -> 电木板) or leave a word that is a term but not the one the sentence
+    needs (取 for 去 before a place); the grammar knows which sentence both belong to."""
+    from .grammar import grammar
+
+    g = grammar()
+    if g.accepts(text):
+        return None
+    distance = corrector().distance
+    found = [c for c in (g.nearest(text, distance, budget), g.nearest(normalise(heard), distance, budget)) if c]
+    return min(found) if found else None
+
+
 def confirm_speech(x: np.ndarray) -> bool:
     """Second opinion from Silero VAD (bundled with faster-whisper, ONNX, a few ms per second of
     audio): rumble and brown noise pass the energy detector but are not voices, and Whisper
@@ -223,7 +244,7 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
     # One Whisper window holds the usual command; a longer upload is decoded utterance by
     # utterance (the VAD's cuts), so each gets its own n-best rescoring.
     pieces = [x[a:b]] if b - a <= WINDOW_SAMPLES else [u for u, _, _ in spans]
-    raws, texts, corrections, confidences = [], [], [], []
+    raws, heards, texts, corrections, confidences = [], [], [], [], []
     for piece in pieces:
         rec = engine.recognize(piece, n_best=n_best, settings=s)
         raw, heard, removed, fixed = choose_hypothesis(rec, s)
@@ -236,6 +257,7 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
         else:
             piece_text = heard
         raws.append(raw)
+        heards.append(heard)
         if piece_text:
             texts.append(piece_text)
             confidences.append(rec.confidence)
@@ -243,6 +265,14 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
     text = "，".join(t.rstrip("。，") for t in texts)
     confidence = round(float(np.mean(confidences)), 4) if confidences else 0.0
     cfg = _asr_data()["constrained"]
+    if s.constrained and len(pieces) == 1 and text and not prompt_echo(text, s.prompt):
+        snapped = snap_to_grammar(text, heards[0], cfg["snap_budget"])
+        if snapped is not None:
+            cost, sentence = snapped
+            corrections = [{"start": 0, "heard": text, "written": sentence, "category": "grammar",
+                            "distance": cost}]
+            text = sentence
+            warnings.append("snapped")
     usable = s.constrained and len(pieces) == 1 and usable_command(text, s.prompt)
     if s.constrained and len(pieces) == 1 and (confidence < cfg["below_confidence"] or not usable):
         # Robotic or unclear speech: free decoding wandered off, but Whisper can still tell

@@ -120,6 +120,42 @@ def test_grammar_reads_three_clauses_openers_and_any_number_to_a_hundred():
     assert not g.analyse("我想喝一杯咖啡")
 
 
+def test_demonstratives_and_small_amounts_stand_wherever_one_was_drawn():
+    from interaction.speech.grammar import build, grammar
+
+    g, narrow = grammar(), build(generalise=False)
+    # objects qualified by a demonstrative, a place pointed at, a small amount: each drawn by
+    # the generator with some verbs, so the slots carry them to the others
+    for text in ["剪断那边的电线", "拿起那个箱子", "向前走一点", "往那边走三米", "前进一些"]:
+        assert g.accepts(text), text
+    assert not narrow.accepts("剪断那边的电线") and not narrow.accepts("向前走一点")
+    assert set(g.slots["<DEM>"]) == {"那个", "这个", "那根", "那边的", "那里的", "这边的"}
+    for text in ["那个", "今天天气怎么样", "我想喝一杯咖啡", "剪断那边的"]:
+        assert not g.accepts(text), text
+
+
+def test_a_transcript_a_homophone_off_snaps_to_the_sentence_it_sounds_like():
+    from interaction.speech.correction import corrector
+    from interaction.speech.grammar import grammar
+    from interaction.speech.recognizer import snap_to_grammar
+
+    g, d = grammar(), corrector().distance
+    # a tone apart (qu3 / qu4), two of them (bei4 guang4 / bei3 guang3), a clause joined by 。
+    assert g.nearest("取新主楼的电梯", d) == (0.1, "去新主楼的电梯")
+    cost, sentence = g.nearest("走出被逛场，把电路板放在桌子上", d)
+    assert sentence == "走出北广场，把电路板放在桌子上" and cost == pytest.approx(0.2)
+    assert g.nearest("从防爆罐里掏出水杯。接着观察有没有可以物品", d)[1] == "从防爆罐里掏出水杯，接着观察有没有可疑物品"
+    assert g.nearest("左转，然后向前走两步", d) == (0.0, "左转，然后向前走两步")
+    # talk, and a command a whole syllable or more away, stay as they are
+    for text in ["今天天气怎么样", "我想喝一杯咖啡", "离开闺女士2", ""]:
+        assert g.nearest(text, d) is None, text
+    assert g.nearest("剪开夹钳", d) is None                    # jian3 / zhang1: another word
+    # in the recogniser: the corrected text or the one Whisper wrote, whichever is nearer
+    assert snap_to_grammar("走出被广场，把电木板放在桌子上", "走出被逛场,把电路板放在桌子上。", 0.5) == \
+        (pytest.approx(0.2), "走出北广场，把电路板放在桌子上")
+    assert snap_to_grammar("去图书馆", "去图书馆", 0.5) is None  # already a sentence of the language
+
+
 def test_junk_free_text_does_not_hide_the_grammar_candidate(fixture_audio):
     from interaction.speech.grammar import grammar
     from interaction.speech.recognizer import constrained_pass

@@ -65,6 +65,16 @@ def test_ordinary_sentences_are_not_turned_into_commands(fixtures_dir):
 def test_normalise_simplifies_and_tidies():
     assert normalise("轉身, 停下!") == "转身， 停下！"
     assert normalise("向前 走 ５ 米") == "向前走5米"
+    # OpenCC keeps 著 (著名 is simplified too); after a verb it is the particle 着
+    assert normalise("接著進到新主樓") == "接着进到新主楼" and normalise("沿著走廊") == "沿着走廊"
+    assert normalise("著名的圖書館") == "著名的图书馆"
+
+
+def test_a_decimal_whose_point_was_dropped_gets_it_back():
+    assert correct("加快到零三米每秒").text == "加快到零点三米每秒"
+    assert correct("减到05米每秒").text == "减到0.5米每秒"
+    for text in ["走一百零五米", "走105米", "速度0.3米每秒", "后退零点五米", "走十米"]:
+        assert correct(text).text == text
 
 
 def test_syllable_split_folds_spellings():
