@@ -5,6 +5,7 @@
     python -m interaction.postures generate [--out DIR] [--per-cell 50]
     python -m interaction.postures train --backend landmarks|cornernet [--config cpu] [--dataset DIR]
     python -m interaction.postures train --backend cornernet --stage refine [--epochs 30] [--seed N] [--out F]
+                                         [--detector-boxes K] [--init F] [--lr X]
     python -m interaction.postures train --backend cornernet --stage ensemble --member F --member G
     python -m interaction.postures eval --backend landmarks|cornernet [--config cpu] [--no-refine]
 """
@@ -86,7 +87,8 @@ def cmd_train(a) -> int:
 
         refine.train(Path(a.synth), seed=a.seed, epochs=a.epochs, dataset_dir=a.dataset,
                      out=Path(a.out) if a.out else None, extra_synth=tuple(Path(e) for e in a.extra_synth),
-                     widths=tuple(int(w) for w in a.widths.split(",")))
+                     widths=tuple(int(w) for w in a.widths.split(",")), detector_boxes=a.detector_boxes,
+                     init=Path(a.init) if a.init else None, lr=a.lr)
         return 0
     from interaction.postures.cornernet import train as cn_train
 
@@ -164,6 +166,11 @@ def main(argv=None) -> int:
                            help="cornernet --stage ensemble: a trained crop classifier to join (repeat)")
             t.add_argument("--widths", default="32,64,128,256",
                            help="cornernet --stage refine: channels of the crop classifier's four stages")
+            t.add_argument("--detector-boxes", type=int, default=0, metavar="K",
+                           help="cornernet --stage refine: also train on the corner network's K best boxes per hand")
+            t.add_argument("--init", default=None,
+                           help="cornernet --stage refine: fine-tune this trained crop classifier")
+            t.add_argument("--lr", type=float, default=3e-3, help="cornernet --stage refine: peak learning rate")
         else:
             t.add_argument("--no-refine", action="store_true",
                            help="cornernet: classes from the corner heatmaps alone, without the crop classifier")

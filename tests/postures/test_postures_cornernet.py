@@ -168,16 +168,44 @@ def test_crop_classifier_trains_and_mirrors_labels(tmp_path):
     assert (tmp_path / "r.pt").exists() and model.meta["train_crops"] == 18
     data = refine.CropSet([(tmp_path / "val_Fist_0.jpg", [("1Left", [0, 0, 40, 40], "left")])], log=lambda *a: None)
     assert data.mirror[vocab.INDEX["1Left"]] == vocab.INDEX["1Right"]
-    x, y, hand = data.batch(np.array([0, 0, 0, 0, 0, 0, 0, 0]), np.random.default_rng(1))
-    assert x.shape == (8, 3, refine.CROP, refine.CROP)
+    x, y, hand, box = data.batch(np.array([0, 0, 0, 0, 0, 0, 0, 0]), np.random.default_rng(1))
+    assert x.shape == (8, 3, refine.CROP, refine.CROP) and box.shape == (8, 4)
     flipped = y == vocab.INDEX["1Right"]
     assert flipped.any() and (~flipped).any()          # mirrored crops swap the direction and the hand
     assert torch.all(hand[flipped] == 1.0) and torch.all(hand[~flipped] == 0.0)
+    # the box target is the labelled box in units of the (jittered) crop's side: the unjittered
+    # crop of a square box holds it centred, 1 / TIGHT_SPAN of the side wide
+    _, _, _, plain = data.batch(np.array([0]), None)
+    m = 0.5 / refine.TIGHT_SPAN
+    assert torch.allclose(plain[0], torch.tensor([0.5 - m, 0.5 - m, 0.5 + m, 0.5 + m]), atol=1e-4)
+    assert torch.all(box[:, 2] > box[:, 0]) and torch.all(box[:, 3] > box[:, 1])
+    assert torch.all(((box[:, 0] + box[:, 2]) / 2 - 0.5).abs() < 0.15)   # jitter shifts by at most 0.08 / 0.85
     from interaction.postures.cornernet.train import synthetic_samples
 
     seen = refine.CropSet(synthetic_samples(tmp_path, "train"), log=lambda *a: None)
     assert refine.accuracy(model.net, seen) >= 0.5     # well above chance (1/3) on the crops it saw
     assert 0.0 <= model.meta["val_accuracy"] <= 1.0
+
+
+def test_the_corner_networks_own_boxes_become_training_crops(tmp_path):
+    """``--detector-boxes``: the shipped corner network's best boxes near each hand, labelled
+    with that hand and carrying its true box, which the box head learns to move them onto."""
+    from interaction.postures.cornernet import refine
+    from interaction.postures.cornernet.train import synthetic_samples
+
+    _write_renders(tmp_path, ["Stop", "1Left"], 2, 11)
+    samples = synthetic_samples(tmp_path, "train")
+    found = refine.detector_samples(samples, per_hand=2, log=lambda *a: None)
+    assert found and all(len(objs) <= 2 for _, objs in found)
+    truth = {str(p): objs[0] for p, objs in samples}
+    for path, objs in found:
+        posture, _, hand = truth[str(path)]
+        for o_posture, box, o_hand, true_box in objs:
+            assert (o_posture, o_hand) == (posture, hand) and true_box == list(truth[str(path)][1])
+            assert D.box_iou(np.array([box]), np.array([true_box]))[0, 0] >= 0.3
+    data = refine.CropSet(found, log=lambda *a: None)
+    _, _, _, target = data.batch(np.arange(len(data)), None)
+    assert torch.all(target[:, 2] > target[:, 0]) and torch.all(target[:, 3] > target[:, 1])
 
 
 def test_shipped_crop_classifier_names_fresh_renders():
@@ -215,6 +243,31 @@ def test_crop_classifier_is_mirror_equivariant():
     np.testing.assert_allclose(q[0], p[0][mirror], atol=2e-3)
     assert right_q[0] == pytest.approx(1.0 - right[0], abs=2e-3)
     assert vocab.POSTURES[int(p[0].argmax())] == "1Left" and vocab.POSTURES[int(q[0].argmax())] == "1Right"
+    _, _, b = ref.read(img, [box])
+    _, _, b_q = ref.read(np.ascontiguousarray(img[:, ::-1]), [[w - box[2], box[1], w - box[0], box[3]]])
+    np.testing.assert_allclose(b_q[0], [w - b[0, 2], b[0, 1], w - b[0, 0], b[0, 3]], atol=0.05)
+
+
+def test_box_head_moves_a_near_miss_onto_the_hand():
+    """A grouped box a corner or two off (IoU about 0.4 with the hand, which counts as a miss)
+    comes back from the crop classifier's box head on the hand."""
+    from interaction.postures import synth
+    from interaction.postures.cornernet.refine import Refiner
+
+    ref = Refiner.load()
+    assert ref.has_box
+    before, after = [], []
+    for i, posture in enumerate(["Stop", "1Left", "ThumbUp", "Fist", "Victory", "PalmRight", "OK", "BackDown"]):
+        img, box = synth.render_sample(posture, ("conference", "lab", "corridor")[i % 3], ("left", "right")[i % 2],
+                                       np.random.default_rng([4245, i]))
+        w, h = box[2] - box[0], box[3] - box[1]
+        sx, sy = (0.3 if i % 2 else -0.3) * w, (0.2 if i % 3 else -0.2) * h
+        off = [box[0] + sx, box[1] + sy, box[2] + sx, box[3] + sy]
+        _, _, out = ref.read(img, [off])
+        before.append(D.box_iou(np.array([off]), np.array([box]))[0, 0])
+        after.append(D.box_iou(out[:1], np.array([box]))[0, 0])
+    assert max(before) < 0.5
+    assert min(after) >= 0.5 and np.mean(after) >= 0.6, (before, after)   # from 0.39 each
 
 
 def test_crop_classifier_ensemble_averages_its_members(tmp_path):
@@ -226,14 +279,18 @@ def test_crop_classifier_ensemble_averages_its_members(tmp_path):
     torch.manual_seed(3)
     other = refine.CropNet((16, 32, 48, 64))           # a second member of another shape
     refine.save(other, tmp_path / "other.pt", {"seed": 3})
+    shipped = refine.Refiner.load()                    # itself a joined model, maybe
+    n = len(shipped.nets)
     joined = refine.ensemble([refine.refiner_path(), tmp_path / "other.pt"], tmp_path / "joined.pt", log=lambda *a: None)
-    assert len(joined.nets) == 2 and len(joined.meta["ensemble"]) == 2
+    assert len(joined.nets) == n + 1 and len(joined.meta["ensemble"]) == n + 1
     img, box = synth.render_sample("Spread", "corridor", "left", np.random.default_rng([4244, 2]))
-    p_a, r_a = refine.Refiner.load().classify(img, [box])
+    p_a, r_a, b_a = shipped.read(img, [box])
     p_b, r_b = refine.Refiner.load(tmp_path / "other.pt").classify(img, [box])
-    p, r = joined.classify(img, [box])
-    np.testing.assert_allclose(p, (p_a + p_b) / 2, atol=1e-5)
-    np.testing.assert_allclose(r, (r_a + r_b) / 2, atol=1e-5)
+    p, r, b = joined.read(img, [box])
+    np.testing.assert_allclose(p, (n * p_a + p_b) / (n + 1), atol=1e-5)
+    np.testing.assert_allclose(r, (n * r_a + r_b) / (n + 1), atol=1e-5)
     assert p.sum() == pytest.approx(1.0, abs=1e-4)
+    # the boxes come from the members with a box head; the untrained one has one too
+    assert b.shape == (1, 4) and joined.has_box
     with pytest.raises(ValueError):
         refine.ensemble([], tmp_path / "none.pt")

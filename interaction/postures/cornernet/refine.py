@@ -29,7 +29,9 @@ CROP = 96           # classifier input (square): a 320 x 240 frame's hand at abo
 BASE = 160          # stored crop, wide enough to jitter inside (box side 100 px)
 BASE_SPAN = 1.6     # stored crop side / box's longer side
 TIGHT_SPAN = 1.15   # crop side / box's longer side at inference
+BOX_WEIGHT = 2.0    # box loss (smooth L1 in crop sides) beside the class loss
 WIDTHS = (32, 64, 128, 256)  # wide late stages: at 12 x 12 and 6 x 6 they add capacity for ~10 % more time
+_BOX_PRIOR = torch.tensor([0.5 - 0.5 / TIGHT_SPAN, 0.5 - 0.5 / TIGHT_SPAN, 0.5 + 0.5 / TIGHT_SPAN, 0.5 + 0.5 / TIGHT_SPAN])
 HAND_CODE = {"right": 1.0, "left": 0.0, None: -1.0}
 _MIRROR = np.array([vocab.INDEX[vocab.mirror(p)] for p in vocab.POSTURES])  # class id of each id's mirror image
 
@@ -76,7 +78,12 @@ class Fire(nn.Module):
 
 
 class CropNet(nn.Module):
-    """``crop`` × ``crop`` RGB crop → 25 posture logits and one hand logit (right)."""
+    """``crop`` × ``crop`` RGB crop → 25 posture logits, one hand logit (right) and the hand's
+    box (x0, y0, x1, y1) in units of the crop's side, measured from its top-left corner.
+
+    The box head is a second stage after the corners: a grouped box a corner or two off (IoU
+    0.3-0.5 with the hand, counted as a miss) still crops most of the hand, and the crop shows
+    where its edges are. Models trained before the head existed load with ``has_box`` False."""
 
     def __init__(self, widths=WIDTHS, num_classes: int = len(vocab.POSTURES), crop: int = CROP):
         super().__init__()
@@ -91,13 +98,22 @@ class CropNet(nn.Module):
         self.drop = nn.Dropout(0.2)
         self.cls = nn.Linear(w3, num_classes)
         self.hand = nn.Linear(w3, 1)
+        self.box = nn.Linear(w3, 4)
+        self.has_box = True
         self.widths = tuple(widths)
 
     def forward(self, x):
         x = (x - 128.0) / 64.0
         f = self.features(x)
         f = self.drop(F.adaptive_avg_pool2d(f, 1).flatten(1))
-        return self.cls(f), self.hand(f)[:, 0]
+        return self.cls(f), self.hand(f)[:, 0], self.box(f) + _BOX_PRIOR
+
+
+def crop_window(box, span: float = TIGHT_SPAN) -> tuple[float, float, float]:
+    """(left, top, side) in frame px of the square ``square_crop`` reads around ``box``."""
+    x0, y0, x1, y1 = (float(v) for v in box)
+    side = max(x1 - x0, y1 - y0, 2.0) * span
+    return (x0 + x1) / 2 - side / 2, (y0 + y1) / 2 - side / 2, side
 
 
 class Refiner:
@@ -114,8 +130,16 @@ class Refiner:
     @staticmethod
     def _net(member: dict) -> CropNet:
         net = CropNet(tuple(member["widths"]), crop=int(member.get("crop", 80)))
-        net.load_state_dict({k: v.float() if v.is_floating_point() else v for k, v in member["state_dict"].items()})
+        state = {k: v.float() if v.is_floating_point() else v for k, v in member["state_dict"].items()}
+        missing, unexpected = net.load_state_dict(state, strict=False)
+        if unexpected or set(missing) - {"box.weight", "box.bias"}:
+            raise ValueError(f"not a crop classifier of this shape: missing {missing}, unexpected {unexpected}")
+        net.has_box = not missing
         return net
+
+    @property
+    def has_box(self) -> bool:
+        return any(n.has_box for n in self.nets)
 
     @classmethod
     def load(cls, path: Optional[Path] = None) -> "Refiner":
@@ -124,29 +148,50 @@ class Refiner:
         return cls([cls._net(m) for m in members], ck.get("meta", {}))
 
     def classify(self, rgb: np.ndarray, boxes, mirror: bool = True) -> tuple[np.ndarray, np.ndarray]:
-        """(class probabilities (n, 25), p(right hand) (n,)) for the boxes of one frame.
+        """(class probabilities (n, 25), p(right hand) (n,)) for the boxes of one frame."""
+        probs, right, _ = self.read(rgb, boxes, mirror)
+        return probs, right
+
+    def read(self, rgb: np.ndarray, boxes, mirror: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(class probabilities (n, 25), p(right hand) (n,), hand boxes (n, 4) in frame px) for
+        the boxes of one frame; the boxes are the given ones where no member has a box head.
 
         With ``mirror`` each crop is also read flipped, its posture mirrored back and its hand
         swapped back, and the two readings averaged: one more crop per hand (about a
         millisecond) for a point of accuracy on the synthetic validation split. An ensemble's
-        members read the same crops and their probabilities are averaged."""
+        members read the same crops and their outputs are averaged."""
         if not len(boxes):
-            return np.zeros((0, len(vocab.POSTURES)), np.float32), np.zeros(0, np.float32)
+            return (np.zeros((0, len(vocab.POSTURES)), np.float32), np.zeros(0, np.float32),
+                    np.zeros((0, 4), np.float32))
         crops = np.stack([square_crop(rgb, b, TIGHT_SPAN, self.net.crop) for b in boxes])
         if mirror:
             crops = np.concatenate([crops, crops[:, :, ::-1]])
         x = torch.from_numpy(np.ascontiguousarray(crops)).permute(0, 3, 1, 2).float()
-        probs, right = 0.0, 0.0
+        probs, right, rel, n_box = 0.0, 0.0, 0.0, 0
         with torch.no_grad():
             for net in self.nets:
-                logits, hand = net(x)
+                logits, hand, box = net(x)
                 probs = probs + torch.softmax(logits, 1).numpy() / len(self.nets)
                 right = right + torch.sigmoid(hand).numpy() / len(self.nets)
+                if net.has_box:
+                    rel, n_box = rel + box.numpy(), n_box + 1
+        n = len(boxes)
         if mirror:
-            n = len(boxes)
             probs = (probs[:n] + probs[n:][:, _MIRROR]) / 2
             right = (right[:n] + 1.0 - right[n:]) / 2
-        return probs, right
+        out = np.array([[float(v) for v in b] for b in boxes], np.float32)
+        if n_box:
+            rel = rel / n_box
+            if mirror:   # the flipped crop's box, flipped back: x -> 1 - x, left and right swap
+                rel = (rel[:n] + np.stack([1 - rel[n:, 2], rel[n:, 1], 1 - rel[n:, 0], rel[n:, 3]], 1)) / 2
+            win = np.array([crop_window(b) for b in boxes], np.float32)
+            h, w = rgb.shape[:2]
+            out = np.stack([win[:, 0] + rel[:, 0] * win[:, 2], win[:, 1] + rel[:, 1] * win[:, 2],
+                            win[:, 0] + rel[:, 2] * win[:, 2], win[:, 1] + rel[:, 3] * win[:, 2]], 1)
+            out = np.clip(out, 0, [w, h, w, h]).astype(np.float32)
+            bad = (out[:, 2] - out[:, 0] < 2) | (out[:, 3] - out[:, 1] < 2)
+            out[bad] = np.array([[float(v) for v in b] for b in boxes], np.float32)[bad]
+        return probs, right, out
 
 
 def _member(net: CropNet, meta: dict) -> dict:
@@ -181,23 +226,29 @@ def ensemble(paths, out: Optional[Path] = None, log=print) -> Refiner:
 
 
 class CropSet:
-    """Every object of the samples as a stored BASE × BASE crop, with its class and hand code."""
+    """Every object of the samples as a stored BASE × BASE crop around its box, with its class,
+    hand code and true box in the stored crop's pixels. An object is (posture, box, hand) or,
+    for a box that is not the labelled one (the corner network's), (posture, box, hand, true box)."""
 
     def __init__(self, samples, log=print):
         from interaction.postures.cornernet.train import _load_rgb
 
-        crops, cls, hands = [], [], []
+        crops, cls, hands, truth = [], [], [], []
         for n, (path, objs) in enumerate(samples):
             rgb = _load_rgb(path)
-            for posture, box, hand in objs:
+            for posture, box, hand, *gt in objs:
                 crops.append(square_crop(rgb, box, BASE_SPAN, BASE))
                 cls.append(vocab.INDEX[posture])
                 hands.append(HAND_CODE[hand])
+                left, top, side = crop_window(box, BASE_SPAN)
+                g = np.asarray(gt[0] if gt else box, np.float32)
+                truth.append((g - [left, top, left, top]) * (BASE / side))
             if n and n % 2000 == 0:
                 log(f"  cropped {n}/{len(samples)}")
         self.crops = np.stack(crops)
         self.cls = np.array(cls, np.int64)
         self.hands = np.array(hands, np.float32)
+        self.truth = np.array(truth, np.float32).reshape(-1, 4)
         self.mirror = _MIRROR
 
     def __len__(self):
@@ -205,31 +256,41 @@ class CropSet:
 
     def batch(self, idx, rng: Optional[np.random.Generator]):
         """Crops for ``idx``: jittered, mirrored and re-lit when ``rng`` is given, else the
-        inference crop (TIGHT_SPAN around the stored box)."""
+        inference crop (TIGHT_SPAN around the stored box); with classes, hand codes and the
+        true boxes in units of each crop's side."""
         import cv2
 
         centre = BASE / 2
         box_side = BASE / BASE_SPAN
         box = (centre - box_side / 2, centre - box_side / 2, centre + box_side / 2, centre + box_side / 2)
         xs, ys, hs = [], self.cls[idx].copy(), self.hands[idx].copy()
+        bs = np.zeros((len(idx), 4), np.float32)
         for n, i in enumerate(idx):
             base = self.crops[i]
+            jit = None if rng is None else (rng.uniform(0.85, 1.25), rng.uniform(-0.08, 0.08), rng.uniform(-0.08, 0.08))
+            side = box_side * TIGHT_SPAN
+            left = top = centre - side / 2
+            if jit is not None:
+                k, dx, dy = jit
+                left, top = left + dx * side, top + dy * side
+                left, top, side = left + side * (1 - k) / 2, top + side * (1 - k) / 2, side * k
+            bs[n] = (self.truth[i] - [left, top, left, top]) / side
             if rng is None:
                 xs.append(square_crop(base, box, TIGHT_SPAN, CROP))
                 continue
-            jit = (rng.uniform(0.85, 1.25), rng.uniform(-0.08, 0.08), rng.uniform(-0.08, 0.08))
             im = square_crop(base, box, TIGHT_SPAN, CROP, jitter=jit).astype(np.float32)
             if rng.random() < 0.5:
                 im = im[:, ::-1]
                 ys[n] = self.mirror[ys[n]]
                 hs[n] = 1.0 - hs[n] if hs[n] >= 0 else hs[n]
+                bs[n] = (1 - bs[n, 2], bs[n, 1], 1 - bs[n, 0], bs[n, 3])
             im = im * rng.uniform(0.7, 1.3) + rng.uniform(-25, 25)
             im = im * rng.uniform(0.85, 1.15, size=3)  # colour cast
             if rng.random() < 0.2:
                 im = cv2.GaussianBlur(im, (3, 3), rng.uniform(0.3, 1.2))
             xs.append(np.clip(im, 0, 255))
         x = torch.from_numpy(np.ascontiguousarray(np.stack(xs))).permute(0, 3, 1, 2).float()
-        return x, torch.from_numpy(ys), torch.from_numpy(hs)
+        return x, torch.from_numpy(ys), torch.from_numpy(hs), torch.from_numpy(bs)
 
 
 def accuracy(net: CropNet, data: CropSet, batch: int = 256) -> float:
@@ -238,18 +299,48 @@ def accuracy(net: CropNet, data: CropSet, batch: int = 256) -> float:
     with torch.no_grad():
         for s in range(0, len(data), batch):
             idx = np.arange(s, min(len(data), s + batch))
-            x, y, _ = data.batch(idx, None)
+            x, y, _, _ = data.batch(idx, None)
             right += int((net(x)[0].argmax(1) == y).sum())
     return right / max(1, len(data))
 
 
+def detector_samples(samples, per_hand: int = 2, config: str = "cpu", min_iou: float = 0.3, log=print):
+    """The corner network's own boxes on labelled images: for each hand, its ``per_hand``
+    best-scoring class-agnostic boxes at IoU >= ``min_iou``, labelled with that hand and its
+    true box. Inference crops come from these boxes, which are off in ways the random jitter
+    only imitates, and the box head learns to move the near misses onto the hand."""
+    from interaction.postures.cornernet import train as cn_train
+    from interaction.postures.cornernet.detector import CornerNetDetector
+    from interaction.postures.train_landmarks import iou
+
+    det = CornerNetDetector.load(config, refine=False)
+    out, n_boxes = [], 0
+    for n, (path, objs) in enumerate(samples):
+        found = det.boxes(cn_train._load_rgb(path), min_score=0.05)
+        extra = []
+        for posture, box, hand in objs:
+            near = [b for _, _, b, _ in found if iou(b, box) >= min_iou][:per_hand]   # best first
+            extra += [(posture, b, hand, list(box)) for b in near]
+        if extra:
+            out.append((path, extra))
+            n_boxes += len(extra)
+        if n and n % 2000 == 0:
+            log(f"  corner boxes {n}/{len(samples)}")
+    log(f"corner network's boxes: {n_boxes} on {len(out)} of {len(samples)} images")
+    return out
+
+
 def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr: float = 3e-3,
           dataset_dir: Optional[Path] = None, use_real: bool = True, out: Optional[Path] = None,
-          extra_synth: tuple = (), widths: tuple = WIDTHS, log=print) -> Refiner:
+          extra_synth: tuple = (), widths: tuple = WIDTHS, detector_boxes: int = 0,
+          init: Optional[Path] = None, log=print) -> Refiner:
     """Train the crop classifier for ``epochs`` epochs; writes models/cornernet_refine.pt.
 
     ``extra_synth``: more synthetic sets rendered with other seeds (``generate --seed 1``);
-    all their splits train, since none of their images is in the test split of ``synth_dir``."""
+    all their splits train, since none of their images is in the test split of ``synth_dir``.
+    ``detector_boxes``: also crop that many of the corner network's own boxes per synthetic
+    hand (``detector_samples``). ``init``: start from a trained crop classifier (its widths)
+    instead of random weights, to fine-tune it."""
     from interaction.postures.cornernet import train as cn_train
 
     out = Path(out) if out else refiner_path()
@@ -264,11 +355,24 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
         samples += cn_train.hands_dataset_samples("train")
     if dataset_dir is not None:
         samples += cn_train.capture_samples(Path(dataset_dir))
+    n_labelled = len(samples)
+    if detector_boxes:
+        # real photos too: their hands are where the box head and the classifier most need
+        # the corner network's boxes, and they are few beside the renders
+        samples += detector_samples(samples, detector_boxes, log=log)
     data = CropSet(samples, log)
     val = CropSet(cn_train.synthetic_samples(synth_dir, "val"), log)
-    log(f"refiner: {len(data)} training crops ({n_synth} synthetic images + "
-        f"{len(samples) - n_synth} real/captured), {len(val)} synthetic val crops")
-    net = CropNet(tuple(widths))
+    log(f"refiner: {len(data)} training crops ({n_synth} synthetic images + {n_labelled - n_synth} real/captured, "
+        f"{len(samples) - n_labelled} of them again with corner-network boxes), {len(val)} synthetic val crops")
+    if init is not None:
+        start = Refiner.load(Path(init))
+        if len(start.nets) != 1:
+            raise ValueError("fine-tune one crop classifier, not an ensemble")
+        net = start.net
+        net.has_box = True      # a model from before the box head starts it from scratch
+        widths = net.widths
+    else:
+        net = CropNet(tuple(widths))
     opt = torch.optim.AdamW(net.parameters(), lr=lr, weight_decay=5e-4)
     steps = epochs * (len(data) // batch)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=lr, total_steps=steps, pct_start=0.1)
@@ -278,9 +382,10 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
         order = rng.permutation(len(data))
         total = 0.0
         for s in range(0, len(order) - batch + 1, batch):
-            x, y, hand = data.batch(order[s:s + batch], rng)
-            logits, hl = net(x)
+            x, y, hand, box = data.batch(order[s:s + batch], rng)
+            logits, hl, bl = net(x)
             loss = F.cross_entropy(logits, y, label_smoothing=0.05)
+            loss = loss + BOX_WEIGHT * F.smooth_l1_loss(bl, box, beta=0.05)
             known = hand >= 0
             if known.any():
                 loss = loss + 0.3 * F.binary_cross_entropy_with_logits(hl[known], hand[known])
@@ -294,7 +399,8 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
             log(f"  epoch {epoch + 1}/{epochs} {time.time() - t0:.0f}s loss {total / max(1, len(order) // batch):.3f} "
                 f"val acc {accuracy(net, val):.4f}")
     meta = {"seed": seed, "epochs": epochs, "batch": batch, "lr": lr, "train_crops": len(data),
-            "synthetic_images": n_synth, "extra_synth": [Path(e).name for e in extra_synth], "val_accuracy": round(accuracy(net, val), 4),
+            "synthetic_images": n_synth, "extra_synth": [Path(e).name for e in extra_synth], "detector_boxes": detector_boxes,
+            "init": (start.meta if init is not None else None), "val_accuracy": round(accuracy(net, val), 4),
             "seconds": round(time.time() - t0)}
     net.eval()
     save(net, out, meta)
