@@ -351,19 +351,19 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
         for split in ("train", "val", "test"):
             samples += cn_train.synthetic_samples(Path(extra), split)
     n_synth = len(samples)
+    if detector_boxes:
+        # The renders only: the same boxes on the real photos too (tried) found more real
+        # hands but named fewer of them right.
+        samples += detector_samples(samples, detector_boxes, log=log)
+    n_corner = len(samples) - n_synth
     if use_real:
         samples += cn_train.hands_dataset_samples("train")
     if dataset_dir is not None:
         samples += cn_train.capture_samples(Path(dataset_dir))
-    n_labelled = len(samples)
-    if detector_boxes:
-        # real photos too: their hands are where the box head and the classifier most need
-        # the corner network's boxes, and they are few beside the renders
-        samples += detector_samples(samples, detector_boxes, log=log)
     data = CropSet(samples, log)
     val = CropSet(cn_train.synthetic_samples(synth_dir, "val"), log)
-    log(f"refiner: {len(data)} training crops ({n_synth} synthetic images + {n_labelled - n_synth} real/captured, "
-        f"{len(samples) - n_labelled} of them again with corner-network boxes), {len(val)} synthetic val crops")
+    log(f"refiner: {len(data)} training crops ({n_synth} synthetic images, {n_corner} of them again with "
+        f"corner-network boxes, + {len(samples) - n_synth - n_corner} real/captured), {len(val)} synthetic val crops")
     if init is not None:
         start = Refiner.load(Path(init))
         if len(start.nets) != 1:
