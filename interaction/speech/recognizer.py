@@ -175,7 +175,7 @@ def constrained_pass(rec: Recognition, s: SpeechSettings, free_text: str = "", f
 
 def snap_to_grammar(text: str, heard: str, budget: float) -> Optional[tuple[float, str]]:
     """(cost, sentence): the sentence of the command language that sounds closest to the
-    corrected transcript or to the one Whisper wrote (``Grammar.nearest``), when ``text`` is no
+    corrected transcript or to the one Whisper wrote (``heard``, normalised; ``Grammar.nearest``), when ``text`` is no
     sentence of it and one is within ``budget`` (summed syllable distances); else None.
 
     The lexicon pass repairs words one by one and can pick the wrong homophone where two terms
@@ -187,7 +187,7 @@ def snap_to_grammar(text: str, heard: str, budget: float) -> Optional[tuple[floa
     if g.accepts(text):
         return None
     distance = corrector().distance
-    found = [c for c in (g.nearest(text, distance, budget), g.nearest(normalise(heard), distance, budget)) if c]
+    found = [c for c in (g.nearest(text, distance, budget), g.nearest(heard, distance, budget)) if c]
     return min(found) if found else None
 
 

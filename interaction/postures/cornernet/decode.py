@@ -42,6 +42,17 @@ def box_iou(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return inter / np.maximum(area(a)[:, None] + area(b)[None, :] - inter, 1e-9)
 
 
+def suppress(boxes: np.ndarray, order, iou: float) -> list[int]:
+    """Greedy non-maximum suppression: the indices of ``order`` (best first) whose box overlaps
+    no box kept before it by more than ``iou``."""
+    keep: list[int] = []
+    for o in order:
+        if keep and box_iou(boxes[[o]], boxes[keep]).max() > iou:
+            continue
+        keep.append(int(o))
+    return keep
+
+
 def decode(tl: dict, br: dict, k: int = 20, emb_threshold: float = 0.5, nms_iou: float = 0.5,
            min_score: float = 0.05, agnostic: bool = False) -> list[tuple[int, float, list[float], float]]:
     """Group corners of one image into boxes: (class, score, box in input px, p(right hand)).
@@ -79,10 +90,5 @@ def decode(tl: dict, br: dict, k: int = 20, emb_threshold: float = 0.5, nms_iou:
     boxes = torch.stack([x0[i], y0[i], x1[j], y1[j]], 1).numpy()
     cls = ct[i].numpy()
     hand = ((pt[i] + pb[j]) / 2).numpy()
-    order = np.argsort(-s)
-    keep = []
-    for o in order:
-        if keep and box_iou(boxes[[o]], boxes[keep]).max() > nms_iou:
-            continue
-        keep.append(o)
+    keep = suppress(boxes, np.argsort(-s), nms_iou)
     return [(int(cls[o]), float(s[o]), boxes[o].tolist(), float(hand[o])) for o in keep]

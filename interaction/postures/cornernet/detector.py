@@ -8,7 +8,7 @@ import numpy as np
 import torch
 
 from interaction.postures import vocab
-from interaction.postures.cornernet.decode import decode, letterbox
+from interaction.postures.cornernet.decode import decode, letterbox, suppress
 from interaction.postures.cornernet.refine import Refiner, refiner_path
 from interaction.postures.cornernet.train import load, model_path
 from interaction.postures.detection import PostureDetection
@@ -66,22 +66,11 @@ class CornerNetDetector:
                    for (_, score, _, _), p, r, b in zip(out, probs, right, boxes)]
             out.sort(key=lambda d: -d[1])
             if self.refiner.has_box:
-                out = _dedupe(out)
+                # the box head moves the several grouped boxes of one hand onto the same place
+                out = [out[k] for k in suppress(np.array([d[2] for d in out]), range(len(out)), DEDUPE_IOU)]
         return out
 
     def detect(self, rgb: np.ndarray, min_score: float | None = None) -> list[PostureDetection]:
         thr = self.score_threshold if min_score is None else min_score
         return [PostureDetection(vocab.POSTURES[c], s, b, "right" if p >= 0.5 else "left")
                 for c, s, b, p in self.raw(rgb, min_score=thr)]
-
-
-def _dedupe(dets, overlap: float = DEDUPE_IOU):
-    """Best first, drop each box that overlaps a kept one by IoU >= ``overlap``: the box head
-    moves the several grouped boxes of one hand onto the same place."""
-    from interaction.postures.train_landmarks import iou
-
-    kept = []
-    for d in dets:
-        if all(iou(d[2], k[2]) < overlap for k in kept):
-            kept.append(d)
-    return kept
