@@ -90,6 +90,20 @@ def check_host_url(host: str) -> str:
     return host.rstrip("/")
 
 
+async def ticks(period: float):
+    """Yield every ``period`` seconds on a fixed schedule: the time a tick's work takes is not
+    added to the period, so telemetry holds its rate on a loaded machine. A tick that falls
+    more than a period behind (the machine stalled) restarts the schedule rather than bursting."""
+    loop = asyncio.get_running_loop()
+    due = loop.time() + period
+    while True:
+        await asyncio.sleep(max(0.0, due - loop.time()))
+        yield
+        due += period
+        if due < loop.time() - period:
+            due = loop.time() + period
+
+
 def check_rates(telemetry_hz: float, camera_hz: float, watchdog_s: float) -> None:
     """Raise ValueError unless the telemetry rate is > 0, the camera rate ≥ 0 (0 = off) and the
     watchdog limit > 0, all finite."""
@@ -340,8 +354,7 @@ class Agent:
                 self.robot.stop()
 
     async def _telemetry(self):
-        while True:
-            await asyncio.sleep(self.telemetry_period)
+        async for _ in ticks(self.telemetry_period):
             if self.ws is not None:
                 tel = self.robot.telemetry()
                 tel["running"] = self.running["id"] if self.running else None
@@ -352,8 +365,7 @@ class Agent:
     async def _camera(self):
         import base64
 
-        while True:
-            await asyncio.sleep(self.camera_period)
+        async for _ in ticks(self.camera_period):
             if self.ws is not None:
                 jpeg = self.robot.camera_jpeg()
                 if jpeg:

@@ -44,3 +44,23 @@ def test_agent_refuses_a_zero_telemetry_rate():
         Agent("ws://127.0.0.1:9", "r", "t", robot=None, telemetry_hz=0)
     with pytest.raises(ValueError, match="must start with ws://"):
         Agent("notaurl", "r", "t", robot=None)
+
+
+def test_ticks_keep_their_schedule_when_each_tick_takes_time():
+    """Telemetry's 10 Hz is a schedule, not a sleep after the work: ticks whose work takes 80 %
+    of the period still come once a period (a sleep after the work would give 0.55 of them)."""
+    import asyncio
+
+    from robotsim.agent import ticks
+
+    async def go():
+        loop = asyncio.get_running_loop()
+        t0, n = loop.time(), 0
+        async for _ in ticks(0.05):
+            await asyncio.sleep(0.04)
+            n += 1
+            if n == 20:
+                return loop.time() - t0
+
+    took = asyncio.run(go())
+    assert took < 20 * 0.05 * 1.25, took      # ~1.0 s on schedule; 1.8 s if the work added up
