@@ -75,8 +75,13 @@ class FasterWhisperRecognizer(Recognizer):
                 raise SpeechError("model_missing", f"no {name} in {path} (HEX_ASR_MODEL_PATH must be a "
                                                    f"CTranslate2 Whisper folder)")
         self.model_path = path
-        self.model = WhisperModel(str(path), device="cpu", compute_type=settings.compute_type,
-                                  cpu_threads=settings.cpu_threads, num_workers=1)
+        try:
+            self.model = WhisperModel(str(path), device="cpu", compute_type=settings.compute_type,
+                                      cpu_threads=settings.cpu_threads, num_workers=1)
+        except (RuntimeError, ValueError, OSError) as e:
+            # A truncated or foreign model.bin (the PyPI whisper-small wheels hold 180 MiB of a
+            # larger file) fails deep in CTranslate2; say which folder and why.
+            raise SpeechError("model_corrupt", f"{path} is not a loadable CTranslate2 Whisper model: {e}") from e
         self.default_prompt = json.loads((DATA_DIR / "asr.json").read_text(encoding="utf-8"))["prompt"]
 
     def recognize(self, audio: np.ndarray, n_best: int = 1,
