@@ -233,11 +233,14 @@ class CropSet:
     def __init__(self, samples, log=print):
         from interaction.postures.cornernet.train import _load_rgb
 
-        crops, cls, hands, truth = [], [], [], []
+        # One array filled in place: a list of crops stacked at the end would hold every crop
+        # twice at the peak (13 GB for 85 k crops instead of 6.5 GB).
+        crops = np.empty((sum(len(objs) for _, objs in samples), BASE, BASE, 3), np.uint8)
+        cls, hands, truth = [], [], []
         for n, (path, objs) in enumerate(samples):
             rgb = _load_rgb(path)
             for posture, box, hand, *gt in objs:
-                crops.append(square_crop(rgb, box, BASE_SPAN, BASE))
+                crops[len(cls)] = square_crop(rgb, box, BASE_SPAN, BASE)
                 cls.append(vocab.INDEX[posture])
                 hands.append(HAND_CODE[hand])
                 left, top, side = crop_window(box, BASE_SPAN)
@@ -245,7 +248,7 @@ class CropSet:
                 truth.append((g - [left, top, left, top]) * (BASE / side))
             if n and n % 2000 == 0:
                 log(f"  cropped {n}/{len(samples)}")
-        self.crops = np.stack(crops)
+        self.crops = crops
         self.cls = np.array(cls, np.int64)
         self.hands = np.array(hands, np.float32)
         self.truth = np.array(truth, np.float32).reshape(-1, 4)
