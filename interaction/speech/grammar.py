@@ -10,7 +10,9 @@ sample never drew are still in the language:
 * ``<PLACE>`` every place surface the generator writes (room codes in all their
   forms, buildings and aliases) and the names and aliases of ``planning.world``;
 * ``<NUM>``   a number as Whisper may write it (digits, Chinese numerals, decimals)
-  inside a measure (``<NUM>米``, ``每秒<NUM>毫米``, ``第<NUM>条腿``…);
+  inside a measure (``<NUM>米``, ``每秒<NUM>毫米``…);
+* ``<LEG>``   a leg's number, 1 to 6 (``<LEG>号腿``, ``第<LEG>条腿``): the robot has six legs, and a
+  wider number there (83号腿) is only a way for robotic sound to score;
 * ``<DIR>``, ``<SPEED>``, ``<USE>`` every direction, speed word and tool the generator writes;
 * ``<DEM>``, ``<HERE>``, ``<LITTLE>`` a demonstrative before a noun (那个, 那边的), one that
   stands for the place pointed at (那边, 这里), a small amount (一点, 一些); every object may
@@ -33,7 +35,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Optional
 
-SLOTS = ("<OBJ>", "<PLACE>", "<NUM>", "<DIR>", "<SPEED>", "<USE>", "<DEM>", "<HERE>", "<LITTLE>")
+SLOTS = ("<OBJ>", "<PLACE>", "<NUM>", "<LEG>", "<DIR>", "<SPEED>", "<USE>", "<DEM>", "<HERE>", "<LITTLE>")
 # Word classes of the generator's tokens that become slots: any filler of the class may
 # stand wherever one was drawn (the generator draws far fewer combinations than it allows).
 _SLOT_OF = {"obj": "<OBJ>", "dis_s": "<PLACE>", "dis_g": "<PLACE>", "dir": "<DIR>", "ve": "<SPEED>",
@@ -264,7 +266,7 @@ def _template(tokens: list[tuple[str, str]], fillers: dict[str, set], little: fr
         if (m := _MEASURE.match(text)) and cls in ("dis", "t", "ang", "ve", "use"):
             if m.group(1):
                 items.append(m.group(1))
-            items += ["<NUM>", m.group(3)]
+            items += ["<LEG>" if m.group(3) in ("号腿", "条腿") else "<NUM>", m.group(3)]
         elif cls in _SLOT_OF:
             fillers[_SLOT_OF[cls]].add(text)
             items.append(_SLOT_OF[cls])
@@ -321,6 +323,7 @@ def build(samples_per_clause: int = 400, seed: int = 7, generalise: bool = True)
         node.end = True
     slots = {slot: sorted(words) for slot, words in fillers.items() if words}
     slots["<NUM>"] = numbers()
+    slots["<LEG>"] = [str(n) for n in range(1, 7)] + list("一二三四五六")
     return Grammar(root, slots, len(templates))
 
 

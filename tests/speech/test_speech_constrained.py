@@ -120,6 +120,16 @@ def test_grammar_reads_three_clauses_openers_and_any_number_to_a_hundred():
     assert not g.analyse("我想喝一杯咖啡")
 
 
+def test_a_leg_is_one_of_six():
+    from interaction.speech.grammar import grammar
+
+    g = grammar()
+    for text in ["抬起5号腿", "抬起五号腿", "放下第六条腿", "抬起1号腿，然后放下"]:
+        assert g.accepts(text), text
+    for text in ["抬起83号腿", "抬起7号腿", "放下第十条腿"]:
+        assert not g.accepts(text), text
+
+
 def test_demonstratives_and_small_amounts_stand_wherever_one_was_drawn():
     from interaction.speech.grammar import build, grammar
 
