@@ -43,6 +43,7 @@ _ZERO_CN = re.compile(r"(?<![\d零一二两三四五六七八九十百点.])零(
 _ZERO_DIGIT = re.compile(r"(?<![\d.])0(\d+)(?=米|毫米|厘米|公尺)")
 _ZHE = re.compile(r"(?<![显卓昭土巨原名编论])著(?![名作称述书录者])")
 _t2s_lock = threading.Lock()
+_DIGIT_NUMBER = re.compile(r"\d+(?:\.\d+)?")
 
 
 @dataclass(frozen=True)
@@ -283,6 +284,10 @@ class Corrector:
         more = first + more
         return CorrectionResult(text=text, raw=raw, corrections=sorted(fixes + more, key=lambda c: c.start))
 
+    def _unit_at(self, text: str, i: int) -> str:
+        """The unit (longest first) that ``text`` has at ``i``, or ''."""
+        return next((u for u in self.units if text.startswith(u, i)), "")
+
     def _is_number_char(self, ch: str) -> bool:
         return ch.isdigit() or ch in self.numerals
 
@@ -295,6 +300,11 @@ class Corrector:
             return 0.0
         covered, i, longest = 0, 0, max(self.lengths, default=1)
         while i < len(text):
+            # 5米 reads as much like a command as 五米 (a numeral × unit term): Whisper writes either.
+            if (m := _DIGIT_NUMBER.match(text, i)) and (unit := self._unit_at(text, m.end())):
+                covered += len(unit)
+                i = m.end() + len(unit)
+                continue
             for length in range(min(longest, len(text) - i), 1, -1):
                 if text[i:i + length] in self.terms:
                     covered += length

@@ -102,3 +102,10 @@ def test_missing_language_lexicon_leaves_places_and_numbers(tmp_path):
     c = Corrector(lexicon_path=tmp_path / "absent.json")
     assert "站住" not in c.terms
     assert c.correct("向前走物迷").text == "向前走五米"
+
+
+def test_coverage_counts_a_measure_in_digits_like_one_in_numerals():
+    c = Corrector()
+    assert c.coverage("5米") == c.coverage("五米") == c.coverage("10秒钟") == 1.0
+    assert c.coverage("后退3.5米") == c.coverage("左转90度") == 1.0
+    assert c.coverage("5") == 0.0  # a bare number is no measure

@@ -32,6 +32,16 @@ def test_rescoring_prefers_the_hypothesis_that_reads_as_a_command():
     assert raw == heard == "收回规定。" and fixed is None
 
 
+def test_a_measure_in_digits_reads_as_much_like_a_command_as_in_numerals():
+    # zh_00's n-best list as Whisper base wrote it on one machine: the third hypothesis is
+    # what was said, the second a homophone (走路 -> 走入) with a stray 迷.
+    rec = Recognition(text="向前快速走误明。", language="zh", confidence=0.65, hypotheses=(
+        Hypothesis("向前快速走误明。", -0.430), Hypothesis("向前快速走路迷。", -0.473),
+        Hypothesis("向前快速走5米，", -0.492), Hypothesis("向前快速走5米１", -0.583)))
+    raw, heard, removed, fixed = choose_hypothesis(rec, SpeechSettings())
+    assert raw == "向前快速走5米，" and fixed.text.startswith("向前快速走5米")
+
+
 def test_an_all_noise_n_best_list_gives_nothing():
     rec = Recognition(text="铁铁铁铁", language="zh", confidence=0.2,
                       hypotheses=(Hypothesis("铁铁铁铁", -0.3), Hypothesis("谢谢观看", -0.4)))
