@@ -73,6 +73,9 @@ def evaluate(manifest: Path, parse=None, limit: Optional[int] = None, voice: Opt
 
     rows: list[Row] = []
     lines = [json.loads(line) for line in manifest.read_text(encoding="utf-8").splitlines() if line.strip()]
+    for item in lines:
+        # The tuning sets (tests/speech/make_devset.py) name a source, and no voice for espeak's.
+        item.setdefault("voice", item.get("source") or "?")
     if voice:
         lines = [item for item in lines if voice in item["voice"]]
     for item in lines[:limit]:
@@ -82,7 +85,9 @@ def evaluate(manifest: Path, parse=None, limit: Optional[int] = None, voice: Opt
         tr = transcribe(audio)
         ok = None
         if parse is not None:
-            ok = frame(parse(tr.text).to_json()) == frame(item["command"])
+            got = parse(tr.text).to_json()
+            # No command expected (noise, talk): right when nothing is to be executed.
+            ok = (not got["actions"]) if item["command"] is None else frame(got) == frame(item["command"])
         rows.append(Row(item["file"], item["voice"], item["text"], tr.raw, tr.text, ok,
                         time.perf_counter() - start, audio.size / 16000, "constrained" in tr.warnings))
     return rows
