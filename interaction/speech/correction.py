@@ -40,7 +40,7 @@ _CJK = re.compile(r"[\u3400-\u9fff]")
 _CJK_TERM = re.compile(r"^[\u3400-\u9fff]+$")
 _t2s = opencc.OpenCC("t2s")
 _ZERO_CN = re.compile(r"(?<![\d零一二两三四五六七八九十百点.])零([一二三四五六七八九]+)(?=米|毫米|厘米|公尺)")
-_ZERO_DIGIT = re.compile(r"(?<![\d.])0(\d+)(?=米|毫米|厘米|公尺)")
+_ZERO_DIGIT = re.compile(r"(?<![\d.])0[-‐–—]?(\d+)(?=米|毫米|厘米|公尺)")
 _ZHE = re.compile(r"(?<![显卓昭土巨原名编论])著(?![名作称述书录者])")
 _t2s_lock = threading.Lock()
 _DIGIT_NUMBER = re.compile(r"\d+(?:\.\d+)?")
@@ -445,7 +445,7 @@ class Corrector:
                 chars[i] = numeral
         text = "".join(chars)
         # A number that opens with zero is a decimal whose 点 Whisper dropped (零点三米每秒 ->
-        # 零三米每秒, 0.5 -> 05): Mandarin says no other number that way.
+        # 零三米每秒, 0.5 -> 05 or 0-5): Mandarin says no other number that way.
         for pattern, point in ((_ZERO_CN, "零点"), (_ZERO_DIGIT, "0.")):
             for m in reversed(list(pattern.finditer(text))):
                 fixes.append(Correction(m.start(), m.group(0), point + m.group(1), "numbers", 0.0))
@@ -458,12 +458,24 @@ class Corrector:
                       lambda m: "".join(str("零一二三四五六七八九".index(c)) for c in m.group(1)), text)
 
         letter_finals = set(self.data.get("letter_finals", ()))
+        letter_ei = set(self.data.get("letter_initials_ei", ()))
 
         def is_letter(ch: str) -> bool:
             if ch.isascii():
                 return ch.isalpha()
             syl = syllables(ch)[0]
-            return syl is not None and syl.initial == "" and syl.final in letter_finals
+            return syl is not None and syl.final in letter_finals and (
+                syl.initial == "" or (syl.final == "ei" and syl.initial in letter_ei))
+
+        def lead_code(m: re.Match) -> str:
+            # The spoken letter before a room's number, wherever it stands (去雷三零七, 新主楼为503):
+            # the number must be a room of the place lexicon.
+            digits = "".join(str("零一二三四五六七八九".index(c)) if not c.isdigit() else c for c in m.group(2))
+            code = self.rooms.get(digits)
+            return code if code and is_letter(m.group(1)) else m.group(0)
+
+        text = re.sub(r"([a-zA-Z\u3400-\u9fff])\s*(\d{3,4}|[零一二三四五六七八九]{3,4})(?![\d零一二三四五六七八九])",
+                      lead_code, text)
 
         def fix(m: re.Match) -> str:
             lead, digits = m.group(1) or "", m.group(2)
@@ -523,6 +535,29 @@ def _starts_word(text: str, i: int) -> bool:
     return any(jieba.get_FREQ(text[i:i + n]) for n in (2, 3, 4) if i + n <= len(text))
 
 
+_WIDE_DIGITS = re.compile(r"[\uff10-\uff19]+")
+_MEASURE_NEXT = re.compile(r"[米度秒步号条分厘毫公°点.十百千]")
+
+
+def _wide_digit_marks(text: str) -> str:
+    """Whisper base writes a lone full-width digit where a pause falls (保持半分钟１检查, 右转１右转１)
+    and before a number it then writes in ASCII (右转１20°, 房间１A307). A full-width run before
+    ASCII digits or letters, or at the end, is dropped; one between words is the comma it stands for;
+    one that is a number (before a unit, after a digit: 走５米) stays."""
+    def mark(m: re.Match) -> str:
+        before = text[:m.start()].rstrip()[-1:]
+        after = text[m.end():].lstrip()[:1]
+        if after and after.isascii() and after.isalnum():
+            return ""
+        if _MEASURE_NEXT.match(after) or (before.isascii() and before.isdigit()):
+            return m.group(0)
+        if not after or after in "，。！？,.!?、；;：:":
+            return ""
+        return "，" if before else ""
+
+    return _WIDE_DIGITS.sub(mark, text)
+
+
 def normalise(raw: str) -> str:
     """Traditional → simplified, full-width ASCII → half-width, spaces between Chinese removed,
     ASCII sentence punctuation → Chinese."""
@@ -531,6 +566,7 @@ def normalise(raw: str) -> str:
     # OpenCC keeps 著, a simplified character too (著名); after a verb it is the particle 着
     # (接著 -> 接着, 沿著 -> 沿着), which is what a command means.
     text = _ZHE.sub("着", text)
+    text = _wide_digit_marks(text)
     text = "".join(chr(ord(c) - 0xFEE0) if 0xFF10 <= ord(c) <= 0xFF5A else c for c in text)
     text = re.sub(r"(?<=[\u3400-\u9fff])\s+(?=[\u3400-\u9fff\d])|(?<=\d)\s+(?=[\u3400-\u9fff])", "", text)
     text = text.replace(",", "，").replace("?", "？").replace("!", "！").replace("\ufffd", "")

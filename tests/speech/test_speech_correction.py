@@ -36,6 +36,13 @@ def test_homophones_are_repaired(heard, meant):
     ("检查506房间有没有危险品", "检查a506房间有没有危险品"),
     ("进入诶五零一房间", "进入a501房间"),
     ("去为三零六房间", "去a306房间"),
+    # The letter A as Whisper base writes it before a room's number, wherever the number stands
+    ("前进，然后进到新主楼为503", "前进，然后进到新主楼a503"),
+    ("到雷三零七去", "到a307去"),
+    ("走入没三零九", "走入a309"),
+    ("慢速到达坊间为506", "慢速到达房间a506"),
+    ("有没有306", "有没有306"),          # no letter before it
+    ("走三零七米", "走三零七米"),
 ])
 def test_room_codes_come_back_from_the_place_lexicon(heard, meant):
     assert correct(heard).text == meant
@@ -70,9 +77,22 @@ def test_normalise_simplifies_and_tidies():
     assert normalise("著名的圖書館") == "著名的图书馆"
 
 
+@pytest.mark.parametrize("heard,meant", [
+    ("保持半分钟１检查这里有没有烟雾", "保持半分钟，检查这里有没有烟雾"),   # a pause
+    ("右转２90度２最后后退一步。", "右转90度，最后后退一步。"),
+    ("身体右转１20°", "身体右转20°"),            # before the number written in ASCII
+    ("切断房间１A307里面的雨伞", "切断房间A307里面的雨伞"),
+    ("放进防暴怪２", "放进防暴怪"),              # at the end
+    ("走５米", "走5米"), ("２号腿", "2号腿"), ("向前走1２米", "向前走12米"),   # numbers stay
+])
+def test_a_lone_full_width_digit_is_the_pause_whisper_wrote_it_for(heard, meant):
+    assert normalise(heard) == meant
+
+
 def test_a_decimal_whose_point_was_dropped_gets_it_back():
     assert correct("加快到零三米每秒").text == "加快到零点三米每秒"
     assert correct("减到05米每秒").text == "减到0.5米每秒"
+    assert correct("加快到0-3米每秒").text == "加快到0.3米每秒"
     for text in ["走一百零五米", "走105米", "速度0.3米每秒", "后退零点五米", "走十米"]:
         assert correct(text).text == text
 
