@@ -446,14 +446,31 @@ class Corrector:
         text = "".join(chars)
         # A number that opens with zero is a decimal whose 点 Whisper dropped (零点三米每秒 ->
         # 零三米每秒, 0.5 -> 05 or 0-5): Mandarin says no other number that way.
-        for pattern, point in ((_ZERO_CN, "零点"), (_ZERO_DIGIT, "0.")):
+        # A speed in metres per second faster than any operator asks for (0.5: the robot walks
+        # up to 0.2) was said with one more zero (零点零五): that is the reading taken.
+        top = float(self.data.get("speed_max_m_s", 0.3))
+        for pattern, point, zero in ((_ZERO_CN, "零点", "零"), (_ZERO_DIGIT, "0.", "0")):
             for m in reversed(list(pattern.finditer(text))):
-                fixes.append(Correction(m.start(), m.group(0), point + m.group(1), "numbers", 0.0))
-                text = text[:m.start()] + point + m.group(1) + text[m.end():]
+                digits = m.group(1)
+                value = float("0." + "".join(str("零一二三四五六七八九".index(c)) if not c.isdigit() else c
+                                               for c in digits))
+                if text.startswith("米每秒", m.end()) and value > top:
+                    digits = zero + digits
+                fixes.append(Correction(m.start(), m.group(0), point + digits, "numbers", 0.0))
+                text = text[:m.start()] + point + digits + text[m.end():]
         return text, fixes
 
     def _rooms_pass(self, text: str) -> str:
-        """Room codes as heard (A506, 诶五零六, 506房间) → the place lexicon's code (a506)."""
+        """Room codes as heard (A506, 诶五零六, 三百零六房间, 506房间) → the place lexicon's code (a506)."""
+        from interaction.language.numbers import cn_int
+
+        def room_number(m: re.Match) -> str:
+            # A room's number read as one number (三百零六房间): its digits, when it is a room.
+            value = cn_int(m.group(1))
+            return str(value) if value is not None and str(value) in self.rooms else m.group(0)
+
+        text = re.sub(r"(?<![\d零一二三四五六七八九十百])([一二三四五六七八九]百零?[一二三四五六七八九十]{0,2})(?=号?房间|室|号房)",
+                      room_number, text)
         text = re.sub(r"(?<![\d零一二三四五六七八九])([零一二三四五六七八九]{3,4})(?=号?房间|室|号房)",
                       lambda m: "".join(str("零一二三四五六七八九".index(c)) for c in m.group(1)), text)
 
@@ -569,6 +586,7 @@ def normalise(raw: str) -> str:
     text = _wide_digit_marks(text)
     text = "".join(chr(ord(c) - 0xFEE0) if 0xFF10 <= ord(c) <= 0xFF5A else c for c in text)
     text = re.sub(r"(?<=[\u3400-\u9fff])\s+(?=[\u3400-\u9fff\d])|(?<=\d)\s+(?=[\u3400-\u9fff])", "", text)
+    text = re.sub(r"(?<=\d)\s*°", "度", text)
     text = text.replace(",", "，").replace("?", "？").replace("!", "！").replace("\ufffd", "")
     return text.strip()
 

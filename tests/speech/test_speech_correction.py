@@ -41,6 +41,8 @@ def test_homophones_are_repaired(heard, meant):
     ("到雷三零七去", "到a307去"),
     ("走入没三零九", "走入a309"),
     ("慢速到达坊间为506", "慢速到达房间a506"),
+    ("到三百零六房间去", "到a306房间去"),   # its number read as one number
+    ("走三百米", "走三百米"),
     ("有没有306", "有没有306"),          # no letter before it
     ("走三零七米", "走三零七米"),
 ])
@@ -72,6 +74,7 @@ def test_ordinary_sentences_are_not_turned_into_commands(fixtures_dir):
 def test_normalise_simplifies_and_tidies():
     assert normalise("轉身, 停下!") == "转身， 停下！"
     assert normalise("向前 走 ５ 米") == "向前走5米"
+    assert normalise("请帮我向左转90°") == "请帮我向左转90度"     # the grammar's and the lexicon's unit
     # OpenCC keeps 著 (著名 is simplified too); after a verb it is the particle 着
     assert normalise("接著進到新主樓") == "接着进到新主楼" and normalise("沿著走廊") == "沿着走廊"
     assert normalise("著名的圖書館") == "著名的图书馆"
@@ -80,7 +83,7 @@ def test_normalise_simplifies_and_tidies():
 @pytest.mark.parametrize("heard,meant", [
     ("保持半分钟１检查这里有没有烟雾", "保持半分钟，检查这里有没有烟雾"),   # a pause
     ("右转２90度２最后后退一步。", "右转90度，最后后退一步。"),
-    ("身体右转１20°", "身体右转20°"),            # before the number written in ASCII
+    ("身体右转１20°", "身体右转20度"),            # before the number written in ASCII
     ("切断房间１A307里面的雨伞", "切断房间A307里面的雨伞"),
     ("放进防暴怪２", "放进防暴怪"),              # at the end
     ("走５米", "走5米"), ("２号腿", "2号腿"), ("向前走1２米", "向前走12米"),   # numbers stay
@@ -91,8 +94,11 @@ def test_a_lone_full_width_digit_is_the_pause_whisper_wrote_it_for(heard, meant)
 
 def test_a_decimal_whose_point_was_dropped_gets_it_back():
     assert correct("加快到零三米每秒").text == "加快到零点三米每秒"
-    assert correct("减到05米每秒").text == "减到0.5米每秒"
+    assert correct("后退05米").text == "后退0.5米"
     assert correct("加快到0-3米每秒").text == "加快到0.3米每秒"
+    # No operator asks for 0.5 m/s (the robot walks up to 0.2): 05米每秒 was 零点零五
+    assert correct("减到05米每秒").text == "减到0.05米每秒"
+    assert correct("提速到08米每秒").text == "提速到0.08米每秒"
     for text in ["走一百零五米", "走105米", "速度0.3米每秒", "后退零点五米", "走十米"]:
         assert correct(text).text == text
 
