@@ -1,6 +1,7 @@
 """Audio → Transcript: decode, find the speech, recognise, drop hallucinations, correct to the domain,
 snap a transcript a homophone or two off the command language onto the sentence it sounds like,
-and, when the free transcript is no usable command, ask the grammar-constrained second pass."""
+and, when the free transcript is no usable command or names what nobody knows, ask the
+grammar-constrained second pass."""
 from __future__ import annotations
 
 import json
@@ -149,6 +150,40 @@ def usable_command(text: str, prompt: str = "") -> bool:
     return bool(command.actions) and not command.error
 
 
+@lru_cache(maxsize=1)
+def _known_names() -> frozenset:
+    """Every name a command may give a thing or a place: the grammar's objects and places, the
+    language lexicon's objects, the world's places (names and aliases)."""
+    from interaction.language.lexicon import default_lexicon
+    from planning.world import load_places
+
+    from .grammar import grammar
+
+    g = grammar()
+    names = set(g.slots.get("<OBJ>", ())) | set(g.slots.get("<PLACE>", ()))
+    names |= {w for w in default_lexicon().raw.get("objects", []) if isinstance(w, str)}
+    for p in load_places():
+        names.update(p.names)
+    return frozenset(n.lower() for n in names)
+
+
+def unknown_names(text: str) -> list[str]:
+    """The names of things and places in the parse of ``text`` that no lexicon, grammar or map
+    knows (血混到二加四步态 -> 血): a free transcript that goes to 血 was misheard more likely than not."""
+    from interaction.language import parse
+
+    known = _known_names()
+    out = []
+    for action in parse(text).to_json()["actions"]:
+        for slot in ("object", "target"):
+            thing = action.get(slot) or {}
+            names = [thing.get("name")] + list(thing.get("in") or [])
+            at = thing.get("at") or {}
+            names += [at.get("name")] + list(at.get("in") or [])
+            out += [n for n in names if n and n.lower() not in known]
+    return out
+
+
 def constrained_pass(rec: Recognition, s: SpeechSettings, free_text: str = "", free_usable: bool = False):
     """Run the grammar-constrained search (``constrained.CommandSearch``) on the utterance, the
     free transcript scored alongside. Returns (the best text of the command language, or None
@@ -212,9 +247,10 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
     into a Transcript. Silence and noise give an empty Transcript (``warnings`` says why)
     without running the model; undecodable or over-long input raises SpeechError. When the
     free transcript of a one-window utterance does not parse into an instruction, is an echo
-    of the prompt, or has a confidence under ``below_confidence`` (``data/asr.json``), the
-    constrained pass (``constrained.py``) may replace ``text`` with a sentence of the command
-    language (warning ``constrained``; ``raw`` keeps the free transcript)."""
+    of the prompt, has a confidence under ``below_confidence`` (``data/asr.json``), or names a
+    thing or place nobody knows (``unknown_names``), the constrained pass (``constrained.py``)
+    may replace ``text`` with a sentence of the command language (warning ``constrained``;
+    ``raw`` keeps the free transcript); a free transcript that parses competes with it."""
     s = settings or SpeechSettings.from_env()
     if isinstance(audio, np.ndarray):
         x = np.asarray(audio, dtype=np.float32).reshape(-1)
@@ -274,7 +310,10 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
             text = sentence
             warnings.append("snapped")
     usable = s.constrained and len(pieces) == 1 and usable_command(text, s.prompt)
-    if s.constrained and len(pieces) == 1 and (confidence < cfg["below_confidence"] or not usable):
+    # A command that names a thing or place nobody knows gets the grammar's second opinion too;
+    # being usable, the free transcript competes with it and stays unless the grammar's does better.
+    doubtful = usable and bool(unknown_names(text))
+    if s.constrained and len(pieces) == 1 and (confidence < cfg["below_confidence"] or not usable or doubtful):
         # Robotic or unclear speech: free decoding wandered off, but Whisper can still tell
         # which instruction of the command language it heard (see constrained.py).
         cand, free_score = constrained_pass(rec, s, text, usable)

@@ -104,6 +104,17 @@ def test_prompt_echoes_are_recognised_as_such():
     assert usable_command("去图书馆") and not usable_command("今天天气怎么样")
 
 
+def test_a_command_naming_what_nobody_knows_is_in_doubt():
+    from interaction.speech.recognizer import unknown_names
+
+    # 切换到二加四步态 as Whisper base wrote it: a walk to 血 in gait 2+4
+    assert unknown_names("血混到二加四步态") == ["血"]
+    assert unknown_names("放开家增，然后检查新主楼的楼梯是否有易燃物") == ["家增"]
+    for text in ["去新主楼的电梯", "把新主楼a306房间里的危险品放进防爆罐", "剪断那边的电线",
+                 "向前走直到到达维视酒店", "从柜子里面拿出瓷碗", "左转，然后向前走两步", ""]:
+        assert unknown_names(text) == [], text
+
+
 def test_grammar_reads_three_clauses_openers_and_any_number_to_a_hundred():
     from interaction.speech.grammar import grammar
 
