@@ -44,6 +44,12 @@ _ZERO_DIGIT = re.compile(r"(?<![\d.])0[-‐–—]?(\d+)(?=米|毫米|厘米|公
 _ZHE = re.compile(r"(?<![显卓昭土巨原名编论])著(?![名作称述书录者])")
 _t2s_lock = threading.Lock()
 _DIGIT_NUMBER = re.compile(r"\d+(?:\.\d+)?")
+_CN_DIGITS = "零一二三四五六七八九"
+
+
+def _as_digits(s: str) -> str:
+    """Digits read one by one, in either script, as ASCII digits (三零七 -> 307, 0五 -> 05)."""
+    return "".join(c if c.isdigit() else str(_CN_DIGITS.index(c)) for c in s)
 
 
 @dataclass(frozen=True)
@@ -452,8 +458,7 @@ class Corrector:
         for pattern, point, zero in ((_ZERO_CN, "零点", "零"), (_ZERO_DIGIT, "0.", "0")):
             for m in reversed(list(pattern.finditer(text))):
                 digits = m.group(1)
-                value = float("0." + "".join(str("零一二三四五六七八九".index(c)) if not c.isdigit() else c
-                                               for c in digits))
+                value = float("0." + _as_digits(digits))
                 if text.startswith("米每秒", m.end()) and value > top:
                     digits = zero + digits
                 fixes.append(Correction(m.start(), m.group(0), point + digits, "numbers", 0.0))
@@ -472,7 +477,7 @@ class Corrector:
         text = re.sub(r"(?<![\d零一二三四五六七八九十百])([一二三四五六七八九]百零?[一二三四五六七八九十]{0,2})(?=号?房间|室|号房)",
                       room_number, text)
         text = re.sub(r"(?<![\d零一二三四五六七八九])([零一二三四五六七八九]{3,4})(?=号?房间|室|号房)",
-                      lambda m: "".join(str("零一二三四五六七八九".index(c)) for c in m.group(1)), text)
+                      lambda m: _as_digits(m.group(1)), text)
 
         letter_finals = set(self.data.get("letter_finals", ()))
         letter_ei = set(self.data.get("letter_initials_ei", ()))
@@ -487,8 +492,7 @@ class Corrector:
         def lead_code(m: re.Match) -> str:
             # The spoken letter before a room's number, wherever it stands (去雷三零七, 新主楼为503):
             # the number must be a room of the place lexicon.
-            digits = "".join(str("零一二三四五六七八九".index(c)) if not c.isdigit() else c for c in m.group(2))
-            code = self.rooms.get(digits)
+            code = self.rooms.get(_as_digits(m.group(2)))
             return code if code and is_letter(m.group(1)) else m.group(0)
 
         text = re.sub(r"([a-zA-Z\u3400-\u9fff])\s*(\d{3,4}|[零一二三四五六七八九]{3,4})(?![\d零一二三四五六七八九])",
