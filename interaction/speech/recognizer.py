@@ -73,6 +73,7 @@ def _asr_data() -> dict:
 
 _PUNCT = re.compile(r"[\s，。、！？,.!?;；:：]")
 _LOOP = re.compile(r"(.{1,4}?)(?:[，,\s]*\1){3,}")
+LOOP_SHARE = 0.5   # a transcript more than this much decoder loop is all invention
 _CJK = re.compile(r"[\u3400-\u9fff]")
 
 
@@ -94,7 +95,10 @@ def strip_hallucinations(raw: str, prompt: str = "") -> tuple[str, bool]:
     for phrase in sorted(data["hallucinations"], key=len, reverse=True):
         text = text.replace(normalise(phrase), "")
     # Decoder loops (铁铁铁铁, 夹钳夹钳夹钳) are what Whisper writes for sound it cannot read.
-    text = _LOOP.sub("", text)
+    # When the loop is most of the transcript, what is left beside it was read by a decoder
+    # already lost (右转１右转１左转１右转１… leaves 右转，右转，左转): none of it is kept.
+    looped = sum(len(_PUNCT.sub("", m.group(0))) for m in _LOOP.finditer(text))
+    text = "" if looped > LOOP_SHARE * len(_PUNCT.sub("", text)) else _LOOP.sub("", text)
     text = re.sub(r"^[，。、！？:：\s]+|[，、:：\s]+$", "", text)
     if not _CJK.search(text):
         text = ""

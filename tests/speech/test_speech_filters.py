@@ -13,6 +13,18 @@ def test_inventions_are_removed(raw):
     assert text == "" and removed
 
 
+@pytest.mark.parametrize("raw", ["右转１右转１左转１右转１右转１右转１右转１右转１右转１", "放满到梅梅梅梅梅", "停留鞋鞋鞋鞋。"])
+def test_what_a_decoder_loop_leaves_is_not_a_command(raw):
+    # es_22 (切换到2+4步态 in espeak's voice) was heard as this loop; its residue 右转，右转，左转
+    # parsed into three turns the operator never asked for.
+    text, removed = strip_hallucinations(raw)
+    assert text == "" and removed
+
+
+def test_a_command_before_a_short_loop_is_kept():
+    assert strip_hallucinations("向前走五米，然后停下铁铁铁铁") == ("向前走五米，然后停下", True)
+
+
 def test_punctuation_alone_is_nothing():
     assert strip_hallucinations("。。。。。。")[0] == ""
 
