@@ -82,7 +82,6 @@ def strip_hallucinations(raw: str, prompt: str = "") -> tuple[str, bool]:
     Returns the remaining text and whether anything was removed."""
     data = _asr_data()
     text = normalise(raw)
-    before = text
     bare = _PUNCT.sub("", text)
     prompt = normalise(prompt or data["prompt"])
     head = re.split(r"[：:]", prompt, maxsplit=1)
