@@ -8,6 +8,7 @@
                                          [--detector-boxes K] [--init F] [--lr X]
     python -m interaction.postures train --backend cornernet --stage ensemble --member F --member G
     python -m interaction.postures eval --backend landmarks|cornernet [--config cpu] [--no-refine]
+                                        [--split test|val] [--refiner F] [--no-real]
 """
 from __future__ import annotations
 
@@ -111,9 +112,11 @@ def cmd_eval(a) -> int:
         evaluate.report_classification("synthetic keypoint test split (hand model, 25 x 2 hands x 30)",
                                        y, clf.proba(x).argmax(1), with_confusion=True)
         det = LandmarkDetector(clf, lazy_hands=True)
-        if (Path(a.synth) / "test.jsonl").exists():
-            evaluate.eval_images(evaluate.synthetic_image_items(Path(a.synth)), evaluate.landmark_detect_fn(det),
-                                 "synthetic image test split through MediaPipe")
+        if (Path(a.synth) / f"{a.split}.jsonl").exists():
+            evaluate.eval_images(evaluate.synthetic_image_items(Path(a.synth), a.split), evaluate.landmark_detect_fn(det),
+                                 f"synthetic image {a.split} split through MediaPipe")
+        if not a.real:
+            return 0
         evaluate.eval_hand_keypoints(clf)
         ph = realdata.hands_dataset("test")
         evaluate.eval_hands_dataset(evaluate.landmark_detect_fn(det, "hands-dataset", ph))
@@ -122,7 +125,16 @@ def cmd_eval(a) -> int:
         return 0
     from interaction.postures.cornernet import evaluate as cn_eval
 
-    cn_eval.run(a.config, Path(a.synth), refine=not a.no_refine)
+    from interaction.postures import PostureError
+
+    if a.refiner and a.no_refine:
+        print("eval: --refiner and --no-refine exclude each other", file=sys.stderr)
+        return 2
+    try:
+        cn_eval.run(a.config, Path(a.synth), refine=not a.no_refine, split=a.split, refiner_file=a.refiner, real=a.real)
+    except PostureError as e:
+        print(f"eval: {e}", file=sys.stderr)
+        return 2
     return 0
 
 
@@ -174,6 +186,12 @@ def main(argv=None) -> int:
         else:
             t.add_argument("--no-refine", action="store_true",
                            help="cornernet: classes from the corner heatmaps alone, without the crop classifier")
+            t.add_argument("--split", default="test", choices=["test", "val"],
+                           help="synthetic split to report (val: compare candidates without touching test)")
+            t.add_argument("--refiner", default=None, metavar="FILE",
+                           help="cornernet: score this trained crop classifier (or ensemble) instead of the shipped one")
+            t.add_argument("--no-real", dest="real", action="store_false",
+                           help="the synthetic split only, not the real photo sources")
         t.set_defaults(fn=fn)
     a = ap.parse_args(argv)
     return a.fn(a)

@@ -294,3 +294,26 @@ def test_crop_classifier_ensemble_averages_its_members(tmp_path):
     assert b.shape == (1, 4) and joined.has_box
     with pytest.raises(ValueError):
         refine.ensemble([], tmp_path / "none.pt")
+
+
+def test_eval_scores_a_candidate_crop_classifier_on_the_val_split(tmp_path, capsys):
+    """``eval --split val --refiner F --no-real``: a retrained crop classifier is compared with
+    the shipped one on the validation renders, the test split untouched; a missing file is a
+    clear error, not a traceback."""
+    from interaction.postures.__main__ import main
+    from interaction.postures.cornernet import refine
+
+    _write_renders(tmp_path, ["Stop", "Fist"], 3, 11)
+    candidate = tmp_path / "candidate.pt"
+    candidate.write_bytes(refine.refiner_path().read_bytes())
+    assert main(["eval", "--backend", "cornernet", "--synth", str(tmp_path), "--split", "val",
+                 "--refiner", str(candidate), "--no-real", "--threads", "1"]) == 0
+    out = capsys.readouterr().out
+    assert f"crop classifier: {candidate}" in out
+    assert "synthetic val split (cornernet cpu): 6 samples" in out
+    assert "hands-dataset" not in out                  # --no-real: the real photos are not read
+    assert main(["eval", "--backend", "cornernet", "--synth", str(tmp_path), "--split", "val",
+                 "--refiner", str(tmp_path / "none.pt"), "--no-real"]) == 2
+    assert "no crop classifier at" in capsys.readouterr().err
+    assert main(["eval", "--backend", "cornernet", "--synth", str(tmp_path), "--refiner", str(candidate),
+                 "--no-refine", "--no-real"]) == 2

@@ -3,6 +3,7 @@ re-read by the crop classifier (refine.py) when that model ships beside it."""
 from __future__ import annotations
 
 import threading
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -26,12 +27,17 @@ class CornerNetDetector:
         self._lock = threading.Lock()
 
     @classmethod
-    def load(cls, config: str = "cpu", refine: bool = True, **kw) -> "CornerNetDetector":
-        """The shipped model of ``config``; with ``refine``, its crop classifier too when trained."""
+    def load(cls, config: str = "cpu", refine: bool = True, refiner_file=None, **kw) -> "CornerNetDetector":
+        """The shipped model of ``config``; with ``refine``, its crop classifier too when trained
+        (``refiner_file``: another trained crop classifier or ensemble instead of the shipped one)."""
         path = model_path(config)
         if not path.exists():
             raise PostureError(f"no trained cornernet model for config {config!r} ({path}); "
                                f"run `python -m interaction.postures train --backend cornernet --config {config}`")
+        if refine and refiner_file is not None:
+            if not Path(refiner_file).is_file():
+                raise PostureError(f"no crop classifier at {refiner_file}")
+            return cls(load(path), refiner=Refiner.load(Path(refiner_file)), **kw)
         refiner = Refiner.load() if refine and refiner_path().exists() else None
         return cls(load(path), refiner=refiner, **kw)
 
