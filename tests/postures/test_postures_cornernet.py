@@ -315,5 +315,9 @@ def test_eval_scores_a_candidate_crop_classifier_on_the_val_split(tmp_path, caps
     assert main(["eval", "--backend", "cornernet", "--synth", str(tmp_path), "--split", "val",
                  "--refiner", str(tmp_path / "none.pt"), "--no-real"]) == 2
     assert "no crop classifier at" in capsys.readouterr().err
+    (tmp_path / "junk.pt").write_bytes(b"not a model")
+    assert main(["eval", "--backend", "cornernet", "--synth", str(tmp_path), "--split", "val",
+                 "--refiner", str(tmp_path / "junk.pt"), "--no-real"]) == 2
+    assert "cannot read a crop classifier from" in capsys.readouterr().err
     assert main(["eval", "--backend", "cornernet", "--synth", str(tmp_path), "--refiner", str(candidate),
                  "--no-refine", "--no-real"]) == 2

@@ -37,7 +37,11 @@ class CornerNetDetector:
         if refine and refiner_file is not None:
             if not Path(refiner_file).is_file():
                 raise PostureError(f"no crop classifier at {refiner_file}")
-            return cls(load(path), refiner=Refiner.load(Path(refiner_file)), **kw)
+            try:
+                refiner = Refiner.load(Path(refiner_file))
+            except Exception as e:     # not a torch file, or not a crop classifier's
+                raise PostureError(f"cannot read a crop classifier from {refiner_file}: {type(e).__name__}") from e
+            return cls(load(path), refiner=refiner, **kw)
         refiner = Refiner.load() if refine and refiner_path().exists() else None
         return cls(load(path), refiner=refiner, **kw)
 
