@@ -103,6 +103,9 @@ def cmd_eval(a) -> int:
     from interaction.postures import evaluate, realdata
 
     if a.backend == "landmarks":
+        if a.refiner or a.no_refine:
+            print("eval: --refiner and --no-refine are options of the cornernet backend", file=sys.stderr)
+            return 2
         from interaction.postures import train_landmarks
         from interaction.postures.keypoints import KeypointClassifier
         from interaction.postures.landmarks import LandmarkDetector

@@ -321,3 +321,5 @@ def test_eval_scores_a_candidate_crop_classifier_on_the_val_split(tmp_path, caps
     assert "cannot read a crop classifier from" in capsys.readouterr().err
     assert main(["eval", "--backend", "cornernet", "--synth", str(tmp_path), "--refiner", str(candidate),
                  "--no-refine", "--no-real"]) == 2
+    assert main(["eval", "--backend", "landmarks", "--refiner", str(candidate), "--no-real"]) == 2
+    assert "options of the cornernet backend" in capsys.readouterr().err
