@@ -100,7 +100,7 @@ def cmd_train(a) -> int:
 
 def cmd_eval(a) -> int:
     _threads(a.threads)
-    from interaction.postures import evaluate, realdata
+    from interaction.postures import PostureError, evaluate, realdata
 
     if a.backend == "landmarks":
         if a.refiner or a.no_refine:
@@ -127,8 +127,6 @@ def cmd_eval(a) -> int:
         evaluate.eval_sign_digits(evaluate.landmark_detect_fn(det, "sign-language-digits", ph))
         return 0
     from interaction.postures.cornernet import evaluate as cn_eval
-
-    from interaction.postures import PostureError
 
     if a.refiner and a.no_refine:
         print("eval: --refiner and --no-refine exclude each other", file=sys.stderr)

@@ -34,6 +34,7 @@ class CornerNetDetector:
         if not path.exists():
             raise PostureError(f"no trained cornernet model for config {config!r} ({path}); "
                                f"run `python -m interaction.postures train --backend cornernet --config {config}`")
+        refiner = None
         if refine and refiner_file is not None:
             if not Path(refiner_file).is_file():
                 raise PostureError(f"no crop classifier at {refiner_file}")
@@ -41,8 +42,8 @@ class CornerNetDetector:
                 refiner = Refiner.load(Path(refiner_file))
             except Exception as e:     # not a torch file, or not a crop classifier's
                 raise PostureError(f"cannot read a crop classifier from {refiner_file}: {type(e).__name__}") from e
-            return cls(load(path), refiner=refiner, **kw)
-        refiner = Refiner.load() if refine and refiner_path().exists() else None
+        elif refine and refiner_path().exists():
+            refiner = Refiner.load()
         return cls(load(path), refiner=refiner, **kw)
 
     def boxes(self, rgb: np.ndarray, min_score: float = 0.05,
