@@ -8,21 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Optional
 
-_DIGITS = "零一二三四五六七八九"
-
-
-def _say(n: int) -> str:
-    if n < 10:
-        return _DIGITS[n]
-    out, zero = "", False
-    for value, unit in ((1000, "千"), (100, "百"), (10, "十"), (1, "")):
-        d = n // value % 10
-        if d:
-            out += ("零" if zero else "") + ("" if (value == 10 and n < 20) else _DIGITS[d]) + unit
-            zero = False
-        elif out:
-            zero = True
-    return out
+from .voices import DIGITS as _DIGITS, say_integer as _say
 
 
 def canonical(text: str) -> str:

@@ -22,13 +22,15 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-from fractions import Fraction
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 INSTRUCTIONS = ROOT / "interaction" / "fusion" / "data" / "eval_instructions.jsonl"
 RAW = ROOT / "var" / "fusion_tts"
 OUT = Path(__file__).resolve().parent / "data" / "voice"
+sys.path.insert(0, str(ROOT / "tests" / "speech"))
+
+from make_fixtures import _filter, _read, _trim, _write  # noqa: E402  (interaction/speech/voices.py)
 
 
 def texts() -> list[str]:
@@ -57,71 +59,6 @@ def step_espeak() -> None:
         (RAW / f"es_{i:02d}.wav").write_bytes(wav)
 
 
-def _read(path: Path):
-    import av
-    import numpy as np
-
-    with av.open(str(path)) as box:
-        st = box.streams.audio[0]
-        frames = [f.to_ndarray() for f in box.decode(st)]
-        rate = st.rate
-    x = np.concatenate([f.reshape(-1) for f in frames]).astype(np.float32)
-    if np.abs(x).max() > 1.5:          # integer samples
-        x = x / 32768.0
-    return x, rate
-
-
-def _filter(x, rate: int, speed: float, pitch: float):
-    """Shift pitch by ``pitch`` and tempo by ``speed`` (independently); returns 16 kHz float32."""
-    import av
-    import numpy as np
-
-    graph = av.filter.Graph()
-    src = graph.add_abuffer(format="flt", sample_rate=rate, layout="mono", time_base=f"1/{rate}")
-    chain = [src, graph.add("asetrate", str(int(rate * pitch))), graph.add("aresample", "16000"),
-             graph.add("atempo", f"{speed / pitch:.4f}"), graph.add("abuffersink")]
-    for a, b in zip(chain, chain[1:]):
-        a.link_to(b)
-    graph.configure()
-    frame = av.AudioFrame.from_ndarray(x.reshape(1, -1).astype(np.float32), format="flt", layout="mono")
-    frame.sample_rate = rate
-    frame.pts = 0
-    frame.time_base = Fraction(1, rate)
-    graph.push(frame)
-    graph.push(None)
-    out = []
-    while True:
-        try:
-            out.append(graph.pull().to_ndarray().reshape(-1))
-        except (av.BlockingIOError, av.EOFError):
-            break
-    return np.concatenate(out)
-
-
-def _trim(x, pad_s: float = 0.2):
-    import numpy as np
-
-    idx = np.flatnonzero(np.abs(x) > 0.01 * max(float(np.abs(x).max()), 1e-6))
-    if idx.size == 0:
-        return x
-    pad = int(pad_s * 16000)
-    return x[max(0, idx[0] - pad): idx[-1] + pad]
-
-
-def _write(path: Path, x) -> None:
-    import wave
-
-    import numpy as np
-
-    peak = float(np.abs(x).max()) or 1.0
-    pcm = (np.clip(x / max(peak, 1e-6) * 0.7, -1, 1) * 32767).astype("<i2")
-    with wave.open(str(path), "wb") as w:
-        w.setnchannels(1)
-        w.setsampwidth(2)
-        w.setframerate(16000)
-        w.writeframes(pcm.tobytes())
-
-
 def step_build() -> None:
     import numpy as np
 
@@ -133,7 +70,7 @@ def step_build() -> None:
         pitch = round(float(rng.uniform(0.9, 1.12)), 2)
         snr = 15.0 if i % 3 == 2 else None
         x, rate = _read(RAW / f"zh_{i:02d}.wav")
-        y = _trim(_filter(x, rate, speed, pitch))
+        y = _trim(_filter(x, rate, speed, pitch), pad_s=0.2)
         if snr is not None:
             # Speech-shaped rather than white: a first-order low-pass, like room and fan noise.
             noise = np.convolve(rng.standard_normal(y.size).astype(np.float32), np.ones(4) / 4, mode="same")
