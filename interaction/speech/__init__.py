@@ -11,7 +11,8 @@ Public face::
     warm_up()                                           # load model, VAD, lexicon at service start
 
 Settings from the environment: HEX_ASR_ENGINE (faster-whisper), HEX_ASR_MODEL_PATH,
-HEX_ASR_CONSTRAINED (the grammar-constrained second pass, on by default).
+HEX_ASR_CONSTRAINED (the grammar-constrained second pass, on by default), HEX_ASR_ADAPTER
+(the second pass's decoder adapter: the shipped one with the bundled model, ``0`` none, or a file).
 """
 import torch as _torch
 

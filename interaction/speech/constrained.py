@@ -45,12 +45,12 @@ class Candidate:
 class CommandSearch:
     """Beam search over the command grammar for one Whisper model; thread-safe."""
 
-    def __init__(self, model, model_path, g: Grammar | None = None):
+    def __init__(self, model, model_path, g: Grammar | None = None, adapter=None):
         from faster_whisper.tokenizer import Tokenizer
 
-
         self.model = model
-        self.decoder: WhisperDecoder = get_decoder(model_path)
+        self.model_path = model_path
+        self.decoder: WhisperDecoder = get_decoder(model_path, adapter)
         self.grammar = g or grammar()
         self.tok = Tokenizer(model.hf_tokenizer, True, task="transcribe", language="zh")
         self.eot = self.tok.eot
@@ -70,6 +70,11 @@ class CommandSearch:
         vocab = sorted({t for w in words if w for t in self._tokens(w)} | {self.eot})
         self.column = {t: i for i, t in enumerate(vocab)}
         self.out = self.decoder.embed[torch.tensor(vocab)]
+
+    @property
+    def base_decoder(self) -> WhisperDecoder:
+        """The decoder without the adapter (what the adapter trains against)."""
+        return get_decoder(self.model_path)
 
     # ---- the grammar as a token automaton ------------------------------------------
     @lru_cache(maxsize=None)
@@ -223,10 +228,12 @@ _searches: dict[str, CommandSearch] = {}
 _searches_lock = threading.Lock()
 
 
-def command_search(engine) -> CommandSearch:
-    """The shared search of a FasterWhisperRecognizer (grammar and decoder built on first use)."""
-    key = str(engine.model_path)
+def command_search(engine, settings=None) -> CommandSearch:
+    """The shared search of a FasterWhisperRecognizer (grammar and decoder built on first use), its
+    decoder adapted as ``settings`` (default: the engine's) say (``SpeechSettings.adapter_file``)."""
+    adapter = (settings or engine.settings).adapter_file()
+    key = f"{engine.model_path}|{adapter}"
     with _searches_lock:
         if key not in _searches:
-            _searches[key] = CommandSearch(engine.model, engine.model_path)
+            _searches[key] = CommandSearch(engine.model, engine.model_path, adapter=adapter)
         return _searches[key]

@@ -90,7 +90,7 @@ class State:
 class WhisperDecoder:
     """The decoder of a CTranslate2 Whisper model (pre-norm transformer, GELU, tied output)."""
 
-    def __init__(self, model_path: Path):
+    def __init__(self, model_path: Path, adapter: Path | None = None):
         w = read_ct2(Path(model_path) / "model.bin")
         t = lambda a: torch.from_numpy(np.asarray(a, dtype=np.float32))  # noqa: E731
         self.heads = int(w["num_heads"]) if "num_heads" in w else 8
@@ -114,6 +114,24 @@ class WhisperDecoder:
             i += 1
         self.norm = (t(w["layer_norm/gamma"]), t(w["layer_norm/beta"]))
         self.head_dim = self.dim // self.heads
+        self.adapter = adapter
+        if adapter is not None:
+            # The adapter's low-rank updates, merged into the weights once: no cost per step.
+            from .adapt import load_adapter
+
+            for (li, name), delta in load_adapter(Path(adapter), self).items():
+                self.layers[li][name + "/weight"] = self.layers[li][name + "/weight"] + delta
+
+    @staticmethod
+    def _lin(x: torch.Tensor, layer: dict, name: str) -> torch.Tensor:
+        """The projection ``name`` of a layer; a ``name/lora`` entry (A, B, scale), as the adapter's
+        training passes it, adds its low-rank term beside the frozen weight."""
+        y = torch.nn.functional.linear(x, layer[name + "/weight"], layer[name + "/bias"])
+        lora = layer.get(name + "/lora")
+        if lora is not None:
+            a, b, scale = lora
+            y = y + scale * torch.nn.functional.linear(torch.nn.functional.linear(x, a), b)
+        return y
 
     def _split(self, x: torch.Tensor) -> torch.Tensor:
         b, n, _ = x.shape
@@ -122,10 +140,14 @@ class WhisperDecoder:
     @torch.inference_mode()
     def memory(self, encoded: np.ndarray) -> Memory:
         """Project an encoder output (1, frames, dim) into every layer's cross-attention keys/values."""
-        x = torch.from_numpy(np.asarray(encoded, dtype=np.float32))
+        return self.project(torch.from_numpy(np.asarray(encoded, dtype=np.float32)))
+
+    def project(self, x: torch.Tensor, layers: list[dict] | None = None) -> Memory:
+        """``memory`` for a tensor of encoder outputs (batch, frames, dim), differentiable; ``layers``:
+        weights to use instead of the model's (the adapter's training passes its own)."""
         keys, values = [], []
-        for layer in self.layers:
-            kv = torch.nn.functional.linear(x, layer["attention/linear_1/weight"], layer["attention/linear_1/bias"])
+        for layer in layers or self.layers:
+            kv = self._lin(x, layer, "attention/linear_1")
             k, v = kv.split(self.dim, dim=-1)
             keys.append(self._split(k))
             values.append(self._split(v))
@@ -138,12 +160,17 @@ class WhisperDecoder:
     @torch.inference_mode()
     def step(self, tokens: torch.Tensor, state: State, memory: Memory | list[Memory],
              out: torch.Tensor | None = None) -> tuple[torch.Tensor, State]:
+        """``forward`` without gradients."""
+        return self.forward(tokens, state, memory, out)
+
+    def forward(self, tokens: torch.Tensor, state: State, memory: Memory | list[Memory],
+                out: torch.Tensor | None = None, layers: list[dict] | None = None) -> tuple[torch.Tensor, State]:
         """Feed ``tokens`` (batch, n) after the cached ``state``; returns log-probabilities of the
         next token after each position (batch, n, vocab) and the extended state. A list of
         memories splits the batch into that many equal blocks of rows, block i attending to
         memory i (one pass scores hypotheses against the utterance and null audio). ``out``:
         rows of the output embedding to normalise over instead of the whole vocabulary (a
-        closed vocabulary is 50 times cheaper to project onto)."""
+        closed vocabulary is 50 times cheaper to project onto). ``layers``: as in ``project``."""
         ln = torch.nn.functional.layer_norm
         lin = torch.nn.functional.linear
         sdpa = torch.nn.functional.scaled_dot_product_attention
@@ -154,9 +181,9 @@ class WhisperDecoder:
         x = self.embed[tokens] + self.pos[start:start + n]
         causal = n > 1
         keys, values = [], []
-        for li, layer in enumerate(self.layers):
+        for li, layer in enumerate(layers or self.layers):
             h = ln(x, (self.dim,), layer["self_attention/layer_norm/gamma"], layer["self_attention/layer_norm/beta"])
-            q, k, v = lin(h, layer["self_attention/linear_0/weight"], layer["self_attention/linear_0/bias"]).split(self.dim, -1)
+            q, k, v = self._lin(h, layer, "self_attention/linear_0").split(self.dim, -1)
             k = torch.cat([state.keys[li], self._split(k)], dim=2)
             v = torch.cat([state.values[li], self._split(v)], dim=2)
             keys.append(k)
@@ -166,10 +193,9 @@ class WhisperDecoder:
                 a = sdpa(self._split(q), k, v, attn_mask=mask)
             else:
                 a = sdpa(self._split(q), k, v)
-            x = x + lin(a.transpose(1, 2).reshape(b, n, self.dim), layer["self_attention/linear_1/weight"],
-                        layer["self_attention/linear_1/bias"])
+            x = x + self._lin(a.transpose(1, 2).reshape(b, n, self.dim), layer, "self_attention/linear_1")
             h = ln(x, (self.dim,), layer["attention/layer_norm/gamma"], layer["attention/layer_norm/beta"])
-            q = self._split(lin(h, layer["attention/linear_0/weight"], layer["attention/linear_0/bias"]))
+            q = self._split(self._lin(h, layer, "attention/linear_0"))
             # Cross-attention has no mask, so every query of a block of hypotheses can go in
             # one row block against their shared memory (no copy of it per hypothesis).
             parts = []
@@ -178,8 +204,7 @@ class WhisperDecoder:
                 parts.append(sdpa(qg, mem.keys[li], mem.values[li])
                              .reshape(self.heads, rows, n, self.head_dim).transpose(0, 1))
             a = torch.cat(parts) if len(parts) > 1 else parts[0]
-            x = x + lin(a.transpose(1, 2).reshape(b, n, self.dim), layer["attention/linear_2/weight"],
-                        layer["attention/linear_2/bias"])
+            x = x + self._lin(a.transpose(1, 2).reshape(b, n, self.dim), layer, "attention/linear_2")
             h = ln(x, (self.dim,), layer["ffn/layer_norm/gamma"], layer["ffn/layer_norm/beta"])
             h = lin(torch.nn.functional.gelu(lin(h, layer["ffn/linear_0/weight"], layer["ffn/linear_0/bias"])),
                     layer["ffn/linear_1/weight"], layer["ffn/linear_1/bias"])
@@ -192,10 +217,11 @@ _decoders: dict[str, WhisperDecoder] = {}
 _lock = threading.Lock()
 
 
-def get_decoder(model_path: Path) -> WhisperDecoder:
-    """The shared decoder of the model folder ``model_path``, loaded on first use."""
-    key = str(Path(model_path).resolve())
+def get_decoder(model_path: Path, adapter: Path | None = None) -> WhisperDecoder:
+    """The shared decoder of the model folder ``model_path`` (with ``adapter`` merged in), loaded on
+    first use."""
+    key = f"{Path(model_path).resolve()}|{adapter and Path(adapter).resolve()}"
     with _lock:
         if key not in _decoders:
-            _decoders[key] = WhisperDecoder(Path(model_path))
+            _decoders[key] = WhisperDecoder(Path(model_path), adapter)
         return _decoders[key]

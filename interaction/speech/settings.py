@@ -30,6 +30,9 @@ class SpeechSettings:
     prepared by ``prepare_model()`` under ``interaction/speech/models/whisper-base``.
     constrained: ``HEX_ASR_CONSTRAINED`` (default on; ``0`` turns the grammar-constrained
     second pass off).
+    adapter: ``HEX_ASR_ADAPTER``, the second pass's decoder adapter (adapt.py); empty means the
+    shipped ``models/decoder-adapter.pt`` with the bundled model (none with another model),
+    ``0`` none, otherwise the path of an adapter file.
     """
 
     engine: str = "faster-whisper"
@@ -46,6 +49,21 @@ class SpeechSettings:
     correction: bool = True
     prompt: str = ""                  # empty: the prompt in data/asr.json
     constrained: bool = True          # second pass through the command grammar when the first yields no command
+    adapter: str = ""
+
+    def adapter_file(self) -> Path | None:
+        """The decoder adapter the second pass loads, or None."""
+        from .errors import SpeechError
+
+        if self.adapter in ("0", "none", "off", "false", "no"):
+            return None
+        if not self.adapter:
+            shipped = MODELS_DIR / "decoder-adapter.pt"
+            return shipped if not self.model_path and shipped.exists() else None
+        path = Path(self.adapter)
+        if not path.is_file():
+            raise SpeechError("model_missing", f"HEX_ASR_ADAPTER: no adapter file {path}")
+        return path
 
     @classmethod
     def from_env(cls) -> "SpeechSettings":
@@ -64,4 +82,5 @@ class SpeechSettings:
             correction=os.environ.get("HEX_ASR_CORRECTION", "1") not in ("0", "false", "no"),
             prompt=os.environ.get("HEX_ASR_PROMPT", ""),
             constrained=os.environ.get("HEX_ASR_CONSTRAINED", "1") not in ("0", "false", "no"),
+            adapter=os.environ.get("HEX_ASR_ADAPTER", ""),
         )

@@ -38,8 +38,8 @@ def test_torch_decoder_matches_ctranslate2(search, fixture_audio):
     encoded = search.encode(x)
     text = search.tok.encode("抬起左手") + [search.eot]
     ref = m.model.align(m.encode(_features(m, x)), search.start, [text[:-1]], x.size // 160)[0].text_token_probs
-    lp, _ = search.decoder.step(torch.tensor([search.start + text[:-1]]), search.decoder.empty_state(),
-                                search.decoder.memory(encoded))
+    base = search.base_decoder     # the adapter's updates are not in CTranslate2's copy
+    lp, _ = base.step(torch.tensor([search.start + text[:-1]]), base.empty_state(), base.memory(encoded))
     ours = [math.exp(lp[0, len(search.start) - 1 + i, t].item()) for i, t in enumerate(text[:-1])]
     # CTranslate2 runs int8, the torch decoder float32: close, not equal.
     assert np.allclose(ours, ref[:len(ours)], atol=0.06)
@@ -179,7 +179,7 @@ def test_a_transcript_a_homophone_off_snaps_to_the_sentence_it_sounds_like():
 
 def test_junk_free_text_does_not_hide_the_grammar_candidate(fixture_audio):
     from interaction.speech.grammar import grammar
-    from interaction.speech.recognizer import constrained_pass
+    from interaction.speech.recognizer import constrained_config, constrained_pass
 
     s = SpeechSettings.from_env()
     engine = get_recognizer(s)
@@ -188,6 +188,10 @@ def test_junk_free_text_does_not_hide_the_grammar_candidate(fixture_audio):
     cand, junk_score = constrained_pass(rec, s, junk, free_usable=False)
     assert junk_score is not None
     assert cand is not None and cand.text != junk and grammar().accepts(cand.text)
-    # A free transcript that is a command keeps competing: scored above the candidate, it wins.
+    # A free transcript that is a command keeps competing: it wins unless a grammar candidate
+    # beats it on what the configuration compares (the calibrated score, or with the adapter the
+    # audio's support alone).
     same, score = constrained_pass(rec, s, cand.text, free_usable=True)
-    assert same is None or same.score > score
+    assert same is None or same.text != cand.text
+    if not constrained_config(s.adapter_file() is not None).get("compete") == "audio":
+        assert same is None or same.score > score
