@@ -187,10 +187,19 @@ def unknown_names(text: str) -> list[str]:
     return out
 
 
+def constrained_config(adapted: bool) -> dict:
+    """The second pass's settings (``data/asr.json`` → ``constrained``), with the adapted decoder's
+    own calibration (``with_adapter``) over them when it runs."""
+    cfg = dict(_asr_data()["constrained"])
+    over = cfg.pop("with_adapter", {})
+    return {**cfg, **over} if adapted else cfg
+
+
 def constrained_pass(rec: Recognition, s: SpeechSettings, free_text: str = "", free_usable: bool = False):
     """Run the grammar-constrained search (``constrained.CommandSearch``) on the utterance, the
     free transcript scored alongside. Returns (the best text of the command language, or None
-    when its calibrated score stays under the threshold in ``data/asr.json`` or the free
+    when its calibrated score stays under the threshold in ``data/asr.json``, its mean log-probability
+    given the audio under ``audio_floor`` (the adapted decoder's calibration, ``with_adapter``), or the free
     transcript, when it is a usable command (``free_usable``), does at least as well; the free
     transcript's calibrated score, or None). A free transcript that is no command does not
     compete: junk the audio seems to support (Whisper's best guess at robotic syllables) would
@@ -199,14 +208,18 @@ def constrained_pass(rec: Recognition, s: SpeechSettings, free_text: str = "", f
 
     if rec.encoded is None:
         return None, None
-    cfg = _asr_data()["constrained"]
-    search = command_search(get_recognizer(s))
+    search = command_search(get_recognizer(s), s)
+    cfg = constrained_config(search.decoder.adapter is not None)
     cands = search.search(rec.encoded, beam=cfg["beam"], lam=cfg["lam"], lam_search=cfg["lam_search"],
                           max_tokens=cfg["max_tokens"], keep=cfg["keep"], extra=(free_text,))
-    free_score = next((c.score for c in cands if c.text == free_text), None)
+    free = next((c for c in cands if c.text == free_text), None)
+    free_score = free.score if free is not None else None
     best = next((c for c in cands if c.text != free_text), None)
-    if (best is None or best.score < cfg["threshold"]
-            or (free_usable and free_score is not None and free_score >= best.score)):
+    # A usable free transcript competes on the calibrated score, or (``compete: audio``, the adapted
+    # decoder) on how well the audio alone supports each: both are sentences the decoder likes.
+    key = (lambda c: c.audio) if cfg.get("compete") == "audio" else (lambda c: c.score)
+    if (best is None or best.score < cfg["threshold"] or best.audio < cfg.get("audio_floor", -np.inf)
+            or (free_usable and free is not None and key(free) >= key(best))):
         return None, free_score
     return best, free_score
 
@@ -303,7 +316,7 @@ def transcribe(audio: AudioInput, *, t_start: float = 0.0, fmt: Optional[str] = 
     raw = "，".join(r for r in raws if r)
     text = "，".join(t.rstrip("。，") for t in texts)
     confidence = round(float(np.mean(confidences)), 4) if confidences else 0.0
-    cfg = _asr_data()["constrained"]
+    cfg = constrained_config(s.constrained and s.adapter_file() is not None)
     if s.constrained and len(pieces) == 1 and text and not prompt_echo(text, s.prompt):
         snapped = snap_to_grammar(text, heards[0], cfg["snap_budget"])
         if snapped is not None:
@@ -356,7 +369,7 @@ def warm_up(settings: Optional[SpeechSettings] = None) -> None:
     if s.constrained and hasattr(engine, "model_path"):
         from .constrained import command_search
 
-        command_search(engine).null_memory()
+        command_search(engine, s).null_memory()
     confirm_speech(np.zeros(SAMPLE_RATE, dtype=np.float32))
     corrector()
     _jieba()
