@@ -231,9 +231,20 @@ _searches_lock = threading.Lock()
 def command_search(engine, settings=None) -> CommandSearch:
     """The shared search of a FasterWhisperRecognizer (grammar and decoder built on first use), its
     decoder adapted as ``settings`` (default: the engine's) say (``SpeechSettings.adapter_file``)."""
+    from dataclasses import replace
+
+    from .recognizer import constrained_config
+
     adapter = (settings or engine.settings).adapter_file()
-    key = f"{engine.model_path}|{adapter}"
+    written = constrained_config(adapter is not None).get("numbers", "both")
+    key = f"{engine.model_path}|{adapter}|{written}"
     with _searches_lock:
         if key not in _searches:
-            _searches[key] = CommandSearch(engine.model, engine.model_path, adapter=adapter)
+            g = grammar()
+            if written != "both":
+                # Numbers the search may write in one form only (the grammar still reads both).
+                from .grammar import numbers
+
+                g = replace(g, slots={**g.slots, "<NUM>": numbers(written)})
+            _searches[key] = CommandSearch(engine.model, engine.model_path, g, adapter=adapter)
         return _searches[key]

@@ -55,8 +55,9 @@ CLAUSES = ("t_move_dir", "t_move_speedvalue", "t_forward_back", "t_gait_move", "
            "t_speed", "t_speed_to", "t_change", "t_fetch")
 
 
-def numbers() -> list[str]:
-    """The spoken numbers of the command language, each as digits and as Chinese numerals."""
+def numbers(written: str = "both") -> list[str]:
+    """The spoken numbers of the command language, each as digits and as Chinese numerals
+    (``written="spoken"``: as Chinese numerals only, a character per syllable)."""
     from interaction.language.corpus import cn_int
 
     ints = list(range(1, 101)) + [105, 110, 120, 125, 130, 135, 140, 150, 160, 170, 180, 190, 200,
@@ -70,6 +71,8 @@ def numbers() -> list[str]:
             out += [f"{w}.{d}", f"{cn_int(w) if w else '零'}点{digits[d]}"]
     for h in (5, 8, 12, 15, 25):      # speeds in metres per second: 0.05, 0.08, 0.12…
         out += [f"0.{h:02d}", "零点" + "".join(digits[int(c)] for c in f"{h:02d}")]
+    if written == "spoken":
+        out = [w for w in out if not any(c.isdigit() for c in w)]
     return list(dict.fromkeys(out))
 
 

@@ -195,3 +195,14 @@ def test_junk_free_text_does_not_hide_the_grammar_candidate(fixture_audio):
     assert same is None or same.text != cand.text
     if not constrained_config(s.adapter_file() is not None).get("compete") == "audio":
         assert same is None or same.score > score
+
+
+def test_the_adapted_search_writes_numbers_as_they_are_spoken(search):
+    from interaction.speech.grammar import numbers
+
+    spoken = numbers("spoken")
+    assert not any(c.isdigit() for w in spoken for c in w)
+    assert {"一百五十", "九十", "零点零八", "两"} <= set(spoken)
+    assert len(spoken) * 2 - 1 == len(numbers())          # each value once, 两 has no digit form
+    if search.decoder.adapter is not None:
+        assert search.grammar.slots["<NUM>"] == spoken
