@@ -10,7 +10,10 @@ texts it likes regardless of the sound (short or frequent sentences). The finish
 candidates are re-scored with the tokenisation Whisper itself would use for the whole
 text and the mean per token is the final score; the caller accepts the best one only
 above a threshold (``data/asr.json`` → ``constrained``), so that off-domain speech and
-noise are not forced into a command.
+noise are not forced into a command. With the decoder adapter (adapt.py, on by default with the
+bundled model) the decoder has learnt the voices and the register, and the pass takes its own
+calibration (``constrained.with_adapter``: runs on every utterance, an audio floor, numbers as
+spoken).
 """
 from __future__ import annotations
 

@@ -6,7 +6,8 @@ beam search steered from Python would cost a full decode per step. This module l
 the same weights (``model.bin``, float16) into torch once and keeps, per utterance,
 the cross-attention keys/values of the encoder output and, per hypothesis, the
 self-attention cache: one step of a beam is then a few small matrix products. The
-encoder stays in CTranslate2 (``WhisperModel.encode``).
+encoder stays in CTranslate2 (``WhisperModel.encode``). A decoder adapter (adapt.py) is merged
+into the weights at load; ``forward``/``project`` also take the adapter's training layers.
 """
 from __future__ import annotations
 
