@@ -34,6 +34,15 @@ _POLITE, _C1 = 0, 1
 _END = 2 * MAX_CLAUSES + 1
 
 
+def encode(model, audio: np.ndarray) -> np.ndarray:
+    """Whisper's encoder output (faster-whisper ``model``) for one utterance (≤ 30 s), as float32
+    (1, 1500, dim)."""
+    from faster_whisper.audio import pad_or_trim
+
+    feats = pad_or_trim(model.feature_extractor(audio)[..., : model.feature_extractor.nb_max_frames])
+    return np.asarray(model.encode(feats), dtype=np.float32)
+
+
 @dataclass(frozen=True)
 class Candidate:
     """A text of the command language and its calibrated score (mean per token of
@@ -152,12 +161,7 @@ class CommandSearch:
         return self._null
 
     def encode(self, audio: np.ndarray) -> np.ndarray:
-        """Whisper's encoder output for one utterance (≤ 30 s), as float32 (1, 1500, dim)."""
-        from faster_whisper.audio import pad_or_trim
-
-        m = self.model
-        feats = pad_or_trim(m.feature_extractor(audio)[..., : m.feature_extractor.nb_max_frames])
-        return np.asarray(m.encode(feats), dtype=np.float32)
+        return encode(self.model, audio)
 
     def _text(self, ids: list[int]) -> str:
         return self.tok.decode(ids).strip()

@@ -98,6 +98,18 @@ def espeak(text: str, speed: int, pitch: int) -> tuple:
     return x, rate, pinyin
 
 
+def espeak_16k(text: str, speed: int, pitch: int) -> tuple:
+    """``espeak`` resampled to 16 kHz and trimmed: (float32 samples, the pinyin it was given)."""
+    from math import gcd
+
+    import numpy as np
+    from scipy.signal import resample_poly
+
+    x, rate, pinyin = espeak(text, speed, pitch)
+    g = gcd(rate, 16000)
+    return trim(resample_poly(x, 16000 // g, rate // g).astype(np.float32)), pinyin
+
+
 def read_audio(path: Path):
     import av
     import numpy as np

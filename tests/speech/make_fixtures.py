@@ -40,7 +40,7 @@ def _load_voices():
 
 
 _voices = _load_voices()
-add_noise, spoken, _espeak, _filter = _voices.add_noise, _voices.spoken, _voices.espeak, _voices.filter_voice
+add_noise, spoken, _espeak_16k, _filter = _voices.add_noise, _voices.spoken, _voices.espeak_16k, _voices.filter_voice
 _read, _trim, _write = _voices.read_audio, _voices.trim, _voices.write_wav
 
 
@@ -79,11 +79,7 @@ def step_build() -> None:
                      "speed": speed, "pitch": pitch, "snr_db": snr, "command": ex})
         es_speed = int(rng.integers(140, 190))
         es_pitch = int(rng.integers(35, 65))
-        x, rate, pinyin = _espeak(ex["text"], es_speed, es_pitch)
-        from scipy.signal import resample_poly
-        from math import gcd
-        g = gcd(rate, 16000)
-        y = _trim(resample_poly(x, 16000 // g, rate // g).astype(np.float32))
+        y, pinyin = _espeak_16k(ex["text"], es_speed, es_pitch)
         name = f"es_{i:02d}.wav"
         _write(FIXTURES / name, y)
         rows.append({"file": name, "voice": "espeak-ng cmn-latn-pinyin", "text": ex["text"],
