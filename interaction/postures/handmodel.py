@@ -49,6 +49,19 @@ def pose_table() -> dict:
         return json.load(f)
 
 
+def defining_fingers(posture: str) -> list[int]:
+    """The fingers (0 = thumb .. 4 = pinky) a right hand making ``posture`` must show for the
+    posture to be told from its neighbours: the thumb when it sticks out, and each straight
+    finger when the fingers are spread (ILY vs Rock vs Shaka vs L, Three vs Victory vs Four).
+    Fingers held together (Stop, PalmLeft, TwoTogether) read as one flat shape, so none of
+    them is required on its own."""
+    spec = {**pose_table()["defaults"], **pose_table()["poses"][posture]}
+    out = [0] if spec["thumb"] == "out" else []
+    if spec["spread"] > 0.2:
+        out += [k + 1 for k, shape in enumerate(spec["fingers"]) if shape == "straight"]
+    return out
+
+
 def _unit(v) -> np.ndarray:
     v = np.asarray(v, dtype=float)
     return v / np.linalg.norm(v)

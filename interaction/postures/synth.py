@@ -4,7 +4,10 @@ The paper's protocol (section 5.1): 25 postures x 3 scenes (conference room, lab
 2 hands x ``per_cell`` images (50: 7500 in all), split 30/10/10 per cell into train/val/test
 (4500/1500/1500). Each image varies skin tone, sleeve (short/long), hand position, in-plane
 and out-of-plane rotation and distance, lighting, blur and noise; a person (face, torso)
-stands behind the hand as a skin-coloured distractor.
+stands behind the hand as a skin-coloured distractor. A draw whose rotation hides a finger that
+defines the posture (ILY's pinkie behind the palm, a Four's pinkie behind its ring finger) is
+drawn again: the label says what the camera is shown, as an operator shows it (about 1 % of
+draws; ``render_sample``).
 
 Output folder::
 
@@ -16,6 +19,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Optional
 
 import cv2
 import numpy as np
@@ -27,6 +31,7 @@ HANDS = ("left", "right")
 SKIN = np.array([[255, 224, 196], [241, 194, 150], [224, 172, 125], [198, 140, 100],
                  [160, 105, 70], [110, 70, 45]], dtype=float)
 SPLIT_OF = (["train"] * 30 + ["val"] * 10 + ["test"] * 10)
+MIN_VISIBLE = 0.5   # of a defining finger's outer two segments, or the draw is rendered again
 
 
 def _jit(rng, c, d=18):
@@ -113,9 +118,11 @@ def _person(img: np.ndarray, rng: np.random.Generator, skin, shirt) -> None:
 
 
 def render_hand(img: np.ndarray, posture: str, hand: str, rng: np.random.Generator, skin, sleeve,
-                long_sleeve: bool) -> list[float]:
+                long_sleeve: bool, visibility: Optional[dict] = None) -> list[float]:
     """Draw ``hand`` making ``posture`` into ``img`` (in place); returns its box [x0, y0, x1, y1]
-    (fingers, palm and wrist; not the forearm)."""
+    (fingers, palm and wrist; not the forearm). With ``visibility`` (a dict), fills it with the
+    fraction of each finger's outer two segments (0 = thumb .. 4 = pinky) left in sight once
+    nearer parts are drawn over it."""
     h, w = img.shape[:2]
     src = posture if hand == "right" else vocab.mirror(posture)
     pose = handmodel.pose_hand(src, rng)
@@ -140,7 +147,13 @@ def render_hand(img: np.ndarray, posture: str, hand: str, rng: np.random.Generat
     skin_c = np.clip(skin * light, 0, 255)
     dark = skin_c * 0.62
 
-    def seg(a2, b2, width_px, color, outline=True, to_mask=True):
+    # which part shows at each pixel (painter's order, like the image): finger segments 1..15
+    # (3 a finger, 1 + 3 * finger + segment), the palm 16; and where each finger's outer two
+    # segments were drawn
+    parts = np.zeros((h, w), np.uint8) if visibility is not None else None
+    outer = [np.zeros((h, w), bool) for _ in range(5)] if visibility is not None else None
+
+    def seg(a2, b2, width_px, color, outline=True, to_mask=True, part=0):
         a = tuple(int(round(v)) for v in a2)
         b = tuple(int(round(v)) for v in b2)
         t = max(1, int(round(width_px)))
@@ -149,6 +162,14 @@ def render_hand(img: np.ndarray, posture: str, hand: str, rng: np.random.Generat
         cv2.line(img, a, b, tuple(float(v) for v in color), t, cv2.LINE_AA)
         if to_mask:
             cv2.line(mask, a, b, 255, t + 2)
+        if part and parts is not None:
+            own = np.zeros_like(parts)
+            cv2.line(own, a, b, 1, t + 2)
+            cv2.circle(own, b, max(1, int(width_px / 2)), 1, -1)
+            own = own > 0
+            parts[own] = part
+            if (part - 1) % 3:
+                outer[(part - 1) // 3] |= own
 
     # forearm: skin part then sleeve
     wr2, cuff2, el2 = proj(wrist)[0], proj(cuff)[0], proj(elbow)[0]
@@ -169,19 +190,26 @@ def render_hand(img: np.ndarray, posture: str, hand: str, rng: np.random.Generat
         for j, (a, b) in enumerate(zip(chain[:-1], chain[1:])):
             z = (pts[a, 2] + pts[b, 2]) / 2
             width = wid * (1 - 0.08 * j) / 100 * (px_per_m[a] + px_per_m[b]) / 2
-            items.append((z, a, b, width))
-    items.append((palm_z + 0.004, -1, -1, 0))
-    for z, a, b, width in sorted(items, key=lambda t: -t[0]):
+            items.append((z, a, b, width, 1 + 3 * i + j))
+    items.append((palm_z + 0.004, -1, -1, 0, 0))
+    for z, a, b, width, part in sorted(items, key=lambda t: -t[0]):
         if a < 0:
             hull = cv2.convexHull(kp[palm_idx].astype(np.float32)).astype(np.int32)
             cv2.fillPoly(img, [hull], tuple(float(v) for v in palm_c), cv2.LINE_AA)
             cv2.polylines(img, [hull], True, tuple(float(v) for v in dark), 1, cv2.LINE_AA)
             cv2.fillPoly(mask, [hull], 255)
+            if parts is not None:
+                cv2.fillPoly(parts, [hull], 16)
+                cv2.polylines(parts, [hull], True, 16, 1)
             continue
         shade = np.clip(skin_c * rng.uniform(0.93, 1.05), 0, 255)
-        seg(kp[a], kp[b], width, shade)
+        seg(kp[a], kp[b], width, shade, part=part)
         cv2.circle(img, tuple(int(round(v)) for v in kp[b]), max(1, int(width / 2)),
                    tuple(float(v) for v in shade), -1, cv2.LINE_AA)
+    if parts is not None:
+        finger = np.array([-1] + [k // 3 for k in range(15)] + [-1])[parts]   # finger in sight per pixel
+        for i in range(5):
+            visibility[i] = float((finger[outer[i]] == i).sum() / max(1, outer[i].sum()))
     ys, xs = np.nonzero(mask)
     if len(xs) == 0:
         return []
@@ -213,17 +241,31 @@ def photometric(img: np.ndarray, rng: np.random.Generator) -> np.ndarray:
 
 
 def render_sample(posture: str, scene: str, hand: str, rng: np.random.Generator, width: int = 320,
-                  height: int = 240) -> tuple[np.ndarray, list[float]]:
-    """One synthetic RGB frame with one hand, and its box."""
+                  height: int = 240, min_visible: Optional[float] = MIN_VISIBLE,
+                  info: Optional[dict] = None) -> tuple[np.ndarray, list[float]]:
+    """One synthetic RGB frame with one hand, and its box.
+
+    A draw is rendered again when the hand leaves the frame or is too small, and when a finger
+    that defines the posture (``handmodel.defining_fingers``) shows less than ``min_visible`` of
+    its outer two segments: an ILY whose pinkie is behind the palm is an L to anyone looking,
+    and a Three seen edge-on shows two fingers. ``None`` keeps every draw; ``info`` gets the
+    kept draw's ``visibility`` per finger."""
+    src = posture if hand == "right" else vocab.mirror(posture)
+    needed = handmodel.defining_fingers(src)
     while True:
         img = background(scene, width, height, rng)
         skin = np.clip(SKIN[rng.integers(len(SKIN))] + rng.uniform(-12, 12, 3), 0, 255)
         sleeve = rng.uniform(10, 240, 3)
         if rng.random() < 0.85:
             _person(img, rng, skin, rng.uniform(10, 240, 3))
-        box = render_hand(img, posture, hand, rng, skin, sleeve, long_sleeve=bool(rng.random() < 0.5))
+        vis: dict = {}
+        box = render_hand(img, posture, hand, rng, skin, sleeve, long_sleeve=bool(rng.random() < 0.5),
+                          visibility=vis)
         if box and box[0] > 1 and box[1] > 1 and box[2] < width - 1 and box[3] < height - 1 \
-                and (box[2] - box[0]) > 12 and (box[3] - box[1]) > 12:
+                and (box[2] - box[0]) > 12 and (box[3] - box[1]) > 12 \
+                and (min_visible is None or all(vis[i] >= min_visible for i in needed)):
+            if info is not None:
+                info["visibility"] = vis
             return photometric(img, rng), box
 
 

@@ -91,3 +91,31 @@ def test_generator_is_reproducible_from_the_seed():
     a = synth.render_sample("ILY", "lab", "left", np.random.default_rng([7, 1]))
     b = synth.render_sample("ILY", "lab", "left", np.random.default_rng([7, 1]))
     assert np.array_equal(a[0], b[0]) and a[1] == b[1]
+
+
+def test_defining_fingers_name_what_tells_a_posture_from_its_neighbours():
+    assert handmodel.defining_fingers("ILY") == [0, 1, 4]         # thumb, forefinger, pinkie
+    assert handmodel.defining_fingers("Four") == [1, 2, 3, 4]
+    assert handmodel.defining_fingers("Victory") == [1, 2]
+    assert handmodel.defining_fingers("Fist") == []
+    # held together the fingers read as one flat shape: none of them is required alone
+    assert handmodel.defining_fingers("Stop") == [] and handmodel.defining_fingers("TwoTogether") == []
+
+
+def test_renders_show_the_fingers_that_define_the_posture():
+    """Over many draws some put a defining finger out of sight (ILY's pinkie behind the palm,
+    a Four's pinkie behind the ring finger); the generator keeps none of those."""
+    hidden, kept = 0, []
+    for posture, hand in (("ILY", "left"), ("Four", "right"), ("Shaka", "right")):
+        need = handmodel.defining_fingers(posture if hand == "right" else vocab.mirror(posture))
+        for n in range(40):
+            info = {}
+            synth.render_sample(posture, "lab", hand, np.random.default_rng([11, n]), min_visible=None, info=info)
+            hidden += min(info["visibility"][i] for i in need) < synth.MIN_VISIBLE
+            info = {}
+            synth.render_sample(posture, "lab", hand, np.random.default_rng([11, n]), info=info)
+            kept.append(min(info["visibility"][i] for i in need))
+    assert hidden > 0
+    assert min(kept) >= synth.MIN_VISIBLE
+    # a hand drawn in the open shows its straight fingers almost whole
+    assert np.median(kept) > 0.9
