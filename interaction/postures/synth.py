@@ -258,12 +258,13 @@ def render_sample(posture: str, scene: str, hand: str, rng: np.random.Generator,
         sleeve = rng.uniform(10, 240, 3)
         if rng.random() < 0.85:
             _person(img, rng, skin, rng.uniform(10, 240, 3))
-        vis: dict = {}
+        # the part buffer only where a finger is required or the caller asks
+        vis = {} if (needed and min_visible is not None) or info is not None else None
         box = render_hand(img, posture, hand, rng, skin, sleeve, long_sleeve=bool(rng.random() < 0.5),
                           visibility=vis)
         if box and box[0] > 1 and box[1] > 1 and box[2] < width - 1 and box[3] < height - 1 \
                 and (box[2] - box[0]) > 12 and (box[3] - box[1]) > 12 \
-                and (min_visible is None or all(vis[i] >= min_visible for i in needed)):
+                and (vis is None or min_visible is None or all(vis[i] >= min_visible for i in needed)):
             if info is not None:
                 info["visibility"] = vis
             return photometric(img, rng), box
