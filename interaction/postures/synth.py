@@ -32,6 +32,7 @@ SKIN = np.array([[255, 224, 196], [241, 194, 150], [224, 172, 125], [198, 140, 1
                  [160, 105, 70], [110, 70, 45]], dtype=float)
 SPLIT_OF = (["train"] * 30 + ["val"] * 10 + ["test"] * 10)
 MIN_VISIBLE = 0.5   # of a defining finger's outer two segments, or the draw is rendered again
+_FINGER_OF_PART = np.array([-1] + [k // 3 for k in range(15)] + [-1])   # part id (render_hand) -> finger
 
 
 def _jit(rng, c, d=18):
@@ -207,7 +208,7 @@ def render_hand(img: np.ndarray, posture: str, hand: str, rng: np.random.Generat
         cv2.circle(img, tuple(int(round(v)) for v in kp[b]), max(1, int(width / 2)),
                    tuple(float(v) for v in shade), -1, cv2.LINE_AA)
     if parts is not None:
-        finger = np.array([-1] + [k // 3 for k in range(15)] + [-1])[parts]   # finger in sight per pixel
+        finger = _FINGER_OF_PART[parts]   # the finger in sight at each pixel, -1 none
         for i in range(5):
             visibility[i] = float((finger[outer[i]] == i).sum() / max(1, outer[i].sum()))
     ys, xs = np.nonzero(mask)
@@ -264,7 +265,7 @@ def render_sample(posture: str, scene: str, hand: str, rng: np.random.Generator,
                           visibility=vis)
         if box and box[0] > 1 and box[1] > 1 and box[2] < width - 1 and box[3] < height - 1 \
                 and (box[2] - box[0]) > 12 and (box[3] - box[1]) > 12 \
-                and (vis is None or min_visible is None or all(vis[i] >= min_visible for i in needed)):
+                and (min_visible is None or all(vis[i] >= min_visible for i in needed)):
             if info is not None:
                 info["visibility"] = vis
             return photometric(img, rng), box
