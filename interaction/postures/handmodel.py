@@ -53,12 +53,14 @@ def defining_fingers(posture: str) -> list[int]:
     """The fingers (0 = thumb .. 4 = pinky) a right hand making ``posture`` must show for the
     posture to be told from its neighbours: the thumb when it sticks out, and each straight
     finger when the fingers are spread (ILY vs Rock vs Shaka vs L, Three vs Victory vs Four).
-    Fingers held together (Stop, PalmLeft, TwoTogether) read as one flat shape, so none of
-    them is required on its own."""
+    Two straight fingers held together (TwoTogether) must both show: with one behind the other
+    the hand is a 1Up. Four held together (Stop, PalmLeft) read as one flat hand even edge-on,
+    so none of them is required on its own."""
     spec = {**pose_table()["defaults"], **pose_table()["poses"][posture]}
     out = [0] if spec["thumb"] == "out" else []
-    if spec["spread"] > 0.2:
-        out += [k + 1 for k, shape in enumerate(spec["fingers"]) if shape == "straight"]
+    straight = [k + 1 for k, shape in enumerate(spec["fingers"]) if shape == "straight"]
+    if spec["spread"] > 0.2 or len(straight) == 2:
+        out += straight
     return out
 
 

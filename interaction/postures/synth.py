@@ -5,9 +5,9 @@ The paper's protocol (section 5.1): 25 postures x 3 scenes (conference room, lab
 (4500/1500/1500). Each image varies skin tone, sleeve (short/long), hand position, in-plane
 and out-of-plane rotation and distance, lighting, blur and noise; a person (face, torso)
 stands behind the hand as a skin-coloured distractor. A draw whose rotation hides a finger that
-defines the posture (ILY's pinkie behind the palm, a Four's pinkie behind its ring finger) is
-drawn again: the label says what the camera is shown, as an operator shows it (about 1 % of
-draws; ``render_sample``).
+defines the posture (ILY's pinkie behind the palm, a Four's pinkie behind its ring finger, one
+of TwoTogether's two fingers behind the other) is drawn again: the label says what the camera
+is shown, as an operator shows it (about 1.5 % of draws, 13 % of TwoTogether's; ``render_sample``).
 
 Output folder::
 

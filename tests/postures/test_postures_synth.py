@@ -98,15 +98,17 @@ def test_defining_fingers_name_what_tells_a_posture_from_its_neighbours():
     assert handmodel.defining_fingers("Four") == [1, 2, 3, 4]
     assert handmodel.defining_fingers("Victory") == [1, 2]
     assert handmodel.defining_fingers("Fist") == []
-    # held together the fingers read as one flat shape: none of them is required alone
-    assert handmodel.defining_fingers("Stop") == [] and handmodel.defining_fingers("TwoTogether") == []
+    # four held together read as one flat hand: none of them is required alone
+    assert handmodel.defining_fingers("Stop") == [] and handmodel.defining_fingers("PalmLeft") == []
+    # two held together must both show, or the hand is a 1Up
+    assert handmodel.defining_fingers("TwoTogether") == [1, 2]
 
 
 def test_renders_show_the_fingers_that_define_the_posture():
     """Over many draws some put a defining finger out of sight (ILY's pinkie behind the palm,
     a Four's pinkie behind the ring finger); the generator keeps none of those."""
     hidden, kept = 0, []
-    for posture, hand in (("ILY", "left"), ("Four", "right"), ("Shaka", "right")):
+    for posture, hand in (("ILY", "left"), ("Four", "right"), ("Shaka", "right"), ("TwoTogether", "left")):
         need = handmodel.defining_fingers(posture if hand == "right" else vocab.mirror(posture))
         for n in range(40):
             info = {}
