@@ -110,7 +110,8 @@ class KeypointClassifier:
                     feature_version=FEATURE_VERSION)
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        np.savez_compressed(path, meta=np.array(json.dumps(meta)), **arrays)
+        with open(path, "wb") as f:   # through a file, so numpy does not add ".npz" to another name
+            np.savez_compressed(f, meta=np.array(json.dumps(meta)), **arrays)
 
     @classmethod
     def load(cls, path: Optional[Path] = None) -> "KeypointClassifier":
