@@ -5,7 +5,9 @@
 Each backend runs in its own process (so peak memory is its own) over the same frames:
 hands-dataset test photos and synthetic test images, upscaled to 640x480 and JPEG-encoded,
 through the public ``detect(bytes)`` (decode + detector). The baseline, measured in the same
-run, is the frame decode alone. Targets: landmarks <= 40 ms, cornernet cpu <= 150 ms.
+run, is the frame decode alone. Targets: landmarks <= 40 ms, cornernet cpu <= 150 ms. The
+landmarks backend is timed with MediaPipe's full hand model (the default) and its lite one
+(``HEX_POSTURE_LANDMARKS_COMPLEXITY=0``).
 The ``paper`` config has no shipped weights (it does not train on this machine); it is timed
 with random weights, which costs the same.
 """
@@ -24,9 +26,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-RUNS = [("decode only (baseline)", "decode", None), ("landmarks", "landmarks", None),
+RUNS = [("decode only (baseline)", "decode", None), ("landmarks", "landmarks", "full"),
+        ("landmarks, lite hand model", "landmarks", "lite"),
         ("cornernet cpu", "cornernet", "cpu"), ("cornernet paper (random weights)", "cornernet", "paper")]
-TARGET_MS = {"landmarks": 40.0, "cornernet cpu": 150.0}
+TARGET_MS = {"landmarks": 40.0, "landmarks, lite hand model": 40.0, "cornernet cpu": 150.0}
 
 
 def frames(n: int) -> list[bytes]:
@@ -65,10 +68,12 @@ def run_one(kind: str, config: str | None, n: int, warmup: int) -> dict:
         import mediapipe
 
         fn = lambda b: detect(b, backend="landmarks")  # noqa: E731
+        # the palm detector and hand landmark graphs of the model in use (lite or full)
+        variant = "lite" if config == "lite" else "full"
         hand_models = Path(mediapipe.__file__).parent / "modules"
         size_mb = (default_model_path().stat().st_size
-                   + sum(f.stat().st_size for f in hand_models.rglob("hand_*.tflite"))
-                   + sum(f.stat().st_size for f in hand_models.rglob("palm_*.tflite"))) / 1e6
+                   + sum(f.stat().st_size for f in hand_models.rglob(f"hand_landmark_{variant}.tflite"))
+                   + sum(f.stat().st_size for f in hand_models.rglob(f"palm_detection_{variant}.tflite"))) / 1e6
     else:
         from interaction.postures.cornernet.detector import CornerNetDetector
         from interaction.postures.cornernet.model import CONFIGS, CornerNetSqueeze
@@ -113,14 +118,17 @@ def main() -> int:
     for name, kind, config in RUNS:
         # the paper config takes seconds per frame on two cores: a few frames time it well enough
         n = min(a.frames, 8) if config == "paper" else a.frames
+        run_env = env
+        if kind == "landmarks":   # MediaPipe's full (the default) or lite hand landmark model
+            run_env = dict(env, HEX_POSTURE_LANDMARKS_COMPLEXITY="0" if config == "lite" else "1")
         r = subprocess.run([sys.executable, __file__, "--frames", str(n), "--warmup", str(min(a.warmup, 2) if config == "paper" else a.warmup),
-                            "--one", kind, config or "-"], capture_output=True, text=True, env=env, cwd=ROOT)
+                            "--one", kind, config or "-"], capture_output=True, text=True, env=run_env, cwd=ROOT)
         if r.returncode != 0:
             print(f"{name}: failed\n{r.stderr[-1500:]}", file=sys.stderr)
             continue
         results[name] = json.loads(r.stdout.strip().splitlines()[-1])
     base = results.get("decode only (baseline)", {}).get("median_ms")
-    lm = results.get("landmarks", {}).get("median_ms")
+    lm = results.get("landmarks", {}).get("median_ms")   # the default (full) hand model
     print(f"posture detection per 640x480 JPEG frame, 2 threads, {a.frames} frames (paper config: 8)")
     print(f"{'backend':<34}{'median ms':>10}{'p95 ms':>9}{'fps':>7}{'peak MB':>9}{'model MB':>9}"
           f"{'x decode':>9}{'x landm.':>9}{'target':>9}")

@@ -32,15 +32,28 @@ class HandLandmarks:
     hand_score: float
 
 
+def landmark_complexity() -> int:
+    """``HEX_POSTURE_LANDMARKS_COMPLEXITY``: MediaPipe's hand landmark model, 1 (full, the
+    default) or 0 (lite). The lite graph takes about two thirds of the full one's time and is
+    a little less exact on real hands (interaction/postures/README.md has both measured): the
+    choice for a machine where the full one is too slow."""
+    raw = os.environ.get("HEX_POSTURE_LANDMARKS_COMPLEXITY", "1").strip()
+    if raw not in ("0", "1"):
+        raise ValueError(f"HEX_POSTURE_LANDMARKS_COMPLEXITY must be 0 (lite) or 1 (full), not {raw!r}")
+    return int(raw)
+
+
 class MediaPipeHands:
     """A MediaPipe Hands graph in static-image mode (every frame is detected afresh, so frames
-    from different sessions can share one instance). Not thread-safe: calls are serialised."""
+    from different sessions can share one instance). Not thread-safe: calls are serialised.
+    ``model_complexity`` None reads the setting (``landmark_complexity()``)."""
 
-    def __init__(self, max_hands: int = 2, min_confidence: float = 0.4, model_complexity: int = 1):
+    def __init__(self, max_hands: int = 2, min_confidence: float = 0.4, model_complexity: Optional[int] = None):
         import mediapipe as mp
 
+        self.model_complexity = landmark_complexity() if model_complexity is None else int(model_complexity)
         self._hands = mp.solutions.hands.Hands(static_image_mode=True, max_num_hands=max_hands,
-                                               model_complexity=model_complexity,
+                                               model_complexity=self.model_complexity,
                                                min_detection_confidence=min_confidence)
         self._lock = threading.Lock()
 

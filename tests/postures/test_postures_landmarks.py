@@ -88,3 +88,24 @@ def test_cli_detect_jsonl_keeps_order_and_reports_errors(tmp_path):
     assert "error" in lines[1] and lines[1]["detections"] == []
     d = lines[0]["detections"][0]
     assert set(d) == {"posture", "score", "box", "hand"} and len(d["box"]) == 4
+
+
+def test_hand_landmark_model_is_a_setting_full_by_default(monkeypatch):
+    from interaction.postures.landmarks import LandmarkDetector, MediaPipeHands, landmark_complexity
+    from interaction.postures.train_landmarks import iou
+
+    monkeypatch.delenv("HEX_POSTURE_LANDMARKS_COMPLEXITY", raising=False)
+    assert landmark_complexity() == 1
+    monkeypatch.setenv("HEX_POSTURE_LANDMARKS_COMPLEXITY", "0")
+    lite = MediaPipeHands()
+    assert lite.model_complexity == 0
+    found = {}
+    for name, hands in (("lite", lite), ("full", MediaPipeHands(model_complexity=1))):
+        det = LandmarkDetector(hands=hands)
+        found[name] = sum(bool(d) and iou(d[0].box, p.objects[0].box) >= 0.5
+                          for p in _one_hand("5-hand", 4) + _one_hand("1-hand", 4) for d in [det.detect(_rgb(p))])
+    # either model boxes the annotated hands
+    assert found["lite"] >= 7 and found["full"] >= 7, found
+    monkeypatch.setenv("HEX_POSTURE_LANDMARKS_COMPLEXITY", "2")
+    with pytest.raises(ValueError, match="0 \\(lite\\) or 1 \\(full\\)"):
+        landmark_complexity()

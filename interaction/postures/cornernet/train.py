@@ -51,7 +51,7 @@ def hands_dataset_samples(split: str = "train"):
     from interaction.postures.train_landmarks import match_hands, pointing_label
 
     photos = realdata.hands_dataset(split)
-    lms = mpcache.photo_landmarks(photos, "hands-dataset")
+    lms = mpcache.photo_landmarks(photos, "hands-dataset", complexity=mpcache.TRAIN_COMPLEXITY)
     out = []
     for ph in photos:
         found = lms[str(ph.path)]
@@ -69,8 +69,9 @@ def capture_samples(dataset_dir: Path):
     """User captures, boxed by MediaPipe (captures carry a label, not a box)."""
     from interaction.postures import capture
     from interaction.postures.landmarks import MediaPipeHands, keypoint_box
+    from interaction.postures.mpcache import TRAIN_COMPLEXITY
 
-    hands = MediaPipeHands()
+    hands = MediaPipeHands(model_complexity=TRAIN_COMPLEXITY)
     out = []
     for item in capture.read_dataset(dataset_dir):
         rgb = _load_rgb(item["path"])
