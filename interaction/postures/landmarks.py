@@ -16,6 +16,7 @@ from typing import Optional
 import numpy as np
 
 from interaction.postures.detection import PostureDetection
+from interaction.postures.errors import PostureError
 from interaction.postures.keypoints import NONE, KeypointClassifier
 
 # Box calibration: MediaPipe keypoints span the fingers and palm; annotated hand boxes (the
@@ -39,7 +40,7 @@ def landmark_complexity() -> int:
     choice for a machine where the full one is too slow."""
     raw = os.environ.get("HEX_POSTURE_LANDMARKS_COMPLEXITY", "1").strip()
     if raw not in ("0", "1"):
-        raise ValueError(f"HEX_POSTURE_LANDMARKS_COMPLEXITY must be 0 (lite) or 1 (full), not {raw!r}")
+        raise PostureError(f"HEX_POSTURE_LANDMARKS_COMPLEXITY must be 0 (lite) or 1 (full), not {raw!r}")
     return int(raw)
 
 

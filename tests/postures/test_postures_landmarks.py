@@ -107,5 +107,5 @@ def test_hand_landmark_model_is_a_setting_full_by_default(monkeypatch):
     # either model boxes the annotated hands
     assert found["lite"] >= 7 and found["full"] >= 7, found
     monkeypatch.setenv("HEX_POSTURE_LANDMARKS_COMPLEXITY", "2")
-    with pytest.raises(ValueError, match="0 \\(lite\\) or 1 \\(full\\)"):
+    with pytest.raises(PostureError, match="0 \\(lite\\) or 1 \\(full\\)"):
         landmark_complexity()
