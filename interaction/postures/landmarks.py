@@ -35,9 +35,10 @@ class HandLandmarks:
 
 def landmark_complexity() -> int:
     """``HEX_POSTURE_LANDMARKS_COMPLEXITY``: MediaPipe's hand landmark model, 1 (full, the
-    default) or 0 (lite). The lite graph takes about two thirds of the full one's time and is
-    a little less exact on real hands (interaction/postures/README.md has both measured): the
-    choice for a machine where the full one is too slow."""
+    default) or 0 (lite). The lite graph takes about two thirds of the full one's time; it finds
+    a few fewer of the hands-dataset hands and more of the sign-digit ones
+    (interaction/postures/README.md has both measured): the choice for a machine where the full
+    one is too slow."""
     raw = os.environ.get("HEX_POSTURE_LANDMARKS_COMPLEXITY", "1").strip()
     if raw not in ("0", "1"):
         raise PostureError(f"HEX_POSTURE_LANDMARKS_COMPLEXITY must be 0 (lite) or 1 (full), not {raw!r}")
