@@ -89,7 +89,7 @@ def cmd_train(a) -> int:
         refine.train(Path(a.synth), seed=a.seed, epochs=a.epochs, dataset_dir=a.dataset,
                      out=Path(a.out) if a.out else None, extra_synth=tuple(Path(e) for e in a.extra_synth),
                      widths=tuple(int(w) for w in a.widths.split(",")), detector_boxes=a.detector_boxes,
-                     init=Path(a.init) if a.init else None, lr=a.lr)
+                     init=Path(a.init) if a.init else None, lr=a.lr, resume=a.resume)
         return 0
     from interaction.postures.cornernet import train as cn_train
 
@@ -167,7 +167,8 @@ def main(argv=None) -> int:
         if name == "train":
             t.add_argument("--dataset", default=None, help="a capture dataset folder to add (capture.py layout)")
             t.add_argument("--budget-s", type=float, default=1800.0, help="cornernet: training time budget")
-            t.add_argument("--resume", action="store_true", help="cornernet: continue from the saved model")
+            t.add_argument("--resume", action="store_true", help="cornernet: continue from the saved model (--stage refine: from the last "
+                           "finished epoch of an interrupted run of the same command)")
             t.add_argument("--out", default=None, help="model file to write (default: the shipped model; "
                            "point HEX_POSTURE_LANDMARKS_MODEL at a landmarks model written elsewhere)")
             t.add_argument("--stage", default="corners", choices=["corners", "refine", "ensemble"],

@@ -164,7 +164,9 @@ def test_crop_classifier_trains_and_mirrors_labels(tmp_path):
     model = refine.train(tmp_path, epochs=40, batch=6, use_real=False, out=tmp_path / "r.pt",
                          widths=(16, 32, 48, 64), log=lines.append)  # small: 18 crops train it in seconds
     losses = [float(line.split(" loss ")[1].split()[0]) for line in lines if " loss " in line]
-    assert len(losses) == 8 and losses[-1] < 0.8 * losses[0]
+    assert len(losses) == 40 and losses[-1] < 0.8 * losses[0]      # one line per epoch
+    assert sum(" val acc " in line for line in lines) == 8           # val accuracy every 5 epochs
+    assert not refine.checkpoint_path(tmp_path / "r.pt").exists()   # removed once the model is saved
     assert (tmp_path / "r.pt").exists() and model.meta["train_crops"] == 18
     data = refine.CropSet([(tmp_path / "val_Fist_0.jpg", [("1Left", [0, 0, 40, 40], "left")])], log=lambda *a: None)
     assert data.mirror[vocab.INDEX["1Left"]] == vocab.INDEX["1Right"]
@@ -185,6 +187,40 @@ def test_crop_classifier_trains_and_mirrors_labels(tmp_path):
     seen = refine.CropSet(synthetic_samples(tmp_path, "train"), log=lambda *a: None)
     assert refine.accuracy(model.net, seen) >= 0.5     # well above chance (1/3) on the crops it saw
     assert 0.0 <= model.meta["val_accuracy"] <= 1.0
+
+
+def test_an_interrupted_crop_classifier_run_resumes_to_the_same_model(tmp_path):
+    """``train --stage refine --resume``: a run stopped after an epoch continues from its
+    checkpoint and ends with the weights of the run that was never stopped."""
+    from interaction.postures.cornernet import refine
+
+    _write_renders(tmp_path, ["Fist", "Spread"], 4, 3)
+    kw = dict(seed=2, epochs=4, batch=4, use_real=False, widths=(16, 32, 48, 64))
+    whole = refine.train(tmp_path, out=tmp_path / "whole.pt", log=lambda *a: None, **kw)
+
+    class Stop(Exception):
+        pass
+
+    def stop_after_two(line):
+        if "epoch 2/4" in line:
+            raise Stop
+
+    out = tmp_path / "cut.pt"
+    with pytest.raises(Stop):
+        refine.train(tmp_path, out=out, log=stop_after_two, **kw)
+    assert refine.checkpoint_path(out).exists() and not out.exists()
+    lines = []
+    resumed = refine.train(tmp_path, out=out, resume=True, log=lines.append, **kw)
+    assert any("resumed" in line and "after epoch 2/4" in line for line in lines)
+    assert [line.split()[1] for line in lines if " loss " in line] == ["3/4", "4/4"]
+    a, b = whole.net.state_dict(), resumed.net.state_dict()
+    assert all(torch.allclose(a[k].float(), b[k].float(), atol=1e-5) for k in a)
+    assert not refine.checkpoint_path(out).exists()
+    # a checkpoint of another run is refused, not silently mixed in
+    with pytest.raises(Stop):
+        refine.train(tmp_path, out=out, log=stop_after_two, **kw)
+    with pytest.raises(ValueError, match="another run"):
+        refine.train(tmp_path, out=out, resume=True, log=lambda *a: None, **{**kw, "batch": 2})
 
 
 def test_the_corner_networks_own_boxes_become_training_crops(tmp_path):

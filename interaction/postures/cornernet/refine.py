@@ -336,17 +336,23 @@ def detector_samples(samples, per_hand: int = 2, config: str = "cpu", min_iou: f
 def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr: float = 3e-3,
           dataset_dir: Optional[Path] = None, use_real: bool = True, out: Optional[Path] = None,
           extra_synth: tuple = (), widths: tuple = WIDTHS, detector_boxes: int = 0,
-          init: Optional[Path] = None, log=print) -> Refiner:
+          init: Optional[Path] = None, resume: bool = False, log=print) -> Refiner:
     """Train the crop classifier for ``epochs`` epochs; writes models/cornernet_refine.pt.
 
     ``extra_synth``: more synthetic sets rendered with other seeds (``generate --seed 1``);
     all their splits train, since none of their images is in the test split of ``synth_dir``.
     ``detector_boxes``: also crop that many of the corner network's own boxes per synthetic
     hand (``detector_samples``). ``init``: start from a trained crop classifier (its widths)
-    instead of random weights, to fine-tune it."""
+    instead of random weights, to fine-tune it.
+
+    After every epoch the whole training state (weights, optimiser, schedule, both random
+    generators) is written beside ``out`` as ``<out>.ckpt``; ``resume`` continues from it, so an
+    interrupted run of the same command ends with the same model as an uninterrupted one. The
+    checkpoint is removed once the model is saved."""
     from interaction.postures.cornernet import train as cn_train
 
     out = Path(out) if out else refiner_path()
+    ckpt_path = checkpoint_path(out)
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     samples = cn_train.synthetic_samples(synth_dir, "train")
@@ -379,8 +385,14 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
     opt = torch.optim.AdamW(net.parameters(), lr=lr, weight_decay=5e-4)
     steps = epochs * (len(data) // batch)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=lr, total_steps=steps, pct_start=0.1)
-    t0, step = time.time(), 0
-    for epoch in range(epochs):
+    t0, step, first = time.time(), 0, 0
+    if resume and ckpt_path.exists():
+        first, spent = _restore(ckpt_path, net, opt, sched, rng, epochs, batch, lr, len(data))
+        t0 -= spent
+        log(f"  resumed {ckpt_path} after epoch {first}/{epochs}")
+    elif resume:
+        log(f"  no checkpoint at {ckpt_path}: training from the start")
+    for epoch in range(first, epochs):
         net.train()
         order = rng.permutation(len(data))
         total = 0.0
@@ -398,14 +410,42 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
             sched.step()
             step += 1
             total += loss.item()
+        _write({"epoch": epoch + 1, "epochs": epochs, "batch": batch, "lr": lr, "crops": len(data),
+                "seconds": time.time() - t0, "net": net.state_dict(), "opt": opt.state_dict(),
+                "sched": sched.state_dict(), "rng": rng.bit_generator.state, "torch_rng": torch.get_rng_state()},
+               ckpt_path)
+        line = f"  epoch {epoch + 1}/{epochs} {time.time() - t0:.0f}s loss {total / max(1, len(order) // batch):.3f}"
         if epoch % 5 == 4 or epoch == epochs - 1:
-            log(f"  epoch {epoch + 1}/{epochs} {time.time() - t0:.0f}s loss {total / max(1, len(order) // batch):.3f} "
-                f"val acc {accuracy(net, val):.4f}")
+            line += f" val acc {accuracy(net, val):.4f}"
+        log(line)
     meta = {"seed": seed, "epochs": epochs, "batch": batch, "lr": lr, "train_crops": len(data),
             "synthetic_images": n_synth, "extra_synth": [Path(e).name for e in extra_synth], "detector_boxes": detector_boxes,
             "init": (start.meta if init is not None else None), "val_accuracy": round(accuracy(net, val), 4),
             "seconds": round(time.time() - t0)}
     net.eval()
     save(net, out, meta)
+    ckpt_path.unlink(missing_ok=True)
     log(f"saved {out} ({out.stat().st_size // 1024} KB): {meta}")
     return Refiner(net, meta)
+
+
+def checkpoint_path(out: Path) -> Path:
+    """Where ``train`` keeps the state of a run that writes ``out``."""
+    return Path(out).with_name(Path(out).name + ".ckpt")
+
+
+def _restore(path: Path, net: CropNet, opt, sched, rng: np.random.Generator, epochs: int, batch: int,
+             lr: float, n_crops: int) -> tuple[int, float]:
+    """Load a checkpoint of this same run into the training objects; (epochs done, seconds spent)."""
+    ck = torch.load(path, map_location="cpu", weights_only=True)
+    mine = {"epochs": epochs, "batch": batch, "lr": lr, "crops": n_crops}
+    theirs = {k: ck.get(k) for k in mine}
+    if theirs != mine:
+        raise ValueError(f"{path} is the checkpoint of another run ({theirs}, this one is {mine}); "
+                         f"delete it or run without --resume")
+    net.load_state_dict(ck["net"])
+    opt.load_state_dict(ck["opt"])
+    sched.load_state_dict(ck["sched"])
+    rng.bit_generator.state = ck["rng"]
+    torch.set_rng_state(ck["torch_rng"])
+    return int(ck["epoch"]), float(ck["seconds"])
