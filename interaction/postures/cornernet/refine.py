@@ -385,9 +385,10 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
     opt = torch.optim.AdamW(net.parameters(), lr=lr, weight_decay=5e-4)
     steps = epochs * (len(data) // batch)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=lr, total_steps=steps, pct_start=0.1)
-    t0, step, first = time.time(), 0, 0
+    t0, first = time.time(), 0
+    run = {"seed": seed, "widths": list(net.widths), "epochs": epochs, "batch": batch, "lr": lr, "crops": len(data)}
     if resume and ckpt_path.exists():
-        first, spent = _restore(ckpt_path, net, opt, sched, rng, epochs, batch, lr, len(data))
+        first, spent = _restore(ckpt_path, net, opt, sched, rng, run)
         t0 -= spent
         log(f"  resumed {ckpt_path} after epoch {first}/{epochs}")
     elif resume:
@@ -408,10 +409,8 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
             loss.backward()
             opt.step()
             sched.step()
-            step += 1
             total += loss.item()
-        _write({"epoch": epoch + 1, "epochs": epochs, "batch": batch, "lr": lr, "crops": len(data),
-                "seconds": time.time() - t0, "net": net.state_dict(), "opt": opt.state_dict(),
+        _write({**run, "epoch": epoch + 1, "seconds": time.time() - t0, "net": net.state_dict(), "opt": opt.state_dict(),
                 "sched": sched.state_dict(), "rng": rng.bit_generator.state, "torch_rng": torch.get_rng_state()},
                ckpt_path)
         line = f"  epoch {epoch + 1}/{epochs} {time.time() - t0:.0f}s loss {total / max(1, len(order) // batch):.3f}"
@@ -434,14 +433,13 @@ def checkpoint_path(out: Path) -> Path:
     return Path(out).with_name(Path(out).name + ".ckpt")
 
 
-def _restore(path: Path, net: CropNet, opt, sched, rng: np.random.Generator, epochs: int, batch: int,
-             lr: float, n_crops: int) -> tuple[int, float]:
-    """Load a checkpoint of this same run into the training objects; (epochs done, seconds spent)."""
+def _restore(path: Path, net: CropNet, opt, sched, rng: np.random.Generator, run: dict) -> tuple[int, float]:
+    """Load a checkpoint of this same ``run`` (seed, widths, epochs, batch, lr, crop count) into
+    the training objects; (epochs done, seconds spent)."""
     ck = torch.load(path, map_location="cpu", weights_only=True)
-    mine = {"epochs": epochs, "batch": batch, "lr": lr, "crops": n_crops}
-    theirs = {k: ck.get(k) for k in mine}
-    if theirs != mine:
-        raise ValueError(f"{path} is the checkpoint of another run ({theirs}, this one is {mine}); "
+    theirs = {k: ck.get(k) for k in run}
+    if theirs != run:
+        raise ValueError(f"{path} is the checkpoint of another run ({theirs}, this one is {run}); "
                          f"delete it or run without --resume")
     net.load_state_dict(ck["net"])
     opt.load_state_dict(ck["opt"])
