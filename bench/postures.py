@@ -7,7 +7,8 @@ hands-dataset test photos and synthetic test images, upscaled to 640x480 and JPE
 through the public ``detect(bytes)`` (decode + detector). The baseline, measured in the same
 run, is the frame decode alone. Targets: landmarks <= 40 ms, cornernet cpu <= 150 ms. The
 landmarks backend is timed with MediaPipe's full hand model (the default) and its lite one
-(``HEX_POSTURE_LANDMARKS_COMPLEXITY=0``).
+(``HEX_POSTURE_LANDMARKS_COMPLEXITY=0``). "read twice" times the cornernet backend with
+``HEX_POSTURE_CORNERNET_REREAD=1`` (each kept box read again around the box head's box).
 The ``paper`` config has no shipped weights (it does not train on this machine); it is timed
 with random weights, which costs the same.
 """
@@ -28,7 +29,8 @@ sys.path.insert(0, str(ROOT))
 
 RUNS = [("decode only (baseline)", "decode", None), ("landmarks", "landmarks", "full"),
         ("landmarks, lite hand model", "landmarks", "lite"),
-        ("cornernet cpu", "cornernet", "cpu"), ("cornernet paper (random weights)", "cornernet", "paper")]
+        ("cornernet cpu", "cornernet", "cpu"), ("cornernet cpu, boxes read twice", "cornernet", "cpu-twice"),
+        ("cornernet paper (random weights)", "cornernet", "paper")]
 TARGET_MS = {"landmarks": 40.0, "landmarks, lite hand model": 40.0, "cornernet cpu": 150.0}
 
 
@@ -79,9 +81,11 @@ def run_one(kind: str, config: str | None, n: int, warmup: int) -> dict:
         from interaction.postures.cornernet.model import CONFIGS, CornerNetSqueeze
         from interaction.postures.cornernet.train import model_path
 
+        reread = config.endswith("-twice")
+        config = config.removesuffix("-twice")
         path = model_path(config)
         if path.exists():
-            det = CornerNetDetector.load(config)
+            det = CornerNetDetector.load(config, reread=reread)
             size_mb = path.stat().st_size / 1e6
             if det.refiner is not None:
                 from interaction.postures.cornernet.refine import refiner_path

@@ -8,7 +8,7 @@
                                          [--detector-boxes K] [--init F] [--lr X]
     python -m interaction.postures train --backend cornernet --stage ensemble --member F --member G
     python -m interaction.postures eval --backend landmarks|cornernet [--config cpu] [--no-refine]
-                                        [--split test|val] [--refiner F] [--no-real]
+                                        [--split test|val] [--refiner F] [--reread] [--no-real]
 """
 from __future__ import annotations
 
@@ -103,8 +103,8 @@ def cmd_eval(a) -> int:
     from interaction.postures import PostureError, evaluate, realdata
 
     if a.backend == "landmarks":
-        if a.refiner or a.no_refine:
-            print("eval: --refiner and --no-refine are options of the cornernet backend", file=sys.stderr)
+        if a.refiner or a.no_refine or a.reread:
+            print("eval: --refiner, --reread and --no-refine are options of the cornernet backend", file=sys.stderr)
             return 2
         from interaction.postures import train_landmarks
         from interaction.postures.keypoints import KeypointClassifier
@@ -128,11 +128,12 @@ def cmd_eval(a) -> int:
         return 0
     from interaction.postures.cornernet import evaluate as cn_eval
 
-    if a.refiner and a.no_refine:
-        print("eval: --refiner and --no-refine exclude each other", file=sys.stderr)
+    if a.no_refine and (a.refiner or a.reread):
+        print("eval: --refiner and --reread need the crop classifier, which --no-refine leaves out", file=sys.stderr)
         return 2
     try:
-        cn_eval.run(a.config, Path(a.synth), refine=not a.no_refine, split=a.split, refiner_file=a.refiner, real=a.real)
+        cn_eval.run(a.config, Path(a.synth), refine=not a.no_refine, split=a.split, refiner_file=a.refiner, real=a.real,
+                    reread=a.reread)
     except PostureError as e:
         print(f"eval: {e}", file=sys.stderr)
         return 2
@@ -192,6 +193,8 @@ def main(argv=None) -> int:
                            help="synthetic split to report (val: compare candidates without touching test)")
             t.add_argument("--refiner", default=None, metavar="FILE",
                            help="cornernet: score this trained crop classifier (or ensemble) instead of the shipped one")
+            t.add_argument("--reread", action="store_true",
+                           help="cornernet: read each box again around the box head's box (HEX_POSTURE_CORNERNET_REREAD=1)")
             t.add_argument("--no-real", dest="real", action="store_false",
                            help="the synthetic split only, not the real photo sources")
         t.set_defaults(fn=fn)

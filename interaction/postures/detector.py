@@ -1,7 +1,8 @@
 """``detect(frame) -> [PostureDetection]`` over the configured backend.
 
 Backends: ``landmarks`` (MediaPipe + keypoint classifier, the default) and ``cornernet``
-(CornerNet-Squeeze, config from ``HEX_POSTURE_CORNERNET_CONFIG``, default ``cpu``). The backend
+(CornerNet-Squeeze, config from ``HEX_POSTURE_CORNERNET_CONFIG``, default ``cpu``;
+``HEX_POSTURE_CORNERNET_REREAD=1`` reads each box twice, see cornernet/detector.py). The backend
 comes from the ``backend`` argument, else ``HEX_POSTURE_BACKEND``. Detectors are built once per
 process and reused.
 """
@@ -37,7 +38,8 @@ def get_detector(backend: Optional[str] = None):
                 det = LandmarkDetector()
             else:
                 from interaction.postures.cornernet.detector import CornerNetDetector
-                det = CornerNetDetector.load(os.environ.get("HEX_POSTURE_CORNERNET_CONFIG", "cpu"))
+                det = CornerNetDetector.load(os.environ.get("HEX_POSTURE_CORNERNET_CONFIG", "cpu"),
+                                             reread=os.environ.get("HEX_POSTURE_CORNERNET_REREAD", "0") == "1")
             _detectors[name] = det
     return det
 

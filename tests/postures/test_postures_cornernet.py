@@ -306,6 +306,33 @@ def test_box_head_moves_a_near_miss_onto_the_hand():
     assert min(after) >= 0.5 and np.mean(after) >= 0.6, (before, after)   # from 0.39 each
 
 
+def test_a_corner_box_off_the_hand_is_read_again_where_the_box_head_puts_it():
+    """A grouped box shifted off the hand crops what the classifier rarely saw; the backend
+    reads it again around the box head's box, which names the posture better than the off
+    crop alone, and returns that box, on the hand."""
+    from interaction.postures import synth, vocab
+    from interaction.postures.cornernet.detector import CornerNetDetector
+
+    once, twice = CornerNetDetector.load("cpu"), CornerNetDetector.load("cpu", reread=True)
+    assert twice.reread and not once.reread       # reading twice is the opt-in setting
+    p_once, p_twice, hits = [], [], []
+    for i, posture in enumerate(["Victory", "Three", "OK", "Four", "Fist", "1Up", "Rock", "PalmLeft"]):
+        img, box = synth.render_sample(posture, ("conference", "lab", "corridor")[i % 3], ("left", "right")[i % 2],
+                                       np.random.default_rng([4246, i]))
+        w, h = box[2] - box[0], box[3] - box[1]
+        off = [box[0] + (0.3 if i % 2 else -0.3) * w, box[1] - 0.25 * h, box[2] + (0.3 if i % 2 else -0.3) * w, box[3]]
+        a, b = once.name(img, [(0, 0.9, off, 0.5)]), twice.name(img, [(0, 0.9, off, 0.5)])
+        assert len(a) == len(b) == 1 and a[0][2] == b[0][2]          # the same box-head box
+        hits.append(D.box_iou(np.array([b[0][2]]), np.array([box]))[0, 0] >= 0.5)
+        c = vocab.INDEX[posture]
+        probs_off, _, head = once.refiner.read(img, [off])
+        probs_on, _, _ = once.refiner.read(img, head)
+        p_once.append(probs_off[0, c])
+        p_twice.append((probs_off[0, c] + probs_on[0, c]) / 2)
+        assert b[0][1] == pytest.approx(np.sqrt(0.9 * ((probs_off[0] + probs_on[0]) / 2).max()), rel=1e-4)
+    assert all(hits) and np.mean(p_twice) > np.mean(p_once), (p_once, p_twice)
+
+
 def test_crop_classifier_ensemble_averages_its_members(tmp_path):
     """``--stage ensemble`` joins trained classifiers into one file; the joined model's
     probabilities are the mean of its members' and it loads like a single one."""
@@ -358,4 +385,20 @@ def test_eval_scores_a_candidate_crop_classifier_on_the_val_split(tmp_path, caps
     assert main(["eval", "--backend", "cornernet", "--synth", str(tmp_path), "--refiner", str(candidate),
                  "--no-refine", "--no-real"]) == 2
     assert main(["eval", "--backend", "landmarks", "--refiner", str(candidate), "--no-real"]) == 2
+    assert "options of the cornernet backend" in capsys.readouterr().err
+
+
+def test_eval_reread_reads_each_box_twice(tmp_path, capsys):
+    """``eval --reread`` scores the backend as ``HEX_POSTURE_CORNERNET_REREAD=1`` runs it; with
+    ``--no-refine`` (no crop classifier to read with) or the landmarks backend it is refused."""
+    from interaction.postures.__main__ import main
+
+    _write_renders(tmp_path, ["Victory", "Three"], 3, 12)
+    assert main(["eval", "--backend", "cornernet", "--synth", str(tmp_path), "--split", "val", "--reread",
+                 "--no-real", "--threads", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "each box read twice" in out and "synthetic val split (cornernet cpu): 6 samples" in out
+    assert main(["eval", "--backend", "cornernet", "--synth", str(tmp_path), "--reread", "--no-refine", "--no-real"]) == 2
+    assert "--no-refine" in capsys.readouterr().err
+    assert main(["eval", "--backend", "landmarks", "--reread", "--no-real"]) == 2
     assert "options of the cornernet backend" in capsys.readouterr().err

@@ -19,10 +19,12 @@ DEDUPE_IOU = 0.7    # refined boxes of one hand: above this overlap only the bes
 
 
 class CornerNetDetector:
-    def __init__(self, model, score_threshold: float | None = None, refiner: Refiner | None = None):
+    def __init__(self, model, score_threshold: float | None = None, refiner: Refiner | None = None,
+                 reread: bool = False):
         self.model = model.eval()
         self.cfg = model.cfg
         self.refiner = refiner
+        self.reread = reread
         self.score_threshold = self.cfg.score_threshold if score_threshold is None else score_threshold
         self._lock = threading.Lock()
 
@@ -67,19 +69,34 @@ class CornerNetDetector:
     def raw(self, rgb: np.ndarray, min_score: float = 0.05) -> list[tuple[int, float, list[float], float]]:
         """(class, score, box in frame px, p(right)) for every grouped box above ``min_score``."""
         out = self.boxes(rgb, min_score, agnostic=self.refiner is not None)
-        if self.refiner is not None and out:
-            # The crop names the posture and the hand; the score keeps the box's confidence
-            # that a hand is there and the crop's confidence in what it shows.
-            # With a box head, the crop also puts the box on the hand's edges.
-            with self._lock:
-                probs, right, boxes = self.refiner.read(rgb, [b for _, _, b, _ in out])
-            out = [(int(p.argmax()), float(np.sqrt(score * p.max())), [float(v) for v in b], float(r))
-                   for (_, score, _, _), p, r, b in zip(out, probs, right, boxes)]
-            out.sort(key=lambda d: -d[1])
-            if self.refiner.has_box:
-                # the box head moves the several grouped boxes of one hand onto the same place
-                out = [out[k] for k in suppress(np.array([d[2] for d in out]), range(len(out)), DEDUPE_IOU)]
-        return out
+        return self.name(rgb, out) if self.refiner is not None else out
+
+    def name(self, rgb: np.ndarray, found) -> list[tuple[int, float, list[float], float]]:
+        """The crop classifier's reading of the corner network's boxes ``found`` (as ``boxes``
+        gives them): (class, score, box, p(right)), best first, one per hand."""
+        if not found:
+            return []
+        # The crop names the posture and the hand; the score keeps the box's confidence that a
+        # hand is there and the crop's confidence in what it shows. With a box head, the crop
+        # also puts the box on the hand's edges.
+        with self._lock:
+            probs, right, boxes = self.refiner.read(rgb, [b for _, _, b, _ in found])
+        score = np.array([s for _, s, _, _ in found], np.float64)
+        keep = list(np.argsort(-np.sqrt(score * probs.max(1)), kind="stable"))
+        if self.refiner.has_box:
+            # the box head moves the several grouped boxes of one hand onto the same place
+            keep = suppress(boxes, keep, DEDUPE_IOU)
+            if self.reread:
+                # A corner box off the hand (a corner on the face behind it) gives a crop unlike
+                # those the classifier learned from, and the box head's box is on the hand: each
+                # kept box is read again there and the two readings averaged. Fewer errors for
+                # nearly twice the crop reading, and a lower box AP: off by default (README).
+                with self._lock:
+                    p2, r2, _ = self.refiner.read(rgb, boxes[keep])
+                probs[keep], right[keep] = (probs[keep] + p2) / 2, (right[keep] + r2) / 2
+        out = [(int(probs[k].argmax()), float(np.sqrt(score[k] * probs[k].max())), [float(v) for v in boxes[k]],
+                float(right[k])) for k in keep]
+        return sorted(out, key=lambda d: -d[1])
 
     def detect(self, rgb: np.ndarray, min_score: float | None = None) -> list[PostureDetection]:
         thr = self.score_threshold if min_score is None else min_score

@@ -17,14 +17,16 @@ def _detect_fn(det: CornerNetDetector, min_score: float):
 
 
 def run(config: str, synth_dir: Path, min_score: float = 0.05, refine: bool = True, split: str = "test",
-        refiner_file=None, real: bool = True, log=print) -> dict:
+        refiner_file=None, real: bool = True, reread: bool = False, log=print) -> dict:
     """The report on ``split`` of the synthetic set (``val`` to compare candidate models without
     touching the test split) and, with ``real``, the hands-dataset test split; ``refiner_file``
-    scores a crop classifier other than the shipped one behind the same corner network."""
-    det = CornerNetDetector.load(config, refine=refine, refiner_file=refiner_file)
+    scores a crop classifier other than the shipped one behind the same corner network; ``reread``
+    reads each box twice (``CornerNetDetector``)."""
+    det = CornerNetDetector.load(config, refine=refine, refiner_file=refiner_file, reread=reread)
     log(f"cornernet {config}: {det.model.meta}")
     log(f"crop classifier: {(refiner_file or 'shipped') if det.refiner else 'off'}: "
-        f"{det.refiner.meta if det.refiner else '(classes from the corner heatmaps)'}")
+        f"{det.refiner.meta if det.refiner else '(classes from the corner heatmaps)'}"
+        f"{', each box read twice' if det.refiner and reread else ''}")
     res = {}
     if (Path(synth_dir) / f"{split}.jsonl").exists():
         res["synthetic"] = evaluate.eval_images(evaluate.synthetic_image_items(Path(synth_dir), split),
