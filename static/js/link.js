@@ -1,4 +1,6 @@
 // The console's WebSocket: JSON events by type, binary frames with a small header, reconnect with backoff.
+const SETTINGS = new Set(["mode", "robot", "follow"]);
+
 export class Link {
   constructor(url) {
     this.url = url;
@@ -15,7 +17,7 @@ export class Link {
     ws.onopen = () => {
       this.backoff = 500;
       this.emit("open", {});
-      for (const m of this.outbox.splice(0)) ws.send(m);
+      for (const m of this.outbox.splice(0)) ws.send(m.data);
     };
     ws.onmessage = (e) => {
       let msg;
@@ -33,7 +35,12 @@ export class Link {
   send(msg) {
     const data = JSON.stringify(msg);
     if (this.ws && this.ws.readyState === WebSocket.OPEN) this.ws.send(data);
-    else if (msg.type === "command" || msg.type === "stop") this.outbox.push(data); // never drop a command
+    else if (msg.type === "command" || msg.type === "stop") this.outbox.push({ type: msg.type, data }); // never drop a command
+    else if (SETTINGS.has(msg.type)) {
+      // a mode, robot or follow choice made before the link is up is sent when it opens: the latest one of each
+      this.outbox = this.outbox.filter((m) => m.type !== msg.type);
+      this.outbox.push({ type: msg.type, data });
+    }
   }
   // Binary: 1-byte tag, 4-byte big-endian header length, JSON header, payload.
   async sendBinary(tag, header, blob) {
