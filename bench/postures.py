@@ -7,7 +7,9 @@ hands-dataset test photos and synthetic test images, upscaled to 640x480 and JPE
 through the public ``detect(bytes)`` (decode + detector). The baseline, measured in the same
 run, is the frame decode alone. Targets: landmarks <= 40 ms, cornernet cpu <= 150 ms. The
 landmarks backend is timed with MediaPipe's full hand model (the default) and its lite one
-(``HEX_POSTURE_LANDMARKS_COMPLEXITY=0``). "read twice" times the cornernet backend with
+(``HEX_POSTURE_LANDMARKS_COMPLEXITY=0``), and with MediaPipe's networks on one thread
+(``HEX_POSTURE_LANDMARKS_THREADS=1``, MediaPipe's own default) against the default, which
+gives them the two cores. "read twice" times the cornernet backend with
 ``HEX_POSTURE_CORNERNET_REREAD=1`` (each kept box read again around the box head's box).
 The ``paper`` config has no shipped weights (it does not train on this machine); it is timed
 with random weights, which costs the same.
@@ -28,7 +30,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 RUNS = [("decode only (baseline)", "decode", None), ("landmarks", "landmarks", "full"),
-        ("landmarks, lite hand model", "landmarks", "lite"),
+        ("landmarks, 1 MediaPipe thread", "landmarks", "full-1thread"), ("landmarks, lite hand model", "landmarks", "lite"),
         ("cornernet cpu", "cornernet", "cpu"), ("cornernet cpu, boxes read twice", "cornernet", "cpu-twice"),
         ("cornernet paper (random weights)", "cornernet", "paper")]
 TARGET_MS = {"landmarks": 40.0, "landmarks, lite hand model": 40.0, "cornernet cpu": 150.0}
@@ -124,7 +126,8 @@ def main() -> int:
         n = min(a.frames, 8) if config == "paper" else a.frames
         run_env = env
         if kind == "landmarks":   # MediaPipe's full (the default) or lite hand landmark model
-            run_env = dict(env, HEX_POSTURE_LANDMARKS_COMPLEXITY="0" if config == "lite" else "1")
+            run_env = dict(env, HEX_POSTURE_LANDMARKS_COMPLEXITY="0" if config == "lite" else "1",
+                           HEX_POSTURE_LANDMARKS_THREADS="1" if config.endswith("-1thread") else "2")
         r = subprocess.run([sys.executable, __file__, "--frames", str(n), "--warmup", str(min(a.warmup, 2) if config == "paper" else a.warmup),
                             "--one", kind, config or "-"], capture_output=True, text=True, env=run_env, cwd=ROOT)
         if r.returncode != 0:

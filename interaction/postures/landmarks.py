@@ -45,18 +45,65 @@ def landmark_complexity() -> int:
     return int(raw)
 
 
+MAX_DEFAULT_THREADS = 4   # past four, the two small graphs gain little and take cores from the host
+
+
+def landmark_threads() -> int:
+    """``HEX_POSTURE_LANDMARKS_THREADS``: threads each of MediaPipe's two networks (palm
+    detector, hand landmarks) runs on. Default: the cores this process may use, at most
+    ``MAX_DEFAULT_THREADS``. MediaPipe's own default on Linux is one thread, which leaves a
+    second core idle while a frame waits: two threads take a 640 x 480 frame from about 53 to
+    29 ms on two cores, with the same keypoints (bench/postures.py has both)."""
+    raw = os.environ.get("HEX_POSTURE_LANDMARKS_THREADS", "").strip()
+    if not raw:
+        try:
+            cores = len(os.sched_getaffinity(0))
+        except (AttributeError, OSError):
+            cores = os.cpu_count() or 1
+        return max(1, min(MAX_DEFAULT_THREADS, cores))
+    if not raw.isdigit() or not 1 <= int(raw) <= 64:
+        raise PostureError(f"HEX_POSTURE_LANDMARKS_THREADS must be a whole number of threads from 1 to 64, not {raw!r}")
+    return int(raw)
+
+
+def _hands_graph(threads: int, **kw):
+    """MediaPipe's Hands solution with ``threads`` XNNPACK threads in each inference node. The
+    legacy API has no option for it, so the node options are set where the solution applies its
+    own (``_modify_calculator_options``, while the graph is built); ``inference_nodes`` counts
+    the nodes changed, so a MediaPipe whose graph no longer has them shows as 0, not as slow."""
+    import mediapipe as mp
+    from mediapipe.calculators.tensor import inference_calculator_pb2
+
+    class Hands(mp.solutions.hands.Hands):
+        def _modify_calculator_options(self, config, params):
+            super()._modify_calculator_options(config, params)
+            self.inference_nodes = 0
+            for node in config.node:
+                if node.calculator.startswith("InferenceCalculator") and node.HasField("options"):
+                    opts = node.options.Extensions[inference_calculator_pb2.InferenceCalculatorOptions.ext]
+                    if opts.delegate.HasField("xnnpack"):
+                        opts.delegate.xnnpack.num_threads = threads
+                        self.inference_nodes += 1
+
+    return Hands(**kw)
+
+
 class MediaPipeHands:
     """A MediaPipe Hands graph in static-image mode (every frame is detected afresh, so frames
     from different sessions can share one instance). Not thread-safe: calls are serialised.
-    ``model_complexity`` None reads the setting (``landmark_complexity()``)."""
+    ``model_complexity`` and ``threads`` None read the settings (``landmark_complexity()``,
+    ``landmark_threads()``); the thread count does not change the keypoints."""
 
-    def __init__(self, max_hands: int = 2, min_confidence: float = 0.4, model_complexity: Optional[int] = None):
-        import mediapipe as mp
-
+    def __init__(self, max_hands: int = 2, min_confidence: float = 0.4, model_complexity: Optional[int] = None,
+                 threads: Optional[int] = None):
         self.model_complexity = landmark_complexity() if model_complexity is None else int(model_complexity)
-        self._hands = mp.solutions.hands.Hands(static_image_mode=True, max_num_hands=max_hands,
-                                               model_complexity=self.model_complexity,
-                                               min_detection_confidence=min_confidence)
+        self.threads = landmark_threads() if threads is None else int(threads)
+        if self.threads < 1:
+            raise PostureError(f"MediaPipe needs at least one thread, not {self.threads}")
+        self._hands = _hands_graph(self.threads, static_image_mode=True, max_num_hands=max_hands,
+                                   model_complexity=self.model_complexity,
+                                   min_detection_confidence=min_confidence)
+        self.inference_nodes = self._hands.inference_nodes
         self._lock = threading.Lock()
 
     def process(self, rgb: np.ndarray) -> list[HandLandmarks]:

@@ -109,3 +109,33 @@ def test_hand_landmark_model_is_a_setting_full_by_default(monkeypatch):
     monkeypatch.setenv("HEX_POSTURE_LANDMARKS_COMPLEXITY", "2")
     with pytest.raises(PostureError, match="0 \\(lite\\) or 1 \\(full\\)"):
         landmark_complexity()
+
+
+def test_mediapipe_runs_on_the_cores_it_is_given_with_the_same_keypoints(monkeypatch):
+    """``HEX_POSTURE_LANDMARKS_THREADS`` sets the threads of both MediaPipe networks (default:
+    the usable cores, at most four; MediaPipe's own default is one). Both inference nodes of the
+    graph take it, and the keypoints do not depend on it."""
+    import os
+
+    from interaction.postures.landmarks import MAX_DEFAULT_THREADS, MediaPipeHands, landmark_threads
+
+    monkeypatch.delenv("HEX_POSTURE_LANDMARKS_THREADS", raising=False)
+    assert landmark_threads() == max(1, min(MAX_DEFAULT_THREADS, len(os.sched_getaffinity(0))))
+    monkeypatch.setenv("HEX_POSTURE_LANDMARKS_THREADS", "3")
+    assert landmark_threads() == 3 and MediaPipeHands(model_complexity=0).threads == 3
+    one, two = MediaPipeHands(threads=1), MediaPipeHands(threads=2)
+    assert one.inference_nodes == two.inference_nodes == 2     # palm detector and hand landmarks
+    hands = 0
+    for p in _one_hand("5-hand", 3) + _one_hand("1-hand", 3):
+        a, b = one.process(_rgb(p)), two.process(_rgb(p))
+        assert [h.hand for h in a] == [h.hand for h in b]
+        for x, y in zip(a, b):
+            np.testing.assert_allclose(x.keypoints, y.keypoints, atol=1e-3)
+        hands += len(a)
+    assert hands >= 5
+    for bad in ("0", "two", "-1", "100"):
+        monkeypatch.setenv("HEX_POSTURE_LANDMARKS_THREADS", bad)
+        with pytest.raises(PostureError, match="HEX_POSTURE_LANDMARKS_THREADS"):
+            landmark_threads()
+    with pytest.raises(PostureError, match="at least one thread"):
+        MediaPipeHands(threads=0)
