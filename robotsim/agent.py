@@ -226,7 +226,8 @@ class Agent:
 
     async def run(self):
         self.loop = asyncio.get_running_loop()
-        threading.Thread(target=self.executor_loop, name="executor", daemon=True).start()
+        executor = threading.Thread(target=self.executor_loop, name="executor", daemon=True)
+        executor.start()
         tasks = [asyncio.create_task(self._telemetry()), asyncio.create_task(self._watchdog())]
         if self.camera_period:
             tasks.append(asyncio.create_task(self._camera()))
@@ -253,6 +254,10 @@ class Agent:
             for t in tasks:
                 t.cancel()
             self.robot.stop()
+            # The executor thread steps MuJoCo: the interpreter must not free the model under it
+            # at exit (a segfault, exit status -11, instead of the reason and status 2), and its
+            # last reports need the loop still open.
+            await asyncio.to_thread(executor.join, 5.0)
 
     async def _session(self):
         from websockets.asyncio.client import connect

@@ -147,6 +147,18 @@ def test_agent_with_a_wrong_token_exits_with_the_reason(host):
     assert "bad token" in proc.stderr
 
 
+def test_a_refused_agent_stops_its_executor_thread_before_it_returns(host, sim):
+    """The executor thread steps MuJoCo: left running while the interpreter exits, it can step a
+    model being freed (a CI run saw the refused agent die with -11 instead of exiting 2). ``run``
+    joins it before the refusal propagates."""
+    import threading
+
+    agent = Agent(host.ws, "sim-1", "not-the-token", sim, watchdog_s=5.0)
+    with pytest.raises(SystemExit, match="bad token"):
+        asyncio.run(agent.run())
+    assert not [t for t in threading.enumerate() if t.name == "executor" and t.is_alive()]
+
+
 def test_follow_targets_are_latest_wins(sim):
     async def go():
         agent = Recorder(sim)
