@@ -45,7 +45,7 @@ def landmark_complexity() -> int:
     return int(raw)
 
 
-MAX_DEFAULT_THREADS = 4   # past four, the two small graphs gain little and take cores from the host
+MAX_DEFAULT_THREADS = 4   # a cap so a many-core host keeps its other cores (measured: one and two threads)
 
 
 def landmark_threads() -> int:
@@ -103,7 +103,7 @@ class MediaPipeHands:
         self._hands = _hands_graph(self.threads, static_image_mode=True, max_num_hands=max_hands,
                                    model_complexity=self.model_complexity,
                                    min_detection_confidence=min_confidence)
-        self.inference_nodes = self._hands.inference_nodes
+        self.inference_nodes = getattr(self._hands, "inference_nodes", 0)   # 0: the hook never ran
         self._lock = threading.Lock()
 
     def process(self, rgb: np.ndarray) -> list[HandLandmarks]:
