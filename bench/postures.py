@@ -9,7 +9,11 @@ run, is the frame decode alone. Targets: landmarks <= 40 ms, cornernet cpu <= 15
 landmarks backend is timed with MediaPipe's full hand model (the default) and its lite one
 (``HEX_POSTURE_LANDMARKS_COMPLEXITY=0``), and with MediaPipe's networks on one thread
 (``HEX_POSTURE_LANDMARKS_THREADS=1``, MediaPipe's own default) against the default, which
-gives them the two cores. "read twice" times the cornernet backend with
+gives them the two cores; and on frames with no hand in them (a room with a person, from the
+synthetic generator), where a frame is read a second time zoomed out
+(``HEX_POSTURE_LANDMARKS_ZOOM_OUT``), against that second reading turned off (on the mixed
+frames too: MediaPipe finds few hands in the flat-shaded synthetic renders, so most of those
+are read twice). "read twice" times the cornernet backend with
 ``HEX_POSTURE_CORNERNET_REREAD=1`` (each kept box read again around the box head's box).
 The ``paper`` config has no shipped weights (it does not train on this machine); it is timed
 with random weights, which costs the same.
@@ -31,6 +35,9 @@ sys.path.insert(0, str(ROOT))
 
 RUNS = [("decode only (baseline)", "decode", None), ("landmarks", "landmarks", "full"),
         ("landmarks, 1 MediaPipe thread", "landmarks", "full-1thread"), ("landmarks, lite hand model", "landmarks", "lite"),
+        ("landmarks, zoom-out off", "landmarks", "full-nozoom"),
+        ("landmarks, no hand in the frame", "landmarks", "full-empty"),
+        ("landmarks, no hand, zoom-out off", "landmarks", "full-empty-nozoom"),
         ("cornernet cpu", "cornernet", "cpu"), ("cornernet cpu, boxes read twice", "cornernet", "cpu-twice"),
         ("cornernet paper (random weights)", "cornernet", "paper")]
 TARGET_MS = {"landmarks": 40.0, "landmarks, lite hand model": 40.0, "cornernet cpu": 150.0}
@@ -54,6 +61,24 @@ def frames(n: int) -> list[bytes]:
     return out
 
 
+def empty_frames(n: int) -> list[bytes]:
+    """``n`` 640x480 JPEG frames of the generator's rooms with a person and no hand."""
+    import numpy as np
+    from PIL import Image
+
+    from interaction.postures import synth
+
+    rng = np.random.default_rng(0)
+    out = []
+    for i in range(n):
+        img = synth.background(synth.SCENES[i % len(synth.SCENES)], 640, 480, rng)
+        synth._person(img, rng, synth.SKIN[rng.integers(len(synth.SKIN))], rng.uniform(10, 240, 3))
+        b = io.BytesIO()
+        Image.fromarray(img).save(b, "JPEG", quality=90)
+        out.append(b.getvalue())
+    return out
+
+
 def run_one(kind: str, config: str | None, n: int, warmup: int) -> dict:
     import numpy as np
     import torch
@@ -61,7 +86,7 @@ def run_one(kind: str, config: str | None, n: int, warmup: int) -> dict:
     torch.set_num_threads(2)
     from interaction.postures.image import decode_frame
 
-    data = frames(n)
+    data = empty_frames(n) if config and "-empty" in config else frames(n)
     size_mb = None
     if kind == "decode":
         fn = decode_frame
@@ -127,7 +152,8 @@ def main() -> int:
         run_env = env
         if kind == "landmarks":   # MediaPipe's full (the default) or lite hand landmark model
             run_env = dict(env, HEX_POSTURE_LANDMARKS_COMPLEXITY="0" if config == "lite" else "1",
-                           HEX_POSTURE_LANDMARKS_THREADS="1" if config.endswith("-1thread") else "2")
+                           HEX_POSTURE_LANDMARKS_THREADS="1" if config.endswith("-1thread") else "2",
+                           HEX_POSTURE_LANDMARKS_ZOOM_OUT="0" if config.endswith("-nozoom") else "0.5")
         r = subprocess.run([sys.executable, __file__, "--frames", str(n), "--warmup", str(min(a.warmup, 2) if config == "paper" else a.warmup),
                             "--one", kind, config or "-"], capture_output=True, text=True, env=run_env, cwd=ROOT)
         if r.returncode != 0:

@@ -66,6 +66,44 @@ def landmark_threads() -> int:
     return int(raw)
 
 
+DEFAULT_ZOOM_OUT = 0.5   # border added on each side, as a fraction of the frame's longer side
+ZOOM_OUT_MAX_SIDE = 1280  # a padded frame larger than this is scaled down to it (memory bound)
+
+
+def landmark_zoom_out() -> float:
+    """``HEX_POSTURE_LANDMARKS_ZOOM_OUT``: when MediaPipe finds no hand in a frame, it is read
+    once more with a border of this fraction of its longer side on every side (the frame's edge
+    pixels repeated), and the keypoints mapped back. MediaPipe's palm detector misses hands that
+    fill the frame: a hand held close to the webcam, a close-up photo. Default 0.5; 0 turns the
+    second reading off (then a frame without a hand costs one reading, not two)."""
+    raw = os.environ.get("HEX_POSTURE_LANDMARKS_ZOOM_OUT", "").strip()
+    if not raw:
+        return DEFAULT_ZOOM_OUT
+    try:
+        value = float(raw)
+    except ValueError:
+        value = float("nan")
+    if not 0.0 <= value <= 2.0:
+        raise PostureError(f"HEX_POSTURE_LANDMARKS_ZOOM_OUT must be a fraction of the frame from 0 (off) to 2, not {raw!r}")
+    return value
+
+
+def zoomed_out(rgb: np.ndarray, fraction: float) -> tuple[np.ndarray, float, float]:
+    """``rgb`` with a border of ``fraction`` × its longer side on each side (edge pixels
+    repeated), scaled down to at most ``ZOOM_OUT_MAX_SIDE``; with the pad and the scale, so
+    a point (x, y) in it is ((x / scale) - pad, (y / scale) - pad) in ``rgb``."""
+    import cv2
+
+    h, w = rgb.shape[:2]
+    pad = int(round(max(h, w) * fraction))
+    scale = min(1.0, ZOOM_OUT_MAX_SIDE / (max(h, w) + 2 * pad))
+    img = cv2.copyMakeBorder(np.ascontiguousarray(rgb), pad, pad, pad, pad, cv2.BORDER_REPLICATE)
+    if scale < 1.0:
+        img = cv2.resize(img, (max(1, round(img.shape[1] * scale)), max(1, round(img.shape[0] * scale))),
+                         interpolation=cv2.INTER_AREA)
+    return img, float(pad), scale
+
+
 def _hands_graph(threads: int, **kw):
     """MediaPipe's Hands solution with ``threads`` XNNPACK threads in each inference node. The
     legacy API has no option for it, so the node options are set where the solution applies its
@@ -91,15 +129,20 @@ def _hands_graph(threads: int, **kw):
 class MediaPipeHands:
     """A MediaPipe Hands graph in static-image mode (every frame is detected afresh, so frames
     from different sessions can share one instance). Not thread-safe: calls are serialised.
-    ``model_complexity`` and ``threads`` None read the settings (``landmark_complexity()``,
-    ``landmark_threads()``); the thread count does not change the keypoints."""
+    ``model_complexity``, ``threads`` and ``zoom_out`` None read the settings
+    (``landmark_complexity()``, ``landmark_threads()``, ``landmark_zoom_out()``); the thread
+    count does not change the keypoints. A frame with no hand found is read again zoomed out
+    (``zoom_out`` > 0, see ``landmark_zoom_out``)."""
 
     def __init__(self, max_hands: int = 2, min_confidence: float = 0.4, model_complexity: Optional[int] = None,
-                 threads: Optional[int] = None):
+                 threads: Optional[int] = None, zoom_out: Optional[float] = None):
         self.model_complexity = landmark_complexity() if model_complexity is None else int(model_complexity)
         self.threads = landmark_threads() if threads is None else int(threads)
         if self.threads < 1:
             raise PostureError(f"MediaPipe needs at least one thread, not {self.threads}")
+        self.zoom_out = landmark_zoom_out() if zoom_out is None else float(zoom_out)
+        if not 0.0 <= self.zoom_out <= 2.0:
+            raise PostureError(f"zoom_out must be a fraction of the frame from 0 (off) to 2, not {zoom_out!r}")
         self._hands = _hands_graph(self.threads, static_image_mode=True, max_num_hands=max_hands,
                                    model_complexity=self.model_complexity,
                                    min_detection_confidence=min_confidence)
@@ -107,6 +150,18 @@ class MediaPipeHands:
         self._lock = threading.Lock()
 
     def process(self, rgb: np.ndarray) -> list[HandLandmarks]:
+        found = self._read(rgb)
+        if not found and self.zoom_out > 0:
+            h, w = rgb.shape[:2]
+            img, pad, scale = zoomed_out(rgb, self.zoom_out)
+            for hl in self._read(img):
+                hl.keypoints = hl.keypoints / scale - pad
+                cx, cy = hl.keypoints.mean(axis=0)
+                if 0 <= cx <= w and 0 <= cy <= h:     # a "hand" in the repeated border is none
+                    found.append(hl)
+        return found
+
+    def _read(self, rgb: np.ndarray) -> list[HandLandmarks]:
         h, w = rgb.shape[:2]
         with self._lock:
             res = self._hands.process(np.ascontiguousarray(rgb))

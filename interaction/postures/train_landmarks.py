@@ -170,7 +170,8 @@ def real_photo_samples(split: str, margin):
 
     out = []
     digits = realdata.sign_digits(split)
-    lms = mpcache.photo_landmarks(digits, "sign-language-digits", complexity=mpcache.TRAIN_COMPLEXITY)
+    lms = mpcache.photo_landmarks(digits, "sign-language-digits", complexity=mpcache.TRAIN_COMPLEXITY,
+                                  zoom_out=mpcache.TRAIN_ZOOM_OUT)
     for ph in digits:
         found = lms[str(ph.path)]
         if len(found) >= 1:
@@ -180,7 +181,8 @@ def real_photo_samples(split: str, margin):
                 continue
             out.append((h.keypoints, h.hand, posture))
     photos = realdata.hands_dataset(split)
-    lms = mpcache.photo_landmarks(photos, "hands-dataset", complexity=mpcache.TRAIN_COMPLEXITY)
+    lms = mpcache.photo_landmarks(photos, "hands-dataset", complexity=mpcache.TRAIN_COMPLEXITY,
+                                  zoom_out=mpcache.TRAIN_ZOOM_OUT)
     for ph in photos:
         found = lms[str(ph.path)]
         for i, j, _ in match_hands(found, [o.box for o in ph.objects], margin):
@@ -195,14 +197,14 @@ def capture_samples(dataset_dir: Path):
     """Features/labels of user captures: MediaPipe on every labelled frame of the dataset folder."""
     from interaction.postures import capture
     from interaction.postures.landmarks import MediaPipeHands
-    from interaction.postures.mpcache import TRAIN_COMPLEXITY
+    from interaction.postures.mpcache import TRAIN_COMPLEXITY, TRAIN_ZOOM_OUT
     from interaction.postures.image import decode_frame
 
     hands = None
     xs, ys = [], []
     for item in capture.read_dataset(dataset_dir):
         if hands is None:
-            hands = MediaPipeHands(model_complexity=TRAIN_COMPLEXITY)
+            hands = MediaPipeHands(model_complexity=TRAIN_COMPLEXITY, zoom_out=TRAIN_ZOOM_OUT)
         frame = decode_frame(Path(item["path"]).read_bytes())
         found = hands.process(frame.rgb)
         if not found:
@@ -226,7 +228,9 @@ def train(seed: int = 0, per_class_hand: int = 500, use_real: bool = True, datas
     margin = None
     if use_real:
         photos = realdata.hands_dataset("train")
-        margin = fit_box_margin(photos, mpcache.photo_landmarks(photos, "hands-dataset", complexity=mpcache.TRAIN_COMPLEXITY))
+        lms = mpcache.photo_landmarks(photos, "hands-dataset", complexity=mpcache.TRAIN_COMPLEXITY,
+                                      zoom_out=mpcache.TRAIN_ZOOM_OUT)
+        margin = fit_box_margin(photos, lms)
         rng = np.random.default_rng([seed, 7])
         xk, yk = to_xy(augment_real(hand_keypoint_samples("train"), rng, copies=0))
         parts.append((xk, yk, 0.5, "hand-keypoints"))

@@ -139,3 +139,38 @@ def test_mediapipe_runs_on_the_cores_it_is_given_with_the_same_keypoints(monkeyp
             landmark_threads()
     with pytest.raises(PostureError, match="at least one thread"):
         MediaPipeHands(threads=0)
+
+
+def test_a_hand_that_fills_the_frame_is_found_when_read_again_zoomed_out(monkeypatch):
+    """MediaPipe's palm detector misses hands that fill the frame (close to the webcam; these
+    sign-digit test photos are 100 x 100 close-ups). A frame with no hand found is read again
+    with a border of repeated edge pixels, and the keypoints come back in the frame's own
+    coordinates: the same photos give their postures, inside the frame."""
+    from interaction.postures.landmarks import LandmarkDetector, MediaPipeHands, landmark_zoom_out, zoomed_out
+
+    want = {"IMG_1250.JPG": "1Up", "IMG_1251.JPG": "Victory", "IMG_1306.JPG": "Four", "IMG_4149.JPG": "Pinch"}
+    photos = [p for p in realdata.sign_digits("test") if p.path.name in want]
+    assert len(photos) == len(want)
+    once, zoomed = MediaPipeHands(zoom_out=0), MediaPipeHands(zoom_out=0.5)
+    det = LandmarkDetector(hands=zoomed)
+    for p in photos:
+        rgb = _rgb(p)
+        assert once.process(rgb) == []
+        d = det.detect(rgb)
+        assert d and d[0].posture == want[p.path.name], (p.path.name, d)
+        x0, y0, x1, y1 = d[0].box
+        assert 0 <= x0 < x1 <= rgb.shape[1] and 0 <= y0 < y1 <= rgb.shape[0]
+        assert max(x1 - x0, y1 - y0) > 0.5 * max(rgb.shape[:2])   # the close-up hand, not a speck
+    # the border maps back exactly; a large frame's padded copy stays bounded
+    img, pad, scale = zoomed_out(np.zeros((100, 100, 3), np.uint8), 0.5)
+    assert img.shape == (200, 200, 3) and (pad, scale) == (50.0, 1.0)
+    img, pad, scale = zoomed_out(np.zeros((960, 1280, 3), np.uint8), 0.5)
+    assert max(img.shape) == 1280 and scale == 0.5 and pad == 640.0
+    monkeypatch.delenv("HEX_POSTURE_LANDMARKS_ZOOM_OUT", raising=False)
+    assert landmark_zoom_out() == 0.5
+    monkeypatch.setenv("HEX_POSTURE_LANDMARKS_ZOOM_OUT", "0")
+    assert MediaPipeHands(model_complexity=0).zoom_out == 0.0
+    for bad in ("-0.1", "3", "wide", "nan"):
+        monkeypatch.setenv("HEX_POSTURE_LANDMARKS_ZOOM_OUT", bad)
+        with pytest.raises(PostureError, match="HEX_POSTURE_LANDMARKS_ZOOM_OUT"):
+            landmark_zoom_out()
