@@ -9,7 +9,8 @@ from typing import Iterable, Optional
 import numpy as np
 from PIL import Image
 
-from interaction.postures.landmarks import HandLandmarks, MediaPipeHands, landmark_complexity, landmark_zoom_out
+from interaction.postures.landmarks import (DEFAULT_ZOOM_OUT, HandLandmarks, MediaPipeHands, landmark_complexity,
+                                            landmark_zoom_out)
 from interaction.postures.realdata import CACHE_DIR, Photo
 
 
@@ -19,6 +20,9 @@ TRAIN_COMPLEXITY = 1   # the full hand model: its keypoints are the more exact o
 # the same on the real test splits and worse on the hand-keypoints open hands (63.8 against
 # 68.4 %), so the shipped classifier stays the one it was.
 TRAIN_ZOOM_OUT = 0.0
+# A user's captures are read as detection reads a frame, zoomed out when no hand is found: a
+# posture recorded close to the webcam would otherwise be left out of the retrained model.
+CAPTURE_ZOOM_OUT = DEFAULT_ZOOM_OUT
 
 
 def _cache_file(source: str, complexity: int, zoom_out: float) -> Path:

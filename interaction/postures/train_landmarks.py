@@ -193,26 +193,32 @@ def real_photo_samples(split: str, margin):
     return out
 
 
-def capture_samples(dataset_dir: Path):
-    """Features/labels of user captures: MediaPipe on every labelled frame of the dataset folder."""
+def capture_samples(dataset_dir: Path, log=None):
+    """Features/labels of user captures: MediaPipe on every labelled frame of the dataset folder
+    (zoomed out where no hand is found at first, as detection does); frames with no hand are
+    left out, and ``log`` hears how many."""
     from interaction.postures import capture
     from interaction.postures.landmarks import MediaPipeHands
-    from interaction.postures.mpcache import TRAIN_COMPLEXITY, TRAIN_ZOOM_OUT
+    from interaction.postures.mpcache import CAPTURE_ZOOM_OUT, TRAIN_COMPLEXITY
     from interaction.postures.image import decode_frame
 
     hands = None
     xs, ys = [], []
+    missed = 0
     for item in capture.read_dataset(dataset_dir):
         if hands is None:
-            hands = MediaPipeHands(model_complexity=TRAIN_COMPLEXITY, zoom_out=TRAIN_ZOOM_OUT)
+            hands = MediaPipeHands(model_complexity=TRAIN_COMPLEXITY, zoom_out=CAPTURE_ZOOM_OUT)
         frame = decode_frame(Path(item["path"]).read_bytes())
         found = hands.process(frame.rgb)
         if not found:
+            missed += 1
             continue
         h = max(found, key=lambda v: v.hand_score)
         hand = item.get("hand") or h.hand
         xs.append(keypoints.features(h.keypoints, hand))
         ys.append(CLASS_INDEX[canonical_label(item["posture"], hand)])
+    if missed and log is not None:
+        log(f"  captures {dataset_dir}: {missed} frame(s) with no hand found, left out")
     if not xs:
         return np.zeros((0, keypoints.N_FEATURES), np.float32), np.zeros(0, int)
     return np.stack(xs), np.array(ys)
@@ -237,7 +243,7 @@ def train(seed: int = 0, per_class_hand: int = 500, use_real: bool = True, datas
         xr, yr = to_xy(augment_real(real_photo_samples("train", margin), rng))
         parts.append((xr, yr, 1.5, "real photos (MediaPipe)"))
     if dataset_dir is not None:
-        xc, yc = capture_samples(Path(dataset_dir))
+        xc, yc = capture_samples(Path(dataset_dir), log)
         if len(yc):
             parts.append((xc, yc, 5.0, f"captures {dataset_dir}"))
     for px, py, w, name in parts:

@@ -49,5 +49,10 @@ def test_captures_become_training_samples(tmp_path):
     photo = next(p for p in realdata.hands_dataset("test") if len(p.objects) == 1 and p.objects[0].label == "5-hand")
     save_labelled_frame(tmp_path, "Spread", photo.path.read_bytes(), hand=None)
     save_labelled_frame(tmp_path, "Stop", _jpeg())          # no hand in it: skipped
-    x, y = capture_samples(tmp_path)
-    assert x.shape[0] == 1 and CLASSES[int(y[0])] == "Spread"
+    # a close-up (the hand fills the frame): found on the zoomed-out reading, as detect() finds it
+    close = next(p for p in realdata.sign_digits("test") if p.path.name == "IMG_1251.JPG")
+    save_labelled_frame(tmp_path, "Victory", close.path.read_bytes(), hand="right")
+    said = []
+    x, y = capture_samples(tmp_path, said.append)
+    assert x.shape[0] == 2 and sorted(CLASSES[int(v)] for v in y) == ["Spread", "Victory"]
+    assert said == [f"  captures {tmp_path}: 1 frame(s) with no hand found, left out"]

@@ -70,9 +70,9 @@ def capture_samples(dataset_dir: Path):
     """User captures, boxed by MediaPipe (captures carry a label, not a box)."""
     from interaction.postures import capture
     from interaction.postures.landmarks import MediaPipeHands, keypoint_box
-    from interaction.postures.mpcache import TRAIN_COMPLEXITY
+    from interaction.postures.mpcache import CAPTURE_ZOOM_OUT, TRAIN_COMPLEXITY
 
-    hands = MediaPipeHands(model_complexity=TRAIN_COMPLEXITY)
+    hands = MediaPipeHands(model_complexity=TRAIN_COMPLEXITY, zoom_out=CAPTURE_ZOOM_OUT)
     out = []
     for item in capture.read_dataset(dataset_dir):
         rgb = _load_rgb(item["path"])
