@@ -161,7 +161,7 @@ def test_a_hand_that_fills_the_frame_is_found_when_read_again_zoomed_out(monkeyp
         x0, y0, x1, y1 = d[0].box
         assert 0 <= x0 < x1 <= rgb.shape[1] and 0 <= y0 < y1 <= rgb.shape[0]
         assert max(x1 - x0, y1 - y0) > 0.5 * max(rgb.shape[:2])   # the close-up hand, not a speck
-    # the border maps back exactly; a large frame's padded copy stays bounded
+    # the border and scale the keypoints are mapped back by; a large frame's padded copy stays bounded
     img, pad, scale = zoomed_out(np.zeros((100, 100, 3), np.uint8), 0.5)
     assert img.shape == (200, 200, 3) and (pad, scale) == (50.0, 1.0)
     img, pad, scale = zoomed_out(np.zeros((960, 1280, 3), np.uint8), 0.5)
