@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import threading
+import warnings
 from dataclasses import dataclass
 from typing import Optional
 
@@ -109,6 +110,11 @@ def _hands_graph(threads: int, **kw):
     legacy API has no option for it, so the node options are set where the solution applies its
     own (``_modify_calculator_options``, while the graph is built); ``inference_nodes`` counts
     the nodes changed, so a MediaPipe whose graph no longer has them shows as 0, not as slow."""
+    # mediapipe 0.10.14 reads every result packet through protobuf's deprecated
+    # SymbolDatabase.GetPrototype, which warns again on each frame once any code has touched the
+    # warning filters: a line of noise per image in `detect` and in the server's log.
+    warnings.filterwarnings("ignore", message=r"SymbolDatabase\.GetPrototype\(\) is deprecated",
+                            category=UserWarning, module=r"google\.protobuf\.symbol_database")
     import mediapipe as mp
     from mediapipe.calculators.tensor import inference_calculator_pb2
 

@@ -88,6 +88,8 @@ def test_cli_detect_jsonl_keeps_order_and_reports_errors(tmp_path):
     assert "error" in lines[1] and lines[1]["detections"] == []
     d = lines[0]["detections"][0]
     assert set(d) == {"posture", "score", "box", "hand"} and len(d["box"]) == 4
+    # mediapipe's protobuf deprecation warning came once per image before it was filtered
+    assert "GetPrototype" not in r.stderr, r.stderr[-2000:]
 
 
 def test_hand_landmark_model_is_a_setting_full_by_default(monkeypatch):
