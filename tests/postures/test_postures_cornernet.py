@@ -83,7 +83,7 @@ def test_short_overfit_finds_the_trained_box():
         opt.zero_grad()
         loss.backward()
         opt.step()
-    assert float(loss) < first / 3
+    assert float(loss.detach()) < first / 3
     model.eval()
     with torch.no_grad():
         tl, br = model(x)[-1]
