@@ -51,8 +51,8 @@ def hands_dataset_samples(split: str = "train"):
     from interaction.postures.train_landmarks import match_hands, pointing_label
 
     photos = realdata.hands_dataset(split)
-    # zoom_out=0: the hand sides the shipped model was trained with (one reading per photo)
-    lms = mpcache.photo_landmarks(photos, "hands-dataset", complexity=mpcache.TRAIN_COMPLEXITY, zoom_out=0)
+    lms = mpcache.photo_landmarks(photos, "hands-dataset", complexity=mpcache.TRAIN_COMPLEXITY,
+                                  zoom_out=mpcache.TRAIN_ZOOM_OUT)
     out = []
     for ph in photos:
         found = lms[str(ph.path)]
