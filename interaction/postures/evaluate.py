@@ -112,21 +112,34 @@ def eval_sign_digits(detect_fn, log=print) -> dict:
 
 def eval_hand_keypoints(clf, log=print) -> dict:
     """hand-keypoints test rows through the keypoint classifier (hand unknown: the better of
-    both readings). Open counts as right when the prediction is Stop or Spread; Pointer is 1Up,
-1Left or 1Right by the way the forefinger points."""
+    both readings), by source label and the way the hand points. A row is right when the
+    prediction is one of its ``hand_keypoint_targets``: Close is Fist; Pointer is 1Up, 1Left or
+    1Right by the way the forefinger points, none when it points down; Open is one of the
+    all-fingers-straight postures its direction allows (Stop, BackUp or Spread upright, PalmLeft
+    or PalmRight sideways, BackDown, Spread or none hanging down). "Open (Stop/Spread)" is the
+    older, stricter reading: Stop or Spread whatever way the hand points. A hand within
+    ``DIAGONAL_TOLERANCE`` degrees of a diagonal is right read as either neighbour."""
     from interaction.postures import realdata
-
-    from interaction.postures.train_landmarks import pointing_label
+    from interaction.postures.keypoints import NONE
+    from interaction.postures.train_landmarks import DIAGONAL_TOLERANCE, direction, hand_keypoint_targets
 
     kp, labels = realdata.hand_keypoints("test")
-    ok = {}
+    ok: dict[str, list[bool]] = {}
     for k, lab in zip(kp, labels):
-        best = max((clf.predict_canonical(k, h) for h in ("right", "left")), key=lambda r: r[1])
-        want = [pointing_label(v, k) for v in lab]
-        key = "/".join(lab)
-        ok.setdefault(key, []).append(best[0] in want)
-    for key, v in ok.items():
-        log(f"hand-keypoints test {key:<12} {100 * np.mean(v):5.1f}% of {len(v)}")
+        best = max((clf.predict_canonical(k, h) for h in ("right", "left")), key=lambda r: r[1])[0]
+        want = [NONE if t is None else t for t in hand_keypoint_targets(lab, k, DIAGONAL_TOLERANCE)]
+        if lab == "open":
+            key = f"Open {direction(k[9] - k[0])}"
+            ok.setdefault("Open (Stop/Spread)", []).append(best in ("Stop", "Spread"))
+        elif lab == "1Up":
+            key = f"Pointer {direction(k[8] - k[5])}"
+        else:
+            key = lab
+        ok.setdefault(key, []).append(best in want)
+        ok.setdefault("all", []).append(best in want)
+    for key in sorted(ok, key=lambda s: (s == "all", s)):
+        v = ok[key]
+        log(f"hand-keypoints test {key:<18} {100 * np.mean(v):5.1f}% of {len(v)}")
     return {k: float(np.mean(v)) for k, v in ok.items()}
 
 

@@ -127,18 +127,28 @@ class KeypointClassifier:
 
 
 def train_classifier(x: np.ndarray, y: np.ndarray, seed: int = 0, hidden: int = 128, epochs: int = 60,
-                     weights: Optional[np.ndarray] = None, meta: Optional[dict] = None) -> KeypointClassifier:
-    """Fit the MLP on features ``x`` (N, N_FEATURES) and class indices ``y`` into CLASSES."""
+                     weights: Optional[np.ndarray] = None, meta: Optional[dict] = None,
+                     smoothing: float = 0.05) -> KeypointClassifier:
+    """Fit the MLP on features ``x`` (N, N_FEATURES) and targets ``y``: class indices into
+    CLASSES (N,), or boolean masks (N, len(CLASSES)) where a row with several classes is a set
+    target, learned as "one of these" (the loss is -log of their summed probability). With
+    ``smoothing`` e, the loss is (1 - e) of that plus e of the mean -log p over all classes (for
+    one class, torch's label smoothing)."""
     import torch
 
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
+    n_cls = len(CLASSES)
+    y = np.asarray(y)
+    if y.ndim == 1:
+        y = np.eye(n_cls, dtype=bool)[y]
+    if y.shape[1] != n_cls or not y.any(axis=1).all():
+        raise ValueError("every target needs at least one of the classes")
     mean = x.mean(axis=0).astype(np.float32)
     std = (x.std(axis=0) + 1e-3).astype(np.float32)
     xt = torch.tensor((x - mean) / std, dtype=torch.float32)
-    yt = torch.tensor(y, dtype=torch.long)
+    mt = torch.tensor(y, dtype=torch.bool)
     wt = torch.tensor(weights if weights is not None else np.ones(len(y)), dtype=torch.float32)
-    n_cls = len(CLASSES)
     net = torch.nn.Sequential(torch.nn.Linear(x.shape[1], hidden), torch.nn.ReLU(),
                               torch.nn.Linear(hidden, hidden), torch.nn.ReLU(),
                               torch.nn.Linear(hidden, n_cls))
@@ -150,8 +160,10 @@ def train_classifier(x: np.ndarray, y: np.ndarray, seed: int = 0, hidden: int = 
         for s in range(0, len(y), batch):
             idx = order[s:s + batch]
             xb = xt[idx] + 0.03 * torch.randn(len(idx), xt.shape[1])
-            loss = (torch.nn.functional.cross_entropy(net(xb), yt[idx], reduction="none",
-                                                      label_smoothing=0.05) * wt[idx]).mean()
+            logp = torch.log_softmax(net(xb), dim=1)
+            in_set = torch.logsumexp(logp.masked_fill(~mt[idx], float("-inf")), dim=1)
+            loss = -(1 - smoothing) * in_set - smoothing * logp.mean(dim=1)
+            loss = (loss * wt[idx]).mean()
             opt.zero_grad()
             loss.backward()
             opt.step()

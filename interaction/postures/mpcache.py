@@ -18,7 +18,8 @@ TRAIN_COMPLEXITY = 1   # the full hand model: its keypoints are the more exact o
 # Training reads each photo once, not zoomed out, whatever the runtime setting. Zoomed-out
 # readings of the train photos add 751 samples to 8932; trained with them, the classifier scored
 # the same on the real test splits and worse on the hand-keypoints open hands (63.8 against
-# 68.4 %), so the shipped classifier stays the one it was.
+# 68.4 % read as Stop or Spread, on that source's earlier every-fifth-row split), so training
+# stays as it was.
 TRAIN_ZOOM_OUT = 0.0
 # A user's captures are read as detection reads a frame, zoomed out when no hand is found: a
 # posture recorded close to the webcam would otherwise be left out of the retrained model.

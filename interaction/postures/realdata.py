@@ -4,7 +4,9 @@
 - sign-language-digits: split by person. Each student took digits 0..9 as consecutive photo
   numbers, so a person is a run of increasing digits over the sorted photo numbers; every
   ``test_every``-th person is test.
-- hand-keypoints: no person ids; every ``test_every``-th row is test.
+- hand-keypoints: no person ids; its rows are grouped by label in recording order, and
+  neighbouring rows are near-copies (frames logged one after another), so the last
+  ``test_tail`` of each label's rows is test, not every n-th row.
 The posture each source's labels stand for is in ``data/real_sources.json``.
 """
 from __future__ import annotations
@@ -89,14 +91,18 @@ def sign_digits(split: Optional[str] = None) -> list[Photo]:
     return out
 
 
-def hand_keypoints(split: Optional[str] = None) -> tuple[np.ndarray, list[list[str]]]:
-    """hand-keypoints rows: (N, 21, 2) keypoints (wrist-relative, scaled) and, per row, the
-    postures its label stands for."""
+def hand_keypoints(split: Optional[str] = None) -> tuple[np.ndarray, list[str]]:
+    """hand-keypoints rows: (N, 21, 2) keypoints (wrist-relative, scaled) and, per row, what its
+    label stands for: a posture, or "open" (train_landmarks.hand_keypoint_targets)."""
     root = data_root() / "hand-keypoints"
     m = source_map()["hand-keypoints"]
-    every = int(source_map()["hand-keypoints-test-every"])
+    tail = float(source_map()["hand-keypoints-test-tail"])
     raw = np.loadtxt(root / "keypoint.csv", delimiter=",", dtype=np.float64)
-    keep = [(i % every == every - 1) == (split == "test") or split is None for i in range(len(raw))]
-    raw = raw[np.array(keep)]
-    labels = [list(m[str(int(v))]) for v in raw[:, 0]]
+    test = np.zeros(len(raw), bool)
+    for v in np.unique(raw[:, 0]):
+        rows = np.flatnonzero(raw[:, 0] == v)
+        test[rows[int(round((1 - tail) * len(rows))):]] = True
+    if split is not None:
+        raw = raw[test == (split == "test")]
+    labels = [m[str(int(v))] for v in raw[:, 0]]
     return raw[:, 1:].reshape(-1, 21, 2), labels

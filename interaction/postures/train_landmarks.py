@@ -2,8 +2,10 @@
 
 Sources (never a source's test split):
 - synthetic keypoint samples of the kinematic hand model, all 25 postures, both hands;
-- shared/data/hand-keypoints train rows whose label names one posture (Close -> Fist,
-  Pointer -> 1Up), as recorded and mirrored, since that set does not record the hand;
+- shared/data/hand-keypoints train rows, as recorded and mirrored, since that set does not
+  record the hand (``hand_keypoint_targets``: Close -> Fist; Pointer -> 1Up, 1Left or 1Right by
+  the way the forefinger points, none when it points down; Open -> the all-fingers-straight
+  postures its direction allows, learned as a set);
 - MediaPipe landmarks of sign-language-digits train persons (digits 3, 7, 8 -> none);
 - MediaPipe landmarks of hands-dataset train photos, matched to the annotated boxes;
 - user captures (capture.py layout) when a dataset folder is given.
@@ -81,27 +83,67 @@ def augment_real(samples, rng: np.random.Generator, copies: int = 2):
     return out
 
 
+def target_mask(posture, hand: Optional[str]) -> np.ndarray:
+    """A boolean row over CLASSES: the canonical class of ``posture`` (None: none), or of each
+    posture of a tuple, a target learned as a set (the class is one of them)."""
+    m = np.zeros(len(CLASSES), bool)
+    for p in (posture if isinstance(posture, tuple) else (posture,)):
+        m[CLASS_INDEX[canonical_label(p, hand)]] = True
+    return m
+
+
 def to_xy(samples):
+    """(features (N, N_FEATURES), target masks (N, len(CLASSES))) of (keypoints, hand, posture)
+    samples; ``posture`` may be a tuple of postures (a set target)."""
     xs = [keypoints.features(kp, hand) for kp, hand, _ in samples]
-    ys = [CLASS_INDEX[canonical_label(p, hand)] for _, hand, p in samples]
-    return np.stack(xs), np.array(ys)
+    return np.stack(xs), np.stack([target_mask(p, hand) for _, hand, p in samples])
 
 
 def hand_keypoint_samples(split: str):
-    """Rows of hand-keypoints whose label names a single posture, as recorded and mirrored,
-    as (keypoints, hand, posture) with the hand taken as right in each reading."""
+    """hand-keypoints rows as recorded and mirrored, as (keypoints, "right", targets): a single
+    posture, or a tuple of them learned as a set (``hand_keypoint_targets``)."""
     from interaction.postures import realdata
 
     kp, labels = realdata.hand_keypoints(split)
     out = []
     for k, lab in zip(kp, labels):
-        if len(lab) != 1:
-            continue
         for v in (k, _mirrored(k)):
-            posture = pointing_label(lab[0], v)
-            if posture is not None:
-                out.append((v, "right", posture))
+            t = hand_keypoint_targets(lab, v)
+            out.append((v, "right", t if len(t) > 1 else t[0]))
     return out
+
+
+def direction(v: np.ndarray) -> str:
+    """"up", "left", "right" or "down": where the image vector ``v`` points, in the operator's
+    terms (raw frame: image right = operator's left), each a 90-degree sector."""
+    ang = np.degrees(np.arctan2(v[0], -v[1]))   # 0 = up, +90 = image right
+    if abs(ang) <= 45:
+        return "up"
+    if 45 < ang <= 135:
+        return "left"
+    if -135 <= ang < -45:
+        return "right"
+    return "down"
+
+
+_SECTOR_CENTRES = {"up": 0.0, "left": 90.0, "right": -90.0, "down": 180.0}
+# A hand pointing within this many degrees of a sector's edge (a diagonal) may be read as either
+# neighbour: which one a real diagonal hand is, is a coin toss, so evaluation takes both.
+DIAGONAL_TOLERANCE = 15.0
+
+
+def directions(v: np.ndarray, tolerance: float = DIAGONAL_TOLERANCE) -> tuple[str, ...]:
+    """The sectors of ``direction`` within ``tolerance`` degrees of where ``v`` points: one,
+    or two near a diagonal (``direction(v)`` first)."""
+    if tolerance <= 0:
+        return (direction(v),)
+    ang = np.degrees(np.arctan2(v[0], -v[1]))
+    near = [d for d, c in _SECTOR_CENTRES.items() if abs((ang - c + 180) % 360 - 180) <= 45 + tolerance]
+    first = direction(v)
+    return (first,) + tuple(d for d in near if d != first)
+
+
+_POINTING_BY_DIRECTION = {"up": "1Up", "left": "1Left", "right": "1Right", "down": None}
 
 
 def pointing_label(posture: Optional[str], kp: np.ndarray) -> Optional[str]:
@@ -110,15 +152,30 @@ def pointing_label(posture: Optional[str], kp: np.ndarray) -> Optional[str]:
     frame: image right = operator's left). A finger pointing down is none of the 25 (None)."""
     if posture != "1Up":
         return posture
-    v = kp[8] - kp[5]
-    ang = np.degrees(np.arctan2(v[0], -v[1]))   # 0 = up, +90 = image right
-    if abs(ang) <= 45:
-        return "1Up"
-    if 45 < ang <= 135:
-        return "1Left"
-    if -135 <= ang < -45:
-        return "1Right"
-    return None
+    return _POINTING_BY_DIRECTION[direction(kp[8] - kp[5])]
+
+
+# An open hand (hand-keypoints "Open": all fingers straight, spread or not, palm or back to the
+# camera, any direction) is one of these, by the way the hand points (wrist -> middle knuckle).
+# The set holds both palm and back postures because that source does not record the hand, so
+# each row is learned as recorded and mirrored; a hand hanging down with its palm forward is
+# none of the 25.
+OPEN_HAND = {"up": ("Stop", "BackUp", "Spread"), "left": ("PalmLeft", "Spread"),
+             "right": ("PalmRight", "Spread"), "down": ("BackDown", "Spread", None)}
+
+
+def hand_keypoint_targets(label: str, kp: np.ndarray, tolerance: float = 0.0) -> tuple:
+    """The postures (None: no posture) a hand-keypoints row of source label ``label`` (its
+    real_sources.json mapping: a posture or "open") may be, read as a right hand: those of each
+    direction in ``directions(.., tolerance)``. Training teaches the sectors' edges where they
+    are (0); evaluation takes either neighbour of a diagonal hand (``DIAGONAL_TOLERANCE``)."""
+    if label == "open":
+        sets = [OPEN_HAND[d] for d in directions(kp[9] - kp[0], tolerance)]
+    elif label == "1Up":
+        sets = [(_POINTING_BY_DIRECTION[d],) for d in directions(kp[8] - kp[5], tolerance)]
+    else:
+        return (label,)
+    return tuple(dict.fromkeys(p for s in sets for p in s))
 
 
 def canonical_label(posture: Optional[str], hand: Optional[str]) -> str:
@@ -224,13 +281,14 @@ def capture_samples(dataset_dir: Path, log=None):
     return np.stack(xs), np.array(ys)
 
 
-def train(seed: int = 0, per_class_hand: int = 500, use_real: bool = True, dataset_dir: Optional[Path] = None,
-          out: Path = keypoints.SHIPPED_MODEL, log=print) -> keypoints.KeypointClassifier:
+def train(seed: int = 0, per_class_hand: int = 2000, synthetic_weight: float = 0.25, use_real: bool = True,
+          dataset_dir: Optional[Path] = None, out: Path = keypoints.SHIPPED_MODEL,
+          log=print) -> keypoints.KeypointClassifier:
     """Build the training set and fit the classifier; saves it to ``out`` and returns it."""
     from interaction.postures import mpcache, realdata
 
     x, y, _, _ = synthetic_keypoints("train", per_class_hand, seed)
-    parts = [(x, y, 1.0, "synthetic")]
+    parts = [(x, y, synthetic_weight, "synthetic")]
     margin = None
     if use_real:
         photos = realdata.hands_dataset("train")
@@ -249,7 +307,7 @@ def train(seed: int = 0, per_class_hand: int = 500, use_real: bool = True, datas
     for px, py, w, name in parts:
         log(f"  {name}: {len(py)} samples (weight {w})")
     xa = np.concatenate([p[0] for p in parts])
-    ya = np.concatenate([p[1] for p in parts])
+    ya = np.concatenate([p[1] if p[1].ndim == 2 else np.eye(len(CLASSES), dtype=bool)[p[1]] for p in parts])
     wa = np.concatenate([np.full(len(p[1]), p[2]) for p in parts])
     meta = {"sources": {name: int(len(py)) for _, py, _, name in parts}, "per_class_hand": per_class_hand}
     if margin is not None:

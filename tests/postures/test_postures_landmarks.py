@@ -176,3 +176,59 @@ def test_a_hand_that_fills_the_frame_is_found_when_read_again_zoomed_out(monkeyp
         monkeypatch.setenv("HEX_POSTURE_LANDMARKS_ZOOM_OUT", bad)
         with pytest.raises(PostureError, match="HEX_POSTURE_LANDMARKS_ZOOM_OUT"):
             landmark_zoom_out()
+
+
+def _pointing(deg, length=1.0):
+    """21 wrist-relative keypoints whose forefinger (5 -> 8) and palm (0 -> 9) point ``deg``
+    degrees from image up towards image right."""
+    r = np.radians(deg)
+    u = np.array([np.sin(r), -np.cos(r)])
+    kp = np.zeros((21, 2))
+    kp[5], kp[9], kp[8] = 0.4 * u, 0.4 * u, (0.4 + length) * u
+    return kp
+
+
+def test_hand_keypoint_rows_are_read_by_the_way_the_hand_points():
+    from interaction.postures.train_landmarks import DIAGONAL_TOLERANCE, hand_keypoint_targets
+
+    # raw frame: image right is the operator's left
+    assert hand_keypoint_targets("1Up", _pointing(0)) == ("1Up",)
+    assert hand_keypoint_targets("1Up", _pointing(90)) == ("1Left",)
+    assert hand_keypoint_targets("1Up", _pointing(-90)) == ("1Right",)
+    assert hand_keypoint_targets("1Up", _pointing(180)) == (None,)
+    assert hand_keypoint_targets("open", _pointing(0)) == ("Stop", "BackUp", "Spread")
+    assert hand_keypoint_targets("open", _pointing(90)) == ("PalmLeft", "Spread")
+    assert hand_keypoint_targets("open", _pointing(-90)) == ("PalmRight", "Spread")
+    assert hand_keypoint_targets("open", _pointing(180)) == ("BackDown", "Spread", None)
+    assert hand_keypoint_targets("Fist", _pointing(30)) == ("Fist",)
+    # a diagonal hand: one sector to learn, either neighbour right when evaluated
+    assert hand_keypoint_targets("1Up", _pointing(50)) == ("1Left",)
+    assert hand_keypoint_targets("1Up", _pointing(50), DIAGONAL_TOLERANCE) == ("1Left", "1Up")
+    assert hand_keypoint_targets("1Up", _pointing(130), DIAGONAL_TOLERANCE) == ("1Left", None)
+    assert hand_keypoint_targets("1Up", _pointing(75), DIAGONAL_TOLERANCE) == ("1Left",)
+
+
+def test_hand_keypoints_test_rows_are_each_labels_last_fifth_and_never_trained_on():
+    kp_all, lab_all = realdata.hand_keypoints()
+    kp_tr, lab_tr = realdata.hand_keypoints("train")
+    kp_te, lab_te = realdata.hand_keypoints("test")
+    assert len(kp_tr) + len(kp_te) == len(kp_all) == len(lab_all)
+    for lab in ("open", "Fist", "1Up"):
+        rows = [i for i, v in enumerate(lab_all) if v == lab]
+        n_test = sum(v == lab for v in lab_te)
+        assert abs(n_test - 0.2 * len(rows)) <= 1
+        # the test rows are the label's last ones, in file order
+        assert np.array_equal(kp_te[[i for i, v in enumerate(lab_te) if v == lab]], kp_all[rows[-n_test:]])
+    train_rows = {k.tobytes() for k in kp_tr}
+    assert not any(k.tobytes() in train_rows for k in kp_te)
+
+
+def test_shipped_classifier_on_held_out_real_keypoint_rows():
+    # shared/data/hand-keypoints: another person's webcam, MediaPipe keypoints, no hand recorded
+    from interaction.postures import evaluate
+    from interaction.postures.keypoints import KeypointClassifier
+
+    res = evaluate.eval_hand_keypoints(KeypointClassifier.load(), log=lambda *a: None)
+    assert res["all"] >= 0.88
+    assert res["Fist"] >= 0.9 and res["Pointer up"] >= 0.95 and res["Open up"] >= 0.8
+    assert res["Pointer down"] >= 0.8      # a forefinger pointing down is no posture, not a Fist

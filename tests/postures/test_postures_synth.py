@@ -2,6 +2,7 @@
 import json
 
 import numpy as np
+import pytest
 
 from interaction.postures import handmodel, keypoints, synth, vocab
 from interaction.postures.keypoints import KeypointClassifier
@@ -121,3 +122,30 @@ def test_renders_show_the_fingers_that_define_the_posture():
     assert min(kept) >= synth.MIN_VISIBLE
     # a hand drawn in the open shows its straight fingers almost whole
     assert np.median(kept) > 0.9
+
+
+def test_a_set_target_is_learned_as_one_of_its_classes():
+    # cluster a: class Stop; cluster b: "Stop, BackUp or Spread" (a set target) and a few BackUp.
+    # Read as a set, b goes to BackUp, the one class its sure rows name; read as Stop, it would not.
+    from interaction.postures.keypoints import CLASSES, train_classifier
+
+    rng = np.random.default_rng(0)
+    n, d = 300, keypoints.N_FEATURES
+    a = rng.normal(0, 0.3, (n, d)) + 2
+    b = rng.normal(0, 0.3, (n, d)) - 2
+    i = {c: CLASSES.index(c) for c in ("Stop", "BackUp", "Spread")}
+    masks = np.zeros((2 * n, len(CLASSES)), bool)
+    masks[:n, i["Stop"]] = True
+    masks[n:, [i["Stop"], i["BackUp"], i["Spread"]]] = True
+    masks[n:n + 30] = False
+    masks[n:n + 30, i["BackUp"]] = True
+    clf = train_classifier(np.concatenate([a, b]).astype(np.float32), masks, epochs=20)
+    p = clf.proba(np.concatenate([a[:50], b[:50]]).astype(np.float32))
+    assert (p[:50].argmax(1) == i["Stop"]).all()
+    assert (p[50:].argmax(1) == i["BackUp"]).all()
+    # plain class indices still train as before; an empty target is refused
+    clf = train_classifier(np.concatenate([a, b]).astype(np.float32),
+                           np.array([i["Stop"]] * n + [i["Spread"]] * n), epochs=5)
+    assert (clf.proba(b[:20].astype(np.float32)).argmax(1) == i["Spread"]).all()
+    with pytest.raises(ValueError):
+        train_classifier(a.astype(np.float32), np.zeros((n, len(CLASSES)), bool), epochs=1)
