@@ -101,9 +101,10 @@ def _jitter(rng: np.random.Generator, lo_hi, scale: float = 1.0) -> float:
     return float(rng.uniform(lo, hi)) * scale
 
 
-def pose_hand(posture: str, rng: np.random.Generator, jitter: float = 1.0) -> HandPose:
+def pose_hand(posture: str, rng: np.random.Generator, jitter: float = 1.0, view: float = 1.0) -> HandPose:
     """Pose a right hand for ``posture`` with random anatomy, joint and orientation jitter
-    (``jitter`` scales it; 0 gives the canonical pose)."""
+    (``jitter`` scales it; 0 gives the canonical pose); ``view`` further scales the out-of-plane
+    ranges alone (yaw and pitch), for hands turned further from the camera than the poses say."""
     table = pose_table()
     spec = {**table["defaults"], **table["poses"][posture]}
     shapes = table["shapes"]
@@ -152,8 +153,8 @@ def pose_hand(posture: str, rng: np.random.Generator, jitter: float = 1.0) -> Ha
     x_axis = np.cross(fingers_dir, palm)
     r0 = np.stack([x_axis, fingers_dir, palm], axis=1)
     roll = np.radians(_jitter(rng, spec["roll"], jitter))
-    yaw = np.radians(_jitter(rng, spec["yaw"], jitter))
-    pitch = np.radians(_jitter(rng, spec["pitch"], jitter))
+    yaw = np.radians(_jitter(rng, spec["yaw"], jitter * view))
+    pitch = np.radians(_jitter(rng, spec["pitch"], jitter * view))
     inplane = np.radians(_jitter(rng, spec["inplane"], jitter))
     r = (_rot([0, 0, 1], inplane) @ _rot([1, 0, 0], pitch) @ _rot([0, 1, 0], yaw)
          @ _rot(fingers_dir, roll) @ r0)
@@ -176,11 +177,12 @@ def project(points: np.ndarray, f: float, cx: float, cy: float) -> np.ndarray:
 
 
 def sample_keypoints(posture: str, hand: str, rng: np.random.Generator, width: int = 640,
-                     height: int = 480, noise: float = 0.025) -> np.ndarray:
+                     height: int = 480, noise: float = 0.025, view: float = 1.0) -> np.ndarray:
     """21x2 image keypoints (pixels) of ``hand`` ("left"/"right") making ``posture`` at a random
-    distance and position, with MediaPipe-like landmark noise (``noise`` x hand size)."""
+    distance and position, with MediaPipe-like landmark noise (``noise`` x hand size); ``view``
+    scales the out-of-plane rotation ranges (``pose_hand``)."""
     src = posture if hand == "right" else vocab.mirror(posture)
-    pose = pose_hand(src, rng)
+    pose = pose_hand(src, rng, view=view)
     dist = rng.uniform(0.3, 1.3)
     f = width * rng.uniform(0.8, 1.1)
     wrist = np.array([rng.uniform(-0.25, 0.25) * dist, rng.uniform(-0.1, 0.25) * dist, dist])

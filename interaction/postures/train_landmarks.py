@@ -33,15 +33,18 @@ def iou(a, b) -> float:
     return inter / ua if ua > 0 else 0.0
 
 
-def synthetic_keypoints(split: str, per_class_hand: int, seed: int = 0):
+def synthetic_keypoints(split: str, per_class_hand: int, seed: int = 0, view: float = 1.0):
     """(features, labels, raw keypoints, hands) of synthetic samples, canonical labels (the
-    posture of the mirrored right hand for left hands, as the classifier sees them)."""
-    rng = np.random.default_rng([seed, SPLIT_SEEDS[split]])
+    posture of the mirrored right hand for left hands, as the classifier sees them); ``view``
+    scales the out-of-plane rotation ranges (``handmodel.pose_hand``), and a set drawn with
+    another ``view`` draws from another random stream."""
+    stream = [seed, SPLIT_SEEDS[split]] + ([] if view == 1.0 else [int(round(view * 100))])
+    rng = np.random.default_rng(stream)
     xs, ys, kps, hands = [], [], [], []
     for p in vocab.POSTURES:
         for hand in ("right", "left"):
             for _ in range(per_class_hand):
-                kp = handmodel.sample_keypoints(p, hand, rng)
+                kp = handmodel.sample_keypoints(p, hand, rng, view=view)
                 xs.append(keypoints.features(kp, hand))
                 ys.append(CLASS_INDEX[p if hand == "right" else vocab.mirror(p)])
                 kps.append(kp)
@@ -281,14 +284,27 @@ def capture_samples(dataset_dir: Path, log=None):
     return np.stack(xs), np.array(ys)
 
 
+WIDE_VIEW = 2.0      # out-of-plane range scale of the second set of hand-model draws
+
+
 def train(seed: int = 0, per_class_hand: int = 2000, synthetic_weight: float = 0.25, use_real: bool = True,
           dataset_dir: Optional[Path] = None, out: Path = keypoints.SHIPPED_MODEL,
+          wide_view: float = WIDE_VIEW, per_class_hand_wide: int = 2000,
           log=print) -> keypoints.KeypointClassifier:
-    """Build the training set and fit the classifier; saves it to ``out`` and returns it."""
+    """Build the training set and fit the classifier; saves it to ``out`` and returns it.
+
+    The hand model is drawn twice: ``per_class_hand`` draws per posture and hand with the poses'
+    own ranges, and ``per_class_hand_wide`` more turned up to ``wide_view`` times as far out of
+    the image plane (yaw and pitch). Real webcams see hands turned further than the poses'
+    ranges, and without the wide draws the classifier misread 2.9 % of the hand model's draws
+    turned twice as far (README)."""
     from interaction.postures import mpcache, realdata
 
     x, y, _, _ = synthetic_keypoints("train", per_class_hand, seed)
     parts = [(x, y, synthetic_weight, "synthetic")]
+    if per_class_hand_wide:
+        xw, yw, _, _ = synthetic_keypoints("train", per_class_hand_wide, seed, view=wide_view)
+        parts.append((xw, yw, synthetic_weight, f"synthetic, out-of-plane x{wide_view:g}"))
     margin = None
     if use_real:
         photos = realdata.hands_dataset("train")
@@ -309,7 +325,8 @@ def train(seed: int = 0, per_class_hand: int = 2000, synthetic_weight: float = 0
     xa = np.concatenate([p[0] for p in parts])
     ya = np.concatenate([p[1] if p[1].ndim == 2 else np.eye(len(CLASSES), dtype=bool)[p[1]] for p in parts])
     wa = np.concatenate([np.full(len(p[1]), p[2]) for p in parts])
-    meta = {"sources": {name: int(len(py)) for _, py, _, name in parts}, "per_class_hand": per_class_hand}
+    meta = {"sources": {name: int(len(py)) for _, py, _, name in parts}, "per_class_hand": per_class_hand,
+            "per_class_hand_wide": per_class_hand_wide, "wide_view": wide_view}
     if margin is not None:
         meta["box_margin"] = list(margin)
     clf = keypoints.train_classifier(xa, ya, seed=seed, weights=wa, meta=meta)

@@ -39,6 +39,35 @@ def test_directions_are_the_operators_in_a_raw_frame():
         assert np.sign(kp[4, 0] - kp[20, 0]) == sign
 
 
+def test_view_widens_only_the_out_of_plane_turn():
+    # view=1 is the default draw, so the renders and the default keypoint draws are unchanged
+    a = handmodel.sample_keypoints("Stop", "right", np.random.default_rng(4))
+    b = handmodel.sample_keypoints("Stop", "right", np.random.default_rng(4), view=1.0)
+    assert np.array_equal(a, b)
+
+    def palm_turn(view):
+        rng = np.random.default_rng(8)
+        poses = [handmodel.pose_hand("Stop", rng, view=view) for _ in range(300)]
+        # the palm's normal (the hand's local z) against the camera axis, and the fingers' in-plane angle
+        off = [np.degrees(np.arccos(abs(p.rotation[2, 2]))) for p in poses]
+        inplane = [np.degrees(np.arctan2(p.rotation[0, 1], -p.rotation[1, 1])) for p in poses]
+        return np.percentile(off, 95), np.std(inplane)
+
+    off1, in1 = palm_turn(1.0)
+    off2, in2 = palm_turn(2.0)
+    assert off2 > 1.5 * off1
+    assert abs(in2 - in1) < 0.35 * in1
+
+
+def test_shipped_classifier_on_hands_turned_out_of_the_image_plane():
+    # the wide draws the classifier learned from (train_landmarks.WIDE_VIEW), from the val stream
+    from interaction.postures.train_landmarks import WIDE_VIEW, synthetic_keypoints
+
+    clf = KeypointClassifier.load()
+    x, y, _, _ = synthetic_keypoints("val", 12, seed=0, view=WIDE_VIEW)
+    assert np.mean(clf.proba(x).argmax(1) == y) >= 0.97
+
+
 def test_shipped_classifier_on_synthetic_keypoints_and_orientation():
     clf = KeypointClassifier.load()
     rng = np.random.default_rng(123)
