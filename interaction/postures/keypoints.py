@@ -126,6 +126,13 @@ class KeypointClassifier:
         return cls(layers, z["mean"], z["std"], tuple(meta["classes"]), meta)
 
 
+def target_masks(y) -> np.ndarray:
+    """Targets as boolean masks (N, len(CLASSES)): class indices (N,) become one-class rows,
+    masks pass through."""
+    y = np.asarray(y)
+    return np.eye(len(CLASSES), dtype=bool)[y] if y.ndim == 1 else y.astype(bool)
+
+
 def train_classifier(x: np.ndarray, y: np.ndarray, seed: int = 0, hidden: int = 128, epochs: int = 60,
                      weights: Optional[np.ndarray] = None, meta: Optional[dict] = None,
                      smoothing: float = 0.05) -> KeypointClassifier:
@@ -139,9 +146,7 @@ def train_classifier(x: np.ndarray, y: np.ndarray, seed: int = 0, hidden: int = 
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     n_cls = len(CLASSES)
-    y = np.asarray(y)
-    if y.ndim == 1:
-        y = np.eye(n_cls, dtype=bool)[y]
+    y = target_masks(y)
     if y.shape[1] != n_cls or not y.any(axis=1).all():
         raise ValueError("every target needs at least one of the classes")
     mean = x.mean(axis=0).astype(np.float32)

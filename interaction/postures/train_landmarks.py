@@ -116,10 +116,15 @@ def hand_keypoint_samples(split: str):
     return out
 
 
+def _angle(v: np.ndarray) -> float:
+    """Degrees from image up towards image right (the operator's left in a raw frame)."""
+    return float(np.degrees(np.arctan2(v[0], -v[1])))
+
+
 def direction(v: np.ndarray) -> str:
     """"up", "left", "right" or "down": where the image vector ``v`` points, in the operator's
     terms (raw frame: image right = operator's left), each a 90-degree sector."""
-    ang = np.degrees(np.arctan2(v[0], -v[1]))   # 0 = up, +90 = image right
+    ang = _angle(v)
     if abs(ang) <= 45:
         return "up"
     if 45 < ang <= 135:
@@ -140,7 +145,7 @@ def directions(v: np.ndarray, tolerance: float = DIAGONAL_TOLERANCE) -> tuple[st
     or two near a diagonal (``direction(v)`` first)."""
     if tolerance <= 0:
         return (direction(v),)
-    ang = np.degrees(np.arctan2(v[0], -v[1]))
+    ang = _angle(v)
     near = [d for d, c in _SECTOR_CENTRES.items() if abs((ang - c + 180) % 360 - 180) <= 45 + tolerance]
     first = direction(v)
     return (first,) + tuple(d for d in near if d != first)
@@ -323,7 +328,7 @@ def train(seed: int = 0, per_class_hand: int = 2000, synthetic_weight: float = 0
     for px, py, w, name in parts:
         log(f"  {name}: {len(py)} samples (weight {w})")
     xa = np.concatenate([p[0] for p in parts])
-    ya = np.concatenate([p[1] if p[1].ndim == 2 else np.eye(len(CLASSES), dtype=bool)[p[1]] for p in parts])
+    ya = np.concatenate([keypoints.target_masks(p[1]) for p in parts])
     wa = np.concatenate([np.full(len(p[1]), p[2]) for p in parts])
     meta = {"sources": {name: int(len(py)) for _, py, _, name in parts}, "per_class_hand": per_class_hand,
             "per_class_hand_wide": per_class_hand_wide, "wide_view": wide_view}
