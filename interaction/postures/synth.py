@@ -12,7 +12,8 @@ is shown, as an operator shows it (about 1.5 % of draws, 13 % of TwoTogether's; 
 Output folder::
 
     OUT/images/<split>/<posture>_<scene>_<hand>_<n>.jpg
-    OUT/{train,val,test}.jsonl     {"file", "scene", "objects": [{"posture", "hand", "box"}]}
+    OUT/{train,val,test}.jsonl     {"file", "scene", "objects": [{"posture", "hand", "box", "keypoints"}]}
+                                   (keypoints: the hand's 21 joints in image px, hidden ones too)
     OUT/keypoints.npz              keypoint-space samples of the same hand model (all splits)
 """
 from __future__ import annotations
@@ -119,11 +120,12 @@ def _person(img: np.ndarray, rng: np.random.Generator, skin, shirt) -> None:
 
 
 def render_hand(img: np.ndarray, posture: str, hand: str, rng: np.random.Generator, skin, sleeve,
-                long_sleeve: bool, visibility: Optional[dict] = None) -> list[float]:
+                long_sleeve: bool, visibility: Optional[dict] = None, joints: Optional[list] = None) -> list[float]:
     """Draw ``hand`` making ``posture`` into ``img`` (in place); returns its box [x0, y0, x1, y1]
     (fingers, palm and wrist; not the forearm). With ``visibility`` (a dict), fills it with the
     fraction of each finger's outer two segments (0 = thumb .. 4 = pinky) left in sight once
-    nearer parts are drawn over it."""
+    nearer parts are drawn over it. With ``joints`` (a list), puts the 21 joints in image px in
+    it (MediaPipe's order, hidden ones too)."""
     h, w = img.shape[:2]
     src = posture if hand == "right" else vocab.mirror(posture)
     pose = handmodel.pose_hand(src, rng)
@@ -141,6 +143,8 @@ def render_hand(img: np.ndarray, posture: str, hand: str, rng: np.random.Generat
     cuff = wrist + (0.02 if long_sleeve else 0.16) * fore_dir
     proj = lambda p: handmodel.project(np.atleast_2d(p), f, w / 2, h / 2)  # noqa: E731
     kp = proj(pts)
+    if joints is not None:
+        joints[:] = kp.tolist()
     px_per_m = f / np.maximum(pts[:, 2], 0.05)
     mask = np.zeros((h, w), np.uint8)
 
@@ -243,14 +247,14 @@ def photometric(img: np.ndarray, rng: np.random.Generator) -> np.ndarray:
 
 def render_sample(posture: str, scene: str, hand: str, rng: np.random.Generator, width: int = 320,
                   height: int = 240, min_visible: Optional[float] = MIN_VISIBLE,
-                  info: Optional[dict] = None) -> tuple[np.ndarray, list[float]]:
+                  info: Optional[dict] = None, joints: Optional[list] = None) -> tuple[np.ndarray, list[float]]:
     """One synthetic RGB frame with one hand, and its box.
 
     A draw is rendered again when the hand leaves the frame or is too small, and when a finger
     that defines the posture (``handmodel.defining_fingers``) shows less than ``min_visible`` of
     its outer two segments: an ILY whose pinkie is behind the palm is an L to anyone looking,
     and a Three seen edge-on shows two fingers. ``None`` keeps every draw; ``info`` gets the
-    kept draw's ``visibility`` per finger."""
+    kept draw's ``visibility`` per finger; ``joints`` (a list) its 21 joints in image px."""
     src = posture if hand == "right" else vocab.mirror(posture)
     needed = handmodel.defining_fingers(src)
     while True:
@@ -262,7 +266,7 @@ def render_sample(posture: str, scene: str, hand: str, rng: np.random.Generator,
         # the part buffer only where a finger is required or the caller asks
         vis = {} if (needed and min_visible is not None) or info is not None else None
         box = render_hand(img, posture, hand, rng, skin, sleeve, long_sleeve=bool(rng.random() < 0.5),
-                          visibility=vis)
+                          visibility=vis, joints=joints)
         if box and box[0] > 1 and box[1] > 1 and box[2] < width - 1 and box[3] < height - 1 \
                 and (box[2] - box[0]) > 12 and (box[3] - box[1]) > 12 \
                 and (min_visible is None or all(vis[i] >= min_visible for i in needed)):
@@ -286,13 +290,15 @@ def generate(out: Path, per_cell: int = 50, seed: int = 0, width: int = 320, hei
                     rng = np.random.default_rng([seed, ci, si, hi])
                     for n in range(per_cell):
                         split = split_of[n]
-                        img, box = render_sample(posture, scene, hand, rng, width, height)
+                        joints: list = []
+                        img, box = render_sample(posture, scene, hand, rng, width, height, joints=joints)
                         rel = f"images/{split}/{posture}_{scene}_{hand}_{n:03d}.jpg"
                         p = out / rel
                         p.parent.mkdir(parents=True, exist_ok=True)
                         cv2.imwrite(str(p), img[:, :, ::-1], [cv2.IMWRITE_JPEG_QUALITY, int(rng.integers(70, 95))])
                         files[split].write(json.dumps({"file": rel, "scene": scene, "objects": [
-                            {"posture": posture, "hand": hand, "box": [round(v, 1) for v in box]}]}) + "\n")
+                            {"posture": posture, "hand": hand, "box": [round(v, 1) for v in box],
+                             "keypoints": [[round(v, 1) for v in p] for p in joints]}]}) + "\n")
                         counts[split] += 1
             log(f"  {posture}: {sum(counts.values())} images")
     finally:

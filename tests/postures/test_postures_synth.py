@@ -112,6 +112,12 @@ def test_generator_writes_images_boxes_labels_and_keypoints(tmp_path):
         assert im.size == (160, 120)
         x0, y0, x1, y1 = r["objects"][0]["box"]
         assert 0 <= x0 < x1 <= 160 and 0 <= y0 < y1 <= 120
+    # each hand's 21 joints in image px: the box is drawn through them, so they lie inside it
+    for r in rows:
+        o = r["objects"][0]
+        kp, (x0, y0, x1, y1) = np.array(o["keypoints"]), o["box"]
+        assert kp.shape == (21, 2)
+        assert np.all((kp[:, 0] >= x0 - 1) & (kp[:, 0] <= x1 + 1) & (kp[:, 1] >= y0 - 1) & (kp[:, 1] <= y1 + 1))
     z = np.load(tmp_path / "keypoints.npz")
     assert z["train_keypoints"].shape == (25 * 2 * 3, 21, 2)
     assert set(z["train_labels"]) == set(vocab.POSTURES)
@@ -119,8 +125,10 @@ def test_generator_writes_images_boxes_labels_and_keypoints(tmp_path):
 
 def test_generator_is_reproducible_from_the_seed():
     a = synth.render_sample("ILY", "lab", "left", np.random.default_rng([7, 1]))
-    b = synth.render_sample("ILY", "lab", "left", np.random.default_rng([7, 1]))
-    assert np.array_equal(a[0], b[0]) and a[1] == b[1]
+    joints = []
+    b = synth.render_sample("ILY", "lab", "left", np.random.default_rng([7, 1]), joints=joints)
+    assert np.array_equal(a[0], b[0]) and a[1] == b[1]    # asking for the joints draws nothing more
+    assert len(joints) == 21
 
 
 def test_defining_fingers_name_what_tells_a_posture_from_its_neighbours():
