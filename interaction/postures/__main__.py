@@ -89,7 +89,7 @@ def cmd_train(a) -> int:
         refine.train(Path(a.synth), seed=a.seed, epochs=a.epochs, dataset_dir=a.dataset,
                      out=Path(a.out) if a.out else None, extra_synth=tuple(Path(e) for e in a.extra_synth),
                      widths=tuple(int(w) for w in a.widths.split(",")), detector_boxes=a.detector_boxes,
-                     init=Path(a.init) if a.init else None, lr=a.lr, resume=a.resume)
+                     init=Path(a.init) if a.init else None, lr=a.lr, resume=a.resume, joints=a.joints)
         return 0
     from interaction.postures.cornernet import train as cn_train
 
@@ -186,6 +186,8 @@ def main(argv=None) -> int:
             t.add_argument("--init", default=None,
                            help="cornernet --stage refine: fine-tune this trained crop classifier")
             t.add_argument("--lr", type=float, default=3e-3, help="cornernet --stage refine: peak learning rate")
+            t.add_argument("--joints", action="store_true",
+                           help="cornernet --stage refine: also learn where the rendered hand's 21 joints are")
         else:
             t.add_argument("--no-refine", action="store_true",
                            help="cornernet: classes from the corner heatmaps alone, without the crop classifier")

@@ -135,7 +135,7 @@ def test_square_crop_centres_the_box_and_repeats_the_border():
     assert (wider[:, :, 1] == 255).sum() < (crop[:, :, 1] == 255).sum()
 
 
-def _write_renders(root, postures, per, seed):
+def _write_renders(root, postures, per, seed, joints=False):
     import json
 
     from PIL import Image
@@ -148,10 +148,13 @@ def _write_renders(root, postures, per, seed):
             for i, posture in enumerate(postures):
                 for n in range(per):
                     hand = ("left", "right")[n % 2]
-                    img, box = synth.render_sample(posture, "lab", hand, np.random.default_rng([seed, i, n, split == "val"]))
+                    kp = []
+                    img, box = synth.render_sample(posture, "lab", hand, np.random.default_rng([seed, i, n, split == "val"]),
+                                                   joints=kp)
                     name = f"{split}_{posture}_{n}.jpg"
                     Image.fromarray(img).save(root / name)
-                    f.write(json.dumps({"file": name, "objects": [{"posture": posture, "hand": hand, "box": box}]}) + "\n")
+                    obj = {"posture": posture, "hand": hand, "box": box, **({"keypoints": kp} if joints else {})}
+                    f.write(json.dumps({"file": name, "objects": [obj]}) + "\n")
 
 
 def test_crop_classifier_trains_and_mirrors_labels(tmp_path):
@@ -170,14 +173,14 @@ def test_crop_classifier_trains_and_mirrors_labels(tmp_path):
     assert (tmp_path / "r.pt").exists() and model.meta["train_crops"] == 18
     data = refine.CropSet([(tmp_path / "val_Fist_0.jpg", [("1Left", [0, 0, 40, 40], "left")])], log=lambda *a: None)
     assert data.mirror[vocab.INDEX["1Left"]] == vocab.INDEX["1Right"]
-    x, y, hand, box = data.batch(np.array([0, 0, 0, 0, 0, 0, 0, 0]), np.random.default_rng(1))
+    x, y, hand, box, _ = data.batch(np.array([0, 0, 0, 0, 0, 0, 0, 0]), np.random.default_rng(1))
     assert x.shape == (8, 3, refine.CROP, refine.CROP) and box.shape == (8, 4)
     flipped = y == vocab.INDEX["1Right"]
     assert flipped.any() and (~flipped).any()          # mirrored crops swap the direction and the hand
     assert torch.all(hand[flipped] == 1.0) and torch.all(hand[~flipped] == 0.0)
     # the box target is the labelled box in units of the (jittered) crop's side: the unjittered
     # crop of a square box holds it centred, 1 / TIGHT_SPAN of the side wide
-    _, _, _, plain = data.batch(np.array([0]), None)
+    _, _, _, plain, _ = data.batch(np.array([0]), None)
     m = 0.5 / refine.TIGHT_SPAN
     assert torch.allclose(plain[0], torch.tensor([0.5 - m, 0.5 - m, 0.5 + m, 0.5 + m]), atol=1e-4)
     assert torch.all(box[:, 2] > box[:, 0]) and torch.all(box[:, 3] > box[:, 1])
@@ -240,8 +243,56 @@ def test_the_corner_networks_own_boxes_become_training_crops(tmp_path):
             assert (o_posture, o_hand) == (posture, hand) and true_box == list(truth[str(path)][1])
             assert D.box_iou(np.array([box]), np.array([true_box]))[0, 0] >= 0.3
     data = refine.CropSet(found, log=lambda *a: None)
-    _, _, _, target = data.batch(np.arange(len(data)), None)
+    _, _, _, target, _ = data.batch(np.arange(len(data)), None)
     assert torch.all(target[:, 2] > target[:, 0]) and torch.all(target[:, 3] > target[:, 1])
+
+
+def test_crop_classifier_learns_where_the_rendered_joints_are(tmp_path):
+    """``train --stage refine --joints``: each rendered hand's 21 joints follow its crop through
+    the jitter and the mirror, the corner network's boxes keep them, the joint head learns them,
+    and the saved model, without that training-only head, reads postures as any other."""
+    from interaction.postures.cornernet import refine
+    from interaction.postures.cornernet.train import _load_rgb as refine_rgb, synthetic_samples
+
+    _write_renders(tmp_path, ["Victory", "Three", "1Left"], 4, 17, joints=True)
+    samples = synthetic_samples(tmp_path, "train", keypoints=True)
+    assert all(len(o) == 5 and len(o[4]) == refine.JOINTS for _, objs in samples for o in objs)
+    assert all(len(o) == 3 for _, objs in synthetic_samples(tmp_path, "train") for o in objs)
+    found = refine.detector_samples(samples, per_hand=1, log=lambda *a: None)
+    truth = {str(p): objs[0] for p, objs in samples}
+    assert found and all(o[4] == truth[str(p)][4] for p, objs in found for o in objs)
+    data = refine.CropSet(samples + found + [(samples[0][0], [("Fist", [0, 0, 40, 40], None)])], log=lambda *a: None)
+    assert np.isfinite(data.joints[:-1]).all() and np.isnan(data.joints[-1]).all()
+    idx = np.arange(len(data) - 1).repeat(4)
+    for rng in (None, np.random.default_rng(3)):
+        _, y, _, box, where = data.batch(idx, rng)
+        # the joints lie inside the hand's box (the box is drawn through them), in the crop's units
+        inside = ((where[..., 0] >= box[:, None, 0] - 0.02) & (where[..., 0] <= box[:, None, 2] + 0.02)
+                  & (where[..., 1] >= box[:, None, 1] - 0.02) & (where[..., 1] <= box[:, None, 3] + 0.02))
+        assert inside.all()
+    # a mirrored crop mirrors its joints: a 1Left points to the image's right, so its index
+    # fingertip (joint 8) is right of the box's centre, and left of it once the crop is flipped
+    # (and labelled 1Right)
+    centre = (box[:, 0] + box[:, 2]) / 2
+    direction, flipped = y == refine.vocab.INDEX["1Left"], y == refine.vocab.INDEX["1Right"]
+    assert direction.any() and flipped.any()
+    assert torch.all(where[direction, 8, 0] > centre[direction]) and torch.all(where[flipped, 8, 0] < centre[flipped])
+    lines = []
+    model = refine.train(tmp_path, epochs=12, batch=6, use_real=False, out=tmp_path / "j.pt", widths=(16, 32, 48, 64),
+                         joints=True, log=lines.append)
+    assert model.meta["joints"] == {"weight": refine.JOINT_WEIGHT, "crops": 12}
+    losses = [float(line.split(" loss ")[1].split()[0]) for line in lines if " loss " in line]
+    assert losses[-1] < 0.8 * losses[0]
+    saved = torch.load(tmp_path / "j.pt", weights_only=True)
+    assert not any(k.startswith("joints.") for k in saved["state_dict"])
+    reread = refine.Refiner.load(tmp_path / "j.pt")
+    probs, right, boxes = reread.read(refine_rgb(samples[0][0]), [samples[0][1][0][1]])
+    assert probs.shape == (1, 25) and abs(float(probs.sum()) - 1) < 1e-4 and boxes.shape == (1, 4)
+    # a set rendered before the joints were recorded is refused with what to do, not trained on
+    _write_renders(tmp_path / "old", ["Victory"], 2, 17)
+    with pytest.raises(ValueError, match="generate"):
+        refine.train(tmp_path / "old", epochs=1, batch=2, use_real=False, out=tmp_path / "old.pt",
+                     widths=(16, 32, 48, 64), joints=True, log=lambda *a: None)
 
 
 def test_shipped_crop_classifier_names_fresh_renders():

@@ -30,6 +30,8 @@ BASE = 160          # stored crop, wide enough to jitter inside (box side 100 px
 BASE_SPAN = 1.6     # stored crop side / box's longer side
 TIGHT_SPAN = 1.15   # crop side / box's longer side at inference
 BOX_WEIGHT = 2.0    # box loss (smooth L1 in crop sides) beside the class loss
+JOINTS = 21         # the hand model's joints, which a rendered hand's crop also learns to place
+JOINT_WEIGHT = 1.0  # their loss (smooth L1 in crop sides), where the sample has them
 WIDTHS = (32, 64, 128, 256)  # wide late stages: at 12 x 12 and 6 x 6 they add capacity for ~10 % more time
 _BOX_PRIOR = torch.tensor([0.5 - 0.5 / TIGHT_SPAN, 0.5 - 0.5 / TIGHT_SPAN, 0.5 + 0.5 / TIGHT_SPAN, 0.5 + 0.5 / TIGHT_SPAN])
 HAND_CODE = {"right": 1.0, "left": 0.0, None: -1.0}
@@ -83,9 +85,15 @@ class CropNet(nn.Module):
 
     The box head is a second stage after the corners: a grouped box a corner or two off (IoU
     0.3-0.5 with the hand, counted as a miss) still crops most of the hand, and the crop shows
-    where its edges are. Models trained before the head existed load with ``has_box`` False."""
+    where its edges are. Models trained before the head existed load with ``has_box`` False.
 
-    def __init__(self, widths=WIDTHS, num_classes: int = len(vocab.POSTURES), crop: int = CROP):
+    ``joint_head``: a training-only head that places the hand's 21 joints from the same pooled
+    features (``forward(x, joints=True)``); a rendered crop knows where its fingertips are, and
+    learning them makes the features say which fingers are out, the difference between Victory
+    and Three. It is not saved: reading a posture does not use it."""
+
+    def __init__(self, widths=WIDTHS, num_classes: int = len(vocab.POSTURES), crop: int = CROP,
+                 joint_head: bool = False):
         super().__init__()
         w0, w1, w2, w3 = widths
         self.crop = crop
@@ -99,14 +107,18 @@ class CropNet(nn.Module):
         self.cls = nn.Linear(w3, num_classes)
         self.hand = nn.Linear(w3, 1)
         self.box = nn.Linear(w3, 4)
+        self.joints = nn.Linear(w3, 2 * JOINTS) if joint_head else None
         self.has_box = True
         self.widths = tuple(widths)
 
-    def forward(self, x):
+    def forward(self, x, joints: bool = False):
         x = (x - 128.0) / 64.0
         f = self.features(x)
         f = self.drop(F.adaptive_avg_pool2d(f, 1).flatten(1))
-        return self.cls(f), self.hand(f)[:, 0], self.box(f) + _BOX_PRIOR
+        out = self.cls(f), self.hand(f)[:, 0], self.box(f) + _BOX_PRIOR
+        if joints:
+            return (*out, self.joints(f).view(-1, JOINTS, 2) + 0.5)
+        return out
 
 
 def crop_window(box, span: float = TIGHT_SPAN) -> tuple[float, float, float]:
@@ -195,8 +207,10 @@ class Refiner:
 
 
 def _member(net: CropNet, meta: dict) -> dict:
+    """The saved form of a trained net: half-precision weights, without the training-only joint head."""
     return {"widths": list(net.widths), "crop": net.crop, "meta": meta,
-            "state_dict": {k: (v.half() if v.is_floating_point() else v) for k, v in net.state_dict().items()}}
+            "state_dict": {k: (v.half() if v.is_floating_point() else v) for k, v in net.state_dict().items()
+                           if not k.startswith("joints.")}}
 
 
 def _write(obj: dict, path: Path) -> None:
@@ -227,8 +241,9 @@ def ensemble(paths, out: Optional[Path] = None, log=print) -> Refiner:
 
 class CropSet:
     """Every object of the samples as a stored BASE × BASE crop around its box, with its class,
-    hand code and true box in the stored crop's pixels. An object is (posture, box, hand) or,
-    for a box that is not the labelled one (the corner network's), (posture, box, hand, true box)."""
+    hand code, true box and joints (NaN where unknown) in the stored crop's pixels. An object
+    is (posture, box, hand), (posture, box, hand, true box) for a box that is not the labelled
+    one (the corner network's), or (posture, box, hand, true box, 21 joints in frame px)."""
 
     def __init__(self, samples, log=print):
         from interaction.postures.cornernet.train import _load_rgb
@@ -236,7 +251,7 @@ class CropSet:
         # One array filled in place: a list of crops stacked at the end would hold every crop
         # twice at the peak (13 GB for 85 k crops instead of 6.5 GB).
         crops = np.empty((sum(len(objs) for _, objs in samples), BASE, BASE, 3), np.uint8)
-        cls, hands, truth = [], [], []
+        cls, hands, truth, joints = [], [], [], []
         for n, (path, objs) in enumerate(samples):
             rgb = _load_rgb(path)
             for posture, box, hand, *gt in objs:
@@ -246,12 +261,15 @@ class CropSet:
                 left, top, side = crop_window(box, BASE_SPAN)
                 g = np.asarray(gt[0] if gt else box, np.float32)
                 truth.append((g - [left, top, left, top]) * (BASE / side))
+                j = np.asarray(gt[1], np.float32) if len(gt) > 1 else np.full((JOINTS, 2), np.nan, np.float32)
+                joints.append((j - [left, top]) * (BASE / side))
             if n and n % 2000 == 0:
                 log(f"  cropped {n}/{len(samples)}")
         self.crops = crops
         self.cls = np.array(cls, np.int64)
         self.hands = np.array(hands, np.float32)
         self.truth = np.array(truth, np.float32).reshape(-1, 4)
+        self.joints = np.array(joints, np.float32).reshape(-1, JOINTS, 2)
         self.mirror = _MIRROR
 
     def __len__(self):
@@ -259,8 +277,8 @@ class CropSet:
 
     def batch(self, idx, rng: Optional[np.random.Generator]):
         """Crops for ``idx``: jittered, mirrored and re-lit when ``rng`` is given, else the
-        inference crop (TIGHT_SPAN around the stored box); with classes, hand codes and the
-        true boxes in units of each crop's side."""
+        inference crop (TIGHT_SPAN around the stored box); with classes, hand codes, and the
+        true boxes and joints (NaN where unknown) in units of each crop's side."""
         import cv2
 
         centre = BASE / 2
@@ -268,6 +286,7 @@ class CropSet:
         box = (centre - box_side / 2, centre - box_side / 2, centre + box_side / 2, centre + box_side / 2)
         xs, ys, hs = [], self.cls[idx].copy(), self.hands[idx].copy()
         bs = np.zeros((len(idx), 4), np.float32)
+        js = np.zeros((len(idx), JOINTS, 2), np.float32)
         for n, i in enumerate(idx):
             base = self.crops[i]
             jit = None if rng is None else (rng.uniform(0.85, 1.25), rng.uniform(-0.08, 0.08), rng.uniform(-0.08, 0.08))
@@ -278,6 +297,7 @@ class CropSet:
                 left, top = left + dx * side, top + dy * side
                 left, top, side = left + side * (1 - k) / 2, top + side * (1 - k) / 2, side * k
             bs[n] = (self.truth[i] - [left, top, left, top]) / side
+            js[n] = (self.joints[i] - [left, top]) / side
             if rng is None:
                 xs.append(square_crop(base, box, TIGHT_SPAN, CROP))
                 continue
@@ -287,13 +307,14 @@ class CropSet:
                 ys[n] = self.mirror[ys[n]]
                 hs[n] = 1.0 - hs[n] if hs[n] >= 0 else hs[n]
                 bs[n] = (1 - bs[n, 2], bs[n, 1], 1 - bs[n, 0], bs[n, 3])
+                js[n, :, 0] = 1 - js[n, :, 0]     # the same joints, seen mirrored
             im = im * rng.uniform(0.7, 1.3) + rng.uniform(-25, 25)
             im = im * rng.uniform(0.85, 1.15, size=3)  # colour cast
             if rng.random() < 0.2:
                 im = cv2.GaussianBlur(im, (3, 3), rng.uniform(0.3, 1.2))
             xs.append(np.clip(im, 0, 255))
         x = torch.from_numpy(np.ascontiguousarray(np.stack(xs))).permute(0, 3, 1, 2).float()
-        return x, torch.from_numpy(ys), torch.from_numpy(hs), torch.from_numpy(bs)
+        return x, torch.from_numpy(ys), torch.from_numpy(hs), torch.from_numpy(bs), torch.from_numpy(js)
 
 
 def accuracy(net: CropNet, data: CropSet, batch: int = 256) -> float:
@@ -302,7 +323,7 @@ def accuracy(net: CropNet, data: CropSet, batch: int = 256) -> float:
     with torch.no_grad():
         for s in range(0, len(data), batch):
             idx = np.arange(s, min(len(data), s + batch))
-            x, y, _, _ = data.batch(idx, None)
+            x, y, *_ = data.batch(idx, None)
             right += int((net(x)[0].argmax(1) == y).sum())
     return right / max(1, len(data))
 
@@ -321,9 +342,9 @@ def detector_samples(samples, per_hand: int = 2, config: str = "cpu", min_iou: f
     for n, (path, objs) in enumerate(samples):
         found = det.boxes(cn_train._load_rgb(path), min_score=0.05)
         extra = []
-        for posture, box, hand in objs:
+        for posture, box, hand, *known in objs:
             near = [b for _, _, b, _ in found if iou(b, box) >= min_iou][:per_hand]   # best first
-            extra += [(posture, b, hand, list(box)) for b in near]
+            extra += [(posture, b, hand, list(box), *known[1:]) for b in near]      # the hand's joints, if known
         if extra:
             out.append((path, extra))
             n_boxes += len(extra)
@@ -336,14 +357,15 @@ def detector_samples(samples, per_hand: int = 2, config: str = "cpu", min_iou: f
 def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr: float = 3e-3,
           dataset_dir: Optional[Path] = None, use_real: bool = True, out: Optional[Path] = None,
           extra_synth: tuple = (), widths: tuple = WIDTHS, detector_boxes: int = 0,
-          init: Optional[Path] = None, resume: bool = False, log=print) -> Refiner:
+          init: Optional[Path] = None, resume: bool = False, joints: bool = False, log=print) -> Refiner:
     """Train the crop classifier for ``epochs`` epochs; writes models/cornernet_refine.pt.
 
     ``extra_synth``: more synthetic sets rendered with other seeds (``generate --seed 1``);
     all their splits train, since none of their images is in the test split of ``synth_dir``.
     ``detector_boxes``: also crop that many of the corner network's own boxes per synthetic
     hand (``detector_samples``). ``init``: start from a trained crop classifier (its widths)
-    instead of random weights, to fine-tune it.
+    instead of random weights, to fine-tune it. ``joints``: also learn to place the joints of the
+    rendered hands (the sets' ``keypoints``; ``CropNet``'s training-only joint head).
 
     After every epoch the whole training state (weights, optimiser, schedule, both random
     generators) is written beside ``out`` as ``<out>.ckpt``; ``resume`` continues from it, so an
@@ -355,10 +377,10 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
     ckpt_path = checkpoint_path(out)
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
-    samples = cn_train.synthetic_samples(synth_dir, "train")
+    samples = cn_train.synthetic_samples(synth_dir, "train", keypoints=joints)
     for extra in extra_synth:
         for split in ("train", "val", "test"):
-            samples += cn_train.synthetic_samples(Path(extra), split)
+            samples += cn_train.synthetic_samples(Path(extra), split, keypoints=joints)
     n_synth = len(samples)
     if detector_boxes:
         # The renders only: the same boxes on the real photos too (tried) found more real
@@ -380,13 +402,22 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
         net = start.net
         net.has_box = True      # a model from before the box head starts it from scratch
         widths = net.widths
+        if joints:
+            net.joints = nn.Linear(net.widths[-1], 2 * JOINTS)
     else:
-        net = CropNet(tuple(widths))
+        net = CropNet(tuple(widths), joint_head=joints)
     opt = torch.optim.AdamW(net.parameters(), lr=lr, weight_decay=5e-4)
     steps = epochs * (len(data) // batch)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=lr, total_steps=steps, pct_start=0.1)
     t0, first = time.time(), 0
     run = {"seed": seed, "widths": list(net.widths), "epochs": epochs, "batch": batch, "lr": lr, "crops": len(data)}
+    with_joints = int(np.isfinite(data.joints[:, 0, 0]).sum())
+    if joints:
+        if not with_joints:
+            raise ValueError("--joints: no training image records its hand's joints; sets generated before "
+                             "they were recorded need `generate` again (the images come out the same)")
+        run["joints"] = True
+        log(f"  joints known for {with_joints} of {len(data)} crops")
     if resume and ckpt_path.exists():
         first, spent = _restore(ckpt_path, net, opt, sched, rng, run)
         t0 -= spent
@@ -398,10 +429,14 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
         order = rng.permutation(len(data))
         total = 0.0
         for s in range(0, len(order) - batch + 1, batch):
-            x, y, hand, box = data.batch(order[s:s + batch], rng)
-            logits, hl, bl = net(x)
+            x, y, hand, box, where = data.batch(order[s:s + batch], rng)
+            logits, hl, bl, *jl = net(x, joints=joints)
             loss = F.cross_entropy(logits, y, label_smoothing=0.05)
             loss = loss + BOX_WEIGHT * F.smooth_l1_loss(bl, box, beta=0.05)
+            if joints:
+                seen = torch.isfinite(where[:, 0, 0])
+                if seen.any():
+                    loss = loss + JOINT_WEIGHT * F.smooth_l1_loss(jl[0][seen], where[seen], beta=0.05)
             known = hand >= 0
             if known.any():
                 loss = loss + 0.3 * F.binary_cross_entropy_with_logits(hl[known], hand[known])
@@ -419,6 +454,7 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
         log(line)
     meta = {"seed": seed, "epochs": epochs, "batch": batch, "lr": lr, "train_crops": len(data),
             "synthetic_images": n_synth, "extra_synth": [Path(e).name for e in extra_synth], "detector_boxes": detector_boxes,
+            "joints": {"weight": JOINT_WEIGHT, "crops": with_joints} if joints else None,
             "init": (start.meta if init is not None else None), "val_accuracy": round(accuracy(net, val), 4),
             "seconds": round(time.time() - t0)}
     net.eval()

@@ -33,13 +33,16 @@ def _load_rgb(path: Path) -> np.ndarray:
     return np.asarray(Image.open(path).convert("RGB"))
 
 
-def synthetic_samples(root: Path, split: str):
-    """(path, [(posture, box, hand)]) of a synthetic split."""
+def synthetic_samples(root: Path, split: str, keypoints: bool = False):
+    """(path, [(posture, box, hand)]) of a synthetic split; with ``keypoints``, an object whose
+    set records its joints is (posture, box, hand, box, joints) (see ``refine.CropSet``)."""
     out = []
     with open(Path(root) / f"{split}.jsonl", encoding="utf-8") as f:
         for line in f:
             r = json.loads(line)
-            out.append((Path(root) / r["file"], [(o["posture"], o["box"], o["hand"]) for o in r["objects"]]))
+            out.append((Path(root) / r["file"], [
+                (o["posture"], o["box"], o["hand"], o["box"], o["keypoints"]) if keypoints and "keypoints" in o
+                else (o["posture"], o["box"], o["hand"]) for o in r["objects"]]))
     return out
 
 
