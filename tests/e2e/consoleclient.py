@@ -70,6 +70,13 @@ class Console:
     async def send_frame(self, jpeg: bytes, t: float | None = None):
         await self.ws.send(pack(1, {"t": t or time.time()}, jpeg))
 
+    async def hold_frames(self, frames: list[bytes], every_s: float = 0.12):
+        """Send ``frames`` round and round, as a camera keeps showing a held hand, until cancelled."""
+        while True:
+            for f in frames:
+                await self.send_frame(f)
+                await asyncio.sleep(every_s)
+
     async def send_audio(self, data: bytes, fmt: str):
         await self.ws.send(pack(2, {"fmt": fmt}, data))
 
@@ -81,7 +88,11 @@ class Console:
             if left <= 0:
                 kinds = [m.get("type") or m.get("kind") for m in self.seen[-30:]]
                 raise AssertionError(f"no {kind!r} within {timeout} s; last seen: {kinds}")
-            msg = json.loads(await asyncio.wait_for(self.ws.recv(), timeout=left))
+            try:
+                raw = await asyncio.wait_for(self.ws.recv(), timeout=left)
+            except TimeoutError:
+                continue        # the deadline has passed: say so above, with what was seen
+            msg = json.loads(raw)
             self.seen.append(msg)
             if (msg.get("type") or msg.get("kind")) == kind and where(msg):
                 return msg
