@@ -89,7 +89,8 @@ def cmd_train(a) -> int:
         refine.train(Path(a.synth), seed=a.seed, epochs=a.epochs, dataset_dir=a.dataset,
                      out=Path(a.out) if a.out else None, extra_synth=tuple(Path(e) for e in a.extra_synth),
                      widths=tuple(int(w) for w in a.widths.split(",")), detector_boxes=a.detector_boxes,
-                     init=Path(a.init) if a.init else None, lr=a.lr, resume=a.resume, joints=a.joints)
+                     init=Path(a.init) if a.init else None, lr=a.lr, resume=a.resume, joints=a.joints,
+                     norm=a.norm)
         return 0
     from interaction.postures.cornernet import train as cn_train
 
@@ -188,6 +189,8 @@ def main(argv=None) -> int:
             t.add_argument("--lr", type=float, default=3e-3, help="cornernet --stage refine: peak learning rate")
             t.add_argument("--joints", action="store_true",
                            help="cornernet --stage refine: also learn where the rendered hand's 21 joints are")
+            t.add_argument("--norm", choices=("fixed", "crop"), default="fixed",
+                           help="cornernet --stage refine: scale every crop alike, or by its own mean and contrast")
         else:
             t.add_argument("--no-refine", action="store_true",
                            help="cornernet: classes from the corner heatmaps alone, without the crop classifier")

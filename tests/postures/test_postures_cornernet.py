@@ -295,6 +295,37 @@ def test_crop_classifier_learns_where_the_rendered_joints_are(tmp_path):
                      widths=(16, 32, 48, 64), joints=True, log=lambda *a: None)
 
 
+def test_crop_normalisation_reads_a_dim_crop_as_a_well_lit_one(tmp_path):
+    """``train --stage refine --norm crop``: each crop is scaled by its own mean colour and
+    contrast, so the same crop darkened, washed out or tinted reaches the first layer unchanged;
+    the saved model remembers how it scales, and models from before the option read as before."""
+    from interaction.postures.cornernet import refine
+    from interaction.postures.cornernet.train import _load_rgb as refine_rgb
+
+    x = torch.rand(2, 3, 24, 24) * 200 + 20
+    dim = x * 0.3 + torch.tensor([5.0, 12.0, 0.0]).view(1, 3, 1, 1)   # darker, flatter, tinted
+    net = refine.CropNet((8, 16, 16, 16), crop=24, norm="crop")
+    assert torch.allclose(net.normalise(x), net.normalise(dim), atol=1e-4)
+    assert torch.all(net.normalise(torch.full((1, 3, 24, 24), 90.0)) == 0)     # flat: nothing blown up
+    fixed = refine.CropNet((8, 16, 16, 16), crop=24)
+    assert fixed.norm == "fixed" and not torch.allclose(fixed.normalise(x), fixed.normalise(dim), atol=1e-2)
+    with pytest.raises(ValueError, match="fixed, crop"):
+        refine.CropNet(norm="gamma")
+    _write_renders(tmp_path, ["Victory", "Three"], 3, 23)
+    model = refine.train(tmp_path, epochs=2, batch=4, use_real=False, out=tmp_path / "n.pt", widths=(16, 32, 48, 64),
+                         norm="crop", log=lambda *a: None)
+    assert model.meta["norm"] == "crop" and torch.load(tmp_path / "n.pt", weights_only=True)["norm"] == "crop"
+    loaded = refine.Refiner.load(tmp_path / "n.pt")
+    assert loaded.net.norm == "crop"
+    rgb = refine_rgb(tmp_path / "val_Victory_0.jpg")
+    probs, _, _ = loaded.read(rgb, [[40, 30, 100, 110]])
+    assert abs(float(probs.sum()) - 1) < 1e-4
+    # a member saved before the option has no "norm": it reads crops the fixed way
+    old = torch.load(tmp_path / "n.pt", weights_only=True)
+    del old["norm"]
+    assert refine.Refiner._net(old).norm == "fixed"
+
+
 def test_shipped_crop_classifier_names_fresh_renders():
     """Renders from seeds no data split uses, through the whole cornernet backend."""
     from interaction.postures import synth, vocab

@@ -32,6 +32,7 @@ TIGHT_SPAN = 1.15   # crop side / box's longer side at inference
 BOX_WEIGHT = 2.0    # box loss (smooth L1 in crop sides) beside the class loss
 JOINTS = 21         # the hand model's joints, which a rendered hand's crop also learns to place
 JOINT_WEIGHT = 1.0  # their loss (smooth L1 in crop sides), where the sample has them
+NORMS = ("fixed", "crop")  # input scaling: one for every crop, or each crop's own mean and contrast
 WIDTHS = (32, 64, 128, 256)  # wide late stages: at 12 x 12 and 6 x 6 they add capacity for ~10 % more time
 _BOX_PRIOR = torch.tensor([0.5 - 0.5 / TIGHT_SPAN, 0.5 - 0.5 / TIGHT_SPAN, 0.5 + 0.5 / TIGHT_SPAN, 0.5 + 0.5 / TIGHT_SPAN])
 HAND_CODE = {"right": 1.0, "left": 0.0, None: -1.0}
@@ -90,13 +91,20 @@ class CropNet(nn.Module):
     ``joint_head``: a training-only head that places the hand's 21 joints from the same pooled
     features (``forward(x, joints=True)``); a rendered crop knows where its fingertips are, and
     learning them makes the features say which fingers are out, the difference between Victory
-    and Three. It is not saved: reading a posture does not use it."""
+    and Three. It is not saved: reading a posture does not use it.
+
+    ``norm``: ``fixed`` scales every crop alike; ``crop`` takes away each crop's own mean colour
+    and divides by its own contrast, so a dark hand before a dark shirt reaches the first layer
+    as a well-lit one does."""
 
     def __init__(self, widths=WIDTHS, num_classes: int = len(vocab.POSTURES), crop: int = CROP,
-                 joint_head: bool = False):
+                 joint_head: bool = False, norm: str = "fixed"):
         super().__init__()
+        if norm not in NORMS:
+            raise ValueError(f"crop normalisation {norm!r}: one of {', '.join(NORMS)}")
         w0, w1, w2, w3 = widths
         self.crop = crop
+        self.norm = norm
         self.features = nn.Sequential(
             nn.Conv2d(3, w0, 3, stride=2, padding=1, bias=False), nn.BatchNorm2d(w0), nn.ReLU(inplace=True),  # 1/2
             Fire(w0, w1), nn.MaxPool2d(2),                 # 1/4
@@ -111,8 +119,16 @@ class CropNet(nn.Module):
         self.has_box = True
         self.widths = tuple(widths)
 
+    def normalise(self, x):
+        """The first layer's input from 0-255 crops."""
+        if self.norm == "crop":
+            # contrast floored at 8 grey levels: a flat crop is not blown up into its noise
+            x = x - x.mean((2, 3), keepdim=True)
+            return x / x.pow(2).mean((1, 2, 3), keepdim=True).sqrt().clamp_min(8.0)
+        return (x - 128.0) / 64.0
+
     def forward(self, x, joints: bool = False):
-        x = (x - 128.0) / 64.0
+        x = self.normalise(x)
         f = self.features(x)
         f = self.drop(F.adaptive_avg_pool2d(f, 1).flatten(1))
         out = self.cls(f), self.hand(f)[:, 0], self.box(f) + _BOX_PRIOR
@@ -141,7 +157,7 @@ class Refiner:
 
     @staticmethod
     def _net(member: dict) -> CropNet:
-        net = CropNet(tuple(member["widths"]), crop=int(member.get("crop", 80)))
+        net = CropNet(tuple(member["widths"]), crop=int(member.get("crop", 80)), norm=member.get("norm", "fixed"))
         state = {k: v.float() if v.is_floating_point() else v for k, v in member["state_dict"].items()}
         missing, unexpected = net.load_state_dict(state, strict=False)
         if unexpected or set(missing) - {"box.weight", "box.bias"}:
@@ -208,7 +224,7 @@ class Refiner:
 
 def _member(net: CropNet, meta: dict) -> dict:
     """The saved form of a trained net: half-precision weights, without the training-only joint head."""
-    return {"widths": list(net.widths), "crop": net.crop, "meta": meta,
+    return {"widths": list(net.widths), "crop": net.crop, "norm": net.norm, "meta": meta,
             "state_dict": {k: (v.half() if v.is_floating_point() else v) for k, v in net.state_dict().items()
                            if not k.startswith("joints.")}}
 
@@ -357,7 +373,8 @@ def detector_samples(samples, per_hand: int = 2, config: str = "cpu", min_iou: f
 def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr: float = 3e-3,
           dataset_dir: Optional[Path] = None, use_real: bool = True, out: Optional[Path] = None,
           extra_synth: tuple = (), widths: tuple = WIDTHS, detector_boxes: int = 0,
-          init: Optional[Path] = None, resume: bool = False, joints: bool = False, log=print) -> Refiner:
+          init: Optional[Path] = None, resume: bool = False, joints: bool = False, norm: str = "fixed",
+          log=print) -> Refiner:
     """Train the crop classifier for ``epochs`` epochs; writes models/cornernet_refine.pt.
 
     ``extra_synth``: more synthetic sets rendered with other seeds (``generate --seed 1``);
@@ -365,7 +382,8 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
     ``detector_boxes``: also crop that many of the corner network's own boxes per synthetic
     hand (``detector_samples``). ``init``: start from a trained crop classifier (its widths)
     instead of random weights, to fine-tune it. ``joints``: also learn to place the joints of the
-    rendered hands (the sets' ``keypoints``; ``CropNet``'s training-only joint head).
+    rendered hands (the sets' ``keypoints``; ``CropNet``'s training-only joint head). ``norm``:
+    the input scaling of a net trained from scratch (``CropNet``); a fine-tuned one keeps its own.
 
     After every epoch the whole training state (weights, optimiser, schedule, both random
     generators) is written beside ``out`` as ``<out>.ckpt``; ``resume`` continues from it, so an
@@ -405,12 +423,14 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
         if joints:
             net.joints = nn.Linear(net.widths[-1], 2 * JOINTS)
     else:
-        net = CropNet(tuple(widths), joint_head=joints)
+        net = CropNet(tuple(widths), joint_head=joints, norm=norm)
     opt = torch.optim.AdamW(net.parameters(), lr=lr, weight_decay=5e-4)
     steps = epochs * (len(data) // batch)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=lr, total_steps=steps, pct_start=0.1)
     t0, first = time.time(), 0
     run = {"seed": seed, "widths": list(net.widths), "epochs": epochs, "batch": batch, "lr": lr, "crops": len(data)}
+    if net.norm != "fixed":
+        run["norm"] = net.norm
     with_joints = int(np.isfinite(data.joints[:, 0, 0]).sum())
     if joints:
         if not with_joints:
@@ -454,6 +474,7 @@ def train(synth_dir: Path, seed: int = 0, epochs: int = 30, batch: int = 64, lr:
         log(line)
     meta = {"seed": seed, "epochs": epochs, "batch": batch, "lr": lr, "train_crops": len(data),
             "synthetic_images": n_synth, "extra_synth": [Path(e).name for e in extra_synth], "detector_boxes": detector_boxes,
+            "norm": net.norm,
             "joints": {"weight": JOINT_WEIGHT, "crops": with_joints} if joints else None,
             "init": (start.meta if init is not None else None), "val_accuracy": round(accuracy(net, val), 4),
             "seconds": round(time.time() - t0)}
