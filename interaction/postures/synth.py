@@ -298,7 +298,7 @@ def generate(out: Path, per_cell: int = 50, seed: int = 0, width: int = 320, hei
                         cv2.imwrite(str(p), img[:, :, ::-1], [cv2.IMWRITE_JPEG_QUALITY, int(rng.integers(70, 95))])
                         files[split].write(json.dumps({"file": rel, "scene": scene, "objects": [
                             {"posture": posture, "hand": hand, "box": [round(v, 1) for v in box],
-                             "keypoints": [[round(v, 1) for v in p] for p in joints]}]}) + "\n")
+                             "keypoints": [[round(v, 1) for v in xy] for xy in joints]}]}) + "\n")
                         counts[split] += 1
             log(f"  {posture}: {sum(counts.values())} images")
     finally:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import http.cookiejar
 import json
 import re
@@ -70,12 +71,23 @@ class Console:
     async def send_frame(self, jpeg: bytes, t: float | None = None):
         await self.ws.send(pack(1, {"t": t or time.time()}, jpeg))
 
-    async def hold_frames(self, frames: list[bytes], every_s: float = 0.12):
-        """Send ``frames`` round and round, as a camera keeps showing a held hand, until cancelled."""
-        while True:
-            for f in frames:
-                await self.send_frame(f)
-                await asyncio.sleep(every_s)
+    @contextlib.asynccontextmanager
+    async def holding(self, frames: list[bytes], every_s: float = 0.12):
+        """Inside the block, ``frames`` are sent round and round, as a camera keeps showing a
+        held hand; leaving it stops them before anything else is sent."""
+        async def loop():
+            while True:
+                for f in frames:
+                    await self.send_frame(f)
+                    await asyncio.sleep(every_s)
+
+        task = asyncio.create_task(loop())
+        try:
+            yield
+        finally:
+            task.cancel()
+            with contextlib.suppress(asyncio.CancelledError):
+                await task
 
     async def send_audio(self, data: bytes, fmt: str):
         await self.ws.send(pack(2, {"fmt": fmt}, data))

@@ -114,11 +114,8 @@ def test_spoken_deixis_and_camera_frames_fuse_into_a_plan_for_the_robot(robot):
             # the hand stays up until the robot is sent the plan: on a loaded host the detector
             # reads fewer of the frames (latest wins), so a fixed number of them may never add
             # up to the stable run a posture needs
-            held = asyncio.create_task(c.hold_frames(frames))
-            try:
+            async with c.holding(frames):
                 sent = await c.expect("dispatched", timeout=60)
-            finally:
-                held.cancel()
             rec = sent["interaction"]
             assert rec["fused_command"]["actions"][0]["direction"] == "left"
             assert rec["command"]["needs"] == ["direction"]      # the spoken one, kept beside the fused one
@@ -184,11 +181,8 @@ def test_follow_mode_steers_the_lifted_limb_with_the_hand(robot):
             iid = sent["interaction"]["id"]
             await c.until_status(iid)
             await c.send({"type": "follow", "on": True})
-            held = asyncio.create_task(c.hold_frames(frames, every_s=0.3))
-            try:
+            async with c.holding(frames, every_s=0.3):
                 follow = await c.expect("follow", timeout=30)
-            finally:
-                held.cancel()
             await c.send({"type": "follow", "on": False})
             await c.send({"type": "command", "text": "放下左手"})
             down = await c.expect("dispatched")
