@@ -18,6 +18,16 @@ CN_INT = "[零〇一二两俩三四五六七八九十百千万]+"
 CN_NUM = f"(?:{CN_INT}(?:点[零〇一二三四五六七八九]+)?)"
 AR_NUM = r"(?:\d+(?:\.\d+)?)"
 NUM = f"(?:{AR_NUM}|{CN_NUM}|半)"
+# A measure may be a fraction (三分之一米, 四分之一圈, 百分之五十, 1/3米), two neighbouring digits
+# (两三米, 三四步, 七八十厘米: "two or three", never 23 or 34), or a range (三到五米, 3-5米,
+# 两到三秒). A range or a pair is read as its lower end: the robot never goes further, turns
+# further or waits longer than the operator allowed, and can be told to go on.
+CN_FRAC = f"(?:{CN_INT}分之{CN_NUM})"
+AR_FRAC = r"(?:\d+/\d+)"
+CN_PAIR = "(?:一两|两三|二三|三四|四五|五六|六七|七八|八九)[十百千万]?"
+_ONE = f"(?:{AR_FRAC}|{AR_NUM}|{CN_FRAC}|{CN_PAIR}|{CN_NUM}|半)"
+RANGE_SEP = "(?:到|至|或者|或|~|-)"
+MEASURE = f"(?:{_ONE}(?:{RANGE_SEP}{_ONE})?)"
 
 
 def cn_int(s: str) -> Optional[int]:
@@ -68,6 +78,46 @@ def parse_number(s: str) -> Optional[float]:
     return None if v is None else float(v)
 
 
+def parse_measure(s: str) -> Optional[float]:
+    """Value of a ``MEASURE``: a number, a fraction (``三分之一`` = 1/3, ``百分之五十`` = 0.5,
+    ``1/3``), or the lower end of a pair of neighbouring digits (``两三`` = 2, ``七八十`` = 70) or
+    of a range (``三到五`` = 3, ``3-5`` = 3)."""
+    parts = re.split(RANGE_SEP, s.strip())
+    if len(parts) > 2:
+        return None
+    if len(parts) == 2 and re.fullmatch("[一二两三四五六七八九]", parts[0]) \
+            and re.fullmatch("[一二两三四五六七八九][十百千万]", parts[1]) and _DIGITS[parts[0]] < _DIGITS[parts[1][0]]:
+        parts[0] += parts[1][1]      # 一到两百 is 100 to 200: the bare digit shares the unit
+    values = [_one(p) for p in parts]
+    if any(v is None for v in values):
+        return None
+    return min(values)
+
+
+def _one(s: str) -> Optional[float]:
+    m = re.fullmatch(r"(\d+)/(\d+)", s)
+    if m:
+        return int(m.group(1)) / int(m.group(2)) if int(m.group(2)) else None
+    if "分之" in s:
+        den, num = s.split("分之", 1)
+        d, n = cn_int(den), parse_number(num)
+        return n / d if d and n is not None else None
+    if re.fullmatch(CN_PAIR, s):
+        low = _DIGITS[s[0]]
+        return float(low * _UNITS[s[2]]) if len(s) == 3 else float(low)
+    return parse_number(s)
+
+
+def collapse_ranges(text: str) -> str:
+    """``三米到五米`` → ``三到五米``, ``3~5米`` → ``3到5米``: a range written with its unit twice,
+    or with a tilde or dash, as ``MEASURE`` reads it (the tilde would otherwise become a clause
+    break, and 走三米到门口 keeps its 到: no number and the same unit follow it)."""
+    digits = "0-9.零〇一二两俩三四五六七八九十百千万点半"
+    text = re.sub(f"(?<=[{digits}])\\s*[~〜—–-]\\s*(?=[0-9零〇一二两俩三四五六七八九十半])", "到", text)
+    units = "|".join(("公尺|厘米|公分|毫米|分米|公里|千米|米", "秒钟|秒|分钟|小时", "度", "步", "圈"))
+    return re.sub(f"(?<=[{digits}])({units})(到|至)(?=[{digits}]+\\1)", r"\2", text)
+
+
 def clean(x: float) -> Any:
     """5.0 → 5, 0.30000000000000004 → 0.3: the spec's examples print plain numbers."""
     x = round(x, 6)
@@ -92,17 +142,17 @@ _SPEED_LEN = "毫米|厘米|米|mm|cm|m"
 _PER_S = "每秒钟|每秒|/秒|/s|每一秒"
 
 _PATTERNS: list[tuple[str, re.Pattern]] = [
-    ("speed_per_first", re.compile(f"(?:{_PER_S})(?P<n>{NUM})(?P<u>{_SPEED_LEN})")),
-    ("speed_unit_first", re.compile(f"(?P<n>{NUM})(?P<u>{_SPEED_LEN})(?:{_PER_S})")),
+    ("speed_per_first", re.compile(f"(?:{_PER_S})(?P<n>{MEASURE})(?P<u>{_SPEED_LEN})")),
+    ("speed_unit_first", re.compile(f"(?P<n>{MEASURE})(?P<u>{_SPEED_LEN})(?:{_PER_S})")),
     ("floor", re.compile(f"(?P<n>{NUM})(?P<u>楼|层)(?!梯|道|房|顶)")),
     ("leg_no", re.compile(f"(?P<n>{NUM})(?:号)(?:腿|足|肢|脚)")),
     ("leg_ord", re.compile(f"第(?P<n>{NUM})(?:条|只|号)?(?:腿|足|肢|脚)")),
-    ("turns", re.compile(f"(?P<n>{NUM}|一个)(?P<half>个半|半)?(?P<u>圈)")),
-    ("angle", re.compile(f"(?P<n>{NUM})(?P<u>度|°)")),
-    ("minutes_half", re.compile(f"(?P<n>{NUM})(?:个)?分半(?:钟)?")),
-    ("time", re.compile(f"(?P<n>{NUM})(?:个)?(?P<half>半)?(?P<u>{_TIME_RE})(?P<half2>半)?")),
-    ("steps", re.compile(f"(?P<n>{NUM})(?:个)?(?P<u>步)(?!态)")),
-    ("length", re.compile(f"(?P<n>{NUM})(?:个)?(?P<u>{_LEN_RE})(?P<tail>半|[一二三四五六七八九](?![米步秒度分号]))?")),
+    ("turns", re.compile(f"(?P<n>{MEASURE}|一个)(?P<half>个半|半)?(?P<u>圈)")),
+    ("angle", re.compile(f"(?P<n>{MEASURE})(?P<u>度|°)")),
+    ("minutes_half", re.compile(f"(?P<n>{MEASURE})(?:个)?分半(?:钟)?")),
+    ("time", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<half>半)?(?P<u>{_TIME_RE})(?P<half2>半)?")),
+    ("steps", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<u>步)(?!态)")),
+    ("length", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<u>{_LEN_RE})(?P<tail>半|[一二三四五六七八九](?![米步秒度分号]))?")),
 ]
 _GAIT_RE = re.compile(r"(?P<g>[123一二两三]\s*(?:\+|加|＋)\s*[345三四五])(?:的)?(?:步态|步行模式|步法|走法|步)?")
 _GAIT_MAP = {"3+3": "3+3", "2+4": "2+4", "1+5": "1+5"}
@@ -141,7 +191,7 @@ def find_quantities(text: str) -> list[Quantity]:
 
 def _to_quantity(kind: str, m: re.Match) -> Optional[Quantity]:
     n = m.group("n")
-    v = 1.0 if n == "一个" else parse_number(n)
+    v = 1.0 if n == "一个" else parse_number(n) if kind in ("floor", "leg_no", "leg_ord") else parse_measure(n)
     if v is None or v <= 0:
         return None
     s, e = m.start(), m.end()

@@ -11,6 +11,7 @@ import threading
 import unicodedata
 
 from .lexicon import Lexicon
+from .numbers import collapse_ranges
 from .utterance import Utterance
 
 _PUNCT_MAP = str.maketrans({"。": ",", "，": ",", "！": ",", "？": ",", "；": ",", "、": ",",
@@ -55,6 +56,8 @@ def normalise(text: str) -> str:
     t = "".join(c for c in t if unicodedata.category(c)[0] != "C" or c in "\t\n")
     # 向前走...五米: an ASR ellipsis is a pause inside the clause, not a clause break.
     t = re.sub(r"\.{2,}|…+|。{2,}", " ", t)
+    # 3~5米, 三米到五米: one range (its tilde is no clause break), read as numbers.MEASURE reads it
+    t = collapse_ranges(t)
     t = t.lower().translate(_PUNCT_MAP)
     # 挪一挪, 转一转, 看一看: a reduplicated verb is the verb done a little.
     t = re.sub(r"([\u4e00-\u9fff])一\1", r"\1", t)

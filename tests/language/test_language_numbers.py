@@ -1,7 +1,7 @@
 """Spec rule 1 and 2: numerals, units, speeds, gaits and leg numbers."""
 import pytest
 
-from interaction.language.numbers import cn_int, find_quantities, parse_number
+from interaction.language.numbers import cn_int, find_quantities, parse_measure, parse_number
 
 
 @pytest.mark.parametrize("text,value", [
@@ -37,3 +37,39 @@ def test_quantities(text, cls, value):
 def test_no_leg_seven_and_no_gait_step_confusion():
     assert find_quantities("7号腿") == []
     assert [q.cls for q in find_quantities("三加三步态走两步")] == ["fb", "dis"]
+
+
+@pytest.mark.parametrize("text,cls,value", [
+    ("三分之一米", "dis", {"m": 0.333333}), ("1/3米", "dis", {"m": 0.333333}), ("四分之一圈", "ang", 90),
+    ("百分之五十米", "dis", {"m": 0.5}), ("四分之三圈", "ang", 270),
+    ("两三米", "dis", {"m": 2}), ("三四步", "dis", {"steps": 3}), ("七八十厘米", "dis", {"m": 0.7}),
+    ("三到五米", "dis", {"m": 3}), ("五到三米", "dis", {"m": 3}), ("3-5米", "dis", {"m": 3}),
+    ("三或四米", "dis", {"m": 3}), ("两到三秒", "t", 2), ("三十到四十五度", "ang", 30),
+    ("每秒一到两百毫米", "ve", {"mm_s": 100}),
+])
+def test_fractions_neighbouring_digits_and_ranges(text, cls, value):
+    """A fraction is its value; 两三米 is "two or three metres", never 23; a range is its lower
+    end, so the robot never goes further than the operator allowed."""
+    qs = find_quantities(text)
+    assert len(qs) == 1
+    assert (qs[0].cls, qs[0].value) == (cls, value)
+    assert (qs[0].start, qs[0].end) == (0, len(text))
+
+
+@pytest.mark.parametrize("text", ["1/0米", "零分之一米"])
+def test_a_fraction_over_zero_is_no_quantity(text):
+    assert find_quantities(text) == []
+    assert parse_measure(text[:-1]) is None
+
+
+def test_ranges_through_the_whole_parser():
+    from interaction.language import parse
+
+    for text in ("向前走三到五米", "向前走3~5米", "向前走三米到五米", "向前走3～5米", "向前走3-5米"):
+        cmd = parse(text)
+        assert [(a.verb, a.direction, a.distance) for a in cmd.actions] == [("Move", "forward", {"m": 3})], text
+    assert [(a.verb, a.duration_s) for a in parse("等待两到三秒").actions] == [("Keep", 2)]
+    assert [(a.verb, a.angle_deg) for a in parse("左转四分之一圈").actions] == [("Turn", 90)]
+    # 到 before a place is still the goal of the walk, not a range
+    cmd = parse("向前走三米到门口")
+    assert cmd.actions[0].distance == {"m": 3} and cmd.actions[-1].target.name == "门口"
