@@ -25,7 +25,9 @@ NUM = f"(?:{AR_NUM}|{CN_NUM}|半)"
 CN_FRAC = f"(?:{CN_INT}分之{CN_NUM})"
 AR_FRAC = r"(?:\d+/\d+)"
 CN_PAIR = "(?:一两|两三|二三|三四|四五|五六|六七|七八|八九)[十百千万]?"
-_ONE = f"(?:{AR_FRAC}|{AR_NUM}|{CN_FRAC}|{CN_PAIR}|{CN_NUM}|半)"
+# 十几米, 几十厘米, 二十几秒, 几步 ("some"), 九十多度, 十多米 ("and more"): also their lower end
+CN_SOME = f"(?:[一二两三四五六七八九]?十几|几[十百千]|几|{CN_INT}多)"
+_ONE = f"(?:{AR_FRAC}|{AR_NUM}|{CN_FRAC}|{CN_PAIR}|{CN_SOME}|{CN_NUM}|半)"
 RANGE_SEP = "(?:到|至|或者|或|~|-)"
 MEASURE = f"(?:{_ONE}(?:{RANGE_SEP}{_ONE})?)"
 
@@ -105,6 +107,11 @@ def _one(s: str) -> Optional[float]:
     if re.fullmatch(CN_PAIR, s):
         low = _DIGITS[s[0]]
         return float(low * _UNITS[s[2]]) if len(s) == 3 else float(low)
+    if s.endswith("多") and len(s) > 1:
+        return parse_number(s[:-1])
+    if "几" in s:
+        # the smallest it may be: 几 alone is "a few" (two), 几十 twenty, 十几 eleven
+        s = "两" if s == "几" else s.replace("几", "二") if s.startswith("几") else s.replace("几", "一")
     return parse_number(s)
 
 
@@ -150,9 +157,10 @@ _PATTERNS: list[tuple[str, re.Pattern]] = [
     ("turns", re.compile(f"(?P<n>{MEASURE}|一个)(?P<half>个半|半)?(?P<u>圈)")),
     ("angle", re.compile(f"(?P<n>{MEASURE})(?P<u>度|°)")),
     ("minutes_half", re.compile(f"(?P<n>{MEASURE})(?:个)?分半(?:钟)?")),
-    ("time", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<half>半)?(?P<u>{_TIME_RE})(?P<half2>半)?")),
+    ("minutes_more", re.compile(f"(?P<n>{MEASURE})(?:个)?分多钟")),
+    ("time", re.compile(f"(?P<n>{MEASURE})(?:个)?多?(?P<half>半)?(?P<u>{_TIME_RE})(?P<half2>半)?")),
     ("steps", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<u>步)(?!态)")),
-    ("length", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<u>{_LEN_RE})(?P<tail>半|[一二三四五六七八九](?![米步秒度分号]))?")),
+    ("length", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<u>{_LEN_RE})(?P<tail>半|多|[一二三四五六七八九](?![米步秒度分号]))?")),
 ]
 _GAIT_RE = re.compile(r"(?P<g>[123一二两三]\s*(?:\+|加|＋)\s*[345三四五])(?:的)?(?:步态|步行模式|步法|走法|步)?")
 _GAIT_MAP = {"3+3": "3+3", "2+4": "2+4", "1+5": "1+5"}
@@ -209,6 +217,8 @@ def _to_quantity(kind: str, m: re.Match) -> Optional[Quantity]:
         return Quantity(s, e, "ang", clean(v))
     if kind == "minutes_half":
         return Quantity(s, e, "t", clean((v + 0.5) * 60))
+    if kind == "minutes_more":
+        return Quantity(s, e, "t", clean(v * 60))     # 一分多钟: a minute and more, read as one
     if kind == "time":
         if m.group("half") or m.group("half2"):
             v += 0.5
@@ -221,6 +231,8 @@ def _to_quantity(kind: str, m: re.Match) -> Optional[Quantity]:
         tail = m.group("tail")
         if tail == "半":
             v += 0.5
+        elif tail == "多":
+            pass                        # 三米多: three metres and a bit, read as three
         elif tail:
             v += _DIGITS[tail] / 10.0   # 一米五 = 1.5 m
         return Quantity(s, e, "dis", {"m": clean(v * _LEN[m.group("u")])})

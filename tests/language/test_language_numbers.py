@@ -73,3 +73,21 @@ def test_ranges_through_the_whole_parser():
     # 到 before a place is still the goal of the walk, not a range
     cmd = parse("向前走三米到门口")
     assert cmd.actions[0].distance == {"m": 3} and cmd.actions[-1].target.name == "门口"
+
+
+@pytest.mark.parametrize("text,cls,value", [
+    ("十几米", "dis", {"m": 11}), ("几十厘米", "dis", {"m": 0.2}), ("几步", "dis", {"steps": 2}),
+    ("九十多度", "ang", 90), ("三米多", "dis", {"m": 3}), ("一分多钟", "t", 60), ("两个多小时", "t", 7200),
+])
+def test_some_and_more_are_their_lower_end(text, cls, value):
+    qs = find_quantities(text)
+    assert [(q.cls, q.value, q.start, q.end) for q in qs] == [(cls, value, 0, len(text))]
+
+
+def test_hedges_before_a_number_change_nothing():
+    from interaction.language import parse
+
+    for text in ("往前走差不多两米", "向前走大约两米", "向前走最多两米", "向前走至少两米", "向前走将近两米"):
+        cmd = parse(text)
+        assert [(a.verb, a.direction, a.distance, a.target) for a in cmd.actions] == \
+            [("Move", "forward", {"m": 2}, None)], text
