@@ -6,6 +6,7 @@ deixis and ``needs`` (rule 9) are decided over the whole instruction.
 """
 from __future__ import annotations
 
+import copy
 import json
 from pathlib import Path
 from typing import Optional
@@ -65,6 +66,12 @@ class FrameBuilder:
             else:
                 actions.append(action)
                 clause_of.append(ci)
+                for use in _joined_uses(clause, action):
+                    # 抬起左手和右手: one verb for two limbs is that action once for each
+                    twin = copy.deepcopy(action)
+                    twin.use = use
+                    actions.append(twin)
+                    clause_of.append(ci)
             if dx is not None and deixis is None:
                 deixis = dx
                 deixis_need.append((len(actions) - 1, need))
@@ -370,6 +377,22 @@ def _empty(a: Action) -> bool:
 
 _SLOTS = ("use", "object", "target", "direction", "distance", "angle_deg", "duration_s", "speed", "gait")
 _COMPLEMENTS = ("去", "来", "过去", "过来")
+
+
+_PARTS = {"left_limb", "right_limb"} | {f"leg_{i}" for i in range(1, 7)}
+
+
+def _joined_uses(clause: Clause, action: Action) -> list[str]:
+    """The other limbs or legs a limb action's clause joins to its ``use`` with 和/与/跟
+    (左手和右手, 1号腿和2号腿), in order; none for a tool beside its limb (左手的夹钳)."""
+    if action.verb not in LIMB_VERBS or action.use not in _PARTS:
+        return []
+    spans = [s for c in clause.chunks for s in c.spans if s.cls == "use" or (s.cls == "o" and s.value == "conj")]
+    out: list[str] = []
+    for prev, s in zip(spans, spans[1:]):
+        if prev.cls == "o" and s.cls == "use" and s.value in _PARTS and s.value != action.use and s.value not in out:
+            out.append(s.value)
+    return out
 
 
 def _only_complement(clause: Clause) -> bool:

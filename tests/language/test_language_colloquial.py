@@ -54,3 +54,15 @@ def test_goal_of_a_walk_wins_over_its_start():
 def test_colloquial_xia_and_reduplication():
     assert parse("看下前边").actions[0].direction == "forward"
     assert parse("往右挪一挪").actions[0].target is None
+
+
+def test_one_verb_for_two_limbs_is_one_action_each():
+    def acts(text):
+        return [(a.verb, a.use, a.duration_s) for a in parse(text).actions]
+
+    assert acts("抬起左手和右手") == [("PutUp", "left_limb", None), ("PutUp", "right_limb", None)]
+    assert acts("把左手和右手都抬起来") == [("PutUp", "left_limb", None), ("PutUp", "right_limb", None)]
+    assert acts("抬起1号腿和2号腿") == [("PutUp", "leg_1", None), ("PutUp", "leg_2", None)]
+    assert acts("左手和右手保持5秒") == [("Keep", "left_limb", 5), ("Keep", "right_limb", 5)]
+    # a tool beside its limb is no second limb
+    assert acts("用左手的夹钳夹住电线") == [("Clamp", "left_limb", None)]
