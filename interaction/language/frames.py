@@ -61,6 +61,9 @@ class FrameBuilder:
             if actions and dx is None and not clause.separated and action.verb == "Move" and \
                     _empty(action) and _only_complement(clause):
                 continue    # 退回去, 伸出去: 去/来 after a verb says which way, it is no second Move
+            if actions and not clause.separated and actions[-1].verb in ("PickUp", "TakeOut") and action.verb == "Move" \
+                    and _empty(action) and all(s.text == "走" for c in clause.chunks for s in c.spans):
+                continue    # 把瓶子移走: the 走 says the thing goes away, the robot does not walk
             if actions and not clause.separated and _mergeable(actions[-1], action):
                 _merge(actions[-1], action)
             else:
@@ -222,6 +225,13 @@ class FrameBuilder:
                 need = "target.dir"
             elif need == "target.dir" and a.target is None and a.object is not None:
                 need = "object.dir"
+        if vtype == "Move" and a.target is not None and a.target.kind == "object" and \
+                utt.clean[main.end:main.end + 1] in ("开", "走") and \
+                any(c.label == "OBJ" and c.spans[0].cls == "pre" and c.spans[0].value == "ba" for c in clause.chunks):
+            # 把箱子挪开, 把瓶子移走: a walk verb with a 把-object moves that thing out of the way (the
+            # robot picks it up, as for 搬开), it does not walk the robot to it
+            a.verb, vtype = "PickUp", "PickUp"
+            a.object, a.target = Entity(a.target.name, a.target.dir), None
         _verb_rules(a, vtype)
         if vtype in ("Change",) and a.gait is None and a.speed is None:
             return None

@@ -66,3 +66,17 @@ def test_one_verb_for_two_limbs_is_one_action_each():
     assert acts("左手和右手保持5秒") == [("Keep", "left_limb", 5), ("Keep", "right_limb", 5)]
     # a tool beside its limb is no second limb
     assert acts("用左手的夹钳夹住电线") == [("Clamp", "left_limb", None)]
+
+
+def test_moving_a_thing_out_of_the_way_and_aiming_the_camera():
+    def acts(text):
+        return [(a.verb, a.use, a.object and a.object.name, a.target and a.target.name, a.distance)
+                for a in parse(text).actions]
+
+    for text in ("把箱子搬开", "搬开箱子", "把箱子挪开", "把箱子移走", "拿开箱子"):
+        assert acts(text) == [("PickUp", None, "箱子", None, None)], text
+    # without a 把-object, 挪开 still moves the robot
+    assert acts("挪开一点") == [("Move", None, None, None, {"amount": "little"})]
+    # aimed like 看门口 looks: 门口 is what is looked at, 走廊 a place looked into
+    assert acts("把镜头对准门口") == [("Observe", "camera", "门口", None, None)]
+    assert acts("摄像头对准走廊") == [("Observe", "camera", None, "走廊", None)]
