@@ -25,8 +25,9 @@ NUM = f"(?:{AR_NUM}|{CN_NUM}|半)"
 CN_FRAC = f"(?:{CN_INT}分之{CN_NUM})"
 AR_FRAC = r"(?:\d+/\d+)"
 CN_PAIR = "(?:一两|两三|二三|三四|四五|五六|六七|七八|八九)[十百千万]?"
-# 十几米, 几十厘米, 二十几秒, 几步 ("some"), 九十多度, 十多米 ("and more"): also their lower end
-CN_SOME = f"(?:[一二两三四五六七八九]?十几|几[十百千]|几|{CN_INT}多)"
+# 十几米, 几十厘米, 二十几秒, 几步 ("some"), 九十多度, 十多米 ("and more"), 十来米 ("or so"):
+# also their lower end
+CN_SOME = f"(?:[一二两三四五六七八九]?十几|几[十百千]|几|{CN_INT}[多来])"
 _ONE = f"(?:{AR_FRAC}|{AR_NUM}|{CN_FRAC}|{CN_PAIR}|{CN_SOME}|{CN_NUM}|半)"
 RANGE_SEP = "(?:到|至|或者|或|~|-)"
 MEASURE = f"(?:{_ONE}(?:{RANGE_SEP}{_ONE})?)"
@@ -107,7 +108,7 @@ def _one(s: str) -> Optional[float]:
     if re.fullmatch(CN_PAIR, s):
         low = _DIGITS[s[0]]
         return float(low * _UNITS[s[2]]) if len(s) == 3 else float(low)
-    if s.endswith("多") and len(s) > 1:
+    if s.endswith(("多", "来")) and len(s) > 1:    # 九十多, 十来: ninety-odd, ten or so
         return parse_number(s[:-1])
     if "几" in s:
         # the smallest it may be: 几 alone is "a few" (two), 几十 twenty, 十几 eleven
@@ -116,12 +117,14 @@ def _one(s: str) -> Optional[float]:
 
 
 def collapse_ranges(text: str) -> str:
-    """``三米到五米`` → ``三到五米``, ``3~5米`` → ``3到5米``: a range written with its unit twice,
-    or with a tilde or dash, as ``MEASURE`` reads it (the tilde would otherwise become a clause
+    """``三米到五米`` → ``三到五米``, ``3~5米``, ``2、3米`` → ``3到5米``, ``2到3米``: a range written
+    with its unit twice, or with a tilde, dash or list comma, as ``MEASURE`` reads it (they would otherwise become a clause
     break, and 走三米到门口 keeps its 到: no number and the same unit follow it)."""
     digits = "0-9.零〇一二两俩三四五六七八九十百千万点半"
-    text = re.sub(f"(?<=[{digits}])\\s*[~〜—–-]\\s*(?=[0-9零〇一二两俩三四五六七八九十半])", "到", text)
     units = "|".join(("公尺|厘米|公分|毫米|分米|公里|千米|米", "秒钟|秒|分钟|小时", "度", "步", "圈"))
+    text = re.sub(f"(?<=[{digits}])\\s*[~〜—–-]\\s*(?=[0-9零〇一二两俩三四五六七八九十半])", "到", text)
+    # a list comma only before a number with its unit: 去306、307房间 lists two rooms
+    text = re.sub(f"(?<=[{digits}])、(?=[{digits}]+(?:{units}))", "到", text)
     return re.sub(f"(?<=[{digits}])({units})(到|至)(?=[{digits}]+\\1)", r"\2", text)
 
 

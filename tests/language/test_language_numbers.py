@@ -65,7 +65,8 @@ def test_a_fraction_over_zero_is_no_quantity(text):
 def test_ranges_through_the_whole_parser():
     from interaction.language import parse
 
-    for text in ("向前走三到五米", "向前走3~5米", "向前走三米到五米", "向前走3～5米", "向前走3-5米"):
+    for text in ("向前走三到五米", "向前走3~5米", "向前走三米到五米", "向前走3～5米", "向前走3-5米", "向前走3、5米",
+                 "向前走三至五米"):
         cmd = parse(text)
         assert [(a.verb, a.direction, a.distance) for a in cmd.actions] == [("Move", "forward", {"m": 3})], text
     assert [(a.verb, a.duration_s) for a in parse("等待两到三秒").actions] == [("Keep", 2)]
@@ -78,6 +79,7 @@ def test_ranges_through_the_whole_parser():
 @pytest.mark.parametrize("text,cls,value", [
     ("十几米", "dis", {"m": 11}), ("几十厘米", "dis", {"m": 0.2}), ("几步", "dis", {"steps": 2}),
     ("九十多度", "ang", 90), ("三米多", "dis", {"m": 3}), ("一分多钟", "t", 60), ("两个多小时", "t", 7200),
+    ("十来米", "dis", {"m": 10}), ("二十来秒", "t", 20),
 ])
 def test_some_and_more_are_their_lower_end(text, cls, value):
     qs = find_quantities(text)
