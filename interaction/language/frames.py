@@ -61,8 +61,8 @@ class FrameBuilder:
             if actions and dx is None and not clause.separated and action.verb == "Move" and \
                     _empty(action) and _only_complement(clause):
                 continue    # 退回去, 伸出去: 去/来 after a verb says which way, it is no second Move
-            if actions and not clause.separated and actions[-1].verb in ("PickUp", "TakeOut") and action.verb == "Move" \
-                    and _empty(action) and all(s.text == "走" for c in clause.chunks for s in c.spans):
+            if actions and not clause.separated and actions[-1].verb == "PickUp" and _empty(action) and \
+                    [(s.text, utt.clean[s.start - 1]) for c in clause.chunks for s in c.spans] in ([("走", "移")], [("走", "挪")]):
                 continue    # 把瓶子移走: the 走 says the thing goes away, the robot does not walk
             if actions and not clause.separated and _mergeable(actions[-1], action):
                 _merge(actions[-1], action)

@@ -117,11 +117,11 @@ def _one(s: str) -> Optional[float]:
 
 
 def collapse_ranges(text: str) -> str:
-    """``三米到五米`` → ``三到五米``, ``3~5米``, ``2、3米`` → ``3到5米``, ``2到3米``: a range written
-    with its unit twice, or with a tilde, dash or list comma, as ``MEASURE`` reads it (they would otherwise become a clause
-    break, and 走三米到门口 keeps its 到: no number and the same unit follow it)."""
+    """A range as ``MEASURE`` reads it: ``三米到五米`` → ``三到五米`` (the unit said twice), and
+    ``3~5米`` / ``3-5米`` / ``2、3米`` → ``3到5米`` / ``2到3米`` (a tilde or list comma would
+    otherwise break the clause). 走三米到门口 keeps its 到: no number and unit follow it."""
     digits = "0-9.零〇一二两俩三四五六七八九十百千万点半"
-    units = "|".join(("公尺|厘米|公分|毫米|分米|公里|千米|米", "秒钟|秒|分钟|小时", "度", "步", "圈"))
+    units = f"{_LEN_RE}|{_TIME_RE}|度|步|圈"
     text = re.sub(f"(?<=[{digits}])\\s*[~〜—–-]\\s*(?=[0-9零〇一二两俩三四五六七八九十半])", "到", text)
     # a list comma only before a number with its unit: 去306、307房间 lists two rooms
     text = re.sub(f"(?<=[{digits}])、(?=[{digits}]+(?:{units}))", "到", text)
