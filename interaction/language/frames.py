@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import copy
 import json
+import re
 from pathlib import Path
 from typing import Optional
 
@@ -48,11 +49,26 @@ class FrameBuilder:
         clause_of: list[int] = []
         deixis: Optional[Deixis] = None
         deixis_need: list[tuple[int, str]] = []
+        negated = False
         for ci, clause in enumerate(utt.clauses):
+            correcting = bool(actions) and _after_correction(clause, utt)
             built = self.clause_action(clause, utt)
             if built is None:
+                if correcting:
+                    _overwrite_slots(actions[-1], clause)    # 向前走五米，不对，三米: the slot said again
                 continue
             action, dx, need = built
+            if _negated(clause, utt):
+                # 不要剪断电线, 别往前走: never the action itself; alone, the order is to halt
+                negated = negated or action.verb != "Stop"
+                continue
+            if correcting:
+                # 向前走五米，不，左转: the order said again replaces the one before
+                actions.pop()
+                clause_of.pop()
+                deixis_need = [(k, n) for k, n in deixis_need if k < len(actions)]
+                if deixis is not None and not deixis_need:
+                    deixis = None
             if need == "anaphor":
                 # 走五米然后在那里等: 那里 is where the previous action ended, not a pointing.
                 if actions and (actions[-1].target is not None or actions[-1].distance is not None):
@@ -78,6 +94,9 @@ class FrameBuilder:
             if dx is not None and deixis is None:
                 deixis = dx
                 deixis_need.append((len(actions) - 1, need))
+        if negated and not actions:
+            actions.append(Action(verb="Stop"))
+            clause_of.append(0)
         keep = _collapse_repeats(actions, [utt.clauses[ci].separated for ci in clause_of])
         remap = {old: new for new, old in enumerate(keep)}
         actions = [actions[k] for k in keep]
@@ -390,6 +409,57 @@ _COMPLEMENTS = ("去", "来", "过去", "过来")
 
 
 _PARTS = {"left_limb", "right_limb"} | {f"leg_{i}" for i in range(1, 7)}
+
+# A negator right before the verb (adverbs and a direction may stand between): 不(要), 别, 千万别,
+# 不许, 禁止 ... 不停/不断 (on and on) say the opposite and are not matched.
+_NEGATION = re.compile(r"(?:不|别|勿|甭|禁止|不准|不许|不能|不用|不必|无需|无须)(?:再|先|要|乱|继续|马上|立刻|立即)*"
+                       r"(?:[往向朝]?[前后左右上下东南西北]+[边面方]?)?$")
+# A clause that takes back the one before it: 向前走五米，不对，三米
+_CORRECTIONS = {"不", "不对", "不是", "错了", "说错了", "我说错了", "更正", "纠正", "纠正一下", "改成", "改为",
+                "重说", "我是说", "不对不对"}
+
+
+def _clause_start(clause: Clause) -> int:
+    return min(s.start for c in clause.chunks for s in c.spans)
+
+
+def _negated(clause: Clause, utt: Utterance) -> bool:
+    """Whether the clause's first verb comes right after a negator, within its comma-delimited part."""
+    verbs = [s for c in clause.chunks for s in c.spans if s.cls in ("v1", "v2")]
+    if not verbs:
+        return False
+    before = utt.clean[:verbs[0].start]
+    return bool(_NEGATION.search(before[before.rfind(",") + 1:]))
+
+
+def _after_correction(clause: Clause, utt: Utterance) -> bool:
+    """Whether the comma-delimited part just before this clause is a correction (不对, 不, 说错了)."""
+    i = utt.clean.rfind(",", 0, _clause_start(clause))
+    if i < 0:
+        return False
+    return utt.clean[utt.clean.rfind(",", 0, i) + 1:i].strip() in _CORRECTIONS
+
+
+def _overwrite_slots(a: Action, clause: Clause) -> None:
+    """A verbless correction's numbers and direction replace the action's own; a direction said
+    with the action's object or target again (不对，左边的电线) is that noun's."""
+    spans = [s for c in clause.chunks for s in c.spans]
+    nouns = {s.value for s in spans if s.cls in NOUNS}
+    for s in spans:
+        if s.cls == "dir" and nouns:
+            for noun in (a.object, a.target):
+                if noun is not None and noun.name in nouns:
+                    noun.dir = s.value
+        elif s.cls == "dis" and "mm_s" not in (s.value or {}):
+            a.distance = dict(s.value)
+        elif s.cls == "ang":
+            a.angle_deg = s.value
+        elif s.cls == "t":
+            a.duration_s = s.value
+        elif s.cls == "ve":
+            a.speed = dict(s.value)
+        elif s.cls == "dir":
+            a.direction = s.value
 
 
 def _joined_uses(clause: Clause, action: Action) -> list[str]:

@@ -80,3 +80,26 @@ def test_moving_a_thing_out_of_the_way_and_aiming_the_camera():
     # aimed like 看门口 looks: 门口 is what is looked at, 走廊 a place looked into
     assert acts("把镜头对准门口") == [("Observe", "camera", "门口", None, None)]
     assert acts("摄像头对准走廊") == [("Observe", "camera", None, "走廊", None)]
+
+
+def test_a_negated_order_is_never_carried_out():
+    """不要剪断电线 must not cut: a negated action is dropped, and an order of nothing but
+    negated actions halts the robot (Stop pre-empts whatever it is doing)."""
+    for text in ("不要剪断电线", "千万不要剪那根线", "别往前走", "不要向前走", "别再前进了", "先别剪", "别抬左手"):
+        assert verbs(text) == ["Stop"], text
+    assert [(a.verb, a.direction) for a in parse("不要左转，右转").actions] == [("Turn", "right")]
+    assert [(a.verb, a.distance) for a in parse("向前走五米然后不要左转").actions] == [("Move", {"m": 5})]
+    # 不停 (on and on) is no negation; a negated Stop is no order to stop
+    assert verbs("不停地向前走") == ["Move"]
+    assert parse("别停").error == "no_action"
+
+
+def test_a_correction_replaces_what_it_corrects():
+    a = parse("向前走五米，不对，三米").actions
+    assert [(x.verb, x.direction, x.distance) for x in a] == [("Move", "forward", {"m": 3})]
+    assert [(x.verb, x.angle_deg) for x in parse("向左转九十度，不对，四十五度").actions] == [("Turn", 45)]
+    assert [(x.verb, x.direction) for x in parse("向前走五米，不，左转").actions] == [("Turn", "left")]
+    assert [(x.verb, x.direction) for x in parse("左转，不对，右转").actions] == [("Turn", "right")]
+    cmd = parse("剪断那边的电线，不对，左边的电线")
+    assert [(x.verb, x.object.name, x.object.dir) for x in cmd.actions] == [("Cut", "电线", "left")]
+    assert cmd.needs == []
