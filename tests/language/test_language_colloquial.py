@@ -89,8 +89,12 @@ def test_a_negated_order_is_never_carried_out():
         assert verbs(text) == ["Stop"], text
     assert [(a.verb, a.direction) for a in parse("不要左转，右转").actions] == [("Turn", "right")]
     assert [(a.verb, a.distance) for a in parse("向前走五米然后不要左转").actions] == [("Move", {"m": 5})]
-    # 不停 (on and on) is no negation; a negated Stop is no order to stop
-    assert verbs("不停地向前走") == ["Move"]
+    # 不停 (on and on), a question (可不可以, 要不要) and a double negative (不得不) are no negation;
+    # a negated Stop is no order to stop
+    for text in ("不停地向前走", "可不可以向前走", "要不要前进", "何不向前走"):
+        assert verbs(text) == ["Move"], text
+    assert verbs("不得不向后退") == ["MoveBack"]
+    assert verbs("不得前进") == ["Stop"]
     assert parse("别停").error == "no_action"
 
 
