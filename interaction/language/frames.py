@@ -420,7 +420,7 @@ _CORRECTIONS = {"不", "不对", "不是", "错了", "说错了", "我说错了"
 
 
 def _clause_start(clause: Clause) -> int:
-    return min(s.start for c in clause.chunks for s in c.spans)
+    return min((s.start for c in clause.chunks for s in c.spans), default=0)
 
 
 def _negated(clause: Clause, utt: Utterance) -> bool:
