@@ -2,7 +2,7 @@
 
     python -m interaction.postures detect IMAGE...            # one JSON line per image
     python -m interaction.postures detect --jsonl < paths.txt  # paths on stdin, one line each, in order
-    python -m interaction.postures generate [--out DIR] [--per-cell 50]
+    python -m interaction.postures generate [--out DIR] [--per-cell 50] [--seed N] [--postures A,B]
     python -m interaction.postures train --backend landmarks|cornernet [--config cpu] [--dataset DIR]
     python -m interaction.postures train --backend cornernet --stage refine [--epochs 30] [--seed N] [--out F]
                                          [--detector-boxes K] [--init F] [--lr X]
@@ -66,7 +66,8 @@ def cmd_generate(a) -> int:
     from interaction.postures import synth
 
     synth.generate(Path(a.out), per_cell=a.per_cell, seed=a.seed, width=a.width, height=a.height,
-                   keypoint_samples=a.keypoint_samples)
+                   keypoint_samples=a.keypoint_samples,
+                   postures=a.postures.split(",") if a.postures else None)
     return 0
 
 
@@ -157,6 +158,8 @@ def main(argv=None) -> int:
     g.add_argument("--width", type=int, default=320)
     g.add_argument("--height", type=int, default=240)
     g.add_argument("--keypoint-samples", type=int, default=300, help="keypoint samples per posture x hand")
+    g.add_argument("--postures", default=None, help="render only these postures (comma-separated), "
+                   "each from the same random streams as in a full set of the seed")
     g.set_defaults(fn=cmd_generate)
     for name, fn in (("train", cmd_train), ("eval", cmd_eval)):
         t = sub.add_parser(name)

@@ -276,8 +276,15 @@ def render_sample(posture: str, scene: str, hand: str, rng: np.random.Generator,
 
 
 def generate(out: Path, per_cell: int = 50, seed: int = 0, width: int = 320, height: int = 240,
-             keypoint_samples: int = 300, log=print) -> dict:
-    """Write the synthetic data set to ``out`` (see module doc); returns counts per split."""
+             keypoint_samples: int = 300, postures=None, log=print) -> dict:
+    """Write the synthetic data set to ``out`` (see module doc); returns counts per split.
+
+    ``postures``: render only these (a closer look at a few postures); each posture's cells draw
+    from the same generators as in a full set of that seed, so its images are the same."""
+    if postures is not None:
+        unknown = sorted(set(postures) - set(vocab.POSTURES))
+        if unknown:
+            raise ValueError(f"unknown postures {unknown}: the 25 are {', '.join(vocab.POSTURES)}")
     out = Path(out)
     counts = {"train": 0, "val": 0, "test": 0}
     out.mkdir(parents=True, exist_ok=True)
@@ -285,6 +292,8 @@ def generate(out: Path, per_cell: int = 50, seed: int = 0, width: int = 320, hei
     split_of = [SPLIT_OF[int(i * len(SPLIT_OF) / per_cell)] for i in range(per_cell)]
     try:
         for ci, posture in enumerate(vocab.POSTURES):
+            if postures is not None and posture not in postures:
+                continue
             for si, scene in enumerate(SCENES):
                 for hi, hand in enumerate(HANDS):
                     rng = np.random.default_rng([seed, ci, si, hi])

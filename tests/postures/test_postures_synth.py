@@ -186,3 +186,21 @@ def test_a_set_target_is_learned_as_one_of_its_classes():
     assert (clf.proba(b[:20].astype(np.float32)).argmax(1) == i["Spread"]).all()
     with pytest.raises(ValueError):
         train_classifier(a.astype(np.float32), np.zeros((n, len(CLASSES)), bool), epochs=1)
+
+
+def test_a_set_of_chosen_postures_has_the_images_of_the_full_set(tmp_path):
+    """``generate --postures``: each posture's cells draw from their own generators, so the
+    Victory images of a Victory-only set are those of a set with more postures; an unknown
+    posture is refused before anything is written."""
+    quiet = dict(per_cell=1, seed=3, keypoint_samples=0, log=lambda *a: None)
+    one = synth.generate(tmp_path / "one", postures=["Victory"], **quiet)
+    two = synth.generate(tmp_path / "two", postures=["TwoTogether", "Victory"], **quiet)
+    assert sum(one.values()) == 6 and sum(two.values()) == 12          # 3 scenes x 2 hands per posture
+    rows = [json.loads(line) for line in (tmp_path / "two" / "train.jsonl").read_text().splitlines()]
+    assert {r["objects"][0]["posture"] for r in rows} == {"Victory", "TwoTogether"}
+    for line in (tmp_path / "one" / "train.jsonl").read_text().splitlines():
+        rel = json.loads(line)["file"]
+        assert (tmp_path / "one" / rel).read_bytes() == (tmp_path / "two" / rel).read_bytes()
+    with pytest.raises(ValueError, match="unknown postures"):
+        synth.generate(tmp_path / "bad", postures=["Victory", "Peace"], **quiet)
+    assert not (tmp_path / "bad").exists()
