@@ -64,6 +64,23 @@ def defining_fingers(posture: str) -> list[int]:
     return out
 
 
+def shows_in_image(posture: str, joints) -> bool:
+    """Whether a right hand making ``posture`` whose 21 joints project to ``joints`` (image px,
+    MediaPipe's order) shows the angle between two fingers that tells the posture from its
+    neighbour (the pose's ``in_image``; True for a pose without one). The angle is the image's,
+    not the hand's: a Victory turned edge-on to the camera shows two fingers nearly together
+    and is a TwoTogether to anyone looking, and a TwoTogether whose fingers part a little,
+    seen foreshortened, shows a narrow V. Each class keeps its own side of a margin."""
+    rule = {**pose_table()["defaults"], **pose_table()["poses"][posture]}.get("in_image")
+    if not rule:
+        return True
+    j = np.asarray(joints, dtype=float)
+    a, b = (j[4 * f + 4] - j[4 * f + 1] for f in rule["fingers"])     # knuckle (MCP) to tip
+    cos = float(np.dot(a, b) / max(np.linalg.norm(a) * np.linalg.norm(b), 1e-9))
+    deg = float(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))))
+    return rule.get("min_deg", 0.0) <= deg <= rule.get("max_deg", 180.0)
+
+
 def _unit(v) -> np.ndarray:
     v = np.asarray(v, dtype=float)
     return v / np.linalg.norm(v)

@@ -253,8 +253,11 @@ def render_sample(posture: str, scene: str, hand: str, rng: np.random.Generator,
     A draw is rendered again when the hand leaves the frame or is too small, and when a finger
     that defines the posture (``handmodel.defining_fingers``) shows less than ``min_visible`` of
     its outer two segments: an ILY whose pinkie is behind the palm is an L to anyone looking,
-    and a Three seen edge-on shows two fingers. ``None`` keeps every draw; ``info`` gets the
-    kept draw's ``visibility`` per finger; ``joints`` (a list) its 21 joints in image px."""
+    and a Three seen edge-on shows two fingers. It is drawn again too when the image does not
+    show the angle between two fingers that tells the posture from its neighbour
+    (``handmodel.shows_in_image``: a Victory's V at least 10°, a TwoTogether's fingers at most
+    6° apart). ``None`` keeps every draw; ``info`` gets the kept draw's ``visibility`` per
+    finger; ``joints`` (a list) its 21 joints in image px."""
     src = posture if hand == "right" else vocab.mirror(posture)
     needed = handmodel.defining_fingers(src)
     while True:
@@ -265,11 +268,13 @@ def render_sample(posture: str, scene: str, hand: str, rng: np.random.Generator,
             _person(img, rng, skin, rng.uniform(10, 240, 3))
         # the part buffer only where a finger is required or the caller asks
         vis = {} if (needed and min_visible is not None) or info is not None else None
+        kp = joints if joints is not None else []
         box = render_hand(img, posture, hand, rng, skin, sleeve, long_sleeve=bool(rng.random() < 0.5),
-                          visibility=vis, joints=joints)
+                          visibility=vis, joints=kp)
         if box and box[0] > 1 and box[1] > 1 and box[2] < width - 1 and box[3] < height - 1 \
                 and (box[2] - box[0]) > 12 and (box[3] - box[1]) > 12 \
-                and (min_visible is None or all(vis[i] >= min_visible for i in needed)):
+                and (min_visible is None or (all(vis[i] >= min_visible for i in needed)
+                                             and handmodel.shows_in_image(src, kp))):
             if info is not None:
                 info["visibility"] = vis
             return photometric(img, rng), box

@@ -188,6 +188,42 @@ def test_a_set_target_is_learned_as_one_of_its_classes():
         train_classifier(a.astype(np.float32), np.zeros((n, len(CLASSES)), bool), epochs=1)
 
 
+def _finger_angle(joints, a=1, b=2):
+    j = np.asarray(joints, float)
+    u, v = j[4 * a + 4] - j[4 * a + 1], j[4 * b + 4] - j[4 * b + 1]
+    return float(np.degrees(np.arccos(np.clip(np.dot(u, v) / np.linalg.norm(u) / np.linalg.norm(v), -1, 1))))
+
+
+def test_victory_and_twotogether_show_their_angle_in_the_image():
+    """A V turned edge-on to the camera shows two fingers nearly together, and two fingers held
+    together, seen foreshortened, part a little: in the image each is the other posture. A
+    Victory must show its index and middle finger at least 10° apart, a TwoTogether at most
+    6°, with the band between left to neither; other postures have no such rule."""
+    def hand(deg):          # wrist, index and middle from their knuckles, `deg` apart, on screen
+        j = np.zeros((21, 2))
+        j[5], j[9] = (0, 0), (10, 0)
+        for i, k, d in ((8, 5, -deg / 2), (12, 9, deg / 2)):
+            j[i] = j[k] + 60 * np.array([np.sin(np.radians(d)), -np.cos(np.radians(d))])
+        return j
+    assert _finger_angle(hand(20)) == pytest.approx(20, abs=1e-6)
+    assert handmodel.shows_in_image("Victory", hand(20)) and not handmodel.shows_in_image("TwoTogether", hand(20))
+    assert handmodel.shows_in_image("TwoTogether", hand(2)) and not handmodel.shows_in_image("Victory", hand(2))
+    assert not handmodel.shows_in_image("Victory", hand(8)) and not handmodel.shows_in_image("TwoTogether", hand(8))
+    assert handmodel.shows_in_image("Three", hand(8)) and handmodel.shows_in_image("Fist", hand(30))
+    # the renders keep to it, both hands; without the visibility rules (min_visible=None) some do not
+    kept, free = {"Victory": [], "TwoTogether": []}, {"Victory": [], "TwoTogether": []}
+    for posture in kept:
+        for n in range(60):
+            for store, mv in ((kept, synth.MIN_VISIBLE), (free, None)):
+                j = []
+                synth.render_sample(posture, "corridor", ("left", "right")[n % 2], np.random.default_rng([12, n]),
+                                    min_visible=mv, joints=j)
+                store[posture].append(_finger_angle(j))
+    assert min(kept["Victory"]) >= 10 and max(kept["TwoTogether"]) <= 6
+    assert min(free["Victory"]) < 10 or max(free["TwoTogether"]) > 6
+    assert np.median(kept["Victory"]) > 15 and np.median(kept["TwoTogether"]) < 3
+
+
 def test_a_set_of_chosen_postures_has_the_images_of_the_full_set(tmp_path):
     """``generate --postures``: each posture's cells draw from their own generators, so the
     Victory images of a Victory-only set are those of a set with more postures; an unknown
