@@ -8,6 +8,9 @@ stands behind the hand as a skin-coloured distractor. A draw whose rotation hide
 defines the posture (ILY's pinkie behind the palm, a Four's pinkie behind its ring finger, one
 of TwoTogether's two fingers behind the other) is drawn again: the label says what the camera
 is shown, as an operator shows it (about 1.5 % of draws, 13 % of TwoTogether's; ``render_sample``).
+So is a Victory whose V shows narrower than 10° in the image, or a TwoTogether whose fingers show
+more than 6° apart: turned or foreshortened, each is the other posture to anyone looking
+(``handmodel.shows_in_image``; about 2 % of Victory's draws and 5 % of TwoTogether's).
 
 Output folder::
 

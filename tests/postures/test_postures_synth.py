@@ -199,7 +199,7 @@ def test_victory_and_twotogether_show_their_angle_in_the_image():
     together, seen foreshortened, part a little: in the image each is the other posture. A
     Victory must show its index and middle finger at least 10° apart, a TwoTogether at most
     6°, with the band between left to neither; other postures have no such rule."""
-    def hand(deg):          # wrist, index and middle from their knuckles, `deg` apart, on screen
+    def hand(deg):          # index and middle finger from their knuckles up, `deg` apart, on screen
         j = np.zeros((21, 2))
         j[5], j[9] = (0, 0), (10, 0)
         for i, k, d in ((8, 5, -deg / 2), (12, 9, deg / 2)):
