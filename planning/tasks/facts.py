@@ -71,8 +71,19 @@ class Scene:
 
 def command_actions(command: Any) -> tuple[dict[str, Any], list[dict[str, Any]]]:
     """The Command JSON dict and its actions, checked (validate.check_command) for what planning
-    cannot take at all: a wrong structure, a number out of range, unfilled slots, no action."""
-    return check_command(command)
+    cannot take at all: a wrong structure, a number out of range, unfilled slots, no action.
+
+    A TakeOut that names no source but whose object is said to be somewhere (把箱子里的钥匙拿出来:
+    the key, ``at`` the box) takes it out of there, as 从箱子里取出钥匙 says with a ``target``."""
+    command, actions = check_command(command)
+    return command, [_source_from_object(a) for a in actions]
+
+
+def _source_from_object(a: dict[str, Any]) -> dict[str, Any]:
+    obj = a.get("object") or {}
+    if a["verb"] != "TakeOut" or a.get("target") or not obj.get("at"):
+        return a
+    return {**a, "object": {**obj, "at": None}, "target": {**obj["at"], "relation": "from"}}
 
 
 MANIPULATION_VERBS = ("PutUp", "PutDown", "Take", "TakeOut", "TakeBack", "Clamp", "Cut", "Loosen",

@@ -1,4 +1,5 @@
 """Each of the 24 verb types plans to the executable actions of spec/robot.md."""
+import json
 import math
 
 import pytest
@@ -210,6 +211,20 @@ def test_take_out_of_the_box(world):
     ks = [a["type"] for a in got]
     assert ks[0] == "follow_path" and "limb_lift" in ks and got[-1]["type"] == "limb_reach"
     assert ks.index("follow_path") < ks.index("limb_lift")      # walks with all six legs
+
+
+def test_take_out_what_is_said_to_be_in_the_box(world):
+    """把箱子里的钥匙拿出来: the key is ``at`` the box (spec: a location phrase of the noun) and
+    no source is named; it comes out of the box, the plan of 从箱子里取出钥匙, and the caller's
+    Command is left as it was."""
+    said = cmd(act("TakeOut", object=obj("钥匙", at=place("箱子", kind="object", relation="in"))))
+    before = json.dumps(said, sort_keys=True)
+    got = actions(said, None, world)
+    assert json.dumps(said, sort_keys=True) == before
+    named = cmd(act("TakeOut", object=obj("钥匙"), target=place("箱子", kind="object", relation="from")))
+    assert [(a["type"], a.get("limb"), a.get("tool"), a.get("op")) for a in got] == \
+        [(a["type"], a.get("limb"), a.get("tool"), a.get("op")) for a in actions(named, None, world)]
+    assert got[0]["waypoints"][-1] == actions(named, None, world)[0]["waypoints"][-1]
 
 
 def test_stretch_the_speculum_into_the_crevice(world):
