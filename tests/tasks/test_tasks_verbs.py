@@ -221,10 +221,11 @@ def test_take_out_what_is_said_to_be_in_the_box(world):
     before = json.dumps(said, sort_keys=True)
     got = actions(said, None, world)
     assert json.dumps(said, sort_keys=True) == before
-    named = cmd(act("TakeOut", object=obj("钥匙"), target=place("箱子", kind="object", relation="from")))
+    named = actions(cmd(act("TakeOut", object=obj("钥匙"), target=place("箱子", kind="object", relation="from"))),
+                    None, world)
     assert [(a["type"], a.get("limb"), a.get("tool"), a.get("op")) for a in got] == \
-        [(a["type"], a.get("limb"), a.get("tool"), a.get("op")) for a in actions(named, None, world)]
-    assert got[0]["waypoints"][-1] == actions(named, None, world)[0]["waypoints"][-1]
+        [(a["type"], a.get("limb"), a.get("tool"), a.get("op")) for a in named]
+    assert got[0]["waypoints"][-1] == named[0]["waypoints"][-1]
 
 
 def test_stretch_the_speculum_into_the_crevice(world):
