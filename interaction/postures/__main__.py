@@ -118,6 +118,7 @@ def cmd_eval(a) -> int:
                                        y, clf.proba(x).argmax(1), with_confusion=True)
         det = LandmarkDetector(clf, lazy_hands=True)
         if (Path(a.synth) / f"{a.split}.jsonl").exists():
+            evaluate.eval_image_keypoints(det, Path(a.synth), a.split)
             evaluate.eval_images(evaluate.synthetic_image_items(Path(a.synth), a.split), evaluate.landmark_detect_fn(det),
                                  f"synthetic image {a.split} split through MediaPipe")
         if not a.real:

@@ -2,6 +2,7 @@
 and each real source on its own test split."""
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Callable, Optional
 
@@ -145,14 +146,36 @@ def eval_hand_keypoints(clf, log=print) -> dict:
 
 def synthetic_image_items(root: Path, split: str = "test"):
     """(path, [(posture, box)]) of a generated synthetic split (see synth.py)."""
-    import json
-
     items = []
     with open(Path(root) / f"{split}.jsonl", encoding="utf-8") as f:
         for line in f:
             r = json.loads(line)
             items.append((Path(root) / r["file"], [(o["posture"], o["box"]) for o in r["objects"]]))
     return items
+
+
+def eval_image_keypoints(det, root: Path, split: str = "test", log=print) -> dict:
+    """The landmark backend's classification on the hands of a synthetic image split: each
+    annotated hand's keypoints as the generator rendered them (where a perfect landmark model
+    puts them), with its hand, through ``det.from_landmarks``, the path MediaPipe's keypoints
+    take in ``detect``; a hand it reads as no posture counts as missed."""
+    from PIL import Image
+
+    from interaction.postures.landmarks import HandLandmarks
+
+    y_true, y_pred = [], []
+    with open(Path(root) / f"{split}.jsonl", encoding="utf-8") as f:
+        for line in f:
+            r = json.loads(line)
+            w, h = Image.open(Path(root) / r["file"]).size
+            for o in r["objects"]:
+                if o.get("posture") is None or "keypoints" not in o:
+                    continue
+                kp = np.asarray(o["keypoints"], dtype=np.float64)
+                dets = det.from_landmarks([HandLandmarks(kp, o["hand"], 1.0)], w, h)
+                y_true.append(vocab.INDEX[o["posture"]])
+                y_pred.append(vocab.INDEX[dets[0].posture] if dets else len(NAMES))
+    return report_classification(f"synthetic image {split} split, each hand's rendered keypoints", y_true, y_pred, log)
 
 
 def landmark_detect_fn(det, source: Optional[str] = None, photos=None):

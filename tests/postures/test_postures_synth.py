@@ -240,3 +240,40 @@ def test_a_set_of_chosen_postures_has_the_images_of_the_full_set(tmp_path):
     with pytest.raises(ValueError, match="unknown postures"):
         synth.generate(tmp_path / "bad", postures=["Victory", "Peace"], **quiet)
     assert not (tmp_path / "bad").exists()
+
+
+def test_landmark_classifier_reads_the_hands_of_a_synthetic_image_split(tmp_path, capsys):
+    """``eval --backend landmarks`` reads each hand of the image split from the keypoints the
+    generator rendered it with, the path MediaPipe's keypoints take in ``detect``: the deictic
+    postures keep the operator's direction, and a posture read wrong counts against its class."""
+    from interaction.postures import evaluate
+    from interaction.postures.__main__ import main
+    from interaction.postures.landmarks import LandmarkDetector
+
+    deictic = ["1Left", "1Right", "PalmLeft", "PalmRight"]
+    synth.generate(tmp_path, per_cell=5, seed=5, width=160, height=120, keypoint_samples=0, postures=deictic,
+                   log=lambda *a: None)
+    det = LandmarkDetector(KeypointClassifier.load(), lazy_hands=True)
+    res = evaluate.eval_image_keypoints(det, tmp_path, "test", log=lambda *a: None)
+    assert res["accuracy"] == 1.0
+    assert all(res["per_class"][p] == 1.0 for p in deictic)
+    assert res["per_class"]["Fist"] is None                     # no Fist in this split
+    # which hand it is does not turn a direction (it is read from the image), and a label that
+    # names the opposite direction counts as an error of its class
+    rows = [json.loads(x) for x in (tmp_path / "test.jsonl").read_text().splitlines()]
+    for r in rows:
+        for o in r["objects"]:
+            o["hand"] = {"left": "right", "right": "left"}[o["hand"]]
+    (tmp_path / "test.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+    assert evaluate.eval_image_keypoints(det, tmp_path, "test", log=lambda *a: None)["accuracy"] == 1.0
+    for r in rows:
+        for o in r["objects"]:
+            o["posture"] = {"1Left": "1Right", "1Right": "1Left"}.get(o["posture"], o["posture"])
+    (tmp_path / "test.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+    res = evaluate.eval_image_keypoints(det, tmp_path, "test", log=lambda *a: None)
+    assert res["per_class"]["1Left"] == res["per_class"]["1Right"] == 0.0 and res["per_class"]["PalmLeft"] == 1.0
+    assert res["accuracy"] == 0.5
+    assert main(["eval", "--backend", "landmarks", "--no-real", "--synth", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "synthetic image test split, each hand's rendered keypoints: 24 samples" in out
+    assert "synthetic image test split through MediaPipe: 24 samples" in out
