@@ -10,7 +10,7 @@ from typing import Any, Optional, Union
 
 import numpy as np
 
-from planning.world.world import OUTDOOR
+from planning.world.world import OUTDOOR, OUTSIDE_DOOR_M, outside_door
 
 from .errors import PathError
 from .grid import Grid
@@ -143,8 +143,7 @@ class _Spot:
     node: Optional[str] = None
 
 
-LEAVE_M = 1.0  # how far outside a door "leave the room" ends
-_OUTWARD = {"south": (0.0, -1.0), "north": (0.0, 1.0), "west": (-1.0, 0.0), "east": (1.0, 0.0)}
+LEAVE_M = OUTSIDE_DOOR_M  # how far outside a door "leave the room" ends
 
 
 def leave_point(world, name: str, near_floor: Optional[int] = None) -> dict:
@@ -163,9 +162,8 @@ def leave_point(world, name: str, near_floor: Optional[int] = None) -> dict:
         next((loc for loc in place.locations if loc.doors), None)
     if loc is None or not loc.doors:
         raise PathError("no_location", f"{place.name} has no door to leave by")
-    x, y, side = loc.doors[0]
-    dx, dy = _OUTWARD[side]
-    return {"floor": loc.floor, "x": x + dx * LEAVE_M, "y": y + dy * LEAVE_M, "name": f"{place.name}外"}
+    x, y = outside_door(loc.doors[0], LEAVE_M)
+    return {"floor": loc.floor, "x": x, "y": y, "name": f"{place.name}外"}
 
 
 def _object_spot(world, name: str, place: Optional[str], near: Optional[_Spot]) -> _Spot:

@@ -86,6 +86,57 @@ def _source_from_object(a: dict[str, Any]) -> dict[str, Any]:
     return {**a, "object": {**obj, "at": None}, "target": {**obj["at"], "relation": "from"}}
 
 
+# what names the way into a place, after the place (a306门口, 维视酒店门前, 电梯口) or alone with it
+# in `in` (去a306房间门口: 门口 in a306)
+ENTRANCE_WORDS = ("大门口", "门口", "门前", "门外", "入口", "大门", "门", "口")
+ENTRANCE_VERBS = ("Move", "MoveIn", "Observe")
+
+
+def entrance_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any]) -> list[dict[str, Any]]:
+    """Targets that are the way into a place, as the world names it. A Move, MoveIn or Observe
+    whose target is the entrance of a place the world knows (a306门口, 去a306房间门口: 门口 in
+    a306, 维视酒店门前) goes to that place's 门口 (planning.world: just outside its door), or,
+    for a place without a door (an outdoor spot), to the place itself. A bare 门口 or 门 (靠近门口)
+    is the door of the room the Command went to last, else of the room the robot is in. Any
+    other action is unchanged, and so is an entrance of a place the world does not know, or a
+    bare one with no room to take it from (planning reports those)."""
+    if wv is None:
+        return actions
+    from planning.world.world import ENTRANCE
+
+    def entrance_of(name: str):
+        wp = wv.world.place(wv.canonical(name))
+        if wp is None or not wp.locations:
+            return None
+        return wv.world.place(wp.name + ENTRANCE) or wp
+
+    pose, floor = state["pose"], state.get("floor")
+    here = next((p for p in wv.places_at(pose["x"], pose["y"], floor) if wv.world.place(p + ENTRANCE)), None)
+    out = []
+    for a in actions:
+        tgt = a.get("target")
+        if tgt and a["verb"] in ENTRANCE_VERBS:
+            name, inside = tgt["name"], list(tgt.get("in") or [])
+            wp = None
+            if name in ENTRANCE_WORDS and inside:
+                wp = entrance_of(inside.pop())
+            elif name in ("门口", "门") and not wv.world.objects_named(name):
+                wp = entrance_of(here) if here else None
+            elif wv.world.place(wv.canonical(name)) is None:   # not a place of its own (东门, 电梯口)
+                word = next((w for w in ENTRANCE_WORDS if name.endswith(w) and len(name) > len(w)), None)
+                wp = entrance_of(name[:-len(word)]) if word else None
+            if wp is not None:
+                relation = tgt.get("relation") if a["verb"] == "Observe" else "to"
+                a = {**a, "target": {**tgt, "name": wp.name, "kind": wp.kind, "relation": relation, "in": inside}}
+            tgt = a["target"]
+            if a["verb"] in ("Move", "MoveIn") and tgt.get("kind") != "object":
+                went = wv.world.place(wv.canonical(tgt["name"]))
+                if went is not None and wv.world.place(went.name + ENTRANCE):
+                    here = went.name
+        out.append(a)
+    return out
+
+
 MANIPULATION_VERBS = ("PutUp", "PutDown", "Take", "TakeOut", "TakeBack", "Clamp", "Cut", "Loosen",
                       "Stretch", "PickUp")
 

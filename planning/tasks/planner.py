@@ -9,8 +9,8 @@ from typing import Any, Optional
 from clingo import Symbol
 
 from .errors import PlanningError
-from .facts import (V2_VERBS, Scene, command_actions, command_facts, concerns, horizon_hint,
-                    needs_world, robot_facts, state_facts, world_facts)
+from .facts import (V2_VERBS, Scene, command_actions, command_facts, concerns, entrance_targets,
+                    horizon_hint, needs_world, robot_facts, state_facts, world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser
 from .robot import DATA_DIR, normalise_state
@@ -96,6 +96,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
             st["floor"] = int(start["floor"])
         _check_floor(st["floor"], world)
     scene = Scene(st, view_of(world) if world is not None else None)
+    actions = entrance_targets(actions, scene.world, st)
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
     sol = solve(facts, concerns(actions, st), horizon_hint(actions))
     if sol.errors:

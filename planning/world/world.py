@@ -22,6 +22,10 @@ from scipy import ndimage
 from .places import DATA_DIR, PlaceEntry, load_places
 
 OUTDOOR = 0
+ENTRANCE = "门口"     # a place with a door has a place named <name>门口 just outside it
+OUTSIDE_DOOR_M = 1.0  # how far outside its door a place's 门口 is (and "leave the room" ends)
+ENTRANCE_HALF_M = 0.6  # half the side of the square that counts as being at a 门口
+OUTWARD = {"south": (0.0, -1.0), "north": (0.0, 1.0), "west": (-1.0, 0.0), "east": (1.0, 0.0)}
 
 
 class WorldError(ValueError):
@@ -295,6 +299,36 @@ def _fill(grid: np.ndarray, rect: Rect, origin: tuple[float, float], res: float,
         grid[r0:r1 + 1, c0:c1 + 1] = value
 
 
+def outside_door(door: tuple[float, float, str], m: float = OUTSIDE_DOOR_M) -> tuple[float, float]:
+    """The point ``m`` outside a door (its centre and the side of the room it is in)."""
+    x, y, side = door
+    dx, dy = OUTWARD[side]
+    return (x + dx * m, y + dy * m)
+
+
+def _entrances(places: dict[str, WorldPlace], floors: dict[int, Floor]) -> dict[str, WorldPlace]:
+    """The 门口 of each place with a door (a306门口, 会议室门口 as its alias, 电梯门口 on each
+    floor): a place OUTSIDE_DOOR_M outside its first door on each floor, where the robot
+    counts as there within a square of 2 * ENTRANCE_HALF_M. A lexicon place of that name wins."""
+    out: dict[str, WorldPlace] = {}
+    for wp in places.values():
+        name = wp.name + ENTRANCE
+        locs = []
+        for loc in wp.locations:
+            if not loc.doors or loc.floor not in floors:
+                continue
+            x, y = outside_door(loc.doors[0])
+            f = floors[loc.floor]
+            h = ENTRANCE_HALF_M
+            locs.append(Location(loc.floor, x, y, (x - h, y - h, x + h, y + h), None, _cell(f.origin_xy, f.resolution_m, (x, y))))
+        if locs and name not in places:
+            e = wp.entry
+            entry = PlaceEntry(name=name, kind=e.kind, aliases=tuple(a + ENTRANCE for a in e.aliases), in_=e.in_,
+                               floor=e.floor, category="entrance")
+            out[name] = WorldPlace(entry, locs)
+    return out
+
+
 def _door_centre(rect: Rect, door: dict) -> tuple[float, float, str]:
     x0, y0, x1, y1 = rect
     at = float(door["at"])
@@ -416,6 +450,7 @@ def load_world(path: Optional[str | Path] = None, places_path: Optional[str | Pa
         if e["node"] not in nodes or int(e["floor"]) not in floors:
             raise WorldError(f"exit {e}: unknown node or floor")
     places = {name: WorldPlace(entry, located.get(name, [])) for name, entry in lexicon.items()}
+    places.update(_entrances(places, floors))
     start = {k: float(v) for k, v in raw["start"].items()}
     start["floor"] = int(start["floor"])
     return World(floors, places, objects, RoadGraph(nodes, edges, spots), start, elevator, exits,

@@ -56,9 +56,19 @@ CASES = [
     ("請幫我向左轉90度", [{"verb": "Turn", "direction": "left", "angle_deg": 90}]),
     ("那里有没有危险品", [{"verb": "Observe", "object": "危险品"}]),
     ("剪断那根红色的电线", [{"verb": "Cut", "object": "电线"}]),
+    ("去新主楼门前", [{"verb": "Move", "target": "门前"}]),          # one noun (门前 is not 门 + forward),
+    ("走到图书馆入口", [{"verb": "Move", "target": "入口"}]),         # the place in `in`: planning goes to its door
+    ("到维视酒店大门口", [{"verb": "Move", "target": "大门口"}]),
 ]
 
 
 @pytest.mark.parametrize("text,want", CASES, ids=[c[0] for c in CASES])
 def test_paraphrase(text, want):
     assert brief(text) == want
+
+
+@pytest.mark.parametrize("text, word, place", [("去新主楼门前", "门前", "新主楼"), ("走到图书馆入口", "入口", "图书馆"),
+                                               ("到维视酒店大门口", "大门口", "维视酒店"), ("去a306房间门口", "门口", "a306")])
+def test_the_way_into_a_place_keeps_the_place(text, word, place):
+    (a,) = parse(text).actions
+    assert (a.verb, a.target.name, a.target.in_, a.direction) == ("Move", word, [place], None)

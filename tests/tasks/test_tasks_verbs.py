@@ -6,7 +6,7 @@ import pytest
 from helpers_tasks import act, cmd, in_front_of, kinds, lifted, obj, place
 
 from planning.paths import route
-from planning.tasks import plan
+from planning.tasks import PlanningError, plan
 from planning.world import load_world
 
 
@@ -75,6 +75,48 @@ def test_move_to_an_outdoor_spot_and_move_in_to_another_floor(world):
     assert a["waypoints"][-1][:2] == pytest.approx([lib.x, lib.y]) and a["waypoints"][-1][2] == 0
     (b,) = actions(cmd(act("MoveIn", target=place("a501", relation="into"))), None, world)
     assert b["type"] == "follow_path" and b["waypoints"][-1][2] == 5
+
+
+def _entrance(name, *inside, kind="object"):
+    """The target the parser gives 去a306房间门口 (门口 in a306) or 去维视酒店门前."""
+    return dict(place(name, kind=kind), **{"in": list(inside)})
+
+
+def test_move_to_the_door_of_a_room_or_an_outdoor_spot(world):
+    """去a306房间门口 ends just outside a306's door, in the corridor, not in the room; the
+    entrance of an outdoor spot (维视酒店门口) is the spot; 电梯口 is the elevator's own alias."""
+    door = world.place("a306门口").location_on(3)
+    for target in (_entrance("门口", "a306"), _entrance("门", "a306"), _entrance("门前", "新主楼", "a306"),
+                   place("a306门口"), place("A306门口")):
+        (a,) = actions(cmd(act("Move", target=target)), None, world)
+        assert a["waypoints"][-1] == [pytest.approx(door.x), pytest.approx(door.y), 3], target
+    (inside,) = actions(cmd(act("Move", target=place("a306"))), None, world)
+    room = world.place("a306").location_on(3)
+    assert inside["waypoints"][-1][:2] == pytest.approx([room.x, room.y])
+    hotel = world.place("维视酒店")
+    for target in (_entrance("门口", "维视酒店"), _entrance("入口", "维视酒店"), place("维视酒店大门口", kind="outdoor")):
+        (a,) = actions(cmd(act("Move", target=target)), None, world)
+        assert a["waypoints"][-1] == [pytest.approx(hotel.x), pytest.approx(hotel.y), 0]
+    with pytest.raises(PlanningError, match="门口"):     # a place the world does not know
+        plan(cmd(act("Move", target=_entrance("门口", "不存在的楼"))), None, world)
+
+
+def test_a_bare_door_is_that_of_the_room_gone_to_or_stood_in(world):
+    """靠近门口 in a room: its door; 去a306房间然后走到门口: a306's; in the corridor, with a door on
+    every side, 门口 names none, and planning says what it could not find."""
+    door = world.place("a306门口").location_on(3)
+    in_a306 = {"pose": {"x": 45.5, "y": 3.5, "z": 0, "yaw": 0}, "floor": 3}
+    (a,) = actions(cmd(act("Move", target=_entrance("门口"))), in_a306, world)
+    assert a["waypoints"][-1] == [pytest.approx(door.x), pytest.approx(door.y), 3]
+    got = actions(cmd(act("Move", target=place("a306")), act("Move", target=_entrance("门口"))), None, world)
+    assert [g["source"] for g in got] == [0, 1]
+    assert got[1]["waypoints"][-1] == [pytest.approx(door.x), pytest.approx(door.y), 3]
+    with pytest.raises(PlanningError, match="门口"):
+        plan(cmd(act("Move", target=_entrance("门口"))), None, world)
+    # the door of the robot's own room, looked at: an Observe keeps its relation
+    (o,) = [g for g in actions(cmd(act("Observe", target=_entrance("门口", "a306", kind="object"))), in_a306, world)
+            if g["type"] == "follow_path"]
+    assert o["waypoints"][-1][:2] == [pytest.approx(door.x), pytest.approx(door.y)]
 
 
 def test_leave_a_room_ends_in_the_corridor(world):

@@ -52,7 +52,23 @@ def test_every_room_of_the_spec_is_located(world):
 
 def test_places_come_from_the_one_lexicon(world):
     names = {e.name for e in load_places()}
-    assert set(world.places) == names
+    # besides them, each place with a door has its 门口, just outside that door on each floor
+    doors = {n + "门口" for n, wp in world.places.items() if any(loc.doors for loc in wp.locations)}
+    assert set(world.places) == names | doors and not names & doors
+    assert {"a301门口", "a510门口", "电梯门口", "楼梯门口"} <= doors and "走廊门口" not in doors
+    assert world.place("会议室门口").name == "a305门口" and world.place("A306门口").name == "a306门口"
+    for n in doors:
+        wp, room = world.place(n), world.place(n[:-2])
+        assert wp.kind == room.kind and wp.entry.category == "entrance"
+        assert sorted(loc.floor for loc in wp.locations) == sorted(loc.floor for loc in room.locations if loc.doors)
+        for loc in wp.locations:
+            f = world.floors[loc.floor]
+            r, c = f.to_cell(loc.x, loc.y)
+            assert not f.inflated[r, c], f"{n} must be reachable by the robot"
+            x0, y0, x1, y1 = room.location_on(loc.floor).rect
+            assert not (x0 <= loc.x <= x1 and y0 <= loc.y <= y1)          # outside the room
+            door = min(abs(loc.x - d[0]) + abs(loc.y - d[1]) for d in room.location_on(loc.floor).doors)
+            assert door == pytest.approx(1.0)                              # 1 m from its door
     for spot in ("新主楼", "图书馆", "维视酒店", "体育馆", "食堂", "东门", "西门", "南门", "停车场", "操场", "宿舍楼"):
         p = world.place(spot)
         assert p.kind == "outdoor" and p.floor == OUTDOOR and p.node in world.roads.nodes
