@@ -89,7 +89,7 @@ def _source_from_object(a: dict[str, Any]) -> dict[str, Any]:
 # what names the way into a place, after the place (a306门口, 维视酒店门前, 电梯口) or alone with it
 # in `in` (去a306房间门口: 门口 in a306)
 ENTRANCE_WORDS = ("大门口", "门口", "门前", "门外", "入口", "大门", "门", "口")
-ENTRANCE_VERBS = ("Move", "MoveIn", "Observe")
+ENTRANCE_VERBS = ("Move", "MoveIn", "MoveBack", "Observe")
 
 
 def entrance_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any]) -> list[dict[str, Any]]:
@@ -129,7 +129,7 @@ def entrance_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, An
                 relation = tgt.get("relation") if a["verb"] == "Observe" else "to"
                 a = {**a, "target": {**tgt, "name": wp.name, "kind": wp.kind, "relation": relation, "in": inside}}
             tgt = a["target"]
-            if a["verb"] in ("Move", "MoveIn") and tgt.get("kind") != "object":
+            if a["verb"] in ("Move", "MoveIn", "MoveBack") and tgt.get("kind") != "object":
                 went = wv.world.place(wv.canonical(tgt["name"]))
                 if went is not None and wv.world.place(went.name + ENTRANCE):
                     here = went.name

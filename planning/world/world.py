@@ -329,6 +329,38 @@ def _entrances(places: dict[str, WorldPlace], floors: dict[int, Floor]) -> dict[
     return out
 
 
+_DIGITS = "零一二三四五六七八九"
+
+
+def chinese_number(n: int) -> str:
+    """1..99 as spoken (五, 十二, 二十); other numbers as digits."""
+    if not 0 < n < 100:
+        return str(n)
+    tens, ones = divmod(n, 10)
+    return ((_DIGITS[tens] if tens > 1 else "") + "十" if tens else "") + (_DIGITS[ones] if ones else "")
+
+
+def _floor_places(places: dict[str, WorldPlace], floors: dict[int, Floor]) -> dict[str, WorldPlace]:
+    """A place per floor the elevator serves, ``<n>楼`` (aliases 五楼, 五层, 第五层, 5层 …): the
+    robot is there anywhere on that floor, and going there ends outside the elevator's door,
+    where it comes out. A lexicon place of that name wins."""
+    out: dict[str, WorldPlace] = {}
+    lift = places.get("电梯" + ENTRANCE)
+    for n, f in floors.items():
+        loc = lift.location_on(n) if lift is not None else None
+        name = f"{n}楼"
+        if loc is None or name in places:
+            continue
+        h, w = f.shape
+        ox, oy = f.origin_xy
+        rect = (ox, oy, ox + w * f.resolution_m, oy + h * f.resolution_m)
+        spelled = (f"{pre}{num}{suf}" for pre in ("", "第") for num in (str(n), chinese_number(n)) for suf in ("楼", "层"))
+        aliases = tuple(a for a in dict.fromkeys(spelled) if a != name)
+        entry = PlaceEntry(name=name, kind="indoor", aliases=aliases, floor=n, category="floor")
+        out[name] = WorldPlace(entry, [Location(n, loc.x, loc.y, rect, None, loc.cell)])
+    return out
+
+
 def _door_centre(rect: Rect, door: dict) -> tuple[float, float, str]:
     x0, y0, x1, y1 = rect
     at = float(door["at"])
@@ -451,7 +483,17 @@ def load_world(path: Optional[str | Path] = None, places_path: Optional[str | Pa
             raise WorldError(f"exit {e}: unknown node or floor")
     places = {name: WorldPlace(entry, located.get(name, [])) for name, entry in lexicon.items()}
     places.update(_entrances(places, floors))
-    start = {k: float(v) for k, v in raw["start"].items()}
+    places.update(_floor_places(places, floors))
+    start = {k: float(v) for k, v in raw["start"].items() if k != "place"}
     start["floor"] = int(start["floor"])
+    start_place = raw["start"].get("place")   # the lexicon place where the robot starts (起点, 出发点 …)
+    if start_place:
+        _entry(lexicon, start_place, "start")
+        f = floors.get(start["floor"])
+        if f is None and start["floor"] != OUTDOOR:
+            raise WorldError(f"start: no floor {start['floor']}")
+        x, y, h = start["x"], start["y"], ENTRANCE_HALF_M
+        cell = _cell(f.origin_xy, f.resolution_m, (x, y)) if f is not None else None
+        places[start_place].locations.append(Location(start["floor"], x, y, (x - h, y - h, x + h, y + h), None, cell))
     return World(floors, places, objects, RoadGraph(nodes, edges, spots), start, elevator, exits,
                  raw.get("building", ""), radius)

@@ -59,6 +59,9 @@ CASES = [
     ("去新主楼门前", [{"verb": "Move", "target": "门前"}]),          # one noun (门前 is not 门 + forward),
     ("走到图书馆入口", [{"verb": "Move", "target": "入口"}]),         # the place in `in`: planning goes to its door
     ("到维视酒店大门口", [{"verb": "Move", "target": "大门口"}]),
+    ("坐电梯去五楼", [{"verb": "Move", "target": "五楼"}]),            # the elevator is the way, the floor the goal
+    ("乘电梯到一楼大厅", [{"verb": "Move", "target": "一楼大厅"}]),      # an alias of 大厅
+    ("返回出发的地方", [{"verb": "MoveBack", "direction": "backward", "target": "出发的地方"}]),   # a place (起点)
 ]
 
 

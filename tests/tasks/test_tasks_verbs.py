@@ -119,6 +119,34 @@ def test_a_bare_door_is_that_of_the_room_gone_to_or_stood_in(world):
     assert o["waypoints"][-1][:2] == [pytest.approx(door.x), pytest.approx(door.y)]
 
 
+def test_move_to_a_floor_and_back_to_the_start(world):
+    """去五楼 rides the elevator and ends outside its door on floor 5 (nothing to do when already
+    there); 回到出发点 (the world's 起点) and 返回出发的地方 (a MoveBack with a place) go to the
+    robot's start."""
+    lift = world.place("电梯门口").location_on(5)
+    (a,) = actions(cmd(act("Move", target=place("五楼"))), None, world)
+    assert a["waypoints"][-1] == [pytest.approx(lift.x), pytest.approx(lift.y), 5]
+    assert 3 in [w[2] for w in a["waypoints"]]
+    on5 = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 5}
+    assert plan(cmd(act("Move", target=place("5楼"))), on5, world).actions == []
+    s = world.start
+    for c in (cmd(act("Move", target=place("出发点"))), cmd(act("MoveBack", direction="backward", target=place("出发的地方")))):
+        (b,) = actions(c, on5, world)
+        assert b["type"] == "follow_path" and b["waypoints"][-1] == [pytest.approx(s["x"]), pytest.approx(s["y"]), s["floor"]]
+
+
+def test_a_walk_comes_before_the_place_the_next_action_goes_to(world):
+    """后退一米然后去a301: the walk, then the route. A place reached before a walk is not where the
+    walk ends, so the route cannot be taken first and count for the later action."""
+    in_a306 = {"pose": {"x": 45.5, "y": 3.5, "z": 0, "yaw": 0}, "floor": 3}
+    got = actions(cmd(act("MoveBack", direction="backward", distance={"m": 1}), act("Move", target=place("a301"))),
+                  in_a306, world)
+    assert [(g["type"], g["source"]) for g in got] == [("walk", 0), ("follow_path", 1)]
+    room = world.place("a301").location_on(3)
+    assert got[1]["waypoints"][-1][:2] == [pytest.approx(room.x), pytest.approx(room.y)]
+    assert got[1]["waypoints"][0][:2] == [pytest.approx(44.5), pytest.approx(3.5)]   # from where the walk ended
+
+
 def test_leave_a_room_ends_in_the_corridor(world):
     inside = {"pose": {"x": 44.0, "y": 12.0, "z": 0, "yaw": 0}, "floor": 3}
     (a,) = actions(cmd(act("Leave", target=place("会议室", relation="from"))), inside, world)

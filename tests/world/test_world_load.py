@@ -54,7 +54,18 @@ def test_places_come_from_the_one_lexicon(world):
     names = {e.name for e in load_places()}
     # besides them, each place with a door has its 门口, just outside that door on each floor
     doors = {n + "门口" for n, wp in world.places.items() if any(loc.doors for loc in wp.locations)}
-    assert set(world.places) == names | doors and not names & doors
+    # and each floor the elevator comes out on is a place: anywhere on it, gone to at the elevator
+    floors = {f"{n}楼" for n in world.floors}
+    assert set(world.places) == names | doors | floors and not names & (doors | floors)
+    for n in world.floors:
+        wp, lift = world.place(f"{n}楼"), world.place("电梯门口").location_on(n)
+        assert [(loc.floor, loc.x, loc.y) for loc in wp.locations] == [(n, lift.x, lift.y)]
+        assert world.place(f"第{n}层") is wp
+    assert world.place("五楼").name == "5楼" and world.place("第三层").name == "3楼" and world.place("二楼") is None
+    # the robot's start is the lexicon's 起点 (出发点, 原点 …)
+    start = world.place("出发点")
+    assert start.name == "起点" and [(loc.floor, loc.x, loc.y) for loc in start.locations] == \
+        [(world.start["floor"], world.start["x"], world.start["y"])]
     assert {"a301门口", "a510门口", "电梯门口", "楼梯门口"} <= doors and "走廊门口" not in doors
     assert world.place("会议室门口").name == "a305门口" and world.place("A306门口").name == "a306门口"
     for n in doors:

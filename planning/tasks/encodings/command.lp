@@ -119,7 +119,7 @@ ok(I, O) :- cand(I, O), not bad(I, O).
 % after "go to a306", "pick up the 易燃物" means the one in a306 when there is one there
 dest_before(I, P) :- cmd(I, _), goto_target(J, P), J < I, not later_dest(J, I).
 later_dest(J, I) :- goto_target(J, _), goto_target(K, _), J < K, K < I, cmd(I, _).
-goto_target(J, P) :- cmd(J, ("Move"; "MoveIn")), real_place_target(J, P).
+goto_target(J, P) :- cmd(J, ("Move"; "MoveIn"; "MoveBack")), real_place_target(J, P).
 local(I, O) :- ok(I, O), dest_before(I, P), object_in(O, P).
 has_local(I) :- local(I, _).
 pick(I, O) :- local(I, O).
@@ -150,8 +150,9 @@ error(I, missing("target")) :- cmd(I, "Take"), not cmd_target(I, _, _, _).
 error(I, missing("target")) :- cmd(I, "TakeOut"), not cmd_target(I, _, _, _).
 
 % ---- going to places and objects --------------------------------------------
-goal(I, at(P)) :- cmd(I, ("Move"; "MoveIn")), real_place_target(I, P).
-goal(I, in_reach(L, O)) :- cmd(I, ("Move"; "MoveIn")), tgt(I, O), limb(L).
+% (a MoveBack with a place or an object, 返回出发的地方 / 退回到箱子旁边, goes there like a Move)
+goal(I, at(P)) :- cmd(I, ("Move"; "MoveIn"; "MoveBack")), real_place_target(I, P).
+goal(I, in_reach(L, O)) :- cmd(I, ("Move"; "MoveIn"; "MoveBack")), tgt(I, O), limb(L).
 goal(I, left(P)) :- cmd(I, "Leave"), real_place_target(I, P).
 error(I, leave_object) :- cmd(I, "Leave"), object_target(I, _).
 

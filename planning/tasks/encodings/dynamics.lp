@@ -197,6 +197,9 @@ ab(in_reach(L, O), t) :- holds(in_reach(L, O), t - 1), moving(t).
 holds(at(P), t) :- occurs(goto(P), t).
 ab(at(P), t) :- holds(at(P), t - 1), occurs(goto(P2), t), P2 != P.
 ab(at(P), t) :- holds(at(P), t - 1), occurs(leave(P), t).
+% a walk takes the robot from where it was: a place reached before it is not where it ends
+% (后退一米然后去a301 goes to a301 after the walk, not before it)
+ab(at(P), t) :- holds(at(P), t - 1), occurs(do(I), t), kind(I, walk).
 
 #program manipulation_step(t).
 
