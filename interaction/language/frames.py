@@ -251,8 +251,8 @@ class FrameBuilder:
             # robot picks it up, as for 搬开), it does not walk the robot to it
             a.verb, vtype = "PickUp", "PickUp"
             a.object, a.target = Entity(a.target.name, a.target.dir), None
-        _verb_rules(a, vtype)
-        if vtype in ("Change",) and a.gait is None and a.speed is None:
+        _verb_rules(a, vtype, utmost=any(s.cls == "ve" and s.text.startswith("最") for s in all_spans))
+        if a.verb == "Change" and a.gait is None and a.speed is None:
             return None
         return a, dx, need
 
@@ -372,7 +372,8 @@ def _main_verb(verbs: list[Span]) -> Span:
     return verbs[0]
 
 
-def _verb_rules(a: Action, vtype: str) -> None:
+def _verb_rules(a: Action, vtype: str, utmost: bool = False) -> None:
+    """Verb-specific slot rules; ``utmost``: the speed said is a superlative (最快, 最低速度)."""
     if vtype == "Move" and a.speed and "level" in a.speed and all(
             getattr(a, f) is None for f in ("use", "object", "target", "direction", "distance",
                                             "angle_deg", "duration_s", "gait")):
@@ -394,7 +395,8 @@ def _verb_rules(a: Action, vtype: str) -> None:
         a.speed = None
     if vtype == "Change" and a.gait is None and a.speed is not None:
         a.verb = "IncreaseSpeedTo" if a.speed.get("level") != "slow" else "ReduceSpeedTo"
-        if "mm_s" not in a.speed:
+        if "mm_s" not in a.speed and not utmost:
+            # 速度调快: faster than now; 速度调到最快 (utmost) is the fast level itself
             a.verb = "IncreaseSpeed" if a.speed.get("level") == "fast" else "ReduceSpeed"
             a.speed = None
 

@@ -34,7 +34,9 @@ MEASURE = f"(?:{_ONE}(?:{RANGE_SEP}{_ONE})?)"
 
 
 def cn_int(s: str) -> Optional[int]:
-    """Value of a Chinese integer numeral (``三十五``, ``两百``, ``一零五``), or None."""
+    """Value of a Chinese integer numeral (``三十五``, ``两百``, ``一零五``), or None. A digit
+    right after 百, 千 or 万 counts in the next place down, as it is said: 一百五 = 150,
+    一千二 = 1200, 三万五 = 35000; 一百零五 = 105."""
     if not s:
         return None
     if all(c in _DIGITS for c in s):
@@ -42,9 +44,11 @@ def cn_int(s: str) -> Optional[int]:
             return _DIGITS[s]
         return int("".join(str(_DIGITS[c]) for c in s))  # digit-by-digit reading: 一零五 = 105
     total, section, digit = 0, 0, None
+    last_unit, zero = None, False
     for c in s:
         if c in "零〇":
-            continue            # 一百零五: the zero only marks an empty place
+            zero = True         # 一百零五: the zero only marks an empty place
+            continue
         if c in _DIGITS:
             if digit is not None:
                 return None
@@ -57,8 +61,11 @@ def cn_int(s: str) -> Optional[int]:
             else:
                 section += (1 if digit is None else digit) * u
                 digit = None
+            last_unit, zero = u, False
         else:
             return None
+    if digit is not None and last_unit is not None and last_unit >= 100 and not zero:
+        digit *= last_unit // 10
     return total + section + (digit or 0)
 
 
@@ -151,7 +158,15 @@ _TIME_RE = "秒钟|秒|分钟|钟头|小时|min|s|h"
 _SPEED_LEN = "毫米|厘米|米|mm|cm|m"
 _PER_S = "每秒钟|每秒|/秒|/s|每一秒"
 
+# 加速到一百五, 减速到50: a speed said with no unit is in mm/s, the unit the robot's speeds are
+# given in (60, 150); only right after a verb that sets the speed, and with nothing after it
+# that makes it a length, a time, a floor ...
+_SPEED_TO = "(?:加速|提速|减速|降速|加快|放慢|减慢|提高|降低|提升|速度调|速度提|速度降|速度加|速度减|调速|降)(?:到|至)"
+_NOT_UNIT = (f"(?![0-9.点零〇一二两三四五六七八九十百千万]|\\s*(?:{_LEN_RE}|{_TIME_RE}|度|°|步|楼|层|圈|号|倍|%|"
+             "分之|多|来|几|每|/))")
+
 _PATTERNS: list[tuple[str, re.Pattern]] = [
+    ("speed_bare", re.compile(f"{_SPEED_TO}(?P<n>{MEASURE}){_NOT_UNIT}")),
     ("speed_per_first", re.compile(f"(?:{_PER_S})(?P<n>{MEASURE})(?P<u>{_SPEED_LEN})")),
     ("speed_unit_first", re.compile(f"(?P<n>{MEASURE})(?P<u>{_SPEED_LEN})(?:{_PER_S})")),
     ("floor", re.compile(f"(?P<n>{NUM})(?P<u>楼|层)(?!梯|道|房|顶)")),
@@ -206,6 +221,8 @@ def _to_quantity(kind: str, m: re.Match) -> Optional[Quantity]:
     if v is None or v <= 0:
         return None
     s, e = m.start(), m.end()
+    if kind == "speed_bare":        # the number only: the verb before it stays a word of its own
+        return Quantity(m.start("n"), m.end("n"), "ve", {"mm_s": clean(v)})
     if kind == "floor":
         return Quantity(s, e, "dis_s", m.group(0)) if v == int(v) and v < 100 else None
     if kind.startswith("speed"):

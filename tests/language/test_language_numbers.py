@@ -7,6 +7,9 @@ from interaction.language.numbers import cn_int, find_quantities, parse_measure,
 @pytest.mark.parametrize("text,value", [
     ("三", 3), ("十", 10), ("十五", 15), ("二十", 20), ("三十五", 35), ("一百", 100), ("两百", 200),
     ("一百零五", 105), ("一千二百", 1200), ("一零五", 105),
+    # a digit right after 百/千/万 is in the next place down, as said: 一百五 is 150, not 105
+    ("一百五", 150), ("一千二", 1200), ("三万五", 35000), ("一千二百五", 1250), ("一千零二", 1002),
+    ("一万零五", 10005), ("一百二十五", 125),
 ])
 def test_chinese_integers(text, value):
     assert cn_int(text) == value
@@ -93,3 +96,26 @@ def test_hedges_before_a_number_change_nothing():
         cmd = parse(text)
         assert [(a.verb, a.direction, a.distance, a.target) for a in cmd.actions] == \
             [("Move", "forward", {"m": 2}, None)], text
+
+
+@pytest.mark.parametrize("text, want", [
+    ("加速到一百五", ("IncreaseSpeedTo", {"mm_s": 150})), ("减速到50", ("ReduceSpeedTo", {"mm_s": 50})),
+    ("把速度提高到一百二", ("IncreaseSpeedTo", {"mm_s": 120})), ("速度降到八十吧", ("ReduceSpeedTo", {"mm_s": 80})),
+    ("加速到每秒150毫米", ("IncreaseSpeedTo", {"mm_s": 150})),
+    # a superlative is the level itself; a comparative, a step from the speed now
+    ("速度调到最快", ("IncreaseSpeedTo", {"level": "fast"})), ("把速度调到最慢", ("ReduceSpeedTo", {"level": "slow"})),
+    ("速度调慢一点", ("ReduceSpeed", None)),
+])
+def test_a_speed_said_without_a_unit_is_in_mm_s(text, want):
+    """After a verb that sets the speed, a bare number is mm/s, the unit of the robot's speeds."""
+    from interaction.language import parse
+
+    (a,) = parse(text).actions
+    assert (a.verb, a.speed) == want
+
+
+def test_a_bare_number_elsewhere_is_no_speed():
+    assert [(q.cls, q.value) for q in find_quantities("降低到十厘米")] == [("dis", {"m": 0.1})]
+    assert [q.cls for q in find_quantities("降到一楼")] == ["dis_s"]
+    assert [q.cls for q in find_quantities("加速到150毫米每秒")] == ["ve"]
+    assert not [q for q in find_quantities("提到三十") if q.cls == "ve"]      # 提到: mentioned, not a speed verb
