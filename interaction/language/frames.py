@@ -151,6 +151,10 @@ class FrameBuilder:
         if main.source == "rule":
             clause = Clause([Chunk("V", [main])] + clause.chunks, clause.separated)
         vtype = main.value
+        flat = [s for c in clause.chunks for s in c.spans]
+        if vtype in ("IncreaseSpeedTo", "ReduceSpeedTo") and not any(s.cls == "ve" for s in flat) and \
+                any(s.cls in ("dis_s", "dis_g") for s in flat):
+            vtype = "Move"      # 降到一楼: down to a place, not a speed
         a = Action(verb=vtype)
         frame = self.frames[vtype]
         said_dir = [s for c in clause.chunks for s in c.spans if s.cls == "dir"]

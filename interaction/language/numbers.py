@@ -177,7 +177,7 @@ _PATTERNS: list[tuple[str, re.Pattern]] = [
     ("minutes_half", re.compile(f"(?P<n>{MEASURE})(?:个)?分半(?:钟)?")),
     ("minutes_more", re.compile(f"(?P<n>{MEASURE})(?:个)?分多钟")),
     ("time", re.compile(f"(?P<n>{MEASURE})(?:个)?多?(?P<half>半)?(?P<u>{_TIME_RE})(?P<half2>半)?")),
-    ("steps", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<u>步)(?!态)")),
+    ("steps", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<u>步)(?!态)(?P<half>半)?")),
     ("length", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<u>{_LEN_RE})(?P<tail>半|多|[一二三四五六七八九](?![米步秒度分号]))?")),
 ]
 _GAIT_RE = re.compile(r"(?P<g>[123一二两三]\s*(?:\+|加|＋)\s*[345三四五])(?:的)?(?:步态|步行模式|步法|走法|步)?")
@@ -244,6 +244,9 @@ def _to_quantity(kind: str, m: re.Match) -> Optional[Quantity]:
             v += 0.5
         return Quantity(s, e, "t", clean(v * _TIME[m.group("u")]))
     if kind == "steps":
+        # steps are whole: 三步半 is read as its lower end, three (as a range is), 半步 as a little
+        if v < 1:
+            return Quantity(s, e, "dis", {"amount": "little"}) if v == 0.5 and not m.group("half") else None
         if v != int(v):
             return None
         return Quantity(s, e, "dis", {"steps": int(v)})

@@ -89,17 +89,23 @@ def _source_from_object(a: dict[str, Any]) -> dict[str, Any]:
 # what names the way into a place, after the place (a306门口, 维视酒店门前, 电梯口) or alone with it
 # in `in` (去a306房间门口: 门口 in a306)
 ENTRANCE_WORDS = ("大门口", "门口", "门前", "门外", "入口", "大门", "门", "口")
-ENTRANCE_VERBS = ("Move", "MoveIn", "MoveBack", "Observe")
+ENTRANCE_VERBS = ("Move", "MoveIn", "MoveBack", "Observe")   # the verbs whose target place_targets reads
 
 
-def entrance_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any]) -> list[dict[str, Any]]:
-    """Targets that are the way into a place, as the world names it. A Move, MoveIn or Observe
-    whose target is the entrance of a place the world knows (a306门口, 去a306房间门口: 门口 in
-    a306, 维视酒店门前) goes to that place's 门口 (planning.world: just outside its door), or,
-    for a place without a door (an outdoor spot), to the place itself. A bare 门口 or 门 (靠近门口)
-    is the door of the room the Command went to last, else of the room the robot is in. Any
-    other action is unchanged, and so is an entrance of a place the world does not know, or a
-    bare one with no room to take it from (planning reports those)."""
+def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any]) -> list[dict[str, Any]]:
+    """Targets as the world names them.
+
+    - The way into a place: a Move, MoveIn, MoveBack or Observe whose target is the entrance of
+      a place the world knows (a306门口, 去a306房间门口: 门口 in a306, 维视酒店门前) goes to that
+      place's 门口 (planning.world: just outside its door), or, for a place without a door (an
+      outdoor spot), to the place itself. A bare 门口 or 门 (靠近门口) is the door of the room the
+      Command went to last, else of the room the robot is in.
+    - Up or down: a Move up or down with no place and no distance (上楼, 下楼) goes to the next
+      floor the elevator comes out on above or below the one the robot is on by then.
+
+    Any other action is unchanged, and so is an entrance of a place the world does not know, a
+    bare one with no room to take it from, or a floor past the top or the bottom (planning
+    reports those)."""
     if wv is None:
         return actions
     from planning.world.world import ENTRANCE
@@ -112,6 +118,7 @@ def entrance_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, An
 
     pose, floor = state["pose"], state.get("floor")
     here = next((p for p in wv.places_at(pose["x"], pose["y"], floor) if wv.world.place(p + ENTRANCE)), None)
+    floors = sorted(n for n in wv.world.floors if wv.world.place(f"{n}楼") is not None)
     out = []
     for a in actions:
         tgt = a.get("target")
@@ -128,11 +135,18 @@ def entrance_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, An
             if wp is not None:
                 relation = tgt.get("relation") if a["verb"] == "Observe" else "to"
                 a = {**a, "target": {**tgt, "name": wp.name, "kind": wp.kind, "relation": relation, "in": inside}}
-            tgt = a["target"]
-            if a["verb"] in ("Move", "MoveIn", "MoveBack") and tgt.get("kind") != "object":
-                went = wv.world.place(wv.canonical(tgt["name"]))
-                if went is not None and wv.world.place(went.name + ENTRANCE):
-                    here = went.name
+        elif _floor_step(a) and floor in floors:
+            k = floors.index(floor) + (1 if a["direction"] == "up" else -1)
+            if 0 <= k < len(floors):
+                a = {**a, "direction": None,
+                     "target": {"name": f"{floors[k]}楼", "kind": "indoor", "relation": "to", "in": [], "dir": None}}
+        tgt = a.get("target")
+        if tgt and a["verb"] in ("Move", "MoveIn", "MoveBack") and tgt.get("kind") != "object":
+            went = wv.world.place(wv.canonical(tgt["name"]))
+            if went is not None and wv.world.place(went.name + ENTRANCE):
+                here = went.name
+            if went is not None and len({loc.floor for loc in went.locations}) == 1:
+                floor = went.locations[0].floor
         out.append(a)
     return out
 
@@ -161,8 +175,15 @@ def horizon_hint(actions: list[dict[str, Any]]) -> int:
 
 
 def needs_world(actions: list[dict[str, Any]], state: dict[str, Any]) -> bool:
+    """Whether planning needs the world: objects and places, and 上楼/下楼 (the next floor)."""
     return bool(state.get("holding")) or any(
-        a.get("object") or a.get("target") for a in actions)
+        a.get("object") or a.get("target") or _floor_step(a) for a in actions)
+
+
+def _floor_step(a: dict[str, Any]) -> bool:
+    """A Move up or down with no place and no distance: 上楼, 下楼 (to the next floor)."""
+    return a["verb"] == "Move" and not a.get("target") and a.get("direction") in ("up", "down") \
+        and not a.get("distance")
 
 
 def robot_facts() -> list[Symbol]:

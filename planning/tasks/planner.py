@@ -9,7 +9,7 @@ from typing import Any, Optional
 from clingo import Symbol
 
 from .errors import PlanningError
-from .facts import (V2_VERBS, Scene, command_actions, command_facts, concerns, entrance_targets,
+from .facts import (V2_VERBS, Scene, command_actions, command_facts, concerns, place_targets,
                     horizon_hint, needs_world, robot_facts, state_facts, world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser
@@ -96,7 +96,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
             st["floor"] = int(start["floor"])
         _check_floor(st["floor"], world)
     scene = Scene(st, view_of(world) if world is not None else None)
-    actions = entrance_targets(actions, scene.world, st)
+    actions = place_targets(actions, scene.world, st)
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
     sol = solve(facts, concerns(actions, st), horizon_hint(actions))
     if sol.errors:

@@ -119,3 +119,11 @@ def test_a_bare_number_elsewhere_is_no_speed():
     assert [q.cls for q in find_quantities("降到一楼")] == ["dis_s"]
     assert [q.cls for q in find_quantities("加速到150毫米每秒")] == ["ve"]
     assert not [q for q in find_quantities("提到三十") if q.cls == "ve"]      # 提到: mentioned, not a speed verb
+
+
+@pytest.mark.parametrize("text, want", [("三步半", {"steps": 3}), ("一步半", {"steps": 1}), ("半步", {"amount": "little"}),
+                                        ("两步", {"steps": 2})])
+def test_steps_are_whole(text, want):
+    """A step is the unit the robot counts: 三步半 is its lower end (as a range is), 半步 a little."""
+    (q,) = find_quantities(text)
+    assert (q.cls, q.value, q.end) == ("dis", want, len(text))

@@ -62,6 +62,8 @@ CASES = [
     ("坐电梯去五楼", [{"verb": "Move", "target": "五楼"}]),            # the elevator is the way, the floor the goal
     ("乘电梯到一楼大厅", [{"verb": "Move", "target": "一楼大厅"}]),      # an alias of 大厅
     ("返回出发的地方", [{"verb": "MoveBack", "direction": "backward", "target": "出发的地方"}]),   # a place (起点)
+    ("降到一楼", [{"verb": "Move", "target": "一楼"}]),              # down to a place, not a speed
+    ("减速到五十", [{"verb": "ReduceSpeedTo", "speed": {"mm_s": 50}}]),
 ]
 
 

@@ -135,6 +135,23 @@ def test_move_to_a_floor_and_back_to_the_start(world):
         assert b["type"] == "follow_path" and b["waypoints"][-1] == [pytest.approx(s["x"]), pytest.approx(s["y"]), s["floor"]]
 
 
+def test_upstairs_and_downstairs_are_the_next_floor(world):
+    """上楼 / 下楼: the next floor the elevator serves above or below (floors 1, 3, 5), counted
+    from where the Command has taken the robot; past the top there is nowhere to go."""
+    def end(c, st):
+        return [a["waypoints"][-1][2] for a in actions(c, st, world) if a["type"] == "follow_path"]
+
+    on3 = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 3}
+    on5 = dict(on3, floor=5)
+    up, down = act("Move", direction="up"), act("Move", direction="down")
+    assert end(cmd(up), on3) == [5] and end(cmd(down), on3) == [1] and end(cmd(down), on5) == [3]
+    assert end(cmd(down, down), on5) == [3, 1]
+    with pytest.raises(PlanningError, match="cannot go up"):
+        plan(cmd(up), on5, world)
+    with pytest.raises(PlanningError, match="cannot go up"):      # a distance up is no floor
+        plan(cmd(act("Move", direction="up", distance={"m": 1})), on3, world)
+
+
 def test_a_walk_comes_before_the_place_the_next_action_goes_to(world):
     """后退一米然后去a301: the walk, then the route. A place reached before a walk is not where the
     walk ends, so the route cannot be taken first and count for the later action."""
