@@ -80,6 +80,8 @@ class FrameBuilder:
             if actions and not clause.separated and actions[-1].verb == "PickUp" and _empty(action) and \
                     [(s.text, utt.clean[s.start - 1]) for c in clause.chunks for s in c.spans] in ([("走", "移")], [("走", "挪")]):
                 continue    # 把瓶子移走: the 走 says the thing goes away, the robot does not walk
+            if _both_limbs(clause) and action.use == "left_limb" and action.verb not in BOTH_LIMB_VERBS:
+                action.use = None
             if actions and not clause.separated and _mergeable(actions[-1], action):
                 _merge(actions[-1], action)
             else:
@@ -474,11 +476,23 @@ def _joined_uses(clause: Clause, action: Action) -> list[str]:
     if action.verb not in LIMB_VERBS or action.use not in _PARTS:
         return []
     spans = [s for c in clause.chunks for s in c.spans if s.cls == "use" or (s.cls == "o" and s.value == "conj")]
+    if _both_limbs(clause) and action.use == "left_limb":
+        return ["right_limb"]       # 把两只手都抬起来: both limbs
     out: list[str] = []
     for prev, s in zip(spans, spans[1:]):
         if prev.cls == "o" and s.cls == "use" and s.value in _PARTS and s.value != action.use and s.value not in out:
             out.append(s.value)
     return out
+
+
+# limb verbs that both limbs do, each on its own (举起双臂); another (用两只手抓住箱子) is done by
+# the limb the planner gives it, with its tool
+BOTH_LIMB_VERBS = ("PutUp", "PutDown", "Keep", "TakeBack", "Stretch")
+
+
+def _both_limbs(clause: Clause) -> bool:
+    """The clause names both limbs in one word (双手, 两只手: lexicon ``both_limbs``)."""
+    return any(s.cls == "use" and s.info.get("both") for c in clause.chunks for s in c.spans)
 
 
 def _only_complement(clause: Clause) -> bool:

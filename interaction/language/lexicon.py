@@ -78,6 +78,8 @@ class Lexicon:
         for use, words in raw["uses"].items():
             for w in words:
                 self._add(w, "use", use)
+        for w in raw.get("both_limbs", []):     # 双手, 两只手: the left limb, and the right one with it
+            self._add(w, "use", "left_limb", {"both": True})
         self.dir_words: dict[str, str] = {}
         for d, words in raw["directions"].items():
             for w in words:

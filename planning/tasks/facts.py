@@ -89,6 +89,7 @@ def _source_from_object(a: dict[str, Any]) -> dict[str, Any]:
 # what names the way into a place, after the place (a306门口, 维视酒店门前, 电梯口) or alone with it
 # in `in` (去a306房间门口: 门口 in a306)
 ENTRANCE_WORDS = ("大门口", "门口", "门前", "门外", "入口", "大门", "门", "口")
+ROOM_WORDS = ("房间", "屋子", "屋", "屋里", "室", "这间屋")   # "the room", with no name
 ENTRANCE_VERBS = ("Move", "MoveIn", "MoveBack", "Observe")   # the verbs whose target place_targets reads
 
 
@@ -100,6 +101,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
       place's 门口 (planning.world: just outside its door), or, for a place without a door (an
       outdoor spot), to the place itself. A bare 门口 or 门 (靠近门口) is the door of the room the
       Command went to last, else of the room the robot is in.
+    - The room: a Leave or an Observe of 房间 (退出房间, 检查这个房间) is of the room the Command went
+      to last, else of the room the robot is in.
     - Up or down: a Move up or down with no place and no distance (上楼, 下楼) goes to the next
       floor the elevator comes out on above or below the one the robot is on by then.
 
@@ -122,7 +125,9 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
     out = []
     for a in actions:
         tgt = a.get("target")
-        if tgt and a["verb"] in ENTRANCE_VERBS:
+        if tgt and a["verb"] in ("Leave", "Observe") and tgt["name"] in ROOM_WORDS and here:
+            a = {**a, "target": {**tgt, "name": here, "kind": "indoor", "in": []}}
+        elif tgt and a["verb"] in ENTRANCE_VERBS:
             name, inside = tgt["name"], list(tgt.get("in") or [])
             wp = None
             if name in ENTRANCE_WORDS and inside:

@@ -64,6 +64,9 @@ CASES = [
     ("返回出发的地方", [{"verb": "MoveBack", "direction": "backward", "target": "出发的地方"}]),   # a place (起点)
     ("降到一楼", [{"verb": "Move", "target": "一楼"}]),              # down to a place, not a speed
     ("减速到五十", [{"verb": "ReduceSpeedTo", "speed": {"mm_s": 50}}]),
+    ("把两只手都抬起来", [{"verb": "PutUp", "use": "left_limb"}, {"verb": "PutUp", "use": "right_limb"}]),
+    ("双手放下", [{"verb": "PutDown", "use": "left_limb"}, {"verb": "PutDown", "use": "right_limb"}]),
+    ("用两只手抓住箱子", [{"verb": "PickUp", "object": "箱子"}]),   # grasped by the limb with the clamp
 ]
 
 

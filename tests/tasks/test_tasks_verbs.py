@@ -173,6 +173,18 @@ def test_leave_a_room_ends_in_the_corridor(world):
     assert 7.0 <= y <= 9.0
 
 
+def test_leave_or_look_at_the_room_with_no_name(world):
+    """退出房间, 检查房间: the room the robot is in, or the one the Command went to before."""
+    in_a306 = {"pose": {"x": 45.5, "y": 3.5, "z": 0, "yaw": 0}, "floor": 3}
+    (a,) = actions(cmd(act("Leave", target=place("房间", kind="indoor", relation="from"))), in_a306, world)
+    assert a["type"] == "follow_path" and 7.0 <= a["waypoints"][-1][1] <= 9.0        # out in the corridor
+    got = actions(cmd(act("Move", target=place("a301")), act("Observe", target=place("房间", relation="in"))),
+                  in_a306, world)
+    assert [g["type"] for g in got] == ["follow_path", "observe"]
+    with pytest.raises(PlanningError, match="房间"):       # in the corridor: no room to leave
+        plan(cmd(act("Leave", target=place("房间", relation="from"))), None, world)
+
+
 def test_leave_a_room_the_robot_is_not_in_needs_nothing(world):
     p = plan(cmd(act("Leave", target=place("会议室", relation="from"))), None, world)
     assert p.actions == [] and "nothing to do" in p.text
