@@ -99,8 +99,9 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
     - The way into a place: a Move, MoveIn, MoveBack or Observe whose target is the entrance of
       a place the world knows (a306门口, 去a306房间门口: 门口 in a306, 维视酒店门前) goes to that
       place's 门口 (planning.world: just outside its door), or, for a place without a door (an
-      outdoor spot), to the place itself. A bare 门口 or 门 (靠近门口) is the door of the room the
-      Command went to last, else of the room the robot is in.
+      outdoor spot), to the place itself; a MoveIn goes through it into the place (从a306门口进去).
+      A bare 门口 or 门 (靠近门口) is the door of the room the Command went to last, else of the
+      room the robot is in.
     - The room: a Leave or an Observe of 房间 (退出房间, 检查这个房间) is of the room the Command went
       to last, else of the room the robot is in.
     - Up or down: a Move up or down with no place and no distance (上楼, 下楼) goes to the next
@@ -113,11 +114,11 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
         return actions
     from planning.world.world import ENTRANCE
 
-    def entrance_of(name: str):
+    def entrance_of(name: str, enter: bool = False):
         wp = wv.world.place(wv.canonical(name))
         if wp is None or not wp.locations:
             return None
-        return wv.world.place(wp.name + ENTRANCE) or wp
+        return wp if enter else wv.world.place(wp.name + ENTRANCE) or wp
 
     pose, floor = state["pose"], state.get("floor")
     here = next((p for p in wv.places_at(pose["x"], pose["y"], floor) if wv.world.place(p + ENTRANCE)), None)
@@ -130,15 +131,16 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
         elif tgt and a["verb"] in ENTRANCE_VERBS:
             name, inside = tgt["name"], list(tgt.get("in") or [])
             wp = None
+            enter = a["verb"] == "MoveIn"      # 从a306门口进去: through the door, into the room
             if name in ENTRANCE_WORDS and inside:
-                wp = entrance_of(inside.pop())
+                wp = entrance_of(inside.pop(), enter)
             elif name in ("门口", "门") and not wv.world.objects_named(name):
-                wp = entrance_of(here) if here else None
+                wp = entrance_of(here, enter) if here else None
             elif wv.world.place(wv.canonical(name)) is None:   # not a place of its own (东门, 电梯口)
                 word = next((w for w in ENTRANCE_WORDS if name.endswith(w) and len(name) > len(w)), None)
-                wp = entrance_of(name[:-len(word)]) if word else None
+                wp = entrance_of(name[:-len(word)], enter) if word else None
             if wp is not None:
-                relation = tgt.get("relation") if a["verb"] == "Observe" else "to"
+                relation = tgt.get("relation") if a["verb"] == "Observe" else "into" if enter else "to"
                 a = {**a, "target": {**tgt, "name": wp.name, "kind": wp.kind, "relation": relation, "in": inside}}
         elif _floor_step(a) and floor in floors:
             k = floors.index(floor) + (1 if a["direction"] == "up" else -1)

@@ -99,6 +99,9 @@ def test_move_to_the_door_of_a_room_or_an_outdoor_spot(world):
         assert a["waypoints"][-1] == [pytest.approx(hotel.x), pytest.approx(hotel.y), 0]
     with pytest.raises(PlanningError, match="门口"):     # a place the world does not know
         plan(cmd(act("Move", target=_entrance("门口", "不存在的楼"))), None, world)
+    # 从a306门口进去: a MoveIn goes through the door into the room
+    (b,) = actions(cmd(act("MoveIn", target=dict(_entrance("门口", "a306"), relation="from"))), None, world)
+    assert b["waypoints"][-1][:2] == pytest.approx([room.x, room.y])
 
 
 def test_a_bare_door_is_that_of_the_room_gone_to_or_stood_in(world):
