@@ -101,7 +101,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
       place's 门口 (planning.world: just outside its door), or, for a place without a door (an
       outdoor spot), to the place itself; a MoveIn goes through it into the place (从a306门口进去).
       A bare 门口 or 门 (靠近门口) is the door of the room the Command went to last, else of the
-      room the robot is in.
+      room the robot is in; one pointed at (去那边的门口 + 1Right: ``dir``) is the nearest door on
+      that side of the robot.
     - The room: a Leave or an Observe of 房间 (退出房间, 检查这个房间) is of the room the Command went
       to last, else of the room the robot is in.
     - Up or down: a Move up or down with no place and no distance (上楼, 下楼) goes to the next
@@ -121,6 +122,24 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
         return wp if enter else wv.world.place(wp.name + ENTRANCE) or wp
 
     pose, floor = state["pose"], state.get("floor")
+
+    def door_towards(side: str):
+        """The 门口 of the nearest door on ``side`` of the robot (left, right, forward, backward),
+        on its floor; the side is that of the door itself, in the wall. Left or right, a door
+        ahead comes before one behind (in a corridor every door is nearly ahead or behind)."""
+        best = None
+        for wp in wv.world.places.values():
+            room = wv.world.place(wp.name.removesuffix(ENTRANCE)) if wp.entry.category == "entrance" else None
+            loc = room.location_on(floor) if room is not None else None
+            if loc is None or not loc.doors:
+                continue
+            d, b = _bearing(state, loc.doors[0][0], loc.doors[0][1])
+            sides = _sides(b)
+            rank = (side in ("left", "right") and "forward" not in sides, d)
+            if side in sides and (best is None or rank < best[0]):
+                best = (rank, wp)
+        return best[1] if best else None
+
     here = next((p for p in wv.places_at(pose["x"], pose["y"], floor) if wv.world.place(p + ENTRANCE)), None)
     floors = sorted(n for n in wv.world.floors if wv.world.place(f"{n}楼") is not None)
     out = []
@@ -132,7 +151,11 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
             name, inside = tgt["name"], list(tgt.get("in") or [])
             wp = None
             enter = a["verb"] == "MoveIn"      # 从a306门口进去: through the door, into the room
-            if name in ENTRANCE_WORDS and inside:
+            if inside and inside[-1] in ROOM_WORDS:
+                inside.pop()                    # 那个房间的门口: a door, the pointing says which
+            if name in ENTRANCE_WORDS and not inside and tgt.get("dir") and floor is not None:
+                wp = door_towards(tgt["dir"])
+            elif name in ENTRANCE_WORDS and inside:
                 wp = entrance_of(inside.pop(), enter)
             elif name in ("门口", "门") and not wv.world.objects_named(name):
                 wp = entrance_of(here, enter) if here else None

@@ -176,6 +176,21 @@ def test_leave_a_room_ends_in_the_corridor(world):
     assert 7.0 <= y <= 9.0
 
 
+def test_a_door_pointed_at_is_the_nearest_on_that_side(world):
+    """去那边的门口 + 1Right (``dir`` right): the nearest door on the robot's right, one ahead before
+    one behind. The robot starts in the corridor facing east: rooms a310.. are on its right."""
+    got = {}
+    for side in ("right", "left"):
+        target = dict(_entrance("门口"), dir=side)
+        (a,) = actions(cmd(act("Move", target=target)), None, world)
+        got[side] = a["waypoints"][-1][:2]
+    assert got["right"] == pytest.approx([world.place("a310门口").x, world.place("a310门口").y])
+    assert got["left"] == pytest.approx([world.place("a302门口").x, world.place("a302门口").y])
+    target = dict(_entrance("门口", "房间"), dir="right")      # 那个房间的门口: the same
+    (b,) = actions(cmd(act("Move", target=target)), None, world)
+    assert b["waypoints"][-1][:2] == got["right"]
+
+
 def test_leave_or_look_at_the_room_with_no_name(world):
     """退出房间, 检查房间: the room the robot is in, or the one the Command went to before."""
     in_a306 = {"pose": {"x": 45.5, "y": 3.5, "z": 0, "yaw": 0}, "floor": 3}
