@@ -24,7 +24,7 @@ from .places import DATA_DIR, PlaceEntry, load_places
 OUTDOOR = 0
 ENTRANCE = "门口"     # a place with a door has a place named <name>门口 just outside it
 OUTSIDE_DOOR_M = 1.0  # how far outside its door a place's 门口 is (and "leave the room" ends)
-ENTRANCE_HALF_M = 0.6  # half the side of the square that counts as being at a 门口
+ENTRANCE_HALF_M = 0.6  # half the side of the square that counts as being at a point place (a 门口, the start)
 OUTWARD = {"south": (0.0, -1.0), "north": (0.0, 1.0), "west": (-1.0, 0.0), "east": (1.0, 0.0)}
 
 
@@ -320,7 +320,8 @@ def _entrances(places: dict[str, WorldPlace], floors: dict[int, Floor]) -> dict[
             x, y = outside_door(loc.doors[0])
             f = floors[loc.floor]
             h = ENTRANCE_HALF_M
-            locs.append(Location(loc.floor, x, y, (x - h, y - h, x + h, y + h), None, _cell(f.origin_xy, f.resolution_m, (x, y))))
+            cell = _cell(f.origin_xy, f.resolution_m, (x, y))
+            locs.append(Location(loc.floor, x, y, (x - h, y - h, x + h, y + h), None, cell))
         if locs and name not in places:
             e = wp.entry
             entry = PlaceEntry(name=name, kind=e.kind, aliases=tuple(a + ENTRANCE for a in e.aliases), in_=e.in_,
@@ -354,7 +355,8 @@ def _floor_places(places: dict[str, WorldPlace], floors: dict[int, Floor]) -> di
         h, w = f.shape
         ox, oy = f.origin_xy
         rect = (ox, oy, ox + w * f.resolution_m, oy + h * f.resolution_m)
-        spelled = (f"{pre}{num}{suf}" for pre in ("", "第") for num in (str(n), chinese_number(n)) for suf in ("楼", "层"))
+        spelled = (f"{pre}{num}{suf}" for pre in ("", "第") for num in (str(n), chinese_number(n))
+                   for suf in ("楼", "层"))
         aliases = tuple(a for a in dict.fromkeys(spelled) if a != name)
         entry = PlaceEntry(name=name, kind="indoor", aliases=aliases, floor=n, category="floor")
         out[name] = WorldPlace(entry, [Location(n, loc.x, loc.y, rect, None, loc.cell)])
