@@ -5,6 +5,7 @@ integers: millimetres, tenths of a degree, milliseconds, mm/s."""
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from typing import Any, Optional
 
@@ -89,8 +90,34 @@ def _source_from_object(a: dict[str, Any]) -> dict[str, Any]:
 # what names the way into a place, after the place (a306门口, 维视酒店门前, 电梯口) or alone with it
 # in `in` (去a306房间门口: 门口 in a306)
 ENTRANCE_WORDS = ("大门口", "门口", "门前", "门外", "入口", "大门", "门", "口")
+END_WORDS = ("东头", "西头", "南头", "北头")     # the ends of a corridor (planning.world)
+COMPASS_ENDS = {"east": "东头", "west": "西头", "south": "南头", "north": "北头"}
 ROOM_WORDS = ("房间", "屋子", "屋", "屋里", "室", "这间屋")   # "the room", with no name
 ENTRANCE_VERBS = ("Move", "MoveIn", "MoveBack", "Observe")   # the verbs whose target place_targets reads
+
+
+# what joins two places in one target (依次检查a301和a302, 去a301、a302)
+PLACE_JOINS = re.compile("以及|还有|和|与|及|跟|、|，|,")
+
+
+def split_joined_places(actions: list[dict[str, Any]], wv: Any) -> tuple[list[dict[str, Any]], list[int]]:
+    """A Move, MoveIn or Observe whose target joins places the world knows (the language stage
+    keeps juxtaposed nouns as written: a301和a302) becomes one action per place, in the order
+    said. Returns the actions and, for each, the index of the Command action it comes from."""
+    out: list[dict[str, Any]] = []
+    origin: list[int] = []
+    for i, a in enumerate(actions):
+        tgt = a.get("target")
+        parts: list[Any] = [None]
+        if tgt and a["verb"] in ("Move", "MoveIn", "Observe") and wv is not None:
+            names = [n for n in PLACE_JOINS.split(tgt["name"]) if n]
+            places = [wv.world.place(wv.canonical(n)) for n in names]
+            if len(names) > 1 and all(places):
+                parts = [{**tgt, "name": wp.name, "kind": wp.kind} for wp in places]
+        for part in parts:
+            out.append(a if part is None else {**a, "target": part})
+            origin.append(i)
+    return out, origin
 
 
 def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any]) -> list[dict[str, Any]]:
@@ -103,6 +130,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
       A bare 门口 or 门 (靠近门口) is the door of the room the Command went to last, else of the
       room the robot is in; one pointed at (去那边的门口 + 1Right: ``dir``) is the nearest door on
       that side of the robot.
+    - The end: 尽头 (走廊尽头, 沿着走廊走到尽头) is the end of the corridor named, else of the one
+      the robot is in, that lies ahead of the robot; 去走廊西头 (the corridor, west) is its west end.
     - The room: a Leave or an Observe of 房间 (退出房间, 检查这个房间) is of the room the Command went
       to last, else of the room the robot is in.
     - Up or down: a Move up or down with no place and no distance (上楼, 下楼) goes to the next
@@ -140,6 +169,21 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
                 best = (rank, wp)
         return best[1] if best else None
 
+    def end_ahead(corridor: Optional[str]):
+        """The end of ``corridor`` (None: the one the robot is in) that lies ahead of the robot."""
+        if corridor is None:
+            corridor = next((p for p in wv.places_at(pose["x"], pose["y"], floor)
+                             if wv.world.place(p).entry.category == "corridor"), None)
+        wp = wv.world.place(wv.canonical(corridor)) if corridor else None
+        if wp is None:
+            return None
+        yaw = math.radians(pose["yaw"])
+        ends = [(e, e.location_on(floor)) for e in (wv.world.place(wp.name + w) for w in END_WORDS) if e is not None]
+        ends = [(e, loc) for e, loc in ends if loc is not None]
+        if not ends:
+            return None
+        return max(ends, key=lambda el: (el[1].x - pose["x"]) * math.cos(yaw) + (el[1].y - pose["y"]) * math.sin(yaw))[0]
+
     here = next((p for p in wv.places_at(pose["x"], pose["y"], floor) if wv.world.place(p + ENTRANCE)), None)
     floors = sorted(n for n in wv.world.floors if wv.world.place(f"{n}楼") is not None)
     out = []
@@ -153,7 +197,14 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
             enter = a["verb"] == "MoveIn"      # 从a306门口进去: through the door, into the room
             if inside and inside[-1] in ROOM_WORDS:
                 inside.pop()                    # 那个房间的门口: a door, the pointing says which
-            if name in ENTRANCE_WORDS and not inside and tgt.get("dir") and floor is not None:
+            named = wv.world.place(wv.canonical(name))
+            if name == "尽头" or (name.endswith("尽头") and named is None):
+                wp = end_ahead(inside.pop() if inside else name[:-2] or None)
+            elif named is not None and named.entry.category == "corridor" and a.get("direction") in COMPASS_ENDS:
+                wp = wv.world.place(named.name + COMPASS_ENDS[a["direction"]])     # 去走廊西头: its west end
+                if wp is not None:
+                    a = {**a, "direction": None}
+            elif name in ENTRANCE_WORDS and not inside and tgt.get("dir") and floor is not None:
                 wp = door_towards(tgt["dir"])
             elif name in ENTRANCE_WORDS and inside:
                 wp = entrance_of(inside.pop(), enter)

@@ -10,7 +10,8 @@ from clingo import Symbol
 
 from .errors import PlanningError
 from .facts import (V2_VERBS, Scene, command_actions, command_facts, concerns, place_targets,
-                    horizon_hint, needs_world, robot_facts, state_facts, world_facts)
+                    horizon_hint, needs_world, robot_facts, split_joined_places, state_facts,
+                    world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser
 from .robot import DATA_DIR, normalise_state
@@ -96,18 +97,25 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
             st["floor"] = int(start["floor"])
         _check_floor(st["floor"], world)
     scene = Scene(st, view_of(world) if world is not None else None)
+    said = actions
+    # the planner's actions; origin[i]: the Command action the i-th comes from (sources and errors)
+    actions, origin = split_joined_places(actions, scene.world)
+
+    def from_said(i: int) -> int:
+        return origin[i] if 0 <= i < len(origin) else i
+
     actions = place_targets(actions, scene.world, st)
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
     sol = solve(facts, concerns(actions, st), horizon_hint(actions))
     if sol.errors:
-        raise reason_error(sol.errors[0][0], sol.errors[0][1], actions)
+        raise reason_error(from_said(sol.errors[0][0]), sol.errors[0][1], said)
     if sol.steps < 0:
         raise PlanningError("no_plan", f"no plan of at most {MAX_STEPS} actions reaches every goal")
     realiser = Realiser(scene)
     for _, prim, source in sol.acts:
         if prim.name == "refuse":
-            raise reason_error(source, prim.arguments[0], actions)
-        realiser.act(prim, source)
+            raise reason_error(from_said(source), prim.arguments[0], said)
+        realiser.act(prim, from_said(source))
     pid = uuid.uuid4().hex[:12]
     planned = [PlannedAction(f"{pid}-{k + 1}", kind, params, source, est)
                for k, (kind, params, source, est) in enumerate(realiser.out)]

@@ -330,6 +330,45 @@ def _entrances(places: dict[str, WorldPlace], floors: dict[int, Floor]) -> dict[
     return out
 
 
+END_INSET_M = 1.0      # how far in from the end of a corridor its 东头/西头 … is
+_ENDS = {"x": (("西头", -1), ("东头", 1)), "y": (("南头", -1), ("北头", 1))}
+
+
+def _corridor_ends(places: dict[str, WorldPlace], floors: dict[int, Floor]) -> dict[str, WorldPlace]:
+    """The two ends of each corridor along its length (走廊东头 and 走廊西头, 过道东头 by its
+    alias …; 北头/南头 for one that runs north-south), END_INSET_M in from each end on its centre
+    line, on every floor it is on. A lexicon place of that name wins."""
+    out: dict[str, WorldPlace] = {}
+    for wp in places.values():
+        if wp.entry.category != "corridor":
+            continue
+        ends: dict[str, list[Location]] = {}
+        for loc in wp.locations:
+            if loc.rect is None or loc.floor not in floors:
+                continue
+            x0, y0, x1, y1 = loc.rect
+            axis = "x" if x1 - x0 >= y1 - y0 else "y"
+            if max(x1 - x0, y1 - y0) < 3 * min(x1 - x0, y1 - y0):
+                continue        # not long enough to have ends
+            f = floors[loc.floor]
+            for word, sign in _ENDS[axis]:
+                if axis == "x":
+                    x, y = (x0 + END_INSET_M if sign < 0 else x1 - END_INSET_M), (y0 + y1) / 2
+                else:
+                    x, y = (x0 + x1) / 2, (y0 + END_INSET_M if sign < 0 else y1 - END_INSET_M)
+                h = ENTRANCE_HALF_M
+                ends.setdefault(word, []).append(Location(loc.floor, x, y, (x - h, y - h, x + h, y + h), None,
+                                                          _cell(f.origin_xy, f.resolution_m, (x, y))))
+        for word, locs in ends.items():
+            name = wp.name + word
+            if name not in places:
+                e = wp.entry
+                entry = PlaceEntry(name=name, kind=e.kind, aliases=tuple(a + word for a in e.aliases), in_=e.in_,
+                                   floor=e.floor, category="end")
+                out[name] = WorldPlace(entry, locs)
+    return out
+
+
 _DIGITS = "零一二三四五六七八九"
 
 
@@ -486,6 +525,7 @@ def load_world(path: Optional[str | Path] = None, places_path: Optional[str | Pa
     places = {name: WorldPlace(entry, located.get(name, [])) for name, entry in lexicon.items()}
     places.update(_entrances(places, floors))
     places.update(_floor_places(places, floors))
+    places.update(_corridor_ends(places, floors))
     start = {k: float(v) for k, v in raw["start"].items() if k != "place"}
     start["floor"] = int(start["floor"])
     start_place = raw["start"].get("place")   # the lexicon place where the robot starts (起点, 出发点 …)

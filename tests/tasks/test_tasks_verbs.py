@@ -191,6 +191,34 @@ def test_a_door_pointed_at_is_the_nearest_on_that_side(world):
     assert b["waypoints"][-1][:2] == got["right"]
 
 
+def test_places_joined_in_one_target_are_visited_in_turn(world):
+    """依次检查a301和a302: the language stage keeps a301和a302 as written; planning looks in each,
+    in the order said, and every planned action names the one Command action as its source."""
+    got = actions(cmd(act("Observe", target=place("a301和a302", relation="in")), act("Turn", direction="left")),
+                  None, world)
+    assert [(g["type"], g["source"]) for g in got] == [("follow_path", 0), ("observe", 0), ("follow_path", 0),
+                                                      ("observe", 0), ("turn", 1)]
+    ends = [g["waypoints"][-1][:2] for g in got if g["type"] == "follow_path"]
+    assert ends == [pytest.approx([world.place(n).x, world.place(n).y]) for n in ("a301", "a302")]
+    # a name that is not all places stays one target, and its error names the Command's action
+    with pytest.raises(PlanningError, match=r"\(action 2\)") as err:
+        plan(cmd(act("Turn", direction="left"), act("Move", target=place("a301和食堂外面"))), None, world)
+    assert err.value.source == 1
+
+
+def test_the_end_of_the_corridor_is_the_one_ahead(world):
+    """走廊尽头, 沿着走廊走到尽头 (尽头 in the corridor the robot is in): the end ahead of the robot;
+    去走廊西头 (the corridor, west): its west end, whichever way the robot faces."""
+    east, west = (world.place(n).location_on(3) for n in ("走廊东头", "走廊西头"))
+    for yaw, want in ((0.0, east), (180.0, west), (60.0, east)):
+        st = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": yaw}, "floor": 3}
+        for target in (place("走廊尽头", kind="object"), _entrance("尽头", "走廊"), _entrance("尽头")):
+            (a,) = actions(cmd(act("Move", target=target)), st, world)
+            assert a["waypoints"][-1][:2] == pytest.approx([want.x, want.y]), (yaw, target)
+        (b,) = actions(cmd(act("Move", direction="west", target=place("走廊"))), st, world)
+        assert b["waypoints"][-1][:2] == pytest.approx([west.x, west.y])
+
+
 def test_leave_or_look_at_the_room_with_no_name(world):
     """退出房间, 检查房间: the room the robot is in, or the one the Command went to before."""
     in_a306 = {"pose": {"x": 45.5, "y": 3.5, "z": 0, "yaw": 0}, "floor": 3}
