@@ -503,6 +503,9 @@ def _only_complement(clause: Clause) -> bool:
 def _mergeable(prev: Action, cur: Action) -> bool:
     """到a306房间去, 下楼去大厅: two motion verbs of one action (spec rule 6) → one Move,
     when no slot is said twice."""
+    if prev.verb == "MoveBack" and cur.verb == "Move" and cur.target is not None and \
+            prev.target is None and prev.distance is None and cur.direction is None and cur.distance is None:
+        return True     # 后退到门口, 退回到起点: back to a place, one action
     moves = ("Move",)
     if prev.verb not in moves or cur.verb not in moves:
         return False

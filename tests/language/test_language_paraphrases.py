@@ -67,6 +67,8 @@ CASES = [
     ("把两只手都抬起来", [{"verb": "PutUp", "use": "left_limb"}, {"verb": "PutUp", "use": "right_limb"}]),
     ("双手放下", [{"verb": "PutDown", "use": "left_limb"}, {"verb": "PutDown", "use": "right_limb"}]),
     ("用两只手抓住箱子", [{"verb": "PickUp", "object": "箱子"}]),   # grasped by the limb with the clamp
+    ("后退到门口", [{"verb": "MoveBack", "direction": "backward", "target": "门口"}]),   # one action (rule 6)
+    ("后退然后去a301", [{"verb": "MoveBack", "direction": "backward"}, {"verb": "Move", "target": "a301"}]),
 ]
 
 
