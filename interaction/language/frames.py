@@ -56,6 +56,11 @@ class FrameBuilder:
             if built is None:
                 if correcting:
                     _overwrite_slots(actions[-1], clause)    # 向前走五米，不对，三米: the slot said again
+                else:
+                    more = self._more_places(actions[-1] if actions else None, clause)
+                    if more is not None:                     # 检查a301、a302和a303: the same verb again
+                        actions.append(more)
+                        clause_of.append(ci)
                 continue
             action, dx, need = built
             if _negated(clause, utt):
@@ -321,6 +326,22 @@ class FrameBuilder:
                 at = Place(name=self._name(inner), kind=kind, relation=r,
                            in_=[self._name(m[-1]) for m in mods[:-1]])
             a.object = Entity(name=head_name, at=at)
+
+    def _more_places(self, prev: Optional[Action], clause: Clause) -> Optional[Action]:
+        """A clause of nothing but places (a302和a303 after 检查a301、) listed after a Move, MoveIn or
+        Observe of a place: that action again, for those places (joined as written, like nouns)."""
+        if prev is None or prev.verb not in ("Move", "MoveIn", "Observe") or prev.target is None or \
+                prev.target.kind == "object" or prev.object is not None:
+            return None
+        spans = [s for c in clause.chunks for s in c.spans]
+        nouns = [s for s in spans if s.cls in ("dis_s", "dis_g")]
+        if not nouns or any(s.cls not in ("dis_s", "dis_g") and not (s.cls == "o" and s.value == "conj")
+                            for s in spans):
+            return None
+        more = copy.deepcopy(prev)
+        more.target = Place(name=self._joined(nouns, spans), kind=self.lexicon.place_kind(self._name(nouns[0])),
+                            relation=prev.target.relation, in_=[])
+        return more
 
     def _joined(self, nouns: list[Span], spans: list[Span]) -> str:
         """Juxtaposed nouns keep the conjunction as written (钥匙和手机)."""

@@ -69,6 +69,10 @@ CASES = [
     ("用两只手抓住箱子", [{"verb": "PickUp", "object": "箱子"}]),   # grasped by the limb with the clamp
     ("后退到门口", [{"verb": "MoveBack", "direction": "backward", "target": "门口"}]),   # one action (rule 6)
     ("后退然后去a301", [{"verb": "MoveBack", "direction": "backward"}, {"verb": "Move", "target": "a301"}]),
+    # a list of places after the first: the same verb for the rest (planning visits a302和a303 in turn)
+    ("检查a301、a302和a303", [{"verb": "Observe", "target": "a301"}, {"verb": "Observe", "target": "a302和a303"}]),
+    ("去a301、a302", [{"verb": "Move", "target": "a301"}, {"verb": "Move", "target": "a302"}]),
+    ("拿起钥匙，a302", [{"verb": "PickUp", "object": "钥匙"}]),    # not after a place: nothing more
 ]
 
 
