@@ -158,9 +158,9 @@ class FrameBuilder:
         if main.source == "rule":
             clause = Clause([Chunk("V", [main])] + clause.chunks, clause.separated)
         vtype = main.value
-        flat = [s for c in clause.chunks for s in c.spans]
-        if vtype in ("IncreaseSpeedTo", "ReduceSpeedTo") and not any(s.cls == "ve" for s in flat) and \
-                any(s.cls in ("dis_s", "dis_g") for s in flat):
+        all_spans = [s for c in clause.chunks for s in c.spans]
+        if vtype in ("IncreaseSpeedTo", "ReduceSpeedTo") and not any(s.cls == "ve" for s in all_spans) and \
+                any(s.cls in ("dis_s", "dis_g") for s in all_spans):
             vtype = "Move"      # 降到一楼: down to a place, not a speed
         a = Action(verb=vtype)
         frame = self.frames[vtype]
@@ -180,7 +180,6 @@ class FrameBuilder:
         need = "direction"
         after_ex = False
         groups: list[tuple[Chunk, bool, bool]] = []   # chunk, after main verb, after 有没有
-        all_spans = [s for c in clause.chunks for s in c.spans]
         # 左边的电线, 右边的房间: a direction before 的 + noun says where that noun lies.
         noun_dirs: dict[int, str] = {}
         dir_of_noun: set[int] = set()

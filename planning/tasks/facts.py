@@ -151,6 +151,7 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
         return wp if enter else wv.world.place(wp.name + ENTRANCE) or wp
 
     pose, floor = state["pose"], state.get("floor")
+    pose_floor = floor      # pointing and "ahead" are seen from where the robot stands now
 
     def door_towards(side: str):
         """The 门口 of the nearest door on ``side`` of the robot (left, right, forward, backward),
@@ -159,7 +160,7 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
         best = None
         for wp in wv.world.places.values():
             room = wv.world.place(wp.name.removesuffix(ENTRANCE)) if wp.entry.category == "entrance" else None
-            loc = room.location_on(floor) if room is not None else None
+            loc = room.location_on(pose_floor) if room is not None else None
             if loc is None or not loc.doors:
                 continue
             d, b = _bearing(state, loc.doors[0][0], loc.doors[0][1])
@@ -172,13 +173,14 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
     def end_ahead(corridor: Optional[str]):
         """The end of ``corridor`` (None: the one the robot is in) that lies ahead of the robot."""
         if corridor is None:
-            corridor = next((p for p in wv.places_at(pose["x"], pose["y"], floor)
+            corridor = next((p for p in wv.places_at(pose["x"], pose["y"], pose_floor)
                              if wv.world.place(p).entry.category == "corridor"), None)
         wp = wv.world.place(wv.canonical(corridor)) if corridor else None
         if wp is None:
             return None
         yaw = math.radians(pose["yaw"])
-        ends = [(e, e.location_on(floor)) for e in (wv.world.place(wp.name + w) for w in END_WORDS) if e is not None]
+        ends = [(e, e.location_on(pose_floor)) for e in (wv.world.place(wp.name + w) for w in END_WORDS)
+                if e is not None]
         ends = [(e, loc) for e, loc in ends if loc is not None]
         if not ends:
             return None
@@ -204,13 +206,13 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
                 wp = wv.world.place(named.name + COMPASS_ENDS[a["direction"]])     # 去走廊西头: its west end
                 if wp is not None:
                     a = {**a, "direction": None}
-            elif name in ENTRANCE_WORDS and not inside and tgt.get("dir") and floor is not None:
+            elif name in ENTRANCE_WORDS and not inside and tgt.get("dir") and pose_floor is not None:
                 wp = door_towards(tgt["dir"])
             elif name in ENTRANCE_WORDS and inside:
                 wp = entrance_of(inside.pop(), enter)
             elif name in ("门口", "门") and not wv.world.objects_named(name):
                 wp = entrance_of(here, enter) if here else None
-            elif wv.world.place(wv.canonical(name)) is None:   # not a place of its own (东门, 电梯口)
+            elif named is None:     # not a place of its own (东门, 电梯口)
                 word = next((w for w in ENTRANCE_WORDS if name.endswith(w) and len(name) > len(w)), None)
                 wp = entrance_of(name[:-len(word)], enter) if word else None
             if wp is not None:
