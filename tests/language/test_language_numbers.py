@@ -105,6 +105,12 @@ def test_hedges_before_a_number_change_nothing():
     # a superlative is the level itself; a comparative, a step from the speed now
     ("速度调到最快", ("IncreaseSpeedTo", {"level": "fast"})), ("把速度调到最慢", ("ReduceSpeedTo", {"level": "slow"})),
     ("速度调慢一点", ("ReduceSpeed", None)),
+    # 调快 / 调慢 / 调高 / 调低 the speed: the usual way to say it to a device
+    ("把速度调快", ("IncreaseSpeed", None)), ("调快速度", ("IncreaseSpeed", None)), ("把速度调慢", ("ReduceSpeed", None)),
+    ("速度调高一点", ("IncreaseSpeed", None)), ("把速度调低一点", ("ReduceSpeed", None)),
+    ("把速度提高", ("IncreaseSpeed", None)), ("速度降低一点", ("ReduceSpeed", None)),
+    ("把速度调快到300", ("IncreaseSpeedTo", {"mm_s": 300})), ("把速度调高到三百", ("IncreaseSpeedTo", {"mm_s": 300})),
+    ("调慢到每秒八十毫米", ("ReduceSpeedTo", {"mm_s": 80})), ("把速度调低到最慢", ("ReduceSpeedTo", {"level": "slow"})),
 ])
 def test_a_speed_said_without_a_unit_is_in_mm_s(text, want):
     """After a verb that sets the speed, a bare number is mm/s, the unit of the robot's speeds."""
@@ -119,6 +125,7 @@ def test_a_bare_number_elsewhere_is_no_speed():
     assert [q.cls for q in find_quantities("降到一楼")] == ["dis_s"]
     assert [q.cls for q in find_quantities("加速到150毫米每秒")] == ["ve"]
     assert not [q for q in find_quantities("提到三十") if q.cls == "ve"]      # 提到: mentioned, not a speed verb
+    assert [(q.cls, q.value) for q in find_quantities("把机械臂调高到三十厘米")] == [("dis", {"m": 0.3})]
 
 
 @pytest.mark.parametrize("text, want", [("三步半", {"steps": 3}), ("一步半", {"steps": 1}), ("半步", {"amount": "little"}),
