@@ -34,6 +34,10 @@ POLITE_TAIL = re.compile(r"[ ,]*(?:谢谢(?:你|您|啦|了)?|好吗|好不好|�
 # not a demonstrative (这个 箱子 拿起来 keeps its 这个).
 HESITATION = re.compile(r"^(?:(?:嗯+|呃+|额+|啊+)[ ,]*|(?:那个|这个)[ ,]+(?=你|您|请|帮|麻烦|就|先|嗯|呃|那个|这个|咱|机器人))+")
 
+# 回到原地, 返回原处: back to where the robot was, 原来的位置 (a place); elsewhere 原地 is "on the
+# spot" (原地转一圈, 原地待命), a stop word.
+RETURN_TO_SPOT = re.compile(r"((?:回到|返回到|返回|(?<![放拿送搬挪摆装扔推移塞挂])回|退回到|退回|走回到|走回|退到)(?:了)?)(?:原地|原处|原位)")
+
 
 _T2S = None
 
@@ -64,6 +68,7 @@ def normalise(text: str) -> str:
     # a三零六, 五零二房间: ASR spells room digits out; a room code has them as digits.
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
+    t = RETURN_TO_SPOT.sub(r"\1原来的位置", t)
     t = re.sub(r"\s+", " ", t).strip()
     t = re.sub(r",+", ",", t).strip(",")
     return t

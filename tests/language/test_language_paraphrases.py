@@ -73,6 +73,18 @@ CASES = [
     ("检查a301、a302和a303", [{"verb": "Observe", "target": "a301"}, {"verb": "Observe", "target": "a302和a303"}]),
     ("去a301、a302", [{"verb": "Move", "target": "a301"}, {"verb": "Move", "target": "a302"}]),
     ("拿起钥匙，a302", [{"verb": "PickUp", "object": "钥匙"}]),    # not after a place: nothing more
+    ("搜查a301", [{"verb": "Observe", "target": "a301"}]),
+    ("搜一下a302房间", [{"verb": "Observe", "target": "a302"}]),
+    ("把窥视镜伸进门缝", [{"verb": "Stretch", "use": "speculum", "target": "门缝"}]),
+    # 回到原地: back to where it was (a place, 起点); 原地转, 原地待命: on the spot, no place
+    ("回到原地", [{"verb": "Move", "target": "原来的位置"}]),
+    ("退回原处", [{"verb": "MoveBack", "direction": "backward", "target": "原来的位置"}]),
+    ("原地向左转", [{"verb": "Turn", "direction": "left"}]),
+    ("把钥匙放回原处", [{"verb": "Take", "object": "钥匙"}]),     # the key's own place, not the robot's start
+    ("面向东边", [{"verb": "Turn", "direction": "east"}]),
+    ("面朝北方然后前进三米", [{"verb": "Turn", "direction": "north"},
+                    {"verb": "Move", "direction": "forward", "distance": {"m": 3}}]),
+    ("朝向门口走", [{"verb": "Move", "target": "门口"}]),
 ]
 
 

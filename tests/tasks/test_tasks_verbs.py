@@ -138,6 +138,17 @@ def test_move_to_a_floor_and_back_to_the_start(world):
         assert b["type"] == "follow_path" and b["waypoints"][-1] == [pytest.approx(s["x"]), pytest.approx(s["y"]), s["floor"]]
 
 
+@pytest.mark.parametrize("text", ["回到原地", "退回原处", "回到出发点"])
+def test_back_to_the_spot_said_goes_to_the_start(world, text):
+    """回到原地 as said: back where the robot set out from, from another floor too."""
+    from interaction.language import parse
+
+    on5 = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 5}
+    (b,) = actions(parse(text).to_json(), on5, world)
+    s = world.start
+    assert b["type"] == "follow_path" and b["waypoints"][-1] == [pytest.approx(s["x"]), pytest.approx(s["y"]), s["floor"]]
+
+
 def test_upstairs_and_downstairs_are_the_next_floor(world):
     """上楼 / 下楼: the next floor the elevator serves above or below (floors 1, 3, 5), counted
     from where the Command has taken the robot; past the top there is nowhere to go."""
