@@ -120,7 +120,13 @@ def split_joined_places(actions: list[dict[str, Any]], wv: Any) -> tuple[list[di
     return out, origin
 
 
-def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any]) -> list[dict[str, Any]]:
+# verbs whose place the robot goes to (an Observe of a room looks in it from inside): the room
+# and the floor the Command has taken it to, for the actions after
+PLACE_VISITS = ("Move", "MoveIn", "MoveBack", "Observe")
+
+
+def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
+                  origin: Optional[list[int]] = None) -> list[dict[str, Any]]:
     """Targets as the world names them.
 
     - The way into a place: a Move, MoveIn, MoveBack or Observe whose target is the entrance of
@@ -135,11 +141,12 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
     - The room: a Leave or an Observe of 房间 (退出房间, 检查这个房间) is of the room the Command went
       to last, else of the room the robot is in.
     - Up or down: a Move up or down with no place and no distance (上楼, 下楼) goes to the next
-      floor the elevator comes out on above or below the one the robot is on by then.
+      floor the elevator comes out on above or below the one the robot is on by then; past the top
+      or the bottom floor, a PlanningError ``no_route`` names the floors there are (its source:
+      ``origin[i]``, the Command action the i-th comes from, when given).
 
-    Any other action is unchanged, and so is an entrance of a place the world does not know, a
-    bare one with no room to take it from, or a floor past the top or the bottom (planning
-    reports those)."""
+    Any other action is unchanged, and so is an entrance of a place the world does not know, or
+    a bare one with no room to take it from (planning reports those)."""
     if wv is None:
         return actions
     from planning.world.world import ENTRANCE
@@ -189,7 +196,7 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
     here = next((p for p in wv.places_at(pose["x"], pose["y"], floor) if wv.world.place(p + ENTRANCE)), None)
     floors = sorted(n for n in wv.world.floors if wv.world.place(f"{n}楼") is not None)
     out = []
-    for a in actions:
+    for i, a in enumerate(actions):
         tgt = a.get("target")
         if tgt and a["verb"] in ("Leave", "Observe") and tgt["name"] in ROOM_WORDS and here:
             a = {**a, "target": {**tgt, "name": here, "kind": "indoor", "in": []}}
@@ -220,11 +227,15 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any])
                 a = {**a, "target": {**tgt, "name": wp.name, "kind": wp.kind, "relation": relation, "in": inside}}
         elif _floor_step(a) and floor in floors:
             k = floors.index(floor) + (1 if a["direction"] == "up" else -1)
-            if 0 <= k < len(floors):
-                a = {**a, "direction": None,
-                     "target": {"name": f"{floors[k]}楼", "kind": "indoor", "relation": "to", "in": [], "dir": None}}
+            if not 0 <= k < len(floors):
+                source = origin[i] if origin else i
+                side = "above" if a["direction"] == "up" else "below"
+                raise PlanningError("no_route", f"{a['verb']} (action {source + 1}): no floor {side} floor {floor}: "
+                                    f"the elevator serves floors {', '.join(map(str, floors))}", source)
+            a = {**a, "direction": None,
+                 "target": {"name": f"{floors[k]}楼", "kind": "indoor", "relation": "to", "in": [], "dir": None}}
         tgt = a.get("target")
-        if tgt and a["verb"] in ("Move", "MoveIn", "MoveBack") and tgt.get("kind") != "object":
+        if tgt and a["verb"] in PLACE_VISITS and tgt.get("kind") != "object":
             went = wv.world.place(wv.canonical(tgt["name"]))
             if went is not None and wv.world.place(went.name + ENTRANCE):
                 here = went.name

@@ -151,7 +151,8 @@ def test_back_to_the_spot_said_goes_to_the_start(world, text):
 
 def test_upstairs_and_downstairs_are_the_next_floor(world):
     """上楼 / 下楼: the next floor the elevator serves above or below (floors 1, 3, 5), counted
-    from where the Command has taken the robot; past the top there is nowhere to go."""
+    from where the Command has taken the robot (looking in a room takes it there too); past the
+    top or the bottom the error says which floors there are."""
     def end(c, st):
         return [a["waypoints"][-1][2] for a in actions(c, st, world) if a["type"] == "follow_path"]
 
@@ -160,8 +161,14 @@ def test_upstairs_and_downstairs_are_the_next_floor(world):
     up, down = act("Move", direction="up"), act("Move", direction="down")
     assert end(cmd(up), on3) == [5] and end(cmd(down), on3) == [1] and end(cmd(down), on5) == [3]
     assert end(cmd(down, down), on5) == [3, 1]
-    with pytest.raises(PlanningError, match="cannot go up"):
+    with pytest.raises(PlanningError, match="no floor above floor 5: the elevator serves floors 1, 3, 5") as top:
         plan(cmd(up), on5, world)
+    assert (top.value.reason, top.value.source) == ("no_route", 0)
+    with pytest.raises(PlanningError, match=r"\(action 3\): no floor below floor 1") as bottom:
+        plan(cmd(down, down, down), on5, world)
+    assert bottom.value.source == 2
+    on1 = dict(on3, floor=1)
+    assert end(cmd(act("Observe", target=place("a301", relation="in")), up), on1) == [3, 5]
     with pytest.raises(PlanningError, match="cannot go up"):      # a distance up is no floor
         plan(cmd(act("Move", direction="up", distance={"m": 1})), on3, world)
 
@@ -240,6 +247,13 @@ def test_leave_or_look_at_the_room_with_no_name(world):
     assert [g["type"] for g in got] == ["follow_path", "observe"]
     with pytest.raises(PlanningError, match="房间"):       # in the corridor: no room to leave
         plan(cmd(act("Leave", target=place("房间", relation="from"))), None, world)
+    # an Observe of a room is looked at from inside it: 检查a301然后退出房间 leaves a301
+    got = actions(cmd(act("Observe", target=place("a301", relation="in")),
+                      act("Leave", target=place("房间", kind="indoor", relation="from"))), in_a306, world)
+    assert [g["type"] for g in got] == ["follow_path", "observe", "follow_path"]
+    a301 = world.place("a301").location_on(3)
+    assert got[0]["waypoints"][-1][:2] == [pytest.approx(a301.x), pytest.approx(a301.y)]
+    assert 7.0 <= got[2]["waypoints"][-1][1] <= 9.0 and abs(got[2]["waypoints"][-1][0] - a301.x) < 2.0
 
 
 def test_leave_a_room_the_robot_is_not_in_needs_nothing(world):
