@@ -101,6 +101,8 @@ def test_stop_words_change_nothing():
 @pytest.mark.parametrize("text,mode", [
     ("切换到手势模式", "posture"), ("请切换到语音模式", "speech"), ("换成组合模式", "combined"),
     ("进入组合模式吧", "combined"), ("向前走", None), ("切换到2+4步态", None),
+    # the paper's silent mode, for covert reconnaissance, is the posture mode
+    ("进入静默模式", "posture"), ("保持静默", "posture"), ("回到语音模式", "speech"), ("回到a301", None),
 ])
 def test_mode_switch(text, mode):
     assert mode_switch(text) == mode
