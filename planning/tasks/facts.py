@@ -11,6 +11,8 @@ from typing import Any, Optional
 
 from clingo import Function, Number, String, Symbol
 
+from planning.world.world import OUTDOOR
+
 from .errors import PlanningError
 from .robot import robot_data
 from .validate import check_command
@@ -411,6 +413,10 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
     out += [fact("place", p) for p in wv.located_places()]
     out += [fact("generic_place", p) for p in wv.generic_places()]
     out += [fact("init", fact("at", p)) for p in wv.places_at(pose["x"], pose["y"], floor)]
+    building = wv.world.building
+    if floor != OUTDOOR and any(a["verb"] == "Leave" and a.get("target") and a["target"].get("kind") != "object"
+                                and wv.canonical(a["target"]["name"]) == building for a in actions):
+        out.append(fact("init", fact("at", building)))     # 离开新主楼 said indoors: the robot is in it
 
     def est_m(x: float, y: float, f: Optional[int]) -> float:
         return math.hypot(x - pose["x"], y - pose["y"]) + (OTHER_FLOOR_M if f != floor else 0.0)

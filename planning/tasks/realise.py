@@ -12,12 +12,15 @@ from typing import Any, Optional
 
 from clingo import Symbol
 
+from planning.world.world import OUTDOOR
+
 from .errors import PlanningError
 from .facts import Scene, body_frame, footprint_point, norm_deg
 from .robot import robot_data
 
 FACE_TOLERANCE_DEG = 3.0
 MIN_WALK_M = 0.05    # shorter steps are within the limb's reach anyway
+LEAVE_SPOT_M = 10.0  # leaving an outdoor spot: this far along a road (a spot is the 5 m around it)
 
 
 @dataclass
@@ -142,6 +145,10 @@ class Realiser:
 
     def goto(self, place: str, speed: int, gait: str, source: int, leave: bool = False) -> None:
         goal: Any = place
+        if leave and (self.pose.floor == OUTDOOR or place == self.scene.world.world.building):
+            # an outdoor spot, or the building (from inside too): off along a road
+            self.follow(self._route_to(self._off_spot(place, source), f"{place}外"), speed, gait, source)
+            return
         if leave:
             # leaving a room ends on the corridor's centre line, at the point nearest the robot
             loc = self.scene.world.location("走廊", self.pose.floor)
@@ -153,6 +160,25 @@ class Realiser:
             else:
                 goal = ((x0 + x1) / 2, min(max(self.pose.y, y0 + 0.5), y1 - 0.5), loc.floor)
         self.follow(self._route_to(goal, "走廊" if leave else place), speed, gait, source)
+
+    def _off_spot(self, place: str, source: int) -> tuple[float, float, int]:
+        """Where leaving an outdoor spot ends: LEAVE_SPOT_M along the road from it that heads
+        most nearly where the robot faces (the whole road when it is shorter)."""
+        world = self.scene.world.world
+        wp = world.place(place)
+        loc = next((loc for loc in wp.locations if loc.floor == OUTDOOR), None) if wp is not None else None
+        roads = world.roads.neighbours().get(loc.node, []) if loc is not None and loc.node else []
+        if not roads:
+            raise PlanningError("no_route", f"no route out of {place}: no road leads from it", source)
+        yaw = math.radians(self.pose.yaw)
+
+        def ahead(item: tuple[str, float]) -> float:
+            nx, ny = world.roads.nodes[item[0]]
+            return -((nx - loc.x) * math.cos(yaw) + (ny - loc.y) * math.sin(yaw)) / max(math.hypot(nx - loc.x, ny - loc.y), 1e-6)
+
+        nx, ny = world.roads.nodes[min(roads, key=ahead)[0]]
+        f = min(1.0, LEAVE_SPOT_M / max(math.hypot(nx - loc.x, ny - loc.y), 1e-6))
+        return (loc.x + f * (nx - loc.x), loc.y + f * (ny - loc.y), OUTDOOR)
 
     def reach(self, limb: str, target: str, source: int) -> None:
         r = robot_data()

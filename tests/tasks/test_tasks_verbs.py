@@ -256,6 +256,23 @@ def test_leave_or_look_at_the_room_with_no_name(world):
     assert 7.0 <= got[2]["waypoints"][-1][1] <= 9.0 and abs(got[2]["waypoints"][-1][0] - a301.x) < 2.0
 
 
+def test_leave_the_building_and_an_outdoor_spot(world):
+    """离开新主楼 said inside goes out of the building and 10 m down its road; 离开维视酒店 said at
+    the hotel walks 10 m along the road ahead (it went to a corridor of the building)."""
+    (a,) = actions(cmd(act("Leave", target=place("新主楼", kind="outdoor", relation="from"))), None, world)
+    x, y = world.roads.nodes[world.roads.spots["新主楼"]]
+    assert a["type"] == "follow_path" and {w[2] for w in a["waypoints"]} >= {3, 0}
+    end = a["waypoints"][-1]
+    assert end[2] == 0 and math.hypot(end[0] - x, end[1] - y) == pytest.approx(10.0, abs=0.01)
+    hx, hy = world.roads.nodes["hotel"]
+    for yaw in (0, 180):
+        at_hotel = {"pose": {"x": hx, "y": hy, "z": 0, "yaw": yaw}, "floor": 0}
+        (b,) = actions(cmd(act("Leave", target=place("维视酒店", kind="outdoor", relation="from"))), at_hotel, world)
+        ex, ey, ef = b["waypoints"][-1]
+        assert ef == 0 and math.hypot(ex - hx, ey - hy) == pytest.approx(10.0, abs=0.01)
+        assert (ex - hx) * math.cos(math.radians(yaw)) > 0        # the road ahead
+
+
 def test_leave_a_room_the_robot_is_not_in_needs_nothing(world):
     p = plan(cmd(act("Leave", target=place("会议室", relation="from"))), None, world)
     assert p.actions == [] and "nothing to do" in p.text
