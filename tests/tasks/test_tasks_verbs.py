@@ -415,6 +415,19 @@ def test_take_out_what_is_said_to_be_in_the_box(world):
     assert got[0]["waypoints"][-1] == named[0]["waypoints"][-1]
 
 
+def test_take_out_with_no_place_said(world):
+    """去a306把危险品拿出来: no source is said, so the object comes out of where it is, the one in
+    the room the Command went to (there is another 危险品 in a506); it was 'which target'."""
+    c = cmd(act("Move", target=place("a306")), act("TakeOut", object=obj("危险品")))
+    got = actions(c, None, world)
+    ks = [a["type"] for a in got]
+    assert ks[0] == "follow_path" and "limb_lift" in ks and got[-1]["type"] == "limb_reach"
+    a306 = world.place("a306").location_on(3)
+    assert got[0]["waypoints"][-1][2] == 3 and abs(got[0]["waypoints"][-1][0] - a306.x) < 3.0
+    with pytest.raises(PlanningError, match="object"):       # and with nothing named, what to take
+        plan(cmd(act("TakeOut")), None, world)
+
+
 def test_stretch_the_speculum_into_the_crevice(world):
     c = cmd(act("Stretch", use="speculum", target=place("门缝", kind="object", relation="into"),
                 speed={"level": "slow"}))

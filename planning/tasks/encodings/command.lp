@@ -147,7 +147,8 @@ error(I, unknown_place(P)) :- place_target(I, P), not place(P), not generic_plac
 error(I, unknown_place(P)) :- cmd_object_at(I, P), not place(P), not generic_place(P).
 
 error(I, missing("target")) :- cmd(I, "Take"), not cmd_target(I, _, _, _).
-error(I, missing("target")) :- cmd(I, "TakeOut"), not cmd_target(I, _, _, _).
+% 去a306把危险品拿出来: with no place said, the object comes out of where it is
+error(I, missing("target")) :- cmd(I, "TakeOut"), not cmd_target(I, _, _, _), not cmd_object(I, _).
 
 % ---- going to places and objects --------------------------------------------
 % (a MoveBack with a place or an object, 返回出发的地方 / 退回到箱子旁边, goes there like a Move)
