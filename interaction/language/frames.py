@@ -261,7 +261,8 @@ class FrameBuilder:
             # robot picks it up, as for 搬开), it does not walk the robot to it
             a.verb, vtype = "PickUp", "PickUp"
             a.object, a.target = Entity(a.target.name, a.target.dir), None
-        _verb_rules(a, vtype, utmost=any(s.cls == "ve" and s.text.startswith("最") for s in all_spans))
+        utmost = next((s.text for s in all_spans if s.cls == "ve" and s.text.startswith("最")), None)
+        _verb_rules(a, vtype, utmost=utmost)
         if a.verb == "Change" and a.gait is None and a.speed is None:
             return None
         return a, dx, need
@@ -398,8 +399,21 @@ def _main_verb(verbs: list[Span]) -> Span:
     return verbs[0]
 
 
-def _verb_rules(a: Action, vtype: str, utmost: bool = False) -> None:
-    """Verb-specific slot rules; ``utmost``: the speed said is a superlative (最快, 最低速度)."""
+# a superlative that, said of a part, is how high or low, not how fast: 把身体降到最低, 抬到最高
+_UTMOST_HEIGHT = {"最高", "最低", "最大", "最小"}
+_BODY_PARTS = {"body", "left_limb", "right_limb"} | {f"leg_{i}" for i in range(1, 7)}
+
+
+def _verb_rules(a: Action, vtype: str, utmost: Optional[str] = None) -> None:
+    """Verb-specific slot rules; ``utmost``: the superlative the speed was said with (最快,
+    最低速度), if any."""
+    if vtype in ("IncreaseSpeedTo", "ReduceSpeedTo") and a.use in _BODY_PARTS and \
+            not (a.speed and "mm_s" in a.speed):
+        # 把身体降到最低, 把左臂提到最高: 降到/提到 said of a part move it, not the speed
+        a.verb = vtype = "PutDown" if vtype == "ReduceSpeedTo" else "PutUp"
+        a.speed = None
+    if vtype in ("PutUp", "PutDown") and utmost in _UTMOST_HEIGHT:
+        a.speed = None
     if vtype == "Move" and a.speed and "level" in a.speed and all(
             getattr(a, f) is None for f in ("use", "object", "target", "direction", "distance",
                                             "angle_deg", "duration_s", "gait")):

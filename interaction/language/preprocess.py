@@ -38,6 +38,10 @@ HESITATION = re.compile(r"^(?:(?:嗯+|呃+|额+|啊+)[ ,]*|(?:那个|这个)[ ,]
 # spot" (原地转一圈, 原地待命), a stop word.
 RETURN_TO_SPOT = re.compile(r"((?:回到|返回到|返回|(?<![放拿送搬挪摆装扔推移塞挂])回|退回到|退回|走回到|走回|退到)(?:了)?)(?:原地|原处|原位)")
 
+# 沿着走廊走到头 / 走到底: to the end (尽头) of the way; elsewhere 到头 and 到底 are other words
+# (摄像头, 你到底在哪).
+TO_THE_END = re.compile(r"(?<=[走跑挪移动爬退])到(?:头|底)(?!部|发)")
+
 
 _T2S = None
 
@@ -69,6 +73,7 @@ def normalise(text: str) -> str:
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = RETURN_TO_SPOT.sub(r"\1原来的位置", t)
+    t = TO_THE_END.sub("到尽头", t)
     t = re.sub(r"\s+", " ", t).strip()
     t = re.sub(r",+", ",", t).strip(",")
     return t

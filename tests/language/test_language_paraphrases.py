@@ -85,6 +85,16 @@ CASES = [
     ("面朝北方然后前进三米", [{"verb": "Turn", "direction": "north"},
                     {"verb": "Move", "direction": "forward", "distance": {"m": 3}}]),
     ("朝向门口走", [{"verb": "Move", "target": "门口"}]),
+    # a superlative of a part is how high or low, of the speed how fast
+    ("把速度降到最低", [{"verb": "ReduceSpeedTo", "speed": {"level": "slow"}}]),
+    ("速度调到最大", [{"verb": "IncreaseSpeedTo", "speed": {"level": "fast"}}]),
+    ("把身体降到最低", [{"verb": "PutDown", "use": "body"}]),
+    ("把左臂抬到最高", [{"verb": "PutUp", "use": "left_limb"}]),
+    ("把左臂抬到最高处", [{"verb": "PutUp", "use": "left_limb"}]),
+    ("以最快速度抬起左臂", [{"verb": "PutUp", "use": "left_limb", "speed": {"level": "fast"}}]),
+    ("沿着走廊走到头", [{"verb": "Move", "target": "尽头"}]),       # as 沿着走廊走到尽头: the end ahead
+    ("往前走到底然后右转", [{"verb": "Move", "direction": "forward", "target": "尽头"}, {"verb": "Turn", "direction": "right"}]),
+    ("保持当前速度前进", [{"verb": "Move", "direction": "forward"}]),
 ]
 
 
