@@ -288,7 +288,7 @@ def robot_facts() -> list[Symbol]:
            fact("speed_max", r["speed_mm_s"]["max"]),
            fact("little_mm", mm(r["distance_m"]["little"])), fact("step_mm", mm(r["distance_m"]["step"])),
            fact("default_move_mm", mm(r["distance_m"]["default_move"])),
-           fact("default_turn", ddeg(r["default_turn_deg"])),
+           fact("default_turn", ddeg(r["default_turn_deg"])), fact("little_turn", ddeg(r["little_turn_deg"])),
            fact("default_keep", int(r["default_keep_s"] * 1000)),
            fact("body_rotate_max", ddeg(r["body_rotate"]["max_deg"])),
            fact("body_rotate_rate", int(r["body_rotate"]["rate_deg_s"]))]

@@ -36,6 +36,27 @@ def test_move_speed(speed, mm_s):
     assert a["estimate_s"] == pytest.approx(5000 / mm_s, rel=0.01)
 
 
+def test_move_for_a_time():
+    """向前走三十秒: as far as the speed goes in that time, at the speed its turn comes with
+    (the speed said, else the speed then); a distance said wins."""
+    (a,) = actions(cmd(act("Move", direction="forward", duration_s=30)))
+    assert (a["type"], a["distance_m"], a["speed_mm_s"]) == ("walk", pytest.approx(1.8), 60)
+    (b,) = actions(cmd(act("Move", direction="forward", duration_s=10, speed={"level": "fast"})))
+    assert b["distance_m"] == pytest.approx(1.5)
+    got = actions(cmd(act("IncreaseSpeedTo", speed={"mm_s": 120}), act("MoveBack", direction="backward", duration_s=5)))
+    assert got[-1]["distance_m"] == pytest.approx(0.6) and got[-1]["heading_deg"] == 180
+    (c,) = actions(cmd(act("Move", direction="forward", duration_s=30, distance={"m": 2})))
+    assert c["distance_m"] == pytest.approx(2.0)
+
+
+def test_turn_a_little():
+    """左转一点: a small turn (15°), not the default quarter turn."""
+    (a,) = actions(cmd(act("Turn", direction="left", distance={"amount": "little"})))
+    assert a["angle_deg"] == pytest.approx(15)
+    (b,) = actions(cmd(act("Turn", direction="right", distance={"amount": "little"})))
+    assert b["angle_deg"] == pytest.approx(-15)
+
+
 @pytest.mark.parametrize("direction, heading", [("left", 90), ("right", -90), ("backward", 180)])
 def test_move_sideways_and_back(direction, heading):
     (a,) = actions(cmd(act("Move", direction=direction, distance={"m": 1})))

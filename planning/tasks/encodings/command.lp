@@ -43,7 +43,10 @@ error(I, bad_direction(V, D)) :- walkish(I), cmd(I, V), cmd_dir(I, D), not cmd(I
 dist(I, D) :- walkish(I), cmd_dist_mm(I, D).
 dist(I, D * N) :- walkish(I), cmd_dist_steps(I, N), step_mm(D).
 dist(I, D) :- walkish(I), cmd_dist_little(I), little_mm(D).
-dist(I, D) :- walkish(I), not has_dist(I), default_move_mm(D).
+% 向前走三十秒: a walk for a time and no distance goes as far as its speed takes it then
+% (plan.lp: the speed when its turn comes)
+timed_walk(I, T) :- walkish(I), not has_dist(I), cmd_duration(I, T), T > 0.
+dist(I, D) :- walkish(I), not has_dist(I), not timed_walk(I, _), default_move_mm(D).
 kind(I, walk) :- walkish(I).
 
 error(I, missing("target")) :- cmd(I, "MoveIn"), not cmd_target(I, _, _, _), not cmd_dir(I, _), not has_dist(I).
@@ -55,7 +58,8 @@ turn_sign("right", -1). turn_sign("clockwise", -1).
 body_turn(I) :- cmd(I, "Turn"), cmd_use(I, "body").
 turn_mag(I, A) :- cmd(I, "Turn"), cmd_angle(I, A).
 turn_mag(I, A) :- cmd(I, "Turn"), not cmd_angle(I, _), body_turn(I), body_rotate_max(A).
-turn_mag(I, A) :- cmd(I, "Turn"), not cmd_angle(I, _), not body_turn(I), default_turn(A).
+turn_mag(I, A) :- cmd(I, "Turn"), not cmd_angle(I, _), not body_turn(I), not cmd_dist_little(I), default_turn(A).
+turn_mag(I, A) :- cmd(I, "Turn"), not cmd_angle(I, _), not body_turn(I), cmd_dist_little(I), little_turn(A).   % 左转一点
 signed_turn(I, S * A) :- cmd(I, "Turn"), cmd_dir(I, D), turn_sign(D, S), turn_mag(I, A).
 signed_turn(I, A) :- cmd(I, "Turn"), not cmd_dir(I, _), turn_mag(I, A).
 signed_turn(I, 1800) :- cmd(I, "Turn"), not body_turn(I), cmd_dir(I, "backward").

@@ -8,6 +8,8 @@
 
 act(t, walk(H, D, S, G), I) :- occurs(do(I), t), kind(I, walk), heading(I, H), dist(I, D),
                                cur_speed(S, t - 1), holds(gait(G), t - 1).
+act(t, walk(H, S * T / 1000, S, G), I) :- occurs(do(I), t), kind(I, walk), heading(I, H), timed_walk(I, T),
+                                           cur_speed(S, t - 1), holds(gait(G), t - 1).
 act(t, turn(A, G), I) :- occurs(do(I), t), kind(I, turn), signed_turn(I, A), holds(gait(G), t - 1).
 act(t, turn(H, G), I) :- occurs(face(I), t), face_turn(I, H), holds(gait(G), t - 1).
 act(t, body_rotate(A), I) :- occurs(do(I), t), kind(I, body_rotate), signed_turn(I, A).
