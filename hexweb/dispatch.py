@@ -8,7 +8,9 @@ when the robot (re)connects, so nothing is lost across reconnects or restarts.
 """
 from __future__ import annotations
 
+import dataclasses
 import logging
+import math
 import time
 
 from channels.db import database_sync_to_async
@@ -90,7 +92,13 @@ def mark_gone(robot_id: str) -> None:
 
 async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: str = "combined",
                       transcript: dict | None = None) -> dict:
-    """Parse ``text``, plan it and send it to ``robot_id``; returns the interaction record."""
+    """Parse ``text``, plan it and send it to ``robot_id``; returns the interaction record. A
+    question for the way (去a306怎么走) is answered with the route, and nothing is sent."""
+    place = await run_cpu(_asked_way, text)
+    if place is not None:
+        command = await run_cpu(understand, "去" + place)
+        return await answer_route(robot_id, dataclasses.replace(command, text=text), source=source, mode=mode,
+                                  transcript=transcript)
     command = await run_cpu(understand, text)
     return await submit_command(robot_id, command, text=text, source=source, mode=mode,
                                 transcript=transcript)
@@ -119,6 +127,53 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
     return record
 
 
+def _asked_way(text: str) -> str | None:
+    from interaction.language import route_query
+
+    try:
+        return route_query(text)
+    except Exception:  # never the service: the text is then read as a command
+        log.exception("route_query failed for %r", text[:80])
+        return None
+
+
+async def answer_route(robot_id: str, command: Command, *, source: str = "text", mode: str = "combined",
+                       transcript: dict | None = None) -> dict:
+    """Plan the Move a route question asks for, from where the robot is, and store it as
+    ``answered`` with its length and time in the reason; the robot is sent nothing."""
+    plan_json, reason = None, None
+    if command.error or command.needs:
+        reason = "不知道去哪里：" + (command.error or ", ".join(command.needs))
+    else:
+        plan_json, reason = await run_cpu(make_plan, command.to_json(), latest_telemetry(robot_id))
+    if plan_json is not None:
+        reason = route_summary(plan_json)
+    record = await _record(robot_id, command.text, source, mode, command.to_json(), None, None,
+                           transcript, plan_json, reason, answered=True)
+    await broadcast({"type": "interaction", "interaction": record})
+    return record
+
+
+def route_summary(plan: dict) -> str:
+    """路线 …: the way a plan goes, its length and time, for a route question."""
+    legs = [a for a in plan["actions"] if a["type"] in ("follow_path", "walk")]
+    if not legs:
+        return "已在目的地"
+    metres = 0.0
+    for a in legs:
+        if a["type"] == "walk":
+            metres += float(a.get("distance_m") or 0.0)
+            continue
+        w = a["waypoints"]     # walked on each floor; a floor change is the elevator's
+        metres += sum(math.hypot(q[0] - p[0], q[1] - p[1]) for p, q in zip(w, w[1:])
+                      if (p[2:3] or [None]) == (q[2:3] or [None]))
+    floors = [w[2] for a in legs if a["type"] == "follow_path" for w in a["waypoints"] if len(w) > 2]
+    via = [f for k, f in enumerate(floors) if k == 0 or f != floors[k - 1]]
+    where = ("，经" + "→".join("室外" if f == 0 else f"{f}楼" for f in via)) if len(via) > 1 else ""
+    seconds = round(float(plan.get("estimate_s") or 0))
+    return f"路线 {metres:.1f} 米{where}，约 {seconds // 60} 分 {seconds % 60} 秒（仅查询，未发送）"
+
+
 async def record_rejection(robot_id: str, command: Command, reason: str, *, source: str, mode: str,
                            transcript: dict | None = None) -> dict:
     """Store an input the dialogue turned down (timeout, missing slot, cancelled) with its reason."""
@@ -129,15 +184,18 @@ async def record_rejection(robot_id: str, command: Command, reason: str, *, sour
 
 
 @database_sync_to_async
-def _record(robot_id, text, source, mode, command, fused, posture, transcript, plan, reason) -> dict:
+def _record(robot_id, text, source, mode, command, fused, posture, transcript, plan, reason,
+            answered: bool = False) -> dict:
     with transaction.atomic():
         robot = Robot.objects.get(pk=robot_id)
         status = Interaction.Status.QUEUED if plan else Interaction.Status.REJECTED
+        if answered and plan:
+            status = Interaction.Status.ANSWERED
         rec = Interaction.objects.create(
             robot=robot, source=source, mode=mode, text=text, command=command,
             fused_command=fused, posture=posture, transcript=transcript, plan=plan,
             status=status, reason=reason or "")
-        if plan:
+        if plan and not answered:
             if plan.get("immediate"):
                 _cancel_pending(robot_id, reason="pre-empted by " + (text or "an immediate command"))
             ActionOutcome.objects.bulk_create([

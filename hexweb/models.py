@@ -71,6 +71,7 @@ class Interaction(models.Model):
         REJECTED = "rejected"
         WAITING = "waiting"      # asking the operator for a missing slot or a confirmation
         CANCELLED = "cancelled"
+        ANSWERED = "answered"    # a route question (去a306怎么走): planned and shown, never sent
 
     created = models.DateTimeField(auto_now_add=True)
     updated = models.DateTimeField(auto_now=True)

@@ -48,7 +48,7 @@ def schema() -> dict:
             "command": {"$ref": "#/components/schemas/Command"},
             "fused_command": {"oneOf": [{"type": "null"}, {"$ref": "#/components/schemas/Command"}]},
             "plan": {"$ref": "#/components/schemas/Plan"},
-            "status": {"enum": ["queued", "running", "done", "failed", "rejected", "waiting", "cancelled"]},
+            "status": {"enum": ["queued", "running", "done", "failed", "rejected", "waiting", "cancelled", "answered"]},
             "reason": {"type": ["string", "null"]}, "mode": {"type": "string"},
             "actions": {"type": "array", "items": {"$ref": "#/components/schemas/ActionOutcome"}}}},
         "Pose": {"type": "object", "properties": {k: {"type": "number"} for k in ("x", "y", "z", "yaw")}},
@@ -80,7 +80,9 @@ def schema() -> dict:
             "/api/health": {"get": {"summary": "Service and robot link state", "security": [],
                                     "responses": {"200": _ok("ok", "Health")}}},
             "/api/commands": {
-                "post": {"summary": "Understand a Chinese instruction, plan it and send it to a robot",
+                "post": {"summary": "Understand a Chinese instruction, plan it and send it to a robot; "
+                                    "a question for the way (去a306怎么走) is answered with the route "
+                                    "(status answered, the length and time in reason) and sends nothing",
                          "requestBody": {"required": True, "content": {"application/json": {
                              "schema": {"$ref": "#/components/schemas/CommandRequest"}}}},
                          "responses": {"201": _ok("the interaction record", "Interaction"),

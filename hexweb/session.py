@@ -269,6 +269,11 @@ class ConsoleSession:
                     posture=ev.detection or ({"posture": ev.posture} if ev.posture else None))
                 await self.send({"type": "dispatched", "interaction": record,
                                  "brackets": ev.command.to_brackets(), "event": data})
+            elif ev.kind == "query":
+                await self._require_robot()
+                record = await dispatch.answer_route(self.robot_id, ev.command, source=ev.source or source,
+                                                     mode=ev.mode.value, transcript=transcript)
+                await self.send({"type": "route", "interaction": record, "event": data})
             elif ev.kind == "rejected" and ev.command is not None and self.robot_id:
                 record = await dispatch.record_rejection(
                     self.robot_id, ev.parsed or ev.command, ev.text, source=ev.source or source,

@@ -70,7 +70,7 @@ from __future__ import annotations
 import json
 import re
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable, Optional
 
@@ -82,7 +82,7 @@ from interaction.fusion.window import FusionWindow
 _DIALOGUE = json.loads((Path(__file__).with_name("data") / "dialogue.json").read_text(encoding="utf-8"))
 _MSG = _DIALOGUE["messages"]
 
-EVENT_KINDS = ("dispatch", "ask", "confirm_request", "rejected", "cancelled", "mode", "ack", "info")
+EVENT_KINDS = ("dispatch", "ask", "confirm_request", "rejected", "cancelled", "mode", "ack", "info", "query")
 DESTRUCTIVE_VERBS = tuple(_DIALOGUE["confirm"]["verbs"])
 
 # Replies are matched whole, after dropping punctuation and polite fillers.
@@ -221,6 +221,12 @@ class InteractionSession:
             return events + self._cancel("speech")
         if reply == "confirm":
             return events + self._confirm("speech")
+        place = _language().route_query(text)
+        if place is not None:
+            # 去a306怎么走: the way there, to show; a pending command stays pending
+            command = replace(self._parse_text("去" + place), text=text)
+            return events + [self._event("query", _MSG["route_query"].format(place=place), command=command,
+                                         source="speech")]
         said = _spoken_direction(text)
         if said is not None and self._pending is not None and self._pending.stage == "ask":
             p, self._pending = self._pending, None

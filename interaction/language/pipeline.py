@@ -158,3 +158,30 @@ def mode_switch(text: str, lexicon: Optional[Lexicon] = None) -> Optional[str]:
     if not m:
         return None
     return _MODE_RE_CACHE[-key][m.group("p")]     # type: ignore[index]
+
+
+# 去a306怎么走, a306在哪里, 到电梯怎么去, 查询去a306的路线, 从这里到a306的路径: the operator asks the
+# way (the paper's speech mode "queries the path"); the host shows the route and sends nothing.
+_ASK_WAY = re.compile(
+    r"^(?:请问|请|帮我|麻烦)?(?:查询|查一下|查找|规划|显示|告诉我|看看)?(?:一下)?"
+    r"(?:从(?:这里|这儿|这边|当前位置|现在的位置)|从此处)?"
+    r"(?:去|到|前往|走到|去往)?(?P<place>[^,，。？?！!\s]{1,20}?)"
+    r"(?:怎么走|怎么去|怎样走|怎样去|如何走|如何去|要怎么走|该怎么走|的路线|的路径|的路|路线|路径|"
+    r"在哪里|在哪儿|在哪|在什么地方|在什么位置|有多远|多远)"
+    r"(?:呢|啊|呀|吗)?[?？]?$")
+_NOT_A_PLACE = {"这里", "那里", "这儿", "那儿", "这边", "那边", "我", "你", "我们", "机器人", "现在"}
+
+
+def route_query(text: str) -> Optional[str]:
+    """The place named when ``text`` asks the way there (去a306怎么走 -> "a306"), else None.
+
+    The place is as said; ``parse("去" + place)`` is the Command whose route answers it. Asking
+    where the robot is (你在哪里) or about a pronoun (那边怎么走) is no route question."""
+    m = _ASK_WAY.match(normalise(text).replace(" ", ""))
+    if not m:
+        return None
+    place = m.group("place")
+    if place in _NOT_A_PLACE or re.search("然后|接着|之后|再", place) or \
+            not (HAN.search(place) or re.search(r"[a-z]\d", place)):
+        return None
+    return place

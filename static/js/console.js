@@ -59,7 +59,11 @@ function showInteraction(rec) {
   $("command-status").dataset.status = rec.status;
   const ol = $("plan");
   ol.replaceChildren();
-  for (const a of rec.actions || []) {
+  // a route question (去a306怎么走) has a plan to show and nothing sent: no outcomes
+  const answered = rec.status === "answered";
+  const shown = answered ? ((rec.plan && rec.plan.actions) || []).map((a) => ({ type: a.type, action: a, status: "查询" }))
+    : (rec.actions || []);
+  for (const a of shown) {
     const li = document.createElement("li");
     const params = Object.entries(a.action).filter(([k]) => !["id", "type", "source", "estimate_s"].includes(k))
       .map(([k, v]) => `${k}=${typeof v === "object" ? JSON.stringify(v).slice(0, 60) : v}`).join(" ");
@@ -71,7 +75,8 @@ function showInteraction(rec) {
     ol.append(li);
     if (a.type === "follow_path" && a.action.waypoints) map.setPath(a.action.waypoints);
   }
-  if (!rec.plan && rec.reason) say(`未执行：${rec.reason}`, "error");
+  if (answered) say(`${rec.text}：${rec.reason}`, "route");
+  else if (!rec.plan && rec.reason) say(`未执行：${rec.reason}`, "error");
   addHistory(rec);
 }
 
@@ -122,6 +127,7 @@ link.on("telemetry", (m) => { if (m.robot === state.robot) { setLink(true); show
 link.on("camera", (m) => { if (m.robot === state.robot) $("camera").src = `data:image/jpeg;base64,${m.jpeg}`; });
 link.on("interaction", (m) => { if (!state.interaction || m.interaction.id >= state.interaction.id) showInteraction(m.interaction); else addHistory(m.interaction); });
 link.on("dispatched", (m) => { clearPrompt(); showInteraction({ ...m.interaction, brackets: m.brackets }); });
+link.on("route", (m) => showInteraction(m.interaction));
 link.on("ask", (m) => prompt(m.text || m.prompt || "请指向目标方向", false));
 link.on("confirm_request", (m) => prompt(m.text || m.prompt || "确认执行？", true));
 link.on("rejected", (m) => { clearPrompt(); say(`已拒绝：${m.text || m.reason}`, "error"); });

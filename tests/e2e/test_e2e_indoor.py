@@ -1,5 +1,7 @@
 """The default world end to end: a room named in Chinese → HPA* route → follow_path on the MuJoCo floor."""
+import asyncio
 import math
+import time
 
 import pytest
 
@@ -42,3 +44,29 @@ def test_unknown_place_is_rejected_with_the_reason(indoor):
     assert status == 201
     assert rec["status"] == "rejected"
     assert rec["reason"]
+
+
+def test_asking_the_way_shows_the_route_and_the_robot_stays(indoor):
+    """去a306怎么走 in the console: a route message with the plan from where the robot stands
+    and its length, an answered record, and nothing sent: the robot does not move."""
+    from consoleclient import Console
+
+    host = indoor
+    _, before = host.request("GET", "/api/robots/indoor-1")
+
+    async def go():
+        async with Console(host, robot="indoor-1") as c:
+            await c.set_mode("speech")
+            await c.send({"type": "command", "text": "去a306怎么走", "robot": "indoor-1"})
+            return await c.expect("route")
+
+    m = asyncio.run(go())
+    rec = m["interaction"]
+    assert rec["status"] == "answered" and rec["actions"] == [], rec["reason"]
+    (leg,) = [a for a in rec["plan"]["actions"] if a["type"] == "follow_path"]
+    start = leg["waypoints"][0]
+    assert math.hypot(start[0] - before["pose"]["x"], start[1] - before["pose"]["y"]) < 1.0
+    assert rec["reason"].startswith("路线 ") and m["event"]["kind"] == "query"
+    time.sleep(1.0)
+    _, after = host.request("GET", "/api/robots/indoor-1")
+    assert math.hypot(after["pose"]["x"] - before["pose"]["x"], after["pose"]["y"] - before["pose"]["y"]) < 0.05

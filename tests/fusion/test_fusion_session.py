@@ -191,6 +191,19 @@ def test_new_command_supersedes_the_pending_one(clock):
     assert events[1].command.actions[0].verb == "Stop"
 
 
+def test_asking_the_way_is_a_query_and_keeps_the_question(clock):
+    """去a306怎么走: a query event with the Move that answers it (the text as asked); a pending
+    question stays pending, and in posture mode speech is ignored as ever."""
+    s = session(clock)
+    only(s.on_text("去那边"), "ask")
+    q = only(s.on_text("去a306怎么走"), "query")
+    assert q.command.text == "去a306怎么走" and "a306" in q.text
+    assert [(a.verb, a.target.name) for a in q.command.actions] == [("Move", "a306")]
+    assert s.pending["stage"] == "ask"
+    only(s.on_posture("1Right", t=clock.now))
+    only(session(clock, mode=Mode.POSTURE).on_text("a306在哪里"), "info")
+
+
 # ---- dialogue acts ----------------------------------------------------------------
 
 def test_thumbdown_cancels_and_then_there_is_nothing_to_confirm(clock):

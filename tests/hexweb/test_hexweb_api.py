@@ -157,3 +157,25 @@ def test_console_socket_requires_login(host):
     except Exception as exc:  # refused during the handshake is also a refusal
         code = getattr(getattr(exc, "response", None), "status_code", 403)
     assert code in (4401, 403)
+
+
+@pytest.mark.parametrize("text", ["去a306怎么走", "a306在哪里"])
+def test_a_route_question_is_answered_and_nothing_is_sent(host, offline_robot, text):
+    """去a306怎么走: the route from where the robot is, its length and time, recorded as answered;
+    no action is queued for the robot (a stop cancels nothing of it)."""
+    status, rec = host.request("POST", "/api/commands", {"text": text, "robot": offline_robot})
+    assert status == 201
+    assert rec["status"] == "answered" and rec["actions"] == []
+    assert rec["command"]["text"] == text and rec["command"]["actions"][0]["target"]["name"] == "a306"
+    (leg,) = [a for a in rec["plan"]["actions"] if a["type"] == "follow_path"]
+    assert leg["waypoints"][-1][2] == 3
+    assert rec["reason"].startswith("路线 ") and "米" in rec["reason"] and "未发送" in rec["reason"]
+    status, stopped = host.request("POST", f"/api/robots/{offline_robot}/stop")
+    assert status == 200 and rec["id"] not in stopped["cancelled"]
+    assert host.request("GET", f"/api/commands/{rec['id']}")[1]["status"] == "answered"
+
+
+def test_a_route_question_to_nowhere_says_so(host, offline_robot):
+    status, rec = host.request("POST", "/api/commands", {"text": "a999怎么走", "robot": offline_robot})
+    assert status == 201
+    assert rec["status"] == "rejected" and rec["plan"] is None and "a999" in rec["reason"]
