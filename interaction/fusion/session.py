@@ -5,7 +5,9 @@ host feeds it utterances (``on_text``), camera frames' detections
 (``on_frame``) or stable posture detections (``on_posture``), console
 actions (``on_mode``, ``confirm``, ``cancel``) and clock ticks (``tick``);
 each call returns the :class:`Event` list the host acts on. A ``dispatch`` event carries a complete Command for the host to plan
-and send to the robot; the session decides what is dispatched and when.
+and send to the robot; the session decides what is dispatched and when. A ``query``
+event (去a306怎么走, a306在哪里: ``interaction.language.route_query``) carries the Move whose
+route answers the question, to plan and show, never to send; a pending command stays pending.
 
 Behaviour
 ---------
