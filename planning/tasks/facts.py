@@ -122,6 +122,28 @@ def split_joined_places(actions: list[dict[str, Any]], wv: Any) -> tuple[list[di
     return out, origin
 
 
+def carry_to_places(actions: list[dict[str, Any]], origin: list[int], wv: Any) -> tuple[list[dict[str, Any]], list[int]]:
+    """A Take of an object to a place the world knows, not into or onto a thing (把包裹搬到a301,
+    把包裹带回起点), is done as said: pick it up, go there, put it down. Each of the three keeps the
+    Command action it comes from in ``origin``."""
+    out: list[dict[str, Any]] = []
+    kept: list[int] = []
+    for a, i in zip(actions, origin):
+        tgt = a.get("target")
+        if a["verb"] == "Take" and a.get("object") and tgt and tgt.get("kind") != "object" and wv is not None \
+                and wv.world.place(wv.canonical(tgt["name"])) is not None:
+            bare = {k: None for k in a}
+            out += [{**a, "verb": "PickUp", "target": None},
+                    {**bare, "verb": "Move", "target": {**tgt, "relation": "to"}, "speed": a.get("speed"),
+                     "gait": a.get("gait")},
+                    {**bare, "verb": "PutDown", "object": a["object"], "use": a.get("use")}]
+            kept += [i, i, i]
+        else:
+            out.append(a)
+            kept.append(i)
+    return out, kept
+
+
 # verbs whose place the robot goes to (an Observe of a room looks in it from inside): the room
 # and the floor the Command has taken it to, for the actions after
 PLACE_VISITS = ("Move", "MoveIn", "MoveBack", "Observe")

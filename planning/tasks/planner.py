@@ -9,7 +9,7 @@ from typing import Any, Optional
 from clingo import Symbol
 
 from .errors import PlanningError
-from .facts import (V2_VERBS, Scene, command_actions, command_facts, concerns, place_targets,
+from .facts import (V2_VERBS, Scene, carry_to_places, command_actions, command_facts, concerns, place_targets,
                     horizon_hint, needs_world, robot_facts, split_joined_places, state_facts,
                     world_facts)
 from .model import Plan, PlannedAction
@@ -100,6 +100,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     said = actions
     # the planner's actions; origin[i]: the Command action the i-th comes from (sources and errors)
     actions, origin = split_joined_places(actions, scene.world)
+    actions, origin = carry_to_places(actions, origin, scene.world)
 
     def from_said(i: int) -> int:
         return origin[i] if 0 <= i < len(origin) else i

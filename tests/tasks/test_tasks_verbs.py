@@ -449,6 +449,35 @@ def test_take_out_with_no_place_said(world):
         plan(cmd(act("TakeOut")), None, world)
 
 
+def test_pick_up_then_go_keeps_the_order(world):
+    """拿起包裹然后去a301: the parcel (in a302) first, then a301, ending there with it; going up to
+    an object elsewhere leaves the room the robot was in (it went to a301 first and ended at the
+    parcel)."""
+    got = actions(cmd(act("PickUp", object=obj("包裹")), act("Move", target=place("a301"))), None, world)
+    paths = [a for a in got if a["type"] == "follow_path"]
+    a301 = world.place("a301").location_on(3)
+    assert [p["source"] for p in paths] == [0, 1]
+    assert paths[-1]["waypoints"][-1][:2] == [pytest.approx(a301.x), pytest.approx(a301.y)]
+    closes = [k for k, a in enumerate(got) if a["type"] == "tool" and a["op"] == "close"]
+    assert closes and closes[0] < got.index(paths[-1])
+
+
+@pytest.mark.parametrize("where", ["a301", "起点"])
+def test_take_to_a_place_carries_it_there_and_puts_it_down(world, where):
+    """把包裹搬到a301, 把包裹带回起点: picked up, carried there, put down; it was 'nothing to do'
+    (a Take had a goal only for a thing to put it in or on)."""
+    got = actions(cmd(act("Take", object=obj("包裹"), target=place(where))), None, world)
+    ks = [(a["type"], a.get("op")) for a in got]
+    paths = [k for k, a in enumerate(got) if a["type"] == "follow_path"]
+    grip, release = ks.index(("tool", "close")), ks.index(("tool", "open"), ks.index(("tool", "close")))
+    assert len(paths) == 2 and paths[0] < grip < paths[1] < release
+    there = world.place(where).locations[0]
+    assert got[paths[1]]["waypoints"][-1][:2] == [pytest.approx(there.x, abs=0.6), pytest.approx(there.y, abs=0.6)]
+    assert all(a["source"] == 0 for a in got)
+    with pytest.raises(PlanningError, match=r"Take \(action 1\): unknown place a999"):
+        plan(cmd(act("Take", object=obj("包裹"), target=place("a999"))), None, world)
+
+
 def test_stretch_the_speculum_into_the_crevice(world):
     c = cmd(act("Stretch", use="speculum", target=place("门缝", kind="object", relation="into"),
                 speed={"level": "slow"}))

@@ -200,6 +200,9 @@ ab(at(P), t) :- holds(at(P), t - 1), occurs(leave(P), t).
 % a walk takes the robot from where it was: a place reached before it is not where it ends
 % (后退一米然后去a301 goes to a301 after the walk, not before it)
 ab(at(P), t) :- holds(at(P), t - 1), occurs(do(I), t), kind(I, walk).
+% so does going up to an object elsewhere (拿起包裹然后去a301 went to a301 first, then to the
+% parcel in a302, and stayed there)
+ab(at(P), t) :- holds(at(P), t - 1), occurs(approach(O), t), not object_in(O, P).
 
 #program manipulation_step(t).
 
