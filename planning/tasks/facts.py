@@ -423,6 +423,19 @@ def limbs_reaching(state: dict[str, Any], o: dict[str, Any]) -> list[str]:
             if box["x"][0] <= bx <= box["x"][1] and box["y"][0] <= by <= box["y"][1]]
 
 
+def _around(wv: Any, o: dict[str, Any]) -> list[str]:
+    """The places an object is in besides its own: its floor (五楼的电线, 去五楼剪断电线), and the
+    places that hold its room (新主楼)."""
+    out = []
+    floor = o.get("floor")
+    if floor is not None and floor != OUTDOOR and wv.world.place(f"{floor}楼") is not None:
+        out.append(f"{floor}楼")
+    room = wv.world.place(wv.canonical(o["place"])) if o.get("place") and not o.get("inside") else None
+    if room is not None:
+        out += [p for p in room.entry.in_ if wv.world.place(p) is not None]
+    return out
+
+
 def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
     """Facts for the places and the objects the Command names, seen from the robot's pose."""
     state, wv = scene.state, scene.world
@@ -502,6 +515,7 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
             continue
         if o.get("place"):
             out.append(fact("object_in", oid, o["place"] if o.get("inside") else wv.canonical(o["place"])))
+        out += [fact("object_in", oid, p) for p in _around(wv, o)]
         qx, qy = footprint_point(o, pose["x"], pose["y"])
         _, side = _bearing(state, o["x"], o["y"])
         out.append(fact("object_rank", oid, mm(est_m(o["x"], o["y"], o["floor"]))))

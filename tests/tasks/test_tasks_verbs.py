@@ -457,6 +457,7 @@ def test_pick_up_then_go_keeps_the_order(world):
     paths = [a for a in got if a["type"] == "follow_path"]
     a301 = world.place("a301").location_on(3)
     assert [p["source"] for p in paths] == [0, 1]
+    assert [a["source"] for a in got] == sorted(a["source"] for a in got)     # each in its turn, wholly
     assert paths[-1]["waypoints"][-1][:2] == [pytest.approx(a301.x), pytest.approx(a301.y)]
     closes = [k for k, a in enumerate(got) if a["type"] == "tool" and a["op"] == "close"]
     assert closes and closes[0] < got.index(paths[-1])
@@ -476,6 +477,18 @@ def test_take_to_a_place_carries_it_there_and_puts_it_down(world, where):
     assert all(a["source"] == 0 for a in got)
     with pytest.raises(PlanningError, match=r"Take \(action 1\): unknown place a999"):
         plan(cmd(act("Take", object=obj("包裹"), target=place("a999"))), None, world)
+
+
+def test_an_object_on_a_floor_said(world):
+    """五楼的电线 and 去五楼剪断电线: the wire on floor 5 (in a506), not the nearer one on floor 3; the
+    first was 'object not found', the second cut the floor-3 wire after riding to floor 5."""
+    wire5 = next(o for o in world.objects if o["name"] == "电线" and o["floor"] == 5)
+    for c in (cmd(act("Cut", object=obj("电线", at=place("五楼")))),
+              cmd(act("Move", target=place("五楼")), act("Cut", object=obj("电线")))):
+        got = actions(c, None, world)
+        end = [a for a in got if a["type"] == "follow_path"][-1]["waypoints"][-1]
+        assert end[2] == 5 and math.hypot(end[0] - wire5["x"], end[1] - wire5["y"]) < 1.5
+        assert any(a["type"] == "tool" and a["tool"] == "scissors" and a["op"] == "close" for a in got)
 
 
 def test_stretch_the_speculum_into_the_crevice(world):

@@ -193,6 +193,9 @@ ab(in_reach(L, O), t) :- holds(in_reach(L, O), t - 1), moving(t).
 
 % -- places
 :- occurs(goto(P), t), holds(at(P), t - 1).
+% a place is gone to for the action that asks for it, in its turn (not for a later one, midway
+% through the one before: 拿起包裹然后去a301 walked to a301 between grasping and lifting the parcel)
+:- occurs(goto(P), t), next(I, t - 1), not goal(I, at(P)), not pre(I, at(P)).
 :- occurs(leave(P), t), not holds(at(P), t - 1).
 holds(at(P), t) :- occurs(goto(P), t).
 ab(at(P), t) :- holds(at(P), t - 1), occurs(goto(P2), t), P2 != P.
