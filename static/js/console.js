@@ -119,7 +119,8 @@ link.on("open", () => say("已连接到主机"));
 link.on("close", () => { say("与主机断开，正在重连…", "error"); });
 link.on("state", (m) => {
   if (m.mode) setMode(m.mode);
-  if (m.robot) { state.robot = m.robot; $("robot").value = m.robot; }
+  // a robot picked before the host answered the pick stays picked (the first state may name the default)
+  if (m.robot && (!state.picking || m.robot === state.picking)) { state.picking = null; state.robot = m.robot; $("robot").value = m.robot; }
   if (m.robots) for (const r of m.robots) if (r.id === state.robot) setLink(r.connected);
 });
 link.on("link", (m) => { if (m.robot === state.robot) setLink(m.connected); });
@@ -135,7 +136,7 @@ link.on("cancelled", (m) => { clearPrompt(); say(m.text || "已取消"); });
 link.on("mode", (m) => { setMode(m.mode); say(`模式：${m.mode}`); });
 link.on("ack", (m) => say(m.text || "好的"));
 link.on("info", (m) => say(m.text));
-link.on("error", (m) => say(m.reason, "error"));
+link.on("error", (m) => { state.picking = null; say(m.reason, "error"); });
 link.on("transcript", (m) => {
   const t = m.transcript;
   $("command-text").value = t.text;
@@ -175,7 +176,10 @@ $("command-form").addEventListener("submit", (e) => {
 });
 $("stop").addEventListener("click", () => link.send({ type: "stop", robot: state.robot }));
 document.addEventListener("keydown", (e) => { if (e.key === "Escape") link.send({ type: "stop", robot: state.robot }); });
-$("robot").addEventListener("change", () => { state.robot = $("robot").value; link.send({ type: "robot", robot: state.robot }); });
+$("robot").addEventListener("change", () => {
+  state.robot = state.picking = $("robot").value;
+  link.send({ type: "robot", robot: state.robot });
+});
 document.querySelectorAll(".mode").forEach((b) => b.addEventListener("click", () => link.send({ type: "mode", mode: b.dataset.mode })));
 $("confirm").addEventListener("click", () => link.send({ type: "confirm" }));
 $("cancel").addEventListener("click", () => link.send({ type: "cancel" }));

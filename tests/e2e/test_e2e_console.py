@@ -77,16 +77,14 @@ def test_asking_the_way_draws_the_route_and_sends_nothing(page, robot):
     host = robot
     manage(host.env, "add_robot", "route-1")
     login(page, host)
-    page.wait_for_function("document.getElementById('link').dataset.state === 'on'", timeout=30000)   # sim-1's
+    # picked at once, maybe before the host's first state (which names the default robot): it stays picked
     page.select_option("#robot", "route-1")
-    page.click("button[data-mode='speech']")      # answered after the choice of robot: it has been made
-    page.wait_for_selector("button[data-mode='speech'].active", timeout=10000)
-    assert page.input_value("#robot") == "route-1"
     page.fill("#command-text", "去a306怎么走")
     page.press("#command-text", "Enter")
     page.wait_for_function("document.getElementById('command-status').dataset.status === 'answered'", timeout=30000)
     assert "路线" in page.text_content("#messages") and "未发送" in page.text_content("#messages")
     assert page.text_content("#plan li").startswith("follow_path")
+    assert page.input_value("#robot") == "route-1"
     _, recs = host.request("GET", "/api/commands?limit=5")
     (rec,) = [r for r in recs["results"] if r["robot"] == "route-1"]
     assert rec["status"] == "answered" and rec["actions"] == []
