@@ -144,9 +144,12 @@ class FrameBuilder:
         if not verbs:
             flat = [s for c in clause.chunks for s in c.spans]
             ex = [s for s in flat if s.cls == "ex" and s.text in ("有没有", "是否有", "有无")]
+            ex += [s for s in flat if s.cls == "ex" and s.text == "有什么" and any(  # where, said before it
+                p.cls in ("dem", "dir", "dis_s", "dis_g") and p.end <= s.start for p in flat)]
             implied = _implied_verb(flat)
-            if ex and any(s.cls in NOUNS for s in flat):
-                # 那里有没有危险品: an existence question about a place or object asks to look.
+            if ex and (ex[0].text == "有什么" or any(s.cls in NOUNS for s in flat)):
+                # 那里有没有危险品, 前面有什么, 那边有什么: an existence question about a place, an
+                # object or a direction asks to look.
                 verbs = [Span(ex[0].start, ex[0].start, "v1", "", "Observe", {"relation": "in"}, "rule")]
             elif implied is not None:
                 verbs = [Span(flat[0].start, flat[0].start, "v1", "", implied, {}, "rule")]

@@ -95,6 +95,10 @@ CASES = [
     ("沿着走廊走到头", [{"verb": "Move", "target": "尽头"}]),       # as 沿着走廊走到尽头: the end ahead
     ("往前走到底然后右转", [{"verb": "Move", "direction": "forward", "target": "尽头"}, {"verb": "Turn", "direction": "right"}]),
     ("保持当前速度前进", [{"verb": "Move", "direction": "forward"}]),
+    # what is there: a question about a place or a direction asks to look (it was talk)
+    ("前面有什么", [{"verb": "Observe", "direction": "forward"}]),
+    ("a301里有什么东西", [{"verb": "Observe", "object": "东西", "target": "a301"}]),
+    ("有什么问题", []),
     # 带: to bring (it was a walk to the thing)
     ("把包裹带回来", [{"verb": "PickUp", "object": "包裹"}]),
     ("把包裹带到a301", [{"verb": "Take", "object": "包裹", "target": "a301"}]),
