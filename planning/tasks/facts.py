@@ -163,7 +163,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
     - The end: 尽头 (走廊尽头, 沿着走廊走到尽头) is the end of the corridor named, else of the one
       the robot is in, that lies ahead of the robot; 去走廊西头 (the corridor, west) is its west end.
     - The room: a Leave or an Observe of 房间 (退出房间, 检查这个房间) is of the room the Command went
-      to last, else of the room the robot is in.
+      to last, else of the room the robot is in. A room on a side, said or pointed at (检查左边的房间,
+      进入那个房间 + 1Right: ``dir``), is the one whose door is nearest on that side of the robot.
     - Up or down: a Move up or down with no place and no distance (上楼, 下楼) goes to the next
       floor the elevator comes out on above or below the one the robot is on by then; past the top
       or the bottom floor, a PlanningError ``no_route`` names the floors there are (its source:
@@ -222,6 +223,12 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
     out = []
     for i, a in enumerate(actions):
         tgt = a.get("target")
+        if tgt and tgt["name"] in ROOM_WORDS and tgt.get("dir") and not tgt.get("in") and pose_floor is not None \
+                and a["verb"] in ("Move", "MoveIn", "Observe", "Leave") and door_towards(tgt["dir"]) is not None:
+            # 进入那个房间 + 1Right, 检查左边的房间: the room whose door is nearest on that side
+            room = door_towards(tgt["dir"]).name.removesuffix(ENTRANCE)
+            a = {**a, "target": {**tgt, "name": room, "kind": "indoor", "in": [], "dir": None}}
+            tgt = a["target"]
         if tgt and a["verb"] in ("Leave", "Observe") and tgt["name"] in ROOM_WORDS and here:
             a = {**a, "target": {**tgt, "name": here, "kind": "indoor", "in": []}}
         elif tgt and a["verb"] in ENTRANCE_VERBS:

@@ -230,6 +230,18 @@ def test_a_door_pointed_at_is_the_nearest_on_that_side(world):
     assert b["waypoints"][-1][:2] == got["right"]
 
 
+@pytest.mark.parametrize("verb, relation", [("MoveIn", "into"), ("Observe", "in"), ("Move", "to")])
+def test_a_room_pointed_at_is_the_one_with_the_nearest_door_on_that_side(world, verb, relation):
+    """进入那个房间 + 1Left, 检查右边的房间: the room whose door is the one a pointed 门口 finds (it
+    was 'unknown place 房间', so the paper's fused command planned nothing)."""
+    for side, room in (("left", "a302"), ("right", "a310")):
+        got = actions(cmd(act(verb, target=dict(place("房间", relation=relation), dir=side))), None, world)
+        loc = world.place(room).location_on(3)
+        end = [g for g in got if g["type"] == "follow_path"][-1]["waypoints"][-1]
+        x0, y0, x1, y1 = loc.rect
+        assert x0 <= end[0] <= x1 and y0 <= end[1] <= y1, (side, end)
+
+
 def test_places_joined_in_one_target_are_visited_in_turn(world):
     """依次检查a301和a302: the language stage keeps a301和a302 as written; planning looks in each,
     in the order said, and every planned action names the one Command action as its source."""
