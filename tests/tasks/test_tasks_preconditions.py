@@ -121,7 +121,9 @@ def test_object_not_found(world):
 def test_object_on_the_wrong_side_is_not_found(world):
     st = {"pose": {"x": 7.0, "y": 8.0, "z": 0, "yaw": 0.0}, "floor": 3}   # 电线 of a309 lies to the right
     assert actions(cmd(act("Cut", object=obj("电线", dir="right"))), st, world)
-    assert refused(cmd(act("Cut", object=obj("电线", dir="left"))), st, world).reason == "object_not_found"
+    e = refused(cmd(act("Cut", object=obj("电线", dir="left"))), st, world)
+    assert e.reason == "object_not_found" and "no 电线 on the left" in e.detail      # the side is why
+    assert "on the" not in refused(cmd(act("Cut", object=obj("钢筋", dir="left"))), st, world).detail
 
 
 def test_limb_busy(world):

@@ -145,7 +145,13 @@ obj(I, O) :- cmd(I, "Take"), not cmd_object(I, _), carried_into(I, O).
 obj(I, O) :- cmd(I, "PutDown"), not cmd_object(I, _), not cmd_use(I, _), carried_into(I, O).
 obj(I, O) :- cmd(I, "PutDown"), not cmd_object(I, _), use_limb(I, "left_limb"), carried_into(I, O).
 
-error(I, object_not_found(N)) :- cmd_object(I, N), needs_object(I), not obj(I, _).
+error(I, object_not_found(N)) :- cmd_object(I, N), needs_object(I), not obj(I, _), not off_side(I).
+% 把右边的箱子拿起来 when the only 箱子 is on the left: say so, not that there is none
+off_side(I) :- cmd_object(I, _), cmd_object_dir(I, D), side(D), cand(I, O), bad(I, O), not ok(I, _),
+               not bad_but_for_side(I).
+bad_but_for_side(I) :- cand(I, O), cmd_object_at(I, P), not object_in(O, P), not generic_place(P).
+error(I, object_not_on_side(N, D)) :- cmd_object(I, N), needs_object(I), not obj(I, _), off_side(I),
+                                      cmd_object_dir(I, D).
 error(I, object_not_found(N)) :- object_target(I, N), not tgt(I, _).
 error(I, unknown_place(P)) :- place_target(I, P), not place(P), not generic_place(P).
 error(I, unknown_place(P)) :- cmd_object_at(I, P), not place(P), not generic_place(P).
