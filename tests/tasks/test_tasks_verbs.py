@@ -49,6 +49,16 @@ def test_move_for_a_time():
     assert c["distance_m"] == pytest.approx(2.0)
 
 
+@pytest.mark.parametrize("use", ["right_limb", "leg_1", "clamp"])
+def test_a_limb_or_a_tool_does_not_turn(use):
+    """右臂向左转: refused (bad_use); it turned the whole robot. The camera turns with the robot."""
+    with pytest.raises(PlanningError, match=f"Turn cannot be done with {use}") as e:
+        plan(cmd(act("Turn", use=use, direction="left")))
+    assert e.value.reason == "bad_use" and e.value.source == 0
+    (a,) = actions(cmd(act("Turn", use="camera", direction="left")))
+    assert a["type"] == "turn" and a["angle_deg"] == 90
+
+
 def test_turn_a_little():
     """左转一点: a small turn (15°), not the default quarter turn."""
     (a,) = actions(cmd(act("Turn", direction="left", distance={"amount": "little"})))

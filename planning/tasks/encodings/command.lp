@@ -56,6 +56,9 @@ error(I, missing("target")) :- cmd(I, "Move"), not cmd_target(I, _, _, _), not c
 turn_sign("left", 1). turn_sign("counterclockwise", 1).
 turn_sign("right", -1). turn_sign("clockwise", -1).
 body_turn(I) :- cmd(I, "Turn"), cmd_use(I, "body").
+% the whole robot turns, or its body on the legs; a limb, a leg or a tool does not (右臂向左转
+% turned the robot); the camera turns with the robot
+error(I, bad_use("Turn", U)) :- cmd(I, "Turn"), cmd_use(I, U), U != "body", U != "camera".
 turn_mag(I, A) :- cmd(I, "Turn"), cmd_angle(I, A).
 turn_mag(I, A) :- cmd(I, "Turn"), not cmd_angle(I, _), body_turn(I), body_rotate_max(A).
 turn_mag(I, A) :- cmd(I, "Turn"), not cmd_angle(I, _), not body_turn(I), not cmd_dist_little(I), default_turn(A).
