@@ -150,9 +150,9 @@ obj(I, O) :- cmd(I, "PutDown"), not cmd_object(I, _), use_limb(I, "left_limb"), 
 
 error(I, object_not_found(N)) :- cmd_object(I, N), needs_object(I), not obj(I, _), not off_side(I).
 % 把右边的箱子拿起来 when the only 箱子 is on the left: say so, not that there is none
-off_side(I) :- cmd_object(I, _), cmd_object_dir(I, D), side(D), cand(I, O), bad(I, O), not ok(I, _),
-               not bad_but_for_side(I).
-bad_but_for_side(I) :- cand(I, O), cmd_object_at(I, P), not object_in(O, P), not generic_place(P).
+off_side(I) :- cmd_object_dir(I, D), side(D), cand(I, O), not out_of_place(I, O), not ok(I, _).
+out_of_place(I, O) :- cand(I, O), cmd_object_at(I, P), not object_in(O, P), not generic_place(P).
+out_of_place(I, O) :- cand(I, O), object_target(I, T), cmd(I, "TakeOut"), not object_in(O, T).
 error(I, object_not_on_side(N, D)) :- cmd_object(I, N), needs_object(I), not obj(I, _), off_side(I),
                                       cmd_object_dir(I, D).
 error(I, object_not_found(N)) :- object_target(I, N), not tgt(I, _).
