@@ -95,6 +95,7 @@ CASES = [
     ("沿着走廊走到头", [{"verb": "Move", "target": "尽头"}]),       # as 沿着走廊走到尽头: the end ahead
     ("往前走到底然后右转", [{"verb": "Move", "direction": "forward", "target": "尽头"}, {"verb": "Turn", "direction": "right"}]),
     ("保持当前速度前进", [{"verb": "Move", "direction": "forward"}]),
+    ("把包裹放到地上", [{"verb": "PutDown", "object": "包裹"}]),      # 地上 is the floor: put down (no target)
     # what is there: a question about a place or a direction asks to look (it was talk)
     ("前面有什么", [{"verb": "Observe", "direction": "forward"}]),
     ("a301里有什么东西", [{"verb": "Observe", "object": "东西", "target": "a301"}]),
