@@ -404,13 +404,12 @@ def _main_verb(verbs: list[Span]) -> Span:
 
 # a superlative that, said of a part, is how high or low, not how fast: 把身体降到最低, 抬到最高
 _UTMOST_HEIGHT = {"最高", "最低", "最大", "最小"}
-_BODY_PARTS = {"body", "left_limb", "right_limb"} | {f"leg_{i}" for i in range(1, 7)}
 
 
 def _verb_rules(a: Action, vtype: str, utmost: Optional[str] = None) -> None:
     """Verb-specific slot rules; ``utmost``: the superlative the speed was said with (最快,
     最低速度), if any."""
-    if vtype in ("IncreaseSpeedTo", "ReduceSpeedTo") and a.use in _BODY_PARTS and \
+    if vtype in ("IncreaseSpeedTo", "ReduceSpeedTo") and (a.use in _PARTS or a.use == "body") and \
             not (a.speed and "mm_s" in a.speed):
         # 把身体降到最低, 把左臂提到最高: 降到/提到 said of a part move it, not the speed
         a.verb = vtype = "PutDown" if vtype == "ReduceSpeedTo" else "PutUp"

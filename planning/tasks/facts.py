@@ -223,11 +223,13 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
     out = []
     for i, a in enumerate(actions):
         tgt = a.get("target")
-        if tgt and tgt["name"] in ROOM_WORDS and tgt.get("dir") and not tgt.get("in") and pose_floor is not None \
-                and a["verb"] in ("Move", "MoveIn", "Observe", "Leave") and door_towards(tgt["dir"]) is not None:
+        pointed = door_towards(tgt["dir"]) if tgt and tgt["name"] in ROOM_WORDS and tgt.get("dir") \
+            and not tgt.get("in") and pose_floor is not None and a["verb"] in ("Move", "MoveIn", "Observe", "Leave") \
+            else None
+        if pointed is not None:
             # 进入那个房间 + 1Right, 检查左边的房间: the room whose door is nearest on that side
-            room = door_towards(tgt["dir"]).name.removesuffix(ENTRANCE)
-            a = {**a, "target": {**tgt, "name": room, "kind": "indoor", "in": [], "dir": None}}
+            a = {**a, "target": {**tgt, "name": pointed.name.removesuffix(ENTRANCE), "kind": "indoor", "in": [],
+                                 "dir": None}}
             tgt = a["target"]
         if tgt and a["verb"] in ("Leave", "Observe") and tgt["name"] in ROOM_WORDS and here:
             a = {**a, "target": {**tgt, "name": here, "kind": "indoor", "in": []}}
