@@ -89,6 +89,39 @@ def _source_from_object(a: dict[str, Any]) -> dict[str, Any]:
     return {**a, "object": {**obj, "at": None}, "target": {**obj["at"], "relation": "from"}}
 
 
+# where the Command found the robot: the place a bare "come back" after going somewhere returns to
+RETURN_PLACE = "出发时的位置"
+# actions that take the robot to a place or up to an object (the ones that go somewhere)
+_OBJECT_TRIPS = ("PickUp", "Take", "TakeOut", "Cut", "Clamp", "PutDown", "Loosen")
+
+
+def _bare_move_back(a: dict[str, Any]) -> bool:
+    return a["verb"] == "MoveBack" and not a.get("target") and not a.get("distance") \
+        and not a.get("duration_s") and a.get("direction") in (None, "backward")
+
+
+def come_back(actions: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """A bare MoveBack (回来, 回去: no place, distance or time) after an action that went to a
+    place or up to an object returns to where the Command found the robot (去a310拿包裹然后回来,
+    去a306检查一下然后回来: back along a route, ``RETURN_PLACE``), not a metre backward. Right after
+    a TurnAround (掉头回去) it walks ahead, the way the robot now faces: back where it came from.
+    A MoveBack after walks and turns only (前进两米然后后退) still steps backward."""
+    out: list[dict[str, Any]] = []
+    went = False
+    for a in actions:
+        if _bare_move_back(a) and went:
+            a = {**a, "direction": None,
+                 "target": {"name": RETURN_PLACE, "kind": "indoor", "relation": "to", "in": [], "dir": None}}
+        elif _bare_move_back(a) and out and out[-1]["verb"] == "TurnAround":
+            a = {**a, "verb": "Move", "direction": "forward"}
+        tgt = a.get("target")
+        if (tgt and a["verb"] in ("Move", "MoveIn", "MoveBack", "Observe") and tgt.get("name") != RETURN_PLACE) \
+                or (a.get("object") and a["verb"] in _OBJECT_TRIPS):
+            went = True
+        out.append(a)
+    return out
+
+
 # what names the way into a place, after the place (a306门口, 维视酒店门前, 电梯口) or alone with it
 # in `in` (去a306房间门口: 门口 in a306)
 ENTRANCE_WORDS = ("大门口", "门口", "门前", "门外", "入口", "大门", "门", "口")
@@ -457,6 +490,8 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
     out += [fact("place", p) for p in wv.located_places()]
     out += [fact("generic_place", p) for p in wv.generic_places()]
     out += [fact("init", fact("at", p)) for p in wv.places_at(pose["x"], pose["y"], floor)]
+    if any((a.get("target") or {}).get("name") == RETURN_PLACE for a in actions):
+        out += [fact("place", RETURN_PLACE), fact("init", fact("at", RETURN_PLACE))]
     building = wv.world.building
     if floor != OUTDOOR and any(a["verb"] == "Leave" and a.get("target") and a["target"].get("kind") != "object"
                                 and wv.canonical(a["target"]["name"]) == building for a in actions):

@@ -9,8 +9,8 @@ from typing import Any, Optional
 from clingo import Symbol
 
 from .errors import PlanningError
-from .facts import (V2_VERBS, Scene, carry_to_places, command_actions, command_facts, concerns, place_targets,
-                    horizon_hint, needs_world, robot_facts, split_joined_places, state_facts,
+from .facts import (V2_VERBS, Scene, carry_to_places, come_back, command_actions, command_facts, concerns,
+                    horizon_hint, needs_world, place_targets, robot_facts, split_joined_places, state_facts,
                     world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser
@@ -84,7 +84,8 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
 
     Returns a Plan whose actions are the executable actions of spec/robot.md. Raises
     PlanningError with a reason when the Command cannot be planned; never a partial plan."""
-    command, actions = command_actions(command)
+    command, said = command_actions(command)
+    actions = come_back(said)
     st = normalise_state(state)
     if world is None and needs_world(actions, st):
         world = default_world()
@@ -97,7 +98,6 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
             st["floor"] = int(start["floor"])
         _check_floor(st["floor"], world)
     scene = Scene(st, view_of(world) if world is not None else None)
-    said = actions
     # the planner's actions; origin[i]: the Command action the i-th comes from (sources and errors)
     actions, origin = split_joined_places(actions, scene.world)
     actions, origin = carry_to_places(actions, origin, scene.world)

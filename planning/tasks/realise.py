@@ -15,7 +15,7 @@ from clingo import Symbol
 from planning.world.world import OUTDOOR
 
 from .errors import PlanningError
-from .facts import Scene, body_frame, footprint_point, norm_deg
+from .facts import RETURN_PLACE, Scene, body_frame, footprint_point, norm_deg
 from .robot import robot_data
 
 FACE_TOLERANCE_DEG = 3.0
@@ -85,6 +85,7 @@ class Realiser:
         if floor is None and scene.world is not None:
             floor = scene.world.world.start.get("floor")
         self.pose = Pose(st["pose"]["x"], st["pose"]["y"], st["pose"]["yaw"], floor)
+        self.start = (self.pose.x, self.pose.y, floor)
         # the body's height over the floor: the telemetry's, else the nominal one of its level
         z = st["pose"].get("z") or 0.0
         self.body_z = z if z > 0.05 else robot_data()["body_height_m"][st["body"].get("height", "stand")]
@@ -145,6 +146,10 @@ class Realiser:
 
     def goto(self, place: str, speed: int, gait: str, source: int, leave: bool = False) -> None:
         goal: Any = place
+        if place == RETURN_PLACE:
+            # back where the Command found the robot (facts.come_back)
+            self.follow(self._route_to(self.start, RETURN_PLACE), speed, gait, source)
+            return
         if leave and (self.pose.floor == OUTDOOR or place == self.scene.world.world.building):
             # an outdoor spot, or the building (from inside too): off along a road
             self.follow(self._route_to(self._off_spot(place, source), f"{place}外"), speed, gait, source)

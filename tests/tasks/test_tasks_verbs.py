@@ -169,6 +169,39 @@ def test_move_to_a_floor_and_back_to_the_start(world):
         assert b["type"] == "follow_path" and b["waypoints"][-1] == [pytest.approx(s["x"]), pytest.approx(s["y"]), s["floor"]]
 
 
+def test_coming_back_after_going_somewhere_returns_to_where_the_command_began(world):
+    """去a306检查一下然后回来: the bare MoveBack after a trip is the way back, a route to where the
+    Command found the robot (not the world's start, not a metre backward); after taking an object
+    too, carrying it. A MoveBack after walks and turns only, or with a distance, steps backward."""
+    from interaction.language import parse
+
+    here = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 3}
+    got = actions(parse("去a306检查一下然后回来").to_json(), here, world)
+    assert [g["type"] for g in got] == ["follow_path", "observe", "follow_path"]
+    assert [g["source"] for g in got] == [0, 1, 2]
+    assert got[-1]["waypoints"][-1] == [pytest.approx(20.0), pytest.approx(8.0), 3]
+    on5 = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 5}
+    back = actions(cmd(act("Move", target=place("a301")), act("MoveBack", direction="backward")), on5, world)
+    assert back[-1]["type"] == "follow_path" and back[-1]["waypoints"][-1] == [pytest.approx(20.0), pytest.approx(8.0), 5]
+    assert 3 in [w[2] for w in back[0]["waypoints"]]
+    took = actions(parse("拿起包裹然后回来").to_json(), here, world)
+    assert "limb_reach" in [g["type"] for g in took]
+    assert took[-1]["type"] == "follow_path" and took[-1]["waypoints"][-1][:2] == [pytest.approx(20.0), pytest.approx(8.0)]
+    for text, step in (("前进两米然后后退", 1.0), ("去a306然后后退一米", 1.0)):
+        last = actions(parse(text).to_json(), here, world)[-1]
+        assert (last["type"], last["heading_deg"], last["distance_m"]) == ("walk", 180, pytest.approx(step))
+    (a,) = actions(parse("回来").to_json(), here, world)
+    assert (a["type"], a["heading_deg"]) == ("walk", 180)
+
+
+def test_turning_round_and_going_back_walks_ahead():
+    """掉头回去: turned round, the way back is ahead of the robot, not behind it."""
+    turn, walk = actions(cmd(act("TurnAround"), act("MoveBack", direction="backward")))
+    assert (turn["type"], turn["angle_deg"]) == ("turn", 180)
+    assert (walk["type"], walk["heading_deg"], walk["source"]) == ("walk", 0, 1)
+    assert actions(cmd(act("TurnAround"), act("MoveBack", direction="backward", distance={"m": 2})))[-1]["heading_deg"] == 180
+
+
 @pytest.mark.parametrize("text", ["回到原地", "退回原处", "回到出发点"])
 def test_back_to_the_spot_said_goes_to_the_start(world, text):
     """回到原地 as said: back where the robot set out from, from another floor too."""
