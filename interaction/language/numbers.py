@@ -161,8 +161,10 @@ _PER_S = "每秒钟|每秒|/秒|/s|每一秒"
 # 加速到一百五, 减速到50: a speed said with no unit is in mm/s, the unit the robot's speeds are
 # given in (60, 150); only right after a verb that sets the speed, and with nothing after it
 # that makes it a length, a time, a floor ...
-_SPEED_TO = ("(?:加速|提速|减速|降速|加快|放慢|减慢|提高|降低|提升|速度调|速度调高|速度调低|调快|调慢|速度提|速度降|速度加|速度减|调速|降)"
-             "(?:到|至)")
+_SPEED_TO = ("(?:(?:加速|提速|减速|降速|加快|放慢|减慢|提高|降低|提升|速度调|速度调高|速度调低|调快|调慢|速度提|速度降|速度加|速度减|调速|降)"
+             "(?:到|至)"
+             # 速度设为八十, 把速度改成一百, 设置速度为六十: the speed set to a number
+             "|速度(?:设置|设定|设|改|变|调整|定)(?:为|成|到|至)|(?:设置|设定|设|调整|改|调)速度(?:为|成|到|至))")
 _NOT_UNIT = (f"(?![0-9.点零〇一二两三四五六七八九十百千万]|\\s*(?:{_LEN_RE}|{_TIME_RE}|度|°|步|楼|层|圈|号|倍|%|"
              "分之|多|来|几|每|/))")
 

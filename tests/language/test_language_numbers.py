@@ -111,6 +111,10 @@ def test_hedges_before_a_number_change_nothing():
     ("把速度提高", ("IncreaseSpeed", None)), ("速度降低一点", ("ReduceSpeed", None)),
     ("把速度调快到300", ("IncreaseSpeedTo", {"mm_s": 300})), ("把速度调高到三百", ("IncreaseSpeedTo", {"mm_s": 300})),
     ("调慢到每秒八十毫米", ("ReduceSpeedTo", {"mm_s": 80})), ("把速度调低到最慢", ("ReduceSpeedTo", {"level": "slow"})),
+    # the speed set to a value: 设为, 改成, 设置成, and the verb before 速度
+    ("速度设为八十", ("IncreaseSpeedTo", {"mm_s": 80})), ("把速度改成一百", ("IncreaseSpeedTo", {"mm_s": 100})),
+    ("把速度设置成50", ("IncreaseSpeedTo", {"mm_s": 50})), ("设置速度为六十", ("IncreaseSpeedTo", {"mm_s": 60})),
+    ("调整速度到一百", ("IncreaseSpeedTo", {"mm_s": 100})), ("把速度设定为最快", ("IncreaseSpeedTo", {"level": "fast"})),
 ])
 def test_a_speed_said_without_a_unit_is_in_mm_s(text, want):
     """After a verb that sets the speed, a bare number is mm/s, the unit of the robot's speeds."""
