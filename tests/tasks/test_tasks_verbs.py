@@ -427,6 +427,16 @@ def test_loosen_the_clamp():
     assert (got[2]["tool"], got[2]["op"]) == ("clamp", "open")
 
 
+def test_loosen_an_object_lets_go_of_it_only_when_held(world):
+    """松开包裹 after picking it up opens the clamp over it; 打开箱子 names a thing the clamp does
+    not hold: refused, not read as "open the clamp"."""
+    took = actions(cmd(act("PickUp", object=obj("包裹")), act("Loosen", object=obj("包裹"))), None, world)
+    assert took[-1]["type"] == "tool" and (took[-1]["tool"], took[-1]["op"], took[-1]["source"]) == ("clamp", "open", 1)
+    with pytest.raises(PlanningError, match=r"Loosen \(action 1\): not holding 箱子") as e:
+        plan(cmd(act("Loosen", object=obj("箱子"))), None, world)
+    assert e.value.reason == "not_holding"
+
+
 def test_take_back_the_speculum_restores_the_right_limb():
     st = lifted("right_limb", tools={"speculum": "extended"})
     got = actions(cmd(act("TakeBack", use="speculum")), st)
