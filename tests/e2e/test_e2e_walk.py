@@ -89,6 +89,21 @@ def test_stop_preempts_a_running_walk(robot):
     assert math.hypot(p2["x"] - p1["x"], p2["y"] - p1["y"]) < 0.05  # it stays stopped
 
 
+def test_a_pause_stops_waits_and_then_runs_the_rest(robot):
+    """暂停两秒然后后退半米: the stop pre-empts what ran before, not the rest of the Command; the
+    robot waits the time said, then walks."""
+    host = robot
+    p0 = pose(host)
+    rec = run(host, "暂停两秒然后后退半米")
+    assert rec["status"] == "done", rec
+    assert [(a["type"], a["status"]) for a in rec["actions"]] == [("stop", "done"), ("wait", "done"), ("walk", "done")]
+    assert rec["plan"]["actions"][1]["duration_s"] == 2.0
+    p1 = settle(host)
+    yaw = math.radians(p0["yaw"])
+    back = -((p1["x"] - p0["x"]) * math.cos(yaw) + (p1["y"] - p0["y"]) * math.sin(yaw))
+    assert back == pytest.approx(0.5, abs=0.12), (p0, p1)
+
+
 def test_command_sent_while_robot_offline_is_delivered_on_reconnect(host):
     """Nothing is lost: a plan queued for a disconnected robot runs once the agent connects."""
     host.stop_agents()

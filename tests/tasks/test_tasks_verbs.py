@@ -604,6 +604,14 @@ def test_a_speed_change_applies_to_later_walks_of_the_same_plan():
     assert got[-1]["speed_mm_s"] == 150
 
 
+def test_a_stop_for_a_time_waits_then_goes_on():
+    """暂停五秒然后继续前进: stop, wait 5 s (the Stop's action), then the walk; a bare stop waits not."""
+    got = actions(cmd(act("Stop", duration_s=5), act("Move", direction="forward")))
+    assert [(a["type"], a["source"]) for a in got] == [("stop", 0), ("wait", 0), ("walk", 1)]
+    assert got[1]["duration_s"] == 5.0
+    assert [a["type"] for a in actions(cmd(act("Stop"), act("Move", direction="forward")))] == ["stop", "walk"]
+
+
 def test_v2_stop_before_moving_back():
     p = plan(cmd(act("Stop"), act("MoveBack", direction="backward", distance={"m": 0.5}))).to_json()
     assert p["immediate"] and [a["type"] for a in p["actions"]] == ["stop", "walk"]
