@@ -282,6 +282,12 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             tgt = a["target"]
         if tgt and a["verb"] in ("Leave", "Observe") and tgt["name"] in ROOM_WORDS and here:
             a = {**a, "target": {**tgt, "name": here, "kind": "indoor", "in": []}}
+        elif tgt and a["verb"] in ("Leave", "Observe") and tgt["name"] in ROOM_WORDS and not tgt.get("in"):
+            # 走出房间 in the corridor: no room to take it from (not an unknown place 房间)
+            source = origin[i] if origin else i
+            raise PlanningError("unknown_place", f"{a['verb']} (action {source + 1}): the robot is in no room, "
+                                                 f"so {tgt['name']} names none; say which "
+                                                 f"({'离开' if a['verb'] == 'Leave' else '检查'}a306)", source)
         elif tgt and a["verb"] in ENTRANCE_VERBS:
             name, inside = tgt["name"], list(tgt.get("in") or [])
             wp = None

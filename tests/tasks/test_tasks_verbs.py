@@ -321,8 +321,9 @@ def test_leave_or_look_at_the_room_with_no_name(world):
     got = actions(cmd(act("Move", target=place("a301")), act("Observe", target=place("房间", relation="in"))),
                   in_a306, world)
     assert [g["type"] for g in got] == ["follow_path", "observe"]
-    with pytest.raises(PlanningError, match="房间"):       # in the corridor: no room to leave
-        plan(cmd(act("Leave", target=place("房间", relation="from"))), None, world)
+    with pytest.raises(PlanningError, match=r"Leave \(action 1\): the robot is in no room, so 房间 names none") as e:
+        plan(cmd(act("Leave", target=place("房间", relation="from"))), None, world)     # in the corridor
+    assert (e.value.reason, e.value.source) == ("unknown_place", 0)
     # an Observe of a room is looked at from inside it: 检查a301然后退出房间 leaves a301
     got = actions(cmd(act("Observe", target=place("a301", relation="in")),
                       act("Leave", target=place("房间", kind="indoor", relation="from"))), in_a306, world)
