@@ -173,8 +173,9 @@ def split_joined_places(actions: list[dict[str, Any]], wv: Any) -> tuple[list[di
 
 def carry_to_places(actions: list[dict[str, Any]], origin: list[int], wv: Any) -> tuple[list[dict[str, Any]], list[int]]:
     """A Take of an object to a place the world knows, not into or onto a thing (把包裹搬到a301,
-    把包裹带回起点), is done as said: pick it up, go there, put it down. Each of the three keeps the
-    Command action it comes from in ``origin``."""
+    把包裹带回起点), is done as said: pick it up, go there, put it down. One to a side and no place
+    (把包裹放到左边, 放到那边 + 1Left) picks it up, turns to that side and puts it down. Each keeps
+    the Command action it comes from in ``origin``."""
     out: list[dict[str, Any]] = []
     kept: list[int] = []
     for a, i in zip(actions, origin):
@@ -187,10 +188,24 @@ def carry_to_places(actions: list[dict[str, Any]], origin: list[int], wv: Any) -
                      "gait": a.get("gait")},
                     {**bare, "verb": "PutDown", "object": a["object"], "use": a.get("use")}]
             kept += [i, i, i]
+        elif a["verb"] == "Take" and a.get("object") and not tgt and a.get("direction") in SIDE_TURNS:
+            # 把包裹放到左边 (or 放到那边 + 1Left): taken up if not held, set down on that side
+            bare = {k: None for k in a}
+            out.append({**a, "verb": "PickUp", "direction": None})
+            kept.append(i)
+            if SIDE_TURNS[a["direction"]]:
+                out.append({**bare, "verb": "Turn", "direction": SIDE_TURNS[a["direction"]]})
+                kept.append(i)
+            out.append({**bare, "verb": "PutDown", "object": a["object"], "use": a.get("use")})
+            kept.append(i)
         else:
             out.append(a)
             kept.append(i)
     return out, kept
+
+
+# the turn that faces a side before setting a thing down there (forward: none)
+SIDE_TURNS = {"forward": None, "left": "left", "right": "right", "backward": "backward"}
 
 
 # verbs whose place the robot goes to (an Observe of a room looks in it from inside): the room

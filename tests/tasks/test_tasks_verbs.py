@@ -545,6 +545,20 @@ def test_take_to_a_place_carries_it_there_and_puts_it_down(world, where):
         plan(cmd(act("Take", object=obj("包裹"), target=place("a999"))), None, world)
 
 
+@pytest.mark.parametrize("side, turn", [("left", 90), ("right", -90), ("backward", 180), ("forward", None)])
+def test_take_to_a_side_puts_it_down_there(world, side, turn):
+    """把包裹放到左边 (or 放到那边 + 1Left): held, the robot turns to that side and sets it down; it was
+    'does not say which target'."""
+    got = actions(cmd(act("Take", object=obj("包裹"), direction=side)), None, world)
+    ks = [(a["type"], a.get("op")) for a in got]
+    grip = ks.index(("tool", "close"))
+    release = ks.index(("tool", "open"), grip)
+    turns = [a["angle_deg"] for a in got[grip:release] if a["type"] == "turn"]
+    assert turns == ([turn] if turn else [])
+    assert got[-1]["type"] == "set_gait" and got[-2] == {**got[-2], "type": "limb_lower", "limb": "left_limb"}
+    assert all(a["source"] == 0 for a in got)
+
+
 def test_an_object_on_a_floor_said(world):
     """五楼的电线 and 去五楼剪断电线: the wire on floor 5 (in a506), not the nearer one on floor 3; the
     first was 'object not found', the second cut the floor-3 wire after riding to floor 5."""
