@@ -33,6 +33,15 @@ function setMode(mode) {
   document.querySelectorAll(".mode").forEach((b) => b.classList.toggle("active", b.dataset.mode === mode));
 }
 
+// what the host's statuses and the robot's part states read as; data-status keeps the raw value
+const WORDS = {
+  queued: "排队中", running: "执行中", done: "完成", failed: "失败", rejected: "未执行", waiting: "等待补充",
+  cancelled: "已取消", answered: "已答复", pending: "待发送", acked: "已送达", stopped: "已停止", 查询: "查询",
+  down: "放下", lifted: "抬起", open: "张开", closed: "闭合", extended: "伸出", retracted: "收回",
+  left_limb: "左臂", right_limb: "右臂", clamp: "夹钳", scissors: "剪刀", speculum: "窥镜",
+};
+const word = (w) => WORDS[w] || w;
+
 const fmt = (x, d = 3) => (typeof x === "number" ? x.toFixed(d) : "–");
 
 function showTelemetry(t) {
@@ -41,11 +50,45 @@ function showTelemetry(t) {
   $("pose").dataset.x = p.x; $("pose").dataset.y = p.y; $("pose").dataset.yaw = p.yaw;
   $("gait").textContent = t.gait || "–";
   $("speed").textContent = t.speed_mm_s != null ? `${t.speed_mm_s} mm/s` : "–";
-  $("limbs").textContent = t.limbs ? Object.entries(t.limbs).map(([k, v]) => `${k}: ${v}`).join(" · ") : "–";
-  $("tools").textContent = t.tools ? Object.entries(t.tools).map(([k, v]) => `${k}: ${v}`).join(" · ") : "–";
+  $("limbs").textContent = t.limbs ? Object.entries(t.limbs).map(([k, v]) => `${word(k)} ${word(v)}`).join(" · ") : "–";
+  $("tools").textContent = t.tools ? Object.entries(t.tools).map(([k, v]) => `${word(k)} ${word(v)}`).join(" · ") : "–";
   const s = t.stability;
   $("stability").textContent = s ? `${s.stable ? "稳定" : "不稳定"} (裕度 ${fmt(s.margin_m, 3)} m)` : "–";
   map.setPose(p);
+}
+
+// One planned action as an operator reads it; the raw parameters stay in its tooltip.
+const LIMBS = { left_limb: "左臂", right_limb: "右臂" };
+const TOOLS = { clamp: "夹钳", scissors: "剪刀", speculum: "窥镜" };
+const TOOL_OPS = { open: "张开", close: "闭合", extend: "伸出", retract: "收回" };
+const num = (x, d = 1) => (typeof x === "number" ? String(+x.toFixed(d)) : "?");
+function heading(deg) {
+  const h = Math.round(deg);
+  return { 0: "向前", 180: "向后", [-180]: "向后", 90: "向左", [-90]: "向右" }[h] || `朝 ${num(deg)}°`;
+}
+function describeAction(type, a) {
+  const pace = [a.speed_mm_s != null ? `${a.speed_mm_s} mm/s` : "", a.gait || ""].filter(Boolean).join(" · ");
+  switch (type) {
+    case "walk": return `行走 ${num(a.distance_m, 2)} m ${heading(a.heading_deg)} · ${pace}`;
+    case "turn": return `${a.angle_deg >= 0 ? "左转" : "右转"} ${num(Math.abs(a.angle_deg))}°`;
+    case "follow_path": {
+      const w = a.waypoints || [], end = w[w.length - 1] || [];
+      const floor = end.length > 2 ? (end[2] === 0 ? " 室外" : ` ${end[2]}楼`) : "";
+      return `沿路线行走 ${w.length} 个路点 → (${num(end[0])}, ${num(end[1])})${floor} · ${pace}`;
+    }
+    case "body_rotate": return `机身旋转 ${num(a.angle_deg)}°`;
+    case "body_height": return a.level === "hunker" ? "机身降低" : "机身升起";
+    case "set_gait": return `切换步态 ${a.gait}`;
+    case "set_speed": return `速度设为 ${a.speed_mm_s} mm/s`;
+    case "limb_lift": return `抬起${LIMBS[a.limb] || a.limb}`;
+    case "limb_lower": return `放下${LIMBS[a.limb] || a.limb}`;
+    case "limb_reach": return `${LIMBS[a.limb] || a.limb}伸到 (${num(a.x, 2)}, ${num(a.y, 2)}, ${num(a.z, 2)}) m`;
+    case "tool": return `${TOOL_OPS[a.op] || a.op}${TOOLS[a.tool] || a.tool}`;
+    case "observe": return a.object ? `观察 ${a.object}` : "观察四周";
+    case "wait": return `等待 ${num(a.duration_s)} s`;
+    case "stop": return "停止";
+    default: return type;
+  }
 }
 
 function showInteraction(rec) {
@@ -54,7 +97,7 @@ function showInteraction(rec) {
   const cmd = rec.fused_command || rec.command;
   $("command-json").textContent = JSON.stringify(cmd, null, 1);
   $("brackets").textContent = rec.brackets || brackets(cmd);
-  $("command-status").textContent = rec.status + (rec.reason ? ` · ${rec.reason}` : "");
+  $("command-status").textContent = word(rec.status) + (rec.reason ? ` · ${rec.reason}` : "");
   $("command-status").className = `status s-${rec.status}`;
   $("command-status").dataset.status = rec.status;
   const ol = $("plan");
@@ -63,18 +106,24 @@ function showInteraction(rec) {
   const answered = rec.status === "answered";
   const shown = answered ? ((rec.plan && rec.plan.actions) || []).map((a) => ({ type: a.type, action: a, status: "查询" }))
     : (rec.actions || []);
+  const route = [];
   for (const a of shown) {
     const li = document.createElement("li");
     const params = Object.entries(a.action).filter(([k]) => !["id", "type", "source", "estimate_s"].includes(k))
       .map(([k, v]) => `${k}=${typeof v === "object" ? JSON.stringify(v).slice(0, 60) : v}`).join(" ");
-    li.innerHTML = `<code></code> <span class="bar-outer"><span class="bar-inner"></span></span> <small></small>`;
-    li.querySelector("code").textContent = `${a.type} ${params}`;
+    li.innerHTML = `<span class="step"></span> <span class="bar-outer"><span class="bar-inner"></span></span> <small></small>`;
+    const step = li.querySelector(".step");
+    step.textContent = describeAction(a.type, a.action) + (a.action.estimate_s ? ` · 约 ${Math.ceil(a.action.estimate_s)} s` : "");
+    step.title = `${a.type} ${params}`;
+    li.dataset.type = a.type;
     li.querySelector(".bar-inner").style.width = `${Math.round((a.progress || 0) * 100)}%`;
-    li.querySelector("small").textContent = a.status + (a.result && a.result.reason ? ` · ${a.result.reason}` : "");
+    li.querySelector("small").textContent = word(a.status) + (a.result && a.result.reason ? ` · ${a.result.reason}` : "");
     li.dataset.status = a.status;
     ol.append(li);
-    if (a.type === "follow_path" && a.action.waypoints) map.setPath(a.action.waypoints);
+    if (a.type === "follow_path" && a.action.waypoints) route.push(...a.action.waypoints);
   }
+  // the whole way the plan walks (去a306检查一下然后回来: there and back); none: no stale route
+  map.setPath(route.length ? route : null);
   if (answered) say(`${rec.text}：${rec.reason}`, "route");
   else if (!rec.plan && rec.reason) say(`未执行：${rec.reason}`, "error");
   addHistory(rec);
@@ -88,7 +137,7 @@ function addHistory(rec) {
     $("history").prepend(li);
     while ($("history").children.length > 50) $("history").lastChild.remove();
   }
-  li.textContent = `#${rec.id} [${rec.mode}/${rec.source}] ${rec.text || "(手势)"} → ${rec.status}`;
+  li.textContent = `#${rec.id} [${rec.mode}/${rec.source}] ${rec.text || "(手势)"} → ${word(rec.status)}`;
   li.className = `s-${rec.status}`;
 }
 

@@ -53,7 +53,10 @@ def test_login_type_command_and_see_the_robot_move(page, robot):
     page.wait_for_function("document.getElementById('brackets').textContent.includes('Move')", timeout=30000)
     assert '"verb": "Move"' in page.text_content("#command-json")
     page.wait_for_selector("#plan li", timeout=30000)
-    assert page.text_content("#plan li").startswith("walk")
+    # each step as the operator reads it, its raw parameters in the tooltip
+    assert page.get_attribute("#plan li", "data-type") == "walk"
+    assert page.text_content("#plan li .step").startswith("行走 1 m 向前 · 60 mm/s · 3+3")
+    assert page.get_attribute("#plan li .step", "title").startswith("walk ")
     page.wait_for_function("document.getElementById('command-status').dataset.status === 'done'", timeout=120000)
     page.wait_for_function(
         f"Math.hypot(document.getElementById('pose').dataset.x - {x0}, document.getElementById('pose').dataset.y - {y0}) > 0.8",
@@ -83,7 +86,8 @@ def test_asking_the_way_draws_the_route_and_sends_nothing(page, robot):
     page.press("#command-text", "Enter")
     page.wait_for_function("document.getElementById('command-status').dataset.status === 'answered'", timeout=30000)
     assert "路线" in page.text_content("#messages") and "未发送" in page.text_content("#messages")
-    assert page.text_content("#plan li").startswith("follow_path")
+    assert page.get_attribute("#plan li", "data-type") == "follow_path"
+    assert re.match(r"沿路线行走 \d+ 个路点 → \(45\.5, 3\.5\) 3楼", page.text_content("#plan li .step"))
     assert page.input_value("#robot") == "route-1"
     _, recs = host.request("GET", "/api/commands?limit=5")
     (rec,) = [r for r in recs["results"] if r["robot"] == "route-1"]
