@@ -181,7 +181,7 @@ _PATTERNS: list[tuple[str, re.Pattern]] = [
     ("minutes_more", re.compile(f"(?P<n>{MEASURE})(?:个)?分多钟")),
     ("time", re.compile(f"(?P<n>{MEASURE})(?:个)?多?(?P<half>半)?(?P<u>{_TIME_RE})(?P<half2>半)?")),
     ("steps", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<u>步)(?!态)(?P<half>半)?")),
-    ("length", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<u>{_LEN_RE})(?P<tail>半|多|[一二三四五六七八九](?![米步秒度分号]))?")),
+    ("length", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<u>{_LEN_RE})(?P<tail>半|多|[一二三四五六七八九](?![米步秒度分号])|[1-9](?![0-9.米步秒度分号楼层个次]))?")),
 ]
 _GAIT_RE = re.compile(r"(?P<g>[123一二两三]\s*(?:\+|加|＋)\s*[345三四五])(?:的)?(?:步态|步行模式|步法|走法|步)?")
 _GAIT_MAP = {"3+3": "3+3", "2+4": "2+4", "1+5": "1+5"}
@@ -260,6 +260,6 @@ def _to_quantity(kind: str, m: re.Match) -> Optional[Quantity]:
         elif tail == "多":
             pass                        # 三米多: three metres and a bit, read as three
         elif tail:
-            v += _DIGITS[tail] / 10.0   # 一米五 = 1.5 m
+            v += (int(tail) if tail.isdigit() else _DIGITS[tail]) / 10.0   # 一米五, 1米5 = 1.5 m
         return Quantity(s, e, "dis", {"m": clean(v * _LEN[m.group("u")])})
     return None

@@ -23,7 +23,7 @@ def test_numbers(text, value):
 @pytest.mark.parametrize("text,cls,value", [
     ("半米", "dis", {"m": 0.5}), ("一米半", "dis", {"m": 1.5}), ("三十厘米", "dis", {"m": 0.3}),
     ("五百毫米", "dis", {"m": 0.5}), ("两步", "dis", {"steps": 2}), ("零点五米", "dis", {"m": 0.5}),
-    ("一米五", "dis", {"m": 1.5}), ("5米", "dis", {"m": 5}), ("半分钟", "t", 30), ("一分钟", "t", 60),
+    ("一米五", "dis", {"m": 1.5}), ("1米5", "dis", {"m": 1.5}), ("10米5", "dis", {"m": 10.5}), ("5米", "dis", {"m": 5}), ("半分钟", "t", 30), ("一分钟", "t", 60),
     ("十秒钟", "t", 10), ("一分半钟", "t", 90), ("九十度", "ang", 90), ("一圈", "ang", 360),
     ("每秒100毫米", "ve", {"mm_s": 100}), ("100毫米每秒", "ve", {"mm_s": 100}),
     ("0.1米每秒", "ve", {"mm_s": 100}), ("每秒10厘米", "ve", {"mm_s": 100}),
@@ -35,6 +35,12 @@ def test_quantities(text, cls, value):
     assert len(qs) == 1
     assert (qs[0].cls, qs[0].value) == (cls, value)
     assert (qs[0].start, qs[0].end) == (0, len(text))
+
+
+def test_a_digit_after_metres_is_a_tenth_only_alone():
+    """1米5 is 1.5 m (as 一米五 is); 1米5秒 and 2米3楼 keep the digit for what follows it."""
+    assert [(q.cls, q.value) for q in find_quantities("1米5秒")] == [("dis", {"m": 1}), ("t", 5)]
+    assert [q.value for q in find_quantities("2米3楼") if q.cls == "dis"] == [{"m": 2}]
 
 
 def test_no_leg_seven_and_no_gait_step_confusion():
