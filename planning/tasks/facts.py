@@ -557,6 +557,10 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
                     out.append(fact("leave_len", p, mm(est_m(corridor.x, corridor.y, corridor.floor))))
     found: list[tuple[Symbol, dict[str, Any]]] = []
     objects = wv.objects()
+    # a thing an object is said to be at or on (桌子上的包裹) that the world has: not an unknown place
+    things = {o["name"] for o in objects}
+    said_at = {a["object"]["at"]["name"] for a in actions if (a.get("object") or {}).get("at")}
+    out += [fact("known_thing", n) for n in sorted(said_at & things)]
     exact = {o["name"] for o in objects} & names
     aliases: list[tuple[Symbol, str]] = []
     for k, o in enumerate(objects):

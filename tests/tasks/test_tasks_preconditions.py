@@ -126,6 +126,20 @@ def test_object_on_the_wrong_side_is_not_found(world):
     assert "on the" not in refused(cmd(act("Cut", object=obj("钢筋", dir="left"))), st, world).detail
 
 
+def test_object_not_at_the_place_or_thing_said(world):
+    """把a305的包裹拿起来, 把桌子上的包裹拿起来: the world's 包裹 lie elsewhere, and the error says so;
+    a place the world does not know is the error itself (把a999的包裹拿起来)."""
+    def at(name, kind="indoor", relation="in"):
+        return {"name": name, "kind": kind, "relation": relation, "in": [], "dir": None}
+
+    assert actions(cmd(act("PickUp", object=obj("包裹", at=at("a302")))), None, world)
+    for where, kind in (("a305", "indoor"), ("桌子", "object")):
+        e = refused(cmd(act("PickUp", object=obj("包裹", at=at(where, kind)))), None, world)
+        assert e.reason == "object_not_found" and f"no 包裹 at {where}: the world's 包裹 are elsewhere" in e.detail
+    e = refused(cmd(act("PickUp", object=obj("包裹", at=at("a999")))), None, world)
+    assert (e.reason, e.source) == ("unknown_place", 0) and "a999" in e.detail
+
+
 def test_limb_busy(world):
     st = lifted("left_limb", holding="可疑包裹")
     e = refused(cmd(act("Clamp", object=obj("电线"))), st, world)
