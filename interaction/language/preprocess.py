@@ -43,6 +43,10 @@ RETURN_TO_SPOT = re.compile(r"((?:回到|返回到|返回|(?<![放拿送搬挪�
 TO_THE_END = re.compile(r"(?<=[走跑挪移动爬退])到(?:头|底)(?!部|发)")
 
 
+# 检查所有房间, 每个房间, 全部的房间: every room, one place word (各房间) the planner expands; 所有 and
+# 全部 alone are stop words
+ALL_ROOMS = re.compile(r"(?:所有的?|全部的?|每一?个|每一?间|各个|各)(?:房间|屋子)")
+
 # 把速度设置成50, 设置速度为六十: the speed set to a value, said as the lexicon's 速度设为
 SPEED_SET = re.compile(r"速度(?:设置|设定|设)(?:成|为)|(?:设置|设定|设|调整|调|改)速度(?:为|成|到|至)")
 
@@ -79,6 +83,7 @@ def normalise(text: str) -> str:
     t = RETURN_TO_SPOT.sub(r"\1原来的位置", t)
     t = TO_THE_END.sub("到尽头", t)
     t = SPEED_SET.sub("速度设为", t)
+    t = ALL_ROOMS.sub("各房间", t)
     t = re.sub(r"\s+", " ", t).strip()
     t = re.sub(r",+", ",", t).strip(",")
     return t

@@ -171,6 +171,71 @@ def split_joined_places(actions: list[dict[str, Any]], wv: Any) -> tuple[list[di
     return out, origin
 
 
+EVERY_ROOM = "各房间"     # the language stage's word for 所有房间, 每个房间, 全部房间
+
+
+def every_room(actions: list[dict[str, Any]], origin: list[int], wv: Any,
+               state: dict[str, Any]) -> tuple[list[dict[str, Any]], list[int]]:
+    """检查所有房间, 检查五楼的每个房间有没有危险品, 去每个房间看看: one action per room of the floor
+    said (else the robot's), nearest door first from where the robot is (or from the elevator,
+    on another floor), each keeping the Command action it comes from in ``origin``. A Move to
+    every room followed by a bare Observe looks in each room in turn. A floor with no rooms is
+    a PlanningError ``unknown_place``."""
+    if wv is None or not any((a.get("target") or {}).get("name") == EVERY_ROOM for a in actions):
+        return actions, origin
+    out: list[dict[str, Any]] = []
+    kept: list[int] = []
+    skip = -1
+    for k, (a, i) in enumerate(zip(actions, origin)):
+        tgt = a.get("target") or {}
+        if k == skip:
+            continue
+        if tgt.get("name") != EVERY_ROOM or a["verb"] not in ("Move", "MoveIn", "Observe"):
+            out.append(a)
+            kept.append(i)
+            continue
+        floor = state.get("floor")
+        for n in tgt.get("in") or []:
+            wp = wv.world.place(wv.canonical(n))
+            if wp is not None and wp.entry.category == "floor" and wp.locations:
+                floor = wp.locations[0].floor
+        rooms = _rooms_in_visit_order(wv, floor, state)
+        if not rooms:
+            raise PlanningError("unknown_place", f"{a['verb']} (action {i + 1}): floor {floor} has no rooms", i)
+        then = actions[k + 1] if k + 1 < len(actions) else None
+        look = then if (a["verb"] != "Observe" and then is not None and then["verb"] == "Observe"
+                        and not then.get("target")) else None
+        if look is not None:
+            skip = k + 1
+        for name in rooms:
+            out.append({**a, "target": {**tgt, "name": name, "in": []}})
+            kept.append(i)
+            if look is not None:
+                out.append(look)
+                kept.append(origin[k + 1])
+    return out, kept
+
+
+def _rooms_in_visit_order(wv: Any, floor: Optional[int], state: dict[str, Any]) -> list[str]:
+    """The rooms of ``floor``, each next the one whose door is nearest the last (nearest first)."""
+    doors = {}
+    for name, wp in wv.world.places.items():
+        loc = wp.location_on(floor) if wp.entry.category == "room" else None
+        if loc is not None:
+            doors[name] = loc.doors[0][:2] if loc.doors else (loc.x, loc.y)
+    if state.get("floor") == floor:
+        here = (state["pose"]["x"], state["pose"]["y"])
+    else:
+        lift = wv.location("电梯", floor)
+        here = (lift.x, lift.y) if lift is not None else (0.0, 0.0)
+    order = []
+    while doors:
+        name = min(doors, key=lambda n: (math.hypot(doors[n][0] - here[0], doors[n][1] - here[1]), n))
+        here = doors.pop(name)
+        order.append(name)
+    return order
+
+
 def carry_to_places(actions: list[dict[str, Any]], origin: list[int], wv: Any) -> tuple[list[dict[str, Any]], list[int]]:
     """A Take of an object to a place the world knows, not into or onto a thing (把包裹搬到a301,
     把包裹带回起点), is done as said: pick it up, go there, put it down. One to a side and no place

@@ -10,7 +10,7 @@ from clingo import Symbol
 
 from .errors import PlanningError
 from .facts import (V2_VERBS, Scene, carry_to_places, come_back, command_actions, command_facts, concerns,
-                    horizon_hint, needs_world, place_targets, robot_facts, split_joined_places, state_facts,
+                    every_room, horizon_hint, needs_world, place_targets, robot_facts, split_joined_places, state_facts,
                     stop_pauses, world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser
@@ -101,6 +101,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     scene = Scene(st, view_of(world) if world is not None else None)
     # the planner's actions; origin[i]: the Command action the i-th comes from (sources and errors)
     actions, origin = split_joined_places(actions, scene.world)
+    actions, origin = every_room(actions, origin, scene.world, st)
     actions, origin = carry_to_places(actions, origin, scene.world)
     actions, origin = stop_pauses(actions, origin)
 

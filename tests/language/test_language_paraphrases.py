@@ -105,6 +105,10 @@ CASES = [
     ("把包裹带到a301", [{"verb": "Take", "object": "包裹", "target": "a301"}]),
     ("带上包裹去a301", [{"verb": "PickUp", "object": "包裹"}, {"verb": "Move", "target": "a301"}]),
     ("把钥匙带进a301", [{"verb": "Take", "object": "钥匙", "target": "a301"}]),
+    # every room: one place word the planner expands (所有 alone is a stop word)
+    ("检查所有房间", [{"verb": "Observe", "target": "各房间"}]),
+    ("依次检查每个房间有没有危险品", [{"verb": "Observe", "object": "危险品", "target": "各房间"}]),
+    ("检查每一间屋子", [{"verb": "Observe", "target": "各房间"}]),
 ]
 
 

@@ -202,6 +202,33 @@ def test_turning_round_and_going_back_walks_ahead():
     assert actions(cmd(act("TurnAround"), act("MoveBack", direction="backward", distance={"m": 2})))[-1]["heading_deg"] == 180
 
 
+def test_every_room_of_a_floor_in_turn(world):
+    """检查所有房间: each room of the robot's floor, nearest door first, looked in from inside;
+    检查五楼的每个房间有没有危险品 the floor said, the thing looked for in each; 去每个房间看看 goes
+    and looks in each in turn. A floor with no rooms is an unknown place."""
+    from interaction.language import parse
+
+    def visits(text, state=None):
+        got = actions(parse(text).to_json(), state, world)
+        return [(a["type"], tuple(a["waypoints"][-1][:3]) if a["type"] == "follow_path" else a.get("object"))
+                for a in got]
+
+    rooms3 = [n for n, wp in world.places.items() if wp.entry.category == "room" and wp.location_on(3)]
+    got = visits("检查所有房间")
+    assert [t for t, _ in got] == ["follow_path", "observe"] * len(rooms3)
+    ends = [w for t, w in got if t == "follow_path"]
+    assert len(set(ends)) == len(rooms3) and {w[2] for w in ends} == {3}
+    a301 = world.place("a301").location_on(3)          # the door nearest the start (7, 8)
+    assert ends[0][:2] == (pytest.approx(a301.x), pytest.approx(a301.y))
+    assert visits("去每个房间看看") == got
+    five = visits("检查五楼的每个房间有没有危险品")
+    assert {w[2] for t, w in five if t == "follow_path"} == {5} and {o for t, o in five if t == "observe"} == {"危险品"}
+    back = visits("检查所有房间然后回来")
+    assert back[:-1] == got and back[-1] == ("follow_path", (pytest.approx(7.0), pytest.approx(8.0), 3))
+    with pytest.raises(PlanningError, match=r"Observe \(action 1\): floor 1 has no rooms"):
+        plan(parse("检查一楼的所有房间").to_json(), None, world)
+
+
 @pytest.mark.parametrize("text", ["回到原地", "退回原处", "回到出发点"])
 def test_back_to_the_spot_said_goes_to_the_start(world, text):
     """回到原地 as said: back where the robot set out from, from another floor too."""
