@@ -73,6 +73,29 @@ def latest_telemetry(robot_id: str) -> dict | None:
     return cache.get(telemetry_key(robot_id))
 
 
+def previous_key(robot_id: str) -> str:
+    return f"hex:previous:{robot_id}"
+
+
+def planning_state(robot_id: str) -> dict | None:
+    """The latest telemetry, with ``previous``: where the robot stood when its last command that
+    walks was sent (回到刚才的位置 goes there)."""
+    state = latest_telemetry(robot_id)
+    prev = cache.get(previous_key(robot_id))
+    if prev is None:
+        return state
+    return {**(state or {}), "previous": prev}
+
+
+def remember_start(robot_id: str, state: dict | None, plan: dict) -> None:
+    """After a plan that walks is sent, keep where the robot stood when it was planned."""
+    pose = (state or {}).get("pose") or {}
+    walks = any(a.get("type") in ("walk", "follow_path") for a in plan.get("actions") or [])
+    if walks and isinstance(pose.get("x"), (int, float)) and isinstance(pose.get("y"), (int, float)):
+        cache.set(previous_key(robot_id), {"x": pose["x"], "y": pose["y"], "floor": state.get("floor")},
+                  timeout=None)
+
+
 def is_connected(robot_id: str) -> bool:
     from django.conf import settings
 
@@ -117,12 +140,14 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
     elif executable.needs:
         reason = "missing: " + ", ".join(executable.needs)
     else:
-        plan_json, reason = await run_cpu(make_plan, cmd_json, latest_telemetry(robot_id))
+        state = planning_state(robot_id)
+        plan_json, reason = await run_cpu(make_plan, cmd_json, state)
     record = await _record(robot_id, text if text is not None else command.text, source, mode,
                            command.to_json(), fused.to_json() if fused else None, posture,
                            transcript, plan_json, reason)
     if plan_json:
         await send_plan(robot_id, plan_json)
+        remember_start(robot_id, state, plan_json)
     await broadcast({"type": "interaction", "interaction": record})
     return record
 
@@ -145,7 +170,7 @@ async def answer_route(robot_id: str, command: Command, *, source: str = "text",
     if command.error or command.needs:
         reason = "不知道去哪里：" + (command.error or ", ".join(command.needs))
     else:
-        plan_json, reason = await run_cpu(make_plan, command.to_json(), latest_telemetry(robot_id))
+        plan_json, reason = await run_cpu(make_plan, command.to_json(), planning_state(robot_id))
     if plan_json is not None:
         reason = route_summary(plan_json)
     record = await _record(robot_id, command.text, source, mode, command.to_json(), None, None,

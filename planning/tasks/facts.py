@@ -23,6 +23,7 @@ VERBS = ("TakeOut", "MoveBack", "PickUp", "PutDown", "Leave", "Keep", "Take", "T
 V2_VERBS = ("Change", "IncreaseSpeed", "IncreaseSpeedTo", "Stop", "ReduceSpeed", "ReduceSpeedTo")
 COMPASS_DEG = {"east": 0, "northeast": 45, "north": 90, "northwest": 135, "west": 180,
                "southwest": -135, "south": -90, "southeast": -45}
+AT_SPOT_M = 0.3       # within this of a spot (刚才的位置), the robot is at it
 OTHER_FLOOR_M = 30.0   # what a floor change adds to a distance estimate (elevator ride and walk)
 
 
@@ -91,6 +92,29 @@ def _source_from_object(a: dict[str, Any]) -> dict[str, Any]:
 
 # where the Command found the robot: the place a bare "come back" after going somewhere returns to
 RETURN_PLACE = "出发时的位置"
+# where the robot was before its last command (the state's "previous", kept by the host):
+# 回到刚才的位置, 回到上一个位置 (a lexicon place of category "previous")
+PREVIOUS_PLACE = "刚才的位置"
+
+
+def spot_of(name: str, state: dict[str, Any]) -> Optional[tuple[float, float, Optional[int]]]:
+    """The point a spot place stands for: RETURN_PLACE where the Command found the robot,
+    PREVIOUS_PLACE the state's ``previous``; None for any other name (or no previous)."""
+    if name == RETURN_PLACE:
+        return state["pose"]["x"], state["pose"]["y"], state.get("floor")
+    prev = state.get("previous") if name == PREVIOUS_PLACE else None
+    return (prev["x"], prev["y"], prev["floor"] if prev["floor"] is not None else state.get("floor")) if prev else None
+
+
+def previous_known(actions: list[dict[str, Any]], origin: list[int], wv: Any, state: dict[str, Any]) -> None:
+    """A PlanningError ``unknown_place`` for 回到刚才的位置 when the host knows no earlier position."""
+    if wv is None or state.get("previous"):
+        return
+    for a, i in zip(actions, origin):
+        tgt = a.get("target") or {}
+        if tgt and tgt.get("kind") != "object" and wv.canonical(tgt["name"]) == PREVIOUS_PLACE:
+            raise PlanningError("unknown_place", f"{a['verb']} (action {i + 1}): {tgt['name']} is where the robot "
+                                                 f"was before its last command, and it has had none yet", i)
 # actions that take the robot to a place or up to an object (the ones that go somewhere)
 _OBJECT_TRIPS = ("PickUp", "Take", "TakeOut", "Cut", "Clamp", "PutDown", "Loosen")
 
@@ -594,6 +618,11 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
     out += [fact("init", fact("at", p)) for p in wv.places_at(pose["x"], pose["y"], floor)]
     if any((a.get("target") or {}).get("name") == RETURN_PLACE for a in actions):
         out += [fact("place", RETURN_PLACE), fact("init", fact("at", RETURN_PLACE))]
+    prev = spot_of(PREVIOUS_PLACE, state)
+    if prev is not None:
+        out.append(fact("place", PREVIOUS_PLACE))
+        if prev[2] == floor and math.hypot(prev[0] - pose["x"], prev[1] - pose["y"]) < AT_SPOT_M:
+            out.append(fact("init", fact("at", PREVIOUS_PLACE)))
     building = wv.world.building
     if floor != OUTDOOR and any(a["verb"] == "Leave" and a.get("target") and a["target"].get("kind") != "object"
                                 and wv.canonical(a["target"]["name"]) == building for a in actions):

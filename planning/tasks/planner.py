@@ -10,8 +10,8 @@ from clingo import Symbol
 
 from .errors import PlanningError
 from .facts import (V2_VERBS, Scene, carry_to_places, come_back, command_actions, command_facts, concerns,
-                    every_room, horizon_hint, needs_world, place_targets, robot_facts, split_joined_places, state_facts,
-                    stop_pauses, world_facts)
+                    every_room, horizon_hint, needs_world, place_targets, previous_known, robot_facts,
+                    split_joined_places, state_facts, stop_pauses, world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser
 from .robot import DATA_DIR, normalise_state
@@ -104,6 +104,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     actions, origin = every_room(actions, origin, scene.world, st)
     actions, origin = carry_to_places(actions, origin, scene.world)
     actions, origin = stop_pauses(actions, origin)
+    previous_known(actions, origin, scene.world, st)
 
     def from_said(i: int) -> int:
         return origin[i] if 0 <= i < len(origin) else i

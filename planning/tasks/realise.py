@@ -15,7 +15,7 @@ from clingo import Symbol
 from planning.world.world import OUTDOOR
 
 from .errors import PlanningError
-from .facts import RETURN_PLACE, Scene, body_frame, footprint_point, norm_deg
+from .facts import RETURN_PLACE, Scene, body_frame, footprint_point, norm_deg, spot_of
 from .robot import robot_data
 
 FACE_TOLERANCE_DEG = 3.0
@@ -149,6 +149,12 @@ class Realiser:
         if place == RETURN_PLACE:
             # back where the Command found the robot (facts.come_back)
             self.follow(self._route_to(self.start, RETURN_PLACE), speed, gait, source)
+            return
+        spot = spot_of(place, self.scene.state)
+        if spot is not None:
+            # 刚才的位置: where the robot was before its last command
+            self.follow(self._route_to((spot[0], spot[1], spot[2] if spot[2] is not None else self.pose.floor), place),
+                        speed, gait, source)
             return
         if leave and (self.pose.floor == OUTDOOR or place == self.scene.world.world.building):
             # an outdoor spot, or the building (from inside too): off along a road

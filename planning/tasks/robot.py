@@ -76,6 +76,16 @@ def normalise_state(state: Any) -> dict[str, Any]:
             out["pose"][k] = _finite(out["pose"].get(k) or 0.0)
     except (TypeError, ValueError) as exc:
         raise PlanningError("bad_state", f"robot state has a non-numeric pose or speed: {exc}") from exc
+    prev = state.get("previous")
+    if prev is not None:
+        # where the robot was before its last command (the host keeps it): 回到刚才的位置
+        if not isinstance(prev, dict):
+            raise PlanningError("bad_state", f"robot state field 'previous' is {prev!r}, not an object")
+        try:
+            out["previous"] = {"x": _finite(prev.get("x")), "y": _finite(prev.get("y")),
+                               "floor": None if prev.get("floor") is None else int(_finite(prev["floor"]))}
+        except (TypeError, ValueError) as exc:
+            raise PlanningError("bad_state", f"robot state 'previous' is not a position: {exc}") from exc
     top = float(robot_data()["speed_mm_s"]["max"])
     if not 0 < out["speed_mm_s"] <= top:
         raise PlanningError("bad_state", f"speed_mm_s {out['speed_mm_s']:g} is outside the set speeds "
@@ -84,9 +94,10 @@ def normalise_state(state: Any) -> dict[str, Any]:
     # solver's 32-bit millimetre arithmetic)
     far = float(robot_data()["limits"]["pose_m"])
     for k in ("x", "y"):
-        if abs(out["pose"][k]) > far:
-            raise PlanningError("bad_state", f"pose.{k} = {out['pose'][k]:g} m is off the map "
-                                             f"(|{k}| <= {far:g} m)")
+        for name, where in (("pose", out["pose"]), ("previous", out.get("previous"))):
+            if where is not None and abs(where[k]) > far:
+                raise PlanningError("bad_state", f"{name}.{k} = {where[k]:g} m is off the map "
+                                                 f"(|{k}| <= {far:g} m)")
     return out
 
 

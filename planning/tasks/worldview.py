@@ -87,7 +87,9 @@ class WorldView:
 
     def generic_places(self) -> list[str]:
         if self._generic is None:
-            self._generic = [name for name, wp in self.world.places.items() if not wp.locations]
+            # 刚才的位置 has no geometry of its own but is a spot to go to (the state's "previous")
+            self._generic = [name for name, wp in self.world.places.items()
+                             if not wp.locations and wp.entry.category != "previous"]
         return self._generic
 
     def places_at(self, x: float, y: float, floor: int) -> list[str]:

@@ -70,3 +70,31 @@ def test_asking_the_way_shows_the_route_and_the_robot_stays(indoor):
     time.sleep(1.0)
     _, after = host.request("GET", "/api/robots/indoor-1")
     assert math.hypot(after["pose"]["x"] - before["pose"]["x"], after["pose"]["y"] - before["pose"]["y"]) < 0.05
+
+
+def test_back_to_where_the_last_command_started(indoor):
+    """后退半米, then 回到刚才的位置: the host keeps where the robot stood when the walk was sent,
+    and the route goes back there."""
+    host = indoor
+
+    def pose():
+        _, tel = host.request("GET", "/api/robots/indoor-1")
+        return tel["pose"]
+
+    def run(text):
+        status, rec = host.request("POST", "/api/commands", {"text": text, "robot": "indoor-1"})
+        assert status == 201 and rec["plan"], rec["reason"]
+        return rec, host.wait_status(rec["id"], timeout=240)
+
+    p0 = pose()
+    assert run("后退半米")[1]["status"] == "done"
+    time.sleep(0.5)
+    p1 = pose()
+    assert math.hypot(p1["x"] - p0["x"], p1["y"] - p0["y"]) > 0.35
+    rec, final = run("回到刚才的位置")
+    assert final["status"] == "done", final
+    (path,) = [a for a in rec["plan"]["actions"] if a["type"] == "follow_path"]
+    assert path["waypoints"][-1][:2] == [pytest.approx(p0["x"], abs=0.01), pytest.approx(p0["y"], abs=0.01)]
+    time.sleep(0.5)
+    p2 = pose()
+    assert math.hypot(p2["x"] - p0["x"], p2["y"] - p0["y"]) < 0.3, (p0, p2)

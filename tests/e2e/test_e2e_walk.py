@@ -16,7 +16,7 @@ def pose(host):
 def run(host, text, timeout=120):
     status, rec = host.request("POST", "/api/commands", {"text": text, "robot": "sim-1"})
     assert status == 201, rec
-    assert rec["plan"], rec
+    assert rec["plan"], rec["reason"]
     return host.wait_status(rec["id"], timeout=timeout)
 
 

@@ -194,6 +194,29 @@ def test_coming_back_after_going_somewhere_returns_to_where_the_command_began(wo
     assert (a["type"], a["heading_deg"]) == ("walk", 180)
 
 
+def test_back_to_where_the_robot_was_before(world):
+    """回到刚才的位置 / 回到上一个位置: the state's ``previous`` (the host keeps where the last command
+    that walked began), on its floor; none known is an unknown place, not a ride upstairs (上一个
+    read as 上, up). Already there: nothing to do. A malformed ``previous`` is a bad state."""
+    from interaction.language import parse
+
+    here = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 3}
+    for text in ("回到刚才的位置", "回到上一个位置", "返回之前的地方"):
+        c = parse(text).to_json()
+        with pytest.raises(PlanningError, match="before its last command") as e:
+            plan(c, here, world)
+        assert (e.value.reason, e.value.source) == ("unknown_place", 0)
+        (a,) = actions(c, {**here, "previous": {"x": 40.0, "y": 8.0, "floor": 3}}, world)
+        assert a["type"] == "follow_path" and a["waypoints"][-1] == [pytest.approx(40.0), pytest.approx(8.0), 3]
+    up = actions(parse("回到刚才的位置").to_json(), {**here, "previous": {"x": 20.0, "y": 8.0, "floor": 5}}, world)
+    assert up[-1]["waypoints"][-1][2] == 5
+    assert plan(parse("回到刚才的位置").to_json(), {**here, "previous": {"x": 20.1, "y": 8.0, "floor": 3}}, world).actions == []
+    for bad in ({"x": "a", "y": 1}, [1, 2], {"x": 1e9, "y": 0}):
+        with pytest.raises(PlanningError) as e:
+            plan(parse("回到刚才的位置").to_json(), {**here, "previous": bad}, world)
+        assert e.value.reason == "bad_state"
+
+
 def test_turning_round_and_going_back_walks_ahead():
     """掉头回去: turned round, the way back is ahead of the robot, not behind it."""
     turn, walk = actions(cmd(act("TurnAround"), act("MoveBack", direction="backward")))
