@@ -486,6 +486,8 @@ def test_loosen_an_object_lets_go_of_it_only_when_held(world):
     with pytest.raises(PlanningError, match=r"Loosen \(action 1\): not holding 箱子") as e:
         plan(cmd(act("Loosen", object=obj("箱子"))), None, world)
     assert e.value.reason == "not_holding"
+    with pytest.raises(PlanningError, match=r"Loosen \(action 1\): object not found: 灯"):     # 打开灯
+        plan(cmd(act("Loosen", object=obj("灯"))), None, world)
 
 
 def test_take_back_the_speculum_restores_the_right_limb():

@@ -186,6 +186,8 @@ pre(I, in_reach(L, T)) :- cmd(I, "Observe"), tgt(I, T), not cmd_use(I, "speculum
 #program manipulation.
 
 needs_object(I) :- cmd(I, V), V = ("Cut"; "Clamp"; "PickUp"; "Take"; "TakeOut").
+% 打开灯: a Loosen of a thing the world does not have (it opened the clamp)
+error(I, object_not_found(N)) :- cmd(I, "Loosen"), cmd_object(I, N), not obj(I, _).
 error(I, missing("object")) :- needs_object(I), not cmd_object(I, _), not obj(I, _), not tool_only(I, _, _).
 
 % The posture verbs name the tool and no object (Fist: "close the clamp", TwoTogether: "close
