@@ -117,6 +117,9 @@ async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: s
                       transcript: dict | None = None) -> dict:
     """Parse ``text``, plan it and send it to ``robot_id``; returns the interaction record. A
     question for the way (去a306怎么走) is answered with the route, and nothing is sent."""
+    if await run_cpu(_asked_where, text):
+        return await answer_where(robot_id, await run_cpu(understand, text), source=source, mode=mode,
+                                  transcript=transcript)
     place = await run_cpu(_asked_way, text)
     if place is not None:
         command = await run_cpu(understand, "去" + place)
@@ -150,6 +153,57 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
         remember_start(robot_id, state, plan_json)
     await broadcast({"type": "interaction", "interaction": record})
     return record
+
+
+def _asked_where(text: str) -> bool:
+    from interaction.language import where_query
+
+    try:
+        return where_query(text)
+    except Exception:  # never the service: the text is then read as a command
+        log.exception("where_query failed for %r", text[:80])
+        return False
+
+
+async def answer_where(robot_id: str, command: Command, *, source: str = "text", mode: str = "combined",
+                       transcript: dict | None = None) -> dict:
+    """你在哪里 (``command``: the question, parsed; it holds no action): the robot's position from
+    its latest telemetry, stored as ``answered`` with the answer in the reason; the robot is sent
+    nothing."""
+    reason = await run_cpu(where_summary, latest_telemetry(robot_id))
+    record = await _record(robot_id, command.text, source, mode, command.to_json(), None, None,
+                           transcript, None, reason, answered=True)
+    await broadcast({"type": "interaction", "interaction": record})
+    return record
+
+
+COMPASS_ZH = ("东", "东北", "北", "西北", "西", "西南", "南", "东南")   # yaw 0 = east, counterclockwise
+WHERE_ORDER = ("room", "elevator", "stairs", "entrance", "end", "corridor")   # the most telling place first
+
+
+def where_summary(telemetry: dict | None) -> str:
+    """在3楼 a301（x 9.5 m，y 12.5 m），朝北: the place the robot is in, its floor, its position
+    and heading, what its clamp holds."""
+    from planning.tasks.worldview import default_world, view_of
+
+    pose = (telemetry or {}).get("pose") or {}
+    x, y, yaw = pose.get("x"), pose.get("y"), pose.get("yaw") or 0.0
+    if not isinstance(x, (int, float)) or not isinstance(y, (int, float)):
+        return "还没有收到机器人的位置（未连接或尚未上报）"
+    world = default_world()
+    floor = telemetry.get("floor")
+    if floor is None:
+        floor = world.start.get("floor")
+    wv = view_of(world)
+    names = wv.places_at(float(x), float(y), floor)
+    rank = {c: k for k, c in enumerate(WHERE_ORDER)}
+    named = sorted((n for n in names if (world.place(n).entry.category or "spot") in rank or floor == 0),
+                   key=lambda n: rank.get(world.place(n).entry.category, len(rank)))
+    level = "室外" if floor == 0 else f"{floor}楼"
+    spot = f" {named[0]}{'附近' if floor == 0 else ''}" if named else ""
+    heading = COMPASS_ZH[round(((float(yaw) % 360) / 45)) % 8]
+    held = f"，夹着{telemetry['holding']}" if telemetry.get("holding") else ""
+    return f"在{level}{spot}（x {float(x):.1f} m，y {float(y):.1f} m），朝{heading}{held}"
 
 
 def _asked_way(text: str) -> str | None:
@@ -214,7 +268,8 @@ def _record(robot_id, text, source, mode, command, fused, posture, transcript, p
     with transaction.atomic():
         robot = Robot.objects.get(pk=robot_id)
         status = Interaction.Status.QUEUED if plan else Interaction.Status.REJECTED
-        if answered and plan:
+        if answered and (plan or not command.get("actions")):
+            # a route question with its route, or a question with no action at all (你在哪里)
             status = Interaction.Status.ANSWERED
         rec = Interaction.objects.create(
             robot=robot, source=source, mode=mode, text=text, command=command,

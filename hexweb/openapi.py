@@ -82,7 +82,9 @@ def schema() -> dict:
             "/api/commands": {
                 "post": {"summary": "Understand a Chinese instruction, plan it and send it to a robot; "
                                     "a question for the way (去a306怎么走) is answered with the route "
-                                    "(status answered, the length and time in reason) and sends nothing",
+                                    "(status answered, the length and time in reason), one for the robot's "
+                                    "place (你在哪里) with its floor, place, position and heading in reason; "
+                                    "neither sends anything",
                          "requestBody": {"required": True, "content": {"application/json": {
                              "schema": {"$ref": "#/components/schemas/CommandRequest"}}}},
                          "responses": {"201": _ok("the interaction record", "Interaction"),

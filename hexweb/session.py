@@ -274,6 +274,11 @@ class ConsoleSession:
                 record = await dispatch.answer_route(self.robot_id, ev.command, source=ev.source or source,
                                                      mode=ev.mode.value, transcript=transcript)
                 await self.send({"type": "route", "interaction": record, "event": data})
+            elif ev.kind == "where":
+                await self._require_robot()
+                record = await dispatch.answer_where(self.robot_id, ev.command, source=ev.source or source,
+                                                     mode=ev.mode.value, transcript=transcript)
+                await self.send({"type": "route", "interaction": record, "event": data})
             elif ev.kind == "rejected" and ev.command is not None and self.robot_id:
                 record = await dispatch.record_rejection(
                     self.robot_id, ev.parsed or ev.command, ev.text, source=ev.source or source,

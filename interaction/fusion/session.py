@@ -8,6 +8,8 @@ each call returns the :class:`Event` list the host acts on. A ``dispatch`` event
 and send to the robot; the session decides what is dispatched and when. A ``query``
 event (去a306怎么走, a306在哪里: ``interaction.language.route_query``) carries the Move whose
 route answers the question, to plan and show, never to send; a pending command stays pending.
+A ``where`` event (你在哪里, 报告位置: ``interaction.language.where_query``) asks the host for the
+robot's position, answered from its telemetry; nothing is sent either.
 
 Behaviour
 ---------
@@ -84,7 +86,8 @@ from interaction.fusion.window import FusionWindow
 _DIALOGUE = json.loads((Path(__file__).with_name("data") / "dialogue.json").read_text(encoding="utf-8"))
 _MSG = _DIALOGUE["messages"]
 
-EVENT_KINDS = ("dispatch", "ask", "confirm_request", "rejected", "cancelled", "mode", "ack", "info", "query")
+EVENT_KINDS = ("dispatch", "ask", "confirm_request", "rejected", "cancelled", "mode", "ack", "info", "query",
+               "where")
 DESTRUCTIVE_VERBS = tuple(_DIALOGUE["confirm"]["verbs"])
 
 # Replies are matched whole, after dropping punctuation and polite fillers.
@@ -223,6 +226,10 @@ class InteractionSession:
             return events + self._cancel("speech")
         if reply == "confirm":
             return events + self._confirm("speech")
+        if _language().where_query(text):
+            # 你在哪里: the host answers from the robot's telemetry; a pending command stays pending
+            return events + [self._event("where", _MSG["where_query"], command=self._parse_text(text),
+                                         source="speech")]
         place = _language().route_query(text)
         if place is not None:
             # 去a306怎么走: the way there, to show; a pending command stays pending

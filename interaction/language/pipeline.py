@@ -172,6 +172,19 @@ _ASK_WAY = re.compile(
 _NOT_A_PLACE = {"这里", "那里", "这儿", "那儿", "这边", "那边", "我", "你", "我们", "机器人", "现在"}
 
 
+# 你在哪里, 报告位置, 你现在的位置: where the robot is, answered from its telemetry
+_ASK_WHERE = re.compile(
+    r"^(?:请问|请|麻烦)?(?:(?:你|机器人)(?:现在|目前|当前)?(?:在哪里|在哪儿|在哪|在什么地方|在什么位置|的位置(?:在哪里|在哪)?)"
+    r"|(?:报告|汇报|告诉我|说一下|说说|显示)(?:一下)?(?:你的|机器人的)?(?:现在的?|当前的?|目前的?)?(?:位置|方位)"
+    r"|(?:你的|机器人的)?(?:现在的?|当前的?|目前的?)(?:位置|方位)(?:在哪里|在哪|是哪里)?)"
+    r"(?:呢|啊|呀|吗)?[?？]?$")
+
+
+def where_query(text: str) -> bool:
+    """True when ``text`` asks where the robot is (你在哪里, 报告位置, 机器人现在在什么位置)."""
+    return bool(_ASK_WHERE.match(normalise(text).replace(" ", "").replace(",", "")))
+
+
 def route_query(text: str) -> Optional[str]:
     """The place named when ``text`` asks the way there (去a306怎么走 -> "a306"), else None.
 

@@ -98,3 +98,24 @@ def test_back_to_where_the_last_command_started(indoor):
     time.sleep(0.5)
     p2 = pose()
     assert math.hypot(p2["x"] - p0["x"], p2["y"] - p0["y"]) < 0.3, (p0, p2)
+
+
+def test_asking_where_the_robot_is(indoor):
+    """你在哪里 over REST and in the console: the floor, the place it is in, the position and
+    heading from its latest telemetry; nothing is sent."""
+    from consoleclient import Console
+
+    host = indoor
+    _, tel = host.request("GET", "/api/robots/indoor-1")
+    status, rec = host.request("POST", "/api/commands", {"text": "你在哪里", "robot": "indoor-1"})
+    assert status == 201 and rec["status"] == "answered" and rec["actions"] == []
+    assert rec["reason"].startswith("在3楼") and f"x {tel['pose']['x']:.1f} m" in rec["reason"] and "朝" in rec["reason"]
+
+    async def go():
+        async with Console(host, robot="indoor-1") as c:
+            await c.send({"type": "command", "text": "报告一下你的位置", "robot": "indoor-1"})
+            return await c.expect("route")
+
+    m = asyncio.run(go())
+    assert m["event"]["kind"] == "where" and m["interaction"]["status"] == "answered"
+    assert m["interaction"]["reason"] == rec["reason"] and m["interaction"]["actions"] == []

@@ -204,6 +204,16 @@ def test_asking_the_way_is_a_query_and_keeps_the_question(clock):
     only(session(clock, mode=Mode.POSTURE).on_text("a306在哪里"), "info")
 
 
+def test_asking_where_the_robot_is_is_a_where_event(clock):
+    """你在哪里: a where event (the host answers from telemetry), the question as its command's
+    text and no action; a pending question stays pending."""
+    s = session(clock)
+    only(s.on_text("去那边"), "ask")
+    w = only(s.on_text("你在哪里"), "where")
+    assert w.command.text == "你在哪里" and w.command.actions == [] and "位置" in w.text
+    assert s.pending["stage"] == "ask"
+
+
 # ---- dialogue acts ----------------------------------------------------------------
 
 def test_thumbdown_cancels_and_then_there_is_nothing_to_confirm(clock):

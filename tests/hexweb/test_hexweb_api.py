@@ -175,6 +175,15 @@ def test_a_route_question_is_answered_and_nothing_is_sent(host, offline_robot, t
     assert host.request("GET", f"/api/commands/{rec['id']}")[1]["status"] == "answered"
 
 
+def test_asking_where_the_robot_is_is_answered_from_telemetry(host, offline_robot):
+    """你在哪里 for a robot that has never reported: answered, with no position to give and nothing
+    queued (the indoor e2e test asks a connected robot)."""
+    status, rec = host.request("POST", "/api/commands", {"text": "你在哪里", "robot": offline_robot})
+    assert status == 201
+    assert rec["status"] == "answered" and rec["actions"] == [] and rec["plan"] is None
+    assert "还没有收到机器人的位置" in rec["reason"]
+
+
 def test_a_route_question_to_nowhere_says_so(host, offline_robot):
     status, rec = host.request("POST", "/api/commands", {"text": "a999怎么走", "robot": offline_robot})
     assert status == 201
