@@ -23,6 +23,7 @@ VERBS = ("TakeOut", "MoveBack", "PickUp", "PutDown", "Leave", "Keep", "Take", "T
 V2_VERBS = ("Change", "IncreaseSpeed", "IncreaseSpeedTo", "Stop", "ReduceSpeed", "ReduceSpeedTo")
 COMPASS_DEG = {"east": 0, "northeast": 45, "north": 90, "northwest": 135, "west": 180,
                "southwest": -135, "south": -90, "southeast": -45}
+ANY_THING = ("东西", "物品", "物体", "那个东西", "物件")   # a thing, no kind said: any object but furniture
 AT_SPOT_M = 0.3       # within this of a spot (刚才的位置), the robot is at it
 OTHER_FLOOR_M = 30.0   # what a floor change adds to a distance estimate (elevator ride and walk)
 
@@ -661,8 +662,10 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
         oid = Function("o", [Number(k)])
         if o["name"] in names:
             found.append((oid, o))
-        # a word the world does not know by itself names the objects it is part of (包裹: 可疑包裹)
-        words = [w for w in names - exact if w in o["name"] or o["name"] in w]
+        # a word the world does not know by itself names the objects it is part of (包裹: 可疑包裹);
+        # 东西 (那个东西 + 1Right) names any thing that is not furniture
+        words = [w for w in names - exact if w in o["name"] or o["name"] in w
+                 or (w in ANY_THING and not o.get("obstacle"))]
         if words:
             if o["name"] not in names:
                 found.append((oid, o))

@@ -1,4 +1,6 @@
 """The steps the operator leaves out, and what the planner must refuse with a reason."""
+import math
+
 import pytest
 from helpers_tasks import act, cmd, in_front_of, kinds, lifted, obj, place
 
@@ -138,6 +140,17 @@ def test_object_not_at_the_place_or_thing_said(world):
         assert e.reason == "object_not_found" and f"no 包裹 at {where}: the world's 包裹 are elsewhere" in e.detail
     e = refused(cmd(act("PickUp", object=obj("包裹", at=at("a999")))), None, world)
     assert (e.reason, e.source) == ("unknown_place", 0) and "a999" in e.detail
+
+
+def test_a_thing_of_no_kind_is_the_nearest_on_the_side_pointed_at(world):
+    """把那个东西拿起来 + 1Right: 东西 names any object but furniture, the side filters it (the wire
+    of a309 lies right of the start, the parcel of a302 left)."""
+    wire = next(o for o in world.objects if o["name"] == "电线" and o["floor"] == 3)
+    parcel = next(o for o in world.objects if o["name"] == "可疑包裹" and o["floor"] == 3)
+    for side, o in (("right", wire), ("left", parcel)):
+        got = actions(cmd(act("PickUp", object=obj("东西", dir=side))), None, world)
+        end = [a for a in got if a["type"] == "follow_path"][-1]["waypoints"][-1]
+        assert math.hypot(end[0] - o["x"], end[1] - o["y"]) < 1.0, (side, end)
 
 
 def test_limb_busy(world):
