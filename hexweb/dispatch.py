@@ -117,10 +117,10 @@ async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: s
                       transcript: dict | None = None) -> dict:
     """Parse ``text``, plan it and send it to ``robot_id``; returns the interaction record. A
     question for the way (去a306怎么走) is answered with the route, and nothing is sent."""
-    if await run_cpu(_asked_where, text):
+    if await run_cpu(_asked, "where_query", text):
         return await answer_where(robot_id, await run_cpu(understand, text), source=source, mode=mode,
                                   transcript=transcript)
-    place = await run_cpu(_asked_way, text)
+    place = await run_cpu(_asked, "route_query", text)
     if place is not None:
         command = await run_cpu(understand, "去" + place)
         return await answer_route(robot_id, dataclasses.replace(command, text=text), source=source, mode=mode,
@@ -153,16 +153,6 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
         remember_start(robot_id, state, plan_json)
     await broadcast({"type": "interaction", "interaction": record})
     return record
-
-
-def _asked_where(text: str) -> bool:
-    from interaction.language import where_query
-
-    try:
-        return where_query(text)
-    except Exception:  # never the service: the text is then read as a command
-        log.exception("where_query failed for %r", text[:80])
-        return False
 
 
 async def answer_where(robot_id: str, command: Command, *, source: str = "text", mode: str = "combined",
@@ -206,13 +196,15 @@ def where_summary(telemetry: dict | None) -> str:
     return f"在{level}{spot}（x {float(x):.1f} m，y {float(y):.1f} m），朝{heading}{held}"
 
 
-def _asked_way(text: str) -> str | None:
-    from interaction.language import route_query
+def _asked(query: str, text: str):
+    """``interaction.language.<query>(text)`` (where_query: 你在哪里; route_query: the place of
+    去a306怎么走); None when it fails, so that the text is read as a command."""
+    from interaction import language
 
     try:
-        return route_query(text)
-    except Exception:  # never the service: the text is then read as a command
-        log.exception("route_query failed for %r", text[:80])
+        return getattr(language, query)(text)
+    except Exception:  # never the service
+        log.exception("%s failed for %r", query, text[:80])
         return None
 
 
