@@ -20,6 +20,7 @@ from django.db import transaction
 from django.utils import timezone
 
 from interaction.command import Command
+from planning.tasks.errors import zh_word
 from robotsim.link import FINAL_STATUSES
 
 from .models import ActionOutcome, Interaction, Robot
@@ -53,10 +54,10 @@ def make_plan(command_json: dict, state: dict | None) -> tuple[dict | None, str 
     try:
         return plan(command_json, state).to_json(), None
     except PlanningError as exc:
-        return None, str(exc)
+        return None, exc.text
     except Exception as exc:  # a planner fault must reject this command, never the service
         log.exception("planning failed for %r", command_json.get("text"))
-        return None, f"planning failed ({type(exc).__name__}); the command was not sent"
+        return None, f"规划出错，指令未发送。planning failed ({type(exc).__name__}); the command was not sent"
 
 
 # --- robot state (latest wins, in the cache so every worker sees it) ---------------------------
@@ -138,10 +139,11 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
     cmd_json = executable.to_json()
     plan_json, reason = None, None
     if command.error:
-        reason = {"empty": "empty input", "no_action": "no robot instruction understood"}.get(
-            command.error, command.error)
+        reason = {"empty": "输入为空。empty input",
+                  "no_action": "没有识别到机器人指令。no robot instruction understood"}.get(command.error, command.error)
     elif executable.needs:
-        reason = "missing: " + ", ".join(executable.needs)
+        reason = (f"指令不完整：缺少{'、'.join(zh_word(n) for n in executable.needs)}。"
+                  f"missing: {', '.join(executable.needs)}")
     else:
         state = planning_state(robot_id)
         plan_json, reason = await run_cpu(make_plan, cmd_json, state)

@@ -13,7 +13,7 @@ from clingo import Function, Number, String, Symbol
 
 from planning.world.world import OUTDOOR
 
-from .errors import PlanningError
+from .errors import PlanningError, zh_step
 from .robot import robot_data
 from .validate import check_command
 
@@ -115,7 +115,8 @@ def previous_known(actions: list[dict[str, Any]], origin: list[int], wv: Any, st
         tgt = a.get("target") or {}
         if tgt and tgt.get("kind") != "object" and wv.canonical(tgt["name"]) == PREVIOUS_PLACE:
             raise PlanningError("unknown_place", f"{a['verb']} (action {i + 1}): {tgt['name']} is where the robot "
-                                                 f"was before its last command, and it has had none yet", i)
+                                                 f"was before its last command, and it has had none yet", i,
+                                zh=f"{zh_step(a['verb'], i)}：还没有“{tgt['name']}”：机器人还没有执行过行走的指令")
 # actions that take the robot to a place or up to an object (the ones that go somewhere)
 _OBJECT_TRIPS = ("PickUp", "Take", "TakeOut", "Cut", "Clamp", "PutDown", "Loosen")
 
@@ -226,7 +227,8 @@ def every_room(actions: list[dict[str, Any]], origin: list[int], wv: Any,
                 floor = wp.locations[0].floor
         rooms = _rooms_in_visit_order(wv, floor, state)
         if not rooms:
-            raise PlanningError("unknown_place", f"{a['verb']} (action {i + 1}): floor {floor} has no rooms", i)
+            raise PlanningError("unknown_place", f"{a['verb']} (action {i + 1}): floor {floor} has no rooms", i,
+                                zh=f"{zh_step(a['verb'], i)}：{floor}楼没有房间")
         then = actions[k + 1] if k + 1 < len(actions) else None
         look = then if (a["verb"] != "Observe" and then is not None and then["verb"] == "Observe"
                         and not then.get("target")) else None
@@ -390,9 +392,10 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
         elif tgt and a["verb"] in ("Leave", "Observe") and tgt["name"] in ROOM_WORDS and not tgt.get("in"):
             # 走出房间 in the corridor: no room to take it from (not an unknown place 房间)
             source = origin[i] if origin else i
+            example = f"{'离开' if a['verb'] == 'Leave' else '检查'}a306"
             raise PlanningError("unknown_place", f"{a['verb']} (action {source + 1}): the robot is in no room, "
-                                                 f"so {tgt['name']} names none; say which "
-                                                 f"({'离开' if a['verb'] == 'Leave' else '检查'}a306)", source)
+                                                 f"so {tgt['name']} names none; say which ({example})", source,
+                                zh=f"{zh_step(a['verb'], source)}：机器人不在房间里，请说是哪个房间（如 {example}）")
         elif tgt and a["verb"] in ENTRANCE_VERBS:
             name, inside = tgt["name"], list(tgt.get("in") or [])
             wp = None
@@ -424,7 +427,9 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
                 source = origin[i] if origin else i
                 side = "above" if a["direction"] == "up" else "below"
                 raise PlanningError("no_route", f"{a['verb']} (action {source + 1}): no floor {side} floor {floor}: "
-                                    f"the elevator serves floors {', '.join(map(str, floors))}", source)
+                                    f"the elevator serves floors {', '.join(map(str, floors))}", source,
+                                    zh=f"{zh_step(a['verb'], source)}：{floor}楼{'以上' if side == 'above' else '以下'}"
+                                       f"没有楼层，电梯只到 {'、'.join(map(str, floors))} 楼")
             a = {**a, "direction": None,
                  "target": {"name": f"{floors[k]}楼", "kind": "indoor", "relation": "to", "in": [], "dir": None}}
         tgt = a.get("target")

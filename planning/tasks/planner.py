@@ -8,7 +8,7 @@ from typing import Any, Optional
 
 from clingo import Symbol
 
-from .errors import PlanningError
+from .errors import PlanningError, zh_reason, zh_step
 from .facts import (V2_VERBS, Scene, carry_to_places, come_back, command_actions, command_facts, concerns,
                     every_room, horizon_hint, needs_world, place_targets, previous_known, robot_facts,
                     split_joined_places, state_facts, stop_pauses, world_facts)
@@ -47,8 +47,9 @@ def reason_error(source: int, reason: Symbol, actions: list[dict[str, Any]]) -> 
         args.append(f"{args[0].removeprefix('leg_')}号腿")
     template = _reasons().get(code, code)
     verb = actions[source]["verb"] if 0 <= source < len(actions) else "?"
+    said = zh_reason(code, args)
     return PlanningError(PUBLIC_REASON.get(code, code), f"{verb} (action {source + 1}): {template.format(*args)}",
-                         source)
+                         source, zh=f"{zh_step(verb, source)}：{said}" if said else None)
 
 
 def describe(kind: str, p: dict[str, Any]) -> str:
@@ -115,7 +116,8 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     if sol.errors:
         raise reason_error(from_said(sol.errors[0][0]), sol.errors[0][1], said)
     if sol.steps < 0:
-        raise PlanningError("no_plan", f"no plan of at most {MAX_STEPS} actions reaches every goal")
+        raise PlanningError("no_plan", f"no plan of at most {MAX_STEPS} actions reaches every goal",
+                            zh=zh_reason("no_plan", [MAX_STEPS]))
     realiser = Realiser(scene)
     for _, prim, source in sol.acts:
         if prim.name == "refuse":

@@ -164,7 +164,8 @@ class Realiser:
             # leaving a room ends on the corridor's centre line, at the point nearest the robot
             loc = self.scene.world.location("走廊", self.pose.floor)
             if loc is None or loc.rect is None:
-                raise PlanningError("no_route", f"no route out of {place}: no corridor on this floor", source)
+                raise PlanningError("no_route", f"no route out of {place}: no corridor on this floor", source,
+                                    zh=f"无法离开{place}：这一层没有走廊")
             x0, y0, x1, y1 = loc.rect
             if x1 - x0 >= y1 - y0:
                 goal = (min(max(self.pose.x, x0 + 0.5), x1 - 0.5), (y0 + y1) / 2, loc.floor)
@@ -180,7 +181,8 @@ class Realiser:
         loc = next((loc for loc in wp.locations if loc.floor == OUTDOOR), None) if wp is not None else None
         roads = world.roads.neighbours().get(loc.node, []) if loc is not None and loc.node else []
         if not roads:
-            raise PlanningError("no_route", f"no route out of {place}: no road leads from it", source)
+            raise PlanningError("no_route", f"no route out of {place}: no road leads from it", source,
+                                zh=f"无法离开{place}：没有道路通向那里")
         yaw = math.radians(self.pose.yaw)
 
         def ahead(item: tuple[str, float]) -> float:

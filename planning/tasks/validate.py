@@ -14,7 +14,7 @@ from typing import Any
 
 from jsonschema import Draft202012Validator
 
-from .errors import PlanningError
+from .errors import PlanningError, zh_reason, zh_step, zh_word
 from .robot import DATA_DIR, robot_data
 
 SLOTS = ("verb", "use", "object", "target", "direction", "distance", "angle_deg", "duration_s",
@@ -132,7 +132,9 @@ def _check_numbers(i: int, a: dict[str, Any]) -> None:
             raise bad("speed.mm_s", v, f"0 < mm_s <= {_num(lim['speed_mm_s'])}")
         if v > lim["speed_mm_s"]:
             raise PlanningError("speed_over_limit", f"{a['verb']} (action {i + 1}): speed {_num(v)} mm/s "
-                                                    f"is over the limit of {_num(lim['speed_mm_s'])} mm/s", i)
+                                                    f"is over the limit of {_num(lim['speed_mm_s'])} mm/s", i,
+                                zh=f"{zh_step(a['verb'], i)}：" + zh_reason("speed_over_limit",
+                                                                           [_num(v), _num(lim["speed_mm_s"])]))
 
 
 def check_command(command: Any) -> tuple[dict[str, Any], list[dict[str, Any]]]:
@@ -152,10 +154,11 @@ def check_command(command: Any) -> tuple[dict[str, Any], list[dict[str, Any]]]:
     if err is not None:
         raise err
     if command["needs"]:
-        raise PlanningError("needs", f"the command is incomplete: {', '.join(command['needs'])} still unfilled")
+        raise PlanningError("needs", f"the command is incomplete: {', '.join(command['needs'])} still unfilled",
+                            zh=zh_reason("needs", ["、".join(zh_word(n) for n in command["needs"])]))
     actions = command["actions"]
     if not actions:
-        raise PlanningError("no_action", "the command holds no executable action")
+        raise PlanningError("no_action", "the command holds no executable action", zh=zh_reason("no_action", []))
     for i, a in enumerate(actions):
         _check_numbers(i, a)
     return command, actions

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any, Optional, Union
 
-from .errors import PlanningError
+from .errors import PlanningError, zh_reason
 
 Point = tuple[float, float, int]   # x, y (metres, map frame), floor (0 = outdoors)
 
@@ -127,7 +127,8 @@ class WorldView:
         try:
             r = route(self.world, {"x": start[0], "y": start[1], "floor": start[2]}, g)
         except PathError as exc:
-            raise PlanningError("no_route", f"no route to {goal_name}: {exc.detail}") from exc
+            raise PlanningError("no_route", f"no route to {goal_name}: {exc.detail}",
+                                zh=zh_reason("no_route", [goal_name])) from exc
         view = RouteView([[round(w[0], 3), round(w[1], 3), *w[2:]] for w in r.waypoints], float(r.length_m))
         self._routes[key] = view
         if len(self._routes) > ROUTE_CACHE:

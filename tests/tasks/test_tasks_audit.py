@@ -229,8 +229,9 @@ def test_increase_to_a_lower_speed_and_reduce_to_a_higher_are_refused():
 def test_lone_leg_refusal_says_why_in_chinese_and_english(leg, zh):
     e = refused(cmd(act("PutUp", use=leg)))
     assert e.reason == "leg_not_liftable"
-    assert zh in e.detail and "集成肢体" in e.detail
+    assert zh in e.zh and "集成肢体" in e.zh and e.zh.startswith("第1步（抬起）：")
     assert leg in e.detail and "only the integrated limbs" in e.detail
+    assert e.text == f"{e.zh}。{e.detail}"       # what the console shows: both
 
 
 # ---- the command line ------------------------------------------------------------------------

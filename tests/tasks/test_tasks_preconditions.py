@@ -200,7 +200,21 @@ def test_other_reasons():
 def test_planning_error_serialises():
     e = refused(cmd(act("Move", direction="forward", speed={"mm_s": 250})))
     assert e.to_json() == {"error": "PlanningError", "reason": "speed_over_limit", "detail": e.detail,
-                           "source": 0}
+                           "zh": "第1步（移动）：速度 250 mm/s 超过上限 200 mm/s", "source": 0}
+
+
+@pytest.mark.parametrize("c, zh", [
+    (cmd(act("Move", target=place("a999"))), "第1步（移动）：不认识的地点：a999"),
+    (cmd(act("Cut", object=obj("电线", dir="left"))), "第1步（剪断）：左边没有电线：电线在机器人的其他方向"),
+    (cmd(act("Turn", direction="left"), act("Clamp")), "第2步（夹住）：指令没有说明对象"),
+    (cmd(act("Move", direction="forward"), needs=["direction"]), "指令不完整：缺少方向"),
+])
+def test_a_refusal_says_why_in_chinese_too(world, c, zh):
+    """The operator reads the reason in Chinese first: the step at fault, counted from 1, the verb
+    in words, the reason with its codes in words; the English sentence follows."""
+    st = {"pose": {"x": 7.0, "y": 8.0, "z": 0, "yaw": 0.0}, "floor": 3}
+    e = refused(c, st, world)
+    assert e.zh == zh and e.text == f"{zh}。{e.detail}"
 
 
 def test_walking_speed_follows_the_legs_down():
