@@ -117,6 +117,8 @@ def previous_known(actions: list[dict[str, Any]], origin: list[int], wv: Any, st
             raise PlanningError("unknown_place", f"{a['verb']} (action {i + 1}): {tgt['name']} is where the robot "
                                                  f"was before its last command, and it has had none yet", i,
                                 zh=f"{zh_step(a['verb'], i)}：还没有“{tgt['name']}”：机器人还没有执行过行走的指令")
+
+
 # actions that take the robot to a place or up to an object (the ones that go somewhere)
 _OBJECT_TRIPS = ("PickUp", "Take", "TakeOut", "Cut", "Clamp", "PutDown", "Loosen")
 

@@ -15,7 +15,7 @@ from clingo import Symbol
 from planning.world.world import OUTDOOR
 
 from .errors import PlanningError
-from .facts import RETURN_PLACE, Scene, body_frame, footprint_point, norm_deg, spot_of
+from .facts import Scene, body_frame, footprint_point, norm_deg, spot_of
 from .robot import robot_data
 
 FACE_TOLERANCE_DEG = 3.0
@@ -85,7 +85,7 @@ class Realiser:
         if floor is None and scene.world is not None:
             floor = scene.world.world.start.get("floor")
         self.pose = Pose(st["pose"]["x"], st["pose"]["y"], st["pose"]["yaw"], floor)
-        self.start = (self.pose.x, self.pose.y, floor)
+        self.start_floor = floor
         # the body's height over the floor: the telemetry's, else the nominal one of its level
         z = st["pose"].get("z") or 0.0
         self.body_z = z if z > 0.05 else robot_data()["body_height_m"][st["body"].get("height", "stand")]
@@ -146,14 +146,11 @@ class Realiser:
 
     def goto(self, place: str, speed: int, gait: str, source: int, leave: bool = False) -> None:
         goal: Any = place
-        if place == RETURN_PLACE:
-            # back where the Command found the robot (facts.come_back)
-            self.follow(self._route_to(self.start, RETURN_PLACE), speed, gait, source)
-            return
         spot = spot_of(place, self.scene.state)
         if spot is not None:
-            # 刚才的位置: where the robot was before its last command
-            self.follow(self._route_to((spot[0], spot[1], spot[2] if spot[2] is not None else self.pose.floor), place),
+            # back where the Command found the robot (facts.come_back), or where it was before its
+            # last command (回到刚才的位置)
+            self.follow(self._route_to((spot[0], spot[1], spot[2] if spot[2] is not None else self.start_floor), place),
                         speed, gait, source)
             return
         if leave and (self.pose.floor == OUTDOOR or place == self.scene.world.world.building):
