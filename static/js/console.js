@@ -139,6 +139,12 @@ function addHistory(rec) {
   }
   li.textContent = `#${rec.id} [${rec.mode}/${rec.source}] ${rec.text || "(手势)"} → ${word(rec.status)}`;
   li.className = `s-${rec.status}`;
+  li.dataset.status = rec.status;
+  // a said or typed command comes back to the box to send again or edit
+  if (rec.text) {
+    li.title = "点击重新填入指令框";
+    li.onclick = () => { $("command-text").value = rec.text; $("command-text").focus(); };
+  }
 }
 
 // The paper's bracket notation, for display (the host sends its own rendering with dispatches).

@@ -62,6 +62,10 @@ def test_login_type_command_and_see_the_robot_move(page, robot):
         f"Math.hypot(document.getElementById('pose').dataset.x - {x0}, document.getElementById('pose').dataset.y - {y0}) > 0.8",
         timeout=30000)
     assert re.search(r"x -?\d+\.\d{3} m", page.text_content("#pose"))
+    # the record lists it; a click puts its text back in the box
+    page.fill("#command-text", "")
+    page.click("#history li[data-status='done']")
+    assert page.input_value("#command-text") == "向前走1米"
 
 
 def test_mode_buttons_switch_the_mode(page, robot):
