@@ -226,6 +226,8 @@ class InteractionSession:
             return events + self._cancel("speech")
         if reply == "confirm":
             return events + self._confirm("speech")
+        if _REPLY_STRIP.sub("", text or "").lower() in _DIALOGUE["help_words"]:
+            return events + [self._event("info", _MSG["help"], source="speech")]
         if _language().where_query(text):
             # 你在哪里: the host answers from the robot's telemetry; a pending command stays pending
             return events + [self._event("where", _MSG["where_query"], command=self._parse_text(text),

@@ -214,6 +214,14 @@ def test_asking_where_the_robot_is_is_a_where_event(clock):
     assert s.pending["stage"] == "ask"
 
 
+def test_asking_for_help_lists_what_to_say(clock):
+    """帮助, 你能做什么: an info event with example commands; nothing is dispatched or rejected."""
+    s = session(clock)
+    for text in ("帮助", "你能做什么？", "help"):
+        h = only(s.on_text(text), "info")
+        assert "向前走1米" in h.text and "你在哪里" in h.text
+
+
 # ---- dialogue acts ----------------------------------------------------------------
 
 def test_thumbdown_cancels_and_then_there_is_nothing_to_confirm(clock):
