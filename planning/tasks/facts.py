@@ -205,15 +205,17 @@ EVERY_ROOM = "各房间"     # the language stage's word for 所有房间, 每�
 def every_room(actions: list[dict[str, Any]], origin: list[int], wv: Any,
                state: dict[str, Any]) -> tuple[list[dict[str, Any]], list[int]]:
     """检查所有房间, 检查五楼的每个房间有没有危险品, 去每个房间看看: one action per room of the floor
-    said (else the robot's), nearest door first from where the robot is (or from the elevator,
-    on another floor), each keeping the Command action it comes from in ``origin``. A Move to
-    every room followed by a bare Observe looks in each room in turn. A floor with no rooms is
-    a PlanningError ``unknown_place``."""
+    said, else of the floor the Command has taken the robot to by then (去五楼检查所有房间), else
+    of the robot's; nearest door first from where the robot is (or from the elevator, on another
+    floor), each keeping the Command action it comes from in ``origin``. A Move to every room
+    followed by a bare Observe looks in each room in turn. A floor with no rooms is a
+    PlanningError ``unknown_place``. Runs after ``place_targets`` (上楼 is a floor by then)."""
     if wv is None or not any((a.get("target") or {}).get("name") == EVERY_ROOM for a in actions):
         return actions, origin
     out: list[dict[str, Any]] = []
     kept: list[int] = []
     skip = -1
+    went_floor = state.get("floor")       # the floor the actions so far end on
     for k, (a, i) in enumerate(zip(actions, origin)):
         tgt = a.get("target") or {}
         if k == skip:
@@ -221,8 +223,12 @@ def every_room(actions: list[dict[str, Any]], origin: list[int], wv: Any,
         if tgt.get("name") != EVERY_ROOM or a["verb"] not in ("Move", "MoveIn", "Observe"):
             out.append(a)
             kept.append(i)
+            went = wv.world.place(wv.canonical(tgt["name"])) if tgt and tgt.get("kind") != "object" \
+                and a["verb"] in PLACE_VISITS else None
+            if went is not None and len({loc.floor for loc in went.locations}) == 1:
+                went_floor = went.locations[0].floor
             continue
-        floor = state.get("floor")
+        floor = went_floor
         for n in tgt.get("in") or []:
             wp = wv.world.place(wv.canonical(n))
             if wp is not None and wp.entry.category == "floor" and wp.locations:

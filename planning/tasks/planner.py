@@ -102,7 +102,6 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     scene = Scene(st, view_of(world) if world is not None else None)
     # the planner's actions; origin[i]: the Command action the i-th comes from (sources and errors)
     actions, origin = split_joined_places(actions, scene.world)
-    actions, origin = every_room(actions, origin, scene.world, st)
     actions, origin = carry_to_places(actions, origin, scene.world)
     actions, origin = stop_pauses(actions, origin)
     previous_known(actions, origin, scene.world, st)
@@ -111,6 +110,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
         return origin[i] if 0 <= i < len(origin) else i
 
     actions = place_targets(actions, scene.world, st, origin)
+    actions, origin = every_room(actions, origin, scene.world, st)
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
     sol = solve(facts, concerns(actions, st), horizon_hint(actions))
     if sol.errors:

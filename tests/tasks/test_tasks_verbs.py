@@ -246,6 +246,9 @@ def test_every_room_of_a_floor_in_turn(world):
     assert visits("去每个房间看看") == got
     five = visits("检查五楼的每个房间有没有危险品")
     assert {w[2] for t, w in five if t == "follow_path"} == {5} and {o for t, o in five if t == "observe"} == {"危险品"}
+    for text in ("去五楼检查所有房间", "上楼然后检查所有房间"):      # the floor the Command went to
+        rooms = [w for t, w in visits(text) if t == "follow_path"][1:]
+        assert len(rooms) == len(rooms3) and {w[2] for w in rooms} == {5}, text
     back = visits("检查所有房间然后回来")
     assert back[:-1] == got and back[-1] == ("follow_path", (pytest.approx(7.0), pytest.approx(8.0), 3))
     with pytest.raises(PlanningError, match=r"Observe \(action 1\): floor 1 has no rooms"):
