@@ -209,13 +209,15 @@ def every_room(actions: list[dict[str, Any]], origin: list[int], wv: Any,
     of the robot's; nearest door first from where the robot is (or from the elevator, on another
     floor), each keeping the Command action it comes from in ``origin``. A Move to every room
     followed by a bare Observe looks in each room in turn. A floor with no rooms is a
-    PlanningError ``unknown_place``. Runs after ``place_targets`` (上楼 is a floor by then)."""
+    PlanningError ``unknown_place``. Runs before ``place_targets``, which then knows the room the
+    robot ends in (检查所有房间然后退出房间)."""
     if wv is None or not any((a.get("target") or {}).get("name") == EVERY_ROOM for a in actions):
         return actions, origin
     out: list[dict[str, Any]] = []
     kept: list[int] = []
     skip = -1
-    went_floor = state.get("floor")       # the floor the actions so far end on
+    went_floor = state.get("floor")       # the floor and the point the actions so far end on
+    went_at: Optional[tuple[float, float]] = (state["pose"]["x"], state["pose"]["y"])
     for k, (a, i) in enumerate(zip(actions, origin)):
         tgt = a.get("target") or {}
         if k == skip:
@@ -226,14 +228,19 @@ def every_room(actions: list[dict[str, Any]], origin: list[int], wv: Any,
             went = wv.world.place(wv.canonical(tgt["name"])) if tgt and tgt.get("kind") != "object" \
                 and a["verb"] in PLACE_VISITS else None
             if went is not None and len({loc.floor for loc in went.locations}) == 1:
-                went_floor = went.locations[0].floor
+                went_floor, went_at = went.locations[0].floor, (went.locations[0].x, went.locations[0].y)
+            elif _floor_step(a):        # 上楼 / 下楼: the next floor the elevator serves (place_targets)
+                floors = sorted(n for n in wv.world.floors if wv.world.place(f"{n}楼") is not None)
+                if went_floor in floors:
+                    k = floors.index(went_floor) + (1 if a["direction"] == "up" else -1)
+                    went_floor, went_at = (floors[k], None) if 0 <= k < len(floors) else (went_floor, went_at)
             continue
         floor = went_floor
         for n in tgt.get("in") or []:
             wp = wv.world.place(wv.canonical(n))
             if wp is not None and wp.entry.category == "floor" and wp.locations:
                 floor = wp.locations[0].floor
-        rooms = _rooms_in_visit_order(wv, floor, state)
+        rooms = _rooms_in_visit_order(wv, floor, went_at if floor == went_floor else None)
         if not rooms:
             raise PlanningError("unknown_place", f"{a['verb']} (action {i + 1}): floor {floor} has no rooms", i,
                                 zh=f"{zh_step(a['verb'], i)}：{floor}楼没有房间")
@@ -251,16 +258,16 @@ def every_room(actions: list[dict[str, Any]], origin: list[int], wv: Any,
     return out, kept
 
 
-def _rooms_in_visit_order(wv: Any, floor: Optional[int], state: dict[str, Any]) -> list[str]:
-    """The rooms of ``floor``, each next the one whose door is nearest the last (nearest first)."""
+def _rooms_in_visit_order(wv: Any, floor: Optional[int], start: Optional[tuple[float, float]]) -> list[str]:
+    """The rooms of ``floor``, each next the one whose door is nearest the last, the first nearest
+    ``start`` (None: the elevator there, where the robot comes out on that floor)."""
     doors = {}
     for name, wp in wv.world.places.items():
         loc = wp.location_on(floor) if wp.entry.category == "room" else None
         if loc is not None:
             doors[name] = loc.doors[0][:2] if loc.doors else (loc.x, loc.y)
-    if state.get("floor") == floor:
-        here = (state["pose"]["x"], state["pose"]["y"])
-    else:
+    here = start
+    if here is None:
         lift = wv.location("电梯", floor)
         here = (lift.x, lift.y) if lift is not None else (0.0, 0.0)
     order = []

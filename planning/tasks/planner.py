@@ -109,8 +109,8 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     def from_said(i: int) -> int:
         return origin[i] if 0 <= i < len(origin) else i
 
-    actions = place_targets(actions, scene.world, st, origin)
     actions, origin = every_room(actions, origin, scene.world, st)
+    actions = place_targets(actions, scene.world, st, origin)
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
     sol = solve(facts, concerns(actions, st), horizon_hint(actions))
     if sol.errors:

@@ -249,6 +249,11 @@ def test_every_room_of_a_floor_in_turn(world):
     for text in ("去五楼检查所有房间", "上楼然后检查所有房间"):      # the floor the Command went to
         rooms = [w for t, w in visits(text) if t == "follow_path"][1:]
         assert len(rooms) == len(rooms3) and {w[2] for w in rooms} == {5}, text
+    # from the room gone to first, its neighbour next; the last room is the one 退出房间 leaves
+    a305 = world.place("a305").location_on(3)
+    assert visits("先去a306再检查所有房间")[2] == ("follow_path", (pytest.approx(a305.x), pytest.approx(a305.y), 3))
+    out = visits("检查所有房间然后退出房间")
+    assert out[-1][0] == "follow_path" and 7.0 <= out[-1][1][1] <= 9.0          # into the corridor
     back = visits("检查所有房间然后回来")
     assert back[:-1] == got and back[-1] == ("follow_path", (pytest.approx(7.0), pytest.approx(8.0), 3))
     with pytest.raises(PlanningError, match=r"Observe \(action 1\): floor 1 has no rooms"):
