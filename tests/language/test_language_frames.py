@@ -125,7 +125,7 @@ def test_route_query(text, place):
 
 @pytest.mark.parametrize("text,asked", [
     ("你在哪里", True), ("你现在在哪", True), ("机器人现在在什么位置？", True), ("报告位置", True),
-    ("汇报一下你的位置", True), ("告诉我你的当前位置", True), ("当前位置", True),
+    ("汇报一下你的位置", True), ("告诉我你的当前位置", True), ("当前位置", True), ("你在那里？", True),
     ("a306在哪里", False), ("去a306怎么走", False), ("位置", False), ("去刚才的位置", False), ("向前走", False),
 ])
 def test_where_query(text, asked):
