@@ -150,16 +150,17 @@ def come_back(actions: list[dict[str, Any]]) -> list[dict[str, Any]]:
     return out
 
 
-def stop_pauses(actions: list[dict[str, Any]], origin: list[int]) -> tuple[list[dict[str, Any]], list[int]]:
+def timed_pauses(actions: list[dict[str, Any]], origin: list[int]) -> tuple[list[dict[str, Any]], list[int]]:
     """A Stop for a time (暂停五秒然后继续前进, 停五秒) stops, then waits that long, and the actions
     after it then run: the stop pre-empts what was queued before the Command, not the rest of
-    it. The wait keeps the Stop's place in ``origin``."""
+    it. An Observe for a time (观察十秒) looks, then keeps looking that long. The wait keeps the
+    action's place in ``origin``."""
     out: list[dict[str, Any]] = []
     kept: list[int] = []
     for a, i in zip(actions, origin):
         out.append(a)
         kept.append(i)
-        if a["verb"] == "Stop" and a.get("duration_s"):
+        if a["verb"] in ("Stop", "Observe") and a.get("duration_s"):
             out[-1] = {**a, "duration_s": None}
             out.append({**{key: None for key in a}, "verb": "Keep", "duration_s": a["duration_s"]})
             kept.append(i)

@@ -11,7 +11,7 @@ from clingo import Symbol
 from .errors import PlanningError, zh_reason, zh_step
 from .facts import (V2_VERBS, Scene, carry_to_places, come_back, command_actions, command_facts, concerns,
                     every_room, horizon_hint, needs_world, place_targets, previous_known, robot_facts,
-                    split_joined_places, state_facts, stop_pauses, world_facts)
+                    split_joined_places, state_facts, timed_pauses, world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser
 from .robot import DATA_DIR, normalise_state
@@ -103,7 +103,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     # the planner's actions; origin[i]: the Command action the i-th comes from (sources and errors)
     actions, origin = split_joined_places(actions, scene.world)
     actions, origin = carry_to_places(actions, origin, scene.world)
-    actions, origin = stop_pauses(actions, origin)
+    actions, origin = timed_pauses(actions, origin)
     previous_known(actions, origin, scene.world, st)
 
     def from_said(i: int) -> int:

@@ -685,6 +685,9 @@ def test_a_stop_for_a_time_waits_then_goes_on():
     assert [(a["type"], a["source"]) for a in got] == [("stop", 0), ("wait", 0), ("walk", 1)]
     assert got[1]["duration_s"] == 5.0
     assert [a["type"] for a in actions(cmd(act("Stop"), act("Move", direction="forward")))] == ["stop", "walk"]
+    # 观察十秒: look, then keep looking that long
+    look, wait = actions(cmd(act("Observe", duration_s=10)))
+    assert (look["type"], wait["type"], wait["duration_s"], wait["source"]) == ("observe", "wait", 10.0, 0)
 
 
 def test_v2_stop_before_moving_back():
