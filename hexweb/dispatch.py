@@ -118,6 +118,11 @@ async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: s
                       transcript: dict | None = None) -> dict:
     """Parse ``text``, plan it and send it to ``robot_id``; returns the interaction record. A
     question for the way (去a306怎么走) is answered with the route, and nothing is sent."""
+    from interaction.fusion import help_text
+
+    if help_text(text):       # 帮助, 你能做什么: what to say
+        return await answer(robot_id, await run_cpu(understand, text), help_text(text), source=source, mode=mode,
+                            transcript=transcript)
     if await run_cpu(_asked, "where_query", text):
         return await answer_where(robot_id, await run_cpu(understand, text), source=source, mode=mode,
                                   transcript=transcript)
@@ -162,9 +167,15 @@ async def answer_where(robot_id: str, command: Command, *, source: str = "text",
     """你在哪里 (``command``: the question, parsed; it holds no action): the robot's position from
     its latest telemetry, stored as ``answered`` with the answer in the reason; the robot is sent
     nothing."""
-    reason = await run_cpu(where_summary, latest_telemetry(robot_id))
+    return await answer(robot_id, command, await run_cpu(where_summary, latest_telemetry(robot_id)),
+                        source=source, mode=mode, transcript=transcript)
+
+
+async def answer(robot_id: str, command: Command, reply: str, *, source: str = "text", mode: str = "combined",
+                 transcript: dict | None = None) -> dict:
+    """Store a question with no action (``command``) as ``answered``, ``reply`` in its reason."""
     record = await _record(robot_id, command.text, source, mode, command.to_json(), None, None,
-                           transcript, None, reason, answered=True)
+                           transcript, None, reply, answered=True)
     await broadcast({"type": "interaction", "interaction": record})
     return record
 

@@ -226,7 +226,7 @@ class InteractionSession:
             return events + self._cancel("speech")
         if reply == "confirm":
             return events + self._confirm("speech")
-        if _REPLY_STRIP.sub("", text or "").lower() in _DIALOGUE["help_words"]:
+        if reply == "help":
             return events + [self._event("info", _MSG["help"], source="speech")]
         if _language().where_query(text):
             # 你在哪里: the host answers from the robot's telemetry; a pending command stays pending
@@ -496,7 +496,14 @@ def _reply(text: str) -> Optional[str]:
         return "confirm"
     if word in _DIALOGUE["cancel_words"]:
         return "cancel"
+    if word.lower() in _DIALOGUE["help_words"]:
+        return "help"
     return None
+
+
+def help_text(text: str) -> Optional[str]:
+    """The list of things to say when ``text`` asks for help (帮助, 你能做什么), else None."""
+    return _MSG["help"] if _reply(text) == "help" else None
 
 
 def _spoken_direction(text: str) -> Optional[str]:

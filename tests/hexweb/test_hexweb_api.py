@@ -184,6 +184,12 @@ def test_asking_where_the_robot_is_is_answered_from_telemetry(host, offline_robo
     assert "还没有收到机器人的位置" in rec["reason"]
 
 
+def test_asking_for_help_is_answered_with_what_to_say(host, offline_robot):
+    status, rec = host.request("POST", "/api/commands", {"text": "你能做什么？", "robot": offline_robot})
+    assert status == 201 and rec["status"] == "answered" and rec["actions"] == []
+    assert "向前走1米" in rec["reason"] and "你在哪里" in rec["reason"]
+
+
 def test_a_route_question_to_nowhere_says_so(host, offline_robot):
     status, rec = host.request("POST", "/api/commands", {"text": "a999怎么走", "robot": offline_robot})
     assert status == 201
