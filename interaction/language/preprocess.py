@@ -43,6 +43,9 @@ RETURN_TO_SPOT = re.compile(r"((?:回到|返回到|返回|(?<![放拿送搬挪�
 TO_THE_END = re.compile(r"(?<=[走跑挪移动爬退])到(?:头|底)(?!部|发)")
 
 
+# 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
+CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
+
 # 检查所有房间, 每个房间, 全部的房间: every room, one place word (各房间) the planner expands; 所有 and
 # 全部 alone are stop words
 ALL_ROOMS = re.compile(r"(?:所有的?|全部的?|每一?个|每一?间|各个|各)(?:房间|屋子)")
@@ -84,6 +87,7 @@ def normalise(text: str) -> str:
     t = TO_THE_END.sub("到尽头", t)
     t = SPEED_SET.sub("速度设为", t)
     t = ALL_ROOMS.sub("各房间", t)
+    t = CAREFUL.sub(r"\1", t)
     t = re.sub(r"\s+", " ", t).strip()
     t = re.sub(r",+", ",", t).strip(",")
     return t

@@ -105,6 +105,9 @@ CASES = [
     ("把包裹带到a301", [{"verb": "Take", "object": "包裹", "target": "a301"}]),
     ("带上包裹去a301", [{"verb": "PickUp", "object": "包裹"}, {"verb": "Move", "target": "a301"}]),
     ("把钥匙带进a301", [{"verb": "Take", "object": "钥匙", "target": "a301"}]),
+    # 小心一点: careful, not a little way
+    ("小心一点慢慢往前走", [{"verb": "Move", "direction": "forward", "speed": {"level": "slow"}}]),
+    ("仔细一点检查a301", [{"verb": "Observe", "target": "a301"}]),
     # every room: one place word the planner expands (所有 alone is a stop word)
     ("检查所有房间", [{"verb": "Observe", "target": "各房间"}]),
     ("依次检查每个房间有没有危险品", [{"verb": "Observe", "object": "危险品", "target": "各房间"}]),
