@@ -43,6 +43,9 @@ RETURN_TO_SPOT = re.compile(r"((?:回到|返回到|返回|(?<![放拿送搬挪�
 TO_THE_END = re.compile(r"(?<=[走跑挪移动爬退])到(?:头|底)(?!部|发)")
 
 
+# 前面有人吗, a306里有危险品吗: the question asks what 前面有没有人 asks (look there)
+HAS_ANY = re.compile(r"^([^,]{0,12}?)(?<!没)(?<!还)有(?!没有|什么)([^,]{1,10}?)吗$")
+
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -88,6 +91,8 @@ def normalise(text: str) -> str:
     t = SPEED_SET.sub("速度设为", t)
     t = ALL_ROOMS.sub("各房间", t)
     t = CAREFUL.sub(r"\1", t)
+    t = HAS_ANY.sub(lambda m: m.group(0) if m.group(1) in ("你", "您", "机器人", "你们", "我") else
+                    f"{m.group(1)}有没有{m.group(2)}", t)      # 你有电吗 asks the robot, not a place
     t = re.sub(r"\s+", " ", t).strip()
     t = re.sub(r",+", ",", t).strip(",")
     return t

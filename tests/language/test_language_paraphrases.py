@@ -105,6 +105,10 @@ CASES = [
     ("把包裹带到a301", [{"verb": "Take", "object": "包裹", "target": "a301"}]),
     ("带上包裹去a301", [{"verb": "PickUp", "object": "包裹"}, {"verb": "Move", "target": "a301"}]),
     ("把钥匙带进a301", [{"verb": "Take", "object": "钥匙", "target": "a301"}]),
+    # X有Y吗 asks what X有没有Y asks: look there for it
+    ("前面有人吗", [{"verb": "Observe", "direction": "forward", "object": "人"}]),
+    ("a306里有危险品吗", [{"verb": "Observe", "object": "危险品", "target": "a306"}]),
+    ("你有电吗", []),
     # 小心一点: careful, not a little way
     ("小心一点慢慢往前走", [{"verb": "Move", "direction": "forward", "speed": {"level": "slow"}}]),
     ("仔细一点检查a301", [{"verb": "Observe", "target": "a301"}]),
