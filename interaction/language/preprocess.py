@@ -46,6 +46,11 @@ TO_THE_END = re.compile(r"(?<=[走跑挪移动爬退])到(?:头|底)(?!部|发)"
 # 前面有人吗, a306里有危险品吗: the question asks what 前面有没有人 asks (look there)
 HAS_ANY = re.compile(r"^([^,]{0,12}?)(?<!没)(?<!还)有(?!没有|什么)([^,]{1,10}?)吗$")
 
+# 把包裹移到a301, 把危险品丢到防爆罐里: after 把, a verb of moving a thing to somewhere is 放到
+# (a Take); alone, 移到左边 is the robot moving, and so is a part of it (把左臂移到前面)
+BA_MOVE_TO = re.compile(r"(把(?!机身|身体|躯干|[左右](?:臂|手|肢|侧肢体)|手|胳膊|腿|[1-6一二三四五六]号|第|夹|钳|剪|窥|内窥|摄像|相机)[^,把]{1,12}?)"
+                        r"(?:移到|挪到|丢到|扔到|移动到|转移到|运送到|拿到|搬运到)")
+
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -91,6 +96,7 @@ def normalise(text: str) -> str:
     t = SPEED_SET.sub("速度设为", t)
     t = ALL_ROOMS.sub("各房间", t)
     t = CAREFUL.sub(r"\1", t)
+    t = BA_MOVE_TO.sub(r"\1放到", t)
     t = HAS_ANY.sub(lambda m: m.group(0) if m.group(1) in ("你", "您", "机器人", "你们", "我") else
                     f"{m.group(1)}有没有{m.group(2)}", t)      # 你有电吗 asks the robot, not a place
     t = re.sub(r"\s+", " ", t).strip()

@@ -109,6 +109,11 @@ CASES = [
     ("前面有人吗", [{"verb": "Observe", "direction": "forward", "object": "人"}]),
     ("a306里有危险品吗", [{"verb": "Observe", "object": "危险品", "target": "a306"}]),
     ("你有电吗", []),
+    # after 把, moving a thing somewhere is putting it there (a Take); a part of the robot moves
+    ("把危险品丢到防爆罐里", [{"verb": "Take", "object": "危险品", "target": "防爆罐"}]),
+    ("把左边的包裹移到a301", [{"verb": "Take", "object": "包裹", "target": "a301"}]),
+    ("把包裹挪到左边", [{"verb": "Take", "object": "包裹", "direction": "left"}]),
+    ("把机身移到左边", [{"verb": "Move", "use": "body", "direction": "left"}]),
     # 小心一点: careful, not a little way
     ("小心一点慢慢往前走", [{"verb": "Move", "direction": "forward", "speed": {"level": "slow"}}]),
     ("仔细一点检查a301", [{"verb": "Observe", "target": "a301"}]),
