@@ -79,9 +79,17 @@ def command_actions(command: Any) -> tuple[dict[str, Any], list[dict[str, Any]]]
     cannot take at all: a wrong structure, a number out of range, unfilled slots, no action.
 
     A TakeOut that names no source but whose object is said to be somewhere (把箱子里的钥匙拿出来:
-    the key, ``at`` the box) takes it out of there, as 从箱子里取出钥匙 says with a ``target``."""
+    the key, ``at`` the box) takes it out of there, as 从箱子里取出钥匙 says with a ``target``; a
+    PutUp of a thing (举起包裹) is a PickUp."""
     command, actions = check_command(command)
-    return command, [_source_from_object(a) for a in actions]
+    return command, [_lift_thing(_source_from_object(a)) for a in actions]
+
+
+def _lift_thing(a: dict[str, Any]) -> dict[str, Any]:
+    """举起包裹, 把包裹抬起来: a PutUp of a thing, not of a limb, picks the thing up."""
+    if a["verb"] == "PutUp" and a.get("object") and a.get("use") != "body":
+        return {**a, "verb": "PickUp"}
+    return a
 
 
 def _source_from_object(a: dict[str, Any]) -> dict[str, Any]:

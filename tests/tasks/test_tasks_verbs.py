@@ -486,6 +486,15 @@ def test_loosen_the_clamp():
     assert (got[2]["tool"], got[2]["op"]) == ("clamp", "open")
 
 
+def test_lifting_a_thing_picks_it_up(world):
+    """举起包裹: a PutUp of a thing is a PickUp (it asked which limb); with the scissors' limb it is
+    refused as a PickUp with it is."""
+    got = actions(cmd(act("PutUp", object=obj("包裹"))), None, world)
+    assert ("tool", "close") in [(a["type"], a.get("op")) for a in got]
+    with pytest.raises(PlanningError, match="cannot be done with right_limb"):
+        plan(cmd(act("PutUp", use="right_limb", object=obj("包裹"))), None, world)
+
+
 def test_loosen_an_object_lets_go_of_it_only_when_held(world):
     """松开包裹 after picking it up opens the clamp over it; 打开箱子 names a thing the clamp does
     not hold: refused, not read as "open the clamp"."""
