@@ -34,7 +34,7 @@ def _arg(s: Symbol) -> str:
 
 # reason terms of the encodings that the API reports under a broader code
 PUBLIC_REASON = {"not_faster": "bad_value", "not_slower": "bad_value", "object_not_on_side": "object_not_found",
-                 "object_not_at": "object_not_found"}
+                 "object_not_at": "object_not_found", "loosen_not_held": "not_holding"}
 
 
 def reason_error(source: int, reason: Symbol, actions: list[dict[str, Any]]) -> PlanningError:

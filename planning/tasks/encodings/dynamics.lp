@@ -139,8 +139,8 @@ blocked(I, limb_busy("left_limb", N), t) :- starts(I, t), takeback_limb(I, "left
 blocked(I, not_holding(N), t) :- starts(I, t), cmd(I, "PutDown"), obj(I, O), object(O, N),
                                  not holds(holding(O), t), not holds(placed(O, _), t).
 % 松开包裹 lets go of what the clamp holds; 打开箱子 names a thing it does not hold (no lid to open)
-blocked(I, not_holding(N), t) :- starts(I, t), cmd(I, "Loosen"), obj(I, O), object(O, N),
-                                 not holds(holding(O), t).
+blocked(I, loosen_not_held(N), t) :- starts(I, t), cmd(I, "Loosen"), obj(I, O), object(O, N),
+                                     not holds(holding(O), t).
 
 #program step(t).
 
