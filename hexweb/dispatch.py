@@ -117,11 +117,13 @@ def mark_gone(robot_id: str) -> None:
 async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: str = "combined",
                       transcript: dict | None = None) -> dict:
     """Parse ``text``, plan it and send it to ``robot_id``; returns the interaction record. A
-    question for the way (去a306怎么走) is answered with the route, and nothing is sent."""
+    question for the way (去a306怎么走) is answered with the route, one for the robot's place
+    (你在哪里) from its telemetry, 帮助 with what to say; nothing is sent for any of them."""
     from interaction.fusion import help_text
 
-    if help_text(text):       # 帮助, 你能做什么: what to say
-        return await answer(robot_id, await run_cpu(understand, text), help_text(text), source=source, mode=mode,
+    reply = help_text(text)
+    if reply:       # 帮助, 你能做什么: what to say
+        return await answer(robot_id, await run_cpu(understand, text), reply, source=source, mode=mode,
                             transcript=transcript)
     if await run_cpu(_asked, "where_query", text):
         return await answer_where(robot_id, await run_cpu(understand, text), source=source, mode=mode,
