@@ -44,7 +44,7 @@ TO_THE_END = re.compile(r"(?<=[走跑挪移动爬退])到(?:头|底)(?!部|发)"
 
 
 # 前面有人吗, a306里有危险品吗: the question asks what 前面有没有人 asks (look there)
-HAS_ANY = re.compile(r"^([^,]{0,12}?)(?<!没)(?<!还)有(?!没有|什么)([^,]{1,10}?)吗$")
+HAS_ANY = re.compile(r"^([^,]{0,12}?)(?<!没)(?<!还)有(?!没有|什么)([^,]{1,10}?)吗,*$")
 
 # 把包裹移到a301, 把危险品丢到防爆罐里: after 把, a verb of moving a thing to somewhere is 放到
 # (a Take); alone, 移到左边 is the robot moving, and so is a part of it (把左臂移到前面)

@@ -107,7 +107,7 @@ CASES = [
     ("把钥匙带进a301", [{"verb": "Take", "object": "钥匙", "target": "a301"}]),
     # X有Y吗 asks what X有没有Y asks: look there for it
     ("前面有人吗", [{"verb": "Observe", "direction": "forward", "object": "人"}]),
-    ("a306里有危险品吗", [{"verb": "Observe", "object": "危险品", "target": "a306"}]),
+    ("a306里有危险品吗？", [{"verb": "Observe", "object": "危险品", "target": "a306"}]),
     ("你有电吗", []),
     # after 把, moving a thing somewhere is putting it there (a Take); a part of the robot moves
     ("把危险品丢到防爆罐里", [{"verb": "Take", "object": "危险品", "target": "防爆罐"}]),
