@@ -151,7 +151,7 @@ def come_back(actions: list[dict[str, Any]]) -> list[dict[str, Any]]:
         elif _bare_move_back(a) and out and out[-1]["verb"] == "TurnAround":
             a = {**a, "verb": "Move", "direction": "forward"}
         tgt = a.get("target")
-        if (tgt and a["verb"] in ("Move", "MoveIn", "MoveBack", "Observe") and tgt.get("name") != RETURN_PLACE) \
+        if (tgt and a["verb"] in PLACE_VISITS and tgt.get("name") != RETURN_PLACE) \
                 or (a.get("object") and a["verb"] in _OBJECT_TRIPS):
             went = True
         out.append(a)
@@ -239,10 +239,9 @@ def every_room(actions: list[dict[str, Any]], origin: list[int], wv: Any,
             if went is not None and len({loc.floor for loc in went.locations}) == 1:
                 went_floor, went_at = went.locations[0].floor, (went.locations[0].x, went.locations[0].y)
             elif _floor_step(a):        # 上楼 / 下楼: the next floor the elevator serves (place_targets)
-                floors = sorted(n for n in wv.world.floors if wv.world.place(f"{n}楼") is not None)
-                if went_floor in floors:
-                    k = floors.index(went_floor) + (1 if a["direction"] == "up" else -1)
-                    went_floor, went_at = (floors[k], None) if 0 <= k < len(floors) else (went_floor, went_at)
+                up_down = next_floor(lift_floors(wv), went_floor, a["direction"])
+                if up_down is not None:
+                    went_floor, went_at = up_down, None
             continue
         floor = went_floor
         for n in tgt.get("in") or []:
@@ -399,7 +398,7 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
         return max(ends, key=lambda el: (el[1].x - pose["x"]) * math.cos(yaw) + (el[1].y - pose["y"]) * math.sin(yaw))[0]
 
     here = next((p for p in wv.places_at(pose["x"], pose["y"], floor) if wv.world.place(p + ENTRANCE)), None)
-    floors = sorted(n for n in wv.world.floors if wv.world.place(f"{n}楼") is not None)
+    floors = lift_floors(wv)
     out = []
     for i, a in enumerate(actions):
         tgt = a.get("target")
@@ -446,8 +445,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
                 relation = tgt.get("relation") if a["verb"] == "Observe" else "into" if enter else "to"
                 a = {**a, "target": {**tgt, "name": wp.name, "kind": wp.kind, "relation": relation, "in": inside}}
         elif _floor_step(a) and floor in floors:
-            k = floors.index(floor) + (1 if a["direction"] == "up" else -1)
-            if not 0 <= k < len(floors):
+            to = next_floor(floors, floor, a["direction"])
+            if to is None:
                 source = origin[i] if origin else i
                 side = "above" if a["direction"] == "up" else "below"
                 raise PlanningError("no_route", f"{a['verb']} (action {source + 1}): no floor {side} floor {floor}: "
@@ -455,7 +454,7 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
                                     zh=f"{zh_step(a['verb'], source)}：{floor}楼{'以上' if side == 'above' else '以下'}"
                                        f"没有楼层，电梯只到 {'、'.join(map(str, floors))} 楼")
             a = {**a, "direction": None,
-                 "target": {"name": f"{floors[k]}楼", "kind": "indoor", "relation": "to", "in": [], "dir": None}}
+                 "target": {"name": f"{to}楼", "kind": "indoor", "relation": "to", "in": [], "dir": None}}
         tgt = a.get("target")
         if tgt and a["verb"] in PLACE_VISITS and tgt.get("kind") != "object":
             went = wv.world.place(wv.canonical(tgt["name"]))
@@ -494,6 +493,19 @@ def needs_world(actions: list[dict[str, Any]], state: dict[str, Any]) -> bool:
     """Whether planning needs the world: objects and places, and 上楼/下楼 (the next floor)."""
     return bool(state.get("holding")) or any(
         a.get("object") or a.get("target") or _floor_step(a) for a in actions)
+
+
+def lift_floors(wv: Any) -> list[int]:
+    """The floors the elevator serves (those with an N楼 place), bottom first."""
+    return sorted(n for n in wv.world.floors if wv.world.place(f"{n}楼") is not None)
+
+
+def next_floor(floors: list[int], floor: Optional[int], direction: str) -> Optional[int]:
+    """The floor 上楼 (``up``) or 下楼 (``down``) goes to from ``floor``; None past the end."""
+    if floor not in floors:
+        return None
+    k = floors.index(floor) + (1 if direction == "up" else -1)
+    return floors[k] if 0 <= k < len(floors) else None
 
 
 def _floor_step(a: dict[str, Any]) -> bool:

@@ -149,7 +149,7 @@ obj(I, O) :- cmd(I, "PutDown"), not cmd_object(I, _), not cmd_use(I, _), carried
 obj(I, O) :- cmd(I, "PutDown"), not cmd_object(I, _), use_limb(I, "left_limb"), carried_into(I, O).
 
 error(I, object_not_found(N)) :- cmd_object(I, N), needs_object(I), not obj(I, _), not off_side(I),
-                                 not misplaced(I), not unknown_at(I).
+                                 not misplaced(I), not unknown_at(I, _).
 % 把右边的箱子拿起来 when the only 箱子 is on the left: say so, not that there is none
 off_side(I) :- cmd_object_dir(I, D), side(D), cand(I, O), not out_of_place(I, O), not ok(I, _).
 out_of_place(I, O) :- cand(I, O), cmd_object_at(I, P), not object_in(O, P), not generic_place(P).
@@ -160,13 +160,14 @@ error(I, object_not_on_side(N, D)) :- cmd_object(I, N), needs_object(I), not obj
 misplaced(I) :- cmd_object_at(I, P), known_at(P), not generic_place(P), cand(I, _), not ok(I, _), not off_side(I).
 known_at(P) :- cmd_object_at(_, P), place(P).
 known_at(P) :- cmd_object_at(_, P), known_thing(P).
-% 把a999的包裹拿起来: the place is what is wrong (unknown_place), not the 包裹
-unknown_at(I) :- cmd_object_at(I, P), not known_at(P), not generic_place(P).
+% 把a999的包裹拿起来: the place is what is wrong (unknown_place), not the 包裹; a thing the world
+% has (桌子上的包裹) is no unknown place
+unknown_at(I, P) :- cmd_object_at(I, P), not known_at(P), not generic_place(P).
 error(I, object_not_at(N, P)) :- cmd_object(I, N), needs_object(I), not obj(I, _), misplaced(I),
                                  cmd_object_at(I, P).
 error(I, object_not_found(N)) :- object_target(I, N), not tgt(I, _).
 error(I, unknown_place(P)) :- place_target(I, P), not place(P), not generic_place(P).
-error(I, unknown_place(P)) :- cmd_object_at(I, P), not place(P), not generic_place(P).
+error(I, unknown_place(P)) :- unknown_at(I, P).
 
 error(I, missing("target")) :- cmd(I, "Take"), not cmd_target(I, _, _, _).
 % 去a306把危险品拿出来: with no place said, the object comes out of where it is
