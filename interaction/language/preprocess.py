@@ -42,6 +42,17 @@ RETURN_TO_SPOT = re.compile(r"((?:回到|返回到|返回|(?<![放拿送搬挪�
 # (摄像头, 你到底在哪).
 TO_THE_END = re.compile(r"(?<=[走跑挪移动爬退])到(?:头|底)(?!部|发)")
 
+# 回家, 返回家里: home is where the robot started (起点); jieba keeps 回家 as one noun
+HOME = re.compile(r"(?:返回|回到|回)(?:到)?家(?:里|去)?(?![具人乡属])")
+
+# 拍一张照片, 录一段前面的视频: the count of pictures is no distance (一段) and no object (一张)
+PICTURE_COUNT = re.compile(r"[一两几]?(?:张|段|个|组|些)(?=(?:[^,]{0,8}的)?(?:照片|相片|视频|录像|画面|图像|影像))")
+
+# 沿着走廊一直走, 顺着过道往前走: along the way with nowhere said and no distance goes to its end
+# ahead, as 沿着走廊走到头 (a distance or a place after it keeps them: 沿着走廊走三米, …走到电梯)
+ALONG_ON = re.compile(r"((?:沿着|顺着|沿)(?:这条)?(?:走廊|过道|楼道|通道))(?:一直)?(?:往前|向前|朝前)?"
+                      r"(?:一直)?(?:走|前进|移动|行走|直走|走过去)(?:下去)?(?=$|,|然后|再|接着)")
+
 
 # 前面有人吗, a306里有危险品吗: the question asks what 前面有没有人 asks (look there)
 HAS_ANY = re.compile(r"^([^,]{0,12}?)(?<!没)(?<!还)有(?!没有|什么)([^,]{1,10}?)吗,*$")
@@ -93,6 +104,9 @@ def normalise(text: str) -> str:
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = RETURN_TO_SPOT.sub(r"\1原来的位置", t)
     t = TO_THE_END.sub("到尽头", t)
+    t = ALONG_ON.sub(r"\1走到尽头", t)
+    t = HOME.sub("回到起点", t)
+    t = re.sub(r"拍(?:照|相)片", "拍照", PICTURE_COUNT.sub("", t))     # not 拍照 + a thing 片
     t = SPEED_SET.sub("速度设为", t)
     t = ALL_ROOMS.sub("各房间", t)
     t = CAREFUL.sub(r"\1", t)

@@ -208,6 +208,29 @@ def split_joined_places(actions: list[dict[str, Any]], wv: Any) -> tuple[list[di
     return out, origin
 
 
+def along_the_way(actions: list[dict[str, Any]], origin: list[int], wv: Any) -> tuple[list[dict[str, Any]], list[int]]:
+    """A walk along a corridor for a distance or a time (沿走廊前进三米, 沿着走廊走十秒) names the
+    corridor as its target and the distance with it; a walk to a place goes there, so the
+    distance would be lost (and in the corridor already, the walk too). It becomes two: to the
+    corridor (nothing when the robot is in it), then the walk itself."""
+    if wv is None:
+        return actions, origin
+    out: list[dict[str, Any]] = []
+    org: list[int] = []
+    for a, i in zip(actions, origin):
+        tgt = a.get("target")
+        wp = wv.world.place(wv.canonical(tgt["name"])) if tgt and tgt.get("kind") != "object" else None
+        if a["verb"] in ("Move", "MoveBack") and (a.get("distance") or a.get("duration_s")) and \
+                wp is not None and wp.entry.category == "corridor" and not tgt.get("dir"):
+            out += [{**a, "distance": None, "duration_s": None, "direction": None},
+                    {**a, "target": None, "direction": a.get("direction") or "forward"}]
+            org += [i, i]
+        else:
+            out.append(a)
+            org.append(i)
+    return out, org
+
+
 EVERY_ROOM = "各房间"     # the language stage's word for 所有房间, 每个房间, 全部房间
 
 

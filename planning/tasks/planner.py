@@ -9,8 +9,8 @@ from typing import Any, Optional
 from clingo import Symbol
 
 from .errors import PlanningError, zh_reason, zh_step
-from .facts import (V2_VERBS, Scene, carry_to_places, come_back, command_actions, command_facts, concerns,
-                    every_room, horizon_hint, needs_world, place_targets, previous_known, robot_facts,
+from .facts import (V2_VERBS, Scene, along_the_way, carry_to_places, come_back, command_actions, command_facts,
+                    concerns, every_room, horizon_hint, needs_world, place_targets, previous_known, robot_facts,
                     split_joined_places, state_facts, timed_pauses, world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser
@@ -37,8 +37,24 @@ PUBLIC_REASON = {"not_faster": "bad_value", "not_slower": "bad_value", "object_n
                  "object_not_at": "object_not_found", "loosen_not_held": "not_holding"}
 
 
-def reason_error(source: int, reason: Symbol, actions: list[dict[str, Any]]) -> PlanningError:
-    """The PlanningError for a reason term of the encodings (``unknown_place("a999")`` ...)."""
+HINTS = {"floors": ("the building's floors: {0}", "楼层只有 {1}"),
+         "rooms": ("the rooms are {0}", "房间有 {1}"),
+         "similar": ("did you mean {0}?", "是不是 {1}？")}
+
+
+def place_hint(wv: Any, name: str, things: bool = False) -> tuple[str, str]:
+    """The English and Chinese hint after "unknown place NAME" (with ``things``: after "object not
+    found: NAME"): the names it may have meant."""
+    kind, names = wv.similar_places(name, things=things) if wv is not None else ("similar", [])
+    if not names:
+        return "", ""
+    en, zh = HINTS[kind]
+    return f" ({en.format(', '.join(names))})", f"（{zh.format(names, '、'.join(names))}）"
+
+
+def reason_error(source: int, reason: Symbol, actions: list[dict[str, Any]], wv: Any = None) -> PlanningError:
+    """The PlanningError for a reason term of the encodings (``unknown_place("a999")`` ...);
+    with the world's view ``wv``, an unknown place says which names are close to it."""
     code = reason.name
     args = [_arg(a) for a in reason.arguments]
     if code in ("speed_over_limit", "rotate_over_limit"):
@@ -48,8 +64,11 @@ def reason_error(source: int, reason: Symbol, actions: list[dict[str, Any]]) -> 
     template = _reasons().get(code, code)
     verb = actions[source]["verb"] if 0 <= source < len(actions) else "?"
     said = zh_reason(code, args)
-    return PlanningError(PUBLIC_REASON.get(code, code), f"{verb} (action {source + 1}): {template.format(*args)}",
-                         source, zh=f"{zh_step(verb, source)}：{said}" if said else None)
+    en_hint, zh_hint = place_hint(wv, args[0], code == "object_not_found") \
+        if code in ("unknown_place", "object_not_found") and args else ("", "")
+    return PlanningError(PUBLIC_REASON.get(code, code),
+                         f"{verb} (action {source + 1}): {template.format(*args)}{en_hint}",
+                         source, zh=f"{zh_step(verb, source)}：{said}{zh_hint}" if said else None)
 
 
 def describe(kind: str, p: dict[str, Any]) -> str:
@@ -102,6 +121,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     scene = Scene(st, view_of(world) if world is not None else None)
     # the planner's actions; origin[i]: the Command action the i-th comes from (sources and errors)
     actions, origin = split_joined_places(actions, scene.world)
+    actions, origin = along_the_way(actions, origin, scene.world)
     actions, origin = carry_to_places(actions, origin, scene.world)
     actions, origin = timed_pauses(actions, origin)
     previous_known(actions, origin, scene.world, st)
@@ -114,14 +134,14 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
     sol = solve(facts, concerns(actions, st), horizon_hint(actions))
     if sol.errors:
-        raise reason_error(from_said(sol.errors[0][0]), sol.errors[0][1], said)
+        raise reason_error(from_said(sol.errors[0][0]), sol.errors[0][1], said, scene.world)
     if sol.steps < 0:
         raise PlanningError("no_plan", f"no plan of at most {MAX_STEPS} actions reaches every goal",
                             zh=zh_reason("no_plan", [MAX_STEPS]))
     realiser = Realiser(scene)
     for _, prim, source in sol.acts:
         if prim.name == "refuse":
-            raise reason_error(from_said(source), prim.arguments[0], said)
+            raise reason_error(from_said(source), prim.arguments[0], said, scene.world)
         realiser.act(prim, from_said(source))
     pid = uuid.uuid4().hex[:12]
     planned = [PlannedAction(f"{pid}-{k + 1}", kind, params, source, est)

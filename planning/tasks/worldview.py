@@ -80,6 +80,47 @@ class WorldView:
                 return loc
         return wp.locations[0]
 
+    def similar_places(self, name: str, n: int = 3, things: bool = False) -> tuple[str, list[str]]:
+        """What the operator may have meant by a place word the world does not know: ``("floors",
+        every floor)`` for a floor it has not (四楼); ``("similar", up to ``n`` words)`` for a room
+        code (a401: the rooms a_01 of other floors) or a word close to a name or an alias (``difflib``;
+        the word as written, 会议室 rather than a305); ``("rooms", ["a301–a310", …])`` for another
+        room code: the rooms of its floor (a311), or of every floor (a999); ``("similar", [])`` when
+        nothing is close.
+        With ``things``, the world's objects are among the close words too (a word that named
+        neither: 图书管 may be 图书馆)."""
+        import difflib
+        import re
+
+        word = name.strip().lower()
+        if re.fullmatch(r"第?[0-9一二三四五六七八九十两]+(?:楼|层)(?:楼层)?", word):
+            return "floors", [wp.name for wp in sorted(
+                (wp for wp in self.world.places.values() if wp.entry.category == "floor"),
+                key=lambda wp: wp.entry.floor or 0)]
+        rooms = sorted(wp.name for wp in self.world.places.values() if wp.entry.category == "room")
+        code = re.fullmatch(r"([a-z])(\d)(\d\d)", word)
+        if code:
+            same_number = [r for r in rooms if r[0] == code[1] and r[2:] == code[3]]
+            if same_number:
+                return "similar", same_number[:n]
+            floors = sorted({r[:2] for r in rooms if r[0] == code[1]}) or sorted({r[:2] for r in rooms})
+            on_floor = [f for f in floors if f == word[:2]] or floors
+            ranges = [f"{[r for r in rooms if r[:2] == f][0]}–{[r for r in rooms if r[:2] == f][-1]}" for f in on_floor]
+            if ranges:
+                return "rooms", ranges
+        spots = {wp.name: wp.name for wp in self.world.places.values()
+                 if wp.entry.category not in ("entrance", "generic", "collective", "previous", "end")}
+        for wp in list(self.world.places.values()):
+            if wp.name in spots:
+                spots.update({a.lower(): wp.name for a in wp.entry.aliases if len(a) > 1})
+        if things:
+            spots.update({o["name"].lower(): o["name"] for o in self.world.objects})
+        close = difflib.get_close_matches(word, list(spots), n=n * 3, cutoff=0.5)
+        seen: dict[str, str] = {}
+        for c in close:
+            seen.setdefault(spots[c], c)
+        return "similar", list(seen.values())[:n]
+
     def located_places(self) -> list[str]:
         if self._located is None:
             self._located = [name for name, wp in self.world.places.items() if wp.locations]

@@ -93,6 +93,17 @@ CASES = [
     ("把左臂抬到最高处", [{"verb": "PutUp", "use": "left_limb"}]),
     ("以最快速度抬起左臂", [{"verb": "PutUp", "use": "left_limb", "speed": {"level": "fast"}}]),
     ("沿着走廊走到头", [{"verb": "Move", "target": "尽头"}]),       # as 沿着走廊走到尽头: the end ahead
+    # along the corridor, nowhere said: to its end ahead; a distance or a place after it stays
+    ("沿着走廊一直走", [{"verb": "Move", "target": "尽头"}]),
+    ("顺着过道往前走然后左转", [{"verb": "Move", "target": "尽头"}, {"verb": "Turn", "direction": "left"}]),
+    ("沿着走廊走三米", [{"verb": "Move", "target": "走廊", "distance": {"m": 3}}]),
+    ("沿着走廊走到电梯", [{"verb": "Move", "target": "电梯"}]),
+    # home is where the robot started; a count of pictures is neither a distance nor a thing
+    ("回家", [{"verb": "Move", "target": "起点"}]),
+    ("去a306然后回基地", [{"verb": "Move", "target": "a306"}, {"verb": "Move", "target": "基地"}]),
+    ("拍几张照片", [{"verb": "Observe"}]),
+    ("录一段视频", [{"verb": "Observe"}]),
+    ("拍一张前面的照片", [{"verb": "Observe", "direction": "forward"}]),
     ("往前走到底然后右转", [{"verb": "Move", "direction": "forward", "target": "尽头"}, {"verb": "Turn", "direction": "right"}]),
     ("保持当前速度前进", [{"verb": "Move", "direction": "forward"}]),
     ("把包裹放到地上", [{"verb": "PutDown", "object": "包裹"}]),      # 地上 is the floor: put down (no target)

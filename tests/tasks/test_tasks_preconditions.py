@@ -204,7 +204,7 @@ def test_planning_error_serialises():
 
 
 @pytest.mark.parametrize("c, zh", [
-    (cmd(act("Move", target=place("a999"))), "第1步（移动）：不认识的地点：a999"),
+    (cmd(act("Move", target=place("a999"))), "第1步（移动）：不认识的地点：a999（房间有 a301–a310、a501–a510）"),
     (cmd(act("Cut", object=obj("电线", dir="left"))), "第1步（剪断）：左边没有电线：电线在机器人的其他方向"),
     (cmd(act("Turn", direction="left"), act("Clamp")), "第2步（夹住）：指令没有说明对象"),
     (cmd(act("Move", direction="forward"), needs=["direction"]), "指令不完整：缺少方向"),

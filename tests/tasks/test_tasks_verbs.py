@@ -371,6 +371,41 @@ def test_the_end_of_the_corridor_is_the_one_ahead(world):
         assert b["waypoints"][-1][:2] == pytest.approx([west.x, west.y])
 
 
+def test_a_walk_along_the_corridor_for_a_distance_walks_it(world):
+    """沿走廊前进三米 (the corridor its target, a distance with it): the walk, not "nothing to do"
+    because the robot is in the corridor already; from a room it goes out first, then walks."""
+    in_corridor = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0.0}, "floor": 3}
+    (a,) = actions(cmd(act("Move", direction="forward", distance={"m": 3}, target=place("走廊"))), in_corridor, world)
+    assert a["type"] == "walk" and a["distance_m"] == pytest.approx(3.0) and a["heading_deg"] == 0
+    (b,) = actions(cmd(act("Move", duration_s=10, target=place("走廊"))), in_corridor, world)
+    assert b["type"] == "walk" and b["heading_deg"] == 0 and b["distance_m"] > 0
+    in_a306 = {"pose": {"x": 45.5, "y": 3.5, "z": 0, "yaw": 90.0}, "floor": 3}
+    got = actions(cmd(act("Move", distance={"m": 2}, target=place("楼道"))), in_a306, world)
+    assert [g["type"] for g in got] == ["follow_path", "walk"] and got[1]["distance_m"] == pytest.approx(2.0)
+    # a place that is no corridor keeps its meaning: there (a distance with it is not a walk of its own)
+    (c,) = actions(cmd(act("Move", distance={"m": 3}, target=place("a301"))), in_corridor, world)
+    assert c["type"] == "follow_path"
+
+
+@pytest.mark.parametrize("target, en, zh", [
+    (place("四楼"), "(the building's floors: 1楼, 3楼, 5楼)", "（楼层只有 1楼、3楼、5楼）"),
+    (place("a401"), "(did you mean a301, a501?)", "（是不是 a301、a501？）"),
+    (place("a311"), "(the rooms are a301–a310)", "（房间有 a301–a310）"),
+    (place("图书管", kind="object"), "(did you mean 图书馆?)", "（是不是 图书馆？）"),
+    (place("会议事", kind="object"), "(did you mean 会议室?)", "（是不是 会议室？）"),
+])
+def test_an_unknown_place_says_what_was_meant(world, target, en, zh):
+    """A place the world does not know names what the operator may have meant: the floors there
+    are, the same room on the other floors, the rooms of the floor, a name or alias close to it."""
+    with pytest.raises(PlanningError) as e:
+        plan(cmd(act("Move", target=target)), None, world)
+    assert e.value.reason in ("unknown_place", "object_not_found")
+    assert e.value.detail.endswith(en) and e.value.zh.endswith(zh)
+    with pytest.raises(PlanningError) as far:       # nothing close: no hint
+        plan(cmd(act("Move", target=place("火星塞", kind="object"))), None, world)
+    assert far.value.detail == "Move (action 1): object not found: 火星塞"
+
+
 def test_leave_or_look_at_the_room_with_no_name(world):
     """退出房间, 检查房间: the room the robot is in, or the one the Command went to before."""
     in_a306 = {"pose": {"x": 45.5, "y": 3.5, "z": 0, "yaw": 0}, "floor": 3}
