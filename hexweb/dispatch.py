@@ -118,14 +118,15 @@ async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: s
                       transcript: dict | None = None) -> dict:
     """Parse ``text``, plan it and send it to ``robot_id``; returns the interaction record. A
     question for the way (去a306怎么走) is answered with the route, one for the robot's place
-    (你在哪里) from its telemetry, 帮助 with what to say; nothing is sent for any of them."""
+    (你在哪里) or state (报告状态, 现在速度是多少) from its telemetry, 帮助 with what to say; nothing is
+    sent for any of them."""
     from interaction.fusion import help_text
 
     reply = help_text(text)
     if reply:       # 帮助, 你能做什么: what to say
         return await answer(robot_id, await run_cpu(understand, text), reply, source=source, mode=mode,
                             transcript=transcript)
-    if await run_cpu(_asked, "where_query", text):
+    if await run_cpu(_asked, "where_query", text) or await run_cpu(_asked, "status_query", text):
         return await answer_where(robot_id, await run_cpu(understand, text), source=source, mode=mode,
                                   transcript=transcript)
     place = await run_cpu(_asked, "route_query", text)
@@ -168,8 +169,9 @@ async def answer_where(robot_id: str, command: Command, *, source: str = "text",
                        transcript: dict | None = None) -> dict:
     """你在哪里 (``command``: the question, parsed; it holds no action): the robot's position from
     its latest telemetry, stored as ``answered`` with the answer in the reason; the robot is sent
-    nothing."""
-    return await answer(robot_id, command, await run_cpu(where_summary, latest_telemetry(robot_id)),
+    nothing. A question for its state (报告状态, 你拿着什么) has its state after the position."""
+    summary = status_summary if _asked("status_query", command.text or "") else where_summary
+    return await answer(robot_id, command, await run_cpu(summary, latest_telemetry(robot_id)),
                         source=source, mode=mode, transcript=transcript)
 
 
@@ -211,9 +213,53 @@ def where_summary(telemetry: dict | None) -> str:
     return f"在{level}{spot}（x {float(x):.1f} m，y {float(y):.1f} m），朝{heading}{held}"
 
 
+STATE_ZH = {"down": "放下", "lifted": "抬起", "open": "张开", "closed": "闭合", "extended": "伸出",
+            "retracted": "收回", "stand": "站立", "hunker": "蹲下", "left_limb": "左臂", "right_limb": "右臂",
+            "clamp": "夹钳", "scissors": "剪刀", "speculum": "窥镜"}
+
+
+def status_summary(telemetry: dict | None) -> str:
+    """报告状态: where the robot is (``where_summary``), then its gait and speed, its limbs and
+    tools, its body, its balance, and whether it is carrying out an action."""
+    where = where_summary(telemetry)
+    if not (telemetry or {}).get("pose"):
+        return where
+    t = telemetry
+
+    def zh(w):
+        return STATE_ZH.get(w, str(w))
+
+    parts = [where]
+    pace = []
+    if t.get("gait"):
+        pace.append(f"步态 {t['gait']}")
+    if isinstance(t.get("speed_mm_s"), (int, float)):
+        moving = t.get("velocity_mm_s")
+        pace.append(f"速度 {t['speed_mm_s']:g} mm/s" +
+                    (f"（实测 {moving:.0f} mm/s）" if isinstance(moving, (int, float)) and moving >= 5 else ""))
+    if pace:
+        parts.append("，".join(pace))
+    if isinstance(t.get("limbs"), dict) and t["limbs"]:
+        parts.append("、".join(f"{zh(k)}{zh(v)}" for k, v in t["limbs"].items()))
+    if isinstance(t.get("tools"), dict) and t["tools"]:
+        parts.append("、".join(f"{zh(k)}{zh(v)}" for k, v in t["tools"].items()))
+    body = t.get("body") if isinstance(t.get("body"), dict) else {}
+    if body.get("height"):
+        turned = body.get("rotate_deg")
+        parts.append(f"机身{zh(body['height'])}" +
+                     (f"，转 {turned:.0f}°" if isinstance(turned, (int, float)) and abs(turned) >= 1 else ""))
+    if not t.get("holding"):
+        parts.append("没有拿东西")
+    stab = t.get("stability") if isinstance(t.get("stability"), dict) else {}
+    if "stable" in stab:
+        parts.append("稳定" if stab["stable"] else "不稳定")
+    parts.append("正在执行动作" if t.get("busy") else "空闲")
+    return "；".join(parts)
+
+
 def _asked(query: str, text: str):
-    """``interaction.language.<query>(text)`` (where_query: 你在哪里; route_query: the place of
-    去a306怎么走); None when it fails, so that the text is read as a command."""
+    """``interaction.language.<query>(text)`` (where_query: 你在哪里; status_query: 报告状态;
+    route_query: the place of 去a306怎么走); None when it fails, so that the text is read as a command."""
     from interaction import language
 
     try:

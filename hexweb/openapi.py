@@ -83,8 +83,9 @@ def schema() -> dict:
                 "post": {"summary": "Understand a Chinese instruction, plan it and send it to a robot; "
                                     "a question for the way (去a306怎么走) is answered with the route "
                                     "(status answered, the length and time in reason), one for the robot's "
-                                    "place (你在哪里) with its floor, place, position and heading in reason; "
-                                    "neither sends anything",
+                                    "place (你在哪里) with its floor, place, position and heading in reason, "
+                                    "one for its state (报告状态, 现在速度是多少) with these and its gait, "
+                                    "speed, limbs, tools, body and balance; none sends anything",
                          "requestBody": {"required": True, "content": {"application/json": {
                              "schema": {"$ref": "#/components/schemas/CommandRequest"}}}},
                          "responses": {"201": _ok("the interaction record", "Interaction"),

@@ -8,8 +8,9 @@ each call returns the :class:`Event` list the host acts on. A ``dispatch`` event
 and send to the robot; the session decides what is dispatched and when. A ``query``
 event (去a306怎么走, a306在哪里: ``interaction.language.route_query``) carries the Move whose
 route answers the question, to plan and show, never to send; a pending command stays pending.
-A ``where`` event (你在哪里, 报告位置: ``interaction.language.where_query``) asks the host for the
-robot's position, answered from its telemetry; nothing is sent either.
+A ``where`` event (你在哪里, 报告位置: ``interaction.language.where_query``; 报告状态, 现在速度是多少:
+``status_query``) asks the host for the robot's position, or its state, answered from its
+telemetry; nothing is sent either.
 
 Behaviour
 ---------
@@ -228,10 +229,11 @@ class InteractionSession:
             return events + self._confirm("speech")
         if reply == "help":
             return events + [self._event("info", _MSG["help"], source="speech")]
-        if _language().where_query(text):
-            # 你在哪里: the host answers from the robot's telemetry; a pending command stays pending
-            return events + [self._event("where", _MSG["where_query"], command=self._parse_text(text),
-                                         source="speech")]
+        asked = "where_query" if _language().where_query(text) else \
+            "status_query" if _language().status_query(text) else None
+        if asked:
+            # 你在哪里, 报告状态: the host answers from the robot's telemetry; a pending command stays pending
+            return events + [self._event("where", _MSG[asked], command=self._parse_text(text), source="speech")]
         place = _language().route_query(text)
         if place is not None:
             # 去a306怎么走: the way there, to show; a pending command stays pending

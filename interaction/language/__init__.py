@@ -7,10 +7,12 @@
 ``mode_switch`` detects interaction-mode switches (手势模式/语音模式/组合模式),
 which are not robot actions and so never appear as Command verbs; ``route_query`` detects
 questions for the way (去a306怎么走), which the host answers with a route and sends nothing;
-``where_query`` questions for where the robot is (你在哪里), answered from its telemetry.
+``where_query`` questions for where the robot is (你在哪里) and ``status_query`` for how it is
+(报告状态, 现在速度是多少), answered from its telemetry.
 """
-from .pipeline import Language, ParseError, default_language, mode_switch, parse, route_query, where_query
+from .pipeline import (Language, ParseError, default_language, mode_switch, parse, route_query, status_query,
+                       where_query)
 from .utterance import Utterance
 
 __all__ = ["Language", "ParseError", "Utterance", "default_language", "mode_switch", "parse", "route_query",
-           "where_query"]
+           "status_query", "where_query"]

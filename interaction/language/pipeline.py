@@ -181,6 +181,24 @@ _ASK_WHERE = re.compile(
     r"(?:呢|啊|呀|吗)?[?？]?$")
 
 
+# 报告状态, 你现在什么状态, 现在速度是多少, 什么步态, 你拿着什么: the robot's state, answered from its
+# telemetry as 你在哪里 is (where it is, then its gait, speed, limbs, tools, body and balance)
+_ASK_STATUS = re.compile(
+    r"^(?:请问|请|麻烦)?(?:你|机器人)?(?:现在|目前|当前)?"
+    r"(?:(?:报告|汇报|告诉我|说一下|说说|显示)(?:一下)?(?:你的|机器人的|自己的)?(?:现在的?|当前的?|目前的?)?"
+    r"(?:状态|状况|工作状态|运行状态|速度|步态)"
+    r"|(?:你的|机器人的)?(?:现在的?|当前的?|目前的?)?(?:状态|状况|速度|步态)(?:是|有)?(?:多少|多快|什么|啥|怎么样|如何|正常吗|好吗)"
+    r"|(?:是|用的是|用)?(?:什么|啥|哪种|哪个)(?:状态|步态|速度)"
+    r"|(?:手里|手上)?(?:拿着|夹着|抓着|拿了|夹了|抓了)(?:什么|啥)(?:东西)?"
+    r"|(?:状态|状况)(?:怎么样|如何|正常吗|好吗))"
+    r"(?:呢|啊|呀|吗)?[?？]?$")
+
+
+def status_query(text: str) -> bool:
+    """True when ``text`` asks how the robot is (报告状态, 现在速度是多少, 你拿着什么)."""
+    return bool(_ASK_STATUS.match(normalise(text).replace(" ", "").replace(",", "")))
+
+
 def where_query(text: str) -> bool:
     """True when ``text`` asks where the robot is (你在哪里, 报告位置, 机器人现在在什么位置)."""
     return bool(_ASK_WHERE.match(normalise(text).replace(" ", "").replace(",", "")))

@@ -119,3 +119,8 @@ def test_asking_where_the_robot_is(indoor):
     m = asyncio.run(go())
     assert m["event"]["kind"] == "where" and m["interaction"]["status"] == "answered"
     assert m["interaction"]["reason"] == rec["reason"] and m["interaction"]["actions"] == []
+    # 报告状态: the place, then the gait, speed, limbs, tools, body and balance; nothing is sent
+    status, st = host.request("POST", "/api/commands", {"text": "报告状态", "robot": "indoor-1"})
+    assert status == 201 and st["status"] == "answered" and st["actions"] == []
+    assert st["reason"].startswith("在3楼") and f"步态 {tel['gait']}" in st["reason"]
+    assert "左臂放下" in st["reason"] and "夹钳闭合" in st["reason"] and "机身站立" in st["reason"]

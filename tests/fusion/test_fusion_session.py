@@ -214,6 +214,15 @@ def test_asking_where_the_robot_is_is_a_where_event(clock):
     assert s.pending["stage"] == "ask"
 
 
+def test_asking_for_the_robots_state_is_a_where_event_too(clock):
+    """报告状态, 你拿着什么: a where event as 你在哪里 is (the host answers it with the state), with
+    its own message; nothing is dispatched."""
+    s = session(clock)
+    for text in ("报告状态", "你拿着什么"):
+        w = only(s.on_text(text), "where")
+        assert w.command.text == text and w.command.actions == [] and "状态" in w.text
+
+
 def test_asking_for_help_lists_what_to_say(clock):
     """帮助, 你能做什么: an info event with example commands; nothing is dispatched or rejected."""
     s = session(clock)

@@ -137,6 +137,22 @@ def test_where_query(text, asked):
         assert (route_query(text) is None) == asked
 
 
+@pytest.mark.parametrize("text,asked", [
+    ("报告状态", True), ("汇报一下你的当前状态", True), ("你现在什么状态？", True), ("现在速度是多少", True),
+    ("当前步态是什么", True), ("用的是什么步态", True), ("你拿着什么", True), ("你手里夹着什么东西", True),
+    ("状态怎么样", True), ("报告情况", False), ("检查室内情况", False), ("速度加到一百", False),
+    ("切换到2+4步态", False), ("你在哪里", False), ("拿起包裹", False),
+])
+def test_status_query(text, asked):
+    """报告状态, 现在速度是多少: the robot's state, asked (answered from its telemetry); 报告情况 (what
+    the robot sees) and orders about the speed or the gait are no such question."""
+    from interaction.language import parse, status_query
+
+    assert status_query(text) == asked
+    if asked:
+        assert parse(text).actions == []
+
+
 def test_brackets_rendering():
     assert parse("剪断电线").to_brackets() == "[['Cut',0,[[['电线','obj']]],0]]"
 
