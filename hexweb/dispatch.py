@@ -119,13 +119,20 @@ async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: s
     """Parse ``text``, plan it and send it to ``robot_id``; returns the interaction record. A
     question for the way (去a306怎么走) is answered with the route, one for the robot's place
     (你在哪里) or state (报告状态, 现在速度是多少) from its telemetry, 帮助 with what to say; nothing is
-    sent for any of them."""
-    from interaction.fusion import help_text
+    sent for any of them. 重复 (再来一次) sends the robot's last sent command again, as the Rock
+    posture does in a console session."""
+    from interaction.fusion import help_text, repeat_asked
 
     reply = help_text(text)
     if reply:       # 帮助, 你能做什么: what to say
         return await answer(robot_id, await run_cpu(understand, text), reply, source=source, mode=mode,
                             transcript=transcript)
+    if repeat_asked(text):      # 重复, 再来一次: the robot's last command that was sent, again
+        last = await _last_sent(robot_id)
+        if last is None:
+            return await answer(robot_id, await run_cpu(understand, text), "没有可重复的指令。nothing to repeat",
+                                source=source, mode=mode, transcript=transcript)
+        return await submit_command(robot_id, last, text=text, source=source, mode=mode, transcript=transcript)
     if await run_cpu(_asked, "where_query", text) or await run_cpu(_asked, "status_query", text):
         return await answer_where(robot_id, await run_cpu(understand, text), source=source, mode=mode,
                                   transcript=transcript)
@@ -313,6 +320,16 @@ async def record_rejection(robot_id: str, command: Command, reason: str, *, sour
                            transcript, None, reason)
     await broadcast({"type": "interaction", "interaction": record})
     return record
+
+
+@database_sync_to_async
+def _last_sent(robot_id: str) -> Command | None:
+    """The Command (fused, when it was) of the robot's latest interaction that had a plan to send."""
+    row = Interaction.objects.filter(robot_id=robot_id, plan__isnull=False).exclude(
+        status__in=[Interaction.Status.ANSWERED, Interaction.Status.REJECTED]).order_by("-id").first()
+    if row is None:
+        return None
+    return Command.from_json(row.fused_command or row.command)
 
 
 @database_sync_to_async

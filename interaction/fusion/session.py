@@ -54,7 +54,7 @@ Dialogue:
   is asked about as a tool move: 确认合上剪刀？ for TwoTogether, 确认松开夹钳？) and waits up to
   ``confirm_timeout_s`` (default ``needs_timeout_s``).
 - Intention postures: ``OK`` confirms, ``ThumbDown`` cancels, ``Rock`` repeats
-  the last dispatched command (through the same confirmation), ``Pinch`` asks
+  the last dispatched command (through the same confirmation; spoken: 重复, 再来一次), ``Pinch`` asks
   the pending question again (and restarts its wait), ``ThumbUp``
   acknowledges. Spoken 确认/好的 … and 取消/算了 … (``data/dialogue.json``; the
   whole utterance, so 确认一下 is still parsed) and the console's
@@ -229,6 +229,8 @@ class InteractionSession:
             return events + self._confirm("speech")
         if reply == "help":
             return events + [self._event("info", _MSG["help"], source="speech")]
+        if reply == "repeat":
+            return events + self._act("repeat", "speech")
         asked = "where_query" if _language().where_query(text) else \
             "status_query" if _language().status_query(text) else None
         if asked:
@@ -500,7 +502,14 @@ def _reply(text: str) -> Optional[str]:
         return "cancel"
     if word.lower() in _DIALOGUE["help_words"]:
         return "help"
+    if word in _DIALOGUE["repeat_words"]:
+        return "repeat"
     return None
+
+
+def repeat_asked(text: str) -> bool:
+    """Whether ``text`` asks to do the last command again (重复, 再来一次), as the Rock posture does."""
+    return _reply(text) == "repeat"
 
 
 def help_text(text: str) -> Optional[str]:

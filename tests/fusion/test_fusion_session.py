@@ -272,6 +272,17 @@ def test_rock_repeats_the_last_command(clock):
     assert s.last_command.to_json() == first.command.to_json()
 
 
+def test_saying_repeat_does_what_rock_does(clock):
+    """重复, 再来一次 (spoken or typed): the last dispatched command again, as the Rock posture; with
+    none yet, an info; a sentence that says more (重复左转) is a command of its own."""
+    s = session(clock)
+    assert "可重复" in only(s.on_text("重复"), "info").text
+    first = only(s.on_text("左转30度"))
+    for text in ("再来一次", "重复上一个指令。"):
+        assert only(s.on_text(text)).command.to_json() == first.command.to_json()
+    assert only(s.on_text("向右转")).command.actions[0].direction == "right"
+
+
 def test_rock_repeats_a_cut_only_after_a_new_confirmation(clock):
     s = session(clock)
     s.on_posture("1Right", t=clock.now)

@@ -190,6 +190,25 @@ def test_asking_for_help_is_answered_with_what_to_say(host, offline_robot):
     assert "向前走1米" in rec["reason"] and "你在哪里" in rec["reason"]
 
 
+def test_repeat_sends_the_last_sent_command_again(host):
+    """重复 (再来一次) over REST: the robot's last command that had a plan, planned and queued again;
+    with none yet, an answer that there is nothing to repeat."""
+    from hostproc import manage
+
+    manage(host.env, "add_robot", "repeat-1")
+    status, rec = host.request("POST", "/api/commands", {"text": "重复", "robot": "repeat-1"})
+    assert status == 201 and rec["status"] == "answered" and "没有可重复的指令" in rec["reason"]
+    host.request("POST", "/api/commands", {"text": "你在哪里", "robot": "repeat-1"})      # answered: not sent
+    _, first = host.request("POST", "/api/commands", {"text": "左转30度", "robot": "repeat-1"})
+    host.request("POST", "/api/commands", {"text": "去a999", "robot": "repeat-1"})        # rejected: not sent
+    status, again = host.request("POST", "/api/commands", {"text": "再来一次", "robot": "repeat-1"})
+    assert status == 201 and again["status"] == "queued"
+    assert again["id"] != first["id"] and again["command"]["actions"] == first["command"]["actions"]
+    assert [a["type"] for a in again["plan"]["actions"]] == ["turn"]
+    assert again["plan"]["actions"][0]["angle_deg"] == first["plan"]["actions"][0]["angle_deg"] == 30
+    host.request("POST", "/api/robots/repeat-1/stop")
+
+
 def test_a_route_question_to_nowhere_says_so(host, offline_robot):
     status, rec = host.request("POST", "/api/commands", {"text": "a999怎么走", "robot": offline_robot})
     assert status == 201
