@@ -48,6 +48,11 @@ HOME = re.compile(r"(?:返回|回到|回)(?:到)?家(?:里|去)?(?![具人乡属
 # 拍一张照片, 录一段前面的视频: the count of pictures is no distance (一段) and no object (一张)
 PICTURE_COUNT = re.compile(r"[一两几]?(?:张|段|个|组|些)(?=(?:[^,]{0,8}的)?(?:照片|相片|视频|录像|画面|图像|影像))")
 
+# 找到被困人员后停下, 去a306找到包裹: to find is to look for (找到 is no Move to a thing)
+FIND = re.compile(r"(?<![没])找到(?!了|过|没)")
+# 抬头看看, 低头看一下: the camera looks with the body; the head is no part to lift or lower
+HEAD_LOOK = re.compile(r"(?:抬头|低头|仰头|抬起头|低下头)(?:来)?(?=看|瞧|观察|查看|检查|望)")
+
 # 沿着走廊一直走, 顺着过道往前走: along the way with nowhere said and no distance goes to its end
 # ahead, as 沿着走廊走到头 (a distance or a place after it keeps them: 沿着走廊走三米, …走到电梯)
 ALONG_ON = re.compile(r"((?:沿着|顺着|沿)(?:这条)?(?:走廊|过道|楼道|通道))(?:一直)?(?:往前|向前|朝前)?"
@@ -107,6 +112,7 @@ def normalise(text: str) -> str:
     t = ALONG_ON.sub(r"\1走到尽头", t)
     t = HOME.sub("回到起点", t)
     t = re.sub(r"拍(?:照|相)片", "拍照", PICTURE_COUNT.sub("", t))     # not 拍照 + a thing 片
+    t = FIND.sub("寻找", HEAD_LOOK.sub("", t))
     t = SPEED_SET.sub("速度设为", t)
     t = ALL_ROOMS.sub("各房间", t)
     t = CAREFUL.sub(r"\1", t)

@@ -80,9 +80,17 @@ def command_actions(command: Any) -> tuple[dict[str, Any], list[dict[str, Any]]]
 
     A TakeOut that names no source but whose object is said to be somewhere (把箱子里的钥匙拿出来:
     the key, ``at`` the box) takes it out of there, as 从箱子里取出钥匙 says with a ``target``; a
-    PutUp of a thing (举起包裹) is a PickUp."""
+    PutUp of a thing (举起包裹) is a PickUp, and so is a bare PutUp right after taking hold of one
+    (夹住箱子然后抬起来: it lifts the thing the clamp holds, not a limb it does not say)."""
     command, actions = check_command(command)
-    return command, [_lift_thing(_source_from_object(a)) for a in actions]
+    out: list[dict[str, Any]] = []
+    for a in actions:
+        prev = out[-1] if out else None
+        if a["verb"] == "PutUp" and not a.get("use") and not a.get("object") and not a.get("target") \
+                and prev is not None and prev["verb"] in ("Clamp", "PickUp", "TakeOut") and prev.get("object"):
+            a = {**a, "object": prev["object"], "use": prev.get("use")}
+        out.append(_lift_thing(_source_from_object(a)))
+    return command, out
 
 
 def _lift_thing(a: dict[str, Any]) -> dict[str, Any]:

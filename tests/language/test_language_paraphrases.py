@@ -104,6 +104,11 @@ CASES = [
     ("拍几张照片", [{"verb": "Observe"}]),
     ("录一段视频", [{"verb": "Observe"}]),
     ("拍一张前面的照片", [{"verb": "Observe", "direction": "forward"}]),
+    # to find is to look for; a head lifted or lowered to look is just the look
+    ("找到被困人员后停下", [{"verb": "Observe", "object": "被困人员"}, {"verb": "Stop"}]),
+    ("抬头看看", [{"verb": "Observe"}]),
+    ("低头看一下", [{"verb": "Observe"}]),
+    ("拿起箱子然后举高", [{"verb": "PickUp", "object": "箱子"}, {"verb": "PutUp"}]),
     ("往前走到底然后右转", [{"verb": "Move", "direction": "forward", "target": "尽头"}, {"verb": "Turn", "direction": "right"}]),
     ("保持当前速度前进", [{"verb": "Move", "direction": "forward"}]),
     ("把包裹放到地上", [{"verb": "PutDown", "object": "包裹"}]),      # 地上 is the floor: put down (no target)

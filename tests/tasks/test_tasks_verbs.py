@@ -371,6 +371,18 @@ def test_the_end_of_the_corridor_is_the_one_ahead(world):
         assert b["waypoints"][-1][:2] == pytest.approx([west.x, west.y])
 
 
+def test_lifting_right_after_taking_hold_lifts_the_thing(world):
+    """夹住箱子然后抬起来 (a PutUp that names no limb, after a Clamp of a thing): the thing held is
+    lifted, as 拿起箱子 does; it is not "which use"."""
+    (clamp, lift) = (act("Clamp", object=obj("箱子")), act("PutUp"))
+    got = actions(cmd(clamp, lift), None, world)
+    assert [g["type"] for g in got][-2:] == ["tool", "limb_reach"] and got[-2]["op"] == "close"
+    assert got[-1]["limb"] == "left_limb" and got[-1]["source"] == 1 and got[-1]["z"] > got[-4]["z"]
+    with pytest.raises(PlanningError) as e:
+        plan(cmd(act("PutUp")), None, world)        # alone it still asks which
+    assert e.value.reason == "missing"
+
+
 def test_a_walk_along_the_corridor_for_a_distance_walks_it(world):
     """沿走廊前进三米 (the corridor its target, a distance with it): the walk, not "nothing to do"
     because the robot is in the corridor already; from a room it goes out first, then walks."""
