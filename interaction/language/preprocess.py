@@ -53,6 +53,16 @@ FIND = re.compile(r"(?<![没])找到(?!了|过|没)")
 # 抬头看看, 低头看一下: the camera looks with the body; the head is no part to lift or lower
 HEAD_LOOK = re.compile(r"(?:抬头|低头|仰头|抬起头|低下头)(?:来)?(?=看|瞧|观察|查看|检查|望)")
 
+# 复位, 恢复初始姿态: the robot's own resting pose, said as its parts (each one already so is
+# nothing to do): the speculum in, both limbs down, the body up (收回窥镜,放下双臂,站起来)
+RESET = re.compile(r"(?:(?<=^)|(?<=,)|(?<=然后)|(?<=再))(?:全部|全身|整体)?"
+                   r"(?:复位|归位|恢复(?:到)?(?:初始|原始|默认|正常|站立|原来)的?(?:姿态|姿势|状态|样子)?|"
+                   r"恢复(?:姿态|姿势|原状)|回到初始(?:的)?(?:姿态|姿势|状态))(?:一下)?(?=$|,|然后|再)")
+
+# 从这里走到电梯, 从这儿出发去a306: where the robot stands is no place pointed at (从 + a place
+# is the start of the walk, no slot: the goal is the target)
+FROM_HERE = re.compile(r"从(?:这里|这儿|这边|此处|此地|当前位置|现在的?位置|原地)(?:出发)?,?(?=走|去|到|前往|移动|跑)")
+
 # 沿着走廊一直走, 顺着过道往前走: along the way with nowhere said and no distance goes to its end
 # ahead, as 沿着走廊走到头 (a distance or a place after it keeps them: 沿着走廊走三米, …走到电梯)
 ALONG_ON = re.compile(r"((?:沿着|顺着|沿)(?:这条)?(?:走廊|过道|楼道|通道))(?:一直)?(?:往前|向前|朝前)?"
@@ -107,12 +117,15 @@ def normalise(text: str) -> str:
     # a三零六, 五零二房间: ASR spells room digits out; a room code has them as digits.
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
+    t = re.sub(r"恢复(?:到)?(?=原来的位置|原来的地方|原位|原处|初始位置)", "回到", t)     # 恢复原位: back there
     t = RETURN_TO_SPOT.sub(r"\1原来的位置", t)
     t = TO_THE_END.sub("到尽头", t)
     t = ALONG_ON.sub(r"\1走到尽头", t)
+    t = FROM_HERE.sub("", t)
     t = HOME.sub("回到起点", t)
     t = re.sub(r"拍(?:照|相)片", "拍照", PICTURE_COUNT.sub("", t))     # not 拍照 + a thing 片
     t = FIND.sub("寻找", HEAD_LOOK.sub("", t))
+    t = RESET.sub("收回窥镜,放下双臂,站起来", t)
     t = SPEED_SET.sub("速度设为", t)
     t = ALL_ROOMS.sub("各房间", t)
     t = CAREFUL.sub(r"\1", t)

@@ -371,6 +371,22 @@ def test_the_end_of_the_corridor_is_the_one_ahead(world):
         assert b["waypoints"][-1][:2] == pytest.approx([west.x, west.y])
 
 
+def test_reset_brings_back_the_resting_pose(world):
+    """复位 from a lifted limb with the speculum out and the body down: the speculum in, the limb
+    down, the body up, the walking gait back; from the resting pose, nothing to do."""
+    from interaction.language import parse
+
+    busy = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 3, "gait": "1+5",
+            "limbs": {"left_limb": "down", "right_limb": "lifted"},
+            "tools": {"clamp": "closed", "scissors": "closed", "speculum": "extended"},
+            "body": {"height": "hunker", "rotate_deg": 0}}
+    got = actions(parse("复位").to_json(), busy, world)
+    did = [(g["type"], g.get("tool") or g.get("limb") or g.get("level") or g.get("gait")) for g in got]
+    assert did[:2] == [("tool", "speculum"), ("limb_lower", "right_limb")]
+    assert sorted(did[2:]) == [("body_height", "stand"), ("set_gait", "3+3")]
+    assert plan(parse("恢复初始姿态").to_json(), None, world).actions == []
+
+
 def test_lifting_right_after_taking_hold_lifts_the_thing(world):
     """夹住箱子然后抬起来 (a PutUp that names no limb, after a Clamp of a thing): the thing held is
     lifted, as 拿起箱子 does; it is not "which use"."""
