@@ -168,6 +168,8 @@ class FrameBuilder:
         a = Action(verb=vtype)
         frame = self.frames[vtype]
         said_dir = [s for c in clause.chunks for s in c.spans if s.cls == "dir"]
+        if vtype == "Move" and _toward_demonstrative(all_spans):
+            said_dir.append(main)   # 往那边前进: the pointing says which way, not 前进's forward
         if main.info.get("direction") and not said_dir:
             a.direction = main.info["direction"]
         for v in verbs:
@@ -441,6 +443,12 @@ def _verb_rules(a: Action, vtype: str, utmost: Optional[str] = None) -> None:
             # 速度调快: faster than now; 速度调到最快 (utmost) is the fast level itself
             a.verb = "IncreaseSpeed" if a.speed.get("level") == "fast" else "ReduceSpeed"
             a.speed = None
+
+
+def _toward_demonstrative(spans) -> bool:
+    """向那边, 往这个方向, 朝那里: a demonstrative right after a preposition of direction."""
+    return any(p.cls == "pre" and p.value == "toward" and d.cls == "dem" and d.start == p.end
+               for p, d in zip(spans, spans[1:]))
 
 
 def _empty(a: Action) -> bool:

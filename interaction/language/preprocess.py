@@ -69,6 +69,10 @@ ALONG_ON = re.compile(r"((?:沿着|顺着|沿)(?:这条)?(?:走廊|过道|楼道
                       r"(?:一直)?(?:走|前进|移动|行走|直走|走过去)(?:下去)?(?=$|,|然后|再|接着)")
 
 
+# 那边是什么, 前面是什么东西: the question asks to look there (前面有什么 does already)
+WHAT_IS = re.compile(r"^((?:那边|那里|那儿|这边|这里|这儿|前面|后面|左边|右边|前方|后方|左侧|右侧|左面|右面|左前方|右前方)"
+                     r"(?:的)?)(?:是|有)?(?:什么|啥)(?:东西)?(?:呢|啊|呀)?,*$")
+
 # 前面有人吗, a306里有危险品吗: the question asks what 前面有没有人 asks (look there)
 HAS_ANY = re.compile(r"^([^,]{0,12}?)(?<!没)(?<!还)有(?!没有|什么)([^,]{1,10}?)吗,*$")
 
@@ -130,6 +134,7 @@ def normalise(text: str) -> str:
     t = ALL_ROOMS.sub("各房间", t)
     t = CAREFUL.sub(r"\1", t)
     t = BA_MOVE_TO.sub(r"\1放到", t)
+    t = WHAT_IS.sub(lambda m: "看看" + m.group(1).removesuffix("的"), t)
     t = HAS_ANY.sub(lambda m: m.group(0) if m.group(1) in ("你", "您", "机器人", "你们", "我") else
                     f"{m.group(1)}有没有{m.group(2)}", t)      # 你有电吗 asks the robot, not a place
     t = re.sub(r"\s+", " ", t).strip()

@@ -90,6 +90,19 @@ def test_adjective_on_a_place_in_a_room_code():
     assert fuse(cmd, "1Left").actions[0].target.dir == "left"
 
 
+@pytest.mark.parametrize("text, posture, direction", [
+    ("往那边前进五米", "1Right", "right"), ("向那个方向前进", "PalmLeft", "left"), ("朝那边前进", "1Left", "left")])
+def test_advancing_toward_a_pointing_goes_the_way_pointed(text, posture, direction):
+    """往那边前进 + 1Right: 前进 says forward only when nothing else says the way; after 向/往/朝 a
+    demonstrative is the way, asked of the posture (it walked ahead, the pointing ignored)."""
+    from interaction.language import parse
+
+    said = parse(text)
+    assert said.needs == ["direction"] and said.actions[0].direction is None
+    fused = fuse(said, posture)
+    assert fused.needs == [] and fused.actions[0].direction == direction
+
+
 def test_no_demonstrative_posture_changes_nothing():
     for text in ("向前快速走5米", "把窥镜慢慢伸进门缝", "剪断那边的电线"):
         cmd = parsed(text)

@@ -117,6 +117,8 @@ CASES = [
                         {"verb": "PutUp", "use": "body"}]),
     ("恢复原位", [{"verb": "Move", "target": "原来的位置"}]),
     ("从这里走到电梯", [{"verb": "Move", "target": "电梯"}]),
+    ("那边是什么", [{"verb": "Observe"}]),                   # asks the pointing, as 看看那边
+    ("前面是什么东西", [{"verb": "Observe", "direction": "forward"}]),
     ("往前走到底然后右转", [{"verb": "Move", "direction": "forward", "target": "尽头"}, {"verb": "Turn", "direction": "right"}]),
     ("保持当前速度前进", [{"verb": "Move", "direction": "forward"}]),
     ("把包裹放到地上", [{"verb": "PutDown", "object": "包裹"}]),      # 地上 is the floor: put down (no target)
