@@ -59,15 +59,14 @@ RESET = re.compile(r"(?:(?<=^)|(?<=,)|(?<=然后)|(?<=再))(?:全部|全身|整�
                    r"(?:复位|归位|恢复(?:到)?(?:初始|原始|默认|正常|站立|原来)的?(?:姿态|姿势|状态|样子)?|"
                    r"恢复(?:姿态|姿势|原状)|回到初始(?:的)?(?:姿态|姿势|状态))(?:一下)?(?=$|,|然后|再)")
 
-# 从这里走到电梯, 从这儿出发去a306: where the robot stands is no place pointed at (从 + a place
-# is the start of the walk, no slot: the goal is the target)
-FROM_HERE = re.compile(r"从(?:这里|这儿|这边|此处|此地|当前位置|现在的?位置|原地)(?:出发)?,?(?=走|去|到|前往|移动|跑)")
-
 # 沿着走廊一直走, 顺着过道往前走: along the way with nowhere said and no distance goes to its end
 # ahead, as 沿着走廊走到头 (a distance or a place after it keeps them: 沿着走廊走三米, …走到电梯)
 ALONG_ON = re.compile(r"((?:沿着|顺着|沿)(?:这条)?(?:走廊|过道|楼道|通道))(?:一直)?(?:往前|向前|朝前)?"
                       r"(?:一直)?(?:走|前进|移动|行走|直走|走过去)(?:下去)?(?=$|,|然后|再|接着)")
 
+
+# 离火焰远一点, 离危险品远点: away from the thing, a little (离开火焰一点)
+AWAY_A_LITTLE = re.compile(r"(?<![开远])离([^,离]{1,8}?)(?:远|更远)(?:一)?(?:点|些)(?:儿)?")
 
 # 那边是什么, 前面是什么东西: the question asks to look there (前面有什么 does already)
 WHAT_IS = re.compile(r"^((?:那边|那里|那儿|这边|这里|这儿|前面|后面|左边|右边|前方|后方|左侧|右侧|左面|右面|左前方|右前方)"
@@ -125,7 +124,6 @@ def normalise(text: str) -> str:
     t = RETURN_TO_SPOT.sub(r"\1原来的位置", t)
     t = TO_THE_END.sub("到尽头", t)
     t = ALONG_ON.sub(r"\1走到尽头", t)
-    t = FROM_HERE.sub("", t)
     t = HOME.sub("回到起点", t)
     t = re.sub(r"拍(?:照|相)片", "拍照", PICTURE_COUNT.sub("", t))     # not 拍照 + a thing 片
     t = FIND.sub("寻找", HEAD_LOOK.sub("", t))
@@ -134,6 +132,7 @@ def normalise(text: str) -> str:
     t = ALL_ROOMS.sub("各房间", t)
     t = CAREFUL.sub(r"\1", t)
     t = BA_MOVE_TO.sub(r"\1放到", t)
+    t = AWAY_A_LITTLE.sub(r"离开\1一点", t)
     t = WHAT_IS.sub(lambda m: "看看" + m.group(1).removesuffix("的"), t)
     t = HAS_ANY.sub(lambda m: m.group(0) if m.group(1) in ("你", "您", "机器人", "你们", "我") else
                     f"{m.group(1)}有没有{m.group(2)}", t)      # 你有电吗 asks the robot, not a place

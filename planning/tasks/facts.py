@@ -13,7 +13,7 @@ from clingo import Function, Number, String, Symbol
 
 from planning.world.world import OUTDOOR
 
-from .errors import PlanningError, zh_step
+from .errors import PlanningError, zh_reason, zh_step
 from .robot import robot_data
 from .validate import check_command
 
@@ -237,6 +237,50 @@ def along_the_way(actions: list[dict[str, Any]], origin: list[int], wv: Any) -> 
             out.append(a)
             org.append(i)
     return out, org
+
+
+AWAY_M = 2.0    # 离开火焰 with no distance: walk until this far from the thing (at least a default walk)
+TURNING_VERBS = ("Move", "MoveIn", "MoveBack", "Leave", "Turn", "TurnAround", "Take", "PickUp", "Clamp", "Cut",
+                 "PutDown", "TakeOut", "Stretch", "Observe")
+
+
+def away_from_things(actions: list[dict[str, Any]], origin: list[int], wv: Any,
+                     state: dict[str, Any]) -> list[dict[str, Any]]:
+    """离开火焰, 远离危险品, 离桌子远一点 (a Leave whose target is a thing): a walk straight away from
+    the nearest such thing on the robot's floor (on the side said or pointed at, if one is), for
+    the distance said, else until it is
+    ``AWAY_M`` away (1 m at least; nothing when it is that far already). No such thing there is
+    ``object_not_found``. Only from where
+    the Command found the robot: after an action that may move or turn it, the Leave is left as
+    it is (planning refuses a Leave of a thing)."""
+    if wv is None:
+        return actions
+    pose, floor = state["pose"], state.get("floor")
+    out: list[dict[str, Any]] = []
+    still = True
+    for i, a in enumerate(actions):
+        tgt = a.get("target") or {}
+        if a["verb"] == "Leave" and tgt.get("kind") == "object" and still:
+            name = tgt["name"]
+            near = [o for o in wv.objects() if o.get("floor") == floor and
+                    (o["name"] == name or name in o["name"] or (name in ANY_THING and not o.get("obstacle"))) and
+                    (not tgt.get("dir") or tgt["dir"] in _sides(_bearing(state, o["x"], o["y"])[1]))]
+            if not near:
+                source = origin[i]
+                raise PlanningError("object_not_found", f"Leave (action {source + 1}): object not found: {name}",
+                                    source, zh=f"{zh_step('Leave', source)}：{zh_reason('object_not_found', [name])}")
+            o = min(near, key=lambda o: math.hypot(o["x"] - pose["x"], o["y"] - pose["y"]))
+            d = math.hypot(pose["x"] - o["x"], pose["y"] - o["y"])
+            away = math.degrees(math.atan2(pose["y"] - o["y"], pose["x"] - o["x"])) if d > 1e-3 else pose["yaw"] + 180
+            if d >= AWAY_M and not a.get("distance"):
+                continue        # far enough already: nothing to do
+            a = {**a, "verb": "Move", "target": None, "direction": f"away{i}",
+                 "distance": a.get("distance") or {"m": round(max(1.0, AWAY_M - d), 2)},
+                 "away_deg": norm_deg(away - pose["yaw"])}
+        elif a["verb"] in TURNING_VERBS:
+            still = False
+        out.append(a)
+    return out
 
 
 EVERY_ROOM = "各房间"     # the language stage's word for 所有房间, 每个房间, 全部房间
@@ -596,6 +640,8 @@ def command_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
             if a.get(key):
                 out.append(fact(name, i, a[key]))
         out += _distance_facts(i, a.get("distance"))
+        if a.get("away_deg") is not None:      # away_from_things: the heading away from a thing
+            out.append(fact("compass", a["direction"], ddeg(a["away_deg"])))
         try:
             if a.get("angle_deg") is not None:
                 out.append(fact("cmd_angle", i, ddeg(abs(float(a["angle_deg"])))))

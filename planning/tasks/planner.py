@@ -9,8 +9,8 @@ from typing import Any, Optional
 from clingo import Symbol
 
 from .errors import PlanningError, zh_reason, zh_step
-from .facts import (V2_VERBS, Scene, along_the_way, carry_to_places, come_back, command_actions, command_facts,
-                    concerns, every_room, horizon_hint, needs_world, place_targets, previous_known, robot_facts,
+from .facts import (V2_VERBS, Scene, along_the_way, away_from_things, carry_to_places, come_back, command_actions,
+                    command_facts, concerns, every_room, horizon_hint, needs_world, place_targets, previous_known, robot_facts,
                     split_joined_places, state_facts, timed_pauses, world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser
@@ -130,6 +130,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
         return origin[i] if 0 <= i < len(origin) else i
 
     actions, origin = every_room(actions, origin, scene.world, st)
+    actions = away_from_things(actions, origin, scene.world, st)
     actions = place_targets(actions, scene.world, st, origin)
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
     sol = solve(facts, concerns(actions, st), horizon_hint(actions))

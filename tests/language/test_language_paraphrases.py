@@ -109,14 +109,15 @@ CASES = [
     ("抬头看看", [{"verb": "Observe"}]),
     ("低头看一下", [{"verb": "Observe"}]),
     ("拿起箱子然后举高", [{"verb": "PickUp", "object": "箱子"}, {"verb": "PutUp"}]),
-    # 复位: the resting pose, part by part; 从这里 is where the robot stands, nothing pointed at
+    # 复位: the resting pose, part by part
     ("复位", [{"verb": "TakeBack", "use": "speculum"}, {"verb": "PutDown", "use": "left_limb"},
             {"verb": "PutDown", "use": "right_limb"}, {"verb": "PutUp", "use": "body"}]),
     ("抬起左臂然后恢复初始姿态", [{"verb": "PutUp", "use": "left_limb"}, {"verb": "TakeBack", "use": "speculum"},
                         {"verb": "PutDown", "use": "left_limb"}, {"verb": "PutDown", "use": "right_limb"},
                         {"verb": "PutUp", "use": "body"}]),
     ("恢复原位", [{"verb": "Move", "target": "原来的位置"}]),
-    ("从这里走到电梯", [{"verb": "Move", "target": "电梯"}]),
+    ("远离火焰", [{"verb": "Leave", "target": "火焰"}]),                # away from a thing
+    ("离桌子远一点", [{"verb": "Leave", "target": "桌子", "distance": {"amount": "little"}}]),
     ("那边是什么", [{"verb": "Observe"}]),                   # asks the pointing, as 看看那边
     ("前面是什么东西", [{"verb": "Observe", "direction": "forward"}]),
     ("往前走到底然后右转", [{"verb": "Move", "direction": "forward", "target": "尽头"}, {"verb": "Turn", "direction": "right"}]),

@@ -371,6 +371,29 @@ def test_the_end_of_the_corridor_is_the_one_ahead(world):
         assert b["waypoints"][-1][:2] == pytest.approx([west.x, west.y])
 
 
+def test_leaving_a_thing_walks_away_from_it(world):
+    """离开火焰, 远离火焰, 离火焰远一点: a walk straight away from the nearest fire on the robot's
+    floor, until 2 m from it (1 m at least) or as far as said; far from it already, nothing to
+    do; none on the floor, not found. A Leave of a thing after a turn is still refused."""
+    from interaction.language import parse
+
+    fire = next(o for o in world.objects if o["name"] == "火焰")
+    near = {"pose": {"x": fire["x"] - 1.5, "y": fire["y"] + 0.5, "z": 0, "yaw": 90.0}, "floor": fire["floor"]}
+    away = math.degrees(math.atan2(0.5, -1.5)) - 90.0
+    for text, metres in (("离开火焰", 1.0), ("远离火焰两米", 2.0), ("离火焰远一点", 0.3)):
+        (a,) = actions(parse(text).to_json(), near, world)
+        assert a["type"] == "walk" and a["distance_m"] == pytest.approx(metres), text
+        assert a["heading_deg"] == pytest.approx(away, abs=0.2), text
+    far = {**near, "pose": {**near["pose"], "x": fire["x"] - 5.0}}
+    assert plan(parse("避开火焰").to_json(), far, world).actions == []
+    with pytest.raises(PlanningError) as e:
+        plan(parse("离开火焰").to_json(), {**near, "floor": 3}, world)
+    assert e.value.reason == "object_not_found" and e.value.zh.startswith("第1步（离开）")
+    with pytest.raises(PlanningError) as e:
+        plan(parse("左转然后离开火焰").to_json(), near, world)
+    assert (e.value.reason, e.value.source) == ("leave_object", 1)
+
+
 def test_reset_brings_back_the_resting_pose(world):
     """复位 from a lifted limb with the speculum out and the body down: the speculum in, the limb
     down, the body up, the walking gait back; from the resting pose, nothing to do."""
