@@ -413,7 +413,7 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
       outdoor spot), to the place itself; a MoveIn goes through it into the place (从a306门口进去).
       A bare 门口 or 门 (靠近门口) is the door of the room the Command went to last, else of the
       room the robot is in; one pointed at (去那边的门口 + 1Right: ``dir``) is the nearest door on
-      that side of the robot.
+      that side of the robot. 大门口 (大门) alone is the building's.
     - The end: 尽头 (走廊尽头, 沿着走廊走到尽头) is the end of the corridor named, else of the one
       the robot is in, that lies ahead of the robot; 去走廊西头 (the corridor, west) is its west end.
     - The room: a Leave or an Observe of 房间 (退出房间, 检查这个房间) is of the room the Command went
@@ -509,6 +509,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
                     a = {**a, "direction": None}
             elif name in ENTRANCE_WORDS and not inside and tgt.get("dir") and pose_floor is not None:
                 wp = door_towards(tgt["dir"])
+            elif name in ("大门口", "大门") and not inside:
+                wp = entrance_of(wv.world.building, enter)      # 去大门口: the building's, not a room's
             elif name in ENTRANCE_WORDS and inside:
                 wp = entrance_of(inside.pop(), enter)
             elif name in ("门口", "门") and not wv.world.objects_named(name):

@@ -9,7 +9,7 @@ from typing import Any, Optional
 from clingo import Symbol
 
 from .errors import PlanningError, zh_reason, zh_step
-from .facts import (V2_VERBS, Scene, along_the_way, away_from_things, carry_to_places, come_back, command_actions,
+from .facts import (ENTRANCE_WORDS, V2_VERBS, Scene, along_the_way, away_from_things, carry_to_places, come_back, command_actions,
                     command_facts, concerns, every_room, horizon_hint, needs_world, place_targets, previous_known, robot_facts,
                     split_joined_places, state_facts, timed_pauses, world_facts)
 from .model import Plan, PlannedAction
@@ -45,6 +45,9 @@ HINTS = {"floors": ("the building's floors: {0}", "楼层只有 {1}"),
 def place_hint(wv: Any, name: str, things: bool = False) -> tuple[str, str]:
     """The English and Chinese hint after "unknown place NAME" (with ``things``: after "object not
     found: NAME"): the names it may have meant."""
+    if name in ENTRANCE_WORDS and name not in ("门", "口"):
+        # 走到门口 with no room gone to or stood in: whose door it is, not a word close to 门口
+        return f" (say whose: a306{name})", f"（请说是哪里的{name}，如 a306{name}）"
     kind, names = wv.similar_places(name, things=things) if wv is not None else ("similar", [])
     if not names:
         return "", ""

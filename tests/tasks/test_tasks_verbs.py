@@ -371,6 +371,17 @@ def test_the_end_of_the_corridor_is_the_one_ahead(world):
         assert b["waypoints"][-1][:2] == pytest.approx([west.x, west.y])
 
 
+def test_a_bare_door_says_whose_and_the_main_door_is_the_buildings(world):
+    """去门口 in the corridor, with no room gone to: it asks whose door (not a word close to 门口);
+    去大门口 is the building's entrance, as 去新主楼门口."""
+    with pytest.raises(PlanningError) as e:
+        plan(cmd(act("Move", target=place("门口", kind="object"))), None, world)
+    assert e.value.detail.endswith("(say whose: a306门口)") and "如 a306门口" in e.value.zh
+    (a,) = actions(cmd(act("Move", target=place("大门口", kind="object"))), None, world)
+    (b,) = actions(cmd(act("Move", target=place("新主楼门口"))), None, world)
+    assert a["waypoints"][-1] == b["waypoints"][-1]
+
+
 def test_leaving_a_thing_walks_away_from_it(world):
     """离开火焰, 远离火焰, 离火焰远一点: a walk straight away from the nearest fire on the robot's
     floor, until 2 m from it (1 m at least) or as far as said; far from it already, nothing to
