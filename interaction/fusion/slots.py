@@ -129,6 +129,11 @@ def _fill(command: Command, need: str, direction: str, by_rule: bool) -> bool:
         other = getattr(a, role)
         if other is not None and other.dir is None and _same_thing(first, other):
             other.dir = direction
+    # 去拿那个包裹: the walk just before goes to that same thing (the language stage gave it the noun)
+    walk = command.actions[i - 1] if role == "object" and i > 0 else None
+    if walk is not None and walk.verb == "Move" and walk.target is not None and walk.target.kind == "object" \
+            and walk.target.dir is None and walk.target.name == first.name:
+        walk.target.dir = direction
     return True
 
 

@@ -106,9 +106,11 @@ class FrameBuilder:
             clause_of.append(0)
         keep = _collapse_repeats(actions, [utt.clauses[ci].separated for ci in clause_of])
         remap = {old: new for new, old in enumerate(keep)}
+        separated = [utt.clauses[clause_of[k]].separated for k in keep]
         actions = [actions[k] for k in keep]
         deixis_need = [(remap[k], n) for k, n in deixis_need if k in remap]
         _ellipsis(actions)
+        _go_to_do(actions, separated, {k for k, n in deixis_need if n == "direction"})
         needs: list[str] = []
         for k, need in deixis_need:
             if need == "direction" and actions[k].direction is not None:
@@ -443,6 +445,26 @@ def _verb_rules(a: Action, vtype: str, utmost: Optional[str] = None) -> None:
             # 速度调快: faster than now; 速度调到最快 (utmost) is the fast level itself
             a.verb = "IncreaseSpeed" if a.speed.get("level") == "fast" else "ReduceSpeed"
             a.speed = None
+
+
+# what a bare 去 / 过去 goes to do, to the thing it names (去拿包裹, 过去剪断电线)
+PURPOSE_VERBS = ("PickUp", "Cut", "Clamp", "Take", "TakeOut", "Stretch", "Observe", "PutDown", "Loosen")
+
+
+def _go_to_do(actions: list[Action], separated: list[bool], pointed: set[int]) -> None:
+    """去拿包裹, 用左手去拿包裹, 过去剪断电线: a Move with nowhere to go, said right before (no
+    connector between) an action on a thing, goes to that thing; a limb it was said with (用左手)
+    is the action's. Without this the Move asked for a direction (spec rule 9). A Move whose way
+    a demonstrative leaves to a pointing (``pointed``: 去那里检查有没有危险品) keeps asking."""
+    for k in range(len(actions) - 1):
+        a, n = actions[k], actions[k + 1]
+        if a.verb != "Move" or k in pointed or separated[k + 1] or n.verb not in PURPOSE_VERBS or n.object is None or \
+                any(getattr(a, f) is not None for f in ("target", "direction", "distance", "duration_s", "object")):
+            continue
+        a.target = Place(name=n.object.name, kind="object", relation="to", dir=n.object.dir)
+        if a.use not in (None, "body"):
+            n.use = n.use or a.use
+            a.use = None
 
 
 def _toward_demonstrative(spans) -> bool:

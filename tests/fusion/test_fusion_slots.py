@@ -103,6 +103,19 @@ def test_advancing_toward_a_pointing_goes_the_way_pointed(text, posture, directi
     assert fused.needs == [] and fused.actions[0].direction == direction
 
 
+def test_going_to_the_thing_pointed_at_goes_to_that_one():
+    """去拿那个包裹 + 1Right: the pointing qualifies the parcel, and the walk to it before the
+    pick-up goes to that same parcel; 去那里检查有没有危险品 keeps its Move for the pointing."""
+    from interaction.language import parse
+
+    fused = fuse(parse("去拿那个包裹"), "1Right")
+    assert [(a.verb, (a.target or a.object).name, (a.target or a.object).dir) for a in fused.actions] == [
+        ("Move", "包裹", "right"), ("PickUp", "包裹", "right")]
+    said = parse("去那里检查有没有危险品")
+    assert said.needs == ["direction"] and said.actions[0].target is None
+    assert fuse(said, "1Left").actions[0].direction == "left"
+
+
 def test_no_demonstrative_posture_changes_nothing():
     for text in ("向前快速走5米", "把窥镜慢慢伸进门缝", "剪断那边的电线"):
         cmd = parsed(text)

@@ -118,6 +118,10 @@ CASES = [
     ("恢复原位", [{"verb": "Move", "target": "原来的位置"}]),
     ("远离火焰", [{"verb": "Leave", "target": "火焰"}]),                # away from a thing
     ("离桌子远一点", [{"verb": "Leave", "target": "桌子", "distance": {"amount": "little"}}]),
+    # 去 / 过去 with nowhere said, before an action on a thing: to the thing (it asked for a direction)
+    ("去拿包裹", [{"verb": "Move", "target": "包裹"}, {"verb": "PickUp", "object": "包裹"}]),
+    ("用左手去拿包裹", [{"verb": "Move", "target": "包裹"}, {"verb": "PickUp", "use": "left_limb", "object": "包裹"}]),
+    ("过去剪断电线", [{"verb": "Move", "target": "电线"}, {"verb": "Cut", "object": "电线"}]),
     ("那边是什么", [{"verb": "Observe"}]),                   # asks the pointing, as 看看那边
     ("前面是什么东西", [{"verb": "Observe", "direction": "forward"}]),
     ("往前走到底然后右转", [{"verb": "Move", "direction": "forward", "target": "尽头"}, {"verb": "Turn", "direction": "right"}]),

@@ -371,6 +371,16 @@ def test_the_end_of_the_corridor_is_the_one_ahead(world):
         assert b["waypoints"][-1][:2] == pytest.approx([west.x, west.y])
 
 
+def test_looking_at_a_thing_walked_up_to_does_not_turn_away(world):
+    """去检查那个箱子 + PalmLeft: the walk to the box on the left ends facing it, and the look
+    follows without turning to the left again; said where the robot stands, it turns to look."""
+    box = obj("箱子", dir="left")
+    got = actions(cmd(act("Move", target={**place("箱子", kind="object"), "dir": "left"}), act("Observe", object=box)),
+                  None, world)
+    assert [g["type"] for g in got] == ["follow_path", "turn", "observe"]
+    assert [g["type"] for g in actions(cmd(act("Observe", object=box)), None, world)] == ["turn", "observe"]
+
+
 def test_a_bare_door_says_whose_and_the_main_door_is_the_buildings(world):
     """去门口 in the corridor, with no room gone to: it asks whose door (not a word close to 门口);
     去大门口 is the building's entrance, as 去新主楼门口."""

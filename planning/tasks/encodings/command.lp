@@ -84,7 +84,9 @@ wait_ms(I, D) :- cmd(I, "Keep"), not cmd_duration(I, _), default_keep(D).
 % ---- observation ----------------------------------------------------------------
 kind(I, observe) :- cmd(I, "Observe").
 % the side the object (or the Command) points at: face it before looking
-face_turn(I, H) :- cmd(I, "Observe"), cmd_object_dir(I, D), rel_heading(D, H), H != 0.
+face_turn(I, H) :- cmd(I, "Observe"), cmd_object_dir(I, D), rel_heading(D, H), H != 0, not went_to_it(I).
+% 去检查那个箱子 + PalmLeft: the walk just before went up to the thing and faces it already
+went_to_it(I) :- cmd(I, "Observe"), cmd_object(I, N), cmd(I - 1, ("Move"; "MoveIn")), object_target(I - 1, N).
 face_turn(I, H) :- cmd(I, "Observe"), cmd_dir(I, D), rel_heading(D, H), H != 0.
 face_turn(I, H) :- cmd(I, "Observe"), cmd_dir(I, D), compass(D, H), H != 0.
 pre(I, faced(I)) :- face_turn(I, _).
