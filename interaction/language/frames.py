@@ -453,18 +453,20 @@ PURPOSE_VERBS = ("PickUp", "Cut", "Clamp", "Take", "TakeOut", "Stretch", "Observ
 
 def _go_to_do(actions: list[Action], separated: list[bool], pointed: set[int]) -> None:
     """去拿包裹, 用左手去拿包裹, 过去剪断电线: a Move with nowhere to go, said right before (no
-    connector between) an action on a thing, goes to that thing; a limb it was said with (用左手)
-    is the action's. Without this the Move asked for a direction (spec rule 9). A Move whose way
+    connector between) an action on a thing, goes to that thing; a limb it was said with (用左手,
+    用左臂去a306拿包裹) is the action's. Without this the Move asked for a direction (spec rule 9). A Move whose way
     a demonstrative leaves to a pointing (``pointed``: 去那里检查有没有危险品) keeps asking."""
     for k in range(len(actions) - 1):
         a, n = actions[k], actions[k + 1]
-        if a.verb != "Move" or k in pointed or separated[k + 1] or n.verb not in PURPOSE_VERBS or n.object is None or \
+        if a.verb != "Move" or separated[k + 1] or n.verb not in PURPOSE_VERBS:
+            continue
+        if a.use not in (None, "body"):        # 用左臂去a306拿包裹: the arm picks up, the robot walks
+            n.use = n.use or a.use
+            a.use = None
+        if k in pointed or n.object is None or \
                 any(getattr(a, f) is not None for f in ("target", "direction", "distance", "duration_s", "object")):
             continue
         a.target = Place(name=n.object.name, kind="object", relation="to", dir=n.object.dir)
-        if a.use not in (None, "body"):
-            n.use = n.use or a.use
-            a.use = None
 
 
 def _toward_demonstrative(spans) -> bool:

@@ -133,6 +133,7 @@ def normalise(text: str) -> str:
     t = CAREFUL.sub(r"\1", t)
     t = BA_MOVE_TO.sub(r"\1放到", t)
     t = AWAY_A_LITTLE.sub(r"离开\1一点", t)
+    t = re.sub(r"(?:往|向|朝)下(?:放下|放(?!低)|降(?!低))(?:到底|到最低)?(?!到|在|进)", "放低", t)      # 左臂往下放一点: lower it (no Take)
     t = WHAT_IS.sub(lambda m: "看看" + m.group(1).removesuffix("的"), t)
     t = HAS_ANY.sub(lambda m: m.group(0) if m.group(1) in ("你", "您", "机器人", "你们", "我") else
                     f"{m.group(1)}有没有{m.group(2)}", t)      # 你有电吗 asks the robot, not a place

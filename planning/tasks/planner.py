@@ -34,7 +34,8 @@ def _arg(s: Symbol) -> str:
 
 # reason terms of the encodings that the API reports under a broader code
 PUBLIC_REASON = {"not_faster": "bad_value", "not_slower": "bad_value", "object_not_on_side": "object_not_found",
-                 "object_not_at": "object_not_found", "loosen_not_held": "not_holding"}
+                 "object_not_at": "object_not_found", "loosen_not_held": "not_holding",
+                 "limb_move": "bad_use"}
 
 
 HINTS = {"floors": ("the building's floors: {0}", "楼层只有 {1}"),

@@ -122,6 +122,7 @@ CASES = [
     ("去拿包裹", [{"verb": "Move", "target": "包裹"}, {"verb": "PickUp", "object": "包裹"}]),
     ("用左手去拿包裹", [{"verb": "Move", "target": "包裹"}, {"verb": "PickUp", "use": "left_limb", "object": "包裹"}]),
     ("过去剪断电线", [{"verb": "Move", "target": "电线"}, {"verb": "Cut", "object": "电线"}]),
+    ("左臂往下放一点", [{"verb": "PutDown", "use": "left_limb"}]),
     ("那边是什么", [{"verb": "Observe"}]),                   # asks the pointing, as 看看那边
     ("前面是什么东西", [{"verb": "Observe", "direction": "forward"}]),
     ("往前走到底然后右转", [{"verb": "Move", "direction": "forward", "target": "尽头"}, {"verb": "Turn", "direction": "right"}]),

@@ -371,6 +371,21 @@ def test_the_end_of_the_corridor_is_the_one_ahead(world):
         assert b["waypoints"][-1][:2] == pytest.approx([west.x, west.y])
 
 
+def test_a_limb_told_to_walk_is_refused_not_the_robot_walked(world):
+    """右臂往左移一点 (a Move of a limb): refused, saying how a limb moves; it walked the whole robot.
+    The body still shifts by walking, and 用左臂去a306拿包裹 walks and picks up with the left arm."""
+    from interaction.language import parse
+
+    with pytest.raises(PlanningError) as e:
+        plan(parse("右臂往左移一点").to_json(), None, world)
+    assert e.value.reason == "bad_use" and e.value.detail.startswith("Move (action 1): right_limb cannot Move")
+    assert "手臂请说抬起、放下或伸出" in e.value.zh
+    assert [a["type"] for a in actions(parse("机身往左移五厘米").to_json(), None, world)] == ["walk"]
+    said = parse("用左臂去a306拿包裹")
+    assert [(a.verb, a.use) for a in said.actions] == [("Move", None), ("PickUp", "left_limb")]
+    assert plan(said.to_json(), None, world).actions[0].type == "follow_path"
+
+
 def test_looking_at_a_thing_walked_up_to_does_not_turn_away(world):
     """去检查那个箱子 + PalmLeft: the walk to the box on the left ends facing it, and the look
     follows without turning to the left again; said where the robot stands, it turns to look."""

@@ -49,6 +49,8 @@ timed_walk(I, T) :- walkish(I), not has_dist(I), cmd_duration(I, T), T > 0.
 dist(I, D) :- walkish(I), not has_dist(I), not timed_walk(I, _), default_move_mm(D).
 kind(I, walk) :- walkish(I).
 
+% 右臂往左移一点: a limb or a leg does not walk; walking the whole robot for it would be wrong
+error(I, limb_move(V, U)) :- cmd(I, V), move_verb(V), cmd_use(I, U), U != "body", U != "camera".
 error(I, missing("target")) :- cmd(I, "MoveIn"), not cmd_target(I, _, _, _), not cmd_dir(I, _), not has_dist(I).
 error(I, missing("target")) :- cmd(I, "Move"), not cmd_target(I, _, _, _), not cmd_dir(I, _), not has_dist(I).
 
