@@ -197,10 +197,14 @@ class FrameBuilder:
                                                            and prev.value in ("toward", "along")):
                 noun_dirs[all_spans[k + 2].start] = s.value
                 dir_of_noun.add(s.start)
-            elif s.cls == "dir" and all_spans[k + 1].cls == "dem" and all_spans[k + 1].start == s.end and \
-                    all_spans[k + 2].cls in NOUNS:
-                noun_dirs[all_spans[k + 2].start] = s.value     # 右边那个瓶子: the dir says where it lies
-                dir_of_noun.add(s.start)
+            elif s.cls == "dir" and all_spans[k + 1].cls == "dem" and all_spans[k + 1].start == s.end:
+                # 右边那个瓶子, 左边那根红色的电线: the dir says where the noun after the demonstrative lies
+                j = k + 2
+                while j < len(all_spans) - 1 and j < k + 4 and all_spans[j].cls == "o":
+                    j += 1
+                if all_spans[j].cls in NOUNS:
+                    noun_dirs[all_spans[j].start] = s.value
+                    dir_of_noun.add(s.start)
         for c in clause.chunks:
             if c.label == "O":
                 if any(s.cls == "ex" for s in c.spans):

@@ -68,6 +68,18 @@ ALONG_ON = re.compile(r"((?:沿着|顺着|沿)(?:这条)?(?:走廊|过道|楼道
 # 离火焰远一点, 离危险品远点: away from the thing, a little (离开火焰一点)
 AWAY_A_LITTLE = re.compile(r"(?<![开远])离([^,离]{1,8}?)(?:远|更远)(?:一)?(?:点|些)(?:儿)?")
 
+# 恢复原位, 恢复到原来的位置: back there (恢复 alone is no verb of going)
+RESTORE_PLACE = re.compile(r"恢复(?:到)?(?=原来的位置|原来的地方|原位|原处|初始位置)")
+# 拍照片: 拍照, not 拍照 and a thing called 片
+PHOTO_WORD = re.compile(r"拍(?:照|相)片")
+# 等我一下, 在门口等我们: wait (for the operator)
+WAIT_FOR_ME = re.compile(r"(?<=[等候])(?:我|我们)(?:一下|一会儿?|片刻)?")
+# 保持这个姿势十秒: the pose as it is (这个 points at nothing); 保持这样, 保持原样: hold still
+HOLD_THIS = re.compile(r"(?<=保持|维持)(?:这个|这种|这样的?)(?=姿势|姿态|状态|样子|位置)")
+HOLD_STILL = re.compile(r"(?<=保持|维持)(?:这样子?|原样|原状)(?![的姿状])")
+# 左臂往下放一点, 把左臂往下放到底: lower it (放 alone would be a Take of nothing)
+LOWER_IT = re.compile(r"(?:往|向|朝)下(?:放下|放(?!低)|降(?!低))(?:到底|到最低)?(?!到|在|进)")
+
 # 那边是什么, 前面是什么东西: the question asks to look there (前面有什么 does already)
 WHAT_IS = re.compile(r"^((?:那边|那里|那儿|这边|这里|这儿|前面|后面|左边|右边|前方|后方|左侧|右侧|左面|右面|左前方|右前方)"
                      r"(?:的)?)(?:是|有)?(?:什么|啥)(?:东西)?(?:呢|啊|呀)?,*$")
@@ -120,12 +132,12 @@ def normalise(text: str) -> str:
     # a三零六, 五零二房间: ASR spells room digits out; a room code has them as digits.
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
-    t = re.sub(r"恢复(?:到)?(?=原来的位置|原来的地方|原位|原处|初始位置)", "回到", t)     # 恢复原位: back there
+    t = RESTORE_PLACE.sub("回到", t)
     t = RETURN_TO_SPOT.sub(r"\1原来的位置", t)
     t = TO_THE_END.sub("到尽头", t)
     t = ALONG_ON.sub(r"\1走到尽头", t)
     t = HOME.sub("回到起点", t)
-    t = re.sub(r"拍(?:照|相)片", "拍照", PICTURE_COUNT.sub("", t))     # not 拍照 + a thing 片
+    t = PHOTO_WORD.sub("拍照", PICTURE_COUNT.sub("", t))
     t = FIND.sub("寻找", HEAD_LOOK.sub("", t))
     t = RESET.sub("收回窥镜,放下双臂,站起来", t)
     t = SPEED_SET.sub("速度设为", t)
@@ -133,7 +145,9 @@ def normalise(text: str) -> str:
     t = CAREFUL.sub(r"\1", t)
     t = BA_MOVE_TO.sub(r"\1放到", t)
     t = AWAY_A_LITTLE.sub(r"离开\1一点", t)
-    t = re.sub(r"(?:往|向|朝)下(?:放下|放(?!低)|降(?!低))(?:到底|到最低)?(?!到|在|进)", "放低", t)      # 左臂往下放一点: lower it (no Take)
+    t = WAIT_FOR_ME.sub("着", t)
+    t = HOLD_STILL.sub("不动", HOLD_THIS.sub("", t))
+    t = LOWER_IT.sub("放低", t)
     t = WHAT_IS.sub(lambda m: "看看" + m.group(1).removesuffix("的"), t)
     t = HAS_ANY.sub(lambda m: m.group(0) if m.group(1) in ("你", "您", "机器人", "你们", "我") else
                     f"{m.group(1)}有没有{m.group(2)}", t)      # 你有电吗 asks the robot, not a place

@@ -123,6 +123,10 @@ CASES = [
     ("用左手去拿包裹", [{"verb": "Move", "target": "包裹"}, {"verb": "PickUp", "use": "left_limb", "object": "包裹"}]),
     ("过去剪断电线", [{"verb": "Move", "target": "电线"}, {"verb": "Cut", "object": "电线"}]),
     ("左臂往下放一点", [{"verb": "PutDown", "use": "left_limb"}]),
+    ("剪断左边那根红色的电线", [{"verb": "Cut", "object": "电线"}]),      # its side said: nothing to point
+    ("等我一下", [{"verb": "Keep"}]),
+    ("保持这个姿势十秒", [{"verb": "Keep", "duration_s": 10}]),
+    ("保持这样", [{"verb": "Keep"}]),
     ("那边是什么", [{"verb": "Observe"}]),                   # asks the pointing, as 看看那边
     ("前面是什么东西", [{"verb": "Observe", "direction": "forward"}]),
     ("往前走到底然后右转", [{"verb": "Move", "direction": "forward", "target": "尽头"}, {"verb": "Turn", "direction": "right"}]),
