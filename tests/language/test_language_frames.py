@@ -114,6 +114,7 @@ def test_mode_switch(text, mode):
 @pytest.mark.parametrize("text,place", [
     ("去a306怎么走", "a306"), ("a306在哪里", "a306"), ("到电梯怎么去", "电梯"), ("请问维视酒店怎么走？", "维视酒店"),
     ("查询去a306的路线", "a306"), ("从这里到五楼的路径", "五楼"), ("a306有多远", "a306"),
+    ("回家怎么走", "起点"), ("返回大厅怎么走", "大厅"), ("回收站在哪里", "回收站"),
     # not the way somewhere: the robot's own place, a pronoun, a command, a command then a question
     ("你在哪里", None), ("那边怎么走", None), ("去a306", None), ("向前走五米", None), ("去a306然后怎么走", None),
 ])
