@@ -120,13 +120,15 @@ async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: s
     question for the way (去a306怎么走) is answered with the route, one for the robot's place
     (你在哪里) or state (报告状态, 现在速度是多少) from its telemetry, 帮助 with what to say; nothing is
     sent for any of them. 重复 (再来一次) sends the robot's last sent command again, as the Rock
-    posture does in a console session."""
-    from interaction.fusion import help_text, repeat_asked
+    posture does in a console session; 继续 (接着走) what a stop cut short (``resume``)."""
+    from interaction.fusion import help_text, repeat_asked, resume_asked
 
     reply = help_text(text)
     if reply:       # 帮助, 你能做什么: what to say
         return await answer(robot_id, await run_cpu(understand, text), reply, source=source, mode=mode,
                             transcript=transcript)
+    if resume_asked(text):      # 继续, 接着走: what a stop cut short, from where the robot is now
+        return await resume(robot_id, text, source=source, mode=mode, transcript=transcript)
     if repeat_asked(text):      # 重复, 再来一次: the robot's last command that was sent, again
         last = await _last_sent(robot_id)
         if last is None:
@@ -320,6 +322,65 @@ async def record_rejection(robot_id: str, command: Command, reason: str, *, sour
                            transcript, None, reason)
     await broadcast({"type": "interaction", "interaction": record})
     return record
+
+
+async def resume(robot_id: str, text: str, *, source: str = "text", mode: str = "combined",
+                 transcript: dict | None = None) -> dict:
+    """继续: the robot's last command (not an immediate one: a stop, a speed change) when a stop or
+    a pre-emption cut it short, planned again from where the robot is now for what it had not
+    done (``_stopped_remainder``); with none, an answer that there is nothing to resume."""
+    rest = await _stopped_remainder(robot_id)
+    if rest is None:
+        return await answer(robot_id, await run_cpu(understand, text),
+                            "没有被停下的指令可以继续。nothing a stop cut short to resume",
+                            source=source, mode=mode, transcript=transcript)
+    return await submit_command(robot_id, rest, text=text, source=source, mode=mode, transcript=transcript)
+
+
+@database_sync_to_async
+def _stopped_remainder(robot_id: str) -> Command | None:
+    """What the robot's latest non-immediate command had not done, if a stop cut it short.
+
+    Its Command actions whose planned actions are all done are dropped. A walk or a turn cut in
+    the middle keeps what was left of it (the metres the robot had not walked, the degrees it had
+    not turned); any other action is planned again as said (a place, a thing: from where the robot
+    now is, and what already holds is nothing to do)."""
+    from collections import defaultdict
+
+    for row in Interaction.objects.filter(robot_id=robot_id, plan__isnull=False).exclude(
+            status__in=[Interaction.Status.ANSWERED, Interaction.Status.REJECTED]).order_by("-id")[:50]:
+        if (row.plan or {}).get("immediate"):
+            continue
+        if row.status != Interaction.Status.CANCELLED:
+            return None         # the last command ran to its end, or is still running
+        said = Command.from_json(row.fused_command or row.command)
+        by_source = defaultdict(list)
+        for o in row.outcomes.order_by("index"):
+            by_source[o.action.get("source")].append(o)
+        rest = []
+        for i, a in enumerate(said.actions):
+            outs = by_source.get(i, [])
+            if outs and all(o.status == "done" for o in outs):
+                continue
+            if len(outs) == 1 and outs[0].status in ("stopped", "failed", "cancelled"):
+                o = outs[0]
+                got = (o.result or {}).get("progress")      # the agent's at the stop, else its last report
+                left = 1.0 - (got if isinstance(got, (int, float)) else (o.progress or 0.0))
+                if o.action.get("type") == "walk" and a.target is None:
+                    left_m = float(o.action.get("distance_m") or 0.0) * left
+                    if left_m < 0.02:
+                        continue
+                    a = dataclasses.replace(a, distance={"m": round(left_m, 2)}, duration_s=None)
+                elif o.action.get("type") == "turn" and a.verb == "Turn":
+                    left_deg = abs(float(o.action.get("angle_deg") or 0.0)) * left
+                    if left_deg < 1.0:
+                        continue
+                    a = dataclasses.replace(a, angle_deg=round(left_deg, 1))
+            rest.append(a)
+        if not rest:
+            return None
+        return Command(text=said.text, actions=rest, deixis=said.deixis, needs=[])
+    return None
 
 
 @database_sync_to_async

@@ -85,7 +85,8 @@ def schema() -> dict:
                                     "(status answered, the length and time in reason), one for the robot's "
                                     "place (你在哪里) with its floor, place, position and heading in reason, "
                                     "one for its state (报告状态, 现在速度是多少) with these and its gait, "
-                                    "speed, limbs, tools, body and balance; none sends anything",
+                                    "speed, limbs, tools, body and balance; none sends anything. "
+                                    "重复 sends the robot's last command again, 继续 what a stop cut short",
                          "requestBody": {"required": True, "content": {"application/json": {
                              "schema": {"$ref": "#/components/schemas/CommandRequest"}}}},
                          "responses": {"201": _ok("the interaction record", "Interaction"),

@@ -104,7 +104,7 @@ class ConsoleSession:
                     return
                 await self._select(msg.get("robot"))
                 now = time.monotonic()
-                await self._events(await self._call(self.fusion.on_text, text, now, now), source="text")
+                await self._events(await self._call(self.fusion.on_text, text, now, now), source="text", text=text)
             elif kind == "stop":
                 await self._select(msg.get("robot"))
                 await self._require_robot()
@@ -242,7 +242,7 @@ class ConsoleSession:
             t0 = now - duration + tr.t0
             t1 = now - duration + tr.t1
             await self.send({"type": "transcript", "transcript": tr.to_json()})
-            await self._events(await self._call(self.fusion.on_text, tr.text, t0, t1), source="speech",
+            await self._events(await self._call(self.fusion.on_text, tr.text, t0, t1), source="speech", text=tr.text,
                                transcript=tr.to_json())
 
     # --- timeouts ---
@@ -274,6 +274,11 @@ class ConsoleSession:
                 record = await dispatch.answer_route(self.robot_id, ev.command, source=ev.source or source,
                                                      mode=ev.mode.value, transcript=transcript)
                 await self.send({"type": "route", "interaction": record, "event": data})
+            elif ev.kind == "resume":
+                await self._require_robot()
+                record = await dispatch.resume(self.robot_id, text or "继续", source=ev.source or source,
+                                               mode=ev.mode.value, transcript=transcript)
+                await self.send({"type": "dispatched", "interaction": record, "event": data})
             elif ev.kind == "where":
                 await self._require_robot()
                 record = await dispatch.answer_where(self.robot_id, ev.command, source=ev.source or source,

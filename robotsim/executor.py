@@ -180,7 +180,12 @@ class Robot:
         t_end = self.data.time + timeout_s
         last_sim, last_wall = -1e9, 0.0
         while True:
-            self._check_stop(cancel)
+            try:
+                self._check_stop(cancel)
+            except _Stopped as stop:
+                # how far the action had got: a stopped walk or turn reports it (继续 plans the rest)
+                stop.done = {"progress": round(float(min(1.0, max(0.0, fraction()))), 4), **info()}
+                raise
             if until():
                 return True
             if self.data.time >= t_end:
@@ -265,9 +270,10 @@ class Robot:
             t0 = float(self.data.time)
             try:
                 result = plan(progress, cancel)
-            except _Stopped:
+            except _Stopped as stop:
                 self._safe_stand()
-                result = {"status": "stopped", "reason": "stop requested", **self._pose_result()}
+                result = {"status": "stopped", "reason": "stop requested", **getattr(stop, "done", {}),
+                          **self._pose_result()}
             except _Unsafe as e:
                 log.warning("action %s: %s", self._current, e)
                 self._safe_stand()

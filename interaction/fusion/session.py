@@ -10,7 +10,8 @@ event (去a306怎么走, a306在哪里: ``interaction.language.route_query``) ca
 route answers the question, to plan and show, never to send; a pending command stays pending.
 A ``where`` event (你在哪里, 报告位置: ``interaction.language.where_query``; 报告状态, 现在速度是多少:
 ``status_query``) asks the host for the robot's position, or its state, answered from its
-telemetry; nothing is sent either.
+telemetry; nothing is sent either. A ``resume`` event (继续, 接着走) asks the host to plan again, from
+where the robot is, what the robot's last command had not done when a stop cut it short.
 
 Behaviour
 ---------
@@ -88,7 +89,7 @@ _DIALOGUE = json.loads((Path(__file__).with_name("data") / "dialogue.json").read
 _MSG = _DIALOGUE["messages"]
 
 EVENT_KINDS = ("dispatch", "ask", "confirm_request", "rejected", "cancelled", "mode", "ack", "info", "query",
-               "where")
+               "where", "resume")
 DESTRUCTIVE_VERBS = tuple(_DIALOGUE["confirm"]["verbs"])
 
 # Replies are matched whole, after dropping punctuation and polite fillers.
@@ -231,6 +232,8 @@ class InteractionSession:
             return events + [self._event("info", _MSG["help"], source="speech")]
         if reply == "repeat":
             return events + self._act("repeat", "speech")
+        if reply == "resume":       # 继续: the host knows what the stop cut short, and plans the rest
+            return events + [self._event("resume", _MSG["resume"], source="speech")]
         asked = "where_query" if _language().where_query(text) else \
             "status_query" if _language().status_query(text) else None
         if asked:
@@ -504,7 +507,14 @@ def _reply(text: str) -> Optional[str]:
         return "help"
     if word in _DIALOGUE["repeat_words"]:
         return "repeat"
+    if word in _DIALOGUE["resume_words"]:
+        return "resume"
     return None
+
+
+def resume_asked(text: str) -> bool:
+    """Whether ``text`` asks to carry on with the command a stop cut short (继续, 接着走)."""
+    return _reply(text) == "resume"
 
 
 def repeat_asked(text: str) -> bool:

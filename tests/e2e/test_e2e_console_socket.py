@@ -25,6 +25,31 @@ def test_text_command_is_planned_and_runs_on_the_robot(robot):
     asyncio.run(go())
 
 
+def test_carry_on_in_the_console_after_a_stop(robot):
+    """继续 in the console: the walk the console's stop cut short goes on for what was left, under
+    the words said; 继续 again answers that nothing is left."""
+    async def go():
+        async with Console(robot) as c:
+            await c.expect("state")
+            await c.send({"type": "command", "text": "快速向前走1米", "robot": "sim-1"})
+            iid = (await c.expect("dispatched"))["interaction"]["id"]
+            await c.expect("interaction", where=lambda m: m["interaction"]["id"] == iid
+                           and m["interaction"]["actions"][0]["status"] == "running")
+            await c.send({"type": "stop"})
+            await c.until_status(iid, statuses=("cancelled",))
+            await c.send({"type": "command", "text": "继续", "robot": "sim-1"})
+            rest = await c.expect("dispatched")
+            assert rest["event"]["kind"] == "resume" and rest["interaction"]["text"] == "继续"
+            (walk,) = rest["interaction"]["plan"]["actions"]
+            assert walk["type"] == "walk" and 0 < walk["distance_m"] < 1.0
+            await c.until_status(rest["interaction"]["id"])
+            await c.send({"type": "command", "text": "继续", "robot": "sim-1"})
+            none = await c.expect("dispatched")
+            assert none["interaction"]["status"] == "answered" and "没有被停下的指令" in none["interaction"]["reason"]
+
+    asyncio.run(go())
+
+
 def test_missing_direction_asks_then_times_out_and_is_recorded(robot):
     async def go():
         async with Console(robot) as c:

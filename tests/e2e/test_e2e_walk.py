@@ -89,6 +89,38 @@ def test_stop_preempts_a_running_walk(robot):
     assert math.hypot(p2["x"] - p1["x"], p2["y"] - p1["y"]) < 0.05  # it stays stopped
 
 
+def test_carry_on_after_a_stop_walks_the_rest(robot):
+    """快速向前走2米, stopped on the way, then 继续: a new plan walks what was left (not 2 m again),
+    so the robot ends 2 m from where it began; 继续 again, with nothing cut short, is answered."""
+    host = robot
+    p0 = pose(host)
+    status, rec = host.request("POST", "/api/commands", {"text": "快速向前走2米", "robot": "sim-1"})
+    assert status == 201
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        _, now = host.request("GET", f"/api/commands/{rec['id']}")
+        if now["actions"][0]["status"] == "running" and now["actions"][0]["progress"] >= 0.2:
+            break
+        time.sleep(0.05)
+    host.request("POST", "/api/robots/sim-1/stop")
+    cut = host.wait_status(rec["id"], timeout=60)
+    assert cut["status"] == "cancelled" and cut["actions"][0]["status"] == "stopped", cut
+    walked = cut["actions"][0]["result"]["distance_m"]       # how far it had walked, reported at the stop
+    assert cut["actions"][0]["result"]["progress"] == pytest.approx(walked / 2.0, abs=0.01)
+    status, rest = host.request("POST", "/api/commands", {"text": "继续", "robot": "sim-1"})
+    assert status == 201 and rest["plan"], rest
+    (walk,) = rest["plan"]["actions"]
+    assert walk["type"] == "walk" and walk["distance_m"] == pytest.approx(2.0 - walked, abs=0.02)
+    assert walk["speed_mm_s"] == 150 and rest["command"]["actions"][0]["distance"]["m"] < 2.0
+    assert host.wait_status(rest["id"], timeout=60)["status"] == "done"
+    p1 = settle(host)
+    yaw = math.radians(p0["yaw"])
+    ahead = (p1["x"] - p0["x"]) * math.cos(yaw) + (p1["y"] - p0["y"]) * math.sin(yaw)
+    assert ahead == pytest.approx(2.0, abs=0.12), (p0, p1)
+    status, again = host.request("POST", "/api/commands", {"text": "继续", "robot": "sim-1"})
+    assert status == 201 and again["status"] == "answered" and "没有被停下的指令" in again["reason"]
+
+
 def test_a_pause_stops_waits_and_then_runs_the_rest(robot):
     """暂停两秒然后后退半米: the stop pre-empts what ran before, not the rest of the Command; the
     robot waits the time said, then walks."""

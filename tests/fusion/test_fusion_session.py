@@ -283,6 +283,14 @@ def test_saying_repeat_does_what_rock_does(clock):
     assert only(s.on_text("向右转")).command.actions[0].direction == "right"
 
 
+def test_saying_carry_on_asks_the_host_to_resume(clock):
+    """继续, 接着走: a resume event (the host knows what a stop cut short); 继续前进 is an order."""
+    s = session(clock)
+    for text in ("继续", "接着走。"):
+        assert only(s.on_text(text), "resume").text == "继续刚才被停下的指令"
+    assert only(s.on_text("继续前进")).command.actions[0].verb == "Move"
+
+
 def test_rock_repeats_a_cut_only_after_a_new_confirmation(clock):
     s = session(clock)
     s.on_posture("1Right", t=clock.now)
