@@ -80,6 +80,9 @@ HOLD_STILL = re.compile(r"(?<=保持|维持)(?:这样子?|原样|原状)(?![的�
 # 左臂往下放一点, 把左臂往下放到底: lower it (放 alone would be a Take of nothing)
 LOWER_IT = re.compile(r"(?:往|向|朝)下(?:放下|放(?!低)|降(?!低))(?:到底|到最低)?(?!到|在|进)")
 
+# 送包裹到图书馆, 运箱子到a306: a thing carried somewhere without 把 is 把包裹送到图书馆 (a Take)
+CARRY_TO = re.compile(r"(?<![把将])(送|运送|搬运|运)([^,把将到]{1,8}?)(?:到|去|至)(?=[^,])")
+
 # 那边是什么, 前面是什么东西: the question asks to look there (前面有什么 does already)
 WHAT_IS = re.compile(r"^((?:那边|那里|那儿|这边|这里|这儿|前面|后面|左边|右边|前方|后方|左侧|右侧|左面|右面|左前方|右前方)"
                      r"(?:的)?)(?:是|有)?(?:什么|啥)(?:东西)?(?:呢|啊|呀)?,*$")
@@ -143,7 +146,7 @@ def normalise(text: str) -> str:
     t = SPEED_SET.sub("速度设为", t)
     t = ALL_ROOMS.sub("各房间", t)
     t = CAREFUL.sub(r"\1", t)
-    t = BA_MOVE_TO.sub(r"\1放到", t)
+    t = BA_MOVE_TO.sub(r"\1放到", CARRY_TO.sub(r"把\2\1到", t))
     t = AWAY_A_LITTLE.sub(r"离开\1一点", t)
     t = WAIT_FOR_ME.sub("着", t)
     t = HOLD_STILL.sub("不动", HOLD_THIS.sub("", t))

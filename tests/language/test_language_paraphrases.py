@@ -127,6 +127,8 @@ CASES = [
     ("等我一下", [{"verb": "Keep"}]),
     ("保持这个姿势十秒", [{"verb": "Keep", "duration_s": 10}]),
     ("保持这样", [{"verb": "Keep"}]),
+    ("送包裹到图书馆", [{"verb": "Take", "object": "包裹", "target": "图书馆"}]),    # as 把包裹送到图书馆
+    ("环顾四周", [{"verb": "Observe"}]),
     ("那边是什么", [{"verb": "Observe"}]),                   # asks the pointing, as 看看那边
     ("前面是什么东西", [{"verb": "Observe", "direction": "forward"}]),
     ("往前走到底然后右转", [{"verb": "Move", "direction": "forward", "target": "尽头"}, {"verb": "Turn", "direction": "right"}]),
