@@ -312,7 +312,9 @@ class Robot:
         ``gait``, ``speed_mm_s`` (set), ``velocity_mm_s`` (measured), ``joints`` {name: rad},
         ``limbs`` {left_limb, right_limb: down|lifted}, ``tools``, ``holding``, ``body``
         {height: stand|hunker, rotate_deg}, ``stability`` {stable, margin_m, feet_down, tilt_deg},
-        ``busy``, ``action`` (id running), ``floor`` and ``world``.
+        ``busy``, ``action`` (id running), ``floor`` and ``world``; ``reach`` {left_limb,
+        right_limb: [x, y, z] of the tool tip in the body frame while lifted, else null} (what a
+        nudge of a limb, 右臂往左移一点, starts from).
         """
         with self._lock:
             x, y, z, yaw = self._pose()
@@ -337,6 +339,8 @@ class Robot:
             "action": self._current,
             "floor": self.world.floor,
             "world": self.world.name,
+            "reach": {name: (self._limb_pose(leg)["tip"] if self.ctl.limbs[leg].lifted else None)
+                      for name, leg in LIMB_LEGS.items()},
         }
 
     def camera_jpeg(self, quality: int = 70) -> Optional[bytes]:

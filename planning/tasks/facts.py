@@ -68,6 +68,7 @@ class Scene:
     world: Any = None
     objects: dict[str, dict[str, Any]] = field(default_factory=dict)
     containers: set[str] = field(default_factory=set)
+    nudges: dict[str, tuple[float, float, float]] = field(default_factory=dict)    # limb_nudges
 
     @property
     def floor(self) -> Optional[int]:
@@ -237,6 +238,38 @@ def along_the_way(actions: list[dict[str, Any]], origin: list[int], wv: Any) -> 
             out.append(a)
             org.append(i)
     return out, org
+
+
+NUDGE_AXES = {"forward": (1, 0, 0), "backward": (-1, 0, 0), "left": (0, 1, 0), "right": (0, -1, 0),
+              "up": (0, 0, 1), "down": (0, 0, -1)}
+NUDGE_M = {"default": 0.05, "little": 0.03}      # a limb moved with no distance said / 一点
+LIMB_OF_USE = {"left_limb": "left_limb", "right_limb": "right_limb", "leg_1": "left_limb", "leg_2": "right_limb"}
+
+
+def limb_nudges(actions: list[dict[str, Any]], scene: Scene) -> list[dict[str, Any]]:
+    """右臂往左移一点, 左臂抬高五厘米, 右臂向前伸十厘米: a limb moved a way by a distance moves its
+    tool tip so far that way (body frame), from where it is: a Move or MoveBack of a limb (the
+    way said, else ahead), a Stretch of a limb for a distance (ahead), a PutUp or PutDown of a
+    limb for a distance (up, down). Each becomes a Stretch of that limb to a reach point of its own
+    (``scene.nudges``: the offset; realise adds it to where the tip is). 5 cm when no distance is
+    said, 3 cm for 一点."""
+    out = []
+    for i, a in enumerate(actions):
+        limb = LIMB_OF_USE.get(a.get("use") or "")
+        dist = a.get("distance") or {}
+        way = None
+        if limb and a["verb"] in ("Move", "MoveBack") and not a.get("target"):
+            way = a.get("direction") or ("backward" if a["verb"] == "MoveBack" else "forward")
+        elif limb and dist and not a.get("target") and not a.get("object"):
+            way = {"Stretch": a.get("direction") or "forward", "PutUp": "up", "PutDown": "down"}.get(a["verb"])
+        if way not in NUDGE_AXES:
+            out.append(a)
+            continue
+        metres = dist.get("m") if "m" in dist else NUDGE_M["little" if dist.get("amount") == "little" else "default"]
+        name = f"nudge{i}"
+        scene.nudges[name] = tuple(float(metres) * c for c in NUDGE_AXES[way])
+        out.append({**a, "verb": "Stretch", "use": limb, "direction": None, "distance": None, "nudge": name})
+    return out
 
 
 AWAY_M = 2.0    # 离开火焰 with no distance: walk until this far from the thing (at least a default walk)
@@ -642,6 +675,8 @@ def command_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
             if a.get(key):
                 out.append(fact(name, i, a[key]))
         out += _distance_facts(i, a.get("distance"))
+        if a.get("nudge"):                     # limb_nudges: a reach point of its own
+            out += [fact("cmd_nudge", i, a["nudge"]), fact("reach_point", a["nudge"])]
         if a.get("away_deg") is not None:      # away_from_things: the heading away from a thing
             out.append(fact("compass", a["direction"], ddeg(a["away_deg"])))
         try:

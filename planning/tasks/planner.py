@@ -9,9 +9,10 @@ from typing import Any, Optional
 from clingo import Symbol
 
 from .errors import PlanningError, zh_reason, zh_step
-from .facts import (ENTRANCE_WORDS, V2_VERBS, Scene, along_the_way, away_from_things, carry_to_places, come_back, command_actions,
-                    command_facts, concerns, every_room, horizon_hint, needs_world, place_targets, previous_known, robot_facts,
-                    split_joined_places, state_facts, timed_pauses, world_facts)
+from .facts import (ENTRANCE_WORDS, V2_VERBS, Scene, along_the_way, away_from_things, carry_to_places, come_back,
+                    command_actions, command_facts, concerns, every_room, horizon_hint, limb_nudges, needs_world,
+                    place_targets, previous_known, robot_facts, split_joined_places, state_facts, timed_pauses,
+                    world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser
 from .robot import DATA_DIR, normalise_state
@@ -135,6 +136,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
 
     actions, origin = every_room(actions, origin, scene.world, st)
     actions = away_from_things(actions, origin, scene.world, st)
+    actions = limb_nudges(actions, scene)
     actions = place_targets(actions, scene.world, st, origin)
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
     sol = solve(facts, concerns(actions, st), horizon_hint(actions))

@@ -90,6 +90,8 @@ class Realiser:
         z = st["pose"].get("z") or 0.0
         self.body_z = z if z > 0.05 else robot_data()["body_height_m"][st["body"].get("height", "stand")]
         self.out: list[tuple[str, dict[str, Any], int, float]] = []
+        # where each limb's tool tip is (body frame), for a nudge: the telemetry's, then each reach's
+        self.tips: dict[str, tuple[float, float, float]] = dict(st.get("reach") or {})
 
     # -- emitting ------------------------------------------------------------------------
     def emit(self, kind: str, params: dict[str, Any], source: int, est: Optional[float] = None) -> None:
@@ -192,7 +194,16 @@ class Realiser:
 
     def reach(self, limb: str, target: str, source: int) -> None:
         r = robot_data()
-        if target in r["reach_points"]:
+        if target in self.scene.nudges:
+            # a nudge (右臂往左移一点): from where the tip is (else from the front point), kept
+            # inside the limb's workspace
+            base = self.tips.get(limb) or r["reach_points"]["front"]
+            x, y, z = (b + d for b, d in zip(base, self.scene.nudges[target]))
+            box, zr = r["reach"]["workspace_m"][limb], r["reach"]["z_m"]
+            x = min(max(x, box["x"][0]), box["x"][1])
+            y = min(max(y, box["y"][0]), box["y"][1])
+            z = min(max(z, zr[0]), zr[1])
+        elif target in r["reach_points"]:
             x, y, z = r["reach_points"][target]
         else:
             # the nearest point of the object's surface, kept inside the limb's workspace (a
@@ -211,6 +222,7 @@ class Realiser:
             z = min(max(z_world - self.body_z, zr[0]), zr[1])
         self.emit("limb_reach", {"limb": limb, "x": round(x, 3), "y": round(y, 3), "z": round(z, 3)},
                   source)
+        self.tips[limb] = (x, y, z)
 
     # -- one atom ------------------------------------------------------------------------
     def act(self, prim: Symbol, source: int) -> None:
@@ -235,6 +247,7 @@ class Realiser:
             self.emit("set_gait", {"gait": _str(args[0])}, source)
         elif name in ("limb_lift", "limb_lower"):
             self.emit(name, {"limb": _str(args[0])}, source)
+            self.tips.pop(_str(args[0]), None)      # down, or in its lifted pose: not where it reached
         elif name == "tool":
             self.emit("tool", {"tool": _str(args[0]), "op": _str(args[1])}, source)
         elif name == "body_height":

@@ -76,6 +76,21 @@ def normalise_state(state: Any) -> dict[str, Any]:
             out["pose"][k] = _finite(out["pose"].get(k) or 0.0)
     except (TypeError, ValueError) as exc:
         raise PlanningError("bad_state", f"robot state has a non-numeric pose or speed: {exc}") from exc
+    reach = state.get("reach")
+    if reach is not None:
+        # where each lifted limb's tool tip is (body frame): a nudge (右臂往左移一点) starts there
+        if not isinstance(reach, dict):
+            raise PlanningError("bad_state", f"robot state field 'reach' is {reach!r}, not an object")
+        out["reach"] = {}
+        for limb, tip in reach.items():
+            if tip is None:
+                continue
+            if limb not in LIMBS or not isinstance(tip, (list, tuple)) or len(tip) != 3:
+                raise PlanningError("bad_state", f"robot state reach {limb!r}: {tip!r} is not a limb's [x, y, z]")
+            try:
+                out["reach"][limb] = tuple(_finite(v) for v in tip)
+            except (TypeError, ValueError) as exc:
+                raise PlanningError("bad_state", f"robot state reach {limb!r} is not a position: {exc}") from exc
     prev = state.get("previous")
     if prev is not None:
         # where the robot was before its last command (the host keeps it): 回到刚才的位置

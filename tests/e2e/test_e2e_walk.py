@@ -121,6 +121,26 @@ def test_carry_on_after_a_stop_walks_the_rest(robot):
     assert status == 201 and again["status"] == "answered" and "没有被停下的指令" in again["reason"]
 
 
+def test_a_limb_nudged_moves_its_tool_tip_that_way(robot):
+    """抬起右臂, then 右臂往左移五厘米: the telemetry's tool tip (reach) moves 5 cm to the left in the
+    body frame, from where it was; 放下右臂 puts the robot back as it was."""
+    host = robot
+    assert run(host, "抬起右臂")["status"] == "done"
+    time.sleep(0.5)
+    tip0 = host.request("GET", "/api/robots/sim-1")[1]["reach"]["right_limb"]
+    rec = run(host, "右臂往左移五厘米")
+    assert rec["status"] == "done" and [a["type"] for a in rec["actions"]] == ["limb_reach"], rec
+    time.sleep(0.5)
+    _, tel = host.request("GET", "/api/robots/sim-1")
+    tip1 = tel["reach"]["right_limb"]
+    assert tip1[1] - tip0[1] == pytest.approx(0.05, abs=0.02), (tip0, tip1)
+    assert abs(tip1[0] - tip0[0]) < 0.02 and abs(tip1[2] - tip0[2]) < 0.02, (tip0, tip1)
+    assert run(host, "放下右臂")["status"] == "done"
+    time.sleep(0.5)
+    _, tel = host.request("GET", "/api/robots/sim-1")
+    assert tel["reach"]["right_limb"] is None and tel["gait"] == "3+3"
+
+
 def test_a_pause_stops_waits_and_then_runs_the_rest(robot):
     """暂停两秒然后后退半米: the stop pre-empts what ran before, not the rest of the Command; the
     robot waits the time said, then walks."""

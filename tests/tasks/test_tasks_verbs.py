@@ -371,19 +371,38 @@ def test_the_end_of_the_corridor_is_the_one_ahead(world):
         assert b["waypoints"][-1][:2] == pytest.approx([west.x, west.y])
 
 
-def test_a_limb_told_to_walk_is_refused_not_the_robot_walked(world):
-    """右臂往左移一点 (a Move of a limb): refused, saying how a limb moves; it walked the whole robot.
-    The body still shifts by walking, and 用左臂去a306拿包裹 walks and picks up with the left arm."""
+def test_a_limb_moved_a_way_moves_its_tool_tip_from_where_it_is(world):
+    """右臂往左移一点, 左臂抬高五厘米, 右臂向前伸十厘米: the tool tip moved that way from where the
+    telemetry says it is (from the front point when the limb was down), kept in the workspace;
+    it walked the whole robot before. The body still shifts by walking; a limb entering a place
+    is refused; 用左臂去a306拿包裹 walks and picks up with the left arm."""
     from interaction.language import parse
 
-    with pytest.raises(PlanningError) as e:
-        plan(parse("右臂往左移一点").to_json(), None, world)
-    assert e.value.reason == "bad_use" and e.value.detail.startswith("Move (action 1): right_limb cannot Move")
-    assert "手臂请说抬起、放下或伸出" in e.value.zh
+    lifted = {"gait": "1+5", "limbs": {"left_limb": "down", "right_limb": "lifted"},
+              "reach": {"right_limb": [0.40, -0.05, 0.02], "left_limb": None}}
+    (r,) = actions(parse("右臂往左移一点").to_json(), lifted, world)
+    assert (r["type"], r["limb"]) == ("limb_reach", "right_limb")
+    assert (r["x"], r["y"], r["z"]) == pytest.approx((0.40, -0.02, 0.02))
+    got = actions(parse("左臂抬高五厘米").to_json(), lifted, world)
+    assert [g["type"] for g in got] == ["limb_lift", "limb_reach"]
+    assert (got[1]["x"], got[1]["y"], got[1]["z"]) == pytest.approx((0.42, 0.0, 0.05))
+    got = actions(parse("右臂向前伸十厘米").to_json(), None, world)
+    assert [g["type"] for g in got] == ["set_gait", "limb_lift", "limb_reach"] and got[2]["x"] == pytest.approx(0.45)
+    # two nudges in one command: the second from where the first left the tip
+    got = actions(cmd(act("Move", use="right_limb", direction="up", distance={"m": 0.02}),
+                      act("Move", use="right_limb", direction="right", distance={"m": 0.02})), lifted, world)
+    assert [(g["x"], g["y"], g["z"]) for g in got] == [pytest.approx((0.40, -0.05, 0.04)),
+                                                     pytest.approx((0.40, -0.07, 0.04))]
     assert [a["type"] for a in actions(parse("机身往左移五厘米").to_json(), None, world)] == ["walk"]
+    with pytest.raises(PlanningError) as e:
+        plan(cmd(act("MoveIn", use="right_limb", target=place("a306", relation="into"))), None, world)
+    assert e.value.reason == "bad_use" and "手臂请说抬起、放下或伸出" in e.value.zh
     said = parse("用左臂去a306拿包裹")
     assert [(a.verb, a.use) for a in said.actions] == [("Move", None), ("PickUp", "left_limb")]
     assert plan(said.to_json(), None, world).actions[0].type == "follow_path"
+    with pytest.raises(PlanningError) as e:
+        plan(cmd(act("Move", use="right_limb")), {**lifted, "reach": {"right_limb": [0.4, "x", 0]}}, world)
+    assert e.value.reason == "bad_state"
 
 
 def test_looking_at_a_thing_walked_up_to_does_not_turn_away(world):

@@ -274,7 +274,10 @@ goal(I, tool("speculum", "extended")) :- stretch_speculum(I).
 goal(I, reached("right_limb", T)) :- stretch_speculum(I), tgt(I, T).
 goal(I, reached("right_limb", "front")) :- stretch_speculum(I), not cmd_target(I, _, _, _).
 goal(I, reached(L, T)) :- cmd(I, "Stretch"), not stretch_speculum(I), use_limb(I, L), tgt(I, T).
-goal(I, reached(L, "front")) :- cmd(I, "Stretch"), not stretch_speculum(I), use_limb(I, L), not cmd_target(I, _, _, _).
+goal(I, reached(L, "front")) :- cmd(I, "Stretch"), not stretch_speculum(I), use_limb(I, L), not cmd_target(I, _, _, _),
+                                 not cmd_nudge(I, _).
+% 右臂往左移一点: the tool tip moved from where it is (facts.limb_nudges: a reach point of its own)
+goal(I, reached(L, N)) :- cmd(I, "Stretch"), use_limb(I, L), cmd_nudge(I, N).
 error(I, bad_use("Stretch", U)) :- cmd(I, "Stretch"), cmd_use(I, U), not use_limb(I, _), not leg(U).
 error(I, stretch_place(P)) :- cmd(I, "Stretch"), real_place_target(I, P).
 
