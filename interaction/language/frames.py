@@ -386,9 +386,11 @@ class FrameBuilder:
 
 
 def _implied_verb(spans: list[Span]) -> Optional[str]:
-    """The verb a terse verbless order means: 向前三米, 左一点 (Move); 向左九十度 (Turn);
-    1+5步态 (Change). None when the words name no motion."""
-    if any(s.cls in NOUNS or s.cls in ("use", "dem") for s in spans):
+    """The verb a terse verbless order means: 向前三米, 左一点, 右臂往左一点 (Move; a limb's is
+    its nudge); 向左九十度 (Turn); 1+5步态 (Change). None when the words name no motion."""
+    if any(s.cls in NOUNS or s.cls == "dem" for s in spans):
+        return None
+    if any(s.cls == "use" for s in spans) and any(s.cls == "fb" for s in spans):
         return None
     has_dir = any(s.cls == "dir" for s in spans)
     has_dis = any(s.cls == "dis" and "mm_s" not in (s.value or {}) for s in spans)

@@ -79,6 +79,10 @@ HOLD_STILL = re.compile(r"(?<=保持|维持)(?:这样子?|原样|原状)(?![的�
 # 左臂往下放一点, 把左臂往下放到底: lower it (放 alone would be a Take of nothing)
 LOWER_IT = re.compile(r"(?:往|向|朝)下(?:放下|放(?!低)|降(?!低))(?:到底|到最低)?(?!到|在|进)")
 
+# 左臂再往上一点: 再 after a part is "more", no second clause (左臂, then 往上一点 of the robot)
+# (the part said first, as the one moved: 伸出一号腿再向南边走 keeps its 再, a second clause)
+PART_MORE = re.compile(r"(^|,)((?:左|右)(?:臂|手|肢)|机身|身体|躯干)再(?=往|向|朝)")
+
 # 送包裹到图书馆, 运箱子到a306: a thing carried somewhere without 把 is 把包裹送到图书馆 (a Take)
 CARRY_TO = re.compile(r"(?<![把将])(送|运送|搬运|运)([^,把将到]{1,8}?)(?:到|去|至)(?=[^,])")
 
@@ -149,7 +153,7 @@ def normalise(text: str) -> str:
     t = AWAY_A_LITTLE.sub(r"离开\1一点", t)
     t = WAIT_FOR_ME.sub("着", t)
     t = HOLD_STILL.sub("不动", HOLD_THIS.sub("", t))
-    t = LOWER_IT.sub("放低", t)
+    t = LOWER_IT.sub("放低", PART_MORE.sub(r"\1\2", t))
     t = WHAT_IS.sub(lambda m: "看看" + m.group(1).removesuffix("的"), t)
     t = HAS_ANY.sub(lambda m: m.group(0) if m.group(1) in ("你", "您", "机器人", "你们", "我") else
                     f"{m.group(1)}有没有{m.group(2)}", t)      # 你有电吗 asks the robot, not a place

@@ -129,6 +129,9 @@ CASES = [
     ("保持这样", [{"verb": "Keep"}]),
     ("送包裹到图书馆", [{"verb": "Take", "object": "包裹", "target": "图书馆"}]),    # as 把包裹送到图书馆
     ("环顾四周", [{"verb": "Observe"}]),
+    # a limb moved a way with no verb said: its nudge (再 after the part is "more", not a new clause)
+    ("右臂往左一点", [{"verb": "Move", "use": "right_limb", "direction": "left", "distance": {"amount": "little"}}]),
+    ("左臂再往上一点", [{"verb": "Move", "use": "left_limb", "direction": "up", "distance": {"amount": "little"}}]),
     ("那边是什么", [{"verb": "Observe"}]),                   # asks the pointing, as 看看那边
     ("前面是什么东西", [{"verb": "Observe", "direction": "forward"}]),
     ("往前走到底然后右转", [{"verb": "Move", "direction": "forward", "target": "尽头"}, {"verb": "Turn", "direction": "right"}]),
