@@ -252,16 +252,23 @@ def limb_nudges(actions: list[dict[str, Any]], scene: Scene) -> list[dict[str, A
     way said, else ahead), a Stretch of a limb for a distance (ahead), a PutUp or PutDown of a
     limb for a distance (up, down). Each becomes a Stretch of that limb to a reach point of its own
     (``scene.nudges``: the offset; realise adds it to where the tip is). 5 cm when no distance is
-    said, 3 cm for 一点."""
+    said, 3 cm for 一点. A limb that is down is not lowered further: 左臂放低五厘米 then is a PutDown
+    (nothing to do), not a lift."""
     out = []
+    lifted = {limb for limb, st in scene.state["limbs"].items() if st == "lifted"}
     for i, a in enumerate(actions):
         limb = LIMB_OF_USE.get(a.get("use") or "")
         dist = a.get("distance") or {}
         way = None
         if limb and a["verb"] in ("Move", "MoveBack") and not a.get("target"):
             way = a.get("direction") or ("backward" if a["verb"] == "MoveBack" else "forward")
-        elif limb and dist and not a.get("target") and not a.get("object"):
+        elif limb and dist and not a.get("target") and not a.get("object") and \
+                (a["verb"] != "PutDown" or limb in lifted):
             way = {"Stretch": a.get("direction") or "forward", "PutUp": "up", "PutDown": "down"}.get(a["verb"])
+        if limb and a["verb"] in ("PutUp", "Stretch", "Move", "MoveBack"):
+            lifted.add(limb)
+        elif limb and a["verb"] == "PutDown" and way is None:
+            lifted.discard(limb)
         if way not in NUDGE_AXES:
             out.append(a)
             continue

@@ -394,6 +394,9 @@ def test_a_limb_moved_a_way_moves_its_tool_tip_from_where_it_is(world):
     assert [(g["x"], g["y"], g["z"]) for g in got] == [pytest.approx((0.40, -0.05, 0.04)),
                                                      pytest.approx((0.40, -0.07, 0.04))]
     assert [a["type"] for a in actions(parse("机身往左移五厘米").to_json(), None, world)] == ["walk"]
+    assert plan(parse("左臂放低五厘米").to_json(), None, world).actions == []     # down already: not lifted
+    got = actions(parse("抬起左臂然后放低五厘米").to_json(), None, world)
+    assert got[-1]["type"] == "limb_reach" and got[-1]["z"] == pytest.approx(-0.05)
     with pytest.raises(PlanningError) as e:
         plan(cmd(act("MoveIn", use="right_limb", target=place("a306", relation="into"))), None, world)
     assert e.value.reason == "bad_use" and "手臂请说抬起、放下或伸出" in e.value.zh
