@@ -56,7 +56,10 @@ def schema() -> dict:
             "id": {"type": "string"}, "connected": {"type": "boolean"},
             "pose": {"$ref": "#/components/schemas/Pose"}, "gait": {"type": "string"},
             "speed_mm_s": {"type": "number"}, "joints": {"type": "object"}, "limbs": {"type": "object"},
-            "tools": {"type": "object"}, "holding": {"type": ["string", "null"]}}},
+            "tools": {"type": "object"}, "holding": {"type": ["string", "null"]},
+            "reach": {"type": "object", "description": "each lifted limb's tool tip [x, y, z] in the body "
+                                                      "frame (m), null while it is down",
+                      "additionalProperties": {"type": ["array", "null"], "items": {"type": "number"}}}}},
         "Health": {"type": "object", "properties": {"status": {"const": "ok"}, "robots": {
             "type": "array", "items": {"type": "object", "properties": {
                 "id": {"type": "string"}, "connected": {"type": "boolean"}}}}}},
