@@ -83,6 +83,11 @@ LOWER_IT = re.compile(r"(?:往|向|朝)下(?:放下|放(?!低)|降(?!低))(?:到
 # (the part said first, as the one moved: 伸出一号腿再向南边走 keeps its 再, a second clause)
 PART_MORE = re.compile(r"(^|,)((?:左|右)(?:臂|手|肢)|机身|身体|躯干)再(?=往|向|朝)")
 
+# 身体回正, 机身转回来: the body square on the legs again, said as 身体朝前转
+BODY_SQUARE = re.compile(r"(机身|身体|躯干)(?:再)?(?:回正|摆正|转正|转回来|转回去|转回原位|恢复正向|恢复水平|回到正前方)")
+# 身体左转十五度然后回正: a bare 回正 after the body was named is the body's
+BARE_SQUARE = re.compile(r"(?:(?<=然后)|(?<=,))(?:再)?(?:回正|摆正|转正|恢复正向)(?=$|,|然后)")
+
 # 送包裹到图书馆, 运箱子到a306: a thing carried somewhere without 把 is 把包裹送到图书馆 (a Take)
 CARRY_TO = re.compile(r"(?<![把将])(送|运送|搬运|运)([^,把将到]{1,8}?)(?:到|去|至)(?=[^,])")
 
@@ -154,6 +159,8 @@ def normalise(text: str) -> str:
     t = WAIT_FOR_ME.sub("着", t)
     t = HOLD_STILL.sub("不动", HOLD_THIS.sub("", t))
     t = LOWER_IT.sub("放低", PART_MORE.sub(r"\1\2", t))
+    t = BODY_SQUARE.sub(r"\1朝前转", t)
+    t = BARE_SQUARE.sub(lambda m: "身体朝前转" if re.search("机身|身体|躯干", t[:m.start()]) else m.group(0), t)
     t = WHAT_IS.sub(lambda m: "看看" + m.group(1).removesuffix("的"), t)
     t = HAS_ANY.sub(lambda m: m.group(0) if m.group(1) in ("你", "您", "机器人", "你们", "我") else
                     f"{m.group(1)}有没有{m.group(2)}", t)      # 你有电吗 asks the robot, not a place

@@ -132,6 +132,9 @@ CASES = [
     # a limb moved a way with no verb said: its nudge (再 after the part is "more", not a new clause)
     ("右臂往左一点", [{"verb": "Move", "use": "right_limb", "direction": "left", "distance": {"amount": "little"}}]),
     ("左臂再往上一点", [{"verb": "Move", "use": "left_limb", "direction": "up", "distance": {"amount": "little"}}]),
+    ("身体回正", [{"verb": "Turn", "use": "body", "direction": "forward"}]),     # square on the legs again
+    ("身体左转十五度然后回正", [{"verb": "Turn", "use": "body", "direction": "left", "angle_deg": 15},
+                      {"verb": "Turn", "use": "body", "direction": "forward"}]),
     ("那边是什么", [{"verb": "Observe"}]),                   # asks the pointing, as 看看那边
     ("前面是什么东西", [{"verb": "Observe", "direction": "forward"}]),
     ("往前走到底然后右转", [{"verb": "Move", "direction": "forward", "target": "尽头"}, {"verb": "Turn", "direction": "right"}]),

@@ -468,6 +468,17 @@ def test_reset_brings_back_the_resting_pose(world):
     assert plan(parse("恢复初始姿态").to_json(), None, world).actions == []
 
 
+def test_the_body_turned_forward_is_square_on_the_legs_again(world):
+    """身体回正 (a body Turn forward): body_rotate to 0, wherever it was turned; the whole robot
+    still cannot turn "forward"."""
+    turned = {"body": {"height": "stand", "rotate_deg": 10.0}}
+    (a,) = actions(cmd(act("Turn", use="body", direction="forward")), turned, world)
+    assert (a["type"], a["angle_deg"]) == ("body_rotate", 0.0)
+    with pytest.raises(PlanningError) as e:
+        plan(cmd(act("Turn", direction="forward")), None, world)
+    assert e.value.reason == "bad_direction"
+
+
 def test_lifting_right_after_taking_hold_lifts_the_thing(world):
     """夹住箱子然后抬起来 (a PutUp that names no limb, after a Clamp of a thing): the thing held is
     lifted, as 拿起箱子 does; it is not "which use"."""

@@ -72,7 +72,9 @@ signed_turn(I, H) :- cmd(I, "Turn"), not body_turn(I), cmd_dir(I, D), compass(D,
 signed_turn(I, 1800) :- cmd(I, "TurnAround").
 error(I, bad_direction("Turn", D)) :- cmd(I, "Turn"), cmd_dir(I, D), not body_turn(I),
     not turn_sign(D, _), not compass(D, _), D != "backward".
-error(I, bad_direction("Turn", D)) :- body_turn(I), cmd_dir(I, D), not turn_sign(D, _).
+error(I, bad_direction("Turn", D)) :- body_turn(I), cmd_dir(I, D), not turn_sign(D, _), D != "forward".
+% 身体回正, 机身朝前: the body turned back square on the legs (body_rotate takes the angle to hold)
+signed_turn(I, 0) :- body_turn(I), cmd_dir(I, "forward").
 error(I, turn_target) :- cmd(I, "Turn"), cmd_target(I, _, _, _).
 kind(I, turn) :- cmd(I, ("Turn"; "TurnAround")), not body_turn(I).
 kind(I, body_rotate) :- body_turn(I).
