@@ -179,7 +179,7 @@ async def answer_where(robot_id: str, command: Command, *, source: str = "text",
     """你在哪里 (``command``: the question, parsed; it holds no action): the robot's position from
     its latest telemetry, stored as ``answered`` with the answer in the reason; the robot is sent
     nothing. A question for its state (报告状态, 你拿着什么) has its state after the position."""
-    summary = status_summary if _asked("status_query", command.text or "") else where_summary
+    summary = status_summary if await run_cpu(_asked, "status_query", command.text or "") else where_summary
     return await answer(robot_id, command, await run_cpu(summary, latest_telemetry(robot_id)),
                         source=source, mode=mode, transcript=transcript)
 

@@ -285,18 +285,18 @@ TURNING_VERBS = ("Move", "MoveIn", "MoveBack", "Leave", "Turn", "TurnAround", "T
 
 
 def away_from_things(actions: list[dict[str, Any]], origin: list[int], wv: Any,
-                     state: dict[str, Any]) -> list[dict[str, Any]]:
+                     state: dict[str, Any]) -> tuple[list[dict[str, Any]], list[int]]:
     """离开火焰, 远离危险品, 离桌子远一点 (a Leave whose target is a thing): a walk straight away from
     the nearest such thing on the robot's floor (on the side said or pointed at, if one is), for
-    the distance said, else until it is
-    ``AWAY_M`` away (1 m at least; nothing when it is that far already). No such thing there is
-    ``object_not_found``. Only from where
-    the Command found the robot: after an action that may move or turn it, the Leave is left as
-    it is (planning refuses a Leave of a thing)."""
+    the distance said, else until it is ``AWAY_M`` away (1 m at least; nothing, the action
+    dropped, when it is that far already). No such thing there is ``object_not_found``. Only
+    from where the Command found the robot: after an action that may move or turn it, the Leave
+    is left as it is (planning refuses a Leave of a thing). Returns the actions and their origins."""
     if wv is None:
-        return actions
+        return actions, origin
     pose, floor = state["pose"], state.get("floor")
     out: list[dict[str, Any]] = []
+    org: list[int] = []
     still = True
     for i, a in enumerate(actions):
         tgt = a.get("target") or {}
@@ -320,7 +320,8 @@ def away_from_things(actions: list[dict[str, Any]], origin: list[int], wv: Any,
         elif a["verb"] in TURNING_VERBS:
             still = False
         out.append(a)
-    return out
+        org.append(origin[i])
+    return out, org
 
 
 EVERY_ROOM = "各房间"     # the language stage's word for 所有房间, 每个房间, 全部房间

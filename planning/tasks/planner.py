@@ -135,7 +135,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
         return origin[i] if 0 <= i < len(origin) else i
 
     actions, origin = every_room(actions, origin, scene.world, st)
-    actions = away_from_things(actions, origin, scene.world, st)
+    actions, origin = away_from_things(actions, origin, scene.world, st)
     actions = limb_nudges(actions, scene)
     actions = place_targets(actions, scene.world, st, origin)
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)

@@ -444,6 +444,9 @@ def test_leaving_a_thing_walks_away_from_it(world):
         assert a["heading_deg"] == pytest.approx(away, abs=0.2), text
     far = {**near, "pose": {**near["pose"], "x": fire["x"] - 5.0}}
     assert plan(parse("避开火焰").to_json(), far, world).actions == []
+    with pytest.raises(PlanningError) as e:       # dropped, the Leave still counts in the steps said
+        plan(parse("避开火焰然后去a999").to_json(), far, world)
+    assert e.value.source == 1 and e.value.detail.startswith("Move (action 2)")
     with pytest.raises(PlanningError) as e:
         plan(parse("离开火焰").to_json(), {**near, "floor": 3}, world)
     assert e.value.reason == "object_not_found" and e.value.zh.startswith("第1步（离开）")
