@@ -460,8 +460,9 @@ PURPOSE_VERBS = ("PickUp", "Cut", "Clamp", "Take", "TakeOut", "Stretch", "Observ
 def _go_to_do(actions: list[Action], separated: list[bool], pointed: set[int]) -> None:
     """去拿包裹, 用左手去拿包裹, 过去剪断电线: a Move with nowhere to go, said right before (no
     connector between) an action on a thing, goes to that thing; a limb it was said with (用左手,
-    用左臂去a306拿包裹) is the action's. Without this the Move asked for a direction (spec rule 9). A Move whose way
-    a demonstrative leaves to a pointing (``pointed``: 去那里检查有没有危险品) keeps asking."""
+    用左臂去a306拿包裹) is the action's. Without this the Move asked for a direction (spec rule 9).
+    A Move whose way a demonstrative leaves to a pointing (``pointed``: 去那里检查有没有危险品)
+    keeps asking."""
     for k in range(len(actions) - 1):
         a, n = actions[k], actions[k + 1]
         if a.verb != "Move" or separated[k + 1] or n.verb not in PURPOSE_VERBS:

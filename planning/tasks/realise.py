@@ -75,6 +75,14 @@ def _cut_short(route, o: dict[str, Any], standoff: float):
     return route
 
 
+def _in_workspace(limb: str, x: float, y: float, z: float) -> tuple[float, float, float]:
+    """A limb target kept inside the limb's workspace (robot.json: reach.workspace_m, reach.z_m)."""
+    r = robot_data()["reach"]
+    box, zr = r["workspace_m"][limb], r["z_m"]
+    return (min(max(x, box["x"][0]), box["x"][1]), min(max(y, box["y"][0]), box["y"][1]),
+            min(max(z, zr[0]), zr[1]))
+
+
 class Realiser:
     """Walks through the acts in time order, keeping the pose, and emits typed actions."""
 
@@ -198,11 +206,7 @@ class Realiser:
             # a nudge (右臂往左移一点): from where the tip is (else from the front point), kept
             # inside the limb's workspace
             base = self.tips.get(limb) or r["reach_points"]["front"]
-            x, y, z = (b + d for b, d in zip(base, self.scene.nudges[target]))
-            box, zr = r["reach"]["workspace_m"][limb], r["reach"]["z_m"]
-            x = min(max(x, box["x"][0]), box["x"][1])
-            y = min(max(y, box["y"][0]), box["y"][1])
-            z = min(max(z, zr[0]), zr[1])
+            x, y, z = _in_workspace(limb, *(b + d for b, d in zip(base, self.scene.nudges[target])))
         elif target in r["reach_points"]:
             x, y, z = r["reach_points"][target]
         else:
@@ -216,10 +220,7 @@ class Realiser:
                 z_world = o["z"] + size[2] + 0.05
             else:                                      # work low on it, where a limb gets
                 z_world = o["z"] + min(size[2] / 2, 0.15)
-            box, zr = r["reach"]["workspace_m"][limb], r["reach"]["z_m"]
-            x = min(max(x, box["x"][0]), box["x"][1])
-            y = min(max(y, box["y"][0]), box["y"][1])
-            z = min(max(z_world - self.body_z, zr[0]), zr[1])
+            x, y, z = _in_workspace(limb, x, y, z_world - self.body_z)
         self.emit("limb_reach", {"limb": limb, "x": round(x, 3), "y": round(y, 3), "z": round(z, 3)},
                   source)
         self.tips[limb] = (x, y, z)
