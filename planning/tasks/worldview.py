@@ -3,7 +3,9 @@
 Both are imported lazily: a Command that only walks and turns never loads the maps."""
 from __future__ import annotations
 
+import difflib
 import math
+import re
 import weakref
 from collections import OrderedDict
 from dataclasses import dataclass
@@ -89,9 +91,6 @@ class WorldView:
         nothing is close.
         With ``things``, the world's objects are among the close words too (a word that named
         neither: 图书管 may be 图书馆)."""
-        import difflib
-        import re
-
         word = name.strip().lower()
         if re.fullmatch(r"第?[0-9一二三四五六七八九十两]+(?:楼|层)(?:楼层)?", word):
             return "floors", [wp.name for wp in sorted(
@@ -103,14 +102,16 @@ class WorldView:
             same_number = [r for r in rooms if r[0] == code[1] and r[2:] == code[3]]
             if same_number:
                 return "similar", same_number[:n]
-            floors = sorted({r[:2] for r in rooms if r[0] == code[1]}) or sorted({r[:2] for r in rooms})
-            on_floor = [f for f in floors if f == word[:2]] or floors
-            ranges = [f"{[r for r in rooms if r[:2] == f][0]}–{[r for r in rooms if r[:2] == f][-1]}" for f in on_floor]
+            by_floor: dict[str, list[str]] = {}
+            for r in rooms:
+                by_floor.setdefault(r[:2], []).append(r)
+            floors = [f for f in by_floor if f[0] == code[1]] or list(by_floor)
+            ranges = [f"{by_floor[f][0]}–{by_floor[f][-1]}" for f in ([word[:2]] if word[:2] in floors else floors)]
             if ranges:
                 return "rooms", ranges
         spots = {wp.name: wp.name for wp in self.world.places.values()
                  if wp.entry.category not in ("entrance", "generic", "collective", "previous", "end")}
-        for wp in list(self.world.places.values()):
+        for wp in self.world.places.values():
             if wp.name in spots:
                 spots.update({a.lower(): wp.name for a in wp.entry.aliases if len(a) > 1})
         if things:
