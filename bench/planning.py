@@ -5,8 +5,9 @@
 1. Solve time (facts -> optimal act/3 atoms, wall clock and process CPU) and whole ``plan()``
    time, median and p95, for one-verb Commands and for three-verb Commands with preconditions.
    Targets on 2 cores: one verb <= 20 ms, three verbs <= 100 ms. The baseline, measured in the
-   same run on the same Commands, is the unspecialised loop: every program part grounded and a
-   horizon grown from one step (one ground call per doubling).
+   same run on the same Commands, is the unspecialised loop: every rule of every program part
+   grounded and a horizon grown from one step (one ground call per doubling); beside it, the
+   planner's parts and horizon with every rule (no slicing).
    The audited verbs (PickUp, Clamp, Stretch: one verb each, whole ``plan()``) are listed one
    by one, and the first ``plan()`` that needs the world is timed in a fresh process, cold and
    after ``warm_up()``.
@@ -128,9 +129,9 @@ def pct(xs, q):
 
 
 def time_group(cases, repeat, per_case=None):
-    """Per solve: wall ms, CPU ms; baseline CPU ms; whole plan() wall ms. ``per_case`` (a dict)
-    gets each case's whole plan() CPU ms."""
-    ours, ours_cpu, base_cpu, whole = [], [], [], []
+    """Per solve: wall ms, CPU ms; CPU ms unsliced; baseline CPU ms; whole plan() wall ms.
+    ``per_case`` (a dict) gets each case's whole plan() CPU ms."""
+    ours, ours_cpu, unsliced_cpu, base_cpu, whole = [], [], [], [], []
     for name, command, tag in cases:
         state = state_for(tag)
         facts, concerns, hint = solver_inputs(command, state)
@@ -141,14 +142,17 @@ def time_group(cases, repeat, per_case=None):
             ours.append(1000 * (time.perf_counter() - t0))
             ours_cpu.append(1000 * (time.process_time() - c0))
             c0 = time.process_time()
-            solve(facts, ("places", "manipulation"), 1)
+            solve(facts, concerns, hint, sliced=False)
+            unsliced_cpu.append(1000 * (time.process_time() - c0))
+            c0 = time.process_time()
+            solve(facts, ("places", "manipulation"), 1, sliced=False)
             base_cpu.append(1000 * (time.process_time() - c0))
             t0, c0 = time.perf_counter(), time.process_time()
             plan(command, state)
             whole.append(1000 * (time.perf_counter() - t0))
             if per_case is not None:
                 per_case.setdefault(name, []).append(1000 * (time.process_time() - c0))
-    return ours, ours_cpu, base_cpu, whole
+    return ours, ours_cpu, unsliced_cpu, base_cpu, whole
 
 
 FIRST_CALL = """
@@ -366,19 +370,22 @@ def main() -> int:
           "judged on process CPU time (what one solve costs on a core of its own)")
     print()
     print(f"{'group':<12}{'cases':>6}{'wall med':>10}{'wall p95':>10}{'cpu med':>9}{'cpu p95':>9}"
-          f"{'plan() med':>12}{'base cpu':>10}{'speed-up':>10}{'target':>8}{'':>6}")
+          f"{'plan() med':>12}{'unsliced':>10}{'base cpu':>10}{'speed-up':>10}{'target':>8}{'':>6}")
     ok = True
     per_case: dict[str, list[float]] = {}
     for name, cases, target in (("one verb", ONE_VERB, 20.0), ("three verbs", THREE_VERB, 100.0)):
-        ours, cpu, base, whole = time_group(cases, args.repeat, per_case)
+        ours, cpu, unsliced, base, whole = time_group(cases, args.repeat, per_case)
         hit = pct(cpu, 0.95) <= target
         ok &= hit
         print(f"{name:<12}{len(cases):>6}{statistics.median(ours):>8.1f}ms{pct(ours, 0.95):>8.1f}ms"
               f"{statistics.median(cpu):>7.1f}ms{pct(cpu, 0.95):>7.1f}ms"
-              f"{statistics.median(whole):>10.1f}ms{statistics.median(base):>8.1f}ms"
+              f"{statistics.median(whole):>10.1f}ms{statistics.median(unsliced):>8.1f}ms"
+              f"{statistics.median(base):>8.1f}ms"
               f"{statistics.median(base) / statistics.median(cpu):>9.2f}x{target:>6.0f}ms"
               f"{'ok' if hit else 'MISS':>6}")
-    print(f"(base: every program part grounded, horizon grown from one step; speed-up on CPU medians)")
+    print("(cpu and unsliced: the planner's program parts and horizon, with and without the rules that\n"
+          " cannot apply to the facts left out (planning/tasks/slicing.py); base: every rule of every\n"
+          " program part grounded, horizon grown from one step; speed-up: base over cpu, medians)")
     print()
     print(f"{'audited verb':<20}{'plan() cpu med':>16}{'p95':>9}{'target':>8}")
     for name in AUDITED:

@@ -16,7 +16,7 @@ from .facts import (ENTRANCE_WORDS, V2_VERBS, Scene, along_the_way, away_from_th
 from .model import Plan, PlannedAction
 from .realise import Realiser
 from .robot import DATA_DIR, normalise_state
-from .solver import MAX_STEPS, solve
+from .solver import MAX_STEPS, prepare_slicing, solve
 from .worldview import default_world, view_of
 
 
@@ -161,7 +161,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
 def warm_up(world: Any = None) -> float:
     """Do now, once per process, what the first Command that needs the world would otherwise pay
     for (load the shipped world, build its floors' route planners, compile the Command schema,
-    ground the encodings once), e.g. at service start. Returns the seconds it took."""
+    read the encodings' rules for slicing and ground them once), e.g. at service start. Returns the seconds it took."""
     import time
 
     from planning.paths import prepare
@@ -173,5 +173,6 @@ def warm_up(world: Any = None) -> float:
     world = default_world() if world is None else world
     prepare(world)
     view_of(world).located_places()
+    prepare_slicing()
     plan({"actions": [{"verb": "Turn", "direction": "left", "angle_deg": 90}]}, None, world)
     return time.perf_counter() - t0

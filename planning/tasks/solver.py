@@ -1,15 +1,19 @@
 """The incremental clingo loop: ground base once, then step(t)/derive(t)/check(t) for a growing
 horizon (4, 8, 16, ... steps, each batch in one ground call) until the goal query at the horizon
 holds. Plans are a prefix of busy steps, so minimising the busy steps (``#minimize`` priority 2)
-finds the shortest plan within the horizon, and then the fastest (priority 1)."""
+finds the shortest plan within the horizon, and then the fastest (priority 1). Only the rules
+that may apply to a solve's facts are grounded (slicing.py)."""
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
 
 import clingo
 from clingo import ast
+
+from .slicing import Slicer
 
 ENCODINGS = Path(__file__).resolve().parent / "encodings"
 PROGRAM_FILES = ("robot.lp", "command.lp", "dynamics.lp", "plan.lp")
@@ -38,7 +42,10 @@ def _parse_program() -> dict[str, list[ast.AST]]:
 
     def keep(stmt: ast.AST) -> None:
         nonlocal current
-        if stmt.ast_type == ast.ASTType.Program:
+        kind = stmt.ast_type
+        if kind == ast.ASTType.Comment:
+            return                          # clingo 5.8 parses comments as statements: each costs an add
+        if kind == ast.ASTType.Program:
             current = next((c for c in CONCERNS if stmt.name.startswith(c)), "")
         by_concern.setdefault(current, []).append(stmt)
 
@@ -49,6 +56,23 @@ def _parse_program() -> dict[str, list[ast.AST]]:
 
 
 _PROGRAM = _parse_program()
+_SLICERS: dict[tuple[str, ...], Slicer] = {}
+
+
+def _slicer(concerns: Sequence[str]) -> Slicer:
+    key = tuple(concerns)
+    slicer = _SLICERS.get(key)
+    if slicer is None:
+        slicer = _SLICERS[key] = Slicer([s for c in ("", *key) for s in _PROGRAM.get(c, ())])
+    return slicer
+
+
+def prepare_slicing() -> None:
+    """Read the encodings' rules for slicing now (about a tenth of a second, once per process)
+    for every combination of concerns, not in the first solve that needs each."""
+    for n in range(len(CONCERNS) + 1):
+        for key in itertools.combinations(CONCERNS, n):
+            _slicer(key)
 
 
 def _errors(ctl: clingo.Control) -> list[tuple[int, clingo.Symbol]]:
@@ -60,17 +84,19 @@ def _errors(ctl: clingo.Control) -> list[tuple[int, clingo.Symbol]]:
 
 
 def solve(facts: Iterable[clingo.Symbol], concerns: Sequence[str] = CONCERNS,
-          first_horizon: int = FIRST_HORIZON, max_steps: int = MAX_STEPS) -> Solution:
+          first_horizon: int = FIRST_HORIZON, max_steps: int = MAX_STEPS, sliced: bool = True) -> Solution:
     """Plan for the given facts, grounding the program parts of ``concerns`` besides base, from
-    ``first_horizon`` steps (a guess at the plan length: too short costs a second ground call).
+    ``first_horizon`` steps (a guess at the plan length: too short costs a second ground call),
+    without the rules that cannot apply to the facts unless ``sliced`` is false.
 
     Returns a Solution with ``acts`` empty and ``errors`` set when the Command has static errors;
     ``steps == -1`` when no plan of at most ``max_steps`` exists."""
+    facts = list(facts)
     ctl = clingo.Control(["--opt-mode=opt", "--warn=none"])
     with ast.ProgramBuilder(ctl) as builder:
-        for concern in ("", *concerns):
-            for stmt in _PROGRAM.get(concern, ()):
-                builder.add(stmt)
+        slicer = _slicer(concerns)
+        for stmt in slicer.keep(facts) if sliced else slicer.statements:
+            builder.add(stmt)
     ctl.add("base", [], "".join(f"{s}.\n" for s in facts))
     ctl.ground([("base", [])] + [(c, []) for c in concerns])
     errors = _errors(ctl)
