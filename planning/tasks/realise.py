@@ -59,19 +59,30 @@ def _cut_short(route, o: dict[str, Any], standoff: float):
     from .worldview import RouteView
 
     wps = route.waypoints
+    size = o.get("size") or [0.1, 0.1, 0.1]
     for k in range(1, len(wps)):
         a, b = wps[k - 1], wps[k]
         if len(b) > 2 and (int(b[2]) != o["floor"] or int(a[2]) != int(b[2])):
             continue
+        # no point of a segment is nearer the footprint than the segment's bounding box is
+        gap_x = max(0.0, min(a[0], b[0]) - (o["x"] + size[0] / 2), (o["x"] - size[0] / 2) - max(a[0], b[0]))
+        gap_y = max(0.0, min(a[1], b[1]) - (o["y"] + size[1] / 2), (o["y"] - size[1] / 2) - max(a[1], b[1]))
+        if math.hypot(gap_x, gap_y) > standoff:
+            continue
         seg = math.hypot(b[0] - a[0], b[1] - a[1])
         n = max(int(seg / 0.05), 1)
-        for j in range(n + 1):
+        j = 0
+        while j <= n:
             x, y = a[0] + (b[0] - a[0]) * j / n, a[1] + (b[1] - a[1]) * j / n
             qx, qy = footprint_point(o, x, y)
-            if math.hypot(qx - x, qy - y) <= standoff:
+            d = math.hypot(qx - x, qy - y)
+            if d <= standoff:
                 kept = [list(w) for w in wps[:k]] + [[round(x, 3), round(y, 3)] + list(b[2:])]
                 length = sum(math.hypot(q[0] - p[0], q[1] - p[1]) for p, q in zip(kept, kept[1:]))
                 return RouteView(kept, length)
+            # the distance falls by at most one sample's spacing per sample: skip those that
+            # cannot be within the standoff yet
+            j += max(1, math.ceil((d - standoff) / (seg / n) * 0.999) - 1) if seg > 0 else n + 1
     return route
 
 
