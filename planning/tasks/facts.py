@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any, Optional
 
 from clingo import Function, Number, String, Symbol
@@ -633,6 +634,12 @@ def _floor_step(a: dict[str, Any]) -> bool:
 
 
 def robot_facts() -> list[Symbol]:
+    """The robot's limits, speeds and durations as facts (a fresh list; the same every call)."""
+    return list(_robot_facts())
+
+
+@lru_cache(maxsize=1)
+def _robot_facts() -> tuple[Symbol, ...]:
     r = robot_data()
     out = [fact("preferred_gait", r["preferred_gait"]), fact("lifted_gait", r["lifted_gait"]),
            fact("speed_max", r["speed_mm_s"]["max"]),
@@ -648,7 +655,7 @@ def robot_facts() -> list[Symbol]:
     out += [fact("speed_cap", int(n), int(v)) for n, v in r["speed_mm_s"]["max_by_lifted_limbs"].items()]
     out += [fact("turn_rate", g, int(v)) for g, v in r["turn_rate_deg_s"].items()]
     out += [fact("dur", Function(k), int(round(v * 1000))) for k, v in r["duration_s"].items()]
-    return out
+    return tuple(out)
 
 
 def state_facts(state: dict[str, Any]) -> list[Symbol]:

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Iterable, Sequence
 
@@ -67,6 +68,13 @@ def _slicer(concerns: Sequence[str]) -> Slicer:
     return slicer
 
 
+@lru_cache(maxsize=20_000)
+def _fact_text(s: clingo.Symbol) -> str:
+    """A fact as the parser reads it (writing a symbol is a call into clingo; most facts, the
+    robot's and the world's, come again in every solve)."""
+    return f"{s}.\n"
+
+
 def prepare_slicing() -> None:
     """Read the encodings' rules for slicing now (about a tenth of a second, once per process)
     for every combination of concerns, not in the first solve that needs each."""
@@ -97,7 +105,7 @@ def solve(facts: Iterable[clingo.Symbol], concerns: Sequence[str] = CONCERNS,
         slicer = _slicer(concerns)
         for stmt in slicer.keep(facts) if sliced else slicer.statements:
             builder.add(stmt)
-    ctl.add("base", [], "".join(f"{s}.\n" for s in facts))
+    ctl.add("base", [], "".join(map(_fact_text, facts)))
     ctl.ground([("base", [])] + [(c, []) for c in concerns])
     errors = _errors(ctl)
     if errors:
