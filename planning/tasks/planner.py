@@ -161,7 +161,8 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
 def warm_up(world: Any = None) -> float:
     """Do now, once per process, what the first Command that needs the world would otherwise pay
     for (load the shipped world, build its floors' route planners, compile the Command schema,
-    read the encodings' rules for slicing and ground them once), e.g. at service start. Returns the seconds it took."""
+    read the encodings' rules for slicing and ground them once), e.g. at service start. Returns
+    the seconds it took."""
     import time
 
     from planning.paths import prepare
