@@ -817,6 +817,10 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
             if loc is not None:
                 p = wv.canonical(tgt["name"])
                 out.append(fact("route_len", p, mm(est_m(loc.x, loc.y, loc.floor))))
+                # a302门口: what lies in a302 is what 去a302门口拿起包裹 finds there
+                word = next((w for w in ENTRANCE_WORDS if p.endswith(w) and len(p) > len(w)), None)
+                if word and wv.world.place(p[:-len(word)]) is not None:
+                    out.append(fact("entrance_of", p, p[:-len(word)]))
                 corridor = wv.location("走廊", loc.floor)
                 if corridor is not None:
                     out.append(fact("leave_len", p, mm(est_m(corridor.x, corridor.y, corridor.floor))))

@@ -41,7 +41,8 @@ PUBLIC_REASON = {"not_faster": "bad_value", "not_slower": "bad_value", "object_n
 
 HINTS = {"floors": ("the building's floors: {0}", "楼层只有 {1}"),
          "rooms": ("the rooms are {0}", "房间有 {1}"),
-         "similar": ("did you mean {0}?", "是不是 {1}？")}
+         "similar": ("did you mean {0}?", "是不是 {1}？"),
+         "where": ("at {0}", "在 {1}")}
 
 
 def place_hint(wv: Any, name: str, things: bool = False) -> tuple[str, str]:
@@ -55,6 +56,18 @@ def place_hint(wv: Any, name: str, things: bool = False) -> tuple[str, str]:
         return "", ""
     en, zh = HINTS[kind]
     return f" ({en.format(', '.join(names))})", f"（{zh.format(names, '、'.join(names))}）"
+
+
+def where_hint(wv: Any, name: str, n: int = 4) -> tuple[str, str]:
+    """The hint after "no NAME at PLACE": the places the world's NAMEs lie in (包裹 names the
+    可疑包裹 too, as in the facts)."""
+    places = list(dict.fromkeys(o["place"] for o in (wv.objects() if wv is not None else ())
+                                if o.get("place") and (o["name"] == name or name in o["name"])))
+    if not places:
+        return "", ""
+    en, zh = HINTS["where"]
+    shown = places[:n] + (["…"] if len(places) > n else [])
+    return f" ({en.format(', '.join(shown))})", f"（{zh.format(None, '、'.join(shown))}）"
 
 
 def reason_error(source: int, reason: Symbol, actions: list[dict[str, Any]], wv: Any = None) -> PlanningError:
@@ -71,6 +84,8 @@ def reason_error(source: int, reason: Symbol, actions: list[dict[str, Any]], wv:
     said = zh_reason(code, args)
     en_hint, zh_hint = place_hint(wv, args[0], code == "object_not_found") \
         if code in ("unknown_place", "object_not_found") and args else ("", "")
+    if code == "object_not_at" and args:
+        en_hint, zh_hint = where_hint(wv, args[0])
     return PlanningError(PUBLIC_REASON.get(code, code),
                          f"{verb} (action {source + 1}): {template.format(*args)}{en_hint}",
                          source, zh=f"{zh_step(verb, source)}：{said}{zh_hint}" if said else None)

@@ -375,7 +375,7 @@ def test_a_limb_moved_a_way_moves_its_tool_tip_from_where_it_is(world):
     """右臂往左移一点, 左臂抬高五厘米, 右臂向前伸十厘米: the tool tip moved that way from where the
     telemetry says it is (from the front point when the limb was down), kept in the workspace;
     it walked the whole robot before. The body still shifts by walking; a limb entering a place
-    is refused; 用左臂去a306拿包裹 walks and picks up with the left arm."""
+    is refused; 用左臂去a302拿包裹 walks and picks up with the left arm."""
     from interaction.language import parse
 
     lifted = {"gait": "1+5", "limbs": {"left_limb": "down", "right_limb": "lifted"},
@@ -400,7 +400,7 @@ def test_a_limb_moved_a_way_moves_its_tool_tip_from_where_it_is(world):
     with pytest.raises(PlanningError) as e:
         plan(cmd(act("MoveIn", use="right_limb", target=place("a306", relation="into"))), None, world)
     assert e.value.reason == "bad_use" and "手臂请说抬起、放下或伸出" in e.value.zh
-    said = parse("用左臂去a306拿包裹")
+    said = parse("用左臂去a302拿包裹")
     assert [(a.verb, a.use) for a in said.actions] == [("Move", None), ("PickUp", "left_limb")]
     assert plan(said.to_json(), None, world).actions[0].type == "follow_path"
     with pytest.raises(PlanningError) as e:
@@ -727,6 +727,27 @@ def test_take_out_what_is_said_to_be_in_the_box(world):
     assert [(a["type"], a.get("limb"), a.get("tool"), a.get("op")) for a in got] == \
         [(a["type"], a.get("limb"), a.get("tool"), a.get("op")) for a in named]
     assert got[0]["waypoints"][-1] == named[0]["waypoints"][-1]
+
+
+def test_a_thing_not_where_the_operator_sent_the_robot_is_refused_with_where_it_is(world):
+    """去a306拿起可疑包裹 when the 可疑包裹 lie in a302 and the lobby: refused, saying where they are
+    (it walked to a306 and then on to a302); at a room's door (去a302门口拿起可疑包裹) the room's
+    things count; with no place gone to first, the nearest is taken."""
+    from interaction.language import parse
+
+    with pytest.raises(PlanningError) as e:
+        plan(parse("去a306拿起可疑包裹").to_json(), None, world)
+    assert e.value.reason == "object_not_found" and e.value.source == 1
+    assert e.value.zh == "第2步（拿起）：a306没有可疑包裹：可疑包裹在别处（在 a302、大厅）"
+    assert "(at a302, 大厅)" in e.value.detail
+    parcel = next(o for o in world.objects if o["name"] == "可疑包裹" and o["place"] == "a302")
+    for said in ("去a302门口拿起可疑包裹", "去a302拿起可疑包裹", "拿起可疑包裹", "去三楼拿起可疑包裹"):
+        got = actions(parse(said).to_json(), None, world)
+        end = [a for a in got if a["type"] == "follow_path"][-1]["waypoints"][-1]
+        assert math.hypot(end[0] - parcel["x"], end[1] - parcel["y"]) < 2.0, said
+    # the paper's example: a306 has its 易燃物
+    got = actions(parse("去a306房间拿易燃物").to_json(), None, world)
+    assert got[0]["type"] == "follow_path" and ("tool", "close") in [(a["type"], a.get("op")) for a in got]
 
 
 def test_take_out_with_no_place_said(world):

@@ -133,10 +133,17 @@ ok(I, O) :- cand(I, O), not bad(I, O).
 dest_before(I, P) :- cmd(I, _), goto_target(J, P), J < I, not later_dest(J, I).
 later_dest(J, I) :- goto_target(J, _), goto_target(K, _), J < K, K < I, cmd(I, _).
 goto_target(J, P) :- cmd(J, ("Move"; "MoveIn"; "MoveBack")), real_place_target(J, P).
-local(I, O) :- ok(I, O), dest_before(I, P), object_in(O, P).
+local(I, O) :- ok(I, O), dest_before(I, P), dest_holds(P, O).
+dest_holds(P, O) :- object_in(O, P).
+dest_holds(P, O) :- entrance_of(P, R), object_in(O, R).
 has_local(I) :- local(I, _).
 pick(I, O) :- local(I, O).
-pick(I, O) :- ok(I, O), not has_local(I).
+pick(I, O) :- ok(I, O), not has_local(I), not not_at_dest(I, _).
+% 去a306拿起可疑包裹 when none lies in a306: say so (it walked to a306 and then on to the one in
+% a302); the operator named where the thing is, and only a place said with it (a302的) or no
+% place gone to first lets another one do
+not_at_dest(I, P) :- dest_before(I, P), not generic_place(P), cmd_object(I, _), not cmd_object_at(I, _),
+                     not obj_held(I), ok(I, _), not has_local(I).
 obj(I, O) :- cmd_object(I, N), held(O, N).
 obj(I, O) :- pick(I, O), not obj_held(I), not nearer_pick(I, O).
 nearer_pick(I, O) :- pick(I, O), object_rank(O, R), pick(I, O2), object_rank(O2, R2), (R2, O2) < (R, O).
@@ -155,7 +162,8 @@ obj(I, O) :- cmd(I, "PutDown"), not cmd_object(I, _), not cmd_use(I, _), carried
 obj(I, O) :- cmd(I, "PutDown"), not cmd_object(I, _), use_limb(I, "left_limb"), carried_into(I, O).
 
 error(I, object_not_found(N)) :- cmd_object(I, N), needs_object(I), not obj(I, _), not off_side(I),
-                                 not misplaced(I), not unknown_at(I, _).
+                                 not misplaced(I), not unknown_at(I, _), not not_at_dest(I, _).
+error(I, object_not_at(N, P)) :- cmd_object(I, N), needs_object(I), not_at_dest(I, P).
 % 把右边的箱子拿起来 when the only 箱子 is on the left: say so, not that there is none
 off_side(I) :- cmd_object_dir(I, D), side(D), cand(I, O), not out_of_place(I, O), not ok(I, _).
 out_of_place(I, O) :- cand(I, O), cmd_object_at(I, P), not object_in(O, P), not generic_place(P).
