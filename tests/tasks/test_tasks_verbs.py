@@ -745,6 +745,9 @@ def test_a_thing_not_where_the_operator_sent_the_robot_is_refused_with_where_it_
         got = actions(parse(said).to_json(), None, world)
         end = [a for a in got if a["type"] == "follow_path"][-1]["waypoints"][-1]
         assert math.hypot(end[0] - parcel["x"], end[1] - parcel["y"]) < 2.0, said
+    # a thing picked up before the place is gone to is carried there, not looked for there
+    got = actions(parse("拿起包裹然后去a301把包裹放进箱子").to_json(), None, world)
+    assert [a["source"] for a in got if a["type"] == "follow_path"][:2] == [0, 1]
     # the paper's example: a306 has its 易燃物
     got = actions(parse("去a306房间拿易燃物").to_json(), None, world)
     assert got[0]["type"] == "follow_path" and ("tool", "close") in [(a["type"], a.get("op")) for a in got]
