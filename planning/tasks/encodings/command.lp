@@ -145,7 +145,8 @@ pick(I, O) :- ok(I, O), not has_local(I), not not_at_dest(I, _).
 % 包裹放进箱子) is no thing to find there.
 not_at_dest(I, P) :- dest_before(I, P), not generic_place(P), cmd_object(I, _), needs_object(I),
                      not cmd_object_at(I, _), not obj_held(I), not grabbed_before(I), ok(I, _), not has_local(I).
-grabbed_before(I) :- cmd_object(I, N), cmd(J, ("Clamp"; "PickUp"; "TakeOut"; "Take")), J < I, cmd_object(J, N).
+grabbed_before(I) :- cmd_object(I, N), cmd(J, ("Clamp"; "PickUp"; "TakeOut"; "Take")), J < I, cmd_object(J, N),
+                     not changed_between(J, I).
 obj(I, O) :- cmd_object(I, N), held(O, N).
 obj(I, O) :- pick(I, O), not obj_held(I), not nearer_pick(I, O).
 nearer_pick(I, O) :- pick(I, O), object_rank(O, R), pick(I, O2), object_rank(O2, R2), (R2, O2) < (R, O).
