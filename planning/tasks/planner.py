@@ -72,7 +72,8 @@ def where_hint(wv: Any, name: str, n: int = 4) -> tuple[str, str]:
 
 def reason_error(source: int, reason: Symbol, actions: list[dict[str, Any]], wv: Any = None) -> PlanningError:
     """The PlanningError for a reason term of the encodings (``unknown_place("a999")`` ...);
-    with the world's view ``wv``, an unknown place says which names are close to it."""
+    with the world's view ``wv``, an unknown place says which names are close to it, and a thing
+    not at a place where the world's ones are."""
     code = reason.name
     args = [_arg(a) for a in reason.arguments]
     if code in ("speed_over_limit", "rotate_over_limit"):
