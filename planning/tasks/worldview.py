@@ -116,7 +116,8 @@ class WorldView:
                 spots.update({a.lower(): wp.name for a in wp.entry.aliases if len(a) > 1})
         if things:
             spots.update({o["name"].lower(): o["name"] for o in self.world.objects})
-        close = difflib.get_close_matches(word, list(spots), n=n * 3, cutoff=0.5)
+        # the word itself is no suggestion (打开那个箱子 + 1Right with the only 箱子 on the left)
+        close = [c for c in difflib.get_close_matches(word, list(spots), n=n * 3 + 1, cutoff=0.5) if c != word]
         seen: dict[str, str] = {}
         for c in close:
             seen.setdefault(spots[c], c)

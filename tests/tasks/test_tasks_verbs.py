@@ -7,6 +7,7 @@ from helpers_tasks import act, cmd, in_front_of, kinds, lifted, obj, place
 
 from planning.paths import route
 from planning.tasks import PlanningError, plan
+from planning.tasks.worldview import view_of
 from planning.world import load_world
 
 
@@ -751,6 +752,19 @@ def test_a_thing_not_where_the_operator_sent_the_robot_is_refused_with_where_it_
     # the paper's example: a306 has its 易燃物
     got = actions(parse("去a306房间拿易燃物").to_json(), None, world)
     assert got[0]["type"] == "follow_path" and ("tool", "close") in [(a["type"], a.get("op")) for a in got]
+
+
+def test_a_thing_pointed_at_on_the_wrong_side_is_refused_for_its_side(world):
+    """去a306拿起那个东西 + 1Left when a306's things lie on the robot's right, 打开那个箱子 + 1Right
+    with the only near 箱子 on the left: the side is what is wrong (it said "no 东西 at a306",
+    and "object not found: 箱子 (did you mean 箱子, 桌子?)")."""
+    for c, said in [(cmd(act("Move", target=place("a306")), act("PickUp", object=obj("东西", dir="left"))),
+                     "PickUp (action 2): no 东西 on the left"),
+                    (cmd(act("Loosen", object=obj("箱子", dir="right"))), "Loosen (action 1): no 箱子 on the right")]:
+        with pytest.raises(PlanningError) as e:
+            plan(c, None, world)
+        assert e.value.reason == "object_not_found" and e.value.detail.startswith(said), e.value.detail
+    assert "箱子" not in view_of(world).similar_places("箱子", things=True)[1]
 
 
 def test_take_out_with_no_place_said(world):

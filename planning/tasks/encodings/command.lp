@@ -166,7 +166,10 @@ obj(I, O) :- cmd(I, "PutDown"), not cmd_object(I, _), use_limb(I, "left_limb"), 
 
 error(I, object_not_found(N)) :- cmd_object(I, N), needs_object(I), not obj(I, _), not off_side(I),
                                  not misplaced(I), not unknown_at(I, _), not not_at_dest(I, _).
-error(I, object_not_at(N, P)) :- cmd_object(I, N), needs_object(I), not_at_dest(I, P).
+error(I, object_not_at(N, P)) :- cmd_object(I, N), needs_object(I), not_at_dest(I, P), not dest_off_side(I).
+% 去a306拿起那个东西 + 1Left when a306's things lie on the robot's right: the side is what is wrong
+dest_off_side(I) :- not_at_dest(I, P), cmd_object_dir(I, D), side(D), cand(I, O), dest_holds(P, O).
+error(I, object_not_on_side(N, D)) :- cmd_object(I, N), needs_object(I), dest_off_side(I), cmd_object_dir(I, D).
 % 把右边的箱子拿起来 when the only 箱子 is on the left: say so, not that there is none
 off_side(I) :- cmd_object_dir(I, D), side(D), cand(I, O), not out_of_place(I, O), not ok(I, _).
 out_of_place(I, O) :- cand(I, O), cmd_object_at(I, P), not object_in(O, P), not generic_place(P).
@@ -205,7 +208,9 @@ pre(I, in_reach(L, T)) :- cmd(I, "Observe"), tgt(I, T), not cmd_use(I, "speculum
 
 needs_object(I) :- cmd(I, V), V = ("Cut"; "Clamp"; "PickUp"; "Take"; "TakeOut").
 % 打开灯: a Loosen of a thing the world does not have (it opened the clamp)
-error(I, object_not_found(N)) :- cmd(I, "Loosen"), cmd_object(I, N), not obj(I, _).
+error(I, object_not_found(N)) :- cmd(I, "Loosen"), cmd_object(I, N), not obj(I, _), not off_side(I).
+error(I, object_not_on_side(N, D)) :- cmd(I, "Loosen"), cmd_object(I, N), not obj(I, _), off_side(I),
+                                      cmd_object_dir(I, D).
 error(I, missing("object")) :- needs_object(I), not cmd_object(I, _), not obj(I, _), not tool_only(I, _, _).
 
 % The posture verbs name the tool and no object (Fist: "close the clamp", TwoTogether: "close
