@@ -111,6 +111,10 @@ class Realiser:
         self.out: list[tuple[str, dict[str, Any], int, float]] = []
         # where each limb's tool tip is (body frame), for a nudge: the telemetry's, then each reach's
         self.tips: dict[str, tuple[float, float, float]] = dict(st.get("reach") or {})
+        # what each limb last reached, and the object the clamp holds: a thing let go lies where
+        # the clamp let it go (the one held at the start has no place of its own till then)
+        self.reached: dict[str, str] = {}
+        self.held: Optional[str] = "held" if "held" in scene.objects else None
 
     # -- emitting ------------------------------------------------------------------------
     def emit(self, kind: str, params: dict[str, Any], source: int, est: Optional[float] = None) -> None:
@@ -235,6 +239,19 @@ class Realiser:
         self.emit("limb_reach", {"limb": limb, "x": round(x, 3), "y": round(y, 3), "z": round(z, 3)},
                   source)
         self.tips[limb] = (x, y, z)
+        self.reached[limb] = target
+
+    def clamp(self, op: str) -> None:
+        """Keep track of what the clamp holds; a thing let go is put where the clamp is."""
+        if op == "close" and self.reached.get("left_limb") in self.scene.objects:
+            self.held = self.reached["left_limb"]
+        elif op == "open" and self.held is not None:
+            x, y, _ = self.tips.get("left_limb") or robot_data()["reach_points"]["front"]
+            c, s = math.cos(math.radians(self.pose.yaw)), math.sin(math.radians(self.pose.yaw))
+            o = self.scene.objects[self.held]
+            self.scene.objects[self.held] = dict(o, x=self.pose.x + x * c - y * s, y=self.pose.y + x * s + y * c,
+                                                  z=0.0, floor=self.pose.floor)
+            self.held = None
 
     # -- one atom ------------------------------------------------------------------------
     def act(self, prim: Symbol, source: int) -> None:
@@ -262,6 +279,8 @@ class Realiser:
             self.tips.pop(_str(args[0]), None)      # down, or in its lifted pose: not where it reached
         elif name == "tool":
             self.emit("tool", {"tool": _str(args[0]), "op": _str(args[1])}, source)
+            if _str(args[0]) == "clamp":
+                self.clamp(_str(args[1]))
         elif name == "body_height":
             level = _str(args[0])
             self.body_z = robot_data()["body_height_m"][level]

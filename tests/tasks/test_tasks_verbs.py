@@ -767,6 +767,24 @@ def test_a_thing_pointed_at_on_the_wrong_side_is_refused_for_its_side(world):
     assert "箱子" not in view_of(world).similar_places("箱子", things=True)[1]
 
 
+def test_a_thing_set_down_is_picked_up_again_where_it_was_set_down(world):
+    """Holding 危险品: 放下危险品, 走两米, 再拿起危险品. The one held at the start had no place of its own,
+    so going up to it again raised KeyError; it lies where the clamp let it go."""
+    st = lifted("left_limb", holding="危险品", pose={"x": 20, "y": 8, "yaw": 180}, floor=5)
+    got = actions(cmd(act("PutDown", object=obj("危险品")), act("TakeOut", use="left_limb", object=obj("危险品"))),
+                  st, world)
+    assert [a["type"] for a in got if a["type"] in ("walk", "follow_path")] == []
+    got = actions(cmd(act("PutDown", object=obj("危险品")), act("Move", direction="forward", distance={"m": 2}),
+                      act("PickUp", object=obj("危险品"))), st, world)
+    walks = [(a["type"], a.get("heading_deg", a.get("angle_deg")), a.get("distance_m")) for a in got
+             if a["type"] in ("walk", "turn")]
+    assert walks[0] == ("walk", 0.0, 2.0)
+    # back to it: set down a limb's reach ahead, it lies behind the robot after the 2 m, so the robot
+    # turns round and walks back that far less the standoff
+    assert walks[1][0] == "turn" and abs(abs(walks[1][1]) - 180) < 5
+    assert walks[2][0] == "walk" and 1.0 < walks[2][2] < 2.0
+
+
 def test_take_out_with_no_place_said(world):
     """去a306把危险品拿出来: no source is said, so the object comes out of where it is, the one in
     the room the Command went to (there is another 危险品 in a506); it was 'which target'."""
