@@ -33,8 +33,10 @@ def test_carry_on_in_the_console_after_a_stop(robot):
             await c.expect("state")
             await c.send({"type": "command", "text": "快速向前走1米", "robot": "sim-1"})
             iid = (await c.expect("dispatched"))["interaction"]["id"]
+            # stopped once it has gone some way (stopped at once, nothing is walked: 继续 walks it all)
             await c.expect("interaction", where=lambda m: m["interaction"]["id"] == iid
-                           and m["interaction"]["actions"][0]["status"] == "running")
+                           and m["interaction"]["actions"][0]["status"] == "running"
+                           and m["interaction"]["actions"][0]["progress"] >= 0.1)
             await c.send({"type": "stop"})
             await c.until_status(iid, statuses=("cancelled",))
             await c.send({"type": "command", "text": "继续", "robot": "sim-1"})
