@@ -80,9 +80,9 @@ def _cut_short(route, o: dict[str, Any], standoff: float):
                 kept = [list(w) for w in wps[:k]] + [[round(x, 3), round(y, 3)] + list(b[2:])]
                 length = sum(math.hypot(q[0] - p[0], q[1] - p[1]) for p, q in zip(kept, kept[1:]))
                 return RouteView(kept, length)
-            # the distance falls by at most one sample's spacing per sample: skip those that
+            # the distance falls by at most one spacing (seg / n) per sample: skip the samples that
             # cannot be within the standoff yet
-            j += max(1, math.ceil((d - standoff) / (seg / n) * 0.999) - 1) if seg > 0 else n + 1
+            j += max(1, int((d - standoff) * n / seg)) if seg > 0 else n + 1
     return route
 
 
