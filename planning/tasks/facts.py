@@ -70,6 +70,7 @@ class Scene:
     objects: dict[str, dict[str, Any]] = field(default_factory=dict)
     containers: set[str] = field(default_factory=set)
     nudges: dict[str, tuple[float, float, float]] = field(default_factory=dict)    # limb_nudges
+    seen: dict[int, "SideView"] = field(default_factory=dict)      # side_views, by action
 
     @property
     def floor(self) -> Optional[int]:
@@ -739,6 +740,78 @@ def _sides(b: float) -> list[str]:
     return out
 
 
+TURN_SENSE = {"left": 1, "counterclockwise": 1, "right": -1, "clockwise": -1}
+CRAB_HEADING = {"forward": 0.0, "left": 90.0, "right": -90.0, "backward": 180.0}
+
+
+@dataclass
+class SideView:
+    """Where the robot will stand when an action's turn comes, to judge the side of a thing from
+    (去a306拿起左边的东西: the left as the robot stands in a306)."""
+
+    x: float
+    y: float
+    yaw: float
+    floor: Optional[int]
+    place: Optional[str]      # the last place gone to before it, for the refusal's words
+
+
+def side_views(actions: list[dict[str, Any]], scene: Scene) -> dict[int, SideView]:
+    """For each action whose object has a side (said or pointed at) and comes after the robot has
+    been sent somewhere or turned: the pose it will have then. A place gone to ends on its route's
+    last leg, facing along it, as the realiser leaves it; a turn turns it, a walk by a distance
+    shifts it (the gaits walk sideways without turning). Going up to a thing is not followed (it
+    leaves the robot about where it was). Actions judged from where the robot stands now are left
+    out, and so is every action after a route that cannot be found (planning reports that)."""
+    wv = scene.world
+    wanted = [i for i, a in enumerate(actions)
+              if i > 0 and (a.get("object") or {}).get("dir") in CRAB_HEADING]
+    if wv is None or not wanted:
+        return {}
+    p = scene.state["pose"]
+    x, y, yaw = float(p["x"]), float(p["y"]), float(p["yaw"])
+    floor = scene.floor if scene.floor is not None else wv.world.start.get("floor")
+    place: Optional[str] = None
+    moved = False
+    out: dict[int, SideView] = {}
+    little = robot_data()["distance_m"]
+    for i, a in enumerate(actions[:max(wanted)]):
+        verb, tgt = a["verb"], a.get("target")
+        if verb in ("Move", "MoveIn", "MoveBack", "Observe") and tgt and tgt.get("kind") != "object":
+            name = wv.canonical(tgt["name"])
+            spot = spot_of(name, scene.state)
+            if spot is None and (wv.world.place(name) is None or name in wv.generic_places()):
+                pass
+            elif spot is None and name in wv.places_at(x, y, floor):
+                place = name                      # already there: no route
+            else:
+                goal: Any = name if spot is None else (spot[0], spot[1], spot[2] if spot[2] is not None else floor)
+                try:
+                    r = wv.route((x, y, floor), goal, name)
+                except PlanningError:
+                    break
+                (x1, y1, *f), prev = r.waypoints[-1], r.waypoints[-2] if len(r.waypoints) > 1 else None
+                if prev is not None and (prev[0], prev[1]) != (x1, y1):
+                    yaw = math.degrees(math.atan2(y1 - prev[1], x1 - prev[0]))
+                x, y, floor, place, moved = float(x1), float(y1), int(f[0]) if f else floor, name, True
+        elif verb == "Turn" and a.get("direction") in TURN_SENSE:
+            dist = a.get("distance") or {}
+            angle = a.get("angle_deg") or (robot_data()["little_turn_deg"] if dist.get("amount") == "little"
+                                           else robot_data()["default_turn_deg"])
+            yaw, moved = norm_deg(yaw + TURN_SENSE[a["direction"]] * abs(float(angle))), True
+        elif verb == "TurnAround" or (verb == "Turn" and a.get("direction") == "backward"):
+            yaw, moved = norm_deg(yaw + 180.0), True
+        elif verb in ("Move", "MoveBack") and not tgt and a.get("direction") in CRAB_HEADING:
+            dist = a.get("distance") or {}
+            d = dist.get("m") if "m" in dist else little["step"] * dist["steps"] if "steps" in dist \
+                else little["little"] if dist.get("amount") == "little" else little["default_move"]
+            b = math.radians(yaw + CRAB_HEADING[a["direction"]])
+            x, y, moved = x + float(d) * math.cos(b), y + float(d) * math.sin(b), True
+        if i + 1 in wanted and moved:
+            out[i + 1] = SideView(x, y, yaw, floor, place)
+    return out
+
+
 def footprint_point(o: dict[str, Any], x: float, y: float) -> tuple[float, float]:
     """The point of an object's (axis-aligned) footprint nearest to (x, y): where a limb works on it."""
     size = o.get("size") or [0.1, 0.1, 0.1]
@@ -831,6 +904,8 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
     said_at = {a["object"]["at"]["name"] for a in actions if (a.get("object") or {}).get("at")}
     out += [fact("known_thing", n) for n in sorted(said_at & things)]
     exact = {o["name"] for o in objects} & names
+    scene.seen = side_views(actions, scene)
+    out += [fact("side_seen", i) for i in scene.seen]
     aliases: list[tuple[Symbol, str]] = []
     for k, o in enumerate(objects):
         oid = Function("o", [Number(k)])
@@ -879,6 +954,10 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
         if o["floor"] == floor:
             out += [fact("object_side", oid, s) for s in _sides(side)]
             out += [fact("init", fact("in_reach", limb, oid)) for limb in limbs_reaching(state, o)]
+        for i, v in scene.seen.items():
+            if o["floor"] == v.floor:
+                b = norm_deg(math.degrees(math.atan2(o["y"] - v.y, o["x"] - v.x)) - v.yaw)
+                out += [fact("side_from", i, oid, s) for s in _sides(b)]
     out += [fact("object", oid, w) for oid, w in aliases]
     scene.containers = containers
     return out

@@ -6,7 +6,7 @@ import uuid
 from functools import lru_cache
 from typing import Any, Optional
 
-from clingo import Symbol
+from clingo import Function, String, Symbol
 
 from .errors import PlanningError, zh_reason, zh_step
 from .facts import (ENTRANCE_WORDS, V2_VERBS, Scene, along_the_way, away_from_things, carry_to_places, come_back,
@@ -35,6 +35,7 @@ def _arg(s: Symbol) -> str:
 
 # reason terms of the encodings that the API reports under a broader code
 PUBLIC_REASON = {"not_faster": "bad_value", "not_slower": "bad_value", "object_not_on_side": "object_not_found",
+                 "object_not_on_side_at": "object_not_found",
                  "object_not_at": "object_not_found", "loosen_not_held": "not_holding",
                  "limb_move": "bad_use"}
 
@@ -157,7 +158,12 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
     sol = solve(facts, concerns(actions, st), horizon_hint(actions))
     if sol.errors:
-        raise reason_error(from_said(sol.errors[0][0]), sol.errors[0][1], said, scene.world)
+        i, reason = sol.errors[0]
+        seen = scene.seen.get(i)
+        if reason.name == "object_not_on_side" and seen is not None and seen.place:
+            # 去a306拿起左边的东西: the left as the robot will stand in a306
+            reason = Function("object_not_on_side_at", [*reason.arguments, String(seen.place)])
+        raise reason_error(from_said(i), reason, said, scene.world)
     if sol.steps < 0:
         raise PlanningError("no_plan", f"no plan of at most {MAX_STEPS} actions reaches every goal",
                             zh=zh_reason("no_plan", [MAX_STEPS]))

@@ -755,11 +755,11 @@ def test_a_thing_not_where_the_operator_sent_the_robot_is_refused_with_where_it_
 
 
 def test_a_thing_pointed_at_on_the_wrong_side_is_refused_for_its_side(world):
-    """去a306拿起那个东西 + 1Left when a306's things lie on the robot's right, 打开那个箱子 + 1Right
-    with the only near 箱子 on the left: the side is what is wrong (it said "no 东西 at a306",
-    and "object not found: 箱子 (did you mean 箱子, 桌子?)")."""
-    for c, said in [(cmd(act("Move", target=place("a306")), act("PickUp", object=obj("东西", dir="left"))),
-                     "PickUp (action 2): no 东西 on the left"),
+    """去a309拿起那个东西 + 1Left when a309's one thing lies on the robot's right there, 打开那个箱子
+    + 1Right with the only near 箱子 on the left: the side is what is wrong (it said "no 东西 at
+    a306", and "object not found: 箱子 (did you mean 箱子, 桌子?)")."""
+    for c, said in [(cmd(act("Move", target=place("a309")), act("PickUp", object=obj("东西", dir="left"))),
+                     "PickUp (action 2): no 东西 on the left of the robot at a309"),
                     (cmd(act("Loosen", object=obj("箱子", dir="right"))), "Loosen (action 1): no 箱子 on the right")]:
         with pytest.raises(PlanningError) as e:
             plan(c, None, world)
@@ -961,3 +961,46 @@ def test_move_to_an_object_and_look_into_it_with_the_speculum(world):
     c = cmd(act("Observe", use="speculum", target=place("门缝", kind="object", relation="in")))
     got = actions(c, in_front_of(world, "门缝", floor=3), world)
     assert [a["type"] for a in got] == ["set_gait", "limb_lift", "limb_reach", "tool", "observe"]
+
+
+def _grasped(got, world):
+    """The world object nearest the clamp's tip when the plan first closes it, following the
+    plan's routes, turns and walks as the robot would (yaw 0 = +x, counterclockwise)."""
+    x, y, yaw = 7.0, 8.0, 0.0
+    for a in got:
+        if a["type"] == "follow_path":
+            (x0, y0, *_), (x, y, *_) = a["waypoints"][-2:]
+            yaw = math.degrees(math.atan2(y - y0, x - x0))
+        elif a["type"] == "turn":
+            yaw += a["angle_deg"]
+        elif a["type"] == "walk":
+            b = math.radians(yaw + a["heading_deg"])
+            x, y = x + a["distance_m"] * math.cos(b), y + a["distance_m"] * math.sin(b)
+        elif a["type"] == "tool" and a["op"] == "close":
+            tip = (x + 0.37 * math.cos(math.radians(yaw)), y + 0.37 * math.sin(math.radians(yaw)))
+            return min(world.objects, key=lambda o: math.hypot(o["x"] - tip[0], o["y"] - tip[1]))
+    return None
+
+
+def test_a_side_after_a_place_gone_to_is_seen_as_the_robot_stands_there(world):
+    """去a306拿起左边的东西: the left as the robot stands in a306 when it gets there, facing along
+    its route's last leg, not as it stands at the start (where both of a306's things lie on its
+    right, so the left was refused). A turn after the place turns the sides with it."""
+    from interaction.language import parse
+
+    for said, want in [("去a306拿起左边的东西", "危险品"), ("去a306拿起右边的东西", "易燃物"),
+                       ("去a306然后掉头然后拿起左边的东西", "易燃物"), ("去a306然后掉头然后拿起右边的东西", "危险品"),
+                       ("去a306然后往左走一米然后拿起左边的东西", "危险品")]:
+        o = _grasped(actions(parse(said).to_json(), None, world), world)
+        assert o is not None and o["name"] == want and o["place"] == "a306", (said, o)
+    with pytest.raises(PlanningError) as e:
+        plan(parse("去a306拿起左边的易燃物").to_json(), None, world)
+    assert e.value.reason == "object_not_found" and e.value.source == 1
+    assert e.value.zh == "第2步（拿起）：到a306时左边没有易燃物：易燃物在机器人的其他方向"
+    assert e.value.detail.startswith("PickUp (action 2): no 易燃物 on the left of the robot at a306")
+    # with no place gone to the sides are the robot's now, and a turn first turns them
+    assert _grasped(actions(parse("拿起左边的箱子").to_json(), None, world), world)["name"] == "箱子"
+    with pytest.raises(PlanningError) as e:
+        plan(parse("掉头然后拿起左边的箱子").to_json(), None, world)
+    assert e.value.zh == "第2步（拿起）：左边没有箱子：箱子在机器人的其他方向"
+    assert _grasped(actions(parse("掉头然后拿起右边的箱子").to_json(), None, world), world)["name"] == "箱子"

@@ -126,7 +126,9 @@ locomotion_kind(walk; turn).
 % that name, filtered by the place and the side the Command gives, nearest first.
 cand(I, O) :- cmd_object(I, N), object(O, N).
 bad(I, O) :- cand(I, O), cmd_object_at(I, P), not object_in(O, P), not generic_place(P).
-bad(I, O) :- cand(I, O), cmd_object_dir(I, D), side(D), not object_side(O, D).
+% the side as the robot will stand when the action's turn comes (facts.side_views), else as it stands now
+bad(I, O) :- cand(I, O), cmd_object_dir(I, D), side(D), not side_seen(I), not object_side(O, D).
+bad(I, O) :- cand(I, O), cmd_object_dir(I, D), side(D), side_seen(I), not side_from(I, O, D).
 bad(I, O) :- cand(I, O), object_target(I, T), cmd(I, "TakeOut"), not object_in(O, T).
 ok(I, O) :- cand(I, O), not bad(I, O).
 % after "go to a306", "pick up the 易燃物" means the one in a306 when there is one there
