@@ -467,8 +467,10 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
       or the bottom floor, a PlanningError ``no_route`` names the floors there are (its source:
       ``origin[i]``, the Command action the i-th comes from, when given).
 
-    Any other action is unchanged, and so is an entrance of a place the world does not know, or
-    a bare one with no room to take it from (planning reports those)."""
+    Sides and "ahead" are the robot's as it will stand when the action comes (PoseTrack):
+    掉头然后走到走廊尽头 is the end ahead after turning round. Any other action is unchanged, and so
+    is an entrance of a place the world does not know, or a bare one with no room to take it from
+    (planning reports those)."""
     if wv is None:
         return actions
     from planning.world.world import ENTRANCE
@@ -480,48 +482,60 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
         return wp if enter else wv.world.place(wp.name + ENTRANCE) or wp
 
     pose, floor = state["pose"], state.get("floor")
-    pose_floor = floor      # pointing and "ahead" are seen from where the robot stands now
+    # pointing and "ahead" are seen from where the robot will stand when the action comes
+    # (PoseTrack: after the places gone to and the turns before it), else from where it stands now
+    now = SideView(float(pose["x"]), float(pose["y"]), float(pose["yaw"]), floor, None)
+    track = PoseTrack(state, wv, floor) if any(
+        i > 0 and a.get("target") and (a["target"].get("dir") or "尽头" in a["target"]["name"])
+        for i, a in enumerate(actions)) else None
 
-    def door_towards(side: str):
-        """The 门口 of the nearest door on ``side`` of the robot (left, right, forward, backward),
-        on its floor; the side is that of the door itself, in the wall. Left or right, a door
-        ahead comes before one behind (in a corridor every door is nearly ahead or behind)."""
+    def door_towards(side: str, at: SideView):
+        """The 门口 of the nearest door on ``side`` of the robot at ``at`` (left, right, forward,
+        backward), on its floor; the side is that of the door itself, in the wall. Left or right,
+        a door ahead comes before one behind (in a corridor every door is nearly ahead or behind)."""
         best = None
         for wp in wv.world.places.values():
             room = wv.world.place(wp.name.removesuffix(ENTRANCE)) if wp.entry.category == "entrance" else None
-            loc = room.location_on(pose_floor) if room is not None else None
+            loc = room.location_on(at.floor) if room is not None else None
             if loc is None or not loc.doors:
                 continue
-            d, b = _bearing(state, loc.doors[0][0], loc.doors[0][1])
-            sides = _sides(b)
+            d = math.hypot(loc.doors[0][0] - at.x, loc.doors[0][1] - at.y)
+            sides = _sides(norm_deg(math.degrees(math.atan2(loc.doors[0][1] - at.y, loc.doors[0][0] - at.x)) - at.yaw))
             rank = (side in ("left", "right") and "forward" not in sides, d)
             if side in sides and (best is None or rank < best[0]):
                 best = (rank, wp)
         return best[1] if best else None
 
-    def end_ahead(corridor: Optional[str]):
+    def end_ahead(corridor: Optional[str], at: SideView):
         """The end of ``corridor`` (None: the one the robot is in) that lies ahead of the robot."""
         if corridor is None:
-            corridor = next((p for p in wv.places_at(pose["x"], pose["y"], pose_floor)
+            corridor = next((p for p in wv.places_at(at.x, at.y, at.floor)
                              if wv.world.place(p).entry.category == "corridor"), None)
         wp = wv.world.place(wv.canonical(corridor)) if corridor else None
         if wp is None:
             return None
-        yaw = math.radians(pose["yaw"])
-        ends = [(e, e.location_on(pose_floor)) for e in (wv.world.place(wp.name + w) for w in END_WORDS)
+        yaw = math.radians(at.yaw)
+        ends = [(e, e.location_on(at.floor)) for e in (wv.world.place(wp.name + w) for w in END_WORDS)
                 if e is not None]
         ends = [(e, loc) for e, loc in ends if loc is not None]
         if not ends:
             return None
-        return max(ends, key=lambda el: (el[1].x - pose["x"]) * math.cos(yaw) + (el[1].y - pose["y"]) * math.sin(yaw))[0]
+        return max(ends, key=lambda el: (el[1].x - at.x) * math.cos(yaw) + (el[1].y - at.y) * math.sin(yaw))[0]
 
     here = next((p for p in wv.places_at(pose["x"], pose["y"], floor) if wv.world.place(p + ENTRANCE)), None)
     floors = lift_floors(wv)
     out = []
     for i, a in enumerate(actions):
         tgt = a.get("target")
-        pointed = door_towards(tgt["dir"]) if tgt and tgt["name"] in ROOM_WORDS and tgt.get("dir") \
-            and not tgt.get("in") and pose_floor is not None and a["verb"] in ("Move", "MoveIn", "Observe", "Leave") \
+        at = (track.view if track is not None else None) or now
+        if tgt and tgt.get("kind") == "object" and a["verb"] in ENTRANCE_VERBS and not wv.world.objects_named(tgt["name"]):
+            wp = wv.world.place(tgt["name"])
+            if wp is not None and wp.locations:
+                # 去走廊东头然后进入左边的房间: a place of the world that the parser took for a thing
+                a = {**a, "target": {**tgt, "kind": wp.kind}}
+                tgt = a["target"]
+        pointed = door_towards(tgt["dir"], at) if tgt and tgt["name"] in ROOM_WORDS and tgt.get("dir") \
+            and not tgt.get("in") and at.floor is not None and a["verb"] in ("Move", "MoveIn", "Observe", "Leave") \
             else None
         if pointed is not None:
             # 进入那个房间 + 1Right, 检查左边的房间: the room whose door is nearest on that side
@@ -545,13 +559,13 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
                 inside.pop()                    # 那个房间的门口: a door, the pointing says which
             named = wv.world.place(wv.canonical(name))
             if name == "尽头" or (name.endswith("尽头") and named is None):
-                wp = end_ahead(inside.pop() if inside else name[:-2] or None)
+                wp = end_ahead(inside.pop() if inside else name[:-2] or None, at)
             elif named is not None and named.entry.category == "corridor" and a.get("direction") in COMPASS_ENDS:
                 wp = wv.world.place(named.name + COMPASS_ENDS[a["direction"]])     # 去走廊西头: its west end
                 if wp is not None:
                     a = {**a, "direction": None}
-            elif name in ENTRANCE_WORDS and not inside and tgt.get("dir") and pose_floor is not None:
-                wp = door_towards(tgt["dir"])
+            elif name in ENTRANCE_WORDS and not inside and tgt.get("dir") and at.floor is not None:
+                wp = door_towards(tgt["dir"], at)
             elif name in ("大门口", "大门") and not inside:
                 wp = entrance_of(wv.world.building, enter)      # 去大门口: the building's, not a room's
             elif name in ENTRANCE_WORDS and inside:
@@ -582,6 +596,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
                 here = went.name
             if went is not None and len({loc.floor for loc in went.locations}) == 1:
                 floor = went.locations[0].floor
+        if track is not None:
+            track.advance(a)
         out.append(a)
     return out
 
@@ -756,59 +772,83 @@ class SideView:
     place: Optional[str]      # the last place gone to before it, for the refusal's words
 
 
-def side_views(actions: list[dict[str, Any]], scene: Scene) -> dict[int, SideView]:
-    """For each action whose object has a side (said or pointed at) and comes after the robot has
-    been sent somewhere or turned: the pose it will have then. A place gone to ends on its route's
-    last leg, facing along it, as the realiser leaves it; a turn turns it, a walk by a distance
-    shifts it (the gaits walk sideways without turning). Going up to a thing is not followed (it
-    leaves the robot about where it was). Actions judged from where the robot stands now are left
-    out, and so is every action after a route that cannot be found (planning reports that)."""
-    wv = scene.world
-    wanted = [i for i, a in enumerate(actions)
-              if i > 0 and (a.get("object") or {}).get("dir") in CRAB_HEADING]
-    if wv is None or not wanted:
-        return {}
-    p = scene.state["pose"]
-    x, y, yaw = float(p["x"]), float(p["y"]), float(p["yaw"])
-    floor = scene.floor if scene.floor is not None else wv.world.start.get("floor")
-    place: Optional[str] = None
-    moved = False
-    out: dict[int, SideView] = {}
-    little = robot_data()["distance_m"]
-    for i, a in enumerate(actions[:max(wanted)]):
-        verb, tgt = a["verb"], a.get("target")
+class PoseTrack:
+    """The robot's pose as a Command's actions go by, before any is planned: a place gone to ends
+    on its route's last leg, facing along it (as the realiser leaves it), a turn turns it, and a
+    walk by a distance shifts it (the gaits walk sideways without turning). Going up to a thing is
+    not followed (it leaves the robot about where it was). ``view`` is None from a route that
+    cannot be found on (planning reports that) and while nothing has moved the robot yet."""
+
+    def __init__(self, state: dict[str, Any], wv: Any, floor: Optional[int]):
+        p = state["pose"]
+        self.state, self.wv = state, wv
+        self.x, self.y, self.yaw, self.floor = float(p["x"]), float(p["y"]), float(p["yaw"]), floor
+        self.place: Optional[str] = None
+        self.moved = self.lost = False
+
+    @property
+    def view(self) -> Optional[SideView]:
+        if self.lost or not self.moved:
+            return None
+        return SideView(self.x, self.y, self.yaw, self.floor, self.place)
+
+    def advance(self, a: dict[str, Any]) -> None:
+        """Move the pose past action ``a`` (its target as place_targets names it)."""
+        wv, verb, tgt = self.wv, a["verb"], a.get("target")
+        if self.lost:
+            return
         if verb in ("Move", "MoveIn", "MoveBack", "Observe") and tgt and tgt.get("kind") != "object":
             name = wv.canonical(tgt["name"])
-            spot = spot_of(name, scene.state)
+            spot = spot_of(name, self.state)
             if spot is None and (wv.world.place(name) is None or name in wv.generic_places()):
-                pass
-            elif spot is None and name in wv.places_at(x, y, floor):
-                place = name                      # already there: no route
-            else:
-                goal: Any = name if spot is None else (spot[0], spot[1], spot[2] if spot[2] is not None else floor)
-                try:
-                    r = wv.route((x, y, floor), goal, name)
-                except PlanningError:
-                    break
-                (x1, y1, *f), prev = r.waypoints[-1], r.waypoints[-2] if len(r.waypoints) > 1 else None
-                if prev is not None and (prev[0], prev[1]) != (x1, y1):
-                    yaw = math.degrees(math.atan2(y1 - prev[1], x1 - prev[0]))
-                x, y, floor, place, moved = float(x1), float(y1), int(f[0]) if f else floor, name, True
+                return
+            if spot is None and name in wv.places_at(self.x, self.y, self.floor):
+                self.place = name                 # already there: no route
+                return
+            goal: Any = name if spot is None else (spot[0], spot[1], spot[2] if spot[2] is not None else self.floor)
+            try:
+                r = wv.route((self.x, self.y, self.floor), goal, name)
+            except PlanningError:
+                self.lost = True
+                return
+            (x1, y1, *f), prev = r.waypoints[-1], r.waypoints[-2] if len(r.waypoints) > 1 else None
+            if prev is not None and (prev[0], prev[1]) != (x1, y1):
+                self.yaw = math.degrees(math.atan2(y1 - prev[1], x1 - prev[0]))
+            self.x, self.y, self.place, self.moved = float(x1), float(y1), name, True
+            self.floor = int(f[0]) if f else self.floor
         elif verb == "Turn" and a.get("direction") in TURN_SENSE:
             dist = a.get("distance") or {}
             angle = a.get("angle_deg") or (robot_data()["little_turn_deg"] if dist.get("amount") == "little"
                                            else robot_data()["default_turn_deg"])
-            yaw, moved = norm_deg(yaw + TURN_SENSE[a["direction"]] * abs(float(angle))), True
+            self.yaw, self.moved = norm_deg(self.yaw + TURN_SENSE[a["direction"]] * abs(float(angle))), True
         elif verb == "TurnAround" or (verb == "Turn" and a.get("direction") == "backward"):
-            yaw, moved = norm_deg(yaw + 180.0), True
+            self.yaw, self.moved = norm_deg(self.yaw + 180.0), True
         elif verb in ("Move", "MoveBack") and not tgt and a.get("direction") in CRAB_HEADING:
-            dist = a.get("distance") or {}
-            d = dist.get("m") if "m" in dist else little["step"] * dist["steps"] if "steps" in dist \
-                else little["little"] if dist.get("amount") == "little" else little["default_move"]
-            b = math.radians(yaw + CRAB_HEADING[a["direction"]])
-            x, y, moved = x + float(d) * math.cos(b), y + float(d) * math.sin(b), True
-        if i + 1 in wanted and moved:
-            out[i + 1] = SideView(x, y, yaw, floor, place)
+            dist, m = a.get("distance") or {}, robot_data()["distance_m"]
+            d = dist["m"] if "m" in dist else m["step"] * dist["steps"] if "steps" in dist \
+                else m["little"] if dist.get("amount") == "little" else m["default_move"]
+            b = math.radians(self.yaw + CRAB_HEADING[a["direction"]])
+            self.x, self.y, self.moved = self.x + float(d) * math.cos(b), self.y + float(d) * math.sin(b), True
+
+    def bearing(self, x: float, y: float) -> tuple[float, float]:
+        """Distance and bearing (degrees, 0 ahead, counterclockwise) of a map point from the pose."""
+        return math.hypot(x - self.x, y - self.y), norm_deg(math.degrees(math.atan2(y - self.y, x - self.x)) - self.yaw)
+
+
+def side_views(actions: list[dict[str, Any]], scene: Scene) -> dict[int, SideView]:
+    """For each action whose object has a side (said or pointed at) and comes after the robot has
+    been sent somewhere or turned (PoseTrack): the pose it will have then. Actions judged from
+    where the robot stands now are left out."""
+    wv = scene.world
+    wanted = {i for i, a in enumerate(actions) if i > 0 and (a.get("object") or {}).get("dir") in CRAB_HEADING}
+    if wv is None or not wanted:
+        return {}
+    track = PoseTrack(scene.state, wv, scene.floor if scene.floor is not None else wv.world.start.get("floor"))
+    out: dict[int, SideView] = {}
+    for i, a in enumerate(actions[:max(wanted)]):
+        track.advance(a)
+        if i + 1 in wanted and track.view is not None:
+            out[i + 1] = track.view
     return out
 
 

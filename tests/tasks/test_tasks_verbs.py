@@ -370,6 +370,34 @@ def test_the_end_of_the_corridor_is_the_one_ahead(world):
             assert a["waypoints"][-1][:2] == pytest.approx([want.x, want.y]), (yaw, target)
         (b,) = actions(cmd(act("Move", direction="west", target=place("走廊"))), st, world)
         assert b["waypoints"][-1][:2] == pytest.approx([west.x, west.y])
+    # ahead as the robot will face by then: after turning round, or after arriving somewhere
+    st = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0.0}, "floor": 3}
+    for said, want in ((cmd(act("TurnAround"), act("Move", target=place("走廊尽头", kind="object"))), west),
+                       (cmd(act("Move", target=place("走廊西头", kind="object")), act("TurnAround"),
+                            act("Move", target=_entrance("尽头", "走廊"))), east),
+                       (cmd(act("Turn", direction="left", angle_deg=135), act("Move", target=_entrance("尽头"))), west)):
+        got = actions(said, st, world)
+        assert got[-1]["waypoints"][-1][:2] == pytest.approx([want.x, want.y]), said
+
+
+def test_a_room_on_a_side_is_seen_as_the_robot_will_stand(world):
+    """左转然后进入右边的房间, 去走廊东头然后进入左边的房间: the side of the robot once it has turned or
+    arrived (it was the side as it stood at the start); 走廊东头, which the parser can take for a
+    thing in a longer sentence, is the place."""
+    from interaction.language import parse
+
+    def end(said):
+        return actions(parse(said).to_json(), None, world)[-1]["waypoints"][-1][:2]
+
+    def room(name):
+        loc = world.place(name).location_on(3)
+        return pytest.approx([loc.x, loc.y])
+
+    # at the start (7, 8) facing east: a310's door is the nearest on the right; facing north after
+    # 左转, the doors ahead in the north wall are on the right from a302 on
+    assert end("进入右边的房间") == room("a310")
+    assert end("左转然后进入右边的房间") == room("a302")
+    assert end("去走廊东头然后进入左边的房间") == room("a305")
 
 
 def test_a_limb_moved_a_way_moves_its_tool_tip_from_where_it_is(world):
