@@ -986,6 +986,8 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
             continue
         if o.get("place"):
             out.append(fact("object_in", oid, o["place"] if o.get("inside") else wv.canonical(o["place"])))
+        if o.get("obstacle") and not o.get("inside"):
+            out.append(fact("obstacle", oid))
         out += [fact("object_in", oid, p) for p in _around(wv, o)]
         qx, qy = footprint_point(o, pose["x"], pose["y"])
         _, side = _bearing(state, o["x"], o["y"])

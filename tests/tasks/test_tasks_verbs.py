@@ -512,15 +512,36 @@ def test_the_body_turned_forward_is_square_on_the_legs_again(world):
 
 
 def test_lifting_right_after_taking_hold_lifts_the_thing(world):
-    """夹住箱子然后抬起来 (a PutUp that names no limb, after a Clamp of a thing): the thing held is
-    lifted, as 拿起箱子 does; it is not "which use"."""
-    (clamp, lift) = (act("Clamp", object=obj("箱子")), act("PutUp"))
+    """夹住包裹然后抬起来 (a PutUp that names no limb, after a Clamp of a thing): the thing held is
+    lifted, as 拿起包裹 does; it is not "which use"."""
+    (clamp, lift) = (act("Clamp", object=obj("包裹")), act("PutUp"))
     got = actions(cmd(clamp, lift), None, world)
     assert [g["type"] for g in got][-2:] == ["tool", "limb_reach"] and got[-2]["op"] == "close"
     assert got[-1]["limb"] == "left_limb" and got[-1]["source"] == 1 and got[-1]["z"] > got[-4]["z"]
     with pytest.raises(PlanningError) as e:
         plan(cmd(act("PutUp")), None, world)        # alone it still asks which
     assert e.value.reason == "missing"
+
+
+def test_furniture_is_too_big_to_lift_but_can_be_clamped(world):
+    """拿起桌子, 把箱子搬到a302, 去走廊拿起防爆罐, 夹住箱子然后抬起来: the world's obstacles (箱子 0.6 m,
+    桌子 3 m, 防爆罐 0.9 m tall) are refused with why; they were lifted in the clamp. 夹住防爆罐 still
+    holds it where it stands, and a thing taken out of a 箱子 is no furniture."""
+    from interaction.language import parse
+
+    for said, step in (("拿起桌子", 1), ("把箱子搬到a302", 1), ("去走廊拿起防爆罐", 2), ("把防爆罐放进箱子", 1),
+                       ("把桌子拿出来", 1)):
+        with pytest.raises(PlanningError) as e:
+            plan(parse(said).to_json(), None, world)
+        assert e.value.reason == "too_big" and e.value.source == step - 1, said
+        assert "太大，机器人拿不起来" in e.value.zh and "too big to lift" in e.value.detail
+    with pytest.raises(PlanningError) as e:
+        plan(cmd(act("Clamp", object=obj("箱子")), act("PutUp")), None, world)
+    assert e.value.reason == "too_big" and e.value.source == 1
+    assert [a["op"] for a in actions(parse("夹住防爆罐").to_json(), None, world) if a["type"] == "tool"][-1] == "close"
+    got = actions(cmd(act("TakeOut", object=obj("钥匙"), target=place("箱子", kind="object", relation="from"))),
+                  None, world)
+    assert ("tool", "close") in [(a["type"], a.get("op")) for a in got]
 
 
 def test_a_walk_along_the_corridor_for_a_distance_walks_it(world):
@@ -1027,8 +1048,8 @@ def test_a_side_after_a_place_gone_to_is_seen_as_the_robot_stands_there(world):
     assert e.value.zh == "第2步（拿起）：到a306时左边没有易燃物：易燃物在机器人的其他方向"
     assert e.value.detail.startswith("PickUp (action 2): no 易燃物 on the left of the robot at a306")
     # with no place gone to the sides are the robot's now, and a turn first turns them
-    assert _grasped(actions(parse("拿起左边的箱子").to_json(), None, world), world)["name"] == "箱子"
+    assert _grasped(actions(parse("夹住左边的箱子").to_json(), None, world), world)["name"] == "箱子"
     with pytest.raises(PlanningError) as e:
-        plan(parse("掉头然后拿起左边的箱子").to_json(), None, world)
-    assert e.value.zh == "第2步（拿起）：左边没有箱子：箱子在机器人的其他方向"
-    assert _grasped(actions(parse("掉头然后拿起右边的箱子").to_json(), None, world), world)["name"] == "箱子"
+        plan(parse("掉头然后夹住左边的箱子").to_json(), None, world)
+    assert e.value.zh == "第2步（夹住）：左边没有箱子：箱子在机器人的其他方向"
+    assert _grasped(actions(parse("掉头然后夹住右边的箱子").to_json(), None, world), world)["name"] == "箱子"

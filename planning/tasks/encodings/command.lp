@@ -278,6 +278,9 @@ error(I, bad_use(V, U)) :- cmd(I, V), V = "Loosen", cmd_use(I, U), not goal(I, t
 
 % Grasping is the clamp's job (left limb); cutting is the scissors' (right limb).
 grasp(I) :- cmd(I, ("Clamp"; "PickUp"; "TakeOut")).
+% 拿起桌子, 把箱子搬到a302: furniture (what the world has as an obstacle) is too big to lift or
+% carry; 夹住 still holds it where it stands
+error(I, too_big(N)) :- cmd(I, ("PickUp"; "TakeOut"; "Take")), cmd_object(I, N), obj(I, O), obstacle(O).
 goal(I, holding(O)) :- grasp(I), obj(I, O).
 goal(I, reached("left_limb", "carry")) :- cmd(I, ("PickUp"; "TakeOut")), obj(I, O), not held(O, _).
 error(I, bad_use(V, U)) :- grasp(I), cmd(I, V), cmd_use(I, U), not use_limb(I, "left_limb").
