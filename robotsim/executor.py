@@ -859,11 +859,13 @@ class Robot:
         return float(np.linalg.norm(np.maximum(rel, 0.0)))
 
     def _grasp(self) -> Optional[str]:
+        """Take hold of the nearest thing whose surface is within 4 cm of the clamp: the jaw grips
+        its edge, whatever its size (a parcel, the 危险品), but not furniture (an obstacle)."""
         k = self._near_tool("clamp", 0.04)
         if k is None:
             return None
         obj, bid = self._objects[k]
-        if min(obj.hx, obj.hy, obj.hz) > 0.04 or obj.obstacle:
+        if obj.obstacle:
             return None
         with self._lock:
             mocap = int(self.model.body_mocapid[bid])
@@ -972,11 +974,12 @@ class Robot:
                 here = path[-1]
             total = sum(lengths) or 1.0
             walked, moving, done_len, result = 0.0, 0.0, 0.0, None
-            for (floor, pts_), length in zip(runs, lengths):
+            for k, ((floor, pts_), length) in enumerate(zip(runs, lengths)):
                 if floor != self.world.floor:
                     self._settle(cancel)
                     self._ride_to(floor, pts_[0])
-                result = self._follow(pts_, v, progress, cancel, done_len / total, length / total)
+                result = self._follow(pts_, v, progress, cancel, done_len / total, length / total,
+                                      face_end=k == len(runs) - 1)
                 walked += result["distance_m"]
                 moving += result.pop("moving_s")
                 done_len += length
@@ -1019,8 +1022,11 @@ class Robot:
             self.camera.start()
 
     def _follow(self, wps: list[tuple[float, float]], v: float, progress, cancel,
-                frac0: float = 0.0, frac_span: float = 1.0) -> dict:
-        """Pure pursuit along ``wps``: walk towards a look-ahead point, turning the body into the path."""
+                frac0: float = 0.0, frac_span: float = 1.0, face_end: bool = False) -> dict:
+        """Pure pursuit along ``wps``: walk towards a look-ahead point, turning the body into the path;
+        with ``face_end``, then turn on the spot to face along the last leg (a short last leg is
+        walked sideways before the body has turned into it), which is where task planning
+        expects a path to leave the robot facing."""
         x0, y0, _, _ = self._pose()
         path = [np.array([x0, y0])] + [np.array(p) for p in wps]
         seg_len = [float(np.linalg.norm(b - a)) for a, b in zip(path, path[1:])]
@@ -1075,12 +1081,41 @@ class Robot:
                        lambda: {"distance_m": round(state["walked"], 3), "waypoint": state["seg"]})
         t_moving = self.data.time - t0
         self._settle(cancel)
+        last = path[-1] - path[-2]
+        if ok and face_end and float(np.linalg.norm(last)) > 1e-6:
+            self._face(math.atan2(last[1], last[0]), cancel, progress, lambda: frac0 + frac_span)
         x, y, _, _ = self._pose()
         err = float(np.linalg.norm(path[-1] - np.array([x, y])))
         status = "done" if ok and err < 0.1 else "failed"
         return {"status": status, "reason": None if status == "done" else f"ended {err:.2f} m from the last waypoint",
                 "distance_m": round(state["walked"], 4), "error_m": round(err, 4), "waypoints": len(wps),
                 "moving_s": t_moving, **self._pose_result()}
+
+    def _face(self, goal: float, cancel, progress, fraction: Callable[[], float]) -> None:
+        """Turn on the spot to map heading ``goal`` (rad), holding the position; nothing when the
+        body already faces within 1°. At most the rate the path's turning margin was checked at."""
+        x0, y0, _, yaw0 = self._pose()
+        if abs(_wrap_rad(goal - math.radians(yaw0))) < math.radians(1.0):
+            return
+        rate = min(0.3, TURN_RATE[self.ctl.gait])
+
+        def done() -> bool:
+            x, y, _, yaw = self._pose()
+            err = _wrap_rad(goal - math.radians(yaw))
+            if abs(err) < math.radians(0.5) and abs(self.ctl.twist[2]) < 0.01:
+                return True
+            w = math.copysign(min(rate, math.sqrt(2 * 0.8 * self.ctl.MAX_ANG_ACCEL * abs(err)), 3.0 * abs(err)), err)
+            c, s = math.cos(-math.radians(yaw)), math.sin(-math.radians(yaw))
+            ex, ey = x0 - x, y0 - y
+            hold = 0.15 * MAX_SPEED_BY_LEGS[len(self.ctl.down())] / 1000.0
+            self.ctl.set_twist(float(np.clip(c * ex - s * ey, -hold, hold)),
+                               float(np.clip(s * ex + c * ey, -hold, hold)), w)
+            return False
+
+        err0 = abs(_wrap_rad(goal - math.radians(yaw0)))
+        self._run(done, err0 / rate * 1.5 + 8.0, cancel, progress, fraction, dict)
+        self.ctl.set_twist(0.0, 0.0, 0.0)
+        self._settle(cancel)
 
 
 def _waypoint(p) -> tuple[float, float, Optional[int]]:
