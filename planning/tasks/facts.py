@@ -811,8 +811,8 @@ class PoseTrack:
             except PlanningError:
                 self.lost = True
                 return
-            (x1, y1, *f), prev = r.waypoints[-1], r.waypoints[-2] if len(r.waypoints) > 1 else None
-            if prev is not None and (prev[0], prev[1]) != (x1, y1):
+            (x1, y1, *f), prev = r.waypoints[-1], r.waypoints[-2] if len(r.waypoints) > 1 else (self.x, self.y)
+            if (prev[0], prev[1]) != (x1, y1):
                 self.yaw = math.degrees(math.atan2(y1 - prev[1], x1 - prev[0]))
             self.x, self.y, self.place, self.moved = float(x1), float(y1), name, True
             self.floor = int(f[0]) if f else self.floor

@@ -134,11 +134,12 @@ class Realiser:
     def follow(self, route, speed: int, gait: str, source: int) -> None:
         params = {"waypoints": route.waypoints, "speed_mm_s": speed, "gait": gait}
         self.emit("follow_path", params, source, estimate_s("follow_path", dict(params, length_m=route.length_m)))
+        # the robot ends facing along the last leg (robotsim turns on the spot into it), the
+        # first leg starting where it stands
         last = route.waypoints[-1]
-        if len(route.waypoints) >= 2:
-            prev = route.waypoints[-2]
-            if (last[0], last[1]) != (prev[0], prev[1]):
-                self.pose.yaw = math.degrees(math.atan2(last[1] - prev[1], last[0] - prev[0]))
+        prev = route.waypoints[-2] if len(route.waypoints) >= 2 else (self.pose.x, self.pose.y)
+        if (last[0], last[1]) != (prev[0], prev[1]):
+            self.pose.yaw = math.degrees(math.atan2(last[1] - prev[1], last[0] - prev[0]))
         self.pose.x, self.pose.y = float(last[0]), float(last[1])
         if len(last) > 2:
             self.pose.floor = int(last[2])

@@ -112,9 +112,14 @@ def test_wait_set_speed_follow_path_and_observe(robot):
     end = robot.telemetry()["pose"]
     assert res["status"] == "done" and math.hypot(end["x"] - goal[0], end["y"] - goal[1]) < 0.1
     assert res["distance_m"] > 0.7 and res["error_m"] < 0.03
-    # Turning while walking: the body ends facing along the last leg of the path (76° from the first).
+    # Turning while walking, then on the spot: the body ends facing along the last leg of the
+    # path (76° from the first), as task planning expects; a short leg is walked sideways first.
     yaw_turned = (end["yaw"] - p["yaw"] + 180) % 360 - 180
-    assert yaw_turned > 40
+    assert yaw_turned == pytest.approx(math.degrees(math.atan2(0.4, 0.1)), abs=3.0)
+    p = end
+    res = run(robot, type="follow_path", waypoints=[[p["x"], p["y"] - 0.15]], gait="3+3")
+    end = robot.telemetry()["pose"]
+    assert res["status"] == "done" and abs((end["yaw"] + 90.0 + 180) % 360 - 180) < 3.0     # facing -y
     with pytest.raises(ActionRefused, match="waypoints"):
         run(robot, type="follow_path", waypoints="home")
     run(robot, type="set_speed", speed_mm_s=60)
