@@ -499,8 +499,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             loc = room.location_on(at.floor) if room is not None else None
             if loc is None or not loc.doors:
                 continue
-            d = math.hypot(loc.doors[0][0] - at.x, loc.doors[0][1] - at.y)
-            sides = _sides(norm_deg(math.degrees(math.atan2(loc.doors[0][1] - at.y, loc.doors[0][0] - at.x)) - at.yaw))
+            d, b = at.bearing(loc.doors[0][0], loc.doors[0][1])
+            sides = _sides(b)
             rank = (side in ("left", "right") and "forward" not in sides, d)
             if side in sides and (best is None or rank < best[0]):
                 best = (rank, wp)
@@ -771,13 +771,17 @@ class SideView:
     floor: Optional[int]
     place: Optional[str]      # the last place gone to before it, for the refusal's words
 
+    def bearing(self, x: float, y: float) -> tuple[float, float]:
+        """Distance and bearing (degrees, 0 ahead, counterclockwise) of a map point from here."""
+        return math.hypot(x - self.x, y - self.y), norm_deg(math.degrees(math.atan2(y - self.y, x - self.x)) - self.yaw)
+
 
 class PoseTrack:
     """The robot's pose as a Command's actions go by, before any is planned: a place gone to ends
     on its route's last leg, facing along it (as the realiser leaves it), a turn turns it, and a
     walk by a distance shifts it (the gaits walk sideways without turning). Going up to a thing is
-    not followed (it leaves the robot about where it was). ``view`` is None from a route that
-    cannot be found on (planning reports that) and while nothing has moved the robot yet."""
+    not followed (it leaves the robot about where it was), nor is leaving a place. ``view`` is None
+    while nothing has moved the robot yet, and once a route cannot be found (planning reports it)."""
 
     def __init__(self, state: dict[str, Any], wv: Any, floor: Optional[int]):
         p = state["pose"]
@@ -829,10 +833,6 @@ class PoseTrack:
                 else m["little"] if dist.get("amount") == "little" else m["default_move"]
             b = math.radians(self.yaw + CRAB_HEADING[a["direction"]])
             self.x, self.y, self.moved = self.x + float(d) * math.cos(b), self.y + float(d) * math.sin(b), True
-
-    def bearing(self, x: float, y: float) -> tuple[float, float]:
-        """Distance and bearing (degrees, 0 ahead, counterclockwise) of a map point from the pose."""
-        return math.hypot(x - self.x, y - self.y), norm_deg(math.degrees(math.atan2(y - self.y, x - self.x)) - self.yaw)
 
 
 def side_views(actions: list[dict[str, Any]], scene: Scene) -> dict[int, SideView]:
@@ -998,8 +998,7 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
             out += [fact("init", fact("in_reach", limb, oid)) for limb in limbs_reaching(state, o)]
         for i, v in scene.seen.items():
             if o["floor"] == v.floor:
-                b = norm_deg(math.degrees(math.atan2(o["y"] - v.y, o["x"] - v.x)) - v.yaw)
-                out += [fact("side_from", i, oid, s) for s in _sides(b)]
+                out += [fact("side_from", i, oid, s) for s in _sides(v.bearing(o["x"], o["y"])[1])]
     out += [fact("object", oid, w) for oid, w in aliases]
     scene.containers = containers
     return out
