@@ -1,4 +1,4 @@
-"""The clamp picks up and lets go of a small object, the scissors cut a wire, idle keeps standing."""
+"""The clamp picks up and lets go of things (a big one by its edge, never furniture), the scissors cut a wire, idle keeps standing."""
 import pytest
 
 from robotsim import ActionRefused, Robot
@@ -59,3 +59,23 @@ def test_idle_keeps_physics_running_standing(robot):
     tel = robot.telemetry()
     assert tel["t"] - t0 == pytest.approx(1.0, abs=0.02)
     assert abs(tel["pose"]["x"] - p0["x"]) < 0.005 and not tel["busy"]
+
+
+def test_clamp_grips_a_big_thing_by_its_edge_but_not_furniture():
+    """A 30 × 20 cm parcel (the world's 可疑包裹 is 40 × 30 cm) is gripped by its near edge; a box
+    the world has as an obstacle is not, though in reach: it is furniture."""
+    scene = WorldScene(name="bench", objects=[
+        SceneObject("可疑包裹", 0.51, 0.12, 0.15, 0.10, 0.10, categories=("危险品",)),
+        SceneObject("箱子", 0.61, -0.15, 0.25, 0.15, 0.2, obstacle=True),
+    ])
+    robot = Robot(scene, render=False, realtime_factor=0)
+    run(robot, type="set_gait", gait="1+5")
+    run(robot, type="limb_lift", limb="left_limb")
+    run(robot, type="tool", tool="clamp", op="open")
+    assert run(robot, type="limb_reach", limb="left_limb", x=0.36, y=0.12, z=-0.08)["status"] == "done"
+    res = run(robot, type="tool", tool="clamp", op="close")
+    assert res["holding"] == "可疑包裹" and robot.telemetry()["holding"] == "可疑包裹"
+    assert run(robot, type="tool", tool="clamp", op="open")["released"] == "可疑包裹"
+    assert run(robot, type="limb_reach", limb="left_limb", x=0.36, y=-0.08, z=-0.08)["status"] == "done"
+    assert run(robot, type="tool", tool="clamp", op="close")["holding"] is None
+    assert robot.telemetry()["holding"] is None
