@@ -1,4 +1,5 @@
-"""The clamp picks up and lets go of things (a big one by its edge, never furniture), the scissors cut a wire, idle keeps standing."""
+"""The clamp picks up and lets go of things (a big one by its edge, never furniture), the scissors
+cut a wire, idle keeps standing."""
 import pytest
 
 from robotsim import ActionRefused, Robot
