@@ -528,8 +528,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
     for i, a in enumerate(actions):
         tgt = a.get("target")
         at = (track.view if track is not None else None) or now
-        if tgt and tgt.get("kind") == "object" and a["verb"] in ENTRANCE_VERBS and not wv.world.objects_named(tgt["name"]):
-            wp = wv.world.place(tgt["name"])
+        if tgt and tgt.get("kind") == "object" and a["verb"] in ENTRANCE_VERBS:
+            wp = wv.world.place(tgt["name"]) if not wv.world.objects_named(tgt["name"]) else None
             if wp is not None and wp.locations:
                 # 去走廊东头然后进入左边的房间: a place of the world that the parser took for a thing
                 a = {**a, "target": {**tgt, "kind": wp.kind}}
