@@ -25,6 +25,12 @@ V2_VERBS = ("Change", "IncreaseSpeed", "IncreaseSpeedTo", "Stop", "ReduceSpeed",
 COMPASS_DEG = {"east": 0, "northeast": 45, "north": 90, "northwest": 135, "west": 180,
                "southwest": -135, "south": -90, "southeast": -45}
 ANY_THING = ("东西", "物品", "物体", "那个东西", "物件")   # a thing, no kind said: any object but furniture
+
+
+def names_thing(word: str, o: dict[str, Any]) -> bool:
+    """Whether ``word`` names the world object ``o``: its name, a word it is part of (包裹 for
+    可疑包裹), one it contains, or 东西 for any thing that is not furniture."""
+    return word in o["name"] or o["name"] in word or (word in ANY_THING and not o.get("obstacle"))
 AT_SPOT_M = 0.3       # within this of a spot (刚才的位置), the robot is at it
 OTHER_FLOOR_M = 30.0   # what a floor change adds to a distance estimate (elevator ride and walk)
 
@@ -305,7 +311,7 @@ def away_from_things(actions: list[dict[str, Any]], origin: list[int], wv: Any,
         if a["verb"] == "Leave" and tgt.get("kind") == "object" and still:
             name = tgt["name"]
             near = [o for o in wv.objects() if o.get("floor") == floor and
-                    (o["name"] == name or name in o["name"] or (name in ANY_THING and not o.get("obstacle"))) and
+                    names_thing(name, o) and
                     (not tgt.get("dir") or tgt["dir"] in _sides(_bearing(state, o["x"], o["y"])[1]))]
             if not near:
                 source = origin[i]
@@ -953,8 +959,7 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
             found.append((oid, o))
         # a word the world does not know by itself names the objects it is part of (包裹: 可疑包裹);
         # 东西 (那个东西 + 1Right) names any thing that is not furniture
-        words = [w for w in names - exact if w in o["name"] or o["name"] in w
-                 or (w in ANY_THING and not o.get("obstacle"))]
+        words = [w for w in names - exact if names_thing(w, o)]
         if words:
             if o["name"] not in names:
                 found.append((oid, o))

@@ -10,9 +10,9 @@ from clingo import Function, String, Symbol
 
 from .errors import PlanningError, zh_reason, zh_step
 from .facts import (ENTRANCE_WORDS, V2_VERBS, Scene, along_the_way, away_from_things, carry_to_places, come_back,
-                    command_actions, command_facts, concerns, every_room, horizon_hint, limb_nudges, needs_world,
-                    place_targets, previous_known, robot_facts, split_joined_places, state_facts, timed_pauses,
-                    world_facts)
+                    command_actions, command_facts, concerns, every_room, horizon_hint, limb_nudges, names_thing,
+                    needs_world, place_targets, previous_known, robot_facts, split_joined_places, state_facts,
+                    timed_pauses, world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser
 from .robot import DATA_DIR, normalise_state
@@ -61,9 +61,9 @@ def place_hint(wv: Any, name: str, things: bool = False) -> tuple[str, str]:
 
 def where_hint(wv: Any, name: str, n: int = 4) -> tuple[str, str]:
     """The hint after "no NAME at PLACE": the places the world's NAMEs lie in (包裹 names the
-    可疑包裹 too, as in the facts)."""
+    可疑包裹 too: facts.names_thing)."""
     places = list(dict.fromkeys(o["place"] for o in (wv.objects() if wv is not None else ())
-                                if o.get("place") and (o["name"] == name or name in o["name"])))
+                                if o.get("place") and names_thing(name, o)))
     if not places:
         return "", ""
     en, zh = HINTS["where"]
