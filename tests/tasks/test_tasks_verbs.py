@@ -1053,3 +1053,22 @@ def test_a_side_after_a_place_gone_to_is_seen_as_the_robot_stands_there(world):
         plan(parse("掉头然后夹住左边的箱子").to_json(), None, world)
     assert e.value.zh == "第2步（夹住）：左边没有箱子：箱子在机器人的其他方向"
     assert _grasped(actions(parse("掉头然后夹住右边的箱子").to_json(), None, world), world)["name"] == "箱子"
+
+
+def test_a_thing_carried_from_a_place_is_the_one_there(world):
+    """把包裹从大厅搬到a301: the 大厅's parcel (not the nearer one in a302), carried into a301 and
+    set down there; 把包裹从a305搬到a301 says a305 has none and where they are."""
+    from interaction.language import parse
+
+    lobby = next(o for o in world.objects if o["name"] == "可疑包裹" and o["place"] == "大厅")
+    got = actions(parse("把包裹从大厅搬到a301").to_json(), None, world)
+    o = _grasped(got, world)
+    assert o is not None and (o["place"], o["x"], o["y"]) == ("大厅", lobby["x"], lobby["y"])
+    a301 = world.place("a301").location_on(3)
+    paths = [a for a in got if a["type"] == "follow_path"]
+    assert paths[-1]["waypoints"][-1][:2] == pytest.approx([a301.x, a301.y], abs=1.0)
+    after = got[got.index(paths[-1]):]
+    assert ("tool", "open") in [(a["type"], a.get("op")) for a in after]       # set down in a301
+    with pytest.raises(PlanningError) as e:
+        plan(parse("把包裹从a305搬到a301").to_json(), None, world)
+    assert e.value.zh.startswith("第1步（放置）：a305没有包裹：包裹在别处（在 a302、大厅）")
