@@ -312,10 +312,9 @@ class FrameBuilder:
                     not (spans[0].cls == "pre" and spans[0].value == "from"):
                 a.target = None     # 从大厅走到电梯: where to go wins over where it starts
             if a.target is not None and a.target.relation == "from" and vtype == "Take" and a.object is not None \
-                    and a.object.at is None and a.target.kind != "object" and \
-                    not (spans[0].cls == "pre" and spans[0].value == "from"):
-                # 把危险品从a506搬到a301: where it comes from is where the thing is (as in 把a506的危险品
-                # 搬到a301), and where it goes is the target
+                    and a.object.at is None and not (spans[0].cls == "pre" and spans[0].value == "from"):
+                # 把危险品从a506搬到a301, 把钥匙从箱子里拿到a301: where it comes from is where the thing is
+                # (as in 把a506的危险品搬到a301), and where it goes is the target
                 src = a.target
                 a.object.at = Place(name=src.name, kind=src.kind, relation="in", in_=list(src.in_))
                 a.target = None

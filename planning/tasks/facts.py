@@ -964,15 +964,18 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
             if o["name"] not in names:
                 found.append((oid, o))
             aliases += [(oid, w) for w in words]
-    # TakeOut from a container: what is inside is not on the map, it is where the container is.
+    # TakeOut from a container (从箱子里取出钥匙), or a thing said to be in one (把箱子里的钥匙搬到a301):
+    # what is inside is not on the map, it is where the container is.
     for i, a in enumerate(actions):
-        tgt = a.get("target")
-        if a["verb"] == "TakeOut" and a.get("object") and tgt and tgt.get("kind") == "object":
+        tgt, at = a.get("target"), (a.get("object") or {}).get("at")
+        container = tgt["name"] if a["verb"] == "TakeOut" and a.get("object") and tgt and tgt.get("kind") == "object" \
+            else at["name"] if at and at.get("kind") == "object" and at.get("relation") in ("in", "into") else None
+        if container is not None:
             for k, o in enumerate(wv.objects()):
-                if o["name"] == tgt["name"]:
+                if o["name"] == container:
                     # reached over the container's rim, just under its top
                     sx, sy, sz = o["size"]
-                    inner = dict(o, name=a["object"]["name"], place=tgt["name"], inside=o["name"],
+                    inner = dict(o, name=a["object"]["name"], place=container, inside=o["name"],
                                  size=[sx, sy, 0.1], z=o["z"] + max(sz - 0.15, 0.0),
                                  room=wv.canonical(o["place"]) if o.get("place") else None)
                     found.append((Function("inside", [Number(i), Number(k)]), inner))

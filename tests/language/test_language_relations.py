@@ -49,14 +49,16 @@ def test_object_location_becomes_at():
 
 def test_carried_from_a_place_to_another_keeps_both():
     """把危险品从a506搬到a301: the place it comes from is where the thing is (as 把a506的危险品搬到a301
-    says it), the place it goes to the target; the second place was dropped. From a container
-    (从箱子里取出) the source stays the target, and a walk from one place to another goes to the second."""
+    says it), the place it goes to the target; the second place was dropped. A container taken out
+    of (从箱子里取出) stays the target, and a walk from one place to another goes to the second."""
     for text in ("把危险品从a506搬到a301", "从a506把危险品搬到a301", "把危险品从a506拿到a301", "把a506的危险品搬到a301"):
         (a,) = parse(text).actions
         assert (a.verb, a.object.name, a.object.at.name, a.object.at.relation) == ("Take", "危险品", "a506", "in"), text
         assert (a.target.name, a.target.relation) == ("a301", "to"), text
     (a,) = parse("把包裹从大厅带回起点").actions
     assert (a.object.at.name, a.target.name) == ("大厅", "起点")
+    (a,) = parse("把钥匙从箱子里拿到a301").actions      # as 把箱子里的钥匙拿到a301
+    assert (a.object.at.name, a.object.at.kind, a.object.at.relation, a.target.name) == ("箱子", "object", "in", "a301")
     (a,) = parse("从箱子里取出钥匙").actions
     assert (a.verb, a.object.at, a.target.name, a.target.relation) == ("TakeOut", None, "箱子", "from")
     (a,) = parse("从大厅走到电梯").actions

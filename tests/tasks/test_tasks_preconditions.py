@@ -135,8 +135,8 @@ def test_object_not_at_the_place_or_thing_said(world):
         return {"name": name, "kind": kind, "relation": relation, "in": [], "dir": None}
 
     assert actions(cmd(act("PickUp", object=obj("包裹", at=at("a302")))), None, world)
-    for where, kind in (("a305", "indoor"), ("桌子", "object")):
-        e = refused(cmd(act("PickUp", object=obj("包裹", at=at(where, kind)))), None, world)
+    for where, kind, relation in (("a305", "indoor", "in"), ("桌子", "object", "on")):    # 桌子上的, as parsed
+        e = refused(cmd(act("PickUp", object=obj("包裹", at=at(where, kind, relation)))), None, world)
         assert e.reason == "object_not_found" and f"no 包裹 at {where}: the world's 包裹 are elsewhere" in e.detail
     e = refused(cmd(act("PickUp", object=obj("包裹", at=at("a999")))), None, world)
     assert (e.reason, e.source) == ("unknown_place", 0) and "a999" in e.detail

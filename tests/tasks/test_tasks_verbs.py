@@ -1072,3 +1072,13 @@ def test_a_thing_carried_from_a_place_is_the_one_there(world):
     with pytest.raises(PlanningError) as e:
         plan(parse("把包裹从a305搬到a301").to_json(), None, world)
     assert e.value.zh.startswith("第1步（放置）：a305没有包裹：包裹在别处（在 a302、大厅）")
+    # a thing said to be in a container is taken from over its rim, as 从箱子里取出钥匙 (it was
+    # "object not found: 钥匙"); one said to be on a thing is still looked for there
+    a302 = world.place("a302").location_on(3)
+    rim = next(a for a in actions(parse("从箱子里取出钥匙").to_json(), None, world) if a["type"] == "limb_reach")
+    for said in ("把箱子里的钥匙拿到a302", "把钥匙从箱子里拿到a302"):
+        got = actions(parse(said).to_json(), None, world)
+        grip = next(a for a in got if a["type"] == "limb_reach")
+        assert (grip["x"], grip["y"], grip["z"]) == (rim["x"], rim["y"], rim["z"]), said
+        assert [a for a in got if a["type"] == "follow_path"][-1]["waypoints"][-1][:2] == \
+            pytest.approx([a302.x, a302.y], abs=1.0), said
