@@ -889,11 +889,13 @@ class Robot:
         return name
 
     def _cut(self) -> Optional[str]:
+        """Cut the nearest thing within 4 cm of the blade: a wire through, a parcel's wrapping
+        open; furniture (an obstacle) is not cut."""
         k = self._near_tool("scissors", 0.04)
         if k is None:
             return None
         obj, bid = self._objects[k]
-        if min(obj.hx, obj.hy, obj.hz) > 0.02:
+        if obj.obstacle:
             return None
         self.cut.add(obj.name)
         return obj.name

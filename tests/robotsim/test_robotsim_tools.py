@@ -63,8 +63,9 @@ def test_idle_keeps_physics_running_standing(robot):
 
 
 def test_clamp_grips_a_big_thing_by_its_edge_but_not_furniture():
-    """A 30 × 20 cm parcel (the world's 可疑包裹 is 40 × 30 cm) is gripped by its near edge; a box
-    the world has as an obstacle is not, though in reach: it is furniture."""
+    """A 30 × 20 cm parcel (the world's 可疑包裹 is 40 × 30 cm) is gripped by its near edge, and the
+    scissors cut it open; a box the world has as an obstacle is neither, though in reach: it is
+    furniture."""
     scene = WorldScene(name="bench", objects=[
         SceneObject("可疑包裹", 0.51, 0.12, 0.15, 0.10, 0.10, categories=("危险品",)),
         SceneObject("箱子", 0.61, -0.15, 0.25, 0.15, 0.2, obstacle=True),
@@ -80,3 +81,9 @@ def test_clamp_grips_a_big_thing_by_its_edge_but_not_furniture():
     assert run(robot, type="limb_reach", limb="left_limb", x=0.36, y=-0.08, z=-0.08)["status"] == "done"
     assert run(robot, type="tool", tool="clamp", op="close")["holding"] is None
     assert robot.telemetry()["holding"] is None
+    # the scissors the same: the parcel's wrapping is cut open, the box is not cut
+    run(robot, type="limb_lift", limb="right_limb")
+    for y, cut in ((0.06, "可疑包裹"), (-0.1, None)):
+        run(robot, type="tool", tool="scissors", op="open")
+        assert run(robot, type="limb_reach", limb="right_limb", x=0.36, y=y, z=-0.08)["status"] == "done"
+        assert run(robot, type="tool", tool="scissors", op="close")["cut"] == cut, y
