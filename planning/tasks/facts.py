@@ -762,6 +762,13 @@ def _sides(b: float) -> list[str]:
     return out
 
 
+def end_legs(x: float, y: float, waypoints: list[list[float]]) -> list[tuple[float, float]]:
+    """The legs (dx, dy) of a route walked from (x, y), zero-length ones left out: robotsim ends a
+    follow_path facing along the last of them."""
+    pts = [(x, y)] + [(w[0], w[1]) for w in waypoints]
+    return [(b[0] - a[0], b[1] - a[1]) for a, b in zip(pts, pts[1:]) if (a[0], a[1]) != (b[0], b[1])]
+
+
 TURN_SENSE = {"left": 1, "counterclockwise": 1, "right": -1, "clockwise": -1}
 CRAB_HEADING = {"forward": 0.0, "left": 90.0, "right": -90.0, "backward": 180.0}
 
@@ -821,9 +828,10 @@ class PoseTrack:
             except PlanningError:
                 self.lost = True
                 return
-            (x1, y1, *f), prev = r.waypoints[-1], r.waypoints[-2] if len(r.waypoints) > 1 else (self.x, self.y)
-            if (prev[0], prev[1]) != (x1, y1):
-                self.yaw = math.degrees(math.atan2(y1 - prev[1], x1 - prev[0]))
+            legs = end_legs(self.x, self.y, r.waypoints)
+            if legs:
+                self.yaw = math.degrees(math.atan2(legs[-1][1], legs[-1][0]))
+            x1, y1, *f = r.waypoints[-1]
             self.x, self.y, self.place, self.moved = float(x1), float(y1), name, True
             self.floor = int(f[0]) if f else self.floor
         elif verb == "Turn" and a.get("direction") in TURN_SENSE:

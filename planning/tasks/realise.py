@@ -15,11 +15,12 @@ from clingo import Symbol
 from planning.world.world import OUTDOOR
 
 from .errors import PlanningError
-from .facts import Scene, body_frame, footprint_point, norm_deg, spot_of
+from .facts import Scene, body_frame, end_legs, footprint_point, norm_deg, spot_of
 from .robot import robot_data
 
 FACE_TOLERANCE_DEG = 3.0
 MIN_WALK_M = 0.05    # shorter steps are within the limb's reach anyway
+SHORT_LEG_M = 0.5    # a route's last leg shorter than this is walked before the body turns into it
 LEAVE_SPOT_M = 10.0  # leaving an outdoor spot: this far along a road (a spot is the 5 m around it)
 
 
@@ -133,13 +134,20 @@ class Realiser:
 
     def follow(self, route, speed: int, gait: str, source: int) -> None:
         params = {"waypoints": route.waypoints, "speed_mm_s": speed, "gait": gait}
-        self.emit("follow_path", params, source, estimate_s("follow_path", dict(params, length_m=route.length_m)))
+        est = estimate_s("follow_path", dict(params, length_m=route.length_m))
         # the robot ends facing along the last leg (robotsim turns on the spot into it), the
-        # first leg starting where it stands
+        # first leg starting where it stands; a leg too short to have turned into while walking
+        # costs that turn
+        legs = end_legs(self.pose.x, self.pose.y, route.waypoints)
+        if legs:
+            yaw = math.degrees(math.atan2(legs[-1][1], legs[-1][0]))
+            if math.hypot(*legs[-1]) < SHORT_LEG_M:
+                before = math.degrees(math.atan2(legs[-2][1], legs[-2][0])) if len(legs) > 1 else self.pose.yaw
+                est += abs(norm_deg(yaw - before)) / robot_data()["turn_rate_deg_s"][gait]
+        self.emit("follow_path", params, source, est)
         last = route.waypoints[-1]
-        prev = route.waypoints[-2] if len(route.waypoints) >= 2 else (self.pose.x, self.pose.y)
-        if (last[0], last[1]) != (prev[0], prev[1]):
-            self.pose.yaw = math.degrees(math.atan2(last[1] - prev[1], last[0] - prev[0]))
+        if legs:
+            self.pose.yaw = yaw
         self.pose.x, self.pose.y = float(last[0]), float(last[1])
         if len(last) > 2:
             self.pose.floor = int(last[2])
