@@ -1083,9 +1083,9 @@ class Robot:
                        lambda: {"distance_m": round(state["walked"], 3), "waypoint": state["seg"]})
         t_moving = self.data.time - t0
         self._settle(cancel)
-        last = path[-1] - path[-2]
-        if ok and face_end and float(np.linalg.norm(last)) > 1e-6:
-            self._face(math.atan2(last[1], last[0]), cancel, progress, lambda: frac0 + frac_span)
+        legs = [b - a for a, b in zip(path, path[1:]) if float(np.linalg.norm(b - a)) > 1e-6]
+        if ok and face_end and legs:
+            self._face(math.atan2(legs[-1][1], legs[-1][0]), cancel, progress, lambda: frac0 + frac_span)
         x, y, _, _ = self._pose()
         err = float(np.linalg.norm(path[-1] - np.array([x, y])))
         status = "done" if ok and err < 0.1 else "failed"
