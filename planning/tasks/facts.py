@@ -732,6 +732,13 @@ def command_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
         obj = a.get("object")
         if obj:
             out.append(fact("cmd_object", i, obj["name"]))
+            # a later name for a thing said before (拿起可疑包裹…放下包裹): the same name, one in the
+            # other, or a word for any thing
+            for b in actions[:i]:
+                m = (b.get("object") or {}).get("name")
+                n = obj["name"]
+                if m and (m in n or n in m or n in ANY_THING or m in ANY_THING):
+                    out.append(fact("names_same", n, m))
             if obj.get("dir"):
                 out.append(fact("cmd_object_dir", i, obj["dir"]))
             if obj.get("at"):

@@ -1082,3 +1082,23 @@ def test_a_thing_carried_from_a_place_is_the_one_there(world):
         assert (grip["x"], grip["y"], grip["z"]) == (rim["x"], rim["y"], rim["z"]), said
         assert [a for a in got if a["type"] == "follow_path"][-1]["waypoints"][-1][:2] == \
             pytest.approx([a302.x, a302.y], abs=1.0), said
+
+
+def test_a_thing_named_again_after_taking_it_is_the_one_taken(world):
+    """去大厅把包裹送到a301 (PickUp, Move, PutDown of 包裹), 把东西搬到a302, 去大厅拿起可疑包裹然后去a302放下包裹:
+    the thing set down is the one the clamp took. It was looked for again, the nearest of its
+    name or one where the robot went (a302's parcel), and refused as not held."""
+    from interaction.language import parse
+
+    lobby = next(o for o in world.objects if o["name"] == "可疑包裹" and o["place"] == "大厅")
+    for said, took in (("去大厅把包裹送到a301", lobby), ("去大厅拿起可疑包裹然后去a302放下包裹", lobby),
+                       ("把东西搬到a302", next(o for o in world.objects if o["name"] == "电线" and o["floor"] == 3))):
+        got = actions(parse(said).to_json(), None, world)
+        o = _grasped(got, world)
+        assert o is not None and (o["x"], o["y"]) == (took["x"], took["y"]), said
+        last = [a for a in got if a["type"] == "follow_path"][-1]
+        assert ("tool", "open") in [(a["type"], a.get("op")) for a in got[got.index(last):]], said
+    # set down in between, the name is looked for again
+    with pytest.raises(PlanningError) as e:
+        plan(parse("拿起包裹然后放下然后去a301拿起包裹").to_json(), None, world)
+    assert e.value.reason == "object_not_found"

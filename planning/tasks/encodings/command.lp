@@ -150,7 +150,7 @@ not_at_dest(I, P) :- dest_before(I, P), not generic_place(P), cmd_object(I, _), 
 grabbed_before(I) :- cmd_object(I, N), cmd(J, ("Clamp"; "PickUp"; "TakeOut"; "Take")), J < I, cmd_object(J, N),
                      not changed_between(J, I).
 obj(I, O) :- cmd_object(I, N), held(O, N).
-obj(I, O) :- pick(I, O), not obj_held(I), not nearer_pick(I, O).
+obj(I, O) :- pick(I, O), not obj_held(I), not nearer_pick(I, O), not has_same(I).
 nearer_pick(I, O) :- pick(I, O), object_rank(O, R), pick(I, O2), object_rank(O2, R2), (R2, O2) < (R, O).
 obj_held(I) :- cmd_object(I, N), held(O, N).
 held(O, N) :- init(holding(O)), object(O, N).
@@ -232,6 +232,13 @@ changed_between(J, I) :- hand_change(J), hand_change(K), cmd(I, _), J < K, K < I
 changed_before(I) :- cmd(I, _), hand_change(K), K < I.
 carried_into(I, O) :- cmd(I, _), grasp(J), J < I, obj(J, O), not changed_between(J, I).
 carried_into(I, O) :- cmd(I, _), init(holding(O)), not changed_before(I).
+% 去大厅把包裹送到a301 (PickUp, Move, PutDown), 拿起包裹然后去a301把包裹放进箱子: a thing named that the
+% clamp has taken by then is the one it took, not the nearest of that name nor one where it went
+% (names_same/2: the same name, one in the other, or 东西; facts.command_facts)
+same_thing(I, J) :- cmd_object(I, N), grasp(J), J < I, cmd_object(J, M), names_same(N, M),
+                    not changed_between(J, I), not grasp(I).
+has_same(I) :- same_thing(I, _).
+obj(I, O) :- same_thing(I, J), obj(J, O).
 
 % ---- the body and the limbs ---------------------------------------------------
 % A tool stands for the limb that carries it; leg_1/leg_2 are the integrated limbs.
