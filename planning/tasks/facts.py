@@ -225,6 +225,31 @@ def split_joined_places(actions: list[dict[str, Any]], wv: Any) -> tuple[list[di
     return out, origin
 
 
+# verbs done once for each of two things joined in their object (the clamp holds one at a time)
+PER_THING_VERBS = ("Take", "Cut")
+
+
+def split_joined_things(actions: list[dict[str, Any]], origin: list[int], wv: Any) -> tuple[list[dict[str, Any]], list[int]]:
+    """A Take or a Cut whose object joins things the world has (把易燃物和危险品都放进防爆罐, 剪断电线和
+    网线: the language stage keeps juxtaposed nouns as written) is done for each in turn, in the
+    order said; each keeps the Command action it comes from in ``origin``. An object with a part
+    the world does not have stays one name."""
+    if wv is None:
+        return actions, origin
+    out: list[dict[str, Any]] = []
+    kept: list[int] = []
+    for a, i in zip(actions, origin):
+        obj = a.get("object")
+        names = [n for n in PLACE_JOINS.split(obj["name"]) if n] if obj and a["verb"] in PER_THING_VERBS else []
+        if len(names) > 1 and all(any(names_thing(n, o) for o in wv.objects()) for n in names):
+            out += [{**a, "object": {**obj, "name": n}} for n in names]
+            kept += [i] * len(names)
+        else:
+            out.append(a)
+            kept.append(i)
+    return out, kept
+
+
 def along_the_way(actions: list[dict[str, Any]], origin: list[int], wv: Any) -> tuple[list[dict[str, Any]], list[int]]:
     """A walk along a corridor for a distance or a time (沿走廊前进三米, 沿着走廊走十秒) names the
     corridor as its target and the distance with it; a walk to a place goes there, so the
@@ -414,7 +439,8 @@ def carry_to_places(actions: list[dict[str, Any]], origin: list[int], wv: Any) -
     """A Take of an object to a place the world knows, not into or onto a thing (把包裹搬到a301,
     把包裹带回起点), is done as said: pick it up, go there, put it down. One to a side and no place
     (把包裹放到左边, 放到那边 + 1Left) picks it up, turns to that side and puts it down. Each keeps
-    the Command action it comes from in ``origin``."""
+    the Command action it comes from in ``origin``. The walk there is marked ``carry_leg``: what is
+    named after it is not looked for where it ends (把包裹和危险品搬到a301)."""
     out: list[dict[str, Any]] = []
     kept: list[int] = []
     for a, i in zip(actions, origin):
@@ -424,7 +450,7 @@ def carry_to_places(actions: list[dict[str, Any]], origin: list[int], wv: Any) -
             bare = {k: None for k in a}
             out += [{**a, "verb": "PickUp", "target": None},
                     {**bare, "verb": "Move", "target": {**tgt, "relation": "to"}, "speed": a.get("speed"),
-                     "gait": a.get("gait")},
+                     "gait": a.get("gait"), "carry_leg": True},
                     {**bare, "verb": "PutDown", "object": a["object"], "use": a.get("use")}]
             kept += [i, i, i]
         elif a["verb"] == "Take" and a.get("object") and not tgt and a.get("direction") in SIDE_TURNS:
@@ -713,6 +739,8 @@ def command_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
             if a.get(key):
                 out.append(fact(name, i, a[key]))
         out += _distance_facts(i, a.get("distance"))
+        if a.get("carry_leg"):                 # carry_to_places: a walk with the thing, not a place to look in
+            out.append(fact("carry_leg", i))
         if a.get("nudge"):                     # limb_nudges: a reach point of its own
             out += [fact("cmd_nudge", i, a["nudge"]), fact("reach_point", a["nudge"])]
         if a.get("away_deg") is not None:      # away_from_things: the heading away from a thing

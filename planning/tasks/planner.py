@@ -11,8 +11,8 @@ from clingo import Function, String, Symbol
 from .errors import PlanningError, zh_reason, zh_step
 from .facts import (ENTRANCE_WORDS, V2_VERBS, Scene, along_the_way, away_from_things, carry_to_places, come_back,
                     command_actions, command_facts, concerns, every_room, horizon_hint, limb_nudges, names_thing,
-                    needs_world, place_targets, previous_known, robot_facts, split_joined_places, state_facts,
-                    timed_pauses, world_facts)
+                    needs_world, place_targets, previous_known, robot_facts, split_joined_places,
+                    split_joined_things, state_facts, timed_pauses, world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser
 from .robot import DATA_DIR, normalise_state
@@ -143,6 +143,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     scene = Scene(st, view_of(world) if world is not None else None)
     # the planner's actions; origin[i]: the Command action the i-th comes from (sources and errors)
     actions, origin = split_joined_places(actions, scene.world)
+    actions, origin = split_joined_things(actions, origin, scene.world)
     actions, origin = along_the_way(actions, origin, scene.world)
     actions, origin = carry_to_places(actions, origin, scene.world)
     actions, origin = timed_pauses(actions, origin)

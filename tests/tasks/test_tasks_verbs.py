@@ -1102,3 +1102,43 @@ def test_a_thing_named_again_after_taking_it_is_the_one_taken(world):
     with pytest.raises(PlanningError) as e:
         plan(parse("拿起包裹然后放下然后去a301拿起包裹").to_json(), None, world)
     assert e.value.reason == "object_not_found"
+
+
+def test_two_things_joined_are_each_carried_in_turn(world):
+    """去a306把易燃物和危险品都放进防爆罐, 把包裹和危险品搬到a301: the clamp holds one thing at a time, so
+    each is taken in turn, in the order said (it took the nearer of the two and left the other).
+    A walk that carries one there is no place the next is looked for in (a301 has no 危险品)."""
+    from interaction.language import parse
+
+    def grips(got):
+        """name@place of each thing the clamp takes, in order: a close with nothing held after a
+        reach (the close after letting go, with no reach between, holds nothing)."""
+        out, x, y, yaw, held, reached = [], 7.0, 8.0, 0.0, False, False
+        for a in got:
+            if a["type"] == "follow_path":
+                (x0, y0, *_), (x, y, *_) = ([x, y], *a["waypoints"])[-2:]
+                yaw = math.degrees(math.atan2(y - y0, x - x0)) if (x, y) != (x0, y0) else yaw
+            elif a["type"] == "turn":
+                yaw += a["angle_deg"]
+            elif a["type"] == "walk":
+                b = math.radians(yaw + a["heading_deg"])
+                x, y = x + a["distance_m"] * math.cos(b), y + a["distance_m"] * math.sin(b)
+            elif a["type"] == "limb_reach":
+                reached = True
+            elif a["type"] == "tool" and a["tool"] == "clamp" and a["op"] == "open" and held:
+                held = reached = False
+            elif a["type"] == "tool" and a["tool"] == "clamp" and a["op"] == "close" and not held and reached:
+                tip = (x + 0.37 * math.cos(math.radians(yaw)), y + 0.37 * math.sin(math.radians(yaw)))
+                o = min(world.objects, key=lambda o: math.hypot(o["x"] - tip[0], o["y"] - tip[1]))
+                out.append(o["name"] + "@" + o["place"])
+                held = True
+        return out
+
+    got = actions(parse("去a306把易燃物和危险品都放进防爆罐").to_json(), None, world)
+    assert grips(got) == ["易燃物@a306", "危险品@a306"]
+    assert sum(1 for a in got if a["type"] == "tool" and a["op"] == "open" and a["tool"] == "clamp") >= 2
+    got = actions(parse("把包裹和危险品搬到a301").to_json(), None, world)
+    assert [g.split("@")[0] for g in grips(got)] == ["可疑包裹", "危险品"]
+    # a part the world does not have: one name, as before
+    assert parse("把易燃物和手机放进防爆罐").actions[0].object.name == "易燃物和手机"
+    assert actions(parse("把易燃物和手机放进防爆罐").to_json(), None, world)

@@ -134,7 +134,8 @@ ok(I, O) :- cand(I, O), not bad(I, O).
 % after "go to a306", "pick up the 易燃物" means the one in a306 when there is one there
 dest_before(I, P) :- cmd(I, _), goto_target(J, P), J < I, not later_dest(J, I).
 later_dest(J, I) :- goto_target(J, _), goto_target(K, _), J < K, K < I, cmd(I, _).
-goto_target(J, P) :- cmd(J, ("Move"; "MoveIn"; "MoveBack")), real_place_target(J, P).
+goto_target(J, P) :- cmd(J, ("Move"; "MoveIn"; "MoveBack")), real_place_target(J, P), not carry_leg(J).
+% (a walk that carries a thing there, 把包裹和危险品搬到a301, is no place the next thing is looked for in)
 local(I, O) :- ok(I, O), dest_before(I, P), dest_holds(P, O).
 dest_holds(P, O) :- object_in(O, P).
 dest_holds(P, O) :- entrance_of(P, R), object_in(O, R).
