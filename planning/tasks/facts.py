@@ -230,10 +230,10 @@ PER_THING_VERBS = ("Take", "Cut")
 
 
 def split_joined_things(actions: list[dict[str, Any]], origin: list[int], wv: Any) -> tuple[list[dict[str, Any]], list[int]]:
-    """A Take or a Cut whose object joins things the world has (把易燃物和危险品都放进防爆罐, 剪断电线和
-    网线: the language stage keeps juxtaposed nouns as written) is done for each in turn, in the
-    order said; each keeps the Command action it comes from in ``origin``. An object with a part
-    the world does not have stays one name."""
+    """A Take or a Cut whose object joins things the world has (把易燃物和危险品都放进防爆罐: the
+    language stage keeps juxtaposed nouns as written) is done for each in turn, in the order said;
+    each keeps the Command action it comes from in ``origin``. An object with a part the world
+    does not have (易燃物和手机) stays one name."""
     if wv is None:
         return actions, origin
     out: list[dict[str, Any]] = []
