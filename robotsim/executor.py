@@ -574,13 +574,7 @@ class Robot:
                 # Done once nearly still on the goal: the feet then settle by a tiny stride only.
                 if abs(err) < math.radians(0.5) and abs(self.ctl.twist[2]) < 0.01:
                     return True
-                # Decelerate so the ramp-limited twist stops on the goal.
-                w = math.copysign(min(rate, math.sqrt(2 * 0.8 * self.ctl.MAX_ANG_ACCEL * abs(err)), 3.0 * abs(err)), err)
-                c, s = math.cos(-math.radians(yaw)), math.sin(-math.radians(yaw))
-                ex, ey = -1.0 * (x - x0), -1.0 * (y - y0)
-                hold = 0.15 * MAX_SPEED_BY_LEGS[len(self.ctl.down())] / 1000.0
-                self.ctl.set_twist(float(np.clip(c * ex - s * ey, -hold, hold)),
-                                   float(np.clip(s * ex + c * ey, -hold, hold)), w)
+                self._turn_twist(err, rate, x0 - x, y0 - y, yaw)
                 return False
 
             ok = self._run(done, abs(angle) / math.degrees(rate) * 1.5 + 8.0, cancel, progress,
@@ -1093,6 +1087,15 @@ class Robot:
                 "distance_m": round(state["walked"], 4), "error_m": round(err, 4), "waypoints": len(wps),
                 "moving_s": t_moving, **self._pose_result()}
 
+    def _turn_twist(self, err: float, rate: float, ex: float, ey: float, yaw_deg: float) -> None:
+        """Turn by the ``err`` rad left, decelerating so the ramp-limited twist stops on it, while
+        stepping back by (ex, ey) (map frame, m) to where the turn began."""
+        w = math.copysign(min(rate, math.sqrt(2 * 0.8 * self.ctl.MAX_ANG_ACCEL * abs(err)), 3.0 * abs(err)), err)
+        c, s = math.cos(-math.radians(yaw_deg)), math.sin(-math.radians(yaw_deg))
+        hold = 0.15 * MAX_SPEED_BY_LEGS[len(self.ctl.down())] / 1000.0
+        self.ctl.set_twist(float(np.clip(c * ex - s * ey, -hold, hold)),
+                           float(np.clip(s * ex + c * ey, -hold, hold)), w)
+
     def _face(self, goal: float, cancel, progress, fraction: Callable[[], float]) -> None:
         """Turn on the spot to map heading ``goal`` (rad), holding the position; nothing when the
         body already faces within 1°. At most the rate the path's turning margin was checked at."""
@@ -1106,12 +1109,7 @@ class Robot:
             err = _wrap_rad(goal - math.radians(yaw))
             if abs(err) < math.radians(0.5) and abs(self.ctl.twist[2]) < 0.01:
                 return True
-            w = math.copysign(min(rate, math.sqrt(2 * 0.8 * self.ctl.MAX_ANG_ACCEL * abs(err)), 3.0 * abs(err)), err)
-            c, s = math.cos(-math.radians(yaw)), math.sin(-math.radians(yaw))
-            ex, ey = x0 - x, y0 - y
-            hold = 0.15 * MAX_SPEED_BY_LEGS[len(self.ctl.down())] / 1000.0
-            self.ctl.set_twist(float(np.clip(c * ex - s * ey, -hold, hold)),
-                               float(np.clip(s * ex + c * ey, -hold, hold)), w)
+            self._turn_twist(err, rate, x0 - x, y0 - y, yaw)
             return False
 
         err0 = abs(_wrap_rad(goal - math.radians(yaw0)))
