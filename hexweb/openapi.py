@@ -57,6 +57,9 @@ def schema() -> dict:
             "pose": {"$ref": "#/components/schemas/Pose"}, "gait": {"type": "string"},
             "speed_mm_s": {"type": "number"}, "joints": {"type": "object"}, "limbs": {"type": "object"},
             "tools": {"type": "object"}, "holding": {"type": ["string", "null"]},
+            "holding_from": {"type": ["object", "null"], "description": "where the held thing lay when "
+                                                                        "the clamp took it (map frame, m)",
+                             "properties": {k: {"type": ["number", "null"]} for k in ("x", "y", "z", "floor")}},
             "reach": {"type": "object", "description": "each lifted limb's tool tip [x, y, z] in the body "
                                                       "frame (m), null while it is down",
                       "additionalProperties": {"type": ["array", "null"], "items": {"type": "number"}}}}},

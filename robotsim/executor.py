@@ -95,6 +95,7 @@ class Robot:
         self.ctl = Controller(self.model, self.dims)
         self.ctl.support_margin = self._support_margin
         self.holding: Optional[str] = None
+        self.holding_from: Optional[dict] = None     # where the held thing lay when the clamp took it
         self.cut: set[str] = set()
         self._speed_mm_s = DEFAULT_SPEED_MM_S
         self._current: Optional[str] = None
@@ -310,7 +311,8 @@ class Robot:
 
         Keys: ``t`` (sim s), ``pose`` {x, y, z, yaw} (map frame, m and deg, yaw 0 = +x, CCW +),
         ``gait``, ``speed_mm_s`` (set), ``velocity_mm_s`` (measured), ``joints`` {name: rad},
-        ``limbs`` {left_limb, right_limb: down|lifted}, ``tools``, ``holding``, ``body``
+        ``limbs`` {left_limb, right_limb: down|lifted}, ``tools``, ``holding`` (with ``holding_from``
+        {x, y, z, floor}: where it lay when the clamp took it; 放回原处 goes there), ``body``
         {height: stand|hunker, rotate_deg}, ``stability`` {stable, margin_m, feet_down, tilt_deg},
         ``busy``, ``action`` (id running), ``floor`` and ``world``; ``reach`` {left_limb,
         right_limb: [x, y, z] of the tool tip in the body frame while lifted, else null} (what a
@@ -332,6 +334,7 @@ class Robot:
             "limbs": {name: ("lifted" if self.ctl.limbs[leg].lifted else "down") for name, leg in LIMB_LEGS.items()},
             "tools": dict(self.ctl.tools),
             "holding": self.holding,
+            "holding_from": self.holding_from,
             "body": {"height": self._height_level(), "rotate_deg": round(math.degrees(self.ctl.rotate), 2)},
             "stability": {"stable": bool(rep.stable), "margin_m": round(rep.margin_m, 4),
                           "feet_down": list(rep.feet_down), "tilt_deg": round(rep.tilt_deg, 2)},
@@ -865,6 +868,9 @@ class Robot:
             mocap = int(self.model.body_mocapid[bid])
             self.holding = obj.name
             self._held = (k, mocap)
+            px, py, _ = (float(v) for v in self.data.mocap_pos[mocap])
+            self.holding_from = {"x": round(px, 4), "y": round(py, 4), "z": round(float(obj.z), 4),
+                                 "floor": self.world.floor}
         return obj.name
 
     def _carry_held(self) -> None:
@@ -879,7 +885,7 @@ class Robot:
             if self._held is not None:
                 k, mocap = self._held
                 self.data.mocap_pos[mocap][2] = self._objects[k][0].z + self._objects[k][0].hz
-            name, self.holding, self._held = self.holding, None, None
+            name, self.holding, self._held, self.holding_from = self.holding, None, None, None
         return name
 
     def _cut(self) -> Optional[str]:

@@ -435,6 +435,26 @@ def _rooms_in_visit_order(wv: Any, floor: Optional[int], start: Optional[tuple[f
     return order
 
 
+# where the thing a Take puts back was taken from: 放回原处, 放回去 (a lexicon place of category
+# "origin"); the planner makes it the spot of the thing itself (world_facts: home/1)
+ORIGIN_PLACE = "原处"
+
+
+def put_back(actions: list[dict[str, Any]], wv: Any) -> list[dict[str, Any]]:
+    """放回原处, 把包裹放回去: a Take to 原处 puts the thing where it was, a spot of its own, not a
+    place of the map: its target becomes that spot, an object target (``world_facts`` places one
+    where each thing the Command names was, ``command.lp`` picks the one of the thing put back)."""
+    if wv is None:
+        return actions
+    out = []
+    for a in actions:
+        tgt = a.get("target")
+        if a["verb"] == "Take" and tgt and tgt.get("kind") != "object" and wv.canonical(tgt["name"]) == ORIGIN_PLACE:
+            a = {**a, "target": {**tgt, "name": ORIGIN_PLACE, "kind": "object", "relation": "to", "in": []}}
+        out.append(a)
+    return out
+
+
 def carry_to_places(actions: list[dict[str, Any]], origin: list[int], wv: Any) -> tuple[list[dict[str, Any]], list[int]]:
     """A Take of an object to a place the world knows, not into or onto a thing (把包裹搬到a301,
     把包裹带回起点), is done as said: pick it up, go there, put it down. One to a side and no place
@@ -775,6 +795,8 @@ def command_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
         if tgt:
             name = tgt["name"] if tgt.get("kind") == "object" else canon(tgt["name"])
             out.append(fact("cmd_target", i, name, tgt.get("kind") or "indoor", tgt.get("relation") or "to"))
+            if name == ORIGIN_PLACE and tgt.get("kind") == "object":
+                out.append(fact("origin_word", name))
     return out
 
 
@@ -937,6 +959,16 @@ def _around(wv: Any, o: dict[str, Any]) -> list[str]:
     return out
 
 
+def _taken_from(state: dict[str, Any]) -> Optional[dict[str, Any]]:
+    """Where the thing the robot holds lay before it took it (telemetry ``holding_from``), as an
+    object of the world: a spot to put it back on."""
+    at = state.get("holding_from")
+    if not at:
+        return None
+    return {"name": ORIGIN_PLACE, "x": at["x"], "y": at["y"], "z": at.get("z") or 0.0, "yaw": 0.0,
+            "size": [0.1, 0.1, 0.1], "floor": at.get("floor"), "place": None}
+
+
 def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
     """Facts for the places and the objects the Command names, seen from the robot's pose."""
     state, wv = scene.state, scene.world
@@ -966,11 +998,14 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
 
     names = set()
     containers = set()
+    puts_back = False
     for a in actions:
         if a.get("object"):
             names.add(a["object"]["name"])
         tgt = a.get("target")
-        if tgt and tgt.get("kind") == "object":
+        if tgt and tgt.get("kind") == "object" and tgt["name"] == ORIGIN_PLACE:
+            puts_back = True
+        elif tgt and tgt.get("kind") == "object":
             names.add(tgt["name"])
             if a["verb"] == "Take":
                 containers.add(tgt["name"])
@@ -1027,6 +1062,14 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
         found.append((held, {"name": state["holding"], "held": True}))
         out.append(fact("init", fact("holding", held)))
         aliases += [(held, w) for w in names if w != state["holding"] and w in state["holding"]]
+    if puts_back:
+        # 放回原处: a spot where each thing named was (the held one: where the robot took it, the
+        # state's holding_from), reached low as the thing lay
+        for oid, o in list(found):
+            spot = dict(o, name=ORIGIN_PLACE, obstacle=False) if not o.get("held") else _taken_from(state)
+            if spot is not None:
+                found.append((Function("home", [oid]), spot))
+                out.append(fact("home_of", oid, Function("home", [oid])))
     for oid, o in found:
         if "room" not in o:
             o = dict(o, room=wv.canonical(o["place"]) if o.get("place") else None)

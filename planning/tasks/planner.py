@@ -11,7 +11,7 @@ from clingo import Function, String, Symbol
 from .errors import PlanningError, zh_reason, zh_step
 from .facts import (ENTRANCE_WORDS, V2_VERBS, Scene, along_the_way, away_from_things, carry_to_places, come_back,
                     command_actions, command_facts, concerns, every_room, horizon_hint, limb_nudges, names_thing,
-                    needs_world, place_targets, previous_known, robot_facts, split_joined_places,
+                    needs_world, place_targets, previous_known, put_back, robot_facts, split_joined_places,
                     split_joined_things, state_facts, timed_pauses, world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser
@@ -37,6 +37,7 @@ def _arg(s: Symbol) -> str:
 PUBLIC_REASON = {"not_faster": "bad_value", "not_slower": "bad_value", "object_not_on_side": "object_not_found",
                  "object_not_on_side_at": "object_not_found",
                  "object_not_at": "object_not_found", "loosen_not_held": "not_holding",
+                 "put_back_not_held": "not_holding", "no_origin": "unknown_place",
                  "limb_move": "bad_use"}
 
 
@@ -145,6 +146,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     actions, origin = split_joined_places(actions, scene.world)
     actions, origin = split_joined_things(actions, origin, scene.world)
     actions, origin = along_the_way(actions, origin, scene.world)
+    actions = put_back(actions, scene.world)
     actions, origin = carry_to_places(actions, origin, scene.world)
     actions, origin = timed_pauses(actions, origin)
     previous_known(actions, origin, scene.world, st)

@@ -101,6 +101,17 @@ def normalise_state(state: Any) -> dict[str, Any]:
                                "floor": None if prev.get("floor") is None else int(_finite(prev["floor"]))}
         except (TypeError, ValueError) as exc:
             raise PlanningError("bad_state", f"robot state 'previous' is not a position: {exc}") from exc
+    taken = state.get("holding_from")
+    if taken is not None and out["holding"] is not None:
+        # where the held thing lay before the clamp took it (the agent reports it): 放回原处
+        if not isinstance(taken, dict):
+            raise PlanningError("bad_state", f"robot state field 'holding_from' is {taken!r}, not an object")
+        try:
+            out["holding_from"] = {"x": _finite(taken.get("x")), "y": _finite(taken.get("y")),
+                                   "z": _finite(taken.get("z") or 0.0),
+                                   "floor": None if taken.get("floor") is None else int(_finite(taken["floor"]))}
+        except (TypeError, ValueError) as exc:
+            raise PlanningError("bad_state", f"robot state 'holding_from' is not a position: {exc}") from exc
     top = float(robot_data()["speed_mm_s"]["max"])
     if not 0 < out["speed_mm_s"] <= top:
         raise PlanningError("bad_state", f"speed_mm_s {out['speed_mm_s']:g} is outside the set speeds "
@@ -109,7 +120,8 @@ def normalise_state(state: Any) -> dict[str, Any]:
     # solver's 32-bit millimetre arithmetic)
     far = float(robot_data()["limits"]["pose_m"])
     for k in ("x", "y"):
-        for name, where in (("pose", out["pose"]), ("previous", out.get("previous"))):
+        for name, where in (("pose", out["pose"]), ("previous", out.get("previous")),
+                            ("holding_from", out.get("holding_from"))):
             if where is not None and abs(where[k]) > far:
                 raise PlanningError("bad_state", f"{name}.{k} = {where[k]:g} m is off the map "
                                                  f"(|{k}| <= {far:g} m)")

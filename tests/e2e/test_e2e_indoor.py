@@ -124,3 +124,30 @@ def test_asking_where_the_robot_is(indoor):
     assert status == 201 and st["status"] == "answered" and st["actions"] == []
     assert st["reason"].startswith("在3楼") and f"步态 {tel['gait']}" in st["reason"]
     assert "左臂放下" in st["reason"] and "夹钳闭合" in st["reason"] and "机身站立" in st["reason"]
+
+
+def test_a_thing_taken_in_one_command_is_put_back_in_the_next(indoor):
+    """去a302拿起可疑包裹然后去a301, then 放回去: the agent's telemetry says where the clamp took the
+    parcel (holding_from), the host plans from it, and the robot walks back and sets it down there."""
+    from planning.world import load_world
+
+    host = indoor
+    parcel = next(o for o in load_world().objects if o["name"] == "可疑包裹" and o["place"] == "a302")
+
+    def run(text):
+        status, rec = host.request("POST", "/api/commands", {"text": text, "robot": "indoor-1"})
+        assert status == 201 and rec["plan"], rec["reason"]
+        final = host.wait_status(rec["id"], timeout=300)
+        assert final["status"] == "done", final
+        time.sleep(0.5)
+        return rec, host.request("GET", "/api/robots/indoor-1")[1]
+
+    _, tel = run("去a302拿起可疑包裹然后去a301")
+    assert tel["holding"] == "可疑包裹"
+    lay = tel["holding_from"]
+    assert math.hypot(lay["x"] - parcel["x"], lay["y"] - parcel["y"]) < 0.05 and lay["floor"] == 3
+    rec, tel = run("放回去")
+    assert tel["holding"] is None and tel["holding_from"] is None
+    paths = [a for a in rec["plan"]["actions"] if a["type"] == "follow_path"]
+    assert paths and math.hypot(paths[-1]["waypoints"][-1][0] - parcel["x"], paths[-1]["waypoints"][-1][1] - parcel["y"]) < 1.0
+    assert rec["plan"]["actions"][-1]["type"] == "tool" and rec["plan"]["actions"][-1]["op"] == "open"

@@ -82,6 +82,21 @@ def test_moving_a_thing_out_of_the_way_and_aiming_the_camera():
     assert acts("摄像头对准走廊") == [("Observe", "camera", None, "走廊", None)]
 
 
+def test_putting_a_thing_back_is_a_take_to_where_it_was():
+    """放回去, 放回原处, 把包裹送回原来的地方: a Take to 原处 (the planner knows where the thing lay);
+    the robot going back (回到原地, 回到原来的地方) is still a Move to where it started."""
+    def acts(text):
+        return [(a.verb, a.object and a.object.name, a.target and a.target.name) for a in parse(text).actions]
+
+    for text in ("拿起包裹然后放回去", "拿起包裹然后放回原处", "拿起包裹然后放回原位", "拿起包裹然后放回原来的位置"):
+        assert acts(text) == [("PickUp", "包裹", None), ("Take", "包裹", "原处")], text
+    for text in ("把包裹放回原来的地方", "把包裹送回原地", "把包裹搬回原来的位置", "把包裹放回去吧"):
+        assert acts(text) == [("Take", "包裹", "原处")], text
+    assert acts("拿起包裹去a301然后放回去") == [("PickUp", "包裹", None), ("Move", None, "a301"), ("Take", None, "原处")]
+    assert acts("回到原地") == [("Move", None, "原来的位置")]
+    assert acts("回到原来的地方")[0][2] in ("原来的地方", "原来的位置")
+
+
 def test_a_negated_order_is_never_carried_out():
     """不要剪断电线 must not cut: a negated action is dropped, and an order of nothing but
     negated actions halts the robot (Stop pre-empts whatever it is doing)."""

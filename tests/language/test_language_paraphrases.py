@@ -80,7 +80,7 @@ CASES = [
     ("回到原地", [{"verb": "Move", "target": "原来的位置"}]),
     ("退回原处", [{"verb": "MoveBack", "direction": "backward", "target": "原来的位置"}]),
     ("原地向左转", [{"verb": "Turn", "direction": "left"}]),
-    ("把钥匙放回原处", [{"verb": "Take", "object": "钥匙"}]),     # the key's own place, not the robot's start
+    ("把钥匙放回原处", [{"verb": "Take", "object": "钥匙", "target": "原处"}]),    # the key's own spot, not the robot's start
     ("面向东边", [{"verb": "Turn", "direction": "east"}]),
     ("面朝北方然后前进三米", [{"verb": "Turn", "direction": "north"},
                     {"verb": "Move", "direction": "forward", "distance": {"m": 3}}]),

@@ -28,6 +28,9 @@ def test_clamp_grasps_carries_and_releases(robot):
     assert res["status"] == "done" and res["at_floor"]
     res = run(robot, type="tool", tool="clamp", op="close")
     assert res["holding"] == "可疑包裹" and robot.telemetry()["holding"] == "可疑包裹"
+    # where it lay when taken (放回原处 goes back there): map frame, its base
+    lay = robot.telemetry()["holding_from"]
+    assert (lay["x"], lay["y"], lay["z"]) == (pytest.approx(0.36, abs=0.01), pytest.approx(0.15, abs=0.01), 0.0)
     with pytest.raises(ActionRefused, match="holds"):
         run(robot, type="limb_lower", limb="left_limb")
     run(robot, type="limb_reach", limb="left_limb", x=0.35, y=0.12, z=0.02)
@@ -35,6 +38,7 @@ def test_clamp_grasps_carries_and_releases(robot):
     assert obj_z > 0.10                           # lifted off the floor with the clamp
     res = run(robot, type="tool", tool="clamp", op="open")
     assert res["released"] == "可疑包裹" and robot.telemetry()["holding"] is None
+    assert robot.telemetry()["holding_from"] is None
     assert float(robot.data.mocap_pos[0][2]) == pytest.approx(0.02)
     run(robot, type="tool", tool="clamp", op="close")
     assert run(robot, type="limb_lower", limb="left_limb")["status"] == "done"

@@ -1142,3 +1142,61 @@ def test_two_things_joined_are_each_carried_in_turn(world):
     # a part the world does not have: one name, as before
     assert parse("把易燃物和手机放进防爆罐").actions[0].object.name == "易燃物和手机"
     assert actions(parse("把易燃物和手机放进防爆罐").to_json(), None, world)
+
+
+def _clamp_tips(got, x=7.0, y=8.0, yaw=0.0):
+    """(op, (x, y)): where the clamp's tip is on the map at each clamp open or close of a plan,
+    following its routes, turns and walks as the robot would and its last limb_reach (body frame)."""
+    out, tip = [], (0.37, 0.0)
+    for a in got:
+        if a["type"] == "follow_path":
+            (x0, y0, *_), (x, y, *_) = ([x, y], *a["waypoints"])[-2:]
+            yaw = math.degrees(math.atan2(y - y0, x - x0)) if (x, y) != (x0, y0) else yaw
+        elif a["type"] == "turn":
+            yaw += a["angle_deg"]
+        elif a["type"] == "walk":
+            b = math.radians(yaw + a["heading_deg"])
+            x, y = x + a["distance_m"] * math.cos(b), y + a["distance_m"] * math.sin(b)
+        elif a["type"] == "limb_reach" and a["limb"] == "left_limb":
+            tip = (a["x"], a["y"])
+        elif a["type"] == "tool" and a["tool"] == "clamp":
+            c, s = math.cos(math.radians(yaw)), math.sin(math.radians(yaw))
+            out.append((a["op"], (x + tip[0] * c - tip[1] * s, y + tip[0] * s + tip[1] * c)))
+    return out
+
+
+def test_a_thing_is_put_back_where_it_was_taken(world):
+    """拿起危险品然后去a301然后放回原处, 放回去: set down on the spot it was taken from (it asked
+    "which target", or carried it to the 起点 for 原来的地方). Held from an earlier Command, the
+    spot is the state's holding_from; unknown, or a thing not held, is refused with why."""
+    from interaction.language import parse
+
+    thing = next(o for o in world.objects if o["name"] == "危险品" and o["floor"] == 3)
+    for said in ("拿起危险品然后去a301然后放回原处", "拿起危险品然后放回去", "去a306拿起危险品去a301然后放回原来的地方"):
+        c = parse(said).to_json()
+        assert c["actions"][-1]["verb"] == "Take" and c["actions"][-1]["target"]["name"] == "原处", said
+        got = actions(c, None, world)
+        (close, grip), (opened, put) = [t for t in _clamp_tips(got) if t[0] == "close"][-1], _clamp_tips(got)[-1]
+        assert (close, opened) == ("close", "open"), said
+        assert math.dist(grip, (thing["x"], thing["y"])) < 0.35 and math.dist(put, (thing["x"], thing["y"])) < 0.35, said
+        assert got[-1]["source"] == len(c["actions"]) - 1
+    # held since an earlier Command: where the agent says it lay (telemetry holding_from)
+    holding = {"pose": {"x": 9.5, "y": 12.5, "z": 0.0, "yaw": 0.0}, "floor": 3, "holding": "危险品",
+               **lifted("left_limb", holding_from={"x": 20.0, "y": 13.5, "z": 0.0, "floor": 3})}
+    got = actions(parse("放回去").to_json(), holding, world)
+    assert [a["type"] for a in got][0] == "follow_path" and got[-1] == {**got[-1], "type": "tool", "op": "open"}
+    (_, put), = _clamp_tips(got, 9.5, 12.5)
+    assert math.dist(put, (20.0, 13.5)) < 0.35
+    for said, state, reason, zh in (
+            ("放回原处", {k: v for k, v in holding.items() if k != "holding_from"}, "unknown_place",
+             "第1步（放置）：不知道危险品原来在哪里，请说放到什么地方"),
+            ("把包裹放回原处", None, "not_holding", "第1步（放置）：没有拿着包裹，无从放回原处（先拿起包裹）"),
+            ("把危险品放进防爆罐然后放回原处", None, "not_holding", "第2步（放置）：没有拿着危险品")):
+        with pytest.raises(PlanningError) as e:
+            plan(parse(said).to_json(), state, world)
+        assert e.value.reason == reason and e.value.zh.startswith(zh), said
+    # the robot going back is no putting back: 回到原地 is where it started
+    assert parse("回到原地").to_json()["actions"][0]["target"]["name"] == "原来的位置"
+    with pytest.raises(PlanningError) as e:
+        plan(parse("放回去").to_json(), {**holding, "holding_from": "a302"}, world)
+    assert e.value.reason == "bad_state"

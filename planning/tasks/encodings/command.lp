@@ -157,7 +157,7 @@ obj_held(I) :- cmd_object(I, N), held(O, N).
 held(O, N) :- init(holding(O)), object(O, N).
 side("forward"; "backward"; "left"; "right").
 
-tgt(I, O) :- object_target(I, N), object(O, N), not nearer_tgt(I, O).
+tgt(I, O) :- object_target(I, N), object(O, N), not origin_word(N), not nearer_tgt(I, O).
 nearer_tgt(I, O) :- object_target(I, N), object(O, N), object_rank(O, R),
                     object(O2, N), object_rank(O2, R2), (R2, O2) < (R, O).
 
@@ -188,7 +188,7 @@ known_at(P) :- cmd_object_at(_, P), known_thing(P).
 unknown_at(I, P) :- cmd_object_at(I, P), not known_at(P), not generic_place(P).
 error(I, object_not_at(N, P)) :- cmd_object(I, N), needs_object(I), not obj(I, _), misplaced(I),
                                  cmd_object_at(I, P).
-error(I, object_not_found(N)) :- object_target(I, N), not tgt(I, _).
+error(I, object_not_found(N)) :- object_target(I, N), not tgt(I, _), not origin_word(N).
 error(I, unknown_place(P)) :- place_target(I, P), not place(P), not generic_place(P).
 error(I, unknown_place(P)) :- unknown_at(I, P).
 
@@ -296,6 +296,13 @@ error(I, bad_use(V, U)) :- cmd(I, V), V = "Take", cmd_use(I, U), not use_limb(I,
 goal(I, cut(O)) :- cmd(I, "Cut"), obj(I, O).
 error(I, bad_use("Cut", U)) :- cmd(I, "Cut"), cmd_use(I, U), U != "scissors", U != "right_limb", U != "leg_2".
 goal(I, placed(O, T)) :- cmd(I, "Take"), obj(I, O), tgt(I, T).
+% 拿起危险品然后放回原处: back on the spot it was taken from (home_of/2: facts.world_facts), which
+% only a thing the clamp holds by then has; the held one's is where the robot took it
+tgt(I, H) :- object_target(I, N), origin_word(N), cmd(I, "Take"), obj(I, O), carried_into(I, O), home_of(O, H).
+error(I, put_back_not_held(M)) :- object_target(I, N), origin_word(N), cmd(I, "Take"), obj(I, O), object(O, M),
+                                  not carried_into(I, O).
+error(I, no_origin(M)) :- object_target(I, N), origin_word(N), cmd(I, "Take"), obj(I, O), object(O, M),
+                          carried_into(I, O), not home_of(O, _).
 may_release(I, O) :- cmd(I, "Take"), obj(I, O).
 
 % Stretch: the speculum (default) or a limb reaches out, into the target when given.
