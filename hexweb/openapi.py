@@ -60,6 +60,10 @@ def schema() -> dict:
             "holding_from": {"type": ["object", "null"], "description": "where the held thing lay when "
                                                                         "the clamp took it (map frame, m)",
                              "properties": {k: {"type": ["number", "null"]} for k in ("x", "y", "z", "floor")}},
+            "moved": {"type": "array", "description": "the world's things the robot set down away from where "
+                                                      "they lay: name, from {x, y, floor}, to {x, y, z, floor}",
+                      "items": {"type": "object", "properties": {"name": {"type": "string"},
+                                                                  "from": {"type": "object"}, "to": {"type": "object"}}}},
             "reach": {"type": "object", "description": "each lifted limb's tool tip [x, y, z] in the body "
                                                       "frame (m), null while it is down",
                       "additionalProperties": {"type": ["array", "null"], "items": {"type": "number"}}}}},

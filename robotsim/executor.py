@@ -36,6 +36,7 @@ MAX_WALK_M = 1000.0
 MAX_TURN_DEG = 3600.0
 MAX_PATH_M = 10000.0
 MAX_REACH_M = 2.0
+PUT_BACK_M = 0.3          # set down within this of where it lay: back in its place, not moved
 TURN_RATE = {Gait.TRIPOD: 0.45, Gait.TETRAPOD: 0.4, Gait.WAVE: 0.35, Gait.CRAWL: 0.03}
 # The fastest each stance walks: beyond it the swing legs cannot keep up (mm/s).
 MAX_SPEED_BY_LEGS = {6: 200.0, 5: 100.0, 4: 20.0}
@@ -84,6 +85,9 @@ class Robot:
         import mujoco
         self._mj = mujoco
         self.dims = HexapodDimensions()
+        # things the clamp set down away from where they lay, by (floor, object index): a floor's
+        # scene built again (riding back to it) has them where they were left
+        self.moved: dict[tuple[Optional[int], int], dict] = {}
         self._load_scene(load_world(world))
         self.realtime_factor = float(realtime_factor)
         self._seed = int(seed)
@@ -124,8 +128,13 @@ class Robot:
                        for n in ("clamp", "scissors", "speculum", "leg1_foot", "leg2_foot")}
         self._objects = [(o, mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, f"obj{k}"))
                          for k, o in enumerate(scene.objects)]
+        for (floor, k), m in self.moved.items():
+            if floor == scene.floor and k < len(self._objects) and self._objects[k][0].name == m["name"]:
+                o, bid = self._objects[k]
+                self.data.mocap_pos[int(self.model.body_mocapid[bid])] = (m["to"]["x"], m["to"]["y"], o.z + o.hz)
         # An object carried to another floor stays in the clamp by name; its body stays behind.
         self._held = None
+        self._dropped: Optional[int] = None     # what the clamp just let go, until it moves
 
     def _place_standing(self) -> None:
         """Put the robot in its neutral stand on the floor at the world's start, then let it settle."""
@@ -262,6 +271,8 @@ class Robot:
                 self._busy.release()
         handler = getattr(self, f"_do_{kind}")
         plan = handler(action)
+        if kind != "tool":
+            self._dropped = None        # the jaws have moved since they let a thing go
         if not self._busy.acquire(blocking=False):
             raise ActionRefused(f"busy executing {self._current}")
         try:
@@ -312,7 +323,9 @@ class Robot:
         Keys: ``t`` (sim s), ``pose`` {x, y, z, yaw} (map frame, m and deg, yaw 0 = +x, CCW +),
         ``gait``, ``speed_mm_s`` (set), ``velocity_mm_s`` (measured), ``joints`` {name: rad},
         ``limbs`` {left_limb, right_limb: down|lifted}, ``tools``, ``holding`` (with ``holding_from``
-        {x, y, z, floor}: where it lay when the clamp took it; 放回原处 goes there), ``body``
+        {x, y, z, floor}: where it lay when the clamp took it; 放回原处 goes there), ``moved``
+        [{name, from {x, y, floor}, to {x, y, z, floor}}] (the world's things the clamp set down
+        away from where they lay, so the host plans with them where they are), ``body``
         {height: stand|hunker, rotate_deg}, ``stability`` {stable, margin_m, feet_down, tilt_deg},
         ``busy``, ``action`` (id running), ``floor`` and ``world``; ``reach`` {left_limb,
         right_limb: [x, y, z] of the tool tip in the body frame while lifted, else null} (what a
@@ -335,6 +348,7 @@ class Robot:
             "tools": dict(self.ctl.tools),
             "holding": self.holding,
             "holding_from": self.holding_from,
+            "moved": [dict(self.moved[k]) for k in sorted(self.moved, key=lambda k: (k[0] or 0, k[1]))],
             "body": {"height": self._height_level(), "rotate_deg": round(math.degrees(self.ctl.rotate), 2)},
             "stability": {"stable": bool(rep.stable), "margin_m": round(rep.margin_m, 4),
                           "feet_down": list(rep.feet_down), "tilt_deg": round(rep.tilt_deg, 2)},
@@ -840,11 +854,14 @@ class Robot:
             return result
         return run
 
-    def _near_tool(self, site: str, reach: float) -> Optional[int]:
-        """Index of the nearest object within ``reach`` metres of the tool site, or None."""
+    def _near_tool(self, site: str, reach: float, skip: Optional[int] = None) -> Optional[int]:
+        """Index of the nearest object within ``reach`` metres of the tool site (other than
+        ``skip``), or None."""
         p = self.data.site_xpos[self._sites[site]]
         best, best_d = None, reach
         for k, (obj, bid) in enumerate(self._objects):
+            if k == skip:
+                continue
             d = self._surface_distance(p, k)
             if d <= best_d:
                 best, best_d = k, d
@@ -857,8 +874,9 @@ class Robot:
 
     def _grasp(self) -> Optional[str]:
         """Take hold of the nearest thing whose surface is within 4 cm of the clamp: the jaw grips
-        its edge, whatever its size (a parcel, the 危险品), but not furniture (an obstacle)."""
-        k = self._near_tool("clamp", 0.04)
+        its edge, whatever its size (a parcel, the 危险品), but not furniture (an obstacle). Jaws
+        closed right after they let a thing go, not moved since, close on the air it fell from."""
+        k = self._near_tool("clamp", 0.04, skip=self._dropped)
         if k is None:
             return None
         obj, bid = self._objects[k]
@@ -884,7 +902,16 @@ class Robot:
         with self._lock:
             if self._held is not None:
                 k, mocap = self._held
-                self.data.mocap_pos[mocap][2] = self._objects[k][0].z + self._objects[k][0].hz
+                o = self._objects[k][0]
+                self.data.mocap_pos[mocap][2] = o.z + o.hz
+                px, py = (float(v) for v in self.data.mocap_pos[mocap][:2])
+                key, floor = (self.world.floor, k), self.world.floor
+                self._dropped = k
+                if math.hypot(px - o.x, py - o.y) <= PUT_BACK_M:
+                    self.moved.pop(key, None)
+                else:
+                    self.moved[key] = {"name": o.name, "from": {"x": o.x, "y": o.y, "floor": floor},
+                                       "to": {"x": round(px, 4), "y": round(py, 4), "z": o.z, "floor": floor}}
             name, self.holding, self._held, self.holding_from = self.holding, None, None, None
         return name
 

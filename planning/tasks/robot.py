@@ -23,6 +23,9 @@ def robot_data() -> dict[str, Any]:
     return json.loads((DATA_DIR / "robot.json").read_text(encoding="utf-8"))
 
 
+MAX_MOVED = 1000     # things moved that a robot state may report
+
+
 def default_state() -> dict[str, Any]:
     """The standing state: gait 3+3, 60 mm/s, limbs down, clamp and scissors closed, speculum in."""
     return copy.deepcopy(robot_data()["default_state"])
@@ -112,6 +115,22 @@ def normalise_state(state: Any) -> dict[str, Any]:
                                    "floor": None if taken.get("floor") is None else int(_finite(taken["floor"]))}
         except (TypeError, ValueError) as exc:
             raise PlanningError("bad_state", f"robot state 'holding_from' is not a position: {exc}") from exc
+    moved = state.get("moved")
+    if moved:
+        # the world's things the robot has set down elsewhere (the agent reports them)
+        if not isinstance(moved, list) or len(moved) > MAX_MOVED:
+            raise PlanningError("bad_state", f"robot state field 'moved' is not a list of at most {MAX_MOVED} things")
+        out["moved"] = []
+        for m in moved:
+            try:
+                out["moved"].append({"name": str(m["name"]),
+                                     "from": {"x": _finite(m["from"]["x"]), "y": _finite(m["from"]["y"]),
+                                              "floor": m["from"].get("floor")},
+                                     "to": {"x": _finite(m["to"]["x"]), "y": _finite(m["to"]["y"]),
+                                            "z": _finite(m["to"].get("z") or 0.0), "floor": m["to"].get("floor")}})
+            except (TypeError, ValueError, KeyError, AttributeError) as exc:
+                raise PlanningError("bad_state", f"robot state 'moved' holds {m!r}, not a thing's name, from "
+                                                 f"and to: {exc}") from exc
     top = float(robot_data()["speed_mm_s"]["max"])
     if not 0 < out["speed_mm_s"] <= top:
         raise PlanningError("bad_state", f"speed_mm_s {out['speed_mm_s']:g} is outside the set speeds "

@@ -3,6 +3,7 @@
 Both are imported lazily: a Command that only walks and turns never loads the maps."""
 from __future__ import annotations
 
+import copy
 import difflib
 import math
 import re
@@ -31,6 +32,7 @@ class RouteView:
     length_m: float
 
 
+MOVED_MATCH_M = 0.3    # a moved thing reported within this of where the world has it is that one
 ROUTE_CACHE = 256      # routes kept per world (start to the mm, goal): re-planning from a pose repeats them
 
 
@@ -59,6 +61,7 @@ class WorldView:
         self._located: Optional[list[str]] = None
         self._generic: Optional[list[str]] = None
         self._routes: OrderedDict[tuple, RouteView] = OrderedDict()
+        self._objects: Optional[list[dict[str, Any]]] = None     # with_moves: things set down elsewhere
 
     # -- places --------------------------------------------------------------------------
     def canonical(self, name: str) -> str:
@@ -152,7 +155,33 @@ class WorldView:
 
     # -- objects -------------------------------------------------------------------------
     def objects(self) -> list[dict[str, Any]]:
+        if self._objects is not None:
+            return list(self._objects)
         return list(getattr(self.world, "objects", []) or [])
+
+    def with_moves(self, moved: Optional[list[dict[str, Any]]]) -> "WorldView":
+        """This view with the world's things where the robot has set them down (the state's
+        ``moved``: name, from, to), sharing its places and routes. A thing is the one of that name
+        on that floor within MOVED_MATCH_M of ``from``; it is then in the room (or hall, corridor)
+        it was left in. A report that matches no thing changes nothing."""
+        if not moved:
+            return self
+        objs = self.objects()
+        for m in moved:
+            src, to = m["from"], m["to"]
+            k = next((k for k, o in enumerate(objs) if o["name"] == m["name"] and o.get("floor") == src.get("floor")
+                      and math.hypot(o["x"] - src["x"], o["y"] - src["y"]) <= MOVED_MATCH_M), None)
+            if k is None:
+                continue
+            floor = to.get("floor") if to.get("floor") is not None else objs[k].get("floor")
+            here = [n for n in self.places_at(to["x"], to["y"], floor)
+                    if self.world.place(n).entry.category not in ("floor", "building")]
+            rooms = [n for n in here if self.world.place(n).entry.category == "room"]
+            objs[k] = dict(objs[k], x=to["x"], y=to["y"], z=to.get("z") or 0.0, floor=floor,
+                           place=(rooms or here or [objs[k].get("place")])[0])
+        view = copy.copy(self)          # the same caches: places and routes do not move
+        view._objects = objs
+        return view
 
     # -- routes --------------------------------------------------------------------------
     def route(self, start: Point, goal: Union[str, Point], goal_name: str) -> RouteView:

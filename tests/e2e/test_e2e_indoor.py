@@ -128,7 +128,8 @@ def test_asking_where_the_robot_is(indoor):
 
 def test_a_thing_taken_in_one_command_is_put_back_in_the_next(indoor):
     """去a302拿起可疑包裹然后去a301, then 放回去: the agent's telemetry says where the clamp took the
-    parcel (holding_from), the host plans from it, and the robot walks back and sets it down there."""
+    parcel (holding_from), the host plans from it, and the robot walks back and sets it down there.
+    Carried elsewhere, it is reported moved, and looked for there."""
     from planning.world import load_world
 
     host = indoor
@@ -151,3 +152,13 @@ def test_a_thing_taken_in_one_command_is_put_back_in_the_next(indoor):
     paths = [a for a in rec["plan"]["actions"] if a["type"] == "follow_path"]
     assert paths and math.hypot(paths[-1]["waypoints"][-1][0] - parcel["x"], paths[-1]["waypoints"][-1][1] - parcel["y"]) < 1.0
     assert rec["plan"]["actions"][-1]["type"] == "tool" and rec["plan"]["actions"][-1]["op"] == "open"
+    assert tel["moved"] == []           # back where it lay
+    # carried to a301 and set down (the limb goes down: the jaws no longer take it again), the
+    # agent reports it moved, and the next pick-up goes to a301 for it
+    _, tel = run("把可疑包裹搬到a301")
+    assert tel["holding"] is None and tel["limbs"]["left_limb"] == "down"
+    (m,) = tel["moved"]
+    assert m["name"] == "可疑包裹" and math.hypot(m["to"]["x"] - 9.5, m["to"]["y"] - 12.5) < 1.0
+    rec, tel = run("拿起可疑包裹")
+    assert tel["holding"] == "可疑包裹"
+    assert math.hypot(tel["pose"]["x"] - m["to"]["x"], tel["pose"]["y"] - m["to"]["y"]) < 0.8

@@ -91,3 +91,45 @@ def test_clamp_grips_a_big_thing_by_its_edge_but_not_furniture():
         run(robot, type="tool", tool="scissors", op="open")
         assert run(robot, type="limb_reach", limb="right_limb", x=0.36, y=y, z=-0.08)["status"] == "done"
         assert run(robot, type="tool", tool="scissors", op="close")["cut"] == cut, y
+
+
+def test_a_thing_set_down_elsewhere_is_reported_moved_and_stays_there():
+    """Carried half a metre and let go: telemetry ``moved`` says from where to where (the host
+    plans with it there), the jaws closed at once close on air (they took it again, and the limb
+    could not be lowered), a scene built again has it where it was left, and set down back where
+    it lay it is no longer moved."""
+    scene = WorldScene(name="bench", objects=[SceneObject("可疑包裹", 0.36, 0.15, 0.10, 0.10, 0.10)])
+    robot = Robot(scene, render=False, realtime_factor=0)
+    run(robot, type="set_gait", gait="1+5")
+    run(robot, type="limb_lift", limb="left_limb")
+    run(robot, type="tool", tool="clamp", op="open")
+    run(robot, type="limb_reach", limb="left_limb", x=0.36, y=0.15, z=-0.10)
+    assert run(robot, type="tool", tool="clamp", op="close")["holding"] == "可疑包裹"
+    run(robot, type="limb_reach", limb="left_limb", x=0.35, y=0.12, z=0.02)
+    assert run(robot, type="walk", heading_deg=0, distance_m=0.5, speed_mm_s=60, gait="1+5")["status"] == "done"
+    run(robot, type="limb_reach", limb="left_limb", x=0.38, y=0.0, z=-0.15)
+    assert robot.telemetry()["moved"] == []
+    assert run(robot, type="tool", tool="clamp", op="open")["released"] == "可疑包裹"
+    (m,) = robot.telemetry()["moved"]
+    assert m["name"] == "可疑包裹" and (m["from"]["x"], m["from"]["y"]) == (0.36, 0.15)
+    assert m["to"]["x"] > 0.7 and m["to"]["z"] == 0.0
+    assert run(robot, type="tool", tool="clamp", op="close")["holding"] is None
+    assert run(robot, type="limb_lower", limb="left_limb")["status"] == "done"
+    robot._load_scene(robot.world)          # as riding back to this floor builds it again
+    (_, bid), = robot._objects
+    assert [float(v) for v in robot.data.mocap_pos[int(robot.model.body_mocapid[bid])][:2]] == \
+        [pytest.approx(m["to"]["x"], abs=1e-3), pytest.approx(m["to"]["y"], abs=1e-3)]
+    assert robot.telemetry()["moved"] == [m]
+
+
+def test_a_thing_set_down_where_it_lay_is_not_moved(robot):
+    run(robot, type="set_gait", gait="1+5")
+    run(robot, type="limb_lift", limb="left_limb")
+    run(robot, type="tool", tool="clamp", op="open")
+    run(robot, type="limb_reach", limb="left_limb", x=0.36, y=0.15, z=-0.20)
+    assert run(robot, type="tool", tool="clamp", op="close")["holding"] == "可疑包裹"
+    run(robot, type="limb_reach", limb="left_limb", x=0.35, y=0.12, z=0.02)
+    run(robot, type="tool", tool="clamp", op="open")
+    assert robot.telemetry()["moved"] == []
+    run(robot, type="tool", tool="clamp", op="close")
+    run(robot, type="limb_lower", limb="left_limb")

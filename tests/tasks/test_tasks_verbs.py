@@ -1200,3 +1200,31 @@ def test_a_thing_is_put_back_where_it_was_taken(world):
     with pytest.raises(PlanningError) as e:
         plan(parse("放回去").to_json(), {**holding, "holding_from": "a302"}, world)
     assert e.value.reason == "bad_state"
+
+
+def test_a_thing_the_robot_moved_is_looked_for_where_it_left_it(world):
+    """The agent reports what it set down elsewhere (telemetry ``moved``): after 把可疑包裹搬到a301,
+    拿起可疑包裹 goes to a301 for it (it went to a302, where the world first had it), 去a302拿起包裹
+    says a302 has none and where they are, and 把a301的包裹放进防爆罐 finds it. A report that
+    matches no thing changes nothing; one that is no list of things is a bad state."""
+    from interaction.language import parse
+
+    a302 = next(o for o in world.objects if o["name"] == "可疑包裹" and o["place"] == "a302")
+    moved = {"moved": [{"name": "可疑包裹", "from": {"x": a302["x"], "y": a302["y"], "floor": 3},
+                        "to": {"x": 9.6, "y": 12.9, "z": 0.0, "floor": 3}}]}
+    assert _grasped(actions(parse("拿起可疑包裹").to_json(), None, world), world)["place"] == "a302"
+    got = actions(parse("拿起可疑包裹").to_json(), moved, world)
+    (_, grip), = [t for t in _clamp_tips(got) if t[0] == "close"][:1]
+    assert math.dist(grip, (9.6, 12.9)) < 0.35
+    with pytest.raises(PlanningError) as e:
+        plan(parse("去a302拿起包裹").to_json(), moved, world)
+    assert e.value.zh.startswith("第2步（拿起）：a302没有包裹：包裹在别处（在 a301、大厅）")
+    got = actions(parse("把a301的包裹放进防爆罐").to_json(), moved, world)
+    (_, grip), = [t for t in _clamp_tips(got) if t[0] == "close"][:1]
+    assert math.dist(grip, (9.6, 12.9)) < 0.35
+    elsewhere = {"moved": [{**moved["moved"][0], "from": {"x": 1.0, "y": 1.0, "floor": 3}}]}
+    assert plan(parse("拿起可疑包裹").to_json(), elsewhere, world).text == plan(parse("拿起可疑包裹").to_json(), None, world).text
+    for bad in ({"moved": "a301"}, {"moved": [{"name": "可疑包裹", "to": {"x": 1, "y": 2}}]}):
+        with pytest.raises(PlanningError) as e:
+            plan(parse("拿起可疑包裹").to_json(), bad, world)
+        assert e.value.reason == "bad_state"
