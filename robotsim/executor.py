@@ -9,6 +9,7 @@ measured results; :meth:`Robot.stop` and :meth:`Robot.telemetry` are safe from o
 """
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import threading
@@ -85,9 +86,11 @@ class Robot:
         import mujoco
         self._mj = mujoco
         self.dims = HexapodDimensions()
-        # things the clamp set down away from where they lay, by (floor, object index): a floor's
-        # scene built again (riding back to it) has them where they were left
+        # things the clamp set down away from where they lay, by (floor, object index) as the world
+        # first has them: a floor's scene built again (riding back to it) has them where they were
+        # left, on whichever floor; _spawn: each such thing as the world first has it
         self.moved: dict[tuple[Optional[int], int], dict] = {}
+        self._spawn: dict[tuple[Optional[int], int], Any] = {}
         self._load_scene(load_world(world))
         self.realtime_factor = float(realtime_factor)
         self._seed = int(seed)
@@ -115,8 +118,23 @@ class Robot:
 
     # --- set-up ------------------------------------------------------------------------------
     def _load_scene(self, scene: WorldScene) -> None:
-        """Build the MuJoCo model and data of the robot in ``scene`` and index what we read."""
+        """Build the MuJoCo model and data of the robot in ``scene`` (a floor as the world first has
+        it) and index what we read. The things moved (``self.moved``) are where they were left:
+        off this floor when carried to another, on it when carried here."""
         mujoco = self._mj
+        objects, self._origin = [], []
+        for k, o in enumerate(scene.objects):
+            key = (scene.floor, k)
+            self._spawn.setdefault(key, o)
+            m = self.moved.get(key)
+            if m is None or m["to"]["floor"] == scene.floor:
+                objects.append(o if m is None else dataclasses.replace(o, x=m["to"]["x"], y=m["to"]["y"]))
+                self._origin.append(key)
+        for key, m in self.moved.items():
+            if key[0] != scene.floor and m["to"]["floor"] == scene.floor:
+                objects.append(dataclasses.replace(self._spawn[key], x=m["to"]["x"], y=m["to"]["y"]))
+                self._origin.append(key)
+        scene = dataclasses.replace(scene, objects=objects)
         self.world = scene
         self.model = mujoco.MjModel.from_xml_string(build_mjcf(self.dims, scene))
         self.data = mujoco.MjData(self.model)
@@ -128,11 +146,6 @@ class Robot:
                        for n in ("clamp", "scissors", "speculum", "leg1_foot", "leg2_foot")}
         self._objects = [(o, mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, f"obj{k}"))
                          for k, o in enumerate(scene.objects)]
-        for (floor, k), m in self.moved.items():
-            if floor == scene.floor and k < len(self._objects) and self._objects[k][0].name == m["name"]:
-                o, bid = self._objects[k]
-                self.data.mocap_pos[int(self.model.body_mocapid[bid])] = (m["to"]["x"], m["to"]["y"], o.z + o.hz)
-        # An object carried to another floor stays in the clamp by name; its body stays behind.
         self._held = None
         self._dropped: Optional[int] = None     # what the clamp just let go, until it moves
 
@@ -348,7 +361,8 @@ class Robot:
             "tools": dict(self.ctl.tools),
             "holding": self.holding,
             "holding_from": self.holding_from,
-            "moved": [dict(self.moved[k]) for k in sorted(self.moved, key=lambda k: (k[0] or 0, k[1]))],
+            "moved": [{k: v for k, v in self.moved[key].items() if k != "carried"}
+                      for key in sorted(self.moved, key=lambda k: (k[0] or 0, k[1])) if not self.moved[key].get("carried")],
             "body": {"height": self._height_level(), "rotate_deg": round(math.degrees(self.ctl.rotate), 2)},
             "stability": {"stable": bool(rep.stable), "margin_m": round(rep.margin_m, 4),
                           "feet_down": list(rep.feet_down), "tilt_deg": round(rep.tilt_deg, 2)},
@@ -905,12 +919,13 @@ class Robot:
                 o = self._objects[k][0]
                 self.data.mocap_pos[mocap][2] = o.z + o.hz
                 px, py = (float(v) for v in self.data.mocap_pos[mocap][:2])
-                key, floor = (self.world.floor, k), self.world.floor
+                key, floor = self._origin[k], self.world.floor
+                home = self._spawn[key]
                 self._dropped = k
-                if math.hypot(px - o.x, py - o.y) <= PUT_BACK_M:
+                if floor == key[0] and math.hypot(px - home.x, py - home.y) <= PUT_BACK_M:
                     self.moved.pop(key, None)
                 else:
-                    self.moved[key] = {"name": o.name, "from": {"x": o.x, "y": o.y, "floor": floor},
+                    self.moved[key] = {"name": o.name, "from": {"x": home.x, "y": home.y, "floor": key[0]},
                                        "to": {"x": round(px, 4), "y": round(py, 4), "z": o.z, "floor": floor}}
             name, self.holding, self._held, self.holding_from = self.holding, None, None, None
         return name
@@ -1038,7 +1053,18 @@ class Robot:
         with self._lock:
             joints = {n: float(self.data.qpos[a]) for n, a in self._jnt_qpos.items()}
             quat = self.data.qpos[3:7].copy()
+            carried = None
+            if self._held is not None:
+                # the thing in the clamp rides along: on the new floor where the robot stands,
+                # in the clamp, until it is let go
+                carried = self._origin[self._held[0]]
+                home = self._spawn[carried]
+                self.moved[carried] = {"name": home.name, "from": {"x": home.x, "y": home.y, "floor": carried[0]},
+                                       "to": {"x": x, "y": y, "z": home.z, "floor": scene.floor}, "carried": True}
             self._load_scene(scene)
+            if carried is not None:
+                k = self._origin.index(carried)
+                self._held = (k, int(self.model.body_mocapid[self._objects[k][1]]))
             for n, v in joints.items():
                 self.data.qpos[self._jnt_qpos[n]] = v
             self.data.qpos[0:3] = (x, y, z)

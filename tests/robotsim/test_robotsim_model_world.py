@@ -92,3 +92,30 @@ def test_follow_path_rides_the_elevator_to_another_floor():
     from robotsim import ActionRefused
     with pytest.raises(ActionRefused, match="no floor 7"):
         robot.execute({"id": "g", "type": "follow_path", "waypoints": [[1, 1, 7]]})
+
+
+def test_a_thing_carried_to_another_floor_goes_with_the_robot_and_stays_there():
+    """The clamp holds a302's parcel as the robot rides the elevator: it is in the clamp on floor
+    5, let go there it stays there (telemetry ``moved``: from floor 3 to floor 5), and floor 3 built
+    again has no parcel in a302 (its body stayed behind, and it vanished when let go)."""
+    pytest.importorskip("planning.world")
+    from robotsim import Robot
+    robot = Robot(render=False, realtime_factor=0)
+    k = next(k for k, (o, _) in enumerate(robot._objects) if o.name == "可疑包裹")
+    home = robot._objects[k][0]
+    with robot._lock:                   # as if the clamp had just taken it
+        robot.holding, robot._held = home.name, (k, int(robot.model.body_mocapid[robot._objects[k][1]]))
+    wps = [[2.5, 8.0, 3], [2.5, 11.0, 3], [2.5, 11.0, 5], [2.5, 8.0, 5], [4.0, 8.0, 5]]
+    assert robot.execute({"id": "f", "type": "follow_path", "waypoints": wps, "speed_mm_s": 150})["floor"] == 5
+    on5 = [(o, bid) for o, bid in robot._objects if o.name == "可疑包裹"]
+    assert len(on5) == 1 and robot.telemetry()["holding"] == "可疑包裹" and robot.telemetry()["moved"] == []
+    tip = robot.data.site_xpos[robot._sites["clamp"]]
+    at = robot.data.mocap_pos[int(robot.model.body_mocapid[on5[0][1]])]
+    assert abs(float(at[0]) - float(tip[0])) < 0.01 and abs(float(at[1]) - float(tip[1])) < 0.01
+    assert robot._release() == "可疑包裹"
+    (m,) = robot.telemetry()["moved"]
+    assert (m["from"], m["to"]["floor"]) == ({"x": home.x, "y": home.y, "floor": 3}, 5)
+    back = [[4.0, 8.0, 5], [2.5, 8.0, 5], [2.5, 11.0, 5], [2.5, 11.0, 3], [2.5, 8.0, 3]]
+    assert robot.execute({"id": "g", "type": "follow_path", "waypoints": back, "speed_mm_s": 150})["floor"] == 3
+    assert [o.name for o, _ in robot._objects].count("可疑包裹") == 0     # the lobby's is on floor 1
+    assert robot.telemetry()["moved"] == [m]

@@ -115,7 +115,7 @@ def test_a_thing_set_down_elsewhere_is_reported_moved_and_stays_there():
     assert m["to"]["x"] > 0.7 and m["to"]["z"] == 0.0
     assert run(robot, type="tool", tool="clamp", op="close")["holding"] is None
     assert run(robot, type="limb_lower", limb="left_limb")["status"] == "done"
-    robot._load_scene(robot.world)          # as riding back to this floor builds it again
+    robot._load_scene(scene)                # as riding back to this floor builds it again
     (_, bid), = robot._objects
     assert [float(v) for v in robot.data.mocap_pos[int(robot.model.body_mocapid[bid])][:2]] == \
         [pytest.approx(m["to"]["x"], abs=1e-3), pytest.approx(m["to"]["y"], abs=1e-3)]

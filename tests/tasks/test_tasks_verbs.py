@@ -1222,6 +1222,16 @@ def test_a_thing_the_robot_moved_is_looked_for_where_it_left_it(world):
     got = actions(parse("把a301的包裹放进防爆罐").to_json(), moved, world)
     (_, grip), = [t for t in _clamp_tips(got) if t[0] == "close"][:1]
     assert math.dist(grip, (9.6, 12.9)) < 0.35
+    # carried up from the lobby (floor 1): in a301 now, and no longer in the lobby
+    lobby = next(o for o in world.objects if o["name"] == "可疑包裹" and o["place"] == "大厅")
+    upstairs = {"moved": [{"name": "可疑包裹", "from": {"x": lobby["x"], "y": lobby["y"], "floor": 1},
+                           "to": {"x": 9.6, "y": 12.9, "z": 0.0, "floor": 3}}]}
+    got = actions(parse("去a301拿起包裹").to_json(), upstairs, world)
+    (_, grip), = [t for t in _clamp_tips(got) if t[0] == "close"][:1]
+    assert math.dist(grip, (9.6, 12.9)) < 0.35
+    with pytest.raises(PlanningError) as e:
+        plan(parse("去大厅拿起包裹").to_json(), upstairs, world)
+    assert e.value.zh.startswith("第2步（拿起）：大厅没有包裹：包裹在别处（在 a302、a301）")
     elsewhere = {"moved": [{**moved["moved"][0], "from": {"x": 1.0, "y": 1.0, "floor": 3}}]}
     assert plan(parse("拿起可疑包裹").to_json(), elsewhere, world).text == plan(parse("拿起可疑包裹").to_json(), None, world).text
     for bad in ({"moved": "a301"}, {"moved": [{"name": "可疑包裹", "to": {"x": 1, "y": 2}}]}):
