@@ -51,10 +51,11 @@ function showTelemetry(t) {
   $("gait").textContent = t.gait || "–";
   $("speed").textContent = t.speed_mm_s != null ? `${t.speed_mm_s} mm/s` : "–";
   $("limbs").textContent = t.limbs ? Object.entries(t.limbs).map(([k, v]) => `${word(k)} ${word(v)}`).join(" · ") : "–";
-  $("tools").textContent = t.tools ? Object.entries(t.tools).map(([k, v]) => `${word(k)} ${word(v)}`).join(" · ") : "–";
+  $("tools").textContent = (t.tools ? Object.entries(t.tools).map(([k, v]) => `${word(k)} ${word(v)}`).join(" · ") : "–") +
+    (t.holding ? ` · 夹着${t.holding}` : "");
   const s = t.stability;
   $("stability").textContent = s ? `${s.stable ? "稳定" : "不稳定"} (裕度 ${fmt(s.margin_m, 3)} m)` : "–";
-  map.setPose(p);
+  map.setRobot(t);
 }
 
 // One planned action as an operator reads it; the raw parameters stay in its tooltip.

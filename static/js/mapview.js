@@ -1,10 +1,18 @@
-// Top-down view: the floor's occupancy grid (when the world is known), the planned path and the robot.
+// Top-down view: the walls and the things of the floor the robot is on (when the world is known),
+// the planned path and the robot. The things are where the robot left them (telemetry "moved"); the
+// one in the clamp goes with the robot. The canvas's data-floor and data-things say what it shows.
+const NEAR_M = 0.3; // a moved thing is the world's one of its name within this of where it lay
+
 export class MapView {
   constructor(canvas) {
     this.canvas = canvas;
     this.ctx = canvas.getContext("2d");
     this.trail = [];
     this.pose = null;
+    this.floor = null;
+    this.moved = [];
+    this.holding = null;
+    this.holdingFrom = null;
     this.path = null;
     this.world = null;
     this.background = null;
@@ -12,6 +20,16 @@ export class MapView {
   }
   setWorld(world) { this.world = world; this.background = null; this.draw(); }
   setPath(waypoints) { this.path = waypoints; this.draw(); }
+  // the robot's telemetry: its pose, floor (null on a world with no floors: no map drawn under it),
+  // what it holds and what it has moved
+  setRobot(t) {
+    if (t.floor !== this.floor) this.trail = [];
+    this.floor = t.floor ?? null;
+    this.moved = Array.isArray(t.moved) ? t.moved : [];
+    this.holding = t.holding || null;
+    this.holdingFrom = t.holding_from || null;
+    this.setPose(t.pose || {});
+  }
   setPose(p) {
     if (typeof p.x !== "number") return;
     this.pose = p;
@@ -22,13 +40,15 @@ export class MapView {
   }
   fit() {
     const pts = [...this.trail];
-    if (this.path) for (const w of this.path) pts.push({ x: w[0], y: w[1] });
+    if (this.path) for (const w of this.path) if (w.length < 3 || w[2] === this.floor) pts.push({ x: w[0], y: w[1] });
+    // the whole floor when it is known: where its things are, not only where the robot went
+    const f = this.floorData();
+    if (f && f.walls) for (const [x0, y0, x1, y1] of f.walls) pts.push({ x: x0, y: y0 }, { x: x1, y: y1 });
     if (!pts.length) pts.push({ x: 0, y: 0 });
     let [x0, x1, y0, y1] = [Infinity, -Infinity, Infinity, -Infinity];
     for (const p of pts) { x0 = Math.min(x0, p.x); x1 = Math.max(x1, p.x); y0 = Math.min(y0, p.y); y1 = Math.max(y1, p.y); }
-    const span = Math.max(x1 - x0, y1 - y0, 3);
     const cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
-    const scale = Math.min(this.canvas.width, this.canvas.height) / (span * 1.3);
+    const scale = Math.min(this.canvas.width / (Math.max(x1 - x0, 3) * 1.1), this.canvas.height / (Math.max(y1 - y0, 3) * 1.1));
     this.view = { cx, cy, scale };
   }
   toPx(x, y) {
@@ -52,6 +72,7 @@ export class MapView {
       const [, py] = this.toPx(0, g); ctx.beginPath(); ctx.moveTo(0, py); ctx.lineTo(canvas.width, py); ctx.stroke();
     }
     this.drawWalls();
+    this.drawThings();
     if (this.path && this.path.length) {
       ctx.strokeStyle = "#d29922"; ctx.lineWidth = 2; ctx.setLineDash([6, 4]); ctx.beginPath();
       this.path.forEach((w, i) => { const [px, py] = this.toPx(w[0], w[1]); i ? ctx.lineTo(px, py) : ctx.moveTo(px, py); });
@@ -74,11 +95,49 @@ export class MapView {
       ctx.closePath(); ctx.fill();
     }
   }
-  drawWalls() {
+  floorData() {
     const w = this.world;
-    if (!w || !w.floors) return;
-    const floor = (this.pose && this.pose.floor) || Object.keys(w.floors)[0];
-    const f = w.floors[floor];
+    if (!w || !Array.isArray(w.floors) || this.floor == null) return null;
+    return w.floors.find((f) => f.floor === this.floor) || null;
+  }
+  // the world's things as they are now: moved ones where they were left, the held one not on the floor
+  things() {
+    const w = this.world;
+    if (!w || !Array.isArray(w.objects) || this.floor == null) return [];
+    const out = [];
+    for (const o of w.objects) {
+      const near = (p) => p && p.floor === o.floor && Math.hypot(p.x - o.x, p.y - o.y) <= NEAR_M;
+      const m = this.moved.find((m) => m.name === o.name && near(m.from));
+      const at = m ? { ...o, x: m.to.x, y: m.to.y, floor: m.to.floor } : o;
+      const held = this.holding && at.name === this.holding && this.holdingFrom &&
+        at.floor === this.holdingFrom.floor && Math.hypot(at.x - this.holdingFrom.x, at.y - this.holdingFrom.y) <= NEAR_M;
+      if (!held && at.floor === this.floor) out.push(at);
+    }
+    return out;
+  }
+  drawThings() {
+    const { ctx } = this;
+    const things = this.things();
+    this.canvas.dataset.floor = this.floor ?? "";
+    this.canvas.dataset.things = things.map((o) => o.name).join(",");
+    ctx.font = "11px sans-serif";
+    for (const o of things) {
+      const [sx, sy] = o.size || [0.2, 0.2];
+      const [ax, ay] = this.toPx(o.x - sx / 2, o.y + sy / 2);
+      const [bx, by] = this.toPx(o.x + sx / 2, o.y - sy / 2);
+      ctx.fillStyle = o.obstacle ? "#6e7681" : "#f0883e";
+      ctx.fillRect(ax, ay, Math.max(bx - ax, 4), Math.max(by - ay, 4));
+      ctx.fillStyle = "#c9d1d9";
+      ctx.fillText(o.name, bx + 3, ay + 9);
+    }
+    if (this.holding && this.pose) {
+      const [px, py] = this.toPx(this.pose.x, this.pose.y);
+      ctx.fillStyle = "#f0883e";
+      ctx.fillText(`夹着 ${this.holding}`, px + 10, py + 14);
+    }
+  }
+  drawWalls() {
+    const f = this.floorData();
     if (!f || !f.walls) return;
     this.ctx.fillStyle = "#3a4653";
     for (const [x0, y0, x1, y1] of f.walls) {

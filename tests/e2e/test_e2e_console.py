@@ -47,6 +47,8 @@ def test_login_type_command_and_see_the_robot_move(page, robot):
     page.wait_for_function("document.getElementById('pose').dataset.x !== undefined", timeout=30000)
     x0 = float(page.get_attribute("#pose", "data-x"))
     y0 = float(page.get_attribute("#pose", "data-y"))
+    # the flat world has no floor of the building: no walls, no things of it on the map
+    assert (page.get_attribute("#map", "data-floor"), page.get_attribute("#map", "data-things")) == ("", "")
     page.fill("#command-text", "向前走1米")
     page.press("#command-text", "Enter")
     # The Command shows as JSON and in bracket notation, the plan lists the walk.

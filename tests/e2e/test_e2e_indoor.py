@@ -126,6 +126,28 @@ def test_asking_where_the_robot_is(indoor):
     assert "左臂放下" in st["reason"] and "夹钳闭合" in st["reason"] and "机身站立" in st["reason"]
 
 
+def test_the_console_map_shows_the_robots_floor_and_its_things(indoor):
+    """The console's map is of the floor the robot is on (it drew floor 1's walls under a robot on
+    floor 3), with that floor's things on it (test_e2e_console: the flat world's robot gets none).
+    It runs before the things are moved below."""
+    from playwright.sync_api import sync_playwright
+    from test_e2e_console import ARGS, CHROMIUM, login
+
+    from planning.world import load_world
+
+    on3 = sorted(o["name"] for o in load_world().objects if o["floor"] == 3)
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        page = browser.new_page()
+        login(page, indoor)
+        page.select_option("#robot", "indoor-1")
+        page.wait_for_function("document.getElementById('map').dataset.floor === '3' && "
+                               "document.getElementById('map').dataset.things !== ''", timeout=30000)
+        assert sorted(page.get_attribute("#map", "data-things").split(",")) == on3
+        assert "夹着" not in page.text_content("#tools")
+        browser.close()
+
+
 def test_a_thing_taken_in_one_command_is_put_back_in_the_next(indoor):
     """去a302拿起可疑包裹然后去a301, then 放回去: the agent's telemetry says where the clamp took the
     parcel (holding_from), the host plans from it, and the robot walks back and sets it down there.

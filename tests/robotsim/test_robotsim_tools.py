@@ -93,19 +93,24 @@ def test_clamp_grips_a_big_thing_by_its_edge_but_not_furniture():
         assert run(robot, type="tool", tool="scissors", op="close")["cut"] == cut, y
 
 
-def test_a_thing_set_down_elsewhere_is_reported_moved_and_stays_there():
-    """Carried half a metre and let go: telemetry ``moved`` says from where to where (the host
-    plans with it there), the jaws closed at once close on air (they took it again, and the limb
-    could not be lowered), a scene built again has it where it was left, and set down back where
-    it lay it is no longer moved."""
-    scene = WorldScene(name="bench", objects=[SceneObject("可疑包裹", 0.36, 0.15, 0.10, 0.10, 0.10)])
-    robot = Robot(scene, render=False, realtime_factor=0)
+def take_up(robot, x, y, z):
+    """Lift the left limb, take hold of what lies at (x, y, z) in the body frame, lift it."""
     run(robot, type="set_gait", gait="1+5")
     run(robot, type="limb_lift", limb="left_limb")
     run(robot, type="tool", tool="clamp", op="open")
-    run(robot, type="limb_reach", limb="left_limb", x=0.36, y=0.15, z=-0.10)
-    assert run(robot, type="tool", tool="clamp", op="close")["holding"] == "可疑包裹"
+    run(robot, type="limb_reach", limb="left_limb", x=x, y=y, z=z)
+    held = run(robot, type="tool", tool="clamp", op="close")["holding"]
     run(robot, type="limb_reach", limb="left_limb", x=0.35, y=0.12, z=0.02)
+    return held
+
+
+def test_a_thing_set_down_elsewhere_is_reported_moved_and_stays_there():
+    """Carried half a metre and let go: telemetry ``moved`` says from where to where (the host
+    plans with it there), the jaws closed at once close on air (they took it again, and the limb
+    could not be lowered), and a scene built again has it where it was left."""
+    scene = WorldScene(name="bench", objects=[SceneObject("可疑包裹", 0.36, 0.15, 0.10, 0.10, 0.10)])
+    robot = Robot(scene, render=False, realtime_factor=0)
+    assert take_up(robot, 0.36, 0.15, -0.10) == "可疑包裹"
     assert run(robot, type="walk", heading_deg=0, distance_m=0.5, speed_mm_s=60, gait="1+5")["status"] == "done"
     run(robot, type="limb_reach", limb="left_limb", x=0.38, y=0.0, z=-0.15)
     assert robot.telemetry()["moved"] == []
@@ -123,12 +128,8 @@ def test_a_thing_set_down_elsewhere_is_reported_moved_and_stays_there():
 
 
 def test_a_thing_set_down_where_it_lay_is_not_moved(robot):
-    run(robot, type="set_gait", gait="1+5")
-    run(robot, type="limb_lift", limb="left_limb")
-    run(robot, type="tool", tool="clamp", op="open")
-    run(robot, type="limb_reach", limb="left_limb", x=0.36, y=0.15, z=-0.20)
-    assert run(robot, type="tool", tool="clamp", op="close")["holding"] == "可疑包裹"
-    run(robot, type="limb_reach", limb="left_limb", x=0.35, y=0.12, z=0.02)
+    """Taken up and let go again within a few centimetres of where it lay: not moved."""
+    assert take_up(robot, 0.36, 0.15, -0.20) == "可疑包裹"
     run(robot, type="tool", tool="clamp", op="open")
     assert robot.telemetry()["moved"] == []
     run(robot, type="tool", tool="clamp", op="close")

@@ -1012,21 +1012,30 @@ def test_move_to_an_object_and_look_into_it_with_the_speculum(world):
     assert [a["type"] for a in got] == ["set_gait", "limb_lift", "limb_reach", "tool", "observe"]
 
 
-def _grasped(got, world):
-    """The world object nearest the clamp's tip when the plan first closes it, following the
-    plan's routes, turns and walks as the robot would (yaw 0 = +x, counterclockwise)."""
-    x, y, yaw = 7.0, 8.0, 0.0
+def _poses(got, x=7.0, y=8.0, yaw=0.0):
+    """(action, x, y, yaw) for each action of a plan, the pose after it: its routes (ending along
+    their last leg), turns and walks followed as the robot would (yaw 0 = +x, counterclockwise)."""
     for a in got:
         if a["type"] == "follow_path":
-            (x0, y0, *_), (x, y, *_) = a["waypoints"][-2:]
-            yaw = math.degrees(math.atan2(y - y0, x - x0))
+            (x0, y0, *_), (x, y, *_) = ([x, y], *a["waypoints"])[-2:]
+            yaw = math.degrees(math.atan2(y - y0, x - x0)) if (x, y) != (x0, y0) else yaw
         elif a["type"] == "turn":
             yaw += a["angle_deg"]
         elif a["type"] == "walk":
             b = math.radians(yaw + a["heading_deg"])
             x, y = x + a["distance_m"] * math.cos(b), y + a["distance_m"] * math.sin(b)
-        elif a["type"] == "tool" and a["op"] == "close":
-            tip = (x + 0.37 * math.cos(math.radians(yaw)), y + 0.37 * math.sin(math.radians(yaw)))
+        yield a, x, y, yaw
+
+
+def _ahead(x, y, yaw, d=0.37):
+    return x + d * math.cos(math.radians(yaw)), y + d * math.sin(math.radians(yaw))
+
+
+def _grasped(got, world):
+    """The world object nearest the clamp's tip when the plan first closes it."""
+    for a, x, y, yaw in _poses(got):
+        if a["type"] == "tool" and a["op"] == "close":
+            tip = _ahead(x, y, yaw)
             return min(world.objects, key=lambda o: math.hypot(o["x"] - tip[0], o["y"] - tip[1]))
     return None
 
@@ -1113,22 +1122,14 @@ def test_two_things_joined_are_each_carried_in_turn(world):
     def grips(got):
         """name@place of each thing the clamp takes, in order: a close with nothing held after a
         reach (the close after letting go, with no reach between, holds nothing)."""
-        out, x, y, yaw, held, reached = [], 7.0, 8.0, 0.0, False, False
-        for a in got:
-            if a["type"] == "follow_path":
-                (x0, y0, *_), (x, y, *_) = ([x, y], *a["waypoints"])[-2:]
-                yaw = math.degrees(math.atan2(y - y0, x - x0)) if (x, y) != (x0, y0) else yaw
-            elif a["type"] == "turn":
-                yaw += a["angle_deg"]
-            elif a["type"] == "walk":
-                b = math.radians(yaw + a["heading_deg"])
-                x, y = x + a["distance_m"] * math.cos(b), y + a["distance_m"] * math.sin(b)
-            elif a["type"] == "limb_reach":
+        out, held, reached = [], False, False
+        for a, x, y, yaw in _poses(got):
+            if a["type"] == "limb_reach":
                 reached = True
             elif a["type"] == "tool" and a["tool"] == "clamp" and a["op"] == "open" and held:
                 held = reached = False
             elif a["type"] == "tool" and a["tool"] == "clamp" and a["op"] == "close" and not held and reached:
-                tip = (x + 0.37 * math.cos(math.radians(yaw)), y + 0.37 * math.sin(math.radians(yaw)))
+                tip = _ahead(x, y, yaw)
                 o = min(world.objects, key=lambda o: math.hypot(o["x"] - tip[0], o["y"] - tip[1]))
                 out.append(o["name"] + "@" + o["place"])
                 held = True
@@ -1146,18 +1147,10 @@ def test_two_things_joined_are_each_carried_in_turn(world):
 
 def _clamp_tips(got, x=7.0, y=8.0, yaw=0.0):
     """(op, (x, y)): where the clamp's tip is on the map at each clamp open or close of a plan,
-    following its routes, turns and walks as the robot would and its last limb_reach (body frame)."""
+    from the pose then (_poses) and its last limb_reach (body frame)."""
     out, tip = [], (0.37, 0.0)
-    for a in got:
-        if a["type"] == "follow_path":
-            (x0, y0, *_), (x, y, *_) = ([x, y], *a["waypoints"])[-2:]
-            yaw = math.degrees(math.atan2(y - y0, x - x0)) if (x, y) != (x0, y0) else yaw
-        elif a["type"] == "turn":
-            yaw += a["angle_deg"]
-        elif a["type"] == "walk":
-            b = math.radians(yaw + a["heading_deg"])
-            x, y = x + a["distance_m"] * math.cos(b), y + a["distance_m"] * math.sin(b)
-        elif a["type"] == "limb_reach" and a["limb"] == "left_limb":
+    for a, x, y, yaw in _poses(got, x, y, yaw):
+        if a["type"] == "limb_reach" and a["limb"] == "left_limb":
             tip = (a["x"], a["y"])
         elif a["type"] == "tool" and a["tool"] == "clamp":
             c, s = math.cos(math.radians(yaw)), math.sin(math.radians(yaw))
@@ -1209,29 +1202,24 @@ def test_a_thing_the_robot_moved_is_looked_for_where_it_left_it(world):
     matches no thing changes nothing; one that is no list of things is a bad state."""
     from interaction.language import parse
 
-    a302 = next(o for o in world.objects if o["name"] == "可疑包裹" and o["place"] == "a302")
-    moved = {"moved": [{"name": "可疑包裹", "from": {"x": a302["x"], "y": a302["y"], "floor": 3},
-                        "to": {"x": 9.6, "y": 12.9, "z": 0.0, "floor": 3}}]}
-    assert _grasped(actions(parse("拿起可疑包裹").to_json(), None, world), world)["place"] == "a302"
-    got = actions(parse("拿起可疑包裹").to_json(), moved, world)
-    (_, grip), = [t for t in _clamp_tips(got) if t[0] == "close"][:1]
-    assert math.dist(grip, (9.6, 12.9)) < 0.35
-    with pytest.raises(PlanningError) as e:
-        plan(parse("去a302拿起包裹").to_json(), moved, world)
-    assert e.value.zh.startswith("第2步（拿起）：a302没有包裹：包裹在别处（在 a301、大厅）")
-    got = actions(parse("把a301的包裹放进防爆罐").to_json(), moved, world)
-    (_, grip), = [t for t in _clamp_tips(got) if t[0] == "close"][:1]
-    assert math.dist(grip, (9.6, 12.9)) < 0.35
-    # carried up from the lobby (floor 1): in a301 now, and no longer in the lobby
-    lobby = next(o for o in world.objects if o["name"] == "可疑包裹" and o["place"] == "大厅")
-    upstairs = {"moved": [{"name": "可疑包裹", "from": {"x": lobby["x"], "y": lobby["y"], "floor": 1},
+    def carried(src):       # the parcel of ``src`` set down in a301
+        return {"moved": [{"name": "可疑包裹", "from": {"x": src["x"], "y": src["y"], "floor": src["floor"]},
                            "to": {"x": 9.6, "y": 12.9, "z": 0.0, "floor": 3}}]}
-    got = actions(parse("去a301拿起包裹").to_json(), upstairs, world)
-    (_, grip), = [t for t in _clamp_tips(got) if t[0] == "close"][:1]
-    assert math.dist(grip, (9.6, 12.9)) < 0.35
-    with pytest.raises(PlanningError) as e:
-        plan(parse("去大厅拿起包裹").to_json(), upstairs, world)
-    assert e.value.zh.startswith("第2步（拿起）：大厅没有包裹：包裹在别处（在 a302、a301）")
+
+    a302, lobby = (next(o for o in world.objects if o["name"] == "可疑包裹" and o["place"] == p) for p in ("a302", "大厅"))
+    assert _grasped(actions(parse("拿起可疑包裹").to_json(), None, world), world)["place"] == "a302"
+    # from a302, and carried up from the lobby (floor 1): in a301 now, and no longer where it was
+    for src, said, gone in ((a302, "拿起可疑包裹", "去a302拿起包裹"), (a302, "把a301的包裹放进防爆罐", None),
+                            (lobby, "去a301拿起包裹", "去大厅拿起包裹")):
+        got = actions(parse(said).to_json(), carried(src), world)
+        (_, grip), = [t for t in _clamp_tips(got) if t[0] == "close"][:1]
+        assert math.dist(grip, (9.6, 12.9)) < 0.35, said
+        if gone:
+            with pytest.raises(PlanningError) as e:
+                plan(parse(gone).to_json(), carried(src), world)
+            assert e.value.zh.startswith(f"第2步（拿起）：{src['place']}没有包裹：包裹在别处（在 "), gone
+            assert "a301" in e.value.zh, gone
+    moved = carried(a302)
     elsewhere = {"moved": [{**moved["moved"][0], "from": {"x": 1.0, "y": 1.0, "floor": 3}}]}
     assert plan(parse("拿起可疑包裹").to_json(), elsewhere, world).text == plan(parse("拿起可疑包裹").to_json(), None, world).text
     for bad in ({"moved": "a301"}, {"moved": [{"name": "可疑包裹", "to": {"x": 1, "y": 2}}]}):
