@@ -97,7 +97,11 @@ class RobotConsumer(AsyncWebsocketConsumer):
         dispatch.mark_seen(self.robot_id)
         await self.channel_layer.group_add(dispatch.robot_group(self.robot_id), self.channel_name)
         held = [str(x) for x in body.get("held") or []]
-        resend = await dispatch.resend_list(self.robot_id, held, body.get("last_done"))
+        boot = body.get("boot")
+        resend, dropped = await dispatch.resend_list(self.robot_id, held, body.get("last_done"),
+                                                     boot if isinstance(boot, str) else None)
+        for rec in dropped:
+            await dispatch.broadcast({"type": "interaction", "interaction": rec})
         await self._send({"type": "welcome", "robot": self.robot_id, "protocol": link.PROTOCOL_VERSION,
                           "heartbeat_s": settings.HEX_HEARTBEAT_S})
         if resend:

@@ -456,19 +456,45 @@ def get_interaction(iid: int) -> dict | None:
 
 # --- the robot's side of the conversation -------------------------------------------------------
 
+AGENT_RESTARTED = "机器人代理已重启，未完成的动作不再执行。the robot agent restarted; what it had begun is not done again"
+
+
 @database_sync_to_async
-def resend_list(robot_id: str, held: list[str], last_done: str | None) -> list[dict]:
-    """Actions to (re)send after a hello: not final, and not already held by the agent."""
+def resend_list(robot_id: str, held: list[str], last_done: str | None,
+                boot: str | None = None) -> tuple[list[dict], list[dict]]:
+    """After a hello: the actions to (re)send (not final, not already held by the agent) and the
+    interactions changed by cancelling the rest. An agent that says it is another process than
+    the last (``boot``) gets no action an earlier one acknowledged: they were planned for the robot
+    as it stood then, and a restarted robot would do them again from wherever it is; they are
+    cancelled with the reason. What no agent acknowledged (sent while the robot was offline) is
+    delivered."""
     robot = Robot.objects.get(pk=robot_id)
+    restarted = bool(boot and robot.agent_boot and boot != robot.agent_boot)
     if last_done:
         robot.last_done_action = last_done
+    if boot:
+        robot.agent_boot = boot[:64]
     robot.last_seen = timezone.now()
-    robot.save(update_fields=["last_done_action", "last_seen"])
-    out = []
+    robot.save(update_fields=["last_done_action", "last_seen", "agent_boot"])
+    out, dropped = [], set()
     for o in ActionOutcome.objects.filter(robot_id=robot_id).exclude(status__in=FINAL_STATUSES):
-        if o.action_id not in held:
+        if o.action_id in held:
+            continue
+        if restarted and o.status != "pending":
+            o.status, o.result = "cancelled", {"status": "cancelled", "reason": AGENT_RESTARTED}
+            o.save(update_fields=["status", "result", "updated"])
+            dropped.add(o.interaction_id)
+        else:
             out.append(o.action)
-    return out
+    recs = []
+    for iid in sorted(dropped):
+        _refresh_interaction_status(iid)
+        rec = Interaction.objects.get(pk=iid)
+        if rec.status == "cancelled" and rec.reason in ("", "stopped"):
+            rec.reason = AGENT_RESTARTED
+            rec.save(update_fields=["reason", "updated"])
+        recs.append(rec.to_json())
+    return out, recs
 
 
 @database_sync_to_async

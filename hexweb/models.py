@@ -30,6 +30,8 @@ class Robot(models.Model):
     last_seen = models.DateTimeField(null=True, blank=True)
     # The last action the agent reported finished: the resume point after a reconnect.
     last_done_action = models.CharField(max_length=80, blank=True)
+    # The agent process that said hello last (robot link ``boot``): another one has restarted.
+    agent_boot = models.CharField(max_length=64, blank=True)
     telemetry = models.JSONField(null=True, blank=True)  # latest snapshot, throttled
 
     def set_token(self) -> str:

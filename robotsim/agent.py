@@ -25,6 +25,7 @@ import random
 import signal
 import sys
 import threading
+import uuid
 import time
 from pathlib import Path
 
@@ -133,6 +134,9 @@ class Agent:
         self.cancel_reason: str | None = None
         self.finished: collections.OrderedDict[str, dict] = collections.OrderedDict()
         self.last_done: str | None = None
+        # who this agent is across reconnects (and restarts, with a state file): a new one has not
+        # begun what an earlier one took, and the host does not give it that again
+        self.boot = uuid.uuid4().hex
         self.outbox: dict[int, dict] = {}
         self.seq = 0
         self.ws = None
@@ -149,6 +153,7 @@ class Agent:
                 data = json.loads(self.state_file.read_text())
                 self.finished.update(data.get("finished", {}))
                 self.last_done = data.get("last_done")
+                self.boot = str(data.get("boot") or self.boot)
             except (ValueError, OSError) as exc:
                 log.warning("ignoring unreadable state file %s: %s", self.state_file, exc)
 
@@ -158,7 +163,7 @@ class Agent:
         while len(self.finished) > 500:
             self.finished.popitem(last=False)
         tmp = self.state_file.with_suffix(".tmp")
-        tmp.write_text(json.dumps({"finished": self.finished, "last_done": self.last_done}))
+        tmp.write_text(json.dumps({"finished": self.finished, "last_done": self.last_done, "boot": self.boot}))
         tmp.replace(self.state_file)
 
     # --- the executor thread ---
@@ -268,7 +273,7 @@ class Agent:
             held = self.queue.ids() + ([self.running["id"]] if self.running else [])
             await ws.send(link.dumps({"type": "hello", "robot": self.robot_id, "token": self.token,
                                       "protocol": link.PROTOCOL_VERSION, "last_done": self.last_done,
-                                      "held": held}))
+                                      "held": held, "boot": self.boot}))
             try:
                 first = link.Envelope.parse(await asyncio.wait_for(ws.recv(), timeout=10))
             except ConnectionClosed as exc:

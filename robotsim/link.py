@@ -6,8 +6,13 @@ WebSocket, JSON envelopes ``{"type": ..., "seq": n, ...}``. Reliable messages
 be dropped (latest wins). Actions are idempotent by id.
 
 Host → agent: ``welcome``, ``plan`` {plan, preempt}, ``stop``, ``heartbeat``, ``ack``.
-Agent → host: ``hello`` {robot, token, last_done, held}, ``ack`` {ack, actions},
+Agent → host: ``hello`` {robot, token, last_done, held, boot}, ``ack`` {ack, actions},
 ``report`` {action_id, status, progress, result}, ``telemetry``, ``camera``.
+
+``boot`` names the agent process (kept in its state file, when it has one). A hello with
+another ``boot`` than the last one is a new agent: the actions an earlier one acknowledged and
+had not finished are cancelled, not sent again (they were planned for a robot as it stood then);
+those never acknowledged are still delivered.
 """
 from __future__ import annotations
 

@@ -107,6 +107,40 @@ def test_finished_actions_survive_an_agent_restart(sim, tmp_path):
     asyncio.run(go(first))
     second = Agent("ws://127.0.0.1:9", "unit", "t", sim, state_file=state)
     assert second.last_done == "done-1" and "done-1" in second.finished
+    assert second.boot == first.boot        # the same agent to the host (it knows what it did)
+    assert Agent("ws://127.0.0.1:9", "unit", "t", sim).boot != first.boot
+
+
+def test_a_restarted_agent_is_not_given_what_the_last_one_began(host):
+    """Kill the agent mid-walk and start another: the walk is cancelled with the reason, not sent
+    again (the new robot would walk it from wherever it stands); a command sent while no agent was
+    connected is still delivered and done."""
+    from hostproc import manage
+
+    host.robot_tokens["sim-3"] = manage(host.env, "add_robot", "sim-3")
+    agent = host.start_agent("sim-3", "--camera-hz", "0", "--no-render", "--world", "flat", realtime_factor="1")
+    try:
+        status, walk = host.request("POST", "/api/commands", {"text": "向前走3米", "robot": "sim-3"})
+        assert status == 201
+        deadline = time.monotonic() + 30
+        while host.request("GET", f"/api/commands/{walk['id']}")[1]["actions"][0]["status"] != "running":
+            assert time.monotonic() < deadline
+            time.sleep(0.05)
+        agent.kill()
+        agent.wait(timeout=15)
+        host.wait_connected("sim-3", connected=False, timeout=30)
+        status, turn = host.request("POST", "/api/commands", {"text": "左转30度", "robot": "sim-3"})
+        assert status == 201 and turn["status"] == "queued"
+        agent = host.start_agent("sim-3", "--camera-hz", "0", "--no-render", "--world", "flat")
+        final = host.wait_status(walk["id"], timeout=30)
+        assert final["status"] == "cancelled" and "代理已重启" in final["reason"], final
+        assert final["actions"][0]["status"] == "cancelled"
+        assert host.wait_status(turn["id"], timeout=60)["status"] == "done"
+        _, tel = host.request("GET", "/api/robots/sim-3")
+        assert abs(tel["pose"]["x"]) < 0.3 and abs(tel["pose"]["yaw"] - 30) < 5, tel["pose"]
+    finally:
+        agent.terminate()
+        agent.wait(timeout=15)
 
 
 def test_watchdog_stops_the_robot_when_the_host_goes_silent(host):
