@@ -33,6 +33,10 @@ def load_frames(path: Path = FRAMES_PATH) -> dict:
     return json.loads(path.read_text(encoding="utf-8"))["frames"]
 
 
+# 合上夹钳, 闭合剪刀: a verb of closing whose object is the tool itself; the Command closes it
+TOOL_CLOSE_WORDS = ("合上", "合拢", "闭合", "夹紧", "夹上")
+TOOL_CLOSES = {"clamp": "Clamp", "scissors": "Cut"}
+
 class FrameBuilder:
     """Clauses → Actions → Command."""
 
@@ -136,6 +140,8 @@ class FrameBuilder:
         out = []
         for slot in frame.get("essential", []):
             alts = slot.split("|")
+            if getattr(a, "tool_only", False) and alts == ["object"]:
+                continue
             if all(getattr(a, s) is None for s in alts):
                 out.append(frame.get("need_name", alts[0]))
         return out
@@ -272,6 +278,11 @@ class FrameBuilder:
             # robot picks it up, as for 搬开), it does not walk the robot to it
             a.verb, vtype = "PickUp", "PickUp"
             a.object, a.target = Entity(a.target.name, a.target.dir), None
+        if vtype == "Clamp" and main.text in TOOL_CLOSE_WORDS and a.object is None and a.use in TOOL_CLOSES:
+            # 合上夹钳, 把剪刀合上: the tool itself is what closes, as the Fist and TwoTogether
+            # postures say (Clamp clamp, Cut scissors); there is no thing to ask for
+            a.verb = vtype = TOOL_CLOSES[a.use]
+            a.tool_only = True
         utmost = next((s.text for s in all_spans if s.cls == "ve" and s.text.startswith("最")), None)
         _verb_rules(a, vtype, utmost=utmost)
         if a.verb == "Change" and a.gait is None and a.speed is None:

@@ -43,6 +43,9 @@ RETURN_TO_SPOT = re.compile(r"((?:回到|返回到|返回|(?<![放拿送搬挪�
 PUT_BACK = re.compile(r"(?:[放搁摆送搬挪]|拿(?!回去))回(?:到)?(?:它们?)?"
                       r"(?:原来的(?:地方|位置)|原来那个?(?:地方|位置|里|儿)|原地|原处|原位|去)(?=$|,|然后|再|吧|接着|之后)")
 
+# 关上夹钳, 把剪刀关闭: close the tool (合上); elsewhere 关闭 turns a thing off
+CLOSE_TOOL = re.compile(r"(?:关上|关闭|关紧)(?=夹钳|夹子|钳子|剪刀|剪子)|(?<=夹钳|夹子|钳子|剪刀|剪子)(?:关上|关闭|关紧)")
+
 # 沿着走廊走到头 / 走到底: to the end (尽头) of the way; elsewhere 到头 and 到底 are other words
 # (摄像头, 你到底在哪).
 TO_THE_END = re.compile(r"(?<=[走跑挪移动爬退])到(?:头|底)(?!部|发)")
@@ -149,7 +152,7 @@ def normalise(text: str) -> str:
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = RESTORE_PLACE.sub("回到", t)
-    t = PUT_BACK.sub("放回原处", t)
+    t = PUT_BACK.sub("放回原处", CLOSE_TOOL.sub("合上", t))
     t = RETURN_TO_SPOT.sub(r"\1原来的位置", t)
     t = TO_THE_END.sub("到尽头", t)
     t = ALONG_ON.sub(r"\1走到尽头", t)

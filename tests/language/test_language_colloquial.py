@@ -97,6 +97,24 @@ def test_putting_a_thing_back_is_a_take_to_where_it_was():
     assert acts("回到原来的地方")[0][2] in ("原来的地方", "原来的位置")
 
 
+def test_closing_the_tool_by_name_is_the_postures_command():
+    """合上夹钳, 关上夹钳, 把剪刀合上: the tool closes (Clamp clamp, Cut scissors, the Fist and
+    TwoTogether postures' Commands); it asked which object. A thing still has to be named where
+    the tool is only what does it (用剪刀剪, 夹住它), and 关闭 of anything else is no order."""
+    def said(text):
+        c = parse(text)
+        return [(a.verb, a.use, a.object and a.object.name) for a in c.actions], c.needs
+
+    for text in ("合上夹钳", "关上夹钳", "把夹钳合上", "闭合夹钳", "夹紧夹钳"):
+        assert said(text) == ([("Clamp", "clamp", None)], []), text
+    for text in ("闭合剪刀", "把剪刀关上", "合上剪子"):
+        assert said(text) == ([("Cut", "scissors", None)], []), text
+    assert said("用剪刀剪") == ([("Cut", "scissors", None)], ["object"])
+    assert said("夹住它") == ([("Clamp", None, None)], ["object"])
+    assert said("用夹钳夹住包裹") == ([("Clamp", "clamp", "包裹")], [])
+    assert parse("关闭摄像头").error == "no_action"
+
+
 def test_a_negated_order_is_never_carried_out():
     """不要剪断电线 must not cut: a negated action is dropped, and an order of nothing but
     negated actions halts the robot (Stop pre-empts whatever it is doing)."""
