@@ -313,48 +313,78 @@ def limb_nudges(actions: list[dict[str, Any]], scene: Scene) -> list[dict[str, A
 
 
 AWAY_M = 2.0    # 离开火焰 with no distance: walk until this far from the thing (at least a default walk)
-TURNING_VERBS = ("Move", "MoveIn", "MoveBack", "Leave", "Turn", "TurnAround", "Take", "PickUp", "Clamp", "Cut",
-                 "PutDown", "TakeOut", "Stretch", "Observe")
-
-
 def away_from_things(actions: list[dict[str, Any]], origin: list[int], wv: Any,
                      state: dict[str, Any]) -> tuple[list[dict[str, Any]], list[int]]:
     """离开火焰, 远离危险品, 离桌子远一点 (a Leave whose target is a thing): a walk straight away from
     the nearest such thing on the robot's floor (on the side said or pointed at, if one is), for
     the distance said, else until it is ``AWAY_M`` away (1 m at least; nothing, the action
-    dropped, when it is that far already). No such thing there is ``object_not_found``. Only
-    from where the Command found the robot: after an action that may move or turn it, the Leave
-    is left as it is (planning refuses a Leave of a thing). Returns the actions and their origins."""
+    dropped, when it is that far already, or the world has the thing on other floors only). No
+    such thing on the floor for a distance or a side said, or none in the world, is
+    ``object_not_found``. The robot is where the Command will have taken it by then
+    (去a509然后远离火焰: PoseTrack, through places gone to, turns and walks); after an action
+    whose end pose is only known once planned (going up to a thing), the Leave is left as it is
+    (planning refuses a Leave of a thing). Returns the actions and their origins."""
     if wv is None:
         return actions, origin
-    pose, floor = state["pose"], state.get("floor")
+    track = PoseTrack(state, wv, state.get("floor"))
     out: list[dict[str, Any]] = []
     org: list[int] = []
-    still = True
+    known = True
     for i, a in enumerate(actions):
         tgt = a.get("target") or {}
-        if a["verb"] == "Leave" and tgt.get("kind") == "object" and still:
-            name = tgt["name"]
-            near = [o for o in wv.objects() if o.get("floor") == floor and
-                    names_thing(name, o) and
-                    (not tgt.get("dir") or tgt["dir"] in _sides(_bearing(state, o["x"], o["y"])[1]))]
+        if a["verb"] == "Leave" and tgt.get("kind") == "object" and known:
+            name, here = tgt["name"], SideView(track.x, track.y, track.yaw, track.floor, None)
+            near = [o for o in wv.objects() if o.get("floor") == here.floor and names_thing(name, o) and
+                    (not tgt.get("dir") or tgt["dir"] in _sides(here.bearing(o["x"], o["y"])[1]))]
+            if not near and not tgt.get("dir") and not a.get("distance") and \
+                    any(names_thing(name, o) for o in wv.objects()):
+                known = False   # on another floor only: far from it already, nothing to do
+                continue
             if not near:
                 source = origin[i]
                 raise PlanningError("object_not_found", f"Leave (action {source + 1}): object not found: {name}",
                                     source, zh=f"{zh_step('Leave', source)}：{zh_reason('object_not_found', [name])}")
-            o = min(near, key=lambda o: math.hypot(o["x"] - pose["x"], o["y"] - pose["y"]))
-            d = math.hypot(pose["x"] - o["x"], pose["y"] - o["y"])
-            away = math.degrees(math.atan2(pose["y"] - o["y"], pose["x"] - o["x"])) if d > 1e-3 else pose["yaw"] + 180
+            o = min(near, key=lambda o: here.bearing(o["x"], o["y"])[0])
+            d = here.bearing(o["x"], o["y"])[0]
+            away = math.degrees(math.atan2(here.y - o["y"], here.x - o["x"])) if d > 1e-3 else here.yaw + 180
+            known = False       # the walk away is not followed: a Leave after it is refused
             if d >= AWAY_M and not a.get("distance"):
                 continue        # far enough already: nothing to do
             a = {**a, "verb": "Move", "target": None, "direction": f"away{i}",
                  "distance": a.get("distance") or {"m": round(max(1.0, AWAY_M - d), 2)},
-                 "away_deg": norm_deg(away - pose["yaw"])}
-        elif a["verb"] in TURNING_VERBS:
-            still = False
+                 "away_deg": norm_deg(away - here.yaw)}
+        elif known:
+            known = _pose_followed(a, wv, state)
+            if known:
+                track.advance(a)
+                known = not track.lost
         out.append(a)
         org.append(origin[i])
     return out, org
+
+
+# verbs that never move the robot's feet (a limb, a tool, the speed, a wait)
+STANDING_VERBS = ("Change", "IncreaseSpeed", "IncreaseSpeedTo", "ReduceSpeed", "ReduceSpeedTo", "Keep",
+                  "PutUp", "PutDown", "TakeBack", "Loosen")
+
+
+def _pose_followed(a: dict[str, Any], wv: Any, state: dict[str, Any]) -> bool:
+    """Whether PoseTrack knows the robot's pose after ``a`` before anything is planned: a place
+    the world has gone to, a turn left, right or round, a walk a way by a distance, or an action
+    that does not move the robot. Not after going up to a thing, a compass turn or a timed walk."""
+    verb, tgt = a["verb"], a.get("target")
+    if tgt and tgt.get("kind") != "object" and verb in ("Move", "MoveIn", "MoveBack", "Observe"):
+        name = wv.canonical(tgt["name"])
+        return spot_of(name, state) is not None or name in wv.generic_places() or wv.world.place(name) is not None
+    if verb == "Observe" and not tgt and not (a.get("object") or {}).get("dir") and not a.get("direction"):
+        return True         # 看看火焰: looked at from where the robot stands
+    if tgt or a.get("object"):
+        return False
+    if verb == "Turn":
+        return a.get("direction") in TURN_SENSE or a.get("direction") == "backward"
+    if verb in ("Move", "MoveBack"):
+        return a.get("direction") in CRAB_HEADING and not a.get("duration_s")
+    return verb in ("TurnAround", "Observe", "Stretch") or verb in STANDING_VERBS
 
 
 EVERY_ROOM = "各房间"     # the language stage's word for 所有房间, 每个房间, 全部房间

@@ -461,7 +461,9 @@ def test_a_bare_door_says_whose_and_the_main_door_is_the_buildings(world):
 def test_leaving_a_thing_walks_away_from_it(world):
     """离开火焰, 远离火焰, 离火焰远一点: a walk straight away from the nearest fire on the robot's
     floor, until 2 m from it (1 m at least) or as far as said; far from it already, nothing to
-    do; none on the floor, not found. A Leave of a thing after a turn is still refused."""
+    do, and so on another floor; none in the world (or none on the floor for a distance said), not
+    found. After places gone to and turns, from where the robot will be then (去a509然后远离火焰);
+    after going up to a thing, still refused."""
     from interaction.language import parse
 
     fire = next(o for o in world.objects if o["name"] == "火焰")
@@ -476,11 +478,21 @@ def test_leaving_a_thing_walks_away_from_it(world):
     with pytest.raises(PlanningError) as e:       # dropped, the Leave still counts in the steps said
         plan(parse("避开火焰然后去a999").to_json(), far, world)
     assert e.value.source == 1 and e.value.detail.startswith("Move (action 2)")
+    assert plan(parse("离开火焰").to_json(), {**near, "floor": 3}, world).actions == []
+    for said in ("离开火焰两米", "离开炸弹"):
+        with pytest.raises(PlanningError) as e:
+            plan(parse(said).to_json(), {**near, "floor": 3}, world)
+        assert e.value.reason == "object_not_found" and e.value.zh.startswith("第1步（离开）"), said
+    turn, walk = actions(parse("左转然后离开火焰").to_json(), near, world)
+    assert (turn["angle_deg"], walk["type"]) == (90, "walk")
+    assert walk["heading_deg"] == pytest.approx(away - 90.0, abs=0.2)
+    got = actions(parse("去a509然后看看火焰然后远离火焰").to_json(), None, world)
+    assert [g["type"] for g in got] == ["follow_path", "observe", "walk"] and got[-1]["source"] == 2
+    end = got[0]["waypoints"][-1]           # in a509, nearer the fire than 2 m: away until 2 m (1 m at least)
+    d = math.hypot(end[0] - fire["x"], end[1] - fire["y"])
+    assert d < 2.0 and got[-1]["distance_m"] == pytest.approx(max(1.0, 2.0 - d), abs=0.01)
     with pytest.raises(PlanningError) as e:
-        plan(parse("离开火焰").to_json(), {**near, "floor": 3}, world)
-    assert e.value.reason == "object_not_found" and e.value.zh.startswith("第1步（离开）")
-    with pytest.raises(PlanningError) as e:
-        plan(parse("左转然后离开火焰").to_json(), near, world)
+        plan(parse("靠近火焰然后离开火焰").to_json(), near, world)
     assert (e.value.reason, e.value.source) == ("leave_object", 1)
 
 
