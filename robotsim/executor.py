@@ -349,6 +349,8 @@ class Robot:
             joints = {n: round(float(self.data.qpos[a]), 4) for n, a in self._jnt_qpos.items()}
             rep = self._report
             t = float(self.data.time)
+            moved = [{k: v for k, v in self.moved[key].items() if k != "carried"}
+                     for key in sorted(self.moved, key=lambda k: (k[0] or 0, k[1])) if not self.moved[key].get("carried")]
             speed = float(math.hypot(self.data.qvel[0], self.data.qvel[1]))
         return {
             "t": round(t, 3),
@@ -361,8 +363,7 @@ class Robot:
             "tools": dict(self.ctl.tools),
             "holding": self.holding,
             "holding_from": self.holding_from,
-            "moved": [{k: v for k, v in self.moved[key].items() if k != "carried"}
-                      for key in sorted(self.moved, key=lambda k: (k[0] or 0, k[1])) if not self.moved[key].get("carried")],
+            "moved": moved,
             "body": {"height": self._height_level(), "rotate_deg": round(math.degrees(self.ctl.rotate), 2)},
             "stability": {"stable": bool(rep.stable), "margin_m": round(rep.margin_m, 4),
                           "feet_down": list(rep.feet_down), "tilt_deg": round(rep.tilt_deg, 2)},
