@@ -141,8 +141,9 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
         if st.get("floor") is None:
             st["floor"] = int(start["floor"])
         _check_floor(st["floor"], world)
-    # the world's things where the robot has set them down (telemetry ``moved``)
-    scene = Scene(st, view_of(world).with_moves(st.get("moved")) if world is not None else None)
+    # the world's things where the robot has set them down (telemetry ``moved``), the held one off the floor
+    scene = Scene(st, view_of(world).with_moves(st.get("moved"), st.get("holding"), st.get("holding_from"))
+                  if world is not None else None)
     # the planner's actions; origin[i]: the Command action the i-th comes from (sources and errors)
     actions, origin = split_joined_places(actions, scene.world)
     actions, origin = split_joined_things(actions, origin, scene.world)

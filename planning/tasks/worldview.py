@@ -159,15 +159,18 @@ class WorldView:
             return list(self._objects)
         return list(getattr(self.world, "objects", []) or [])
 
-    def with_moves(self, moved: Optional[list[dict[str, Any]]]) -> "WorldView":
+    def with_moves(self, moved: Optional[list[dict[str, Any]]], held: Optional[str] = None,
+                   held_from: Optional[dict[str, Any]] = None) -> "WorldView":
         """This view with the world's things where the robot has set them down (the state's
         ``moved``: name, from, to), sharing its places and routes. A thing is the one of that name
         on that floor within MOVED_MATCH_M of ``from``; it is then in the room (or hall, corridor)
-        it was left in. A report that matches no thing changes nothing."""
-        if not moved:
+        it was left in. The one in the clamp (``held``, taken where ``held_from`` says) lies
+        nowhere: the planner has it as the thing held. A report that matches no thing changes
+        nothing."""
+        if not moved and not (held and held_from):
             return self
         objs = self.objects()
-        for m in moved:
+        for m in moved or ():
             src, to = m["from"], m["to"]
             k = next((k for k, o in enumerate(objs) if o["name"] == m["name"] and o.get("floor") == src.get("floor")
                       and math.hypot(o["x"] - src["x"], o["y"] - src["y"]) <= MOVED_MATCH_M), None)
@@ -179,6 +182,9 @@ class WorldView:
             rooms = [n for n in here if self.world.place(n).entry.category == "room"]
             objs[k] = dict(objs[k], x=to["x"], y=to["y"], z=to.get("z") or 0.0, floor=floor,
                            place=(rooms or here or [objs[k].get("place")])[0])
+        if held and held_from:
+            objs = [o for o in objs if not (o["name"] == held and o.get("floor") == held_from.get("floor") and
+                                            math.hypot(o["x"] - held_from["x"], o["y"] - held_from["y"]) <= MOVED_MATCH_M)]
         view = copy.copy(self)          # the same caches: places and routes do not move
         view._objects = objs
         return view

@@ -1232,6 +1232,10 @@ def test_a_thing_the_robot_moved_is_looked_for_where_it_left_it(world):
             assert e.value.zh.startswith(f"第2步（拿起）：{src['place']}没有包裹：包裹在别处（在 "), gone
             assert "a301" in e.value.zh, gone
     moved = carried(a302)
+    # the one in the clamp lies nowhere (the planner has it as the thing held), the lobby's still lies there
+    wv = view_of(world).with_moves([], "可疑包裹", {"x": a302["x"], "y": a302["y"], "floor": 3})
+    assert [o["place"] for o in wv.objects() if o["name"] == "可疑包裹"] == ["大厅"]
+    assert len(view_of(world).objects()) == len(world.objects)
     elsewhere = {"moved": [{**moved["moved"][0], "from": {"x": 1.0, "y": 1.0, "floor": 3}}]}
     assert plan(parse("拿起可疑包裹").to_json(), elsewhere, world).text == plan(parse("拿起可疑包裹").to_json(), None, world).text
     for bad in ({"moved": "a301"}, {"moved": [{"name": "可疑包裹", "to": {"x": 1, "y": 2}}]}):
