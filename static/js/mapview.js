@@ -23,8 +23,9 @@ export class MapView {
   // the robot's telemetry: its pose, floor (null on a world with no floors: no map drawn under it),
   // what it holds and what it has moved
   setRobot(t) {
-    if (t.floor !== this.floor) this.trail = [];
-    this.floor = t.floor ?? null;
+    const floor = t.floor ?? null;
+    if (floor !== this.floor) this.trail = []; // another floor: the trail drawn was on the last one
+    this.floor = floor;
     this.moved = Array.isArray(t.moved) ? t.moved : [];
     this.holding = t.holding || null;
     this.holdingFrom = t.holding_from || null;
