@@ -324,7 +324,7 @@ def away_from_things(actions: list[dict[str, Any]], origin: list[int], wv: Any,
     (去a509然后远离火焰: PoseTrack, through places gone to, turns and walks); after an action
     whose end pose is only known once planned (going up to a thing), the Leave is left as it is
     (planning refuses a Leave of a thing). Returns the actions and their origins."""
-    if wv is None:
+    if wv is None or not any(a["verb"] == "Leave" and (a.get("target") or {}).get("kind") == "object" for a in actions):
         return actions, origin
     track = PoseTrack(state, wv, state.get("floor"))
     out: list[dict[str, Any]] = []
