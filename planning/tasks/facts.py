@@ -313,6 +313,8 @@ def limb_nudges(actions: list[dict[str, Any]], scene: Scene) -> list[dict[str, A
 
 
 AWAY_M = 2.0    # 离开火焰 with no distance: walk until this far from the thing (at least a default walk)
+
+
 def away_from_things(actions: list[dict[str, Any]], origin: list[int], wv: Any,
                      state: dict[str, Any]) -> tuple[list[dict[str, Any]], list[int]]:
     """离开火焰, 远离危险品, 离桌子远一点 (a Leave whose target is a thing): a walk straight away from
@@ -338,8 +340,7 @@ def away_from_things(actions: list[dict[str, Any]], origin: list[int], wv: Any,
                     (not tgt.get("dir") or tgt["dir"] in _sides(here.bearing(o["x"], o["y"])[1]))]
             if not near and not tgt.get("dir") and not a.get("distance") and \
                     any(names_thing(name, o) for o in wv.objects()):
-                known = False   # on another floor only: far from it already, nothing to do
-                continue
+                continue        # on another floor only: far from it already, nothing to do
             if not near:
                 source = origin[i]
                 raise PlanningError("object_not_found", f"Leave (action {source + 1}): object not found: {name}",
@@ -347,9 +348,9 @@ def away_from_things(actions: list[dict[str, Any]], origin: list[int], wv: Any,
             o = min(near, key=lambda o: here.bearing(o["x"], o["y"])[0])
             d = here.bearing(o["x"], o["y"])[0]
             away = math.degrees(math.atan2(here.y - o["y"], here.x - o["x"])) if d > 1e-3 else here.yaw + 180
-            known = False       # the walk away is not followed: a Leave after it is refused
             if d >= AWAY_M and not a.get("distance"):
                 continue        # far enough already: nothing to do
+            known = False       # the walk away is not followed: a Leave after it is refused
             a = {**a, "verb": "Move", "target": None, "direction": f"away{i}",
                  "distance": a.get("distance") or {"m": round(max(1.0, AWAY_M - d), 2)},
                  "away_deg": norm_deg(away - here.yaw)}
