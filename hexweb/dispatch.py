@@ -9,6 +9,7 @@ when the robot (re)connects, so nothing is lost across reconnects or restarts.
 from __future__ import annotations
 
 import dataclasses
+import datetime
 import logging
 import math
 import time
@@ -456,6 +457,7 @@ def get_interaction(iid: int) -> dict | None:
 
 # --- the robot's side of the conversation -------------------------------------------------------
 
+STALE_COMMAND = "指令发出太久，机器人连上时已过期，未执行。the command was sent too long before the robot connected; not done"
 AGENT_RESTARTED = "机器人代理已重启，未完成的动作不再执行。the robot agent restarted; what it had begun is not done again"
 
 
@@ -467,8 +469,11 @@ def resend_list(robot_id: str, held: list[str], last_done: str | None,
     the last (``boot``) gets no action an earlier one acknowledged: they were planned for the robot
     as it stood then, and a restarted robot would do them again from wherever it is; they are
     cancelled with the reason. What no agent acknowledged (sent while the robot was offline) is
-    delivered."""
+    delivered, unless it was sent longer ago than HEX_RESEND_MAX_AGE_S: cancelled too, as stale."""
+    from django.conf import settings
+
     robot = Robot.objects.get(pk=robot_id)
+    oldest = timezone.now() - datetime.timedelta(seconds=settings.HEX_RESEND_MAX_AGE_S)
     restarted = bool(boot and robot.agent_boot and boot != robot.agent_boot)
     if last_done:
         robot.last_done_action = last_done
@@ -476,22 +481,26 @@ def resend_list(robot_id: str, held: list[str], last_done: str | None,
         robot.agent_boot = boot[:64]
     robot.last_seen = timezone.now()
     robot.save(update_fields=["last_done_action", "last_seen", "agent_boot"])
-    out, dropped = [], set()
-    for o in ActionOutcome.objects.filter(robot_id=robot_id).exclude(status__in=FINAL_STATUSES):
+    out: list[dict] = []
+    dropped: dict[int, str] = {}
+    for o in ActionOutcome.objects.filter(robot_id=robot_id).exclude(status__in=FINAL_STATUSES) \
+            .select_related("interaction"):
         if o.action_id in held:
             continue
-        if restarted and o.status != "pending":
-            o.status, o.result = "cancelled", {"status": "cancelled", "reason": AGENT_RESTARTED}
-            o.save(update_fields=["status", "result", "updated"])
-            dropped.add(o.interaction_id)
-        else:
+        why = AGENT_RESTARTED if restarted and o.status != "pending" else \
+            STALE_COMMAND if o.status == "pending" and o.interaction.created < oldest else None
+        if why is None:
             out.append(o.action)
+            continue
+        o.status, o.result = "cancelled", {"status": "cancelled", "reason": why}
+        o.save(update_fields=["status", "result", "updated"])
+        dropped[o.interaction_id] = why
     recs = []
-    for iid in sorted(dropped):
+    for iid, why in sorted(dropped.items()):
         _refresh_interaction_status(iid)
         rec = Interaction.objects.get(pk=iid)
         if rec.status == "cancelled" and rec.reason in ("", "stopped"):
-            rec.reason = AGENT_RESTARTED
+            rec.reason = why
             rec.save(update_fields=["reason", "updated"])
         recs.append(rec.to_json())
     return out, recs

@@ -126,6 +126,9 @@ HEX_MAX_AUDIO_BYTES = int(os.environ.get("HEX_MAX_AUDIO_BYTES", 20 * 1024 * 1024
 # Robot link.
 HEX_HEARTBEAT_S = float(os.environ.get("HEX_HEARTBEAT_S", 0.25))
 HEX_ROBOT_STALE_S = float(os.environ.get("HEX_ROBOT_STALE_S", 3.0))
+# a command sent while its robot was offline is delivered when it connects, unless it is older
+# than this: then it is cancelled with the reason (yesterday's orders are not carried out today)
+HEX_RESEND_MAX_AGE_S = float(os.environ.get("HEX_RESEND_MAX_AGE_S", 3600.0))
 # CPU work (parsing, planning, inference) runs on a bounded pool, never on the event loop.
 HEX_WORKERS = int(os.environ.get("HEX_WORKERS", 2))
 # Interaction: mode at start, fusion window, dialogue timeouts.

@@ -114,7 +114,8 @@ def test_finished_actions_survive_an_agent_restart(sim, tmp_path):
 def test_a_restarted_agent_is_not_given_what_the_last_one_began(host):
     """Kill the agent mid-walk and start another: the walk is cancelled with the reason, not sent
     again (the new robot would walk it from wherever it stands); a command sent while no agent was
-    connected is still delivered and done."""
+    connected is still delivered and done, unless it was sent over HEX_RESEND_MAX_AGE_S (an hour)
+    before: that one is cancelled as stale."""
     from hostproc import manage
 
     host.robot_tokens["sim-3"] = manage(host.env, "add_robot", "sim-3")
@@ -129,9 +130,16 @@ def test_a_restarted_agent_is_not_given_what_the_last_one_began(host):
         agent.kill()
         agent.wait(timeout=15)
         host.wait_connected("sim-3", connected=False, timeout=30)
+        status, old = host.request("POST", "/api/commands", {"text": "右转60度", "robot": "sim-3"})
+        assert status == 201 and old["status"] == "queued"
+        manage(host.env, "shell", "-c", "import datetime; from hexweb.models import Interaction; "
+               f"Interaction.objects.filter(pk={old['id']}).update(created=Interaction.objects.get(pk={old['id']})"
+               ".created - datetime.timedelta(hours=2))")
         status, turn = host.request("POST", "/api/commands", {"text": "左转30度", "robot": "sim-3"})
         assert status == 201 and turn["status"] == "queued"
         agent = host.start_agent("sim-3", "--camera-hz", "0", "--no-render", "--world", "flat")
+        stale = host.wait_status(old["id"], timeout=30)
+        assert stale["status"] == "cancelled" and "已过期" in stale["reason"], stale
         final = host.wait_status(walk["id"], timeout=30)
         assert final["status"] == "cancelled" and "代理已重启" in final["reason"], final
         assert final["actions"][0]["status"] == "cancelled"
