@@ -25,8 +25,8 @@ import random
 import signal
 import sys
 import threading
-import uuid
 import time
+import uuid
 from pathlib import Path
 
 from . import link
