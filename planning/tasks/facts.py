@@ -990,6 +990,19 @@ def _around(wv: Any, o: dict[str, Any]) -> list[str]:
     return out
 
 
+def _places_holding(wv: Any, name: str, floor: Optional[int]) -> list[str]:
+    """The places that hold the place ``name`` on ``floor``: the floor (3楼) and those its entry
+    lists it in (新主楼), as ``_around`` gives them for a thing in it."""
+    out = []
+    if floor is not None and floor != OUTDOOR and wv.world.place(f"{floor}楼") is not None \
+            and name != f"{floor}楼":
+        out.append(f"{floor}楼")
+    wp = wv.world.place(name)
+    if wp is not None:
+        out += [q for q in wp.entry.in_ if q not in out and q != name and wv.world.place(q) is not None]
+    return out
+
+
 def _taken_from(state: dict[str, Any]) -> Optional[dict[str, Any]]:
     """Where the thing the robot holds lay before it took it (telemetry ``holding_from``), as an
     object of the world: a spot to put it back on."""
@@ -1049,6 +1062,8 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
                 word = next((w for w in ENTRANCE_WORDS if p.endswith(w) and len(p) > len(w)), None)
                 if word and wv.world.place(p[:-len(word)]) is not None:
                     out.append(fact("entrance_of", p, p[:-len(word)]))
+                # what the clamp carries there lies in the place's floor and building too (in_at/3)
+                out += [fact("place_within", p, q) for q in _places_holding(wv, p, loc.floor)]
                 corridor = wv.location("走廊", loc.floor)
                 if corridor is not None:
                     out.append(fact("leave_len", p, mm(est_m(corridor.x, corridor.y, corridor.floor))))

@@ -36,7 +36,7 @@ def _arg(s: Symbol) -> str:
 # reason terms of the encodings that the API reports under a broader code
 PUBLIC_REASON = {"not_faster": "bad_value", "not_slower": "bad_value", "object_not_on_side": "object_not_found",
                  "object_not_on_side_at": "object_not_found",
-                 "object_not_at": "object_not_found", "loosen_not_held": "not_holding",
+                 "object_not_at": "object_not_found", "object_moved": "object_not_found", "loosen_not_held": "not_holding",
                  "put_back_not_held": "not_holding", "no_origin": "unknown_place",
                  "limb_move": "bad_use"}
 

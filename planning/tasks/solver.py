@@ -21,6 +21,7 @@ PROGRAM_FILES = ("robot.lp", "command.lp", "dynamics.lp", "plan.lp")
 MAX_STEPS = 40
 FIRST_HORIZON = 4
 CONCERNS = ("places", "manipulation")
+MAX_MOVE_ROUNDS = 6
 
 
 @dataclass
@@ -83,6 +84,26 @@ def prepare_slicing() -> None:
             _slicer(key)
 
 
+def _ground_static(facts: list[clingo.Symbol], concerns: Sequence[str], sliced: bool) -> clingo.Control:
+    """A Control with the facts and the rules that may apply to them, base and ``concerns`` grounded."""
+    ctl = clingo.Control(["--opt-mode=opt", "--warn=none"])
+    with ast.ProgramBuilder(ctl) as builder:
+        slicer = _slicer(concerns)
+        for stmt in slicer.keep(facts) if sliced else slicer.statements:
+            builder.add(stmt)
+    ctl.add("base", [], "".join(map(_fact_text, facts)))
+    ctl.ground([("base", [])] + [(c, []) for c in concerns])
+    return ctl
+
+
+def _moves(ctl: clingo.Control) -> set[clingo.Symbol]:
+    """Where the grounding says the clamp leaves things (``moved_to/3``), as ``moved/3`` facts.
+    Each round can only settle the move after the last one it settled, so a Command that moves
+    n things takes at most n + 1 rounds; almost all take one (nothing is moved)."""
+    return {clingo.Function("moved", a.symbol.arguments)
+            for a in ctl.symbolic_atoms.by_signature("moved_to", 3) if a.is_fact}
+
+
 def _errors(ctl: clingo.Control) -> list[tuple[int, clingo.Symbol]]:
     out = []
     for atom in ctl.symbolic_atoms.by_signature("error", 2):
@@ -100,13 +121,13 @@ def solve(facts: Iterable[clingo.Symbol], concerns: Sequence[str] = CONCERNS,
     Returns a Solution with ``acts`` empty and ``errors`` set when the Command has static errors;
     ``steps == -1`` when no plan of at most ``max_steps`` exists."""
     facts = list(facts)
-    ctl = clingo.Control(["--opt-mode=opt", "--warn=none"])
-    with ast.ProgramBuilder(ctl) as builder:
-        slicer = _slicer(concerns)
-        for stmt in slicer.keep(facts) if sliced else slicer.statements:
-            builder.add(stmt)
-    ctl.add("base", [], "".join(map(_fact_text, facts)))
-    ctl.ground([("base", [])] + [(c, []) for c in concerns])
+    moved: set[clingo.Symbol] = set()
+    for _ in range(MAX_MOVE_ROUNDS):
+        ctl = _ground_static(facts + sorted(moved), concerns, sliced)
+        found = _moves(ctl)
+        if found == moved:
+            break
+        moved = found
     errors = _errors(ctl)
     if errors:
         return Solution([], errors, 0, [])

@@ -1207,6 +1207,46 @@ def test_a_thing_is_put_back_where_it_was_taken(world):
     assert e.value.reason == "bad_state"
 
 
+def test_a_thing_moved_earlier_in_the_command_is_looked_for_where_it_was_left(world, monkeypatch):
+    """把包裹搬到a301然后去a302拿起包裹: a302 has no parcel by then (the robot walked to a302 and back
+    to a301 for it), and the refusal says where it went; 拿起a301的包裹 after it finds it there (it
+    said a301 had none). 放回原处 puts it back where the world has it. The static program stays
+    stratified: its grounding decides every atom (error/2 is read off it, solver.solve)."""
+    from interaction.language import parse
+    from planning.tasks import solver
+
+    undecided = []
+    ground = solver._ground_static
+
+    def deciding(facts, concerns, sliced):
+        ctl = ground(facts, concerns, sliced)
+        undecided.extend(str(a.symbol) for a in ctl.symbolic_atoms if not a.is_fact)
+        return ctl
+
+    monkeypatch.setattr(solver, "_ground_static", deciding)
+    for said, zh in (("把包裹搬到a301然后去a302拿起包裹", "第3步（拿起）：a302已经没有包裹了：前面已把它移到a301"),
+                     ("把包裹搬到a301然后拿起a302的包裹", "第2步（拿起）：a302已经没有包裹了：前面已把它移到a301"),
+                     ("拿起包裹然后去a301然后放下然后去a302拿起包裹", "第5步（拿起）：a302已经没有包裹了：前面已把它移到a301"),
+                     ("把包裹搬到a301然后去a302门口拿起包裹", "第3步（拿起）：a302门口已经没有包裹了"),
+                     ("把包裹放进防爆罐然后去a302拿起包裹", "第3步（拿起）：a302已经没有包裹了：前面已把它移到防爆罐"),
+                     # the box is in a301: going to it leaves the robot in a301, which has no parcel
+                     ("去a301然后去箱子旁边然后拿起包裹", "第3步（拿起）：a301没有包裹：包裹在别处")):
+        with pytest.raises(PlanningError) as e:
+            plan(parse(said).to_json(), None, world)
+        assert e.value.reason == "object_not_found" and e.value.zh.startswith(zh), (said, e.value.zh)
+    # found where it was set down: the second grasp closes on the spot of the first release
+    for said in ("把包裹搬到a301然后拿起a301的包裹", "把包裹搬到a301然后去a301拿起包裹", "把包裹搬到a301然后拿起包裹"):
+        tips = _clamp_tips(actions(parse(said).to_json(), None, world))
+        put = [t for op, t in tips if op == "open"][1]
+        grip = [t for op, t in tips if op == "close"][-1]
+        assert math.dist(put, grip) < 0.35 and math.dist(grip, (9.5, 12.5)) < 2.5, said
+    # put back: where the world has it, and the next grasp goes there (a301 is not looked in)
+    thing = next(o for o in world.objects if o["name"] == "危险品" and o["floor"] == 3)
+    tips = _clamp_tips(actions(parse("拿起危险品然后去a301然后放回原处然后拿起危险品").to_json(), None, world))
+    assert math.dist([t for op, t in tips if op == "close"][-1], (thing["x"], thing["y"])) < 0.35
+    assert undecided == []
+
+
 def test_a_thing_the_robot_moved_is_looked_for_where_it_left_it(world):
     """The agent reports what it set down elsewhere (telemetry ``moved``): after 把可疑包裹搬到a301,
     拿起可疑包裹 goes to a301 for it (it went to a302, where the world first had it), 去a302拿起包裹

@@ -125,20 +125,44 @@ locomotion_kind(walk; turn).
 % Candidates for a named object: the one held, else the world's objects with
 % that name, filtered by the place and the side the Command gives, nearest first.
 cand(I, O) :- cmd_object(I, N), object(O, N).
-bad(I, O) :- cand(I, O), cmd_object_at(I, P), not object_in(O, P), not generic_place(P).
+bad(I, O) :- cand(I, O), cmd_object_at(I, P), not in_at(I, O, P), not generic_place(P).
 % the side as the robot will stand when the action's turn comes (facts.side_views), else as it stands now
 bad(I, O) :- cand(I, O), cmd_object_dir(I, D), side(D), not side_seen(I), not object_side(O, D).
 bad(I, O) :- cand(I, O), cmd_object_dir(I, D), side(D), side_seen(I), not side_from(I, O, D).
-bad(I, O) :- cand(I, O), object_target(I, T), cmd(I, "TakeOut"), not object_in(O, T).
+bad(I, O) :- cand(I, O), object_target(I, T), cmd(I, "TakeOut"), not in_at(I, O, T).
 ok(I, O) :- cand(I, O), not bad(I, O).
 % after "go to a306", "pick up the 易燃物" means the one in a306 when there is one there
 dest_before(I, P) :- cmd(I, _), goto_target(J, P), J < I, not later_dest(J, I).
 later_dest(J, I) :- goto_target(J, _), goto_target(K, _), J < K, K < I, cmd(I, _).
+% (nor is a place the robot then leaves for a thing elsewhere: 去a301然后放回原处)
+% (by name: which thing it is would make these rules depend on themselves)
+later_dest(J, I) :- goto_target(J, P), to_thing(K), J < K, K < I, cmd(I, _), not thing_there(K, P).
+to_thing(K) :- cmd(K, ("Move"; "MoveIn"; "MoveBack"; "Take")), object_target(K, _).
+thing_there(K, P) :- to_thing(K), object_target(K, N), not origin_word(N), object(T, N), object_in(T, P).
 goto_target(J, P) :- cmd(J, ("Move"; "MoveIn"; "MoveBack")), real_place_target(J, P), not carry_leg(J).
 % (a walk that carries a thing there, 把包裹和危险品搬到a301, is no place the next thing is looked for in)
-local(I, O) :- ok(I, O), dest_before(I, P), dest_holds(P, O).
-dest_holds(P, O) :- object_in(O, P).
-dest_holds(P, O) :- entrance_of(P, R), object_in(O, R).
+local(I, O) :- ok(I, O), dest_before(I, P), dest_holds(I, P, O).
+dest_holds(I, P, O) :- in_at(I, O, P).
+dest_holds(I, P, O) :- entrance_of(P, R), in_at(I, O, R).
+% Where a thing lies when an action's turn comes: where the world has it, unless the clamp took it
+% elsewhere earlier in the Command (把包裹搬到a301然后去a302拿起包裹 finds none in a302 now;
+% 把包裹搬到a301然后拿起a301的包裹 finds it there). moved/3 are facts: the moved_to/3 of a first
+% ground (the manipulation part), given back by solver.solve until they agree, so that what is
+% found where stays stratified (error/2 is read off the grounding).
+in_at(I, O, P) :- cand(I, O), object_in(O, P), not moved_before(I, O).
+in_at(I, O, P) :- cand(I, O), last_move(I, O, J), moved(J, O, P).
+in_at(I, O, Q) :- cand(I, O), last_move(I, O, J), moved(J, O, P), place_within(P, Q).
+in_at(I, O, R) :- cand(I, O), last_move(I, O, J), moved(J, O, thing(T)), object_in(T, R).
+in_at(I, O, N) :- cand(I, O), last_move(I, O, J), moved(J, O, thing(T)), object(T, N).
+% 把包裹搬到a301然后去a302拿起包裹: the 包裹 a302 had is gone, and where to (moved_out/3)
+moved_out(I, P, Q) :- cand(I, O), was_in(O, P), last_move(I, O, J), moved(J, O, Q), place(Q), not in_at(I, O, P).
+moved_out(I, P, N) :- cand(I, O), was_in(O, P), last_move(I, O, J), moved(J, O, thing(T)), object(T, N),
+                      not in_at(I, O, P).
+was_in(O, P) :- object_in(O, P).
+was_in(O, P) :- entrance_of(P, R), object_in(O, R).
+moved_before(I, O) :- cand(I, O), moved(J, O, _), J < I.
+last_move(I, O, J) :- cand(I, O), moved(J, O, _), J < I, not later_move(I, O, J).
+later_move(I, O, J) :- cand(I, O), moved(J, O, _), moved(K, O, _), J < K, K < I.
 has_local(I) :- local(I, _).
 pick(I, O) :- local(I, O).
 pick(I, O) :- ok(I, O), not has_local(I), not not_at_dest(I, _).
@@ -148,7 +172,7 @@ pick(I, O) :- ok(I, O), not has_local(I), not not_at_dest(I, _).
 % 包裹放进箱子) is no thing to find there.
 not_at_dest(I, P) :- dest_before(I, P), not generic_place(P), cmd_object(I, _), needs_object(I),
                      not cmd_object_at(I, _), not obj_held(I), not grabbed_before(I), ok(I, _), not has_local(I).
-grabbed_before(I) :- cmd_object(I, N), cmd(J, ("Clamp"; "PickUp"; "TakeOut"; "Take")), J < I, cmd_object(J, N),
+grabbed_before(I) :- cmd_object(I, N), cmd(J, ("Clamp"; "PickUp"; "TakeOut")), J < I, cmd_object(J, N),
                      not changed_between(J, I).
 obj(I, O) :- cmd_object(I, N), held(O, N).
 obj(I, O) :- pick(I, O), not obj_held(I), not nearer_pick(I, O), not has_same(I).
@@ -169,14 +193,17 @@ obj(I, O) :- cmd(I, "PutDown"), not cmd_object(I, _), use_limb(I, "left_limb"), 
 
 error(I, object_not_found(N)) :- cmd_object(I, N), needs_object(I), not obj(I, _), not off_side(I),
                                  not misplaced(I), not unknown_at(I, _), not not_at_dest(I, _).
-error(I, object_not_at(N, P)) :- cmd_object(I, N), needs_object(I), not_at_dest(I, P), not dest_off_side(I).
+error(I, object_not_at(N, P)) :- cmd_object(I, N), needs_object(I), not_at_dest(I, P), not dest_off_side(I),
+                                 not moved_out(I, P, _).
+error(I, object_moved(N, P, Q)) :- cmd_object(I, N), needs_object(I), not_at_dest(I, P), not dest_off_side(I),
+                                   moved_out(I, P, Q).
 % 去a306拿起那个东西 + 1Left when a306's things lie on the robot's right: the side is what is wrong
-dest_off_side(I) :- not_at_dest(I, P), cmd_object_dir(I, D), side(D), cand(I, O), dest_holds(P, O).
+dest_off_side(I) :- not_at_dest(I, P), cmd_object_dir(I, D), side(D), cand(I, O), dest_holds(I, P, O).
 error(I, object_not_on_side(N, D)) :- cmd_object(I, N), needs_object(I), dest_off_side(I), cmd_object_dir(I, D).
 % 把右边的箱子拿起来 when the only 箱子 is on the left: say so, not that there is none
 off_side(I) :- cmd_object_dir(I, D), side(D), cand(I, O), not out_of_place(I, O), not ok(I, _).
-out_of_place(I, O) :- cand(I, O), cmd_object_at(I, P), not object_in(O, P), not generic_place(P).
-out_of_place(I, O) :- cand(I, O), object_target(I, T), cmd(I, "TakeOut"), not object_in(O, T).
+out_of_place(I, O) :- cand(I, O), cmd_object_at(I, P), not in_at(I, O, P), not generic_place(P).
+out_of_place(I, O) :- cand(I, O), object_target(I, T), cmd(I, "TakeOut"), not in_at(I, O, T).
 error(I, object_not_on_side(N, D)) :- cmd_object(I, N), needs_object(I), not obj(I, _), off_side(I),
                                       cmd_object_dir(I, D).
 % 把a305的包裹拿起来, 把桌子上的包裹拿起来 when the 包裹 lie elsewhere: say where they are not
@@ -187,7 +214,9 @@ known_at(P) :- cmd_object_at(_, P), known_thing(P).
 % has (桌子上的包裹) is no unknown place
 unknown_at(I, P) :- cmd_object_at(I, P), not known_at(P), not generic_place(P).
 error(I, object_not_at(N, P)) :- cmd_object(I, N), needs_object(I), not obj(I, _), misplaced(I),
-                                 cmd_object_at(I, P).
+                                 cmd_object_at(I, P), not moved_out(I, P, _).
+error(I, object_moved(N, P, Q)) :- cmd_object(I, N), needs_object(I), not obj(I, _), misplaced(I),
+                                   cmd_object_at(I, P), moved_out(I, P, Q).
 error(I, object_not_found(N)) :- object_target(I, N), not tgt(I, _), not origin_word(N).
 error(I, unknown_place(P)) :- place_target(I, P), not place(P), not generic_place(P).
 error(I, unknown_place(P)) :- unknown_at(I, P).
@@ -304,6 +333,24 @@ error(I, put_back_not_held(M)) :- object_target(I, N), origin_word(N), cmd(I, "T
 error(I, no_origin(M)) :- object_target(I, N), origin_word(N), cmd(I, "Take"), obj(I, O), object(O, M),
                           carried_into(I, O), not home_of(O, _).
 may_release(I, O) :- cmd(I, "Take"), obj(I, O).
+
+% ---- things moved within the Command ------------------------------------------
+% A thing the clamp lets go of lies, for the actions after, where the robot took it (in_at/3): in
+% the container a Take puts it in, or in the place the last walk with it in the clamp went to
+% (place_within/2: the floor and the building of that place too). Set down where it was taken
+% up, it stays where the world has it; 放回原处 puts it back there.
+let_go(J, O) :- may_release(J, O), carried_into(J, O).
+held_since(J, O, K) :- let_go(J, O), grasp(K), K < J, obj(K, O), not changed_between(K, J).
+held_since(J, O, -1) :- let_go(J, O), init(holding(O)), not changed_before(J).
+relocates(M, P) :- cmd(M, ("Move"; "MoveIn"; "MoveBack"; "Observe")), real_place_target(M, P).
+relocates(M, R) :- cmd(M, ("Move"; "MoveIn"; "MoveBack")), tgt(M, T), object_in(T, R), place(R).
+went_with(J, O, M) :- held_since(J, O, K), relocates(M, _), K < M, M < J.
+later_went(J, O, M) :- went_with(J, O, M), went_with(J, O, M2), M < M2.
+put_away(J, O) :- cmd(J, "Take"), obj(J, O), tgt(J, _).
+put_in(J, O, T) :- cmd(J, "Take"), obj(J, O), tgt(J, T), T != O, not home_of(O, T).
+moved_to(J, O, P) :- went_with(J, O, M), not later_went(J, O, M), relocates(M, P), not put_away(J, O).
+moved_to(J, O, thing(T)) :- put_in(J, O, T).
+moved_to(J, O, P) :- cmd(J, "Take"), obj(J, O), tgt(J, H), home_of(O, H), object_in(O, P).
 
 % Stretch: the speculum (default) or a limb reaches out, into the target when given.
 stretch_speculum(I) :- cmd(I, "Stretch"), cmd_use(I, "speculum").
