@@ -77,6 +77,7 @@ class Scene:
     containers: set[str] = field(default_factory=set)
     nudges: dict[str, tuple[float, float, float]] = field(default_factory=dict)    # limb_nudges
     seen: dict[int, "SideView"] = field(default_factory=dict)      # side_views, by action
+    aways: dict[int, dict[str, Any]] = field(default_factory=dict)  # away_from_things, by action
 
     @property
     def floor(self) -> Optional[int]:
@@ -312,80 +313,32 @@ def limb_nudges(actions: list[dict[str, Any]], scene: Scene) -> list[dict[str, A
     return out
 
 
-AWAY_M = 2.0    # 离开火焰 with no distance: walk until this far from the thing (at least a default walk)
+AWAY_M = 2.0    # 离开火焰 with no distance: walk until this far from the thing (1 m at least)
 
 
-def away_from_things(actions: list[dict[str, Any]], origin: list[int], wv: Any,
-                     state: dict[str, Any]) -> tuple[list[dict[str, Any]], list[int]]:
-    """离开火焰, 远离危险品, 离桌子远一点 (a Leave whose target is a thing): a walk straight away from
-    the nearest such thing on the robot's floor (on the side said or pointed at, if one is), for
-    the distance said, else until it is ``AWAY_M`` away (1 m at least; nothing, the action
-    dropped, when it is that far already, or the world has the thing on other floors only). No
-    such thing on the floor for a distance or a side said, or none in the world, is
-    ``object_not_found``. The robot is where the Command will have taken it by then
-    (去a509然后远离火焰: PoseTrack, through places gone to, turns and walks); after an action
-    whose end pose is only known once planned (going up to a thing), the Leave is left as it is
-    (planning refuses a Leave of a thing). Returns the actions and their origins."""
+def away_from_things(actions: list[dict[str, Any]], origin: list[int], wv: Any) -> tuple[list[dict[str, Any]], list[int]]:
+    """离开火焰, 远离危险品, 离桌子远一点 (a Leave whose target is a thing): a walk marked
+    ``away_from`` (the thing, the side said or pointed at, the distance said) that the realiser
+    aims when its turn comes, from where the robot is then (Realiser.walk_away): after places gone
+    to, turns, walks and going up to the thing itself (靠近火焰然后离开火焰). Until then it is a walk
+    of the distance said, else of ``AWAY_M``, for the solver's estimate. A thing the world has
+    nowhere is ``object_not_found`` here. Returns the actions and their origins."""
     if wv is None or not any(a["verb"] == "Leave" and (a.get("target") or {}).get("kind") == "object" for a in actions):
         return actions, origin
-    track = PoseTrack(state, wv, state.get("floor"))
     out: list[dict[str, Any]] = []
-    org: list[int] = []
-    known = True
     for i, a in enumerate(actions):
         tgt = a.get("target") or {}
-        if a["verb"] == "Leave" and tgt.get("kind") == "object" and known:
-            name, here = tgt["name"], SideView(track.x, track.y, track.yaw, track.floor, None)
-            near = [o for o in wv.objects() if o.get("floor") == here.floor and names_thing(name, o) and
-                    (not tgt.get("dir") or tgt["dir"] in _sides(here.bearing(o["x"], o["y"])[1]))]
-            if not near and not tgt.get("dir") and not a.get("distance") and \
-                    any(names_thing(name, o) for o in wv.objects()):
-                continue        # on another floor only: far from it already, nothing to do
-            if not near:
+        if a["verb"] == "Leave" and tgt.get("kind") == "object":
+            name = tgt["name"]
+            if not any(names_thing(name, o) for o in wv.objects()):
                 source = origin[i]
                 raise PlanningError("object_not_found", f"Leave (action {source + 1}): object not found: {name}",
                                     source, zh=f"{zh_step('Leave', source)}：{zh_reason('object_not_found', [name])}")
-            o = min(near, key=lambda o: here.bearing(o["x"], o["y"])[0])
-            d = here.bearing(o["x"], o["y"])[0]
-            away = math.degrees(math.atan2(here.y - o["y"], here.x - o["x"])) if d > 1e-3 else here.yaw + 180
-            if d >= AWAY_M and not a.get("distance"):
-                continue        # far enough already: nothing to do
-            known = False       # the walk away is not followed: a Leave after it is refused
             a = {**a, "verb": "Move", "target": None, "direction": f"away{i}",
-                 "distance": a.get("distance") or {"m": round(max(1.0, AWAY_M - d), 2)},
-                 "away_deg": norm_deg(away - here.yaw)}
-        elif known:
-            known = _pose_followed(a, wv, state)
-            if known:
-                track.advance(a)
-                known = not track.lost
+                 "distance": a.get("distance") or {"m": AWAY_M}, "away_deg": 0.0,
+                 "away_from": {"name": name, "dir": tgt.get("dir"), "distance": bool(a.get("distance"))}}
         out.append(a)
-        org.append(origin[i])
-    return out, org
-
-
-# verbs that never move the robot's feet (a limb, a tool, the speed, a wait)
-STANDING_VERBS = ("Change", "IncreaseSpeed", "IncreaseSpeedTo", "ReduceSpeed", "ReduceSpeedTo", "Keep",
-                  "PutUp", "PutDown", "TakeBack", "Loosen")
-
-
-def _pose_followed(a: dict[str, Any], wv: Any, state: dict[str, Any]) -> bool:
-    """Whether PoseTrack knows the robot's pose after ``a`` before anything is planned: a place
-    the world has gone to, a turn left, right or round, a walk a way by a distance, or an action
-    that does not move the robot. Not after going up to a thing, a compass turn or a timed walk."""
-    verb, tgt = a["verb"], a.get("target")
-    if tgt and tgt.get("kind") != "object" and verb in ("Move", "MoveIn", "MoveBack", "Observe"):
-        name = wv.canonical(tgt["name"])
-        return spot_of(name, state) is not None or name in wv.generic_places() or wv.world.place(name) is not None
-    if verb == "Observe" and not tgt and not (a.get("object") or {}).get("dir") and not a.get("direction"):
-        return True         # 看看火焰: looked at from where the robot stands
-    if tgt or a.get("object"):
-        return False
-    if verb == "Turn":
-        return a.get("direction") in TURN_SENSE or a.get("direction") == "backward"
-    if verb in ("Move", "MoveBack"):
-        return a.get("direction") in CRAB_HEADING and not a.get("duration_s")
-    return verb in ("TurnAround", "Observe", "Stretch") or verb in STANDING_VERBS
+    return out, list(origin)
 
 
 EVERY_ROOM = "各房间"     # the language stage's word for 所有房间, 每个房间, 全部房间
@@ -1046,6 +999,8 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
     for a in actions:
         if a.get("object"):
             names.add(a["object"]["name"])
+        if a.get("away_from"):                  # away_from_things: the realiser walks away from it
+            names.add(a["away_from"]["name"])
         tgt = a.get("target")
         if tgt and tgt.get("kind") == "object" and tgt["name"] == ORIGIN_PLACE:
             puts_back = True

@@ -157,7 +157,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
         return origin[i] if 0 <= i < len(origin) else i
 
     actions, origin = every_room(actions, origin, scene.world, st)
-    actions, origin = away_from_things(actions, origin, scene.world, st)
+    actions, origin = away_from_things(actions, origin, scene.world)
     actions = limb_nudges(actions, scene)
     actions = place_targets(actions, scene.world, st, origin)
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
@@ -172,11 +172,12 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     if sol.steps < 0:
         raise PlanningError("no_plan", f"no plan of at most {MAX_STEPS} actions reaches every goal",
                             zh=zh_reason("no_plan", [MAX_STEPS]))
+    scene.aways = {i: a["away_from"] for i, a in enumerate(actions) if a.get("away_from")}
     realiser = Realiser(scene)
     for _, prim, source in sol.acts:
         if prim.name == "refuse":
             raise reason_error(from_said(source), prim.arguments[0], said, scene.world)
-        realiser.act(prim, from_said(source))
+        realiser.act(prim, from_said(source), source)
     pid = uuid.uuid4().hex[:12]
     planned = [PlannedAction(f"{pid}-{k + 1}", kind, params, source, est)
                for k, (kind, params, source, est) in enumerate(realiser.out)]

@@ -14,8 +14,8 @@ from clingo import Symbol
 
 from planning.world.world import OUTDOOR
 
-from .errors import PlanningError
-from .facts import Scene, body_frame, end_legs, footprint_point, norm_deg, spot_of
+from .errors import PlanningError, zh_reason, zh_step
+from .facts import AWAY_M, Scene, _sides, body_frame, end_legs, footprint_point, names_thing, norm_deg, spot_of
 from .robot import robot_data
 
 FACE_TOLERANCE_DEG = 3.0
@@ -127,6 +127,30 @@ class Realiser:
         b = math.radians(self.pose.yaw + heading)
         self.pose.x += dist_m * math.cos(b)
         self.pose.y += dist_m * math.sin(b)
+
+    def walk_away(self, away: dict[str, Any], said_m: float, speed: int, gait: str, source: int) -> None:
+        """离开火焰 (facts.away_from_things): straight away from the nearest such thing on the floor
+        the robot is on now (on the side said, if one is), ``said_m`` when a distance was said, else
+        until ``AWAY_M`` from it (1 m at least). Nothing when it is that far already, or when the
+        things of that name lie on other floors only; none on this floor for a side or a distance
+        said is ``object_not_found``. The thing in the clamp goes with the robot: no thing to leave."""
+        name, side = away["name"], away.get("dir")
+        things = [o for oid, o in self.scene.objects.items()
+                  if oid != self.held and not o.get("held") and not o.get("inside") and names_thing(name, o)]
+        near = [o for o in things if o.get("floor") == self.pose.floor
+                and (not side or side in _sides(self._bearing(o["x"], o["y"])[1]))]
+        if not near:
+            if things and not side and not away.get("distance"):
+                return
+            raise PlanningError("object_not_found", f"Leave (action {source + 1}): object not found: {name}",
+                                source, zh=f"{zh_step('Leave', source)}：{zh_reason('object_not_found', [name])}")
+        o = min(near, key=lambda o: self._bearing(o["x"], o["y"])[0])
+        d = self._bearing(o["x"], o["y"])[0]
+        if d >= AWAY_M and not away.get("distance"):
+            return
+        off = math.degrees(math.atan2(self.pose.y - o["y"], self.pose.x - o["x"])) if d > 1e-3 else self.pose.yaw + 180
+        metres = said_m if away.get("distance") else round(max(1.0, AWAY_M - d), 2)
+        self.walk(norm_deg(off - self.pose.yaw), metres, speed, gait, source)
 
     def turn(self, angle: float, gait: str, source: int) -> None:
         self.emit("turn", {"angle_deg": round(angle, 1), "gait": gait}, source)
@@ -263,9 +287,13 @@ class Realiser:
             self.held = None
 
     # -- one atom ------------------------------------------------------------------------
-    def act(self, prim: Symbol, source: int) -> None:
+    def act(self, prim: Symbol, source: int, index: Optional[int] = None) -> None:
+        """Realise one act for the Command action ``source`` (as said), ``index`` the planner's own."""
         name, args = prim.name, prim.arguments
-        if name == "walk":
+        if name == "walk" and index in self.scene.aways:
+            h, d, s, g = args
+            self.walk_away(self.scene.aways[index], d.number / 1000, s.number, _str(g), source)
+        elif name == "walk":
             h, d, s, g = args
             self.walk(h.number / 10, d.number / 1000, s.number, _str(g), source)
         elif name == "turn":

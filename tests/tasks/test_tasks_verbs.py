@@ -462,8 +462,8 @@ def test_leaving_a_thing_walks_away_from_it(world):
     """离开火焰, 远离火焰, 离火焰远一点: a walk straight away from the nearest fire on the robot's
     floor, until 2 m from it (1 m at least) or as far as said; far from it already, nothing to
     do, and so on another floor; none in the world (or none on the floor for a distance said), not
-    found. After places gone to and turns, from where the robot will be then (去a509然后远离火焰);
-    after going up to a thing, still refused."""
+    found. From where the robot is when the walk's turn comes: after places gone to, turns and
+    going up to the thing (去a509然后远离火焰, 靠近火焰然后离开火焰)."""
     from interaction.language import parse
 
     fire = next(o for o in world.objects if o["name"] == "火焰")
@@ -491,9 +491,16 @@ def test_leaving_a_thing_walks_away_from_it(world):
     end = got[0]["waypoints"][-1]           # in a509, nearer the fire than 2 m: away until 2 m (1 m at least)
     d = math.hypot(end[0] - fire["x"], end[1] - fire["y"])
     assert d < 2.0 and got[-1]["distance_m"] == pytest.approx(max(1.0, 2.0 - d), abs=0.01)
-    with pytest.raises(PlanningError) as e:
-        plan(parse("靠近火焰然后离开火焰").to_json(), near, world)
-    assert (e.value.reason, e.value.source) == ("leave_object", 1)
+    # after going up to it (and after a walk away, which the next Leave starts from): away from
+    # where the robot stands then, till 2 m from it
+    for said, n in (("靠近火焰然后离开火焰", 1), ("靠近火焰然后离开火焰两米然后离开火焰", 1), ("去a509然后离开火焰然后离开火焰", 1)):
+        start = near if said.startswith("靠近") else {"pose": {"x": 7.0, "y": 8.0, "yaw": 0.0}}
+        got = actions(parse(said).to_json(), near if said.startswith("靠近") else None, world)
+        walks = [(a, x, y) for a, x, y, _ in _poses(got, start["pose"]["x"], start["pose"]["y"], start["pose"]["yaw"])
+                 if a["type"] == "walk" and a["source"] >= 1]
+        assert len(walks) == n and walks[-1][0] is got[-1], said
+        a, x, y = walks[-1]
+        assert math.hypot(x - fire["x"], y - fire["y"]) == pytest.approx(2.0 if "两米" not in said else 2.7, abs=0.1), said
 
 
 def test_reset_brings_back_the_resting_pose(world):
