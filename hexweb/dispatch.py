@@ -152,11 +152,17 @@ async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: s
 async def submit_command(robot_id: str, command: Command, *, text: str | None = None,
                          source: str = "text", mode: str = "combined", fused: Command | None = None,
                          posture: dict | None = None, transcript: dict | None = None) -> dict:
-    """Plan a Command (the fused one, when given) and send it; store one interaction record."""
+    """Plan a Command (the fused one, when given) and send it; store one interaction record. A
+    command that asks what the robot cannot do (去a509灭火, language.beyond_repertoire) is refused
+    whole, not carried out in part."""
     executable = fused or command
     cmd_json = executable.to_json()
     plan_json, reason = None, None
-    if command.error:
+    beyond = await run_cpu(_asked, "beyond_repertoire", command.text or "") if command.error != "empty" else None
+    if beyond:      # 去a509灭火: not the walk there alone
+        reason = (f"机器人不会{beyond}，指令未发送（说“帮助”听听它能做什么）。"
+                  f"the robot cannot do {beyond}; nothing was sent")
+    elif command.error:
         reason = {"empty": "输入为空。empty input",
                   "no_action": "没有识别到机器人指令。no robot instruction understood"}.get(command.error, command.error)
     elif executable.needs:

@@ -144,6 +144,7 @@ class Lexicon:
             if m:
                 by_digits.setdefault(m.group(2), []).append(e.name.lower())
         self.room_by_number = {k: v[0] for k, v in by_digits.items() if len(v) == 1}
+        self.beyond = sorted(raw.get("beyond", {}).get("words", []), key=len, reverse=True)
         self.mode_phrases = raw["mode_switch"]
         self.mode_verbs = raw["mode_switch_verbs"]
         self.max_len = max(len(w) for w in self.entries)

@@ -204,6 +204,31 @@ def where_query(text: str) -> bool:
     return bool(_ASK_WHERE.match(normalise(text).replace(" ", "").replace(",", "")))
 
 
+# the lexicon classes of words a beyond word may sit inside without counting (灭火器, 门口, 跳舞机…)
+_KNOWN_WORDS = ("obj", "dis_s", "dis_g", "v1", "v2", "use")
+
+
+def beyond_repertoire(text: str) -> Optional[str]:
+    """The first thing ``text`` asks that the robot cannot do (lexicon ``beyond``: 灭火, 推开, 开门),
+    else None. One inside a longer word the lexicon knows does not count: 拿起灭火器 and 去门口 are
+    commands. The host refuses the whole command with it rather than do the rest."""
+    lex = default_lexicon()
+    t = normalise(text or "").replace(" ", "")
+    if not lex.beyond or not t:
+        return None
+    known = [(m.start, m.end) for m in lex.match(t) if m.cls in _KNOWN_WORDS]
+    found: list[tuple[int, str]] = []
+    for w in lex.beyond:
+        start = t.find(w)
+        while start >= 0:
+            end = start + len(w)
+            if not any(a <= start and end <= b and (b - a) > len(w) for a, b in known):
+                found.append((start, w))
+                break
+            start = t.find(w, start + 1)
+    return min(found, key=lambda f: (f[0], -len(f[1])))[1] if found else None
+
+
 def route_query(text: str) -> Optional[str]:
     """The place named when ``text`` asks the way there (去a306怎么走 -> "a306"), else None.
 

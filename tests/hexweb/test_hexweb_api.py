@@ -104,6 +104,18 @@ def offline_robot(host):
     return "offline-1"
 
 
+@pytest.mark.parametrize("text, word", [("去a509灭火", "灭火"), ("去a302开门", "开门"), ("把箱子推开", "推开")])
+def test_what_the_robot_cannot_do_is_refused_whole_with_the_word(host, offline_robot, text, word):
+    """去a509灭火 went to a place named 灭火 (去a302开门: walked to a302 and stopped): the command is
+    rejected with what the robot cannot do, and nothing is sent. 拿起灭火器 is no such command."""
+    status, rec = host.request("POST", "/api/commands", {"text": text, "robot": offline_robot})
+    assert status == 201 and rec["status"] == "rejected" and rec["plan"] is None
+    assert rec["reason"].startswith(f"机器人不会{word}，指令未发送") and rec["command"]["text"] == text
+    status, rec = host.request("POST", "/api/commands", {"text": "拿起灭火器", "robot": offline_robot})
+    assert status == 201 and "不会" not in (rec["reason"] or "")
+    assert rec["command"]["actions"][0]["verb"] == "PickUp"
+
+
 def test_command_record_matches_the_contract(host, offline_robot):
     schema = json.loads((__import__("pathlib").Path(__file__).resolve().parents[2]
                          / "hexweb" / "data" / "commands.schema.json").read_text())

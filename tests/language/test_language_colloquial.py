@@ -140,3 +140,22 @@ def test_a_correction_replaces_what_it_corrects():
     cmd = parse("剪断那边的电线，不对，左边的电线")
     assert [(x.verb, x.object.name, x.object.dir) for x in cmd.actions] == [("Cut", "电线", "left")]
     assert cmd.needs == []
+
+
+def test_throwing_a_thing_away_sets_it_down():
+    """扔掉包裹, 把包裹丢下: the clamp lets it go where the robot is (PutDown), as gently as 放下."""
+    for text in ("扔掉包裹", "把包裹扔掉", "把包裹丢下", "丢掉包裹"):
+        assert [(a.verb, a.object and a.object.name) for a in parse(text).actions] == [("PutDown", "包裹")], text
+    assert verbs("去a302扔掉包裹") == ["Move", "PutDown"]
+
+
+def test_what_the_robot_cannot_do_is_found_in_the_text():
+    """灭火, 推开, 开门 (lexicon ``beyond``): the word, so that the host refuses the command whole (去a509灭火
+    was a Move to a place named 灭火). Inside a word the lexicon knows, it does not count."""
+    from interaction.language import beyond_repertoire
+
+    for text, word in (("灭火", "灭火"), ("去a509灭火", "灭火"), ("把箱子推开", "推开"), ("去a302开门", "开门"),
+                       ("打开门", "开门"), ("跳过障碍物", "跳"), ("你会灭火吗", "灭火")):
+        assert beyond_repertoire(text) == word, text
+    for text in ("拿起灭火器", "去门口", "去大门口", "剪断电线", "向前走三米", "去a301拍照", "", "扔掉包裹"):
+        assert beyond_repertoire(text) is None, text
