@@ -80,6 +80,11 @@ RESTORE_PLACE = re.compile(r"恢复(?:到)?(?=原来的位置|原来的地方|�
 # 拍照片: 拍照, not 拍照 and a thing called 片
 PHOTO_WORD = re.compile(r"拍(?:照|相)片")
 # 等我一下, 在门口等我们: wait (for the operator)
+# 在a301等我, 在大门口等着: be there and wait (it waited where it stood); 在这里等 is a wait where
+# the robot is (its 这里 asked for a direction)
+WAIT_AT = re.compile(r"(?:(?<=^)|(?<=,)|(?<=然后)|(?<=再)|(?<=先))在(?!这里|这儿|这边|那里|那儿|那边|此处|原地|原处|原位)"
+                     r"([^,在等待]{1,10}?)(?=等|待|停留|原地待命)")
+WAIT_HERE = re.compile(r"(?:就)?在(?:这里|这儿|此处|原地)(?=等|待|停留)")
 WAIT_FOR_ME = re.compile(r"(?<=[等候])(?:我|我们)(?:一下|一会儿?|片刻)?")
 # 保持这个姿势十秒: the pose as it is (这个 points at nothing); 保持这样, 保持原样: hold still
 HOLD_THIS = re.compile(r"(?<=保持|维持)(?:这个|这种|这样的?)(?=姿势|姿态|状态|样子|位置)")
@@ -165,7 +170,7 @@ def normalise(text: str) -> str:
     t = CAREFUL.sub(r"\1", t)
     t = BA_MOVE_TO.sub(r"\1放到", CARRY_TO.sub(r"把\2\1到", t))
     t = AWAY_A_LITTLE.sub(r"离开\1一点", t)
-    t = WAIT_FOR_ME.sub("着", t)
+    t = WAIT_FOR_ME.sub("着", WAIT_AT.sub(r"去\1", WAIT_HERE.sub("", t)))
     t = HOLD_STILL.sub("不动", HOLD_THIS.sub("", t))
     t = LOWER_IT.sub("放低", PART_MORE.sub(r"\1\2", t))
     t = BODY_SQUARE.sub(r"\1朝前转", t)

@@ -179,16 +179,21 @@ def come_back(actions: list[dict[str, Any]]) -> list[dict[str, Any]]:
 def timed_pauses(actions: list[dict[str, Any]], origin: list[int]) -> tuple[list[dict[str, Any]], list[int]]:
     """A Stop for a time (暂停五秒然后继续前进, 停五秒) stops, then waits that long, and the actions
     after it then run: the stop pre-empts what was queued before the Command, not the rest of
-    it. An Observe for a time (观察十秒) looks, then keeps looking that long. The wait keeps the
-    action's place in ``origin``."""
+    it. An Observe for a time (观察十秒) looks, then keeps looking that long. A Stop for no time
+    said between two actions of the Command (向前走三米然后等一会然后左转, 然后停一下再…) is a pause:
+    it waits as a Keep with no time does, before the next. The wait keeps the action's place in
+    ``origin``."""
     out: list[dict[str, Any]] = []
     kept: list[int] = []
-    for a, i in zip(actions, origin):
+    for k, (a, i) in enumerate(zip(actions, origin)):
         out.append(a)
         kept.append(i)
         if a["verb"] in ("Stop", "Observe") and a.get("duration_s"):
             out[-1] = {**a, "duration_s": None}
             out.append({**{key: None for key in a}, "verb": "Keep", "duration_s": a["duration_s"]})
+            kept.append(i)
+        elif a["verb"] == "Stop" and 0 < k < len(actions) - 1:
+            out.append({**{key: None for key in a}, "verb": "Keep"})
             kept.append(i)
     return out, kept
 

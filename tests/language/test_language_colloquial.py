@@ -159,3 +159,18 @@ def test_what_the_robot_cannot_do_is_found_in_the_text():
         assert beyond_repertoire(text) == word, text
     for text in ("拿起灭火器", "去门口", "去大门口", "剪断电线", "向前走三米", "去a301拍照", "", "扔掉包裹"):
         assert beyond_repertoire(text) is None, text
+
+
+def test_waiting_at_a_place_goes_there_first():
+    """在a301等我, 先在a301待着, 在大厅原地待命: be there, then wait (it waited where it stood, a301
+    lost); 在这里等我 waits where the robot is (its 这里 asked for a direction); 在那边等我 is as before."""
+    def acts(text):
+        c = parse(text)
+        return [(a.verb, a.target and a.target.name) for a in c.actions], c.needs
+
+    for text, place in (("在a301等我", "a301"), ("先在a301待着", "a301"), ("在大厅原地待命", "大厅"),
+                        ("在a301停留十秒", "a301"), ("在大门口等着", "大门口")):
+        assert acts(text) == ([("Move", place), ("Keep", None)], []), text
+    for text in ("在这里等我", "在这里待命", "就在原地等着", "待着"):
+        assert acts(text) == ([("Keep", None)], []), text
+    assert acts("在那边等我") == acts("在那边等")

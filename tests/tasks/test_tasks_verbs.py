@@ -981,6 +981,18 @@ def test_a_stop_for_a_time_waits_then_goes_on():
     assert (look["type"], wait["type"], wait["duration_s"], wait["source"]) == ("observe", "wait", 10.0, 0)
 
 
+def test_a_stop_between_two_actions_is_a_pause():
+    """向前走三米然后等一会然后左转: stop, wait as a Keep with no time does, then turn (it turned at
+    once); a Stop first or last, or one for a time said, is as before."""
+    walk, turn = act("Move", direction="forward", distance={"m": 3}), act("Turn", direction="left")
+    assert kinds(plan(cmd(walk, act("Stop"), turn))) == ["walk", "stop", "wait", "turn"]
+    assert plan(cmd(walk, act("Stop"), turn)).to_json()["actions"][2]["source"] == 1
+    assert kinds(plan(cmd(walk, act("Stop")))) == ["walk", "stop"]
+    assert kinds(plan(cmd(act("Stop"), walk))) == ["stop", "walk"]
+    got = plan(cmd(walk, act("Stop", duration_s=2), turn)).to_json()["actions"]
+    assert [a["type"] for a in got] == ["walk", "stop", "wait", "turn"] and got[2]["duration_s"] == 2
+
+
 def test_v2_stop_before_moving_back():
     p = plan(cmd(act("Stop"), act("MoveBack", direction="backward", distance={"m": 0.5}))).to_json()
     assert p["immediate"] and [a["type"] for a in p["actions"]] == ["stop", "walk"]
