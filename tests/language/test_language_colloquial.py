@@ -174,3 +174,13 @@ def test_waiting_at_a_place_goes_there_first():
     for text in ("在这里等我", "在这里待命", "就在原地等着", "待着"):
         assert acts(text) == ([("Keep", None)], []), text
     assert acts("在那边等我") == acts("在那边等")
+
+
+def test_the_probe_rod_is_the_speculum():
+    """探杆, 探测杆: the speculum (用探杆检查门缝 looked at a thing named 探杆 in the 门缝)."""
+    def acts(text):
+        return [(a.verb, a.use, a.object and a.object.name, a.target and a.target.name) for a in parse(text).actions]
+
+    assert acts("用探杆检查门缝") == [("Observe", "speculum", "门缝", None)]
+    assert acts("把探测杆伸进门缝") == [("Stretch", "speculum", None, "门缝")]
+    assert acts("收回探杆") == [("TakeBack", "speculum", None, None)]

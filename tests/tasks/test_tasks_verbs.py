@@ -1041,6 +1041,13 @@ def test_move_to_an_object_and_look_into_it_with_the_speculum(world):
     c = cmd(act("Observe", use="speculum", target=place("门缝", kind="object", relation="in")))
     got = actions(c, in_front_of(world, "门缝", floor=3), world)
     assert [a["type"] for a in got] == ["set_gait", "limb_lift", "limb_reach", "tool", "observe"]
+    # 用窥镜检查门缝 (the gap as the object looked at): up to it first, the rod into it (it stretched
+    # the rod where the robot stood); the camera looks from where the robot is
+    gap = next(o for o in world.objects if o["name"] == "门缝")
+    got = actions(cmd(act("Observe", use="speculum", object=obj("门缝"))), None, world)
+    assert [a["type"] for a in got] == ["follow_path", "set_gait", "limb_lift", "limb_reach", "tool", "observe"]
+    assert math.dist(got[0]["waypoints"][-1][:2], (gap["x"], gap["y"])) < 0.8
+    assert kinds(plan(cmd(act("Observe", object=obj("门缝"))), None, world)) == ["observe"]
 
 
 def _poses(got, x=7.0, y=8.0, yaw=0.0):

@@ -367,4 +367,6 @@ error(I, bad_use("Stretch", U)) :- cmd(I, "Stretch"), cmd_use(I, U), not use_lim
 error(I, stretch_place(P)) :- cmd(I, "Stretch"), real_place_target(I, P).
 
 pre(I, reached("right_limb", T)) :- cmd(I, "Observe"), tgt(I, T), cmd_use(I, "speculum").
+% 用窥镜检查门缝: the rod goes into the thing it looks at, so the robot goes up to it first
+pre(I, reached("right_limb", O)) :- cmd(I, "Observe"), cmd_use(I, "speculum"), obj(I, O), not tgt(I, _).
 pre(I, tool("speculum", "extended")) :- cmd(I, "Observe"), cmd_use(I, "speculum").
