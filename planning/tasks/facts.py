@@ -503,6 +503,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
     - The room: a Leave or an Observe of 房间 (退出房间, 检查这个房间) is of the room the Command went
       to last, else of the room the robot is in. A room on a side, said or pointed at (检查左边的房间,
       进入那个房间 + 1Right: ``dir``), is the one whose door is nearest on that side of the robot.
+    - Out: a Leave of no place, no way and no distance (出去, 离开) in a room is of that room (the
+      room the Command went to last, else the one the robot is in); elsewhere it is unchanged.
     - Up or down: a Move up or down with no place and no distance (上楼, 下楼) goes to the next
       floor the elevator comes out on above or below the one the robot is on by then; past the top
       or the bottom floor, a PlanningError ``no_route`` names the floors there are (its source:
@@ -569,6 +571,10 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
     for i, a in enumerate(actions):
         tgt = a.get("target")
         at = (track.view if track is not None else None) or now
+        if _bare_leave(a) and here:
+            # 出去, 离开, 撤离 in a room (or after going into one): out of it (it walked a metre back)
+            a = {**a, "target": {"name": here, "kind": "indoor", "relation": "from", "in": [], "dir": None}}
+            tgt = a["target"]
         if tgt and tgt.get("kind") == "object" and a["verb"] in ENTRANCE_VERBS:
             wp = wv.world.place(tgt["name"]) if not wv.world.objects_named(tgt["name"]) else None
             if wp is not None and wp.locations:
@@ -667,9 +673,16 @@ def horizon_hint(actions: list[dict[str, Any]]) -> int:
 
 
 def needs_world(actions: list[dict[str, Any]], state: dict[str, Any]) -> bool:
-    """Whether planning needs the world: objects and places, and 上楼/下楼 (the next floor)."""
+    """Whether planning needs the world: objects and places, 上楼/下楼 (the next floor), and 出去
+    (the room the robot is in)."""
     return bool(state.get("holding")) or any(
-        a.get("object") or a.get("target") or _floor_step(a) for a in actions)
+        a.get("object") or a.get("target") or _floor_step(a) or _bare_leave(a) for a in actions)
+
+
+def _bare_leave(a: dict[str, Any]) -> bool:
+    """离开, 出去, 撤离: a Leave of no place, no way, no distance and no time."""
+    return a["verb"] == "Leave" and not a.get("target") and not a.get("direction") \
+        and not a.get("distance") and not a.get("duration_s")
 
 
 def lift_floors(wv: Any) -> list[int]:

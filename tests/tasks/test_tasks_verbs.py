@@ -458,6 +458,22 @@ def test_a_bare_door_says_whose_and_the_main_door_is_the_buildings(world):
     assert a["waypoints"][-1] == b["waypoints"][-1]
 
 
+def test_going_out_in_a_room_leaves_the_room(world):
+    """出去, 离开, 撤离 in a room, or after going into one (去a301然后出去): out of that room to the
+    corridor (it walked a metre back). In the corridor, or with a way said (向后离开), a walk back."""
+    from interaction.language import parse
+
+    in_a301 = {"pose": {"x": 9.5, "y": 12.5, "z": 0.0, "yaw": 0.0}, "floor": 3}
+    for said, state in (("出去", in_a301), ("撤离", in_a301), ("去a301然后出去", None)):
+        got = actions(parse(said).to_json(), state, world)
+        assert got[-1]["type"] == "follow_path" and got[-1]["source"] == len(parse(said).actions) - 1, said
+        x, y = got[-1]["waypoints"][-1][:2]
+        assert view_of(world).places_at(x, y, 3)[0] == "走廊", (said, x, y)
+    for said, state in (("出去", None), ("向后离开", in_a301)):
+        (a,) = actions(parse(said).to_json(), state, world)
+        assert (a["type"], a["heading_deg"], a["distance_m"]) == ("walk", 180, 1.0), said
+
+
 def test_leaving_a_thing_walks_away_from_it(world):
     """离开火焰, 远离火焰, 离火焰远一点: a walk straight away from the nearest fire on the robot's
     floor, until 2 m from it (1 m at least) or as far as said; far from it already, nothing to
