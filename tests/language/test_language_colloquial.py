@@ -184,3 +184,10 @@ def test_the_probe_rod_is_the_speculum():
     assert acts("用探杆检查门缝") == [("Observe", "speculum", "门缝", None)]
     assert acts("把探测杆伸进门缝") == [("Stretch", "speculum", None, "门缝")]
     assert acts("收回探杆") == [("TakeBack", "speculum", None, None)]
+
+
+def test_gaits_by_what_they_are_for():
+    """稳定步态, 最稳的步态 (the wave gait, 1+5) and 快速步态 (the tripod, 3+3): 切换到稳定步态 was no order."""
+    for text, gait in (("切换到稳定步态", "1+5"), ("换成快速步态", "3+3"), ("用最稳的步态前进", "1+5")):
+        assert [a.gait for a in parse(text).actions] == [gait], text
+    assert parse("快速前进").actions[0].speed == {"level": "fast"}
