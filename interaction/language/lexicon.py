@@ -104,6 +104,7 @@ class Lexicon:
         self.objects = set(raw["objects"])
         for w in raw["objects"]:
             self._add(w, "obj", w)
+            self._add("各" + w, "obj", "各" + w)     # 所有危险品 (preprocess.EACH_THING): every such thing
         for w in raw["demonstratives"]:
             self._add(w, "dem", w)
         for w in raw["connectors"]:

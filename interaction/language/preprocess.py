@@ -9,6 +9,7 @@ import logging
 import re
 import threading
 import unicodedata
+from typing import Optional
 
 from .lexicon import Lexicon
 from .numbers import collapse_ranges
@@ -123,6 +124,11 @@ CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?
 # 全部 alone are stop words
 ALL_ROOMS = re.compile(r"(?:所有的?|全部的?|每一?个|每一?间|各个|各)(?:房间|屋子)")
 
+# 把所有危险品放进防爆罐, 剪断全部电线, 每个易燃物: every such thing, one object word (各危险品,
+# the lexicon has 各 + each object word) the planner expands (Preprocessor: only before an object)
+EACH_THING = "(?:所有的?|全部的?|每一?个|一切|各个|各)"
+EACH = "各"
+
 # 把速度设置成50, 设置速度为六十: the speed set to a value, said as the lexicon's 速度设为
 SPEED_SET = re.compile(r"速度(?:设置|设定|设)(?:成|为)|(?:设置|设定|设|调整|调|改)速度(?:为|成|到|至)")
 
@@ -192,6 +198,7 @@ class Preprocessor:
         self.lexicon = lexicon
         self._lock = threading.RLock()
         self._pos = None
+        self._each_re: Optional[re.Pattern] = None
 
     def _tokenizer(self):
         if self._pos is None:
@@ -210,8 +217,14 @@ class Preprocessor:
                     self._pos = pos
         return self._pos
 
+    def _each(self) -> re.Pattern:
+        if self._each_re is None:
+            words = sorted((w for w in self.lexicon.objects if not w.startswith(EACH)), key=len, reverse=True)
+            self._each_re = re.compile(EACH_THING + "(?=(?:" + "|".join(map(re.escape, words)) + "))")
+        return self._each_re
+
     def __call__(self, utt: Utterance) -> Utterance:
-        utt.norm = HESITATION.sub("", normalise(utt.text))
+        utt.norm = self._each().sub(EACH, HESITATION.sub("", normalise(utt.text)))
         rest = POLITE_TAIL.sub("", utt.norm)
         if HAN.search(rest):
             utt.norm = rest

@@ -233,6 +233,64 @@ def split_joined_places(actions: list[dict[str, Any]], wv: Any) -> tuple[list[di
 
 # verbs done once for each of two things joined in their object (the clamp holds one at a time)
 PER_THING_VERBS = ("Take", "Cut")
+EACH = "各"     # the language stage's mark of every such thing: 所有危险品 is the object 各危险品
+ONE_AT_A_TIME_VERBS = ("PickUp", "Clamp", "TakeOut")
+
+
+def each_thing(actions: list[dict[str, Any]], origin: list[int], wv: Any,
+               state: dict[str, Any]) -> tuple[list[dict[str, Any]], list[int]]:
+    """把所有危险品放进防爆罐, 剪断所有电线 (the object 各X): a Take or a Cut of each X in turn, the
+    nearest first and then the nearest to the one before; the Xs in the place said (把a306的所有
+    危险品), else those on the floor the Command has taken the robot to by then (else its own).
+    Each keeps the Command action it comes from in ``origin`` and is held to its thing (``thing``:
+    its index among the world's objects). The clamp holds one thing: 拿起所有包裹 is refused
+    (``one_at_a_time``); any other verb (看看所有危险品) is of the name alone. None there, while
+    the world has some elsewhere, is ``object_not_found`` (那里没有X); none anywhere is left to
+    planning, which says so."""
+    if wv is None or not any((a.get("object") or {}).get("name", "").startswith(EACH) for a in actions):
+        return actions, origin
+    out: list[dict[str, Any]] = []
+    kept: list[int] = []
+    floor, start = state.get("floor"), (float(state["pose"]["x"]), float(state["pose"]["y"]))
+    objects = wv.objects()
+    for a, i in zip(actions, origin):
+        obj = a.get("object") or {}
+        name = obj.get("name", "")
+        if name.startswith(EACH) and len(name) > len(EACH):
+            thing = name[len(EACH):]
+            if a["verb"] in ONE_AT_A_TIME_VERBS:
+                raise PlanningError("one_at_a_time", f"{a['verb']} (action {i + 1}): the clamp holds one {thing} "
+                                    f"at a time: say which, or where to put them one by one (把所有{thing}放进防爆罐)",
+                                    i, zh=f"{zh_step(a['verb'], i)}：夹钳一次只能拿一个{thing}，请说拿哪一个，"
+                                          f"或说把它们逐个放到哪里（如 把所有{thing}放进防爆罐）")
+            at = obj.get("at") or {}
+            where = wv.canonical(at["name"]) if at and at.get("kind") != "object" else None
+            pool = [k for k, o in enumerate(objects) if names_thing(thing, o) and not o.get("obstacle")
+                    and (o.get("floor") == floor if where is None else
+                         (o.get("place") and wv.canonical(o["place"]) == where) or where in _around(wv, o))]
+            a = {**a, "object": {**obj, "name": thing}}
+            if a["verb"] in PER_THING_VERBS and not pool and any(names_thing(thing, o) for o in objects):
+                scope = where or f"{floor}楼"
+                raise PlanningError("object_not_found", f"{a['verb']} (action {i + 1}): no {thing} at {scope}",
+                                    i, zh=f"{zh_step(a['verb'], i)}：{zh_reason('object_not_at', [thing, scope])}")
+            if a["verb"] in PER_THING_VERBS and pool:
+                x, y = start
+                while pool:
+                    k = min(pool, key=lambda k: (math.hypot(objects[k]["x"] - x, objects[k]["y"] - y), k))
+                    pool.remove(k)
+                    out.append({**a, "thing": k})
+                    kept.append(i)
+                    x, y = objects[k]["x"], objects[k]["y"]
+                continue
+        tgt = a.get("target") or {}
+        if a["verb"] in PLACE_VISITS and tgt.get("kind") != "object" and tgt.get("name"):
+            went = wv.world.place(wv.canonical(tgt["name"]))
+            if went is not None and len({loc.floor for loc in went.locations}) == 1:
+                floor, loc = went.locations[0].floor, went.locations[0]
+                start = (loc.x, loc.y)
+        out.append(a)
+        kept.append(i)
+    return out, kept
 
 
 def split_joined_things(actions: list[dict[str, Any]], origin: list[int], wv: Any) -> tuple[list[dict[str, Any]], list[int]]:
@@ -763,6 +821,8 @@ def command_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
         out += _distance_facts(i, a.get("distance"))
         if a.get("carry_leg"):                 # carry_to_places: a walk with the thing, not a place to look in
             out.append(fact("carry_leg", i))
+        if a.get("thing") is not None:         # each_thing: this one of every such thing
+            out.append(fact("cmd_thing", i, Function("o", [Number(a["thing"])])))
         if a.get("nudge"):                     # limb_nudges: a reach point of its own
             out += [fact("cmd_nudge", i, a["nudge"]), fact("reach_point", a["nudge"])]
         if a.get("away_deg") is not None:      # away_from_things: the heading away from a thing

@@ -10,7 +10,7 @@ from clingo import Function, String, Symbol
 
 from .errors import PlanningError, zh_reason, zh_step
 from .facts import (ENTRANCE_WORDS, V2_VERBS, Scene, along_the_way, away_from_things, carry_to_places, come_back,
-                    command_actions, command_facts, concerns, every_room, horizon_hint, limb_nudges, names_thing,
+                    command_actions, command_facts, concerns, each_thing, every_room, horizon_hint, limb_nudges, names_thing,
                     needs_world, place_targets, previous_known, put_back, robot_facts, split_joined_places,
                     split_joined_things, state_facts, timed_pauses, world_facts)
 from .model import Plan, PlannedAction
@@ -146,6 +146,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
                   if world is not None else None)
     # the planner's actions; origin[i]: the Command action the i-th comes from (sources and errors)
     actions, origin = split_joined_places(actions, scene.world)
+    actions, origin = each_thing(actions, origin, scene.world, st)
     actions, origin = split_joined_things(actions, origin, scene.world)
     actions, origin = along_the_way(actions, origin, scene.world)
     actions = put_back(actions, scene.world)

@@ -191,3 +191,14 @@ def test_gaits_by_what_they_are_for():
     for text, gait in (("切换到稳定步态", "1+5"), ("换成快速步态", "3+3"), ("用最稳的步态前进", "1+5")):
         assert [a.gait for a in parse(text).actions] == [gait], text
     assert parse("快速前进").actions[0].speed == {"level": "fast"}
+
+
+def test_every_thing_of_a_kind_is_one_object_word():
+    """所有危险品, 全部电线, 每个易燃物: the object 各X, which the planner takes in turn (所有 was dropped,
+    so one was done); 所有房间 is still 各房间, and 全部 before no object is no object."""
+    for text, verb, name in (("把所有危险品放进防爆罐", "Take", "各危险品"), ("剪断全部电线", "Cut", "各电线"),
+                             ("把每个易燃物都放进防爆罐", "Take", "各易燃物"), ("看看所有的危险品", "Observe", "各危险品")):
+        (a,) = parse(text).actions
+        assert (a.verb, a.object.name) == (verb, name), text
+    assert parse("检查所有房间").actions[0].target.name == "各房间"
+    assert parse("全部拿起来").needs == ["object"]

@@ -1249,6 +1249,33 @@ def test_a_thing_is_put_back_where_it_was_taken(world):
     assert e.value.reason == "bad_state"
 
 
+def test_every_such_thing_is_taken_in_turn(world):
+    """把所有易燃物搬到a301 (the object 各易燃物): each of the floor's in turn, the nearest first, each
+    set down in a301; 把a306的所有易燃物… only a306's. The clamp holds one: 拿起所有包裹 is refused
+    with why; on a floor with none, so is 把所有危险品放进防爆罐. 看看所有危险品 looks."""
+    from interaction.language import parse
+
+    burnable = sorted((o for o in world.objects if o["name"] == "易燃物" and o["floor"] == 3), key=lambda o: o["x"])
+    assert parse("把所有易燃物搬到a301").actions[0].object.name == "各易燃物"
+    tips = _clamp_tips(actions(parse("把所有易燃物搬到a301").to_json(), None, world))
+    grips = [t for op, t in tips if op == "close"]
+    puts = [t for op, t in tips if op == "open"]
+    assert len(grips) >= 2 and math.dist(grips[0], (burnable[0]["x"], burnable[0]["y"])) < 0.35
+    assert any(math.dist(g, (burnable[1]["x"], burnable[1]["y"])) < 0.35 for g in grips[1:])
+    assert sum(math.dist(p, (9.5, 12.5)) < 1.0 for p in puts) == 2
+    tips = _clamp_tips(actions(parse("把a306的所有易燃物放进防爆罐").to_json(), None, world))
+    assert [op for op, _ in tips].count("close") == 1
+    assert math.dist([t for op, t in tips if op == "close"][0], (burnable[1]["x"], burnable[1]["y"])) < 0.35
+    lobby = {"pose": {"x": 40.0, "y": 10.0, "z": 0.0, "yaw": 0.0}, "floor": 1}
+    for said, state, reason, zh in (
+            ("拿起所有包裹", None, "one_at_a_time", "第1步（拿起）：夹钳一次只能拿一个包裹"),
+            ("把所有危险品放进防爆罐", lobby, "object_not_found", "第1步（放置）：1楼没有危险品")):
+        with pytest.raises(PlanningError) as e:
+            plan(parse(said).to_json(), state, world)
+        assert e.value.reason == reason and e.value.zh.startswith(zh), (said, e.value.zh)
+    assert [a["type"] for a in actions(parse("看看所有的危险品").to_json(), None, world)] == ["observe"]
+
+
 def test_a_thing_moved_earlier_in_the_command_is_looked_for_where_it_was_left(world, monkeypatch):
     """把包裹搬到a301然后去a302拿起包裹: a302 has no parcel by then (the robot walked to a302 and back
     to a301 for it), and the refusal says where it went; 拿起a301的包裹 after it finds it there (it

@@ -130,6 +130,8 @@ bad(I, O) :- cand(I, O), cmd_object_at(I, P), not in_at(I, O, P), not generic_pl
 bad(I, O) :- cand(I, O), cmd_object_dir(I, D), side(D), not side_seen(I), not object_side(O, D).
 bad(I, O) :- cand(I, O), cmd_object_dir(I, D), side(D), side_seen(I), not side_from(I, O, D).
 bad(I, O) :- cand(I, O), object_target(I, T), cmd(I, "TakeOut"), not in_at(I, O, T).
+% 把所有危险品放进防爆罐: one action for each, held to its thing (facts.each_thing)
+bad(I, O) :- cand(I, O), cmd_thing(I, T), O != T.
 ok(I, O) :- cand(I, O), not bad(I, O).
 % after "go to a306", "pick up the 易燃物" means the one in a306 when there is one there
 dest_before(I, P) :- cmd(I, _), goto_target(J, P), J < I, not later_dest(J, I).
