@@ -869,14 +869,11 @@ class Robot:
             return result
         return run
 
-    def _near_tool(self, site: str, reach: float, skip: Optional[int] = None) -> Optional[int]:
-        """Index of the nearest object within ``reach`` metres of the tool site (other than
-        ``skip``), or None."""
+    def _near_tool(self, site: str, reach: float) -> Optional[int]:
+        """Index of the nearest object within ``reach`` metres of the tool site, or None."""
         p = self.data.site_xpos[self._sites[site]]
         best, best_d = None, reach
         for k, (obj, bid) in enumerate(self._objects):
-            if k == skip:
-                continue
             d = self._surface_distance(p, k)
             if d <= best_d:
                 best, best_d = k, d
@@ -890,8 +887,12 @@ class Robot:
     def _grasp(self) -> Optional[str]:
         """Take hold of the nearest thing whose surface is within 4 cm of the clamp: the jaw grips
         its edge, whatever its size (a parcel, the 危险品), but not furniture (an obstacle). Jaws
-        closed right after they let a thing go, not moved since, close on the air it fell from."""
-        k = self._near_tool("clamp", 0.04, skip=self._dropped)
+        closed right after they let a thing go, not moved since, close on the air it fell from,
+        even where another thing was set down before it (把所有易燃物搬到a301 took the first one
+        again when it closed after setting down the second)."""
+        if self._dropped is not None:
+            return None
+        k = self._near_tool("clamp", 0.04)
         if k is None:
             return None
         obj, bid = self._objects[k]

@@ -134,3 +134,17 @@ def test_a_thing_set_down_where_it_lay_is_not_moved(robot):
     assert robot.telemetry()["moved"] == []
     run(robot, type="tool", tool="clamp", op="close")
     run(robot, type="limb_lower", limb="left_limb")
+
+
+def test_closing_after_a_release_takes_nothing_set_down_there_before():
+    """把所有易燃物搬到a301 sets both down on one spot: the jaws closed after letting go of the
+    second closed on the first (and the limb could not be lowered)."""
+    scene = WorldScene(name="bench", objects=[SceneObject("易燃物", 0.36, 0.15, 0.05, 0.05, 0.05),
+                                              SceneObject("危险品", 0.36, -0.10, 0.05, 0.05, 0.05)])
+    robot = Robot(scene, render=False, realtime_factor=0)
+    for name, y in (("易燃物", 0.15), ("危险品", -0.10)):
+        assert take_up(robot, 0.36, y, -0.15) == name
+        run(robot, type="limb_reach", limb="left_limb", x=0.38, y=0.0, z=-0.15)
+        assert run(robot, type="tool", tool="clamp", op="open")["released"] == name
+    assert run(robot, type="tool", tool="clamp", op="close")["holding"] is None
+    assert run(robot, type="limb_lower", limb="left_limb")["status"] == "done"
