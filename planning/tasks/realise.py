@@ -22,6 +22,7 @@ FACE_TOLERANCE_DEG = 3.0
 MIN_WALK_M = 0.05    # shorter steps are within the limb's reach anyway
 SHORT_LEG_M = 0.5    # a route's last leg shorter than this is walked before the body turns into it
 LEAVE_SPOT_M = 10.0  # leaving an outdoor spot: this far along a road (a spot is the 5 m around it)
+SPREAD_M = 0.6       # a thing carried to a place is set down this far from one set down there before
 
 
 @dataclass
@@ -226,7 +227,46 @@ class Realiser:
                 goal = (min(max(self.pose.x, x0 + 0.5), x1 - 0.5), (y0 + y1) / 2, loc.floor)
             else:
                 goal = ((x0 + x1) / 2, min(max(self.pose.y, y0 + 0.5), y1 - 0.5), loc.floor)
-        self.follow(self._route_to(goal, "走廊" if leave else place), speed, gait, source)
+        route = self._route_to(goal, "走廊" if leave else place)
+        if self.held is not None and not leave:
+            route = self._beside_what_lies_there(route, place)
+        self.follow(route, speed, gait, source)
+
+    def _beside_what_lies_there(self, route, place: str):
+        """A thing carried to a place where the plan has set another down already (把所有易燃物搬
+        到a301): a route that ends a step aside, so that the one carried is set down beside it, not
+        on it. Where no such end lies in the place, the route as it was."""
+        reach = robot_data()["reach_points"]["ground"][0]
+
+        def drop_at(r) -> tuple[float, float, Optional[int]]:
+            legs = end_legs(self.pose.x, self.pose.y, r.waypoints)
+            yaw = math.atan2(legs[-1][1], legs[-1][0]) if legs else math.radians(self.pose.yaw)
+            end = r.waypoints[-1]
+            floor = int(end[2]) if len(end) > 2 else self.pose.floor
+            return end[0] + reach * math.cos(yaw), end[1] + reach * math.sin(yaw), floor
+
+        def taken(x: float, y: float, floor: Optional[int]) -> bool:
+            return any(o.get("floor") == floor and math.hypot(o["x"] - x, o["y"] - y) < SPREAD_M
+                       for oid, o in self.scene.objects.items()
+                       if oid != self.held and "x" in o and not o.get("held") and not o.get("inside"))
+
+        x, y, floor = drop_at(route)
+        if not taken(x, y, floor):
+            return route
+        end = route.waypoints[-1]
+        legs = end_legs(self.pose.x, self.pose.y, route.waypoints)
+        yaw = math.atan2(legs[-1][1], legs[-1][0]) if legs else math.radians(self.pose.yaw)
+        for k in (1, -1, 2, -2):
+            sx, sy = end[0] - k * SPREAD_M * math.sin(yaw), end[1] + k * SPREAD_M * math.cos(yaw)
+            if place not in self.scene.world.places_at(sx, sy, floor):
+                continue
+            try:
+                r = self._route_to((sx, sy, floor), place)
+            except PlanningError:
+                continue
+            if not taken(*drop_at(r)):
+                return r
+        return route
 
     def _off_spot(self, place: str, source: int) -> tuple[float, float, int]:
         """Where leaving an outdoor spot ends: LEAVE_SPOT_M along the road from it that heads

@@ -1251,7 +1251,7 @@ def test_a_thing_is_put_back_where_it_was_taken(world):
 
 def test_every_such_thing_is_taken_in_turn(world):
     """把所有易燃物搬到a301 (the object 各易燃物): each of the floor's in turn, the nearest first, each
-    set down in a301; 把a306的所有易燃物… only a306's. The clamp holds one: 拿起所有包裹 is refused
+    set down in a301, the second beside the first; 把a306的所有易燃物… only a306's. The clamp holds one: 拿起所有包裹 is refused
     with why; on a floor with none, so is 把所有危险品放进防爆罐. 看看所有危险品 looks."""
     from interaction.language import parse
 
@@ -1263,6 +1263,8 @@ def test_every_such_thing_is_taken_in_turn(world):
     assert len(grips) >= 2 and math.dist(grips[0], (burnable[0]["x"], burnable[0]["y"])) < 0.35
     assert any(math.dist(g, (burnable[1]["x"], burnable[1]["y"])) < 0.35 for g in grips[1:])
     assert sum(math.dist(p, (9.5, 12.5)) < 1.0 for p in puts) == 2
+    laid = [p for p in puts if math.dist(p, (9.5, 12.5)) < 1.0]
+    assert math.dist(*laid) >= 0.55           # side by side, not one on the other
     tips = _clamp_tips(actions(parse("把a306的所有易燃物放进防爆罐").to_json(), None, world))
     assert [op for op, _ in tips].count("close") == 1
     assert math.dist([t for op, t in tips if op == "close"][0], (burnable[1]["x"], burnable[1]["y"])) < 0.35
