@@ -21,7 +21,6 @@ PROGRAM_FILES = ("robot.lp", "command.lp", "dynamics.lp", "plan.lp")
 MAX_STEPS = 40
 FIRST_HORIZON = 4
 CONCERNS = ("places", "manipulation")
-MAX_MOVE_ROUNDS = 6
 
 
 @dataclass
@@ -98,8 +97,9 @@ def _ground_static(facts: list[clingo.Symbol], concerns: Sequence[str], sliced: 
 
 def _moves(ctl: clingo.Control) -> set[clingo.Symbol]:
     """Where the grounding says the clamp leaves things (``moved_to/3``), as ``moved/3`` facts.
-    Each round can only settle the move after the last one it settled, so a Command that moves
-    n things takes at most n + 1 rounds; almost all take one (nothing is moved)."""
+    Each round settles at least the next move after those it was given, so a Command that lets go
+    of things n times takes at most n + 1 rounds (``solve`` allows one per action, plus one);
+    almost all take one (nothing is moved)."""
     return {clingo.Function("moved", a.symbol.arguments)
             for a in ctl.symbolic_atoms.by_signature("moved_to", 3) if a.is_fact}
 
@@ -122,7 +122,7 @@ def solve(facts: Iterable[clingo.Symbol], concerns: Sequence[str] = CONCERNS,
     ``steps == -1`` when no plan of at most ``max_steps`` exists."""
     facts = list(facts)
     moved: set[clingo.Symbol] = set()
-    for _ in range(MAX_MOVE_ROUNDS):
+    for _ in range(sum(f.name == "cmd" for f in facts) + 1):
         ctl = _ground_static(facts + sorted(moved), concerns, sliced)
         found = _moves(ctl)
         if found == moved:
