@@ -233,9 +233,9 @@ class Realiser:
         self.follow(route, speed, gait, source)
 
     def _beside_what_lies_there(self, route, place: str):
-        """A thing carried to a place where the plan has set another down already (把所有易燃物搬
-        到a301): a route that ends a step aside, so that the one carried is set down beside it, not
-        on it. Where no such end lies in the place, the route as it was."""
+        """A thing carried to a place where another lies already (set down by the plan, 把所有易燃物搬
+        到a301, or before it): a route that ends a step aside, so that the one carried is set down
+        beside it, not on it. Where no such end lies in the place, the route as it was."""
         reach = robot_data()["reach_points"]["ground"][0]
 
         def drop_at(r) -> tuple[float, float, Optional[int]]:
@@ -245,10 +245,15 @@ class Realiser:
             floor = int(end[2]) if len(end) > 2 else self.pose.floor
             return end[0] + reach * math.cos(yaw), end[1] + reach * math.sin(yaw), floor
 
+        # the things the plan knows of where it has them, and the world's others (set down by an
+        # earlier command too: telemetry ``moved``)
+        named = {o.get("name") for o in self.scene.objects.values()}
+        lying = [o for oid, o in self.scene.objects.items()
+                 if oid != self.held and "x" in o and not o.get("held") and not o.get("inside")]
+        lying += [o for o in self.scene.world.objects() if o["name"] not in named]
+
         def taken(x: float, y: float, floor: Optional[int]) -> bool:
-            return any(o.get("floor") == floor and math.hypot(o["x"] - x, o["y"] - y) < SPREAD_M
-                       for oid, o in self.scene.objects.items()
-                       if oid != self.held and "x" in o and not o.get("held") and not o.get("inside"))
+            return any(o.get("floor") == floor and math.hypot(o["x"] - x, o["y"] - y) < SPREAD_M for o in lying)
 
         x, y, floor = drop_at(route)
         if not taken(x, y, floor):

@@ -1265,6 +1265,11 @@ def test_every_such_thing_is_taken_in_turn(world):
     assert sum(math.dist(p, (9.5, 12.5)) < 1.0 for p in puts) == 2
     laid = [p for p in puts if math.dist(p, (9.5, 12.5)) < 1.0]
     assert math.dist(*laid) >= 0.55           # side by side, not one on the other
+    # one set down there by an earlier command (telemetry moved) is not put upon either
+    there = {"moved": [{"name": "易燃物", "from": {"x": burnable[0]["x"], "y": burnable[0]["y"], "floor": 3},
+                        "to": {"x": laid[0][0], "y": laid[0][1], "z": 0.0, "floor": 3}}]}
+    put = [t for op, t in _clamp_tips(actions(parse("把可疑包裹搬到a301").to_json(), there, world)) if op == "open"][1]
+    assert math.dist(put, laid[0]) >= 0.55 and math.dist(put, (9.5, 12.5)) < 1.5
     tips = _clamp_tips(actions(parse("把a306的所有易燃物放进防爆罐").to_json(), None, world))
     assert [op for op, _ in tips].count("close") == 1
     assert math.dist([t for op, t in tips if op == "close"][0], (burnable[1]["x"], burnable[1]["y"])) < 0.35
