@@ -238,10 +238,12 @@ class Realiser:
         beside it, not on it. Where no such end lies in the place, the route as it was."""
         reach = robot_data()["reach_points"]["ground"][0]
 
-        def drop_at(r) -> tuple[float, float, Optional[int]]:
+        def end_yaw(r) -> float:
             legs = end_legs(self.pose.x, self.pose.y, r.waypoints)
-            yaw = math.atan2(legs[-1][1], legs[-1][0]) if legs else math.radians(self.pose.yaw)
-            end = r.waypoints[-1]
+            return math.atan2(legs[-1][1], legs[-1][0]) if legs else math.radians(self.pose.yaw)
+
+        def drop_at(r) -> tuple[float, float, Optional[int]]:
+            yaw, end = end_yaw(r), r.waypoints[-1]
             floor = int(end[2]) if len(end) > 2 else self.pose.floor
             return end[0] + reach * math.cos(yaw), end[1] + reach * math.sin(yaw), floor
 
@@ -258,9 +260,7 @@ class Realiser:
         x, y, floor = drop_at(route)
         if not taken(x, y, floor):
             return route
-        end = route.waypoints[-1]
-        legs = end_legs(self.pose.x, self.pose.y, route.waypoints)
-        yaw = math.atan2(legs[-1][1], legs[-1][0]) if legs else math.radians(self.pose.yaw)
+        end, yaw = route.waypoints[-1], end_yaw(route)
         for k in (1, -1, 2, -2):
             sx, sy = end[0] - k * SPREAD_M * math.sin(yaw), end[1] + k * SPREAD_M * math.cos(yaw)
             if place not in self.scene.world.places_at(sx, sy, floor):
