@@ -144,6 +144,8 @@ class FrameBuilder:
                 continue
             if all(getattr(a, s) is None for s in alts):
                 out.append(frame.get("need_name", alts[0]))
+        if getattr(a, "sideways", False) and a.direction is None and "direction" not in out:
+            out.append("direction")
         return out
 
     def clause_action(self, clause: Clause, utt: Utterance):
@@ -287,6 +289,9 @@ class FrameBuilder:
         _verb_rules(a, vtype, utmost=utmost)
         if a.verb == "Change" and a.gait is None and a.speed is None:
             return None
+        if vtype == "Move" and main.text == "横移" and a.target is None and a.direction not in ("left", "right"):
+            # 横着走两米 (preprocess: 横移): sideways, but to which side? Ahead is no answer; ask
+            a.direction, a.sideways = None, True
         return a, dx, need
 
     def _fill_group(self, a: Action, c: Chunk, vtype: str, frame: dict, after_verb: bool,

@@ -87,6 +87,10 @@ WAIT_AT = re.compile(r"(?:(?<=^)|(?<=,)|(?<=然后)|(?<=再)|(?<=先))在(?!这�
                      r"([^,在等待]{1,10}?)(?=等|待|停留|原地待命)")
 WAIT_HERE = re.compile(r"(?:就)?在(?:这里|这儿|此处|原地)(?=等|待|停留)")
 WAIT_FOR_ME = re.compile(r"(?<=[等候])(?:我|我们)(?:一下|一会儿?|片刻)?")
+# 去a301等一会, 走到门口停一下: after an action, a wait there (等待: Keep), not a halt of what is
+# queued; said first (等一下, 先停一下) it is still the Stop
+WAIT_AWHILE = re.compile(r"稍等一下|稍等|等一会儿|等一会|等会儿|等一下|等一等|等下|等会|停一会儿|停一会|停一下|停一停")
+_WAIT_LEAD = re.compile(r"^(?:[,，\s]|请|先|麻烦|你|就|然后|再|哎|唉|喂|嗯|啊|哦|噢|诶|欸|呃|好的|好|那|快|赶紧|马上|立刻)*$")
 # 保持这个姿势十秒: the pose as it is (这个 points at nothing); 保持这样, 保持原样: hold still
 HOLD_THIS = re.compile(r"(?<=保持|维持)(?:这个|这种|这样的?)(?=姿势|姿态|状态|样子|位置)")
 HOLD_STILL = re.compile(r"(?<=保持|维持)(?:这样子?|原样|原状)(?![的姿状])")
@@ -122,6 +126,13 @@ CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?
 
 # 检查所有房间, 每个房间, 全部的房间: every room, one place word (各房间) the planner expands; 所有 and
 # 全部 alone are stop words
+# 上两层楼, 坐电梯下两层, 往上走一层: floors counted from the robot's (planning counts them); said as
+# 下楼两层, the Move down whose target 两层 the planner reads (去三层 is a floor by its number)
+COUNTED_FLOORS = re.compile(r"(?:坐|乘|搭)?(?:电梯)?(?:往|向)?([上下])(?:楼)?(?:走)?([一二两三四五六七八九\d])层(?:楼)?")
+# 横着走, 侧着向左走, 向右侧移: walking sideways, the legs stepping across (the body keeps its heading)
+# is 横移; with no side said the Move needs one (rule 9: planning would walk ahead)
+SIDEWAYS = re.compile(r"(?:(?:往|向|朝)(左|右)(?:边|侧)?)?(?:横着|侧着|横向|侧向|侧身|侧面)(?:(?:往|向|朝)(左|右)(?:边|侧)?)?"
+                      r"(?:走|移动|行走|挪动|挪|移|前进)|(?:(?:往|向|朝)(左|右)(?:边|侧)?)?侧移(?!动)")
 ALL_ROOMS = re.compile(r"(?:所有的?|全部的?|每一?个|每一?间|各个|各)(?:房间|屋子)")
 
 # 把所有危险品放进防爆罐, 剪断全部电线, 每个易燃物: every such thing, one object word (各危险品,
@@ -173,10 +184,14 @@ def normalise(text: str) -> str:
     t = RESET.sub("收回窥镜,放下双臂,站起来", t)
     t = SPEED_SET.sub("速度设为", t)
     t = ALL_ROOMS.sub("各房间", t)
+    t = COUNTED_FLOORS.sub(r"\1楼\2层", t)
+    t = SIDEWAYS.sub(lambda m: f"向{m.group(1) or m.group(2) or m.group(3)}横移"
+                     if m.group(1) or m.group(2) or m.group(3) else "横移", t)
     t = CAREFUL.sub(r"\1", t)
     t = BA_MOVE_TO.sub(r"\1放到", CARRY_TO.sub(r"把\2\1到", t))
     t = AWAY_A_LITTLE.sub(r"离开\1一点", t)
     t = WAIT_FOR_ME.sub("着", WAIT_AT.sub(r"去\1", WAIT_HERE.sub("", t)))
+    t = WAIT_AWHILE.sub(lambda m: m.group(0) if _WAIT_LEAD.match(t[:m.start()]) else "等待", t)
     t = HOLD_STILL.sub("不动", HOLD_THIS.sub("", t))
     t = LOWER_IT.sub("放低", PART_MORE.sub(r"\1\2", t))
     t = BODY_SQUARE.sub(r"\1朝前转", t)

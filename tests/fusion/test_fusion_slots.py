@@ -177,6 +177,17 @@ def test_answer_fills_a_direction_without_demonstrative():
     assert answered.actions[0].direction == "left" and answered.needs == []
 
 
+def test_answer_gives_a_sideways_walk_its_side():
+    """横着走两米 needs a side and no posture guesses it (no demonstrative); answered 1Right (or 右边)
+    it walks 2 m to the operator's right."""
+    from interaction.language import parse
+
+    walk = parse("横着走两米")
+    assert walk.needs == ["direction"] and fuse(walk, "1Right").needs == ["direction"]
+    for got in (answer(walk, "1Right"), answer(walk, direction="right")):
+        assert (got.actions[0].direction, got.actions[0].distance, got.needs) == ("right", {"m": 2}, [])
+
+
 def test_answer_follows_the_part_of_speech_rule_with_a_demonstrative():
     assert answer(parsed("剪断那边的电线"), "1Right").to_json() == FUSION[1]["expected"]
 

@@ -1,5 +1,8 @@
 """Colloquial and ASR-shaped wording: the rules found on the held-out set, one by one."""
+import json
+
 from interaction.language import parse
+from interaction.language.lexicon import LEXICON_PATH
 
 
 def verbs(text):
@@ -202,3 +205,50 @@ def test_every_thing_of_a_kind_is_one_object_word():
         assert (a.verb, a.object.name) == (verb, name), text
     assert parse("检查所有房间").actions[0].target.name == "各房间"
     assert parse("全部拿起来").needs == ["object"]
+
+
+def test_walking_sideways_says_which_side_or_asks():
+    """横着走两米, 侧着走: a sideways walk with no side said needs one (it walked ahead); 向左横着走两米,
+    侧着往右走一米, 向右侧移半米 walk to that side (向左横着走 looked for a thing named 左横)."""
+    def acts(text):
+        c = parse(text)
+        return [(a.verb, a.direction, a.distance, a.target) for a in c.actions], c.needs
+
+    assert acts("横着走两米") == ([("Move", None, {"m": 2}, None)], ["direction"])
+    assert acts("侧身移动")[1] == ["direction"]
+    assert acts("向前横移")[1] == ["direction"]      # ahead is no side
+    for text, side, m in (("向左横着走两米", "left", 2), ("侧着往右走一米", "right", 1), ("向右侧移半米", "right", 0.5),
+                          ("向左侧移动零点五米", "left", 0.5)):
+        assert acts(text) == ([("Move", side, {"m": m}, None)], []), text
+    assert acts("平移一米") == ([("Move", None, {"m": 1}, None)], [])     # 平移 is any way, ahead too
+    words = json.loads(LEXICON_PATH.read_text(encoding="utf-8"))["sideways"]["words"]     # the corrector keeps them
+    for w in words:
+        said = w + "两米" if w.endswith("移") else w + "走两米"
+        assert acts(said)[1] == ["direction"], said
+        assert acts("向左" + said)[0][0][1] == "left", said
+
+
+def test_floors_counted_from_where_the_robot_is():
+    """上两层楼, 坐电梯下两层, 往上走一层: a Move up or down to N层, which the planner counts from the
+    robot's floor (these were no order); 去三层 is floor 3."""
+    for text, way, n in (("上两层楼", "up", "两层"), ("坐电梯下两层", "down", "两层"), ("往上走一层", "up", "一层"),
+                         ("下楼两层", "down", "两层"), ("下一层楼", "down", "一层")):
+        (a,) = parse(text).actions
+        assert (a.verb, a.direction, a.target.name) == ("Move", way, n), text
+    (a,) = parse("去三层").actions
+    assert (a.direction, a.target.name) == (None, "三层")
+
+
+def test_waiting_a_while_after_an_action_is_a_wait():
+    """去a301等一会, 在走廊里等一会, 走到那里停一下: the robot waits there (a Keep: it was a Stop, and a
+    Stop last in a Command waits not); 等一下, 先停一下, 哎停一下 alone still stop it."""
+    def verbs(text):
+        return [a.verb for a in parse(text).actions]
+
+    assert verbs("去a301等一会") == ["Move", "Keep"]
+    assert verbs("在走廊里等一会") == ["Move", "Keep"]
+    assert verbs("后退一米,等一下") == ["MoveBack", "Keep"]
+    assert verbs("向前走三米然后停一下然后左转") == ["Move", "Keep", "Turn"]
+    for text in ("等一下", "先停一下", "哎停一下", "请稍等", "等一会儿"):
+        assert verbs(text) == ["Stop"], text
+    assert verbs("前进两米然后停下") == ["Move", "Stop"]
