@@ -886,7 +886,8 @@ class Robot:
 
     def _grasp(self) -> Optional[str]:
         """Take hold of the nearest thing whose surface is within 4 cm of the clamp: the jaw grips
-        its edge, whatever its size (a parcel, the 危险品), but not furniture (an obstacle). Jaws
+        its edge, whatever its size (a parcel, the 危险品), but not furniture (an obstacle) nor what
+        is only looked at (a fire, a gap: ``look_only``). Jaws
         closed right after they let a thing go, not moved since, close on the air it fell from,
         even where another thing was set down before it (把所有易燃物搬到a301 took the first one
         again when it closed after setting down the second)."""
@@ -896,7 +897,7 @@ class Robot:
         if k is None:
             return None
         obj, bid = self._objects[k]
-        if obj.obstacle:
+        if obj.obstacle or obj.look_only:
             return None
         with self._lock:
             mocap = int(self.model.body_mocapid[bid])
@@ -934,12 +935,12 @@ class Robot:
 
     def _cut(self) -> Optional[str]:
         """Cut the nearest thing within 4 cm of the blade: a wire through, a parcel's wrapping
-        open; furniture (an obstacle) is not cut."""
+        open; furniture (an obstacle) and what is only looked at (``look_only``) are not cut."""
         k = self._near_tool("scissors", 0.04)
         if k is None:
             return None
         obj, bid = self._objects[k]
-        if obj.obstacle:
+        if obj.obstacle or obj.look_only:
             return None
         self.cut.add(obj.name)
         return obj.name

@@ -80,6 +80,7 @@ class SceneObject:
     categories: tuple[str, ...] = ()    # broader names it answers to (危险品 for 易燃物 …)
     z: float = 0.0                      # height of its base above the floor
     obstacle: bool = False              # large furniture the robot bumps into (has contacts)
+    look_only: bool = False             # seen, never gripped or cut (a fire, a gap in a door)
 
 
 @dataclass(frozen=True)

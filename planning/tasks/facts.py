@@ -24,13 +24,15 @@ VERBS = ("TakeOut", "MoveBack", "PickUp", "PutDown", "Leave", "Keep", "Take", "T
 V2_VERBS = ("Change", "IncreaseSpeed", "IncreaseSpeedTo", "Stop", "ReduceSpeed", "ReduceSpeedTo")
 COMPASS_DEG = {"east": 0, "northeast": 45, "north": 90, "northwest": 135, "west": 180,
                "southwest": -135, "south": -90, "southeast": -45}
-ANY_THING = ("东西", "物品", "物体", "那个东西", "物件")   # a thing, no kind said: any object but furniture
+ANY_THING = ("东西", "物品", "物体", "那个东西", "物件")   # a thing, no kind said: any object the clamp can take
 
 
 def names_thing(word: str, o: dict[str, Any]) -> bool:
     """Whether ``word`` names the world object ``o``: its name, a word it is part of (包裹 for
-    可疑包裹), one it contains, or 东西 for any thing that is not furniture."""
-    return word in o["name"] or o["name"] in word or (word in ANY_THING and not o.get("obstacle"))
+    可疑包裹), one it contains, or 东西 for any thing that is neither furniture nor only to be
+    looked at (火焰, 门缝: the world's ``look_only``)."""
+    return word in o["name"] or o["name"] in word or \
+        (word in ANY_THING and not o.get("obstacle") and not o.get("look_only"))
 AT_SPOT_M = 0.3       # within this of a spot (刚才的位置), the robot is at it
 OTHER_FLOOR_M = 30.0   # what a floor change adds to a distance estimate (elevator ride and walk)
 
@@ -633,6 +635,10 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             # 出去, 离开, 撤离 in a room (or after going into one): out of it (it walked a metre back)
             a = {**a, "target": {"name": here, "kind": "indoor", "relation": "from", "in": [], "dir": None}}
             tgt = a["target"]
+        counted = _counted_floors(a)
+        if counted is not None:
+            a = _floor_counted(a, counted, floor, floors, origin[i] if origin else i)
+            tgt = a["target"]
         if tgt and tgt.get("kind") == "object" and a["verb"] in ENTRANCE_VERBS:
             wp = wv.world.place(tgt["name"]) if not wv.world.objects_named(tgt["name"]) else None
             if wp is not None and wp.locations:
@@ -754,6 +760,44 @@ def next_floor(floors: list[int], floor: Optional[int], direction: str) -> Optio
         return None
     k = floors.index(floor) + (1 if direction == "up" else -1)
     return floors[k] if 0 <= k < len(floors) else None
+
+
+_FLOOR_COUNT = re.compile(r"([一二两三四五六七八九]|\d{1,2})层(?:楼)?")
+_CN_DIGITS = {c: k for k, c in enumerate("零一二三四五六七八九")} | {"两": 2}
+
+
+def _counted_floors(a: dict[str, Any]) -> Optional[int]:
+    """How many floors a Move up or down to N层 goes (上两层楼, 下楼一层: the language stage's Move
+    down, target 两层); None for any other action (去三层 is floor 3, by its number)."""
+    tgt = a.get("target")
+    m = _FLOOR_COUNT.fullmatch(tgt["name"]) if a["verb"] == "Move" and tgt and a.get("direction") in ("up", "down") \
+        else None
+    if m is None:
+        return None
+    n = int(m.group(1)) if m.group(1).isdigit() else _CN_DIGITS[m.group(1)]
+    return n if n > 0 else None
+
+
+def _floor_counted(a: dict[str, Any], n: int, floor: Optional[int], floors: list[int], source: int) -> dict[str, Any]:
+    """The Move to the floor ``n`` floors above or below ``floor`` (by number: 3楼 down two is 1楼),
+    or a PlanningError ``no_route`` when the robot is on no floor or the elevator serves none there."""
+    up = a["direction"] == "up"
+    way_zh, way = ("往上", "above") if up else ("往下", "below")
+    count_zh = "两" if n == 2 else "一二三四五六七八九"[n - 1] if n < 10 else str(n)
+    if floor is None or floor == OUTDOOR:
+        raise PlanningError("no_route", f"{a['verb']} (action {source + 1}): the robot is on no floor of the "
+                                        f"building, so {n} floors {way} names none; say which floor (去3楼)", source,
+                            zh=f"{zh_step(a['verb'], source)}：机器人不在楼里，数不出{way_zh}{count_zh}层；请说去几楼（如 去3楼）")
+    to = floor + n if up else floor - n
+    if to not in floors:
+        served = "、".join(map(str, floors))
+        raise PlanningError("no_route", f"{a['verb']} (action {source + 1}): {n} floor{'s' if n > 1 else ''} {way} floor {floor} is "
+                                        f"floor {to}, which the elevator does not serve (floors "
+                                        f"{', '.join(map(str, floors))})", source,
+                            zh=f"{zh_step(a['verb'], source)}：{floor}楼{way_zh}{count_zh}层是{to}楼，"
+                               f"电梯只到 {served} 楼")
+    return {**a, "direction": None, "target": {"name": f"{to}楼", "kind": "indoor", "relation": "to", "in": [],
+                                                "dir": None}}
 
 
 def _floor_step(a: dict[str, Any]) -> bool:
@@ -911,8 +955,10 @@ class SideView:
 class PoseTrack:
     """The robot's pose as a Command's actions go by, before any is planned: a place gone to ends
     on its route's last leg, facing along it (as the realiser leaves it), a turn turns it, and a
-    walk by a distance shifts it (the gaits walk sideways without turning). Going up to a thing is
-    not followed (it leaves the robot about where it was), nor is leaving a place. ``view`` is None
+    walk by a distance shifts it (the gaits walk sideways without turning). Going up to a thing
+    (走到桌子旁边) ends facing it, within reach, as the realiser's approach does, when the floor the
+    robot is on by then has one thing of that name (with more, which one the planner takes is
+    not known yet, and it is not followed). Leaving a place is not followed. ``view`` is None
     while nothing has moved the robot yet, and once a route cannot be found (planning reports it)."""
 
     def __init__(self, state: dict[str, Any], wv: Any, floor: Optional[int]):
@@ -953,6 +999,9 @@ class PoseTrack:
             x1, y1, *f = r.waypoints[-1]
             self.x, self.y, self.place, self.moved = float(x1), float(y1), name, True
             self.floor = int(f[0]) if f else self.floor
+        elif verb in ("Move", "MoveIn") and tgt and tgt.get("kind") == "object" and not tgt.get("in") \
+                and not tgt.get("dir"):
+            self._approach(tgt["name"])
         elif verb == "Turn" and a.get("direction") in TURN_SENSE:
             dist = a.get("distance") or {}
             angle = a.get("angle_deg") or (robot_data()["little_turn_deg"] if dist.get("amount") == "little"
@@ -966,6 +1015,37 @@ class PoseTrack:
                 else m["little"] if dist.get("amount") == "little" else m["default_move"]
             b = math.radians(self.yaw + CRAB_HEADING[a["direction"]])
             self.x, self.y, self.moved = self.x + float(d) * math.cos(b), self.y + float(d) * math.sin(b), True
+
+
+    def _approach(self, name: str) -> None:
+        """Up to the one thing called ``name`` on the robot's floor by then, as Realiser.approach
+        goes: a route cut short within reach, then face the thing and step up to it."""
+        from .realise import FACE_TOLERANCE_DEG, MIN_WALK_M, approach_route
+
+        things = [o for o in self.wv.objects() if o.get("floor") == self.floor and not o.get("inside")
+                  and (name in o["name"] or o["name"] in name)]
+        if len(things) != 1:
+            return
+        o = things[0]
+        try:
+            r = approach_route(self.wv, o, self.x, self.y, self.floor)
+        except PlanningError:
+            self.lost = True
+            return
+        if r is not None:
+            legs = end_legs(self.x, self.y, r.waypoints)
+            if legs:
+                self.yaw = math.degrees(math.atan2(legs[-1][1], legs[-1][0]))
+            self.x, self.y = float(r.waypoints[-1][0]), float(r.waypoints[-1][1])
+        qx, qy = footprint_point(o, self.x, self.y)
+        d, bearing = math.hypot(qx - self.x, qy - self.y), math.degrees(math.atan2(qy - self.y, qx - self.x))
+        if abs(norm_deg(bearing - self.yaw)) > FACE_TOLERANCE_DEG:
+            self.yaw = bearing
+        step = d - robot_data()["reach"]["standoff_m"]
+        if step > MIN_WALK_M:
+            self.x += step * math.cos(math.radians(self.yaw))
+            self.y += step * math.sin(math.radians(self.yaw))
+        self.place, self.moved = None, True
 
 
 def side_views(actions: list[dict[str, Any]], scene: Scene) -> dict[int, SideView]:
@@ -1161,6 +1241,8 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
             out.append(fact("object_in", oid, o["place"] if o.get("inside") else wv.canonical(o["place"])))
         if o.get("obstacle") and not o.get("inside"):
             out.append(fact("obstacle", oid))
+        if o.get("look_only"):
+            out.append(fact("look_only", oid))
         out += [fact("object_in", oid, p) for p in _around(wv, o)]
         qx, qy = footprint_point(o, pose["x"], pose["y"])
         _, side = _bearing(state, o["x"], o["y"])

@@ -88,6 +88,18 @@ def _cut_short(route, o: dict[str, Any], standoff: float):
     return route
 
 
+def approach_route(wv: Any, o: dict[str, Any], x: float, y: float, floor: Optional[int]):
+    """The route an approach to ``o`` from (x, y) on ``floor`` follows first, cut short where the
+    thing comes within reach; None when it is near on the same floor (a turn and a step do)."""
+    reach = robot_data()["reach"]
+    qx, qy = footprint_point(o, x, y)
+    if o["floor"] == floor and math.hypot(qx - x, qy - y) <= reach["walk_limit_m"]:
+        return None
+    # an obstacle's centre is blocked: the router finds a free cell beside it by name
+    goal = (o.get("inside") or o["name"]) if o.get("obstacle") else (o["x"], o["y"], o["floor"])
+    return _cut_short(wv.route((x, y, floor), goal, o["name"]), o, reach["standoff_m"])
+
+
 def _in_workspace(limb: str, x: float, y: float, z: float) -> tuple[float, float, float]:
     """A limb target kept inside the limb's workspace (robot.json: reach.workspace_m, reach.z_m)."""
     r = robot_data()["reach"]
@@ -190,12 +202,9 @@ class Realiser:
         floor (cut short where the object comes within reach), then face it and step up to it."""
         o = self.scene.objects[oid]
         standoff = robot_data()["reach"]["standoff_m"]
-        d, _ = self._bearing(*footprint_point(o, self.pose.x, self.pose.y))
-        if o["floor"] != self.pose.floor or d > robot_data()["reach"]["walk_limit_m"]:
-            # an obstacle's centre is blocked: the router finds a free cell beside it by name
-            goal = (o.get("inside") or o["name"]) if o.get("obstacle") else (o["x"], o["y"], o["floor"])
-            r = self._route_to(goal, o["name"])
-            self.follow(_cut_short(r, o, standoff), speed, gait, source)
+        r = approach_route(self.scene.world, o, self.pose.x, self.pose.y, self.pose.floor)
+        if r is not None:
+            self.follow(r, speed, gait, source)
         qx, qy = footprint_point(o, self.pose.x, self.pose.y)
         d, b = self._bearing(qx, qy)
         if abs(b) > FACE_TOLERANCE_DEG:

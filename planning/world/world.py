@@ -491,7 +491,8 @@ def load_world(path: Optional[str | Path] = None, places_path: Optional[str | Pa
             _entry(lexicon, o["place"], f"object {o['name']}")
         size = [float(s) for s in o.get("size", [0.1, 0.1, 0.1])]
         obj = {"name": o["name"], "place": o.get("place"), "floor": f, "x": float(o["x"]), "y": float(o["y"]),
-               "z": float(o.get("z", 0.0)), "size": size, "obstacle": bool(o.get("obstacle", False))}
+               "z": float(o.get("z", 0.0)), "size": size, "obstacle": bool(o.get("obstacle", False)),
+               "look_only": bool(o.get("look_only", False))}
         if obj["obstacle"]:
             r = (obj["x"] - size[0] / 2, obj["y"] - size[1] / 2, obj["x"] + size[0] / 2, obj["y"] + size[1] / 2)
             floors[f].obstacles.append(r)

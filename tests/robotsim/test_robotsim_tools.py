@@ -148,3 +148,21 @@ def test_closing_after_a_release_takes_nothing_set_down_there_before():
         assert run(robot, type="tool", tool="clamp", op="open")["released"] == name
     assert run(robot, type="tool", tool="clamp", op="close")["holding"] is None
     assert run(robot, type="limb_lower", limb="left_limb")["status"] == "done"
+
+
+def test_what_is_only_looked_at_is_neither_gripped_nor_cut():
+    """A fire (the world's 火焰, look_only) in reach of the jaws and the blade: the clamp closes on
+    nothing and the scissors cut nothing, as for furniture, whatever action the agent is sent."""
+    scene = WorldScene(name="bench", objects=[SceneObject("火焰", 0.51, 0.0, 0.15, 0.15, 0.3, look_only=True)])
+    robot = Robot(scene, render=False, realtime_factor=0)
+    run(robot, type="set_gait", gait="1+5")
+    run(robot, type="limb_lift", limb="left_limb")
+    run(robot, type="tool", tool="clamp", op="open")
+    assert run(robot, type="limb_reach", limb="left_limb", x=0.36, y=0.0, z=-0.08)["status"] == "done"
+    assert run(robot, type="tool", tool="clamp", op="close")["holding"] is None
+    run(robot, type="limb_lower", limb="left_limb")
+    run(robot, type="limb_lift", limb="right_limb")
+    run(robot, type="tool", tool="scissors", op="open")
+    assert run(robot, type="limb_reach", limb="right_limb", x=0.36, y=0.0, z=-0.08)["status"] == "done"
+    assert run(robot, type="tool", tool="scissors", op="close")["cut"] is None
+    assert robot.telemetry()["holding"] is None

@@ -296,6 +296,31 @@ def test_upstairs_and_downstairs_are_the_next_floor(world):
         plan(cmd(act("Move", direction="up", distance={"m": 1})), on3, world)
 
 
+def test_floors_counted_go_by_number(world):
+    """上两层楼, 下楼两层: floors counted by number from the robot's floor by then (3 up two is 5, 5
+    down two is 3: 下楼 twice would be 1); a floor the elevator does not serve (3 up one is 4) or
+    no floor at all (outdoors) is refused with why (两层 was an unknown place)."""
+    def end(c, st):
+        return [a["waypoints"][-1][2] for a in actions(c, st, world) if a["type"] == "follow_path"]
+
+    on3 = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 3}
+    on5 = dict(on3, floor=5)
+    floors = lambda way, n: act("Move", direction=way, target=place(n))   # noqa: E731
+    assert end(cmd(floors("up", "两层")), on3) == [5] and end(cmd(floors("down", "两层")), on3) == [1]
+    assert end(cmd(floors("down", "两层")), on5) == [3]
+    assert end(cmd(floors("down", "2层")), on5) == [3]
+    on1 = dict(on3, floor=1)
+    assert end(cmd(act("Move", direction="up"), floors("up", "两层")), on1) == [3, 5]    # from the floor by then
+    with pytest.raises(PlanningError) as e:
+        plan(cmd(floors("up", "一层")), on3, world)
+    assert (e.value.reason, e.value.source) == ("no_route", 0)
+    assert e.value.zh == "第1步（移动）：3楼往上一层是4楼，电梯只到 1、3、5 楼"
+    assert "1 floor above floor 3 is floor 4" in e.value.detail
+    with pytest.raises(PlanningError, match="no floor") as e:
+        plan(cmd(act("Move", target=place("图书馆", kind="outdoor")), floors("down", "两层")), on1, world)
+    assert e.value.source == 1 and "机器人不在楼里" in e.value.zh
+
+
 def test_a_walk_comes_before_the_place_the_next_action_goes_to(world):
     """后退一米然后去a301: the walk, then the route. A place reached before a walk is not where the
     walk ends, so the route cannot be taken first and count for the later action."""
@@ -556,6 +581,28 @@ def test_lifting_right_after_taking_hold_lifts_the_thing(world):
     with pytest.raises(PlanningError) as e:
         plan(cmd(act("PutUp")), None, world)        # alone it still asks which
     assert e.value.reason == "missing"
+
+
+def test_what_is_only_looked_at_is_never_handled(world):
+    """拿起火焰, 剪断火焰, 夹住门缝, 把火焰放进防爆罐: the world's look_only things (a fire, a gap) are
+    refused with what the robot can do (the clamp went for the fire); 东西 is never one of them,
+    and looking at them, going up to them and the speculum in the gap are as before."""
+    from interaction.language import parse
+
+    on5 = {"pose": {"x": 40.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 5}
+    for said in ("拿起火焰", "剪断火焰", "夹住火焰", "把火焰放进防爆罐", "剪断门缝", "夹住门缝"):
+        with pytest.raises(PlanningError) as e:
+            plan(parse(said).to_json(), on5 if "火焰" in said else None, world)
+        assert (e.value.reason, e.value.source) == ("not_handled", 0), said
+        assert "只能观察、靠近或远离，不能" in e.value.zh and "is not handled" in e.value.detail
+    with pytest.raises(PlanningError) as e:
+        plan(parse("去a509然后拿起东西").to_json(), on5, world)      # the fire is all a509 has
+    assert e.value.reason == "object_not_found" and e.value.source == 1
+    assert [a["type"] for a in actions(parse("检查火焰").to_json(), on5, world)] == ["observe"]
+    assert actions(parse("靠近火焰").to_json(), on5, world)[0]["type"] == "follow_path"
+    got = actions(parse("用窥镜检查门缝").to_json(), None, world)
+    assert ("tool", "extend") in [(a["type"], a.get("op")) for a in got]
+    assert (got[-1]["type"], got[-1]["object"]) == ("observe", "门缝")
 
 
 def test_furniture_is_too_big_to_lift_but_can_be_clamped(world):
@@ -1116,6 +1163,22 @@ def test_a_side_after_a_place_gone_to_is_seen_as_the_robot_stands_there(world):
         plan(parse("掉头然后夹住左边的箱子").to_json(), None, world)
     assert e.value.zh == "第2步（夹住）：左边没有箱子：箱子在机器人的其他方向"
     assert _grasped(actions(parse("掉头然后夹住右边的箱子").to_json(), None, world), world)["name"] == "箱子"
+
+
+def test_a_side_after_going_up_to_a_thing_is_seen_from_beside_it(world):
+    """走到危险品旁边然后拿起右边的易燃物: the sides are the robot's as it stands facing the 危险品 it
+    went up to (a306's 易燃物 is then on its right); they were the robot's at the start, in the
+    corridor facing north, where the 易燃物 lay on its left. With two things of the name on the
+    floor, which one it goes up to is not known before planning, and the sides stay as they were."""
+    from interaction.language import parse
+
+    corridor = {"pose": {"x": 45.0, "y": 8.0, "z": 0, "yaw": 90.0}, "floor": 3}
+    o = _grasped(actions(parse("走到危险品旁边然后拿起右边的易燃物").to_json(), corridor, world), world)
+    assert o is not None and (o["name"], o["place"]) == ("易燃物", "a306")
+    with pytest.raises(PlanningError) as e:
+        plan(parse("走到危险品旁边然后拿起左边的易燃物").to_json(), corridor, world)
+    assert (e.value.reason, e.value.source) == ("object_not_found", 1)
+    assert e.value.zh == "第2步（拿起）：左边没有易燃物：易燃物在机器人的其他方向"
 
 
 def test_a_thing_carried_from_a_place_is_the_one_there(world):

@@ -320,6 +320,10 @@ grasp(I) :- cmd(I, ("Clamp"; "PickUp"; "TakeOut")).
 % 拿起桌子, 把箱子搬到a302: furniture (what the world has as an obstacle) is too big to lift or
 % carry; 夹住 still holds it where it stands
 error(I, too_big(N)) :- cmd(I, ("PickUp"; "TakeOut"; "Take")), cmd_object(I, N), obj(I, O), obstacle(O).
+% 拿起火焰, 剪断火焰, 夹住门缝: what the world has only to be looked at (look_only/1: a fire, a gap)
+% is no thing for the clamp or the scissors; the robot looks at it, goes up to it or away from it
+error(I, not_handled(V, N)) :- cmd(I, V), V = ("PickUp"; "TakeOut"; "Take"; "Clamp"; "Cut"), cmd_object(I, N),
+                               obj(I, O), look_only(O).
 goal(I, holding(O)) :- grasp(I), obj(I, O).
 goal(I, reached("left_limb", "carry")) :- cmd(I, ("PickUp"; "TakeOut")), obj(I, O), not held(O, _).
 error(I, bad_use(V, U)) :- grasp(I), cmd(I, V), cmd_use(I, U), not use_limb(I, "left_limb").
