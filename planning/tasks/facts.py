@@ -821,7 +821,9 @@ def _robot_facts() -> tuple[Symbol, ...]:
            fact("default_turn", ddeg(r["default_turn_deg"])), fact("little_turn", ddeg(r["little_turn_deg"])),
            fact("default_keep", int(r["default_keep_s"] * 1000)),
            fact("body_rotate_max", ddeg(r["body_rotate"]["max_deg"])),
-           fact("body_rotate_rate", int(r["body_rotate"]["rate_deg_s"]))]
+           fact("body_rotate_rate", int(r["body_rotate"]["rate_deg_s"])),
+           # the highest the clamp sets a thing down: the body standing, the limb as high as it goes
+           fact("reach_top_cm", int(round((r["body_height_m"]["stand"] + r["reach"]["z_m"][1]) * 100)))]
     for level in ("fast", "slow"):
         out.append(fact("speed_level", level, int(r["speed_mm_s"][level])))
     out += [fact("level", int(s)) for s in r["speed_mm_s"]["levels"]]
@@ -1243,6 +1245,9 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
             out.append(fact("obstacle", oid))
         if o.get("look_only"):
             out.append(fact("look_only", oid))
+        if o.get("obstacle"):
+            # how high its top is: a thing is set down on it only where the clamp gets (放到桌子上)
+            out.append(fact("top_cm", oid, int(round((o.get("z", 0.0) + (o.get("size") or [0, 0, 0.1])[2]) * 100))))
         out += [fact("object_in", oid, p) for p in _around(wv, o)]
         qx, qy = footprint_point(o, pose["x"], pose["y"])
         _, side = _bearing(state, o["x"], o["y"])

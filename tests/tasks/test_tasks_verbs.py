@@ -583,6 +583,22 @@ def test_lifting_right_after_taking_hold_lifts_the_thing(world):
     assert e.value.reason == "missing"
 
 
+def test_a_top_higher_than_the_clamp_gets_is_no_place_to_set_down(world):
+    """放到桌子上, 放在箱子上面: the table's top is 75 cm up and the box's 40 cm, the clamp gets 22 cm
+    up standing (robot.json), so each is refused with what to say instead (the thing was let go
+    beside the table, on the floor); 放到桌子旁边 sets it down there."""
+    from interaction.language import parse
+
+    for said, step, top in (("把危险品放到桌子上", 1, 75), ("把危险品放在箱子上面", 1, 40), ("拿起危险品然后放到桌子上", 2, 75)):
+        with pytest.raises(PlanningError) as e:
+            plan(parse(said).to_json(), None, world)
+        assert (e.value.reason, e.value.source) == ("too_high", step - 1), said
+        thing = "箱子" if "箱子" in said else "桌子"
+        assert e.value.zh == f"第{step}步（放置）：{thing}太高（{top} 厘米），夹钳最高只能放到 22 厘米（可以说：放到{thing}旁边）"
+    got = actions(parse("把危险品放到桌子旁边").to_json(), None, world)
+    assert [(a["type"], a.get("op")) for a in got][-1] == ("tool", "open")
+
+
 def test_what_is_only_looked_at_is_never_handled(world):
     """拿起火焰, 剪断火焰, 夹住门缝, 把火焰放进防爆罐: the world's look_only things (a fire, a gap) are
     refused with what the robot can do (the clamp went for the fire); 东西 is never one of them,

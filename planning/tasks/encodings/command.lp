@@ -324,6 +324,10 @@ error(I, too_big(N)) :- cmd(I, ("PickUp"; "TakeOut"; "Take")), cmd_object(I, N),
 % is no thing for the clamp or the scissors; the robot looks at it, goes up to it or away from it
 error(I, not_handled(V, N)) :- cmd(I, V), V = ("PickUp"; "TakeOut"; "Take"; "Clamp"; "Cut"), cmd_object(I, N),
                                obj(I, O), look_only(O).
+% 放到桌子上: a top higher than the clamp gets (top_cm/2, reach_top_cm/1) is no place to set a thing
+% down (it was let go beside the table, on the floor); 放到桌子旁边 is
+error(I, too_high(N, H, R)) :- cmd(I, "Take"), cmd_target(I, N, "object", "on"), tgt(I, T), top_cm(T, H),
+                               reach_top_cm(R), H > R.
 goal(I, holding(O)) :- grasp(I), obj(I, O).
 goal(I, reached("left_limb", "carry")) :- cmd(I, ("PickUp"; "TakeOut")), obj(I, O), not held(O, _).
 error(I, bad_use(V, U)) :- grasp(I), cmd(I, V), cmd_use(I, U), not use_limb(I, "left_limb").
