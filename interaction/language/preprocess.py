@@ -121,6 +121,9 @@ HAS_ANY = re.compile(r"^([^,]{0,12}?)(?<!没)(?<!还)有(?!没有|什么)([^,]{1
 BA_MOVE_TO = re.compile(r"(把(?!机身|身体|躯干|[左右](?:臂|手|肢|侧肢体)|手|胳膊|腿|[1-6一二三四五六]号|第|夹|钳|剪|窥|内窥|摄像|相机)[^,把]{1,12}?)"
                         r"(?:移到|挪到|丢到|扔到|移动到|转移到|运送到|拿到|搬运到)")
 
+# 把易燃物搬出去, 把包裹带出房间, 把危险品搬出a306: take it, leave (the room it lies in, or the place
+# said), set it down there (搬出去 was a Leave of a place named 易燃物; 拿出来 is still TakeOut)
+CARRY_OUT = re.compile(r"把([^,把]{1,12}?)(?:搬|带|拿|运|送|移)出(?:去|(?!来)([^,然再]{1,8}?)(?:去)?)(?=$|,|然后|再|接着)")
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -188,6 +191,7 @@ def normalise(text: str) -> str:
     t = SIDEWAYS.sub(lambda m: f"向{m.group(1) or m.group(2) or m.group(3)}横移"
                      if m.group(1) or m.group(2) or m.group(3) else "横移", t)
     t = CAREFUL.sub(r"\1", t)
+    t = CARRY_OUT.sub(lambda m: f"拿起{m.group(1)}然后离开{m.group(2) or ''}然后放下", t)
     t = BA_MOVE_TO.sub(r"\1放到", CARRY_TO.sub(r"把\2\1到", t))
     t = AWAY_A_LITTLE.sub(r"离开\1一点", t)
     t = WAIT_FOR_ME.sub("着", WAIT_AT.sub(r"去\1", WAIT_HERE.sub("", t)))

@@ -707,6 +707,16 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
                 here = went.name
             if went is not None and len({loc.floor for loc in went.locations}) == 1:
                 floor = went.locations[0].floor
+        elif a["verb"] in ("PickUp", "TakeOut", "Clamp", "Cut") and (a.get("object") or {}).get("name") \
+                and not a["object"].get("at"):
+            # 拿起易燃物然后离开 (把易燃物搬出去): the room the thing lies in. The planner takes the one
+            # in the room the robot is in by then, else the nearest to where it stands now
+            near = sorted((math.hypot(o["x"] - now.x, o["y"] - now.y), wv.canonical(o["place"]))
+                          for o in wv.objects() if o.get("floor") == floor and o.get("place")
+                          and not o.get("inside") and names_thing(a["object"]["name"], o))
+            rooms = [room for _, room in near]
+            if here not in rooms and rooms and wv.world.place(rooms[0] + ENTRANCE):
+                here = rooms[0]
         if track is not None:
             track.advance(a)
         out.append(a)

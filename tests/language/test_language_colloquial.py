@@ -158,7 +158,8 @@ def test_what_the_robot_cannot_do_is_found_in_the_text():
     from interaction.language import beyond_repertoire
 
     for text, word in (("灭火", "灭火"), ("去a509灭火", "灭火"), ("把箱子推开", "推开"), ("去a302开门", "开门"),
-                       ("打开门", "开门"), ("跳过障碍物", "跳"), ("你会灭火吗", "灭火")):
+                       ("打开门", "开门"), ("跳过障碍物", "跳"), ("你会灭火吗", "灭火"), ("跟踪可疑人员", "跟踪"),
+                       ("追踪嫌疑人", "追踪")):
         assert beyond_repertoire(text) == word, text
     for text in ("拿起灭火器", "去门口", "去大门口", "剪断电线", "向前走三米", "去a301拍照", "", "扔掉包裹"):
         assert beyond_repertoire(text) is None, text
@@ -252,3 +253,15 @@ def test_waiting_a_while_after_an_action_is_a_wait():
     for text in ("等一下", "先停一下", "哎停一下", "请稍等", "等一会儿"):
         assert verbs(text) == ["Stop"], text
     assert verbs("前进两米然后停下") == ["Move", "Stop"]
+
+
+def test_carrying_a_thing_out_takes_it_out_and_sets_it_down():
+    """把易燃物搬出去, 把危险品搬出a306, 把包裹带出房间: take it, leave, set it down (搬出去 was a Leave of
+    a place named 易燃物); 拿出来 is still a TakeOut."""
+    def acts(text):
+        return [(a.verb, a.object and a.object.name, a.target and a.target.name) for a in parse(text).actions]
+
+    assert acts("把易燃物搬出去") == [("PickUp", "易燃物", None), ("Leave", None, None), ("PutDown", None, None)]
+    assert acts("把危险品搬出a306") == [("PickUp", "危险品", None), ("Leave", None, "a306"), ("PutDown", None, None)]
+    assert acts("把包裹带出房间")[1] == ("Leave", None, "房间")
+    assert acts("把钥匙从箱子里拿出来") == [("TakeOut", "钥匙", "箱子")]

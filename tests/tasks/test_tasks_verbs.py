@@ -583,6 +583,31 @@ def test_lifting_right_after_taking_hold_lifts_the_thing(world):
     assert e.value.reason == "missing"
 
 
+def test_a_thing_carried_out_leaves_the_room_it_lay_in(world):
+    """把易燃物搬出去: up to the nearest 易燃物 (a303's), out of a303 with it, set down outside;
+    去a306把易燃物搬出去 the one in a306. 去a306拿起危险品然后离开a306 leaves after the pickup (it left
+    a306 before going back in to the 危险品, and stayed there), and 拿起危险品然后离开a306 from the
+    corridor leaves too (it had never been in a306, so there was nothing to leave)."""
+    from interaction.language import parse
+
+    def trips(said):
+        return [(a["source"], a["type"], a.get("waypoints", [[None, None]])[-1][:2])
+                for a in actions(parse(said).to_json(), None, world) if a["type"] in ("follow_path", "tool")]
+
+    for said, room in (("把易燃物搬出去", "a303"), ("去a306把易燃物搬出去", "a306"), ("把易燃物搬出房间", "a303")):
+        got, n = trips(said), len(parse(said).actions)       # ... PickUp, Leave, PutDown
+        took = [g for g in got if g[0] < n - 2 and g[1] == "follow_path"][-1]
+        assert room in view_of(world).places_at(took[2][0], took[2][1], 3), said
+        leave = next(g for g in got if g[0] == n - 2)
+        assert leave[1] == "follow_path" and leave[2][1] == pytest.approx(8.0), said   # the corridor
+        assert [g[0] for g in got if g[1] == "tool"][-2:] == [n - 1, n - 1], said          # set down after
+    for said in ("去a306拿起危险品然后离开a306", "拿起危险品然后离开a306"):
+        got = trips(said)
+        last = [g for g in got if g[1] == "follow_path"][-1]
+        assert last[2][1] == pytest.approx(8.0) and last[0] == len(parse(said).actions) - 1, said
+        assert [g[2][1] for g in got if g[1] == "follow_path"].count(8.0) == 1, said
+
+
 def test_a_top_higher_than_the_clamp_gets_is_no_place_to_set_down(world):
     """放到桌子上, 放在箱子上面: the table's top is 75 cm up and the box's 40 cm, the clamp gets 22 cm
     up standing (robot.json), so each is refused with what to say instead (the thing was let go

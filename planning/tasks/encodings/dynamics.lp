@@ -200,6 +200,12 @@ ab(in_reach(L, O), t) :- holds(in_reach(L, O), t - 1), moving(t).
 % through the one before: 拿起包裹然后去a301 walked to a301 between grasping and lifting the parcel)
 :- occurs(goto(P), t), next(I, t - 1), not goal(I, at(P)), not pre(I, at(P)).
 :- occurs(leave(P), t), not holds(at(P), t - 1).
+% so is a place left (去a306拿起危险品然后离开a306 left a306 before going up to the 危险品, and
+% stayed in the room with it)
+:- occurs(leave(P), t), next(I, t - 1), not goal(I, left(P)).
+% going up to a thing in a room the Command leaves takes the robot into that room (拿起危险品然后
+% 离开a306 from the corridor had never been in a306, so there was nothing to leave)
+holds(at(P), t) :- occurs(approach(O), t), object_in(O, P), action(leave(P)).
 holds(at(P), t) :- occurs(goto(P), t).
 ab(at(P), t) :- holds(at(P), t - 1), occurs(goto(P2), t), P2 != P.
 ab(at(P), t) :- holds(at(P), t - 1), occurs(leave(P), t).
