@@ -115,6 +115,7 @@ class FrameBuilder:
         deixis_need = [(remap[k], n) for k, n in deixis_need if k in remap]
         _ellipsis(actions)
         _go_to_do(actions, separated, {k for k, n in deixis_need if n == "direction"})
+        _in_at_the_door(actions)
         needs: list[str] = []
         for k, need in deixis_need:
             if need == "direction" and actions[k].direction is not None:
@@ -497,6 +498,25 @@ def _go_to_do(actions: list[Action], separated: list[bool], pointed: set[int]) -
                 any(getattr(a, f) is not None for f in ("target", "direction", "distance", "duration_s", "object")):
             continue
         a.target = Place(name=n.object.name, kind="object", relation="to", dir=n.object.dir)
+
+
+_DOOR_WORDS = ("门口", "门前", "入口", "门外")
+
+
+def _in_at_the_door(actions: list[Action]) -> None:
+    """走到a302门口然后进去, 到会议室门口再进去: going in, with nowhere said, right after going to a
+    room's door, goes into that room (it asked for a target)."""
+    for k in range(1, len(actions)):
+        a, before = actions[k], actions[k - 1].target
+        if a.verb != "MoveIn" or not _empty(a) or actions[k - 1].verb != "Move" or before is None:
+            continue
+        if before.name in _DOOR_WORDS and len(before.in_) == 1:
+            room = before.in_[0]
+        else:
+            room = next((before.name[:-len(w)] for w in _DOOR_WORDS
+                         if before.name.endswith(w) and len(before.name) > len(w)), None)
+        if room:
+            a.target = Place(name=room, kind="indoor", relation="into")
 
 
 def _toward_demonstrative(spans) -> bool:

@@ -124,6 +124,26 @@ BA_MOVE_TO = re.compile(r"(把(?!机身|身体|躯干|[左右](?:臂|手|肢|侧
 # 把易燃物搬出去, 把包裹带出房间, 把危险品搬出a306: take it, leave (the room it lies in, or the place
 # said), set it down there (搬出去 was a Leave of a place named 易燃物; 拿出来 is still TakeOut)
 CARRY_OUT = re.compile(r"把([^,把]{1,12}?)(?:搬|带|拿|运|送|移)出(?:去|(?!来)([^,然再]{1,8}?)(?:去)?)(?=$|,|然后|再|接着)")
+# 拍照发给我, 拍张照片传回来: the camera streams to the console anyway; the sending is no second order
+PHOTO_SENT = re.compile(r"(?<=拍照)(?:然后|并)?(?:发|传|送)(?:过来|回来)?(?:给|到)?(?:我们|我|控制台|这边|这里)?(?:看看|看)?")
+# 降低高度, 提高机身高度: the body's height, lowered or raised (高度 was a thing to put down or pick up)
+BODY_HEIGHT = re.compile(r"(降低|放低|减小|减少|提高|升高|增加|抬高)(?:身体|机身|车身|躯干)?(?:的)?高度")
+# 打开窥镜, 关闭探杆: the speculum out or back (打开 was a Loosen, 关闭 no order)
+SPECULUM_SWITCH = re.compile(r"(打开|开启|启动|关闭|关掉|关上)(窥镜|内窥镜|探杆|探测杆|窥视杆|伸缩杆)")
+# 出门左转, 出门然后直走: out of the room, then the rest (出门 was a Turn's place)
+OUT_THE_DOOR = re.compile(r"(?:^|(?<=,)|(?<=然后))(?:走)?出门(?:后|以后|之后)?(?=[左右]转|向|往|朝|直走|然后|,|$)")
+# 依次检查a301到a305, 检查a301至303: every room from the one to the other, on one floor (a301到a305
+# looked in a301, then at a thing named a305)
+ROOM_RANGE = re.compile(r"(?<![a-z\d])([a-z])(\d)(\d{2})(?:到|至|~|-|—)\1?(\d)(\d{2})(?![\d之])")
+
+
+def _room_range(m: re.Match) -> str:
+    letter, floor, first, floor2, end = m.group(1), m.group(2), int(m.group(3)), m.group(4), int(m.group(5))
+    if floor2 != floor or not first < end <= first + 20:
+        return m.group(0)           # a309到a501 spans two floors; a305到a301 is no run
+    return "、".join(f"{letter}{floor}{k:02d}" for k in range(first, end + 1))
+
+
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -176,13 +196,17 @@ def normalise(text: str) -> str:
     # a三零六, 五零二房间: ASR spells room digits out; a room code has them as digits.
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
+    t = ROOM_RANGE.sub(_room_range, t)
     t = RESTORE_PLACE.sub("回到", t)
     t = PUT_BACK.sub("放回原处", CLOSE_TOOL.sub("合上", t))
     t = RETURN_TO_SPOT.sub(r"\1原来的位置", t)
     t = TO_THE_END.sub("到尽头", t)
     t = ALONG_ON.sub(r"\1走到尽头", t)
     t = HOME.sub("回到起点", t)
-    t = PHOTO_WORD.sub("拍照", PICTURE_COUNT.sub("", t))
+    t = PHOTO_SENT.sub("", PHOTO_WORD.sub("拍照", PICTURE_COUNT.sub("", t)))
+    t = BODY_HEIGHT.sub(lambda m: "降低身体" if m.group(1) in ("降低", "放低", "减小", "减少") else "升高身体", t)
+    t = SPECULUM_SWITCH.sub(lambda m: ("收回" if m.group(1).startswith("关") else "伸出") + m.group(2), t)
+    t = OUT_THE_DOOR.sub(lambda m: "出去" if m.end() == len(t) else "出去,", t)
     t = FIND.sub("寻找", HEAD_LOOK.sub("", t))
     t = RESET.sub("收回窥镜,放下双臂,站起来", t)
     t = SPEED_SET.sub("速度设为", t)

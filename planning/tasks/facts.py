@@ -33,6 +33,7 @@ def names_thing(word: str, o: dict[str, Any]) -> bool:
     looked at (火焰, 门缝: the world's ``look_only``)."""
     return word in o["name"] or o["name"] in word or \
         (word in ANY_THING and not o.get("obstacle") and not o.get("look_only"))
+DOOR_ASIDE_M = 2.0     # 左转进入房间: how far to the side of the heading the door ahead may be
 AT_SPOT_M = 0.3       # within this of a spot (刚才的位置), the robot is at it
 OTHER_FLOOR_M = 30.0   # what a floor change adds to a distance estimate (elevator ride and walk)
 
@@ -505,8 +506,8 @@ def put_back(actions: list[dict[str, Any]], wv: Any) -> list[dict[str, Any]]:
 
 
 def carry_to_places(actions: list[dict[str, Any]], origin: list[int], wv: Any) -> tuple[list[dict[str, Any]], list[int]]:
-    """A Take of an object to a place the world knows, not into or onto a thing (把包裹搬到a301,
-    把包裹带回起点), is done as said: pick it up, go there, put it down. One to a side and no place
+    """A Take of an object to a place the world knows or to a way in (把包裹搬到a301, 把包裹带回起点,
+    把危险品拿到门口), not into or onto a thing, is done as said: pick it up, go there, put it down. One to a side and no place
     (把包裹放到左边, 放到那边 + 1Left) picks it up, turns to that side and puts it down. Each keeps
     the Command action it comes from in ``origin``. The walk there is marked ``carry_leg``: what is
     named after it is not looked for where it ends (把包裹和危险品搬到a301)."""
@@ -514,8 +515,11 @@ def carry_to_places(actions: list[dict[str, Any]], origin: list[int], wv: Any) -
     kept: list[int] = []
     for a, i in zip(actions, origin):
         tgt = a.get("target")
-        if a["verb"] == "Take" and a.get("object") and tgt and tgt.get("kind") != "object" and wv is not None \
-                and wv.world.place(wv.canonical(tgt["name"])) is not None:
+        if a["verb"] == "Take" and a.get("object") and tgt and wv is not None and (
+                (tgt.get("kind") != "object" and wv.world.place(wv.canonical(tgt["name"])) is not None)
+                or (tgt["name"] in ENTRANCE_WORDS and not wv.world.objects_named(tgt["name"]))):
+            # 把危险品拿到门口 (a306的门口): a way in, as a Move to it names it (place_targets: a bare
+            # 门口 is the door of the room the thing lay in)
             bare = {k: None for k in a}
             out += [{**a, "verb": "PickUp", "target": None},
                     {**bare, "verb": "Move", "target": {**tgt, "relation": "to"}, "speed": a.get("speed"),
@@ -588,8 +592,15 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
     # pointing and "ahead" are seen from where the robot will stand when the action comes
     # (PoseTrack: after the places gone to and the turns before it), else from where it stands now
     now = SideView(float(pose["x"]), float(pose["y"]), float(pose["yaw"]), floor, None)
+    def room_ahead(i: int, a: dict[str, Any]) -> bool:
+        """左转进入房间: a room said with no name, no side and no place, right after a turn: the
+        one whose door is then ahead."""
+        tgt = a.get("target")
+        return i > 0 and bool(tgt) and tgt["name"] in ROOM_WORDS and not tgt.get("dir") and not tgt.get("in") \
+            and a["verb"] in ("Move", "MoveIn") and actions[i - 1]["verb"] in ("Turn", "TurnAround")
+
     track = PoseTrack(state, wv, floor) if any(
-        i > 0 and a.get("target") and (a["target"].get("dir") or "尽头" in a["target"]["name"])
+        i > 0 and a.get("target") and (a["target"].get("dir") or "尽头" in a["target"]["name"] or room_ahead(i, a))
         for i, a in enumerate(actions)) else None
 
     def door_towards(side: str, at: SideView):
@@ -607,6 +618,21 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             rank = (side in ("left", "right") and "forward" not in sides, d)
             if side in sides and (best is None or rank < best[0]):
                 best = (rank, wp)
+        return best[1] if best else None
+
+    def door_ahead(at: SideView):
+        """The 门口 of the nearest door in front of the robot at ``at``, at most DOOR_ASIDE_M to the
+        side of its heading (turned to face a corridor wall, the door in that wall near it)."""
+        best = None
+        for wp in wv.world.places.values():
+            room = wv.world.place(wp.name.removesuffix(ENTRANCE)) if wp.entry.category == "entrance" else None
+            loc = room.location_on(at.floor) if room is not None else None
+            if loc is None or not loc.doors:
+                continue
+            d, b = at.bearing(loc.doors[0][0], loc.doors[0][1])
+            ahead, aside = d * math.cos(math.radians(b)), d * math.sin(math.radians(b))
+            if ahead > 0 and abs(aside) <= DOOR_ASIDE_M and (best is None or d < best[0]):
+                best = (d, wp)
         return best[1] if best else None
 
     def end_ahead(corridor: Optional[str], at: SideView):
@@ -631,6 +657,17 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
     for i, a in enumerate(actions):
         tgt = a.get("target")
         at = (track.view if track is not None else None) or now
+        if a["verb"] in ("PickUp", "TakeOut", "Clamp", "Cut", "Take") and (a.get("object") or {}).get("name") \
+                and not a["object"].get("at"):
+            # 拿起易燃物然后离开 (把易燃物搬出去), 把危险品拿到门口: the room the thing lies in. The
+            # planner takes the one in the room the robot is in by then, else the nearest to where
+            # it stands now
+            near = sorted((math.hypot(o["x"] - now.x, o["y"] - now.y), wv.canonical(o["place"]))
+                          for o in wv.objects() if o.get("floor") == floor and o.get("place")
+                          and not o.get("inside") and names_thing(a["object"]["name"], o))
+            rooms = [room for _, room in near]
+            if here not in rooms and rooms and wv.world.place(rooms[0] + ENTRANCE):
+                here = rooms[0]
         if _bare_leave(a) and here:
             # 出去, 离开, 撤离 in a room (or after going into one): out of it (it walked a metre back)
             a = {**a, "target": {"name": here, "kind": "indoor", "relation": "from", "in": [], "dir": None}}
@@ -647,7 +684,7 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
                 tgt = a["target"]
         pointed = door_towards(tgt["dir"], at) if tgt and tgt["name"] in ROOM_WORDS and tgt.get("dir") \
             and not tgt.get("in") and at.floor is not None and a["verb"] in ("Move", "MoveIn", "Observe", "Leave") \
-            else None
+            else door_ahead(at) if room_ahead(i, a) and not here and at.floor is not None else None
         if pointed is not None:
             # 进入那个房间 + 1Right, 检查左边的房间: the room whose door is nearest on that side
             a = {**a, "target": {**tgt, "name": pointed.name.removesuffix(ENTRANCE), "kind": "indoor", "in": [],
@@ -655,6 +692,13 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             tgt = a["target"]
         if tgt and a["verb"] in ("Leave", "Observe") and tgt["name"] in ROOM_WORDS and here:
             a = {**a, "target": {**tgt, "name": here, "kind": "indoor", "in": []}}
+        elif tgt and a["verb"] in ("Move", "MoveIn") and tgt["name"] in ROOM_WORDS and not tgt.get("in") \
+                and not tgt.get("dir") and not here and not wv.world.place(tgt["name"]):
+            # 进入房间 in the corridor (or 左转进入房间 with no door ahead): which room is not said
+            source = origin[i] if origin else i
+            raise PlanningError("unknown_place", f"{a['verb']} (action {source + 1}): {tgt['name']} names no room "
+                                                 f"here; say which (进入a306) or point at it (进入那个房间)", source,
+                                zh=f"{zh_step(a['verb'], source)}：请说是哪个房间（如 进入a306），或指向它（进入那个房间）")
         elif tgt and a["verb"] in ("Leave", "Observe") and tgt["name"] in ROOM_WORDS and not tgt.get("in"):
             # 走出房间 in the corridor: no room to take it from (not an unknown place 房间)
             source = origin[i] if origin else i
@@ -707,16 +751,6 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
                 here = went.name
             if went is not None and len({loc.floor for loc in went.locations}) == 1:
                 floor = went.locations[0].floor
-        elif a["verb"] in ("PickUp", "TakeOut", "Clamp", "Cut") and (a.get("object") or {}).get("name") \
-                and not a["object"].get("at"):
-            # 拿起易燃物然后离开 (把易燃物搬出去): the room the thing lies in. The planner takes the one
-            # in the room the robot is in by then, else the nearest to where it stands now
-            near = sorted((math.hypot(o["x"] - now.x, o["y"] - now.y), wv.canonical(o["place"]))
-                          for o in wv.objects() if o.get("floor") == floor and o.get("place")
-                          and not o.get("inside") and names_thing(a["object"]["name"], o))
-            rooms = [room for _, room in near]
-            if here not in rooms and rooms and wv.world.place(rooms[0] + ENTRANCE):
-                here = rooms[0]
         if track is not None:
             track.advance(a)
         out.append(a)

@@ -166,6 +166,8 @@ class Realiser:
         self.walk(norm_deg(off - self.pose.yaw), metres, speed, gait, source)
 
     def turn(self, angle: float, gait: str, source: int) -> None:
+        if round(angle, 1) == 0:
+            return      # 面向东边 facing east already: no turn of 0°
         self.emit("turn", {"angle_deg": round(angle, 1), "gait": gait}, source)
         self.pose.yaw = norm_deg(self.pose.yaw + angle)
 

@@ -265,3 +265,36 @@ def test_carrying_a_thing_out_takes_it_out_and_sets_it_down():
     assert acts("把危险品搬出a306") == [("PickUp", "危险品", None), ("Leave", None, "a306"), ("PutDown", None, None)]
     assert acts("把包裹带出房间")[1] == ("Leave", None, "房间")
     assert acts("把钥匙从箱子里拿出来") == [("TakeOut", "钥匙", "箱子")]
+
+
+def test_heights_the_probe_switched_the_door_gone_out_of_and_photos_sent():
+    """降低高度 (a PutDown of a thing named 高度), 打开窥镜 (a Loosen) / 关闭窥镜 (no order), 出门左转
+    (a Turn to a place named 门), 拍照发给我 (an Observe of a thing named 发), 波动步态 (2+4, not the wave)."""
+    def acts(text):
+        return [(a.verb, a.use, a.object and a.object.name, a.target and a.target.name, a.direction, a.gait)
+                for a in parse(text).actions]
+
+    assert acts("降低高度然后慢慢前进两米")[0] == ("PutDown", "body", None, None, None, None)
+    assert acts("提高机身高度") == [("PutUp", "body", None, None, None, None)]
+    assert acts("打开窥镜") == [("Stretch", "speculum", None, None, None, None)]
+    assert acts("关闭探杆") == acts("收回窥镜") == [("TakeBack", "speculum", None, None, None, None)]
+    assert [a[0] for a in acts("出门左转")] == ["Leave", "Turn"] and acts("出门左转")[1][4] == "left"
+    assert [a[0] for a in acts("出门")] == ["Leave"]
+    assert acts("拍一张照片发给我") == acts("拍照") and acts("拍照传回来") == acts("拍照")
+    assert acts("换成波动步态") == [("Change", None, None, None, None, "1+5")]
+
+
+def test_a_run_of_rooms_is_each_room_and_going_in_at_a_door_is_into_its_room():
+    """依次检查a301到a305, 检查a301至303: each room of the run (it looked in a301, then at a thing named
+    a305); a run across floors is as said. 走到a302门口然后进去: into a302 (it asked for a target)."""
+    def targets(text):
+        return [(a.verb, a.target and a.target.name) for a in parse(text).actions]
+
+    assert targets("依次检查a301到a305") == [("Observe", f"a30{k}") for k in range(1, 6)]
+    assert targets("检查a301至303") == [("Observe", f"a30{k}") for k in range(1, 4)]
+    assert targets("检查a309到a501") == [("Observe", "a309"), ("Move", "a501")]     # two floors: no run
+    for text, room in (("走到a302门口然后进去", "a302"), ("到会议室门口再进去", "会议室"), ("去a306门口然后进入", "a306")):
+        c = parse(text)
+        assert (c.actions[1].verb, c.actions[1].target.name, c.actions[1].target.relation, c.needs) == \
+            ("MoveIn", room, "into", []), text
+    assert parse("进去").needs == ["target"]

@@ -608,6 +608,39 @@ def test_a_thing_carried_out_leaves_the_room_it_lay_in(world):
         assert [g[2][1] for g in got if g[1] == "follow_path"].count(8.0) == 1, said
 
 
+def test_a_thing_taken_to_the_door_goes_to_its_rooms_door(world):
+    """把危险品拿到门口: up to the 危险品, carried to a306's door (the room it lay in) and set down
+    there; 把危险品拿到a301门口 to a301's (both were 找不到门口). Facing east already, 面向东边 has
+    nothing to do (it turned 0°)."""
+    from interaction.language import parse
+
+    for said, door in (("把危险品拿到门口", "a306门口"), ("把易燃物拿到门口", "a303门口"), ("把危险品拿到a301门口", "a301门口")):
+        got = actions(parse(said).to_json(), None, world)
+        end = [a for a in got if a["type"] == "follow_path"][-1]["waypoints"][-1]
+        spot = world.place(door).location_on(3)
+        assert end[:2] == [pytest.approx(spot.x), pytest.approx(spot.y)], said
+        assert [(a["type"], a.get("op")) for a in got][-4:-2] == [("tool", "open"), ("tool", "close")], said
+    assert plan(parse("面向东边").to_json(), None, world).actions == []
+    assert [a["angle_deg"] for a in actions(parse("面向北边").to_json(), None, world)] == [90.0]
+
+
+def test_a_room_entered_after_a_turn_is_the_one_ahead(world):
+    """右转进入房间 in the corridor: the room whose door is then ahead (a309's, 1.5 m aside); with no
+    door ahead (左转 there faces the wall between a302 and a303), or no turn, it asks which room
+    (it said 不认识的地点：房间)."""
+    from interaction.language import parse
+
+    corridor = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0.0}, "floor": 3}
+    got = actions(parse("右转进入房间").to_json(), corridor, world)
+    a309 = world.place("a309").location_on(3)
+    assert got[0]["type"] == "turn" and got[-1]["waypoints"][-1][:2] == [pytest.approx(a309.x), pytest.approx(a309.y)]
+    for said, step in (("左转然后进入房间", 2), ("进入房间", 1)):
+        with pytest.raises(PlanningError) as e:
+            plan(parse(said).to_json(), corridor, world)
+        assert (e.value.reason, e.value.source) == ("unknown_place", step - 1), said
+        assert e.value.zh == f"第{step}步（进入）：请说是哪个房间（如 进入a306），或指向它（进入那个房间）"
+
+
 def test_a_top_higher_than_the_clamp_gets_is_no_place_to_set_down(world):
     """放到桌子上, 放在箱子上面: the table's top is 75 cm up and the box's 40 cm, the clamp gets 22 cm
     up standing (robot.json), so each is refused with what to say instead (the thing was let go
