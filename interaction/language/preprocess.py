@@ -144,6 +144,10 @@ def _room_range(m: re.Match) -> str:
     return "、".join(f"{letter}{floor}{k:02d}" for k in range(first, end + 1))
 
 
+# 停在这里, 就在这停下, 在原地停住: stop where it is (这里 asked for a direction)
+STOP_HERE = re.compile(r"(?:就)?(?:停在(?:这里|这儿|这|此处|原地)|在(?:这里|这儿|这|此处|原地)停(?:下来|下|住|一下)?)")
+# 停在a301门口, 停到电梯口: go there (and stop: the walk ends there); it was a Stop, the place lost
+STOP_AT = re.compile(r"(?<![暂])停(?:在|到)(?!这里|这儿|这|此处|原地|那)([^,然再停]{1,10}?)(?=$|,|然后|再)")
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -218,7 +222,7 @@ def normalise(text: str) -> str:
     t = CARRY_OUT.sub(lambda m: f"拿起{m.group(1)}然后离开{m.group(2) or ''}然后放下", t)
     t = BA_MOVE_TO.sub(r"\1放到", CARRY_TO.sub(r"把\2\1到", t))
     t = AWAY_A_LITTLE.sub(r"离开\1一点", t)
-    t = WAIT_FOR_ME.sub("着", WAIT_AT.sub(r"去\1", WAIT_HERE.sub("", t)))
+    t = WAIT_FOR_ME.sub("着", WAIT_AT.sub(r"去\1", WAIT_HERE.sub("", STOP_AT.sub(r"去\1", STOP_HERE.sub("停下", t)))))
     t = WAIT_AWHILE.sub(lambda m: m.group(0) if _WAIT_LEAD.match(t[:m.start()]) else "等待", t)
     t = HOLD_STILL.sub("不动", HOLD_THIS.sub("", t))
     t = LOWER_IT.sub("放低", PART_MORE.sub(r"\1\2", t))

@@ -298,3 +298,19 @@ def test_a_run_of_rooms_is_each_room_and_going_in_at_a_door_is_into_its_room():
         assert (c.actions[1].verb, c.actions[1].target.name, c.actions[1].target.relation, c.needs) == \
             ("MoveIn", room, "into", []), text
     assert parse("进去").needs == ["target"]
+
+
+def test_stopping_here_or_at_a_place():
+    """停在这里, 就在这停下: the Stop (这里 asked for a direction); 停在a301, 停到电梯口: go there (it was a
+    Stop, the place lost). 身体前倾 and 抬头 are beyond the robot (抬头看看 looks)."""
+    from interaction.language import beyond_repertoire
+
+    for text in ("停在这里", "就在这停下", "在原地停住"):
+        c = parse(text)
+        assert ([a.verb for a in c.actions], c.needs) == (["Stop"], []), text
+    for text, place in (("停在a301", "a301"), ("停到电梯口", "电梯口")):
+        (a,) = parse(text).actions
+        assert (a.verb, a.target.name) == ("Move", place), text
+    assert verbs("暂停") == ["Stop"]
+    assert beyond_repertoire("身体前倾") == "前倾" and beyond_repertoire("抬头") == "抬头"
+    assert beyond_repertoire("抬头看看") is None and verbs("抬头看看") == ["Observe"]
