@@ -505,7 +505,8 @@ def put_back(actions: list[dict[str, Any]], wv: Any) -> list[dict[str, Any]]:
     return out
 
 
-def carry_to_places(actions: list[dict[str, Any]], origin: list[int], wv: Any) -> tuple[list[dict[str, Any]], list[int]]:
+def carry_to_places(actions: list[dict[str, Any]], origin: list[int], wv: Any,
+                    holding: Optional[str] = None) -> tuple[list[dict[str, Any]], list[int]]:
     """A Take of an object to a place the world knows or to a way in (把包裹搬到a301, 把包裹带回起点,
     把危险品拿到门口), not into or onto a thing, is done as said: pick it up, go there, put it down. One to a side and no place
     (把包裹放到左边, 放到那边 + 1Left) picks it up, turns to that side and puts it down. Each keeps
@@ -513,9 +514,24 @@ def carry_to_places(actions: list[dict[str, Any]], origin: list[int], wv: Any) -
     named after it is not looked for where it ends (把包裹和危险品搬到a301)."""
     out: list[dict[str, Any]] = []
     kept: list[int] = []
-    for a, i in zip(actions, origin):
+    for k, (a, i) in enumerate(zip(actions, origin)):
         tgt = a.get("target")
-        if a["verb"] == "Take" and a.get("object") and tgt and wv is not None and (
+        if a["verb"] == "Take" and not a.get("object") and tgt and tgt.get("kind") != "object" and wv is not None \
+                and wv.world.place(wv.canonical(tgt["name"])) is not None:
+            # 放到a301 with a thing held (拿起包裹然后放到a301 names it; held since an earlier
+            # command it is not named): carry what the clamp holds there, set it down (it did
+            # nothing: every goal held); with nothing held or taken before, it is refused
+            if not holding and not any(b["verb"] in ("PickUp", "TakeOut", "Clamp", "Take") and b.get("object")
+                                       for b in actions[:k]):
+                raise PlanningError("not_holding", f"Take (action {i + 1}): not holding anything to put at "
+                                                   f"{tgt['name']}", i,
+                                    zh=f"{zh_step('Take', i)}：没有夹着东西，放不到{tgt['name']}")
+            bare = {k: None for k in a}
+            out += [{**bare, "verb": "Move", "target": {**tgt, "relation": "to"}, "speed": a.get("speed"),
+                     "gait": a.get("gait"), "carry_leg": True},
+                    {**bare, "verb": "PutDown", "use": a.get("use")}]
+            kept += [i, i]
+        elif a["verb"] == "Take" and a.get("object") and tgt and wv is not None and (
                 (tgt.get("kind") != "object" and wv.world.place(wv.canonical(tgt["name"])) is not None)
                 or (tgt["name"] in ENTRANCE_WORDS and not wv.world.objects_named(tgt["name"]))):
             # 把危险品拿到门口 (a306的门口): a way in, as a Move to it names it (place_targets: a bare
@@ -1266,7 +1282,8 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
         held = Function("held")
         found.append((held, {"name": state["holding"], "held": True}))
         out.append(fact("init", fact("holding", held)))
-        aliases += [(held, w) for w in names if w != state["holding"] and w in state["holding"]]
+        # 把包裹放下 (the 可疑包裹 held), 把手里的东西放下: words that name the thing held
+        aliases += [(held, w) for w in names if w != state["holding"] and (w in state["holding"] or w in ANY_THING)]
     if puts_back:
         # 放回原处: a spot where each thing named was (the held one: where the robot took it, the
         # state's holding_from), reached low as the thing lay

@@ -150,7 +150,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     actions, origin = split_joined_things(actions, origin, scene.world)
     actions, origin = along_the_way(actions, origin, scene.world)
     actions = put_back(actions, scene.world)
-    actions, origin = carry_to_places(actions, origin, scene.world)
+    actions, origin = carry_to_places(actions, origin, scene.world, st.get("holding"))
     actions, origin = timed_pauses(actions, origin)
     previous_known(actions, origin, scene.world, st)
 

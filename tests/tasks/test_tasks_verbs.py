@@ -641,6 +641,25 @@ def test_a_room_entered_after_a_turn_is_the_one_ahead(world):
         assert e.value.zh == f"第{step}步（进入）：请说是哪个房间（如 进入a306），或指向它（进入那个房间）"
 
 
+def test_what_the_clamp_holds_is_carried_to_a_place_said_without_it(world):
+    """放到a301 with the 危险品 held since an earlier command: carried to a301 and set down (it did
+    nothing: every goal held); holding nothing, it is refused. 把手里的东西放下 sets down the thing
+    held (东西 names it; it said not holding 东西)."""
+    from interaction.language import parse
+
+    holding = dict(lifted("left_limb", holding="危险品"), pose={"x": 20.0, "y": 8.0, "z": 0, "yaw": 0}, floor=3)
+    got = actions(parse("放到a301").to_json(), holding, world)
+    a301 = world.place("a301").location_on(3)
+    assert got[0]["type"] == "follow_path" and got[0]["waypoints"][-1][:2] == [pytest.approx(a301.x),
+                                                                                pytest.approx(a301.y)]
+    assert ("tool", "open") in [(a["type"], a.get("op")) for a in got]
+    with pytest.raises(PlanningError) as e:
+        plan(parse("放到a301").to_json(), None, world)
+    assert (e.value.reason, e.value.source, e.value.zh) == ("not_holding", 0, "第1步（放置）：没有夹着东西，放不到a301")
+    got = actions(parse("把手里的东西放下").to_json(), holding, world)
+    assert [(a["type"], a.get("op")) for a in got][1] == ("tool", "open")
+
+
 def test_a_top_higher_than_the_clamp_gets_is_no_place_to_set_down(world):
     """放到桌子上, 放在箱子上面: the table's top is 75 cm up and the box's 40 cm, the clamp gets 22 cm
     up standing (robot.json), so each is refused with what to say instead (the thing was let go
