@@ -148,6 +148,13 @@ def _room_range(m: re.Match) -> str:
 STOP_HERE = re.compile(r"(?:就)?(?:停在(?:这里|这儿|这|此处|原地)|在(?:这里|这儿|这|此处|原地)停(?:下来|下|住|一下)?)")
 # 停在a301门口, 停到电梯口: go there (and stop: the walk ends there); it was a Stop, the place lost
 STOP_AT = re.compile(r"(?<![暂])停(?:在|到)(?!这里|这儿|这|此处|原地|那)([^,然再停]{1,10}?)(?=$|,|然后|再)")
+# 五秒后前进, 然后三秒之后左转: wait that long, then the rest (the wait was dropped)
+DELAY_FIRST = re.compile(r"(?:^|(?<=,)|(?<=然后))(?:请)?((?:\d+(?:\.\d+)?|[零一二三四五六七八九十两半百]+)(?:秒钟|秒|分钟|分))"
+                         r"(?:之后|以后|后)(?:再)?(?=.)")
+# 走到房间中央, 去a306中间: the room's own point (where 去a306 ends); the centre word named nothing
+MIDDLE_OF = re.compile(r"(房间|屋子|大厅|会议室|实验室|走廊|[a-z]\d{3})(?:的)?(?:正中间|中间|中央|中心|正中)")
+# 危险物品, 易燃物品: the world's 危险品, 易燃物 (危险物品 was a thing nobody knew)
+GOODS_WORD = re.compile(r"(危险|易燃|易爆|爆炸)物品")
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -201,6 +208,9 @@ def normalise(text: str) -> str:
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = ROOM_RANGE.sub(_room_range, t)
+    t = DELAY_FIRST.sub(r"等待\1,", t)
+    t = MIDDLE_OF.sub(r"\1", t)
+    t = GOODS_WORD.sub(lambda m: "危险品" if m.group(1) == "危险" else m.group(1) + "物", t)
     t = RESTORE_PLACE.sub("回到", t)
     t = PUT_BACK.sub("放回原处", CLOSE_TOOL.sub("合上", t))
     t = RETURN_TO_SPOT.sub(r"\1原来的位置", t)

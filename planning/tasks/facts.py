@@ -706,7 +706,9 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             a = {**a, "target": {**tgt, "name": pointed.name.removesuffix(ENTRANCE), "kind": "indoor", "in": [],
                                  "dir": None}}
             tgt = a["target"]
-        if tgt and a["verb"] in ("Leave", "Observe") and tgt["name"] in ROOM_WORDS and here:
+        if tgt and a["verb"] in ("Leave", "Observe", "Move", "MoveIn") and tgt["name"] in ROOM_WORDS and here \
+                and not tgt.get("dir") and not tgt.get("in"):
+            # 走到房间中央 (preprocess: 房间) in a306: a306's own point
             a = {**a, "target": {**tgt, "name": here, "kind": "indoor", "in": []}}
         elif tgt and a["verb"] in ("Move", "MoveIn") and tgt["name"] in ROOM_WORDS and not tgt.get("in") \
                 and not tgt.get("dir") and not here and not wv.world.place(tgt["name"]):

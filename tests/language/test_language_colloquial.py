@@ -314,3 +314,17 @@ def test_stopping_here_or_at_a_place():
     assert verbs("暂停") == ["Stop"]
     assert beyond_repertoire("身体前倾") == "前倾" and beyond_repertoire("抬头") == "抬头"
     assert beyond_repertoire("抬头看看") is None and verbs("抬头看看") == ["Observe"]
+
+
+def test_a_delay_said_first_waits_and_goods_are_the_worlds_things():
+    """五秒后前进, 前进两米,五秒后左转: wait that long, then go on (the wait was dropped); 去a306中间 is
+    a306 (中间 named nothing); 危险物品, 易燃物品 are the world's 危险品, 易燃物."""
+    def acts(text):
+        return [(a.verb, a.duration_s, a.object and a.object.name, a.target and a.target.name)
+                for a in parse(text).actions]
+
+    assert acts("五秒后前进") == [("Keep", 5, None, None), ("Move", None, None, None)]
+    assert [a[:2] for a in acts("前进两米,十秒钟以后左转")] == [("Move", None), ("Keep", 10), ("Turn", None)]
+    assert acts("去a306中间") == acts("去a306") and acts("到大厅中央") == acts("到大厅")
+    assert acts("把所有危险物品放进防爆罐")[0][2] == "各危险品"
+    assert acts("拿起易燃物品") == [("PickUp", None, "易燃物", None)]
