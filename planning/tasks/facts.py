@@ -619,17 +619,20 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
         i > 0 and a.get("target") and (a["target"].get("dir") or "尽头" in a["target"]["name"] or room_ahead(i, a))
         for i, a in enumerate(actions)) else None
 
+    def doors_seen(at: SideView):
+        """(the 门口 place, distance, bearing) of each room door on the floor of ``at``, seen from it."""
+        for wp in wv.world.places.values():
+            room = wv.world.place(wp.name.removesuffix(ENTRANCE)) if wp.entry.category == "entrance" else None
+            loc = room.location_on(at.floor) if room is not None else None
+            if loc is not None and loc.doors:
+                yield (wp, *at.bearing(loc.doors[0][0], loc.doors[0][1]))
+
     def door_towards(side: str, at: SideView):
         """The 门口 of the nearest door on ``side`` of the robot at ``at`` (left, right, forward,
         backward), on its floor; the side is that of the door itself, in the wall. Left or right,
         a door ahead comes before one behind (in a corridor every door is nearly ahead or behind)."""
         best = None
-        for wp in wv.world.places.values():
-            room = wv.world.place(wp.name.removesuffix(ENTRANCE)) if wp.entry.category == "entrance" else None
-            loc = room.location_on(at.floor) if room is not None else None
-            if loc is None or not loc.doors:
-                continue
-            d, b = at.bearing(loc.doors[0][0], loc.doors[0][1])
+        for wp, d, b in doors_seen(at):
             sides = _sides(b)
             rank = (side in ("left", "right") and "forward" not in sides, d)
             if side in sides and (best is None or rank < best[0]):
@@ -640,12 +643,7 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
         """The 门口 of the nearest door in front of the robot at ``at``, at most DOOR_ASIDE_M to the
         side of its heading (turned to face a corridor wall, the door in that wall near it)."""
         best = None
-        for wp in wv.world.places.values():
-            room = wv.world.place(wp.name.removesuffix(ENTRANCE)) if wp.entry.category == "entrance" else None
-            loc = room.location_on(at.floor) if room is not None else None
-            if loc is None or not loc.doors:
-                continue
-            d, b = at.bearing(loc.doors[0][0], loc.doors[0][1])
+        for wp, d, b in doors_seen(at):
             ahead, aside = d * math.cos(math.radians(b)), d * math.sin(math.radians(b))
             if ahead > 0 and abs(aside) <= DOOR_ASIDE_M and (best is None or d < best[0]):
                 best = (d, wp)
