@@ -33,6 +33,8 @@ def names_thing(word: str, o: dict[str, Any]) -> bool:
     looked at (火焰, 门缝: the world's ``look_only``)."""
     return word in o["name"] or o["name"] in word or \
         (word in ANY_THING and not o.get("obstacle") and not o.get("look_only"))
+
+
 DOOR_ASIDE_M = 2.0     # 左转进入房间: how far to the side of the heading the door ahead may be
 AT_SPOT_M = 0.3       # within this of a spot (刚才的位置), the robot is at it
 OTHER_FLOOR_M = 30.0   # what a floor change adds to a distance estimate (elevator ride and walk)
@@ -508,13 +510,14 @@ def put_back(actions: list[dict[str, Any]], wv: Any) -> list[dict[str, Any]]:
 def carry_to_places(actions: list[dict[str, Any]], origin: list[int], wv: Any,
                     holding: Optional[str] = None) -> tuple[list[dict[str, Any]], list[int]]:
     """A Take of an object to a place the world knows or to a way in (把包裹搬到a301, 把包裹带回起点,
-    把危险品拿到门口), not into or onto a thing, is done as said: pick it up, go there, put it down. One to a side and no place
-    (把包裹放到左边, 放到那边 + 1Left) picks it up, turns to that side and puts it down. Each keeps
-    the Command action it comes from in ``origin``. The walk there is marked ``carry_leg``: what is
+    把危险品拿到门口), not into or onto a thing, is done as said: pick it up, go there, put it down.
+    One to a side and no place (把包裹放到左边, 放到那边 + 1Left) picks it up, turns to that side and
+    puts it down. With nothing named, what the clamp holds is carried (放到a301). Each keeps the
+    Command action it comes from in ``origin``. The walk there is marked ``carry_leg``: what is
     named after it is not looked for where it ends (把包裹和危险品搬到a301)."""
     out: list[dict[str, Any]] = []
     kept: list[int] = []
-    for k, (a, i) in enumerate(zip(actions, origin)):
+    for j, (a, i) in enumerate(zip(actions, origin)):
         tgt = a.get("target")
         if a["verb"] == "Take" and not a.get("object") and tgt and tgt.get("kind") != "object" and wv is not None \
                 and wv.world.place(wv.canonical(tgt["name"])) is not None:
@@ -522,7 +525,7 @@ def carry_to_places(actions: list[dict[str, Any]], origin: list[int], wv: Any,
             # command it is not named): carry what the clamp holds there, set it down (it did
             # nothing: every goal held); with nothing held or taken before, it is refused
             if not holding and not any(b["verb"] in ("PickUp", "TakeOut", "Clamp", "Take") and b.get("object")
-                                       for b in actions[:k]):
+                                       for b in actions[:j]):
                 raise PlanningError("not_holding", f"Take (action {i + 1}): not holding anything to put at "
                                                    f"{tgt['name']}", i,
                                     zh=f"{zh_step('Take', i)}：没有夹着东西，放不到{tgt['name']}")
@@ -608,6 +611,7 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
     # pointing and "ahead" are seen from where the robot will stand when the action comes
     # (PoseTrack: after the places gone to and the turns before it), else from where it stands now
     now = SideView(float(pose["x"]), float(pose["y"]), float(pose["yaw"]), floor, None)
+
     def room_ahead(i: int, a: dict[str, Any]) -> bool:
         """左转进入房间: a room said with no name, no side and no place, right after a turn: the
         one whose door is then ahead."""
