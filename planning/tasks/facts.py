@@ -14,7 +14,7 @@ from clingo import Function, Number, String, Symbol
 
 from planning.world.world import OUTDOOR
 
-from .errors import PlanningError, zh_reason, zh_step
+from .errors import PlanningError, zh_reason, zh_step, zh_word
 from .robot import robot_data
 from .validate import check_command
 
@@ -35,6 +35,8 @@ def names_thing(word: str, o: dict[str, Any]) -> bool:
         (word in ANY_THING and not o.get("obstacle") and not o.get("look_only"))
 
 
+WALL_WORDS = ("墙边", "墙前", "墙根", "墙壁", "墙", "墙面")    # 往前走到墙边: as far as the way is free
+WALL_GAP_M = 0.1       # 走到墙边 stops this short of where the grown grid is blocked
 DOOR_ASIDE_M = 2.0     # 左转进入房间: how far to the side of the heading the door ahead may be
 AT_SPOT_M = 0.3       # within this of a spot (刚才的位置), the robot is at it
 OTHER_FLOOR_M = 30.0   # what a floor change adds to a distance estimate (elevator ride and walk)
@@ -620,7 +622,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             and a["verb"] in ("Move", "MoveIn") and actions[i - 1]["verb"] in ("Turn", "TurnAround")
 
     track = PoseTrack(state, wv, floor) if any(
-        i > 0 and a.get("target") and (a["target"].get("dir") or "尽头" in a["target"]["name"] or room_ahead(i, a))
+        i > 0 and a.get("target") and (a["target"].get("dir") or "尽头" in a["target"]["name"] or room_ahead(i, a)
+                                       or a["target"]["name"] in WALL_WORDS)
         for i, a in enumerate(actions)) else None
 
     def doors_seen(at: SideView):
@@ -690,6 +693,19 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             # 出去, 离开, 撤离 in a room (or after going into one): out of it (it walked a metre back)
             a = {**a, "target": {"name": here, "kind": "indoor", "relation": "from", "in": [], "dir": None}}
             tgt = a["target"]
+        if tgt and a["verb"] in ("Move", "MoveBack") and tgt["name"] in WALL_WORDS and not tgt.get("in") \
+                and not wv.world.objects_named(tgt["name"]) and at.floor in wv.world.floors:
+            # 往前走到墙边, 向左走到墙边: walk that way until the wall (the free way on the grid)
+            way = a.get("direction") if a.get("direction") in CRAB_HEADING else \
+                "backward" if a["verb"] == "MoveBack" else "forward"
+            free = free_ahead_m(wv.world.floors[at.floor], at.x, at.y, at.yaw + CRAB_HEADING[way]) - WALL_GAP_M
+            source = origin[i] if origin else i
+            if free < robot_data()["distance_m"]["little"] / 3:
+                raise PlanningError("no_route", f"{a['verb']} (action {source + 1}): the wall is right there "
+                                                f"({way}): no way to walk to it", source,
+                                    zh=f"{zh_step(a['verb'], source)}：{zh_word(way)}已经是墙了")
+            a = {**a, "target": None, "direction": way, "distance": {"m": round(free, 2)}}
+            tgt = None
         counted = _counted_floors(a)
         if counted is not None:
             a = _floor_counted(a, counted, floor, floors, origin[i] if origin else i)
@@ -828,6 +844,21 @@ def next_floor(floors: list[int], floor: Optional[int], direction: str) -> Optio
 
 _FLOOR_COUNT = re.compile(r"([一二两三四五六七八九]|\d{1,2})层(?:楼)?")
 _CN_DIGITS = {c: k for k, c in enumerate("零一二三四五六七八九")} | {"两": 2}
+
+
+def free_ahead_m(floor: Any, x: float, y: float, heading_deg: float, limit_m: float = 60.0) -> float:
+    """How far the robot at (x, y) can walk along ``heading_deg`` (map frame) before the floor's
+    grown grid (obstacles widened by the robot's radius) is blocked or ends, in steps of a cell."""
+    step = floor.resolution_m
+    c, s = math.cos(math.radians(heading_deg)), math.sin(math.radians(heading_deg))
+    grid = floor.inflated
+    d = 0.0
+    while d < limit_m:
+        row, col = floor.to_cell(x + (d + step) * c, y + (d + step) * s)
+        if not floor.in_bounds(row, col) or grid[row, col]:
+            break
+        d += step
+    return d
 
 
 def _counted_floors(a: dict[str, Any]) -> Optional[int]:

@@ -660,6 +660,25 @@ def test_what_the_clamp_holds_is_carried_to_a_place_said_without_it(world):
     assert [(a["type"], a.get("op")) for a in got][1] == ("tool", "open")
 
 
+def test_walking_to_the_wall_goes_as_far_as_the_way_is_free(world):
+    """往前走到墙边 in the corridor: as far as the grid grown by the robot's radius is free, 0.1 m short
+    (the 防爆罐 in the corridor is the wall ahead here); 右转然后走到墙边 walks the way it faces after
+    the turn; with the wall right there it says so (it looked for a thing named 墙边)."""
+    from interaction.language import parse
+    from planning.tasks.facts import free_ahead_m
+
+    corridor = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0.0}, "floor": 3}
+    (walk,) = actions(parse("往前走到墙边").to_json(), corridor, world)
+    free = free_ahead_m(world.floors[3], 20.0, 8.0, 0.0)
+    assert walk["type"] == "walk" and walk["heading_deg"] == 0 and walk["distance_m"] == pytest.approx(free - 0.1)
+    assert 15.0 < walk["distance_m"] < 18.0          # short of the tank at x = 37.7
+    turn, walk = actions(parse("右转然后走到墙边").to_json(), corridor, world)
+    assert (turn["angle_deg"], walk["heading_deg"]) == (-90.0, 0) and walk["distance_m"] < 1.0
+    with pytest.raises(PlanningError) as e:
+        plan(parse("向右走到墙边然后向右走到墙边").to_json(), corridor, world)
+    assert (e.value.reason, e.value.source, e.value.zh) == ("no_route", 1, "第2步（移动）：右边已经是墙了")
+
+
 def test_a_top_higher_than_the_clamp_gets_is_no_place_to_set_down(world):
     """放到桌子上, 放在箱子上面: the table's top is 75 cm up and the box's 40 cm, the clamp gets 22 cm
     up standing (robot.json), so each is refused with what to say instead (the thing was let go
