@@ -155,6 +155,9 @@ DELAY_FIRST = re.compile(r"(?:^|(?<=,)|(?<=然后))(?:请)?((?:\d+(?:\.\d+)?|[�
 MIDDLE_OF = re.compile(r"(房间|屋子|大厅|会议室|实验室|走廊|[a-z]\d{3})(?:的)?(?:正中间|中间|中央|中心|正中)")
 # 危险物品, 易燃物品: the world's 危险品, 易燃物 (危险物品 was a thing nobody knew)
 GOODS_WORD = re.compile(r"(危险|易燃|易爆|爆炸)物品")
+# 报告前方情况, 汇报一下周围的情况: look there and let the camera show it (报告位置 and 报告状态
+# are questions the host answers from telemetry)
+REPORT_SCENE = re.compile(r"(?:报告|汇报|说说|讲讲)(?:一下)?((?:前方|前面|周围|四周|左边|右边|后面|后方|现场|房间里|室内)?)(?:的)?(?:情况|状况|环境)")
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -208,6 +211,7 @@ def normalise(text: str) -> str:
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = ROOM_RANGE.sub(_room_range, t)
+    t = REPORT_SCENE.sub(lambda m: "观察" + (m.group(1) or "周围") + "情况", t)
     t = DELAY_FIRST.sub(r"等待\1,", t)
     t = MIDDLE_OF.sub(r"\1", t)
     t = GOODS_WORD.sub(lambda m: "危险品" if m.group(1) == "危险" else m.group(1) + "物", t)

@@ -328,3 +328,15 @@ def test_a_delay_said_first_waits_and_goods_are_the_worlds_things():
     assert acts("去a306中间") == acts("去a306") and acts("到大厅中央") == acts("到大厅")
     assert acts("把所有危险物品放进防爆罐")[0][2] == "各危险品"
     assert acts("拿起易燃物品") == [("PickUp", None, "易燃物", None)]
+
+
+def test_a_report_of_the_scene_looks_and_a_thing_is_held_up_in_the_arms():
+    """报告前方情况, 汇报一下周围的情况: look (no order); 报告位置 stays the host's question. 抱起包裹 is a
+    PickUp (no order); 把左手举起来 still lifts the limb."""
+    from interaction.language import status_query, where_query
+
+    for text in ("报告前方情况", "报告情况", "汇报一下周围的情况"):
+        assert verbs(text) == ["Observe"], text
+    assert where_query("报告位置") and status_query("报告状态")
+    assert [(a.verb, a.object.name) for a in parse("抱起包裹").actions] == [("PickUp", "包裹")]
+    assert [(a.verb, a.use) for a in parse("把左手举起来").actions] == [("PutUp", "left_limb")]
