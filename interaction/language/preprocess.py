@@ -158,6 +158,8 @@ GOODS_WORD = re.compile(r"(危险|易燃|易爆|爆炸)物品")
 # 报告前方情况, 汇报一下周围的情况: look there and let the camera show it (报告位置 and 报告状态
 # are questions the host answers from telemetry)
 REPORT_SCENE = re.compile(r"(?:报告|汇报|说说|讲讲)(?:一下)?((?:前方|前面|周围|四周|左边|右边|后面|后方|现场|房间里|室内)?)(?:的)?(?:情况|状况|环境)")
+# 一直往前走, 一直后退: on that way as far as it is free (it walked 1 m); 一直走到电梯 keeps its place
+KEEP_GOING = re.compile(r"一直(往前|向前|朝前|往后|向后|往左|向左|往右|向右)?(?:走|前进|后退|行走|移动)(?:下去)?(?=$|,|然后|再|接着)")
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -220,6 +222,8 @@ def normalise(text: str) -> str:
     t = RETURN_TO_SPOT.sub(r"\1原来的位置", t)
     t = TO_THE_END.sub("到尽头", t)
     t = ALONG_ON.sub(r"\1走到尽头", t)
+    t = KEEP_GOING.sub(lambda m: ("往后" if "后退" in m.group(0) and not m.group(1) else m.group(1) or "往前")
+                       + "走到墙边", t)
     t = HOME.sub("回到起点", t)
     t = PHOTO_SENT.sub("", PHOTO_WORD.sub("拍照", PICTURE_COUNT.sub("", t)))
     t = BODY_HEIGHT.sub(lambda m: "降低身体" if m.group(1) in ("降低", "放低", "减小", "减少") else "升高身体", t)

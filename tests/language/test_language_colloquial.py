@@ -340,3 +340,16 @@ def test_a_report_of_the_scene_looks_and_a_thing_is_held_up_in_the_arms():
     assert where_query("报告位置") and status_query("报告状态")
     assert [(a.verb, a.object.name) for a in parse("抱起包裹").actions] == [("PickUp", "包裹")]
     assert [(a.verb, a.use) for a in parse("把左手举起来").actions] == [("PutUp", "left_limb")]
+
+
+def test_keeping_on_a_way_goes_as_far_as_it_is_free():
+    """一直往前走, 一直后退: a Move that way to the wall (it walked 1 m); 一直走到电梯 and 沿着走廊一直走
+    keep their places."""
+    def acts(text):
+        return [(a.verb, a.direction, a.target and a.target.name) for a in parse(text).actions]
+
+    assert acts("一直往前走") == acts("一直走") == [("Move", "forward", "墙边")]
+    assert acts("一直后退")[0][1:] == ("backward", "墙边")
+    assert acts("一直向左走") == [("Move", "left", "墙边")]
+    assert acts("一直走到电梯")[0][2] == "电梯"
+    assert acts("沿着走廊一直走")[0][2] == "尽头"
