@@ -1043,6 +1043,7 @@ class SideView:
     yaw: float
     floor: Optional[int]
     place: Optional[str]      # the last place gone to before it, for the refusal's words
+    beside: Optional[tuple[str, float, float]] = None   # the thing just gone up to: name, x, y
 
     def bearing(self, x: float, y: float) -> tuple[float, float]:
         """Distance and bearing (degrees, 0 ahead, counterclockwise) of a map point from here."""
@@ -1063,17 +1064,19 @@ class PoseTrack:
         self.state, self.wv = state, wv
         self.x, self.y, self.yaw, self.floor = float(p["x"]), float(p["y"]), float(p["yaw"]), floor
         self.place: Optional[str] = None
+        self.beside: Optional[tuple[str, float, float]] = None
         self.moved = self.lost = False
 
     @property
     def view(self) -> Optional[SideView]:
         if self.lost or not self.moved:
             return None
-        return SideView(self.x, self.y, self.yaw, self.floor, self.place)
+        return SideView(self.x, self.y, self.yaw, self.floor, self.place, self.beside)
 
     def advance(self, a: dict[str, Any]) -> None:
         """Move the pose past action ``a`` (its target as place_targets names it)."""
         wv, verb, tgt = self.wv, a["verb"], a.get("target")
+        self.beside = None
         if self.lost:
             return
         if verb in ("Move", "MoveIn", "MoveBack", "Observe") and tgt and tgt.get("kind") != "object":
@@ -1142,7 +1145,7 @@ class PoseTrack:
         if step > MIN_WALK_M:
             self.x += step * math.cos(math.radians(self.yaw))
             self.y += step * math.sin(math.radians(self.yaw))
-        self.place, self.moved = None, True
+        self.place, self.moved, self.beside = None, True, (o["name"], o["x"], o["y"])
 
 
 def side_views(actions: list[dict[str, Any]], scene: Scene) -> dict[int, SideView]:
@@ -1353,6 +1356,8 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
             out += [fact("object_side", oid, s) for s in _sides(side)]
             out += [fact("init", fact("in_reach", limb, oid)) for limb in limbs_reaching(state, o)]
         for i, v in scene.seen.items():
+            if v.beside == (o["name"], o["x"], o["y"]) and actions[i]["object"]["name"] != o["name"]:
+                continue    # 走到危险品旁边然后拿起右边的东西: another thing than the 危险品 (16° right)
             if o["floor"] == v.floor:
                 out += [fact("side_from", i, oid, s) for s in _sides(v.bearing(o["x"], o["y"])[1])]
     out += [fact("object", oid, w) for oid, w in aliases]

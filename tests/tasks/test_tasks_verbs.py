@@ -1285,8 +1285,10 @@ def test_a_side_after_going_up_to_a_thing_is_seen_from_beside_it(world):
     from interaction.language import parse
 
     corridor = {"pose": {"x": 45.0, "y": 8.0, "z": 0, "yaw": 90.0}, "floor": 3}
-    o = _grasped(actions(parse("走到危险品旁边然后拿起右边的易燃物").to_json(), corridor, world), world)
-    assert o is not None and (o["name"], o["place"]) == ("易燃物", "a306")
+    for said in ("走到危险品旁边然后拿起右边的易燃物", "走到危险品旁边然后拿起右边的东西"):
+        o = _grasped(actions(parse(said).to_json(), corridor, world), world)
+        # 右边的东西 is another thing than the one gone up to (it took the 危险品, 16° right of ahead)
+        assert o is not None and (o["name"], o["place"]) == ("易燃物", "a306"), said
     with pytest.raises(PlanningError) as e:
         plan(parse("走到危险品旁边然后拿起左边的易燃物").to_json(), corridor, world)
     assert (e.value.reason, e.value.source) == ("object_not_found", 1)
