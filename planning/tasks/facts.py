@@ -1123,7 +1123,7 @@ class PoseTrack:
         from .realise import FACE_TOLERANCE_DEG, MIN_WALK_M, approach_route
 
         things = [o for o in self.wv.objects() if o.get("floor") == self.floor and not o.get("inside")
-                  and (name in o["name"] or o["name"] in name)]
+                  and names_thing(name, o)]
         if len(things) != 1:
             return
         o = things[0]
