@@ -210,8 +210,8 @@ _KNOWN_WORDS = ("obj", "dis_s", "dis_g", "v1", "v2", "use")
 
 def beyond_repertoire(text: str) -> Optional[str]:
     """The first thing ``text`` asks that the robot cannot do (lexicon ``beyond``: 灭火, 推开, 开门),
-    else None. One inside a longer word the lexicon knows does not count: 拿起灭火器 and 去门口 are
-    commands. The host refuses the whole command with it rather than do the rest."""
+    else None. One inside a longer word the lexicon knows, or across the edge of one, does not
+    count: 拿起灭火器, 去门口 and 离开火焰 are commands. The host refuses the whole command with it rather than do the rest."""
     lex = default_lexicon()
     t = normalise(text or "").replace(" ", "")
     if not lex.beyond or not t:
@@ -222,7 +222,10 @@ def beyond_repertoire(text: str) -> Optional[str]:
         start = t.find(w)
         while start >= 0:
             end = start + len(w)
-            if not any(a <= start and end <= b and (b - a) > len(w) for a, b in known):
+            inside = any(a <= start and end <= b and (b - a) > len(w) for a, b in known)       # 灭火器
+            # begun inside one known word and ended inside the next: 离开|火焰 holds no 开火 (打开门 has 开门)
+            across = any(a < start < b for a, b in known) and any(a < end < b for a, b in known)
+            if not inside and not across:
                 found.append((start, w))
                 break
             start = t.find(w, start + 1)

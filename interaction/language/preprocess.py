@@ -39,6 +39,10 @@ HESITATION = re.compile(r"^(?:(?:嗯+|呃+|额+|啊+)[ ,]*|(?:那个|这个)[ ,]
 # spot" (原地转一圈, 原地待命), a stop word.
 RETURN_TO_SPOT = re.compile(r"((?:回到|返回到|返回|(?<![放拿送搬挪摆装扔推移塞挂])回|退回到|退回|走回到|走回|退到)(?:了)?)(?:原地|原处|原位)")
 
+# 原路返回, 沿原路回去: back the way it came, to where the last command set out from (刚才的位置;
+# it walked 1 m back, or looked for a thing named 原路)
+SAME_WAY_BACK = re.compile(r"(?:沿着?|按照?|顺着|从|走)?原路(?:再)?(?:返回|回去|回来|退回去|退回|走回去|走回|撤回|撤离|折返|返程)")
+
 # 放回去, 把包裹放回原来的地方, 送回原地: put back where the thing was taken from, the place word
 # 原处 (the planner knows where); 回到原来的地方 is the robot going back (RETURN_TO_SPOT)
 PUT_BACK = re.compile(r"(?:[放搁摆送搬挪]|拿(?!回去))回(?:到)?(?:它们?)?"
@@ -72,6 +76,20 @@ RESET = re.compile(r"(?:(?<=^)|(?<=,)|(?<=然后)|(?<=再))(?:全部|全身|整�
 # ahead, as 沿着走廊走到头 (a distance or a place after it keeps them: 沿着走廊走三米, …走到电梯)
 ALONG_ON = re.compile(r"((?:沿着|顺着|沿)(?:这条)?(?:走廊|过道|楼道|通道))(?:一直)?(?:往前|向前|朝前)?"
                       r"(?:一直)?(?:走|前进|移动|行走|直走|走过去)(?:下去)?(?=$|,|然后|再|接着)")
+# 穿过走廊, 走过这条过道: to its far end (it was no order)
+THROUGH = re.compile(r"(?:穿过|穿越|走过|通过)(?:这条)?(走廊|过道|楼道|通道)(?=$|,|然后|再|接着)")
+# 经过a303去a305, 先路过大厅再去a305, 通过走廊去a305: by way of the one, then to the other (a305, or
+# the one passed, was lost)
+VIA = re.compile(r"(?:先)?(?:经过|路过|途经|经由|取道|通过|穿过)([^,然再去到进上下]{1,10}?)(?:然后|再|后)?"
+                 r"(?=去|到|走到|前往|回到|进入|进|上|下)")
+
+
+def _via(m: re.Match) -> str:
+    """经过a303 passes its door (it is no visit inside); 通过门口进入a306 goes in by the door anyway."""
+    place = m.group(1)
+    if place in ("门口", "门", "房门", "大门"):
+        return ""
+    return f"去{place}门口然后" if re.fullmatch(r"[a-z]\d{3}", place) else f"去{place}然后"
 
 # 离火焰远一点, 离危险品远点: away from the thing, a little (离开火焰一点)
 AWAY_A_LITTLE = re.compile(r"(?<![开远])离([^,离]{1,8}?)(?:远|更远)(?:一)?(?:点|些)(?:儿)?")
@@ -128,6 +146,10 @@ CARRY_OUT = re.compile(r"把([^,把]{1,12}?)(?:搬|带|拿|运|送|移)出(?:去
 PHOTO_SENT = re.compile(r"(?<=拍照)(?:然后|并)?(?:发|传|送)(?:过来|回来)?(?:给|到)?(?:我们|我|控制台|这边|这里)?(?:看看|看)?")
 # 降低高度, 提高机身高度: the body's height, lowered or raised (高度 was a thing to put down or pick up)
 BODY_HEIGHT = re.compile(r"(降低|放低|减小|减少|提高|升高|增加|抬高)(?:身体|机身|车身|躯干)?(?:的)?高度")
+# 换上剪刀, 准备夹钳, 拿出剪子: the tools stay on their limbs, so readying one is holding it out
+# (伸出剪刀; it was no order, or a PickUp with no object); 使用剪刀剪断电线 keeps its 使用
+TOOL_READY = re.compile(r"(?:换上|装上|换成|换用|切换到|切换成|准备好|准备|拿出|亮出|掏出|启用|使用|用上)(?:你的)?"
+                        r"(夹钳|夹子|钳子|夹爪|机械爪|剪刀|剪子|剪钳|内窥镜|窥镜|探杆)(?:来)?(?=$|,|然后|再|接着)")
 # 打开窥镜, 关闭探杆: the speculum out or back (打开 was a Loosen, 关闭 no order)
 SPECULUM_SWITCH = re.compile(r"(打开|开启|启动|关闭|关掉|关上)(窥镜|内窥镜|探杆|探测杆|窥视杆|伸缩杆)")
 # 出门左转, 出门然后直走: out of the room, then the rest (出门 was a Turn's place)
@@ -148,6 +170,9 @@ def _room_range(m: re.Match) -> str:
 STOP_HERE = re.compile(r"(?:就)?(?:停在(?:这里|这儿|这|此处|原地)|在(?:这里|这儿|这|此处|原地)停(?:下来|下|住|一下)?)")
 # 停在a301门口, 停到电梯口: go there (and stop: the walk ends there); it was a Stop, the place lost
 STOP_AT = re.compile(r"(?<![暂])停(?:在|到)(?!这里|这儿|这|此处|原地|那)([^,然再停]{1,10}?)(?=$|,|然后|再)")
+# 在楼梯口停下, 然后在a301门口停住: go there (it was a Stop where the robot stood)
+STOP_IN = re.compile(r"(?:^|(?<=,)|(?<=然后)|(?<=再))在(?!这里|这儿|这|此处|原地|那)([^,然再停秒分后]{1,10}?)"
+                     r"停(?:下来|下|住|止)?(?=$|,|然后|再)")
 # 五秒后前进, 然后三秒之后左转: wait that long, then the rest (the wait was dropped)
 DELAY_FIRST = re.compile(r"(?:^|(?<=,)|(?<=然后))(?:请)?((?:\d+(?:\.\d+)?|[零一二三四五六七八九十两半百]+)(?:秒钟|秒|分钟|分))"
                          r"(?:之后|以后|后)(?:再)?(?=.)")
@@ -160,11 +185,49 @@ GOODS_WORD = re.compile(r"(危险|易燃|易爆|爆炸)物品")
 REPORT_SCENE = re.compile(r"(?:报告|汇报|说说|讲讲)(?:一下)?((?:前方|前面|周围|四周|左边|右边|后面|后方|现场|房间里|室内)?)(?:的)?(?:情况|状况|环境)")
 # 一直往前走, 一直后退: on that way as far as it is free (it walked 1 m); 一直走到电梯 keeps its place
 KEEP_GOING = re.compile(r"一直(往前|向前|朝前|往后|向后|往左|向左|往右|向右)?(?:走|前进|后退|行走|移动)(?:下去)?(?=$|,|然后|再|接着)")
+# 往左前方走三米, 向右后方退一米, 转向左前方, 看看右前方: a direction between two (spec commands.md
+# has none) is a turn by 45° (135° behind) and then the walk ahead, or the look; a retreat keeps
+# facing forward (右后方退 turns left and backs away). 左前方的包裹 is the one on the left (右前方
+# walked right; 左前方 was a place nobody knew); 左前腿 is a leg.
+_DIAG = r"(左|右)(前|后)(?:方向|方|侧|边)?(?![方向侧边腿足脚肢爪轮])"
+DIAGONAL_MOVE = re.compile(r"(?:往|向|朝|沿)?" + _DIAG + r"(?:方向)?(?:慢慢|快速|缓慢)?(?:地)?"
+                           r"(后退|倒退|退后|后撤|撤退|撤|退|走|前进|移动|行走|行进|挪动|挪|跑|爬)")
+DIAGONAL_TURN = re.compile(r"(?:转向|转到|转身(?:朝向|面向|向|朝)?|面向|面朝|朝向|对准)" + _DIAG +
+                           r"|(?:往|向|朝)" + _DIAG + r"(?:转身|转过去|转一下|转动|转)")
+DIAGONAL_LOOK = re.compile(r"(?:看看|看一下|看下|瞧瞧|观察一下|观察|查看一下|查看|检查一下|检查)" + _DIAG + r"(?![的有])"
+                           r"|(?:往|向|朝)" + _DIAG + r"(?:看看|看一下|看|观察|瞧)")
+DIAGONAL_NOUN = re.compile(_DIAG + r"(?=的)")
+# 左前方有没有人 (HAS_ANY's): turn that way, then look for it
+DIAGONAL_HAS = re.compile(r"(?:^|(?<=,))" + _DIAG + r"(?=有没有)")
+_BACKING = ("后退", "倒退", "退后", "后撤", "撤退", "撤", "退")
+
+
+def _diagonal_turn(side: str, fb: str) -> str:
+    return f"{side}转{45 if fb == '前' else 135}度"
+
+
+def _diagonal_move(m: re.Match) -> str:
+    side, fb, verb = m.group(1), m.group(2), m.group(3)
+    if verb in _BACKING:        # backing away that way faces the opposite front diagonal
+        return f"{'右' if side == '左' else '左'}转{45 if fb == '后' else 135}度,后退"
+    return _diagonal_turn(side, fb) + ",向前走"
+
+
+def _diagonal(m: re.Match) -> str:
+    side, fb = (m.group(1), m.group(2)) if m.group(1) else (m.group(3), m.group(4))
+    return _diagonal_turn(side, fb)
+
+
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
 # 检查所有房间, 每个房间, 全部的房间: every room, one place word (各房间) the planner expands; 所有 and
 # 全部 alone are stop words
+# 上五楼, 坐电梯下三楼, 从楼梯上五楼: to that floor (by the elevator or the stairs when said); it
+# was no order (上两层 counts floors: COUNTED_FLOORS)
+FLOOR_BY_NUMBER = re.compile(r"(?:(?:从|走|爬|沿着?|通过|经|坐|乘|搭)?(电梯|楼梯))?(?:往)?(?<!马)([上下])(?:到)?"
+                             r"((?:[一二三四五六七八九十]|\d){1,2})楼(?![梯道顶层])")
+_FLOOR_VIA = {"电梯": "坐电梯", "楼梯": "走楼梯", None: ""}
 # 上两层楼, 坐电梯下两层, 往上走一层: floors counted from the robot's (planning counts them); said as
 # 下楼两层, the Move down whose target 两层 the planner reads (去三层 is a floor by its number)
 COUNTED_FLOORS = re.compile(r"(?:坐|乘|搭)?(?:电梯)?(?:往|向)?([上下])(?:楼)?(?:走)?([一二两三四五六七八九\d])层(?:楼)?")
@@ -219,20 +282,25 @@ def normalise(text: str) -> str:
     t = GOODS_WORD.sub(lambda m: "危险品" if m.group(1) == "危险" else m.group(1) + "物", t)
     t = RESTORE_PLACE.sub("回到", t)
     t = PUT_BACK.sub("放回原处", CLOSE_TOOL.sub("合上", t))
+    t = SAME_WAY_BACK.sub("回到刚才的位置", t)
     t = RETURN_TO_SPOT.sub(r"\1原来的位置", t)
     t = TO_THE_END.sub("到尽头", t)
+    t = VIA.sub(_via, t)
+    t = THROUGH.sub(r"沿\1走到尽头", t)
     t = ALONG_ON.sub(r"\1走到尽头", t)
     t = KEEP_GOING.sub(lambda m: ("往后" if "后退" in m.group(0) and not m.group(1) else m.group(1) or "往前")
                        + "走到墙边", t)
     t = HOME.sub("回到起点", t)
     t = PHOTO_SENT.sub("", PHOTO_WORD.sub("拍照", PICTURE_COUNT.sub("", t)))
     t = BODY_HEIGHT.sub(lambda m: "降低身体" if m.group(1) in ("降低", "放低", "减小", "减少") else "升高身体", t)
+    t = TOOL_READY.sub(r"伸出\1", t)
     t = SPECULUM_SWITCH.sub(lambda m: ("收回" if m.group(1).startswith("关") else "伸出") + m.group(2), t)
     t = OUT_THE_DOOR.sub(lambda m: "出去" if m.end() == len(t) else "出去,", t)
     t = FIND.sub("寻找", HEAD_LOOK.sub("", t))
     t = RESET.sub("收回窥镜,放下双臂,站起来", t)
     t = SPEED_SET.sub("速度设为", t)
     t = ALL_ROOMS.sub("各房间", t)
+    t = FLOOR_BY_NUMBER.sub(lambda m: f"{_FLOOR_VIA[m.group(1)]}去{m.group(3)}楼", t)
     t = COUNTED_FLOORS.sub(r"\1楼\2层", t)
     t = SIDEWAYS.sub(lambda m: f"向{m.group(1) or m.group(2) or m.group(3)}横移"
                      if m.group(1) or m.group(2) or m.group(3) else "横移", t)
@@ -240,15 +308,19 @@ def normalise(text: str) -> str:
     t = CARRY_OUT.sub(lambda m: f"拿起{m.group(1)}然后离开{m.group(2) or ''}然后放下", t)
     t = BA_MOVE_TO.sub(r"\1放到", CARRY_TO.sub(r"把\2\1到", t))
     t = AWAY_A_LITTLE.sub(r"离开\1一点", t)
-    t = WAIT_FOR_ME.sub("着", WAIT_AT.sub(r"去\1", WAIT_HERE.sub("", STOP_AT.sub(r"去\1", STOP_HERE.sub("停下", t)))))
+    t = WAIT_FOR_ME.sub("着", WAIT_AT.sub(r"去\1", WAIT_HERE.sub("", STOP_IN.sub(r"去\1", STOP_AT.sub(r"去\1", STOP_HERE.sub("停下", t))))))
     t = WAIT_AWHILE.sub(lambda m: m.group(0) if _WAIT_LEAD.match(t[:m.start()]) else "等待", t)
     t = HOLD_STILL.sub("不动", HOLD_THIS.sub("", t))
     t = LOWER_IT.sub("放低", PART_MORE.sub(r"\1\2", t))
     t = BODY_SQUARE.sub(r"\1朝前转", t)
     t = BARE_SQUARE.sub(lambda m: "身体朝前转" if re.search("机身|身体|躯干", t[:m.start()]) else m.group(0), t)
     t = WHAT_IS.sub(lambda m: "看看" + m.group(1).removesuffix("的"), t)
+    t = DIAGONAL_MOVE.sub(_diagonal_move, t)
+    t = DIAGONAL_LOOK.sub(lambda m: _diagonal(m) + ",观察", DIAGONAL_TURN.sub(_diagonal, t))
+    t = DIAGONAL_NOUN.sub(r"\1边", t)
     t = HAS_ANY.sub(lambda m: m.group(0) if m.group(1) in ("你", "您", "机器人", "你们", "我") else
                     f"{m.group(1)}有没有{m.group(2)}", t)      # 你有电吗 asks the robot, not a place
+    t = DIAGONAL_HAS.sub(lambda m: _diagonal(m) + ",看看", t)
     t = re.sub(r"\s+", " ", t).strip()
     t = re.sub(r",+", ",", t).strip(",")
     return t

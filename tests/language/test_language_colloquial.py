@@ -353,3 +353,67 @@ def test_keeping_on_a_way_goes_as_far_as_it_is_free():
     assert acts("一直向左走") == [("Move", "left", "墙边")]
     assert acts("一直走到电梯")[0][2] == "电梯"
     assert acts("沿着走廊一直走")[0][2] == "尽头"
+
+
+def test_a_direction_between_two_turns_half_way_first():
+    """往右前方走三米, 向右后方退一米, 转向左前方, 看看左前方: 45° (135° behind) then the walk, the
+    retreat facing forward, or the look (右前方 walked right; 左前方 was a place nobody knew);
+    左前方的包裹 is the one on the left, and 左前腿 is still a leg."""
+    def acts(text):
+        return [(a.verb, a.direction, a.angle_deg, a.distance) for a in parse(text).actions]
+
+    assert acts("往右前方走三米") == [("Turn", "right", 45, None), ("Move", "forward", None, {"m": 3})]
+    assert acts("向右后方退一米") == [("Turn", "left", 45, None), ("MoveBack", "backward", None, {"m": 1})]
+    assert acts("往右后方走一米") == [("Turn", "right", 135, None), ("Move", "forward", None, {"m": 1})]
+    assert acts("转向左前方") == acts("面向左前方") == [("Turn", "left", 45, None)]
+    assert verbs("看看左前方") == verbs("右前方有什么") == ["Turn", "Observe"]
+    assert [(a.verb, a.object.name) for a in parse("左前方有人吗").actions[1:]] == [("Observe", "人")]
+    obj = parse("检查左前方的包裹").actions[0].object
+    assert (obj.name, obj.dir) == ("包裹", "left")
+    assert [(a.verb, a.use) for a in parse("抬起左前腿").actions] == [("PutUp", "leg_1")]
+
+
+def test_leaving_a_fire_is_no_order_to_fire():
+    """离开火焰, 避开火焰: 开火 across 离开|火焰 is no beyond word (the host refused them: 机器人不会开火);
+    打开门 still asks what the robot cannot do."""
+    from interaction.language import beyond_repertoire
+
+    for text in ("离开火焰", "避开火焰", "远离火焰", "靠近火焰"):
+        assert beyond_repertoire(text) is None, text
+    assert beyond_repertoire("打开门") == "开门" and beyond_repertoire("远离火焰然后开火") == "开火"
+    assert verbs("离开火焰") == ["Leave"]
+
+
+def test_cancelling_the_task_stops_and_the_way_back_is_the_way_come():
+    """取消任务, 终止任务, 取消 (a PickUp of 消, or no order) stop; 原路返回 goes back to where the robot
+    set out from (刚才的位置; it walked 1 m backward)."""
+    for text in ("取消", "取消任务", "取消当前任务", "终止任务", "中止", "结束任务", "放弃任务", "停止执行"):
+        assert verbs(text) == ["Stop"], text
+    for text in ("原路返回", "沿原路返回", "按原路回去"):
+        assert [(a.verb, a.target.name) for a in parse(text).actions] == [("Move", "刚才的位置")], text
+
+
+def test_readying_a_tool_holds_it_out():
+    """换上剪刀, 准备夹钳, 拿出剪子: the tools stay on their limbs, so this holds the tool out (no
+    order; 拿出夹钳 needed an object); 使用剪刀剪断电线 keeps its tool for the cut."""
+    for text, use in (("换上剪刀", "scissors"), ("准备夹钳", "clamp"), ("拿出剪子", "scissors"), ("准备好窥镜", "speculum")):
+        assert [(a.verb, a.use) for a in parse(text).actions] == [("Stretch", use)], text
+    assert [(a.verb, a.use, a.object.name) for a in parse("使用剪刀剪断电线").actions] == [("Cut", "scissors", "电线")]
+
+
+def test_floors_by_number_stops_at_places_and_ways_by_way_of():
+    """上五楼, 坐电梯下三楼 (no order), 从楼梯上五楼 (by the stairs); 在楼梯口停下 goes there (a Stop
+    where it stood); 经过a303去a305 passes a303's door on the way (a305 was lost); 穿过走廊 walks it
+    to its end; 通过门口进入a306 goes in."""
+    def acts(text):
+        return [(a.verb, a.target and a.target.name, a.target and a.target.in_) for a in parse(text).actions]
+
+    assert acts("上五楼") == [("Move", "五楼", [])] and acts("上5楼") == [("Move", "5楼", [])]
+    assert [a[1] for a in acts("坐电梯下三楼")] == ["三楼"]
+    assert [a[1] for a in acts("从楼梯上五楼")] == ["楼梯", "五楼"]
+    assert acts("在楼梯口停下") == [("Move", "楼梯口", [])]
+    assert verbs("在这里停下") == verbs("在五秒后停下") == ["Stop"]
+    assert acts("经过a303去a305") == [("Move", "门口", ["a303"]), ("Move", "a305", [])]
+    assert [a[1] for a in acts("先经过大厅再去a305")] == ["大厅", "a305"]
+    assert acts("穿过走廊") == [("Move", "尽头", [])]
+    assert acts("通过门口进入a306") == [("MoveIn", "a306", [])]
