@@ -140,6 +140,23 @@ def spot_of(name: str, state: dict[str, Any]) -> Optional[tuple[float, float, Op
     return (prev["x"], prev["y"], prev["floor"] if prev["floor"] is not None else state.get("floor")) if prev else None
 
 
+def back_to_the_start(actions: list[dict[str, Any]], wv: Any) -> list[dict[str, Any]]:
+    """刚才的位置 once the Command has walked (前进两米然后原路返回, 去a306然后回到上一个位置) is where the
+    Command found the robot (RETURN_PLACE), not where it was before the command before."""
+    if wv is None:
+        return actions
+    out: list[dict[str, Any]] = []
+    walked = False
+    for a in actions:
+        tgt = a.get("target")
+        if walked and tgt and tgt.get("kind") != "object" and a["verb"] in ("Move", "MoveBack") \
+                and wv.canonical(tgt["name"]) == PREVIOUS_PLACE:
+            a = {**a, "direction": None, "target": {**tgt, "name": RETURN_PLACE, "kind": "indoor"}}
+        walked = walked or a["verb"] in _WALKS or bool(a.get("object") and a["verb"] in _OBJECT_TRIPS)
+        out.append(a)
+    return out
+
+
 def previous_known(actions: list[dict[str, Any]], origin: list[int], wv: Any, state: dict[str, Any]) -> None:
     """A PlanningError ``unknown_place`` for 回到刚才的位置 when the host knows no earlier position."""
     if wv is None or state.get("previous"):
@@ -154,6 +171,7 @@ def previous_known(actions: list[dict[str, Any]], origin: list[int], wv: Any, st
 
 # actions that take the robot to a place or up to an object (the ones that go somewhere)
 _OBJECT_TRIPS = ("PickUp", "Take", "TakeOut", "Cut", "Clamp", "PutDown", "Loosen")
+_WALKS = ("Move", "MoveIn", "MoveBack", "Leave")
 
 
 def _bare_move_back(a: dict[str, Any]) -> bool:

@@ -218,6 +218,22 @@ def test_back_to_where_the_robot_was_before(world):
         assert e.value.reason == "bad_state"
 
 
+def test_the_way_back_after_walking_in_the_command_is_to_where_it_began(world):
+    """前进两米然后原路返回, 去a306然后回到上一个位置: once the Command has walked, 刚才的位置 is where
+    it found the robot, not the ``previous`` of the command before; alone it is still ``previous``."""
+    from interaction.language import parse
+
+    here = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 3,
+            "previous": {"x": 40.0, "y": 8.0, "floor": 3}}
+    for text in ("前进两米然后原路返回", "去a306然后回到上一个位置", "拿起包裹然后原路返回"):
+        last = actions(parse(text).to_json(), here, world)[-1]
+        assert last["type"] == "follow_path" and last["waypoints"][-1] == [pytest.approx(20.0), pytest.approx(8.0), 3], text
+    (a,) = actions(parse("原路返回").to_json(), here, world)
+    assert a["waypoints"][-1] == [pytest.approx(40.0), pytest.approx(8.0), 3]
+    with pytest.raises(PlanningError, match="before its last command"):
+        plan(parse("原路返回").to_json(), {k: v for k, v in here.items() if k != "previous"}, world)
+
+
 def test_turning_round_and_going_back_walks_ahead():
     """掉头回去: turned round, the way back is ahead of the robot, not behind it."""
     turn, walk = actions(cmd(act("TurnAround"), act("MoveBack", direction="backward")))
