@@ -60,7 +60,8 @@ Dialogue:
   acknowledges. Spoken 确认/好的 … and 取消/算了 … (``data/dialogue.json``; the
   whole utterance, so 确认一下 is still parsed) and the console's
   ``confirm()``/``cancel()`` do the same as OK and ThumbDown; with nothing
-  pending they answer ``info``, never a robot action.
+  pending they answer ``info``, never a robot action, except a spoken 取消
+  (``cancel_stops``), which then cancels what the robot is doing: the Stop.
 - A new Command (from any channel) while something is pending cancels the
   pending one (``cancelled``, superseded) and is handled instead; an utterance
   that is no instruction is rejected and leaves the pending one waiting.
@@ -224,7 +225,7 @@ class InteractionSession:
         if self.mode is Mode.POSTURE:
             return events + [self._event("info", _MSG["ignored_speech"].format(text=text), source="speech")]
         reply = _reply(text)
-        if reply == "cancel":
+        if reply == "cancel" and (self._pending is not None or not _cancel_stops(text)):
             return events + self._cancel("speech")
         if reply == "confirm":
             return events + self._confirm("speech")
@@ -510,6 +511,11 @@ def _reply(text: str) -> Optional[str]:
     if word in _DIALOGUE["resume_words"]:
         return "resume"
     return None
+
+
+def _cancel_stops(text: str) -> bool:
+    """Whether ``text`` is a cancel word that, with nothing pending, stops the robot (取消)."""
+    return _REPLY_STRIP.sub("", text or "") in _DIALOGUE["cancel_stops"]
 
 
 def resume_asked(text: str) -> bool:

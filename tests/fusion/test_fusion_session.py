@@ -263,6 +263,19 @@ def test_spoken_and_console_replies(clock):
     only(s.on_text("好的。"), "info")
 
 
+def test_cancel_with_nothing_pending_stops_what_the_robot_does(clock):
+    """A spoken 取消 with nothing pending cancels the task under way: the Stop (it answered 没有可取消的
+    指令 while the robot walked on). 算了 and ThumbDown with nothing pending still only answer."""
+    s = session(clock)
+    stop = only(s.on_text("取消"))
+    assert [a.verb for a in stop.command.actions] == ["Stop"]
+    assert [a.verb for a in only(s.on_text("取消任务")).command.actions] == ["Stop"]
+    only(s.on_text("算了"), "info")
+    only(s.on_posture("ThumbDown", t=1.0), "info")
+    only(s.on_text("张开夹钳"), "confirm_request")
+    only(s.on_text("取消"), "cancelled")
+
+
 def test_rock_repeats_the_last_command(clock):
     s = session(clock)
     only(s.on_posture("Rock", t=1.0), "info")
