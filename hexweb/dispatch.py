@@ -38,11 +38,14 @@ def robot_group(robot_id: str) -> str:
 
 # --- understanding and planning (pure, on the pool) -------------------------------------------
 
-def understand(text: str) -> Command:
-    from interaction.language import parse
+def understand(text: str, robot_id: str | None = None) -> Command:
+    """The Command ``text`` says; for a robot, a 它 that names no thing of its own (把它放进防爆罐)
+    is the thing of the last command sent to it (``remember_thing``)."""
+    from interaction.language import parse, refer_back
 
     try:
-        return parse(text)
+        said = refer_back(text, cache.get(thing_key(robot_id))) if robot_id else None
+        return dataclasses.replace(parse(said), text=text) if said else parse(text)
     except Exception:  # the parser promises never to raise; if it does, the input is refused, not the host
         log.exception("parse failed for %r", text[:80])
         return Command(text=text, error="no_action")
@@ -77,6 +80,19 @@ def latest_telemetry(robot_id: str) -> dict | None:
 
 def previous_key(robot_id: str) -> str:
     return f"hex:previous:{robot_id}"
+
+
+def thing_key(robot_id: str) -> str:
+    return f"hex:thing:{robot_id}"
+
+
+def remember_thing(robot_id: str, command: Command) -> None:
+    """After a command is sent, keep the thing it spoke of last, for a later 它 (把它放下)."""
+    from interaction.language import antecedent
+
+    thing = antecedent(command)
+    if thing:
+        cache.set(thing_key(robot_id), thing, timeout=None)
 
 
 def planning_state(robot_id: str) -> dict | None:
@@ -144,7 +160,7 @@ async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: s
         command = await run_cpu(understand, "去" + place)
         return await answer_route(robot_id, dataclasses.replace(command, text=text), source=source, mode=mode,
                                   transcript=transcript)
-    command = await run_cpu(understand, text)
+    command = await run_cpu(understand, text, robot_id)
     return await submit_command(robot_id, command, text=text, source=source, mode=mode,
                                 transcript=transcript)
 
@@ -177,6 +193,7 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
     if plan_json:
         await send_plan(robot_id, plan_json)
         remember_start(robot_id, state, plan_json)
+        remember_thing(robot_id, executable)
     await broadcast({"type": "interaction", "interaction": record})
     return record
 

@@ -51,9 +51,11 @@ class ConsoleSession:
 
         self.consumer = consumer
         self.Mode = Mode
+        # its parser reads a 它 as the thing last sent to the selected robot (dispatch.understand)
         self.fusion = InteractionSession(
             Mode(settings.HEX_DEFAULT_MODE), needs_timeout_s=settings.HEX_NEEDS_TIMEOUT_S,
-            confirm_destructive=settings.HEX_CONFIRM_DESTRUCTIVE)
+            confirm_destructive=settings.HEX_CONFIRM_DESTRUCTIVE,
+            parse=lambda text: dispatch.understand(text, self.robot_id))
         self.robot_id: str | None = None
         self.follow = False
         self._frame: tuple[bytes, float] | None = None

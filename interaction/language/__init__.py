@@ -9,11 +9,13 @@ which are not robot actions and so never appear as Command verbs; ``route_query`
 questions for the way (去a306怎么走), which the host answers with a route and sends nothing;
 ``where_query`` questions for where the robot is (你在哪里) and ``status_query`` for how it is
 (报告状态, 现在速度是多少), answered from its telemetry; ``beyond_repertoire`` finds what the robot
-cannot do (灭火, 推开, 开门), for which the host refuses the command.
+cannot do (灭火, 推开, 开门), for which the host refuses the command; ``antecedent`` and ``refer_back``
+read a 它 said of a thing named in the command before (anaphora.py).
 """
+from .anaphora import antecedent, refer_back
 from .pipeline import (Language, ParseError, beyond_repertoire, default_language, mode_switch, parse, route_query,
                        status_query, where_query)
 from .utterance import Utterance
 
-__all__ = ["Language", "ParseError", "Utterance", "beyond_repertoire", "default_language", "mode_switch", "parse",
-           "route_query", "status_query", "where_query"]
+__all__ = ["Language", "ParseError", "Utterance", "antecedent", "beyond_repertoire", "default_language", "mode_switch",
+           "parse", "refer_back", "route_query", "status_query", "where_query"]

@@ -52,6 +52,32 @@ def test_carry_on_in_the_console_after_a_stop(robot):
     asyncio.run(go())
 
 
+def test_it_is_the_thing_just_spoken_of_and_cancel_stops_the_robot(robot):
+    """In the console, 再看看它 after …检查包裹 looks at the 包裹 (it asked which thing); 取消 with nothing
+    pending stops the robot, and what was queued is cancelled."""
+    async def go():
+        async with Console(robot) as c:
+            await c.expect("state")
+            await c.set_mode("speech")
+            await c.send({"type": "command", "text": "慢慢向前走3米然后检查包裹", "robot": "sim-1"})
+            first = (await c.expect("dispatched"))["interaction"]
+            assert first["status"] == "queued", first["reason"]
+            await c.send({"type": "command", "text": "再看看它", "robot": "sim-1"})
+            took = (await c.expect("dispatched"))["interaction"]
+            assert took["command"]["text"] == "再看看它" and took["status"] == "queued", took["reason"]
+            assert [(a["verb"], a["object"]["name"]) for a in took["command"]["actions"]] == [("Observe", "包裹")]
+            await c.send({"type": "command", "text": "取消", "robot": "sim-1"})
+            stop = (await c.expect("dispatched"))["interaction"]
+            assert [a["verb"] for a in stop["command"]["actions"]] == ["Stop"]
+            left = {first["id"], took["id"]}
+            while left:         # both pre-empted, in whichever order their records come
+                msg = await c.expect("interaction", where=lambda m: m["interaction"]["id"] in left
+                                     and m["interaction"]["status"] == "cancelled")
+                left.discard(msg["interaction"]["id"])
+
+    asyncio.run(go())
+
+
 def test_missing_direction_asks_then_times_out_and_is_recorded(robot):
     async def go():
         async with Console(robot) as c:

@@ -221,6 +221,28 @@ def test_repeat_sends_the_last_sent_command_again(host):
     host.request("POST", "/api/robots/repeat-1/stop")
 
 
+def test_it_is_the_thing_of_the_last_command_sent(host):
+    """把它放进防爆罐 after 拿起包裹: 它 is the 包裹 (the Take had no object); per robot, and only once a
+    command naming a thing was sent; a command naming its own thing keeps it (拿起易燃物然后把它…)."""
+    from hostproc import manage
+
+    manage(host.env, "add_robot", "it-1")
+    manage(host.env, "add_robot", "it-2")
+    _, rec = host.request("POST", "/api/commands", {"text": "把它剪断", "robot": "it-1"})
+    assert rec["status"] == "rejected" and rec["command"]["needs"] == ["object"]
+    _, took = host.request("POST", "/api/commands", {"text": "拿起包裹", "robot": "it-1"})
+    assert took["status"] == "queued"
+    status, rec = host.request("POST", "/api/commands", {"text": "把它放进防爆罐", "robot": "it-1"})
+    assert status == 201 and rec["command"]["text"] == "把它放进防爆罐"
+    assert [(a["verb"], a["object"]["name"]) for a in rec["command"]["actions"]] == [("Take", "包裹")]
+    _, own = host.request("POST", "/api/commands", {"text": "拿起易燃物然后把它放进防爆罐", "robot": "it-1"})
+    assert {a["object"]["name"] for a in own["command"]["actions"]} == {"易燃物"}
+    _, other = host.request("POST", "/api/commands", {"text": "把它剪断", "robot": "it-2"})
+    assert other["command"]["needs"] == ["object"]
+    for rid in ("it-1", "it-2"):
+        host.request("POST", f"/api/robots/{rid}/stop")
+
+
 def test_a_route_question_to_nowhere_says_so(host, offline_robot):
     status, rec = host.request("POST", "/api/commands", {"text": "a999怎么走", "robot": offline_robot})
     assert status == 201

@@ -1,0 +1,49 @@
+"""它 and 它们 said of a thing named in an earlier command (拿起包裹 … 把它放进防爆罐).
+
+Inside one command the frames carry a thing on to the actions after it (拿起包裹然后放进防爆罐),
+and a 它 there needs nothing more. A command that says 它 before naming any thing means the
+last thing the operator spoke of: ``antecedent`` finds it in the command sent before, and
+``refer_back`` writes it in the pronoun's place, for the parser to read as if it were said.
+"""
+from __future__ import annotations
+
+import re
+from typing import Optional
+
+from interaction.command import Command
+
+from .preprocess import normalise
+
+# 它, 它们; 其它 is "other"
+PRONOUN = re.compile(r"(?<!其)它们?")
+# ways in and spots are no things to pick up or cut (走到a301门口 … 拿起它)
+_NOT_THINGS = ("门口", "门前", "入口", "门外", "门", "大门", "墙边", "尽头")
+
+
+def antecedent(command: Command) -> Optional[str]:
+    """The thing a later 它 stands for: the object of the Command's last action that has one,
+    else the last thing it went up to (a target of kind ``object``); None when it names none."""
+    for a in reversed(command.actions):
+        if a.object is not None and a.object.name:
+            return a.object.name
+    for a in reversed(command.actions):
+        t = a.target
+        if t is not None and t.kind == "object" and t.name and t.name not in _NOT_THINGS:
+            return t.name
+    return None
+
+
+def refer_back(text: str, thing: Optional[str]) -> Optional[str]:
+    """``text`` (normalised) with its 它/它们 written as ``thing``, or None: when it says no
+    pronoun, no thing is known, or it names a thing itself before the pronoun (its own)."""
+    if not thing:
+        return None
+    t = normalise(text or "")
+    m = PRONOUN.search(t)
+    if m is None:
+        return None
+    from .pipeline import default_lexicon
+
+    if any(w.cls == "obj" and w.end <= m.start() for w in default_lexicon().match(t)):
+        return None         # 拿起包裹然后把它放进防爆罐: 它 is the 包裹 of this command
+    return PRONOUN.sub(thing, t)

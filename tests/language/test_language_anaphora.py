@@ -1,0 +1,24 @@
+"""它 across commands: the thing of the command before, written in for the parser (anaphora.py)."""
+from interaction.language import antecedent, parse, refer_back
+
+
+def acts(text):
+    return [(a.verb, a.object and a.object.name, a.target and a.target.name) for a in parse(text).actions]
+
+
+def test_the_antecedent_is_the_last_thing_acted_on_else_gone_up_to():
+    assert antecedent(parse("拿起包裹")) == "包裹"
+    assert antecedent(parse("拿起包裹然后放进防爆罐")) == "包裹"        # acted on, not put into
+    assert antecedent(parse("走到桌子旁边")) == "桌子"
+    assert antecedent(parse("剪断左边的电线")) == "电线"
+    for text in ("前进三米", "去a301门口", "往前走到墙边", "去a306"):
+        assert antecedent(parse(text)) is None, text
+
+
+def test_it_is_written_as_the_thing_unless_the_command_names_its_own():
+    assert acts(refer_back("把它放进防爆罐", "包裹")) == [("Take", "包裹", "防爆罐")]
+    assert acts(refer_back("把它们剪断", "电线")) == [("Cut", "电线", None)]
+    assert acts(refer_back("靠近它", "包裹")) == [("Move", None, "包裹")]
+    assert refer_back("拿起易燃物然后把它放进防爆罐", "包裹") is None
+    assert refer_back("把其它东西拿起来", "包裹") is None
+    assert refer_back("把它放下", None) is None and refer_back("前进", "包裹") is None
