@@ -218,6 +218,18 @@ def _diagonal(m: re.Match) -> str:
     return _diagonal_turn(side, fb)
 
 
+# 匍匐前进, 蹲着走, 猫着腰走: the body lowered, then the walk (匍匐前进 walked standing; 猫腰 was a place)
+CROUCH_WALK = re.compile(r"(?:^|(?<=,)|(?<=然后))(?:匍匐|趴着|蹲着|猫着腰|猫腰|弯着腰|弯腰|压低身体|放低身体|低姿态|低姿势)(?:地)?"
+                         r"(前进|前行|走|行走|移动|爬行|爬)")
+# 去a306待一分钟, 待十秒: stay that long (待 and its time were lost); 待命 is its own word
+STAY_FOR = re.compile(r"(?<![等期招接对款看虐担])(?:待着|呆着|待|呆)(?=(?:\d+(?:\.\d+)?|[一二两三四五六七八九十半几]+)(?:秒钟|秒|分钟|分|小时|会儿|会))")
+# 转一圈看看, 原地转一圈观察: a look all round (原地转一圈 alone still asks which way)
+LOOK_ROUND = re.compile(r"(?:原地)?(?:转|旋转|转动)(?:一圈|一周|360度)(?:地)?(?:看看|看一看|看|观察|观察一下|查看|侦察)")
+# 注意左边, 警戒: watch that side, or all round (no order)
+WATCH = re.compile(r"(?:^|(?<=,)|(?<=然后))(?:注意|留意|盯住|盯着)(左边|右边|前面|后面|前方|后方|左侧|右侧|周围|四周)(?:的情况|的动静|情况|动静)?"
+                   r"|(?:^|(?<=,)|(?<=然后))(?:保持)?(?:警戒|戒备|警惕)(?:周围|四周)?")
+# 向前冲, 往前冲三米: forward, fast (no order)
+DASH = re.compile(r"(?:向前|往前|朝前)冲(?:过去)?")
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -304,6 +316,11 @@ def normalise(text: str) -> str:
     t = COUNTED_FLOORS.sub(r"\1楼\2层", t)
     t = SIDEWAYS.sub(lambda m: f"向{m.group(1) or m.group(2) or m.group(3)}横移"
                      if m.group(1) or m.group(2) or m.group(3) else "横移", t)
+    t = CROUCH_WALK.sub(lambda m: "降低身体,然后" + ("前进" if m.group(1) in ("前进", "前行") else "向前走"), t)
+    t = STAY_FOR.sub("等待", t)
+    t = LOOK_ROUND.sub("环顾四周", t)
+    t = WATCH.sub(lambda m: "看看" + m.group(1) if m.group(1) else "环顾四周", t)
+    t = DASH.sub("快速前进", t)
     t = CAREFUL.sub(r"\1", t)
     t = CARRY_OUT.sub(lambda m: f"拿起{m.group(1)}然后离开{m.group(2) or ''}然后放下", t)
     t = BA_MOVE_TO.sub(r"\1放到", CARRY_TO.sub(r"把\2\1到", t))

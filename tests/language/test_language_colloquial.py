@@ -417,3 +417,38 @@ def test_floors_by_number_stops_at_places_and_ways_by_way_of():
     assert [a[1] for a in acts("先经过大厅再去a305")] == ["大厅", "a305"]
     assert acts("穿过走廊") == [("Move", "尽头", [])]
     assert acts("通过门口进入a306") == [("MoveIn", "a306", [])]
+
+
+def test_the_body_lowered_for_a_crouching_walk_and_the_head_stays():
+    """低下身子, 伏低 lower the body (no order); 匍匐前进, 蹲着走两米 lower it, then walk (匍匐前进 walked
+    standing; 猫着腰走 looked for a place 猫腰); 抬起头, 把头抬起来 ask what the robot cannot do (a
+    PickUp of 头), while 抬起头看看 looks."""
+    from interaction.language import beyond_repertoire
+
+    for text in ("低下身子", "伏低", "趴下"):
+        assert [(a.verb, a.use) for a in parse(text).actions] == [("PutDown", "body")], text
+    for text in ("匍匐前进", "蹲着走两米", "猫着腰走", "趴着走"):
+        (down, walk) = parse(text).actions
+        assert (down.verb, down.use, walk.verb, walk.direction) == ("PutDown", "body", "Move", "forward"), text
+    assert parse("蹲着走两米").actions[1].distance == {"m": 2}
+    for text in ("抬起头", "低下头", "把头抬起来"):
+        assert beyond_repertoire(text), text
+    assert beyond_repertoire("抬起头看看") is None and verbs("抬起头看看") == ["Observe"]
+
+
+def test_staying_watching_and_dashing():
+    """去a306待一分钟 stays there 60 s (待 was lost); 转一圈看看 looks all round (it asked a direction);
+    注意左边 looks left, 警戒 all round (no order); 向前冲 is fast forward; 安静地, 静静地 are manner."""
+    def acts(text):
+        return [(a.verb, a.duration_s, a.direction, a.target and a.target.name) for a in parse(text).actions]
+
+    assert acts("去a306待一分钟") == [("Move", None, None, "a306"), ("Keep", 60, None, None)]
+    assert acts("待十秒") == acts("等待十秒") == [("Keep", 10, None, None)]
+    assert verbs("待命") == verbs("原地待命") == ["Keep"]
+    assert verbs("转一圈看看") == verbs("环顾四周") == ["Observe"]
+    assert verbs("原地转一圈") == ["Turn"] and parse("原地转一圈").needs == ["direction"]
+    assert acts("注意左边") == [("Observe", None, "left", None)]
+    assert verbs("警戒") == verbs("保持警戒") == ["Observe"]
+    a = parse("往前冲三米").actions[0]
+    assert (a.verb, a.direction, a.distance, a.speed) == ("Move", "forward", {"m": 3}, {"level": "fast"})
+    assert acts("静静地前进") == acts("前进")
