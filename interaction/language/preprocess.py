@@ -230,6 +230,14 @@ WATCH = re.compile(r"(?:^|(?<=,)|(?<=然后))(?:注意|留意|盯住|盯着)(左
                    r"|(?:^|(?<=,)|(?<=然后))(?:保持)?(?:警戒|戒备|警惕)(?:周围|四周)?")
 # 向前冲, 往前冲三米: forward, fast (no order)
 DASH = re.compile(r"(?:向前|往前|朝前)冲(?:过去)?")
+# 去a303看看然后回来报告: come back (the report is the camera's; it looked for a thing named 报告)
+BACK_TO_REPORT = re.compile(r"(回来|回去|返回)(?:向我|跟我|给我)?(?:报告|汇报)(?:一下)?(?:情况)?")
+# 站在门口, 站到电梯口: go there (no order); 站在这里 and 站在原地 are stops
+STAND_AT = re.compile(r"(?:^|(?<=,)|(?<=然后))站(?:在|到)(?!这里|这儿|这|原地|此处|那)([^,然再]{1,10}?)(?=$|,|然后|再)")
+STAND_HERE = re.compile(r"站(?:在)?(?:这里|这儿|原地|此处)(?:不动|别动|不要动)?")
+# 搜索整层楼, 把这层楼都查一遍: every room on the floor (整层楼 was a place nobody knew)
+WHOLE_FLOOR = re.compile(r"(?:搜索|检查|查看|巡查|排查|搜查|查)(?:一遍|一下)?(?:整层楼|整个楼层|整层|这层楼|这一层|本层)"
+                         r"|把(?:整层楼|整个楼层|这层楼|这一层|本层)(?:都|全部)?(?:搜索|检查|查看|巡查|排查|搜查|查|搜)(?:一遍|一下)?")
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -288,6 +296,7 @@ def normalise(text: str) -> str:
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = ROOM_RANGE.sub(_room_range, t)
+    t = BACK_TO_REPORT.sub(r"\1", t)
     t = REPORT_SCENE.sub(lambda m: "观察" + (m.group(1) or "周围") + "情况", t)
     t = DELAY_FIRST.sub(r"等待\1,", t)
     t = MIDDLE_OF.sub(r"\1", t)
@@ -321,6 +330,8 @@ def normalise(text: str) -> str:
     t = LOOK_ROUND.sub("环顾四周", t)
     t = WATCH.sub(lambda m: "看看" + m.group(1) if m.group(1) else "环顾四周", t)
     t = DASH.sub("快速前进", t)
+    t = STAND_AT.sub(r"去\1", STAND_HERE.sub("停下", t))
+    t = WHOLE_FLOOR.sub("检查各房间", t)
     t = CAREFUL.sub(r"\1", t)
     t = CARRY_OUT.sub(lambda m: f"拿起{m.group(1)}然后离开{m.group(2) or ''}然后放下", t)
     t = BA_MOVE_TO.sub(r"\1放到", CARRY_TO.sub(r"把\2\1到", t))

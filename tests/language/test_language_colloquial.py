@@ -452,3 +452,13 @@ def test_staying_watching_and_dashing():
     a = parse("往前冲三米").actions[0]
     assert (a.verb, a.direction, a.distance, a.speed) == ("Move", "forward", {"m": 3}, {"level": "fast"})
     assert acts("静静地前进") == acts("前进")
+
+
+def test_coming_back_to_report_standing_somewhere_and_the_whole_floor():
+    """去a303看看然后回来报告 comes back (报告 was a thing to walk back from); 站在电梯口 goes there and
+    站在原地不动 stops (no order); 搜索整层楼, 把这层楼都查一遍 look in every room (整层楼 was a place)."""
+    assert verbs("去a303看看然后回来报告") == verbs("去a303看看然后回来汇报情况") == ["Move", "Observe", "MoveBack"]
+    assert [(a.verb, a.target.name) for a in parse("站到电梯口").actions] == [("Move", "电梯口")]
+    assert verbs("站在原地不动") == verbs("站在这里") == ["Stop"]
+    for text in ("搜索整层楼", "把这层楼都查一遍", "检查整层楼"):
+        assert [(a.verb, a.target and a.target.name) for a in parse(text).actions] == [("Observe", "各房间")], text
