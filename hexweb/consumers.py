@@ -144,6 +144,7 @@ class RobotConsumer(AsyncWebsocketConsumer):
             await self._send({"type": "ack", "ack": body["seq"]})
         if rec:
             await dispatch.broadcast({"type": "interaction", "interaction": rec})
+            await dispatch.after_check(self.robot_id, rec)      # 如果发现…就…: what follows the look
 
     async def _on_telemetry(self, body):
         tel = body.get("telemetry") or {}

@@ -160,9 +160,60 @@ async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: s
         command = await run_cpu(understand, "去" + place)
         return await answer_route(robot_id, dataclasses.replace(command, text=text), source=source, mode=mode,
                                   transcript=transcript)
+    cond = await run_cpu(_asked, "condition", text)
+    if cond is not None:        # 如果发现爆炸物就剪断电线: the look now, the cut once it has seen one
+        return await submit_conditional(robot_id, cond, text=text, source=source, mode=mode, transcript=transcript)
     command = await run_cpu(understand, text, robot_id)
     return await submit_command(robot_id, command, text=text, source=source, mode=mode,
                                 transcript=transcript)
+
+
+def then_key(iid: int) -> str:
+    return f"hex:then:{iid}"
+
+
+async def submit_conditional(robot_id: str, cond, *, text: str, source: str = "text", mode: str = "combined",
+                             transcript: dict | None = None) -> dict:
+    """An order on a condition (``interaction.language.Condition``): the check (the look, after what
+    leads to it) is planned and sent now under the words said; what follows is kept with its
+    record and sent when the robot reports the look (``after_check``), or refused then."""
+    check = dataclasses.replace(await run_cpu(understand, cond.check, robot_id), text=text)
+    record = await submit_command(robot_id, check, text=text, source=source, mode=mode, transcript=transcript)
+    if cond.then and record.get("status") == "queued":
+        cache.set(then_key(record["id"]), {"thing": cond.thing, "then": cond.consequence(), "absent": cond.absent,
+                                           "source": source, "mode": mode}, timeout=24 * 3600)
+    return record
+
+
+def _seen(record: dict, thing: str) -> bool:
+    """Whether the record's last look found what it looked for."""
+    looks = [a for a in record.get("actions") or [] if a.get("type") == "observe"]
+    return bool(looks) and looks[-1].get("status") == "done" and bool((looks[-1].get("result") or {}).get("found"))
+
+
+async def after_check(robot_id: str, record: dict) -> dict | None:
+    """Once the check of an order on a condition has ended: what follows is sent when the look
+    found the thing (for 如果没有…, when it did not), or recorded as refused with why; None when the
+    record is no such check, or has not ended."""
+    if record.get("status") not in ("done", "failed", "cancelled"):
+        return None
+    key = then_key(record["id"])
+    pending = cache.get(key)
+    if pending is None or not cache.delete(key):
+        return None         # no check, or another report of it got there first
+    thing, then = pending["thing"], pending["then"]
+    seen = _seen(record, thing)
+    looked = any(a.get("type") == "observe" and a.get("status") in ("done", "failed")
+                 for a in record.get("actions") or [])
+    if record["status"] == "cancelled" or not looked:
+        reason = f"检查{thing}没有完成，未执行：{then}。the check did not finish; not done: {then}"
+    elif seen == pending.get("absent", False):
+        reason = (f"发现了{thing}，未执行：{then}。{thing} was seen; not done: {then}" if seen else
+                  f"没有发现{thing}，未执行：{then}。no {thing} seen; not done: {then}")
+    else:
+        return await submit_text(robot_id, then, source=pending["source"], mode=pending["mode"])
+    return await record_rejection(robot_id, await run_cpu(understand, then), reason,
+                                  source=pending["source"], mode=pending["mode"])
 
 
 async def submit_command(robot_id: str, command: Command, *, text: str | None = None,

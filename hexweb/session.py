@@ -276,6 +276,12 @@ class ConsoleSession:
                 record = await dispatch.answer_route(self.robot_id, ev.command, source=ev.source or source,
                                                      mode=ev.mode.value, transcript=transcript)
                 await self.send({"type": "route", "interaction": record, "event": data})
+            elif ev.kind == "conditional":        # the check now; dispatch keeps what follows it
+                await self._require_robot()
+                record = await dispatch.submit_text(self.robot_id, ev.command.text, source=ev.source or source,
+                                                    mode=ev.mode.value, transcript=transcript)
+                await self.send({"type": "dispatched", "interaction": record,
+                                 "brackets": ev.command.to_brackets(), "event": data})
             elif ev.kind == "resume":
                 await self._require_robot()
                 record = await dispatch.resume(self.robot_id, text or "继续", source=ev.source or source,

@@ -62,6 +62,9 @@ Dialogue:
   ``confirm()``/``cancel()`` do the same as OK and ThumbDown; with nothing
   pending they answer ``info``, never a robot action, except a spoken 取消
   (``cancel_stops``), which then cancels what the robot is doing: the Stop.
+- An order on a condition (如果发现爆炸物就剪断电线; ``language.condition``) is a
+  ``conditional`` event whose command is the check (the look) under the words
+  said; the host sends the look and, once the robot has seen the thing, the rest.
 - A new Command (from any channel) while something is pending cancels the
   pending one (``cancelled``, superseded) and is handled instead; an utterance
   that is no instruction is rejected and leaves the pending one waiting.
@@ -90,7 +93,7 @@ _DIALOGUE = json.loads((Path(__file__).with_name("data") / "dialogue.json").read
 _MSG = _DIALOGUE["messages"]
 
 EVENT_KINDS = ("dispatch", "ask", "confirm_request", "rejected", "cancelled", "mode", "ack", "info", "query",
-               "where", "resume")
+               "where", "resume", "conditional")
 DESTRUCTIVE_VERBS = tuple(_DIALOGUE["confirm"]["verbs"])
 
 # Replies are matched whole, after dropping punctuation and polite fillers.
@@ -250,6 +253,13 @@ class InteractionSession:
         if said is not None and self._pending is not None and self._pending.stage == "ask":
             p, self._pending = self._pending, None
             return events + self._submit(answer(p.command, direction=said), "speech", parsed=p.parsed or p.command)
+        cond = _language().condition(text)
+        if cond is not None:
+            # 如果发现爆炸物就剪断电线: the host sends the look now and the rest once it has seen one
+            check = replace(self._parse_text(cond.check), text=text)
+            events += self._supersede()
+            return events + [self._event("conditional", _MSG["conditional"].format(thing=cond.thing, then=cond.then or "报告"),
+                                         command=check, source="speech")]
         parsed = self._parse_text(text)
         if parsed.error is not None:
             return events + [self._rejected(parsed, "speech")]

@@ -78,6 +78,25 @@ def test_it_is_the_thing_just_spoken_of_and_cancel_stops_the_robot(robot):
     asyncio.run(go())
 
 
+def test_an_order_on_a_condition_in_the_console_looks_first(robot):
+    """如果发现爆炸物就后退一米 in the console: the look is dispatched under the words said; with no
+    爆炸物 in view, the walk back is recorded as not done, and the console is told."""
+    async def go():
+        async with Console(robot) as c:
+            await c.expect("state")
+            await c.send({"type": "command", "text": "如果发现爆炸物就后退一米", "robot": "sim-1"})
+            sent = await c.expect("dispatched")
+            assert sent["event"]["kind"] == "conditional" and "爆炸物" in sent["event"]["text"]
+            look = sent["interaction"]
+            assert look["text"] == "如果发现爆炸物就后退一米"
+            assert [a["type"] for a in look["plan"]["actions"]] == ["observe"]
+            refused = await c.expect("interaction", where=lambda m: m["interaction"]["id"] > look["id"]
+                                     and m["interaction"]["status"] == "rejected")
+            assert "没有发现爆炸物" in refused["interaction"]["reason"]
+
+    asyncio.run(go())
+
+
 def test_missing_direction_asks_then_times_out_and_is_recorded(robot):
     async def go():
         async with Console(robot) as c:

@@ -165,3 +165,47 @@ def test_command_sent_while_robot_offline_is_delivered_on_reconnect(host):
     host.start_agent("sim-1", "--camera-hz", "0", "--world", "flat")
     final = host.wait_status(rec["id"], timeout=120)
     assert final["status"] == "done", final
+
+
+def _after(host, iid, timeout=60):
+    """The next interaction recorded after ``iid`` (the one an order on a condition sends on)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        status, rec = host.request("GET", f"/api/commands/{iid + 1}")
+        if status == 200:
+            return rec
+        time.sleep(0.2)
+    raise AssertionError(f"nothing recorded after {iid}\n{host.agent_log()}")
+
+
+def test_an_order_on_a_condition_waits_for_what_the_look_sees(robot):
+    """如果发现爆炸物就后退一米: the look is sent first; the flat world has no 爆炸物, so the walk back is
+    recorded as refused (it walked at once). Facing the 可疑包裹, 如果看到可疑包裹就右转30度 turns once
+    the look has seen it."""
+    host = robot
+    status, rec = host.request("POST", "/api/commands", {"text": "如果发现爆炸物就后退一米", "robot": "sim-1"})
+    assert status == 201 and [a["type"] for a in rec["plan"]["actions"]] == ["observe"], rec
+    assert rec["command"]["text"] == "如果发现爆炸物就后退一米"
+    p0 = pose(host)
+    assert host.wait_status(rec["id"])["status"] == "failed"
+    refused = _after(host, rec["id"])
+    assert refused["status"] == "rejected" and "没有发现爆炸物" in refused["reason"], refused
+    assert refused["command"]["actions"][0]["verb"] == "MoveBack" and refused["plan"] is None
+    p1 = settle(host)
+    assert math.hypot(p1["x"] - p0["x"], p1["y"] - p0["y"]) < 0.1       # it did not walk back
+
+    bearing = math.degrees(math.atan2(0.9 - p1["y"], 1.5 - p1["x"]))     # the flat world's 可疑包裹
+    turn = (bearing - p1["yaw"] + 180) % 360 - 180
+    if abs(turn) > 3:
+        assert run(host, f"{'左' if turn > 0 else '右'}转{abs(turn):.0f}度")["status"] == "done"
+    yaw0 = settle(host)["yaw"]
+    status, rec = host.request("POST", "/api/commands", {"text": "如果看到可疑包裹就右转30度", "robot": "sim-1"})
+    assert status == 201, rec
+    check = host.wait_status(rec["id"])
+    assert check["status"] == "done" and check["actions"][-1]["result"]["found"], check
+    then = _after(host, rec["id"])
+    assert then["command"]["actions"][0]["verb"] == "Turn", then
+    done = host.wait_status(then["id"])
+    assert done["status"] == "done", done
+    turned = (settle(host)["yaw"] - yaw0 + 180) % 360 - 180
+    assert turned == pytest.approx(-30, abs=8)

@@ -276,6 +276,17 @@ def test_cancel_with_nothing_pending_stops_what_the_robot_does(clock):
     only(s.on_text("取消"), "cancelled")
 
 
+def test_an_order_on_a_condition_is_a_conditional_event_with_the_look(clock):
+    """如果发现爆炸物就剪断电线: no confirmation for the cut yet, no dispatch of it: a ``conditional``
+    event whose command is the look, under the words said (the host keeps the cut for later)."""
+    s = session(clock)
+    ev = only(s.on_text("如果发现爆炸物就剪断电线"), "conditional")
+    assert ev.command.text == "如果发现爆炸物就剪断电线" and "爆炸物" in ev.text and "剪断电线" in ev.text
+    assert [(a.verb, a.object.name) for a in ev.command.actions] == [("Observe", "爆炸物")]
+    only(s.on_text("张开夹钳"), "confirm_request")
+    assert kinds(s.on_text("要是没有人的话就进去")) == ["cancelled", "conditional"]   # it supersedes
+
+
 def test_rock_repeats_the_last_command(clock):
     s = session(clock)
     only(s.on_posture("Rock", t=1.0), "info")

@@ -1,0 +1,99 @@
+"""Orders on a condition: 如果发现爆炸物就剪断电线, 去a306检查有没有危险品如果有就把它放进防爆罐.
+
+A Command has no place for a condition (spec/commands.md), and the robot cannot know what it
+will see. So the utterance is cut in two: a check (look for the thing, after whatever leads
+to it) that is sent at once, and what to do next, which the host sends only when the check's
+look has found the thing (or, for 如果没有, has not). ``condition`` does the cutting; the host
+keeps the rest until the robot reports the look.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from typing import Optional
+
+from .preprocess import normalise
+
+_IF = r"(?:如果|要是|假如|假若|倘若|若是|万一|一旦|若)"
+_SEE = r"(?:发现|看到|看见|检测到|探测到|找到|有|存在)"
+_THEN = r"(?:的话)?,?(?:就|则|那么|那就|便|那|,)"
+# 如果(在a306)发现爆炸物就剪断电线, 要是没有人的话就进去, 如果有就把它放进防爆罐
+IF_SEEN = re.compile(r"^(?P<pre>.*?),?" + _IF + r"(?P<where>(?:在|到)[^,]{1,10}?)?(?P<neg>没有|没|未)?" + _SEE +
+                     r"(?:了)?(?P<thing>[^,就则那便]{0,12}?)" + _THEN + r"(?P<then>[^,].*)$")
+# 发现可疑包裹后剪断电线, 看到危险品以后就把它放进防爆罐
+WHEN_SEEN = re.compile(r"^(?P<pre>.*?),?(?:发现|看到|看见|检测到|找到)(?:了)?(?P<thing>[^,后]{1,12}?)(?:以后|之后|后),?"
+                       r"(?:就|立即|马上|立刻)?(?P<then>[^,].*)$")
+# 有危险品的话就拿起来
+HAS_THEN = re.compile(r"^(?P<pre>.*?),?有(?P<thing>[^,]{1,12}?)的话,?(?:就)?(?P<then>[^,].*)$")
+
+
+# 发现可疑包裹后立即报告: what the look shows is the report; nothing more to send
+_REPORT = re.compile(r"^(?:立即|马上|立刻)?(?:报告|汇报|通知我|告诉我|提醒我|报警)(?:一下)?$")
+# the verbs whose action is about a thing: 有危险品的话就拿起来 picks up the 危险品
+_ON_A_THING = ("PickUp", "Take", "Cut", "Clamp", "TakeOut")
+
+
+@dataclass(frozen=True)
+class Condition:
+    """``check``: the words to send now (ends looking for ``thing``); ``then``: the words to send
+    once the look has found it (``absent``: once it has not); empty when the look is all."""
+
+    check: str
+    thing: str
+    then: str
+    absent: bool = False
+
+    def consequence(self) -> str:
+        """``then`` as it is to be understood: the thing written in for 它, or where an action about
+        a thing names none (拿起来 → 把危险品拿起来)."""
+        from .anaphora import PRONOUN
+        from .pipeline import parse
+
+        if not self.then or self.absent:
+            return self.then
+        if PRONOUN.search(self.then):
+            return PRONOUN.sub(self.thing, self.then)
+        for said in (self.then, "把" + self.thing + self.then, self.then + self.thing):
+            if not any(a.verb in _ON_A_THING and a.object is None for a in parse(said).actions):
+                return said
+        return self.then
+
+
+def condition(text: str) -> Optional[Condition]:
+    """The condition ``text`` says its order hangs on, or None for an order without one."""
+    t = normalise(text or "").replace(" ", "")
+    m = IF_SEEN.match(t)
+    if m is None:
+        m = WHEN_SEEN.match(t) or HAS_THEN.match(t)
+    if m is None:
+        return None
+    parts = m.groupdict()
+    pre = (parts.get("pre") or "").strip(",")
+    pre = re.sub(r"(?:然后|再|接着)$", "", pre)
+    thing = (parts.get("thing") or "").strip()
+    then = parts["then"].strip(",")
+    where = parts.get("where") or ""
+    if not thing:
+        thing = _looked_for(pre)        # 去a306检查有没有危险品,如果有就…: the thing the check looks for
+        if not thing:
+            return None
+    lead = (pre + ",") if pre else ""
+    if where:
+        lead += "去" + where[1:] + ","
+    looks = bool(pre) and _looked_for(pre) == thing
+    check = pre if looks and not where else lead + "寻找" + thing
+    if _REPORT.match(then):
+        then = ""
+    return Condition(check=check, thing=thing, then=then, absent=bool(parts.get("neg")))
+
+
+def _looked_for(text: str) -> Optional[str]:
+    """The thing the last look of ``text`` looks for (检查有没有危险品 → 危险品), else None."""
+    if not text:
+        return None
+    from .pipeline import parse
+
+    for a in reversed(parse(text).actions):
+        if a.verb == "Observe" and a.object is not None:
+            return a.object.name
+    return None

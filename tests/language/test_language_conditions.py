@@ -1,0 +1,34 @@
+"""Orders on a condition, cut into the look to send now and what to send once it has seen."""
+from interaction.language import condition, parse
+
+
+def test_the_look_comes_first_and_the_order_after():
+    c = condition("如果发现爆炸物就剪断电线")
+    assert (c.check, c.thing, c.then, c.absent) == ("寻找爆炸物", "爆炸物", "剪断电线", False)
+    assert [(a.verb, a.object.name) for a in parse(c.check).actions] == [("Observe", "爆炸物")]
+    c = condition("如果在a306发现危险品就把它放进防爆罐")
+    assert [a.verb for a in parse(c.check).actions] == ["Move", "Observe"]
+    assert c.consequence() == "把危险品放进防爆罐"
+    c = condition("前进三米,如果看到箱子就停下")
+    assert [a.verb for a in parse(c.check).actions] == ["Move", "Observe"] and c.then == "停下"
+
+
+def test_a_check_already_said_is_the_look_and_if_there_is_one_is_its_thing():
+    """去a306检查有没有危险品如果有就把它放进防爆罐: the check as said (no second look)."""
+    c = condition("去a306检查有没有危险品如果有就把它放进防爆罐")
+    assert (c.check, c.thing) == ("去a306检查有没有危险品", "危险品")
+    assert [(a.verb, a.object and a.object.name) for a in parse(c.consequence()).actions] == [("Take", "危险品")]
+
+
+def test_other_ways_of_saying_it_and_what_they_leave_out():
+    """看到…以后就…, 有…的话就…, 要是没有…就… (absent); 立即报告 leaves nothing more to send; an action
+    about a thing that names none is about the thing looked for."""
+    assert condition("看到危险品以后就把它放进防爆罐").thing == "危险品"
+    c = condition("有危险品的话就拿起来")
+    assert c.consequence() == "把危险品拿起来"
+    assert condition("如果看到电线就剪断").consequence() == "把电线剪断"
+    c = condition("要是没有人的话就进去")
+    assert (c.thing, c.absent, c.consequence()) == ("人", True, "进去")
+    assert condition("发现可疑包裹后立即报告").then == ""
+    for text in ("去a306拿起危险品", "检查有没有人", "你有电吗", "如果可以的话去a301", "前进三米"):
+        assert condition(text) is None, text
