@@ -69,7 +69,7 @@ HEAD_LOOK = re.compile(r"(?:抬头|低头|仰头|抬起头|低下头)(?:来)?(?=
 # 复位, 恢复初始姿态: the robot's own resting pose, said as its parts (each one already so is
 # nothing to do): the speculum in, both limbs down, the body up (收回窥镜,放下双臂,站起来)
 RESET = re.compile(r"(?:(?<=^)|(?<=,)|(?<=然后)|(?<=再))(?:全部|全身|整体)?"
-                   r"(?:复位|归位|恢复(?:到)?(?:初始|原始|默认|正常|站立|原来)的?(?:姿态|姿势|状态|样子)?|"
+                   r"(?:复位|归位|初始化|重置|恢复(?:到)?(?:初始|原始|默认|正常|站立|原来)的?(?:姿态|姿势|状态|样子)?|"
                    r"恢复(?:姿态|姿势|原状)|回到初始(?:的)?(?:姿态|姿势|状态))(?:一下)?(?=$|,|然后|再)")
 
 # 沿着走廊一直走, 顺着过道往前走: along the way with nowhere said and no distance goes to its end
@@ -238,6 +238,14 @@ STAND_HERE = re.compile(r"站(?:在)?(?:这里|这儿|原地|此处)(?:不动|�
 # 搜索整层楼, 把这层楼都查一遍: every room on the floor (整层楼 was a place nobody knew)
 WHOLE_FLOOR = re.compile(r"(?:搜索|检查|查看|巡查|排查|搜查|查)(?:一遍|一下)?(?:整层楼|整个楼层|整层|这层楼|这一层|本层)"
                          r"|把(?:整层楼|整个楼层|这层楼|这一层|本层)(?:都|全部)?(?:搜索|检查|查看|巡查|排查|搜查|查|搜)(?:一遍|一下)?")
+# 带我去a306, 领我们到电梯: go there (the operator follows the camera; it was no order)
+LEAD_ME = re.compile(r"(?:带|领)(?:我|我们)(?=去|到|前往)")
+# 你能看到包裹吗, 看得见危险品吗: look for it from here (it walked up to the 包裹 first)
+CAN_SEE = re.compile(r"^(?:你)?(?:能|可以)?(?:看到|看见|看得到|看得见|瞧见)([^,]{1,12}?)(?:吗|没有|了吗)$")
+# 打开摄像头: the camera is always on; let it show what is there (it was a Loosen of the camera).
+# 放大 alone is the picture's (beyond, as 停止录像 is: the camera streams all the time; it was a Stop)
+CAMERA_ON = re.compile(r"(?:打开|开启|启动)(?:摄像头|相机|摄像机|镜头)")
+ZOOM = re.compile(r"^(放大|缩小|拉近|拉远)(?:一点|一下|点)?$")
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -332,6 +340,9 @@ def normalise(text: str) -> str:
     t = DASH.sub("快速前进", t)
     t = STAND_AT.sub(r"去\1", STAND_HERE.sub("停下", t))
     t = WHOLE_FLOOR.sub("检查各房间", t)
+    t = LEAD_ME.sub("", t)
+    t = CAN_SEE.sub(r"寻找\1", t)
+    t = CAMERA_ON.sub("观察", ZOOM.sub(r"\1画面", t))
     t = CAREFUL.sub(r"\1", t)
     t = CARRY_OUT.sub(lambda m: f"拿起{m.group(1)}然后离开{m.group(2) or ''}然后放下", t)
     t = BA_MOVE_TO.sub(r"\1放到", CARRY_TO.sub(r"把\2\1到", t))

@@ -462,3 +462,34 @@ def test_coming_back_to_report_standing_somewhere_and_the_whole_floor():
     assert verbs("站在原地不动") == verbs("站在这里") == ["Stop"]
     for text in ("搜索整层楼", "把这层楼都查一遍", "检查整层楼"):
         assert [(a.verb, a.target and a.target.name) for a in parse(text).actions] == [("Observe", "各房间")], text
+
+
+def test_questions_of_the_way_the_floor_and_the_clamp():
+    """离a306还有多远, 到a306要多久, a306在几楼 ask the way (离a306还 was the place; 多久 a thing); 你在几楼
+    asks where the robot is; 夹钳里有东西吗 asks its state (a look for 东西)."""
+    from interaction.language import route_query, status_query, where_query
+
+    for text in ("离a306还有多远", "到a306要多久", "去a306需要多长时间", "a306在几楼"):
+        assert route_query(text) == "a306", text
+    assert where_query("你在几楼") and where_query("你现在在哪个房间")
+    for text in ("夹钳里有东西吗", "手里有东西吗", "有没有夹着东西"):
+        assert status_query(text), text
+    assert not status_query("前面有东西吗") and verbs("前面有东西吗") == ["Observe"]
+
+
+def test_leading_looking_from_here_and_the_camera():
+    """带我去a306 goes there (no order); 你能看到包裹吗 looks for it from here (it walked up to it);
+    打开摄像头 looks (a Loosen of the camera); 停止录像 (a Stop), 放大, 关闭摄像头, 跟我来 ask what the
+    robot cannot do (the camera streams all the time), while 把包裹放到大门口 and 拿起充电器 do not."""
+    from interaction.language import beyond_repertoire
+
+    assert [(a.verb, a.target.name) for a in parse("带我去a306").actions] == [("Move", "a306")]
+    for text in ("你能看到包裹吗", "看得见包裹吗", "你看到包裹了吗"):
+        assert [(a.verb, a.object.name) for a in parse(text).actions] == [("Observe", "包裹")], text
+    assert verbs("打开摄像头") == ["Observe"]
+    for text, word in (("放大", "放大画面"), ("关闭摄像头", "关闭摄像头"), ("跟我来", "跟我来"), ("去充电", "去充电"),
+                       ("停止录像", "停止录像")):
+        assert beyond_repertoire(text) == word, text
+    for text in ("把包裹放到大门口", "把包裹放大门口", "拿起充电器", "初始化"):
+        assert beyond_repertoire(text) is None, text
+    assert verbs("初始化") == verbs("复位")
