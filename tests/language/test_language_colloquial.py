@@ -493,3 +493,10 @@ def test_leading_looking_from_here_and_the_camera():
     for text in ("把包裹放到大门口", "把包裹放大门口", "拿起充电器", "初始化"):
         assert beyond_repertoire(text) is None, text
     assert verbs("初始化") == verbs("复位")
+
+
+def test_carrying_and_throwing_away_say_a_thing():
+    """搬箱子, 用两只手搬包裹 pick up (no order); 把包裹扔了 sets it down (no order)."""
+    assert [(a.verb, a.object.name) for a in parse("搬箱子").actions] == [("PickUp", "箱子")]
+    assert [a.verb for a in parse("用两只手搬包裹").actions] == ["PickUp"]
+    assert [(a.verb, a.object.name) for a in parse("把包裹扔了").actions] == [("PutDown", "包裹")]
