@@ -82,17 +82,20 @@ def previous_key(robot_id: str) -> str:
     return f"hex:previous:{robot_id}"
 
 
+THING_KEPT_S = 3600      # a 它 an hour after the thing was named is no longer about it
+
+
 def thing_key(robot_id: str) -> str:
     return f"hex:thing:{robot_id}"
 
 
 def remember_thing(robot_id: str, command: Command) -> None:
-    """After a command is sent, keep the thing it spoke of last, for a later 它 (把它放下)."""
+    """After a command is sent, keep the thing it spoke of last, for a later 它 (把它放下), for an hour."""
     from interaction.language import antecedent
 
     thing = antecedent(command)
     if thing:
-        cache.set(thing_key(robot_id), thing, timeout=None)
+        cache.set(thing_key(robot_id), thing, timeout=THING_KEPT_S)
 
 
 def planning_state(robot_id: str) -> dict | None:

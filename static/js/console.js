@@ -183,7 +183,12 @@ link.on("link", (m) => { if (m.robot === state.robot) setLink(m.connected); });
 link.on("telemetry", (m) => { if (m.robot === state.robot) { setLink(true); showTelemetry(m.telemetry); } });
 link.on("camera", (m) => { if (m.robot === state.robot) $("camera").src = `data:image/jpeg;base64,${m.jpeg}`; });
 link.on("interaction", (m) => { if (!state.interaction || m.interaction.id >= state.interaction.id) showInteraction(m.interaction); else addHistory(m.interaction); });
-link.on("dispatched", (m) => { clearPrompt(); showInteraction({ ...m.interaction, brackets: m.brackets }); });
+link.on("dispatched", (m) => {
+  clearPrompt();
+  showInteraction({ ...m.interaction, brackets: m.brackets });
+  // 如果发现…就…: the look is sent; say what follows it, and on what
+  if (m.event && m.event.kind === "conditional") say(m.event.text);
+});
 link.on("route", (m) => showInteraction(m.interaction));
 link.on("ask", (m) => prompt(m.text || m.prompt || "请指向目标方向", false));
 link.on("confirm_request", (m) => prompt(m.text || m.prompt || "确认执行？", true));

@@ -98,3 +98,18 @@ def test_asking_the_way_draws_the_route_and_sends_nothing(page, robot):
     _, recs = host.request("GET", "/api/commands?limit=5")
     (rec,) = [r for r in recs["results"] if r["robot"] == "route-1"]
     assert rec["status"] == "answered" and rec["actions"] == []
+
+
+def test_an_order_on_a_condition_says_what_waits_on_the_look(page, robot):
+    """如果发现爆炸物就后退一米 typed in the console: the look is shown as sent and the messages say
+    what waits on it; with no 爆炸物 in the flat world, the walk back shows as refused, with why."""
+    login(page, robot)
+    page.wait_for_function("document.getElementById('link').dataset.state === 'on'", timeout=30000)
+    page.fill("#command-text", "如果发现爆炸物就后退一米")
+    page.press("#command-text", "Enter")
+    page.wait_for_function("document.getElementById('messages').textContent.includes('先寻找爆炸物')", timeout=30000)
+    page.wait_for_selector("#plan li[data-type='observe']", timeout=30000)
+    page.wait_for_function(
+        "document.getElementById('command-status').textContent.includes('没有发现爆炸物')", timeout=60000)
+    assert page.get_attribute("#command-status", "data-status") == "rejected"
+    assert "后退一米" in page.text_content("#command-status")
