@@ -176,12 +176,16 @@ def then_key(iid: int) -> str:
 
 
 async def submit_conditional(robot_id: str, cond, *, text: str, source: str = "text", mode: str = "combined",
-                             transcript: dict | None = None) -> dict:
+                             transcript: dict | None = None, check: Command | None = None,
+                             fused: Command | None = None, posture: dict | None = None) -> dict:
     """An order on a condition (``interaction.language.Condition``): the check (the look, after what
-    leads to it) is planned and sent now under the words said; what follows is kept with its
-    record and sent when the robot reports the look (``after_check``), or refused then."""
-    check = dataclasses.replace(await run_cpu(understand, cond.check, robot_id), text=text)
-    record = await submit_command(robot_id, check, text=text, source=source, mode=mode, transcript=transcript)
+    leads to it; ``check`` when the console parsed it, ``fused`` with a pointing) is planned and sent
+    now under the words said; what follows is kept with its record and sent when the robot
+    reports the look (``after_check``), or refused then."""
+    if check is None:
+        check = dataclasses.replace(await run_cpu(understand, cond.check, robot_id), text=text)
+    record = await submit_command(robot_id, check, text=text, source=source, mode=mode, transcript=transcript,
+                                  fused=fused, posture=posture)
     if cond.then and record.get("status") == "queued":
         cache.set(then_key(record["id"]), {"thing": cond.thing, "then": cond.consequence(), "absent": cond.absent,
                                            "source": source, "mode": mode}, timeout=24 * 3600)

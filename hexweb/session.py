@@ -278,8 +278,14 @@ class ConsoleSession:
                 await self.send({"type": "route", "interaction": record, "event": data})
             elif ev.kind == "conditional":        # the check now; dispatch keeps what follows it
                 await self._require_robot()
-                record = await dispatch.submit_text(self.robot_id, ev.command.text, source=ev.source or source,
-                                                    mode=ev.mode.value, transcript=transcript)
+                from interaction.language import condition
+
+                cond = await run_cpu(condition, ev.command.text)
+                record = await dispatch.submit_conditional(
+                    self.robot_id, cond, text=ev.command.text, source=ev.source or source, mode=ev.mode.value,
+                    transcript=transcript, check=ev.parsed or ev.command,
+                    fused=ev.command if ev.parsed is not None else None,
+                    posture=ev.detection or ({"posture": ev.posture} if ev.posture else None))
                 await self.send({"type": "dispatched", "interaction": record,
                                  "brackets": ev.command.to_brackets(), "event": data})
             elif ev.kind == "resume":

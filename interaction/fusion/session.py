@@ -257,9 +257,16 @@ class InteractionSession:
         if cond is not None:
             # 如果发现爆炸物就剪断电线: the host sends the look now and the rest once it has seen one
             check = replace(self._parse_text(cond.check), text=text)
+            fused, used = check, None
+            if self.mode is Mode.COMBINED and check.deixis is not None:
+                used = self.window.select(t0, t1)       # 如果那边有人就停下 + 1Right: the look that way
+                if used is not None:
+                    fused = fuse(check, used.posture)
             events += self._supersede()
             return events + [self._event("conditional", _MSG["conditional"].format(thing=cond.thing, then=cond.then or "报告"),
-                                         command=check, source="speech")]
+                                         command=fused, parsed=check if used else None, source="speech",
+                                         posture=used.posture if used else None,
+                                         detection=_detection_json(used.detection) if used else None)]
         parsed = self._parse_text(text)
         if parsed.error is not None:
             return events + [self._rejected(parsed, "speech")]

@@ -17,8 +17,8 @@ from .preprocess import normalise
 _IF = r"(?:如果|要是|假如|假若|倘若|若是|万一|一旦|若)"
 _SEE = r"(?:发现|看到|看见|检测到|探测到|找到|有|存在)"
 _THEN = r"(?:的话)?,?(?:就|则|那么|那就|便|那|,)"
-# 如果(在a306)发现爆炸物就剪断电线, 要是没有人的话就进去, 如果有就把它放进防爆罐
-IF_SEEN = re.compile(r"^(?P<pre>.*?),?" + _IF + r"(?P<where>(?:在|到)[^,]{1,10}?)?(?P<neg>没有|没|未)?" + _SEE +
+# 如果(在a306)发现爆炸物就剪断电线, 如果前面有人就停下, 要是没有人的话就进去, 如果有就把它放进防爆罐
+IF_SEEN = re.compile(r"^(?P<pre>.*?),?" + _IF + r"(?P<where>(?!没|未)[^,就则]{1,10}?)??(?P<neg>没有|没|未)?" + _SEE +
                      r"(?:了)?(?P<thing>[^,就则那便]{0,12}?)" + _THEN + r"(?P<then>[^,].*)$")
 # 发现可疑包裹后剪断电线, 看到危险品以后就把它放进防爆罐
 WHEN_SEEN = re.compile(r"^(?P<pre>.*?),?(?:发现|看到|看见|检测到|找到)(?:了)?(?P<thing>[^,后]{1,12}?)(?:以后|之后|后),?"
@@ -78,10 +78,13 @@ def condition(text: str) -> Optional[Condition]:
         if not thing:
             return None
     lead = (pre + ",") if pre else ""
-    if where:
-        lead += "去" + where[1:] + ","
     looks = bool(pre) and _looked_for(pre) == thing
-    check = pre if looks and not where else lead + "寻找" + thing
+    if where[:1] in ("在", "到"):       # 如果在a306发现危险品: go there, then look
+        check = lead + "去" + where[1:] + ",寻找" + thing
+    elif where:                         # 如果前面有人, 如果那边有人 (a pointing says where)
+        check = lead + where + "有没有" + thing
+    else:
+        check = pre if looks else lead + "寻找" + thing
     if _REPORT.match(then):
         then = ""
     return Condition(check=check, thing=thing, then=then, absent=bool(parts.get("neg")))

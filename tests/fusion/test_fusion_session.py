@@ -287,6 +287,15 @@ def test_an_order_on_a_condition_is_a_conditional_event_with_the_look(clock):
     assert kinds(s.on_text("要是没有人的话就进去")) == ["cancelled", "conditional"]   # it supersedes
 
 
+def test_an_order_on_a_condition_looks_where_the_operator_points(clock):
+    """如果那边有人就停下 with 1Right in the window: the look of the conditional event is to the right."""
+    s = session(clock)
+    s.on_posture("1Right", t=99.5)
+    ev = only(s.on_text("如果那边有人就停下", t0=100.0, t1=100.8), "conditional")
+    assert [(a.verb, a.direction, a.object.name) for a in ev.command.actions] == [("Observe", "right", "人")]
+    assert ev.parsed.needs == ["direction"] and ev.posture == "1Right"
+
+
 def test_rock_repeats_the_last_command(clock):
     s = session(clock)
     only(s.on_posture("Rock", t=1.0), "info")

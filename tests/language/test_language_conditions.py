@@ -32,3 +32,17 @@ def test_other_ways_of_saying_it_and_what_they_leave_out():
     assert condition("发现可疑包裹后立即报告").then == ""
     for text in ("去a306拿起危险品", "检查有没有人", "你有电吗", "如果可以的话去a301", "前进三米"):
         assert condition(text) is None, text
+
+
+def test_where_the_thing_may_be_is_looked_at():
+    """如果前面有人就停下 looks ahead; 如果那边有人 needs a pointing for its look (it stopped at once);
+    如果a306里有危险品 looks in a306; 如果左边没有人就左转 turns only when no one is seen."""
+    def look(text):
+        c = condition(text)
+        return [(a.verb, a.direction, a.object and a.object.name, a.target and a.target.name)
+                for a in parse(c.check).actions], c.then, c.absent
+
+    assert look("如果前面有人就停下") == ([("Observe", "forward", "人", None)], "停下", False)
+    assert parse(condition("如果那边有人就停下").check).needs == ["direction"]
+    assert look("如果a306里有危险品就把它放进防爆罐")[0] == [("Observe", None, "危险品", "a306")]
+    assert look("如果左边没有人就左转") == ([("Observe", "left", "人", None)], "左转", True)
