@@ -263,9 +263,9 @@ class InteractionSession:
                 if used is not None:
                     fused = fuse(check, used.posture)
             events += self._supersede()
-            return events + [self._event("conditional", _MSG["conditional"].format(thing=cond.thing, then=cond.then or "报告"),
-                                         command=fused, parsed=check if used else None, source="speech",
-                                         posture=used.posture if used else None,
+            said = _MSG["conditional"].format(thing=cond.thing, then=cond.then or "报告")
+            return events + [self._event("conditional", said, command=fused, parsed=check if used else None,
+                                         source="speech", posture=used.posture if used else None,
                                          detection=_detection_json(used.detection) if used else None)]
         parsed = self._parse_text(text)
         if parsed.error is not None:

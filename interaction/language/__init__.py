@@ -20,5 +20,5 @@ from .pipeline import (Language, ParseError, beyond_repertoire, default_language
                        status_query, where_query)
 from .utterance import Utterance
 
-__all__ = ["Condition", "Language", "ParseError", "Utterance", "antecedent", "condition", "beyond_repertoire", "default_language", "mode_switch",
-           "parse", "refer_back", "route_query", "status_query", "where_query"]
+__all__ = ["Condition", "Language", "ParseError", "Utterance", "antecedent", "beyond_repertoire", "condition",
+           "default_language", "mode_switch", "parse", "refer_back", "route_query", "status_query", "where_query"]

@@ -91,6 +91,7 @@ def _via(m: re.Match) -> str:
         return ""
     return f"去{place}门口然后" if re.fullmatch(r"[a-z]\d{3}", place) else f"去{place}然后"
 
+
 # 离火焰远一点, 离危险品远点: away from the thing, a little (离开火焰一点)
 AWAY_A_LITTLE = re.compile(r"(?<![开远])离([^,离]{1,8}?)(?:远|更远)(?:一)?(?:点|些)(?:儿)?")
 
@@ -347,7 +348,8 @@ def normalise(text: str) -> str:
     t = CARRY_OUT.sub(lambda m: f"拿起{m.group(1)}然后离开{m.group(2) or ''}然后放下", t)
     t = BA_MOVE_TO.sub(r"\1放到", CARRY_TO.sub(r"把\2\1到", t))
     t = AWAY_A_LITTLE.sub(r"离开\1一点", t)
-    t = WAIT_FOR_ME.sub("着", WAIT_AT.sub(r"去\1", WAIT_HERE.sub("", STOP_IN.sub(r"去\1", STOP_AT.sub(r"去\1", STOP_HERE.sub("停下", t))))))
+    t = STOP_IN.sub(r"去\1", STOP_AT.sub(r"去\1", STOP_HERE.sub("停下", t)))
+    t = WAIT_FOR_ME.sub("着", WAIT_AT.sub(r"去\1", WAIT_HERE.sub("", t)))
     t = WAIT_AWHILE.sub(lambda m: m.group(0) if _WAIT_LEAD.match(t[:m.start()]) else "等待", t)
     t = HOLD_STILL.sub("不动", HOLD_THIS.sub("", t))
     t = LOWER_IT.sub("放低", PART_MORE.sub(r"\1\2", t))

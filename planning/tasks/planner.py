@@ -10,8 +10,8 @@ from clingo import Function, String, Symbol
 
 from .errors import PlanningError, zh_reason, zh_step
 from .facts import (ENTRANCE_WORDS, V2_VERBS, Scene, along_the_way, away_from_things, back_to_the_start,
-                    carry_to_places, come_back, command_actions, command_facts, concerns, each_thing, every_room, horizon_hint, limb_nudges, names_thing,
-                    needs_world, place_targets, previous_known, put_back, robot_facts, split_joined_places,
+                    carry_to_places, come_back, command_actions, command_facts, concerns, each_thing, every_room,
+                    horizon_hint, limb_nudges, names_thing, needs_world, place_targets, previous_known, put_back, robot_facts, split_joined_places,
                     split_joined_things, state_facts, timed_pauses, world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser

@@ -227,7 +227,8 @@ def test_the_way_back_after_walking_in_the_command_is_to_where_it_began(world):
             "previous": {"x": 40.0, "y": 8.0, "floor": 3}}
     for text in ("前进两米然后原路返回", "去a306然后回到上一个位置", "拿起包裹然后原路返回"):
         last = actions(parse(text).to_json(), here, world)[-1]
-        assert last["type"] == "follow_path" and last["waypoints"][-1] == [pytest.approx(20.0), pytest.approx(8.0), 3], text
+        assert last["type"] == "follow_path", text
+        assert last["waypoints"][-1] == [pytest.approx(20.0), pytest.approx(8.0), 3], text
     (a,) = actions(parse("原路返回").to_json(), here, world)
     assert a["waypoints"][-1] == [pytest.approx(40.0), pytest.approx(8.0), 3]
     with pytest.raises(PlanningError, match="before its last command"):
