@@ -247,6 +247,8 @@ CAN_SEE = re.compile(r"^(?:你)?(?:能|可以)?(?:看到|看见|看得到|看得
 # 放大 alone is the picture's (beyond, as 停止录像 is: the camera streams all the time; it was a Stop)
 CAMERA_ON = re.compile(r"(?:打开|开启|启动)(?:摄像头|相机|摄像机|镜头)")
 ZOOM = re.compile(r"^(放大|缩小|拉近|拉远)(?:一点|一下|点)?$")
+# 前进两米左右, 右转三十度左右: 左右 after a measure is "about" (it was the left, the measure lost)
+ABOUT = re.compile(r"(?<=[度米步秒分钟层圈])(?:左右|上下)(?![转边侧方面手臂肢])")
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -305,6 +307,7 @@ def normalise(text: str) -> str:
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = ROOM_RANGE.sub(_room_range, t)
+    t = ABOUT.sub("", t)
     t = BACK_TO_REPORT.sub(r"\1", t)
     t = REPORT_SCENE.sub(lambda m: "观察" + (m.group(1) or "周围") + "情况", t)
     t = DELAY_FIRST.sub(r"等待\1,", t)

@@ -500,3 +500,15 @@ def test_carrying_and_throwing_away_say_a_thing():
     assert [(a.verb, a.object.name) for a in parse("搬箱子").actions] == [("PickUp", "箱子")]
     assert [a.verb for a in parse("用两只手搬包裹").actions] == ["PickUp"]
     assert [(a.verb, a.object.name) for a in parse("把包裹扔了").actions] == [("PutDown", "包裹")]
+
+
+def test_about_after_a_measure_is_no_side():
+    """前进两米左右, 右转三十度左右: 左右 after a measure is "about" (前进两米左右 walked left with no
+    distance, 右转三十度左右 turned left)."""
+    def acts(text):
+        return [(a.verb, a.direction, a.angle_deg, a.distance, a.duration_s) for a in parse(text).actions]
+
+    assert acts("前进两米左右") == [("Move", "forward", None, {"m": 2}, None)]
+    assert acts("右转三十度左右") == [("Turn", "right", 30, None, None)]
+    assert acts("等十秒左右") == [("Keep", None, None, None, 10)]
+    assert parse("转个三十度左右").needs == ["direction"]
