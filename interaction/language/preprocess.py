@@ -249,6 +249,8 @@ CAMERA_ON = re.compile(r"(?:打开|开启|启动)(?:摄像头|相机|摄像机|�
 ZOOM = re.compile(r"^(放大|缩小|拉近|拉远)(?:一点|一下|点)?$")
 # 前进两米左右, 右转三十度左右: 左右 after a measure is "about" (it was the left, the measure lost)
 ABOUT = re.compile(r"(?<=[度米步秒分钟层圈])(?:左右|上下)(?![转边侧方面手臂肢])")
+# 往回转, 向回拐: turn round (it was a Move and a Turn, both asking which way)
+TURN_BACK = re.compile(r"(?:往|向|朝)回(?:转|拐)(?:身)?(?!动)")
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -307,6 +309,7 @@ def normalise(text: str) -> str:
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = ROOM_RANGE.sub(_room_range, t)
+    t = TURN_BACK.sub("掉头", t)
     t = ABOUT.sub("", t)
     t = BACK_TO_REPORT.sub(r"\1", t)
     t = REPORT_SCENE.sub(lambda m: "观察" + (m.group(1) or "周围") + "情况", t)

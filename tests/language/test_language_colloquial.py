@@ -512,3 +512,4 @@ def test_about_after_a_measure_is_no_side():
     assert acts("右转三十度左右") == [("Turn", "right", 30, None, None)]
     assert acts("等十秒左右") == [("Keep", None, None, None, 10)]
     assert parse("转个三十度左右").needs == ["direction"]
+    assert verbs("往回转") == verbs("向回拐") == ["TurnAround"]
