@@ -155,6 +155,10 @@ TOOL_READY = re.compile(r"(?:换上|装上|换成|换用|切换到|切换成|准
 SPECULUM_SWITCH = re.compile(r"(打开|开启|启动|关闭|关掉|关上)(窥镜|内窥镜|探杆|探测杆|窥视杆|伸缩杆)")
 # 出门左转, 出门然后直走: out of the room, then the rest (出门 was a Turn's place)
 OUT_THE_DOOR = re.compile(r"(?:^|(?<=,)|(?<=然后))(?:走)?出门(?:后|以后|之后)?(?=[左右]转|向|往|朝|直走|然后|,|$)")
+# 出了a306左转, 出了电梯往前走: leave it, then the rest (出了a306 was a Turn's place)
+OUT_OF = re.compile(r"(?:^|(?<=,)|(?<=然后))(?:走)?出了(?!门)([^,然再]{1,8}?)(?:后|以后|之后)?(?=[左右]转|[左右]拐|向|往|朝|直走|然后|,)")
+# 在走廊尽头左转, 在a301门口右拐: go there, then turn (the Turn had the place, 找不到走廊尽头)
+TURN_AT = re.compile(r"(?:^|(?<=,)|(?<=然后))在(?!这里|这儿|这|原地|此处|那)([^,然再]{1,10}?)(?=[左右]转|[左右]拐|掉头|转身|向[左右]转)")
 # 依次检查a301到a305, 检查a301至303: every room from the one to the other, on one floor (a301到a305
 # looked in a301, then at a thing named a305)
 ROOM_RANGE = re.compile(r"(?<![a-z\d])([a-z])(\d)(\d{2})(?:到|至|~|-|—)\1?(\d)(\d{2})(?![\d之])")
@@ -331,6 +335,7 @@ def normalise(text: str) -> str:
     t = BODY_HEIGHT.sub(lambda m: "降低身体" if m.group(1) in ("降低", "放低", "减小", "减少") else "升高身体", t)
     t = TOOL_READY.sub(r"伸出\1", t)
     t = SPECULUM_SWITCH.sub(lambda m: ("收回" if m.group(1).startswith("关") else "伸出") + m.group(2), t)
+    t = TURN_AT.sub(r"去\1,", OUT_OF.sub(r"离开\1,", t))
     t = OUT_THE_DOOR.sub(lambda m: "出去" if m.end() == len(t) else "出去,", t)
     t = FIND.sub("寻找", HEAD_LOOK.sub("", t))
     t = RESET.sub("收回窥镜,放下双臂,站起来", t)

@@ -513,3 +513,15 @@ def test_about_after_a_measure_is_no_side():
     assert acts("等十秒左右") == [("Keep", None, None, None, 10)]
     assert parse("转个三十度左右").needs == ["direction"]
     assert verbs("往回转") == verbs("向回拐") == ["TurnAround"]
+
+
+def test_out_of_a_place_and_turning_at_one():
+    """出了a306左转 leaves a306, then turns (a Turn to a place); 在走廊尽头左转 goes there, then turns
+    (找不到走廊尽头); 在这里左转 only turns."""
+    def acts(text):
+        return [(a.verb, a.direction, a.target and a.target.name) for a in parse(text).actions]
+
+    assert acts("出了a306左转") == [("Leave", None, "a306"), ("Turn", "left", None)]
+    assert acts("在走廊尽头左转") == [("Move", None, "走廊尽头"), ("Turn", "left", None)]
+    assert acts("在a301门口右拐") == [("Move", None, "门口"), ("Turn", "right", None)]
+    assert acts("在这里左转") == [("Turn", "left", None)]
