@@ -1,4 +1,5 @@
-"""Start the host and a local simulated robot agent, print how to reach them, stop both on Ctrl-C."""
+"""Start the host and a local simulated robot agent, print how to reach them, stop both on Ctrl-C
+(or SIGTERM, SIGHUP)."""
 from __future__ import annotations
 
 import os
@@ -71,6 +72,14 @@ class Command(BaseCommand):
             api_tok = _secret_file(api_file, api_token)
 
         env = dict(os.environ, PYTHONUNBUFFERED="1")
+
+        def _stop(signum, frame):
+            raise KeyboardInterrupt     # kill, a closed terminal, a supervisor: stop as Ctrl-C does
+
+        # SIGTERM and SIGHUP reach this process only: without this it died and left the host and the
+        # agent running (the agent stepping its simulation, the host holding the port)
+        signal.signal(signal.SIGTERM, _stop)
+        signal.signal(signal.SIGHUP, _stop)
         server = subprocess.Popen([sys.executable, "-m", "uvicorn", "hexweb.asgi:application",
                                    "--host", host, "--port", str(port), "--ws", "wsproto",
                                    "--log-level", "warning", "--no-access-log"], env=env)
@@ -103,7 +112,8 @@ class Command(BaseCommand):
         finally:
             # Ctrl-C reached the children too (same process group); a second one must not
             # interrupt their clean shutdown.
-            signal.signal(signal.SIGINT, signal.SIG_IGN)
+            for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+                signal.signal(sig, signal.SIG_IGN)
             for p in reversed(procs):
                 if p.poll() is None:
                     p.send_signal(signal.SIGINT)
