@@ -229,6 +229,10 @@ ENTRANCE_WORDS = ("大门口", "门口", "门前", "门外", "入口", "大门",
 END_WORDS = ("东头", "西头", "南头", "北头")     # the ends of a corridor (planning.world)
 COMPASS_ENDS = {"east": "东头", "west": "西头", "south": "南头", "north": "北头"}
 ROOM_WORDS = ("房间", "屋子", "屋", "屋里", "室", "这间屋")   # "the room", with no name
+# 去隔壁房间, 检查对面房间 (preprocess: 隔壁的房间, 对面的房间): beside the room the robot is in (or at)
+NEIGHBOUR_WORDS = {"隔壁房间": "next", "对面房间": "across"}
+NEXT_DOOR_GAP_M = 0.6     # rooms whose walls are this close, along one side, are next door
+ACROSS_M = 6.0            # a room across the corridor, its middle at most this far along it, faces one
 ENTRANCE_VERBS = ("Move", "MoveIn", "MoveBack", "Observe")   # the verbs whose target place_targets reads
 
 
@@ -690,6 +694,43 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             return None
         return max(ends, key=lambda el: (el[1].x - at.x) * math.cos(yaw) + (el[1].y - at.y) * math.sin(yaw))[0]
 
+    def room_beside(word: str, room: Optional[str], at: SideView) -> Optional[str]:
+        """The room next door to ``room`` (隔壁: their walls touch along one side; of two, the one
+        whose door is nearer the robot) or across the corridor from it (对面: its door in the other
+        wall, its middle nearest along the corridor); with no room, the one whose door the robot
+        stands at. Rooms only, not the elevator or the stairs."""
+        rooms = {}
+        for wp, d, _ in doors_seen(at):
+            name = wp.name.removesuffix(ENTRANCE)
+            room_place = wv.world.place(name)
+            loc = room_place.location_on(at.floor)
+            if loc is not None and loc.rect is not None and room_place.entry.category == "room":
+                rooms[name] = (loc, d)      # rooms only: the elevator and the stairs have doors too
+        if room not in rooms:
+            near = min(rooms.items(), key=lambda r: r[1][1], default=None)
+            room = near[0] if near is not None and near[1][1] <= DOOR_ASIDE_M else None
+        if room is None:
+            return None
+        (x0, y0, x1, y1), (_, _, wall) = rooms[room][0].rect, rooms[room][0].doors[0]
+        best = None
+        for name, (loc, d) in rooms.items():
+            a0, b0, a1, b1 = loc.rect
+            owall = loc.doors[0][2]
+            if name == room:
+                continue
+            if NEIGHBOUR_WORDS[word] == "next":
+                touch_x = min(abs(a0 - x1), abs(x0 - a1)) <= NEXT_DOOR_GAP_M and min(b1, y1) - max(b0, y0) > 1.0
+                touch_y = min(abs(b0 - y1), abs(y0 - b1)) <= NEXT_DOOR_GAP_M and min(a1, x1) - max(a0, x0) > 1.0
+                rank = d if (touch_x or touch_y) else None
+            else:
+                # the room facing it: centres along the corridor nearest (a303 faces a308, though
+                # a309's door is nearer a303's)
+                along = abs((a0 + a1) - (x0 + x1)) / 2 if wall in ("north", "south") else abs((b0 + b1) - (y0 + y1)) / 2
+                rank = along if owall != wall and along <= ACROSS_M else None
+            if rank is not None and (best is None or rank < best[0]):
+                best = (rank, name)
+        return best[1] if best else None
+
     here = next((p for p in wv.places_at(pose["x"], pose["y"], floor) if wv.world.place(p + ENTRANCE)), None)
     floors = lift_floors(wv)
     out = []
@@ -741,6 +782,15 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             # 进入那个房间 + 1Right, 检查左边的房间: the room whose door is nearest on that side
             a = {**a, "target": {**tgt, "name": pointed.name.removesuffix(ENTRANCE), "kind": "indoor", "in": [],
                                  "dir": None}}
+            tgt = a["target"]
+        if tgt and tgt["name"] in NEIGHBOUR_WORDS and not tgt.get("in") and at.floor is not None:
+            beside = room_beside(tgt["name"], here, at)
+            if beside is None:
+                source = origin[i] if origin else i
+                raise PlanningError("unknown_place", f"{a['verb']} (action {source + 1}): no room is {tgt['name']} "
+                                                     f"here; say which (去a306)", source,
+                                    zh=f"{zh_step(a['verb'], source)}：这里没有{tgt['name']}，请说是哪个房间（如 去a306）")
+            a = {**a, "target": {**tgt, "name": beside, "kind": "indoor", "in": [], "dir": None}}
             tgt = a["target"]
         if tgt and a["verb"] in ("Leave", "Observe", "Move", "MoveIn") and tgt["name"] in ROOM_WORDS and here \
                 and not tgt.get("dir") and not tgt.get("in"):

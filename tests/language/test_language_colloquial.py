@@ -525,3 +525,11 @@ def test_out_of_a_place_and_turning_at_one():
     assert acts("在走廊尽头左转") == [("Move", None, "走廊尽头"), ("Turn", "left", None)]
     assert acts("在a301门口右拐") == [("Move", None, "门口"), ("Turn", "right", None)]
     assert acts("在这里左转") == [("Turn", "left", None)]
+
+
+def test_the_room_next_door_and_across_are_one_place_word():
+    """去隔壁房间, 检查对面的房间, 去旁边那间屋: one place word planning resolves (对面的房间 was a bare
+    房间)."""
+    for text, name in (("去隔壁房间", "隔壁房间"), ("检查对面的房间", "对面房间"), ("去旁边那间屋", "隔壁房间"),
+                       ("去隔壁看看", "隔壁房间")):
+        assert parse(text).actions[0].target.name == name, text

@@ -235,6 +235,28 @@ def test_the_way_back_after_walking_in_the_command_is_to_where_it_began(world):
         plan(parse("原路返回").to_json(), {k: v for k, v in here.items() if k != "previous"}, world)
 
 
+def test_the_room_next_door_and_across(world):
+    """去隔壁房间, 检查对面的房间: beside the room the robot is in, or whose door it stands at (隔壁房间
+    was an unknown place; 对面的房间 a bare 房间): walls touching, or the room facing it across the
+    corridor; rooms only, never the elevator or the stairs. Far from any room it asks which."""
+    from interaction.language import parse
+
+    def goes(text, state):
+        paths = [a for a in actions(parse(text).to_json(), state, world) if a["type"] == "follow_path"]
+        return paths[-1]["waypoints"][-1][:2]
+
+    in_a306 = {"pose": {"x": 45.5, "y": 3.5, "z": 0, "yaw": 90}, "floor": 3}
+    assert goes("去隔壁房间", in_a306) == [pytest.approx(36.5), pytest.approx(3.5)]        # a307
+    assert goes("检查对面的房间", in_a306) == [pytest.approx(44.0), pytest.approx(10.8)]    # a305
+    at_a301 = {"pose": {"x": 7.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 3}
+    assert goes("去隔壁房间", at_a301) == [pytest.approx(18.5), pytest.approx(12.5)]       # a302, not the lift
+    assert goes("去对面的房间", at_a301) == [pytest.approx(9.5), pytest.approx(3.5)]       # a310, not the stairs
+    assert goes("去a303然后去对面房间", at_a301) == [pytest.approx(27.5), pytest.approx(3.5)]   # a308
+    with pytest.raises(PlanningError, match="no room is 隔壁房间") as e:
+        plan(parse("去隔壁房间").to_json(), {"pose": {"x": 27.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 3}, world)
+    assert e.value.reason == "unknown_place"
+
+
 def test_turning_round_and_going_back_walks_ahead():
     """掉头回去: turned round, the way back is ahead of the robot, not behind it."""
     turn, walk = actions(cmd(act("TurnAround"), act("MoveBack", direction="backward")))
