@@ -79,12 +79,13 @@ def condition(text: str) -> Optional[Condition]:
             return None
     lead = (pre + ",") if pre else ""
     looks = bool(pre) and _looked_for(pre) == thing
+    # the look is 看看有没有X: a look for X from where the robot is (寻找人 looked for a place 人)
     if where[:1] in ("在", "到"):       # 如果在a306发现危险品: go there, then look
-        check = lead + "去" + where[1:] + ",寻找" + thing
+        check = lead + "去" + where[1:] + ",看看有没有" + thing
     elif where:                         # 如果前面有人, 如果那边有人 (a pointing says where)
         check = lead + where + "有没有" + thing
     else:
-        check = pre if looks else lead + "寻找" + thing
+        check = pre if looks else lead + "看看有没有" + thing
     if _REPORT.match(then):
         then = ""
     return Condition(check=check, thing=thing, then=then, absent=bool(parts.get("neg")))

@@ -533,3 +533,13 @@ def test_the_room_next_door_and_across_are_one_place_word():
     for text, name in (("去隔壁房间", "隔壁房间"), ("检查对面的房间", "对面房间"), ("去旁边那间屋", "隔壁房间"),
                        ("去隔壁看看", "隔壁房间")):
         assert parse(text).actions[0].target.name == name, text
+
+
+def test_looking_for_people_and_rescuing_them():
+    """找人, 寻找幸存者 look for them (a place named 人, or 幸存者, was looked for); 去a306救人 asks what
+    the robot cannot do (a walk to a thing named 救人)."""
+    from interaction.language import beyond_repertoire
+
+    for text, who in (("找人", "人"), ("寻找人", "人"), ("寻找幸存者", "幸存者"), ("搜救被困人员", "被困人员")):
+        assert [(a.verb, a.object and a.object.name) for a in parse(text).actions] == [("Observe", who)], text
+    assert beyond_repertoire("去a306救人") == "救人" and beyond_repertoire("寻找人员") is None

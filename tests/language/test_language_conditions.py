@@ -4,7 +4,7 @@ from interaction.language import condition, parse
 
 def test_the_look_comes_first_and_the_order_after():
     c = condition("如果发现爆炸物就剪断电线")
-    assert (c.check, c.thing, c.then, c.absent) == ("寻找爆炸物", "爆炸物", "剪断电线", False)
+    assert (c.check, c.thing, c.then, c.absent) == ("看看有没有爆炸物", "爆炸物", "剪断电线", False)
     assert [(a.verb, a.object.name) for a in parse(c.check).actions] == [("Observe", "爆炸物")]
     c = condition("如果在a306发现危险品就把它放进防爆罐")
     assert [a.verb for a in parse(c.check).actions] == ["Move", "Observe"]
@@ -29,6 +29,9 @@ def test_other_ways_of_saying_it_and_what_they_leave_out():
     assert condition("如果看到电线就剪断").consequence() == "把电线剪断"
     c = condition("要是没有人的话就进去")
     assert (c.thing, c.absent, c.consequence()) == ("人", True, "进去")
+    assert [(a.verb, a.object and a.object.name) for a in parse(c.check).actions] == [("Observe", "人")]
+    assert [(a.verb, a.object.name) for a in parse(condition("如果发现幸存者就停下").check).actions] == \
+        [("Observe", "幸存者")]
     assert condition("发现可疑包裹后立即报告").then == ""
     for text in ("去a306拿起危险品", "检查有没有人", "你有电吗", "如果可以的话去a301", "前进三米"):
         assert condition(text) is None, text
