@@ -260,6 +260,8 @@ TURN_BACK = re.compile(r"(?:往|向|朝)回(?:转|拐)(?:身)?(?!动)")
 NEIGHBOUR = re.compile(r"(隔壁|旁边|相邻|对面|对门)(?:的)?(?:那个|那间)?(?:房间|屋子|屋)|隔壁(?![房屋的])")
 # 找人, 寻找人: a look for people (a place named 人 was looked for)
 FIND_PEOPLE = re.compile(r"(?:寻找|找找|找一下|找|搜寻|搜索)(人)(?![员质民工])")
+# 把包裹扔了, 把东西丢了: set it down (扔掉; not a lexicon word: speech correction would hear 冷了 as 扔了)
+THROWN = re.compile(r"(把[^,把]{1,12}?)(?:扔|丢)(?:掉)?了(?=$|,|然后|再)")
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -318,6 +320,7 @@ def normalise(text: str) -> str:
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = ROOM_RANGE.sub(_room_range, t)
+    t = THROWN.sub(r"\1扔掉", t)
     t = FIND_PEOPLE.sub("看看有没有人", t)
     t = NEIGHBOUR.sub(lambda m: "对面房间" if m.group(1) in ("对面", "对门") else "隔壁房间", t)
     t = TURN_BACK.sub("掉头", t)
