@@ -543,3 +543,11 @@ def test_looking_for_people_and_rescuing_them():
     for text, who in (("找人", "人"), ("寻找人", "人"), ("寻找幸存者", "幸存者"), ("搜救被困人员", "被困人员")):
         assert [(a.verb, a.object and a.object.name) for a in parse(text).actions] == [("Observe", who)], text
     assert beyond_repertoire("去a306救人") == "救人" and beyond_repertoire("寻找人员") is None
+
+
+def test_stepping_in_place_and_shaking_are_beyond_and_steady_stops():
+    from interaction.language import beyond_repertoire
+
+    for text in ("原地踏步", "抖一抖", "晃一下", "跳舞"):
+        assert beyond_repertoire(text), text
+    assert verbs("稳住") == verbs("站稳") == ["Stop"]
