@@ -645,7 +645,7 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
 
     track = PoseTrack(state, wv, floor) if any(
         i > 0 and a.get("target") and (a["target"].get("dir") or "尽头" in a["target"]["name"] or room_ahead(i, a)
-                                       or a["target"]["name"] in WALL_WORDS)
+                                       or a["target"]["name"] in WALL_WORDS or a["target"]["name"] in NEIGHBOUR_WORDS)
         for i, a in enumerate(actions)) else None
 
     def doors_seen(at: SideView):
