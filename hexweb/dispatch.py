@@ -186,9 +186,10 @@ async def submit_conditional(robot_id: str, cond, *, text: str, source: str = "t
         check = dataclasses.replace(await run_cpu(understand, cond.check, robot_id), text=text)
     record = await submit_command(robot_id, check, text=text, source=source, mode=mode, transcript=transcript,
                                   fused=fused, posture=posture)
-    if cond.then and record.get("status") == "queued":
+    if (cond.then or cond.otherwise) and record.get("status") == "queued":
         cache.set(then_key(record["id"]), {"thing": cond.thing, "then": cond.consequence(), "absent": cond.absent,
-                                           "source": source, "mode": mode}, timeout=24 * 3600)
+                                           "otherwise": cond.otherwise, "source": source, "mode": mode},
+                  timeout=24 * 3600)
     return record
 
 
@@ -200,26 +201,30 @@ def _seen(record: dict, thing: str) -> bool:
 
 async def after_check(robot_id: str, record: dict) -> dict | None:
     """Once the check of an order on a condition has ended: what follows is sent when the look
-    found the thing (for 如果没有…, when it did not), or recorded as refused with why; None when the
-    record is no such check, or has not ended."""
+    found the thing (for 如果没有…, when it did not), the 否则 part when it found the opposite, or
+    else recorded as refused with why; None when the record is no such check, or has not ended."""
     if record.get("status") not in ("done", "failed", "cancelled"):
         return None
     key = then_key(record["id"])
     pending = cache.get(key)
     if pending is None or not cache.delete(key):
         return None         # no check, or another report of it got there first
-    thing, then = pending["thing"], pending["then"]
+    thing, then, otherwise = pending["thing"], pending["then"], pending.get("otherwise") or ""
     seen = _seen(record, thing)
     looked = any(a.get("type") == "observe" and a.get("status") in ("done", "failed")
                  for a in record.get("actions") or [])
+    said = then or otherwise
     if record["status"] == "cancelled" or not looked:
-        reason = f"检查{thing}没有完成，未执行：{then}。the check did not finish; not done: {then}"
-    elif seen == pending.get("absent", False):
-        reason = (f"发现了{thing}，未执行：{then}。{thing} was seen; not done: {then}" if seen else
-                  f"没有发现{thing}，未执行：{then}。no {thing} seen; not done: {then}")
-    else:
+        reason = f"检查{thing}没有完成，未执行：{said}。the check did not finish; not done: {said}"
+    elif seen != pending.get("absent", False) and then:
         return await submit_text(robot_id, then, source=pending["source"], mode=pending["mode"])
-    return await record_rejection(robot_id, await run_cpu(understand, then), reason,
+    elif seen == pending.get("absent", False) and otherwise:     # 否则…: the look found the opposite
+        return await submit_text(robot_id, otherwise, source=pending["source"], mode=pending["mode"])
+    else:
+        said = then if then else otherwise
+        reason = (f"发现了{thing}，未执行：{said}。{thing} was seen; not done: {said}" if seen else
+                  f"没有发现{thing}，未执行：{said}。no {thing} seen; not done: {said}")
+    return await record_rejection(robot_id, await run_cpu(understand, said), reason,
                                   source=pending["source"], mode=pending["mode"])
 
 

@@ -264,6 +264,8 @@ class InteractionSession:
                     fused = fuse(check, used.posture)
             events += self._supersede()
             said = _MSG["conditional"].format(thing=cond.thing, then=cond.then or "报告")
+            if cond.otherwise:
+                said += _MSG["conditional_otherwise"].format(otherwise=cond.otherwise)
             return events + [self._event("conditional", said, command=fused, parsed=check if used else None,
                                          source="speech", posture=used.posture if used else None,
                                          detection=_detection_json(used.detection) if used else None)]

@@ -27,6 +27,9 @@ WHEN_SEEN = re.compile(r"^(?P<pre>.*?),?(?:发现|看到|看见|检测到|找到
 HAS_THEN = re.compile(r"^(?P<pre>.*?),?有(?P<thing>[^,]{1,12}?)的话,?(?:就)?(?P<then>[^,].*)$")
 
 
+# 如果有人就停下,否则继续前进; …,没有就回来: what to do when the look finds the opposite
+OTHERWISE = re.compile(r",?(?:否则|不然|要不然|要不|反之)(?:的话)?,?(?:就|则|那就|那么)?(?=[^,])"
+                       r"|,?(?:如果|要是)?(?<!有)没有(?:的话)?,?(?:就|则|那就|那么)(?=[^,])")
 # 发现可疑包裹后立即报告: what the look shows is the report; nothing more to send
 _REPORT = re.compile(r"^(?:立即|马上|立刻)?(?:报告|汇报|通知我|告诉我|提醒我|报警)(?:一下)?$")
 # the verbs whose action is about a thing: 有危险品的话就拿起来 picks up the 危险品
@@ -36,12 +39,14 @@ _ON_A_THING = ("PickUp", "Take", "Cut", "Clamp", "TakeOut")
 @dataclass(frozen=True)
 class Condition:
     """``check``: the words to send now (ends looking for ``thing``); ``then``: the words to send
-    once the look has found it (``absent``: once it has not); empty when the look is all."""
+    once the look has found it (``absent``: once it has not); empty when the look is all;
+    ``otherwise``: the words to send when the look finds the opposite (否则…), else empty."""
 
     check: str
     thing: str
     then: str
     absent: bool = False
+    otherwise: str = ""         # 否则…: the words to send when the look finds the opposite
 
     def consequence(self) -> str:
         """``then`` as it is to be understood: the thing written in for 它, or where an action about
@@ -86,9 +91,13 @@ def condition(text: str) -> Optional[Condition]:
         check = lead + where + "有没有" + thing
     else:
         check = pre if looks else lead + "看看有没有" + thing
+    otherwise = ""
+    o = OTHERWISE.search(then) if not parts.get("neg") else None
+    if o is not None and o.start() > 0:
+        then, otherwise = then[:o.start()].strip(","), then[o.end():].strip(",")
     if _REPORT.match(then):
         then = ""
-    return Condition(check=check, thing=thing, then=then, absent=bool(parts.get("neg")))
+    return Condition(check=check, thing=thing, then=then, absent=bool(parts.get("neg")), otherwise=otherwise)
 
 
 def _looked_for(text: str) -> Optional[str]:

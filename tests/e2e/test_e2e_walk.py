@@ -209,3 +209,17 @@ def test_an_order_on_a_condition_waits_for_what_the_look_sees(robot):
     assert done["status"] == "done", done
     turned = (settle(host)["yaw"] - yaw0 + 180) % 360 - 180
     assert turned == pytest.approx(-30, abs=8)
+
+
+def test_otherwise_is_done_when_the_look_does_not_see_the_thing(robot):
+    """如果发现爆炸物就后退一米,否则左转30度: no 爆炸物 in the flat world, so the robot turns left."""
+    host = robot
+    yaw0 = settle(host)["yaw"]
+    status, rec = host.request("POST", "/api/commands", {"text": "如果发现爆炸物就后退一米,否则左转30度", "robot": "sim-1"})
+    assert status == 201 and [a["type"] for a in rec["plan"]["actions"]] == ["observe"], rec
+    assert host.wait_status(rec["id"])["status"] == "failed"
+    then = _after(host, rec["id"])
+    assert [a["verb"] for a in then["command"]["actions"]] == ["Turn"], then
+    assert host.wait_status(then["id"])["status"] == "done"
+    turned = (settle(host)["yaw"] - yaw0 + 180) % 360 - 180
+    assert turned == pytest.approx(30, abs=8)

@@ -49,3 +49,18 @@ def test_where_the_thing_may_be_is_looked_at():
     assert parse(condition("如果那边有人就停下").check).needs == ["direction"]
     assert look("如果a306里有危险品就把它放进防爆罐")[0] == [("Observe", None, "危险品", "a306")]
     assert look("如果左边没有人就左转") == ([("Observe", "left", "人", None)], "左转", True)
+
+
+def test_otherwise_is_what_to_do_when_the_look_finds_the_opposite():
+    """如果有人就停下,否则继续前进; …,没有就回来 (its 否则 part was sent with the rest); 有没有 inside
+    what follows is no 否则."""
+    def parts(text):
+        c = condition(text)
+        return c.then, c.otherwise
+
+    assert parts("如果有人就停下,否则继续前进") == ("停下", "继续前进")
+    assert parts("去a306检查有没有危险品,如果有就把它放进防爆罐,没有就回来") == ("把它放进防爆罐", "回来")
+    assert parts("如果看到人就停下没有就继续") == ("停下", "继续")
+    assert parts("如果发现爆炸物就后退,如果没有的话就前进两米") == ("后退", "前进两米")
+    assert parts("如果发现包裹就看看里面有没有电线") == ("看看里面有没有电线", "")
+    assert parts("如果发现爆炸物就剪断电线") == ("剪断电线", "")
