@@ -262,6 +262,10 @@ NEIGHBOUR = re.compile(r"(隔壁|旁边|相邻|对面|对门)(?:的)?(?:那个|�
 FIND_PEOPLE = re.compile(r"(?:寻找|找找|找一下|找|搜寻|搜索)(人)(?![员质民工])")
 # 把包裹扔了, 把东西丢了: set it down (扔掉; not a lexicon word: speech correction would hear 冷了 as 扔了)
 THROWN = re.compile(r"(把[^,把]{1,12}?)(?:扔|丢)(?:掉)?了(?=$|,|然后|再)")
+# 进去之前先看看, 剪断电线以前先拍照: the one said second comes first (it came after)
+BEFORE_FIRST = re.compile(r"^([^,]{1,20}?)(?:之前|以前),?先([^,].*)$")
+# 再近一点, 再远一点: a little closer (ahead) or farther (back) (no order)
+NEARER = re.compile(r"^(?:再)?(?:近|靠近|靠前|远|离远)(?:一点|一些|点)(?:儿)?$")
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -320,6 +324,8 @@ def normalise(text: str) -> str:
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = ROOM_RANGE.sub(_room_range, t)
+    t = BEFORE_FIRST.sub(r"\2,然后\1", t)
+    t = NEARER.sub(lambda m: "往后一点" if "远" in m.group(0) else "往前一点", t)
     t = THROWN.sub(r"\1扔掉", t)
     t = FIND_PEOPLE.sub("看看有没有人", t)
     t = NEIGHBOUR.sub(lambda m: "对面房间" if m.group(1) in ("对面", "对门") else "隔壁房间", t)

@@ -551,3 +551,13 @@ def test_stepping_in_place_and_shaking_are_beyond_and_steady_stops():
     for text in ("原地踏步", "抖一抖", "晃一下", "跳舞"):
         assert beyond_repertoire(text), text
     assert verbs("稳住") == verbs("站稳") == ["Stop"]
+
+
+def test_before_that_first_and_nearer():
+    """剪断电线以前先拍照 looks first (it cut first); 再近一点, 再远一点 step ahead or back (no order)."""
+    assert verbs("剪断电线以前先拍照") == ["Observe", "Cut"]
+    assert verbs("去a306之前先左转") == ["Turn", "Move"]
+    assert verbs("进去之前先看看") == ["Observe", "MoveIn"]
+    for text, way in (("再近一点", "forward"), ("再远一点", "backward"), ("近一点", "forward")):
+        (a,) = parse(text).actions
+        assert (a.direction, a.distance) == (way, {"amount": "little"}), text
