@@ -40,12 +40,17 @@ def robot_group(robot_id: str) -> str:
 
 def understand(text: str, robot_id: str | None = None) -> Command:
     """The Command ``text`` says; for a robot, a 它 that names no thing of its own (把它放进防爆罐)
-    is the thing of the last command sent to it (``remember_thing``)."""
-    from interaction.language import parse, refer_back
+    is the thing of the last command sent to it, and 再转一点 turns the way its last turn did
+    (``remember_thing``)."""
+    from interaction.language import parse, refer_back, same_way
 
     try:
         said = refer_back(text, cache.get(thing_key(robot_id))) if robot_id else None
-        return dataclasses.replace(parse(said), text=text) if said else parse(text)
+        command = dataclasses.replace(parse(said), text=text) if said else parse(text)
+        if robot_id and command.needs == ["direction"]:
+            last = cache.get(last_key(robot_id))      # 再转一点 after 左转三十度: left again
+            command = same_way(command, Command.from_json(last) if last else None) or command
+        return command
     except Exception:  # the parser promises never to raise; if it does, the input is refused, not the host
         log.exception("parse failed for %r", text[:80])
         return Command(text=text, error="no_action")
@@ -89,13 +94,20 @@ def thing_key(robot_id: str) -> str:
     return f"hex:thing:{robot_id}"
 
 
+def last_key(robot_id: str) -> str:
+    return f"hex:last:{robot_id}"
+
+
 def remember_thing(robot_id: str, command: Command) -> None:
-    """After a command is sent, keep the thing it spoke of last, for a later 它 (把它放下), for an hour."""
+    """After a command is sent, keep the thing it spoke of last, for a later 它 (把它放下), and the
+    command, for a later 再转一点; for an hour."""
     from interaction.language import antecedent
 
     thing = antecedent(command)
     if thing:
         cache.set(thing_key(robot_id), thing, timeout=THING_KEPT_S)
+    if any(a.verb in ("Turn", "Move") and a.direction for a in command.actions):
+        cache.set(last_key(robot_id), command.to_json(), timeout=THING_KEPT_S)
 
 
 def planning_state(robot_id: str) -> dict | None:

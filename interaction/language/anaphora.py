@@ -1,4 +1,5 @@
-"""它 and 它们 said of a thing named in an earlier command (拿起包裹 … 把它放进防爆罐).
+"""它 and 它们 said of a thing named in an earlier command (拿起包裹 … 把它放进防爆罐), and a turn or a
+walk again the same way (左转三十度 … 再转一点).
 
 Inside one command the frames carry a thing on to the actions after it (拿起包裹然后放进防爆罐),
 and a 它 there needs nothing more. A command that says 它 before naming any thing means the
@@ -7,6 +8,7 @@ last thing the operator spoke of: ``antecedent`` finds it in the command sent be
 """
 from __future__ import annotations
 
+import dataclasses
 import re
 from typing import Optional
 
@@ -47,3 +49,25 @@ def refer_back(text: str, thing: Optional[str]) -> Optional[str]:
     if any(w.cls == "obj" and w.end <= m.start() for w in default_lexicon().match(t)):
         return None         # 拿起包裹然后把它放进防爆罐: 它 is the 包裹 of this command
     return PRONOUN.sub(thing, t)
+
+
+# 再转一点, 多转十度, 继续转: more of the last turn (or walk), the same way
+AGAIN = re.compile(r"^(?:请)?(?:再|多|继续|还|接着)")
+_WAYS = ("left", "right", "clockwise", "counterclockwise", "forward", "backward")
+
+
+def same_way(command: Command, last: Optional[Command]) -> Optional[Command]:
+    """``command`` with the way of ``last`` written in, when it says 再/多/继续 and asks only for a
+    way for its turns or walks (再转一点 after 左转三十度 turns left); None otherwise. A pointing word
+    (再往那边走) is the pointing's, not this."""
+    if last is None or command.needs != ["direction"] or command.deixis is not None \
+            or not AGAIN.match(normalise(command.text or "")):
+        return None
+    missing = [a for a in command.actions if a.direction is None and a.verb in ("Turn", "Move")]
+    if not missing:
+        return None
+    ways = {a.verb: a.direction for a in last.actions if a.verb in ("Turn", "Move") and a.direction in _WAYS}
+    if any(a.verb not in ways for a in missing):
+        return None
+    actions = [dataclasses.replace(a, direction=ways[a.verb]) if a in missing else a for a in command.actions]
+    return dataclasses.replace(command, actions=actions, needs=[])

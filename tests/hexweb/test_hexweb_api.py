@@ -243,6 +243,21 @@ def test_it_is_the_thing_of_the_last_command_sent(host):
         host.request("POST", f"/api/robots/{rid}/stop")
 
 
+def test_again_turns_the_way_of_the_last_turn_sent(host):
+    """再转一点 after 左转三十度 turns left a little (it was refused for its missing way); per robot."""
+    from hostproc import manage
+
+    manage(host.env, "add_robot", "again-1")
+    _, rec = host.request("POST", "/api/commands", {"text": "再转一点", "robot": "again-1"})
+    assert rec["status"] == "rejected" and rec["command"]["needs"] == ["direction"]
+    _, first = host.request("POST", "/api/commands", {"text": "左转三十度", "robot": "again-1"})
+    assert first["status"] == "queued"
+    _, more = host.request("POST", "/api/commands", {"text": "再转一点", "robot": "again-1"})
+    assert more["status"] == "queued" and more["command"]["actions"][0]["direction"] == "left", more
+    assert more["plan"]["actions"][0]["type"] == "turn" and more["plan"]["actions"][0]["angle_deg"] > 0
+    host.request("POST", "/api/robots/again-1/stop")
+
+
 def test_a_route_question_to_nowhere_says_so(host, offline_robot):
     status, rec = host.request("POST", "/api/commands", {"text": "a999怎么走", "robot": offline_robot})
     assert status == 201

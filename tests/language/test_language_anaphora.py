@@ -22,3 +22,19 @@ def test_it_is_written_as_the_thing_unless_the_command_names_its_own():
     assert refer_back("拿起易燃物然后把它放进防爆罐", "包裹") is None
     assert refer_back("把其它东西拿起来", "包裹") is None
     assert refer_back("把它放下", None) is None and refer_back("前进", "包裹") is None
+
+
+def test_again_is_the_same_way_as_the_last_turn_or_walk():
+    """再转一点, 多转十度, 继续转 after 左转三十度 turn left (they asked for a way); 再往前... keeps its own;
+    a pointing word (再往那边走) is the pointing's; with no such last action there is nothing to take."""
+    from interaction.language import same_way
+
+    last = parse("左转三十度")
+    for text, angle in (("再转一点", None), ("多转十度", 10), ("继续转", None)):
+        c = same_way(parse(text), last)
+        assert c is not None and c.needs == [] and [(a.verb, a.direction, a.angle_deg) for a in c.actions] \
+            == [("Turn", "left", angle)], text
+    assert same_way(parse("转十度"), last) is None                 # no 再: ask
+    assert same_way(parse("再往那边走一点"), parse("向右走两米")) is None
+    assert same_way(parse("再转一点"), parse("前进两米")) is None      # no turn to go on with
+    assert same_way(parse("再向右走一米"), last) is None             # its own way: nothing asked
