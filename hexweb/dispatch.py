@@ -199,7 +199,8 @@ async def submit_conditional(robot_id: str, cond, *, text: str, source: str = "t
     record = await submit_command(robot_id, check, text=text, source=source, mode=mode, transcript=transcript,
                                   fused=fused, posture=posture)
     if (cond.then or cond.otherwise) and record.get("status") == "queued":
-        cache.set(then_key(record["id"]), {"thing": cond.thing, "then": cond.consequence(), "absent": cond.absent,
+        then = await run_cpu(cond.consequence)     # it parses: off the event loop
+        cache.set(then_key(record["id"]), {"thing": cond.thing, "then": then, "absent": cond.absent,
                                            "otherwise": cond.otherwise, "source": source, "mode": mode},
                   timeout=24 * 3600)
     return record
