@@ -206,7 +206,7 @@ async def submit_conditional(robot_id: str, cond, *, text: str, source: str = "t
     return record
 
 
-def _seen(record: dict, thing: str) -> bool:
+def _seen(record: dict) -> bool:
     """Whether the record's last look found what it looked for."""
     looks = [a for a in record.get("actions") or [] if a.get("type") == "observe"]
     return bool(looks) and looks[-1].get("status") == "done" and bool((looks[-1].get("result") or {}).get("found"))
@@ -223,7 +223,7 @@ async def after_check(robot_id: str, record: dict) -> dict | None:
     if pending is None or not cache.delete(key):
         return None         # no check, or another report of it got there first
     thing, then, otherwise = pending["thing"], pending["then"], pending.get("otherwise") or ""
-    seen = _seen(record, thing)
+    seen = _seen(record)
     looked = any(a.get("type") == "observe" and a.get("status") in ("done", "failed")
                  for a in record.get("actions") or [])
     said = then or otherwise
@@ -234,7 +234,6 @@ async def after_check(robot_id: str, record: dict) -> dict | None:
     elif seen == pending.get("absent", False) and otherwise:     # 否则…: the look found the opposite
         return await submit_text(robot_id, otherwise, source=pending["source"], mode=pending["mode"])
     else:
-        said = then if then else otherwise
         reason = (f"发现了{thing}，未执行：{said}。{thing} was seen; not done: {said}" if seen else
                   f"没有发现{thing}，未执行：{said}。no {thing} seen; not done: {said}")
     return await record_rejection(robot_id, await run_cpu(understand, said), reason,
