@@ -266,6 +266,12 @@ THROWN = re.compile(r"(把[^,把]{1,12}?)(?:扔|丢)(?:掉)?了(?=$|,|然后|再
 BEFORE_FIRST = re.compile(r"^([^,]{1,20}?)(?:之前|以前),?先([^,].*)$")
 # 再近一点, 再远一点: a little closer (ahead) or farther (back) (no order)
 NEARER = re.compile(r"^(?:再)?(?:近|靠近|靠前|远|离远)(?:一点|一些|点)(?:儿)?$")
+# 把a302的包裹拿到这里来: bring it here, where the robot set out (拿过来; 这里 asked for a pointing).
+# 离我最近的包裹: the nearest (no order)
+TO_HERE = re.compile(r"(拿|带|送|搬|运)(?:到|回)(?:我)?(?:这里|这儿|这边)(?:来)?")
+NEAREST = re.compile(r"离(?:我|你|机器人|这里|这儿)最近的")
+# 把包裹拿过来, 把那个箱子给我带回来: pick it up and come back with it (the robot stayed by the 包裹)
+BRING_BACK = re.compile(r"(把[^,把]{1,12}?)(?:给我|帮我)?(?:拿|带|送|搬|运|取)(?:回|过)来(?=$|,|然后|再|吧)")
 # 小心一点慢慢往前走: the 一点 of 小心一点 is how careful, not a little distance
 CAREFUL = re.compile(r"(小心|注意|仔细|认真|当心)(?:一点儿?|点儿?|一些|些)")
 
@@ -324,6 +330,7 @@ def normalise(text: str) -> str:
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = ROOM_RANGE.sub(_room_range, t)
+    t = NEAREST.sub("最近的", BRING_BACK.sub(r"\1拿起来然后回来", TO_HERE.sub(r"\1过来", t)))
     t = BEFORE_FIRST.sub(r"\2,然后\1", t)
     t = NEARER.sub(lambda m: "往后一点" if "远" in m.group(0) else "往前一点", t)
     t = THROWN.sub(r"\1扔掉", t)

@@ -561,3 +561,13 @@ def test_before_that_first_and_nearer():
     for text, way in (("再近一点", "forward"), ("再远一点", "backward"), ("近一点", "forward")):
         (a,) = parse(text).actions
         assert (a.direction, a.distance) == (way, {"amount": "little"}), text
+
+
+def test_bringing_a_thing_over_comes_back_with_it():
+    """把包裹拿过来, 把包裹带回来, 把a302的包裹拿到这里来: pick it up and come back (the robot stayed by
+    the 包裹; 这里 asked for a pointing); 离我最近的包裹 is the nearest (no order)."""
+    for text in ("把包裹拿过来", "把包裹带回来", "把a302的包裹拿到这里来", "把包裹给我拿过来"):
+        assert [(a.verb, a.object and a.object.name) for a in parse(text).actions] == \
+            [("PickUp", "包裹"), ("MoveBack", None)], text
+    assert parse("把a302的包裹拿到这里来").actions[0].object.at.name == "a302"
+    assert [(a.verb, a.object.name) for a in parse("拿起离我最近的包裹").actions] == [("PickUp", "包裹")]
