@@ -201,6 +201,24 @@ def come_back(actions: list[dict[str, Any]]) -> list[dict[str, Any]]:
     return out
 
 
+def timed_turns(actions: list[dict[str, Any]], state: dict[str, Any]) -> list[dict[str, Any]]:
+    """左转五秒: a turn that way for a time, with no angle, turns as far as the gait turns in that
+    time (it turned the default 90°), at most one whole turn. The gait is the last one the
+    Command sets before it, else the robot's."""
+    rates = robot_data()["turn_rate_deg_s"]
+    gait = state.get("gait") or "3+3"
+    out = []
+    for a in actions:
+        if a.get("gait"):
+            gait = a["gait"]
+        if a["verb"] == "Turn" and a.get("duration_s") and a.get("angle_deg") is None and a.get("use") != "body" \
+                and a.get("direction") in ("left", "right", "clockwise", "counterclockwise"):
+            turned = rates.get(gait, rates["3+3"]) * float(a["duration_s"])
+            a = {**a, "angle_deg": min(360, max(1, round(turned))), "duration_s": None}
+        out.append(a)
+    return out
+
+
 def timed_pauses(actions: list[dict[str, Any]], origin: list[int]) -> tuple[list[dict[str, Any]], list[int]]:
     """A Stop for a time (暂停五秒然后继续前进, 停五秒) stops, then waits that long, and the actions
     after it then run: the stop pre-empts what was queued before the Command, not the rest of

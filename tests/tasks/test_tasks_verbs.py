@@ -257,6 +257,22 @@ def test_the_room_next_door_and_across(world):
     assert e.value.reason == "unknown_place"
 
 
+def test_a_turn_for_a_time_and_a_turn_in_a_gait():
+    """左转五秒 turns as far as the gait turns in 5 s (it turned the default 90°), at most a whole
+    turn; 用1+5步态左转九十度 changes gait first and turns in it (it turned in 3+3)."""
+    from interaction.language import parse
+
+    def turns(text, state=None):
+        return [(a["type"], a.get("angle_deg"), a.get("gait")) for a in actions(parse(text).to_json(), state)]
+
+    assert turns("左转五秒") == [("turn", 150, "3+3")]                # 30°/s in 3+3
+    assert turns("向右转三秒", {"gait": "2+4"}) == [("turn", -60, "2+4")]
+    assert turns("换成1+5步态然后左转五秒") == [("set_gait", None, "1+5"), ("turn", 60, "1+5")]
+    assert turns("左转二十秒") == [("turn", 360, "3+3")]
+    assert turns("用1+5步态左转九十度") == [("set_gait", None, "1+5"), ("turn", 90, "1+5")]
+    assert turns("用2+4步态掉头") == [("set_gait", None, "2+4"), ("turn", 180, "2+4")]
+
+
 def test_turning_round_and_going_back_walks_ahead():
     """掉头回去: turned round, the way back is ahead of the robot, not behind it."""
     turn, walk = actions(cmd(act("TurnAround"), act("MoveBack", direction="backward")))

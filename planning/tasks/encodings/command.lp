@@ -106,8 +106,8 @@ error(I, missing("gait")) :- cmd(I, "Change"), not cmd_gait(I, _), not req_speed
 error(I, missing("speed")) :- cmd(I, ("IncreaseSpeedTo"; "ReduceSpeedTo")), not req_speed(I, _).
 
 % The gait the operator prefers while every limb is down: the last Change or
-% Move-with-gait so far, else the robot's own.
-gait_cmd(I, G) :- cmd_gait(I, G), cmd(I, ("Change"; "Move"; "MoveBack"; "MoveIn"; "Leave")).
+% Move- or Turn-with-gait so far, else the robot's own.
+gait_cmd(I, G) :- cmd_gait(I, G), cmd(I, ("Change"; "Move"; "MoveBack"; "MoveIn"; "Leave"; "Turn"; "TurnAround")).
 pref_of(I, G) :- cmd(I, _), gait_cmd(J, G), J <= I, not later_gait_cmd(J, I).
 later_gait_cmd(J, I) :- gait_cmd(J, _), gait_cmd(K, _), J < K, K <= I, cmd(I, _).
 gait_cmd_by(I) :- cmd(I, _), gait_cmd(J, _), J <= I.
