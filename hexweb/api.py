@@ -101,7 +101,7 @@ def _text_field(body: dict) -> str:
 def _public(record: dict) -> dict:
     return {"id": record["id"], "command": record["command"], "fused_command": record["fused_command"],
             "plan": record["plan"], "status": record["status"], "reason": record["reason"],
-            "mode": record["mode"], "actions": record["actions"]}
+            "mode": record["mode"], "actions": record["actions"], "condition": record.get("condition")}
 
 
 @api_view(["GET"], auth=False)

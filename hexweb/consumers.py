@@ -22,6 +22,23 @@ log = logging.getLogger(__name__)
 HELLO_TIMEOUT_S = 5.0
 TELEMETRY_DB_EVERY_S = 1.0
 
+_background: set[asyncio.Task] = set()
+
+
+def in_background(coro, what: str) -> asyncio.Task:
+    """Run ``coro`` beside the link's message loop (planning what follows a check must not hold up
+    the robot's telemetry), to its end even if the robot disconnects meanwhile; a failure is logged."""
+    task = asyncio.create_task(coro)
+    _background.add(task)
+
+    def done(t: asyncio.Task):
+        _background.discard(t)
+        if not t.cancelled() and t.exception() is not None:
+            log.error("%s failed", what, exc_info=t.exception())
+
+    task.add_done_callback(done)
+    return task
+
 
 class RobotConsumer(AsyncWebsocketConsumer):
     """One robot agent. It must say hello with its id and token first; then plans flow out and reports in."""
@@ -110,6 +127,8 @@ class RobotConsumer(AsyncWebsocketConsumer):
         self._tasks.append(asyncio.create_task(self._heartbeat()))
         await dispatch.broadcast({"type": "link", "robot": self.robot_id, "connected": True})
         log.info("robot %s connected (resent %d actions)", self.robot_id, len(resend))
+        # a check that ended while the host was down: what follows it
+        in_background(dispatch.resume_checks(self.robot_id), f"following the checks of {self.robot_id}")
 
     async def _heartbeat(self):
         while True:
@@ -144,7 +163,8 @@ class RobotConsumer(AsyncWebsocketConsumer):
             await self._send({"type": "ack", "ack": body["seq"]})
         if rec:
             await dispatch.broadcast({"type": "interaction", "interaction": rec})
-            await dispatch.after_check(self.robot_id, rec)      # 如果发现…就…: what follows the look
+            if rec.get("condition"):        # 如果发现…就…: what follows the look, once it has ended
+                in_background(dispatch.after_check(self.robot_id, rec), f"following check {rec['id']}")
 
     async def _on_telemetry(self, body):
         tel = body.get("telemetry") or {}

@@ -38,18 +38,19 @@ def robot_group(robot_id: str) -> str:
 
 # --- understanding and planning (pure, on the pool) -------------------------------------------
 
-def understand(text: str, robot_id: str | None = None) -> Command:
-    """The Command ``text`` says; for a robot, a 它 that names no thing of its own (把它放进防爆罐)
-    is the thing of the last command sent to it, and 再转一点 turns the way its last turn did
-    (``remember_thing``)."""
+def understand(text: str, memory: dict | None = None) -> Command:
+    """The Command ``text`` says; with a robot's ``memory`` (``recall``), a 它 that names no thing
+    of its own (把它放进防爆罐) is the thing of the last command sent to it, and 再转一点 turns the
+    way its last turn did (``remember``)."""
     from interaction.language import parse, refer_back, same_way
 
+    memory = memory or {}
     try:
-        said = refer_back(text, cache.get(thing_key(robot_id))) if robot_id else None
+        said = refer_back(text, memory.get("thing")) if memory.get("thing") else None
         command = dataclasses.replace(parse(said), text=text) if said else parse(text)
-        if robot_id and command.needs == ["direction"]:
-            last = cache.get(last_key(robot_id))      # 再转一点 after 左转三十度: left again
-            command = same_way(command, Command.from_json(last) if last else None) or command
+        if memory.get("last") and command.needs == ["direction"]:
+            # 再转一点 after 左转三十度: left again
+            command = same_way(command, Command.from_json(memory["last"])) or command
         return command
     except Exception:  # the parser promises never to raise; if it does, the input is refused, not the host
         log.exception("parse failed for %r", text[:80])
@@ -83,50 +84,57 @@ def latest_telemetry(robot_id: str) -> dict | None:
     return cache.get(telemetry_key(robot_id))
 
 
-def previous_key(robot_id: str) -> str:
-    return f"hex:previous:{robot_id}"
-
-
 THING_KEPT_S = 3600      # a 它 an hour after the thing was named is no longer about it
 
 
-def thing_key(robot_id: str) -> str:
-    return f"hex:thing:{robot_id}"
+@database_sync_to_async
+def recall(robot_id: str | None) -> dict:
+    """What later commands to ``robot_id`` may refer back to, from its record (so a host restart
+    forgets none of it): ``thing`` (它), ``last`` (the last sent Command with a way, as JSON) and
+    ``previous`` (where its last walk began); what has expired is left out."""
+    if not robot_id:
+        return {}
+    memory = Robot.objects.filter(pk=robot_id).values_list("memory", flat=True).first() or {}
+    now = time.time()
+    return {k: v["value"] for k, v in memory.items()
+            if isinstance(v, dict) and (v.get("until") is None or v["until"] > now)}
 
 
-def last_key(robot_id: str) -> str:
-    return f"hex:last:{robot_id}"
-
-
-def remember_thing(robot_id: str, command: Command) -> None:
-    """After a command is sent, keep the thing it spoke of last, for a later 它 (把它放下), and the
-    command, for a later 再转一点; for an hour."""
+@database_sync_to_async
+def remember(robot_id: str, state: dict | None, plan: dict, command: Command) -> None:
+    """After a plan is sent: where the robot stood, when the plan walks (回到刚才的位置 goes back
+    there); the thing the command spoke of last, for a later 它 (把它放下), and the command, when it
+    has a way, for a later 再转一点; these two for an hour."""
     from interaction.language import antecedent
 
-    thing = antecedent(command)
-    if thing:
-        cache.set(thing_key(robot_id), thing, timeout=THING_KEPT_S)
-    if any(a.verb in ("Turn", "Move") and a.direction for a in command.actions):
-        cache.set(last_key(robot_id), command.to_json(), timeout=THING_KEPT_S)
-
-
-def planning_state(robot_id: str) -> dict | None:
-    """The latest telemetry, with ``previous``: where the robot stood when its last command that
-    walks was sent (回到刚才的位置 goes there)."""
-    state = latest_telemetry(robot_id)
-    prev = cache.get(previous_key(robot_id))
-    if prev is None:
-        return state
-    return {**(state or {}), "previous": prev}
-
-
-def remember_start(robot_id: str, state: dict | None, plan: dict) -> None:
-    """After a plan that walks is sent, keep where the robot stood when it was planned."""
+    now = time.time()
+    kept = {}
     pose = (state or {}).get("pose") or {}
     walks = any(a.get("type") in ("walk", "follow_path") for a in plan.get("actions") or [])
     if walks and isinstance(pose.get("x"), (int, float)) and isinstance(pose.get("y"), (int, float)):
-        cache.set(previous_key(robot_id), {"x": pose["x"], "y": pose["y"], "floor": state.get("floor")},
-                  timeout=None)
+        kept["previous"] = {"value": {"x": pose["x"], "y": pose["y"], "floor": state.get("floor")}, "until": None}
+    thing = antecedent(command)
+    if thing:
+        kept["thing"] = {"value": thing, "until": now + THING_KEPT_S}
+    if any(a.verb in ("Turn", "Move") and a.direction for a in command.actions):
+        kept["last"] = {"value": command.to_json(), "until": now + THING_KEPT_S}
+    if not kept:
+        return
+    with transaction.atomic():
+        robot = Robot.objects.select_for_update().filter(pk=robot_id).first()
+        if robot is not None:
+            robot.memory = {**(robot.memory or {}), **kept}
+            robot.save(update_fields=["memory"])
+
+
+async def planning_state(robot_id: str) -> dict | None:
+    """The latest telemetry, with ``previous``: where the robot stood when its last command that
+    walks was sent (回到刚才的位置 goes there)."""
+    state = latest_telemetry(robot_id)
+    prev = (await recall(robot_id)).get("previous")
+    if prev is None:
+        return state
+    return {**(state or {}), "previous": prev}
 
 
 def is_connected(robot_id: str) -> bool:
@@ -178,13 +186,12 @@ async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: s
     cond = await run_cpu(_asked, "condition", text)
     if cond is not None:        # 如果发现爆炸物就剪断电线: the look now, the cut once it has seen one
         return await submit_conditional(robot_id, cond, text=text, source=source, mode=mode, transcript=transcript)
-    command = await run_cpu(understand, text, robot_id)
+    command = await run_cpu(understand, text, await recall(robot_id))
     return await submit_command(robot_id, command, text=text, source=source, mode=mode,
                                 transcript=transcript)
 
 
-def then_key(iid: int) -> str:
-    return f"hex:then:{iid}"
+THEN_STALE_S = 600      # what follows a check that ended longer ago than this is refused, not sent
 
 
 async def submit_conditional(robot_id: str, cond, *, text: str, source: str = "text", mode: str = "combined",
@@ -193,17 +200,16 @@ async def submit_conditional(robot_id: str, cond, *, text: str, source: str = "t
     """An order on a condition (``interaction.language.Condition``): the check (the look, after what
     leads to it; ``check`` when the console parsed it, ``fused`` with a pointing) is planned and sent
     now under the words said; what follows is kept with its record and sent when the robot
-    reports the look (``after_check``), or refused then."""
+    reports the look (``after_check``), or refused then. What follows is stored in the check's
+    own record, written with it before the look is sent: a host restart loses none of it."""
     if check is None:
-        check = dataclasses.replace(await run_cpu(understand, cond.check, robot_id), text=text)
-    record = await submit_command(robot_id, check, text=text, source=source, mode=mode, transcript=transcript,
-                                  fused=fused, posture=posture)
-    if (cond.then or cond.otherwise) and record.get("status") == "queued":
-        then = await run_cpu(cond.consequence)     # it parses: off the event loop
-        cache.set(then_key(record["id"]), {"thing": cond.thing, "then": then, "absent": cond.absent,
-                                           "otherwise": cond.otherwise, "source": source, "mode": mode},
-                  timeout=24 * 3600)
-    return record
+        check = dataclasses.replace(await run_cpu(understand, cond.check, await recall(robot_id)), text=text)
+    then = None
+    if cond.then or cond.otherwise:
+        then = {"thing": cond.thing, "then": await run_cpu(cond.consequence),    # it parses: off the loop
+                "absent": cond.absent, "otherwise": cond.otherwise, "source": source, "mode": mode}
+    return await submit_command(robot_id, check, text=text, source=source, mode=mode, transcript=transcript,
+                                fused=fused, posture=posture, then=then)
 
 
 def _seen(record: dict) -> bool:
@@ -212,16 +218,57 @@ def _seen(record: dict) -> bool:
     return bool(looks) and looks[-1].get("status") == "done" and bool((looks[-1].get("result") or {}).get("found"))
 
 
+@database_sync_to_async
+def _take_then(iid: int) -> tuple[dict, float] | None:
+    """What follows check ``iid`` and how long ago the check ended, for the one caller that takes
+    it (a report of the end may come twice, or on two host workers); None for the others."""
+    if not Interaction.objects.filter(pk=iid, then__isnull=False, then_taken=False).update(then_taken=True):
+        return None
+    row = Interaction.objects.get(pk=iid)
+    return row.then, (timezone.now() - row.updated).total_seconds()
+
+
+@database_sync_to_async
+def _link_followup(iid: int, followup: int) -> None:
+    Interaction.objects.filter(pk=iid).update(followup_id=followup)
+
+
 async def after_check(robot_id: str, record: dict) -> dict | None:
     """Once the check of an order on a condition has ended: what follows is sent when the look
     found the thing (for 如果没有…, when it did not), the 否则 part when it found the opposite, or
-    else recorded as refused with why; None when the record is no such check, or has not ended."""
-    if record.get("status") not in ("done", "failed", "cancelled"):
+    else recorded as refused with why; the check's record then names that record as its
+    ``followup``. None when the record is no such check, or has not ended, or another caller took
+    what follows. A check that ended over ``THEN_STALE_S`` ago (the host was down meanwhile) has
+    what follows refused: the scene it looked at is old."""
+    if record.get("status") not in ("done", "failed", "cancelled") or not record.get("condition"):
         return None
-    key = then_key(record["id"])
-    pending = cache.get(key)
-    if pending is None or not cache.delete(key):
-        return None         # no check, or another report of it got there first
+    taken = await _take_then(record["id"])
+    if taken is None:
+        return None
+    followup = await _follow(robot_id, record, *taken)
+    await _link_followup(record["id"], followup["id"])
+    check = await get_interaction(record["id"])
+    if check is not None:
+        await broadcast({"type": "interaction", "interaction": check})
+    return followup
+
+
+async def resume_checks(robot_id: str) -> list[dict]:
+    """Checks of ``robot_id`` that ended with what follows them not taken (the host stopped
+    between the report and ``after_check``): taken now; called when the robot says hello."""
+    ended = await database_sync_to_async(lambda: [r.to_json() for r in Interaction.objects.filter(
+        robot_id=robot_id, then__isnull=False, then_taken=False,
+        status__in=("done", "failed", "cancelled")).order_by("id")])()
+    out = []
+    for record in ended:
+        followup = await after_check(robot_id, record)
+        if followup is not None:
+            out.append(followup)
+    return out
+
+
+async def _follow(robot_id: str, record: dict, pending: dict, ended_s: float) -> dict:
+    """Send or refuse what follows the ended check ``record`` (``after_check``)."""
     thing, then, otherwise = pending["thing"], pending["then"], pending.get("otherwise") or ""
     seen = _seen(record)
     looked = any(a.get("type") == "observe" and a.get("status") in ("done", "failed")
@@ -229,6 +276,9 @@ async def after_check(robot_id: str, record: dict) -> dict | None:
     said = then or otherwise
     if record["status"] == "cancelled" or not looked:
         reason = f"检查{thing}没有完成，未执行：{said}。the check did not finish; not done: {said}"
+    elif ended_s > THEN_STALE_S:
+        reason = (f"检查{thing}已结束{round(ended_s / 60)}分钟，未执行：{said}。"
+                  f"the check ended {round(ended_s / 60)} min ago; not done: {said}")
     elif seen != pending.get("absent", False) and then:
         return await submit_text(robot_id, then, source=pending["source"], mode=pending["mode"])
     elif seen == pending.get("absent", False) and otherwise:     # 否则…: the look found the opposite
@@ -242,10 +292,12 @@ async def after_check(robot_id: str, record: dict) -> dict | None:
 
 async def submit_command(robot_id: str, command: Command, *, text: str | None = None,
                          source: str = "text", mode: str = "combined", fused: Command | None = None,
-                         posture: dict | None = None, transcript: dict | None = None) -> dict:
+                         posture: dict | None = None, transcript: dict | None = None,
+                         then: dict | None = None) -> dict:
     """Plan a Command (the fused one, when given) and send it; store one interaction record. A
     command that asks what the robot cannot do (去a509灭火, language.beyond_repertoire) is refused
-    whole, not carried out in part."""
+    whole, not carried out in part. ``then``: what follows it when it is the check of an order on
+    a condition (``submit_conditional``), kept in its record when it is sent."""
     executable = fused or command
     cmd_json = executable.to_json()
     plan_json, reason = None, None
@@ -260,15 +312,14 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
         reason = (f"指令不完整：缺少{'、'.join(zh_word(n) for n in executable.needs)}。"
                   f"missing: {', '.join(executable.needs)}")
     else:
-        state = planning_state(robot_id)
+        state = await planning_state(robot_id)
         plan_json, reason = await run_cpu(make_plan, cmd_json, state)
     record = await _record(robot_id, text if text is not None else command.text, source, mode,
                            command.to_json(), fused.to_json() if fused else None, posture,
-                           transcript, plan_json, reason)
+                           transcript, plan_json, reason, then=then)
     if plan_json:
         await send_plan(robot_id, plan_json)
-        remember_start(robot_id, state, plan_json)
-        remember_thing(robot_id, executable)
+        await remember(robot_id, state, plan_json, executable)
     await broadcast({"type": "interaction", "interaction": record})
     return record
 
@@ -385,7 +436,7 @@ async def answer_route(robot_id: str, command: Command, *, source: str = "text",
     if command.error or command.needs:
         reason = "不知道去哪里：" + (command.error or ", ".join(command.needs))
     else:
-        plan_json, reason = await run_cpu(make_plan, command.to_json(), planning_state(robot_id))
+        plan_json, reason = await run_cpu(make_plan, command.to_json(), await planning_state(robot_id))
     if plan_json is not None:
         reason = route_summary(plan_json)
     record = await _record(robot_id, command.text, source, mode, command.to_json(), None, None,
@@ -494,7 +545,7 @@ def _last_sent(robot_id: str) -> Command | None:
 
 @database_sync_to_async
 def _record(robot_id, text, source, mode, command, fused, posture, transcript, plan, reason,
-            answered: bool = False) -> dict:
+            answered: bool = False, then: dict | None = None) -> dict:
     with transaction.atomic():
         robot = Robot.objects.get(pk=robot_id)
         status = Interaction.Status.QUEUED if plan else Interaction.Status.REJECTED
@@ -504,7 +555,7 @@ def _record(robot_id, text, source, mode, command, fused, posture, transcript, p
         rec = Interaction.objects.create(
             robot=robot, source=source, mode=mode, text=text, command=command,
             fused_command=fused, posture=posture, transcript=transcript, plan=plan,
-            status=status, reason=reason or "")
+            status=status, reason=reason or "", then=then if plan and not answered else None)
         if plan and not answered:
             if plan.get("immediate"):
                 _cancel_pending(robot_id, reason="pre-empted by " + (text or "an immediate command"))

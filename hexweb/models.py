@@ -33,6 +33,10 @@ class Robot(models.Model):
     # The agent process that said hello last (robot link ``boot``): another one has restarted.
     agent_boot = models.CharField(max_length=64, blank=True)
     telemetry = models.JSONField(null=True, blank=True)  # latest snapshot, throttled
+    # What later commands refer back to, kept across host restarts (dispatch.recall): the thing
+    # last spoken of (它), the last command with a way (再转一点), where the last walk began
+    # (刚才的位置); each {"value": ..., "until": epoch seconds or null}.
+    memory = models.JSONField(default=dict, blank=True)
 
     def set_token(self) -> str:
         token = new_token()
@@ -88,6 +92,12 @@ class Interaction(models.Model):
     plan = models.JSONField(null=True, blank=True)
     status = models.CharField(max_length=20, choices=Status.choices, default=Status.QUEUED)
     reason = models.TextField(blank=True)
+    # An order on a condition (如果发现爆炸物就剪断电线): this record is its check, ``then`` what
+    # follows it ({"thing", "then", "absent", "otherwise", "source", "mode"}); ``then_taken`` once a
+    # report of the check's end has taken it, ``followup`` the record of what was sent or refused.
+    then = models.JSONField(null=True, blank=True)
+    then_taken = models.BooleanField(default=False)
+    followup = models.ForeignKey("self", null=True, blank=True, on_delete=models.SET_NULL, related_name="+")
 
     class Meta:
         ordering = ["-id"]
@@ -100,6 +110,9 @@ class Interaction(models.Model):
             "transcript": self.transcript, "posture": self.posture,
             "command": self.command, "fused_command": self.fused_command, "plan": self.plan,
             "status": self.status, "reason": self.reason or None, "actions": outcomes,
+            "condition": None if self.then is None else {
+                **{k: self.then.get(k) for k in ("thing", "then", "absent", "otherwise")},
+                "followup": self.followup_id},
         }
 
 

@@ -50,7 +50,15 @@ def schema() -> dict:
             "plan": {"$ref": "#/components/schemas/Plan"},
             "status": {"enum": ["queued", "running", "done", "failed", "rejected", "waiting", "cancelled", "answered"]},
             "reason": {"type": ["string", "null"]}, "mode": {"type": "string"},
-            "actions": {"type": "array", "items": {"$ref": "#/components/schemas/ActionOutcome"}}}},
+            "actions": {"type": "array", "items": {"$ref": "#/components/schemas/ActionOutcome"}},
+            "condition": {"type": ["object", "null"], "description":
+                          "for the check of an order on a condition (如果发现爆炸物就剪断电线): what it looks "
+                          "for (thing), what follows when it is seen (then; absent: when it is not) or not "
+                          "(otherwise), and followup, the id of the record of what was then sent or "
+                          "refused (null until the check has ended)", "properties": {
+                              "thing": {"type": "string"}, "then": {"type": "string"},
+                              "absent": {"type": "boolean"}, "otherwise": {"type": "string"},
+                              "followup": {"type": ["integer", "null"]}}}}},
         "Pose": {"type": "object", "properties": {k: {"type": "number"} for k in ("x", "y", "z", "yaw")}},
         "Robot": {"type": "object", "required": ["id", "connected"], "properties": {
             "id": {"type": "string"}, "connected": {"type": "boolean"},

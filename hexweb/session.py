@@ -55,7 +55,8 @@ class ConsoleSession:
         self.fusion = InteractionSession(
             Mode(settings.HEX_DEFAULT_MODE), needs_timeout_s=settings.HEX_NEEDS_TIMEOUT_S,
             confirm_destructive=settings.HEX_CONFIRM_DESTRUCTIVE,
-            parse=lambda text: dispatch.understand(text, self.robot_id))
+            parse=lambda text: dispatch.understand(text, self._memory))
+        self._memory: dict = {}     # dispatch.recall for the selected robot, read before each utterance
         self.robot_id: str | None = None
         self.follow = False
         self._frame: tuple[bytes, float] | None = None
@@ -84,6 +85,8 @@ class ConsoleSession:
     async def _call(self, fn, *args):
         """Run a fusion-session step on the pool (it may parse text), one step at a time."""
         async with self._lock:
+            if fn == self.fusion.on_text:       # what its 它 or 再转一点 may refer back to
+                self._memory = await dispatch.recall(self.robot_id)
             return await run_cpu(fn, *args)
 
     async def close(self):
@@ -278,11 +281,8 @@ class ConsoleSession:
                 await self.send({"type": "route", "interaction": record, "event": data})
             elif ev.kind == "conditional":        # the check now; dispatch keeps what follows it
                 await self._require_robot()
-                from interaction.language import condition
-
-                cond = await run_cpu(condition, ev.command.text)
                 record = await dispatch.submit_conditional(
-                    self.robot_id, cond, text=ev.command.text, source=ev.source or source, mode=ev.mode.value,
+                    self.robot_id, ev.condition, text=ev.command.text, source=ev.source or source, mode=ev.mode.value,
                     transcript=transcript, check=ev.parsed or ev.command,
                     fused=ev.command if ev.parsed is not None else None,
                     posture=ev.detection or ({"posture": ev.posture} if ev.posture else None))

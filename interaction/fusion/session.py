@@ -64,7 +64,9 @@ Dialogue:
   (``cancel_stops``), which then cancels what the robot is doing: the Stop.
 - An order on a condition (如果发现爆炸物就剪断电线; ``language.condition``) is a
   ``conditional`` event whose command is the check (the look) under the words
-  said; the host sends the look and, once the robot has seen the thing, the rest.
+  said (``condition`` holds the rest); the host sends the look and, once the robot
+  has seen the thing, the rest. A look that needs a pointing (如果那边有人就停下)
+  asks for one first, as any command does.
 - A new Command (from any channel) while something is pending cancels the
   pending one (``cancelled``, superseded) and is handled instead; an utterance
   that is no instruction is rejected and leaves the pending one waiting.
@@ -124,6 +126,7 @@ class Event:
     posture: Optional[str] = None
     detection: Optional[dict] = None
     t: Optional[float] = None
+    condition: Optional[Any] = None     # a ``conditional`` event's language.Condition
 
     def __post_init__(self):
         if self.kind not in EVENT_KINDS:
@@ -138,6 +141,7 @@ class Event:
             "parsed": self.parsed.to_json() if self.parsed else None,
             "awaiting": list(self.awaiting), "source": self.source,
             "posture": self.posture, "detection": self.detection, "t": self.t,
+            "condition": _condition_json(self.condition),
         }
 
 
@@ -150,6 +154,13 @@ class _Pending:
     parsed: Optional[Command] = None
     posture: Optional[str] = None
     detection: Optional[dict] = None
+    condition: Optional[Any] = None     # an order on a condition whose look waits for a pointing
+
+
+def _condition_json(cond) -> Optional[dict[str, Any]]:
+    if cond is None:
+        return None
+    return {"thing": cond.thing, "then": cond.then, "absent": cond.absent, "otherwise": cond.otherwise}
 
 
 def _language():
@@ -252,7 +263,8 @@ class InteractionSession:
         said = _spoken_direction(text)
         if said is not None and self._pending is not None and self._pending.stage == "ask":
             p, self._pending = self._pending, None
-            return events + self._submit(answer(p.command, direction=said), "speech", parsed=p.parsed or p.command)
+            return events + self._submit(answer(p.command, direction=said), "speech", parsed=p.parsed or p.command,
+                                         condition=p.condition)
         cond = _language().condition(text)
         if cond is not None:
             # 如果发现爆炸物就剪断电线: the host sends the look now and the rest once it has seen one
@@ -263,12 +275,11 @@ class InteractionSession:
                 if used is not None:
                     fused = fuse(check, used.posture)
             events += self._supersede()
-            said = _MSG["conditional"].format(thing=cond.thing, then=cond.then or "报告")
-            if cond.otherwise:
-                said += _MSG["conditional_otherwise"].format(otherwise=cond.otherwise)
-            return events + [self._event("conditional", said, command=fused, parsed=check if used else None,
-                                         source="speech", posture=used.posture if used else None,
-                                         detection=_detection_json(used.detection) if used else None)]
+            # with no pointing yet (如果那边有人就停下), it asks for one, as any command would
+            return events + self._submit(fused, "speech", parsed=check if used else None,
+                                         posture=used.posture if used else None,
+                                         detection=_detection_json(used.detection) if used else None,
+                                         condition=cond)
         parsed = self._parse_text(text)
         if parsed.error is not None:
             return events + [self._rejected(parsed, "speech")]
@@ -351,7 +362,7 @@ class InteractionSession:
         self._pending = None
         pid = posture_id(detection)
         return self._submit(answer(p.command, pid), "posture", parsed=p.parsed or p.command, posture=pid,
-                            detection=_detection_json(detection))
+                            detection=_detection_json(detection), condition=p.condition)
 
     def _act(self, act: str, source: str, posture: Optional[str] = None) -> list[Event]:
         if act == "switch_mode":
@@ -371,8 +382,11 @@ class InteractionSession:
         raise ValueError(f"unknown dialogue act {act!r}")
 
     def _submit(self, command: Command, source: str, *, parsed: Optional[Command] = None,
-                posture: Optional[str] = None, detection: Optional[dict] = None) -> list[Event]:
-        """Decide what a new Command needs: a pointing, a confirmation, or nothing more."""
+                posture: Optional[str] = None, detection: Optional[dict] = None,
+                condition=None) -> list[Event]:
+        """Decide what a new Command needs: a pointing, a confirmation, or nothing more. With a
+        ``condition``, the Command is its check (the look): once complete it is a ``conditional``
+        event, never a confirmation (a look destroys nothing; what follows was ordered as said)."""
         parsed = parsed if parsed is not None and parsed.to_json() != command.to_json() else None
         now = self._clock()
         if command.needs:
@@ -382,8 +396,15 @@ class InteractionSession:
                 reason = _MSG["rejected_missing"].format(slots=_slot_names(missing or pointable))
                 return [self._event("rejected", reason, command=command, parsed=parsed,
                                     source=source, posture=posture)]
-            self._pending = _Pending(command, "ask", now + self.needs_timeout_s, source, parsed, posture, detection)
+            self._pending = _Pending(command, "ask", now + self.needs_timeout_s, source, parsed, posture, detection,
+                                     condition)
             return [self._prompt_event(self._pending, source, posture)]
+        if condition is not None:
+            said = _MSG["conditional"].format(thing=condition.thing, then=condition.then or "报告")
+            if condition.otherwise:
+                said += _MSG["conditional_otherwise"].format(otherwise=condition.otherwise)
+            return [self._event("conditional", said, command=command, parsed=parsed, source=source,
+                                posture=posture, detection=detection, condition=condition)]
         if self.confirm_destructive and is_destructive(command):
             self._pending = _Pending(command, "confirm", now + self.confirm_timeout_s, source, parsed, posture,
                                      detection)

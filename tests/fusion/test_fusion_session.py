@@ -296,6 +296,29 @@ def test_an_order_on_a_condition_looks_where_the_operator_points(clock):
     assert ev.parsed.needs == ["direction"] and ev.posture == "1Right"
 
 
+def test_an_order_on_a_condition_with_no_pointing_asks_for_one(clock):
+    """如果那边有人就停下 with nothing pointed: the session asks which way, as for any command; the
+    pointing that answers makes the conditional event, the condition kept; in speech mode a spoken
+    direction answers; unanswered, it is rejected at the timeout."""
+    s = session(clock)
+    ask = only(s.on_text("如果那边有人就停下"), "ask")
+    assert ask.awaiting == ["direction"] and s.pending["stage"] == "ask"
+    ev = only(s.on_posture("1Left", t=clock.now), "conditional")
+    assert [(a.verb, a.direction, a.object.name) for a in ev.command.actions] == [("Observe", "left", "人")]
+    assert ev.condition.thing == "人" and ev.condition.then == "停下" and ev.posture == "1Left"
+    assert ev.to_json()["condition"] == {"thing": "人", "then": "停下", "absent": False, "otherwise": ""}
+    assert s.pending is None and s.last_command is None      # Rock repeats commands, not a look on a condition
+
+    s.on_mode(Mode.SPEECH)
+    only(s.on_text("如果那边有人就停下"), "ask")
+    ev = only(s.on_text("右边"), "conditional")
+    assert ev.command.actions[0].direction == "right" and ev.condition.then == "停下"
+
+    only(s.on_text("如果那边有人就停下"), "ask")
+    clock.now += 11.0
+    assert only(s.tick(), "rejected").command.text == "如果那边有人就停下"
+
+
 def test_rock_repeats_the_last_command(clock):
     s = session(clock)
     only(s.on_posture("Rock", t=1.0), "info")
