@@ -40,17 +40,18 @@ def robot_group(robot_id: str) -> str:
 
 def understand(text: str, memory: dict | None = None) -> Command:
     """The Command ``text`` says; with a robot's ``memory`` (``recall``), a 它 that names no thing
-    of its own (把它放进防爆罐) is the thing of the last command sent to it, and 再转一点 turns the
-    way its last turn did (``remember``)."""
-    from interaction.language import parse, refer_back, same_way
+    of its own (把它放进防爆罐) is the thing of the last command sent to it, 再转一点 turns the
+    way its last turn did, and 转回来 the other way (``remember``)."""
+    from interaction.language import parse, refer_back, same_way, turn_back
 
     memory = memory or {}
     try:
         said = refer_back(text, memory.get("thing")) if memory.get("thing") else None
         command = dataclasses.replace(parse(said), text=text) if said else parse(text)
         if memory.get("last") and command.needs == ["direction"]:
-            # 再转一点 after 左转三十度: left again
-            command = same_way(command, Command.from_json(memory["last"])) or command
+            # 再转一点 after 左转三十度: left again; 转回来: right as far
+            last = Command.from_json(memory["last"])
+            command = same_way(command, last) or turn_back(command, last) or command
         return command
     except Exception:  # the parser promises never to raise; if it does, the input is refused, not the host
         log.exception("parse failed for %r", text[:80])

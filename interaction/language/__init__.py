@@ -10,12 +10,12 @@ questions for the way (去a306怎么走), which the host answers with a route an
 ``where_query`` questions for where the robot is (你在哪里) and ``status_query`` for how it is
 (报告状态, 现在速度是多少), answered from its telemetry; ``beyond_repertoire`` finds what the robot
 cannot do (灭火, 推开, 开门), for which the host refuses the command; ``antecedent`` and ``refer_back``
-read a 它 said of a thing named in the command before, and ``same_way`` a 再转一点 as the last
-turn's way (anaphora.py); ``condition`` cuts an order
+read a 它 said of a thing named in the command before, ``same_way`` a 再转一点 as the last
+turn's way and ``turn_back`` a 转回来 as the other way (anaphora.py); ``condition`` cuts an order
 on a condition (如果发现爆炸物就剪断电线) into the look to send now and what to send once it is seen
 (conditions.py).
 """
-from .anaphora import antecedent, refer_back, same_way
+from .anaphora import antecedent, refer_back, same_way, turn_back
 from .conditions import Condition, condition
 from .pipeline import (Language, ParseError, beyond_repertoire, default_language, mode_switch, parse, route_query,
                        status_query, where_query)
@@ -23,4 +23,4 @@ from .utterance import Utterance
 
 __all__ = ["Condition", "Language", "ParseError", "Utterance", "antecedent", "beyond_repertoire", "condition",
            "default_language", "mode_switch", "parse", "refer_back", "route_query", "same_way", "status_query",
-           "where_query"]
+           "turn_back", "where_query"]

@@ -1,5 +1,5 @@
-"""它 and 它们 said of a thing named in an earlier command (拿起包裹 … 把它放进防爆罐), and a turn or a
-walk again the same way (左转三十度 … 再转一点).
+"""它 and 它们 said of a thing named in an earlier command (拿起包裹 … 把它放进防爆罐), a turn or a
+walk again the same way (左转三十度 … 再转一点), and a turn back (左转三十度 … 转回来).
 
 Inside one command the frames carry a thing on to the actions after it (拿起包裹然后放进防爆罐),
 and a 它 there needs nothing more. A command that says 它 before naming any thing means the
@@ -71,3 +71,24 @@ def same_way(command: Command, last: Optional[Command]) -> Optional[Command]:
         return None
     actions = [dataclasses.replace(a, direction=ways[a.verb]) if a in missing else a for a in command.actions]
     return dataclasses.replace(command, actions=actions, needs=[])
+
+
+# 转回来, 转回去, 转回原来的方向 (preprocess.TURN_BACK_AGAIN reads it as a turn with no way)
+TURNED_BACK = re.compile(r"转回(?:到)?(?:来|去|原)")
+_OPPOSITE = {"left": "right", "right": "left", "clockwise": "counterclockwise", "counterclockwise": "clockwise"}
+
+
+def turn_back(command: Command, last: Optional[Command]) -> Optional[Command]:
+    """``command`` as the turn that undoes the last turn of ``last``, when it says 转回来 and asks
+    only for the way of its turn (转回来 after 左转三十度 turns right thirty degrees); None otherwise."""
+    if last is None or command.needs != ["direction"] or command.deixis is not None \
+            or not TURNED_BACK.search(command.text or ""):
+        return None
+    missing = [a for a in command.actions if a.direction is None and a.verb == "Turn"]
+    turns = [a for a in last.actions if a.verb == "Turn" and a.direction in _OPPOSITE]
+    if len(missing) != 1 or not turns or any(a.direction is None and a.verb != "Turn" for a in command.actions):
+        return None
+    undo = dataclasses.replace(missing[0], direction=_OPPOSITE[turns[-1].direction],
+                               angle_deg=missing[0].angle_deg if missing[0].angle_deg is not None
+                               else turns[-1].angle_deg)
+    return dataclasses.replace(command, actions=[undo if a is missing[0] else a for a in command.actions], needs=[])

@@ -253,8 +253,11 @@ CAMERA_ON = re.compile(r"(?:打开|开启|启动)(?:摄像头|相机|摄像机|�
 ZOOM = re.compile(r"^(放大|缩小|拉近|拉远)(?:一点|一下|点)?$")
 # 前进两米左右, 右转三十度左右: 左右 after a measure is "about" (it was the left, the measure lost)
 ABOUT = re.compile(r"(?<=[度米步秒分钟层圈])(?:左右|上下)(?![转边侧方面手臂肢])")
-# 往回转, 向回拐: turn round (it was a Move and a Turn, both asking which way)
-TURN_BACK = re.compile(r"(?:往|向|朝)回(?:转|拐)(?:身)?(?!动)")
+# 往回转, 向回拐, 转回头: turn round (it was a Move and a Turn, both asking which way)
+TURN_BACK = re.compile(r"(?:往|向|朝)回(?:转|拐)(?:身)?(?!动)|转回头|回过头(?:来|去)?")
+# 转回来, 转回去, 转回原来的方向: a turn that undoes the last one (anaphora.turn_back writes its way
+# in); it was a Turn and a MoveBack, the walk back never said
+TURN_BACK_AGAIN = re.compile(r"转回(?:到)?(?:来|去|原来的?(?:方向|朝向|位置)|原方向|原位)(?=$|,|然后|再|吧|接着|之后|\.)")
 # 去隔壁房间, 检查对面的房间: the room next door or across the corridor (planning finds it; 对面的
 # 房间 was a bare 房间)
 NEIGHBOUR = re.compile(r"(隔壁|旁边|相邻|对面|对门)(?:的)?(?:那个|那间)?(?:房间|屋子|屋)|隔壁(?![房屋的])")
@@ -336,7 +339,7 @@ def normalise(text: str) -> str:
     t = THROWN.sub(r"\1扔掉", t)
     t = FIND_PEOPLE.sub("看看有没有人", t)
     t = NEIGHBOUR.sub(lambda m: "对面房间" if m.group(1) in ("对面", "对门") else "隔壁房间", t)
-    t = TURN_BACK.sub("掉头", t)
+    t = TURN_BACK.sub("掉头", TURN_BACK_AGAIN.sub("转", t))
     t = ABOUT.sub("", t)
     t = BACK_TO_REPORT.sub(r"\1", t)
     t = REPORT_SCENE.sub(lambda m: "观察" + (m.group(1) or "周围") + "情况", t)

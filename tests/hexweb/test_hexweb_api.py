@@ -244,7 +244,8 @@ def test_it_is_the_thing_of_the_last_command_sent(host):
 
 
 def test_again_turns_the_way_of_the_last_turn_sent(host):
-    """再转一点 after 左转三十度 turns left a little (it was refused for its missing way); per robot."""
+    """再转一点 after 左转三十度 turns left a little (it was refused for its missing way), 转回来 turns
+    right as far as the turn before it; per robot."""
     from hostproc import manage
 
     manage(host.env, "add_robot", "again-1")
@@ -255,6 +256,11 @@ def test_again_turns_the_way_of_the_last_turn_sent(host):
     _, more = host.request("POST", "/api/commands", {"text": "再转一点", "robot": "again-1"})
     assert more["status"] == "queued" and more["command"]["actions"][0]["direction"] == "left", more
     assert more["plan"]["actions"][0]["type"] == "turn" and more["plan"]["actions"][0]["angle_deg"] > 0
+    _, first = host.request("POST", "/api/commands", {"text": "左转三十度", "robot": "again-1"})
+    _, back = host.request("POST", "/api/commands", {"text": "转回来", "robot": "again-1"})    # the other way
+    assert back["status"] == "queued" and [(a["verb"], a["direction"], a["angle_deg"]) for a in
+                                           back["command"]["actions"]] == [("Turn", "right", 30)], back
+    assert back["plan"]["actions"][0]["angle_deg"] == -first["plan"]["actions"][0]["angle_deg"]
     host.request("POST", "/api/robots/again-1/stop")
 
 

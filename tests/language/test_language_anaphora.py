@@ -38,3 +38,25 @@ def test_again_is_the_same_way_as_the_last_turn_or_walk():
     assert same_way(parse("再往那边走一点"), parse("向右走两米")) is None
     assert same_way(parse("再转一点"), parse("前进两米")) is None      # no turn to go on with
     assert same_way(parse("再向右走一米"), last) is None             # its own way: nothing asked
+
+
+def test_turning_back_undoes_the_last_turn():
+    """转回来, 转回去, 转回原来的方向 after 左转三十度 turn right thirty degrees (it was a Turn and a
+    MoveBack, asking which way); a way said (向右转回来) or an angle said is its own; with no turn
+    before, or with 转回头 (turn round), there is nothing to undo."""
+    from interaction.language import turn_back
+
+    last = parse("左转三十度然后前进一米")
+    for text in ("转回来", "转回去", "转回原来的方向", "请转回来吧"):
+        said = parse(text)
+        assert [(a.verb, a.direction) for a in said.actions] == [("Turn", None)] and said.needs == ["direction"]
+        c = turn_back(said, last)
+        assert c is not None and c.needs == [] and [(a.verb, a.direction, a.angle_deg) for a in c.actions] \
+            == [("Turn", "right", 30)], text
+    c = turn_back(parse("转回来然后前进1米"), parse("顺时针转45度"))
+    assert [(a.verb, a.direction, a.angle_deg) for a in c.actions] == [("Turn", "counterclockwise", 45),
+                                                                      ("Move", "forward", None)]
+    assert [a.direction for a in parse("向右转回来").actions] == ["right"]
+    assert turn_back(parse("转回来"), parse("前进两米")) is None
+    assert turn_back(parse("再转一点"), last) is None                 # that is same_way's
+    assert [a.verb for a in parse("转回头").actions] == ["TurnAround"]
