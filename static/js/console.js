@@ -41,6 +41,14 @@ const WORDS = {
   left_limb: "左臂", right_limb: "右臂", clamp: "夹钳", scissors: "剪刀", speculum: "窥镜",
 };
 const word = (w) => WORDS[w] || w;
+// a record that is the check of an order on a condition says what the look found, and which
+// record did (or refused) what follows it
+function statusOf(rec) {
+  const c = rec.condition;
+  if (!c) return word(rec.status);
+  const found = { done: `发现${c.thing}`, failed: `未发现${c.thing}`, queued: `待检查${c.thing}`, running: `检查${c.thing}中` };
+  return (found[rec.status] || word(rec.status)) + (c.followup != null ? ` → #${c.followup}` : "");
+}
 
 const fmt = (x, d = 3) => (typeof x === "number" ? x.toFixed(d) : "–");
 
@@ -98,7 +106,7 @@ function showInteraction(rec) {
   const cmd = rec.fused_command || rec.command;
   $("command-json").textContent = JSON.stringify(cmd, null, 1);
   $("brackets").textContent = rec.brackets || brackets(cmd);
-  $("command-status").textContent = word(rec.status) + (rec.reason ? ` · ${rec.reason}` : "");
+  $("command-status").textContent = statusOf(rec) + (rec.reason ? ` · ${rec.reason}` : "");
   $("command-status").className = `status s-${rec.status}`;
   $("command-status").dataset.status = rec.status;
   const ol = $("plan");
@@ -138,7 +146,7 @@ function addHistory(rec) {
     $("history").prepend(li);
     while ($("history").children.length > 50) $("history").lastChild.remove();
   }
-  li.textContent = `#${rec.id} [${rec.mode}/${rec.source}] ${rec.text || "(手势)"} → ${word(rec.status)}`;
+  li.textContent = `#${rec.id} [${rec.mode}/${rec.source}] ${rec.text || "(手势)"} → ${statusOf(rec)}`;
   li.className = `s-${rec.status}`;
   li.dataset.status = rec.status;
   // a said or typed command comes back to the box to send again or edit

@@ -103,7 +103,8 @@ def test_asking_the_way_draws_the_route_and_sends_nothing(page, robot):
 
 def test_an_order_on_a_condition_says_what_waits_on_the_look(page, robot):
     """如果发现爆炸物就后退一米 typed in the console: the look is shown as sent and the messages say
-    what waits on it; with no 爆炸物 in the flat world, the walk back shows as refused, with why."""
+    what waits on it; with no 爆炸物 in the flat world, the walk back shows as refused, with why, and
+    the look in the history as having found none."""
     login(page, robot)
     page.wait_for_function("document.getElementById('link').dataset.state === 'on'", timeout=30000)
     page.fill("#command-text", "如果发现爆炸物就后退一米")
@@ -114,3 +115,8 @@ def test_an_order_on_a_condition_says_what_waits_on_the_look(page, robot):
         "document.getElementById('command-status').textContent.includes('没有发现爆炸物')", timeout=60000)
     assert page.get_attribute("#command-status", "data-status") == "rejected"
     assert "后退一米" in page.text_content("#command-status")
+    # the history says what the look found and which record refused the walk back
+    refused = page.get_attribute("#history li:first-child", "data-id")
+    page.wait_for_function(
+        f"[...document.querySelectorAll('#history li')].some((li) => li.textContent.includes('未发现爆炸物 → #{refused}'))",
+        timeout=30000)
