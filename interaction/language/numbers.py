@@ -183,8 +183,9 @@ _PATTERNS: list[tuple[str, re.Pattern]] = [
     ("steps", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<u>步)(?!态)(?P<half>半)?")),
     ("length", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<u>{_LEN_RE})(?P<tail>半|多|[一二三四五六七八九](?![米步秒度分号])|[1-9](?![0-9.米步秒度分号楼层个次]))?")),
 ]
-_GAIT_RE = re.compile(r"(?P<g>[123一二两三]\s*(?:\+|加|＋)\s*[345三四五])(?:的)?(?:步态|步行模式|步法|走法|步)?")
-_GAIT_MAP = {"3+3": "3+3", "2+4": "2+4", "1+5": "1+5"}
+_GAIT_RE = re.compile(r"(?P<g>[12345一二两三四五]\s*(?:\+|加|＋)\s*[12345一二两三四五])(?:的)?(?:步态|步行模式|步法|走法|步)?")
+# legs swinging + legs standing, said either way round (四加二步态 is the 2+4 gait)
+_GAIT_MAP = {"3+3": "3+3", "2+4": "2+4", "1+5": "1+5", "4+2": "2+4", "5+1": "1+5"}
 
 
 def _gait(s: str) -> Optional[str]:

@@ -255,6 +255,9 @@ ZOOM = re.compile(r"^(放大|缩小|拉近|拉远)(?:一点|一下|点)?$")
 ABOUT = re.compile(r"(?<=[度米步秒分钟层圈])(?:左右|上下)(?![转边侧方面手臂肢])")
 # 往回转, 向回拐, 转回头: turn round (it was a Move and a Turn, both asking which way)
 TURN_BACK = re.compile(r"(?:往|向|朝)回(?:转|拐)(?:身)?(?!动)|转回头|回过头(?:来|去)?")
+# 把右边的手臂抬起来, 左边那只机械臂: the limb on that side (it was a thing named 臂 to pick up,
+# or a pointing at a 手臂)
+LIMB_SIDE = re.compile(r"([左右])(?:边|侧|面)(?:的)?(?:那只|那条|这只|这条|那个)?(?:手臂|胳膊|机械臂|前肢|肢体|臂)")
 # 转回来, 转回去, 转回原来的方向: a turn that undoes the last one (anaphora.turn_back writes its way
 # in); it was a Turn and a MoveBack, the walk back never said
 TURN_BACK_AGAIN = re.compile(r"转回(?:到)?(?:来|去|原来的?(?:方向|朝向|位置)|原方向|原位)(?=$|,|然后|再|吧|接着|之后|\.)")
@@ -340,6 +343,7 @@ def normalise(text: str) -> str:
     t = FIND_PEOPLE.sub("看看有没有人", t)
     t = NEIGHBOUR.sub(lambda m: "对面房间" if m.group(1) in ("对面", "对门") else "隔壁房间", t)
     t = TURN_BACK.sub("掉头", TURN_BACK_AGAIN.sub("转", t))
+    t = LIMB_SIDE.sub(r"\1臂", t)
     t = ABOUT.sub("", t)
     t = BACK_TO_REPORT.sub(r"\1", t)
     t = REPORT_SCENE.sub(lambda m: "观察" + (m.group(1) or "周围") + "情况", t)

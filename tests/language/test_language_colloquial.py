@@ -571,3 +571,18 @@ def test_bringing_a_thing_over_comes_back_with_it():
             [("PickUp", "包裹"), ("MoveBack", None)], text
     assert parse("把a302的包裹拿到这里来").actions[0].object.at.name == "a302"
     assert [(a.verb, a.object.name) for a in parse("拿起离我最近的包裹").actions] == [("PickUp", "包裹")]
+
+
+def test_the_limb_on_a_side_and_gaits_said_either_way_round():
+    """把右边的手臂抬起来 lifts the right limb (it picked up a thing named 臂), 左边那只手臂 is the left
+    limb (not a pointing at a 手臂); 四加二步态 is the 2+4 gait and 五加一 the 1+5 (a thing named 四加)."""
+    for text, verb, use in (("把右边的手臂抬起来", "PutUp", "right_limb"), ("把左边那只手臂放下", "PutDown", "left_limb"),
+                            ("左侧机械臂伸出去", "Stretch", "left_limb")):
+        cmd = parse(text)
+        assert [(a.verb, a.use, a.object) for a in cmd.actions] == [(verb, use, None)] and cmd.deixis is None, text
+    assert parse("用右边的胳膊剪断电线").actions[0].use == "right_limb"
+    assert parse("把左边的东西拿起来").actions[0].object.dir == "left"     # a side of a thing stays one
+    for text, gait in (("用四加二步态前进三米", "2+4"), ("换成五加一步态", "1+5"), ("切换到4+2步态", "2+4"),
+                       ("二加四步态", "2+4")):
+        assert [a.gait for a in parse(text).actions if a.gait] == [gait], text
+    assert parse("用四加二步态前进三米").actions[-1].target is None
