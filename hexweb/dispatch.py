@@ -52,10 +52,25 @@ def understand(text: str, memory: dict | None = None) -> Command:
             # 再转一点 after 左转三十度: left again; 转回来: right as far
             last = Command.from_json(memory["last"])
             command = same_way(command, last) or turn_back(command, last) or command
-        return command
+        return either_way(command) or command
     except Exception:  # the parser promises never to raise; if it does, the input is refused, not the host
         log.exception("parse failed for %r", text[:80])
         return Command(text=text, error="no_action")
+
+
+def either_way(command: Command) -> Command | None:
+    """``command`` with its turns of whole half-circles (原地转一圈, 转半圈) turning left, when they
+    are all it asks a way for: either way round ends facing the same way, as 掉头 does, so the
+    operator is not asked which; None otherwise. (The Command contract has such a turn ask for its
+    direction; this is the host's reading of it.)"""
+    if command.needs != ["direction"] or command.deixis is not None:
+        return None
+    missing = [a for a in command.actions if a.direction is None and a.verb in ("Turn", "Move", "MoveIn")
+               and not (a.verb != "Turn" and (a.target or a.distance))]
+    if not missing or any(a.verb != "Turn" or not a.angle_deg or a.angle_deg % 180 for a in missing):
+        return None
+    return dataclasses.replace(command, actions=[dataclasses.replace(a, direction="left") if a in missing else a
+                                                 for a in command.actions], needs=[])
 
 
 def make_plan(command_json: dict, state: dict | None) -> tuple[dict | None, str | None]:

@@ -264,6 +264,18 @@ def test_again_turns_the_way_of_the_last_turn_sent(host):
     host.request("POST", "/api/robots/again-1/stop")
 
 
+def test_a_whole_turn_is_not_asked_which_way(host, offline_robot):
+    """原地转一圈, 转半圈: either way round ends facing the same way, so the host turns left rather
+    than refuse them for a missing way; a quarter turn (转九十度) still asks."""
+    for text, angle in (("原地转一圈", 360), ("转半圈", 180)):
+        _, rec = host.request("POST", "/api/commands", {"text": text, "robot": offline_robot})
+        assert rec["status"] == "queued", rec
+        assert [(a["type"], a["angle_deg"]) for a in rec["plan"]["actions"]] == [("turn", angle)]
+    _, rec = host.request("POST", "/api/commands", {"text": "转九十度", "robot": offline_robot})
+    assert rec["status"] == "rejected" and rec["command"]["needs"] == ["direction"]
+    host.request("POST", f"/api/robots/{offline_robot}/stop")
+
+
 def test_a_route_question_to_nowhere_says_so(host, offline_robot):
     status, rec = host.request("POST", "/api/commands", {"text": "a999怎么走", "robot": offline_robot})
     assert status == 201
