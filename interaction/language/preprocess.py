@@ -257,7 +257,7 @@ ABOUT = re.compile(r"(?<=[度米步秒分钟层圈])(?:左右|上下)(?![转边�
 TURN_BACK = re.compile(r"(?:往|向|朝)回(?:转|拐)(?:身)?(?!动)|转回头|回过头(?:来|去)?")
 # 把右边的手臂抬起来, 左边那只机械臂: the limb on that side (it was a thing named 臂 to pick up,
 # or a pointing at a 手臂)
-LIMB_SIDE = re.compile(r"([左右])(?:边|侧|面)(?:的)?(?:那只|那条|这只|这条|那个)?(?:手臂|胳膊|机械臂|前肢|肢体|臂)")
+LIMB_SIDE = re.compile(r"([左右])(?:边|侧|面)(?:的)?(?:那只|那条|这只|这条|那个)?(?:手臂|胳膊|机械臂|臂)")
 # 转回来, 转回去, 转回原来的方向: a turn that undoes the last one (anaphora.turn_back writes its way
 # in); it was a Turn and a MoveBack, the walk back never said
 TURN_BACK_AGAIN = re.compile(r"转回(?:到)?(?:来|去|原来的?(?:方向|朝向|位置)|原方向|原位)(?=$|,|然后|再|吧|接着|之后|\.)")

@@ -586,3 +586,10 @@ def test_the_limb_on_a_side_and_gaits_said_either_way_round():
                        ("二加四步态", "2+4")):
         assert [a.gait for a in parse(text).actions if a.gait] == [gait], text
     assert parse("用四加二步态前进三米").actions[-1].target is None
+
+
+def test_a_steadier_or_faster_gait():
+    """换一个稳一点的步态 is the 1+5 gait and 快一点的步态 the 3+3 (no instruction, before)."""
+    assert [a.gait for a in parse("换一个稳一点的步态").actions] == ["1+5"]
+    assert [a.gait for a in parse("换成快一点的步态").actions] == ["3+3"]
+    assert [a.gait for a in parse("用更稳的步态前进两米").actions] == ["1+5"]
