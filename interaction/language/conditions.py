@@ -25,11 +25,17 @@ WHEN_SEEN = re.compile(r"^(?P<pre>.*?),?(?:发现|看到|看见|检测到|找到
                        r"(?:就|立即|马上|立刻)?(?P<then>[^,].*)$")
 # 有危险品的话就拿起来
 HAS_THEN = re.compile(r"^(?P<pre>.*?),?有(?P<thing>[^,]{1,12}?)的话,?(?:就)?(?P<then>[^,].*)$")
+# 看到包裹就拿起来, 发现可疑人员立即报告, 没发现人就回来: no 如果, the 就 (立即…) says it
+BARE_SEEN = re.compile(r"^(?P<pre>.*?),?(?P<neg>没有|没)?(?:发现|看到|看见|检测到|探测到|找到)(?:了)?"
+                       r"(?P<thing>[^,就则那便]{1,12}?)(?:的话)?,?(?:就|则|便|(?=立即|马上|立刻))(?P<then>[^,].*)$")
 
 
 # 如果有人就停下,否则继续前进; …,没有就回来: what to do when the look finds the opposite
 OTHERWISE = re.compile(r",?(?:否则|不然|要不然|要不|反之)(?:的话)?,?(?:就|则|那就|那么)?(?=[^,])"
-                       r"|,?(?:如果|要是)?(?<!有)没有(?:的话)?,?(?:就|则|那就|那么)(?=[^,])")
+                       r"|,?(?:如果|要是)?(?<!有)没有(?:的话)?,?(?:就|则|那就|那么)(?=[^,])"
+                       # …,没有人就继续前进, …,如果没发现的话就回来: the thing said again, or nothing
+                       r"|(?:,(?:如果|要是|假如)?|如果|要是|假如)(?:没有|没)(?:发现|看到|看见|找到)?(?:了)?"
+                       r"(?P<again>[^,就则]{0,12}?)(?:的话)?,?(?:就|则|那就|那么)(?=[^,])")
 # 发现可疑包裹后立即报告: what the look shows is the report; nothing more to send
 _REPORT = re.compile(r"^(?:立即|马上|立刻)?(?:报告|汇报|通知我|告诉我|提醒我|报警)(?:一下)?$")
 # the verbs whose action is about a thing: 有危险品的话就拿起来 picks up the 危险品
@@ -69,7 +75,7 @@ def condition(text: str) -> Optional[Condition]:
     t = normalise(text or "").replace(" ", "")
     m = IF_SEEN.match(t)
     if m is None:
-        m = WHEN_SEEN.match(t) or HAS_THEN.match(t)
+        m = WHEN_SEEN.match(t) or HAS_THEN.match(t) or BARE_SEEN.match(t)
     if m is None:
         return None
     parts = m.groupdict()
@@ -77,11 +83,13 @@ def condition(text: str) -> Optional[Condition]:
     pre = re.sub(r"(?:然后|再|接着)$", "", pre)
     thing = (parts.get("thing") or "").strip()
     then = parts["then"].strip(",")
-    where = parts.get("where") or ""
+    where = re.sub(r"^(?:你|您|机器人)", "", parts.get("where") or "")      # 如果你看到了…: the robot
     if not thing:
         thing = _looked_for(pre)        # 去a306检查有没有危险品,如果有就…: the thing the check looks for
         if not thing:
             return None
+    if thing in ("什么", "什么东西", "任何东西"):     # 要是没发现什么就回来: any thing at all
+        thing = "东西"
     lead = (pre + ",") if pre else ""
     looks = bool(pre) and _looked_for(pre) == thing
     # the look is 看看有没有X: a look for X from where the robot is (寻找人 looked for a place 人)
@@ -93,10 +101,15 @@ def condition(text: str) -> Optional[Condition]:
         check = pre if looks else lead + "看看有没有" + thing
     otherwise = ""
     o = OTHERWISE.search(then) if not parts.get("neg") else None
+    if o is not None and (o.group("again") or thing) not in (thing, "东西", "什么"):
+        o = None            # …,没有爆炸物就前进: on another thing, which this look does not look for
     if o is not None and o.start() > 0:
         then, otherwise = then[:o.start()].strip(","), then[o.end():].strip(",")
     if _REPORT.match(then):
         then = ""
+    inside = re.fullmatch(r"(?:在|到)?(.+?)(?:里面|里|内|中)", where)
+    if inside:      # 如果a302里面没有人就进去检查: into a302
+        then = re.sub(r"^(?:走进去|进去|进入(?=$|,|然后|再|检查|看|查|观察|拿|找))", "进入" + inside.group(1), then)
     return Condition(check=check, thing=thing, then=then, absent=bool(parts.get("neg")), otherwise=otherwise)
 
 

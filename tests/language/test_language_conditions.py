@@ -64,3 +64,28 @@ def test_otherwise_is_what_to_do_when_the_look_finds_the_opposite():
     assert parts("如果发现爆炸物就后退,如果没有的话就前进两米") == ("后退", "前进两米")
     assert parts("如果发现包裹就看看里面有没有电线") == ("看看里面有没有电线", "")
     assert parts("如果发现爆炸物就剪断电线") == ("剪断电线", "")
+
+
+def test_said_without_if_the_thing_said_again_and_the_place_gone_into():
+    """看到包裹就拿起来 and 发现可疑人员立即报告 are orders on a condition without 如果 (a walk to a 包裹
+    and a PickUp of nothing, no instruction, before); …,没有人就继续前进 is the 否则 part (it was sent
+    with the Stop: seeing a person, the robot stopped and walked on); 如果你看到… is the robot's
+    look; 如果a302里面没有人就进去检查 goes into a302; 没发现什么 is any thing at all."""
+    c = condition("看到包裹就拿起来")
+    assert (c.thing, c.consequence()) == ("包裹", "把包裹拿起来")
+    assert [(a.verb, a.object.name) for a in parse(c.check).actions] == [("Observe", "包裹")]
+    assert condition("发现可疑人员立即报告").then == ""
+    c = condition("如果有人就停下来，没有人就继续前进")
+    assert (c.then, c.otherwise) == ("停下来", "继续前进")
+    assert condition("如果有人就停下,如果没发现的话就回来").otherwise == "回来"
+    c = condition("如果有人就停下,没有爆炸物就前进")      # another thing: no 否则 of this look
+    assert c.otherwise == ""
+    assert condition("如果你看到了易燃物，就把它夹起来").check == "看看有没有易燃物"
+    c = condition("如果a302里面没有人就进去检查")
+    assert c.absent and [(a.verb, a.target and a.target.name) for a in parse(c.then).actions] == \
+        [("MoveIn", "a302"), ("Observe", None)]
+    assert condition("如果房间里没有人就进入a301").then == "进入a301"
+    c = condition("要是没发现什么就回来")
+    assert c.thing == "东西" and c.absent and [a.verb for a in parse(c.check).actions] == ["Observe"]
+    for text in ("看看有没有人", "发现了吗", "找到a301", "找到包裹然后拿起来"):
+        assert condition(text) is None, text
