@@ -67,7 +67,7 @@ def either_way(command: Command) -> Command | None:
         return None
     missing = [a for a in command.actions if a.direction is None and a.verb in ("Turn", "Move", "MoveIn")
                and not (a.verb != "Turn" and (a.target or a.distance))]
-    if not missing or any(a.verb != "Turn" or not a.angle_deg or a.angle_deg % 180 for a in missing):
+    if not missing or any(a.verb != "Turn" or a.target or not a.angle_deg or a.angle_deg % 180 for a in missing):
         return None
     return dataclasses.replace(command, actions=[dataclasses.replace(a, direction="left") if a in missing else a
                                                  for a in command.actions], needs=[])
