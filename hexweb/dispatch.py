@@ -354,7 +354,7 @@ async def answer(robot_id: str, command: Command, reply: str, *, source: str = "
                  transcript: dict | None = None) -> dict:
     """Store a question with no action (``command``) as ``answered``, ``reply`` in its reason."""
     record = await _record(robot_id, command.text, source, mode, command.to_json(), None, None,
-                           transcript, None, reply, answered=True)
+                           transcript, None, reply, answered=True, replied=True)
     await broadcast({"type": "interaction", "interaction": record})
     return record
 
@@ -395,7 +395,8 @@ STATE_ZH = {"down": "放下", "lifted": "抬起", "open": "张开", "closed": "�
 
 def status_summary(telemetry: dict | None) -> str:
     """报告状态: where the robot is (``where_summary``), then its gait and speed, its limbs and
-    tools, its body, its balance, and whether it is carrying out an action."""
+    tools, its body, its balance, its battery (telemetry ``battery.percent``, when the robot
+    reports one; the simulated robot does not), and whether it is carrying out an action."""
     where = where_summary(telemetry)
     if not (telemetry or {}).get("pose"):
         return where
@@ -428,6 +429,9 @@ def status_summary(telemetry: dict | None) -> str:
     stab = t.get("stability") if isinstance(t.get("stability"), dict) else {}
     if "stable" in stab:
         parts.append("稳定" if stab["stable"] else "不稳定")
+    battery = t.get("battery") if isinstance(t.get("battery"), dict) else {}
+    level = battery.get("percent")
+    parts.append(f"电量 {level:.0f}%" if isinstance(level, (int, float)) else "电量未上报")
     parts.append("正在执行动作" if t.get("busy") else "空闲")
     return "；".join(parts)
 
@@ -561,12 +565,12 @@ def _last_sent(robot_id: str) -> Command | None:
 
 @database_sync_to_async
 def _record(robot_id, text, source, mode, command, fused, posture, transcript, plan, reason,
-            answered: bool = False, then: dict | None = None) -> dict:
+            answered: bool = False, then: dict | None = None, replied: bool = False) -> dict:
     with transaction.atomic():
         robot = Robot.objects.get(pk=robot_id)
         status = Interaction.Status.QUEUED if plan else Interaction.Status.REJECTED
-        if answered and (plan or not command.get("actions")):
-            # a route question with its route, or a question with no action at all (你在哪里)
+        if answered and (plan or replied or not command.get("actions")):
+            # a route question with its route, a question answered (你到哪了 parses as a walk too)
             status = Interaction.Status.ANSWERED
         rec = Interaction.objects.create(
             robot=robot, source=source, mode=mode, text=text, command=command,

@@ -68,6 +68,10 @@ def schema() -> dict:
             "holding_from": {"type": ["object", "null"], "description": "where the held thing lay when "
                                                                         "the clamp took it (map frame, m)",
                              "properties": {k: {"type": ["number", "null"]} for k in ("x", "y", "z", "floor")}},
+            "battery": {"type": "object", "description": "an agent that knows its battery reports it here "
+                                                         "({percent}); 报告状态 and 还有多少电 say it (the "
+                                                         "simulated robot reports none)",
+                        "properties": {"percent": {"type": "number"}}},
             "moved": {"type": "array", "description": "the world's things the robot set down away from where "
                                                       "they lay: name, from {x, y, floor}, to {x, y, z, floor}",
                       "items": {"type": "object", "properties": {"name": {"type": "string"},

@@ -124,6 +124,11 @@ def test_asking_where_the_robot_is(indoor):
     assert status == 201 and st["status"] == "answered" and st["actions"] == []
     assert st["reason"].startswith("在3楼") and f"步态 {tel['gait']}" in st["reason"]
     assert "左臂放下" in st["reason"] and "夹钳闭合" in st["reason"] and "机身站立" in st["reason"]
+    # 还有多少电: the simulated robot reports no battery, and the answer says so; 到哪了 is 你在哪里
+    _, charge = host.request("POST", "/api/commands", {"text": "还有多少电", "robot": "indoor-1"})
+    assert charge["status"] == "answered" and "电量未上报" in charge["reason"]
+    _, far = host.request("POST", "/api/commands", {"text": "你到哪了", "robot": "indoor-1"})
+    assert far["status"] == "answered" and far["reason"] == rec["reason"], far
 
 
 def test_the_console_map_shows_the_robots_floor_and_its_things(indoor):

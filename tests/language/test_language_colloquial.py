@@ -593,3 +593,16 @@ def test_a_steadier_or_faster_gait():
     assert [a.gait for a in parse("换一个稳一点的步态").actions] == ["1+5"]
     assert [a.gait for a in parse("换成快一点的步态").actions] == ["3+3"]
     assert [a.gait for a in parse("用更稳的步态前进两米").actions] == ["1+5"]
+
+
+def test_where_said_short_and_the_battery_asked_after():
+    """现在在哪, 在哪里 (said to the robot), 你到哪了 ask where it is; 还有多少电, 电量多少 its state
+    (no instruction, before); a place's whereabouts (a301在哪里) stay a question of the way."""
+    from interaction.language import route_query, status_query, where_query
+
+    for text in ("现在在哪", "在哪里", "你到哪了", "走到哪里了"):
+        assert where_query(text) and route_query(text) is None, text
+    for text in ("还有多少电", "电量多少", "电池电量怎么样"):
+        assert status_query(text) and not where_query(text), text
+    assert route_query("a301在哪里") == "a301" and not where_query("a301在哪里")
+    assert not where_query("在哪里拿") and not status_query("电量")
