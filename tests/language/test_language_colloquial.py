@@ -606,3 +606,12 @@ def test_where_said_short_and_the_battery_asked_after():
         assert status_query(text) and not where_query(text), text
     assert route_query("a301在哪里") == "a301" and not where_query("a301在哪里")
     assert not where_query("在哪里拿") and not status_query("电量")
+
+
+def test_the_lights_are_beyond_the_robot_but_a_lamp_is_a_thing():
+    """把灯打开, 关掉灯: the robot has no lights (打开 was a Loosen of a thing named 灯); 拿起台灯 is a command."""
+    from interaction.language import beyond_repertoire
+
+    for text in ("把灯打开", "关掉灯", "开灯", "把灯关上"):
+        assert beyond_repertoire(text), text
+    assert beyond_repertoire("把台灯拿起来") is None
