@@ -264,6 +264,9 @@ class Corrector:
                              if cat == "verbs" and len(w) == 1 and _CJK_TERM.match(w)]
         self.connectors = sorted({w for w, cat in words if cat == "connectors"}, key=len, reverse=True)
         self.object_terms = sorted({w for w, cat in words if cat in ("objects", "uses") and len(w) > 1})
+        # what a clause says before a number the robot is to walk, turn or wait by (前进, 左, 走)
+        self.motion_words = sorted({w for w, cat in words if cat in ("verbs", "directions", "speeds")
+                                    and _CJK_TERM.match(w)}, key=len, reverse=True)
         self.unit_sylls = [(u, syllables(u)[0]) for u in self.units if len(u) == 1]
         self.numeral_by_sound = {}
         for n in self.numerals:
@@ -338,6 +341,8 @@ class Corrector:
         no_cut = _inner_positions(text, int(protect.get("cross_freq", 0)), self.numerals) if protect else set()
         whole_freq = int(protect.get("whole_freq", 0)) or None
         margin = float(self.data.get("replace_margin", 0.0))
+        moved = self._after_motion(text)
+        cross_freq = int(protect.get("cross_freq", 0)) if protect else 0
         for i in range(n):
             if best[i] == inf:
                 continue
@@ -353,6 +358,9 @@ class Corrector:
                 span = text[i:j]
                 all_known = all(c in self.known_chars for c in span)
                 locked = i in no_cut or j in no_cut or (whole_freq is not None and _word_freq(span) >= whole_freq)
+                # 九点 is a word of its own: a numeral's word may become another number (三部 → 三步),
+                # not a place's word (酒店)
+                numeral_word = span[0] in self.numerals and cross_freq and _word_freq(span) >= cross_freq
                 seen: set[str] = set()
                 for k in range(length):
                     for term in self.index.get((length, k, syl[i + k].toneless), ()):
@@ -361,6 +369,11 @@ class Corrector:
                         seen.add(term.text)
                         if term.text != span and locked:
                             continue
+                        if numeral_word and term.text != span and term.category not in ("numbers", "units", "gaits"):
+                            continue
+                        if term.category == "numbers" and not moved[i] and not any(
+                                a == b for a, b in zip(span, term.text)):
+                            continue    # 我就不去了 is no 九步: a number heard whole wrong follows a motion
                         d = 0.0 if term.text == span else sum(
                             self.distance(a, b) for a, b in zip(syl[i:j], term.sylls))
                         if term.category == "units" and d > 0 and not (i > 0 and self._is_number_char(text[i - 1])):
@@ -389,6 +402,27 @@ class Corrector:
                     fixes.append(Correction(i, span, term.text, term.category, d))
             j = i
         return "".join(reversed(pieces)), list(reversed(fixes))
+
+    def _after_motion(self, text: str) -> list[bool]:
+        """For each position of ``text``: whether its clause has said a motion word (a verb, a
+        direction, a speed of the lexicon) before it, so that a number may follow; everywhere,
+        when there is no language lexicon to know them by."""
+        if not self.motion_words:
+            return [True] * (len(text) + 1)
+        ends = set()
+        for w in self.motion_words:
+            start = text.find(w)
+            while start >= 0:
+                ends.add(start + len(w))
+                start = text.find(w, start + 1)
+        out, seen = [], False
+        for i, ch in enumerate(text):
+            seen = seen or i in ends
+            out.append(seen)
+            if ch in "，。、！？,;；:：\n" or ch.isspace():
+                seen = False
+        out.append(seen)
+        return out
 
     def _clause_verb_pass(self, text: str) -> tuple[str, list[Correction]]:
         """A clause opens with its verb; a first character that sounds like a one-character verb

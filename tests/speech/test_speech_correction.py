@@ -135,3 +135,13 @@ def test_coverage_counts_a_measure_in_digits_like_one_in_numerals():
     assert c.coverage("5米") == c.coverage("五米") == c.coverage("10秒钟") == 1.0
     assert c.coverage("后退3.5米") == c.coverage("左转90度") == 1.0
     assert c.coverage("5") == 0.0  # a bare number is no measure
+
+
+def test_a_number_needs_a_motion_before_it_and_a_numerals_word_stays_a_number():
+    """我就不去了 is no 我九步去了 (a number heard wholly wrong comes after a motion: 前进就步 is
+    前进九步), and 他九点走了 no 他酒店走了 (a word opening with a numeral may become another
+    number, 后退三部 → 后退三步, not a place's word)."""
+    for text in ("我就不去了", "他九点走了"):
+        assert correct(text).text == text, text
+    assert correct("前进就步").text == "前进九步" and correct("后退三部").text == "后退三步"
+    assert correct("向前走就步,我就不去了").text == "向前走九步，我就不去了"     # a clause of its own
