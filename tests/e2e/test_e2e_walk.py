@@ -55,6 +55,19 @@ def test_turn_left_ninety_degrees(robot):
     assert math.hypot(p1["x"] - p0["x"], p1["y"] - p0["y"]) < 0.2  # in place
 
 
+def test_turning_back_faces_the_way_the_robot_faced_before_the_turn(robot):
+    """左转40度, then 转回来: the robot faces as it did before; 原地转一圈 ends facing the same way."""
+    host = robot
+    yaw0 = settle(host)["yaw"]
+    assert run(host, "左转40度")["status"] == "done"
+    back = run(host, "转回来")
+    assert back["status"] == "done" and back["plan"]["actions"][0]["angle_deg"] == -40, back
+    yaw1 = settle(host)["yaw"]
+    assert (yaw1 - yaw0 + 180) % 360 - 180 == pytest.approx(0, abs=8)
+    assert run(host, "原地转一圈")["status"] == "done"
+    assert (settle(host)["yaw"] - yaw1 + 180) % 360 - 180 == pytest.approx(0, abs=10)
+
+
 def test_record_keeps_text_command_plan_and_outcomes(robot):
     host = robot
     rec = run(host, "向后退半米")
