@@ -107,7 +107,7 @@ function showInteraction(rec) {
   $("command-json").textContent = JSON.stringify(cmd, null, 1);
   $("brackets").textContent = rec.brackets || brackets(cmd);
   $("command-status").textContent = statusOf(rec) + (rec.reason ? ` · ${rec.reason}` : "");
-  $("command-status").className = `status s-${rec.status}`;
+  $("command-status").className = `status ${rec.condition && ["done", "failed"].includes(rec.status) ? "s-looked" : `s-${rec.status}`}`;
   $("command-status").dataset.status = rec.status;
   const ol = $("plan");
   ol.replaceChildren();
@@ -147,7 +147,7 @@ function addHistory(rec) {
     while ($("history").children.length > 50) $("history").lastChild.remove();
   }
   li.textContent = `#${rec.id} [${rec.mode}/${rec.source}] ${rec.text || "(手势)"} → ${statusOf(rec)}`;
-  li.className = `s-${rec.status}`;
+  li.className = rec.condition && ["done", "failed"].includes(rec.status) ? "s-looked" : `s-${rec.status}`;
   li.dataset.status = rec.status;
   // a said or typed command comes back to the box to send again or edit
   if (rec.text) {
