@@ -264,6 +264,8 @@ TURN_BACK_AGAIN = re.compile(r"转回(?:到)?(?:来|去|原来的?(?:方向|朝�
 # 去隔壁房间, 检查对面的房间: the room next door or across the corridor (planning finds it; 对面的
 # 房间 was a bare 房间)
 NEIGHBOUR = re.compile(r"(隔壁|旁边|相邻|对面|对门)(?:的)?(?:那个|那间)?(?:房间|屋子|屋)|隔壁(?![房屋的])")
+# 去最近的房间, 离你最近的那个房间: the room whose door is nearest (planning finds it; 最近的 was dropped)
+NEAREST_ROOM = re.compile(r"(?:离(?:我|你|机器人|这里|这儿))?最近的(?:那个|那间|一个|一间)?(?:房间|屋子|屋)")
 # 找人, 寻找人: a look for people (a place named 人 was looked for)
 FIND_PEOPLE = re.compile(r"(?:寻找|找找|找一下|找|搜寻|搜索)(人)(?![员质民工])")
 # 把包裹扔了, 把东西丢了: set it down (扔掉; not a lexicon word: speech correction would hear 冷了 as 扔了)
@@ -336,6 +338,7 @@ def normalise(text: str) -> str:
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = ROOM_RANGE.sub(_room_range, t)
+    t = NEAREST_ROOM.sub("近处房间", t)
     t = NEAREST.sub("最近的", BRING_BACK.sub(r"\1拿起来然后回来", TO_HERE.sub(r"\1过来", t)))
     t = BEFORE_FIRST.sub(r"\2,然后\1", t)
     t = NEARER.sub(lambda m: "往后一点" if "远" in m.group(0) else "往前一点", t)

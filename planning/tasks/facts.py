@@ -247,8 +247,9 @@ ENTRANCE_WORDS = ("大门口", "门口", "门前", "门外", "入口", "大门",
 END_WORDS = ("东头", "西头", "南头", "北头")     # the ends of a corridor (planning.world)
 COMPASS_ENDS = {"east": "东头", "west": "西头", "south": "南头", "north": "北头"}
 ROOM_WORDS = ("房间", "屋子", "屋", "屋里", "室", "这间屋")   # "the room", with no name
-# 去隔壁房间, 检查对面房间 (preprocess: 隔壁的房间, 对面的房间): beside the room the robot is in (or at)
-NEIGHBOUR_WORDS = {"隔壁房间": "next", "对面房间": "across"}
+# 去隔壁房间, 检查对面房间 (preprocess: 隔壁的房间, 对面的房间): beside the room the robot is in (or at);
+# 去最近的房间 (preprocess: 近处房间): the room whose door is nearest, other than the one it is in
+NEIGHBOUR_WORDS = {"隔壁房间": "next", "对面房间": "across", "近处房间": "nearest"}
 NEXT_DOOR_GAP_M = 0.6     # rooms whose walls are this close, along one side, are next door
 ACROSS_M = 6.0            # a room across the corridor, its middle at most this far along it, faces one
 ENTRANCE_VERBS = ("Move", "MoveIn", "MoveBack", "Observe")   # the verbs whose target place_targets reads
@@ -716,7 +717,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
         """The room next door to ``room`` (隔壁: their walls touch along one side; of two, the one
         whose door is nearer the robot) or across the corridor from it (对面: its door in the other
         wall, its middle nearest along the corridor); with no room, the one whose door the robot
-        stands at. Rooms only, not the elevator or the stairs."""
+        stands at. 近处 (最近的房间) is the room whose door is nearest the robot, other than
+        ``room``. Rooms only, not the elevator or the stairs."""
         rooms = {}
         for wp, d, _ in doors_seen(at):
             name = wp.name.removesuffix(ENTRANCE)
@@ -724,6 +726,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             loc = room_place.location_on(at.floor)
             if loc is not None and loc.rect is not None and room_place.entry.category == "room":
                 rooms[name] = (loc, d)      # rooms only: the elevator and the stairs have doors too
+        if NEIGHBOUR_WORDS[word] == "nearest":
+            return min(((d, name) for name, (_, d) in rooms.items() if name != room), default=(None, None))[1]
         if room not in rooms:
             near = min(rooms.items(), key=lambda r: r[1][1], default=None)
             room = near[0] if near is not None and near[1][1] <= DOOR_ASIDE_M else None
@@ -805,9 +809,10 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             beside = room_beside(tgt["name"], here, at)
             if beside is None:
                 source = origin[i] if origin else i
+                said = "房间" if NEIGHBOUR_WORDS[tgt["name"]] == "nearest" else tgt["name"]
                 raise PlanningError("unknown_place", f"{a['verb']} (action {source + 1}): no room is {tgt['name']} "
                                                      f"here; say which (去a306)", source,
-                                    zh=f"{zh_step(a['verb'], source)}：这里没有{tgt['name']}，请说是哪个房间（如 去a306）")
+                                    zh=f"{zh_step(a['verb'], source)}：这里没有{said}，请说是哪个房间（如 去a306）")
             a = {**a, "target": {**tgt, "name": beside, "kind": "indoor", "in": [], "dir": None}}
             tgt = a["target"]
         if tgt and a["verb"] in ("Leave", "Observe", "Move", "MoveIn") and tgt["name"] in ROOM_WORDS and here \

@@ -615,3 +615,11 @@ def test_the_lights_are_beyond_the_robot_but_a_lamp_is_a_thing():
     for text in ("把灯打开", "关掉灯", "开灯", "把灯关上"):
         assert beyond_repertoire(text), text
     assert beyond_repertoire("把台灯拿起来") is None
+
+
+def test_the_nearest_room_is_one_place_word():
+    """去最近的房间, 进入离你最近的那个房间: 近处房间, which planning finds (最近的 was dropped); the
+    nearest thing stays the thing (最近的可疑包裹)."""
+    for text in ("去最近的房间", "进入离你最近的那个房间", "检查最近的房间"):
+        assert parse(text).actions[0].target.name == "近处房间", text
+    assert parse("去最近的可疑包裹那里").actions[0].target.name == "可疑包裹"

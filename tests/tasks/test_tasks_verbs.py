@@ -257,6 +257,26 @@ def test_the_room_next_door_and_across(world):
     assert e.value.reason == "unknown_place"
 
 
+def test_the_nearest_room(world):
+    """去最近的房间, 进入离你最近的那个房间 (最近的 was dropped: a bare 房间, refused in the corridor): the
+    room whose door is nearest, other than the one the robot is in; with no room on its floor, it asks."""
+    from interaction.language import parse
+
+    def goes(text, state):
+        paths = [a for a in actions(parse(text).to_json(), state, world) if a["type"] == "follow_path"]
+        return paths[-1]["waypoints"][-1][:2]
+
+    at_a301 = {"pose": {"x": 7.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 3}
+    assert goes("去最近的房间", at_a301) == [pytest.approx(9.5), pytest.approx(12.5)]        # a301
+    assert goes("进入离你最近的那个房间", {**at_a301, "pose": {**at_a301["pose"], "x": 27.0}}) == \
+        [pytest.approx(27.5), pytest.approx(12.5)]                                         # a303
+    in_a306 = {"pose": {"x": 45.5, "y": 3.5, "z": 0, "yaw": 90}, "floor": 3}
+    assert goes("检查最近的房间", in_a306) == [pytest.approx(44.0), pytest.approx(10.8)]      # a305, not a306
+    with pytest.raises(PlanningError, match="no room is") as e:
+        plan(parse("去最近的房间").to_json(), {"pose": {"x": 27.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 1}, world)
+    assert "这里没有房间" in e.value.text
+
+
 def test_a_turn_for_a_time_and_a_turn_in_a_gait():
     """左转五秒 turns as far as the gait turns in 5 s (it turned the default 90°), at most a whole
     turn; 用1+5步态左转九十度 changes gait first and turns in it (it turned in 3+3)."""
