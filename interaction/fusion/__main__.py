@@ -53,7 +53,19 @@ def _error(n: int, message: str) -> None:
 
 
 def _fused_json(text: str, posture) -> dict:
-    out = fuse(_parse(text), posture).to_json()
+    """The fused Command; for an order on a condition (如果那边有人就停下), its check, fused, under
+    the words said, with ``condition`` saying what waits on the look (as the host sends it)."""
+    from dataclasses import replace
+
+    from interaction.language import condition
+
+    cond = condition(text)
+    if cond is None:
+        out = fuse(_parse(text), posture).to_json()
+    else:
+        out = fuse(replace(_parse(cond.check), text=text), posture).to_json()
+        out["condition"] = {"thing": cond.thing, "then": cond.then, "absent": cond.absent,
+                            "otherwise": cond.otherwise}
     warning = posture_warning(posture)
     if warning is not None:
         out["warning"] = warning

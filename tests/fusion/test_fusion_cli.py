@@ -36,6 +36,15 @@ def test_fuse_jsonl_answers_each_line_in_order():
     assert json.loads(lines[-1])["actions"][0]["direction"] == "forward"
 
 
+def test_fuse_an_order_on_a_condition_gives_its_check_and_what_waits():
+    """如果那边有人就停下 + 1Left: the look to the left for 人 under the words said, and what waits on it
+    (it printed the Stop alone, as though the robot would stop at once)."""
+    got = json.loads(run("fuse", "--text", "如果那边有人就停下", "--posture", "1Left"))
+    assert [(a["verb"], a["direction"], a["object"]["name"]) for a in got["actions"]] == [("Observe", "left", "人")]
+    assert got["text"] == "如果那边有人就停下" and got["needs"] == []
+    assert got["condition"] == {"thing": "人", "then": "停下", "absent": False, "otherwise": ""}
+
+
 def test_session_replay_prints_one_event_per_line():
     script = [{"now": 1.0, "posture": "Spread"}, {"now": 2.0, "posture": "OK"},
               {"now": 3.0, "posture": "Four"}, {"now": 4.0, "text": "去那边"}, {"now": 20.0, "tick": True}]
