@@ -223,12 +223,18 @@ async def postures(request):
 
 @api_view(["GET"])
 async def parse_text(request):
-    """Understanding alone, no robot: ?text=… → the Command and its bracket rendering."""
+    """Understanding alone, no robot: ?text=… → the Command and its bracket rendering; for an order
+    on a condition (如果发现爆炸物就剪断电线), ``condition``: the check a robot would be sent first and
+    what waits on its look (POST /api/commands sends them so)."""
     text = request.GET.get("text", "")
     if len(text) > settings.HEX_MAX_TEXT_CHARS:
         raise ApiError(413, "text too long")
     cmd = await run_cpu(dispatch.understand, text)
-    return JsonResponse({"command": cmd.to_json(), "brackets": cmd.to_brackets()})
+    cond = await run_cpu(dispatch._asked, "condition", text)
+    return JsonResponse({"command": cmd.to_json(), "brackets": cmd.to_brackets(),
+                         "condition": None if cond is None else {
+                             "check": cond.check, "thing": cond.thing, "then": cond.then, "absent": cond.absent,
+                             "otherwise": cond.otherwise}})
 
 
 @api_view(["GET"])

@@ -151,7 +151,12 @@ def schema() -> dict:
             "/api/parse": {"get": {
                 "summary": "Understanding only: text → Command",
                 "parameters": [{"name": "text", "in": "query", "required": True, "schema": {"type": "string"}}],
-                "responses": {"200": {"description": "the Command"}, **AUTH_ERRORS}}},
+                "responses": {"200": {"description": "the Command, its bracket rendering, and for an order on "
+                                                     "a condition (如果发现爆炸物就剪断电线) condition: the words of "
+                                                     "the check sent first (check), the thing it looks for, what "
+                                                     "follows when it is seen (then; absent: when it is not) or "
+                                                     "not (otherwise); null otherwise"},
+                              **AUTH_ERRORS}}},
             "/api/world": {"get": {"summary": "The world: floors, places, objects, roads",
                                    "responses": {"200": {"description": "the world"}, **AUTH_ERRORS}}},
         },

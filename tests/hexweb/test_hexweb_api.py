@@ -280,3 +280,23 @@ def test_a_route_question_to_nowhere_says_so(host, offline_robot):
     status, rec = host.request("POST", "/api/commands", {"text": "a999怎么走", "robot": offline_robot})
     assert status == 201
     assert rec["status"] == "rejected" and rec["plan"] is None and "a999" in rec["reason"]
+
+
+def test_parse_alone_gives_the_command_and_for_a_condition_what_waits(host):
+    """GET /api/parse: the Command and its brackets, sending nothing; for 如果发现爆炸物就剪断电线, the
+    check a robot would be sent first and what waits on its look; a too long text is refused."""
+    from urllib.parse import quote
+
+    def host_get(path, auth=True):
+        return host.request("GET", path, auth=auth)
+
+    status, got = host_get(f"/api/parse?text={quote('向前走1米')}")
+    assert status == 200 and got["command"]["actions"][0]["verb"] == "Move" and got["condition"] is None
+    assert got["brackets"].startswith("[['Move'")
+    status, got = host_get(f"/api/parse?text={quote('如果发现爆炸物就剪断电线,否则后退')}")
+    assert status == 200 and got["condition"] == {"check": "看看有没有爆炸物", "thing": "爆炸物", "then": "剪断电线",
+                                                  "absent": False, "otherwise": "后退"}
+    status, got = host_get(f"/api/parse?text={quote('前' * 2000)}")
+    assert status == 413 and got["error"]
+    status, _ = host_get("/api/parse?text=x", auth=False)
+    assert status == 401
