@@ -287,7 +287,7 @@ class FrameBuilder:
             a.verb = vtype = TOOL_CLOSES[a.use]
             a.tool_only = True
         utmost = next((s.text for s in all_spans if s.cls == "ve" and s.text.startswith("最")), None)
-        _verb_rules(a, vtype, utmost=utmost)
+        _verb_rules(a, vtype, utmost=utmost, pointed=dx is not None and dx.pos == "pronoun")
         if a.verb == "Change" and a.gait is None and a.speed is None:
             return None
         if vtype == "Move" and main.text == "横移" and a.target is None and a.direction not in ("left", "right"):
@@ -440,9 +440,9 @@ def _main_verb(verbs: list[Span]) -> Span:
 _UTMOST_HEIGHT = {"最高", "最低", "最大", "最小"}
 
 
-def _verb_rules(a: Action, vtype: str, utmost: Optional[str] = None) -> None:
+def _verb_rules(a: Action, vtype: str, utmost: Optional[str] = None, pointed: bool = False) -> None:
     """Verb-specific slot rules; ``utmost``: the superlative the speed was said with (最快,
-    最低速度), if any."""
+    最低速度), if any; ``pointed``: the clause says where with a demonstrative pronoun (那边)."""
     if vtype in ("IncreaseSpeedTo", "ReduceSpeedTo") and (a.use in _PARTS or a.use == "body") and \
             not (a.speed and "mm_s" in a.speed):
         # 把身体降到最低, 把左臂提到最高: 降到/提到 said of a part move it, not the speed
@@ -450,10 +450,11 @@ def _verb_rules(a: Action, vtype: str, utmost: Optional[str] = None) -> None:
         a.speed = None
     if vtype in ("PutUp", "PutDown") and utmost in _UTMOST_HEIGHT:
         a.speed = None
-    if vtype == "Move" and a.speed and "level" in a.speed and all(
+    if vtype == "Move" and a.speed and "level" in a.speed and not pointed and all(
             getattr(a, f) is None for f in ("use", "object", "target", "direction", "distance",
                                             "angle_deg", "duration_s", "gait")):
-        # 快走, 走快点, 慢点走: a speed word on a bare 走 says how fast to go on, not where.
+        # 快走, 走快点, 慢点走: a speed word on a bare 走 says how fast to go on, not where
+        # (快速去那边 goes there fast: the pointing says where)
         a.verb = "IncreaseSpeed" if a.speed["level"] == "fast" else "ReduceSpeed"
         a.speed = None
         return

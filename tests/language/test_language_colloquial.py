@@ -623,3 +623,17 @@ def test_the_nearest_room_is_one_place_word():
     for text in ("去最近的房间", "进入离你最近的那个房间", "检查最近的房间"):
         assert parse(text).actions[0].target.name == "近处房间", text
     assert parse("去最近的可疑包裹那里").actions[0].target.name == "可疑包裹"
+
+
+def test_going_there_fast_is_a_walk_with_a_speed_not_a_speed_change():
+    """快速去那边 (the fusion eval's first instruction), 慢慢去那边, 快速移动到a301: a walk at that speed,
+    the pointing or the place saying where (they were IncreaseSpeed, or IncreaseSpeed and a walk);
+    a bare 快走 is still the speed change."""
+    for text, level in (("快速去那边", "fast"), ("慢慢去那边", "slow"), ("快速地移动到那边", "fast")):
+        cmd = parse(text)
+        assert [(a.verb, a.speed) for a in cmd.actions] == [("Move", {"level": level})], text
+        assert cmd.needs == ["direction"] and cmd.deixis.pos == "pronoun", text
+    assert [(a.verb, a.speed, a.target.name) for a in parse("快速移动到a301").actions] == \
+        [("Move", {"level": "fast"}, "a301")]
+    assert [a.verb for a in parse("快走").actions] == ["IncreaseSpeed"]
+    assert [a.verb for a in parse("慢点走").actions] == ["ReduceSpeed"]
