@@ -9,6 +9,7 @@ import logging
 import re
 import threading
 import unicodedata
+from functools import lru_cache
 from typing import Optional
 
 from .lexicon import Lexicon
@@ -27,6 +28,37 @@ ROOM_DIGITS_WORD = re.compile(r"([零〇一二三四五六七八九]{3,4})(号�
 
 def _digits(cn: str) -> str:
     return "".join(_CN_DIGITS[c] for c in cn)
+
+
+# 去306, 进入三零六, 检查502: a bare number right after going in or looking, with nothing after it,
+# is the room whose code has those digits, when one room does (a number needs a room word after it
+# elsewhere: 306房间)
+ROOM_AFTER_VERB = re.compile(r"(去|(?<![直来])到|进入|(?<![前后推])进|前往|走到|走进|检查|搜索|查看|巡查)([零〇一二三四五六七八九]{3,4}|\d{3,4})"
+                             r"(?=$|,|然后|再|接着|看看|检查|门口|里面|里)")
+
+
+# 左转九十, 右转45: a turn by a number with no unit turns that many degrees (it was a place named 九十)
+TURN_NUMBER = re.compile(r"((?:[左右]|顺时针|逆时针)(?:转|拐|旋转)|向[左右](?:转|拐)|旋转)"
+                         r"(\d{1,3}(?:\.\d+)?|[一二三四五六七八九十百]{1,5})(?=$|,|然后|再|接着|之后|以后)")
+
+
+@lru_cache(maxsize=1)
+def _room_codes() -> dict[str, str]:
+    """Digits → room code, for the codes of the place lexicon whose digits are unique (306 → a306)."""
+    from planning.world import load_places
+
+    by_digits: dict[str, list[str]] = {}
+    for p in load_places():
+        m = re.fullmatch(r"([a-z])(\d{3,4})", p.name)
+        if m:
+            by_digits.setdefault(m.group(2), []).append(p.name)
+    return {d: codes[0] for d, codes in by_digits.items() if len(codes) == 1}
+
+
+def _room_after_verb(m: re.Match) -> str:
+    digits = m.group(2) if m.group(2).isdigit() else _digits(m.group(2))
+    code = _room_codes().get(digits)
+    return m.group(1) + code if code else m.group(0)
 
 
 # 向前走五米吧谢谢, 左转好吗: a courtesy after the order is no talk that cancels it.
@@ -338,6 +370,8 @@ def normalise(text: str) -> str:
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = ROOM_RANGE.sub(_room_range, t)
+    t = ROOM_AFTER_VERB.sub(_room_after_verb, t)
+    t = TURN_NUMBER.sub(r"\1\2度", t)
     t = NEAREST_ROOM.sub("近处房间", t)
     t = NEAREST.sub("最近的", BRING_BACK.sub(r"\1拿起来然后回来", TO_HERE.sub(r"\1过来", t)))
     t = BEFORE_FIRST.sub(r"\2,然后\1", t)

@@ -637,3 +637,18 @@ def test_going_there_fast_is_a_walk_with_a_speed_not_a_speed_change():
         [("Move", {"level": "fast"}, "a301")]
     assert [a.verb for a in parse("快走").actions] == ["IncreaseSpeed"]
     assert [a.verb for a in parse("慢点走").actions] == ["ReduceSpeed"]
+
+
+def test_a_bare_room_number_after_going_and_a_bare_turn_number():
+    """去306, 进入三零六, 检查502然后回来: the room with those digits (it asked which way); 前进306 is no
+    entering, and a number no room has stays unread; 左转九十, 右转45 turn that many degrees (a place
+    named 九十); 左转一下 and 右转三圈 keep their own reading."""
+    for text, room in (("去306", "a306"), ("进306", "a306"), ("去三零六", "a306"), ("检查502然后回来", "a502")):
+        assert parse(text).actions[0].target.name == room, text
+    assert parse("前进306").actions[0].target.name != "a306"
+    assert parse("去999").needs == ["direction"]
+    for text, way, angle in (("左转九十", "left", 90), ("右转45", "right", 45), ("向左转三十然后前进", "left", 30)):
+        a = parse(text).actions[0]
+        assert (a.verb, a.direction, a.angle_deg, a.target) == ("Turn", way, angle, None), text
+    assert parse("左转一下").actions[0].angle_deg is None
+    assert parse("右转三圈").actions[0].angle_deg == 1080
