@@ -34,6 +34,18 @@ FLOOR = re.compile(r"[0-9零一二两三四五六七八九十]+(?:楼|层)")
 PUNCT = set("，,。.！!？?；;：:、…~～—-\"'“”‘’（）()[]【】《》<> \t")
 
 
+@lru_cache(maxsize=1)
+def room_codes() -> dict[str, str]:
+    """Digits → room code, for the codes of the place lexicon whose digits are unique (306 → a306):
+    how a room said by its number alone (去306, ASR's 三零六房间) is known."""
+    by_digits: dict[str, list[str]] = {}
+    for p in load_places():
+        m = re.fullmatch(r"([a-z])(\d{3,4})", p.name)
+        if m:
+            by_digits.setdefault(m.group(2), []).append(p.name)
+    return {d: codes[0] for d, codes in by_digits.items() if len(codes) == 1}
+
+
 @dataclass
 class Match:
     """A lexicon fact over ``text[start:end]``: its class and normalised value."""

@@ -9,7 +9,6 @@ import logging
 import re
 import threading
 import unicodedata
-from functools import lru_cache
 from typing import Optional
 
 from .lexicon import Lexicon
@@ -42,22 +41,11 @@ TURN_NUMBER = re.compile(r"((?:[左右]|顺时针|逆时针)(?:转|拐|旋转)|�
                          r"(\d{1,3}(?:\.\d+)?|[一二三四五六七八九十百]{1,5})(?=$|,|然后|再|接着|之后|以后)")
 
 
-@lru_cache(maxsize=1)
-def _room_codes() -> dict[str, str]:
-    """Digits → room code, for the codes of the place lexicon whose digits are unique (306 → a306)."""
-    from planning.world import load_places
-
-    by_digits: dict[str, list[str]] = {}
-    for p in load_places():
-        m = re.fullmatch(r"([a-z])(\d{3,4})", p.name)
-        if m:
-            by_digits.setdefault(m.group(2), []).append(p.name)
-    return {d: codes[0] for d, codes in by_digits.items() if len(codes) == 1}
-
-
 def _room_after_verb(m: re.Match) -> str:
     digits = m.group(2) if m.group(2).isdigit() else _digits(m.group(2))
-    code = _room_codes().get(digits)
+    from .lexicon import room_codes
+
+    code = room_codes().get(digits)
     return m.group(1) + code if code else m.group(0)
 
 

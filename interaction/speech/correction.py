@@ -24,6 +24,8 @@ from typing import Iterable, Optional
 import opencc
 from pypinyin import Style, lazy_pinyin
 
+from interaction.language.lexicon import room_codes
+
 from .settings import DATA_DIR, PACKAGE_DIR
 
 LANGUAGE_LEXICON = PACKAGE_DIR.parent / "language" / "data" / "lexicon.json"
@@ -207,18 +209,6 @@ def place_terms() -> list[tuple[str, str]]:
     return [(n, "places") for p in load_places() for n in p.names]
 
 
-def room_codes() -> dict[str, str]:
-    """Digits → room code, for the codes on the place lexicon whose digits are unique (506 → a506)."""
-    from planning.world import load_places
-
-    by_digits: dict[str, list[str]] = {}
-    for p in load_places():
-        m = re.fullmatch(r"([a-z])(\d{3,4})", p.name)
-        if m:
-            by_digits.setdefault(m.group(2), []).append(p.name)
-    return {d: codes[0] for d, codes in by_digits.items() if len(codes) == 1}
-
-
 def gait_terms(readings: dict[str, list[str]]) -> list[tuple[str, str]]:
     """The gaits of interaction.command as spoken: 3+3 → 三加三, 2+4 → 二加四 / 两加四."""
     from interaction.command import GAITS
@@ -259,7 +249,7 @@ class Corrector:
             for j, s in enumerate(t.sylls):
                 self.index.setdefault((len(t.text), j, s.toneless), []).append(t)
         self.lengths = sorted({len(t) for t in self.terms})
-        self.rooms = room_codes()
+        self.rooms = room_codes()       # interaction.language.lexicon: 506 → a506
         self.single_verbs = [(w, syllables(w)[0]) for w, cat in words
                              if cat == "verbs" and len(w) == 1 and _CJK_TERM.match(w)]
         self.connectors = sorted({w for w, cat in words if cat == "connectors"}, key=len, reverse=True)
