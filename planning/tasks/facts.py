@@ -713,21 +713,24 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             return None
         return max(ends, key=lambda el: (el[1].x - at.x) * math.cos(yaw) + (el[1].y - at.y) * math.sin(yaw))[0]
 
-    def room_beside(word: str, room: Optional[str], at: SideView) -> Optional[str]:
+    def room_beside(word: str, room: Optional[str], at: SideView, side: Optional[str] = None) -> Optional[str]:
         """The room next door to ``room`` (隔壁: their walls touch along one side; of two, the one
         whose door is nearer the robot) or across the corridor from it (对面: its door in the other
         wall, its middle nearest along the corridor); with no room, the one whose door the robot
         stands at. 近处 (最近的房间) is the room whose door is nearest the robot, other than
-        ``room``. Rooms only, not the elevator or the stairs."""
-        rooms = {}
-        for wp, d, _ in doors_seen(at):
+        ``room``, on ``side`` of it when one is said (下一个房间: the nearest ahead). Rooms only, not
+        the elevator or the stairs."""
+        rooms, bearings = {}, {}
+        for wp, d, b in doors_seen(at):
             name = wp.name.removesuffix(ENTRANCE)
             room_place = wv.world.place(name)
             loc = room_place.location_on(at.floor)
             if loc is not None and loc.rect is not None and room_place.entry.category == "room":
                 rooms[name] = (loc, d)      # rooms only: the elevator and the stairs have doors too
+                bearings[name] = b
         if NEIGHBOUR_WORDS[word] == "nearest":
-            return min(((d, name) for name, (_, d) in rooms.items() if name != room), default=(None, None))[1]
+            return min(((d, name) for name, (_, d) in rooms.items() if name != room
+                        and (side is None or side in _sides(bearings[name]))), default=(None, None))[1]
         if room not in rooms:
             near = min(rooms.items(), key=lambda r: r[1][1], default=None)
             room = near[0] if near is not None and near[1][1] <= DOOR_ASIDE_M else None
@@ -806,7 +809,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
                                  "dir": None}}
             tgt = a["target"]
         if tgt and tgt["name"] in NEIGHBOUR_WORDS and not tgt.get("in") and at.floor is not None:
-            beside = room_beside(tgt["name"], here, at)
+            beside = room_beside(tgt["name"], here, at, tgt.get("dir") if NEIGHBOUR_WORDS[tgt["name"]] == "nearest"
+                                 else None)
             if beside is None:
                 source = origin[i] if origin else i
                 said = "房间" if NEIGHBOUR_WORDS[tgt["name"]] == "nearest" else tgt["name"]

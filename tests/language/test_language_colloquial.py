@@ -623,6 +623,10 @@ def test_the_nearest_room_is_one_place_word():
     for text in ("去最近的房间", "进入离你最近的那个房间", "检查最近的房间"):
         assert parse(text).actions[0].target.name == "近处房间", text
     assert parse("去最近的可疑包裹那里").actions[0].target.name == "可疑包裹"
+    for text in ("去下一个房间", "进入下一间", "检查下个房间"):      # the nearest ahead (去下一间 walked down)
+        t = parse(text).actions[0].target
+        assert (t.name, t.dir) == ("近处房间", "forward"), text
+        assert parse(text).actions[0].direction is None, text
 
 
 def test_going_there_fast_is_a_walk_with_a_speed_not_a_speed_change():

@@ -259,7 +259,8 @@ def test_the_room_next_door_and_across(world):
 
 def test_the_nearest_room(world):
     """去最近的房间, 进入离你最近的那个房间 (最近的 was dropped: a bare 房间, refused in the corridor): the
-    room whose door is nearest, other than the one the robot is in; with no room on its floor, it asks."""
+    room whose door is nearest, other than the one the robot is in; with no room on its floor, it asks.
+    下一个房间 is the nearest whose door is ahead."""
     from interaction.language import parse
 
     def goes(text, state):
@@ -275,6 +276,10 @@ def test_the_nearest_room(world):
     with pytest.raises(PlanningError, match="no room is") as e:
         plan(parse("去最近的房间").to_json(), {"pose": {"x": 27.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 1}, world)
     assert "这里没有房间" in e.value.text
+    # 下一个房间: the nearest door ahead (it walked down: 下), not a301's beside the robot
+    assert goes("去下一个房间", at_a301) == [pytest.approx(9.5), pytest.approx(3.5)]          # a310
+    assert goes("进入下一间", {**at_a301, "pose": {**at_a301["pose"], "yaw": 180}}) != \
+        goes("进入下一间", at_a301)
 
 
 def test_a_turn_for_a_time_and_a_turn_in_a_gait():
