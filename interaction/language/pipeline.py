@@ -215,6 +215,27 @@ def where_query(text: str) -> bool:
 
 # the lexicon classes of words a beyond word may sit inside without counting (灭火器, 门口, 跳舞机…)
 _KNOWN_WORDS = ("obj", "dis_s", "dis_g", "v1", "v2", "use")
+# 打开包裹, 把箱子打开: opening a thing (not a tool, 打开夹钳), which the robot cannot; Loosen would
+# open its clamp, and let go of the thing when it held it
+_OPEN_WORDS = ("打开", "开启")      # the lexicon's opening verbs; 剪开红线 is a Cut
+_BETWEEN = ("dem", "o", "ve", "stop")     # 打开那个箱子, 打开一下包裹
+
+
+def _opens_a_thing(lex, t: str) -> Optional[str]:
+    """打开包裹 (the first such opening said), else None."""
+    ms = lex.match(t)
+    for k, m in enumerate(ms):
+        if t[m.start:m.end] not in _OPEN_WORDS or m.cls not in ("v1", "v2"):
+            continue
+        after = next((n for n in ms[k + 1:] if n.cls not in _BETWEEN), None)
+        if after is not None and after.cls == "obj":
+            return t[m.start:m.end] + t[after.start:after.end]
+        before = ms[k - 1] if k else None
+        ba = ms[k - 2] if k > 1 else None
+        if before is not None and before.cls == "obj" and ba is not None and ba.cls == "pre" and \
+                t[ba.start:ba.end] == "把":
+            return t[m.start:m.end] + t[before.start:before.end]
+    return None
 
 
 def beyond_repertoire(text: str) -> Optional[str]:
@@ -223,8 +244,10 @@ def beyond_repertoire(text: str) -> Optional[str]:
     count: 拿起灭火器, 去门口 and 离开火焰 are commands. The host refuses the whole command with it rather than do the rest."""
     lex = default_lexicon()
     t = normalise(text or "").replace(" ", "")
-    if not lex.beyond or not t:
+    if not t:
         return None
+    if not lex.beyond:
+        return _opens_a_thing(lex, t)
     known = [(m.start, m.end) for m in lex.match(t) if m.cls in _KNOWN_WORDS]
     found: list[tuple[int, str]] = []
     for w in lex.beyond:
@@ -238,7 +261,7 @@ def beyond_repertoire(text: str) -> Optional[str]:
                 found.append((start, w))
                 break
             start = t.find(w, start + 1)
-    return min(found, key=lambda f: (f[0], -len(f[1])))[1] if found else None
+    return min(found, key=lambda f: (f[0], -len(f[1])))[1] if found else _opens_a_thing(lex, t)
 
 
 def route_query(text: str) -> Optional[str]:

@@ -104,7 +104,8 @@ def offline_robot(host):
     return "offline-1"
 
 
-@pytest.mark.parametrize("text, word", [("去a509灭火", "灭火"), ("去a302开门", "开门"), ("把箱子推开", "推开")])
+@pytest.mark.parametrize("text, word", [("去a509灭火", "灭火"), ("去a302开门", "开门"), ("把箱子推开", "推开"),
+                                        ("拿起包裹然后打开包裹", "打开包裹")])     # it let go of the 包裹
 def test_what_the_robot_cannot_do_is_refused_whole_with_the_word(host, offline_robot, text, word):
     """去a509灭火 went to a place named 灭火 (去a302开门: walked to a302 and stopped): the command is
     rejected with what the robot cannot do, and nothing is sent. 拿起灭火器 is no such command."""

@@ -656,3 +656,16 @@ def test_a_bare_room_number_after_going_and_a_bare_turn_number():
         assert (a.verb, a.direction, a.angle_deg, a.target) == ("Turn", way, angle, None), text
     assert parse("左转一下").actions[0].angle_deg is None
     assert parse("右转三圈").actions[0].angle_deg == 1080
+
+
+def test_opening_a_thing_is_beyond_the_robot_but_opening_a_tool_is_not():
+    """打开包裹, 把包裹打开看看: the robot cannot open a thing (打开 was a Loosen, which lets go of what
+    the clamp holds: 拿起包裹然后打开包裹 dropped it); 打开夹钳 and 把剪刀打开 open a tool, and 松开包裹
+    lets go of it."""
+    from interaction.language import beyond_repertoire
+
+    for text, said in (("打开包裹", "打开包裹"), ("把包裹打开看看", "打开包裹"), ("拿起包裹然后打开包裹", "打开包裹"),
+                       ("打开那个箱子", "打开箱子"), ("去a301打开一下包裹", "打开包裹")):
+        assert beyond_repertoire(text) == said, text
+    for text in ("打开夹钳", "把剪刀打开", "松开包裹", "张开夹钳", "打开一下夹钳", "剪开红线"):
+        assert beyond_repertoire(text) is None, text
