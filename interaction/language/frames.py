@@ -281,6 +281,9 @@ class FrameBuilder:
             # robot picks it up, as for 搬开), it does not walk the robot to it
             a.verb, vtype = "PickUp", "PickUp"
             a.object, a.target = Entity(a.target.name, a.target.dir), None
+        if vtype == "PickUp" and main.text in ("移开", "挪开") and a.object is None and a.target is None:
+            # 往左挪开一点: the robot steps aside; 移开那个箱子 moves a thing out of the way
+            a.verb = vtype = "Move"
         if vtype == "Clamp" and main.text in TOOL_CLOSE_WORDS and a.object is None and a.use in TOOL_CLOSES:
             # 合上夹钳, 把剪刀合上: the tool itself is what closes, as the Fist and TwoTogether
             # postures say (Clamp clamp, Cut scissors); there is no thing to ask for

@@ -669,3 +669,16 @@ def test_opening_a_thing_is_beyond_the_robot_but_opening_a_tool_is_not():
         assert beyond_repertoire(text) == said, text
     for text in ("打开夹钳", "把剪刀打开", "松开包裹", "张开夹钳", "打开一下夹钳", "剪开红线"):
         assert beyond_repertoire(text) is None, text
+
+
+def test_moving_a_thing_aside_looking_everywhere_and_turning_a_thing_over():
+    """移开那个箱子, 挪开箱子 move it out of the way (a walk to it), as 把箱子挪开 did; 往左挪开一点 is the
+    robot stepping aside; 到处看看 is a look all round (到 was a walk asking which way); 把包裹翻过来
+    is beyond the robot (a walk to the 包裹)."""
+    from interaction.language import beyond_repertoire
+
+    for text in ("移开那个箱子", "挪开箱子", "把箱子移开"):
+        assert [(a.verb, a.object.name) for a in parse(text).actions] == [("PickUp", "箱子")], text
+    assert [(a.verb, a.direction) for a in parse("往左挪开一点").actions] == [("Move", "left")]
+    assert [a.verb for a in parse("到处看看").actions] == ["Observe"] and parse("到处看看").needs == []
+    assert beyond_repertoire("把包裹翻过来") and beyond_repertoire("翻开包裹")
