@@ -682,3 +682,12 @@ def test_moving_a_thing_aside_looking_everywhere_and_turning_a_thing_over():
     assert [(a.verb, a.direction) for a in parse("往左挪开一点").actions] == [("Move", "left")]
     assert [a.verb for a in parse("到处看看").actions] == ["Observe"] and parse("到处看看").needs == []
     assert beyond_repertoire("把包裹翻过来") and beyond_repertoire("翻开包裹")
+
+
+def test_on_the_table_said_short():
+    """拿起桌上的瓶子, 放在桌上: the 桌子 (上 was a direction up, or 桌上 a thing of its own)."""
+    a = parse("拿起桌上的瓶子").actions[0]
+    assert (a.verb, a.object.name, a.object.dir, a.object.at.name, a.object.at.relation) == \
+        ("PickUp", "瓶子", None, "桌子", "on")
+    assert parse("把瓶子放在桌上").actions[0].target.name == "桌子"
+    assert parse("检查桌下").actions[0].target.name == "桌子"
