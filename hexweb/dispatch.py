@@ -327,6 +327,9 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
     elif executable.needs:
         reason = (f"指令不完整：缺少{'、'.join(zh_word(n) for n in executable.needs)}。"
                   f"missing: {', '.join(executable.needs)}")
+        if executable.needs == ["direction"] and await run_cpu(_turns_back, command.text or ""):
+            reason = ("没有可以转回的转向（还没有发过左转或右转），请说往哪边转。"
+                      "no turn was sent to turn back from; say which way")
     else:
         state = await planning_state(robot_id)
         plan_json, reason = await run_cpu(make_plan, cmd_json, state)
@@ -434,6 +437,13 @@ def status_summary(telemetry: dict | None) -> str:
     parts.append(f"电量 {level:.0f}%" if isinstance(level, (int, float)) else "电量未上报")
     parts.append("正在执行动作" if t.get("busy") else "空闲")
     return "；".join(parts)
+
+
+def _turns_back(text: str) -> bool:
+    """转回来 (anaphora.TURNED_BACK): a turn that would undo the last one."""
+    from interaction.language.anaphora import TURNED_BACK
+
+    return bool(TURNED_BACK.search(text))
 
 
 def _asked(query: str, text: str):

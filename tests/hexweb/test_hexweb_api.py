@@ -252,6 +252,8 @@ def test_again_turns_the_way_of_the_last_turn_sent(host):
     manage(host.env, "add_robot", "again-1")
     _, rec = host.request("POST", "/api/commands", {"text": "再转一点", "robot": "again-1"})
     assert rec["status"] == "rejected" and rec["command"]["needs"] == ["direction"]
+    _, rec = host.request("POST", "/api/commands", {"text": "转回来", "robot": "again-1"})
+    assert rec["status"] == "rejected" and "没有可以转回的转向" in rec["reason"]
     _, first = host.request("POST", "/api/commands", {"text": "左转三十度", "robot": "again-1"})
     assert first["status"] == "queued"
     _, more = host.request("POST", "/api/commands", {"text": "再转一点", "robot": "again-1"})
