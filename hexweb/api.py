@@ -232,9 +232,7 @@ async def parse_text(request):
     cmd = await run_cpu(dispatch.understand, text)
     cond = await run_cpu(dispatch._asked, "condition", text)
     return JsonResponse({"command": cmd.to_json(), "brackets": cmd.to_brackets(),
-                         "condition": None if cond is None else {
-                             "check": cond.check, "thing": cond.thing, "then": cond.then, "absent": cond.absent,
-                             "otherwise": cond.otherwise}})
+                         "condition": None if cond is None else {"check": cond.check, **cond.to_json()}})
 
 
 @api_view(["GET"])

@@ -222,8 +222,8 @@ async def submit_conditional(robot_id: str, cond, *, text: str, source: str = "t
         check = dataclasses.replace(await run_cpu(understand, cond.check, await recall(robot_id)), text=text)
     then = None
     if cond.then or cond.otherwise:
-        then = {"thing": cond.thing, "then": await run_cpu(cond.consequence),    # it parses: off the loop
-                "absent": cond.absent, "otherwise": cond.otherwise, "source": source, "mode": mode}
+        then = {**cond.to_json(), "then": await run_cpu(cond.consequence),      # it parses: off the loop
+                "source": source, "mode": mode}
     return await submit_command(robot_id, check, text=text, source=source, mode=mode, transcript=transcript,
                                 fused=fused, posture=posture, then=then)
 
@@ -327,7 +327,7 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
     elif executable.needs:
         reason = (f"指令不完整：缺少{'、'.join(zh_word(n) for n in executable.needs)}。"
                   f"missing: {', '.join(executable.needs)}")
-        if executable.needs == ["direction"] and await run_cpu(_turns_back, command.text or ""):
+        if executable.needs == ["direction"] and _turns_back(command.text or ""):
             reason = ("没有可以转回的转向（还没有发过左转或右转），请说往哪边转。"
                       "no turn was sent to turn back from; say which way")
     else:

@@ -64,8 +64,7 @@ def _fused_json(text: str, posture) -> dict:
         out = fuse(_parse(text), posture).to_json()
     else:
         out = fuse(replace(_parse(cond.check), text=text), posture).to_json()
-        out["condition"] = {"thing": cond.thing, "then": cond.then, "absent": cond.absent,
-                            "otherwise": cond.otherwise}
+        out["condition"] = cond.to_json()
     warning = posture_warning(posture)
     if warning is not None:
         out["warning"] = warning

@@ -141,7 +141,7 @@ class Event:
             "parsed": self.parsed.to_json() if self.parsed else None,
             "awaiting": list(self.awaiting), "source": self.source,
             "posture": self.posture, "detection": self.detection, "t": self.t,
-            "condition": _condition_json(self.condition),
+            "condition": self.condition.to_json() if self.condition is not None else None,
         }
 
 
@@ -155,12 +155,6 @@ class _Pending:
     posture: Optional[str] = None
     detection: Optional[dict] = None
     condition: Optional[Any] = None     # an order on a condition whose look waits for a pointing
-
-
-def _condition_json(cond) -> Optional[dict[str, Any]]:
-    if cond is None:
-        return None
-    return {"thing": cond.thing, "then": cond.then, "absent": cond.absent, "otherwise": cond.otherwise}
 
 
 def _language():

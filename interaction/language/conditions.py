@@ -54,6 +54,10 @@ class Condition:
     absent: bool = False
     otherwise: str = ""         # 否则…: the words to send when the look finds the opposite
 
+    def to_json(self) -> dict:
+        """As the host, the fusion CLI and the console show it (what waits on the look)."""
+        return {"thing": self.thing, "then": self.then, "absent": self.absent, "otherwise": self.otherwise}
+
     def consequence(self) -> str:
         """``then`` as it is to be understood: the thing written in for 它, or where an action about
         a thing names none (拿起来 → 把危险品拿起来)."""
