@@ -21,7 +21,9 @@ _THEN = r"(?:的话)?,?(?:就|则|那么|那就|便|那|,)"
 IF_SEEN = re.compile(r"^(?P<pre>.*?),?" + _IF + r"(?P<where>(?!没|未)[^,就则]{1,10}?)??(?P<neg>没有|没|未)?" + _SEE +
                      r"(?:了)?(?P<thing>[^,就则那便]{0,12}?)" + _THEN + r"(?P<then>[^,].*)$")
 # 发现可疑包裹后剪断电线, 看到危险品以后就把它放进防爆罐
-WHEN_SEEN = re.compile(r"^(?P<pre>.*?),?(?:发现|看到|看见|检测到|找到)(?:了)?(?P<thing>[^,后]{1,12}?)(?:以后|之后|后),?"
+# (后退 after 就 is the order, not 后: 看见可疑人员就后退三米 looked for 可疑人员就)
+WHEN_SEEN = re.compile(r"^(?P<pre>.*?),?(?:发现|看到|看见|检测到|找到)(?:了)?(?P<thing>[^,后就]{1,12}?)"
+                       r"(?:以后|之后|后(?![退面方边])|的时候|时(?=,|立即|马上|立刻|就)),?"
                        r"(?:就|立即|马上|立刻)?(?P<then>[^,].*)$")
 # 有危险品的话就拿起来
 HAS_THEN = re.compile(r"^(?P<pre>.*?),?有(?P<thing>[^,]{1,12}?)的话,?(?:就)?(?P<then>[^,].*)$")
@@ -85,6 +87,7 @@ def condition(text: str) -> Optional[Condition]:
     parts = m.groupdict()
     pre = (parts.get("pre") or "").strip(",")
     pre = re.sub(r"(?:然后|再|接着)$", "", pre)
+    pre = re.sub(_IF + "$", "", pre).strip(",")       # 一旦发现爆炸物立即停止: no 就, the 一旦 left before it
     thing = (parts.get("thing") or "").strip()
     then = parts["then"].strip(",")
     where = re.sub(r"^(?:你|您|机器人)", "", parts.get("where") or "")      # 如果你看到了…: the robot

@@ -89,3 +89,16 @@ def test_said_without_if_the_thing_said_again_and_the_place_gone_into():
     assert c.thing == "东西" and c.absent and [a.verb for a in parse(c.check).actions] == ["Observe"]
     for text in ("看看有没有人", "发现了吗", "找到a301", "找到包裹然后拿起来"):
         assert condition(text) is None, text
+
+
+def test_backing_off_on_sight_and_a_when_without_then():
+    """看见可疑人员就后退三米 looks for 可疑人员 (the 后 of 后退 was read as "after": 可疑人员就, then
+    退三米); 一旦发现爆炸物立即停止 sends no 一旦 in its look; 看到人的时候停下 and 发现火焰时立即后退 are
+    conditions; a 时 inside a word (计时器) is no "when"."""
+    c = condition("看见可疑人员就后退三米")
+    assert (c.check, c.thing, c.then) == ("看看有没有可疑人员", "可疑人员", "后退三米")
+    c = condition("一旦发现爆炸物立即停止")
+    assert (c.check, c.thing, c.then) == ("看看有没有爆炸物", "爆炸物", "立即停止")
+    assert (condition("看到人的时候停下").thing, condition("看到人的时候停下").then) == ("人", "停下")
+    assert (condition("发现火焰时立即后退").thing, condition("发现火焰时立即后退").then) == ("火焰", "后退")
+    assert (condition("发现计时器就剪断电线").thing, condition("发现计时器就剪断电线").then) == ("计时器", "剪断电线")
