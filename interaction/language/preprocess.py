@@ -330,6 +330,27 @@ ALL_ROOMS = re.compile(r"(?:所有的?|全部的?|每一?个|每一?间|各个|�
 EACH_THING = "(?:所有的?|全部的?|每一?个|一切|各个|各)"
 EACH = "各"
 
+# 往前头走, 往后头退两步: 前头 and 后头 are ahead and behind (a thing named 头 was walked to)
+FRONT_HEAD = re.compile(r"(往|向|朝)(前|后)头(?=走|退|移|挪|看|去|爬|跑|走|,|$)")
+# 走到门口的时候停下, 到了a306的时候左转: once there, the next (a thing named 时候 was walked to);
+# 经过a303的时候停一下 stops there
+ARRIVE_WHEN = re.compile(r"((?:走到|到达|到了|来到|走进|进入|进了|经过|路过|走过)[^,]{1,10}?)(?:的)?时(?:候)?,?(?=[^,])")
+# 放慢速度到五十, 加快速度到一百: the speed changed to a value, said as 把速度放慢到 (it walked to a 五十)
+SPEED_VERB_FIRST = re.compile(r"(放慢|减慢|降低|加快|提高|提升|调快|调慢|调低|调高|增加|减少)速度(?=(?:到|至)[\d一二两三四五六七八九十百])")
+# 回到刚开始的地方, 回到开始的位置: where the robot started (a thing named 方 was walked to)
+START_SPOT = re.compile(r"(?:最|刚|一|刚刚)?开始(?:时|时候)?的(?:地方|位置|地点)|出发时的(?:地方|地点)")
+# 绕开桌子走到a305, 绕过箱子去门口: the way there (planning keeps clear of furniture); it walked to
+# the 桌子 and never to a305
+# (避开火焰 keeps away from the fire: a Leave of its own)
+AROUND_TO = re.compile(r"(?:绕开|绕过|绕着)(?:(?!然后|再)[^,]){1,8}?(?=走到|走去|去|到|前往|进入|进|走进)")
+# 慢慢走过去, 快速走过去: a walk over there at that speed, the way left to a pointing (it was a
+# change of speed alone)
+PACED_OVER = re.compile(r"^(慢慢|缓慢|快速|快点|赶紧|迅速)(?:地)?(?:走|跑|移动|爬)?过去$")
+# 右臂复位, 双臂归位: that limb lowered (复位 alone, RESET, is the whole robot's)
+LIMB_RESET = re.compile(r"(左臂|右臂|双臂|两臂|左手|右手|双手)(?:复位|归位|回到初始位置|回到原位)")
+# 看看四周, 观察一下周围的情况: a look all round (a thing named 四周 was looked for)
+LOOK_AROUND = re.compile(r"(?:看看|看一下|看|查看|观察)(?:一下)?(?:四周|周围)(?:的)?(?:情况|环境)?(?=$|,|然后|再)")
+
 # 把速度设置成50, 设置速度为六十: the speed set to a value, said as the lexicon's 速度设为
 SPEED_SET = re.compile(r"速度(?:设置|设定|设)(?:成|为)|(?:设置|设定|设|调整|调|改)速度(?:为|成|到|至)")
 
@@ -367,6 +388,12 @@ def normalise(text: str) -> str:
     t = ROOM_AFTER_VERB.sub(_room_after_verb, t)
     t = TURN_NUMBER.sub(r"\1\2度", t)
     t = TABLE_ON.sub("桌子", EVERYWHERE.sub("四处", t))
+    t = SPEED_VERB_FIRST.sub(r"把速度\1", FRONT_HEAD.sub(r"\1\2", t))
+    t = START_SPOT.sub("起点", AROUND_TO.sub("", t))
+    t = ARRIVE_WHEN.sub(lambda m: re.sub(r"^(?:经过|路过|走过)", "走到", m.group(1)) + ",然后", t)
+    t = PACED_OVER.sub(lambda m: ("慢慢" if m.group(1) in ("慢慢", "缓慢") else "快速") + "去那边", t)
+    t = LIMB_RESET.sub(lambda m: "放下" + {"左手": "左臂", "右手": "右臂", "双手": "双臂"}.get(m.group(1), m.group(1)), t)
+    t = LOOK_AROUND.sub("环顾四周", t)
     t = NEXT_ROOM.sub("前面的近处房间", NEAREST_ROOM.sub("近处房间", t))
     t = NEAREST.sub("最近的", BRING_BACK.sub(r"\1拿起来然后回来", TO_HERE.sub(r"\1过来", t)))
     t = BEFORE_FIRST.sub(r"\2,然后\1", t)

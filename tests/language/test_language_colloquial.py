@@ -691,3 +691,54 @@ def test_on_the_table_said_short():
         ("PickUp", "瓶子", None, "桌子", "on")
     assert parse("把瓶子放在桌上").actions[0].target.name == "桌子"
     assert parse("检查桌下").actions[0].target.name == "桌子"
+
+
+def test_ahead_said_as_qiantou_and_a_speed_verb_before_its_value():
+    """往前头走三步, 往后头退两步: ahead and behind (a thing named 头 was walked to); 放慢速度到五十 and
+    加快速度到一百 set that speed (it walked to a thing named 五十)."""
+    a = parse("往前头走三步").actions[0]
+    assert (a.verb, a.direction, a.distance, a.target) == ("Move", "forward", {"steps": 3}, None)
+    a = parse("往后头退两步").actions[0]
+    assert (a.verb, a.direction, a.target) == ("MoveBack", "backward", None)
+    assert [(a.verb, a.speed) for a in parse("放慢速度到五十").actions] == [("ReduceSpeedTo", {"mm_s": 50})]
+    assert [(a.verb, a.speed) for a in parse("加快速度到一百").actions] == [("IncreaseSpeedTo", {"mm_s": 100})]
+
+
+def test_where_it_began_going_round_furniture_and_once_there():
+    """回到刚开始的地方 is the 起点 (a thing named 方); 绕开桌子走到a305 goes to a305 (it walked to the
+    桌子), while 避开火焰然后… keeps its Leave; 走到门口的时候停下 goes there, then stops (a thing named
+    时候), and 经过a303的时候停一下 waits there."""
+    for text in ("回到刚开始的地方", "回到开始的位置", "返回一开始的地方"):
+        assert parse(text).actions[0].target.name == "起点", text
+    assert [(a.verb, a.target.name) for a in parse("绕开桌子走到a305").actions] == [("Move", "a305")]
+    assert [a.verb for a in parse("避开火焰然后去a302").actions] == ["Leave", "Move"]
+    assert [(a.verb, a.target and a.target.name) for a in parse("走到门口的时候停下").actions] == \
+        [("Move", "门口"), ("Stop", None)]
+    assert [(a.verb, a.target and a.target.name) for a in parse("经过a303的时候停一下").actions] == \
+        [("Move", "a303"), ("Keep", None)]
+
+
+def test_over_there_at_a_pace_both_arms_and_an_arm_reset():
+    """慢慢走过去 walks over there slowly, the way left to a pointing (it was a speed change alone);
+    把两个手臂放下 lowers both (a thing named 臂 was put down); 右臂复位 lowers that arm (no action)."""
+    for text, level in (("慢慢走过去", "slow"), ("快速走过去", "fast")):
+        cmd = parse(text)
+        assert [(a.verb, a.speed) for a in cmd.actions] == [("Move", {"level": level})], text
+        assert cmd.needs == ["direction"], text
+    for text in ("把两个手臂放下", "两个手臂放下"):
+        assert [(a.verb, a.use, a.object) for a in parse(text).actions] == \
+            [("PutDown", "left_limb", None), ("PutDown", "right_limb", None)], text
+    assert [(a.verb, a.use) for a in parse("右臂复位").actions] == [("PutDown", "right_limb")]
+    assert [a.use for a in parse("双臂归位").actions] == ["left_limb", "right_limb"]
+
+
+def test_looking_round_and_doors_and_pulling_are_beyond():
+    """看看四周 is a look all round (a thing named 四周 was looked for); 关上门 and 把电线拉出来 are
+    beyond the robot (no action, or an empty plan sent as done)."""
+    from interaction.language import beyond_repertoire
+
+    for text in ("看看四周", "观察一下周围的情况"):
+        assert [(a.verb, a.object) for a in parse(text).actions] == [("Observe", None)], text
+    assert parse("看看周围有没有人").actions[0].object.name == "人"
+    for text in ("关上门", "把门关上", "把电线拉出来", "拔掉电线"):
+        assert beyond_repertoire(text), text
