@@ -336,7 +336,7 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
     record = await _record(robot_id, text if text is not None else command.text, source, mode,
                            command.to_json(), fused.to_json() if fused else None, posture,
                            transcript, plan_json, reason, then=then)
-    if plan_json:
+    if plan_json and plan_json.get("actions"):
         await send_plan(robot_id, plan_json)
         await remember(robot_id, state, plan_json, executable)
     await broadcast({"type": "interaction", "interaction": record})
@@ -582,6 +582,10 @@ def _record(robot_id, text, source, mode, command, fused, posture, transcript, p
         if answered and (plan or replied or not command.get("actions")):
             # a route question with its route, a question answered (你到哪了 parses as a walk too)
             status = Interaction.Status.ANSWERED
+        elif plan and not plan.get("actions"):
+            # 回到出发点 at the start, 右臂复位 with the arm down: done as it stands (it waited forever
+            # as queued, no action to report on it)
+            status, reason = Interaction.Status.DONE, reason or NOTHING_TO_DO
         rec = Interaction.objects.create(
             robot=robot, source=source, mode=mode, text=text, command=command,
             fused_command=fused, posture=posture, transcript=transcript, plan=plan,
@@ -636,6 +640,7 @@ def get_interaction(iid: int) -> dict | None:
 
 # --- the robot's side of the conversation -------------------------------------------------------
 
+NOTHING_TO_DO = "无需执行：要求的已经做到（机器人已在那里，或已是那个姿态）。nothing to do: every goal already holds"
 STALE_COMMAND = "指令发出太久，机器人连上时已过期，未执行。the command was sent too long before the robot connected; not done"
 AGENT_RESTARTED = "机器人代理已重启，未完成的动作不再执行。the robot agent restarted; what it had begun is not done again"
 

@@ -188,6 +188,17 @@ def test_a_route_question_is_answered_and_nothing_is_sent(host, offline_robot, t
     assert host.request("GET", f"/api/commands/{rec['id']}")[1]["status"] == "answered"
 
 
+@pytest.mark.parametrize("text", ["回到起点", "右臂复位"])
+def test_nothing_to_do_is_done_at_once_and_nothing_is_sent(host, offline_robot, text):
+    """回到起点 where the robot starts, 右臂复位 with the arm down: the plan is empty, so the record is
+    done with why (it stayed queued for ever, no action there to report on)."""
+    status, rec = host.request("POST", "/api/commands", {"text": text, "robot": offline_robot})
+    assert status == 201
+    assert rec["plan"]["actions"] == [] and rec["actions"] == []
+    assert rec["status"] == "done" and rec["reason"].startswith("无需执行")
+    assert host.request("GET", f"/api/commands/{rec['id']}")[1]["status"] == "done"
+
+
 def test_asking_where_the_robot_is_is_answered_from_telemetry(host, offline_robot):
     """你在哪里 for a robot that has never reported: answered, with no position to give and nothing
     queued (the indoor e2e test asks a connected robot)."""
