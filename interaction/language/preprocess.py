@@ -37,6 +37,8 @@ ROOM_AFTER_VERB = re.compile(r"(去|(?<![直来])到|进入|(?<![前后推])进|
 
 
 # 左转九十, 右转45: a turn by a number with no unit turns that many degrees (it was a place named 九十)
+# 向左转四十五度角: the angle (a thing named 角 was turned to)
+DEGREE_ANGLE = re.compile(r"(?<=[\d一二三四五六七八九十百])度(?:的)?(?:角|夹角)(?![落度])")
 TURN_NUMBER = re.compile(r"((?:[左右]|顺时针|逆时针)(?:转|拐|旋转)|向[左右](?:转|拐)|旋转)"
                          r"(\d{1,3}(?:\.\d+)?|[一二三四五六七八九十百]{1,5})(?=$|,|然后|再|接着|之后|以后)")
 
@@ -386,7 +388,7 @@ def normalise(text: str) -> str:
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = ROOM_RANGE.sub(_room_range, t)
     t = ROOM_AFTER_VERB.sub(_room_after_verb, t)
-    t = TURN_NUMBER.sub(r"\1\2度", t)
+    t = TURN_NUMBER.sub(r"\1\2度", DEGREE_ANGLE.sub("度", t))
     t = TABLE_ON.sub("桌子", EVERYWHERE.sub("四处", t))
     t = SPEED_VERB_FIRST.sub(r"把速度\1", FRONT_HEAD.sub(r"\1\2", t))
     t = START_SPOT.sub("起点", AROUND_TO.sub("", t))

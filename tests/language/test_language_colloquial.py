@@ -702,6 +702,9 @@ def test_ahead_said_as_qiantou_and_a_speed_verb_before_its_value():
     assert (a.verb, a.direction, a.target) == ("MoveBack", "backward", None)
     assert [(a.verb, a.speed) for a in parse("放慢速度到五十").actions] == [("ReduceSpeedTo", {"mm_s": 50})]
     assert [(a.verb, a.speed) for a in parse("加快速度到一百").actions] == [("IncreaseSpeedTo", {"mm_s": 100})]
+    a = parse("向左转四十五度角").actions[0]          # the angle: a thing named 角 was turned to
+    assert (a.verb, a.direction, a.angle_deg, a.target) == ("Turn", "left", 45, None)
+    assert parse("去墙角").actions[0].target.name == "墙角"
 
 
 def test_where_it_began_going_round_furniture_and_once_there():
