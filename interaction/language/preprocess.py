@@ -290,6 +290,20 @@ NEIGHBOUR = re.compile(r"(隔壁|旁边|相邻|对面|对门)(?:的)?(?:那个|�
 NEAREST_ROOM = re.compile(r"(?:离(?:我|你|机器人|这里|这儿))?最近的(?:那个|那间|一个|一间)?(?:房间|屋子|屋)")
 # 下一个房间, 去下一间: the nearest room ahead (it walked down, 下, or to a bare 房间)
 NEXT_ROOM = re.compile(r"下一(?:个|间)(?:房间|屋子|屋)?|下个(?:房间|屋子|屋)")
+# 进入左边第二个房间, 去第三个房间, 走到右边第一个门口: counted from the robot, on that side (ahead when
+# no side is said): 近处房间 for the first, 第二近处房间 for the second … (planning counts the doors);
+# the side was the walk's way and the count was dropped, or read as a place 第三
+ORDINAL_ROOM = re.compile(r"(?:(?:往|向|朝)?(左|右|前)(?:手)?(?:边|侧|面|方)?(?:的)?)?第([一二三四五六七八九]|[1-9])(?:个|间|扇|道)"
+                          r"(房间|屋子|屋|门口|门)(?![牌卡])")
+_ORDINAL = {str(i): w for i, w in enumerate("一二三四五六七八九", 1)}
+
+
+def _ordinal_room(m: re.Match) -> str:
+    side = {"左": "左边的", "右": "右边的"}.get(m.group(1), "前面的")
+    n = _ORDINAL.get(m.group(2), m.group(2))
+    return side + ("" if n == "一" else "第" + n) + "近处房间" + ("门口" if m.group(3).startswith("门") else "")
+
+
 # 把桌上的瓶子拿起来, 放在桌上: the 桌子 (上 was a direction up, 桌上 a thing of its own)
 TABLE_ON = re.compile(r"(?<![书餐饭课讲供茶牌圆方长议验脑公])桌(?=上|下|旁|边|底下)")
 # 到处看看: a look all round (到 was a walk asking which way)
@@ -396,7 +410,7 @@ def normalise(text: str) -> str:
     t = PACED_OVER.sub(lambda m: ("慢慢" if m.group(1) in ("慢慢", "缓慢") else "快速") + "去那边", t)
     t = LIMB_RESET.sub(lambda m: "放下" + {"左手": "左臂", "右手": "右臂", "双手": "双臂"}.get(m.group(1), m.group(1)), t)
     t = LOOK_AROUND.sub("环顾四周", t)
-    t = NEXT_ROOM.sub("前面的近处房间", NEAREST_ROOM.sub("近处房间", t))
+    t = NEXT_ROOM.sub("前面的近处房间", NEAREST_ROOM.sub("近处房间", ORDINAL_ROOM.sub(_ordinal_room, t)))
     t = NEAREST.sub("最近的", BRING_BACK.sub(r"\1拿起来然后回来", TO_HERE.sub(r"\1过来", t)))
     t = BEFORE_FIRST.sub(r"\2,然后\1", t)
     t = NEARER.sub(lambda m: "往后一点" if "远" in m.group(0) else "往前一点", t)

@@ -250,6 +250,21 @@ ROOM_WORDS = ("房间", "屋子", "屋", "屋里", "室", "这间屋")   # "the 
 # 去隔壁房间, 检查对面房间 (preprocess: 隔壁的房间, 对面的房间): beside the room the robot is in (or at);
 # 去最近的房间 (preprocess: 近处房间): the room whose door is nearest, other than the one it is in
 NEIGHBOUR_WORDS = {"隔壁房间": "next", "对面房间": "across", "近处房间": "nearest"}
+# 进入右边第二个房间, 走到第三个门口 (preprocess: 第二近处房间, 第三近处房间门口): counted on that side
+COUNTED_ROOM = re.compile(r"^(?:第([二三四五六七八九]|[2-9]))?(近处房间)(门口)?$")
+_COUNT = {w: i for i, w in enumerate("一二三四五六七八九", 1)}
+
+
+def neighbour_word(name: str) -> tuple[Optional[str], int, bool]:
+    """(the NEIGHBOUR_WORDS word, which one counted from the nearest, whether its 门口 is meant) of a
+    target name (隔壁房间 → 隔壁房间, 1, False; 第二近处房间门口 → 近处房间, 2, True), else (None, 1, False)."""
+    if name in NEIGHBOUR_WORDS:
+        return name, 1, False
+    m = COUNTED_ROOM.match(name or "")
+    if m is None:
+        return None, 1, False
+    n = m.group(1)
+    return m.group(2), _COUNT.get(n) or int(n or 1), bool(m.group(3))
 NEXT_DOOR_GAP_M = 0.6     # rooms whose walls are this close, along one side, are next door
 ACROSS_M = 6.0            # a room across the corridor, its middle at most this far along it, faces one
 ENTRANCE_VERBS = ("Move", "MoveIn", "MoveBack", "Observe")   # the verbs whose target place_targets reads
@@ -664,7 +679,7 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
 
     track = PoseTrack(state, wv, floor) if any(
         i > 0 and a.get("target") and (a["target"].get("dir") or "尽头" in a["target"]["name"] or room_ahead(i, a)
-                                       or a["target"]["name"] in WALL_WORDS or a["target"]["name"] in NEIGHBOUR_WORDS)
+                                       or a["target"]["name"] in WALL_WORDS or neighbour_word(a["target"]["name"])[0])
         for i, a in enumerate(actions)) else None
 
     def doors_seen(at: SideView):
@@ -713,13 +728,15 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             return None
         return max(ends, key=lambda el: (el[1].x - at.x) * math.cos(yaw) + (el[1].y - at.y) * math.sin(yaw))[0]
 
-    def room_beside(word: str, room: Optional[str], at: SideView, side: Optional[str] = None) -> Optional[str]:
+    def room_beside(word: str, room: Optional[str], at: SideView, side: Optional[str] = None,
+                    nth: int = 1) -> Optional[str]:
         """The room next door to ``room`` (隔壁: their walls touch along one side; of two, the one
         whose door is nearer the robot) or across the corridor from it (对面: its door in the other
         wall, its middle nearest along the corridor); with no room, the one whose door the robot
         stands at. 近处 (最近的房间) is the room whose door is nearest the robot, other than
-        ``room``, on ``side`` of it when one is said (下一个房间: the nearest ahead). Rooms only, not
-        the elevator or the stairs."""
+        ``room``, on ``side`` of it when one is said (下一个房间: the nearest ahead); ``nth`` counts
+        on from it (右边第二个房间), and on the left or the right the doors ahead (or beside the robot)
+        come first, as in ``door_towards``. Rooms only, not the elevator or the stairs."""
         rooms, bearings = {}, {}
         for wp, d, b in doors_seen(at):
             name = wp.name.removesuffix(ENTRANCE)
@@ -729,8 +746,11 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
                 rooms[name] = (loc, d)      # rooms only: the elevator and the stairs have doors too
                 bearings[name] = b
         if NEIGHBOUR_WORDS[word] == "nearest":
-            return min(((d, name) for name, (_, d) in rooms.items() if name != room
-                        and (side is None or side in _sides(bearings[name]))), default=(None, None))[1]
+            # (a door beside the robot, up to a metre behind its centre, is not behind it)
+            ranked = sorted(((side in ("left", "right") and d * math.cos(math.radians(bearings[name])) < -1.0, d),
+                             name) for name, (_, d) in rooms.items() if name != room
+                            and (side is None or side in _sides(bearings[name])))
+            return ranked[nth - 1][1] if len(ranked) >= nth else None
         if room not in rooms:
             near = min(rooms.items(), key=lambda r: r[1][1], default=None)
             room = near[0] if near is not None and near[1][1] <= DOOR_ASIDE_M else None
@@ -808,16 +828,19 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             a = {**a, "target": {**tgt, "name": pointed.name.removesuffix(ENTRANCE), "kind": "indoor", "in": [],
                                  "dir": None}}
             tgt = a["target"]
-        if tgt and tgt["name"] in NEIGHBOUR_WORDS and not tgt.get("in") and at.floor is not None:
-            beside = room_beside(tgt["name"], here, at, tgt.get("dir") if NEIGHBOUR_WORDS[tgt["name"]] == "nearest"
-                                 else None)
+        word, nth, door = neighbour_word(tgt["name"]) if tgt else (None, 1, False)
+        if word and not tgt.get("in") and at.floor is not None:
+            nearest = NEIGHBOUR_WORDS[word] == "nearest"
+            beside = room_beside(word, here, at, tgt.get("dir") if nearest else None, nth)
             if beside is None:
                 source = origin[i] if origin else i
-                said = "房间" if NEIGHBOUR_WORDS[tgt["name"]] == "nearest" else tgt["name"]
+                said = word if not nearest else "房间" if nth == 1 else \
+                    f"{zh_word(tgt.get('dir') or 'forward')}第{nth}个房间"
                 raise PlanningError("unknown_place", f"{a['verb']} (action {source + 1}): no room is {tgt['name']} "
                                                      f"here; say which (去a306)", source,
                                     zh=f"{zh_step(a['verb'], source)}：这里没有{said}，请说是哪个房间（如 去a306）")
-            a = {**a, "target": {**tgt, "name": beside, "kind": "indoor", "in": [], "dir": None}}
+            a = {**a, "target": {**tgt, "name": beside + (ENTRANCE if door else ""), "kind": "indoor", "in": [],
+                                 "dir": None}}
             tgt = a["target"]
         if tgt and a["verb"] in ("Leave", "Observe", "Move", "MoveIn") and tgt["name"] in ROOM_WORDS and here \
                 and not tgt.get("dir") and not tgt.get("in"):

@@ -745,3 +745,13 @@ def test_looking_round_and_doors_and_pulling_are_beyond():
     assert parse("看看周围有没有人").actions[0].object.name == "人"
     for text in ("关上门", "把门关上", "把电线拉出来", "拔掉电线"):
         assert beyond_repertoire(text), text
+
+
+def test_rooms_and_doors_counted_are_one_place_word_with_a_side():
+    """进入右边第二个房间, 去第三个房间, 走到第二个门口: 第二近处房间 on that side (ahead when none is said),
+    and its 门口 for a door (the side was the walk's way, the count dropped or a place named 第三)."""
+    for text, name, side in (("进入右边第二个房间", "第二近处房间", "right"), ("去左边的第一个房间", "近处房间", "left"),
+                             ("检查第四个房间", "第四近处房间", "forward"), ("走到第二个门口", "第二近处房间门口", "forward"),
+                             ("去右手边第一个门", "近处房间门口", "right"), ("进入左侧第2间房间", "第二近处房间", "left")):
+        a = parse(text).actions[0]
+        assert (a.target.name, a.target.dir, a.direction) == (name, side, None), text

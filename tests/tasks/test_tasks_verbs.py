@@ -282,6 +282,31 @@ def test_the_nearest_room(world):
         goes("进入下一间", at_a301)
 
 
+def test_rooms_and_doors_counted_on_a_side(world):
+    """进入右边第二个房间, 检查左边第二个房间, 去第三个房间, 走到第二个门口: counted from the robot on that
+    side, the doors ahead (or beside it) first; with no side, the doors ahead (the side was the walk's
+    way and the count was dropped: 房间 asked which). Fewer rooms than that: it says so."""
+    from interaction.language import parse
+
+    def goes(text, state):
+        paths = [a for a in actions(parse(text).to_json(), state, world) if a["type"] == "follow_path"]
+        return paths[-1]["waypoints"][-1][:2]
+
+    east = {"pose": {"x": 7.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 3}      # a301's door beside, on the left
+    assert goes("去左边第一个房间", east) == [pytest.approx(9.5), pytest.approx(12.5)]        # a301
+    assert goes("检查左边第二个房间", east) == [pytest.approx(18.5), pytest.approx(12.5)]      # a302
+    assert goes("进入右边第二个房间", east) == [pytest.approx(18.5), pytest.approx(3.5)]       # a309 (after a310)
+    assert goes("进入第三个房间", east) == [pytest.approx(18.5), pytest.approx(3.5)]          # a310, a302, a309
+    assert goes("走到第二个门口", east) == [pytest.approx(15.5), pytest.approx(8.0)]          # a302门口
+    assert goes("去右手边第一个门", east) == [pytest.approx(12.5), pytest.approx(8.0)]        # a310门口
+    west = {"pose": {"x": 30.0, "y": 8.0, "z": 0, "yaw": 180}, "floor": 3}
+    assert goes("去左边第一个房间", west) == [pytest.approx(27.5), pytest.approx(3.5)]        # a308, south
+    assert goes("进入右边第二个房间", west) == [pytest.approx(18.5), pytest.approx(12.5)]      # a302
+    with pytest.raises(PlanningError, match="no room is 第九近处房间") as e:
+        plan(parse("进入左边第九个房间").to_json(), east, world)
+    assert "这里没有左边第9个房间" in e.value.text
+
+
 def test_a_turn_for_a_time_and_a_turn_in_a_gait():
     """左转五秒 turns as far as the gait turns in 5 s (it turned the default 90°), at most a whole
     turn; 用1+5步态左转九十度 changes gait first and turns in it (it turned in 3+3)."""
