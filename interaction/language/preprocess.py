@@ -346,6 +346,14 @@ ALL_ROOMS = re.compile(r"(?:所有的?|全部的?|每一?个|每一?间|各个|�
 EACH_THING = "(?:所有的?|全部的?|每一?个|一切|各个|各)"
 EACH = "各"
 
+# 检查完毕返回, 检查完后离开, 搜索完毕返回起点: the look, then the next (a thing named 完毕 was looked
+# for); 检查完a301再去a302 keeps its place
+LOOK_DONE = re.compile(r"(检查|观察|搜索|搜查|侦察|查看|巡逻|巡查)(?:完毕|完成|结束|完(?=了|后|以后|之后|$|,))(?:了)?"
+                       r"(?:以后|之后|后)?,?")
+# 任务完成回来吧: the report is no order (回来 walked to a thing named 任务)
+TASK_DONE = re.compile(r"^(?:任务|工作)(?:已经)?(?:完成|结束|做完|完毕)(?:了)?(?:吧)?,?(?=[^,])")
+# 把电线剪断后退出房间: after cutting, out of the room (后退 walked back to a place named 出房间)
+AFTER_EXIT = re.compile(r"(?<=[断完好起下了])后(?=退出|撤出)")
 # 往前头走, 往后头退两步: 前头 and 后头 are ahead and behind (a thing named 头 was walked to)
 FRONT_HEAD = re.compile(r"(往|向|朝)(前|后)头(?=走|退|移|挪|看|去|爬|跑|走|,|$)")
 # 走到门口的时候停下, 到了a306的时候左转: once there, the next (a thing named 时候 was walked to);
@@ -406,6 +414,7 @@ def normalise(text: str) -> str:
     t = TABLE_ON.sub("桌子", EVERYWHERE.sub("四处", t))
     t = SPEED_VERB_FIRST.sub(r"把速度\1", FRONT_HEAD.sub(r"\1\2", t))
     t = START_SPOT.sub("起点", AROUND_TO.sub("", t))
+    t = AFTER_EXIT.sub(",然后", TASK_DONE.sub("", LOOK_DONE.sub(lambda m: m.group(1) + ",然后", t)))
     t = ARRIVE_WHEN.sub(lambda m: re.sub(r"^(?:经过|路过|走过)", "走到", m.group(1)) + ",然后", t)
     t = PACED_OVER.sub(lambda m: ("慢慢" if m.group(1) in ("慢慢", "缓慢") else "快速") + "去那边", t)
     t = LIMB_RESET.sub(lambda m: "放下" + {"左手": "左臂", "右手": "右臂", "双手": "双臂"}.get(m.group(1), m.group(1)), t)

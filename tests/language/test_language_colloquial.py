@@ -755,3 +755,19 @@ def test_rooms_and_doors_counted_are_one_place_word_with_a_side():
                              ("去右手边第一个门", "近处房间门口", "right"), ("进入左侧第2间房间", "第二近处房间", "left")):
         a = parse(text).actions[0]
         assert (a.target.name, a.target.dir, a.direction) == (name, side, None), text
+
+
+def test_a_look_done_then_the_next_and_out_after_a_cut():
+    """检查完毕返回, 检查完后离开: the look, then the next (a thing named 完毕 or 完后 was looked for);
+    检查完a301再去a302 keeps its place; 任务完成回来吧 comes back (it walked to a thing named 任务); 把电线
+    剪断后退出房间 cuts, then leaves the room (后退 walked back to a place named 出房间)."""
+    for text, want in (("检查完毕返回", ["Observe", "MoveBack"]), ("检查完后离开", ["Observe", "Leave"]),
+                       ("搜索完毕返回起点", ["Observe", "MoveBack"]), ("任务完成回来吧", ["MoveBack"])):
+        cmd = parse(text)
+        assert [a.verb for a in cmd.actions] == want, text
+        assert all(a.object is None and (a.target is None or a.target.name == "起点") for a in cmd.actions), text
+    assert parse("检查完a301再去a302").actions[0].target.name == "a301"
+    assert parse("任务完成").error == "no_action"
+    assert [(a.verb, a.target and a.target.name) for a in parse("把电线剪断后退出房间").actions] == \
+        [("Cut", None), ("Leave", "房间")]
+    assert [(a.verb, a.distance) for a in parse("剪断电线后退一米").actions] == [("Cut", None), ("MoveBack", {"m": 1})]
