@@ -269,20 +269,20 @@ class ConsoleSession:
                 fused = ev.command if ev.parsed is not None else None
                 spoken = ev.parsed or ev.command
                 record = await dispatch.submit_command(
-                    self.robot_id, spoken, text=ev.command.text, source=ev.source or source,
+                    self.robot_id, spoken, text=ev.command.text, source=_source(ev, source),
                     mode=ev.mode.value, fused=fused, transcript=transcript,
                     posture=ev.detection or ({"posture": ev.posture} if ev.posture else None))
                 await self.send({"type": "dispatched", "interaction": record,
                                  "brackets": ev.command.to_brackets(), "event": data})
             elif ev.kind == "query":
                 await self._require_robot()
-                record = await dispatch.answer_route(self.robot_id, ev.command, source=ev.source or source,
+                record = await dispatch.answer_route(self.robot_id, ev.command, source=_source(ev, source),
                                                      mode=ev.mode.value, transcript=transcript)
                 await self.send({"type": "route", "interaction": record, "event": data})
             elif ev.kind == "conditional":        # the check now; dispatch keeps what follows it
                 await self._require_robot()
                 record = await dispatch.submit_conditional(
-                    self.robot_id, ev.condition, text=ev.command.text, source=ev.source or source, mode=ev.mode.value,
+                    self.robot_id, ev.condition, text=ev.command.text, source=_source(ev, source), mode=ev.mode.value,
                     transcript=transcript, check=ev.parsed or ev.command,
                     fused=ev.command if ev.parsed is not None else None,
                     posture=ev.detection or ({"posture": ev.posture} if ev.posture else None))
@@ -290,22 +290,28 @@ class ConsoleSession:
                                  "brackets": ev.command.to_brackets(), "event": data})
             elif ev.kind == "resume":
                 await self._require_robot()
-                record = await dispatch.resume(self.robot_id, text or "继续", source=ev.source or source,
+                record = await dispatch.resume(self.robot_id, text or "继续", source=_source(ev, source),
                                                mode=ev.mode.value, transcript=transcript)
                 await self.send({"type": "dispatched", "interaction": record, "event": data})
             elif ev.kind == "where":
                 await self._require_robot()
-                record = await dispatch.answer_where(self.robot_id, ev.command, source=ev.source or source,
+                record = await dispatch.answer_where(self.robot_id, ev.command, source=_source(ev, source),
                                                      mode=ev.mode.value, transcript=transcript)
                 await self.send({"type": "route", "interaction": record, "event": data})
             elif ev.kind == "rejected" and ev.command is not None and self.robot_id:
                 record = await dispatch.record_rejection(
-                    self.robot_id, ev.parsed or ev.command, ev.text, source=ev.source or source,
+                    self.robot_id, ev.parsed or ev.command, ev.text, source=_source(ev, source),
                     mode=ev.mode.value, transcript=transcript)
                 await self.send(data)
                 await self.send({"type": "interaction", "interaction": record})
             else:
                 await self.send(data)
+
+
+def _source(ev, source: str) -> str:
+    """The record's source for a fusion event: the fusion calls every verbal input ``speech``; a
+    typed command stays ``text`` (the history showed it as spoken), and a fused one is ``fused``."""
+    return "text" if source == "text" and ev.source == "speech" else ev.source or source
 
 
 class UserFacingError(Exception):

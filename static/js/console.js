@@ -138,6 +138,9 @@ function showInteraction(rec) {
   addHistory(rec);
 }
 
+const MODE_ZH = { posture: "手势模式", speech: "语音模式", combined: "组合模式" };
+const SOURCE_ZH = { text: "文字", speech: "语音", posture: "手势", fused: "语音+手势" };
+
 function addHistory(rec) {
   let li = document.querySelector(`#history li[data-id="${rec.id}"]`);
   if (!li) {
@@ -146,7 +149,7 @@ function addHistory(rec) {
     $("history").prepend(li);
     while ($("history").children.length > 50) $("history").lastChild.remove();
   }
-  li.textContent = `#${rec.id} [${rec.mode}/${rec.source}] ${rec.text || "(手势)"} → ${statusOf(rec)}`;
+  li.textContent = `#${rec.id} [${MODE_ZH[rec.mode] || rec.mode}·${SOURCE_ZH[rec.source] || rec.source}] ${rec.text || "(手势)"} → ${statusOf(rec)}`;
   li.className = rec.condition && ["done", "failed"].includes(rec.status) ? "s-looked" : `s-${rec.status}`;
   li.dataset.status = rec.status;
   // a said or typed command comes back to the box to send again or edit
@@ -202,7 +205,7 @@ link.on("ask", (m) => prompt(m.text || m.prompt || "请指向目标方向", fals
 link.on("confirm_request", (m) => prompt(m.text || m.prompt || "确认执行？", true));
 link.on("rejected", (m) => { clearPrompt(); say(`已拒绝：${m.text || m.reason}`, "error"); });
 link.on("cancelled", (m) => { clearPrompt(); say(m.text || "已取消"); });
-link.on("mode", (m) => { setMode(m.mode); say(`模式：${m.mode}`); });
+link.on("mode", (m) => { setMode(m.mode); say(`已切换到${MODE_ZH[m.mode] || m.mode}`); });
 link.on("ack", (m) => say(m.text || "好的"));
 link.on("info", (m) => say(m.text));
 link.on("error", (m) => { state.picking = null; say(m.reason, "error"); });

@@ -67,6 +67,7 @@ def test_login_type_command_and_see_the_robot_move(page, robot):
     assert re.search(r"x -?\d+\.\d{3} m", page.text_content("#pose"))
     # the record lists it; a click puts its text back in the box
     page.fill("#command-text", "")
+    assert "[组合模式·文字] 向前走1米" in page.text_content("#history li[data-status='done']")
     page.click("#history li[data-status='done']")
     assert page.input_value("#command-text") == "向前走1米"
 

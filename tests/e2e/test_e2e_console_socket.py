@@ -19,7 +19,7 @@ def test_text_command_is_planned_and_runs_on_the_robot(robot):
             assert sent["brackets"].startswith("[['Turn'")
             iid = sent["interaction"]["id"]
             done = await c.until_status(iid)
-            assert done["mode"] == "combined"
+            assert done["mode"] == "combined" and done["source"] == "text"     # typed, not spoken
             await c.expect("telemetry")
 
     asyncio.run(go())
