@@ -69,6 +69,9 @@ def _num(v: float) -> str:
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
+SLOT_ZH = {"distance": "距离", "angle_deg": "角度", "duration_s": "时间", "speed": "速度"}
+
+
 def _structure_error(command: dict[str, Any]) -> PlanningError | None:
     errors = list(_validator().iter_errors(command))
     if not errors:
@@ -88,8 +91,12 @@ def _structure_error(command: dict[str, Any]) -> PlanningError | None:
         where = ""
         if inner is not None and inner.relative_path:
             where = f" ({slot}.{'.'.join(str(p) for p in inner.relative_path)}: {inner.message})"
+        zh = None
+        if reason == "bad_value":       # the operator's sentence (a Command written by hand: the API, the CLI)
+            verb = command["actions"][i].get("verb")
+            zh = f"{zh_step(verb, i)}：" + zh_reason("bad_value", [f"{SLOT_ZH.get(slot, slot)} {_show(value)} 无效"])
         return PlanningError(reason, f"action {i + 1}: {slot} {_show(value)} "
-                                     f"is not valid{where}; expected {form}", i)
+                                     f"is not valid{where}; expected {form}", i, zh=zh)
     if len(path) >= 2 and path[0] == "actions":
         i = path[1]
         value = command["actions"][i]
@@ -106,9 +113,17 @@ def _structure_error(command: dict[str, Any]) -> PlanningError | None:
 def _check_numbers(i: int, a: dict[str, Any]) -> None:
     lim = limits()
 
+    # the operator's sentence: what was said, and how far one action may go
+    said = {"distance.m": lambda v: f"距离 {_num(v)} 米超出范围（一次行走最多 {_num(lim['walk_m'])} 米）",
+            "distance.steps": lambda v: f"步数 {_num(v)} 超出范围（1 到 {lim['steps']} 步）",
+            "angle_deg": lambda v: f"角度 {_num(v)}° 超出范围（一次最多转 {_num(lim['turn_deg'])}°）",
+            "duration_s": lambda v: f"时间 {_num(v)} 秒超出范围（最长 {_num(lim['wait_s'])} 秒）",
+            "speed.mm_s": lambda v: f"速度 {_num(v)} mm/s 无效（应大于 0）"}
+
     def bad(field: str, v: Any, allowed: str) -> PlanningError:
         return PlanningError("bad_value", f"action {i + 1} ({a['verb']}): {field} = {_num(v)} is out of "
-                                          f"range; allowed {allowed}", i)
+                                          f"range; allowed {allowed}", i,
+                             zh=f"{zh_step(a['verb'], i)}：{said[field](v)}")
 
     dist = a.get("distance") or {}
     if "m" in dist:

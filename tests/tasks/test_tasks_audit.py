@@ -45,6 +45,9 @@ def test_out_of_range_numbers_are_bad_values(c, field):
     e = refused(c)
     assert e.reason == "bad_value" and field in e.detail and e.source == 0
     assert "<=" in e.detail or "minimum" in e.detail     # the allowed range is named
+    # and the operator reads it in Chinese first, as every other refusal (it was English only)
+    assert e.zh.startswith("第1步（") and ("超出范围" in e.zh or "无效" in e.zh), e.zh
+    assert e.text.startswith(e.zh)
 
 
 def test_limits_live_in_robot_json_and_the_largest_values_still_plan():
