@@ -349,8 +349,42 @@ async def answer_where(robot_id: str, command: Command, *, source: str = "text",
     its latest telemetry, stored as ``answered`` with the answer in the reason; the robot is sent
     nothing. A question for its state (报告状态, 你拿着什么) has its state after the position."""
     summary = status_summary if await run_cpu(_asked, "status_query", command.text or "") else where_summary
-    return await answer(robot_id, command, await run_cpu(summary, latest_telemetry(robot_id)),
-                        source=source, mode=mode, transcript=transcript)
+    reply = await run_cpu(summary, latest_telemetry(robot_id))
+    if summary is status_summary:       # 你在干什么, 还要多久: what it is doing, how far on, how long left
+        under_way = await doing(robot_id)
+        if under_way:
+            reply = reply.removesuffix("；正在执行动作").removesuffix("；空闲") + "；" + under_way
+    return await answer(robot_id, command, reply, source=source, mode=mode, transcript=transcript)
+
+
+def _minutes(seconds: float) -> str:
+    seconds = max(0, round(seconds))
+    return f"{seconds // 60} 分 {seconds % 60} 秒" if seconds >= 60 else f"{seconds} 秒"
+
+
+@database_sync_to_async
+def doing(robot_id: str) -> str | None:
+    """正在执行 #12「去a306」：第 2/5 步，约还需 3 分 10 秒（另有 1 条指令排队）: the robot's command under
+    way (the oldest sent and not ended), its step, and the time its plan's estimates leave (the
+    running step's share by its progress); None when nothing is under way."""
+    rows = list(Interaction.objects.filter(
+        robot_id=robot_id, status__in=(Interaction.Status.QUEUED, Interaction.Status.RUNNING),
+        plan__isnull=False).order_by("id")[:20])
+    if not rows:
+        return None
+    cur = rows[0]
+    outs = list(cur.outcomes.order_by("index"))
+    final = ActionOutcome.FINAL
+    left = sum(float(o.action.get("estimate_s") or 0.0) * (1.0 - (o.progress or 0.0) if o.status == "running" else 1.0)
+               for o in outs if o.status not in final)
+    started = any(o.status == "running" or o.status in final for o in outs)
+    step = min(sum(o.status in final for o in outs) + 1, len(outs))
+    said = f"#{cur.id}「{cur.text}」" if cur.text else f"#{cur.id}"
+    out = (f"正在执行 {said}：第 {step}/{len(outs)} 步，约还需 {_minutes(left)}" if started else
+           f"等待执行 {said}（共 {len(outs)} 步，约 {_minutes(left)}）")
+    if len(rows) > 1:
+        out += f"（另有 {len(rows) - 1} 条指令排队）"
+    return out
 
 
 async def answer(robot_id: str, command: Command, reply: str, *, source: str = "text", mode: str = "combined",

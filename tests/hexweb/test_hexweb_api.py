@@ -208,6 +208,43 @@ def test_asking_where_the_robot_is_is_answered_from_telemetry(host, offline_robo
     assert "还没有收到机器人的位置" in rec["reason"]
 
 
+def test_asking_what_the_robot_is_doing_names_the_command_and_the_time_left(host):
+    """你在干什么 (还要多久, 任务进度怎么样): its state, then the command under way, its step and the time
+    its plan leaves, and how many wait behind it; here nothing has started (no agent connects)."""
+    from hostproc import manage
+
+    manage(host.env, "add_robot", "offline-eta")
+    _, first = host.request("POST", "/api/commands", {"text": "向前走1米", "robot": "offline-eta"})
+    host.request("POST", "/api/commands", {"text": "左转30度", "robot": "offline-eta"})
+    for text in ("你在干什么", "还要多久", "任务进度怎么样"):
+        status, rec = host.request("POST", "/api/commands", {"text": text, "robot": "offline-eta"})
+        assert status == 201 and rec["status"] == "answered" and rec["actions"] == [], text
+        assert f"等待执行 #{first['id']}「向前走1米」（共 1 步，约 " in rec["reason"], rec["reason"]
+        assert rec["reason"].endswith("（另有 1 条指令排队）"), rec["reason"]
+    host.request("POST", "/api/robots/offline-eta/stop")
+    _, rec = host.request("POST", "/api/commands", {"text": "你在干什么", "robot": "offline-eta"})
+    assert "等待执行" not in rec["reason"] and "正在执行" not in rec["reason"]
+
+
+def test_asking_how_long_is_left_of_a_walk_under_way(robot):
+    """还要多久 while the real robot walks: 正在执行 #id「…」：第 1/1 步，约还需 … (the share of the walk
+    not yet walked), then the stop ends it."""
+    import re
+    import time
+
+    robot.request("POST", "/api/robots/sim-1/stop")         # nothing of earlier tests ahead of it
+    _, walk = robot.request("POST", "/api/commands", {"text": "向前走20米", "robot": "sim-1"})
+    deadline = time.time() + 60
+    while robot.request("GET", f"/api/commands/{walk['id']}")[1]["status"] != "running":
+        assert time.time() < deadline, "the walk never started"
+        time.sleep(0.2)
+    _, rec = robot.request("POST", "/api/commands", {"text": "还要多久", "robot": "sim-1"})
+    robot.request("POST", "/api/robots/sim-1/stop")
+    m = re.search(rf"正在执行 #{walk['id']}「向前走20米」：第 1/1 步，约还需 (\d+) 分 (\d+) 秒", rec["reason"])
+    assert m, rec["reason"]
+    assert 0 < int(m.group(1)) * 60 + int(m.group(2)) <= walk["plan"]["estimate_s"] + 1
+
+
 def test_asking_for_help_is_answered_with_what_to_say(host, offline_robot):
     status, rec = host.request("POST", "/api/commands", {"text": "你能做什么？", "robot": offline_robot})
     assert status == 201 and rec["status"] == "answered" and rec["actions"] == []

@@ -771,3 +771,15 @@ def test_a_look_done_then_the_next_and_out_after_a_cut():
     assert [(a.verb, a.target and a.target.name) for a in parse("把电线剪断后退出房间").actions] == \
         [("Cut", None), ("Leave", "房间")]
     assert [(a.verb, a.distance) for a in parse("剪断电线后退一米").actions] == [("Cut", None), ("MoveBack", {"m": 1})]
+
+
+def test_what_it_is_doing_how_long_is_left_and_where_this_is_are_questions():
+    """你在干什么, 还要多久, 任务进度怎么样, 有没有故障: the state (the host adds the command under way);
+    这是哪里, 这里是哪个房间: where (还要多久 was a walk, 有没有故障 a look for a thing named 故障)."""
+    from interaction.language import status_query, where_query
+
+    for text in ("你在干什么", "还要多久", "还要多久才能到", "任务进度怎么样", "有没有故障", "你还好吗", "现在在干嘛"):
+        assert status_query(text) and not where_query(text), text
+    for text in ("这是哪里", "这里是哪个房间", "这是几楼"):
+        assert where_query(text) and not status_query(text), text
+    assert not status_query("有没有人") and not status_query("你好")
