@@ -346,6 +346,13 @@ ALL_ROOMS = re.compile(r"(?:所有的?|全部的?|每一?个|每一?间|各个|�
 EACH_THING = "(?:所有的?|全部的?|每一?个|一切|各个|各)"
 EACH = "各"
 
+# 靠近可疑包裹仔细观察一下: how the look is done, not part of the thing (可疑包裹仔细 was walked to)
+CLOSELY = re.compile(r"(?:仔细|认真|好好|细致)(?:地)?(?=观察|看|检查|查看|搜索|侦察|搜查)")
+# 快撤, 赶紧撤: back off, fast (no instruction)
+RETREAT_FAST = re.compile(r"(?<![加很])(?:快|赶快|赶紧|迅速)(?:撤|退)(?:退|离|回来|回去)?(?=$|,|!)")
+# 转移可疑包裹, 把包裹转移, 转移到a301: 转移 moves a thing (a turn, 转, and a walk, 移, were read)
+MOVE_THING = re.compile(r"转移(?!到|至|去)")
+MOVE_SELF = re.compile(r"(?:^|(?<=,)|(?<=然后)|(?<=再))转移(?=到|至|去)")
 # 检查完毕返回, 检查完后离开, 搜索完毕返回起点: the look, then the next (a thing named 完毕 was looked
 # for); 检查完a301再去a302 keeps its place
 LOOK_DONE = re.compile(r"(检查|观察|搜索|搜查|侦察|查看|巡逻|巡查)(?:完毕|完成|结束|完(?=了|后|以后|之后|$|,))(?:了)?"
@@ -414,6 +421,8 @@ def normalise(text: str) -> str:
     t = TABLE_ON.sub("桌子", EVERYWHERE.sub("四处", t))
     t = SPEED_VERB_FIRST.sub(r"把速度\1", FRONT_HEAD.sub(r"\1\2", t))
     t = START_SPOT.sub("起点", AROUND_TO.sub("", t))
+    t = CLOSELY.sub("", RETREAT_FAST.sub("快速撤退", t))
+    t = MOVE_THING.sub("移开", MOVE_SELF.sub("", t))
     t = AFTER_EXIT.sub(",然后", TASK_DONE.sub("", LOOK_DONE.sub(lambda m: m.group(1) + ",然后", t)))
     t = ARRIVE_WHEN.sub(lambda m: re.sub(r"^(?:经过|路过|走过)", "走到", m.group(1)) + ",然后", t)
     t = PACED_OVER.sub(lambda m: ("慢慢" if m.group(1) in ("慢慢", "缓慢") else "快速") + "去那边", t)

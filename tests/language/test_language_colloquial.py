@@ -783,3 +783,18 @@ def test_what_it_is_doing_how_long_is_left_and_where_this_is_are_questions():
     for text in ("这是哪里", "这里是哪个房间", "这是几楼"):
         assert where_query(text) and not status_query(text), text
     assert not status_query("有没有人") and not status_query("你好")
+
+
+def test_closely_retreating_fast_and_moving_a_thing_away():
+    """靠近可疑包裹仔细观察一下 walks to the 可疑包裹 (a thing named 可疑包裹仔细); 快撤 and 赶紧撤退 back off
+    fast (快撤 was no instruction); 转移可疑包裹 moves it away and 转移到a301 goes there (both were a
+    turn, 转, asking which way); 把爆炸物转移到防爆罐 still carries it there."""
+    assert [(a.verb, a.target and a.target.name) for a in parse("靠近可疑包裹仔细观察一下").actions] == \
+        [("Move", "可疑包裹"), ("Observe", None)]
+    for text in ("快撤", "赶紧撤退"):
+        assert [(a.verb, a.speed) for a in parse(text).actions] == [("MoveBack", {"level": "fast"})], text
+    assert [a.speed for a in parse("马上撤退").actions] == [None]        # at once, not fast
+    assert [(a.verb, a.object.name) for a in parse("转移可疑包裹").actions] == [("PickUp", "可疑包裹")]
+    assert [(a.verb, a.target.name) for a in parse("转移到a301").actions] == [("Move", "a301")]
+    assert [(a.verb, a.object.name, a.target.name) for a in parse("把爆炸物转移到防爆罐").actions] == \
+        [("Take", "爆炸物", "防爆罐")]
