@@ -193,18 +193,36 @@ link.on("state", (m) => {
 link.on("link", (m) => { if (m.robot === state.robot) setLink(m.connected); });
 link.on("telemetry", (m) => { if (m.robot === state.robot) { setLink(true); showTelemetry(m.telemetry); } });
 link.on("camera", (m) => { if (m.robot === state.robot) $("camera").src = `data:image/jpeg;base64,${m.jpeg}`; });
-link.on("interaction", (m) => { if (!state.interaction || m.interaction.id >= state.interaction.id) showInteraction(m.interaction); else addHistory(m.interaction); });
+// 剪断那边的电线 waits for a pointing (or 确认): the panel shows that command, not the last one sent,
+// until it is sent, refused or dropped; the running one's reports only update the history meanwhile
+function showPending(m, label) {
+  if (!m.command) return;
+  state.pending = true;
+  $("command-json").textContent = JSON.stringify(m.command, null, 1);
+  $("brackets").textContent = m.brackets || brackets(m.command);
+  $("command-status").textContent = label;
+  $("command-status").className = "status s-waiting";
+  $("command-status").dataset.status = "waiting";
+  $("plan").replaceChildren();
+}
+function endPending() { state.pending = false; }
+
+link.on("interaction", (m) => {
+  if (!state.pending && (!state.interaction || m.interaction.id >= state.interaction.id)) showInteraction(m.interaction);
+  else addHistory(m.interaction);
+});
 link.on("dispatched", (m) => {
+  endPending();
   clearPrompt();
   showInteraction({ ...m.interaction, brackets: m.brackets });
   // 如果发现…就…: the look is sent; say what follows it, and on what
   if (m.event && m.event.kind === "conditional") say(m.event.text);
 });
-link.on("route", (m) => showInteraction(m.interaction));
-link.on("ask", (m) => prompt(m.text || m.prompt || "请指向目标方向", false));
-link.on("confirm_request", (m) => prompt(m.text || m.prompt || "确认执行？", true));
-link.on("rejected", (m) => { clearPrompt(); say(`已拒绝：${m.text || m.reason}`, "error"); });
-link.on("cancelled", (m) => { clearPrompt(); say(m.text || "已取消"); });
+link.on("route", (m) => { endPending(); showInteraction(m.interaction); });
+link.on("ask", (m) => { prompt(m.text || m.prompt || "请指向目标方向", false); showPending(m, "等待指向"); });
+link.on("confirm_request", (m) => { prompt(m.text || m.prompt || "确认执行？", true); showPending(m, "等待确认"); });
+link.on("rejected", (m) => { endPending(); clearPrompt(); say(`已拒绝：${m.text || m.reason}`, "error"); });
+link.on("cancelled", (m) => { endPending(); clearPrompt(); say(m.text || "已取消"); });
 link.on("mode", (m) => { setMode(m.mode); say(`已切换到${MODE_ZH[m.mode] || m.mode}`); });
 link.on("ack", (m) => say(m.text || "好的"));
 link.on("info", (m) => say(m.text));

@@ -121,3 +121,24 @@ def test_an_order_on_a_condition_says_what_waits_on_the_look(page, robot):
     page.wait_for_function(
         f"[...document.querySelectorAll('#history li')].some((li) => li.textContent.includes('未发现爆炸物 → #{refused}'))",
         timeout=30000)
+
+
+def test_a_command_waiting_for_a_pointing_is_the_one_shown(page, robot):
+    """剪断那边的电线 in combined mode asks for a pointing: the panel shows that Cut, waiting (it showed
+    the last command sent, as if that were what waits); 取消 drops it and the next command shows."""
+    login(page, robot)
+    page.click("button[data-mode='combined']")
+    page.wait_for_selector("button[data-mode='combined'].active", timeout=10000)
+    page.fill("#command-text", "剪断那边的电线")
+    page.press("#command-text", "Enter")
+    page.wait_for_selector("#prompt:not([hidden])", timeout=30000)
+    assert page.get_attribute("#command-status", "data-status") == "waiting"
+    assert page.text_content("#command-status") == "等待指向"
+    assert page.text_content("#brackets").startswith("[['Cut'") and '"verb": "Cut"' in page.text_content("#command-json")
+    assert page.locator("#plan li").count() == 0
+    page.click("#cancel")
+    page.wait_for_selector("#prompt", state="hidden", timeout=30000)
+    page.fill("#command-text", "左转10度")
+    page.press("#command-text", "Enter")
+    page.wait_for_function("document.getElementById('brackets').textContent.startsWith(\"[['Turn'\")", timeout=30000)
+    page.wait_for_function("document.getElementById('command-status').dataset.status === 'done'", timeout=120000)
