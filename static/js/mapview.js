@@ -122,14 +122,21 @@ export class MapView {
     this.canvas.dataset.floor = this.floor ?? "";
     this.canvas.dataset.things = things.map((o) => o.name).join(",");
     ctx.font = "11px sans-serif";
+    // labels of things close together (a306's 易燃物 and 危险品) are moved down a line until they no
+    // longer cover one another
+    const placed = [];
+    const overlaps = (r) => placed.some((q) => r.x < q.x + q.w && q.x < r.x + r.w && r.y < q.y + q.h && q.y < r.y + r.h);
     for (const o of things) {
       const [sx, sy] = o.size || [0.2, 0.2];
       const [ax, ay] = this.toPx(o.x - sx / 2, o.y + sy / 2);
       const [bx, by] = this.toPx(o.x + sx / 2, o.y - sy / 2);
       ctx.fillStyle = o.obstacle ? "#6e7681" : "#f0883e";
       ctx.fillRect(ax, ay, Math.max(bx - ax, 4), Math.max(by - ay, 4));
+      const label = { x: bx + 3, y: ay, w: ctx.measureText(o.name).width, h: 12 };
+      for (let k = 0; k < 4 && overlaps(label); k++) label.y += 12;
+      placed.push(label);
       ctx.fillStyle = "#c9d1d9";
-      ctx.fillText(o.name, bx + 3, ay + 9);
+      ctx.fillText(o.name, label.x, label.y + 9);
     }
     if (this.holding && this.pose) {
       const [px, py] = this.toPx(this.pose.x, this.pose.y);
