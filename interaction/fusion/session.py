@@ -235,7 +235,8 @@ class InteractionSession:
         reply = _reply(text)
         if reply == "cancel" and (self._pending is not None or not _cancel_stops(text)):
             return events + self._cancel("speech")
-        if reply == "confirm":
+        if reply == "confirm" or (self._pending is not None and self._pending.stage == "confirm"
+                                  and _says_it_again(text, self._pending.command)):
             return events + self._confirm("speech")
         if reply == "help":
             return events + [self._event("info", _MSG["help"], source="speech")]
@@ -530,6 +531,16 @@ def _span(t0: Optional[float], t1: Optional[float], now: float) -> tuple[float, 
     if t1 is None:
         return t0, max(t0, now)
     return t0, t1
+
+
+def _says_it_again(text: str, command: Command) -> bool:
+    """剪吧, 剪断, 松开吧 while 确认剪断电线？ waits: the verb being confirmed, said with no thing or
+    tool of its own, is the yes (it was a new command, which dropped the one waiting and was refused
+    for want of an object)."""
+    said = _language().parse(_REPLY_STRIP.sub("", text or "").removesuffix("吧").removesuffix("啊"))
+    first = next((a for a in command.actions if a.verb in DESTRUCTIVE_VERBS), None)
+    return first is not None and len(said.actions) == 1 and said.actions[0].verb == first.verb and \
+        said.actions[0].object is None and said.actions[0].use is None and said.actions[0].target is None
 
 
 def _reply(text: str) -> Optional[str]:

@@ -560,3 +560,25 @@ def test_event_json_carries_mode_and_command(clock):
     assert e["command"]["actions"][0]["direction"] == "right"
     assert e["parsed"]["needs"] == ["direction"]
     assert e["brackets"].startswith("[['Move'")
+
+
+def test_saying_the_verb_again_or_a_short_yes_confirms_and_a_short_no_cancels(clock):
+    """确认剪断电线？ waiting: 剪吧, 剪断 or 行 is the yes (剪吧 was a new command that dropped the cut
+    and was refused for want of an object); 不要了, 不行 the no (不要了 was refused as no instruction);
+    another thing (剪断左边的电线) or another verb (左转) is a new command, as before."""
+    for said in ("剪吧", "剪断", "剪掉", "行", "好吧"):
+        s = session(clock)
+        assert kinds(s.on_text("剪断右边的电线")) == ["confirm_request"]
+        events = s.on_text(said)
+        assert kinds(events) == ["dispatch"] and events[0].command.actions[0].object.dir == "right", said
+    for said in ("不要了", "不行", "先不要"):
+        s = session(clock)
+        s.on_text("剪断右边的电线")
+        assert kinds(s.on_text(said)) == ["cancelled"], said
+    s = session(clock)
+    s.on_text("剪断右边的电线")
+    assert kinds(s.on_text("剪断左边的电线")) == ["cancelled", "confirm_request"]
+    s = session(clock)
+    s.on_text("剪断右边的电线")
+    assert kinds(s.on_text("左转")) == ["cancelled", "dispatch"]
+    assert kinds(session(clock).on_text("剪吧")) == ["rejected"]       # nothing waits: a cut of nothing
