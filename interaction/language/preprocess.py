@@ -346,6 +346,10 @@ ALL_ROOMS = re.compile(r"(?:所有的?|全部的?|每一?个|每一?间|各个|�
 EACH_THING = "(?:所有的?|全部的?|每一?个|一切|各个|各)"
 EACH = "各"
 
+# 一边走一边观察, 边走边看: walking ahead with the camera on (the walk asked which way)
+WALK_AND_LOOK = re.compile(r"(?:一边|边)(?:走|前进|移动|往前走|向前走)(?:一边|边)(?:看|观察|侦察|搜索|查看)(?:看)?")
+# 转个圈: a whole turn (a thing named 个圈; 原地转圈 stays a turn of no size said)
+TURN_ROUND = re.compile(r"(?<=转)个圈")
 # 靠近可疑包裹仔细观察一下: how the look is done, not part of the thing (可疑包裹仔细 was walked to)
 CLOSELY = re.compile(r"(?:仔细|认真|好好|细致)(?:地)?(?=观察|看|检查|查看|搜索|侦察|搜查)")
 # 快撤, 赶紧撤: back off, fast (no instruction)
@@ -421,7 +425,8 @@ def normalise(text: str) -> str:
     t = TABLE_ON.sub("桌子", EVERYWHERE.sub("四处", t))
     t = SPEED_VERB_FIRST.sub(r"把速度\1", FRONT_HEAD.sub(r"\1\2", t))
     t = START_SPOT.sub("起点", AROUND_TO.sub("", t))
-    t = CLOSELY.sub("", RETREAT_FAST.sub("快速撤退", t))
+    t = CLOSELY.sub("", RETREAT_FAST.sub("快速撤退", WALK_AND_LOOK.sub("向前走,观察", t)))
+    t = TURN_ROUND.sub("一圈", t)
     t = MOVE_THING.sub("移开", MOVE_SELF.sub("", t))
     t = AFTER_EXIT.sub(",然后", TASK_DONE.sub("", LOOK_DONE.sub(lambda m: m.group(1) + ",然后", t)))
     t = ARRIVE_WHEN.sub(lambda m: re.sub(r"^(?:经过|路过|走过)", "走到", m.group(1)) + ",然后", t)

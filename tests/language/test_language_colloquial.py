@@ -798,3 +798,14 @@ def test_closely_retreating_fast_and_moving_a_thing_away():
     assert [(a.verb, a.target.name) for a in parse("转移到a301").actions] == [("Move", "a301")]
     assert [(a.verb, a.object.name, a.target.name) for a in parse("把爆炸物转移到防爆罐").actions] == \
         [("Take", "爆炸物", "防爆罐")]
+
+
+def test_walking_while_looking_and_a_turn_round_said_short():
+    """一边走一边观察, 边走边看: ahead, looking (the walk asked which way); 转个圈 is a whole turn (the host
+    then turns it left, as 原地转一圈), while 原地转圈 stays a turn of no size said (held-out gold)."""
+    for text in ("一边走一边观察", "边走边看"):
+        cmd = parse(text)
+        assert [(a.verb, a.direction) for a in cmd.actions] == [("Move", "forward"), ("Observe", None)], text
+        assert cmd.needs == [], text
+    assert [(a.verb, a.angle_deg) for a in parse("原地转个圈").actions] == [("Turn", 360)]
+    assert [(a.verb, a.angle_deg) for a in parse("原地转圈").actions] == [("Turn", None)]
