@@ -253,6 +253,9 @@ NEIGHBOUR_WORDS = {"隔壁房间": "next", "对面房间": "across", "近处房�
 # 进入右边第二个房间, 走到第三个门口 (preprocess: 第二近处房间, 第三近处房间门口): counted on that side
 COUNTED_ROOM = re.compile(r"^(?:第([二三四五六七八九]|[2-9]))?(近处房间)(门口)?$")
 _COUNT = {w: i for i, w in enumerate("一二三四五六七八九", 1)}
+NEXT_DOOR_GAP_M = 0.6     # rooms whose walls are this close, along one side, are next door
+ACROSS_M = 6.0            # a room across the corridor, its middle at most this far along it, faces one
+ENTRANCE_VERBS = ("Move", "MoveIn", "MoveBack", "Observe")   # the verbs whose target place_targets reads
 
 
 def neighbour_word(name: str) -> tuple[Optional[str], int, bool]:
@@ -265,9 +268,6 @@ def neighbour_word(name: str) -> tuple[Optional[str], int, bool]:
         return None, 1, False
     n = m.group(1)
     return m.group(2), _COUNT.get(n) or int(n or 1), bool(m.group(3))
-NEXT_DOOR_GAP_M = 0.6     # rooms whose walls are this close, along one side, are next door
-ACROSS_M = 6.0            # a room across the corridor, its middle at most this far along it, faces one
-ENTRANCE_VERBS = ("Move", "MoveIn", "MoveBack", "Observe")   # the verbs whose target place_targets reads
 
 
 # what joins two places in one target (依次检查a301和a302, 去a301、a302)
