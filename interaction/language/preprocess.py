@@ -366,7 +366,7 @@ TASK_DONE = re.compile(r"^(?:任务|工作)(?:已经)?(?:完成|结束|做完|�
 # 把电线剪断后退出房间: after cutting, out of the room (后退 walked back to a place named 出房间)
 AFTER_EXIT = re.compile(r"(?<=[断完好起下了])后(?=退出|撤出)")
 # 往前头走, 往后头退两步: 前头 and 后头 are ahead and behind (a thing named 头 was walked to)
-FRONT_HEAD = re.compile(r"(往|向|朝)(前|后)头(?=走|退|移|挪|看|去|爬|跑|走|,|$)")
+FRONT_HEAD = re.compile(r"(往|向|朝)(前|后)头(?=走|退|移|挪|看|去|爬|跑|,|$)")
 # 走到门口的时候停下, 到了a306的时候左转: once there, the next (a thing named 时候 was walked to);
 # 经过a303的时候停一下 stops there
 ARRIVE_WHEN = re.compile(r"((?:走到|到达|到了|来到|走进|进入|进了|经过|路过|走过)[^,]{1,10}?)(?:的)?时(?:候)?,?(?=[^,])")
