@@ -113,14 +113,48 @@ async def health(request):
 @api_view(["POST", "GET"])
 async def commands(request):
     if request.method == "GET":
-        limit = min(int(request.GET.get("limit", 20) or 20), 200)
-        recs = await sync_to_async(lambda: [r.to_json() for r in Interaction.objects.all()[:limit]])()
-        return JsonResponse({"results": recs})
+        return JsonResponse(await _listing(request.GET))
     body = json_body(request)
     text = _text_field(body)
     robot = await robot_or_404(body.get("robot"))
     record = await dispatch.submit_text(robot.id, text, source="text", mode="speech")
     return JsonResponse(_public(record), status=201)
+
+
+def _int_param(query, name: str, default: int | None, low: int, high: int) -> int | None:
+    raw = query.get(name)
+    if raw in (None, ""):
+        return default
+    try:
+        value = int(raw)
+    except ValueError:
+        value = None
+    if value is None or not low <= value <= high:
+        raise ApiError(400, f"'{name}' must be an integer from {low} to {high}, not {raw[:32]!r}")
+    return value
+
+
+async def _listing(query) -> dict:
+    """GET /api/commands: the newest records first, ``limit`` of them (1–200, default 20), of one
+    ``robot``, with one of the ``status`` values (comma-separated), older than the id ``before``;
+    ``next_before`` pages on (null on the last page)."""
+    limit = _int_param(query, "limit", 20, 1, 200)
+    before = _int_param(query, "before", None, 1, 2 ** 63 - 1)
+    rows = Interaction.objects.all()
+    if query.get("robot"):
+        rows = rows.filter(robot_id=(await robot_or_404(query["robot"])).id)
+    if query.get("status"):
+        wanted = [w for w in query["status"].split(",") if w]
+        unknown = [w for w in wanted if w not in Interaction.Status.values]
+        if unknown:
+            raise ApiError(400, f"unknown status {unknown[0][:32]!r}; one of {', '.join(Interaction.Status.values)}")
+        rows = rows.filter(status__in=wanted)
+    if before is not None:
+        rows = rows.filter(id__lt=before)
+    recs = await sync_to_async(lambda: [r.to_json() for r in rows[:limit + 1]])()
+    more = len(recs) > limit
+    recs = recs[:limit]
+    return {"results": recs, "next_before": recs[-1]["id"] if more else None}
 
 
 @api_view(["GET"])

@@ -245,6 +245,32 @@ def test_asking_how_long_is_left_of_a_walk_under_way(robot):
     assert 0 < int(m.group(1)) * 60 + int(m.group(2)) <= walk["plan"]["estimate_s"] + 1
 
 
+def test_listing_records_by_robot_and_status_page_by_page(host):
+    """GET /api/commands?robot=&status=&limit=&before=: one robot's records, newest first, of those
+    statuses, a page at a time (next_before); a bad limit, status or before is a 400, an unknown robot
+    a 404 (limit=abc was a 500)."""
+    from hostproc import manage
+
+    manage(host.env, "add_robot", "list-1")
+    ids = [host.request("POST", "/api/commands", {"text": t, "robot": "list-1"})[1]["id"]
+           for t in ("向前走1米", "去a306怎么走", "谢谢")]        # queued, answered, rejected
+    _, page = host.request("GET", "/api/commands?robot=list-1")
+    assert [r["id"] for r in page["results"]] == ids[::-1] and page["next_before"] is None
+    assert {r["robot"] for r in page["results"]} == {"list-1"}
+    _, page = host.request("GET", "/api/commands?robot=list-1&status=queued,rejected")
+    assert [r["id"] for r in page["results"]] == [ids[2], ids[0]]
+    _, page = host.request("GET", "/api/commands?robot=list-1&limit=2")
+    assert [r["id"] for r in page["results"]] == [ids[2], ids[1]] and page["next_before"] == ids[1]
+    _, page = host.request("GET", f"/api/commands?robot=list-1&limit=2&before={page['next_before']}")
+    assert [r["id"] for r in page["results"]] == [ids[0]] and page["next_before"] is None
+    for query, code, word in (("limit=abc", 400, "limit"), ("limit=0", 400, "limit"), ("limit=201", 400, "limit"),
+                              ("before=-3", 400, "before"), ("status=lost", 400, "status"),
+                              ("robot=nobody", 404, "robot")):
+        status, body = host.request("GET", f"/api/commands?{query}")
+        assert status == code and word in body["error"], (query, body)
+    assert host.request("GET", "/api/health", auth=False)[0] == 200
+
+
 def test_asking_for_help_is_answered_with_what_to_say(host, offline_robot):
     status, rec = host.request("POST", "/api/commands", {"text": "你能做什么？", "robot": offline_robot})
     assert status == 201 and rec["status"] == "answered" and rec["actions"] == []
