@@ -6,6 +6,7 @@ Large JPEGs are decoded at a reduced scale by the decoder itself (libjpeg DCT sc
 from __future__ import annotations
 
 import io
+import re
 import warnings
 from dataclasses import dataclass
 
@@ -80,7 +81,9 @@ def decode_frame(frame) -> Frame:
             warnings.simplefilter("ignore", Image.DecompressionBombWarning)
             im = Image.open(io.BytesIO(frame))
     except Exception as e:  # PIL raises several types for unreadable headers
-        raise PostureError(f"not a decodable image: {e}") from None
+        # (PIL names the BytesIO object it read: an address, nothing the sender can use)
+        why = re.sub(r"\s*<[^>]*>", "", str(e)).strip() or type(e).__name__
+        raise PostureError(f"not a decodable image (JPEG, PNG, WEBP or BMP): {why}") from None
     if im.format not in ("JPEG", "PNG", "WEBP", "BMP"):
         raise PostureError(f"unsupported image format {im.format!r} (want JPEG or PNG)")
     w, h = im.size

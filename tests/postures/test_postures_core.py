@@ -120,6 +120,9 @@ def test_decode_rejects_bad_input_clearly():
     for c in cases:
         with pytest.raises(PostureError):
             decode_frame(c)
+    # the reason is the sender's to read: no Python object's address in it (PIL names its BytesIO)
+    with pytest.raises(PostureError, match=r"^not a decodable image \(JPEG, PNG, WEBP or BMP\): [^<>]+$"):
+        decode_frame(b"not an image at all")
 
 
 def test_decode_downscales_huge_jpeg_with_bounded_memory():
