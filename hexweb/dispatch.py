@@ -318,9 +318,14 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
     cmd_json = executable.to_json()
     plan_json, reason = None, None
     beyond = await run_cpu(_asked, "beyond_repertoire", command.text or "") if command.error != "empty" else None
+    nonpositive = await run_cpu(_asked, "nonpositive_measure", command.text or "") if not beyond else None
     if beyond:      # 去a509灭火: not the walk there alone
         reason = (f"机器人不会{beyond}，指令未发送（说“帮助”听听它能做什么）。"
                   f"the robot cannot do {beyond}; nothing was sent")
+    elif nonpositive:   # 左转-30度 turned the default 90°, 向前走负五米 walked 5 m
+        reason = (f"数值有误：{nonpositive}（距离、角度、时间和速度都要大于 0，方向请说左右前后），指令未发送。"
+                  f"{nonpositive}: a measure must be more than 0 (say the way as left, right, forward or back); "
+                  f"nothing was sent")
     elif command.error:
         reason = {"empty": "输入为空。empty input",
                   "no_action": "没有识别到机器人指令。no robot instruction understood"}.get(command.error, command.error)

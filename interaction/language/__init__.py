@@ -17,10 +17,10 @@ on a condition (如果发现爆炸物就剪断电线) into the look to send now 
 """
 from .anaphora import antecedent, refer_back, same_way, turn_back
 from .conditions import Condition, condition
-from .pipeline import (Language, ParseError, beyond_repertoire, default_language, mode_switch, parse, route_query,
-                       status_query, where_query)
+from .pipeline import (Language, ParseError, beyond_repertoire, default_language, mode_switch, nonpositive_measure,
+                       parse, route_query, status_query, where_query)
 from .utterance import Utterance
 
 __all__ = ["Condition", "Language", "ParseError", "Utterance", "antecedent", "beyond_repertoire", "condition",
-           "default_language", "mode_switch", "parse", "refer_back", "route_query", "same_way", "status_query",
-           "turn_back", "where_query"]
+           "default_language", "mode_switch", "nonpositive_measure", "parse", "refer_back", "route_query", "same_way",
+           "status_query", "turn_back", "where_query"]

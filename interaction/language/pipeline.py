@@ -245,6 +245,23 @@ def _opens_a_thing(lex, t: str) -> Optional[str]:
     return None
 
 
+# 左转-30度, 向前走负五米, 向前走0米: a measure of zero or less (the sign was dropped: it turned the
+# default 90°, walked 5 m, or walked to a thing named 0米); 3-5米 is a range, 一百零五米 105 m
+_UNIT = r"(?:米|厘米|公分|毫米|度|秒|分钟|步|圈|毫米每秒|mm/s)"
+_CN_DIGITS = "零一二两三四五六七八九十百千万点"
+NONPOSITIVE = re.compile(rf"(?<![\d./{_CN_DIGITS}])(?:(?:[-−]|负)\s*(?:\d+(?:\.\d+)?|[{_CN_DIGITS}]+)"
+                         rf"|0+(?:\.0+)?|零(?:点零+)?)\s*{_UNIT}"
+                         rf"|(?<=[到为成至])(?:[-−]|负)\s*(?:\d+(?:\.\d+)?|[{_CN_DIGITS}]+)")     # 加速到-50
+
+
+def nonpositive_measure(text: str) -> Optional[str]:
+    """The first distance, angle, time or speed of zero or less in ``text`` (左转-30度 → "-30度"),
+    else None. The Command has no room for one (spec: every measure is > 0), and dropping its sign
+    or the whole measure changes the order, so the host refuses it whole."""
+    m = NONPOSITIVE.search(normalise(text or "").replace(" ", ""))
+    return m.group(0) if m else None
+
+
 def beyond_repertoire(text: str) -> Optional[str]:
     """The first thing ``text`` asks that the robot cannot do (lexicon ``beyond``: 灭火, 推开, 开门),
     else None. One inside a longer word the lexicon knows, or across the edge of one, does not

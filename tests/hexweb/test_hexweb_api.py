@@ -117,6 +117,18 @@ def test_what_the_robot_cannot_do_is_refused_whole_with_the_word(host, offline_r
     assert rec["command"]["actions"][0]["verb"] == "PickUp"
 
 
+@pytest.mark.parametrize("text, said", [("左转-30度", "-30度"), ("向前走负五米", "负五米"), ("向前走0米", "0米"),
+                                        ("加速到-50", "-50")])
+def test_a_measure_of_zero_or_less_is_refused_whole(host, offline_robot, text, said):
+    """左转-30度 turned the default 90°, 向前走负五米 walked 5 m, 向前走0米 walked to a thing named 0米: the
+    sign or the measure was dropped. The Command cannot hold one, so the host refuses it with the
+    measure as said; 向前走3-5米 (a range) is a walk."""
+    status, rec = host.request("POST", "/api/commands", {"text": text, "robot": offline_robot})
+    assert status == 201 and rec["status"] == "rejected" and rec["plan"] is None
+    assert rec["reason"].startswith(f"数值有误：{said}（"), rec["reason"]
+    assert host.request("POST", "/api/commands", {"text": "向前走3-5米", "robot": offline_robot})[1]["status"] == "queued"
+
+
 def test_command_record_matches_the_contract(host, offline_robot):
     schema = json.loads((__import__("pathlib").Path(__file__).resolve().parents[2]
                          / "hexweb" / "data" / "commands.schema.json").read_text())

@@ -144,3 +144,16 @@ def test_steps_are_whole(text, want):
     """A step is the unit the robot counts: 三步半 is its lower end (as a range is), 半步 a little."""
     (q,) = find_quantities(text)
     assert (q.cls, q.value, q.end) == ("dis", want, len(text))
+
+
+def test_a_measure_of_zero_or_less_is_found_for_the_host_to_refuse():
+    """左转-30度, 向前走负五米, 向前走0米, 加速到-50: the measure as said (the parse drops the sign, or the
+    whole measure); a range (3-5米), a fraction (1/0米 is the parser's to refuse), 一百零五米 and 0.5米 are
+    none."""
+    from interaction.language import nonpositive_measure
+
+    for text, said in (("左转-30度", "-30度"), ("向前走负五米", "负五米"), ("向前走0米", "0米"), ("等待-5秒", "-5秒"),
+                       ("向前走零米", "零米"), ("加速到-50", "-50"), ("向前走 - 5 米", "-5米")):
+        assert nonpositive_measure(text) == said, text
+    for text in ("向前走3-5米", "1/0米", "向前走一百零五米", "向前走0.5米", "向前走零点五米", "去302", "左转三十度", ""):
+        assert nonpositive_measure(text) is None, text
