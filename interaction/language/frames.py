@@ -498,10 +498,16 @@ def _go_to_do(actions: list[Action], separated: list[bool], pointed: set[int]) -
         if a.use not in (None, "body"):        # 用左臂去a306拿包裹: the arm picks up, the robot walks
             n.use = n.use or a.use
             a.use = None
-        if k in pointed or n.object is None or \
-                any(getattr(a, f) is not None for f in ("target", "direction", "distance", "duration_s", "object")):
+        if k in pointed or any(getattr(a, f) is not None for f in ("target", "direction", "distance", "duration_s",
+                                                                   "object")):
             continue
-        a.target = Place(name=n.object.name, kind="object", relation="to", dir=n.object.dir)
+        if n.verb == "Observe" and n.target is not None:
+            # 去看看a306, 去看一下a302里面有没有人, 去看看桌子下面: to where the look is (it asked which
+            # way, or walked to a thing named 人)
+            a.target = Place(name=n.target.name, kind=n.target.kind, relation="to", in_=list(n.target.in_),
+                             dir=n.target.dir)
+        elif n.object is not None:
+            a.target = Place(name=n.object.name, kind="object", relation="to", dir=n.object.dir)
 
 
 _DOOR_WORDS = ("门口", "门前", "入口", "门外")

@@ -809,3 +809,15 @@ def test_walking_while_looking_and_a_turn_round_said_short():
         assert cmd.needs == [], text
     assert [(a.verb, a.angle_deg) for a in parse("原地转个圈").actions] == [("Turn", 360)]
     assert [(a.verb, a.angle_deg) for a in parse("原地转圈").actions] == [("Turn", None)]
+
+
+def test_going_to_look_goes_where_the_look_is():
+    """去看看a306, 去看一下a302里面有没有人, 去看看桌子下面: the walk goes to the place the look is about
+    (it asked which way, or walked to a thing named 人); 去看看包裹 still walks to the 包裹, and 去看看那边
+    still asks for a pointing."""
+    for text, place in (("去看看a306", "a306"), ("去看一下a302里面有没有人", "a302"), ("去看看桌子下面有什么", "桌子")):
+        cmd = parse(text)
+        assert [(a.verb, a.target and a.target.name) for a in cmd.actions][0] == ("Move", place), text
+        assert cmd.needs == [], text
+    assert parse("去看看包裹").actions[0].target.name == "包裹"
+    assert parse("去看看那边").needs == ["direction"]
