@@ -346,6 +346,11 @@ ALL_ROOMS = re.compile(r"(?:所有的?|全部的?|每一?个|每一?间|各个|�
 EACH_THING = "(?:所有的?|全部的?|每一?个|一切|各个|各)"
 EACH = "各"
 
+# 放手, 松手, 撒手: let go (the clamp opens; 放手 was a Take to a place named 手, 松手 no instruction)
+LET_GO = re.compile(r"(?:^|(?<=,)|(?<=然后)|(?<=再))(?:放手|松手|撒手)(?:吧)?(?=$|,|然后|再)")
+# 把包裹放在原地, 放在脚下: set it down where the robot is (a Take with nowhere to take it; 放到地面上
+# stays the corpus's Take to the 地面)
+SET_DOWN_HERE = re.compile(r"(把[^,把]{1,12}?)(?:放|搁|摆)(?:在|到)(?:原地|脚下)(?:就行|就好|吧)?(?=$|,|然后|再)")
 # 一边走一边观察, 边走边看: walking ahead with the camera on (the walk asked which way)
 WALK_AND_LOOK = re.compile(r"(?:一边|边)(?:走|前进|移动|往前走|向前走)(?:一边|边)(?:看|观察|侦察|搜索|查看)(?:看)?")
 # 转个圈: a whole turn (a thing named 个圈; 原地转圈 stays a turn of no size said)
@@ -426,7 +431,7 @@ def normalise(text: str) -> str:
     t = SPEED_VERB_FIRST.sub(r"把速度\1", FRONT_HEAD.sub(r"\1\2", t))
     t = START_SPOT.sub("起点", AROUND_TO.sub("", t))
     t = CLOSELY.sub("", RETREAT_FAST.sub("快速撤退", WALK_AND_LOOK.sub("向前走,观察", t)))
-    t = TURN_ROUND.sub("一圈", t)
+    t = TURN_ROUND.sub("一圈", SET_DOWN_HERE.sub(r"\1放下", LET_GO.sub("松开夹钳", t)))
     t = MOVE_THING.sub("移开", MOVE_SELF.sub("", t))
     t = AFTER_EXIT.sub(",然后", TASK_DONE.sub("", LOOK_DONE.sub(lambda m: m.group(1) + ",然后", t)))
     t = ARRIVE_WHEN.sub(lambda m: re.sub(r"^(?:经过|路过|走过)", "走到", m.group(1)) + ",然后", t)

@@ -821,3 +821,12 @@ def test_going_to_look_goes_where_the_look_is():
         assert cmd.needs == [], text
     assert parse("去看看包裹").actions[0].target.name == "包裹"
     assert parse("去看看那边").needs == ["direction"]
+
+
+def test_letting_go_and_setting_down_where_it_stands():
+    """放手, 松手: the clamp lets go (放手 was a Take to a place named 手, 松手 no instruction); 把包裹放在
+    原地 sets it down (a Take to nowhere, refused); 放到地面上 stays the corpus's Take to the 地面."""
+    for text in ("放手", "松手", "拿起包裹然后放手"):
+        assert [(a.verb, a.use) for a in parse(text).actions][-1] == ("Loosen", "clamp"), text
+    assert [(a.verb, a.object.name) for a in parse("把包裹放在原地").actions] == [("PutDown", "包裹")]
+    assert [(a.verb, a.target.name) for a in parse("把胶带放到地面上").actions] == [("Take", "地面")]
