@@ -830,3 +830,14 @@ def test_letting_go_and_setting_down_where_it_stands():
         assert [(a.verb, a.use) for a in parse(text).actions][-1] == ("Loosen", "clamp"), text
     assert [(a.verb, a.object.name) for a in parse("把包裹放在原地").actions] == [("PutDown", "包裹")]
     assert [(a.verb, a.target.name) for a in parse("把胶带放到地面上").actions] == [("Take", "地面")]
+
+
+def test_a_way_then_again_keeps_its_way_and_walking_back_is_back():
+    """向左再走两米 walks left (再 cut the clause: it walked 2 m ahead); 向左再转30度 turns left (it asked
+    which way); 走回去 and 走回来 go back (the walk asked which way first)."""
+    for text, verb, way in (("向左再走两米", "Move", "left"), ("往右再走一米", "Move", "right"),
+                            ("向左再转30度", "Turn", "left"), ("往前接着走", "Move", "forward")):
+        cmd = parse(text)
+        assert [(a.verb, a.direction) for a in cmd.actions] == [(verb, way)] and cmd.needs == [], text
+    for text in ("走回去", "走回来"):
+        assert [a.verb for a in parse(text).actions] == ["MoveBack"] and parse(text).needs == [], text
