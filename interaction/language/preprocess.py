@@ -347,8 +347,8 @@ EACH_THING = "(?:所有的?|全部的?|每一?个|一切|各个|各)"
 EACH = "各"
 
 # 向左再走两米, 往前接着走: the adverb before the way (再 cut the clause: it walked 2 m ahead, not left)
-WAY_THEN_AGAIN = re.compile(r"((?:往|向|朝)(?:左|右|前|后|东|西|南|北|上|下)(?:手)?(?:边|面|方|侧)?)(再|接着|继续|又)"
-                            r"(?=走|转|退|移|挪|前进|后退|行走|爬|拐)")
+WAY_THEN_AGAIN = re.compile(r"((?:往|向|朝)(?:左|右|前|后|东|西|南|北|上|下)(?:手)?(?:边|面|方|侧)?)(再|接着|继续|又|先)"
+                            r"(?=[^,]{0,3}?(?:走|转|退|移|挪|前进|后退|行走|爬|拐))")
 # 走回去, 走回来: back (a walk that asked which way, then a step back)
 WALK_BACK = re.compile(r"(?:走|跑|退)(回去|回来)")
 # 放手, 松手, 撒手: let go (the clamp opens; 放手 was a Take to a place named 手, 松手 no instruction)

@@ -836,7 +836,8 @@ def test_a_way_then_again_keeps_its_way_and_walking_back_is_back():
     """向左再走两米 walks left (再 cut the clause: it walked 2 m ahead); 向左再转30度 turns left (it asked
     which way); 走回去 and 走回来 go back (the walk asked which way first)."""
     for text, verb, way in (("向左再走两米", "Move", "left"), ("往右再走一米", "Move", "right"),
-                            ("向左再转30度", "Turn", "left"), ("往前接着走", "Move", "forward")):
+                            ("向左再转30度", "Turn", "left"), ("往前接着走", "Move", "forward"),
+                            ("向右先走三米", "Move", "right"), ("往左再稍微挪一点", "Move", "left")):
         cmd = parse(text)
         assert [(a.verb, a.direction) for a in cmd.actions] == [(verb, way)] and cmd.needs == [], text
     for text in ("走回去", "走回来"):
