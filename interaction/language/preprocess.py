@@ -375,6 +375,10 @@ LOOK_DONE = re.compile(r"(检查|观察|搜索|搜查|侦察|查看|巡逻|巡�
 TASK_DONE = re.compile(r"^(?:任务|工作)(?:已经)?(?:完成|结束|做完|完毕)(?:了)?(?:吧)?,?(?=[^,])")
 # 把电线剪断后退出房间: after cutting, out of the room (后退 walked back to a place named 出房间)
 AFTER_EXIT = re.compile(r"(?<=[断完好起下了])后(?=退出|撤出)")
+# 前进两米后，左转, 左转后再走两米, 拿起包裹后，左转: 后 ending a clause is "after" (以后); it was the
+# way backward, so the walk went back 2 m and the turn was 180° (a comma is where speech puts one).
+# 向后, 往后, 退后, 然后, 之后, 最后, 背后, 左后 keep theirs
+AFTER_CLAUSE = re.compile(r"(?<![往向朝然之以随最背身前落左右后稍今此过事而退靠在延推])后(?=,|再|然后|接着|就|$)")
 # 往前头走, 往后头退两步: 前头 and 后头 are ahead and behind (a thing named 头 was walked to)
 FRONT_HEAD = re.compile(r"(往|向|朝)(前|后)头(?=走|退|移|挪|看|去|爬|跑|,|$)")
 # 走到门口的时候停下, 到了a306的时候左转: once there, the next (a thing named 时候 was walked to);
@@ -424,6 +428,7 @@ def normalise(text: str) -> str:
     # 3~5米, 三米到五米: one range (its tilde is no clause break), read as numbers.MEASURE reads it
     t = collapse_ranges(t)
     t = t.lower().translate(_PUNCT_MAP)
+    t = AFTER_CLAUSE.sub("以后", t)
     # 挪一挪, 转一转, 看一看: a reduplicated verb is the verb done a little.
     t = re.sub(r"([\u4e00-\u9fff])一\1", r"\1", t)
     # a三零六, 五零二房间: ASR spells room digits out; a room code has them as digits.

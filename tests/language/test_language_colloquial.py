@@ -842,3 +842,19 @@ def test_a_way_then_again_keeps_its_way_and_walking_back_is_back():
         assert [(a.verb, a.direction) for a in cmd.actions] == [(verb, way)] and cmd.needs == [], text
     for text in ("走回去", "走回来"):
         assert [a.verb for a in parse(text).actions] == ["MoveBack"] and parse(text).needs == [], text
+
+
+def test_after_ending_a_clause_is_no_way_backward():
+    """前进两米后，左转 walked 2 m backward, 左转后再走两米 turned 180°, 拿起包裹后，左转 picked up a thing
+    behind: 后 ending a clause (before a comma, 再, 然后) is "after". 退后, 往后, 然后 and 最后 keep theirs,
+    and 发现可疑包裹后，剪断电线 is still an order on a condition."""
+    from interaction.language import condition
+
+    for text, want in (("前进两米后，左转", [("Move", "forward"), ("Turn", "left")]),
+                       ("左转后再走两米", [("Turn", "left"), ("Move", None)]),
+                       ("拿起包裹后，左转", [("PickUp", None), ("Turn", "left")]),
+                       ("到达a306后，右转", [("Move", None), ("Turn", "right")]),
+                       ("退后，再左转", [("MoveBack", "backward"), ("Turn", "left")])):
+        assert [(a.verb, a.direction) for a in parse(text).actions] == want, text
+    assert [a.target.name for a in parse("最后回到起点").actions] == ["起点"]
+    assert condition("发现可疑包裹后，剪断电线").then == "剪断电线"
