@@ -351,6 +351,8 @@ WAY_THEN_AGAIN = re.compile(r"((?:往|向|朝)(?:左|右|前|后|东|西|南|北
                             r"(?=[^,]{0,3}?(?:走|转|退|移|挪|前进|后退|行走|爬|拐))")
 # 走回去, 走回来: back (a walk that asked which way, then a step back)
 WALK_BACK = re.compile(r"(?:走|跑|退)(回去|回来)")
+# 往左手方向走两米: that side (the left limb walked, ahead)
+HAND_SIDE = re.compile(r"([往向朝])(左|右)手(?:的)?(?:方向|那边|那侧|侧)")
 # 放手, 松手, 撒手: let go (the clamp opens; 放手 was a Take to a place named 手, 松手 no instruction)
 LET_GO = re.compile(r"(?:^|(?<=,)|(?<=然后)|(?<=再))(?:放手|松手|撒手)(?:吧)?(?=$|,|然后|再)")
 # 把包裹放在原地, 放在脚下: set it down where the robot is (a Take with nowhere to take it; 放到地面上
@@ -441,7 +443,7 @@ def normalise(text: str) -> str:
     t = SPEED_VERB_FIRST.sub(r"把速度\1", FRONT_HEAD.sub(r"\1\2", t))
     t = START_SPOT.sub("起点", AROUND_TO.sub("", t))
     t = CLOSELY.sub("", RETREAT_FAST.sub("快速撤退", WALK_AND_LOOK.sub("向前走,观察", t)))
-    t = WALK_BACK.sub(r"\1", WAY_THEN_AGAIN.sub(r"\2\1", t))
+    t = WALK_BACK.sub(r"\1", WAY_THEN_AGAIN.sub(r"\2\1", HAND_SIDE.sub(r"\1\2边", t)))
     t = TURN_ROUND.sub("一圈", SET_DOWN_HERE.sub(r"\1放下", LET_GO.sub("松开夹钳", t)))
     t = MOVE_THING.sub("移开", MOVE_SELF.sub("", t))
     t = AFTER_EXIT.sub(",然后", TASK_DONE.sub("", LOOK_DONE.sub(lambda m: m.group(1) + ",然后", t)))

@@ -842,6 +842,8 @@ def test_a_way_then_again_keeps_its_way_and_walking_back_is_back():
         assert [(a.verb, a.direction) for a in cmd.actions] == [(verb, way)] and cmd.needs == [], text
     for text in ("走回去", "走回来"):
         assert [a.verb for a in parse(text).actions] == ["MoveBack"] and parse(text).needs == [], text
+    # 往左手方向走两米: the left (the left limb walked ahead)
+    assert [(a.verb, a.use, a.direction) for a in parse("往左手方向走两米").actions] == [("Move", None, "left")]
 
 
 def test_after_ending_a_clause_is_no_way_backward():
