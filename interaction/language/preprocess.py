@@ -381,6 +381,9 @@ AFTER_EXIT = re.compile(r"(?<=[断完好起下了])后(?=退出|撤出)")
 # way backward, so the walk went back 2 m and the turn was 180° (a comma is where speech puts one).
 # 向后, 往后, 退后, 然后, 之后, 最后, 背后, 左后 keep theirs
 AFTER_CLAUSE = re.compile(r"(?<![往向朝然之以随最背身前落左右后稍今此过事而退靠在延推])后(?=,|再|然后|接着|就|$)")
+# 进入a306前，先观察一下, 剪断电线前先拍照: "before" (之前), so the one said second comes first
+# (BEFORE_FIRST); it was the way forward, done in the order said (the cut before the photo)
+BEFORE_CLAUSE = re.compile(r"(?<![往向朝之以提目眼门跟面当])前(?=,?先)|(?<=[进出]门)前(?=,?先)")
 # 往前头走, 往后头退两步: 前头 and 后头 are ahead and behind (a thing named 头 was walked to)
 FRONT_HEAD = re.compile(r"(往|向|朝)(前|后)头(?=走|退|移|挪|看|去|爬|跑|,|$)")
 # 走到门口的时候停下, 到了a306的时候左转: once there, the next (a thing named 时候 was walked to);
@@ -430,7 +433,7 @@ def normalise(text: str) -> str:
     # 3~5米, 三米到五米: one range (its tilde is no clause break), read as numbers.MEASURE reads it
     t = collapse_ranges(t)
     t = t.lower().translate(_PUNCT_MAP)
-    t = AFTER_CLAUSE.sub("以后", t)
+    t = BEFORE_CLAUSE.sub("之前", AFTER_CLAUSE.sub("以后", t))
     # 挪一挪, 转一转, 看一看: a reduplicated verb is the verb done a little.
     t = re.sub(r"([\u4e00-\u9fff])一\1", r"\1", t)
     # a三零六, 五零二房间: ASR spells room digits out; a room code has them as digits.

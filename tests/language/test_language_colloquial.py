@@ -860,3 +860,15 @@ def test_after_ending_a_clause_is_no_way_backward():
         assert [(a.verb, a.direction) for a in parse(text).actions] == want, text
     assert [a.target.name for a in parse("最后回到起点").actions] == ["起点"]
     assert condition("发现可疑包裹后，剪断电线").then == "剪断电线"
+
+
+def test_before_with_first_puts_the_first_first():
+    """剪断电线前先拍照 cut before the photo, 进入a306前，先观察一下 went in before looking, 左转前先停下
+    turned "forward": 前 before 先 is "before" (之前), so the one said second is done first; 往前先走两米
+    and 去门前先看看 keep their 前."""
+    for text, want in (("剪断电线前先拍照", ["Observe", "Cut"]), ("进入a306前，先观察一下", ["Observe", "MoveIn"]),
+                       ("左转前先停下", ["Stop", "Turn"]), ("进门前先看看", ["Observe", "MoveIn"])):
+        assert [a.verb for a in parse(text).actions] == want, text
+    assert [(a.verb, a.direction) for a in parse("左转前先停下").actions][1] == ("Turn", "left")
+    assert [(a.verb, a.direction) for a in parse("往前先走两米").actions] == [("Move", "forward")]
+    assert parse("去门前先看看").actions[0].target.name == "门前"
