@@ -872,3 +872,13 @@ def test_before_with_first_puts_the_first_first():
     assert [(a.verb, a.direction) for a in parse("左转前先停下").actions][1] == ("Turn", "left")
     assert [(a.verb, a.direction) for a in parse("往前先走两米").actions] == [("Move", "forward")]
     assert parse("去门前先看看").actions[0].target.name == "门前"
+
+
+def test_looking_both_ways_is_a_look_round_and_turning_both_ways_a_little_each():
+    """左右看看, 前后看看: a look all round (左右看看 looked left only); 左右转一下 turns a little left, then a
+    little right (it turned left 90°); 向前走两米左右 keeps its 左右 as "about"."""
+    for text in ("左右看看", "前后看看"):
+        assert [(a.verb, a.direction) for a in parse(text).actions] == [("Observe", None)], text
+    assert [(a.verb, a.direction, a.distance) for a in parse("左右转一下").actions] == \
+        [("Turn", "left", {"amount": "little"}), ("Turn", "right", {"amount": "little"})]
+    assert [(a.direction, a.distance) for a in parse("向前走两米左右").actions] == [("forward", {"m": 2})]
