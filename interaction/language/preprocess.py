@@ -356,6 +356,8 @@ HAND_SIDE = re.compile(r"([往向朝])(左|右)手(?:的)?(?:方向|那边|那�
 # 左右看看, 前后看看: a look all round (it looked left only); 左右转一下 turns a little each way
 LOOK_BOTH_WAYS = re.compile(r"(?:^|(?<=,)|(?<=然后)|(?<=再))(?:左右|前后|四下|上下左右)(?:看看|看一看|看一下|观察一下|观察|张望)")
 TURN_BOTH_WAYS = re.compile(r"(?:^|(?<=,)|(?<=然后)|(?<=再))左右(?:转|转动|摆动|扭)(?:一下|一点|下)?(?=$|,|然后|再)")
+# 下一步去a306, 然后下一步左转: "next" (接下来), not a step's distance
+NEXT_STEP = re.compile(r"下一步(?:是|就是|要|你|再|就)?(?=[^,])")
 # 放手, 松手, 撒手: let go (the clamp opens; 放手 was a Take to a place named 手, 松手 no instruction)
 LET_GO = re.compile(r"(?:^|(?<=,)|(?<=然后)|(?<=再))(?:放手|松手|撒手)(?:吧)?(?=$|,|然后|再)")
 # 把包裹放在原地, 放在脚下: set it down where the robot is (a Take with nowhere to take it; 放到地面上
@@ -449,7 +451,7 @@ def normalise(text: str) -> str:
     t = SPEED_VERB_FIRST.sub(r"把速度\1", FRONT_HEAD.sub(r"\1\2", t))
     t = START_SPOT.sub("起点", AROUND_TO.sub("", t))
     t = CLOSELY.sub("", RETREAT_FAST.sub("快速撤退", WALK_AND_LOOK.sub("向前走,观察", t)))
-    t = TURN_BOTH_WAYS.sub("左转一点,然后右转一点", LOOK_BOTH_WAYS.sub("环顾四周", t))
+    t = TURN_BOTH_WAYS.sub("左转一点,然后右转一点", LOOK_BOTH_WAYS.sub("环顾四周", NEXT_STEP.sub("接下来", t)))
     t = WALK_BACK.sub(r"\1", WAY_THEN_AGAIN.sub(r"\2\1", HAND_SIDE.sub(r"\1\2边", t)))
     t = TURN_ROUND.sub("一圈", SET_DOWN_HERE.sub(r"\1放下", LET_GO.sub("松开夹钳", t)))
     t = MOVE_THING.sub("移开", MOVE_SELF.sub("", t))

@@ -582,3 +582,11 @@ def test_saying_the_verb_again_or_a_short_yes_confirms_and_a_short_no_cancels(cl
     s.on_text("剪断右边的电线")
     assert kinds(s.on_text("左转")) == ["cancelled", "dispatch"]
     assert kinds(session(clock).on_text("剪吧")) == ["rejected"]       # nothing waits: a cut of nothing
+
+
+def test_doing_the_last_instruction_again_said_at_length_repeats_it(clock):
+    """再执行上一个指令 (执行上一条指令) is 重复 (it was no instruction)."""
+    s = session(clock)
+    first = only(s.on_text("向前走1米"))
+    for text in ("再执行上一个指令", "执行上一条指令"):
+        assert only(s.on_text(text)).command.to_json() == first.command.to_json(), text

@@ -882,3 +882,9 @@ def test_looking_both_ways_is_a_look_round_and_turning_both_ways_a_little_each()
     assert [(a.verb, a.direction, a.distance) for a in parse("左右转一下").actions] == \
         [("Turn", "left", {"amount": "little"}), ("Turn", "right", {"amount": "little"})]
     assert [(a.direction, a.distance) for a in parse("向前走两米左右").actions] == [("forward", {"m": 2})]
+
+
+def test_the_next_step_is_next_not_a_step():
+    """下一步去a306, 然后下一步左转: next (a Move and a Turn carried a distance of one step)."""
+    for text, verb in (("下一步去a306", "Move"), ("然后下一步左转", "Turn")):
+        assert [(a.verb, a.distance) for a in parse(text).actions] == [(verb, None)], text
