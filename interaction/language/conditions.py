@@ -95,6 +95,8 @@ def condition(text: str) -> Optional[Condition]:
         thing = _looked_for(pre)        # 去a306检查有没有危险品,如果有就…: the thing the check looks for
         if not thing:
             return None
+    if len(thing) > 1 and thing[0] == "有" and thing[1] not in "害毒机效用关名趣利线":
+        thing = thing[1:]               # 要是看到有人，马上停下: 人 (it looked for a thing named 有人); 有害气体 stays
     if thing in ("什么", "什么东西", "任何东西"):     # 要是没发现什么就回来: any thing at all
         thing = "东西"
     lead = (pre + ",") if pre else ""

@@ -102,3 +102,11 @@ def test_backing_off_on_sight_and_a_when_without_then():
     assert (condition("看到人的时候停下").thing, condition("看到人的时候停下").then) == ("人", "停下")
     assert (condition("发现火焰时立即后退").thing, condition("发现火焰时立即后退").then) == ("火焰", "后退")
     assert (condition("发现计时器就剪断电线").thing, condition("发现计时器就剪断电线").then) == ("计时器", "剪断电线")
+
+
+def test_seeing_that_there_is_a_thing_looks_for_the_thing():
+    """要是看到有人，马上停下, 如果发现有爆炸物就后退: the look is for 人 and 爆炸物 (it was for a thing named
+    有人, never found); 有害气体 is a thing of its own."""
+    assert (condition("要是看到有人，马上停下").thing, condition("要是看到有人，马上停下").then) == ("人", "马上停下")
+    assert condition("如果发现有爆炸物就后退").check == "看看有没有爆炸物"
+    assert condition("如果发现有害气体就后退").thing == "有害气体"
