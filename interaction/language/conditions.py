@@ -116,7 +116,8 @@ def condition(text: str) -> Optional[Condition]:
         then, otherwise = then[:o.start()].strip(","), then[o.end():].strip(",")
     if _REPORT.match(then):
         then = ""
-    inside = re.fullmatch(r"(?:在|到)?(.+?)(?:里面|里|内|中)", where)
+    # (a room said bare, 如果a302没有人，就进去看看, is the room too)
+    inside = re.fullmatch(r"(?:在|到)?(.+?)(?:里面|里|内|中)", where) or re.fullmatch(r"(?:在|到)?([a-z]\d{3})", where)
     if inside:      # 如果a302里面没有人就进去检查: into a302
         then = re.sub(r"^(?:走进去|进去|进入(?=$|,|然后|再|检查|看|查|观察|拿|找))", "进入" + inside.group(1), then)
     return Condition(check=check, thing=thing, then=then, absent=bool(parts.get("neg")), otherwise=otherwise)

@@ -110,3 +110,10 @@ def test_seeing_that_there_is_a_thing_looks_for_the_thing():
     assert (condition("要是看到有人，马上停下").thing, condition("要是看到有人，马上停下").then) == ("人", "马上停下")
     assert condition("如果发现有爆炸物就后退").check == "看看有没有爆炸物"
     assert condition("如果发现有害气体就后退").thing == "有害气体"
+
+
+def test_going_in_when_a_room_said_bare_is_empty():
+    """如果a302没有人，就进去看看: into a302 (进去 named no room), as 如果a302里面没有人 already did."""
+    c = condition("如果a302没有人，就进去看看")
+    assert (c.absent, c.then) == (True, "进入a302看看")
+    assert [(a.verb, a.target and a.target.name) for a in parse(c.then).actions][0] == ("MoveIn", "a302")
