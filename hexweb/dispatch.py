@@ -531,7 +531,7 @@ def route_summary(plan: dict) -> str:
     via = [f for k, f in enumerate(floors) if k == 0 or f != floors[k - 1]]
     where = ("，经" + "→".join("室外" if f == 0 else f"{f}楼" for f in via)) if len(via) > 1 else ""
     seconds = round(float(plan.get("estimate_s") or 0))
-    return f"路线 {metres:.1f} 米{where}，约 {seconds // 60} 分 {seconds % 60} 秒（仅查询，未发送）"
+    return f"路线 {metres:.1f} 米{where}，约 {_minutes(seconds)}（仅查询，未发送）"
 
 
 async def record_rejection(robot_id: str, command: Command, reason: str, *, source: str, mode: str,

@@ -252,9 +252,9 @@ def test_asking_how_long_is_left_of_a_walk_under_way(robot):
         time.sleep(0.2)
     _, rec = robot.request("POST", "/api/commands", {"text": "还要多久", "robot": "sim-1"})
     robot.request("POST", "/api/robots/sim-1/stop")
-    m = re.search(rf"正在执行 #{walk['id']}「向前走20米」：第 1/1 步，约还需 (\d+) 分 (\d+) 秒", rec["reason"])
+    m = re.search(rf"正在执行 #{walk['id']}「向前走20米」：第 1/1 步，约还需 (?:(\d+) 分 )?(\d+) 秒", rec["reason"])
     assert m, rec["reason"]
-    assert 0 < int(m.group(1)) * 60 + int(m.group(2)) <= walk["plan"]["estimate_s"] + 1
+    assert 0 < int(m.group(1) or 0) * 60 + int(m.group(2)) <= walk["plan"]["estimate_s"] + 1
 
 
 def test_listing_records_by_robot_and_status_page_by_page(host):
