@@ -537,7 +537,7 @@ def _says_it_again(text: str, command: Command) -> bool:
     """剪吧, 剪断, 松开吧 while 确认剪断电线？ waits: the verb being confirmed, said with no thing or
     tool of its own, is the yes (it was a new command, which dropped the one waiting and was refused
     for want of an object)."""
-    said = _language().parse(_REPLY_STRIP.sub("", text or "").removesuffix("吧").removesuffix("啊"))
+    said = _language().parse(_REPLY_STRIP.sub("", text or ""))       # (剪吧: the 吧 is stripped)
     first = next((a for a in command.actions if a.verb in DESTRUCTIVE_VERBS), None)
     return first is not None and len(said.actions) == 1 and said.actions[0].verb == first.verb and \
         said.actions[0].object is None and said.actions[0].use is None and said.actions[0].target is None

@@ -223,7 +223,7 @@ link.on("ask", (m) => { prompt(m.text || m.prompt || "请指向目标方向", fa
 link.on("confirm_request", (m) => { prompt(m.text || m.prompt || "确认执行？", true); showPending(m, "等待确认"); });
 link.on("rejected", (m) => { endPending(); clearPrompt(); say(`已拒绝：${m.text || m.reason}`, "error"); });
 link.on("cancelled", (m) => { endPending(); clearPrompt(); say(m.text || "已取消"); });
-link.on("mode", (m) => { setMode(m.mode); say(`已切换到${MODE_ZH[m.mode] || m.mode}`); });
+link.on("mode", (m) => { setMode(m.mode); say(m.text || `已切换到${MODE_ZH[m.mode] || m.mode}`); });
 link.on("ack", (m) => say(m.text || "好的"));
 link.on("info", (m) => say(m.text));
 link.on("error", (m) => { state.picking = null; say(m.reason, "error"); });
