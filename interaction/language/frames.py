@@ -317,6 +317,8 @@ class FrameBuilder:
                 as_target = False
             if spans[0].cls == "pre" and spans[0].value == "at":
                 as_target = True    # 在a306里找钥匙: 在 + noun is where to look
+            if all(s.cls in ("dis_s", "dis_g") for s in spans if s.cls not in ("o", "pre", "loc")):
+                as_target = True    # 把a301和a302都检查一遍, 把所有房间都检查一遍: places are where to look
         if not frame.get("object") and not as_target:
             as_target = True
         # 把X放进Y: with the object already said, a second noun after the verb is the place.

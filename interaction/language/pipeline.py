@@ -267,7 +267,7 @@ def beyond_repertoire(text: str) -> Optional[str]:
     else None. One inside a longer word the lexicon knows, or across the edge of one, does not
     count: 拿起灭火器, 去门口 and 离开火焰 are commands. The host refuses the whole command with it rather than do the rest."""
     lex = default_lexicon()
-    t = normalise(text or "").replace(" ", "")
+    t = normalise(text or "").replace(" ", "").replace("都", "")    # 把门都关上 says 门关上
     if not t:
         return None
     if not lex.beyond:

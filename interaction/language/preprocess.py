@@ -345,6 +345,9 @@ ALL_ROOMS = re.compile(r"(?:所有的?|全部的?|每一?个|每一?间|各个|�
 # the lexicon has 各 + each object word) the planner expands (Preprocessor: only before an object)
 EACH_THING = "(?:所有的?|全部的?|每一?个|一切|各个|各)"
 EACH = "各"
+# 把电线都剪断, 把房间都检查一遍: 都 after one thing word is every such thing (房间都 was a thing);
+# 把易燃物和危险品都… joins its things already
+ALL_OF = "都(?=[^,]{0,2}?[\u4e00-\u9fff])"
 
 # 向左再走两米, 往前接着走: the adverb before the way (再 cut the clause: it walked 2 m ahead, not left)
 WAY_THEN_AGAIN = re.compile(r"((?:往|向|朝)(?:左|右|前|后|东|西|南|北|上|下)(?:手)?(?:边|面|方|侧)?)(再|接着|继续|又|先)"
@@ -561,14 +564,17 @@ class Preprocessor:
                     self._pos = pos
         return self._pos
 
-    def _each(self) -> re.Pattern:
+    def _each(self) -> tuple[re.Pattern, re.Pattern]:
         if self._each_re is None:
-            words = sorted((w for w in self.lexicon.objects if not w.startswith(EACH)), key=len, reverse=True)
-            self._each_re = re.compile(EACH_THING + "(?=(?:" + "|".join(map(re.escape, words)) + "))")
+            words = "|".join(map(re.escape, sorted((w for w in self.lexicon.objects if not w.startswith(EACH)),
+                                                   key=len, reverse=True)))
+            self._each_re = (re.compile(EACH_THING + "(?=(?:" + words + "))"),
+                             re.compile("(?<=把)(" + words + "|房间|屋子)" + ALL_OF))
         return self._each_re
 
     def __call__(self, utt: Utterance) -> Utterance:
-        utt.norm = self._each().sub(EACH, HESITATION.sub("", normalise(utt.text)))
+        each, all_of = self._each()
+        utt.norm = each.sub(EACH, all_of.sub(EACH + r"\1", HESITATION.sub("", normalise(utt.text))))
         rest = POLITE_TAIL.sub("", utt.norm)
         if HAN.search(rest):
             utt.norm = rest

@@ -321,17 +321,21 @@ def each_thing(actions: list[dict[str, Any]], origin: list[int], wv: Any,
         name = obj.get("name", "")
         if name.startswith(EACH) and len(name) > len(EACH):
             thing = name[len(EACH):]
-            if a["verb"] in ONE_AT_A_TIME_VERBS:
-                raise PlanningError("one_at_a_time", f"{a['verb']} (action {i + 1}): the clamp holds one {thing} "
-                                    f"at a time: say which, or where to put them one by one (把所有{thing}放进防爆罐)",
-                                    i, zh=f"{zh_step(a['verb'], i)}：夹钳一次只能拿一个{thing}，请说拿哪一个，"
-                                          f"或说把它们逐个放到哪里（如 把所有{thing}放进防爆罐）")
             at = obj.get("at") or {}
             where = wv.canonical(at["name"]) if at and at.get("kind") != "object" else None
             pool = [k for k, o in enumerate(objects) if names_thing(thing, o) and not o.get("obstacle")
                     and (o.get("floor") == floor if where is None else
                          (o.get("place") and wv.canonical(o["place"]) == where) or where in _around(wv, o))]
             a = {**a, "object": {**obj, "name": thing}}
+            if a["verb"] in ONE_AT_A_TIME_VERBS and len(pool) == 1:
+                out.append({**a, "thing": pool[0]})     # 把包裹都拿起来 with one there: that one
+                kept.append(i)
+                continue
+            if a["verb"] in ONE_AT_A_TIME_VERBS and pool:
+                raise PlanningError("one_at_a_time", f"{a['verb']} (action {i + 1}): the clamp holds one {thing} "
+                                    f"at a time: say which, or where to put them one by one (把所有{thing}放进防爆罐)",
+                                    i, zh=f"{zh_step(a['verb'], i)}：夹钳一次只能拿一个{thing}，请说拿哪一个，"
+                                          f"或说把它们逐个放到哪里（如 把所有{thing}放进防爆罐）")
             if a["verb"] in PER_THING_VERBS and not pool and any(names_thing(thing, o) for o in objects):
                 scope = where or f"{floor}楼"
                 raise PlanningError("object_not_found", f"{a['verb']} (action {i + 1}): no {thing} at {scope}",

@@ -1,7 +1,7 @@
 """Colloquial and ASR-shaped wording: the rules found on the held-out set, one by one."""
 import json
 
-from interaction.language import parse
+from interaction.language import beyond_repertoire, parse
 from interaction.language.lexicon import LEXICON_PATH
 
 
@@ -206,6 +206,23 @@ def test_every_thing_of_a_kind_is_one_object_word():
         assert (a.verb, a.object.name) == (verb, name), text
     assert parse("检查所有房间").actions[0].target.name == "各房间"
     assert parse("全部拿起来").needs == ["object"]
+
+
+def test_dou_after_the_thing_is_every_such_thing():
+    """把电线都剪断 (都 after one thing word) cut one wire, 把房间都检查一遍 looked at a thing named
+    房间都, and 把所有房间都检查一遍 / 把a301和a302都检查一遍 looked for a thing named after the rooms
+    where it stands: every such thing, and the rooms are where to look. 把门都关上 is 关上门."""
+    for text, verb, name in (("把电线都剪断", "Cut", "各电线"), ("把危险品都放进防爆罐", "Take", "各危险品"),
+                             ("把包裹都拿起来", "PickUp", "各包裹")):
+        a = parse(text).actions[0]
+        assert (a.verb, a.object.name) == (verb, name), text
+    for text, place in (("把房间都检查一遍", "各房间"), ("把所有房间都检查一遍", "各房间"), ("把房间都看一遍", "各房间"),
+                        ("把a301和a302都检查一遍", "a301和a302")):
+        (a,) = parse(text).actions
+        assert (a.verb, a.object, a.target.name, a.target.relation) == ("Observe", None, place, "in"), text
+    a = parse("把易燃物和危险品都放进防爆罐").actions[0]
+    assert a.object.name == "易燃物和危险品"        # joined things are each said already
+    assert beyond_repertoire("把门都关上") == "门关上"
 
 
 def test_walking_sideways_says_which_side_or_asks():

@@ -1557,12 +1557,18 @@ def test_every_such_thing_is_taken_in_turn(world):
     assert math.dist([t for op, t in tips if op == "close"][0], (burnable[1]["x"], burnable[1]["y"])) < 0.35
     lobby = {"pose": {"x": 40.0, "y": 10.0, "z": 0.0, "yaw": 0.0}, "floor": 1}
     for said, state, reason, zh in (
-            ("拿起所有包裹", None, "one_at_a_time", "第1步（拿起）：夹钳一次只能拿一个包裹"),
+            ("拿起所有易燃物", None, "one_at_a_time", "第1步（拿起）：夹钳一次只能拿一个易燃物"),
             ("把所有危险品放进防爆罐", lobby, "object_not_found", "第1步（放置）：1楼没有危险品")):
         with pytest.raises(PlanningError) as e:
             plan(parse(said).to_json(), state, world)
         assert e.value.reason == reason and e.value.zh.startswith(zh), (said, e.value.zh)
     assert [a["type"] for a in actions(parse("看看所有的危险品").to_json(), None, world)] == ["observe"]
+    # floor 3 has one parcel: picking up every parcel (把包裹都拿起来) picks up that one
+    parcel = next(o for o in world.objects if o.get("name") == "可疑包裹" and o.get("floor") == 3)
+    for said in ("拿起所有包裹", "把包裹都拿起来"):
+        tips = _clamp_tips(actions(parse(said).to_json(), None, world))
+        assert [op for op, _ in tips].count("close") == 1, said
+        assert math.dist([t for op, t in tips if op == "close"][0], (parcel["x"], parcel["y"])) < 0.35, said
 
 
 def test_a_thing_moved_earlier_in_the_command_is_looked_for_where_it_was_left(world, monkeypatch):
