@@ -51,8 +51,8 @@ def refer_back(text: str, thing: Optional[str]) -> Optional[str]:
     return PRONOUN.sub(thing, t)
 
 
-# 再转一点, 多转十度, 继续转: more of the last turn (or walk), the same way
-AGAIN = re.compile(r"^(?:请)?(?:再|多|继续|还|接着)")
+# 再转一点, 多转十度, 继续转: more of the last turn (or walk), the same way; 别停，继续走 too
+AGAIN = re.compile(r"^(?:请)?(?:(?:别|不要|不用|先别)停(?:下来|下)?(?:了)?,?)?(?:再|多|继续|还|接着)")
 _WAYS = ("left", "right", "clockwise", "counterclockwise", "forward", "backward")
 
 

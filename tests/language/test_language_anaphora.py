@@ -38,6 +38,10 @@ def test_again_is_the_same_way_as_the_last_turn_or_walk():
     assert same_way(parse("再往那边走一点"), parse("向右走两米")) is None
     assert same_way(parse("再转一点"), parse("前进两米")) is None      # no turn to go on with
     assert same_way(parse("再向右走一米"), last) is None             # its own way: nothing asked
+    # 别停，继续走 after 向左走十米 (asked which way): on to the left
+    for text in ("别停继续走", "不要停，继续走", "别停下，接着走"):
+        c = same_way(parse(text), parse("向左走十米"))
+        assert c is not None and [(a.verb, a.direction) for a in c.actions] == [("Move", "left")], text
 
 
 def test_turning_back_undoes_the_last_turn():

@@ -25,6 +25,10 @@ CASES = [
     ("抬起前左腿", [{"verb": "PutUp", "use": "leg_1"}]),          # front or side first: the same leg
     ("放下后右腿", [{"verb": "PutDown", "use": "leg_4"}]),
     ("抬起中左腿", [{"verb": "PutUp", "use": "leg_6"}]),
+    # 右腿 with no place on the side is the limb that lifts (it was a thing named 右腿 to pick up)
+    ("抬起右腿", [{"verb": "PutUp", "use": "right_limb"}]),
+    ("放下左腿", [{"verb": "PutDown", "use": "left_limb"}]),
+    ("抬起两条前腿", [{"verb": "PutUp", "use": "left_limb"}, {"verb": "PutUp", "use": "right_limb"}]),
     ("前进2米后左转", [{"verb": "Move", "direction": "forward", "distance": {"m": 2}},
                  {"verb": "Turn", "direction": "left"}]),
     ("身体往下降低十厘米", [{"verb": "PutDown", "use": "body", "direction": "down", "distance": {"m": 0.1}}]),
