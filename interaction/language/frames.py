@@ -475,9 +475,11 @@ def _verb_rules(a: Action, vtype: str, utmost: Optional[str] = None, pointed: bo
         a.verb = "ReduceSpeedTo"
     if vtype in ("IncreaseSpeed", "ReduceSpeed", "Stop") and a.speed and "level" in a.speed:
         a.speed = None
-    if vtype == "Change" and a.gait is None and a.speed is not None:
+    if vtype == "Change" and a.gait is None and a.speed is not None and "mm_s" not in a.speed:
+        # 速度设为50 stays a Change: a speed set to a value, neither up nor down from the present one
+        # (as IncreaseSpeedTo it was refused whenever the robot went faster)
         a.verb = "IncreaseSpeedTo" if a.speed.get("level") != "slow" else "ReduceSpeedTo"
-        if "mm_s" not in a.speed and not utmost:
+        if not utmost:
             # 速度调快: faster than now; 速度调到最快 (utmost) is the fast level itself
             a.verb = "IncreaseSpeed" if a.speed.get("level") == "fast" else "ReduceSpeed"
             a.speed = None

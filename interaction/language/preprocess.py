@@ -417,6 +417,24 @@ LIMB_RESET = re.compile(r"(左臂|右臂|双臂|两臂|左手|右手|双手)(?:�
 # 看看四周, 观察一下周围的情况: a look all round (a thing named 四周 was looked for)
 LOOK_AROUND = re.compile(r"(?:看看|看一下|看|查看|观察)(?:一下)?(?:四周|周围)(?:的)?(?:情况|环境)?(?=$|,|然后|再)")
 
+# 恢复正常速度, 用正常速度走, 中速: the robot's default speed (no action, or a walk to a thing
+# named 中速); 速度减半, 速度降到一半 one step down (it set 1 mm/s), 速度加倍 one up; 以一半的速度 slow
+NORMAL_SPEED = re.compile(r"(?:恢复|回到|调回|改回|换回|回复)(?:到|成|为)?(?:正常|默认|原来|平常|普通|标准)(?:的)?速度"
+                          r"|^(?:正常|默认)速度$")
+NORMAL_PACE = re.compile(r"(?:用|以|按|按照)(?:正常|默认|平常|普通|标准|中等)(?:的)?速度|中速")
+HALF_SPEED = re.compile(r"速度(?:降低|降|减|减少|放慢|调低|调慢)?(?:到|为|成)?(?:原来的)?一半|速度减半|减速一半"
+                        r"|(?:降低|减少)一半(?:的)?速度")
+DOUBLE_SPEED = re.compile(r"速度(?:加倍|翻倍|翻一倍)|加倍速度")
+HALF_PACE = re.compile(r"(?:用|以)(?:原来的)?一半(?:的)?速度")
+# 每秒走30厘米: a walk at that speed (it was a walk of 30 cm)
+PER_SECOND_WALK = re.compile(r"每秒(?:钟)?(走|前进|移动|行走)([\d.]+|[一二两三四五六七八九十百点半]+)(米|厘米|毫米|公分)")
+
+
+def _default_speed() -> int:
+    from planning.tasks.robot import robot_data
+    return int(robot_data()["speed_mm_s"]["default"])
+
+
 # 把速度设置成50, 设置速度为六十: the speed set to a value, said as the lexicon's 速度设为
 SPEED_SET = re.compile(r"速度(?:设置|设定|设)(?:成|为)|(?:设置|设定|设|调整|调|改)速度(?:为|成|到|至)")
 
@@ -502,6 +520,11 @@ def normalise(text: str) -> str:
     t = FIND.sub("寻找", HEAD_LOOK.sub("", t))
     t = RESET.sub("收回窥镜,放下双臂,站起来", t)
     t = SPEED_SET.sub("速度设为", t)
+    if NORMAL_SPEED.search(t) or NORMAL_PACE.search(t):
+        t = NORMAL_SPEED.sub(f"速度设为每秒{_default_speed()}毫米", t)
+        t = NORMAL_PACE.sub(f"以每秒{_default_speed()}毫米的速度", t)
+    t = HALF_PACE.sub("慢速", DOUBLE_SPEED.sub("加速", HALF_SPEED.sub("减速", t)))
+    t = PER_SECOND_WALK.sub(r"以每秒\2\3的速度\1", t)
     t = ALL_ROOMS.sub("各房间", t)
     t = FLOOR_BY_NUMBER.sub(lambda m: f"{_FLOOR_VIA[m.group(1)]}去{m.group(3)}楼", t)
     t = COUNTED_FLOORS.sub(r"\1楼\2层", t)

@@ -117,10 +117,11 @@ def test_hedges_before_a_number_change_nothing():
     ("把速度提高", ("IncreaseSpeed", None)), ("速度降低一点", ("ReduceSpeed", None)),
     ("把速度调快到300", ("IncreaseSpeedTo", {"mm_s": 300})), ("把速度调高到三百", ("IncreaseSpeedTo", {"mm_s": 300})),
     ("调慢到每秒八十毫米", ("ReduceSpeedTo", {"mm_s": 80})), ("把速度调低到最慢", ("ReduceSpeedTo", {"level": "slow"})),
-    # the speed set to a value: 设为, 改成, 设置成, and the verb before 速度
-    ("速度设为八十", ("IncreaseSpeedTo", {"mm_s": 80})), ("把速度改成一百", ("IncreaseSpeedTo", {"mm_s": 100})),
-    ("把速度设置成50", ("IncreaseSpeedTo", {"mm_s": 50})), ("设置速度为六十", ("IncreaseSpeedTo", {"mm_s": 60})),
-    ("调整速度到一百", ("IncreaseSpeedTo", {"mm_s": 100})), ("把速度设定为最快", ("IncreaseSpeedTo", {"level": "fast"})),
+    # the speed set to a value: 设为, 改成, 设置成, and the verb before 速度; a Change, neither up nor
+    # down (as IncreaseSpeedTo it was refused while the robot went faster)
+    ("速度设为八十", ("Change", {"mm_s": 80})), ("把速度改成一百", ("Change", {"mm_s": 100})),
+    ("把速度设置成50", ("Change", {"mm_s": 50})), ("设置速度为六十", ("Change", {"mm_s": 60})),
+    ("调整速度到一百", ("Change", {"mm_s": 100})), ("把速度设定为最快", ("IncreaseSpeedTo", {"level": "fast"})),
 ])
 def test_a_speed_said_without_a_unit_is_in_mm_s(text, want):
     """After a verb that sets the speed, a bare number is mm/s, the unit of the robot's speeds."""
@@ -128,6 +129,25 @@ def test_a_speed_said_without_a_unit_is_in_mm_s(text, want):
 
     (a,) = parse(text).actions
     assert (a.verb, a.speed) == want
+
+
+def test_the_normal_speed_half_and_double_and_a_walk_per_second():
+    """恢复正常速度 and 中速 are the robot's default speed (no action; a walk to a thing named 中速);
+    速度降到一半 set 1 mm/s and is now a step down, 速度加倍 a step up, 以一半的速度 slow; 每秒走30厘米
+    walked 30 cm rather than at 300 mm/s."""
+    from interaction.language import parse
+    from planning.tasks.robot import robot_data
+
+    normal = {"mm_s": robot_data()["speed_mm_s"]["default"]}
+    for text, want in (("恢复正常速度", [("Change", normal, None)]), ("以正常速度前进", [("Move", normal, "forward")]),
+                       ("中速前进", [("Move", normal, "forward")]), ("用中速走", [("Move", normal, None)]),
+                       ("速度降到一半", [("ReduceSpeed", None, None)]), ("速度减半", [("ReduceSpeed", None, None)]),
+                       ("速度加倍", [("IncreaseSpeed", None, None)]),
+                       ("以一半的速度前进", [("Move", {"level": "slow"}, "forward")]),
+                       ("每秒走30厘米", [("Move", {"mm_s": 300}, None)]),
+                       ("每秒前进0.1米", [("Move", {"mm_s": 100}, "forward")])):
+        assert [(a.verb, a.speed, a.direction) for a in parse(text).actions] == want, text
+    assert parse("用中速走").needs == ["direction"] and parse("每秒走30厘米").needs == ["direction"]
 
 
 def test_a_bare_number_elsewhere_is_no_speed():

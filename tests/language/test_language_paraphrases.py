@@ -38,7 +38,7 @@ CASES = [
     ("用夹钳夹起钥匙放进箱子", [{"verb": "Clamp", "use": "clamp", "object": "钥匙"},
                        {"verb": "Take", "use": "clamp", "object": "钥匙", "target": "箱子"}]),
     ("速度放慢一点", [{"verb": "ReduceSpeed"}]),
-    ("把速度调到每秒100毫米", [{"verb": "IncreaseSpeedTo", "speed": {"mm_s": 100}}]),
+    ("把速度调到每秒100毫米", [{"verb": "Change", "speed": {"mm_s": 100}}]),
     ("步态切换为三加三", [{"verb": "Change", "gait": "3+3"}]),
     ("切换到四足模式", [{"verb": "Change", "gait": "2+4"}]),
     ("换成五足模式向前走两米", [{"verb": "Change", "gait": "1+5"},

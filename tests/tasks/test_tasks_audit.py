@@ -9,7 +9,7 @@ import pytest
 from helpers_tasks import act, cmd, kinds, lifted, obj, place
 
 from planning.tasks import PlanningError, plan
-from planning.tasks.robot import robot_data
+from planning.tasks.robot import default_state, robot_data
 
 ROOT = Path(__file__).resolve().parents[2]
 SPEC_SCHEMA = ROOT.parent / "shared" / "spec" / "commands.schema.json"
@@ -224,6 +224,16 @@ def test_increase_to_a_lower_speed_and_reduce_to_a_higher_are_refused():
     assert e.reason == "bad_value" and "100" in e.detail and "60" in e.detail
     (a,) = plan(cmd(act("IncreaseSpeedTo", speed={"mm_s": 100}))).to_json()["actions"]
     assert a["speed_mm_s"] == 100
+
+
+def test_a_speed_set_to_a_value_goes_either_way():
+    """速度设为八十 (a Change with a speed) sets it from above or below; it was an IncreaseSpeedTo,
+    refused while the robot went faster."""
+    from interaction.language import parse
+
+    for present in (30, 150):
+        (a,) = plan(parse("速度设为八十").to_json(), {**default_state(), "speed_mm_s": present}).to_json()["actions"]
+        assert (a["type"], a["speed_mm_s"]) == ("set_speed", 80), present
 
 
 # ---- 7. a lone walking leg is refused in both languages --------------------------------------
