@@ -12,6 +12,7 @@ from __future__ import annotations
 import logging
 import re
 import threading
+import unicodedata
 from pathlib import Path
 from typing import Callable, Optional
 
@@ -188,6 +189,7 @@ _ASK_WHERE = re.compile(
     r"(?:呢|啊|呀|吗)?[?？]?$")
 
 
+_PART = "(?:夹钳|夹子|钳子|夹爪|剪刀|剪子|窥镜|内窥镜|左臂|右臂|左手|右手|双臂|两臂|左肢|右肢|机身|身体)"
 # 报告状态, 你现在什么状态, 现在速度是多少, 什么步态, 你拿着什么: the robot's state, answered from its
 # telemetry as 你在哪里 is (where it is, then its gait, speed, limbs, tools, body and balance)
 _ASK_STATUS = re.compile(
@@ -195,7 +197,7 @@ _ASK_STATUS = re.compile(
     r"(?:(?:报告|汇报|告诉我|说一下|说说|显示)(?:一下)?(?:你的|机器人的|自己的)?(?:现在的?|当前的?|目前的?)?"
     r"(?:状态|状况|工作状态|运行状态|速度|步态)"
     r"|(?:你的|机器人的)?(?:现在的?|当前的?|目前的?)?(?:状态|状况|速度|步态)(?:是|有)?(?:多少|多快|什么|啥|怎么样|如何|正常吗|好吗)"
-    r"|(?:是|用的是|用)?(?:什么|啥|哪种|哪个)(?:状态|步态|速度)"
+    r"|(?:是|用的是|用的|用|在用)?(?:什么|啥|哪种|哪个)(?:状态|步态|速度)"
     r"|(?:手里|手上)?(?:拿着|夹着|抓着|拿了|夹了|抓了)(?:什么|啥)(?:东西)?"
     r"|(?:手里|手上|夹钳里|夹钳上|夹子里|钳子里)(?:有没有|有|拿着|夹着|抓着)(?:东西|什么东西)(?:吗|没有)?"
     r"|(?:有没有|有)(?:拿着|夹着|抓着)(?:东西|什么东西)(?:吗|没有)?"
@@ -206,13 +208,22 @@ _ASK_STATUS = re.compile(
     r"|(?:在|正在)(?:干什么|干嘛|做什么|干啥|做啥|忙什么)"
     r"|(?:还要|还需要|还得)(?:多久|多长时间|几分钟|多少时间)(?:才能?)?(?:到|完成|做完|好|结束)?(?:了)?"
     r"|(?:任务|指令|工作)?(?:进度|进展)(?:怎么样|如何|多少|到哪了)?"
-    r"|(?:有没有|有)(?:故障|问题|异常|报警)(?:吗|没有)?|(?:一切)?(?:正常吗|还好吗|好吗))"
+    r"|(?:有没有|有)(?:故障|问题|异常|报警)(?:吗|没有)?|(?:一切)?(?:正常吗|还好吗|好吗)"
+    # 夹钳是开着的吗, 左臂抬起来了吗, 窥镜是什么状态: a tool or limb (the state answer says each)
+    rf"|{_PART}(?:现在|目前)?(?:是)?(?:开着|关着|张开|张着|合上|合着|闭合|打开|关闭|伸出|收回|抬起|放下|抬着|放着|伸着|收着"
+    r"|开|关)(?:的|了|来了|去了|起来了|下来了|下了|起了)?(?:吗|没有|没)"
+    rf"|{_PART}(?:现在|目前)?(?:是)?(?:开着还是关着|开的还是关的|开还是关|什么状态|啥状态|怎么样|的状态)"
+    # 任务完成了吗, 到了吗, 走了多远: how far the command under way has got
+    r"|(?:任务|指令|动作)?(?:完成|做完|执行完|结束)了(?:吗|没有|没)|(?:到了|到达了|到位了)(?:吗|没有|没)"
+    r"|(?:已经)?走了(?:多远|多少米|多少距离|多长)(?:了)?)"
     r"(?:呢|啊|呀|吗)?[?？]?$")
 
 
 def status_query(text: str) -> bool:
     """True when ``text`` asks how the robot is (报告状态, 现在速度是多少, 你拿着什么)."""
-    return bool(_ASK_STATUS.match(normalise(text).replace(" ", "").replace(",", "")))
+    # as said too: the rewrites that read 任务完成 as done (then…) leave 任务完成了吗 no question
+    return any(_ASK_STATUS.match(t.replace(" ", "").replace(",", "").replace("，", ""))
+               for t in (normalise(text), unicodedata.normalize("NFKC", text or "").strip()))
 
 
 def where_query(text: str) -> bool:

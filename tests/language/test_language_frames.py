@@ -154,6 +154,20 @@ def test_status_query(text, asked):
         assert parse(text).actions == []
 
 
+@pytest.mark.parametrize("text,asked", [
+    ("现在用的什么步态", True), ("夹钳是开着的吗", True), ("夹钳开着还是关着", True), ("左臂抬起来了吗", True),
+    ("窥镜收回了没有", True), ("剪刀是什么状态", True), ("任务完成了吗", True), ("到了吗", True),
+    ("走了多远了", True), ("夹钳张开", False), ("左臂抬起来", False), ("任务完成回来吧", False),
+])
+def test_status_query_of_a_tool_a_limb_or_the_command_under_way(text, asked):
+    """夹钳是开着的吗, 左臂抬起来了吗, 任务完成了吗, 走了多远了: the state answer says each (they were no
+    action, or a walk asking which way, or a lift of the arm). The host asks before it parses, so
+    the lift 左臂抬起来了吗 also reads is never sent; the same words without 吗 are orders."""
+    from interaction.language import status_query
+
+    assert status_query(text) == asked
+
+
 def test_brackets_rendering():
     assert parse("剪断电线").to_brackets() == "[['Cut',0,[[['电线','obj']]],0]]"
 
