@@ -435,6 +435,11 @@ def _default_speed() -> int:
     return int(robot_data()["speed_mm_s"]["default"])
 
 
+# 往我指的方向走, 去我指的地方, 剪断我指的那根电线: the pointing's (no action: 我指的 was no word)
+POINTED_AT = re.compile(r"(按照|按着|按|顺着|照着)?(?:我|你看我)(?:用手|手)?(?:所)?(?:指|指着|指向|手指)(?:的)(那边|这边|那里|这里|那儿|这儿"
+                        r"|那个|这个|那根|这根|那条|这条|那块|这块|那只|这只|那件|这件)?")
+
+
 # 把速度设置成50, 设置速度为六十: the speed set to a value, said as the lexicon's 速度设为
 SPEED_SET = re.compile(r"速度(?:设置|设定|设)(?:成|为)|(?:设置|设定|设|调整|调|改)速度(?:为|成|到|至)")
 
@@ -520,6 +525,7 @@ def normalise(text: str) -> str:
     t = FIND.sub("寻找", HEAD_LOOK.sub("", t))
     t = RESET.sub("收回窥镜,放下双臂,站起来", t)
     t = SPEED_SET.sub("速度设为", t)
+    t = POINTED_AT.sub(lambda m: ("往" if m.group(1) else "") + (m.group(2) or "那个"), t)
     if NORMAL_SPEED.search(t) or NORMAL_PACE.search(t):
         t = NORMAL_SPEED.sub(f"速度设为每秒{_default_speed()}毫米", t)
         t = NORMAL_PACE.sub(f"以每秒{_default_speed()}毫米的速度", t)

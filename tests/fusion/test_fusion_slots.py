@@ -103,6 +103,20 @@ def test_advancing_toward_a_pointing_goes_the_way_pointed(text, posture, directi
     assert fused.needs == [] and fused.actions[0].direction == direction
 
 
+@pytest.mark.parametrize("text, posture, want", [
+    ("往我指的方向走", "1Left", ("Move", "left", None)), ("去我指的地方", "PalmRight", ("Move", "right", None)),
+    ("按照我手指的方向走", "1Right", ("Move", "right", None)), ("转向我指的方向", "1Left", ("Turn", "left", None)),
+    ("剪断我指的那根电线", "1Right", ("Cut", None, "right"))])
+def test_what_i_point_at_is_the_pointing(text, posture, want):
+    """往我指的方向走, 去我指的地方, 剪断我指的那根电线: the combined mode's plainest words were no
+    action (我指的 is 那个, pronoun or adjective as it stands)."""
+    from interaction.language import parse
+
+    fused = fuse(parse(text), posture)
+    (a,) = fused.actions
+    assert fused.needs == [] and (a.verb, a.direction, a.object and a.object.dir) == want
+
+
 def test_going_to_the_thing_pointed_at_goes_to_that_one():
     """去拿那个包裹 + 1Right: the pointing qualifies the parcel, and the walk to it before the
     pick-up goes to that same parcel; 去那里检查有没有危险品 keeps its Move for the pointing."""
