@@ -7,6 +7,7 @@ deixis and ``needs`` (rule 9) are decided over the whole instruction.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import json
 import re
 from pathlib import Path
@@ -116,6 +117,7 @@ class FrameBuilder:
         _ellipsis(actions)
         _go_to_do(actions, separated, {k for k, n in deixis_need if n == "direction"})
         _in_at_the_door(actions)
+        _described_spot(actions, self.lexicon)
         needs: list[str] = []
         for k, need in deixis_need:
             if need == "direction" and actions[k].direction is not None:
@@ -531,6 +533,21 @@ def _in_at_the_door(actions: list[Action]) -> None:
                          if before.name.endswith(w) and len(before.name) > len(w)), None)
         if room:
             a.target = Place(name=room, kind="indoor", relation="into")
+
+
+_SPOT_WORDS = ("地方", "地点")
+
+
+def _described_spot(actions: list[Action], lexicon: Lexicon) -> None:
+    """去安全的地方, 把包裹放到安全的地方: a spot told by what it is like, not a place in a place
+    (安全 was read as where the 地方 lies, and the planner said 找不到方); named whole, so that
+    the planner says it knows no 安全的地方."""
+    for a in actions:
+        t = a.target
+        if t is None or t.name not in _SPOT_WORDS or not t.in_ or \
+                any(m.cls in ("dis_s", "dis_g") for w in t.in_ for m in lexicon.match(w)):
+            continue
+        a.target = dataclasses.replace(t, name="的".join(t.in_) + "的" + t.name, in_=[])
 
 
 def _toward_demonstrative(spans) -> bool:

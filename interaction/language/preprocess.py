@@ -270,9 +270,10 @@ LEAD_ME = re.compile(r"(?:带|领)(?:我|我们)(?=去|到|前往)")
 # 你能看到包裹吗, 看得见危险品吗: look for it from here (it walked up to the 包裹 first)
 CAN_SEE = re.compile(r"^(?:你)?(?:能|可以)?(?:看到|看见|看得到|看得见|瞧见)([^,]{1,12}?)(?:吗|没有|了吗)$")
 # 打开摄像头: the camera is always on; let it show what is there (it was a Loosen of the camera).
-# 放大 alone is the picture's (beyond, as 停止录像 is: the camera streams all the time; it was a Stop)
+# 放大 alone (放大看看) is the picture's (beyond, as 停止录像 is: the camera streams all the time; it was a
+# Stop, and 放大看看 a Take)
 CAMERA_ON = re.compile(r"(?:打开|开启|启动)(?:摄像头|相机|摄像机|镜头)")
-ZOOM = re.compile(r"^(放大|缩小|拉近|拉远)(?:一点|一下|点)?$")
+ZOOM = re.compile(r"^(放大|缩小|拉近|拉远)(?:一点|一下|点)?(?=$|看看|看一下|看一看|来看|了看)")
 # 前进两米左右, 右转三十度左右: 左右 after a measure is "about" (it was the left, the measure lost)
 ABOUT = re.compile(r"(?<=[度米步秒分钟层圈])(?:左右|上下)(?![转边侧方面手臂肢])")
 # 往回转, 向回拐, 转回头: turn round (it was a Move and a Turn, both asking which way)
@@ -435,6 +436,11 @@ def _default_speed() -> int:
     return int(robot_data()["speed_mm_s"]["default"])
 
 
+# 剪一刀, 剪两刀: how many snips, not a thing named 刀 (剪刀 is the scissors)
+SNIPS = re.compile(r"(?<=剪)(?:[一两二三四五几]|一下)刀")
+# 去着火的地方, 去有危险品的地方: where the fire (the thing) is (a spot named 火的地方)
+FIRE_SPOT = re.compile(r"(?:着火|起火|失火|有火|冒火|燃烧|冒烟)(?:的)?(?:地方|位置|地点)")
+THING_SPOT = re.compile(r"(?<![没])有([^,的]{1,6}?)的(?:地方|位置|地点)")
 # 往我指的方向走, 去我指的地方, 剪断我指的那根电线: the pointing's (no action: 我指的 was no word)
 POINTED_AT = re.compile(r"(按照|按着|按|顺着|照着)?(?:我|你看我)(?:用手|手)?(?:所)?(?:指|指着|指向|手指)(?:的)(那边|这边|那里|这里|那儿|这儿"
                         r"|那个|这个|那根|这根|那条|这条|那块|这块|那只|这只|那件|这件)?")
@@ -525,6 +531,8 @@ def normalise(text: str) -> str:
     t = FIND.sub("寻找", HEAD_LOOK.sub("", t))
     t = RESET.sub("收回窥镜,放下双臂,站起来", t)
     t = SPEED_SET.sub("速度设为", t)
+    t = SNIPS.sub("", t)
+    t = THING_SPOT.sub(r"\1", FIRE_SPOT.sub("火焰", t))
     t = POINTED_AT.sub(lambda m: ("往" if m.group(1) else "") + (m.group(2) or "那个"), t)
     if NORMAL_SPEED.search(t) or NORMAL_PACE.search(t):
         t = NORMAL_SPEED.sub(f"速度设为每秒{_default_speed()}毫米", t)

@@ -505,8 +505,8 @@ def test_leading_looking_from_here_and_the_camera():
         assert [(a.verb, a.object.name) for a in parse(text).actions] == [("Observe", "包裹")], text
     assert verbs("打开摄像头") == ["Observe"]
     for text, word in (("放大", "放大画面"), ("关闭摄像头", "关闭摄像头"), ("跟我来", "跟我来"), ("去充电", "去充电"),
-                       ("停止录像", "停止录像")):
-        assert beyond_repertoire(text) == word, text
+                       ("停止录像", "停止录像"), ("放大看看", "放大画面"), ("放大照片", "放大照片")):
+        assert beyond_repertoire(text) == word, text      # 放大看看 was a Take, then a look
     for text in ("把包裹放到大门口", "把包裹放大门口", "拿起充电器", "初始化"):
         assert beyond_repertoire(text) is None, text
     assert verbs("初始化") == verbs("复位")
@@ -909,3 +909,17 @@ def test_the_next_step_is_next_not_a_step():
     """下一步去a306, 然后下一步左转: next (a Move and a Turn carried a distance of one step)."""
     for text, verb in (("下一步去a306", "Move"), ("然后下一步左转", "Turn")):
         assert [(a.verb, a.distance) for a in parse(text).actions] == [(verb, None)], text
+
+
+def test_a_spot_told_by_what_is_there_or_what_it_is_like():
+    """去着火的地方 goes to the fire and 去有危险品的地方 to the 危险品 (the 地 of 地方 was dropped as the
+    adverb's 地: a thing named 方 in a place named 火); 去安全的地方 is a spot named whole, so the
+    planner says it knows none (找不到方); 剪一刀 asks what to cut (a thing named 刀); 放大看看 zooms."""
+    for text, name in (("去着火的地方", "火焰"), ("走到冒烟的地方", "火焰"), ("去有危险品的地方看看", "危险品"),
+                       ("去安全的地方", "安全的地方"), ("把包裹放到安全的地方", "安全的地方")):
+        t = parse(text).actions[-1 if text.startswith("把") else 0].target
+        assert (t.name, t.in_) == (name, []), text
+    assert parse("回到刚才的地方").actions[0].target.name == "刚才的地方"
+    assert parse("去那个地方").needs == ["direction"]
+    assert parse("剪一刀").needs == ["object"] and parse("把电线剪两刀").actions[0].object.name == "电线"
+    assert parse("用剪刀剪断电线").actions[0].use == "scissors"
