@@ -428,7 +428,7 @@ HALF_SPEED = re.compile(r"速度(?:降低|降|减|减少|放慢|调低|调慢)?(
 DOUBLE_SPEED = re.compile(r"速度(?:加倍|翻倍|翻一倍)|加倍速度")
 HALF_PACE = re.compile(r"(?:用|以)(?:原来的)?一半(?:的)?速度")
 # 每秒走30厘米: a walk at that speed (it was a walk of 30 cm)
-PER_SECOND_WALK = re.compile(r"每秒(?:钟)?(走|前进|移动|行走)([\d.]+|[一二两三四五六七八九十百点半]+)(米|厘米|毫米|公分)")
+PER_SECOND_WALK = re.compile(r"(?<![米分厘毫\d.])每秒(?:钟)?(走|前进|移动|行走)([\d.]+|[一二两三四五六七八九十百点半]+)(米|厘米|毫米|公分)")
 
 
 def _default_speed() -> int:
@@ -462,6 +462,14 @@ def _simplified(text: str) -> str:
     return _T2S.convert(text)
 
 
+# 1.前进两米 2.左转, 一、前进 二、左转, (1) 前进: an operator's numbered list (a place named 2);
+# 第一步前进两米，第二步左转 and 第一点: the order said (it walked one step and turned to a 第)
+LIST_MARK = re.compile(r"(?:^|(?<=[\s,]))(?:[(（]\s*(?:\d{1,2}|[一二三四五六七八九十])\s*[)）]"
+                       r"|(?:\d{1,2}|[一二三四五六七八九十])[.)）:：](?!\d)|[一二三四五六七八九十],)\s*")
+ORDINAL_STEP = re.compile(r"(?:^|(?<=,))\s*第[一二三四五六七八九十\d]{1,2}(?:步|点|项)(?:是|就是|要|先|再)?[:：]?\s*"
+                          r"(?=[\u4e00-\u9fff])")
+
+
 def normalise(text: str) -> str:
     """NFKC (full-width → ASCII), simplified characters, lower case, no control characters,
     ASR punctuation as commas."""
@@ -474,6 +482,7 @@ def normalise(text: str) -> str:
     # 3~5米, 三米到五米: one range (its tilde is no clause break), read as numbers.MEASURE reads it
     t = collapse_ranges(t)
     t = t.lower().translate(_PUNCT_MAP)
+    t = ORDINAL_STEP.sub("", LIST_MARK.sub(",", t))
     t = BEFORE_CLAUSE.sub("之前", AFTER_CLAUSE.sub("以后", t))
     # 挪一挪, 转一转, 看一看: a reduplicated verb is the verb done a little.
     t = re.sub(r"([\u4e00-\u9fff])一\1", r"\1", t)

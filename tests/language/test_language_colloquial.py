@@ -923,3 +923,13 @@ def test_a_spot_told_by_what_is_there_or_what_it_is_like():
     assert parse("去那个地方").needs == ["direction"]
     assert parse("剪一刀").needs == ["object"] and parse("把电线剪两刀").actions[0].object.name == "电线"
     assert parse("用剪刀剪断电线").actions[0].use == "scissors"
+
+
+def test_a_numbered_list_of_orders():
+    """1.前进两米 2.左转 walked to a place named 2; 第一步前进两米，第二步左转 walked one step and turned
+    to a thing named 第. The marks are the order said; a decimal (前进1.5米) is a number still."""
+    want = [("Move", "forward", {"m": 2}), ("Turn", "left", None)]
+    for text in ("1.前进两米 2.左转", "第一步前进两米，第二步左转", "一、前进两米 二、左转", "(1)前进两米 (2)左转"):
+        assert [(a.verb, a.direction, a.distance) for a in parse(text).actions] == want, text
+    assert parse("前进1.5米").actions[0].distance == {"m": 1.5}
+    assert parse("去第三个房间").actions[0].target.name == "第三近处房间"

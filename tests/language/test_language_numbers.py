@@ -148,6 +148,9 @@ def test_the_normal_speed_half_and_double_and_a_walk_per_second():
                        ("每秒前进0.1米", [("Move", {"mm_s": 100}, "forward")])):
         assert [(a.verb, a.speed, a.direction) for a in parse(text).actions] == want, text
     assert parse("用中速走").needs == ["direction"] and parse("每秒走30厘米").needs == ["direction"]
+    # a speed said before 每秒 keeps the walk's distance its own
+    (a,) = parse("以100毫米每秒前进三米").actions
+    assert (a.speed, a.distance) == ({"mm_s": 100}, {"m": 3})
 
 
 def test_a_bare_number_elsewhere_is_no_speed():
