@@ -13,11 +13,11 @@ Public face::
 """
 from interaction.fusion.modes import Mode
 from interaction.fusion.session import (EVENT_KINDS, Event, InteractionSession, confirm_prompt, help_text,
-                                        is_destructive, repeat_asked, resume_asked)
+                                        is_destructive, repeat_asked, resume_asked, walks_on)
 from interaction.fusion.slots import (DEICTIC_DIRECTIONS, DEICTIC_POSTURES, DIRECTIONAL_NEEDS, answer, fuse,
                                       posture_direction)
 from interaction.fusion.window import FusionWindow, Sighting
 
 __all__ = ["fuse", "answer", "help_text", "posture_direction", "FusionWindow", "Sighting", "InteractionSession",
            "Event", "EVENT_KINDS", "Mode", "DEICTIC_DIRECTIONS", "DEICTIC_POSTURES", "DIRECTIONAL_NEEDS",
-           "confirm_prompt", "is_destructive", "repeat_asked", "resume_asked"]
+           "confirm_prompt", "is_destructive", "repeat_asked", "resume_asked", "walks_on"]

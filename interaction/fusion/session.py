@@ -553,7 +553,7 @@ def _reply(text: str) -> Optional[str]:
         return "help"
     if word in _DIALOGUE["repeat_words"]:
         return "repeat"
-    if word in _DIALOGUE["resume_words"]:
+    if word in _DIALOGUE["resume_words"] or word in _DIALOGUE["walk_on_words"]:
         return "resume"
     return None
 
@@ -566,6 +566,12 @@ def _cancel_stops(text: str) -> bool:
 def resume_asked(text: str) -> bool:
     """Whether ``text`` asks to carry on with the command a stop cut short (继续, 接着走)."""
     return _reply(text) == "resume"
+
+
+def walks_on(text: str) -> bool:
+    """Whether ``text`` (继续走, 别停继续走, 继续前进) is also a walk of its own: with nothing a stop cut
+    short, the walk it says (on the last walk's way, or ahead), not "nothing to resume"."""
+    return _REPLY_STRIP.sub("", text or "") in _DIALOGUE["walk_on_words"]
 
 
 def repeat_asked(text: str) -> bool:

@@ -132,6 +132,12 @@ def test_carry_on_after_a_stop_walks_the_rest(robot):
     assert ahead == pytest.approx(2.0, abs=0.12), (p0, p1)
     status, again = host.request("POST", "/api/commands", {"text": "继续", "robot": "sim-1"})
     assert status == 201 and again["status"] == "answered" and "没有被停下的指令" in again["reason"]
+    # 别停，继续走 with nothing cut short is a walk of its own, the last walk's way (ahead)
+    status, on = host.request("POST", "/api/commands", {"text": "别停，继续走", "robot": "sim-1"})
+    assert status == 201 and on["status"] == "queued", on
+    (walk,) = on["plan"]["actions"]
+    assert walk["type"] == "walk" and walk["heading_deg"] == 0 and walk["distance_m"] == pytest.approx(1.0)
+    assert host.wait_status(on["id"], timeout=60)["status"] == "done"
 
 
 def test_a_limb_nudged_moves_its_tool_tip_that_way(robot):
