@@ -22,13 +22,13 @@ IF_SEEN = re.compile(r"^(?P<pre>.*?),?" + _IF + r"(?P<where>(?!没|未)[^,就则
                      r"(?:了)?(?P<thing>[^,就则那便]{0,12}?)" + _THEN + r"(?P<then>[^,].*)$")
 # 发现可疑包裹后剪断电线, 看到危险品以后就把它放进防爆罐
 # (后退 after 就 is the order, not 后: 看见可疑人员就后退三米 looked for 可疑人员就)
-WHEN_SEEN = re.compile(r"^(?P<pre>.*?),?(?:发现|看到|看见|检测到|找到)(?:了)?(?P<thing>[^,后就]{1,12}?)"
-                       r"(?:以后|之后|后(?![退面方边])|的时候|时(?=,|立即|马上|立刻|就)),?"
+WHEN_SEEN = re.compile(r"^(?P<pre>.*?),?(?:发现|看到|看见|检测到|找到|寻找)(?:了)?(?P<thing>[^,后就]{1,12}?)"
+                       r"(?:以后|之后|(?<!然)后(?![退面方边])|的时候|时(?=,|立即|马上|立刻|就)),?"
                        r"(?:就|立即|马上|立刻)?(?P<then>[^,].*)$")
 # 有危险品的话就拿起来
 HAS_THEN = re.compile(r"^(?P<pre>.*?),?有(?P<thing>[^,]{1,12}?)的话,?(?:就)?(?P<then>[^,].*)$")
 # 看到包裹就拿起来, 发现可疑人员立即报告, 没发现人就回来: no 如果, the 就 (立即…) says it
-BARE_SEEN = re.compile(r"^(?P<pre>.*?),?(?P<neg>没有|没)?(?:发现|看到|看见|检测到|探测到|找到)(?:了)?"
+BARE_SEEN = re.compile(r"^(?P<pre>.*?),?(?P<neg>没有|没)?(?:发现|看到|看见|检测到|探测到|找到|寻找)(?:了)?"
                        r"(?P<thing>[^,就则那便]{1,12}?)(?:的话)?,?(?:就|则|便|(?=立即|马上|立刻))(?P<then>[^,].*)$")
 
 
@@ -118,8 +118,9 @@ def condition(text: str) -> Optional[Condition]:
         then = ""
     # (a room said bare, 如果a302没有人，就进去看看, is the room too)
     inside = re.fullmatch(r"(?:在|到)?(.+?)(?:里面|里|内|中)", where) or re.fullmatch(r"(?:在|到)?([a-z]\d{3})", where)
-    if inside:      # 如果a302里面没有人就进去检查: into a302
-        then = re.sub(r"^(?:走进去|进去|进入(?=$|,|然后|再|检查|看|查|观察|拿|找))", "进入" + inside.group(1), then)
+    if inside:      # 如果a302里面没有人就进去检查 (有人就停下，否则进去检查): into a302
+        into = r"^(?:走进去|进去|进入(?=$|,|然后|再|检查|看|查|观察|拿|找))"
+        then, otherwise = re.sub(into, "进入" + inside.group(1), then), re.sub(into, "进入" + inside.group(1), otherwise)
     return Condition(check=check, thing=thing, then=then, absent=bool(parts.get("neg")), otherwise=otherwise)
 
 

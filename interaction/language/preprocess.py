@@ -436,6 +436,10 @@ def _default_speed() -> int:
     return int(robot_data()["speed_mm_s"]["default"])
 
 
+# 一直走直到看到门, 走到看见门为止: up to the thing (a place named 看到门); the walk ends at it, a
+# little past where it first came into sight
+UNTIL_SEEN = re.compile(r"(?:一直)?((?:往|向|朝)(?:前|左|右|后))?(?:走|前进|行走)(?:,)?(?:直到|到|一直到)(?:能)?"
+                        r"(?:看到|看见|发现)([^,]{1,8}?)(?:为止|就停下?|再停下?|停下|时停下?)?(?=$|,)")
 # 剪一刀, 剪两刀: how many snips, not a thing named 刀 (剪刀 is the scissors)
 SNIPS = re.compile(r"(?<=剪)(?:[一两二三四五几]|一下)刀")
 # 去着火的地方, 去有危险品的地方: where the fire (the thing) is (a spot named 火的地方)
@@ -483,6 +487,7 @@ def normalise(text: str) -> str:
     t = collapse_ranges(t)
     t = t.lower().translate(_PUNCT_MAP)
     t = ORDINAL_STEP.sub("", LIST_MARK.sub(",", t))
+    t = UNTIL_SEEN.sub(lambda m: (m.group(1) or "") + "走到" + m.group(2), t)
     t = BEFORE_CLAUSE.sub("之前", AFTER_CLAUSE.sub("以后", t))
     # 挪一挪, 转一转, 看一看: a reduplicated verb is the verb done a little.
     t = re.sub(r"([\u4e00-\u9fff])一\1", r"\1", t)

@@ -933,3 +933,11 @@ def test_a_numbered_list_of_orders():
         assert [(a.verb, a.direction, a.distance) for a in parse(text).actions] == want, text
     assert parse("前进1.5米").actions[0].distance == {"m": 1.5}
     assert parse("去第三个房间").actions[0].target.name == "第三近处房间"
+
+
+def test_walking_until_a_thing_is_seen_walks_up_to_it():
+    """一直走直到看到门, 走到看见门为止: up to the thing (a place named 看到门 or 看见门为止)."""
+    for text, name, way in (("一直走直到看到门", "门", None), ("走到看见门为止", "门", None),
+                            ("向前走直到发现包裹就停下", "包裹", "forward"), ("一直往前走，直到看到电梯为止", "电梯", "forward")):
+        (a,) = parse(text).actions
+        assert (a.verb, a.target.name, a.direction) == ("Move", name, way), text

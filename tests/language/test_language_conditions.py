@@ -117,3 +117,16 @@ def test_going_in_when_a_room_said_bare_is_empty():
     c = condition("如果a302没有人，就进去看看")
     assert (c.absent, c.then) == (True, "进入a302看看")
     assert [(a.verb, a.target and a.target.name) for a in parse(c.then).actions][0] == ("MoveIn", "a302")
+
+
+def test_found_is_a_condition_and_otherwise_goes_into_the_room_said():
+    """找到电线后剪断它 (找到 is read as 寻找 before the look was looked for: it cut at once, found or
+    not); 如果a306有人就停下，否则进去检查 goes into a306 when nobody is there (进去 named no room);
+    寻找包裹然后拿起来 is no condition (the 后 of 然后 is no "after": a thing named 包裹然)."""
+    c = condition("找到电线后剪断它")
+    assert (c.thing, c.consequence()) == ("电线", "剪断电线")
+    c = condition("找到包裹就拿起来")
+    assert c.thing == "包裹" and not c.absent
+    c = condition("如果a306有人就停下，否则进去检查")
+    assert (c.then, c.otherwise) == ("停下", "进入a306检查")
+    assert condition("寻找包裹然后拿起来") is None and condition("发现包裹然后拿起来") is None
