@@ -440,6 +440,10 @@ def _default_speed() -> int:
 # little past where it first came into sight
 UNTIL_SEEN = re.compile(r"(?:一直)?((?:往|向|朝)(?:前|左|右|后))?(?:走|前进|行走)(?:,)?(?:直到|到|一直到)(?:能)?"
                         r"(?:看到|看见|发现)([^,]{1,8}?)(?:为止|就停下?|再停下?|停下|时停下?)?(?=$|,)")
+# 右臂往回收一点: drawn back (a limb moved, which way?); 左臂伸到最远: stretched out straight (to a thing
+# named 最远)
+DRAW_BACK = re.compile(r"(?:往回|向回)(?:收|缩)(?:回)?(?:来|去)?")
+FULL_REACH = re.compile(r"伸(?:到|至)(?:最远|最长|最大|底|头|尽头)|完全伸(?:出|开)(?:来)?|伸到不能再伸")
 # 剪一刀, 剪两刀: how many snips, not a thing named 刀 (剪刀 is the scissors)
 SNIPS = re.compile(r"(?<=剪)(?:[一两二三四五几]|一下)刀")
 # 去着火的地方, 去有危险品的地方: where the fire (the thing) is (a spot named 火的地方)
@@ -545,7 +549,7 @@ def normalise(text: str) -> str:
     t = FIND.sub("寻找", HEAD_LOOK.sub("", t))
     t = RESET.sub("收回窥镜,放下双臂,站起来", t)
     t = SPEED_SET.sub("速度设为", t)
-    t = SNIPS.sub("", t)
+    t = FULL_REACH.sub("伸直", DRAW_BACK.sub("收回", SNIPS.sub("", t)))
     t = THING_SPOT.sub(r"\1", FIRE_SPOT.sub("火焰", t))
     t = POINTED_AT.sub(lambda m: ("往" if m.group(1) else "") + (m.group(2) or "那个"), t)
     if NORMAL_SPEED.search(t) or NORMAL_PACE.search(t):

@@ -126,7 +126,12 @@ CASES = [
     ("去拿包裹", [{"verb": "Move", "target": "包裹"}, {"verb": "PickUp", "object": "包裹"}]),
     ("用左手去拿包裹", [{"verb": "Move", "target": "包裹"}, {"verb": "PickUp", "use": "left_limb", "object": "包裹"}]),
     ("过去剪断电线", [{"verb": "Move", "target": "电线"}, {"verb": "Cut", "object": "电线"}]),
-    ("左臂往下放一点", [{"verb": "PutDown", "use": "left_limb"}]),
+    ("左臂往下放一点", [{"verb": "PutDown", "use": "left_limb", "distance": {"amount": "little"}}]),
+    # 放低一点 / 抬高一点 were verb words that kept no 一点: the arm lowered all the way
+    ("把左臂放低一点", [{"verb": "PutDown", "use": "left_limb", "distance": {"amount": "little"}}]),
+    ("机身抬高一点", [{"verb": "PutUp", "use": "body", "distance": {"amount": "little"}}]),
+    ("右臂往回收一点", [{"verb": "TakeBack", "use": "right_limb", "distance": {"amount": "little"}}]),   # a Move asking which way
+    ("左臂伸到最远", [{"verb": "Stretch", "use": "left_limb"}]),                   # to a thing named 最远
     ("剪断左边那根红色的电线", [{"verb": "Cut", "object": "电线"}]),      # its side said: nothing to point
     ("等我一下", [{"verb": "Keep"}]),
     ("保持这个姿势十秒", [{"verb": "Keep", "duration_s": 10}]),

@@ -556,6 +556,9 @@ def test_a_limb_moved_a_way_moves_its_tool_tip_from_where_it_is(world):
     assert plan(parse("左臂放低五厘米").to_json(), None, world).actions == []     # down already: not lifted
     got = actions(parse("抬起左臂然后放低五厘米").to_json(), None, world)
     assert got[-1]["type"] == "limb_reach" and got[-1]["z"] == pytest.approx(-0.05)
+    # 放低一点 lowers the lifted arm a little (it was lowered all the way, the gait changed back)
+    (r,) = actions(parse("把右臂放低一点").to_json(), lifted, world)
+    assert (r["type"], r["limb"], r["z"]) == ("limb_reach", "right_limb", pytest.approx(-0.01))
     with pytest.raises(PlanningError) as e:
         plan(cmd(act("MoveIn", use="right_limb", target=place("a306", relation="into"))), None, world)
     assert e.value.reason == "bad_use" and "手臂请说抬起、放下或伸出" in e.value.zh
