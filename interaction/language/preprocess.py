@@ -440,6 +440,13 @@ def _default_speed() -> int:
 # little past where it first came into sight
 UNTIL_SEEN = re.compile(r"(?:一直)?((?:往|向|朝)(?:前|左|右|后))?(?:走|前进|行走)(?:,)?(?:直到|到|一直到)(?:能)?"
                         r"(?:看到|看见|发现)([^,]{1,8}?)(?:为止|就停下?|再停下?|停下|时停下?)?(?=$|,)")
+# 那是什么, 有几个危险品, 包裹是什么颜色: a look (no action); 那 is the pointing's (这是什么 stays
+# small talk, as the corpus has it)
+WHAT_THERE = re.compile(r"^(?:那|那个|那边|那里|那儿)(?:的)?(?:是|有)(?:什么|啥)(?:东西)?(?:呀|啊|呢)?,?$")
+HOW_MANY = re.compile(r"^(?:数一下|数数|数一数|统计一下)?(?:这里|那里|前面|周围)?(?:一共|总共)?有(?:几个|多少个|几|多少)"
+                      r"(?:个)?([^,]{1,8}?)(?:呀|啊|呢)?,?$|^(?:数一下|数数|数一数)(?:有)?(?:几个|多少个)([^,]{1,8}?),?$")
+WHAT_COLOUR = re.compile(r"^([^,]{1,8}?)(?:是什么颜色(?:的)?|是(?:红|蓝|绿|黄|黑|白|灰)色的吗|是不是(?:红|蓝|绿|黄|黑|白|灰)色的),?$")
+_COUNTED_NOT_THINGS = ("米", "度", "秒", "分钟", "步", "电", "时间", "距离", "速度")
 # 右臂往回收一点: drawn back (a limb moved, which way?); 左臂伸到最远: stretched out straight (to a thing
 # named 最远)
 DRAW_BACK = re.compile(r"(?:往回|向回)(?:收|缩)(?:回)?(?:来|去)?")
@@ -549,6 +556,10 @@ def normalise(text: str) -> str:
     t = FIND.sub("寻找", HEAD_LOOK.sub("", t))
     t = RESET.sub("收回窥镜,放下双臂,站起来", t)
     t = SPEED_SET.sub("速度设为", t)
+    t = WHAT_THERE.sub("看看那边", t)
+    t = WHAT_COLOUR.sub(r"看看\1", HOW_MANY.sub(
+        lambda m: m.group(0) if (m.group(1) or m.group(2)).endswith(_COUNTED_NOT_THINGS)
+        else "看看有没有" + (m.group(1) or m.group(2)), t))
     t = FULL_REACH.sub("伸直", DRAW_BACK.sub("收回", SNIPS.sub("", t)))
     t = THING_SPOT.sub(r"\1", FIRE_SPOT.sub("火焰", t))
     t = POINTED_AT.sub(lambda m: ("往" if m.group(1) else "") + (m.group(2) or "那个"), t)

@@ -942,3 +942,14 @@ def test_walking_until_a_thing_is_seen_walks_up_to_it():
                             ("向前走直到发现包裹就停下", "包裹", "forward"), ("一直往前走，直到看到电梯为止", "电梯", "forward")):
         (a,) = parse(text).actions
         assert (a.verb, a.target.name, a.direction) == ("Move", name, way), text
+
+
+def test_what_is_there_how_many_and_what_colour_are_looks():
+    """那是什么 (with a pointing), 有几个危险品, 包裹是什么颜色: a look (they were no action); 这是什么
+    stays small talk, as the corpus has it, and 有多少米 is no thing to count."""
+    cmd = parse("那是什么？")
+    assert [a.verb for a in cmd.actions] == ["Observe"] and cmd.needs == ["direction"]
+    for text, thing in (("有几个危险品", "危险品"), ("数一下有几个人", "人"), ("一共有多少个包裹", "包裹"),
+                        ("包裹是什么颜色", "包裹"), ("电线是红色的吗", "电线")):
+        assert [(a.verb, a.object.name) for a in parse(text).actions] == [("Observe", thing)], text
+    assert parse("这是什么").error == "no_action" and parse("有多少米").error == "no_action"
