@@ -22,6 +22,8 @@ HAN = re.compile(r"[\u3400-\u9fff]")
 _CN_DIGITS = {c: str(i) for i, c in enumerate("零一二三四五六七八九")}
 _CN_DIGITS["〇"] = "0"
 ROOM_LETTER_DIGITS = re.compile(r"(?<![a-z])([a-z]) ?([零〇一二三四五六七八九]{3,4})(?![十百千万点])")
+# a3o6, a3O6: a typed room code with the letter o for a zero
+ROOM_LETTER_O = re.compile(r"(?<![a-z])([a-z])(?=[0-9o]{3}(?![0-9a-z]))([0-9]*o[0-9o]*)")
 ROOM_DIGITS_WORD = re.compile(r"([零〇一二三四五六七八九]{3,4})(号房间|号房|号室|房间|室)")
 
 
@@ -504,6 +506,8 @@ def normalise(text: str) -> str:
     t = re.sub(r"([\u4e00-\u9fff])一\1", r"\1", t)
     # a三零六, 五零二房间: ASR spells room digits out; a room code has them as digits.
     t = ROOM_LETTER_DIGITS.sub(lambda m: m.group(1) + _digits(m.group(2)), t)
+    t = ROOM_LETTER_O.sub(lambda m: m.group(1) + m.group(2).replace("o", "0")
+                          if sum(c.isdigit() for c in m.group(2)) >= 2 else m.group(0), t)
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = ROOM_RANGE.sub(_room_range, t)
     t = ROOM_AFTER_VERB.sub(_room_after_verb, t)

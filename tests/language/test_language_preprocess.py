@@ -29,3 +29,9 @@ def test_user_dictionary_keeps_lexicon_words_whole():
     assert "窥镜" in words and "伸进" in words and "门缝" in words
     words = [w for w, _, _, _ in PRE(Utterance("把新主楼a306房间里的危险品放进防爆罐")).tokens]
     assert "新主楼" in words and "防爆罐" in words and "危险品" in words
+
+
+def test_a_typed_room_code_with_the_letter_o_for_a_zero():
+    """去a3O6 asked which way (no room a3o6); two digits with it make it a room code, zoo1 stays."""
+    assert normalise("去a3O6") == "去a306" and normalise("去a5o1然后左转") == "去a501然后左转"
+    assert normalise("去zoo1") == "去zoo1" and normalise("foo") == "foo"
