@@ -449,6 +449,9 @@ HOW_MANY = re.compile(r"^(?:数一下|数数|数一数|统计一下)?(?:这里|�
                       r"(?:个)?([^,]{1,8}?)(?:呀|啊|呢)?,?$|^(?:数一下|数数|数一数)(?:有)?(?:几个|多少个)([^,]{1,8}?),?$")
 WHAT_COLOUR = re.compile(r"^([^,]{1,8}?)(?:是什么颜色(?:的)?|是(?:红|蓝|绿|黄|黑|白|灰)色的吗|是不是(?:红|蓝|绿|黄|黑|白|灰)色的),?$")
 _COUNTED_NOT_THINGS = ("米", "度", "秒", "分钟", "步", "电", "时间", "距离", "速度")
+# 不是左转是右转, 不是a306而是a307, 不要左转，要右转: what is said after the correction alone (it
+# turned left, then right)
+NOT_BUT = re.compile(r"(?:^|(?<=,))(?:不是|不要)([^,是要]{1,15}?),?(?:而是|是|而|要)(?=[^,])")
 # 右臂往回收一点: drawn back (a limb moved, which way?); 左臂伸到最远: stretched out straight (to a thing
 # named 最远)
 DRAW_BACK = re.compile(r"(?:往回|向回)(?:收|缩)(?:回)?(?:来|去)?")
@@ -560,7 +563,7 @@ def normalise(text: str) -> str:
     t = FIND.sub("寻找", HEAD_LOOK.sub("", t))
     t = RESET.sub("收回窥镜,放下双臂,站起来", t)
     t = SPEED_SET.sub("速度设为", t)
-    t = WHAT_THERE.sub("看看那边", t)
+    t = WHAT_THERE.sub("看看那边", NOT_BUT.sub("", t))
     t = WHAT_COLOUR.sub(r"看看\1", HOW_MANY.sub(
         lambda m: m.group(0) if (m.group(1) or m.group(2)).endswith(_COUNTED_NOT_THINGS)
         else "看看有没有" + (m.group(1) or m.group(2)), t))

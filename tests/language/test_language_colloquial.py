@@ -953,3 +953,11 @@ def test_what_is_there_how_many_and_what_colour_are_looks():
                         ("包裹是什么颜色", "包裹"), ("电线是红色的吗", "电线")):
         assert [(a.verb, a.object.name) for a in parse(text).actions] == [("Observe", thing)], text
     assert parse("这是什么").error == "no_action" and parse("有多少米").error == "no_action"
+
+
+def test_not_this_but_that_is_that_alone():
+    """不是左转是右转 turned left, then right; 不是去a306而是去a307 went to both."""
+    for text, want in (("不是左转是右转", [("Turn", "right")]), ("不要左转，要右转", [("Turn", "right")]),
+                       ("前进两米，不是左转是右转", [("Move", "forward"), ("Turn", "right")])):
+        assert [(a.verb, a.direction) for a in parse(text).actions] == want, text
+    assert [a.target.name for a in parse("不是去a306而是去a307").actions] == ["a307"]
