@@ -177,6 +177,8 @@ _PATTERNS: list[tuple[str, re.Pattern]] = [
     ("leg_ord", re.compile(f"第(?P<n>{NUM})(?:条|只|号)?(?:腿|足|肢|脚)")),
     ("turns", re.compile(f"(?P<n>{MEASURE}|一个)(?P<half>个半|半)?(?P<u>圈)")),
     ("angle", re.compile(f"(?P<n>{MEASURE})(?P<u>度|°)")),
+    # 1分30秒, 两分钟三十秒, 一分零五秒: minutes and seconds, one time (it was the seconds alone)
+    ("min_sec", re.compile(f"(?P<n>{MEASURE})(?:个)?(?:分钟|分)(?:零)?(?P<sec>{MEASURE})(?:秒钟|秒)")),
     ("minutes_half", re.compile(f"(?P<n>{MEASURE})(?:个)?分半(?:钟)?")),
     ("minutes_more", re.compile(f"(?P<n>{MEASURE})(?:个)?分多钟")),
     ("time", re.compile(f"(?P<n>{MEASURE})(?:个)?多?(?P<half>半)?(?P<u>{_TIME_RE})(?P<half2>半)?")),
@@ -239,6 +241,9 @@ def _to_quantity(kind: str, m: re.Match) -> Optional[Quantity]:
         return Quantity(s, e, "ang", clean(v * 360))
     if kind == "angle":
         return Quantity(s, e, "ang", clean(v))
+    if kind == "min_sec":
+        sec = parse_measure(m.group("sec"))
+        return Quantity(s, e, "t", clean(v * 60 + sec)) if sec is not None and 0 <= sec < 60 else None
     if kind == "minutes_half":
         return Quantity(s, e, "t", clean((v + 0.5) * 60))
     if kind == "minutes_more":

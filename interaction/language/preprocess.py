@@ -452,6 +452,8 @@ _COUNTED_NOT_THINGS = ("米", "度", "秒", "分钟", "步", "电", "时间", "�
 # 不是左转是右转, 不是a306而是a307, 不要左转，要右转: what is said after the correction alone (it
 # turned left, then right)
 NOT_BUT = re.compile(r"(?:^|(?<=,))(?:不是|不要)([^,是要]{1,15}?),?(?:而是|是|而|要)(?=[^,])")
+# 等我回来, 等到我过来: a wait (回来 was the robot's, a step back)
+WAIT_MY_RETURN = re.compile(r"等(?:到|着)?我(?:回来|过来|来|到了|回去)")
 # 右臂往回收一点: drawn back (a limb moved, which way?); 左臂伸到最远: stretched out straight (to a thing
 # named 最远)
 DRAW_BACK = re.compile(r"(?:往回|向回)(?:收|缩)(?:回)?(?:来|去)?")
@@ -564,6 +566,7 @@ def normalise(text: str) -> str:
     t = RESET.sub("收回窥镜,放下双臂,站起来", t)
     t = SPEED_SET.sub("速度设为", t)
     t = WHAT_THERE.sub("看看那边", NOT_BUT.sub("", t))
+    t = WAIT_MY_RETURN.sub("等待", t)
     t = WHAT_COLOUR.sub(r"看看\1", HOW_MANY.sub(
         lambda m: m.group(0) if (m.group(1) or m.group(2)).endswith(_COUNTED_NOT_THINGS)
         else "看看有没有" + (m.group(1) or m.group(2)), t))

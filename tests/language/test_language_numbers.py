@@ -153,6 +153,14 @@ def test_the_normal_speed_half_and_double_and_a_walk_per_second():
     assert (a.speed, a.distance) == ({"mm_s": 100}, {"m": 3})
 
 
+def test_minutes_and_seconds_are_one_time():
+    """等待1分30秒 waited 30 s (the minutes were lost)."""
+    from interaction.language import parse
+
+    for text, s in (("等待1分30秒", 90), ("等两分钟三十秒", 150), ("等一分零五秒", 65), ("等一分半钟", 90)):
+        assert [a.duration_s for a in parse(text).actions] == [s], text
+
+
 def test_a_bare_number_elsewhere_is_no_speed():
     assert [(q.cls, q.value) for q in find_quantities("降低到十厘米")] == [("dis", {"m": 0.1})]
     assert [q.cls for q in find_quantities("降到一楼")] == ["dis_s"]
