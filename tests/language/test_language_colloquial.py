@@ -961,6 +961,9 @@ def test_not_this_but_that_is_that_alone():
                        ("前进两米，不是左转是右转", [("Move", "forward"), ("Turn", "right")])):
         assert [(a.verb, a.direction) for a in parse(text).actions] == want, text
     assert [a.target.name for a in parse("不是去a306而是去a307").actions] == ["a307"]
-    # 等我回来: a wait (it was a wait, then a step back, 回来 read as the robot's)
+
+
+def test_wait_till_i_come_back_is_a_wait():
+    """等我回来: a wait (it was a wait, then a step back, 回来 read as the robot's)."""
     assert [a.verb for a in parse("等到我回来").actions] == ["Keep"]
     assert [a.verb for a in parse("在这里等我回来").actions] == ["Keep"]
