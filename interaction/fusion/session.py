@@ -243,7 +243,7 @@ class InteractionSession:
         if reply == "repeat":
             return events + self._act("repeat", "speech")
         if reply == "resume":       # 继续: the host knows what the stop cut short, and plans the rest
-            return events + [self._event("resume", _MSG["resume"], source="speech")]
+            return events + [self._event("resume", _MSG["walk_on" if walks_on(text) else "resume"], source="speech")]
         asked = "where_query" if _language().where_query(text) else \
             "status_query" if _language().status_query(text) else None
         if asked:
