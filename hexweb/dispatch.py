@@ -543,7 +543,8 @@ async def record_rejection(robot_id: str, command: Command, reason: str, *, sour
     return record
 
 
-_WALKS = ("Move", "MoveIn", "MoveBack", "Leave")
+# what 继续走 does not carry on with: the hands' work (a cut, a grip), which 继续 (继续执行) resumes
+_HANDS_WORK = ("PickUp", "Take", "TakeOut", "Cut", "Clamp", "Loosen", "PutDown", "PutUp", "Stretch", "TakeBack")
 
 
 async def resume(robot_id: str, text: str, *, source: str = "text", mode: str = "combined",
@@ -551,12 +552,12 @@ async def resume(robot_id: str, text: str, *, source: str = "text", mode: str = 
     """继续: the robot's last command (not an immediate one: a stop, a speed change) when a stop or
     a pre-emption cut it short, planned again from where the robot is now for what it had not
     done (``_stopped_remainder``); with none, an answer that there is nothing to resume. 继续走 (``walks_on``)
-    carries on only with a walk cut short; with none, it is the walk it says (the last walk's way,
-    as 再走 is; 继续前进 ahead)."""
+    carries on only with walks and looks cut short (a round of the rooms), not with the hands' work;
+    with none, it is the walk it says (the last walk's way, as 再走 is; 继续前进 ahead)."""
     from interaction.fusion import walks_on
 
     rest = await _stopped_remainder(robot_id)
-    if walks_on(text) and (rest is None or any(a.verb not in _WALKS for a in rest.actions)):
+    if walks_on(text) and (rest is None or any(a.verb in _HANDS_WORK for a in rest.actions)):
         # 继续走 with no walk cut short (nothing, or a cut): the walk it says
         command = await run_cpu(understand, text, await recall(robot_id))
         return await submit_command(robot_id, command, text=text, source=source, mode=mode, transcript=transcript)
