@@ -189,3 +189,25 @@ def test_a_thing_taken_in_one_command_is_put_back_in_the_next(indoor):
     rec, tel = run("拿起可疑包裹")
     assert tel["holding"] == "可疑包裹"
     assert math.hypot(tel["pose"]["x"] - m["to"]["x"], tel["pose"]["y"] - m["to"]["y"]) < 0.8
+
+
+def test_walk_on_after_a_round_of_the_rooms_was_stopped_carries_the_round_on(indoor):
+    """检查所有房间, stopped on the way to the first room, then 继续走: the rooms not yet looked into,
+    planned again from where the robot stopped (it walked a metre)."""
+    host = indoor
+    status, rec = host.request("POST", "/api/commands", {"text": "检查所有房间", "robot": "indoor-1"})
+    assert status == 201 and rec["status"] == "queued", rec
+    looks = sum(a["type"] == "observe" for a in rec["plan"]["actions"])
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        _, now = host.request("GET", f"/api/commands/{rec['id']}")
+        if now["actions"][0]["status"] == "running":
+            break
+        time.sleep(0.1)
+    host.request("POST", "/api/robots/indoor-1/stop")
+    assert host.wait_status(rec["id"], timeout=60)["status"] == "cancelled"
+    status, on = host.request("POST", "/api/commands", {"text": "继续走", "robot": "indoor-1"})
+    assert status == 201 and on["status"] == "queued", on
+    assert sum(a["type"] == "observe" for a in on["plan"]["actions"]) == looks
+    host.request("POST", "/api/robots/indoor-1/stop")
+    assert host.wait_status(on["id"], timeout=60)["status"] == "cancelled"
