@@ -433,6 +433,15 @@ HALF_PACE = re.compile(r"(?:用|以)(?:原来的)?一半(?:的)?速度")
 PER_SECOND_WALK = re.compile(r"(?<![米分厘毫\d.])每秒(?:钟)?(走|前进|移动|行走)([\d.]+|[一二两三四五六七八九十百点半]+)(米|厘米|毫米|公分)")
 
 
+# 换回原来的步态, 恢复默认步态: the gait the robot walks in by default (回 was a walk back)
+GAIT_BACK = re.compile(r"(?:换回|恢复|回到|改回|切回|调回|变回)(?:到|成|为)?(?:原来|默认|正常|平常|之前|以前|最初|初始)(?:的)?(?:步态|走法)")
+
+
+def _default_gait() -> str:
+    from planning.tasks.robot import robot_data
+    return str(robot_data()["preferred_gait"])
+
+
 def _default_speed() -> int:
     from planning.tasks.robot import robot_data
     return int(robot_data()["speed_mm_s"]["default"])
@@ -573,6 +582,7 @@ def normalise(text: str) -> str:
     t = FULL_REACH.sub("伸直", DRAW_BACK.sub("收回", SNIPS.sub("", t)))
     t = THING_SPOT.sub(r"\1", FIRE_SPOT.sub("火焰", t))
     t = POINTED_AT.sub(lambda m: ("往" if m.group(1) else "") + (m.group(2) or "那个"), t)
+    t = GAIT_BACK.sub(lambda m: f"切换到{_default_gait()}步态", t)
     if NORMAL_SPEED.search(t) or NORMAL_PACE.search(t):
         t = NORMAL_SPEED.sub(f"速度设为每秒{_default_speed()}毫米", t)
         t = NORMAL_PACE.sub(f"以每秒{_default_speed()}毫米的速度", t)

@@ -191,8 +191,10 @@ def test_the_probe_rod_is_the_speculum():
 
 
 def test_gaits_by_what_they_are_for():
-    """稳定步态, 最稳的步态 (the wave gait, 1+5) and 快速步态 (the tripod, 3+3): 切换到稳定步态 was no order."""
-    for text, gait in (("切换到稳定步态", "1+5"), ("换成快速步态", "3+3"), ("用最稳的步态前进", "1+5")):
+    """稳定步态, 最稳的步态 (the wave gait, 1+5) and 快速步态 (the tripod, 3+3): 切换到稳定步态 was no order;
+    换回原来的步态 is the robot's own gait (a walk back, asking which way)."""
+    for text, gait in (("切换到稳定步态", "1+5"), ("换成快速步态", "3+3"), ("用最稳的步态前进", "1+5"),
+                       ("换回原来的步态", "3+3"), ("恢复默认步态", "3+3")):
         assert [a.gait for a in parse(text).actions] == [gait], text
     assert parse("快速前进").actions[0].speed == {"level": "fast"}
 
