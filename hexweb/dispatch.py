@@ -52,7 +52,7 @@ def understand(text: str, memory: dict | None = None) -> Command:
             # 再转一点 after 左转三十度: left again; 转回来: right as far
             last = Command.from_json(memory["last"])
             command = same_way(command, last) or turn_back(command, last) or command
-        return either_way(command) or command
+        return either_way(command) or facing(command) or command
     except Exception:  # the parser promises never to raise; if it does, the input is refused, not the host
         log.exception("parse failed for %r", text[:80])
         return Command(text=text, error="no_action")
@@ -71,6 +71,21 @@ def either_way(command: Command) -> Command | None:
         return None
     return dataclasses.replace(command, actions=[dataclasses.replace(a, direction="left") if a in missing else a
                                                  for a in command.actions], needs=[])
+
+
+def facing(command: Command) -> Command | None:
+    """``command`` asking nothing, when all it asks a way for is a turn to a thing or a place
+    (转向包裹, 面向门口, 朝向a306): the planner turns to face it from where the robot is
+    (planning.tasks.facts.face_targets). None otherwise. (The Command contract has such a turn
+    ask for its direction; this is the host's reading of it, as ``either_way`` is.)"""
+    if command.needs != ["direction"] or command.deixis is not None:
+        return None
+    missing = [a for a in command.actions if a.direction is None and a.verb in ("Turn", "Move", "MoveIn")
+               and not (a.verb != "Turn" and (a.target or a.distance))]
+    if not missing or any(a.verb != "Turn" or a.target is None or not a.target.name or a.angle_deg
+                          for a in missing):
+        return None
+    return dataclasses.replace(command, needs=[])
 
 
 def make_plan(command_json: dict, state: dict | None) -> tuple[dict | None, str | None]:

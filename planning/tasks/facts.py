@@ -201,6 +201,63 @@ def come_back(actions: list[dict[str, Any]]) -> list[dict[str, Any]]:
     return out
 
 
+# what may come before a 转向包裹 in the Command: nothing that takes the robot elsewhere
+_STAYS = ("Keep", "Change", "IncreaseSpeed", "IncreaseSpeedTo", "ReduceSpeed", "ReduceSpeedTo", "Stop",
+          "PutUp", "PutDown", "Stretch", "TakeBack", "Loosen", "Observe")
+FACED_M = 0.05       # a thing nearer than this to the robot's centre has no bearing to face
+
+
+def face_targets(actions: list[dict[str, Any]], origin: list[int], wv: Any,
+                 state: dict[str, Any]) -> tuple[list[dict[str, Any]], list[int]]:
+    """转向包裹, 面向门口, 朝向a306 (a Turn to a thing or a place, with no way or angle: the host reads
+    it so, dispatch.facing): the turn that faces it, from where the robot stands and the turns
+    said before it; one already faced (within a degree) is dropped. After a walk, or an action
+    that goes up to a thing, where the robot will stand is not known here: refused, to be said
+    on its own."""
+    if not any(a["verb"] == "Turn" and a.get("target") and not a.get("direction") for a in actions):
+        return actions, origin
+    x, y = float(state["pose"]["x"]), float(state["pose"]["y"])
+    yaw, floor, moved = float(state["pose"]["yaw"]), state.get("floor"), False
+    out: list[dict[str, Any]] = []
+    kept: list[int] = []
+    for a, i in zip(actions, origin):
+        tgt = a.get("target") or {}
+        if a["verb"] == "Turn" and tgt.get("name") and not a.get("direction"):
+            name = tgt["name"]
+            if moved:
+                raise PlanningError("turn_target", f"Turn (action {i + 1}): facing {name} after a walk: say it on its "
+                                    f"own once the robot is there", i,
+                                    zh=f"{zh_step('Turn', i)}：走动之后再转向{name}，请到了以后单独说（转向{name}）")
+            at = None
+            if wv is not None and tgt.get("kind") == "object":
+                things = [o for o in wv.objects() if names_thing(name, o) and o.get("floor") == floor]
+                near = min(things, key=lambda o: math.hypot(o["x"] - x, o["y"] - y), default=None)
+                at = (near["x"], near["y"]) if near is not None else None
+            elif wv is not None:
+                loc = wv.location(wv.canonical(name), floor)
+                at = (loc.x, loc.y) if loc is not None and loc.floor == floor else None
+            if at is None:
+                raise PlanningError("object_not_found", f"Turn (action {i + 1}): object not found: {name}", i,
+                                    zh=f"{zh_step('Turn', i)}：{zh_reason('object_not_found', [name])}")
+            if math.hypot(at[0] - x, at[1] - y) < FACED_M:
+                continue
+            rel = (math.degrees(math.atan2(at[1] - y, at[0] - x)) - yaw + 180.0) % 360.0 - 180.0
+            if abs(rel) < 1.0:
+                continue            # faced already
+            a = {**a, "target": None, "direction": "left" if rel > 0 else "right", "angle_deg": round(abs(rel), 1)}
+        if a["verb"] == "Turn" and a.get("direction") in ("left", "right") and a.get("use") != "body":
+            turned = a.get("angle_deg") or float(robot_data()["default_turn_deg"])
+            yaw += turned if a["direction"] == "left" else -turned
+        elif a["verb"] == "TurnAround":
+            yaw += 180.0
+        elif a["verb"] not in _STAYS or (a.get("target") and a["verb"] != "Turn") or \
+                (a.get("object") and a["verb"] not in ("Observe", "PutDown")):
+            moved = True
+        out.append(a)
+        kept.append(i)
+    return out, kept
+
+
 def timed_turns(actions: list[dict[str, Any]], state: dict[str, Any]) -> list[dict[str, Any]]:
     """左转五秒: a turn that way for a time, with no angle, turns as far as the gait turns in that
     time (it turned the default 90°), at most one whole turn. The gait is the last one the

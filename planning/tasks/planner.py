@@ -11,6 +11,7 @@ from clingo import Function, String, Symbol
 from .errors import PlanningError, zh_reason, zh_step
 from .facts import (ENTRANCE_WORDS, V2_VERBS, Scene, along_the_way, away_from_things, back_to_the_start,
                     carry_to_places, come_back, command_actions, command_facts, concerns, each_thing, every_room,
+                    face_targets,
                     horizon_hint, limb_nudges, names_thing, needs_world, place_targets, previous_known, put_back, robot_facts, split_joined_places,
                     split_joined_things, state_facts, timed_pauses, timed_turns, world_facts)
 from .model import Plan, PlannedAction
@@ -152,6 +153,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     actions = put_back(actions, scene.world)
     actions, origin = carry_to_places(actions, origin, scene.world, st.get("holding"))
     actions, origin = timed_pauses(actions, origin)
+    actions, origin = face_targets(actions, origin, scene.world, st)
     actions = timed_turns(actions, st)
     actions = back_to_the_start(actions, scene.world)
     previous_known(actions, origin, scene.world, st)

@@ -1649,3 +1649,32 @@ def test_a_thing_the_robot_moved_is_looked_for_where_it_left_it(world):
         with pytest.raises(PlanningError) as e:
             plan(parse("拿起可疑包裹").to_json(), bad, world)
         assert e.value.reason == "bad_state"
+
+
+def test_a_turn_to_a_thing_or_a_place_faces_it(world):
+    """转向包裹, 面向a306 (the host drops the way the Command asks for, dispatch.facing): the turn
+    that faces the nearest such thing on the floor, or the place, from where the robot stands and
+    the turns said before it; after a walk it is refused (where the robot stands then is not known
+    here), and so is a thing the world has not."""
+    from interaction.language import parse
+
+    def facing(text, state=None):
+        said = parse(text).to_json()
+        assert "direction" in said["needs"], text          # the contract asks; the host reads it so
+        return {**said, "needs": []}
+
+    start = {"pose": {"x": 7.0, "y": 8.0, "z": 0.0, "yaw": 0.0}, "floor": 3}
+    parcel = next(o for o in world.objects if o["name"] == "可疑包裹" and o["floor"] == 3)
+    bearing = math.degrees(math.atan2(parcel["y"] - 8.0, parcel["x"] - 7.0))
+    (turn,) = actions(facing("转向包裹"), start, world)
+    assert turn["type"] == "turn" and turn["angle_deg"] == pytest.approx(bearing, abs=0.1)
+    # the yaw the turns before it leave: 90° to the left first, then back right to the parcel
+    got = actions(facing("左转90度然后转向包裹"), start, world)
+    assert [g["angle_deg"] for g in got] == [pytest.approx(90.0), pytest.approx(bearing - 90.0, abs=0.1)]
+    room = world.place("a306").locations[0]
+    (turn,) = actions(facing("面向a306"), {**start, "pose": {**start["pose"], "yaw": 90.0}}, world)
+    assert turn["angle_deg"] == pytest.approx(math.degrees(math.atan2(room.y - 8.0, room.x - 7.0)) - 90.0, abs=0.1)
+    for text, reason in (("去a306然后转向包裹", "turn_target"), ("转向火星", "object_not_found")):
+        with pytest.raises(PlanningError) as e:
+            plan(facing(text), start, world)
+        assert e.value.reason == reason, text
