@@ -207,14 +207,23 @@ _STAYS = ("Keep", "Change", "IncreaseSpeed", "IncreaseSpeedTo", "ReduceSpeed", "
 FACED_M = 0.05       # a thing nearer than this to the robot's centre has no bearing to face
 
 
+def _faces(a: dict[str, Any]) -> bool:
+    """A Turn to a thing or a place, with no angle: 转向包裹 (no way), 转向那个包裹 while pointing right
+    (the pointing's way, on the thing too)."""
+    tgt = a.get("target") or {}
+    return a["verb"] == "Turn" and bool(tgt.get("name")) and not a.get("angle_deg") and \
+        (not a.get("direction") or a.get("direction") == tgt.get("dir"))
+
+
 def face_targets(actions: list[dict[str, Any]], origin: list[int], wv: Any,
                  state: dict[str, Any]) -> tuple[list[dict[str, Any]], list[int]]:
     """转向包裹, 面向门口, 朝向a306 (a Turn to a thing or a place, with no way or angle: the host reads
-    it so, dispatch.facing): the turn that faces it, from where the robot stands and the turns
-    said before it; one already faced (within a degree) is dropped. After a walk, or an action
+    it so, dispatch.facing; 转向那个包裹 while pointing right: the nearest on that side): the turn
+    that faces it, from where the robot stands and the turns said before it; one already faced
+    (within a degree) is dropped. After a walk, or an action
     that goes up to a thing, where the robot will stand is not known here: refused, to be said
     on its own."""
-    if not any(a["verb"] == "Turn" and a.get("target") and not a.get("direction") for a in actions):
+    if not any(_faces(a) for a in actions):
         return actions, origin
     x, y = float(state["pose"]["x"]), float(state["pose"]["y"])
     yaw, floor, moved = float(state["pose"]["yaw"]), state.get("floor"), False
@@ -222,23 +231,27 @@ def face_targets(actions: list[dict[str, Any]], origin: list[int], wv: Any,
     kept: list[int] = []
     for a, i in zip(actions, origin):
         tgt = a.get("target") or {}
-        if a["verb"] == "Turn" and tgt.get("name") and not a.get("direction"):
-            name = tgt["name"]
+        if _faces(a):
+            name, side = tgt["name"], tgt.get("dir")
             if moved:
                 raise PlanningError("turn_target", f"Turn (action {i + 1}): facing {name} after a walk: say it on its "
                                     f"own once the robot is there", i,
                                     zh=f"{zh_step('Turn', i)}：走动之后再转向{name}，请到了以后单独说（转向{name}）")
             at = None
             if wv is not None and tgt.get("kind") == "object":
-                things = [o for o in wv.objects() if names_thing(name, o) and o.get("floor") == floor]
+                here = {"pose": {"x": x, "y": y, "yaw": yaw}}
+                things = [o for o in wv.objects() if names_thing(name, o) and o.get("floor") == floor
+                          and (not side or side in _sides(_bearing(here, o["x"], o["y"])[1]))]
                 near = min(things, key=lambda o: math.hypot(o["x"] - x, o["y"] - y), default=None)
                 at = (near["x"], near["y"]) if near is not None else None
             elif wv is not None:
                 loc = wv.location(wv.canonical(name), floor)
                 at = (loc.x, loc.y) if loc is not None and loc.floor == floor else None
             if at is None:
-                raise PlanningError("object_not_found", f"Turn (action {i + 1}): object not found: {name}", i,
-                                    zh=f"{zh_step('Turn', i)}：{zh_reason('object_not_found', [name])}")
+                raise PlanningError("object_not_found", f"Turn (action {i + 1}): object not found: {name}"
+                                    + (f" on the {side}" if side else ""), i,
+                                    zh=f"{zh_step('Turn', i)}：" + (f"{zh_word(side)}没有{name}" if side else
+                                                                   zh_reason('object_not_found', [name])))
             if math.hypot(at[0] - x, at[1] - y) < FACED_M:
                 continue
             rel = (math.degrees(math.atan2(at[1] - y, at[0] - x)) - yaw + 180.0) % 360.0 - 180.0

@@ -1674,6 +1674,14 @@ def test_a_turn_to_a_thing_or_a_place_faces_it(world):
     room = world.place("a306").locations[0]
     (turn,) = actions(facing("面向a306"), {**start, "pose": {**start["pose"], "yaw": 90.0}}, world)
     assert turn["angle_deg"] == pytest.approx(math.degrees(math.atan2(room.y - 8.0, room.x - 7.0)) - 90.0, abs=0.1)
+    # 转向那个包裹 while pointing: the nearest on that side (the parcel is on the left)
+    from interaction.fusion import fuse
+
+    (turn,) = actions(fuse(parse("转向那个包裹"), "1Left").to_json(), start, world)
+    assert turn["angle_deg"] == pytest.approx(bearing, abs=0.1)
+    with pytest.raises(PlanningError) as e:
+        plan(fuse(parse("转向那个包裹"), "1Right").to_json(), start, world)
+    assert e.value.zh.endswith("右边没有包裹")
     for text, reason in (("去a306然后转向包裹", "turn_target"), ("转向火星", "object_not_found")):
         with pytest.raises(PlanningError) as e:
             plan(facing(text), start, world)
