@@ -207,7 +207,8 @@ def detect_objects(model, data, world, camera: str = "head", max_range: float = 
         if box is None:
             continue
         u0, v0, u1, v1, (u, v) = box
-        out.append({"object": obj.name, "categories": list(obj.categories), "distance_m": round(dist, 3),
+        out.append({"object": obj.name, "categories": list(obj.categories), "obstacle": bool(obj.obstacle),
+                    "look_only": bool(obj.look_only), "distance_m": round(dist, 3),
                     "bearing_deg": round(math.degrees(bearing), 2), "elevation_deg": round(math.degrees(elev), 2),
                     "position": [round(float(v_), 3) for v_ in centre], "pixel": [round(u, 1), round(v, 1)],
                     "bbox": [round(u0, 1), round(v0, 1), round(u1, 1), round(v1, 1)]})

@@ -1209,9 +1209,19 @@ def _measured_speed(cruise, along: float, t_moving: float) -> float:
     return along / t_moving if t_moving > 0 else 0.0
 
 
+# a thing of no kind said (看看有没有东西): any that the clamp could take, as the planner reads it
+ANY_THING = ("东西", "物品", "物体", "那个东西", "物件")
+
+
 def _matches(detection: dict, what: str) -> bool:
-    """True when a detection is the object ``what`` (by name or by category)."""
-    return what == detection["object"] or what in detection.get("categories", ())
+    """True when a detection is the object ``what``: by its name, a word it is part of (包裹 for
+    可疑包裹) or one it contains, by category (危险品), or any thing for 东西 but furniture and what
+    is only looked at (火焰, 门缝): the planner's reading of a thing word (planning names_thing).
+    It was the name alone: 看看有没有包裹 failed with the parcel in view."""
+    name = detection["object"]
+    if what == name or what in detection.get("categories", ()) or (what in name or name in what):
+        return True
+    return what in ANY_THING and not detection.get("obstacle") and not detection.get("look_only")
 
 
 def _wrap_rad(a: float) -> float:

@@ -135,6 +135,13 @@ def test_observe_reports_objects_in_view_with_distance_and_bearing():
     # 可疑包裹 is a 危险品 and lies ahead to the left.
     res = run(robot, type="observe", object="危险品")
     assert res["found"] and res["matches"][0]["object"] == "可疑包裹" and res["matches"][0]["bearing_deg"] > 10
+    # 包裹 is a word of 可疑包裹 (it was not found, the name alone matched); 东西 is any thing but
+    # furniture (the 箱子 is an obstacle) and what is only looked at
+    res = run(robot, type="observe", object="包裹")
+    assert res["found"] and [m["object"] for m in res["matches"]] == ["可疑包裹"]
+    res = run(robot, type="observe", object="东西")
+    assert res["found"] and "可疑包裹" in [m["object"] for m in res["matches"]]
+    assert not any(m["obstacle"] or m["look_only"] for m in res["matches"])
     # The 防爆罐 is behind the robot: not in view until it turns round.
     res = run(robot, type="observe", object="防爆罐")
     assert res["status"] == "failed" and "no 防爆罐" in res["reason"]
