@@ -110,7 +110,7 @@ def floor_scene(world_map, number: int) -> WorldScene:
             continue
         sx, sy, sz = o["size"]
         objects.append(SceneObject(o["name"], o["x"], o["y"], sx / 2, sy / 2, sz / 2, colour_of(o["name"]),
-                                   categories=categories_of(o["name"]), z=o.get("z", 0.0),
+                                   categories=categories_of(o["name"]) + tuple(o.get("aliases", ())), z=o.get("z", 0.0),
                                    obstacle=bool(o.get("obstacle")), look_only=bool(o.get("look_only"))))
     start = world_map.start
     if start["floor"] == number:

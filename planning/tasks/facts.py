@@ -29,9 +29,10 @@ ANY_THING = ("东西", "物品", "物体", "那个东西", "物件")   # a thing
 
 def names_thing(word: str, o: dict[str, Any]) -> bool:
     """Whether ``word`` names the world object ``o``: its name, a word it is part of (包裹 for
-    可疑包裹), one it contains, or 东西 for any thing that is neither furniture nor only to be
-    looked at (火焰, 门缝: the world's ``look_only``)."""
-    return word in o["name"] or o["name"] in word or \
+    可疑包裹), one it contains, one of its other words (the world's ``thing_aliases``: 炸弹 for
+    爆炸物), or 东西 for any thing that is neither furniture nor only to be looked at (火焰, 门缝: the
+    world's ``look_only``)."""
+    return word in o["name"] or o["name"] in word or any(a == word or a in word for a in o.get("aliases", ())) or \
         (word in ANY_THING and not o.get("obstacle") and not o.get("look_only"))
 
 

@@ -320,7 +320,7 @@ class Realiser:
             x, y = body_frame(self.pose.x, self.pose.y, self.pose.yaw,
                               *footprint_point(o, self.pose.x, self.pose.y))
             size = o.get("size") or [0.1, 0.1, 0.1]
-            if o["name"] in self.scene.containers:     # put into: over the top
+            if any(names_thing(c, o) for c in self.scene.containers):     # put into: over the top
                 z_world = o["z"] + size[2] + 0.05
             else:                                      # work low on it, where a limb gets
                 z_world = o["z"] + min(size[2] / 2, 0.15)

@@ -483,6 +483,7 @@ def load_world(path: Optional[str | Path] = None, places_path: Optional[str | Pa
             _fill(grid, w, origin, res)
         floors[n] = Floor(n, grid, res, origin, walls, [], radius)
     objects = []
+    aliases = raw.get("thing_aliases", {})      # 炸弹 for 爆炸物, 导线 for 电线: other words for a thing
     for o in raw.get("objects", []):
         f = int(o["floor"])
         if f not in floors:
@@ -492,7 +493,7 @@ def load_world(path: Optional[str | Path] = None, places_path: Optional[str | Pa
         size = [float(s) for s in o.get("size", [0.1, 0.1, 0.1])]
         obj = {"name": o["name"], "place": o.get("place"), "floor": f, "x": float(o["x"]), "y": float(o["y"]),
                "z": float(o.get("z", 0.0)), "size": size, "obstacle": bool(o.get("obstacle", False)),
-               "look_only": bool(o.get("look_only", False))}
+               "look_only": bool(o.get("look_only", False)), "aliases": [str(a) for a in aliases.get(o["name"], [])]}
         if obj["obstacle"]:
             r = (obj["x"] - size[0] / 2, obj["y"] - size[1] / 2, obj["x"] + size[0] / 2, obj["y"] + size[1] / 2)
             floors[f].obstacles.append(r)

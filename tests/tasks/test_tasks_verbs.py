@@ -1686,3 +1686,17 @@ def test_a_turn_to_a_thing_or_a_place_faces_it(world):
         with pytest.raises(PlanningError) as e:
             plan(facing(text), start, world)
         assert e.value.reason == reason, text
+
+
+def test_other_words_for_a_thing_name_it(world):
+    """拿起炸弹, 剪断导线, 把炸药放进防爆桶 (the world's thing_aliases): the 爆炸物, the 电线, the 防爆罐
+    (找不到炸弹, 是不是 电线？); 灭火器 is still no 火焰 (an alias counts whole, or inside the word said)."""
+    from interaction.language import parse
+
+    for said, plain in (("拿起炸弹", "拿起爆炸物"), ("剪断导线", "剪断电线"), ("把炸药放进防爆桶", "把爆炸物放进防爆罐")):
+        def steps(text):
+            return [{k: v for k, v in a.items() if k != "id"} for a in actions(parse(text).to_json(), None, world)]
+        assert steps(said) == steps(plain), said
+    with pytest.raises(PlanningError) as e:
+        plan(parse("拿起灭火器").to_json(), None, world)
+    assert e.value.reason == "object_not_found"
