@@ -788,6 +788,41 @@ def apply_report(robot_id: str, report: dict) -> dict | None:
         return o.interaction.to_json()
 
 
+# the robot agent's reasons for an action that failed (robotsim.executor), in the operator's words
+_AGENT_REASONS_ZH = (
+    (r"^no (.+) in view$", "视野里没有{0}"),
+    (r"^(clamp|scissors|speculum) did not reach (open|closed|extended|retracted)$", "{0}没能{1}"),
+    (r"^stop requested$", "已停下"),
+    (r"^unstable: (.+)$", "不稳定：{0}"),
+    (r"^over limits: (.+)$", "超出限制：{0}"),
+    (r"^bad params: (.+)$", "参数有误：{0}"),
+    (r"^busy executing (.+)$", "机器人正忙"),
+)
+
+
+def agent_reason(reason: str, action: dict | None, command: dict | None) -> str:
+    """An agent's failure reason as the host says it: 第1步（观察）：视野里没有危险品。no 危险品 in view.
+    The step is the Command action the failed one comes from (its ``source``), as planning's
+    refusals count them; a reason with no Chinese words of its own is kept as the agent said it."""
+    import re
+
+    from planning.tasks.errors import zh_step
+
+    zh = None
+    for pattern, words in _AGENT_REASONS_ZH:
+        m = re.match(pattern, reason or "")
+        if m:
+            zh = words.format(*[STATE_ZH.get(g, g) for g in m.groups()])
+            break
+    if zh is None:
+        return reason
+    source = (action or {}).get("source")
+    said = (command or {}).get("actions") or []
+    step = (zh_step(said[source]["verb"], source) + "：") if isinstance(source, int) and 0 <= source < len(said) \
+        and isinstance(said[source], dict) and said[source].get("verb") else ""
+    return f"{step}{zh}。{reason}"
+
+
 def _refresh_interaction_status(iid: int) -> None:
     rec = Interaction.objects.get(pk=iid)
     statuses = list(rec.outcomes.values_list("status", flat=True))
@@ -795,7 +830,9 @@ def _refresh_interaction_status(iid: int) -> None:
         return
     if any(s == "failed" for s in statuses):
         new = "failed"
-        reasons = [o.result.get("reason") for o in rec.outcomes.filter(status="failed") if o.result]
+        command = rec.fused_command or rec.command
+        reasons = [agent_reason(o.result.get("reason"), o.action, command)
+                   for o in rec.outcomes.filter(status="failed") if o.result and o.result.get("reason")]
         rec.reason = "; ".join(r for r in reasons if r) or rec.reason
     elif all(s == "done" for s in statuses):
         new = "done"

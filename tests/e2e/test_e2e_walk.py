@@ -140,6 +140,16 @@ def test_carry_on_after_a_stop_walks_the_rest(robot):
     assert host.wait_status(on["id"], timeout=60)["status"] == "done"
 
 
+def test_a_look_that_finds_nothing_says_so_in_the_operators_words(robot):
+    """看看有没有人 with nobody there: failed, and the record says which step and why in Chinese
+    first (it was the agent's English alone: no 人 in view)."""
+    status, rec = robot.request("POST", "/api/commands", {"text": "向右转10度然后看看有没有人", "robot": "sim-1"})
+    assert status == 201, rec
+    final = robot.wait_status(rec["id"], timeout=60)
+    assert final["status"] == "failed"
+    assert final["reason"].startswith("第2步（观察）：视野里没有人。") and "no 人 in view" in final["reason"], final
+
+
 def test_a_limb_nudged_moves_its_tool_tip_that_way(robot):
     """抬起右臂, then 右臂往左移五厘米: the telemetry's tool tip (reach) moves 5 cm to the left in the
     body frame, from where it was; 放下右臂 puts the robot back as it was."""
