@@ -175,7 +175,7 @@ _PATTERNS: list[tuple[str, re.Pattern]] = [
     ("floor", re.compile(f"(?P<n>{NUM})(?P<u>楼|层)(?!梯|道|房|顶)")),
     ("leg_no", re.compile(f"(?P<n>{NUM})(?:号)(?:腿|足|肢|脚)")),
     ("leg_ord", re.compile(f"第(?P<n>{NUM})(?:条|只|号)?(?:腿|足|肢|脚)")),
-    ("turns", re.compile(f"(?P<n>{MEASURE}|一个)(?P<half>个半|半)?(?P<u>圈)")),
+    ("turns", re.compile(f"(?P<n>{MEASURE}|一个)(?P<half>个半|半)?(?P<u>圈)(?P<half2>半)?")),
     ("angle", re.compile(f"(?P<n>{MEASURE})(?P<u>度|°)")),
     # 1分30秒, 两分钟三十秒, 一分零五秒: minutes and seconds, one time (it was the seconds alone)
     ("min_sec", re.compile(f"(?P<n>{MEASURE})(?:个)?(?:分钟|分)(?:零)?(?P<sec>{MEASURE})(?:秒钟|秒)")),
@@ -236,7 +236,7 @@ def _to_quantity(kind: str, m: re.Match) -> Optional[Quantity]:
     if kind.startswith("leg"):
         return Quantity(s, e, "use", f"leg_{int(v)}") if 1 <= v <= 6 and v == int(v) else None
     if kind == "turns":
-        if m.group("half"):
+        if m.group("half") or m.group("half2"):      # 一圈半, 两圈半 (it was two whole turns)
             v += 0.5
         return Quantity(s, e, "ang", clean(v * 360))
     if kind == "angle":

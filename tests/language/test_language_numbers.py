@@ -161,6 +161,14 @@ def test_minutes_and_seconds_are_one_time():
         assert [a.duration_s for a in parse(text).actions] == [s], text
 
 
+def test_turns_and_a_half():
+    """转两圈半 turned two whole turns (the 半 after 圈 was lost); 一个半圈 and 半圈 as before."""
+    from interaction.language import parse
+
+    for text, deg in (("左转两圈半", 900), ("左转一圈半", 540), ("左转一个半圈", 540), ("左转半圈", 180)):
+        assert [a.angle_deg for a in parse(text).actions] == [deg], text
+
+
 def test_a_bare_number_elsewhere_is_no_speed():
     assert [(q.cls, q.value) for q in find_quantities("降低到十厘米")] == [("dis", {"m": 0.1})]
     assert [q.cls for q in find_quantities("降到一楼")] == ["dis_s"]
