@@ -508,7 +508,8 @@ def test_leading_looking_from_here_and_the_camera():
     assert verbs("打开摄像头") == ["Observe"]
     for text, word in (("放大", "放大画面"), ("关闭摄像头", "关闭摄像头"), ("跟我来", "跟我来"), ("去充电", "去充电"),
                        ("停止录像", "停止录像"), ("放大看看", "放大画面"), ("放大照片", "放大照片"),
-                       ("手腕转九十度", "手腕转"), ("转一下手腕", "转一下手腕")):
+                       ("手腕转九十度", "手腕转"), ("转一下手腕", "转一下手腕"),
+                       ("把箱子里的东西倒出来", "倒出来")):          # a Leave of a thing named 东西
         assert beyond_repertoire(text) == word, text      # 放大看看 was a Take, then a look
     for text in ("把包裹放到大门口", "把包裹放大门口", "拿起充电器", "初始化"):
         assert beyond_repertoire(text) is None, text
