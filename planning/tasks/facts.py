@@ -221,7 +221,7 @@ def face_targets(actions: list[dict[str, Any]], origin: list[int], wv: Any,
     """转向包裹, 面向门口, 朝向a306 (a Turn to a thing or a place, with no way or angle: the host reads
     it so, dispatch.facing; 转向那个包裹 while pointing right: the nearest on that side): the turn
     that faces it, from where the robot stands and the turns said before it; one already faced
-    (within a degree) is dropped. After a walk, or an action
+    (within a degree), or held in the clamp, is dropped. After a walk, or an action
     that goes up to a thing, where the robot will stand is not known here: refused, to be said
     on its own."""
     if not any(_faces(a) for a in actions):
@@ -238,6 +238,8 @@ def face_targets(actions: list[dict[str, Any]], origin: list[int], wv: Any,
                 raise PlanningError("turn_target", f"Turn (action {i + 1}): facing {name} after a walk: say it on its "
                                     f"own once the robot is there", i,
                                     zh=f"{zh_step('Turn', i)}：走动之后再转向{name}，请到了以后单独说（转向{name}）")
+            if tgt.get("kind") == "object" and state.get("holding") and names_thing(name, {"name": state["holding"]}):
+                continue            # 转向包裹 with the parcel in the clamp: in front of the robot already
             at = None
             if wv is not None and tgt.get("kind") == "object":
                 here = {"pose": {"x": x, "y": y, "yaw": yaw}}

@@ -214,20 +214,20 @@ def test_walk_on_after_a_round_of_the_rooms_was_stopped_carries_the_round_on(ind
 
 
 def test_turning_to_face_a_thing(indoor):
-    """转向包裹: the robot turns to face the parcel (the Command asked which way; the host reads a
+    """转向电线: the robot turns to face the wire (the Command asked which way; the host reads a
     turn to a thing as facing it), and its heading then points at it; 转向火星 is refused."""
     from planning.world import load_world
 
     host = indoor
-    status, rec = host.request("POST", "/api/commands", {"text": "转向包裹", "robot": "indoor-1"})
+    status, rec = host.request("POST", "/api/commands", {"text": "转向电线", "robot": "indoor-1"})
     assert status == 201 and rec["status"] == "queued", rec
     assert [a["type"] for a in rec["plan"]["actions"]] == ["turn"]
     assert host.wait_status(rec["id"], timeout=120)["status"] == "done"
     _, tel = host.request("GET", "/api/robots/indoor-1")
     p = tel["pose"]
-    parcel = min((o for o in load_world().objects if "包裹" in o["name"] and o["floor"] == tel["floor"]),
-                 key=lambda o: math.hypot(o["x"] - p["x"], o["y"] - p["y"]))
-    bearing = math.degrees(math.atan2(parcel["y"] - p["y"], parcel["x"] - p["x"]))
-    assert abs((bearing - p["yaw"] + 180) % 360 - 180) < 5.0, (p, parcel)
+    wire = min((o for o in load_world().objects if o["name"] == "电线" and o["floor"] == tel["floor"]),
+               key=lambda o: math.hypot(o["x"] - p["x"], o["y"] - p["y"]))
+    bearing = math.degrees(math.atan2(wire["y"] - p["y"], wire["x"] - p["x"]))
+    assert abs((bearing - p["yaw"] + 180) % 360 - 180) < 5.0, (p, wire)
     status, rec = host.request("POST", "/api/commands", {"text": "转向火星", "robot": "indoor-1"})
     assert rec["status"] == "rejected" and "找不到火星" in rec["reason"]

@@ -628,7 +628,7 @@ def test_leaving_a_thing_walks_away_from_it(world):
         plan(parse("避开火焰然后去a999").to_json(), far, world)
     assert e.value.source == 1 and e.value.detail.startswith("Move (action 2)")
     assert plan(parse("离开火焰").to_json(), {**near, "floor": 3}, world).actions == []
-    for said in ("离开火焰两米", "离开炸弹"):
+    for said in ("离开火焰两米", "离开手机"):        # (离开炸弹 is the 爆炸物's: thing_aliases)
         with pytest.raises(PlanningError) as e:
             plan(parse(said).to_json(), {**near, "floor": 3}, world)
         assert e.value.reason == "object_not_found" and e.value.zh.startswith("第1步（离开）"), said
@@ -1682,6 +1682,10 @@ def test_a_turn_to_a_thing_or_a_place_faces_it(world):
     with pytest.raises(PlanningError) as e:
         plan(fuse(parse("转向那个包裹"), "1Right").to_json(), start, world)
     assert e.value.zh.endswith("右边没有包裹")
+    # with the parcel in the clamp there is none to face: nothing to do (it said 找不到包裹)
+    assert plan(facing("转向包裹"), {**start, "holding": "可疑包裹", "limbs": {"left_limb": "lifted", "right_limb": "down"},
+                                    "gait": "1+5", "tools": {"clamp": "closed", "scissors": "closed",
+                                                             "speculum": "retracted"}}, world).actions == []
     for text, reason in (("去a306然后转向包裹", "turn_target"), ("转向火星", "object_not_found")):
         with pytest.raises(PlanningError) as e:
             plan(facing(text), start, world)
