@@ -140,6 +140,18 @@ class Host:
             time.sleep(0.2)
         raise AssertionError(f"interaction {iid} stuck: {rec}\n{self.agent_log()}")
 
+    def wait_running(self, iid, progress=0.0, timeout=60):
+        """The record once its first action runs (and has got ``progress`` of the way)."""
+        deadline = time.monotonic() + timeout
+        rec = None
+        while time.monotonic() < deadline:
+            _, rec = self.request("GET", f"/api/commands/{iid}")
+            first = (rec.get("actions") or [{}])[0]
+            if first.get("status") == "running" and (first.get("progress") or 0.0) >= progress:
+                return rec
+            time.sleep(0.05)
+        raise AssertionError(f"interaction {iid} never ran: {rec}\n{self.agent_log()}")
+
     def stop_agents(self):
         for p in self.agents:
             if p.poll() is None:

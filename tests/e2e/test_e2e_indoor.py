@@ -198,12 +198,7 @@ def test_walk_on_after_a_round_of_the_rooms_was_stopped_carries_the_round_on(ind
     status, rec = host.request("POST", "/api/commands", {"text": "检查所有房间", "robot": "indoor-1"})
     assert status == 201 and rec["status"] == "queued", rec
     looks = sum(a["type"] == "observe" for a in rec["plan"]["actions"])
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline:
-        _, now = host.request("GET", f"/api/commands/{rec['id']}")
-        if now["actions"][0]["status"] == "running":
-            break
-        time.sleep(0.1)
+    host.wait_running(rec["id"])
     host.request("POST", "/api/robots/indoor-1/stop")
     assert host.wait_status(rec["id"], timeout=60)["status"] == "cancelled"
     status, on = host.request("POST", "/api/commands", {"text": "继续走", "robot": "indoor-1"})

@@ -83,12 +83,7 @@ def test_stop_preempts_a_running_walk(robot):
     host = robot
     status, rec = host.request("POST", "/api/commands", {"text": "向前走10米", "robot": "sim-1"})
     assert status == 201
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline:
-        _, now = host.request("GET", f"/api/commands/{rec['id']}")
-        if now["actions"][0]["status"] == "running":
-            break
-        time.sleep(0.05)
+    host.wait_running(rec["id"])
     status, body = host.request("POST", "/api/robots/sim-1/stop")
     assert status == 200 and body["stopped"]
     final = host.wait_status(rec["id"], timeout=60)
@@ -109,12 +104,7 @@ def test_carry_on_after_a_stop_walks_the_rest(robot):
     p0 = pose(host)
     status, rec = host.request("POST", "/api/commands", {"text": "快速向前走2米", "robot": "sim-1"})
     assert status == 201
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline:
-        _, now = host.request("GET", f"/api/commands/{rec['id']}")
-        if now["actions"][0]["status"] == "running" and now["actions"][0]["progress"] >= 0.2:
-            break
-        time.sleep(0.05)
+    host.wait_running(rec["id"], progress=0.2)
     host.request("POST", "/api/robots/sim-1/stop")
     cut = host.wait_status(rec["id"], timeout=60)
     assert cut["status"] == "cancelled" and cut["actions"][0]["status"] == "stopped", cut
