@@ -12,6 +12,7 @@ import dataclasses
 import datetime
 import logging
 import math
+import re
 import time
 
 from channels.db import database_sync_to_async
@@ -21,7 +22,7 @@ from django.db import transaction
 from django.utils import timezone
 
 from interaction.command import Command
-from planning.tasks.errors import zh_word
+from planning.tasks.errors import zh_step, zh_word
 from robotsim.link import FINAL_STATUSES
 
 from .models import ActionOutcome, Interaction, Robot
@@ -63,10 +64,7 @@ def either_way(command: Command) -> Command | None:
     are all it asks a way for: either way round ends facing the same way, as 掉头 does, so the
     operator is not asked which; None otherwise. (The Command contract has such a turn ask for its
     direction; this is the host's reading of it.)"""
-    if command.needs != ["direction"] or command.deixis is not None:
-        return None
-    missing = [a for a in command.actions if a.direction is None and a.verb in ("Turn", "Move", "MoveIn")
-               and not (a.verb != "Turn" and (a.target or a.distance))]
+    missing = _ways_asked(command)
     if not missing or any(a.verb != "Turn" or a.target or not a.angle_deg or a.angle_deg % 180 for a in missing):
         return None
     return dataclasses.replace(command, actions=[dataclasses.replace(a, direction="left") if a in missing else a
@@ -78,14 +76,20 @@ def facing(command: Command) -> Command | None:
     (转向包裹, 面向门口, 朝向a306): the planner turns to face it from where the robot is
     (planning.tasks.facts.face_targets). None otherwise. (The Command contract has such a turn
     ask for its direction; this is the host's reading of it, as ``either_way`` is.)"""
-    if command.needs != ["direction"] or command.deixis is not None:
-        return None
-    missing = [a for a in command.actions if a.direction is None and a.verb in ("Turn", "Move", "MoveIn")
-               and not (a.verb != "Turn" and (a.target or a.distance))]
+    missing = _ways_asked(command)
     if not missing or any(a.verb != "Turn" or a.target is None or not a.target.name or a.angle_deg
                           for a in missing):
         return None
     return dataclasses.replace(command, needs=[])
+
+
+def _ways_asked(command: Command) -> list:
+    """The actions a Command that asks only for a way (no pointing word) asks it for: its turns
+    and walks with no way, the walks with no place or distance either (rule 9)."""
+    if command.needs != ["direction"] or command.deixis is not None:
+        return []
+    return [a for a in command.actions if a.direction is None and a.verb in ("Turn", "Move", "MoveIn")
+            and not (a.verb != "Turn" and (a.target or a.distance))]
 
 
 def make_plan(command_json: dict, state: dict | None) -> tuple[dict | None, str | None]:
@@ -804,10 +808,6 @@ def agent_reason(reason: str, action: dict | None, command: dict | None) -> str:
     """An agent's failure reason as the host says it: 第1步（观察）：视野里没有危险品。no 危险品 in view.
     The step is the Command action the failed one comes from (its ``source``), as planning's
     refusals count them; a reason with no Chinese words of its own is kept as the agent said it."""
-    import re
-
-    from planning.tasks.errors import zh_step
-
     zh = None
     for pattern, words in _AGENT_REASONS_ZH:
         m = re.match(pattern, reason or "")
