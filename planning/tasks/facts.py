@@ -240,9 +240,8 @@ def face_targets(actions: list[dict[str, Any]], origin: list[int], wv: Any,
                                     zh=f"{zh_step('Turn', i)}：走动之后再转向{name}，请到了以后单独说（转向{name}）")
             if tgt.get("kind") == "object" and state.get("holding") and names_thing(name, {"name": state["holding"]}):
                 continue            # 转向包裹 with the parcel in the clamp: in front of the robot already
-            at = None
+            at, here = None, {"pose": {"x": x, "y": y, "yaw": yaw}}
             if wv is not None and tgt.get("kind") == "object":
-                here = {"pose": {"x": x, "y": y, "yaw": yaw}}
                 things = [o for o in wv.objects() if names_thing(name, o) and o.get("floor") == floor
                           and (not side or side in _sides(_bearing(here, o["x"], o["y"])[1]))]
                 near = min(things, key=lambda o: math.hypot(o["x"] - x, o["y"] - y), default=None)
@@ -255,11 +254,9 @@ def face_targets(actions: list[dict[str, Any]], origin: list[int], wv: Any,
                                     + (f" on the {side}" if side else ""), i,
                                     zh=f"{zh_step('Turn', i)}：" + (f"{zh_word(side)}没有{name}" if side else
                                                                    zh_reason('object_not_found', [name])))
-            if math.hypot(at[0] - x, at[1] - y) < FACED_M:
-                continue
-            rel = (math.degrees(math.atan2(at[1] - y, at[0] - x)) - yaw + 180.0) % 360.0 - 180.0
-            if abs(rel) < 1.0:
-                continue            # faced already
+            far, rel = _bearing(here, *at)
+            if far < FACED_M or abs(rel) < 1.0:
+                continue            # faced already (or under the robot)
             a = {**a, "target": None, "direction": "left" if rel > 0 else "right", "angle_deg": round(abs(rel), 1)}
         if a["verb"] == "Turn" and a.get("direction") in ("left", "right") and a.get("use") != "body":
             turned = a.get("angle_deg") or float(robot_data()["default_turn_deg"])
