@@ -141,13 +141,14 @@ class Host:
         raise AssertionError(f"interaction {iid} stuck: {rec}\n{self.agent_log()}")
 
     def wait_running(self, iid, progress=0.0, timeout=60):
-        """The record once its first action runs (and has got ``progress`` of the way)."""
+        """The record once one of its actions runs (and has got ``progress`` of the way): a short
+        first one (a look) may be done before a poll sees it run."""
         deadline = time.monotonic() + timeout
         rec = None
         while time.monotonic() < deadline:
             _, rec = self.request("GET", f"/api/commands/{iid}")
-            first = (rec.get("actions") or [{}])[0]
-            if first.get("status") == "running" and (first.get("progress") or 0.0) >= progress:
+            if any(a.get("status") == "running" and (a.get("progress") or 0.0) >= progress
+                   for a in rec.get("actions") or []):
                 return rec
             time.sleep(0.05)
         raise AssertionError(f"interaction {iid} never ran: {rec}\n{self.agent_log()}")

@@ -192,8 +192,8 @@ def test_a_thing_taken_in_one_command_is_put_back_in_the_next(indoor):
 
 
 def test_walk_on_after_a_round_of_the_rooms_was_stopped_carries_the_round_on(indoor):
-    """检查所有房间, stopped on the way to the first room, then 继续走: the rooms not yet looked into,
-    planned again from where the robot stopped (it walked a metre)."""
+    """检查所有房间, stopped on its way round, then 继续走: the round planned again from where the
+    robot stopped (it walked a metre)."""
     host = indoor
     status, rec = host.request("POST", "/api/commands", {"text": "检查所有房间", "robot": "indoor-1"})
     assert status == 201 and rec["status"] == "queued", rec
