@@ -437,14 +437,11 @@ PER_SECOND_WALK = re.compile(r"(?<![米分厘毫\d.])每秒(?:钟)?(走|前进|�
 GAIT_BACK = re.compile(r"(?:换回|恢复|回到|改回|切回|调回|变回)(?:到|成|为)?(?:原来|默认|正常|平常|之前|以前|最初|初始)(?:的)?(?:步态|走法)")
 
 
-def _default_gait() -> str:
+def _robot_default(key: str):
+    """The robot's own gait (``preferred_gait``) or speed (``speed_mm_s``), from planning's robot data."""
     from planning.tasks.robot import robot_data
-    return str(robot_data()["preferred_gait"])
-
-
-def _default_speed() -> int:
-    from planning.tasks.robot import robot_data
-    return int(robot_data()["speed_mm_s"]["default"])
+    value = robot_data()[key]
+    return int(value["default"]) if key == "speed_mm_s" else str(value)
 
 
 # 一直走直到看到门, 走到看见门为止: up to the thing (a place named 看到门); the walk ends at it, a
@@ -582,10 +579,10 @@ def normalise(text: str) -> str:
     t = FULL_REACH.sub("伸直", DRAW_BACK.sub("收回", SNIPS.sub("", t)))
     t = THING_SPOT.sub(r"\1", FIRE_SPOT.sub("火焰", t))
     t = POINTED_AT.sub(lambda m: ("往" if m.group(1) else "") + (m.group(2) or "那个"), t)
-    t = GAIT_BACK.sub(lambda m: f"切换到{_default_gait()}步态", t)
+    t = GAIT_BACK.sub(lambda m: f"切换到{_robot_default('preferred_gait')}步态", t)
     if NORMAL_SPEED.search(t) or NORMAL_PACE.search(t):
-        t = NORMAL_SPEED.sub(f"速度设为每秒{_default_speed()}毫米", t)
-        t = NORMAL_PACE.sub(f"以每秒{_default_speed()}毫米的速度", t)
+        t = NORMAL_SPEED.sub(f"速度设为每秒{_robot_default('speed_mm_s')}毫米", t)
+        t = NORMAL_PACE.sub(f"以每秒{_robot_default('speed_mm_s')}毫米的速度", t)
     t = HALF_PACE.sub("慢速", DOUBLE_SPEED.sub("加速", HALF_SPEED.sub("减速", t)))
     t = PER_SECOND_WALK.sub(r"以每秒\2\3的速度\1", t)
     t = ALL_ROOMS.sub("各房间", t)
