@@ -13,14 +13,16 @@ cannot do (灭火, 推开, 开门), for which the host refuses the command; ``an
 read a 它 said of a thing named in the command before, ``same_way`` a 再转一点 as the last
 turn's way and ``turn_back`` a 转回来 as the other way (anaphora.py); ``condition`` cuts an order
 on a condition (如果发现爆炸物就剪断电线) into the look to send now and what to send once it is seen
-(conditions.py).
+(conditions.py); ``correction`` finds the operator putting the command before right (不对，是a307)
+and ``corrected`` writes that into it (corrections.py).
 """
 from .anaphora import antecedent, refer_back, same_way, turn_back
 from .conditions import Condition, condition
+from .corrections import corrected, correction
 from .pipeline import (Language, ParseError, beyond_repertoire, default_language, mode_switch, nonpositive_measure,
                        parse, route_query, status_query, where_query)
 from .utterance import Utterance
 
 __all__ = ["Condition", "Language", "ParseError", "Utterance", "antecedent", "beyond_repertoire", "condition",
-           "default_language", "mode_switch", "nonpositive_measure", "parse", "refer_back", "route_query", "same_way",
-           "status_query", "turn_back", "where_query"]
+           "corrected", "correction", "default_language", "mode_switch", "nonpositive_measure", "parse", "refer_back",
+           "route_query", "same_way", "status_query", "turn_back", "where_query"]
