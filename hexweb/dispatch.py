@@ -8,6 +8,7 @@ when the robot (re)connects, so nothing is lost across reconnects or restarts.
 """
 from __future__ import annotations
 
+import asyncio
 import dataclasses
 import datetime
 import logging
@@ -195,13 +196,17 @@ async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: s
     question for the way (去a306怎么走) is answered with the route, one for the robot's place
     (你在哪里) or state (报告状态, 现在速度是多少) from its telemetry, 帮助 with what to say; nothing is
     sent for any of them. 重复 (再来一次) sends the robot's last sent command again, as the Rock
-    posture does in a console session; 继续 (接着走) what a stop cut short (``resume``)."""
+    posture does in a console session; 继续 (接着走) what a stop cut short (``resume``); 不对，是a307
+    the command before, put right (``correct``)."""
     from interaction.fusion import help_text, repeat_asked, resume_asked
 
     reply = help_text(text)
     if reply:       # 帮助, 你能做什么: what to say
         return await answer(robot_id, await run_cpu(understand, text), reply, source=source, mode=mode,
                             transcript=transcript)
+    said = await run_cpu(_asked, "correction", text)
+    if said is not None:        # 不对，是a307: the command before, put right
+        return await correct(robot_id, text, said, source=source, mode=mode, transcript=transcript)
     if resume_asked(text):      # 继续, 接着走: what a stop cut short, from where the robot is now
         return await resume(robot_id, text, source=source, mode=mode, transcript=transcript)
     if repeat_asked(text):      # 重复, 再来一次: the robot's last command that was sent, again
@@ -585,6 +590,124 @@ async def resume(robot_id: str, text: str, *, source: str = "text", mode: str = 
                             "没有被停下的指令可以继续。nothing a stop cut short to resume",
                             source=source, mode=mode, transcript=transcript)
     return await submit_command(robot_id, rest, text=text, source=source, mode=mode, transcript=transcript)
+
+
+async def correct(robot_id: str, text: str, said: str | None = None, *, source: str = "text",
+                  mode: str = "combined", transcript: dict | None = None) -> dict:
+    """不对，是a307 (``said``: what is right, ``language.correction`` of ``text`` when not given):
+    the robot's command before, with that in its place (``language.corrected``), planned and
+    sent; when the command before
+    is still running or queued, it is cut short first (a stop), so the robot does not go on to
+    a306 and then to a307. A command that was refused is put right too (去a309 → 不对，是a306).
+    A bare 不对, a correction that names nothing the command before has, and an order on a
+    condition are answered, and nothing is stopped."""
+    from interaction.language.corrections import corrected, still_to_do
+
+    if said is None:
+        said = await run_cpu(_asked, "correction", text) or ""
+    row = await _last_said(robot_id)
+    asked = await run_cpu(understand, text)
+    if row is None:
+        return await answer(robot_id, asked, "没有可以更正的指令。nothing said before to correct",
+                            source=source, mode=mode, transcript=transcript)
+    if row["then"]:
+        return await answer(robot_id, asked, f"条件指令「{row['text']}」不能这样更正，请把整条指令再说一遍。"
+                            "an order on a condition cannot be corrected in part; say it again whole",
+                            source=source, mode=mode, transcript=transcript)
+    if not said:
+        return await answer(robot_id, asked, f"哪里不对？请说出正确的部分，例如“不对，是a307”“错了，往左”"
+                            f"（上一条指令：{_gist(row['command'])}）。say what is right, e.g. 不对，是a307",
+                            source=source, mode=mode, transcript=transcript)
+    command = await run_cpu(corrected, Command.from_json(row["command"]), said)
+    if command is None:
+        return await answer(robot_id, asked, f"不知道「{said}」要改上一条指令（{_gist(row['command'])}）的哪一部分，"
+                            "请把整条指令再说一遍。nothing in the command before to put that in; say it again whole",
+                            source=source, mode=mode, transcript=transcript)
+    if row["status"] in (Interaction.Status.QUEUED, Interaction.Status.RUNNING):
+        await database_sync_to_async(Interaction.objects.filter(pk=row["id"]).update)(
+            reason=f"已被更正：{text}。corrected")
+        await stop_robot(robot_id, f"corrected: {text[:40]}")
+        await _settled(row["id"])
+    rest = await run_cpu(still_to_do, Command.from_json(row["command"]), command, await _done_share(row["id"]))
+    if rest is None:
+        return await answer(robot_id, asked, f"上一条指令已经这样做了（{_gist(row['command'])}）。"
+                            "the command before already did that", source=source, mode=mode, transcript=transcript)
+    return await submit_command(robot_id, dataclasses.replace(rest, text=text), text=text, source=source,
+                                mode=mode, transcript=transcript)
+
+
+async def _settled(iid: int, timeout_s: float = 3.0) -> None:
+    """Until no action of interaction ``iid`` is running (a stop's report has come), or the timeout."""
+    running = database_sync_to_async(lambda: ActionOutcome.objects.filter(interaction_id=iid, status="running").exists())
+    deadline = time.monotonic() + timeout_s
+    while await running() and time.monotonic() < deadline:
+        await asyncio.sleep(0.05)
+
+
+@database_sync_to_async
+def _done_share(iid: int) -> dict[int, float]:
+    """How much of each Command action of interaction ``iid`` the robot did: 1.0 when all its
+    planned actions are done; the share of the one planned action a stop cut (its progress)."""
+    from collections import defaultdict
+
+    by_source = defaultdict(list)
+    for o in ActionOutcome.objects.filter(interaction_id=iid).order_by("index"):
+        by_source[o.action.get("source")].append(o)
+    share = {}
+    for i, outs in by_source.items():
+        if not isinstance(i, int):
+            continue
+        if all(o.status == "done" for o in outs):
+            share[i] = 1.0
+        elif len(outs) == 1 and outs[0].status in ("stopped", "failed", "running"):
+            got = (outs[0].result or {}).get("progress")
+            share[i] = float(got if isinstance(got, (int, float)) else outs[0].progress or 0.0)
+    return share
+
+
+def _gist(command: dict) -> str:
+    """移动 a307；转向 左边 45°: a Command's actions in short Chinese words, to say which command a
+    correction would put right (its text may be a correction itself: 不对，是a307)."""
+    parts = []
+    for a in command.get("actions") or []:
+        words = [zh_word(a["verb"])]
+        if a.get("use"):
+            words.append(zh_word(a["use"]))
+        if a.get("object"):
+            thing = a["object"]
+            words.append((zh_word(thing["dir"]) + "的" if thing.get("dir") else "") + thing["name"])
+        if a.get("target"):
+            words.append(a["target"]["name"])
+        if a.get("direction"):
+            words.append(zh_word(a["direction"]))
+        distance = a.get("distance") or {}
+        if "m" in distance:
+            words.append(f"{distance['m']:g} 米")
+        elif "steps" in distance:
+            words.append(f"{distance['steps']} 步")
+        if a.get("angle_deg"):
+            words.append(f"{a['angle_deg']:g}°")
+        if a.get("duration_s"):
+            words.append(f"{a['duration_s']:g} 秒")
+        if a.get("gait"):
+            words.append(a["gait"] + " 步态")
+        parts.append(" ".join(words))
+    return "；".join(parts)
+
+
+@database_sync_to_async
+def _last_said(robot_id: str) -> dict | None:
+    """The robot's latest command that said an action (sent or refused; not a question, nor a
+    bare stop): its text, its Command (fused, when it was), its status and its condition."""
+    rows = Interaction.objects.filter(robot_id=robot_id, command__isnull=False).exclude(
+        status=Interaction.Status.ANSWERED).order_by("-id")[:20]
+    for row in rows:
+        command = row.fused_command or row.command or {}
+        verbs = [a.get("verb") for a in command.get("actions") or []]
+        if not verbs or set(verbs) == {"Stop"}:
+            continue
+        return {"id": row.id, "text": row.text, "command": command, "status": row.status, "then": row.then}
+    return None
 
 
 @database_sync_to_async

@@ -293,6 +293,11 @@ class ConsoleSession:
                 record = await dispatch.resume(self.robot_id, text or "继续", source=_source(ev, source),
                                                mode=ev.mode.value, transcript=transcript)
                 await self.send({"type": "dispatched", "interaction": record, "event": data})
+            elif ev.kind == "correct":      # 不对，是a307: the command sent before, put right
+                await self._require_robot()
+                record = await dispatch.correct(self.robot_id, text or "", source=_source(ev, source),
+                                                mode=ev.mode.value, transcript=transcript)
+                await self.send({"type": "dispatched", "interaction": record, "event": data})
             elif ev.kind == "where":
                 await self._require_robot()
                 record = await dispatch.answer_where(self.robot_id, ev.command, source=_source(ev, source),

@@ -95,7 +95,7 @@ _DIALOGUE = json.loads((Path(__file__).with_name("data") / "dialogue.json").read
 _MSG = _DIALOGUE["messages"]
 
 EVENT_KINDS = ("dispatch", "ask", "confirm_request", "rejected", "cancelled", "mode", "ack", "info", "query",
-               "where", "resume", "conditional")
+               "where", "resume", "conditional", "correct")
 DESTRUCTIVE_VERBS = tuple(_DIALOGUE["confirm"]["verbs"])
 
 # Replies are matched whole, after dropping punctuation and polite fillers.
@@ -232,6 +232,9 @@ class InteractionSession:
             return events + self._switch(Mode(switch), "speech")
         if self.mode is Mode.POSTURE:
             return events + [self._event("info", _MSG["ignored_speech"].format(text=text), source="speech")]
+        said = _language().correction(text)
+        if said is not None:        # 不对，是a307
+            return events + self._correct(said, text, t0, t1)
         reply = _reply(text)
         if reply == "cancel" and (self._pending is not None or not _cancel_stops(text)):
             return events + self._cancel("speech")
@@ -375,6 +378,20 @@ class InteractionSession:
         if act == "acknowledge":
             return [self._event("ack", _MSG["ack"], command=self._last, source=source, posture=posture)]
         raise ValueError(f"unknown dialogue act {act!r}")
+
+    def _correct(self, said: str, text: str, t0: float, t1: float) -> list[Event]:
+        """不对，是a307 (``said``: a307). With a command waiting for a pointing or a yes, it is that
+        command put right (a bare 不对 cancels it), or ``said`` read as what answers or replaces
+        it; with none, the host puts right the command it sent before (a ``correct`` event)."""
+        p = self._pending
+        if p is None:
+            return [self._event("correct", _MSG["correct"], source="speech")]
+        if not said:
+            return self._cancel("speech")
+        fixed = _language().corrected(p.command, said)
+        if fixed is None:
+            return self.on_text(said, t0, t1)
+        return self._supersede() + self._submit(replace(fixed, text=text), "speech")
 
     def _submit(self, command: Command, source: str, *, parsed: Optional[Command] = None,
                 posture: Optional[str] = None, detection: Optional[dict] = None,

@@ -1,5 +1,6 @@
 """The console WebSocket end to end: text in, modes, the dialogue, and plans reaching the real robot."""
 import asyncio
+import time
 
 import pytest
 from consoleclient import Console
@@ -50,6 +51,40 @@ def test_carry_on_in_the_console_after_a_stop(robot):
             assert none["interaction"]["status"] == "answered" and "没有被停下的指令" in none["interaction"]["reason"]
 
     asyncio.run(go())
+
+
+def test_a_correction_in_the_console_turns_the_other_way(robot):
+    """左转九十度, then 不对，右转 while it turns: the host cuts the left turn short and turns right
+    as far as undoes it and then ninety degrees more (the correction keeps the angle said
+    before): the robot ends facing right of where it faced."""
+    def yaw():
+        time.sleep(0.5)     # one more telemetry tick after the last report (the first comes after connecting)
+        for _ in range(100):
+            pose = robot.request("GET", "/api/robots/sim-1")[1].get("pose")
+            if pose:
+                return pose["yaw"]
+            time.sleep(0.1)
+        raise AssertionError("no telemetry from sim-1")
+
+    async def go():
+        async with Console(robot) as c:
+            await c.expect("state")
+            await c.send({"type": "command", "text": "左转九十度", "robot": "sim-1"})
+            iid = (await c.expect("dispatched"))["interaction"]["id"]
+            await c.expect("interaction", where=lambda m: m["interaction"]["id"] == iid
+                           and m["interaction"]["actions"][0]["status"] == "running")
+            await c.send({"type": "command", "text": "不对，右转", "robot": "sim-1"})
+            fixed = await c.expect("dispatched")
+            assert fixed["event"]["kind"] == "correct" and fixed["interaction"]["text"] == "不对，右转"
+            (turn,) = fixed["interaction"]["command"]["actions"]
+            assert turn["verb"] == "Turn" and turn["direction"] == "right" and 90 < turn["angle_deg"] < 180
+            cut = await c.until_status(iid, statuses=("cancelled",))
+            assert cut["reason"] == "已被更正：不对，右转。corrected"
+            assert (await c.until_status(fixed["interaction"]["id"]))["status"] == "done"
+
+    before = yaw()
+    asyncio.run(go())
+    assert (yaw() - before + 180) % 360 - 180 == pytest.approx(-90, abs=10)
 
 
 def test_it_is_the_thing_just_spoken_of_and_cancel_stops_the_robot(robot):

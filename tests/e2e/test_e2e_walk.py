@@ -130,6 +130,32 @@ def test_carry_on_after_a_stop_walks_the_rest(robot):
     assert host.wait_status(on["id"], timeout=60)["status"] == "done"
 
 
+def test_a_correction_cuts_the_walk_short_and_ends_where_it_would_have(robot):
+    """向前走两米, then 不对，往右走 while it walks: the walk stops (its record says it was put right),
+    the robot walks back what it had walked ahead, then the two metres to the right: it ends two
+    metres to the right of where it began, as 往右走两米 would have put it."""
+    host = robot
+    p0 = pose(host)
+    status, rec = host.request("POST", "/api/commands", {"text": "向前走两米", "robot": "sim-1"})
+    assert status == 201
+    host.wait_running(rec["id"], progress=0.2)
+    status, fixed = host.request("POST", "/api/commands", {"text": "不对，往右走", "robot": "sim-1"})
+    assert status == 201 and fixed["status"] == "queued", fixed
+    cut = host.wait_status(rec["id"], timeout=60)
+    assert cut["status"] == "cancelled" and cut["reason"] == "已被更正：不对，往右走。corrected", cut
+    walked = cut["actions"][0]["result"]["distance_m"]
+    assert cut["actions"][0]["status"] == "stopped" and 0.2 < walked < 1.8
+    back, right = fixed["command"]["actions"]
+    assert (back["verb"], back["distance"]["m"]) == ("MoveBack", pytest.approx(walked, abs=0.05))
+    assert (right["verb"], right["direction"], right["distance"]) == ("Move", "right", {"m": 2})
+    assert host.wait_status(fixed["id"], timeout=120)["status"] == "done"
+    p1 = settle(host)
+    yaw = math.radians(p0["yaw"])
+    dx, dy = p1["x"] - p0["x"], p1["y"] - p0["y"]
+    assert dx * math.sin(yaw) - dy * math.cos(yaw) == pytest.approx(2.0, abs=0.2), (p0, p1)
+    assert dx * math.cos(yaw) + dy * math.sin(yaw) == pytest.approx(0.0, abs=0.2), (p0, p1)
+
+
 def test_a_look_that_finds_nothing_says_so_in_the_operators_words(robot):
     """看看有没有人 with nobody there: failed, and the record says which step and why in Chinese
     first (it was the agent's English alone: no 人 in view)."""

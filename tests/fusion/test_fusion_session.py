@@ -364,6 +364,26 @@ def test_thumbup_acknowledges_the_last_command(clock):
     assert ack.command.actions[0].verb == "Stop"
 
 
+
+def test_a_correction_puts_right_the_command_waiting_else_asks_the_host(clock):
+    """不对，是左边的 while 确认剪断电线？ waits: the cut of the left wire, asked again; a bare 不对 drops
+    what waits; 不对，往左 while a pointing is awaited answers it; with nothing waiting, the host
+    puts right what it sent (a correct event)."""
+    s = session(clock)
+    s.on_posture("1Right", t=clock.now)
+    only(s.on_text("剪断那边的电线"), "confirm_request")
+    events = s.on_text("不对，是左边的")
+    assert kinds(events) == ["cancelled", "confirm_request"]
+    assert events[1].command.actions[0].object.dir == "left" and events[1].command.text == "不对，是左边的"
+    only(s.on_text("不对"), "cancelled")
+    assert s.pending is None
+    clock.now += 60         # the pointing is long gone
+    only(s.on_text("去那边"), "ask")
+    moved = only(s.on_text("不对，往左"))
+    assert [(a.verb, a.direction) for a in moved.command.actions] == [("Move", "left")]
+    assert only(s.on_text("不对，是a307"), "correct").text == "更正上一条指令"
+    assert only(s.on_text("错了"), "correct").text == "更正上一条指令"
+
 # ---- modes ------------------------------------------------------------------------
 
 @pytest.mark.parametrize("start", [Mode.POSTURE, Mode.COMBINED])

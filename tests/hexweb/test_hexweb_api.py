@@ -308,6 +308,40 @@ def test_repeat_sends_the_last_sent_command_again(host):
     host.request("POST", "/api/robots/repeat-1/stop")
 
 
+def test_a_correction_puts_right_the_command_before_and_cuts_it_short(host):
+    """不对，是a306 after a refused 去a999 sends the walk to a306; 不对，是a307 while that one waits
+    cancels it (its reason says by what) and sends the walk to a307. A bare 不对, a word the
+    command before has no place for, and an order on a condition are answered, nothing stopped."""
+    from hostproc import manage
+
+    manage(host.env, "add_robot", "fix-1")
+
+    def say(text):
+        status, rec = host.request("POST", "/api/commands", {"text": text, "robot": "fix-1"})
+        assert status == 201, rec
+        return rec
+
+    rec = say("不对，是a307")
+    assert rec["status"] == "answered" and "没有可以更正的指令" in rec["reason"]
+    assert say("去a999")["status"] == "rejected"
+    first = say("不对，是a306")
+    assert first["status"] == "queued" and first["command"]["text"] == "不对，是a306"
+    assert [(a["verb"], a["target"]["name"]) for a in first["command"]["actions"]] == [("Move", "a306")]
+    second = say("不对，是a307")
+    assert second["status"] == "queued" and second["command"]["actions"][0]["target"]["name"] == "a307"
+    _, cut = host.request("GET", f"/api/commands/{first['id']}")
+    assert cut["status"] == "cancelled" and cut["reason"] == "已被更正：不对，是a307。corrected", cut
+    rec = say("不对")
+    assert rec["status"] == "answered" and "哪里不对" in rec["reason"] and "移动 a307" in rec["reason"]
+    rec = say("不对，用右臂")
+    assert rec["status"] == "answered" and "用右臂" in rec["reason"]
+    assert host.request("GET", f"/api/commands/{second['id']}")[1]["status"] == "queued"     # not stopped
+    say("如果a306有人就停下")
+    rec = say("不对，是a305")
+    assert rec["status"] == "answered" and "条件指令" in rec["reason"]
+    host.request("POST", "/api/robots/fix-1/stop")
+
+
 def test_it_is_the_thing_of_the_last_command_sent(host):
     """把它放进防爆罐 after 拿起包裹: 它 is the 包裹 (the Take had no object); per robot, and only once a
     command naming a thing was sent; a command naming its own thing keeps it (拿起易燃物然后把它…)."""
