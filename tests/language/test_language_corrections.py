@@ -13,12 +13,14 @@ def acts(command):
     ("不对，是a307", "a307"), ("错了，往左", "往左"), ("说错了，应该是五米", "五米"), ("我说的是a307", "a307"),
     ("应该是a307才对", "a307"), ("不对，用右臂", "用右臂"), ("不是这个，是那根", "那根"), ("不对", ""),
     ("错了！", ""), ("不对不对，是a307", "a307"), ("不对，右转", "右转"),
+    ("错了往左", "往左"), ("不对是a307", "a307"),           # as speech comes, with no comma
 ])
 def test_a_correction_is_what_follows_the_words_that_say_it(text, said):
     assert correction(text) == said
 
 
-@pytest.mark.parametrize("text", ["不是左转是右转", "去a306", "不对劲就停下", "不要停", "不是", "对", "应该"])
+@pytest.mark.parametrize("text", ["不是左转是右转", "去a306", "不对劲就停下", "不要停", "不是", "对", "应该",
+                                  "不对准目标"])
 def test_other_texts_are_no_correction(text):
     assert correction(text) is None
 
