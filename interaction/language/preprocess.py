@@ -131,8 +131,10 @@ WAIT_AT = re.compile(r"(?:(?<=^)|(?<=,)|(?<=然后)|(?<=再)|(?<=先))在(?!这�
 WAIT_HERE = re.compile(r"(?:就)?在(?:这里|这儿|此处|原地)(?=等|待|停留)")
 WAIT_FOR_ME = re.compile(r"(?<=[等候])(?:我|我们)(?:一下|一会儿?|片刻)?")
 # 去a301等一会, 走到门口停一下: after an action, a wait there (等待: Keep), not a halt of what is
-# queued; said first (等一下, 先停一下) it is still the Stop
+# queued; said first (等一下, 先停一下) it is still the Stop, unless a 等 has what to do after it
+# (等一下再剪, 稍等一下然后前进: the wait, then that; 停一下再左转 halts what runs, then turns)
 WAIT_AWHILE = re.compile(r"稍等一下|稍等|等一会儿|等一会|等会儿|等一下|等一等|等下|等会|停一会儿|停一会|停一下|停一停")
+_WAIT_THEN = re.compile(r",?(?:再|然后|之后|以后)(?!说)")     # 等一下再剪: a wait, then the cut (not a halt)
 _WAIT_LEAD = re.compile(r"^(?:[,，\s]|请|先|麻烦|你|就|然后|再|哎|唉|喂|嗯|啊|哦|噢|诶|欸|呃|好的|好|那|快|赶紧|马上|立刻)*$")
 # 保持这个姿势十秒: the pose as it is (这个 points at nothing); 保持这样, 保持原样: hold still
 HOLD_THIS = re.compile(r"(?<=保持|维持)(?:这个|这种|这样的?)(?=姿势|姿态|状态|样子|位置)")
@@ -606,7 +608,8 @@ def normalise(text: str) -> str:
     t = AWAY_A_LITTLE.sub(r"离开\1一点", t)
     t = STOP_IN.sub(r"去\1", STOP_AT.sub(r"去\1", STOP_HERE.sub("停下", t)))
     t = WAIT_FOR_ME.sub("着", WAIT_AT.sub(r"去\1", WAIT_HERE.sub("", t)))
-    t = WAIT_AWHILE.sub(lambda m: m.group(0) if _WAIT_LEAD.match(t[:m.start()]) else "等待", t)
+    t = WAIT_AWHILE.sub(lambda m: m.group(0) if _WAIT_LEAD.match(t[:m.start()])
+                        and not (m.group(0)[0] != "停" and _WAIT_THEN.match(t, m.end())) else "等待", t)
     t = HOLD_STILL.sub("不动", HOLD_THIS.sub("", t))
     t = LOWER_IT.sub("放低", PART_MORE.sub(r"\1\2", t))
     t = BODY_SQUARE.sub(r"\1朝前转", t)

@@ -269,9 +269,13 @@ def test_waiting_a_while_after_an_action_is_a_wait():
     assert verbs("在走廊里等一会") == ["Move", "Keep"]
     assert verbs("后退一米,等一下") == ["MoveBack", "Keep"]
     assert verbs("向前走三米然后停一下然后左转") == ["Move", "Keep", "Turn"]
-    for text in ("等一下", "先停一下", "哎停一下", "请稍等", "等一会儿"):
+    for text in ("等一下", "先停一下", "哎停一下", "请稍等", "等一会儿", "等一下再说"):
         assert verbs(text) == ["Stop"], text
     assert verbs("前进两米然后停下") == ["Move", "Stop"]
+    # 等一下再剪: a wait, then the cut (it was a halt, then the cut at once); 停一下再左转 halts what runs
+    assert verbs("等一下再剪断电线") == ["Keep", "Cut"]
+    assert verbs("稍等一下然后前进") == ["Keep", "Move"]
+    assert verbs("停一下再左转") == ["Stop", "Turn"]
 
 
 def test_carrying_a_thing_out_takes_it_out_and_sets_it_down():
