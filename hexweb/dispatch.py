@@ -356,6 +356,10 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
     elif executable.needs:
         reason = (f"指令不完整：缺少{'、'.join(zh_word(n) for n in executable.needs)}。"
                   f"missing: {', '.join(executable.needs)}")
+        if executable.needs == ["gait"]:    # 换个步态: which one, and the one in use
+            gait = (latest_telemetry(robot_id) or {}).get("gait")
+            reason = (f"换成哪种步态？3+3（最快）、2+4 或 1+5（最稳），例如“切换到2+4步态”"
+                      f"{f'；现在用的是 {gait}' if gait else ''}。which gait: 3+3, 2+4 or 1+5")
         if executable.needs == ["direction"] and _turns_back(command.text or ""):
             reason = ("没有可以转回的转向（还没有发过左转或右转），请说往哪边转。"
                       "no turn was sent to turn back from; say which way")

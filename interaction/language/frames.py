@@ -149,6 +149,8 @@ class FrameBuilder:
                 out.append(frame.get("need_name", alts[0]))
         if getattr(a, "sideways", False) and a.direction is None and "direction" not in out:
             out.append("direction")
+        if getattr(a, "gait_unsaid", False) and a.gait is None:
+            out.append("gait")
         return out
 
     def clause_action(self, clause: Clause, utt: Utterance):
@@ -294,7 +296,9 @@ class FrameBuilder:
         utmost = next((s.text for s in all_spans if s.cls == "ve" and s.text.startswith("最")), None)
         _verb_rules(a, vtype, utmost=utmost, pointed=dx is not None and dx.pos == "pronoun")
         if a.verb == "Change" and a.gait is None and a.speed is None:
-            return None
+            if not any(s.text.endswith("步态") for s in all_spans):
+                return None
+            a.gait_unsaid = True    # 换个步态, 切换步态: which one? (the host names them and the one in use)
         if vtype == "Move" and main.text == "横移" and a.target is None and a.direction not in ("left", "right"):
             # 横着走两米 (preprocess: 横移): sideways, but to which side? Ahead is no answer; ask
             a.direction, a.sideways = None, True

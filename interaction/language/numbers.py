@@ -185,7 +185,7 @@ _PATTERNS: list[tuple[str, re.Pattern]] = [
     ("steps", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<u>步)(?!态)(?P<half>半)?")),
     ("length", re.compile(f"(?P<n>{MEASURE})(?:个)?(?P<u>{_LEN_RE})(?P<tail>半|多|[一二三四五六七八九](?![米步秒度分号])|[1-9](?![0-9.米步秒度分号楼层个次]))?")),
 ]
-_GAIT_RE = re.compile(r"(?P<g>[12345一二两三四五]\s*(?:\+|加|＋)\s*[12345一二两三四五])(?:的)?(?:步态|步行模式|步法|走法|步)?")
+GAIT_RE = re.compile(r"(?P<g>[12345一二两三四五]\s*(?:\+|加|＋)\s*[12345一二两三四五])(?:的)?(?:步态|步行模式|步法|走法|步)?")
 # legs swinging + legs standing, said either way round (四加二步态 is the 2+4 gait)
 _GAIT_MAP = {"3+3": "3+3", "2+4": "2+4", "1+5": "1+5", "4+2": "2+4", "5+1": "1+5"}
 
@@ -207,7 +207,7 @@ def find_quantities(text: str) -> list[Quantity]:
             q = _to_quantity(kind, m)
             if q is not None:
                 found.append(q)
-    for m in _GAIT_RE.finditer(text):
+    for m in GAIT_RE.finditer(text):
         g = _gait(m.group("g"))
         if g:
             found.append(Quantity(m.start(), m.end(), "fb", g))

@@ -22,6 +22,7 @@ from .chunks import group_chunks, make_clauses, rule_chunk_labels, rule_clauses
 from .classes import lexicon_spans, pos_nouns
 from .frames import FrameBuilder
 from .lexicon import Lexicon, default_lexicon
+from .numbers import GAIT_RE
 from .preprocess import HAN, Preprocessor, normalise
 from .relations import RelationModel
 from .utterance import Utterance
@@ -90,7 +91,8 @@ class Language:
         if not utt.text.strip() or not normalise(utt.text):
             utt.command = Command(text=utt.text, error="empty")
             return utt
-        if len(utt.text) > MAX_CHARS or not HAN.search(utt.text) or mode_switch(utt.text, self.lexicon):
+        if len(utt.text) > MAX_CHARS or mode_switch(utt.text, self.lexicon) or \
+                not HAN.search(utt.text) and not GAIT_RE.fullmatch(utt.text.strip()):    # 2+4: a gait
             utt.command = Command(text=utt.text, error="no_action")
             return utt
         for _, stage in self.pipeline:

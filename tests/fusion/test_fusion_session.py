@@ -173,6 +173,8 @@ def test_slot_no_posture_can_fill_is_rejected_at_once(clock):
     s = session(clock)
     r = only(s.on_text("剪断"), "rejected")
     assert "操作对象" in r.text
+    r = only(s.on_text("换个步态"), "rejected")         # no pointing says a gait: how to say it
+    assert "3+3、2+4 或 1+5" in r.text and "切换到2+4步态" in r.text
 
 
 def test_non_instruction_is_rejected_and_keeps_the_question(clock):

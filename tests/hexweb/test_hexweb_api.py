@@ -283,6 +283,13 @@ def test_listing_records_by_robot_and_status_page_by_page(host):
     assert host.request("GET", "/api/health", auth=False)[0] == 200
 
 
+def test_a_gait_change_that_names_no_gait_asks_which(host, offline_robot):
+    """换个步态 was no action: it is refused asking which of the three, with how to say it."""
+    status, rec = host.request("POST", "/api/commands", {"text": "换个步态", "robot": offline_robot})
+    assert status == 201 and rec["status"] == "rejected" and rec["command"]["needs"] == ["gait"]
+    assert rec["reason"].startswith("换成哪种步态？3+3（最快）、2+4 或 1+5（最稳）") and "切换到2+4步态" in rec["reason"]
+
+
 def test_asking_for_help_is_answered_with_what_to_say(host, offline_robot):
     status, rec = host.request("POST", "/api/commands", {"text": "你能做什么？", "robot": offline_robot})
     assert status == 201 and rec["status"] == "answered" and rec["actions"] == []

@@ -974,3 +974,17 @@ def test_wait_till_i_come_back_is_a_wait():
     """等我回来: a wait (it was a wait, then a step back, 回来 read as the robot's)."""
     assert [a.verb for a in parse("等到我回来").actions] == ["Keep"]
     assert [a.verb for a in parse("在这里等我回来").actions] == ["Keep"]
+
+
+def test_a_gait_change_that_names_no_gait_asks_for_it():
+    """换个步态, 切换步态, 换成别的步态: a Change asking for its gait (they were no action); a gait
+    named or described is the change, and 步态 alone is no instruction."""
+    for text in ("换个步态", "切换步态", "换一下步态", "换成别的步态"):
+        c = parse(text)
+        assert [a.verb for a in c.actions] == ["Change"] and c.needs == ["gait"], text
+    assert [a.gait for a in parse("换个更稳的步态").actions] == ["1+5"]
+    assert parse("切换到2+4步态").needs == []
+    assert parse("步态").error == "no_action" and parse("切换").error == "no_action"
+    # the answer to 换成哪种步态？, typed as it is written
+    assert [(a.verb, a.gait) for a in parse("2+4").actions] == [("Change", "2+4")]
+    assert parse("1+1").error == parse("12").error == "no_action"
