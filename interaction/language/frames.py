@@ -55,6 +55,7 @@ class FrameBuilder:
         deixis: Optional[Deixis] = None
         deixis_need: list[tuple[int, str]] = []
         negated = False
+        reported: Optional[Entity] = None      # 前面有个包裹，过去看看: the thing a report names
         for ci, clause in enumerate(utt.clauses):
             correcting = bool(actions) and _after_correction(clause, utt)
             built = self.clause_action(clause, utt)
@@ -66,6 +67,8 @@ class FrameBuilder:
                     if more is not None:                     # 检查a301、a302和a303: the same verb again
                         actions.append(more)
                         clause_of.append(ci)
+                    else:
+                        reported = _reported(clause) or reported
                 continue
             action, dx, need = built
             if _negated(clause, utt):
@@ -92,6 +95,8 @@ class FrameBuilder:
                 continue    # 把瓶子移走: the 走 says the thing goes away, the robot does not walk
             if _both_limbs(clause) and action.use == "left_limb" and action.verb not in BOTH_LIMB_VERBS:
                 action.use = None
+            if reported is not None and not _toward_reported(action, reported):
+                reported = None     # an action with a thing or a place of its own: the report is behind
             if actions and not clause.separated and _mergeable(actions[-1], action):
                 _merge(actions[-1], action)
             else:
@@ -558,6 +563,35 @@ def _toward_demonstrative(spans) -> bool:
     """向那边, 往这个方向, 朝那里: a demonstrative right after a preposition of direction."""
     return any(p.cls == "pre" and p.value == "toward" and d.cls == "dem" and d.start == p.end
                for p, d in zip(spans, spans[1:]))
+
+
+# no thing to go up to: 前方有障碍物，绕过去 goes round it
+_NOT_GOALS = ("障碍物", "障碍", "障碍物体")
+
+
+def _reported(clause: Clause) -> Optional[Entity]:
+    """The thing a clause with no verb reports (前方发现可疑物品, 前面有个包裹, 左边有人), with the
+    way it lies; None when it names no one thing, or a place or a pointing word (那边有个包裹:
+    the pointing is the Move's)."""
+    spans = [s for c in clause.chunks for s in c.spans]
+    things = [s for s in spans if s.cls == "obj"]
+    if len(things) != 1 or things[0].value in _NOT_GOALS or any(s.cls in ("dem", "dis_s", "dis_g") for s in spans):
+        return None
+    return Entity(name=things[0].value, dir=next((s.value for s in spans if s.cls == "dir"), None))
+
+
+def _toward_reported(a: Action, thing: Entity) -> bool:
+    """Fill ``a`` with the thing just reported, when it says none of its own: 靠近 / 过去 goes up to
+    it, 观察 / 看看 looks at it, 拿起来 picks it up. False when ``a`` has a thing or place of its own."""
+    if a.verb == "Move" and _empty(a):
+        a.target = Place(name=thing.name, kind="object", relation="to", dir=thing.dir)
+    elif a.verb == "Observe" and a.object is None and a.target is None and a.direction is None:
+        a.object = Entity(name=thing.name, dir=thing.dir)
+    elif a.verb in OBJECT_ELLIPSIS_VERBS and a.object is None and a.target is None:
+        a.object = Entity(name=thing.name, dir=thing.dir)
+    elif a.object is not None or a.target is not None:
+        return False
+    return True
 
 
 def _empty(a: Action) -> bool:

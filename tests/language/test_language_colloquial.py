@@ -988,3 +988,23 @@ def test_a_gait_change_that_names_no_gait_asks_for_it():
     # the answer to 换成哪种步态？, typed as it is written
     assert [(a.verb, a.gait) for a in parse("2+4").actions] == [("Change", "2+4")]
     assert parse("1+1").error == parse("12").error == "no_action"
+
+
+def test_a_thing_reported_is_the_thing_of_what_follows():
+    """前方发现可疑物品，靠近观察 and 前面有个包裹，过去看看: up to the thing reported, and a look at it
+    (they asked which way to walk, and looked at nothing); 拿起来 picks it up. A walk of its own
+    measure, a pointing word (那边有个包裹: the pointing is the walk's) and an obstacle keep theirs."""
+    def acts(text):
+        c = parse(text)
+        return [(a.verb, a.object and (a.object.name, a.object.dir), a.target and (a.target.name, a.target.dir))
+                for a in c.actions], c.needs
+
+    assert acts("前方发现可疑物品，靠近观察") == ([("Move", None, ("可疑物品", "forward")),
+                                             ("Observe", ("可疑物品", "forward"), None)], [])
+    assert acts("前面有个包裹，过去看看") == ([("Move", None, ("包裹", "forward")),
+                                          ("Observe", ("包裹", "forward"), None)], [])
+    assert acts("发现包裹然后拿起来") == ([("PickUp", ("包裹", None), None)], [])
+    assert acts("前面有个包裹，向前走两米") == ([("Move", None, None)], [])
+    assert acts("那边有个包裹，过去看看")[1] == ["direction"]
+    assert acts("前方有障碍物，绕过去")[1] == ["direction"]
+    assert acts("机器人指令：检查前方") == ([("Observe", None, None)], [])
