@@ -754,6 +754,7 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
     track = PoseTrack(state, wv, floor) if any(
         i > 0 and a.get("target") and (a["target"].get("dir") or "尽头" in a["target"]["name"] or room_ahead(i, a)
                                        or a["target"]["name"] in WALL_WORDS or neighbour_word(a["target"]["name"])[0])
+        or i > 0 and a.get("distance") and not a.get("target") and a["verb"] in ("Move", "MoveBack")
         for i, a in enumerate(actions)) else None
 
     def doors_seen(at: SideView):
@@ -884,6 +885,18 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
                                     zh=f"{zh_step(a['verb'], source)}：{zh_word(way)}已经是墙了")
             a = {**a, "target": None, "direction": way, "distance": {"m": round(free, 2)}}
             tgt = None
+        if a["verb"] in ("Move", "MoveBack") and not tgt and a.get("direction") in CRAB_HEADING \
+                and a.get("distance") and not (track is not None and track.lost) and at.floor in wv.world.floors:
+            # 向前走十米 with a wall three metres ahead: refused before the robot walks into it
+            way, metres = a["direction"], walk_metres(a)
+            free = free_walk_m(wv.world.floors[at.floor], at.x, at.y, at.yaw + CRAB_HEADING[way])
+            if metres > free + WALK_SLACK_M:
+                source = origin[i] if origin else i
+                to_wall = f"往{zh_word(way).removesuffix('方').removesuffix('边')}走到墙边"
+                raise PlanningError("no_route", f"{a['verb']} (action {source + 1}): a wall or an obstacle is "
+                                                f"{max(free, 0):.1f} m {way}; no way to walk {metres:g} m", source,
+                                    zh=f"{zh_step(a['verb'], source)}：{zh_word(way)}约 {max(free, 0):.1f} 米就是墙或"
+                                       f"障碍物，走不了 {metres:g} 米（可以说“{to_wall}”）")
         counted = _counted_floors(a)
         if counted is not None:
             a = _floor_counted(a, counted, floor, floors, origin[i] if origin else i)
@@ -1009,10 +1022,11 @@ def horizon_hint(actions: list[dict[str, Any]]) -> int:
 
 
 def needs_world(actions: list[dict[str, Any]], state: dict[str, Any]) -> bool:
-    """Whether planning needs the world: objects and places, 上楼/下楼 (the next floor), and 出去
-    (the room the robot is in)."""
+    """Whether planning needs the world: objects and places, 上楼/下楼 (the next floor), 出去
+    (the room the robot is in), and a walk by a distance on a floor of the map (its walls)."""
     return bool(state.get("holding")) or any(
-        a.get("object") or a.get("target") or _floor_step(a) or _bare_leave(a) for a in actions)
+        a.get("object") or a.get("target") or _floor_step(a) or _bare_leave(a)
+        or (state.get("floor") and a["verb"] in ("Move", "MoveBack") and a.get("distance")) for a in actions)
 
 
 def _bare_leave(a: dict[str, Any]) -> bool:
@@ -1036,6 +1050,35 @@ def next_floor(floors: list[int], floor: Optional[int], direction: str) -> Optio
 
 _FLOOR_COUNT = re.compile(r"([一二两三四五六七八九]|\d{1,2})层(?:楼)?")
 _CN_DIGITS = {c: k for k, c in enumerate("零一二三四五六七八九")} | {"两": 2}
+
+
+WALK_SLACK_M = 0.15      # a walk by a distance this much longer than the free way is still walked
+
+
+def walk_metres(a: dict[str, Any]) -> float:
+    """How far a walk by a distance goes (两步: two steps of the gait; 一点: a little), metres."""
+    dist, m = a.get("distance") or {}, robot_data()["distance_m"]
+    return float(dist["m"] if "m" in dist else m["step"] * dist["steps"] if "steps" in dist
+                 else m["little"] if dist.get("amount") == "little" else m["default_move"])
+
+
+def free_walk_m(floor: Any, x: float, y: float, heading_deg: float, limit_m: float = 60.0) -> float:
+    """How far the robot at (x, y) can walk along ``heading_deg`` before its body meets a wall or
+    an obstacle: on the grid grown by its radius (``free_ahead_m``). Standing inside the grown
+    grid already (next to furniture it went up to), on the occupancy grid up to the first blocked
+    cell, less its radius: a walk away from the furniture is free."""
+    row, col = floor.to_cell(x, y)
+    if not (floor.in_bounds(row, col) and floor.inflated[row, col]):
+        return free_ahead_m(floor, x, y, heading_deg, limit_m)
+    step = floor.resolution_m
+    c, s = math.cos(math.radians(heading_deg)), math.sin(math.radians(heading_deg))
+    d = 0.0
+    while d < limit_m:
+        row, col = floor.to_cell(x + (d + step) * c, y + (d + step) * s)
+        if not floor.in_bounds(row, col) or floor.grid[row, col]:
+            break
+        d += step
+    return d - floor.clearance_m
 
 
 def free_ahead_m(floor: Any, x: float, y: float, heading_deg: float, limit_m: float = 60.0) -> float:

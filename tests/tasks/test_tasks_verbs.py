@@ -787,6 +787,34 @@ def test_walking_to_the_wall_goes_as_far_as_the_way_is_free(world):
     assert (e.value.reason, e.value.source, e.value.zh) == ("no_route", 1, "第2步（移动）：右边已经是墙了")
 
 
+def test_a_walk_longer_than_the_free_way_is_refused_before_it_starts(world):
+    """向前走二十米 with the 防爆罐 17 m ahead, 右转然后向前走两米 facing the corridor wall: refused with
+    how far the way is free and what to say instead (the robot walked into them until its walk timed
+    out); as far as the way is free, and a walk away from furniture it stands next to, are walked."""
+    from interaction.language import parse
+    from planning.tasks.facts import free_walk_m
+
+    corridor = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0.0}, "floor": 3}
+    free = free_walk_m(world.floors[3], 20.0, 8.0, 0.0)
+    assert 17.0 < free < 18.0           # the tank at x = 37.7, half a body to the left of the way
+    with pytest.raises(PlanningError) as e:
+        plan(parse("向前走二十米").to_json(), corridor, world)
+    assert (e.value.reason, e.value.source) == ("no_route", 0)
+    assert e.value.zh == f"第1步（移动）：前方约 {free:.1f} 米就是墙或障碍物，走不了 20 米（可以说“往前走到墙边”）"
+    with pytest.raises(PlanningError) as e:
+        plan(parse("右转然后向前走两米").to_json(), corridor, world)
+    assert e.value.source == 1 and "走不了 2 米" in e.value.zh
+    (walk,) = actions(parse("向前走十五米").to_json(), corridor, world)
+    assert walk["distance_m"] == 15.0
+    assert [a["type"] for a in actions(parse("向右走半米").to_json(), corridor, world)] == ["walk"]
+    tank = next(o for o in world.objects if o["name"] == "防爆罐" and o["floor"] == 3)
+    near = {"pose": {"x": tank["x"] - 0.5, "y": tank["y"], "z": 0, "yaw": 0.0}, "floor": 3}
+    (back,) = actions(parse("后退一米").to_json(), near, world)        # inside the grown grid: still walked
+    assert back["heading_deg"] == 180 and back["distance_m"] == 1.0
+    # no telemetry (no world given): where it stands is not known, so nothing is refused
+    assert plan(parse("向前走五十米").to_json(), None).actions
+
+
 def test_a_top_higher_than_the_clamp_gets_is_no_place_to_set_down(world):
     """放到桌子上, 放在箱子上面: the table's top is 75 cm up and the box's 40 cm, the clamp gets 22 cm
     up standing (robot.json), so each is refused with what to say instead (the thing was let go
