@@ -12,7 +12,7 @@ import unicodedata
 from typing import Optional
 
 from .lexicon import Lexicon
-from .numbers import collapse_ranges
+from .numbers import collapse_ranges, find_quantities
 from .utterance import Utterance
 
 _PUNCT_MAP = str.maketrans({"。": ",", "，": ",", "！": ",", "？": ",", "；": ",", "、": ",",
@@ -215,6 +215,25 @@ GOODS_WORD = re.compile(r"(危险|易燃|易爆|爆炸)物品")
 # are questions the host answers from telemetry)
 REPORT_SCENE = re.compile(r"(?:报告|汇报|说说|讲讲)(?:一下)?((?:前方|前面|周围|四周|左边|右边|后面|后方|现场|房间里|室内)?)(?:的)?(?:情况|状况|环境)")
 # 一直往前走, 一直后退: on that way as far as it is free (it walked 1 m); 一直走到电梯 keeps its place
+# 向前走十米，遇到障碍就停下, 往前走，碰到墙就停: the robot never walks into a wall (the planner
+# refuses a walk longer than the way is free), so after a walk of a measure the guard says nothing
+# more; after a walk of none it is the walk up to the wall (往前走到墙边: it walked 1 m and then
+# went to a thing named 障碍)
+GUARD_STOP = re.compile(r",?(?:如果|要是)?(?:遇到|碰到|撞到|遇见|碰上)(?:了)?(?:障碍物?|墙壁?|东西|墙)(?:的话)?,?"
+                        r"(?:就|要|则)?(?:马上|立刻|立即)?(?:停下来|停下|停止|停住|停)$")
+_GUARDED_WALK = re.compile(r"(?:走|前进|前行|后退|移动)$")
+
+
+def _guarded(t: str) -> str:
+    m = GUARD_STOP.search(t)
+    if m is None or m.start() == 0:
+        return t
+    walk = t[:m.start()]
+    if _GUARDED_WALK.search(walk) and not any(q.cls == "dis" for q in find_quantities(walk)):
+        return walk + "到墙边"
+    return walk
+
+
 KEEP_GOING = re.compile(r"一直(往前|向前|朝前|往后|向后|往左|向左|往右|向右)?(?:走|前进|后退|行走|移动)(?:下去)?(?=$|,|然后|再|接着)")
 # 往左前方走三米, 向右后方退一米, 转向左前方, 看看右前方: a direction between two (spec commands.md
 # has none) is a turn by 45° (135° behind) and then the walk ahead, or the look; a retreat keeps
@@ -561,6 +580,7 @@ def normalise(text: str) -> str:
     t = VIA.sub(_via, t)
     t = THROUGH.sub(r"沿\1走到尽头", t)
     t = ALONG_ON.sub(r"\1走到尽头", t)
+    t = _guarded(t)
     t = KEEP_GOING.sub(lambda m: ("往后" if "后退" in m.group(0) and not m.group(1) else m.group(1) or "往前")
                        + "走到墙边", t)
     t = HOME.sub("回到起点", t)

@@ -1008,3 +1008,15 @@ def test_a_thing_reported_is_the_thing_of_what_follows():
     assert acts("那边有个包裹，过去看看")[1] == ["direction"]
     assert acts("前方有障碍物，绕过去")[1] == ["direction"]
     assert acts("机器人指令：检查前方") == ([("Observe", None, None)], [])
+
+
+def test_a_guard_to_stop_at_an_obstacle_is_the_walk_or_the_walk_to_the_wall():
+    """向前走十米，遇到障碍就停下 walked ten metres and then to a thing named 障碍: the planner refuses
+    a walk into a wall, so the guard says nothing more; 往前走，碰到墙就停 walks up to the wall."""
+    def acts(text):
+        return [(a.verb, a.direction, a.distance, a.target and a.target.name) for a in parse(text).actions]
+
+    assert acts("向前走十米，遇到障碍就停下") == [("Move", "forward", {"m": 10}, None)]
+    assert acts("往前走，遇到障碍物停下来") == [("Move", "forward", None, "墙边")]
+    assert acts("后退，碰到墙就停") == [("MoveBack", "backward", None, "墙边")]
+    assert acts("去a306，遇到障碍就停下") == [("Move", None, None, "a306")]
