@@ -234,6 +234,10 @@ def _guarded(t: str) -> str:
     return walk
 
 
+# 撤回上一条指令, 撤销刚才的命令: the command withdrawn, as 取消刚才的指令 (撤回 alone draws a limb back)
+WITHDRAW = re.compile(r"(?:撤回|撤销|取消)(?:上一条|上一个|上条|刚才的|刚刚的|之前的|前一条|这条|那条|这个|那个)?(?:指令|命令|任务)")
+# 左臂撤回来, 把剪刀撤回去: the limb or tool drawn back (撤回来 alone is the robot's retreat)
+LIMB_WITHDRAW = re.compile(r"((?:左|右)(?:臂|手|肢)|[一二三四五六1-6]号腿|剪刀|夹钳|窥镜|内窥镜|夹子|钳子)撤回(?:来|去)?")
 KEEP_GOING = re.compile(r"一直(往前|向前|朝前|往后|向后|往左|向左|往右|向右)?(?:走|前进|后退|行走|移动)(?:下去)?(?=$|,|然后|再|接着)")
 # 往左前方走三米, 向右后方退一米, 转向左前方, 看看右前方: a direction between two (spec commands.md
 # has none) is a turn by 45° (135° behind) and then the walk ahead, or the look; a retreat keeps
@@ -580,7 +584,7 @@ def normalise(text: str) -> str:
     t = VIA.sub(_via, t)
     t = THROUGH.sub(r"沿\1走到尽头", t)
     t = ALONG_ON.sub(r"\1走到尽头", t)
-    t = _guarded(t)
+    t = _guarded(LIMB_WITHDRAW.sub(r"\1收回来", WITHDRAW.sub("取消刚才的指令", t)))
     t = KEEP_GOING.sub(lambda m: ("往后" if "后退" in m.group(0) and not m.group(1) else m.group(1) or "往前")
                        + "走到墙边", t)
     t = HOME.sub("回到起点", t)

@@ -346,6 +346,7 @@ def test_saying_carry_on_asks_the_host_to_resume(clock):
     short, 继续走 and 继续前进 are the walks they say); 向前走两米 is an order."""
     s = session(clock)
     assert only(s.on_text("继续"), "resume").text == "继续刚才被停下的指令"
+    assert only(s.on_text("恢复"), "resume").text == "继续刚才被停下的指令"
     for text in ("接着走。", "继续前进", "别停，继续走"):
         assert only(s.on_text(text), "resume").text.startswith("继续走"), text
     assert only(s.on_text("向前走两米")).command.actions[0].verb == "Move"

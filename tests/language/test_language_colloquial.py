@@ -1020,3 +1020,13 @@ def test_a_guard_to_stop_at_an_obstacle_is_the_walk_or_the_walk_to_the_wall():
     assert acts("往前走，遇到障碍物停下来") == [("Move", "forward", None, "墙边")]
     assert acts("后退，碰到墙就停") == [("MoveBack", "backward", None, "墙边")]
     assert acts("去a306，遇到障碍就停下") == [("Move", None, None, "a306")]
+
+
+def test_a_command_withdrawn_is_a_stop_and_a_limb_withdrawn_is_drawn_back():
+    """撤回上一条指令 drew a limb back upward, and 左臂撤回来 walked backward; 撤回来 alone is still the
+    robot's retreat."""
+    for text in ("撤回上一条指令", "撤销刚才的命令", "取消上一条指令"):
+        assert [a.verb for a in parse(text).actions] == ["Stop"], text
+    for text, use in (("左臂撤回来", "left_limb"), ("把剪刀撤回去", "scissors")):
+        assert [(a.verb, a.use) for a in parse(text).actions] == [("TakeBack", use)], text
+    assert [a.verb for a in parse("撤回来").actions] == ["MoveBack"]
