@@ -279,6 +279,15 @@ CROUCH_WALK = re.compile(r"(?:^|(?<=,)|(?<=然后))(?:匍匐|趴着|蹲着|猫�
 STAY_FOR = re.compile(r"(?<![等期招接对款看虐担])(?:待着|呆着|待|呆)(?=(?:\d+(?:\.\d+)?|[一二两三四五六七八九十半几]+)(?:秒钟|秒|分钟|分|小时|会儿|会))")
 # 转一圈看看, 原地转一圈观察: a look all round (原地转一圈 alone still asks which way)
 LOOK_ROUND = re.compile(r"(?:原地)?(?:转|旋转|转动)(?:一圈|一周|360度)(?:地)?(?:看看|看一看|看|观察|观察一下|查看|侦察)")
+# 向四周看看, 朝周围观察一下: all round (a thing named 四周)
+LOOK_ALL_ROUND = re.compile(r"(?:向|朝|往)(?:四周|周围)(?:看看|看一看|看一下|看|观察一下|观察|查看)")
+# 检查完报告情况, 到了a306告诉我: what it saw and where it is reach the console by themselves; the
+# report asked for is no second order (检查完报告情况 looked for a thing named 完; 到了a306告诉我 was
+# no order at all)
+REPORT_WHEN_DONE = re.compile(r"(?<=检查|查看|观察|侦察)完(?:毕|了)?([a-z]?\d{0,4}(?:房间)?)(?:以?后|之后)?,?(?:向我|给我)?"
+                              r"(?:报告|汇报|告诉我)(?:一下)?(?:情况|结果)?")
+REPORT_ON_ARRIVAL = re.compile(r"^(?:到了|到达|走到)([^,]{1,12}?)(?:以?后|之后|的时候)?(?:就)?,?"
+                               r"(?:告诉我|通知我|报告(?:一下)?|说一声|跟我说)$")
 # 注意左边, 警戒: watch that side, or all round (no order)
 WATCH = re.compile(r"(?:^|(?<=,)|(?<=然后))(?:注意|留意|盯住|盯着)(左边|右边|前面|后面|前方|后方|左侧|右侧|周围|四周)(?:的情况|的动静|情况|动静)?"
                    r"|(?:^|(?<=,)|(?<=然后))(?:保持)?(?:警戒|戒备|警惕)(?:周围|四周)?")
@@ -536,7 +545,7 @@ def normalise(text: str) -> str:
     t = collapse_ranges(t)
     t = t.lower().translate(_PUNCT_MAP)
     t = ORDINAL_STEP.sub("", LIST_MARK.sub(",", t))
-    t = UNTIL_SEEN.sub(lambda m: (m.group(1) or "") + "走到" + m.group(2), t)
+    t = UNTIL_SEEN.sub(lambda m: (m.group(1) or "") + "走到" + m.group(2), REPORT_WHEN_DONE.sub(lambda m: "完" + m.group(1) if m.group(1) else "", t))
     t = BEFORE_CLAUSE.sub("之前", AFTER_CLAUSE.sub("以后", t))
     # 挪一挪, 转一转, 看一看: a reduplicated verb is the verb done a little.
     t = re.sub(r"([\u4e00-\u9fff])一\1", r"\1", t)
@@ -618,7 +627,8 @@ def normalise(text: str) -> str:
                      if m.group(1) or m.group(2) or m.group(3) else "横移", t)
     t = CROUCH_WALK.sub(lambda m: "降低身体,然后" + ("前进" if m.group(1) in ("前进", "前行") else "向前走"), t)
     t = STAY_FOR.sub("等待", t)
-    t = LOOK_ROUND.sub("环顾四周", t)
+    t = LOOK_ALL_ROUND.sub("环顾四周", LOOK_ROUND.sub("环顾四周", t))
+    t = REPORT_ON_ARRIVAL.sub(r"去\1", t)
     t = WATCH.sub(lambda m: "看看" + m.group(1) if m.group(1) else "环顾四周", t)
     t = DASH.sub("快速前进", t)
     t = STAND_AT.sub(r"去\1", STAND_HERE.sub("停下", t))

@@ -1030,3 +1030,16 @@ def test_a_command_withdrawn_is_a_stop_and_a_limb_withdrawn_is_drawn_back():
     for text, use in (("左臂撤回来", "left_limb"), ("把剪刀撤回去", "scissors")):
         assert [(a.verb, a.use) for a in parse(text).actions] == [("TakeBack", use)], text
     assert [a.verb for a in parse("撤回来").actions] == ["MoveBack"]
+
+
+def test_a_report_asked_for_is_no_second_order():
+    """检查完报告情况 looked for a thing named 完, 到了a306告诉我 was no order, 向四周看看 looked for a
+    thing named 四周: what the robot sees and where it is reach the console by themselves."""
+    def acts(text):
+        return [(a.verb, a.object and a.object.name, a.target and a.target.name) for a in parse(text).actions]
+
+    assert acts("检查完报告情况") == [("Observe", None, None)]
+    assert acts("检查完a306后汇报一下情况") == [("Observe", None, "a306")]
+    assert acts("到了a306告诉我") == [("Move", None, "a306")]
+    assert acts("向四周看看") == acts("朝周围观察一下") == [("Observe", None, None)]
+    assert parse("到了告诉我").error == "no_action"
