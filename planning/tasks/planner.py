@@ -187,7 +187,9 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     planned = [PlannedAction(f"{pid}-{k + 1}", kind, params, source, est)
                for k, (kind, params, source, est) in enumerate(realiser.out)]
     text = "; ".join(describe(a.type, a.params) for a in planned) or "nothing to do: every goal already holds"
-    immediate = any(a["verb"] in V2_VERBS for a in actions)
+    # a command that begins with a v2 verb (停下然后后退, 加速) pre-empts what runs; one that begins
+    # with a walk (前进两米后停下来拍照) waits its turn, its stop and speed changes in their place
+    immediate = bool(said) and said[0]["verb"] in V2_VERBS
     return Plan(pid, immediate, planned, text)
 
 

@@ -1309,6 +1309,15 @@ def test_v2_stop_before_moving_back():
     assert p["immediate"] and [a["type"] for a in p["actions"]] == ["stop", "walk"]
 
 
+def test_a_command_that_begins_with_a_walk_waits_its_turn_whatever_follows():
+    """前进两米后停下来拍照 pre-empted what the robot was doing, for the stop it says after its walk;
+    only a command that begins with a v2 verb pre-empts."""
+    walk = act("Move", direction="forward", distance={"m": 2})
+    for later in (act("Stop"), act("IncreaseSpeed"), act("Change", gait="2+4")):
+        assert plan(cmd(walk, later)).to_json()["immediate"] is False, later
+        assert plan(cmd(later, walk)).to_json()["immediate"] is True, later
+
+
 def test_every_verb_type_has_a_plan(world):
     st = in_front_of(world, "电线", floor=3)
     verbs = {
