@@ -600,11 +600,12 @@ async def correct(robot_id: str, text: str, said: str | None = None, *, source: 
                   mode: str = "combined", transcript: dict | None = None) -> dict:
     """不对，是a307 (``said``: what is right, ``language.correction`` of ``text`` when not given):
     the robot's command before, with that in its place (``language.corrected``), planned and
-    sent; when the command before
-    is still running or queued, it is cut short first (a stop), so the robot does not go on to
-    a306 and then to a307. A command that was refused is put right too (去a309 → 不对，是a306).
-    A bare 不对, a correction that names nothing the command before has, and an order on a
-    condition are answered, and nothing is stopped."""
+    sent. When the command before is still running or queued, it is cut short first (a stop), so
+    the robot does not go on to a306 and then to a307; what the robot did of it is not done again,
+    and a turn or a walk begun is undone as it goes the corrected way (``language.still_to_do``).
+    A command that was refused is put right too (去a309 → 不对，是a306). A bare 不对, a correction
+    that names nothing the command before has, and an order on a condition are answered, and
+    nothing is stopped."""
     from interaction.language.corrections import corrected, still_to_do
 
     if said is None:
