@@ -886,7 +886,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             a = {**a, "target": None, "direction": way, "distance": {"m": round(free, 2)}}
             tgt = None
         if a["verb"] in ("Move", "MoveBack") and not tgt and a.get("direction") in CRAB_HEADING \
-                and a.get("distance") and not (track is not None and track.lost) and at.floor in wv.world.floors:
+                and a.get("distance") and not (track is not None and track.lost) and at.floor in wv.world.floors \
+                and state.get("floor_reported", True):
             # 向前走十米 with a wall three metres ahead: refused before the robot walks into it
             way, metres = a["direction"], walk_metres(a)
             free = free_walk_m(wv.world.floors[at.floor], at.x, at.y, at.yaw + CRAB_HEADING[way])

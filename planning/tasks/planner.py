@@ -132,6 +132,9 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     command, said = command_actions(command)
     actions = come_back(said)
     st = normalise_state(state)
+    # walls are checked only where the robot said which floor it is on (not on the flat test floor,
+    # which the world below stands in for, nor with no telemetry)
+    st["floor_reported"] = st.get("floor") is not None
     if world is None and needs_world(actions, st):
         world = default_world()
     if world is not None:

@@ -811,8 +811,13 @@ def test_a_walk_longer_than_the_free_way_is_refused_before_it_starts(world):
     near = {"pose": {"x": tank["x"] - 0.5, "y": tank["y"], "z": 0, "yaw": 0.0}, "floor": 3}
     (back,) = actions(parse("后退一米").to_json(), near, world)        # inside the grown grid: still walked
     assert back["heading_deg"] == 180 and back["distance_m"] == 1.0
-    # no telemetry (no world given): where it stands is not known, so nothing is refused
+    # no telemetry (no world given): where it stands is not known, so nothing is refused; nor on a
+    # floor the robot does not report (the flat test floor), though a thing named loads the world
     assert plan(parse("向前走五十米").to_json(), None).actions
+    flat = {"pose": {"x": 7.0, "y": 8.0, "z": 0, "yaw": -90.0}}
+    assert [a["type"] for a in actions(parse("向前走3米然后检查包裹").to_json(), flat)] == ["walk", "observe"]
+    with pytest.raises(PlanningError):
+        plan(parse("向前走3米然后检查包裹").to_json(), {**flat, "floor": 3})
 
 
 def test_a_top_higher_than_the_clamp_gets_is_no_place_to_set_down(world):
