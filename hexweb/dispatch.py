@@ -163,6 +163,46 @@ def remember(robot_id: str, state: dict | None, plan: dict, command: Command) ->
             robot.save(update_fields=["memory"])
 
 
+def _asked_previous_room(command_json: dict) -> bool:
+    from planning.tasks.facts import names_previous_room
+
+    try:
+        return names_previous_room(command_json)
+    except Exception:  # never the service: the planner says what it makes of the place
+        log.exception("previous room check failed for %r", command_json.get("text"))
+        return False
+
+
+@database_sync_to_async
+def _room_before(robot_id: str, state: dict | None) -> str | None:
+    """The room the robot was in before the one it is in now (or, in a corridor, the last room it
+    was in), from where the routes of its latest commands began and, when walked to the end,
+    ended: 回到上一个房间. None when it has been in no other room."""
+    from planning.tasks.worldview import default_world, view_of
+
+    wv = view_of(default_world())
+
+    def room_at(x, y, floor) -> str | None:
+        if floor is None:
+            return None
+        rooms = [n for n in wv.places_at(float(x), float(y), int(floor)) if wv.world.place(n).entry.category == "room"]
+        return rooms[0] if rooms else None
+
+    seen: list[str | None] = []
+    rows = Interaction.objects.filter(robot_id=robot_id, plan__isnull=False).order_by("-id")[:30]
+    for row in reversed(list(rows)):
+        for o in row.outcomes.order_by("index"):
+            points = o.action.get("waypoints") or []
+            if o.action.get("type") != "follow_path" or not points or o.status in ("pending", "acked", "cancelled"):
+                continue
+            seen.append(room_at(*points[0][:3]) if len(points[0]) >= 3 else None)
+            if o.status == "done" and len(points[-1]) >= 3:
+                seen.append(room_at(*points[-1][:3]))
+    pose = (state or {}).get("pose") or {}
+    now = room_at(pose["x"], pose["y"], state.get("floor")) if "x" in pose and "y" in pose else None
+    return next((r for r in reversed(seen) if r is not None and r != now), None)
+
+
 async def planning_state(robot_id: str) -> dict | None:
     """The latest telemetry, with ``previous``: where the robot stood when its last command that
     walks was sent (回到刚才的位置 goes there)."""
@@ -365,6 +405,8 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
                       "no turn was sent to turn back from; say which way")
     else:
         state = await planning_state(robot_id)
+        if await run_cpu(_asked_previous_room, cmd_json):       # 回到上一个房间: which, from where it has been
+            state = {**(state or {}), "previous_room": await _room_before(robot_id, state)}
         plan_json, reason = await run_cpu(make_plan, cmd_json, state)
     record = await _record(robot_id, text if text is not None else command.text, source, mode,
                            command.to_json(), fused.to_json() if fused else None, posture,

@@ -132,6 +132,44 @@ RETURN_PLACE = "出发时的位置"
 PREVIOUS_PLACE = "刚才的位置"
 
 
+# the room the robot was in before the one it is in, or last (the state's "previous_room", kept by
+# the host from the routes it has walked): 回到上一个房间, 去刚才那个房间 (category "previous_room")
+PREVIOUS_ROOM = "上一个房间"
+
+
+def names_previous_room(command: dict[str, Any]) -> bool:
+    """Whether a Command goes to (or looks in) 上一个房间, by any of its words."""
+    from planning.world import find_place
+
+    for a in command.get("actions") or []:
+        tgt = a.get("target") or {}
+        if tgt.get("name") and tgt.get("kind") != "object":
+            entry = find_place(tgt["name"])
+            if entry is not None and entry.name == PREVIOUS_ROOM:
+                return True
+    return False
+
+
+def previous_room(actions: list[dict[str, Any]], origin: list[int], wv: Any,
+                  state: dict[str, Any]) -> list[dict[str, Any]]:
+    """上一个房间 as the room it names (the state's ``previous_room``); a PlanningError
+    ``unknown_place`` when the host knows of no room the robot was in before."""
+    if wv is None:
+        return actions
+    out = []
+    for a, i in zip(actions, origin):
+        tgt = a.get("target")
+        if tgt and tgt.get("kind") != "object" and wv.canonical(tgt["name"]) == PREVIOUS_ROOM:
+            room = state.get("previous_room")
+            if not isinstance(room, str) or wv.world.place(room) is None:
+                raise PlanningError("unknown_place", f"{a['verb']} (action {i + 1}): {tgt['name']} is the room the "
+                                                     f"robot was in before, and it has been in none", i,
+                                    zh=f"{zh_step(a['verb'], i)}：不知道“{tgt['name']}”是哪个：机器人还没有到过别的房间")
+            a = {**a, "target": {**tgt, "name": room, "kind": "indoor", "in": []}}
+        out.append(a)
+    return out
+
+
 def spot_of(name: str, state: dict[str, Any]) -> Optional[tuple[float, float, Optional[int]]]:
     """The point a spot place stands for: RETURN_PLACE where the Command found the robot,
     PREVIOUS_PLACE the state's ``previous``; None for any other name (or no previous)."""

@@ -11,9 +11,9 @@ from clingo import Function, String, Symbol
 from .errors import PlanningError, zh_reason, zh_step
 from .facts import (ENTRANCE_WORDS, V2_VERBS, Scene, along_the_way, away_from_things, back_to_the_start,
                     carry_to_places, come_back, command_actions, command_facts, concerns, each_thing, every_room,
-                    face_targets,
-                    horizon_hint, limb_nudges, names_thing, needs_world, place_targets, previous_known, put_back, robot_facts, split_joined_places,
-                    split_joined_things, state_facts, timed_pauses, timed_turns, world_facts)
+                    face_targets, horizon_hint, limb_nudges, names_thing, needs_world, place_targets, previous_known,
+                    previous_room, put_back, robot_facts, split_joined_places, split_joined_things, state_facts,
+                    timed_pauses, timed_turns, world_facts)
 from .model import Plan, PlannedAction
 from .realise import Realiser
 from .robot import DATA_DIR, normalise_state
@@ -150,6 +150,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
                   if world is not None else None)
     # the planner's actions; origin[i]: the Command action the i-th comes from (sources and errors)
     actions, origin = split_joined_places(actions, scene.world)
+    actions = previous_room(actions, origin, scene.world, st)
     actions, origin = each_thing(actions, origin, scene.world, st)
     actions, origin = split_joined_things(actions, origin, scene.world)
     actions, origin = along_the_way(actions, origin, scene.world)

@@ -104,6 +104,12 @@ def normalise_state(state: Any) -> dict[str, Any]:
                                "floor": None if prev.get("floor") is None else int(_finite(prev["floor"]))}
         except (TypeError, ValueError) as exc:
             raise PlanningError("bad_state", f"robot state 'previous' is not a position: {exc}") from exc
+    room = state.get("previous_room")
+    if room is not None:
+        # the room the robot was in before (the host keeps it): 回到上一个房间
+        if not isinstance(room, str):
+            raise PlanningError("bad_state", f"robot state field 'previous_room' is {room!r}, not a room's name")
+        out["previous_room"] = room
     taken = state.get("holding_from")
     if taken is not None and out["holding"] is not None:
         # where the held thing lay before the clamp took it (the agent reports it): 放回原处

@@ -113,7 +113,8 @@ class WorldView:
             if ranges:
                 return "rooms", ranges
         spots = {wp.name: wp.name for wp in self.world.places.values()
-                 if wp.entry.category not in ("entrance", "generic", "collective", "previous", "origin", "end")}
+                 if wp.entry.category not in ("entrance", "generic", "collective", "previous", "previous_room",
+                                             "origin", "end")}
         for wp in self.world.places.values():
             if wp.name in spots:
                 spots.update({a.lower(): wp.name for a in wp.entry.aliases if len(a) > 1})

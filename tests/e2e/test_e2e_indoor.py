@@ -100,6 +100,27 @@ def test_back_to_where_the_last_command_started(indoor):
     assert math.hypot(p2["x"] - p0["x"], p2["y"] - p0["y"]) < 0.3, (p0, p2)
 
 
+def test_back_to_the_room_before(indoor):
+    """去a301, 去a302, then 回到上一个房间: the host finds the room the robot was in before a302 from
+    the routes it walked, and the robot goes back to a301; 回到上一个房间 again goes to a302."""
+    from planning.world import load_world
+
+    host, world = indoor, load_world()
+
+    def run(text):
+        status, rec = host.request("POST", "/api/commands", {"text": text, "robot": "indoor-1"})
+        assert status == 201 and rec["plan"], rec["reason"]
+        final = host.wait_status(rec["id"], timeout=240)
+        assert final["status"] == "done", final
+        return [a for a in rec["plan"]["actions"] if a["type"] == "follow_path"][-1]["waypoints"][-1]
+
+    run("去a301")
+    run("去a302")
+    for room in ("a301", "a302"):
+        end = run("回到上一个房间")
+        assert end[:2] == [pytest.approx(world.place(room).x), pytest.approx(world.place(room).y)], room
+
+
 def test_asking_where_the_robot_is(indoor):
     """你在哪里 over REST and in the console: the floor, the place it is in, the position and
     heading from its latest telemetry; nothing is sent."""

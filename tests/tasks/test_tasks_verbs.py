@@ -218,6 +218,29 @@ def test_back_to_where_the_robot_was_before(world):
         assert e.value.reason == "bad_state"
 
 
+def test_back_to_the_room_before(world):
+    """回到上一个房间 / 去刚才那个房间 / 检查之前的房间: the state's ``previous_room`` (the host keeps it
+    from the routes walked); none known is an unknown place (上一个 was read as 上, up, and 房间 as
+    no room); a room's name is all it may be."""
+    from interaction.language import parse
+    from planning.tasks.facts import names_previous_room
+
+    here = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 3}
+    a302 = world.place("a302")
+    for text in ("回到上一个房间", "去刚才那个房间", "检查之前的房间"):
+        c = parse(text).to_json()
+        assert names_previous_room(c), text
+        with pytest.raises(PlanningError) as e:
+            plan(c, here, world)
+        assert (e.value.reason, e.value.source) == ("unknown_place", 0) and "还没有到过别的房间" in e.value.zh
+        path = actions(c, {**here, "previous_room": "a302"}, world)[0]
+        assert path["waypoints"][-1][:2] == [pytest.approx(a302.x), pytest.approx(a302.y)], text
+    assert not names_previous_room(parse("去a302").to_json())
+    with pytest.raises(PlanningError) as e:
+        plan(parse("回到上一个房间").to_json(), {**here, "previous_room": 302}, world)
+    assert e.value.reason == "bad_state"
+
+
 def test_the_way_back_after_walking_in_the_command_is_to_where_it_began(world):
     """前进两米然后原路返回, 去a306然后回到上一个位置: once the Command has walked, 刚才的位置 is where
     it found the robot, not the ``previous`` of the command before; alone it is still ``previous``."""
