@@ -28,7 +28,7 @@ CORRECTION = re.compile(
     r"|(?=我说的是|我是说|我的意思是|应该是))"
     r",*(?:(?:我说的|我是说|我的意思|应该|要)?是|我是说|应该|要)?,*(.*?)[,!]*$")
 # 才对, 吧, 啊: the end of 不对，是a307才对 says nothing more
-_TAIL = re.compile(r"(?:才对|才是|啊|呀|吧|呢|哦)+$")
+_TAIL = re.compile(r"(?:才对|才是|啊|呀|吧|呢|哦|吗)+$")
 
 # the slots a correction can name, as the lexicon classes them
 _PLACE = ("dis_s", "dis_g")

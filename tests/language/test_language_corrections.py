@@ -14,6 +14,7 @@ def acts(command):
     ("应该是a307才对", "a307"), ("不对，用右臂", "用右臂"), ("不是这个，是那根", "那根"), ("不对", ""),
     ("错了！", ""), ("不对不对，是a307", "a307"), ("不对，右转", "右转"),
     ("错了往左", "往左"), ("不对是a307", "a307"),           # as speech comes, with no comma
+    ("不对吗", ""),
 ])
 def test_a_correction_is_what_follows_the_words_that_say_it(text, said):
     assert correction(text) == said
