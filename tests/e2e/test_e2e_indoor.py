@@ -101,8 +101,9 @@ def test_back_to_where_the_last_command_started(indoor):
 
 
 def test_back_to_the_room_before(indoor):
-    """去a301, 去a302, then 回到上一个房间: the host finds the room the robot was in before a302 from
-    the routes it walked, and the robot goes back to a301; 回到上一个房间 again goes to a302."""
+    """去a302, 去a303, then 回到上一个房间: the host finds the room the robot was in before a303 from
+    the routes it walked, and the robot goes back to a302; 回到上一个房间 again goes to a303.
+    (Earlier tests leave the robot in a301 or by it: each command here walks.)"""
     from planning.world import load_world
 
     host, world = indoor, load_world()
@@ -112,11 +113,13 @@ def test_back_to_the_room_before(indoor):
         assert status == 201 and rec["plan"], rec["reason"]
         final = host.wait_status(rec["id"], timeout=240)
         assert final["status"] == "done", final
-        return [a for a in rec["plan"]["actions"] if a["type"] == "follow_path"][-1]["waypoints"][-1]
+        paths = [a for a in rec["plan"]["actions"] if a["type"] == "follow_path"]
+        assert paths, rec["plan"]
+        return paths[-1]["waypoints"][-1]
 
-    run("去a301")
     run("去a302")
-    for room in ("a301", "a302"):
+    run("去a303")
+    for room in ("a302", "a303"):
         end = run("回到上一个房间")
         assert end[:2] == [pytest.approx(world.place(room).x), pytest.approx(world.place(room).y)], room
 
