@@ -65,6 +65,16 @@ class Console:
                                 and m["interaction"]["status"] in statuses)
         return msg["interaction"]
 
+    async def running(self, text: str, progress: float = 0.0) -> int:
+        """Send the command ``text`` to this console's robot and wait until its first action runs
+        (and has got ``progress`` of the way); returns its interaction id."""
+        await self.send({"type": "command", "text": text, "robot": self.robot})
+        iid = (await self.expect("dispatched"))["interaction"]["id"]
+        await self.expect("interaction", where=lambda m: m["interaction"]["id"] == iid
+                          and m["interaction"]["actions"][0]["status"] == "running"
+                          and m["interaction"]["actions"][0]["progress"] >= progress)
+        return iid
+
     async def send(self, msg: dict):
         await self.ws.send(json.dumps(msg, ensure_ascii=False))
 

@@ -32,12 +32,8 @@ def test_carry_on_in_the_console_after_a_stop(robot):
     async def go():
         async with Console(robot) as c:
             await c.expect("state")
-            await c.send({"type": "command", "text": "快速向前走1米", "robot": "sim-1"})
-            iid = (await c.expect("dispatched"))["interaction"]["id"]
             # stopped once it has gone some way (stopped at once, nothing is walked: 继续 walks it all)
-            await c.expect("interaction", where=lambda m: m["interaction"]["id"] == iid
-                           and m["interaction"]["actions"][0]["status"] == "running"
-                           and m["interaction"]["actions"][0]["progress"] >= 0.1)
+            iid = await c.running("快速向前走1米", progress=0.1)
             await c.send({"type": "stop"})
             await c.until_status(iid, statuses=("cancelled",))
             await c.send({"type": "command", "text": "继续", "robot": "sim-1"})
@@ -69,10 +65,7 @@ def test_a_correction_in_the_console_turns_the_other_way(robot):
     async def go():
         async with Console(robot) as c:
             await c.expect("state")
-            await c.send({"type": "command", "text": "左转九十度", "robot": "sim-1"})
-            iid = (await c.expect("dispatched"))["interaction"]["id"]
-            await c.expect("interaction", where=lambda m: m["interaction"]["id"] == iid
-                           and m["interaction"]["actions"][0]["status"] == "running")
+            iid = await c.running("左转九十度")
             await c.send({"type": "command", "text": "不对，右转", "robot": "sim-1"})
             fixed = await c.expect("dispatched")
             assert fixed["event"]["kind"] == "correct" and fixed["interaction"]["text"] == "不对，右转"
