@@ -495,6 +495,10 @@ def test_questions_of_the_way_the_floor_and_the_clamp():
     for text in ("离a306还有多远", "到a306要多久", "去a306需要多长时间", "a306在几楼"):
         assert route_query(text) == "a306", text
     assert where_query("你在几楼") and where_query("你现在在哪个房间")
+    # 现在朝哪个方向, 你面朝哪边: the heading, answered with the place (你面朝哪边 asked for a pointing)
+    for text in ("现在朝哪个方向", "你面朝哪边", "头朝哪", "你的朝向是什么"):
+        assert where_query(text), text
+    assert not where_query("转向左边") and not where_query("朝左边走")
     for text in ("夹钳里有东西吗", "手里有东西吗", "有没有夹着东西"):
         assert status_query(text), text
     assert not status_query("前面有东西吗") and verbs("前面有东西吗") == ["Observe"]
