@@ -108,7 +108,9 @@ def schema() -> dict:
                                     "place (你在哪里) with its floor, place, position and heading in reason, "
                                     "one for its state (报告状态, 现在速度是多少) with these and its gait, "
                                     "speed, limbs, tools, body and balance; none sends anything. "
-                                    "重复 sends the robot's last command again, 继续 what a stop cut short. "
+                                    "重复 sends the robot's last command again, 继续 what a stop cut short, "
+                                    "不对，是a307 the last command said put right (cut short first when it "
+                                    "still runs; a bare 不对 is answered with what to say). "
                                     "An order on a condition (如果发现爆炸物就剪断电线) records and sends the look; "
                                     "what follows is recorded as the next interaction once the robot reports "
                                     "it: sent when the thing was seen, rejected with why when it was not",
