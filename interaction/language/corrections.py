@@ -93,7 +93,7 @@ def corrected(last: Command, said: str) -> Optional[Command]:
         elif w.cls == "fb":
             actions = _with_slot(actions, "gait", w.value, ("Change",))
         elif w.cls == "use":
-            actions = _with_slot(actions, "use", w.value, ())
+            actions = _with_use(actions, w.value)
         else:
             continue
         if actions is None:
@@ -118,6 +118,10 @@ def _merged(last: Command, new: Action, said: str) -> Optional[Command]:
         if old.verb == new.verb or (_WALKS.get(old.verb) == _WALKS.get(new.verb, "") and old.target is None):
             slots = {f.name: getattr(new, f.name) for f in dataclasses.fields(new)
                      if getattr(new, f.name) is not None}
+            if new.target is not None:          # 不对，去电梯 after 往左走三米: to the lift, not left 3 m
+                slots.update(direction=new.direction, distance=new.distance, angle_deg=new.angle_deg)
+            elif new.direction is not None and old.target is not None:
+                slots.update(target=None)       # 不对，往左走 after 去a306: that way, not to a306
             actions = list(last.actions)
             actions[i] = dataclasses.replace(old, **slots)
             return Command(text=said, actions=actions, deixis=last.deixis, needs=[])
@@ -204,6 +208,19 @@ def _with_slot(actions: list[Action], slot: str, value, verbs: tuple) -> Optiona
     for i in range(len(actions) - 1, -1, -1):
         if actions[i].verb in verbs and actions[i].target is None:
             actions[i] = dataclasses.replace(actions[i], **{slot: value})
+            return actions
+    return None
+
+
+_TOOLS = ("clamp", "scissors", "speculum", "camera")
+
+
+def _with_use(actions: list[Action], use: str) -> Optional[list[Action]]:
+    """The last action done with a part of the same kind (a limb or a leg for a limb or a leg, a
+    tool for a tool) done with ``use`` instead: 不对，用右臂 after 抬起左臂, 不对，用剪刀 after 用夹钳…."""
+    for i in range(len(actions) - 1, -1, -1):
+        if actions[i].use is not None and (actions[i].use in _TOOLS) == (use in _TOOLS):
+            actions[i] = dataclasses.replace(actions[i], use=use)
             return actions
     return None
 

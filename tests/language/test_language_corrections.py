@@ -42,6 +42,9 @@ def test_other_texts_are_no_correction(text):
     ("剪断左边的电线", "右边的", [("Cut", ("电线", "right"), None, None, None, None)]),
     ("走到门口", "桌子", [("Move", None, "桌子", None, None, None)]),
     ("去a306", "去新主楼的电梯", [("Move", None, "电梯", None, None, None)]),
+    # a verb's place or way takes the place of the one before, not beside it
+    ("往左走三米", "去电梯", [("Move", None, "电梯", None, None, None)]),
+    ("去a306", "往左走", [("Move", None, None, "left", None, None)]),
 ])
 def test_what_is_said_takes_the_place_of_its_kind_in_the_command_before(before, said, after):
     fixed = corrected(parse(before), said)
@@ -56,6 +59,12 @@ def test_tools_gaits_speeds_and_times_are_put_right_too():
     assert corrected(parse("等待十秒"), "二十秒").actions[0].duration_s == 20
     (took,) = corrected(parse("拿起包裹"), "a301的包裹").actions
     assert took.object.name == "包裹" and took.object.at.name == "a301"
+
+
+def test_a_tool_takes_the_place_of_a_tool_and_a_limb_of_a_limb():
+    assert corrected(parse("用夹钳剪断电线"), "用剪刀").actions[0].use == "scissors"
+    assert corrected(parse("用夹钳剪断电线"), "三号腿") is None
+    assert corrected(parse("抬起一号腿"), "三号腿").actions[0].use == "leg_3"
 
 
 def test_what_the_command_before_has_no_place_for_is_none():
