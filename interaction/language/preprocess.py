@@ -234,6 +234,9 @@ def _guarded(t: str) -> str:
     return walk
 
 
+# 往前走过两个门, 向前走过三个房间: up to the door of the second (third) room ahead (it walked to a
+# thing named 门); 走过第一个门 already says which
+PAST_DOORS = re.compile(r"((?:往前|向前|朝前)?(?:走|移动))过([一二两三四五六七八九1-9])个(?:门口|门|房间)")
 # 撤回上一条指令, 撤销刚才的命令: the command withdrawn, as 取消刚才的指令 (撤回 alone draws a limb back)
 WITHDRAW = re.compile(r"(?:撤回|撤销|取消)(?:上一条|上一个|上条|刚才的|刚刚的|之前的|前一条|这条|那条|这个|那个)?(?:指令|命令|任务)")
 # 左臂撤回来, 把剪刀撤回去: the limb or tool drawn back (撤回来 alone is the robot's retreat)
@@ -570,6 +573,7 @@ def normalise(text: str) -> str:
     t = PACED_OVER.sub(lambda m: ("慢慢" if m.group(1) in ("慢慢", "缓慢") else "快速") + "去那边", t)
     t = LIMB_RESET.sub(lambda m: "放下" + {"左手": "左臂", "右手": "右臂", "双手": "双臂"}.get(m.group(1), m.group(1)), t)
     t = LOOK_AROUND.sub("环顾四周", t)
+    t = PAST_DOORS.sub(lambda m: f"{m.group(1)}到第{'二' if m.group(2) == '两' else m.group(2)}个门口", t)
     t = NEXT_ROOM.sub("前面的近处房间", NEAREST_ROOM.sub("近处房间", ORDINAL_ROOM.sub(_ordinal_room, t)))
     t = NEAREST.sub("最近的", BRING_BACK.sub(r"\1拿起来然后回来", TO_HERE.sub(r"\1过来", t)))
     t = BEFORE_FIRST.sub(r"\2,然后\1", t)

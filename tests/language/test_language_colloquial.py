@@ -1047,3 +1047,14 @@ def test_a_report_asked_for_is_no_second_order():
     assert acts("到了a306告诉我") == [("Move", None, "a306")]
     assert acts("向四周看看") == acts("朝周围观察一下") == [("Observe", None, None)]
     assert parse("到了告诉我").error == "no_action"
+
+
+def test_walking_past_doors_goes_to_the_door_counted():
+    """往前走过两个门然后右转 walked to a thing named 门: it is the walk to the second door ahead, as
+    往前走到第二个门口 is; 向前走过三个房间 the third."""
+    def targets(text):
+        return [(a.verb, a.target and (a.target.name, a.target.dir)) for a in parse(text).actions]
+
+    assert targets("往前走过两个门然后右转") == [("Move", ("第二近处房间门口", "forward")), ("Turn", None)]
+    assert targets("向前走过三个房间") == [("Move", ("第三近处房间门口", "forward"))]
+    assert targets("走过一个门") == targets("走过第一个门") == [("Move", ("近处房间门口", "forward"))]
