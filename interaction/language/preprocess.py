@@ -548,7 +548,8 @@ def normalise(text: str) -> str:
     t = collapse_ranges(t)
     t = t.lower().translate(_PUNCT_MAP)
     t = ORDINAL_STEP.sub("", LIST_MARK.sub(",", t))
-    t = UNTIL_SEEN.sub(lambda m: (m.group(1) or "") + "走到" + m.group(2), REPORT_WHEN_DONE.sub(lambda m: "完" + m.group(1) if m.group(1) else "", t))
+    t = REPORT_WHEN_DONE.sub(lambda m: "完" + m.group(1) if m.group(1) else "", t)
+    t = UNTIL_SEEN.sub(lambda m: (m.group(1) or "") + "走到" + m.group(2), t)
     t = BEFORE_CLAUSE.sub("之前", AFTER_CLAUSE.sub("以后", t))
     # 挪一挪, 转一转, 看一看: a reduplicated verb is the verb done a little.
     t = re.sub(r"([\u4e00-\u9fff])一\1", r"\1", t)
