@@ -259,8 +259,9 @@ def still_to_do(before: Command, fixed: Command, done: dict) -> Optional[Command
     the right turn alone, not the walk again). A turn it had begun is undone as it turns the
     corrected way (左转九十度 done, 不对，右转: 180° to the right, ending where 右转 would have), and
     a walk of its own measure as it walks the corrected way (向前走三米 done, 不对，是五米: two
-    metres more; 往右走三米 done, 不对，往左走: six metres to the left); a place or a thing is gone
-    to from where the robot is. None when nothing is left to do."""
+    metres more; 往右走三米 done, 不对，往左走: six metres to the left); the turns and walks done
+    after it are taken back first. A place or a thing is gone to from where the robot is. None
+    when nothing is left to do."""
     k = 0
     while k < len(fixed.actions) and k < len(before.actions) and fixed.actions[k] == before.actions[k] \
             and done.get(k, 0.0) >= 1.0:
@@ -270,6 +271,16 @@ def still_to_do(before: Command, fixed: Command, done: dict) -> Optional[Command
         return None
     old, new = (before.actions[k] if k < len(before.actions) else None), actions[0]
     share = done.get(k, 0.0)
+    # what the robot did after it: undone first, the last first, when it is turns and walks of their
+    # own measure (向前走两米然后左转, done, then 不对，是三米: back right, a metre on, then left);
+    # after a place or a thing, the first changed action is done as said, from where the robot is
+    later = [j for j in range(k + 1, len(before.actions)) if done.get(j, 0.0) > 0]
+    undo: list[Action] = []
+    if later and all(_turned(before.actions[j]) or _walk(before.actions[j]) for j in later):
+        for j in reversed(later):
+            undo += _undone(before.actions[j], done[j])
+    elif later:
+        share = 0.0
     if old is not None and share > 0 and old.verb == new.verb == "Turn" \
             and old.direction in _TURN_SIGN and new.direction in _TURN_SIGN:
         from planning.tasks.robot import robot_data
@@ -285,9 +296,25 @@ def still_to_do(before: Command, fixed: Command, done: dict) -> Optional[Command
             actions[0] = dataclasses.replace(new, direction=way, angle_deg=round(abs(need), 1))
     elif old is not None and share > 0 and _walk(old) and _walk(new):
         actions[:1] = _walks_to(_metres(new) - _metres(old) * share, new)
+    actions = undo + actions
     if not actions:
         return None
     return dataclasses.replace(fixed, actions=actions)
+
+
+def _turned(a: Action) -> bool:
+    return a.verb == "Turn" and a.direction in _TURN_SIGN and a.target is None
+
+
+def _undone(a: Action, share: float) -> list[Action]:
+    """The turn or walk that takes back ``share`` of ``a`` (a turn or a walk of its own measure)."""
+    if _walk(a):
+        return _walks_to(-_metres(a) * share, a)
+    from planning.tasks.robot import robot_data
+
+    back = {"left": "right", "right": "left", "clockwise": "counterclockwise", "counterclockwise": "clockwise"}
+    angle = (a.angle_deg or float(robot_data()["default_turn_deg"])) * share
+    return [dataclasses.replace(a, direction=back[a.direction], angle_deg=round(angle, 1))] if angle >= 1.0 else []
 
 
 _WAYS = {"forward": 1, "backward": -1, "left": 1j, "right": -1j}      # in the body frame, as x + y·i

@@ -94,6 +94,16 @@ def test_what_the_command_before_has_no_place_for_is_none():
     ("去a306检查", "不对，是a307", {0: 1.0, 1: 1.0}, [("Move", None, "a307", None, None, None),
                                                ("Observe", None, None, None, None, None)]),
     ("去a306", "不对，是a307", {}, [("Move", None, "a307", None, None, None)]),
+    # the turns and walks done after the action put right are taken back first, the last first
+    ("向前走两米然后左转", "不对，是三米", {0: 1.0, 1: 1.0}, [("Turn", None, None, "right", None, 90),
+                                                  ("Move", None, None, "forward", {"m": 1}, None),
+                                                  ("Turn", None, None, "left", None, None)]),
+    ("向前走两米然后左转然后后退一米", "不对，右转", {0: 1.0, 1: 1.0, 2: 1.0},
+     [("Move", None, None, "forward", {"m": 1}, None), ("Turn", None, None, "right", None, 180),
+      ("MoveBack", None, None, "backward", {"m": 1}, None)]),
+    # after a place, the walk put right is walked as said, from where the robot is
+    ("向前走两米然后去a306", "不对，是三米", {0: 1.0, 1: 1.0}, [("Move", None, None, "forward", {"m": 3}, None),
+                                                    ("Move", None, "a306", None, None, None)]),
 ])
 def test_what_is_left_to_do_ends_where_the_corrected_command_would_have(before, said, done, left):
     from interaction.language.corrections import still_to_do
