@@ -12,6 +12,7 @@ command before. Both are pure: the host decides what becomes of the command bein
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
 import unicodedata
 from typing import Optional
@@ -288,6 +289,8 @@ def still_to_do(before: Command, fixed: Command, done: dict) -> Optional[Command
         default = float(robot_data()["default_turn_deg"])
         turned = _TURN_SIGN[old.direction] * (old.angle_deg or default) * share
         need = _TURN_SIGN[new.direction] * (new.angle_deg or default) - turned
+        if abs(need) > 360.0:       # no more than one whole turn (the planner turns at most that)
+            need = math.copysign(abs(need) % 360.0, need)
         if abs(need) < 1.0:
             actions = actions[1:]
         else:
