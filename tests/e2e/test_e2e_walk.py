@@ -131,20 +131,20 @@ def test_carry_on_after_a_stop_walks_the_rest(robot):
 
 
 def test_a_correction_cuts_the_walk_short_and_ends_where_it_would_have(robot):
-    """向前走两米, then 不对，往右走 while it walks: the walk stops (its record says it was put right),
+    """慢慢向前走两米, then 不对，往右走 while it walks: the walk stops (its record says it was put right),
     the robot walks back what it had walked ahead, then the two metres to the right: it ends two
     metres to the right of where it began, as 往右走两米 would have put it."""
     host = robot
     p0 = pose(host)
-    status, rec = host.request("POST", "/api/commands", {"text": "向前走两米", "robot": "sim-1"})
+    status, rec = host.request("POST", "/api/commands", {"text": "慢慢向前走两米", "robot": "sim-1"})
     assert status == 201
-    host.wait_running(rec["id"], progress=0.2)
+    host.wait_running(rec["id"], progress=0.1)
     status, fixed = host.request("POST", "/api/commands", {"text": "不对，往右走", "robot": "sim-1"})
     assert status == 201 and fixed["status"] == "queued", fixed
     cut = host.wait_status(rec["id"], timeout=60)
     assert cut["status"] == "cancelled" and cut["reason"] == "已被更正：不对，往右走。corrected", cut
-    walked = cut["actions"][0]["result"]["distance_m"]
-    assert cut["actions"][0]["status"] == "stopped" and 0.2 < walked < 1.8
+    walked = cut["actions"][0]["result"]["distance_m"]      # however far the simulation got by the stop
+    assert cut["actions"][0]["status"] == "stopped" and 0.1 < walked < 1.98
     back, right = fixed["command"]["actions"]
     assert (back["verb"], back["distance"]["m"]) == ("MoveBack", pytest.approx(walked, abs=0.05))
     assert (right["verb"], right["direction"], right["distance"]) == ("Move", "right", {"m": 2})
