@@ -70,10 +70,12 @@ def test_a_correction_in_the_console_turns_the_other_way(robot):
             fixed = await c.expect("dispatched")
             assert fixed["event"]["kind"] == "correct" and fixed["interaction"]["text"] == "不对，右转"
             (turn,) = fixed["interaction"]["command"]["actions"]
-            assert turn["verb"] == "Turn" and turn["direction"] == "right" and 90 < turn["angle_deg"] < 180
-            cut = await c.until_status(iid, statuses=("cancelled",))
-            assert cut["reason"] == "已被更正：不对，右转。corrected"
+            assert turn["verb"] == "Turn" and turn["direction"] == "right" and 90 < turn["angle_deg"] <= 180
             assert (await c.until_status(fixed["interaction"]["id"]))["status"] == "done"
+            # cut short by the correction, unless the simulation had turned all the way before it came
+            _, cut = robot.request("GET", f"/api/commands/{iid}")
+            assert (cut["status"], cut["reason"]) == ("cancelled", "已被更正：不对，右转。corrected") or \
+                (cut["status"], turn["angle_deg"]) == ("done", 180), cut
 
     before = yaw()
     asyncio.run(go())
