@@ -189,15 +189,15 @@ def _room_before(robot_id: str, state: dict | None) -> str | None:
         return rooms[0] if rooms else None
 
     seen: list[str | None] = []
-    rows = Interaction.objects.filter(robot_id=robot_id, plan__isnull=False).order_by("-id")[:30]
-    for row in reversed(list(rows)):
-        for o in row.outcomes.order_by("index"):
-            points = o.action.get("waypoints") or []
-            if o.action.get("type") != "follow_path" or not points or o.status in ("pending", "acked", "cancelled"):
-                continue
-            seen.append(room_at(*points[0][:3]) if len(points[0]) >= 3 else None)
-            if o.status == "done" and len(points[-1]) >= 3:
-                seen.append(room_at(*points[-1][:3]))
+    ids = list(Interaction.objects.filter(robot_id=robot_id, plan__isnull=False)
+               .order_by("-id").values_list("id", flat=True)[:30])
+    for o in ActionOutcome.objects.filter(interaction_id__in=ids).order_by("interaction_id", "index"):
+        points = o.action.get("waypoints") or []
+        if o.action.get("type") != "follow_path" or not points or o.status in ("pending", "acked", "cancelled"):
+            continue
+        seen.append(room_at(*points[0][:3]) if len(points[0]) >= 3 else None)
+        if o.status == "done" and len(points[-1]) >= 3:
+            seen.append(room_at(*points[-1][:3]))
     pose = (state or {}).get("pose") or {}
     now = room_at(pose["x"], pose["y"], state.get("floor")) if "x" in pose and "y" in pose else None
     return next((r for r in reversed(seen) if r is not None and r != now), None)
@@ -652,24 +652,23 @@ async def correct(robot_id: str, text: str, said: str | None = None, *, source: 
 
     if said is None:
         said = await run_cpu(_asked, "correction", text) or ""
+    async def reply(words: str) -> dict:
+        return await answer(robot_id, await run_cpu(understand, text), words, source=source, mode=mode,
+                            transcript=transcript)
+
     row = await _last_said(robot_id)
-    asked = await run_cpu(understand, text)
     if row is None:
-        return await answer(robot_id, asked, "没有可以更正的指令。nothing said before to correct",
-                            source=source, mode=mode, transcript=transcript)
+        return await reply("没有可以更正的指令。nothing said before to correct")
     if row["then"]:
-        return await answer(robot_id, asked, f"条件指令「{row['text']}」不能这样更正，请把整条指令再说一遍。"
-                            "an order on a condition cannot be corrected in part; say it again whole",
-                            source=source, mode=mode, transcript=transcript)
+        return await reply(f"条件指令「{row['text']}」不能这样更正，请把整条指令再说一遍。"
+                           "an order on a condition cannot be corrected in part; say it again whole")
     if not said:
-        return await answer(robot_id, asked, f"哪里不对？请说出正确的部分，例如“不对，是a307”“错了，往左”"
-                            f"（上一条指令：{_gist(row['command'])}）。say what is right, e.g. 不对，是a307",
-                            source=source, mode=mode, transcript=transcript)
+        return await reply(f"哪里不对？请说出正确的部分，例如“不对，是a307”“错了，往左”"
+                           f"（上一条指令：{_gist(row['command'])}）。say what is right, e.g. 不对，是a307")
     command = await run_cpu(corrected, Command.from_json(row["command"]), said)
     if command is None:
-        return await answer(robot_id, asked, f"不知道「{said}」要改上一条指令（{_gist(row['command'])}）的哪一部分，"
-                            "请把整条指令再说一遍。nothing in the command before to put that in; say it again whole",
-                            source=source, mode=mode, transcript=transcript)
+        return await reply(f"不知道「{said}」要改上一条指令（{_gist(row['command'])}）的哪一部分，"
+                           "请把整条指令再说一遍。nothing in the command before to put that in; say it again whole")
     if row["status"] in (Interaction.Status.QUEUED, Interaction.Status.RUNNING):
         await database_sync_to_async(Interaction.objects.filter(pk=row["id"]).update)(
             reason=f"已被更正：{text}。corrected")
@@ -677,8 +676,7 @@ async def correct(robot_id: str, text: str, said: str | None = None, *, source: 
         await _settled(row["id"])
     rest = await run_cpu(still_to_do, Command.from_json(row["command"]), command, await _done_share(row["id"]))
     if rest is None:
-        return await answer(robot_id, asked, f"上一条指令已经这样做了（{_gist(row['command'])}）。"
-                            "the command before already did that", source=source, mode=mode, transcript=transcript)
+        return await reply(f"上一条指令已经这样做了（{_gist(row['command'])}）。the command before already did that")
     return await submit_command(robot_id, dataclasses.replace(rest, text=text), text=text, source=source,
                                 mode=mode, transcript=transcript)
 
@@ -695,21 +693,31 @@ async def _settled(iid: int, timeout_s: float = 3.0) -> None:
 def _done_share(iid: int) -> dict[int, float]:
     """How much of each Command action of interaction ``iid`` the robot did: 1.0 when all its
     planned actions are done; the share of the one planned action a stop cut (its progress)."""
-    from collections import defaultdict
-
-    by_source = defaultdict(list)
-    for o in ActionOutcome.objects.filter(interaction_id=iid).order_by("index"):
-        by_source[o.action.get("source")].append(o)
     share = {}
-    for i, outs in by_source.items():
+    for i, outs in _by_source(iid).items():
         if not isinstance(i, int):
             continue
         if all(o.status == "done" for o in outs):
             share[i] = 1.0
         elif len(outs) == 1 and outs[0].status in ("stopped", "failed", "running"):
-            got = (outs[0].result or {}).get("progress")
-            share[i] = float(got if isinstance(got, (int, float)) else outs[0].progress or 0.0)
+            share[i] = _progress(outs[0])
     return share
+
+
+def _by_source(iid: int) -> dict:
+    """The planned actions' outcomes of interaction ``iid``, by the Command action each comes from."""
+    from collections import defaultdict
+
+    by_source = defaultdict(list)
+    for o in ActionOutcome.objects.filter(interaction_id=iid).order_by("index"):
+        by_source[o.action.get("source")].append(o)
+    return by_source
+
+
+def _progress(o: ActionOutcome) -> float:
+    """How far an action got: the agent's share at the stop, else its last progress report."""
+    got = (o.result or {}).get("progress")
+    return float(got if isinstance(got, (int, float)) else o.progress or 0.0)
 
 
 def _gist(command: dict) -> str:
@@ -765,8 +773,6 @@ def _stopped_remainder(robot_id: str) -> Command | None:
     the middle keeps what was left of it (the metres the robot had not walked, the degrees it had
     not turned); any other action is planned again as said (a place, a thing: from where the robot
     now is, and what already holds is nothing to do)."""
-    from collections import defaultdict
-
     for row in Interaction.objects.filter(robot_id=robot_id, plan__isnull=False).exclude(
             status__in=[Interaction.Status.ANSWERED, Interaction.Status.REJECTED]).order_by("-id")[:50]:
         if (row.plan or {}).get("immediate"):
@@ -774,9 +780,7 @@ def _stopped_remainder(robot_id: str) -> Command | None:
         if row.status != Interaction.Status.CANCELLED:
             return None         # the last command ran to its end, or is still running
         said = Command.from_json(row.fused_command or row.command)
-        by_source = defaultdict(list)
-        for o in row.outcomes.order_by("index"):
-            by_source[o.action.get("source")].append(o)
+        by_source = _by_source(row.id)
         rest = []
         for i, a in enumerate(said.actions):
             outs = by_source.get(i, [])
@@ -784,8 +788,7 @@ def _stopped_remainder(robot_id: str) -> Command | None:
                 continue
             if len(outs) == 1 and outs[0].status in ("stopped", "failed", "cancelled"):
                 o = outs[0]
-                got = (o.result or {}).get("progress")      # the agent's at the stop, else its last report
-                left = 1.0 - (got if isinstance(got, (int, float)) else (o.progress or 0.0))
+                left = 1.0 - _progress(o)
                 if o.action.get("type") == "walk" and a.target is None:
                     left_m = float(o.action.get("distance_m") or 0.0) * left
                     if left_m < 0.02:

@@ -19,6 +19,7 @@ from typing import Optional
 
 from interaction.command import Action, Command, Entity, Place
 
+from .anaphora import _OPPOSITE
 from .numbers import parse_number
 from .preprocess import _PUNCT_MAP, normalise
 
@@ -35,7 +36,7 @@ _TAIL = re.compile(r"(?:才对|才是|啊|呀|吧|呢|哦|吗)+$")
 _PLACE = ("dis_s", "dis_g")
 _SPEED_TO = ("IncreaseSpeedTo", "ReduceSpeedTo")
 # 向前走两米, then 不对，后退: two metres back
-_WALKS = {"Move": "walk", "MoveBack": "walk"}
+_WALKS = ("Move", "MoveBack")
 
 
 def correction(text: str) -> Optional[str]:
@@ -116,7 +117,7 @@ def _merged(last: Command, new: Action, said: str) -> Optional[Command]:
     ``last`` has no action of that verb."""
     for i in range(len(last.actions) - 1, -1, -1):
         old = last.actions[i]
-        if old.verb == new.verb or (_WALKS.get(old.verb) == _WALKS.get(new.verb, "") and old.target is None):
+        if old.verb == new.verb or (old.verb in _WALKS and new.verb in _WALKS and old.target is None):
             slots = {f.name: getattr(new, f.name) for f in dataclasses.fields(new)
                      if getattr(new, f.name) is not None}
             if new.target is not None:          # 不对，去电梯 after 往左走三米: to the lift, not left 3 m
@@ -315,9 +316,8 @@ def _undone(a: Action, share: float) -> list[Action]:
         return _walks_to(-_metres(a) * share, a)
     from planning.tasks.robot import robot_data
 
-    back = {"left": "right", "right": "left", "clockwise": "counterclockwise", "counterclockwise": "clockwise"}
     angle = (a.angle_deg or float(robot_data()["default_turn_deg"])) * share
-    return [dataclasses.replace(a, direction=back[a.direction], angle_deg=round(angle, 1))] if angle >= 1.0 else []
+    return [dataclasses.replace(a, direction=_OPPOSITE[a.direction], angle_deg=round(angle, 1))] if angle >= 1.0 else []
 
 
 _WAYS = {"forward": 1, "backward": -1, "left": 1j, "right": -1j}      # in the body frame, as x + y·i
