@@ -31,6 +31,8 @@ HAS_THEN = re.compile(r"^(?P<pre>.*?),?有(?P<thing>[^,]{1,12}?)的话,?(?:就)?
 BARE_SEEN = re.compile(r"^(?P<pre>.*?),?(?P<neg>没有|没)?(?:发现|看到|看见|检测到|探测到|找到|寻找)(?:了)?"
                        r"(?P<thing>[^,就则那便]{1,12}?)(?:的话)?,?(?:就|则|便|(?=立即|马上|立刻))(?P<then>[^,].*)$")
 
+# 去a306看看有没有人,没有就回来, 检查有没有包裹,有的话就拿起来: the answer to the look's question, no 如果
+ANSWERED = re.compile(r"^(?P<pre>.*?有没有[^,]{1,12}?),(?:(?P<neg>没有|没)|有)(?:的话)?,?(?:就|则|那就|那么)(?P<then>[^,].*)$")
 
 # 如果有人就停下,否则继续前进; …,没有就回来: what to do when the look finds the opposite
 OTHERWISE = re.compile(r",?(?:否则|不然|要不然|要不|反之)(?:的话)?,?(?:就|则|那就|那么)?(?=[^,])"
@@ -40,6 +42,8 @@ OTHERWISE = re.compile(r",?(?:否则|不然|要不然|要不|反之)(?:的话)?,
                        r"(?P<again>[^,就则]{0,12}?)(?:的话)?,?(?:就|则|那就|那么)(?=[^,])")
 # 发现可疑包裹后立即报告: what the look shows is the report; nothing more to send
 _REPORT = re.compile(r"^(?:立即|马上|立刻)?(?:报告|汇报|通知我|告诉我|提醒我|报警)(?:一下)?$")
+# 回来, 返回, 撤回来 said alone after the look (…,没有就回来)
+_COME_BACK = re.compile(r"^(?:马上|立即|立刻|就)?(?:走|退|撤)?(?:回来|回去|返回)(?:吧)?$")
 # the verbs whose action is about a thing: 有危险品的话就拿起来 picks up the 危险品
 _ON_A_THING = ("PickUp", "Take", "Cut", "Clamp", "TakeOut")
 
@@ -81,7 +85,7 @@ def condition(text: str) -> Optional[Condition]:
     t = normalise(text or "").replace(" ", "")
     m = IF_SEEN.match(t)
     if m is None:
-        m = WHEN_SEEN.match(t) or HAS_THEN.match(t) or BARE_SEEN.match(t)
+        m = WHEN_SEEN.match(t) or HAS_THEN.match(t) or BARE_SEEN.match(t) or ANSWERED.match(t)
     if m is None:
         return None
     parts = m.groupdict()
@@ -118,6 +122,13 @@ def condition(text: str) -> Optional[Condition]:
         then = ""
     # (a room said bare, 如果a302没有人，就进去看看, is the room too)
     inside = re.fullmatch(r"(?:在|到)?(.+?)(?:里面|里|内|中)", where) or re.fullmatch(r"(?:在|到)?([a-z]\d{3})", where)
+    if _COME_BACK.match(then) or _COME_BACK.match(otherwise):
+        from .frames import goes_somewhere
+        from .pipeline import parse
+
+        if any(goes_somewhere(a) for a in parse(check).actions):
+            # 去a306看看有没有人，没有就回来: back to where the check set out (the host's 刚才的位置), not a step
+            then, otherwise = _COME_BACK.sub("回到刚才的位置", then), _COME_BACK.sub("回到刚才的位置", otherwise)
     if inside:      # 如果a302里面没有人就进去检查 (有人就停下，否则进去检查): into a302
         into = r"^(?:走进去|进去|进入(?=$|,|然后|再|检查|看|查|观察|拿|找))"
         then, otherwise = re.sub(into, "进入" + inside.group(1), then), re.sub(into, "进入" + inside.group(1), otherwise)

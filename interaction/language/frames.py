@@ -117,12 +117,14 @@ class FrameBuilder:
         keep = _collapse_repeats(actions, [utt.clauses[ci].separated for ci in clause_of])
         remap = {old: new for new, old in enumerate(keep)}
         separated = [utt.clauses[clause_of[k]].separated for k in keep]
+        returns = [_says_come_back(utt.clauses[clause_of[k]]) for k in keep]
         actions = [actions[k] for k in keep]
         deixis_need = [(remap[k], n) for k, n in deixis_need if k in remap]
         _ellipsis(actions)
         _go_to_do(actions, separated, {k for k, n in deixis_need if n == "direction"})
         _in_at_the_door(actions)
         _described_spot(actions, self.lexicon)
+        _back_to_where_it_set_out(actions, returns)
         needs: list[str] = []
         for k, need in deixis_need:
             if need == "direction" and actions[k].direction is not None:
@@ -557,6 +559,37 @@ def _described_spot(actions: list[Action], lexicon: Lexicon) -> None:
                 any(m.cls in ("dis_s", "dis_g") for w in t.in_ for m in lexicon.match(w)):
             continue
         a.target = dataclasses.replace(t, name="的".join(t.in_) + "的" + t.name, in_=[])
+
+
+# 回来, 返回, 回去 (走回来 and 退回去 come here as these): back to where the robot came from; 后退 is a step back
+_COME_BACK_VERBS = ("回来", "回去", "返回", "返回来", "返回去", "撤回来", "撤回去")
+# where the robot goes when it acts: these walk, and these go up to their thing (planning.tasks.facts)
+_WALK_VERBS = ("Move", "MoveIn", "MoveBack", "Leave")
+_TRIP_VERBS = ("PickUp", "Take", "TakeOut", "Cut", "Clamp", "PutDown", "Loosen")
+
+
+def _says_come_back(clause: Clause) -> bool:
+    verbs = [s.text for c in clause.chunks for s in c.spans if s.cls == "v1"]
+    return len(verbs) == 1 and verbs[0] in _COME_BACK_VERBS
+
+
+def _back_to_where_it_set_out(actions: list[Action], returns: list[bool]) -> None:
+    """去a306然后回来, 前进三米再走回来, 把包裹拿过来: after the robot has gone somewhere in the same
+    instruction, its 回来 goes back to where it set out (刚才的位置, which the planner reads as where the
+    Command found the robot); it was a step of a metre back. 后退 stays a step, and so does a 回来 after
+    nothing that went anywhere (左转然后回来) or said alone."""
+    went = False
+    for a, back in zip(actions, returns):
+        if back and went and a.verb == "MoveBack" and a.target is None and a.object is None and a.distance is None:
+            a.target = Place(name="刚才的位置", kind="indoor", relation="to")
+        went = went or goes_somewhere(a)
+
+
+def goes_somewhere(a: Action) -> bool:
+    """Whether the robot leaves where it stands for ``a``: a walk (not a limb's), a trip up to a thing
+    to take or cut it, or a look at a place (检查a306 goes there)."""
+    return a.verb in _WALK_VERBS and a.use is None and not _empty(a) \
+        or a.verb in _TRIP_VERBS and a.object is not None or a.verb == "Observe" and a.target is not None
 
 
 def _toward_demonstrative(spans) -> bool:

@@ -191,7 +191,8 @@ def back_to_the_start(actions: list[dict[str, Any]], wv: Any) -> list[dict[str, 
         if walked and tgt and tgt.get("kind") != "object" and a["verb"] in ("Move", "MoveBack") \
                 and wv.canonical(tgt["name"]) == PREVIOUS_PLACE:
             a = {**a, "direction": None, "target": {**tgt, "name": RETURN_PLACE, "kind": "indoor"}}
-        walked = walked or a["verb"] in _WALKS or bool(a.get("object") and a["verb"] in _OBJECT_TRIPS)
+        walked = walked or a["verb"] in _WALKS or bool(a.get("object") and a["verb"] in _OBJECT_TRIPS) \
+            or bool(tgt and a["verb"] in PLACE_VISITS)      # 检查a306然后原路返回: the look went there
         out.append(a)
     return out
 

@@ -135,6 +135,8 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     # walls are checked only where the robot said which floor it is on (not on the flat test floor,
     # which the world below stands in for, nor with no telemetry)
     st["floor_reported"] = st.get("floor") is not None
+    # a robot that reports where it stands but no floor walks a floor with no map (routes back go straight)
+    st["unmapped"] = not st["floor_reported"] and bool((state or {}).get("pose"))
     if world is None and needs_world(actions, st):
         world = default_world()
     if world is not None:

@@ -17,6 +17,7 @@ from planning.world.world import OUTDOOR
 from .errors import PlanningError, zh_reason, zh_step
 from .facts import AWAY_M, Scene, _sides, body_frame, end_legs, footprint_point, names_thing, norm_deg, spot_of
 from .robot import robot_data
+from .worldview import RouteView
 
 FACE_TOLERANCE_DEG = 3.0
 MIN_WALK_M = 0.05    # shorter steps are within the limb's reach anyway
@@ -220,8 +221,14 @@ class Realiser:
         if spot is not None:
             # back where the Command found the robot (facts.come_back), or where it was before its
             # last command (回到刚才的位置)
-            self.follow(self._route_to((spot[0], spot[1], spot[2] if spot[2] is not None else self.start_floor), place),
-                        speed, gait, source)
+            goal = (spot[0], spot[1], spot[2] if spot[2] is not None else self.start_floor)
+            if not self.scene.state.get("unmapped"):
+                self.follow(self._route_to(goal, place), speed, gait, source)
+            else:
+                # the robot said where it stands but no floor (the flat test floor): the shipped world's
+                # walls are not there, so straight back (it came that way), with no floor to the points
+                self.follow(RouteView([[self.pose.x, self.pose.y], [goal[0], goal[1]]],
+                                      math.hypot(goal[0] - self.pose.x, goal[1] - self.pose.y)), speed, gait, source)
             return
         if leave and (self.pose.floor == OUTDOOR or place == self.scene.world.world.building):
             # an outdoor spot, or the building (from inside too): off along a road

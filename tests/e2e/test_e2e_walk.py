@@ -269,3 +269,24 @@ def test_otherwise_is_done_when_the_look_does_not_see_the_thing(robot):
     assert host.wait_status(then["id"])["status"] == "done"
     turned = (settle(host)["yaw"] - yaw0 + 180) % 360 - 180
     assert turned == pytest.approx(30, abs=8)
+
+
+def test_coming_back_after_a_walk_ends_where_the_robot_set_out(robot):
+    """向前走一米然后回来: back to where the command found the robot (it stepped a metre back from the
+    far end, wherever the walk had gone); 后退半米看看有没有爆炸物，没有就回来: the flat world has no
+    爆炸物, so what follows the look goes back to where the check set out."""
+    host = robot
+    p0 = settle(host)
+    rec = run(host, "向前走一米然后回来")
+    assert [a["type"] for a in rec["actions"]] == ["walk", "follow_path"] and rec["status"] == "done", rec
+    p1 = settle(host)
+    assert math.hypot(p1["x"] - p0["x"], p1["y"] - p0["y"]) < 0.2, (p0, p1)
+
+    status, rec = host.request("POST", "/api/commands", {"text": "后退半米看看有没有爆炸物，没有就回来", "robot": "sim-1"})
+    assert status == 201 and [a["type"] for a in rec["plan"]["actions"]] == ["walk", "observe"], rec
+    assert host.wait_status(rec["id"])["status"] == "failed"     # the look saw none
+    then = _after(host, rec["id"])
+    assert then["command"]["actions"][0]["target"]["name"] == "刚才的位置", then
+    assert host.wait_status(then["id"])["status"] == "done"
+    p2 = settle(host)
+    assert math.hypot(p2["x"] - p1["x"], p2["y"] - p1["y"]) < 0.2, (p1, p2)

@@ -1058,3 +1058,19 @@ def test_walking_past_doors_goes_to_the_door_counted():
     assert targets("往前走过两个门然后右转") == [("Move", ("第二近处房间门口", "forward")), ("Turn", None)]
     assert targets("向前走过三个房间") == [("Move", ("第三近处房间门口", "forward"))]
     assert targets("走过一个门") == targets("走过第一个门") == [("Move", ("近处房间门口", "forward"))]
+
+
+def test_coming_back_after_going_somewhere_goes_back_to_where_the_robot_set_out():
+    """前进三米然后回来, 去a306然后回来, 把包裹拿过来: after the robot went somewhere in the same
+    instruction, 回来 (返回, 回去, 走回来, 撤回来) is a MoveBack to 刚才的位置 (it stepped a metre back
+    from where it got to, for the walk). 后退 stays a step back, and so does a 回来 after a turn, after
+    a limb's move, or said alone."""
+    def back(text):
+        a = parse(text).actions[-1]
+        return a.verb, a.target and a.target.name
+
+    for text in ("前进三米然后回来", "往前走五米再走回来", "前进三米然后返回", "前进三米然后退回去",
+                 "去a306然后回来", "去a306然后撤回来", "检查a306然后回来", "把包裹拿过来", "去a303看看然后回来报告"):
+        assert back(text) == ("MoveBack", "刚才的位置"), text
+    for text in ("去a306然后后退", "前进两米然后后退", "左转然后回来", "回来", "左臂向前移动然后回来", "掉头回去"):
+        assert back(text) == ("MoveBack", None), text

@@ -59,7 +59,7 @@ def test_otherwise_is_what_to_do_when_the_look_finds_the_opposite():
         return c.then, c.otherwise
 
     assert parts("如果有人就停下,否则继续前进") == ("停下", "继续前进")
-    assert parts("去a306检查有没有危险品,如果有就把它放进防爆罐,没有就回来") == ("把它放进防爆罐", "回来")
+    assert parts("去a306检查有没有危险品,如果有就把它放进防爆罐,没有就回来") == ("把它放进防爆罐", "回到刚才的位置")
     assert parts("如果看到人就停下没有就继续") == ("停下", "继续")
     assert parts("如果发现爆炸物就后退,如果没有的话就前进两米") == ("后退", "前进两米")
     assert parts("如果发现包裹就看看里面有没有电线") == ("看看里面有没有电线", "")
@@ -89,6 +89,23 @@ def test_said_without_if_the_thing_said_again_and_the_place_gone_into():
     assert c.thing == "东西" and c.absent and [a.verb for a in parse(c.check).actions] == ["Observe"]
     for text in ("看看有没有人", "发现了吗", "找到a301", "找到包裹然后拿起来"):
         assert condition(text) is None, text
+
+
+def test_the_answer_to_the_looks_question_and_coming_back_after_the_check_went_somewhere():
+    """去a306看看有没有人，没有就回来: 有就 / 没有就 after a look for 有没有X is an order on that
+    look (the whole was sent at once: the robot came back whether or not it saw anyone). After a
+    check that went somewhere, 回来 said alone goes back to where the check set out (the host's
+    刚才的位置), not a metre back; after a look from where the robot stands it is still the step."""
+    c = condition("去a306看看有没有人，没有就回来")
+    assert (c.check, c.thing, c.then, c.absent) == ("去a306看看有没有人", "人", "回到刚才的位置", True)
+    assert [(a.verb, a.target.name) for a in parse(c.then).actions] == [("Move", "刚才的位置")]
+    c = condition("检查a301有没有危险品，有就报告，没有就去a302")
+    assert (c.thing, c.then, c.otherwise, c.absent) == ("危险品", "", "去a302", False)
+    c = condition("看看有没有包裹，有的话就拿起来")
+    assert (c.thing, c.consequence(), c.absent) == ("包裹", "把包裹拿起来", False)
+    assert condition("如果a306有人就停下，否则撤回来").otherwise == "回到刚才的位置"
+    assert condition("看看有没有人，没有就回来").then == "回来"
+    assert condition("如果前面有人就回来").then == "回来"
 
 
 def test_backing_off_on_sight_and_a_when_without_then():

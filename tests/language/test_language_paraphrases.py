@@ -153,8 +153,10 @@ CASES = [
     ("前面有什么", [{"verb": "Observe", "direction": "forward"}]),
     ("a301里有什么东西", [{"verb": "Observe", "object": "东西", "target": "a301"}]),
     ("有什么问题", []),
-    # 带: to bring (it was a walk to the thing); 带回来 comes back with it (it stayed by the 包裹)
-    ("把包裹带回来", [{"verb": "PickUp", "object": "包裹"}, {"verb": "MoveBack", "direction": "backward"}]),
+    # 带: to bring (it was a walk to the thing); 带回来 comes back with it to where it set out (it stayed
+    # by the 包裹, then stepped a metre back)
+    ("把包裹带回来", [{"verb": "PickUp", "object": "包裹"},
+                {"verb": "MoveBack", "direction": "backward", "target": "刚才的位置"}]),
     ("把包裹带到a301", [{"verb": "Take", "object": "包裹", "target": "a301"}]),
     ("带上包裹去a301", [{"verb": "PickUp", "object": "包裹"}, {"verb": "Move", "target": "a301"}]),
     ("把钥匙带进a301", [{"verb": "Take", "object": "钥匙", "target": "a301"}]),

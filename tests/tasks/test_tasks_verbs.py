@@ -173,7 +173,8 @@ def test_move_to_a_floor_and_back_to_the_start(world):
 def test_coming_back_after_going_somewhere_returns_to_where_the_command_began(world):
     """去a306检查一下然后回来: the bare MoveBack after a trip is the way back, a route to where the
     Command found the robot (not the world's start, not a metre backward); after taking an object
-    too, carrying it. A MoveBack after walks and turns only, or with a distance, steps backward."""
+    too, carrying it; after a walk by a distance when it says 回来 (前进两米然后回来; a metre back from
+    the far end before). 后退 after walks, a turn then 回来, or a MoveBack with a distance step backward."""
     from interaction.language import parse
 
     here = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 3}
@@ -188,7 +189,15 @@ def test_coming_back_after_going_somewhere_returns_to_where_the_command_began(wo
     took = actions(parse("拿起包裹然后回来").to_json(), here, world)
     assert "limb_reach" in [g["type"] for g in took]
     assert took[-1]["type"] == "follow_path" and took[-1]["waypoints"][-1][:2] == [pytest.approx(20.0), pytest.approx(8.0)]
-    for text, step in (("前进两米然后后退", 1.0), ("去a306然后后退一米", 1.0)):
+    walked = actions(parse("前进两米然后回来").to_json(), here, world)     # 回来, not 后退: the way back
+    assert [g["type"] for g in walked] == ["walk", "follow_path"]
+    assert walked[-1]["waypoints"][-1] == [pytest.approx(20.0), pytest.approx(8.0), 3]
+    looked = actions(parse("检查a306然后原路返回").to_json(), dict(here, previous={"x": 1.0, "y": 1.0, "floor": 3}), world)
+    assert looked[-1]["waypoints"][-1][:2] == [pytest.approx(20.0), pytest.approx(8.0)]    # not the command before's
+    # no floor said (the flat test floor): straight back, the shipped world's walls not in the way
+    flat = plan(parse("前进一米然后回来").to_json(), {"pose": {"x": 1.0, "y": 0.0, "z": 0.12, "yaw": 0}}).to_json()
+    assert flat["actions"][-1]["waypoints"] == [[pytest.approx(2.0), pytest.approx(0.0)], [pytest.approx(1.0), pytest.approx(0.0)]]
+    for text, step in (("前进两米然后后退", 1.0), ("去a306然后后退一米", 1.0), ("左转然后回来", 1.0)):
         last = actions(parse(text).to_json(), here, world)[-1]
         assert (last["type"], last["heading_deg"], last["distance_m"]) == ("walk", 180, pytest.approx(step))
     (a,) = actions(parse("回来").to_json(), here, world)
