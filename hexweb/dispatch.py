@@ -22,7 +22,8 @@ from django.core.cache import cache
 from django.db import transaction
 from django.utils import timezone
 
-from interaction.command import Command
+from interaction.command import V2_VERBS, Command
+from planning.tasks.ahead import after
 from planning.tasks.errors import zh_step, zh_word
 from robotsim.link import FINAL_STATUSES
 
@@ -211,6 +212,26 @@ async def planning_state(robot_id: str) -> dict | None:
     if prev is None:
         return state
     return {**(state or {}), "previous": prev}
+
+
+@database_sync_to_async
+def still_to_run(robot_id: str) -> list[tuple[dict, float]]:
+    """The executable actions of the robot's commands sent and not ended (queued or under way), in
+    the order it will run them, each with the share of it left: 1.0 for one not begun, what its
+    progress leaves for the running one. Those ended (done, failed, stopped, cancelled) are not."""
+    out = []
+    rows = Interaction.objects.filter(robot_id=robot_id, plan__isnull=False, status__in=(
+        Interaction.Status.QUEUED, Interaction.Status.RUNNING)).order_by("id").prefetch_related("outcomes")[:50]
+    for row in rows:
+        if row.plan.get("immediate"):
+            out = []        # it cuts short what was sent before it
+        outs = {o.index: o for o in row.outcomes.all()}
+        for i, a in enumerate(row.plan.get("actions") or []):
+            o = outs.get(i)
+            if o is not None and o.status in ActionOutcome.FINAL:
+                continue
+            out.append((a, 1.0 - _progress(o) if o is not None and o.status == "running" else 1.0))
+    return out
 
 
 def is_connected(robot_id: str) -> bool:
@@ -405,6 +426,11 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
                       "no turn was sent to turn back from; say which way")
     else:
         state = await planning_state(robot_id)
+        if not (executable.actions and executable.actions[0].verb in V2_VERBS):
+            # it runs after what the robot has yet to do (an immediate one cuts that short): from there
+            ahead = await still_to_run(robot_id)
+            if ahead:
+                state = after(state, ahead)
         if await run_cpu(_asked_previous_room, cmd_json):       # 回到上一个房间: which, from where it has been
             state = {**(state or {}), "previous_room": await _room_before(robot_id, state)}
         plan_json, reason = await run_cpu(make_plan, cmd_json, state)

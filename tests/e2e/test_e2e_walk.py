@@ -290,3 +290,21 @@ def test_coming_back_after_a_walk_ends_where_the_robot_set_out(robot):
     assert host.wait_status(then["id"])["status"] == "done"
     p2 = settle(host)
     assert math.hypot(p2["x"] - p1["x"], p2["y"] - p1["y"]) < 0.2, (p1, p2)
+
+
+def test_a_command_sent_while_another_runs_is_planned_from_where_that_one_leaves_the_robot(robot):
+    """向前走半米, then at once 向前走半米然后回来: the second runs after the first, so its way back ends
+    where the first walk ended (it was planned from where the robot stood when both were said, and
+    came back to there); the host's 刚才的位置 for it is that spot too."""
+    host = robot
+    p0 = settle(host)
+    status, first = host.request("POST", "/api/commands", {"text": "向前走半米", "robot": "sim-1"})
+    assert status == 201 and first["plan"], first
+    rec = run(host, "向前走半米然后回来")
+    assert host.wait_status(first["id"])["status"] == "done" and rec["status"] == "done", rec
+    p1 = settle(host)
+    yaw = math.radians(p0["yaw"])
+    forward = (p1["x"] - p0["x"]) * math.cos(yaw) + (p1["y"] - p0["y"]) * math.sin(yaw)
+    assert forward == pytest.approx(0.5, abs=0.15), (p0, p1)
+    back = rec["plan"]["actions"][-1]
+    assert back["type"] == "follow_path" and back["waypoints"][-1][0] == pytest.approx(p0["x"] + 0.5 * math.cos(yaw), abs=0.1)
