@@ -174,34 +174,56 @@ def _asked_previous_room(command_json: dict) -> bool:
         return False
 
 
+def _asked_other_rooms(command_json: dict) -> bool:
+    """Whether a Command tours the rooms the robot has not been in (检查其他房间)."""
+    from planning.tasks.facts import OTHER_ROOMS
+
+    return any((a.get("target") or {}).get("name") == OTHER_ROOMS for a in command_json.get("actions") or [])
+
+
+def _room_at(x, y, floor) -> str | None:
+    from planning.tasks.worldview import default_world, view_of
+
+    if floor is None:
+        return None
+    wv = view_of(default_world())
+    rooms = [n for n in wv.places_at(float(x), float(y), int(floor)) if wv.world.place(n).entry.category == "room"]
+    return rooms[0] if rooms else None
+
+
+def _rooms_been(robot_id: str, since_s: float | None = None) -> list[str | None]:
+    """The rooms (None: no room) where the routes of the robot's latest commands began and, when
+    walked to the end, ended, oldest first; only commands said in the last ``since_s`` seconds
+    when it is given."""
+    rows = Interaction.objects.filter(robot_id=robot_id, plan__isnull=False)
+    if since_s is not None:
+        rows = rows.filter(created__gte=timezone.now() - datetime.timedelta(seconds=since_s))
+    ids = list(rows.order_by("-id").values_list("id", flat=True)[:30])
+    seen: list[str | None] = []
+    for o in ActionOutcome.objects.filter(interaction_id__in=ids).order_by("interaction_id", "index"):
+        points = o.action.get("waypoints") or []
+        if o.action.get("type") != "follow_path" or not points or o.status in ("pending", "acked", "cancelled"):
+            continue
+        seen.append(_room_at(*points[0][:3]) if len(points[0]) >= 3 else None)
+        if o.status == "done" and len(points[-1]) >= 3:
+            seen.append(_room_at(*points[-1][:3]))
+    return seen
+
+
 @database_sync_to_async
 def _room_before(robot_id: str, state: dict | None) -> str | None:
     """The room the robot was in before the one it is in now (or, in a corridor, the last room it
     was in), from where the routes of its latest commands began and, when walked to the end,
     ended: 回到上一个房间. None when it has been in no other room."""
-    from planning.tasks.worldview import default_world, view_of
-
-    wv = view_of(default_world())
-
-    def room_at(x, y, floor) -> str | None:
-        if floor is None:
-            return None
-        rooms = [n for n in wv.places_at(float(x), float(y), int(floor)) if wv.world.place(n).entry.category == "room"]
-        return rooms[0] if rooms else None
-
-    seen: list[str | None] = []
-    ids = list(Interaction.objects.filter(robot_id=robot_id, plan__isnull=False)
-               .order_by("-id").values_list("id", flat=True)[:30])
-    for o in ActionOutcome.objects.filter(interaction_id__in=ids).order_by("interaction_id", "index"):
-        points = o.action.get("waypoints") or []
-        if o.action.get("type") != "follow_path" or not points or o.status in ("pending", "acked", "cancelled"):
-            continue
-        seen.append(room_at(*points[0][:3]) if len(points[0]) >= 3 else None)
-        if o.status == "done" and len(points[-1]) >= 3:
-            seen.append(room_at(*points[-1][:3]))
     pose = (state or {}).get("pose") or {}
-    now = room_at(pose["x"], pose["y"], state.get("floor")) if "x" in pose and "y" in pose else None
-    return next((r for r in reversed(seen) if r is not None and r != now), None)
+    now = _room_at(pose["x"], pose["y"], state.get("floor")) if "x" in pose and "y" in pose else None
+    return next((r for r in reversed(_rooms_been(robot_id)) if r is not None and r != now), None)
+
+
+@database_sync_to_async
+def _visited_rooms(robot_id: str) -> list[str]:
+    """The rooms the robot's routes of the last hour began or ended in (检查其他房间 leaves them out)."""
+    return list(dict.fromkeys(r for r in _rooms_been(robot_id, since_s=THING_KEPT_S) if r is not None))
 
 
 async def planning_state(robot_id: str) -> dict | None:
@@ -433,6 +455,8 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
                 state = after(state, ahead)
         if await run_cpu(_asked_previous_room, cmd_json):       # 回到上一个房间: which, from where it has been
             state = {**(state or {}), "previous_room": await _room_before(robot_id, state)}
+        if _asked_other_rooms(cmd_json):                         # 检查其他房间: not those it has been in
+            state = {**(state or {}), "visited_rooms": await _visited_rooms(robot_id)}
         plan_json, reason = await run_cpu(make_plan, cmd_json, state)
     record = await _record(robot_id, text if text is not None else command.text, source, mode,
                            command.to_json(), fused.to_json() if fused else None, posture,

@@ -380,6 +380,13 @@ COUNTED_FLOORS = re.compile(r"(?:坐|乘|搭)?(?:电梯)?(?:往|向)?([上下])(
 SIDEWAYS = re.compile(r"(?:(?:往|向|朝)(左|右)(?:边|侧)?)?(?:横着|侧着|横向|侧向|侧身|侧面)(?:(?:往|向|朝)(左|右)(?:边|侧)?)?"
                       r"(?:走|移动|行走|挪动|挪|移|前进)|(?:(?:往|向|朝)(左|右)(?:边|侧)?)?侧移(?!动)")
 ALL_ROOMS = re.compile(r"(?:所有的?|全部的?|每一?个|每一?间|各个|各)(?:房间|屋子)")
+# 检查其他房间, 剩下的房间也检查一下, 其余的所有房间: every room but the one the robot is in and those it
+# has just been in (其他各房间, the planner expands; it was no order); 去别的房间, 换个房间: another room,
+# the nearest (近处房间)
+ANOTHER_ROOM = re.compile(r"(?:(?<=去|到|进)|(?<=进入|走到|走进))(?:一个|一间)?(?:别的|另一个|另一间|另外一个|另外一间)(?:房间|屋子)"
+                          r"|(?<![a-z\d])换(?:一)?(?:个|间)(?:房间|屋子)")
+OTHER_ROOMS = re.compile(r"(?:其他|其它|其余|剩下|剩余|另外|别)的?(?:所有的?|全部的?|每一?个|几个|那几个|那些|几间)?的?"
+                         r"(?:房间|屋子)")
 
 # 把所有危险品放进防爆罐, 剪断全部电线, 每个易燃物: every such thing, one object word (各危险品,
 # the lexicon has 各 + each object word) the planner expands (Preprocessor: only before an object)
@@ -625,7 +632,8 @@ def normalise(text: str) -> str:
         t = NORMAL_PACE.sub(f"以每秒{_robot_default('speed_mm_s')}毫米的速度", t)
     t = HALF_PACE.sub("慢速", DOUBLE_SPEED.sub("加速", HALF_SPEED.sub("减速", t)))
     t = PER_SECOND_WALK.sub(r"以每秒\2\3的速度\1", t)
-    t = ALL_ROOMS.sub("各房间", t)
+    t = ANOTHER_ROOM.sub(lambda m: ("去" if m.group(0).startswith("换") else "") + "近处房间", t)
+    t = ALL_ROOMS.sub("各房间", OTHER_ROOMS.sub("其他各房间", t))
     t = FLOOR_BY_NUMBER.sub(lambda m: f"{_FLOOR_VIA[m.group(1)]}去{m.group(3)}楼", t)
     t = COUNTED_FLOORS.sub(r"\1楼\2层", t)
     t = SIDEWAYS.sub(lambda m: f"向{m.group(1) or m.group(2) or m.group(3)}横移"

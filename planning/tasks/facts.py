@@ -581,6 +581,11 @@ def away_from_things(actions: list[dict[str, Any]], origin: list[int], wv: Any) 
 
 
 EVERY_ROOM = "各房间"     # the language stage's word for 所有房间, 每个房间, 全部房间
+# and for 其他房间, 剩下的房间: every room but the one the robot is in when the tour begins, those
+# the Command went to before it, and those the robot has lately been in (the state's "visited_rooms",
+# kept by the host from the routes it has walked)
+OTHER_ROOMS = "其他各房间"
+TOURS = (EVERY_ROOM, OTHER_ROOMS)
 
 
 def every_room(actions: list[dict[str, Any]], origin: list[int], wv: Any,
@@ -591,23 +596,30 @@ def every_room(actions: list[dict[str, Any]], origin: list[int], wv: Any,
     floor), each keeping the Command action it comes from in ``origin``. A Move to every room
     followed by a bare Observe looks in each room in turn. A floor with no rooms is a
     PlanningError ``unknown_place``. Runs before ``place_targets``, which then knows the room the
-    robot ends in (检查所有房间然后退出房间)."""
-    if wv is None or not any((a.get("target") or {}).get("name") == EVERY_ROOM for a in actions):
+    robot ends in (检查所有房间然后退出房间). 其他房间 (OTHER_ROOMS) leaves out the rooms the robot
+    has been in (``visited_rooms``), went to before in the Command, or is in; none left is a
+    PlanningError ``unknown_place`` that names them."""
+    if wv is None or not any((a.get("target") or {}).get("name") in TOURS for a in actions):
         return actions, origin
     out: list[dict[str, Any]] = []
     kept: list[int] = []
     skip = -1
     went_floor = state.get("floor")       # the floor and the point the actions so far end on
     went_at: Optional[tuple[float, float]] = (state["pose"]["x"], state["pose"]["y"])
+    been = [r for r in state.get("visited_rooms") or [] if wv.world.place(r) is not None]
+    been += [n for n in wv.places_at(went_at[0], went_at[1], went_floor)
+             if wv.world.place(n).entry.category == "room"] if went_floor is not None else []
     for k, (a, i) in enumerate(zip(actions, origin)):
         tgt = a.get("target") or {}
         if k == skip:
             continue
-        if tgt.get("name") != EVERY_ROOM or a["verb"] not in ("Move", "MoveIn", "Observe"):
+        if tgt.get("name") not in TOURS or a["verb"] not in ("Move", "MoveIn", "Observe"):
             out.append(a)
             kept.append(i)
             went = wv.world.place(wv.canonical(tgt["name"])) if tgt and tgt.get("kind") != "object" \
                 and a["verb"] in PLACE_VISITS else None
+            if went is not None and went.entry.category == "room":
+                been.append(went.name)
             if went is not None and len({loc.floor for loc in went.locations}) == 1:
                 went_floor, went_at = went.locations[0].floor, (went.locations[0].x, went.locations[0].y)
             elif _floor_step(a):        # 上楼 / 下楼: the next floor the elevator serves (place_targets)
@@ -624,6 +636,14 @@ def every_room(actions: list[dict[str, Any]], origin: list[int], wv: Any,
         if not rooms:
             raise PlanningError("unknown_place", f"{a['verb']} (action {i + 1}): floor {floor} has no rooms", i,
                                 zh=f"{zh_step(a['verb'], i)}：{floor}楼没有房间")
+        if tgt["name"] == OTHER_ROOMS:
+            left = [r for r in rooms if r not in been]
+            if not left:
+                done = list(dict.fromkeys(r for r in been if r in rooms))
+                raise PlanningError("unknown_place", f"{a['verb']} (action {i + 1}): no other rooms on floor {floor}: "
+                                                     f"the robot has been in {', '.join(done)}", i,
+                                    zh=f"{zh_step(a['verb'], i)}：{floor}楼没有其他房间了（已去过 {'、'.join(done)}）")
+            rooms = left
         then = actions[k + 1] if k + 1 < len(actions) else None
         look = then if (a["verb"] != "Observe" and then is not None and then["verb"] == "Observe"
                         and not then.get("target")) else None

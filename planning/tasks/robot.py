@@ -110,6 +110,12 @@ def normalise_state(state: Any) -> dict[str, Any]:
         if not isinstance(room, str):
             raise PlanningError("bad_state", f"robot state field 'previous_room' is {room!r}, not a room's name")
         out["previous_room"] = room
+    rooms = state.get("visited_rooms")
+    if rooms is not None:
+        # the rooms the robot has lately been in (the host keeps them): 检查其他房间 leaves them out
+        if not isinstance(rooms, list) or not all(isinstance(r, str) for r in rooms):
+            raise PlanningError("bad_state", f"robot state field 'visited_rooms' is {rooms!r}, not a list of room names")
+        out["visited_rooms"] = list(rooms)
     taken = state.get("holding_from")
     if taken is not None and out["holding"] is not None:
         # where the held thing lay before the clamp took it (the agent reports it): 放回原处

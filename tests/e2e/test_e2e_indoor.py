@@ -124,6 +124,25 @@ def test_back_to_the_room_before(indoor):
         assert end[:2] == [pytest.approx(world.place(room).x), pytest.approx(world.place(room).y)], room
 
 
+def test_the_other_rooms_are_those_the_robot_has_not_been_in(indoor):
+    """检查其他房间 after the walks above (a302, a303, back to each): the tour leaves out the rooms the
+    host saw the robot's routes begin or end in, a302 and a303 among them (it was no order). The
+    robot is stopped before it gets far."""
+    from planning.tasks.worldview import view_of
+    from planning.world import load_world
+
+    host, wv = indoor, view_of(load_world())
+    status, rec = host.request("POST", "/api/commands", {"text": "检查其他房间", "robot": "indoor-1"})
+    assert status == 201 and rec["plan"], rec["reason"]
+    host.request("POST", "/api/commands", {"text": "停下", "robot": "indoor-1"})
+    toured = [next(n for n in wv.places_at(a["waypoints"][-1][0], a["waypoints"][-1][1], 3)
+                   if wv.world.place(n).entry.category == "room")
+              for a in rec["plan"]["actions"] if a["type"] == "follow_path"]
+    assert toured and not {"a302", "a303"} & set(toured) and len(toured) == len(set(toured)) <= 8, toured
+    assert [a["type"] for a in rec["plan"]["actions"]].count("observe") == len(toured)
+    assert host.wait_status(rec["id"], timeout=60)["status"] in ("cancelled", "failed", "done")
+
+
 def test_asking_where_the_robot_is(indoor):
     """你在哪里 over REST and in the console: the floor, the place it is in, the position and
     heading from its latest telemetry; nothing is sent."""

@@ -1074,3 +1074,20 @@ def test_coming_back_after_going_somewhere_goes_back_to_where_the_robot_set_out(
         assert back(text) == ("MoveBack", "刚才的位置"), text
     for text in ("去a306然后后退", "前进两米然后后退", "左转然后回来", "回来", "左臂向前移动然后回来", "掉头回去"):
         assert back(text) == ("MoveBack", None), text
+
+
+def test_the_other_rooms_and_another_room():
+    """检查其他房间, 剩下的房间也检查一下, 检查其余的所有房间有没有危险品: a tour of the rooms not yet
+    been in (其他各房间, which the planner expands; it was no order, or a look at a room named 房间
+    toward below for 剩下); 去别的房间看看 and 换个房间 go to the nearest other room."""
+    def targets(text):
+        return [(a.verb, a.target and a.target.name) for a in parse(text).actions]
+
+    for text in ("检查其他房间", "剩下的房间也检查一下", "检查其余的房间", "其他房间都检查一下", "检查剩余的几个房间"):
+        assert targets(text) == [("Observe", "其他各房间")], text
+    c = parse("检查其他所有房间有没有危险品")
+    assert [(a.verb, a.object.name, a.target.name) for a in c.actions] == [("Observe", "危险品", "其他各房间")]
+    assert targets("去其他房间找包裹") == [("Move", "其他各房间"), ("Observe", None)]
+    assert targets("去别的房间看看") == [("Move", "近处房间"), ("Observe", None)]
+    assert targets("换个房间") == targets("去另一个房间") == [("Move", "近处房间")]
+    assert targets("检查所有房间") == [("Observe", "各房间")]

@@ -398,6 +398,31 @@ def test_every_room_of_a_floor_in_turn(world):
         plan(parse("检查一楼的所有房间").to_json(), None, world)
 
 
+def test_the_other_rooms_leave_out_those_the_robot_has_been_in(world):
+    """检查其他房间: every room of the floor but those in the state's ``visited_rooms`` (the host's),
+    the one the robot is in, and those the Command went to before the tour; none left says which
+    rooms the robot has been in."""
+    from interaction.language import parse
+
+    def rooms(text, state):
+        got = [a for a in plan(parse(text).to_json(), state, world).to_json()["actions"] if a["type"] == "follow_path"]
+        return [next(n for n in view_of(world).places_at(a["waypoints"][-1][0], a["waypoints"][-1][1], 3)
+                     if world.place(n).entry.category == "room") for a in got]
+
+    every = {f"a3{i:02d}" for i in range(1, 11)}
+    here = {"pose": {"x": 7.0, "y": 8.0, "z": 0.12, "yaw": 0}, "floor": 3, "visited_rooms": ["a301", "a302"]}
+    assert set(rooms("检查其他房间", here)) == every - {"a301", "a302"}
+    assert rooms("检查a303然后检查其他房间", here)[0] == "a303"
+    assert set(rooms("检查a303然后检查其他房间", here)[1:]) == every - {"a301", "a302", "a303"}
+    inside = {**here, "pose": {**here["pose"], "x": world.place("a305").x, "y": world.place("a305").y}, "visited_rooms": []}
+    assert set(rooms("检查其他房间", inside)) == every - {"a305"}
+    with pytest.raises(PlanningError, match="no other rooms on floor 3: the robot has been in a301") as e:
+        plan(parse("检查其他房间").to_json(), {**here, "visited_rooms": sorted(every)}, world)
+    assert "3楼没有其他房间了" in e.value.zh
+    with pytest.raises(PlanningError, match="visited_rooms"):
+        plan(parse("检查其他房间").to_json(), {**here, "visited_rooms": "a301"}, world)
+
+
 @pytest.mark.parametrize("text", ["回到原地", "退回原处", "回到出发点"])
 def test_back_to_the_spot_said_goes_to_the_start(world, text):
     """回到原地 as said: back where the robot set out from, from another floor too."""
