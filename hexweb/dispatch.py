@@ -236,11 +236,20 @@ async def planning_state(robot_id: str) -> dict | None:
     return {**(state or {}), "previous": prev}
 
 
+def _after(state: dict | None, ahead: list[tuple]) -> dict | None:
+    """``state`` once ``ahead`` has run; a robot with no telemetry yet starts at the world's start,
+    where the planner would put it."""
+    from planning.tasks.worldview import default_world
+
+    return after(state, ahead, start=default_world().start)
+
+
 @database_sync_to_async
-def still_to_run(robot_id: str) -> list[tuple[dict, float]]:
+def still_to_run(robot_id: str) -> list[tuple]:
     """The executable actions of the robot's commands sent and not ended (queued or under way), in
-    the order it will run them, each with the share of it left: 1.0 for one not begun, what its
-    progress leaves for the running one. Those ended (done, failed, stopped, cancelled) are not."""
+    the order it will run them, each with the share of it left (1.0 for one not begun, what its
+    progress leaves for the running one) and the thing its Command action is about, as
+    planning.tasks.ahead.after takes them. Those ended (done, failed, stopped, cancelled) are not."""
     out = []
     rows = Interaction.objects.filter(robot_id=robot_id, plan__isnull=False, status__in=(
         Interaction.Status.QUEUED, Interaction.Status.RUNNING)).order_by("id").prefetch_related("outcomes")[:50]
@@ -248,11 +257,15 @@ def still_to_run(robot_id: str) -> list[tuple[dict, float]]:
         if row.plan.get("immediate"):
             out = []        # it cuts short what was sent before it
         outs = {o.index: o for o in row.outcomes.all()}
+        said = (row.fused_command or row.command or {}).get("actions") or []
         for i, a in enumerate(row.plan.get("actions") or []):
             o = outs.get(i)
             if o is not None and o.status in ActionOutcome.FINAL:
                 continue
-            out.append((a, 1.0 - _progress(o) if o is not None and o.status == "running" else 1.0))
+            src = a.get("source")
+            thing = ((said[src].get("object") or {}).get("name")
+                     if isinstance(src, int) and 0 <= src < len(said) and isinstance(said[src], dict) else None)
+            out.append((a, 1.0 - _progress(o) if o is not None and o.status == "running" else 1.0, thing))
     return out
 
 
@@ -452,7 +465,7 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
             # it runs after what the robot has yet to do (an immediate one cuts that short): from there
             ahead = await still_to_run(robot_id)
             if ahead:
-                state = after(state, ahead)
+                state = await run_cpu(_after, state, ahead)
         if await run_cpu(_asked_previous_room, cmd_json):       # 回到上一个房间: which, from where it has been
             state = {**(state or {}), "previous_room": await _room_before(robot_id, state)}
         if _asked_other_rooms(cmd_json):                         # 检查其他房间: not those it has been in

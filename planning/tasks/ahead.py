@@ -4,9 +4,9 @@ A command sent while others are queued or running is carried out after them. The
 runs plans in order, so the new plan must start from where those plans leave the robot, not from
 the latest telemetry. Otherwise a route starts where the robot stood when the command was said,
 a turn to face a thing is measured from the way it faced then, and a walk is checked against the
-walls from the wrong spot. ``after`` plays the actions still to run over the telemetry state:
-the pose and floor, the gait, the limbs, where their tool tips are, the tools and the body
-height. It does not know what the clamp will hold.
+walls from the wrong spot, and 放下包裹 right after 拿起包裹 was refused as holding nothing.
+``after`` plays the actions still to run over the telemetry state: the pose and floor, the gait,
+the limbs, where their tool tips are, the tools, the body height and what the clamp holds.
 """
 from __future__ import annotations
 
@@ -20,20 +20,29 @@ from .facts import end_legs, norm_deg
 _TOOL_AFTER = {"open": "open", "close": "closed", "extend": "extended", "retract": "retracted"}
 
 
-def after(state: Optional[dict[str, Any]], pending: Iterable[tuple[dict[str, Any], float]]) -> Optional[dict[str, Any]]:
-    """``state`` (telemetry) as the executable actions ``pending`` leave it. Each is given with
-    the share of it still to run: 1.0 for an action not begun, 1 - its progress for the running
-    one (the telemetry pose is part-way through it). A state with no pose is returned as it is
-    (the planner puts such a robot at the world's start). The state given is not changed."""
-    if not isinstance(state, dict) or not isinstance(state.get("pose"), dict):
-        return state
+def after(state: Optional[dict[str, Any]], pending: Iterable[tuple],
+          start: Optional[dict[str, Any]] = None) -> Optional[dict[str, Any]]:
+    """``state`` (telemetry) as the executable actions ``pending`` leave it. Each is given as
+    ``(action, share)`` or ``(action, share, thing)``: the share of it still to run (1.0 for an
+    action not begun, 1 - its progress for the running one, whose pose the telemetry is part-way
+    through), and the name of the thing its Command action is about (what a closing clamp takes
+    hold of). A state with no pose (no telemetry yet) starts at ``start`` (the world's start, where
+    the planner would put the robot: x, y, yaw, floor), or is returned as it is without one. The
+    state given is not changed."""
+    if state is not None and not isinstance(state, dict):
+        return state        # the planner refuses it (robot.normalise_state)
+    if not isinstance((state or {}).get("pose"), dict):
+        if not start:
+            return state
+        state = {**(state or {}), "pose": {"x": start["x"], "y": start["y"], "z": 0.0, "yaw": start.get("yaw", 0.0)},
+                 "floor": (state or {}).get("floor", start.get("floor"))}
     out = copy.deepcopy(state)
     pose = out["pose"]
     try:
         x, y, yaw = float(pose.get("x") or 0.0), float(pose.get("y") or 0.0), float(pose.get("yaw") or 0.0)
     except (TypeError, ValueError):
         return state        # the planner refuses a bad pose itself (robot.normalise_state)
-    for action, share in pending:
+    for action, share, *about in pending:
         kind = action.get("type")
         share = min(max(float(share), 0.0), 1.0)
         try:
@@ -65,6 +74,11 @@ def after(state: Optional[dict[str, Any]], pending: Iterable[tuple[dict[str, Any
                 out["reach"][action["limb"]] = [float(action["x"]), float(action["y"]), float(action["z"])]
             elif kind == "tool" and action.get("tool") and action.get("op") in _TOOL_AFTER:
                 out.setdefault("tools", {})[action["tool"]] = _TOOL_AFTER[action["op"]]
+                if action["tool"] == "clamp" and action["op"] == "open" and out.get("holding"):
+                    out["holding"], out["holding_from"] = None, None     # let go
+                elif action["tool"] == "clamp" and action["op"] == "close" and about and about[0] and not out.get("holding"):
+                    out["holding"] = about[0]
+                    out.pop("holding_from", None)       # where it lay: the agent says once it has it
             elif kind == "body_height" and action.get("level"):
                 out.setdefault("body", {})["height"] = action["level"]
         except (TypeError, ValueError, KeyError):

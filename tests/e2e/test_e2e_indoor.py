@@ -257,6 +257,15 @@ def test_turning_to_face_a_thing(indoor):
     from planning.world import load_world
 
     host = indoor
+    # the test before stops a round of the rooms: the turn is measured from the telemetry, so let
+    # the robot come to rest (a stop mid-turn reported a yaw still changing)
+    deadline, last = time.monotonic() + 10, None
+    while time.monotonic() < deadline:
+        yaw = host.request("GET", "/api/robots/indoor-1")[1]["pose"]["yaw"]
+        if last is not None and abs(yaw - last) < 0.2:
+            break
+        last = yaw
+        time.sleep(0.5)
     status, rec = host.request("POST", "/api/commands", {"text": "转向电线", "robot": "indoor-1"})
     assert status == 201 and rec["status"] == "queued", rec
     assert [a["type"] for a in rec["plan"]["actions"]] == ["turn"]

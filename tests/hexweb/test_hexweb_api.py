@@ -1,6 +1,7 @@
 """The REST API and the robot link against a real host on loopback: contract and every bad input."""
 import asyncio
 import json
+import math
 
 import jsonschema
 import pytest
@@ -102,6 +103,29 @@ def offline_robot(host):
 
     manage(host.env, "add_robot", "offline-1")
     return "offline-1"
+
+
+def test_a_command_queued_behind_others_is_planned_from_where_they_leave_the_robot(host):
+    """To a robot whose agent has not connected, 向前走两米 then 去a306 (its route begins where the
+    walk ends, 2 m on from the world's start), then 拿起包裹 and 放下包裹 (planned as holding what the
+    first takes up: it was refused, holding nothing). Each waits in the outbox."""
+    from hostproc import manage
+    from planning.world import load_world
+
+    manage(host.env, "add_robot", "queued-1")
+    start = load_world().start
+    status, walk = host.request("POST", "/api/commands", {"text": "向前走两米", "robot": "queued-1"})
+    assert status == 201 and walk["status"] == "queued", walk
+    status, go = host.request("POST", "/api/commands", {"text": "去a306", "robot": "queued-1"})
+    assert status == 201 and go["plan"], go["reason"]
+    yaw = math.radians(start.get("yaw", 0.0))
+    first = go["plan"]["actions"][0]["waypoints"][0]
+    assert math.hypot(first[0] - (start["x"] + 2 * math.cos(yaw)), first[1] - (start["y"] + 2 * math.sin(yaw))) < 0.3, first
+    status, took = host.request("POST", "/api/commands", {"text": "拿起包裹", "robot": "queued-1"})
+    assert status == 201 and took["plan"], took["reason"]
+    status, down = host.request("POST", "/api/commands", {"text": "放下包裹", "robot": "queued-1"})
+    assert status == 201 and down["status"] == "queued" and down["plan"], down["reason"]
+    assert "limb_lower" in [a["type"] for a in down["plan"]["actions"]]
 
 
 @pytest.mark.parametrize("text, word", [("去a509灭火", "灭火"), ("去a302开门", "开门"), ("把箱子推开", "推开"),

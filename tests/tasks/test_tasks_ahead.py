@@ -35,6 +35,14 @@ def test_the_actions_still_to_run_move_the_pose_as_the_robot_will():
     assert (got["gait"], got["limbs"]["left_limb"], got["reach"]["left_limb"]) == ("1+5", "lifted", [0.35, 0.0, 0.05])
     assert (got["tools"]["clamp"], got["body"]["height"]) == ("open", "hunker")
     assert after(None, [({"type": "walk", "heading_deg": 0, "distance_m": 1}, 1.0)]) is None
+    fresh = after(None, [({"type": "walk", "heading_deg": 0, "distance_m": 1}, 1.0)], start={"x": 7.0, "y": 8.0, "floor": 3})
+    assert (fresh["pose"]["x"], fresh["pose"]["y"], fresh["floor"]) == (pytest.approx(8.0), 8.0, 3)   # from the world's start
+    held = after(st, [({"type": "tool", "tool": "clamp", "op": "close"}, 1.0, "包裹")])
+    assert (held["holding"], held["tools"]["clamp"]) == ("包裹", "closed")
+    let_go = after({**st, "holding": "包裹", "holding_from": {"x": 1, "y": 2, "z": 0}},
+                   [({"type": "tool", "tool": "clamp", "op": "open"}, 1.0, "包裹")])
+    assert let_go["holding"] is None and let_go["holding_from"] is None
+    assert after(st, [({"type": "tool", "tool": "clamp", "op": "close"}, 1.0, None)]).get("holding") is None
     odd = after(st, [({"type": "walk", "distance_m": "far"}, 1.0), ({"type": "follow_path", "waypoints": "x"}, 1.0),
                      ({"type": "limb_reach", "limb": "left_limb"}, 1.0)])
     assert odd["pose"]["x"] == 1.0 and odd["pose"]["y"] == 2.0       # actions the agent refuses move nothing
