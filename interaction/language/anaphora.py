@@ -14,7 +14,7 @@ from typing import Optional
 
 from interaction.command import Command
 
-from .preprocess import normalise
+from .preprocess import FACING_BACK, normalise
 
 # 它, 它们; 其它 is "other"
 PRONOUN = re.compile(r"(?<!其)它们?")
@@ -74,7 +74,8 @@ def same_way(command: Command, last: Optional[Command]) -> Optional[Command]:
 
 
 # 转回来, 转回去, 转回原来的方向 (preprocess.TURN_BACK_AGAIN reads it as a turn with no way)
-TURNED_BACK = re.compile(r"转回(?:到)?(?:来|去|原)")
+# (and 回到原来的方向, 恢复之前的朝向: preprocess.FACING_BACK)
+TURNED_BACK = re.compile(r"转回(?:到)?(?:来|去|原)|" + FACING_BACK.pattern)
 _OPPOSITE = {"left": "right", "right": "left", "clockwise": "counterclockwise", "counterclockwise": "clockwise"}
 
 

@@ -323,6 +323,15 @@ LIMB_SIDE = re.compile(r"([左右])(?:边|侧|面)(?:的)?(?:那只|那条|这�
 # 转回来, 转回去, 转回原来的方向: a turn that undoes the last one (anaphora.turn_back writes its way
 # in); it was a Turn and a MoveBack, the walk back never said
 TURN_BACK_AGAIN = re.compile(r"转回(?:到)?(?:来|去|原来的?(?:方向|朝向|位置)|原方向|原位)(?=$|,|然后|再|吧|接着|之后|\.)")
+# 回到原来的方向, 恢复之前的朝向: the turn back (it was a walk asking which way)
+FACING_BACK = re.compile(r"(?:回到|恢复|恢复到|回复到?|转回到?)(?:原来|之前|刚才|原先)的?(?:方向|朝向)")
+# 恢复行走模式, 回到六足行走, 切换到步行状态: both limbs down, walking on six legs (it was a walk
+# asking which way, or to a thing named 状态)
+WALKING_MODE = re.compile(r"(?:恢复|回到|切换到|切回|换回|回复)(?:到)?(?:正常的?|六足的?)?(?:行走|步行)(?:模式|状态|姿态)"
+                          r"|(?:恢复|回到|切换到|切回|换回)(?:到)?六足(?:行走|站立|模式|状态)?")
+# 把手臂都放下, 两个手臂都抬起来, 放下手臂: both limbs (it put down or lifted a thing named 手臂都)
+BOTH_ARMS = re.compile(r"(?<![左右])(?:两个|两只|两条)?(?:手臂|胳膊|机械臂)都(?=放|抬|举|收|伸|缩)"
+                       r"|(?<![左右两只条个])(?:手臂|机械臂|胳膊)(?=放下|放低|收回|缩回)|(?<=放下)(?:手臂|机械臂|胳膊)")
 # 去隔壁房间, 检查对面的房间: the room next door or across the corridor (planning finds it; 对面的
 # 房间 was a bare 房间)
 NEIGHBOUR = re.compile(r"(隔壁|旁边|相邻|对面|对门)(?:的)?(?:那个|那间)?(?:房间|屋子|屋)|隔壁(?![房屋的])")
@@ -589,8 +598,8 @@ def normalise(text: str) -> str:
     t = THROWN.sub(r"\1扔掉", t)
     t = FIND_PEOPLE.sub("看看有没有人", t)
     t = NEIGHBOUR.sub(lambda m: "对面房间" if m.group(1) in ("对面", "对门") else "隔壁房间", t)
-    t = TURN_BACK.sub("掉头", TURN_BACK_AGAIN.sub("转", t))
-    t = LIMB_SIDE.sub(r"\1臂", t)
+    t = TURN_BACK.sub("掉头", TURN_BACK_AGAIN.sub("转", FACING_BACK.sub("转回来", t)))
+    t = BOTH_ARMS.sub("两只手臂", LIMB_SIDE.sub(r"\1臂", WALKING_MODE.sub("放下两只手臂", t)))
     t = ABOUT.sub("", t)
     t = BACK_TO_REPORT.sub(r"\1", t)
     t = REPORT_SCENE.sub(lambda m: "观察" + (m.group(1) or "周围") + "情况", t)

@@ -1,7 +1,7 @@
 """Colloquial and ASR-shaped wording: the rules found on the held-out set, one by one."""
 import json
 
-from interaction.language import beyond_repertoire, parse
+from interaction.language import beyond_repertoire, parse, turn_back
 from interaction.language.lexicon import LEXICON_PATH
 
 
@@ -1091,3 +1091,24 @@ def test_the_other_rooms_and_another_room():
     assert targets("去别的房间看看") == [("Move", "近处房间"), ("Observe", None)]
     assert targets("换个房间") == targets("去另一个房间") == [("Move", "近处房间")]
     assert targets("检查所有房间") == [("Observe", "各房间")]
+
+
+def test_both_arms_down_walking_mode_and_the_way_it_faced():
+    """把手臂都放下, 两个手臂都抬起来: both limbs (a thing named 手臂都 was put down or lifted);
+    放下手臂 and 把机械臂放下, with no side, lower both; 恢复行走模式 (恢复六足行走, 回到行走模式) walks
+    on six legs again: both limbs down (it was a walk asking which way); 回到原来的方向 (恢复之前的
+    朝向) is the turn back, as 转回原来的方向 is."""
+    def acts(text):
+        return [(a.verb, a.use, a.object and a.object.name) for a in parse(text).actions]
+
+    down = [("PutDown", "left_limb", None), ("PutDown", "right_limb", None)]
+    for text in ("把手臂都放下", "把两个手臂都放下来", "手臂都放下", "放下手臂", "把机械臂放下", "放下胳膊",
+                 "恢复行走模式", "恢复六足行走", "回到行走模式", "恢复行走状态"):
+        assert acts(text) == down, text
+    assert acts("把手臂都抬起来") == [("PutUp", "left_limb", None), ("PutUp", "right_limb", None)]
+    assert acts("把左手臂放下") == [("PutDown", "left_limb", None)]
+    assert acts("把右边的手臂放下") == [("PutDown", "right_limb", None)]      # its side kept
+    for text in ("回到原来的方向", "恢复之前的朝向", "转回原来的方向"):
+        c = parse(text)
+        assert [a.verb for a in c.actions] == ["Turn"] and c.needs == ["direction"], text
+        assert [(a.direction, a.angle_deg) for a in turn_back(c, parse("左转三十度")).actions] == [("right", 30)], text
