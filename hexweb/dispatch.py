@@ -55,7 +55,7 @@ def understand(text: str, memory: dict | None = None) -> Command:
             # 再转一点 after 左转三十度: left again; 转回来: right as far
             last = Command.from_json(memory["last"])
             command = same_way(command, last) or turn_back(command, last) or command
-        return either_way(command) or facing(command) or command
+        return either_way(command) or facing(command) or this_room(command) or command
     except Exception:  # the parser promises never to raise; if it does, the input is refused, not the host
         log.exception("parse failed for %r", text[:80])
         return Command(text=text, error="no_action")
@@ -83,6 +83,25 @@ def facing(command: Command) -> Command | None:
                           for a in missing):
         return None
     return dataclasses.replace(command, needs=[])
+
+
+_THIS_ROOM_WORDS = ("房间", "屋子", "屋", "房")
+
+
+def this_room(command: Command) -> Command | None:
+    """``command`` asking nothing, when all it asks is which room 这个房间 (这间屋子) means for a look
+    or for leaving it (检查这个房间, 离开这间屋子): the room the robot is in, which the planner takes
+    a bare 房间 for. None otherwise; 那个房间, and 去这个房间, still ask for a pointing. (The Command
+    contract has a demonstrative adjective ask for ``target.dir``; this is the host's reading, as
+    ``facing`` is.)"""
+    if command.needs != ["target.dir"] or command.deixis is None or command.deixis.word not in ("这个", "这间"):
+        return None
+    asked = [a for a in command.actions if a.target is not None and not a.target.dir]
+    if len(asked) != 1 or asked[0].verb not in ("Observe", "Leave") or asked[0].target.name not in _THIS_ROOM_WORDS:
+        return None
+    room = dataclasses.replace(asked[0].target, name="房间", kind="indoor")
+    return dataclasses.replace(command, needs=[], actions=[dataclasses.replace(a, target=room) if a is asked[0] else a
+                                                           for a in command.actions])
 
 
 def _ways_asked(command: Command) -> list:

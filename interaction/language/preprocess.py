@@ -44,6 +44,12 @@ DEGREE_ANGLE = re.compile(r"(?<=[\d一二三四五六七八九十百])度(?:的)
 TURN_NUMBER = re.compile(r"((?:[左右]|顺时针|逆时针)(?:转|拐|旋转)|向[左右](?:转|拐)|旋转)"
                          r"(\d{1,3}(?:\.\d+)?|[一二三四五六七八九十百]{1,5})(?=$|,|然后|再|接着|之后|以后)")
 
+# 前进五, 后退两, 往左走三: a walk by a number with no unit walks that many metres (it walked to a
+# thing named 五); at most two digits (前进306 is no distance)
+WALK_NUMBER = re.compile(r"(前进|后退|倒退|后撤|(?:向|往|朝)(?:前|后|左|右)(?:走|退|移动|移|挪))"
+                         r"(\d{1,2}(?:\.\d+)?|[一二两三四五六七八九十]{1,3}(?:点[零一二三四五六七八九]+)?)"
+                         r"(?=$|,|然后|再|接着|之后|以后)")
+
 
 def _room_after_verb(m: re.Match) -> str:
     digits = m.group(2) if m.group(2).isdigit() else _digits(m.group(2))
@@ -576,7 +582,7 @@ def normalise(text: str) -> str:
     t = ROOM_DIGITS_WORD.sub(lambda m: _digits(m.group(1)) + m.group(2), t)
     t = ROOM_RANGE.sub(_room_range, t)
     t = ROOM_AFTER_VERB.sub(_room_after_verb, t)
-    t = TURN_NUMBER.sub(r"\1\2度", DEGREE_ANGLE.sub("度", t))
+    t = WALK_NUMBER.sub(r"\1\2米", TURN_NUMBER.sub(r"\1\2度", DEGREE_ANGLE.sub("度", t)))
     t = TABLE_ON.sub("桌子", EVERYWHERE.sub("四处", t))
     t = SPEED_VERB_FIRST.sub(r"把速度\1", FRONT_HEAD.sub(r"\1\2", t))
     t = START_SPOT.sub("起点", AROUND_TO.sub("", PAST_OBSTACLE.sub("", t)))

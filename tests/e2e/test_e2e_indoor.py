@@ -39,6 +39,19 @@ def test_go_into_a_room_follows_the_planned_path_through_the_door(indoor):
     assert abs(tel["pose"]["x"] - room.x) < 4.5
 
 
+def test_this_room_is_the_room_the_robot_is_in(indoor):
+    """In a301 (the test before), 检查这个房间 looks there (it asked for a pointing); 检查那个房间 and
+    去这个房间 still ask which."""
+    host = indoor
+    status, rec = host.request("POST", "/api/commands", {"text": "检查这个房间有没有易燃物", "robot": "indoor-1"})
+    assert status == 201 and [a["type"] for a in rec["plan"]["actions"]] == ["observe"], rec
+    assert rec["command"]["actions"][0]["target"]["name"] == "房间" and rec["command"]["deixis"]["word"] == "这个"
+    assert host.wait_status(rec["id"], timeout=60)["status"] in ("done", "failed")     # failed: none seen
+    for text in ("检查那个房间", "去这个房间"):
+        status, rec = host.request("POST", "/api/commands", {"text": text, "robot": "indoor-1"})
+        assert status == 201 and rec["plan"] is None and "缺少目标的方向" in rec["reason"], (text, rec)
+
+
 def test_unknown_place_is_rejected_with_the_reason(indoor):
     status, rec = indoor.request("POST", "/api/commands", {"text": "去火星基地", "robot": "indoor-1"})
     assert status == 201

@@ -1112,3 +1112,25 @@ def test_both_arms_down_walking_mode_and_the_way_it_faced():
         c = parse(text)
         assert [a.verb for a in c.actions] == ["Turn"] and c.needs == ["direction"], text
         assert [(a.direction, a.angle_deg) for a in turn_back(c, parse("左转三十度")).actions] == [("right", 30)], text
+
+
+def test_a_walk_number_and_this_or_that_room():
+    """前进五, 往左走两: metres, as 左转九十 turns degrees (a walk to a thing named 五); 前进306 is still
+    no distance. 这间, 那间 are demonstratives (离开这间屋子 left a thing named 屋子 pointed at with a
+    pronoun): the room they qualify asks for its way, as 这个房间 does (the host reads 这个房间 of a
+    look or a leave as the robot's room: dispatch.this_room)."""
+    def walk(text):
+        a = parse(text).actions[0]
+        return a.verb, a.direction, a.distance and a.distance.get("m"), a.target
+
+    assert walk("前进5") == ("Move", "forward", 5, None)
+    assert walk("往左走两") == ("Move", "left", 2, None)
+    assert walk("后退两") == ("MoveBack", "backward", 2, None)
+    assert walk("向前走十二然后左转") == ("Move", "forward", 12, None)
+    assert walk("前进五点五") == ("Move", "forward", 5.5, None)
+    assert parse("前进306").actions[0].distance is None
+    for text, verb, room in (("检查这个房间", "Observe", "房间"), ("离开这间屋子", "Leave", "屋子"),
+                             ("检查那间房间", "Observe", "房间")):
+        c = parse(text)
+        assert ([(a.verb, a.target.name) for a in c.actions], c.needs) == ([(verb, room)], ["target.dir"]), text
+        assert c.deixis.pos == "adjective", text

@@ -1792,11 +1792,12 @@ def test_a_turn_to_a_thing_or_a_place_faces_it(world):
 
 
 def test_other_words_for_a_thing_name_it(world):
-    """拿起炸弹, 剪断导线, 把炸药放进防爆桶 (the world's thing_aliases): the 爆炸物, the 电线, the 防爆罐
+    """拿起炸弹, 剪断导线, 剪断红线, 把炸药放进防爆桶 (the world's thing_aliases): the 爆炸物, the 电线, the 防爆罐
     (找不到炸弹, 是不是 电线？); 灭火器 is still no 火焰 (an alias counts whole, or inside the word said)."""
     from interaction.language import parse
 
-    for said, plain in (("拿起炸弹", "拿起爆炸物"), ("剪断导线", "剪断电线"), ("把炸药放进防爆桶", "把爆炸物放进防爆罐")):
+    for said, plain in (("拿起炸弹", "拿起爆炸物"), ("剪断导线", "剪断电线"), ("把炸药放进防爆桶", "把爆炸物放进防爆罐"),
+                        ("剪断红线", "剪断电线"), ("把蓝线剪断", "剪断电线")):     # a wire by its colour (the world's have none)
         def steps(text):
             return [{k: v for k, v in a.items() if k != "id"} for a in actions(parse(text).to_json(), None, world)]
         assert steps(said) == steps(plain), said
