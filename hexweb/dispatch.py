@@ -141,6 +141,7 @@ def latest_telemetry(robot_id: str) -> dict | None:
 
 
 THING_KEPT_S = 3600      # a 它 an hour after the thing was named is no longer about it
+ROOMS_KEPT_S = 3600      # 检查其他房间 leaves out the rooms the robot's routes of the last hour began or ended in
 
 
 @database_sync_to_async
@@ -242,7 +243,7 @@ def _room_before(robot_id: str, state: dict | None) -> str | None:
 @database_sync_to_async
 def _visited_rooms(robot_id: str) -> list[str]:
     """The rooms the robot's routes of the last hour began or ended in (检查其他房间 leaves them out)."""
-    return list(dict.fromkeys(r for r in _rooms_been(robot_id, since_s=THING_KEPT_S) if r is not None))
+    return list(dict.fromkeys(r for r in _rooms_been(robot_id, since_s=ROOMS_KEPT_S) if r is not None))
 
 
 async def planning_state(robot_id: str) -> dict | None:

@@ -241,8 +241,8 @@ class InteractionSession:
         if reply == "confirm" or (self._pending is not None and self._pending.stage == "confirm"
                                   and _says_it_again(text, self._pending.command)):
             return events + self._confirm("speech")
-        if reply == "help":
-            return events + [self._event("info", _MSG["help"], source="speech")]
+        if help_text(text):         # 帮助; 遇到障碍就停下 (a rule the robot keeps anyway)
+            return events + [self._event("info", help_text(text), source="speech")]
         if reply == "repeat":
             return events + self._act("repeat", "speech")
         if reply == "resume":       # 继续: the host knows what the stop cut short, and plans the rest
@@ -597,8 +597,11 @@ def repeat_asked(text: str) -> bool:
 
 
 def help_text(text: str) -> Optional[str]:
-    """The list of things to say when ``text`` asks for help (帮助, 你能做什么), else None."""
-    return _MSG["help"] if _reply(text) == "help" else None
+    """The list of things to say when ``text`` asks for help (帮助, 你能做什么); how the robot keeps
+    off walls when it is only a rule for walks to come (遇到障碍就停下: nothing to send); else None."""
+    if _reply(text) == "help":
+        return _MSG["help"]
+    return _MSG["guard"] if _language().guard_only(text) else None
 
 
 def _spoken_direction(text: str) -> Optional[str]:

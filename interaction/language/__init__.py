@@ -19,10 +19,10 @@ and ``corrected`` writes that into it (corrections.py).
 from .anaphora import antecedent, refer_back, same_way, turn_back
 from .conditions import Condition, condition
 from .corrections import corrected, correction
-from .pipeline import (Language, ParseError, beyond_repertoire, default_language, mode_switch, nonpositive_measure,
-                       parse, route_query, status_query, where_query)
+from .pipeline import (Language, ParseError, beyond_repertoire, default_language, guard_only, mode_switch,
+                       nonpositive_measure, parse, route_query, status_query, where_query)
 from .utterance import Utterance
 
 __all__ = ["Condition", "Language", "ParseError", "Utterance", "antecedent", "beyond_repertoire", "condition",
-           "corrected", "correction", "default_language", "mode_switch", "nonpositive_measure", "parse", "refer_back",
+           "corrected", "correction", "default_language", "guard_only", "mode_switch", "nonpositive_measure", "parse", "refer_back",
            "route_query", "same_way", "status_query", "turn_back", "where_query"]

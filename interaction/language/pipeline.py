@@ -23,7 +23,7 @@ from .classes import lexicon_spans, pos_nouns
 from .frames import FrameBuilder
 from .lexicon import Lexicon, default_lexicon
 from .numbers import GAIT_RE
-from .preprocess import HAN, Preprocessor, normalise
+from .preprocess import GUARD_STOP, HAN, Preprocessor, normalise
 from .relations import RelationModel
 from .utterance import Utterance
 
@@ -235,6 +235,14 @@ def status_query(text: str) -> bool:
 def where_query(text: str) -> bool:
     """True when ``text`` asks where the robot is (你在哪里, 报告位置, 机器人现在在什么位置)."""
     return bool(_ASK_WHERE.match(normalise(text).replace(" ", "").replace(",", "")))
+
+
+def guard_only(text: str) -> bool:
+    """True when ``text`` is only a rule for walks to come (遇到障碍就停下, 碰到墙就停): no walk of its
+    own, which it walked to a thing named 障碍 (after a walk it is part of that walk: preprocess)."""
+    t = normalise(text).replace(" ", "").strip(",")
+    m = GUARD_STOP.search(t)
+    return m is not None and m.start() == 0
 
 
 # the lexicon classes of words a beyond word may sit inside without counting (灭火器, 门口, 跳舞机…)

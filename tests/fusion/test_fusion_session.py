@@ -233,6 +233,15 @@ def test_asking_for_help_lists_what_to_say(clock):
         assert "向前走1米" in h.text and "你在哪里" in h.text
 
 
+def test_a_rule_for_walks_to_come_is_answered_not_sent(clock):
+    """遇到障碍就停下 said alone (a walk to a thing named 障碍, then a stop): the robot's walks are
+    checked against the map anyway, so an info event says so; after a walk it is part of it."""
+    s = session(clock)
+    for text in ("遇到障碍就停下", "碰到墙就停", "如果遇到障碍物就停下来"):
+        assert "走不通就拒绝" in only(s.on_text(text), "info").text, text
+    assert "dispatch" in [e.kind for e in s.on_text("向前走十米，遇到障碍就停下")]
+
+
 # ---- dialogue acts ----------------------------------------------------------------
 
 def test_thumbdown_cancels_and_then_there_is_nothing_to_confirm(clock):

@@ -235,6 +235,14 @@ def test_nothing_to_do_is_done_at_once_and_nothing_is_sent(host, offline_robot, 
     assert host.request("GET", f"/api/commands/{rec['id']}")[1]["status"] == "done"
 
 
+def test_a_rule_for_walks_to_come_is_answered(host, offline_robot):
+    """遇到障碍就停下 alone: answered with how walks keep off walls, nothing sent (it was refused: no
+    障碍 to walk to)."""
+    status, rec = host.request("POST", "/api/commands", {"text": "遇到障碍就停下", "robot": offline_robot})
+    assert status == 201 and rec["status"] == "answered" and rec["plan"] is None, rec
+    assert "走不通就拒绝" in rec["reason"]
+
+
 def test_asking_where_the_robot_is_is_answered_from_telemetry(host, offline_robot):
     """你在哪里 for a robot that has never reported: answered, with no position to give and nothing
     queued (the indoor e2e test asks a connected robot)."""
