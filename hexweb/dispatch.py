@@ -22,7 +22,7 @@ from django.core.cache import cache
 from django.db import transaction
 from django.utils import timezone
 
-from interaction.command import V2_VERBS, Command
+from interaction.command import V2_VERBS, Command, Place
 from planning.tasks.ahead import after
 from planning.tasks.errors import zh_step, zh_word
 from robotsim.link import FINAL_STATUSES
@@ -55,7 +55,7 @@ def understand(text: str, memory: dict | None = None) -> Command:
             # 再转一点 after 左转三十度: left again; 转回来: right as far
             last = Command.from_json(memory["last"])
             command = same_way(command, last) or turn_back(command, last) or command
-        return either_way(command) or facing(command) or this_room(command) or command
+        return either_way(command) or facing(command) or this_room(command) or into_here(command) or command
     except Exception:  # the parser promises never to raise; if it does, the input is refused, not the host
         log.exception("parse failed for %r", text[:80])
         return Command(text=text, error="no_action")
@@ -101,6 +101,22 @@ def this_room(command: Command) -> Command | None:
         return None
     room = dataclasses.replace(asked[0].target, name="房间", kind="indoor")
     return dataclasses.replace(command, needs=[], actions=[dataclasses.replace(a, target=room) if a is asked[0] else a
+                                                           for a in command.actions])
+
+
+def into_here(command: Command) -> Command | None:
+    """``command`` asking nothing, when all it asks is where 进去 (走进去, 进去看看) goes: into a bare
+    房间, which the planner takes for the room the robot stands at the door of (去a306门口, then 进去),
+    or says which it cannot tell. None otherwise. (The Command contract has a MoveIn with no place
+    ask for its ``target``; this is the host's reading, as ``facing`` is.)"""
+    if command.needs != ["target"] or command.deixis is not None:
+        return None
+    asked = [a for a in command.actions if a.verb in ("Move", "MoveIn") and a.target is None
+             and a.direction is None and a.distance is None]
+    if not asked or any(a.verb != "MoveIn" for a in asked):
+        return None
+    room = Place(name="房间", kind="indoor", relation="into")
+    return dataclasses.replace(command, needs=[], actions=[dataclasses.replace(a, target=room) if a in asked else a
                                                            for a in command.actions])
 
 

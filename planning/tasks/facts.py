@@ -40,6 +40,7 @@ WALL_WORDS = ("墙边", "墙前", "墙根", "墙壁", "墙", "墙面")    # 往�
 WALL_GAP_M = 0.1       # 走到墙边 stops this short of where the grown grid is blocked
 DOOR_ASIDE_M = 2.0     # 左转进入房间: how far to the side of the heading the door ahead may be
 AT_SPOT_M = 0.3       # within this of a spot (刚才的位置), the robot is at it
+AT_DOOR_M = 1.5       # within this of a room's door, the robot stands at it (进去 goes into that room)
 OTHER_FLOOR_M = 30.0   # what a floor change adds to a distance estimate (elevator ride and walk)
 
 
@@ -824,6 +825,12 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             if loc is not None and loc.doors:
                 yield (wp, *at.bearing(loc.doors[0][0], loc.doors[0][1]))
 
+    def door_at(at: SideView) -> Optional[str]:
+        """The room whose door the robot at ``at`` stands at (within AT_DOOR_M of it), else None."""
+        near = min(((d, wp.name.removesuffix(ENTRANCE)) for wp, d, _ in doors_seen(at)
+                    if wv.world.place(wp.name.removesuffix(ENTRANCE)).entry.category == "room"), default=None)
+        return near[1] if near is not None and near[0] <= AT_DOOR_M else None
+
     def door_towards(side: str, at: SideView):
         """The 门口 of the nearest door on ``side`` of the robot at ``at`` (left, right, forward,
         backward), on its floor; the side is that of the door itself, in the wall. Left or right,
@@ -993,6 +1000,11 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
                 and not tgt.get("dir") and not tgt.get("in"):
             # 走到房间中央 (preprocess: 房间) in a306: a306's own point
             a = {**a, "target": {**tgt, "name": here, "kind": "indoor", "in": []}}
+        elif tgt and a["verb"] in ("Move", "MoveIn") and tgt["name"] in ROOM_WORDS and not tgt.get("in") \
+                and not tgt.get("dir") and not here and not wv.world.place(tgt["name"]) and door_at(at):
+            # 进入房间 (进去) at a room's door (去a306门口 before): into that room
+            a = {**a, "target": {**tgt, "name": door_at(at), "kind": "indoor", "relation": "into", "in": []}}
+            tgt = a["target"]
         elif tgt and a["verb"] in ("Move", "MoveIn") and tgt["name"] in ROOM_WORDS and not tgt.get("in") \
                 and not tgt.get("dir") and not here and not wv.world.place(tgt["name"]):
             # 进入房间 in the corridor (or 左转进入房间 with no door ahead): which room is not said

@@ -52,6 +52,22 @@ def test_this_room_is_the_room_the_robot_is_in(indoor):
         assert status == 201 and rec["plan"] is None and "缺少目标的方向" in rec["reason"], (text, rec)
 
 
+def test_going_in_at_a_door_said_while_walking_there(indoor):
+    """快速去a301门口, then at once 进去看看: the second is planned from the door the first walk ends
+    at, so 进去 (which asked where) goes into a301 and looks."""
+    host = indoor
+    status, walk = host.request("POST", "/api/commands", {"text": "快速去a301门口", "robot": "indoor-1"})
+    assert status == 201 and walk["plan"], walk["reason"]
+    status, rec = host.request("POST", "/api/commands", {"text": "进去看看", "robot": "indoor-1"})
+    assert status == 201 and rec["plan"], rec["reason"]
+    assert [a["type"] for a in rec["plan"]["actions"]] == ["follow_path", "observe"]
+    assert rec["plan"]["actions"][0]["waypoints"][-1][1] > 9.0          # north of the corridor: in a301
+    assert host.wait_status(walk["id"], timeout=240)["status"] == "done"
+    assert host.wait_status(rec["id"], timeout=240)["status"] in ("done", "failed")     # failed: nothing seen
+    _, tel = host.request("GET", "/api/robots/indoor-1")
+    assert tel["pose"]["y"] > 9.0, tel["pose"]
+
+
 def test_unknown_place_is_rejected_with_the_reason(indoor):
     status, rec = indoor.request("POST", "/api/commands", {"text": "去火星基地", "robot": "indoor-1"})
     assert status == 201

@@ -792,7 +792,7 @@ def test_a_thing_taken_to_the_door_goes_to_its_rooms_door(world):
 def test_a_room_entered_after_a_turn_is_the_one_ahead(world):
     """右转进入房间 in the corridor: the room whose door is then ahead (a309's, 1.5 m aside); with no
     door ahead (左转 there faces the wall between a302 and a303), or no turn, it asks which room
-    (it said 不认识的地点：房间)."""
+    (it said 不认识的地点：房间); standing at a room's door, it is that room."""
     from interaction.language import parse
 
     corridor = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0.0}, "floor": 3}
@@ -804,6 +804,11 @@ def test_a_room_entered_after_a_turn_is_the_one_ahead(world):
             plan(parse(said).to_json(), corridor, world)
         assert (e.value.reason, e.value.source) == ("unknown_place", step - 1), said
         assert e.value.zh == f"第{step}步（进入）：请说是哪个房间（如 进入a306），或指向它（进入那个房间）"
+    # at a room's door (去a306门口 before): into that room
+    door = {"pose": {"x": 48.5, "y": 7.6, "z": 0, "yaw": -90.0}, "floor": 3}
+    a306 = world.place("a306").location_on(3)
+    (into,) = actions(parse("进入房间").to_json(), door, world)
+    assert into["waypoints"][-1][:2] == [pytest.approx(a306.x), pytest.approx(a306.y)]
 
 
 def test_what_the_clamp_holds_is_carried_to_a_place_said_without_it(world):
