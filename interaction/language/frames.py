@@ -587,8 +587,8 @@ def _back_to_where_it_set_out(actions: list[Action], returns: list[bool]) -> Non
 
 def goes_somewhere(a: Action) -> bool:
     """Whether the robot leaves where it stands for ``a``: a walk (not a limb's), a trip up to a thing
-    to take or cut it, or a look at a place (检查a306 goes there)."""
-    return a.verb in _WALK_VERBS and a.use is None and not _empty(a) \
+    to take or cut it, or a look at a place (检查a306 goes there); 出去 (a bare Leave) goes out."""
+    return a.verb in _WALK_VERBS and a.use is None and (not _empty(a) or a.verb == "Leave") \
         or a.verb in _TRIP_VERBS and a.object is not None or a.verb == "Observe" and a.target is not None
 
 

@@ -1544,10 +1544,10 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
     out += [fact("generic_place", p) for p in wv.generic_places()]
     out += [fact("init", fact("at", p)) for p in wv.places_at(pose["x"], pose["y"], floor)]
     if any((a.get("target") or {}).get("name") == RETURN_PLACE for a in actions):
-        out += [fact("place", RETURN_PLACE), fact("init", fact("at", RETURN_PLACE))]
+        out += [fact("place", RETURN_PLACE), fact("point_place", RETURN_PLACE), fact("init", fact("at", RETURN_PLACE))]
     prev = spot_of(PREVIOUS_PLACE, state)
     if prev is not None:
-        out.append(fact("place", PREVIOUS_PLACE))
+        out += [fact("place", PREVIOUS_PLACE), fact("point_place", PREVIOUS_PLACE)]
         if prev[2] == floor and math.hypot(prev[0] - pose["x"], prev[1] - pose["y"]) < AT_SPOT_M:
             out.append(fact("init", fact("at", PREVIOUS_PLACE)))
     building = wv.world.building

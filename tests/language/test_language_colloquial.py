@@ -1070,7 +1070,8 @@ def test_coming_back_after_going_somewhere_goes_back_to_where_the_robot_set_out(
         return a.verb, a.target and a.target.name
 
     for text in ("前进三米然后回来", "往前走五米再走回来", "前进三米然后返回", "前进三米然后退回去",
-                 "去a306然后回来", "去a306然后撤回来", "检查a306然后回来", "把包裹拿过来", "去a303看看然后回来报告"):
+                 "去a306然后回来", "去a306然后撤回来", "检查a306然后回来", "把包裹拿过来", "去a303看看然后回来报告",
+                 "出去然后回来"):
         assert back(text) == ("MoveBack", "刚才的位置"), text
     for text in ("去a306然后后退", "前进两米然后后退", "左转然后回来", "回来", "左臂向前移动然后回来", "掉头回去"):
         assert back(text) == ("MoveBack", None), text

@@ -174,7 +174,8 @@ def test_coming_back_after_going_somewhere_returns_to_where_the_command_began(wo
     """去a306检查一下然后回来: the bare MoveBack after a trip is the way back, a route to where the
     Command found the robot (not the world's start, not a metre backward); after taking an object
     too, carrying it; after a walk by a distance when it says 回来 (前进两米然后回来; a metre back from
-    the far end before). 后退 after walks, a turn then 回来, or a MoveBack with a distance step backward."""
+    the far end before); after leaving a room (离开a306然后回来: the way back was dropped, the robot
+    still "at" its spot in the room). 后退 after walks, a turn then 回来, or a MoveBack with a distance step backward."""
     from interaction.language import parse
 
     here = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 0}, "floor": 3}
@@ -189,6 +190,11 @@ def test_coming_back_after_going_somewhere_returns_to_where_the_command_began(wo
     took = actions(parse("拿起包裹然后回来").to_json(), here, world)
     assert "limb_reach" in [g["type"] for g in took]
     assert took[-1]["type"] == "follow_path" and took[-1]["waypoints"][-1][:2] == [pytest.approx(20.0), pytest.approx(8.0)]
+    in_a306 = {"pose": {"x": 45.5, "y": 3.5, "z": 0, "yaw": 0}, "floor": 3}
+    for text in ("离开a306然后回来", "出去然后回来", "离开a306然后原路返回"):     # the way back was dropped
+        got = actions(parse(text).to_json(), in_a306, world)
+        assert [g["type"] for g in got] == ["follow_path", "follow_path"], text
+        assert got[-1]["waypoints"][-1][:2] == [pytest.approx(45.5), pytest.approx(3.5)], text
     walked = actions(parse("前进两米然后回来").to_json(), here, world)     # 回来, not 后退: the way back
     assert [g["type"] for g in walked] == ["walk", "follow_path"]
     assert walked[-1]["waypoints"][-1] == [pytest.approx(20.0), pytest.approx(8.0), 3]

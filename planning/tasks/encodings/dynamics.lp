@@ -209,6 +209,9 @@ holds(at(P), t) :- occurs(approach(O), t), object_in(O, P), action(leave(P)).
 holds(at(P), t) :- occurs(goto(P), t).
 ab(at(P), t) :- holds(at(P), t - 1), occurs(goto(P2), t), P2 != P.
 ab(at(P), t) :- holds(at(P), t - 1), occurs(leave(P), t).
+% leaving a room takes the robot off the spot it stood on in it (离开a306然后回来 came back to
+% nowhere: it was still "at" where the Command found it, so the way back was dropped)
+ab(at(P), t) :- holds(at(P), t - 1), occurs(leave(_), t), point_place(P).
 % a walk takes the robot from where it was: a place reached before it is not where it ends
 % (后退一米然后去a301 goes to a301 after the walk, not before it)
 ab(at(P), t) :- holds(at(P), t - 1), occurs(do(I), t), kind(I, walk).
