@@ -45,8 +45,9 @@ TURN_NUMBER = re.compile(r"((?:[左右]|顺时针|逆时针)(?:转|拐|旋转)|�
                          r"(\d{1,3}(?:\.\d+)?|[一二三四五六七八九十百]{1,5})(?=$|,|然后|再|接着|之后|以后)")
 
 # 前进五, 后退两, 往左走三: a walk by a number with no unit walks that many metres (it walked to a
-# thing named 五); at most two digits (前进306 is no distance)
-WALK_NUMBER = re.compile(r"(前进|后退|倒退|后撤|(?:向|往|朝)(?:前|后|左|右)(?:走|退|移动|移|挪))"
+# thing named 五); at most two digits (前进306 is no distance); not a limb's or the body's move
+# (左臂往左移五: no metres)
+WALK_NUMBER = re.compile(r"(?<![臂手腿肢钳子刀镜身])(前进|后退|倒退|后撤|(?:向|往|朝)(?:前|后|左|右)(?:走|退|移动|移|挪))"
                          r"(\d{1,2}(?:\.\d+)?|[一二两三四五六七八九十]{1,3}(?:点[零一二三四五六七八九]+)?)"
                          r"(?=$|,|然后|再|接着|之后|以后)")
 

@@ -1130,6 +1130,7 @@ def test_a_walk_number_and_this_or_that_room():
     assert walk("向前走十二然后左转") == ("Move", "forward", 12, None)
     assert walk("前进五点五") == ("Move", "forward", 5.5, None)
     assert parse("前进306").actions[0].distance is None
+    assert parse("左臂往左移五").actions[0].distance != {"m": 5}          # a limb's move: no metres
     for text, verb, room in (("检查这个房间", "Observe", "房间"), ("离开这间屋子", "Leave", "屋子"),
                              ("检查那间房间", "Observe", "房间")):
         c = parse(text)
