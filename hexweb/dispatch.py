@@ -157,6 +157,7 @@ def latest_telemetry(robot_id: str) -> dict | None:
 
 
 THING_KEPT_S = 3600      # a 它 an hour after the thing was named is no longer about it
+QUEUE_AHEAD = 200        # the commands queued ahead that a new one is planned behind (a robot long offline has more)
 ROOMS_KEPT_S = 3600      # 检查其他房间 leaves out the rooms the robot's routes of the last hour began or ended in
 
 
@@ -287,8 +288,10 @@ def still_to_run(robot_id: str) -> list[tuple]:
     progress leaves for the running one) and the thing its Command action is about, as
     planning.tasks.ahead.after takes them. Those ended (done, failed, stopped, cancelled) are not."""
     out = []
-    rows = Interaction.objects.filter(robot_id=robot_id, plan__isnull=False, status__in=(
-        Interaction.Status.QUEUED, Interaction.Status.RUNNING)).order_by("id").prefetch_related("outcomes")[:50]
+    rows = (Interaction.objects
+            .filter(robot_id=robot_id, plan__isnull=False,
+                    status__in=(Interaction.Status.QUEUED, Interaction.Status.RUNNING))
+            .order_by("id").prefetch_related("outcomes")[:QUEUE_AHEAD])
     for row in rows:
         if row.plan.get("immediate"):
             out = []        # it cuts short what was sent before it
