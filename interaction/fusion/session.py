@@ -241,8 +241,9 @@ class InteractionSession:
         if reply == "confirm" or (self._pending is not None and self._pending.stage == "confirm"
                                   and _says_it_again(text, self._pending.command)):
             return events + self._confirm("speech")
-        if help_text(text):         # 帮助; 遇到障碍就停下 (a rule the robot keeps anyway)
-            return events + [self._event("info", help_text(text), source="speech")]
+        helped = help_text(text)
+        if helped:                  # 帮助; 遇到障碍就停下 (a rule the robot keeps anyway)
+            return events + [self._event("info", helped, source="speech")]
         if reply == "repeat":
             return events + self._act("repeat", "speech")
         if reply == "resume":       # 继续: the host knows what the stop cut short, and plans the rest
