@@ -467,11 +467,17 @@ START_SPOT = re.compile(r"(?:最|刚|一|刚刚)?开始(?:时|时候)?的(?:地�
 # 绕开桌子走到a305, 绕过箱子去门口: the way there (planning keeps clear of furniture); it walked to
 # the 桌子 and never to a305
 # (避开火焰 keeps away from the fire: a Leave of its own)
-AROUND_TO = re.compile(r"(?:绕开|绕过|绕着)(?:(?!然后|再)[^,]){1,8}?(?=走到|走去|去|到|前往|进入|(?<!前)进|走进|继续|前进)")
+AROUND_TO = re.compile(r"(?:绕开|绕过|绕着)(?:(?!然后|再)[^,]){1,8}?(?=走到|走去|去|到|前往|进入|(?<!前)进|走进)")
 # 绕过障碍物继续前进, 避开障碍物向前走: the walk said after it (planning keeps clear of what is in
 # the way; 前进 was read as 进, a walk into nowhere, and 障碍物 a thing to find)
 PAST_OBSTACLE = re.compile(r"(?:绕开|绕过|绕着|避开|躲开|躲避|避让)(?:前面的|前方的|路上的)?(?:障碍物|障碍(?!物)|路障)(?:,|然后|再)?"
                            r"(?=[^,])")
+# 绕过防爆罐, 绕开那个箱子, 绕到桌子后面, 去桌子的后面看看: to the thing's far side, 走到X后面 (a Move
+# up to it, backward; planning finds the far side), 绕过防爆罐继续前进 on from there. 绕过X走到门口 is
+# the way there (AROUND_TO); 绕着桌子走 goes round it, and 绕过去 has no thing.
+GO_PAST = re.compile(r"(?:从(?:左边|右边|左侧|右侧|旁边))?(?:绕开|绕过|绕到)(?![去来过回])((?:(?!然后|再)[^,]){1,8}?)"
+                     r"(?:的)?(?:后面|后边|后方|背后)?(?:去)?(?=$|,|然后|再|看|检查|观察|继续|前进)")
+BEHIND_THING = re.compile(r"(?:去|到|走到|走去|躲到|藏到|移动到|绕到)([^,]{1,8}?)的(后面|后边|背后)(?=$|,|然后|再|看|检查|观察|去)")
 # 慢慢走过去, 快速走过去: a walk over there at that speed, the way left to a pointing (it was a
 # change of speed alone)
 PACED_OVER = re.compile(r"^(慢慢|缓慢|快速|快点|赶紧|迅速)(?:地)?(?:走|跑|移动|爬)?过去$")
@@ -587,6 +593,8 @@ def normalise(text: str) -> str:
     t = TABLE_ON.sub("桌子", EVERYWHERE.sub("四处", t))
     t = SPEED_VERB_FIRST.sub(r"把速度\1", FRONT_HEAD.sub(r"\1\2", t))
     t = START_SPOT.sub("起点", AROUND_TO.sub("", PAST_OBSTACLE.sub("", t)))
+    t = BEHIND_THING.sub(r"走到\1\2", GO_PAST.sub(lambda m: f"走到{m.group(1)}后面" + (
+        "," if t[m.end():m.end() + 1] not in ("", ",") else ""), t))
     t = CLOSELY.sub("", RETREAT_FAST.sub("快速撤退", WALK_AND_LOOK.sub("向前走,观察", t)))
     t = TURN_BOTH_WAYS.sub("左转一点,然后右转一点", LOOK_BOTH_WAYS.sub("环顾四周", NEXT_STEP.sub("接下来", t)))
     t = WALK_BACK.sub(r"\1", WAY_THEN_AGAIN.sub(r"\2\1", HAND_SIDE.sub(r"\1\2边", t)))

@@ -87,6 +87,7 @@ class Scene:
     nudges: dict[str, tuple[float, float, float]] = field(default_factory=dict)    # limb_nudges
     seen: dict[int, "SideView"] = field(default_factory=dict)      # side_views, by action
     aways: dict[int, dict[str, Any]] = field(default_factory=dict)  # away_from_things, by action
+    behinds: dict[str, dict[str, Any]] = field(default_factory=dict)  # behind_things, by place name
 
     @property
     def floor(self) -> Optional[int]:
@@ -579,6 +580,33 @@ def away_from_things(actions: list[dict[str, Any]], origin: list[int], wv: Any) 
                  "away_from": {"name": name, "dir": tgt.get("dir"), "distance": bool(a.get("distance"))}}
         out.append(a)
     return out, list(origin)
+
+
+BEHIND = "后面"      # 走到桌子后面, 躲到箱子后面, 绕过防爆罐: the point place of a thing's far side
+
+
+def behind_things(actions: list[dict[str, Any]], wv: Any) -> tuple[list[dict[str, Any]], dict[str, dict[str, Any]]]:
+    """走到桌子后面, 躲到箱子后面, 绕过防爆罐 (a Move up to a thing, backward: the language stage's
+    reading of the thing's 后面): a Move to the point place NAME后面, the thing's far side as the
+    robot comes up to it, which the realiser finds when its turn comes (realise.behind_route), and
+    the pose track follows (marked ``behind``, the target said). A Move
+    backward up to a thing the world has nowhere stays as it is (the thing is not found). Returns
+    the actions and, by place name, the target said."""
+    if wv is None:
+        return actions, {}
+    out: list[dict[str, Any]] = []
+    behinds: dict[str, dict[str, Any]] = {}
+    for a in actions:
+        tgt = a.get("target") or {}
+        if a["verb"] == "Move" and a.get("direction") == "backward" and tgt.get("kind") == "object" \
+                and tgt.get("relation") in ("to", "beside") and not a.get("distance") \
+                and any(names_thing(tgt["name"], o) for o in wv.objects()):
+            name = f"{tgt['name']}{BEHIND}"
+            behinds[name] = tgt
+            a = {**a, "direction": None, "behind": tgt,
+                 "target": {**tgt, "name": name, "kind": "indoor", "relation": "to", "in": []}}
+        out.append(a)
+    return out, behinds
 
 
 EVERY_ROOM = "各房间"     # the language stage's word for 所有房间, 每个房间, 全部房间
@@ -1386,7 +1414,9 @@ class PoseTrack:
         self.beside = None
         if self.lost:
             return
-        if verb in ("Move", "MoveIn", "MoveBack", "Observe") and tgt and tgt.get("kind") != "object":
+        if a.get("behind"):
+            self._behind(a["behind"], tgt["name"])
+        elif verb in ("Move", "MoveIn", "MoveBack", "Observe") and tgt and tgt.get("kind") != "object":
             name = wv.canonical(tgt["name"])
             spot = spot_of(name, self.state)
             if spot is None and (wv.world.place(name) is None or name in wv.generic_places()):
@@ -1423,6 +1453,20 @@ class PoseTrack:
             b = math.radians(self.yaw + CRAB_HEADING[a["direction"]])
             self.x, self.y, self.moved = self.x + float(d) * math.cos(b), self.y + float(d) * math.sin(b), True
 
+
+    def _behind(self, tgt: dict[str, Any], place: str) -> None:
+        """To a thing's far side, as the realiser goes (realise.behind_route)."""
+        from .realise import Pose, behind_route
+
+        try:
+            r, onward = behind_route(self.wv, tgt, place, Pose(self.x, self.y, self.yaw, self.floor),
+                                     self.state.get("holding"), 0)
+        except PlanningError:
+            self.lost = True
+            return
+        x1, y1, *f = r.waypoints[-1]
+        self.x, self.y, self.yaw, self.place, self.moved = float(x1), float(y1), norm_deg(onward), None, True
+        self.floor = int(f[0]) if f else self.floor
 
     def _approach(self, name: str) -> None:
         """Up to the one thing called ``name`` on the robot's floor by then, as Realiser.approach
@@ -1545,6 +1589,7 @@ def world_facts(actions: list[dict[str, Any]], scene: Scene) -> list[Symbol]:
     out += [fact("init", fact("at", p)) for p in wv.places_at(pose["x"], pose["y"], floor)]
     if any((a.get("target") or {}).get("name") == RETURN_PLACE for a in actions):
         out += [fact("place", RETURN_PLACE), fact("point_place", RETURN_PLACE), fact("init", fact("at", RETURN_PLACE))]
+    out += [f for p in scene.behinds for f in (fact("place", p), fact("point_place", p))]
     prev = spot_of(PREVIOUS_PLACE, state)
     if prev is not None:
         out += [fact("place", PREVIOUS_PLACE), fact("point_place", PREVIOUS_PLACE)]

@@ -9,7 +9,7 @@ from typing import Any, Optional
 from clingo import Function, String, Symbol
 
 from .errors import PlanningError, zh_reason, zh_step
-from .facts import (ENTRANCE_WORDS, V2_VERBS, Scene, along_the_way, away_from_things, back_to_the_start,
+from .facts import (ENTRANCE_WORDS, V2_VERBS, Scene, along_the_way, away_from_things, back_to_the_start, behind_things,
                     carry_to_places, come_back, command_actions, command_facts, concerns, each_thing, every_room,
                     face_targets, horizon_hint, limb_nudges, names_thing, needs_world, place_targets, previous_known,
                     previous_room, put_back, robot_facts, split_joined_places, split_joined_things, state_facts,
@@ -170,6 +170,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     actions, origin = every_room(actions, origin, scene.world, st)
     actions, origin = away_from_things(actions, origin, scene.world)
     actions = limb_nudges(actions, scene)
+    actions, scene.behinds = behind_things(actions, scene.world)
     actions = place_targets(actions, scene.world, st, origin)
     facts = robot_facts() + state_facts(st) + command_facts(actions, scene) + world_facts(actions, scene)
     sol = solve(facts, concerns(actions, st), horizon_hint(actions))

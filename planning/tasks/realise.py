@@ -15,7 +15,8 @@ from clingo import Symbol
 from planning.world.world import OUTDOOR
 
 from .errors import PlanningError, zh_reason, zh_step
-from .facts import AWAY_M, Scene, _sides, body_frame, end_legs, footprint_point, names_thing, norm_deg, spot_of
+from .facts import (AWAY_M, Scene, _sides, body_frame, end_legs, footprint_point, free_walk_m, names_thing, norm_deg,
+                    spot_of)
 from .robot import robot_data
 from .worldview import RouteView
 
@@ -24,6 +25,9 @@ MIN_WALK_M = 0.05    # shorter steps are within the limb's reach anyway
 SHORT_LEG_M = 0.5    # a route's last leg shorter than this is walked before the body turns into it
 LEAVE_SPOT_M = 10.0  # leaving an outdoor spot: this far along a road (a spot is the 5 m around it)
 SPREAD_M = 0.6       # a thing carried to a place is set down this far from one set down there before
+BEHIND_CLEAR_M = 0.2  # a thing's far side (走到桌子后面): the robot's centre this much beyond its radius off it
+BEHIND_VIEW_M = 2.0   # ... beyond it as seen from this far back along the way up to it
+ONWARD_FREE_M = 1.0   # ... facing on the way it went there when this much is free ahead, else away from it
 
 
 @dataclass
@@ -99,6 +103,116 @@ def approach_route(wv: Any, o: dict[str, Any], x: float, y: float, floor: Option
     # an obstacle's centre is blocked: the router finds a free cell beside it by name
     goal = (o.get("inside") or o["name"]) if o.get("obstacle") else (o["x"], o["y"], o["floor"])
     return _cut_short(wv.route((x, y, floor), goal, o["name"]), o, reach["standoff_m"])
+
+
+def behind_route(wv: Any, tgt: dict[str, Any], place: str, pose: Pose, held: Optional[str], source: int):
+    """The route from ``pose`` to a thing's far side (facts.behind_things: 走到桌子后面, 绕过防爆罐,
+    the Command's ``tgt``, the point place ``place``) and the heading on past the thing, which the
+    robot turns to there (绕过防爆罐然后前进两米 goes on the way it was going).
+
+    The point is BEHIND_CLEAR_M beyond the robot's radius off the thing's footprint, on the line
+    through its centre from BEHIND_VIEW_M back along the way up to it (or from where the robot
+    stands, when near), turned up to 75° either way where that point is blocked. A thing that is
+    not furniture is on no map: it is gone round by its side, never nearer than the robot's
+    radius. A last leg shorter than SHORT_LEG_M (the snap onto the point) is not walked. The
+    thing is the nearest of that name that the clamp does not hold, on the robot's floor before
+    others (and in the place said, if one is); none, or no free point beyond it, is refused."""
+    rooms = {wv.canonical(p) for p in tgt.get("in") or ()}
+    things = [o for o in wv.objects() if names_thing(tgt["name"], o) and o["name"] != held
+              and not o.get("inside") and (not rooms or wv.canonical(o.get("place") or "") in rooms)]
+
+    def far(o: dict[str, Any]) -> float:
+        d = math.hypot(o["x"] - pose.x, o["y"] - pose.y)
+        return d + (0.0 if o.get("floor") == pose.floor else 1e6)
+
+    said = f"{zh_step('Move', source)}："
+    if not things:
+        raise PlanningError("object_not_found", f"Move (action {source + 1}): object not found: {tgt['name']}",
+                            source, zh=said + zh_reason("object_not_found", [tgt["name"]]))
+    o = min(things, key=far)
+    floor = wv.world.floors.get(o["floor"])
+    if floor is None:
+        raise PlanningError("no_route", f"no route to {place}: {tgt['name']} is on no floor with a map",
+                            source, zh=said + zh_reason("no_route", [place]))
+    r = approach_route(wv, o, pose.x, pose.y, pose.floor)
+    vx, vy = _came_from(r.waypoints, o["floor"]) if r is not None else (pose.x, pose.y)
+    if math.hypot(o["x"] - vx, o["y"] - vy) < 1e-3:
+        vx, vy = vx - math.cos(math.radians(pose.yaw)), vy - math.sin(math.radians(pose.yaw))
+    base = math.atan2(o["y"] - vy, o["x"] - vx)
+    hx, hy = (o.get("size") or [0.1, 0.1])[0] / 2, (o.get("size") or [0.1, 0.1])[1] / 2
+    radius = wv.world.robot_radius_m
+    clear = radius + BEHIND_CLEAR_M
+    grown = floor.inflated
+
+    def free(x: float, y: float) -> bool:
+        row, col = floor.to_cell(x, y)
+        return floor.in_bounds(row, col) and not grown[row, col]
+
+    def route(a: tuple[float, float, Optional[int]], x: float, y: float):
+        try:
+            return wv.route(a, (x, y, o["floor"]), place)
+        except PlanningError:
+            return None
+
+    here = (pose.x, pose.y, pose.floor)
+    for turn in (0, 15, -15, 30, -30, 45, -45, 60, -60, 75, -75):
+        ux, uy = math.cos(base + math.radians(turn)), math.sin(base + math.radians(turn))
+        edge = min(hx / abs(ux) if abs(ux) > 1e-9 else math.inf, hy / abs(uy) if abs(uy) > 1e-9 else math.inf)
+        bx, by = o["x"] + ux * (edge + clear), o["y"] + uy * (edge + clear)
+        way = route(here, bx, by) if free(bx, by) else None
+        if way is None:
+            continue
+        # on the way it was going where that is free (along a corridor), else away from the thing
+        onward = math.degrees(base)
+        if free_walk_m(floor, bx, by, onward) < ONWARD_FREE_M:
+            onward += turn
+        if o.get("obstacle") or not _crosses(way, o, radius):
+            return _unsnapped(way), onward
+        for side in (1, -1):
+            sx, sy = o["x"] - side * uy * (max(hx, hy) + clear), o["y"] + side * ux * (max(hx, hy) + clear)
+            first = route(here, sx, sy) if free(sx, sy) else None
+            then = route((sx, sy, o["floor"]), bx, by) if first is not None else None
+            if then is not None:
+                joined = RouteView(first.waypoints + then.waypoints[1:], first.length_m + then.length_m)
+                if not _crosses(joined, o, radius):
+                    return _unsnapped(joined), onward
+    raise PlanningError("no_route", f"no route to {place}: no free spot beyond the {tgt['name']}", source,
+                        zh=said + f"{tgt['name']}后面没有能站的地方")
+
+
+def _came_from(waypoints, floor: int) -> tuple[float, float]:
+    """The point BEHIND_VIEW_M back along a route from its end, on the end's floor (where it
+    leaves the floor's lift or stairs, if that is nearer): the way the robot comes up to a thing."""
+    wps = [w for w in waypoints if len(w) < 3 or int(w[2]) == floor]
+    left = BEHIND_VIEW_M
+    for b, a in zip(wps[::-1], wps[-2::-1]):
+        seg = math.hypot(b[0] - a[0], b[1] - a[1])
+        if seg >= left:
+            return b[0] + (a[0] - b[0]) * left / seg, b[1] + (a[1] - b[1]) * left / seg
+        left -= seg
+    return wps[0][0], wps[0][1]
+
+
+def _unsnapped(route):
+    """A route without its last leg when that is shorter than SHORT_LEG_M (and another is left)."""
+    wps = route.waypoints
+    if len(wps) < 3 or wps[-1][2:] != wps[-2][2:]:
+        return route
+    last = math.hypot(wps[-1][0] - wps[-2][0], wps[-1][1] - wps[-2][1])
+    return RouteView(wps[:-1], route.length_m - last) if last < SHORT_LEG_M else route
+
+
+def _crosses(route, o: dict[str, Any], r: float) -> bool:
+    """Whether a route comes nearer a thing's footprint than ``r`` (the robot's radius) on its floor."""
+    wps = [w for w in route.waypoints if len(w) < 3 or int(w[2]) == o["floor"]]
+    for a, b in zip(wps, wps[1:]):
+        n = max(int(math.hypot(b[0] - a[0], b[1] - a[1]) / 0.05), 1)
+        for j in range(n + 1):
+            x, y = a[0] + (b[0] - a[0]) * j / n, a[1] + (b[1] - a[1]) * j / n
+            qx, qy = footprint_point(o, x, y)
+            if math.hypot(qx - x, qy - y) < r:
+                return True
+    return False
 
 
 def _in_workspace(limb: str, x: float, y: float, z: float) -> tuple[float, float, float]:
@@ -216,6 +330,12 @@ class Realiser:
             self.walk(0.0, d - standoff, speed, gait, source)
 
     def goto(self, place: str, speed: int, gait: str, source: int, leave: bool = False) -> None:
+        if place in self.scene.behinds:
+            route, onward = self.behind(place, source)
+            self.follow(route, speed, gait, source)
+            if abs(norm_deg(onward - self.pose.yaw)) > FACE_TOLERANCE_DEG:
+                self.turn(norm_deg(onward - self.pose.yaw), gait, source)
+            return
         goal: Any = place
         spot = spot_of(place, self.scene.state)
         if spot is not None:
@@ -249,6 +369,11 @@ class Realiser:
         if self.held is not None and not leave:
             route = self._beside_what_lies_there(route, place)
         self.follow(route, speed, gait, source)
+
+    def behind(self, place: str, source: int):
+        """The route to a thing's far side and the heading on past it (behind_route), from here."""
+        held = self.scene.objects.get(self.held, {}).get("name") if self.held else None
+        return behind_route(self.scene.world, self.scene.behinds[place], place, self.pose, held, source)
 
     def _beside_what_lies_there(self, route, place: str):
         """A thing carried to a place where another lies already (set down by the plan, 把所有易燃物搬

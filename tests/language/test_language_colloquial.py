@@ -746,7 +746,7 @@ def test_where_it_began_going_round_furniture_and_once_there():
     assert [a.verb for a in parse("避开火焰然后去a302").actions] == ["Leave", "Move"]
     # past what is in the way, the walk said after it (前进 was 进 into nowhere, 障碍物 a thing to find)
     for text, want in (("绕过障碍物继续前进", [("Move", "forward", None)]), ("避开障碍物向前走", [("Move", "forward", None)]),
-                       ("绕过箱子前进三米", [("Move", "forward", {"m": 3})]), ("躲开路障然后左转", [("Turn", "left", None)])):
+                       ("绕过箱子前进三米", [("Move", "backward", None), ("Move", "forward", {"m": 3})]), ("躲开路障然后左转", [("Turn", "left", None)])):
         assert [(a.verb, a.direction, a.distance) for a in parse(text).actions] == want, text
     assert [(a.verb, a.target and a.target.name) for a in parse("走到门口的时候停下").actions] == \
         [("Move", "门口"), ("Stop", None)]

@@ -715,6 +715,64 @@ def test_leaving_a_thing_walks_away_from_it(world):
         assert math.hypot(x - fire["x"], y - fire["y"]) == pytest.approx(2.0 if "两米" not in said else 2.7, abs=0.1), said
 
 
+def _nearest_m(waypoints, o):
+    """How near a route comes to a thing's footprint, on the thing's floor (every 5 cm along it)."""
+    from planning.tasks.facts import footprint_point
+
+    wps = [w for w in waypoints if len(w) < 3 or w[2] == o["floor"]]
+    best = math.inf
+    for a, b in zip(wps, wps[1:]):
+        n = max(int(math.hypot(b[0] - a[0], b[1] - a[1]) / 0.05), 1)
+        for j in range(n + 1):
+            x, y = a[0] + (b[0] - a[0]) * j / n, a[1] + (b[1] - a[1]) * j / n
+            qx, qy = footprint_point(o, x, y)
+            best = min(best, math.hypot(qx - x, qy - y))
+    return best
+
+
+def test_behind_a_thing_is_its_far_side(world):
+    """走到防爆罐后面, 绕过防爆罐, 躲到桌子后面: a route to the thing's far side as the robot comes up
+    to it, never nearer it than the robot's radius, ending facing on past it; a thing that is not
+    furniture (on no map: 危险品) is gone round by its side, not over; from where the robot is when
+    its turn comes; a thing the world has nowhere is not found."""
+    from interaction.language import parse
+
+    radius = world.robot_radius_m
+    can = next(o for o in world.objects if o["name"] == "防爆罐" and o["floor"] == 3)
+    corridor = {"pose": {"x": 30.0, "y": 8.0, "z": 0, "yaw": 0.0}, "floor": 3}
+    for text in ("走到防爆罐后面", "绕过防爆罐", "绕到防爆罐后面去", "快速绕过防爆罐", "躲到防爆罐的背后"):
+        got = actions(parse(text).to_json(), corridor, world)
+        a, end = got[0], got[0]["waypoints"][-1]
+        assert [g["type"] for g in got] == ["follow_path", "turn"], text
+        assert end[0] > can["x"] + can["size"][0] / 2 + radius, text
+        assert abs(end[1] - can["y"]) < 0.6 and _nearest_m(a["waypoints"], can) >= radius - 0.05, text
+        *_, (_, x, y, yaw) = _poses(got, 30.0, 8.0, 0.0)
+        assert abs(yaw) < 5, text       # on along the corridor, the way it went
+    walk_first, past, _ = actions(parse("前进两米然后走到防爆罐后面").to_json(), corridor, world)
+    assert walk_first["type"] == "walk" and past["waypoints"][0][:2] == [32.0, 8.0]
+    got = actions(parse("绕过防爆罐然后前进两米").to_json(), corridor, world)
+    assert [a["type"] for a in got] == ["follow_path", "turn", "walk"] and got[-1]["distance_m"] == 2.0
+    # the table of a305 all but fills the room's depth: beyond it, past its end if need be
+    table = next(o for o in world.objects if o["name"] == "桌子" and o["floor"] == 3)
+    a = actions(parse("躲到桌子后面").to_json(), None, world)[0]
+    end = a["waypoints"][-1]
+    assert end[1] > table["y"] and _nearest_m(a["waypoints"], table) >= radius - 0.05
+    # the 危险品 of a306 is on no map: the route keeps its radius off it all the same
+    thing = next(o for o in world.objects if o["name"] == "危险品" and o["floor"] == 3)
+    for text in ("走到危险品后面", "去a306的危险品后面"):
+        a = actions(parse(text).to_json(), corridor, world)[0]
+        end = a["waypoints"][-1]
+        assert _nearest_m(a["waypoints"], thing) >= radius - 0.05, text
+        assert _nearest_m([end, end], thing) < 1.0 and end[1] < thing["y"], text      # the door is north of it
+    # a spot is no place things are looked for in: the 危险品 after it is the nearest one
+    got = actions(parse("绕过防爆罐然后拿起危险品").to_json(), corridor, world)
+    assert got[2]["type"] == "follow_path" and got[2]["source"] == 1
+    assert _nearest_m(got[2]["waypoints"][-1:] * 2, thing) < 0.6
+    with pytest.raises(PlanningError) as e:
+        plan(parse("走到手机后面").to_json(), corridor, world)
+    assert e.value.reason == "object_not_found"
+
+
 def test_reset_brings_back_the_resting_pose(world):
     """复位 from a lifted limb with the speculum out and the body down: the speculum in, the limb
     down, the body up, the walking gait back; from the resting pose, nothing to do."""

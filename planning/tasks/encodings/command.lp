@@ -141,7 +141,9 @@ later_dest(J, I) :- goto_target(J, _), goto_target(K, _), J < K, K < I, cmd(I, _
 later_dest(J, I) :- goto_target(J, P), to_thing(K), J < K, K < I, cmd(I, _), not thing_there(K, P).
 to_thing(K) :- cmd(K, ("Move"; "MoveIn"; "MoveBack"; "Take")), object_target(K, _).
 thing_there(K, P) :- to_thing(K), object_target(K, N), not origin_word(N), object(T, N), object_in(T, P).
-goto_target(J, P) :- cmd(J, ("Move"; "MoveIn"; "MoveBack")), real_place_target(J, P), not carry_leg(J).
+% (nor is a spot: 绕过防爆罐然后拿起危险品, 回到刚才的位置然后拿起包裹 look for the nearest one)
+goto_target(J, P) :- cmd(J, ("Move"; "MoveIn"; "MoveBack")), real_place_target(J, P), not carry_leg(J),
+                     not point_place(P).
 % (a walk that carries a thing there, 把包裹和危险品搬到a301, is no place the next thing is looked for in)
 local(I, O) :- ok(I, O), dest_before(I, P), dest_holds(I, P, O).
 dest_holds(I, P, O) :- in_at(I, O, P).
