@@ -172,12 +172,26 @@ def test_the_other_rooms_are_those_the_robot_has_not_been_in(indoor):
     assert host.wait_status(rec["id"], timeout=60)["status"] in ("cancelled", "failed", "done")
 
 
+def _at_rest(host, timeout_s: float = 10.0) -> None:
+    """Wait for the robot to come to rest: a stop mid-walk or mid-turn (the round of the rooms
+    above) reported a pose still changing for a moment."""
+    deadline, last = time.monotonic() + timeout_s, None
+    while time.monotonic() < deadline:
+        p = host.request("GET", "/api/robots/indoor-1")[1]["pose"]
+        if last is not None and abs(p["yaw"] - last["yaw"]) < 0.2 and \
+                math.hypot(p["x"] - last["x"], p["y"] - last["y"]) < 0.01:
+            return
+        last = p
+        time.sleep(0.5)
+
+
 def test_asking_where_the_robot_is(indoor):
     """你在哪里 over REST and in the console: the floor, the place it is in, the position and
     heading from its latest telemetry; nothing is sent."""
     from consoleclient import Console
 
     host = indoor
+    _at_rest(host)          # the test before stops a round of the rooms
     _, tel = host.request("GET", "/api/robots/indoor-1")
     status, rec = host.request("POST", "/api/commands", {"text": "你在哪里", "robot": "indoor-1"})
     assert status == 201 and rec["status"] == "answered" and rec["actions"] == []
@@ -286,15 +300,8 @@ def test_turning_to_face_a_thing(indoor):
     from planning.world import load_world
 
     host = indoor
-    # the test before stops a round of the rooms: the turn is measured from the telemetry, so let
-    # the robot come to rest (a stop mid-turn reported a yaw still changing)
-    deadline, last = time.monotonic() + 10, None
-    while time.monotonic() < deadline:
-        yaw = host.request("GET", "/api/robots/indoor-1")[1]["pose"]["yaw"]
-        if last is not None and abs(yaw - last) < 0.2:
-            break
-        last = yaw
-        time.sleep(0.5)
+    # the test before stops a round of the rooms: the turn is measured from the telemetry
+    _at_rest(host)
     status, rec = host.request("POST", "/api/commands", {"text": "转向电线", "robot": "indoor-1"})
     assert status == 201 and rec["status"] == "queued", rec
     assert [a["type"] for a in rec["plan"]["actions"]] == ["turn"]
@@ -307,3 +314,33 @@ def test_turning_to_face_a_thing(indoor):
     assert abs((bearing - p["yaw"] + 180) % 360 - 180) < 5.0, (p, wire)
     status, rec = host.request("POST", "/api/commands", {"text": "转向火星", "robot": "indoor-1"})
     assert rec["status"] == "rejected" and "找不到火星" in rec["reason"]
+
+
+def test_going_past_a_thing_ends_on_its_far_side(indoor):
+    """绕过防爆罐: the robot walks round the can on its floor to the far side of it (as it came up
+    to it) and stops there, clear of it, facing on; the can is a solid body in the simulation."""
+    from planning.world import load_world
+
+    host = indoor
+    status, rec = host.request("POST", "/api/commands", {"text": "绕过防爆罐", "robot": "indoor-1"})
+    assert status == 201 and rec["status"] in ("queued", "running"), rec
+    assert [a["type"] for a in rec["plan"]["actions"]][:1] == ["follow_path"], rec["plan"]
+    wps = rec["plan"]["actions"][0]["waypoints"]
+    assert host.wait_status(rec["id"], timeout=300)["status"] == "done"
+    _, tel = host.request("GET", "/api/robots/indoor-1")
+    p, end = tel["pose"], wps[-1]
+    can = min((o for o in load_world().objects if o["name"] == "防爆罐" and o["floor"] == end[2]),
+              key=lambda o: math.hypot(o["x"] - end[0], o["y"] - end[1]))
+    assert tel["floor"] == can["floor"] and math.hypot(p["x"] - end[0], p["y"] - end[1]) < 0.5, (p, end)
+    # beyond it: the way in (the route's last 2 m) and the end lie on opposite sides of the can
+    back, left = wps[-1], 2.0
+    for a, b in zip(wps[::-1], wps[-2::-1]):
+        seg = math.hypot(b[0] - a[0], b[1] - a[1])
+        back = [a[0] + (b[0] - a[0]) * min(1.0, left / seg), a[1] + (b[1] - a[1]) * min(1.0, left / seg)] if seg else a
+        left -= seg
+        if left <= 0:
+            break
+    ahead = (p["x"] - can["x"]) * (back[0] - can["x"]) + (p["y"] - can["y"]) * (back[1] - can["y"])
+    assert ahead < 0, (p, back, can)
+    gap = max(abs(p["x"] - can["x"]) - can["size"][0] / 2, abs(p["y"] - can["y"]) - can["size"][1] / 2)
+    assert gap > 0.2, (p, can)
