@@ -674,16 +674,50 @@ async def answer_route(robot_id: str, command: Command, *, source: str = "text",
     """Plan the Move a route question asks for, from where the robot is, and store it as
     ``answered`` with its length and time in the reason; the robot is sent nothing."""
     plan_json, reason = None, None
+    state = await planning_state(robot_id)
     if command.error or command.needs:
         reason = "不知道去哪里：" + (command.error or ", ".join(command.needs))
     else:
-        plan_json, reason = await run_cpu(make_plan, command.to_json(), await planning_state(robot_id))
+        plan_json, reason = await run_cpu(make_plan, command.to_json(), state)
     if plan_json is not None:
         reason = route_summary(plan_json)
+        thing = next((a.target.name for a in command.actions if a.target and a.target.kind == "object"), None)
+        if thing is not None:       # 危险品在哪里, 哪里有爆炸物: where the nearest is, and the others
+            reason = (await run_cpu(thing_whereabouts, thing, plan_json, state) or "") + reason
     record = await _record(robot_id, command.text, source, mode, command.to_json(), None, None,
                            transcript, plan_json, reason, answered=True)
     await broadcast({"type": "interaction", "interaction": record})
     return record
+
+
+def thing_whereabouts(name: str, plan: dict, state: dict | None) -> str | None:
+    """危险品：最近的在 a306（3楼）；另有 a506（5楼）。: where the thing a route question's plan goes
+    up to lies (the world's one nearest the plan's end, where the robot has set things down too:
+    telemetry ``moved``), and the places of the others the word names; None when the plan ends
+    near none (it goes nowhere: the robot is at it)."""
+    from planning.tasks.facts import names_thing
+    from planning.tasks.worldview import default_world, view_of
+
+    ends = [a["waypoints"][-1] for a in plan["actions"] if a["type"] == "follow_path"]
+    wv = view_of(default_world()).with_moves((state or {}).get("moved"))
+    things = [o for o in wv.objects() if names_thing(name, o)]
+    if not things:
+        return None
+    if ends:
+        x, y, *f = ends[-1]
+        floor = f[0] if f else (state or {}).get("floor")
+    else:
+        pose = (state or {}).get("pose") or {}
+        x, y, floor = pose.get("x", 0.0), pose.get("y", 0.0), (state or {}).get("floor")
+    near = min(things, key=lambda o: math.hypot(o["x"] - x, o["y"] - y) + (0 if o.get("floor") == floor else 1e6))
+
+    def where(o: dict) -> str:
+        room = o.get("place") or "?"
+        return f"{room}（{o['floor']}楼）" if o.get("floor") else room
+
+    others = list(dict.fromkeys(where(o) for o in things if o is not near and where(o) != where(near)))
+    more = f"；另有 {'、'.join(others[:4])}{'…' if len(others) > 4 else ''}" if others else ""
+    return f"{name}：最近的在 {where(near)}{more}。"
 
 
 def route_summary(plan: dict) -> str:

@@ -171,8 +171,13 @@ _ASK_WAY = re.compile(
     r"(?:去|到|前往|走到|去往|回到|返回|离)?(?P<place>[^,，。？?！!\s]{1,20}?)"
     r"(?:还)?(?:要|需要|得)?"
     r"(?:怎么走|怎么去|怎样走|怎样去|如何走|如何去|要怎么走|该怎么走|的路线|的路径|的路|路线|路径|"
-    r"在哪里|在哪儿|在哪|在什么地方|在什么位置|有多远|多远|多久|多长时间|几分钟|在几楼|在哪层|在哪一层)"
+    r"在哪里|在哪儿|在哪|在什么地方|在什么位置|有多远|多远|多久|多长时间|几分钟|在几楼|在哪层|在哪一层|"
+    r"在哪个房间|在哪间屋子?|在哪个屋子?)"
     r"(?:呢|啊|呀|吗)?[?？]?$")
+# 哪里有危险品, 哪个房间有爆炸物: where such a thing is, answered as the way to the nearest one
+_ASK_WHERE_THING = re.compile(
+    r"^(?:请问|请|帮我|麻烦)?(?:告诉我|查一下|看看)?(?:一下)?(?:哪里|哪儿|什么地方|哪个房间|哪间屋子?|哪个屋子?|哪层楼?)"
+    r"(?:还)?有(?P<place>[^,，。？?！!\s]{1,20}?)(?:呢|啊|呀|吗)?[?？]?$")
 _NOT_A_PLACE = {"这里", "那里", "这儿", "那儿", "这边", "那边", "我", "你", "我们", "机器人", "现在"}
 
 
@@ -318,7 +323,8 @@ def route_query(text: str) -> Optional[str]:
 
     The place is as said; ``parse("去" + place)`` is the Command whose route answers it. Asking
     where the robot is (你在哪里) or about a pronoun (那边怎么走) is no route question."""
-    m = _ASK_WAY.match(normalise(text).replace(" ", ""))
+    t = normalise(text).replace(" ", "")
+    m = _ASK_WAY.match(t) or _ASK_WHERE_THING.match(t)
     if not m:
         return None
     place = m.group("place")

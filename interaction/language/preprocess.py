@@ -478,6 +478,10 @@ PAST_OBSTACLE = re.compile(r"(?:绕开|绕过|绕着|避开|躲开|躲避|避让
 GO_PAST = re.compile(r"(?:从(?:左边|右边|左侧|右侧|旁边))?(?:绕开|绕过|绕到)(?![去来过回])((?:(?!然后|再)[^,]){1,8}?)"
                      r"(?:的)?(?:后面|后边|后方|背后)?(?:去)?(?=$|,|然后|再|看|检查|观察|继续|前进)")
 BEHIND_THING = re.compile(r"(?:去|到|走到|走去|躲到|藏到|移动到|绕到)([^,]{1,8}?)的(后面|后边|背后)(?=$|,|然后|再|看|检查|观察|去)")
+# 朝哪边走, 往哪边转, 往哪里走: the way asked back (a thing or a place named 哪边 was gone to)
+WHICH_WAY = re.compile(r"(?:朝|往|向)(?:哪一边|哪边|哪个方向|哪个方位|哪里|哪儿)(?:去)?(?=走|转|移|挪|看|去|前进|后退)"
+                       r"|(?<![在有])(?:哪一边|哪边|哪个方向)(?=走|转|移|挪|前进|后退)"
+                       r"|(?<=看)(?:哪一边|哪边|哪个方向)(?=$|,|呢|啊|\?)")
 # 慢慢走过去, 快速走过去: a walk over there at that speed, the way left to a pointing (it was a
 # change of speed alone)
 PACED_OVER = re.compile(r"^(慢慢|缓慢|快速|快点|赶紧|迅速)(?:地)?(?:走|跑|移动|爬)?过去$")
@@ -593,6 +597,7 @@ def normalise(text: str) -> str:
     t = TABLE_ON.sub("桌子", EVERYWHERE.sub("四处", t))
     t = SPEED_VERB_FIRST.sub(r"把速度\1", FRONT_HEAD.sub(r"\1\2", t))
     t = START_SPOT.sub("起点", AROUND_TO.sub("", PAST_OBSTACLE.sub("", t)))
+    t = WHICH_WAY.sub("", t)
     t = BEHIND_THING.sub(r"走到\1\2", GO_PAST.sub(lambda m: f"走到{m.group(1)}后面" + (
         "," if t[m.end():m.end() + 1] not in ("", ",") else ""), t))
     t = CLOSELY.sub("", RETREAT_FAST.sub("快速撤退", WALK_AND_LOOK.sub("向前走,观察", t)))

@@ -224,6 +224,16 @@ def test_a_route_question_is_answered_and_nothing_is_sent(host, offline_robot, t
     assert host.request("GET", f"/api/commands/{rec['id']}")[1]["status"] == "answered"
 
 
+@pytest.mark.parametrize("text", ["危险品在哪里", "哪个房间有危险品"])
+def test_where_a_thing_is_is_answered_with_the_way_to_the_nearest(host, offline_robot, text):
+    """危险品在哪里: the room and floor of the nearest one (the robot, never connected, stands at the
+    world's start on floor 3), the rooms of the others, and the way there; nothing is sent."""
+    status, rec = host.request("POST", "/api/commands", {"text": text, "robot": offline_robot})
+    assert status == 201 and rec["status"] == "answered" and rec["actions"] == []
+    assert rec["reason"].startswith("危险品：最近的在 a306（3楼）；另有 a506（5楼）。路线 "), rec["reason"]
+    assert [a["type"] for a in rec["plan"]["actions"]][0] == "follow_path"
+
+
 @pytest.mark.parametrize("text", ["回到起点", "右臂复位"])
 def test_nothing_to_do_is_done_at_once_and_nothing_is_sent(host, offline_robot, text):
     """回到起点 where the robot starts, 右臂复位 with the arm down: the plan is empty, so the record is

@@ -115,6 +115,8 @@ def test_mode_switch(text, mode):
     ("去a306怎么走", "a306"), ("a306在哪里", "a306"), ("到电梯怎么去", "电梯"), ("请问维视酒店怎么走？", "维视酒店"),
     ("查询去a306的路线", "a306"), ("从这里到五楼的路径", "五楼"), ("a306有多远", "a306"),
     ("回家怎么走", "起点"), ("返回大厅怎么走", "大厅"), ("回收站在哪里", "回收站"),
+    # where a thing is: the way to the nearest one
+    ("哪里有危险品", "危险品"), ("哪个房间有爆炸物？", "爆炸物"), ("危险品在哪个房间", "危险品"), ("电线在哪", "电线"),
     # not the way somewhere: the robot's own place, a pronoun, a command, a command then a question
     ("你在哪里", None), ("那边怎么走", None), ("去a306", None), ("向前走五米", None), ("去a306然后怎么走", None),
 ])
@@ -122,6 +124,14 @@ def test_route_query(text, place):
     from interaction.language import route_query
 
     assert route_query(text) == place
+
+
+@pytest.mark.parametrize("text,verb", [("朝哪边走", "Move"), ("往哪边转", "Turn"), ("往哪里走呢", "Move"), ("哪边走", "Move")])
+def test_which_way_is_asked_back(text, verb):
+    """朝哪边走, 往哪边转: the way asked back, as 往哪走 is (they went to a thing named 哪边); 看哪边 looks."""
+    c = parse(text)
+    assert [a.verb for a in c.actions] == [verb] and c.needs == ["direction"]
+    assert parse("看哪边").actions[0].object is None
 
 
 @pytest.mark.parametrize("text,asked", [
