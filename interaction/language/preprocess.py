@@ -482,6 +482,12 @@ BEHIND_THING = re.compile(r"(?:去|到|走到|走去|躲到|藏到|移动到|绕
 WHICH_WAY = re.compile(r"(?:朝|往|向)(?:哪一边|哪边|哪个方向|哪个方位|哪里|哪儿)(?:去)?(?=走|转|移|挪|看|去|前进|后退)"
                        r"|(?<![在有])(?:哪一边|哪边|哪个方向)(?=走|转|移|挪|前进|后退)"
                        r"|(?<=看)(?:哪一边|哪边|哪个方向)(?=$|,|呢|啊|\?)")
+# 在走廊里巡逻, 巡逻一下走廊, 沿着走廊巡逻: from the corridor's nearer end to the other (走廊近头,
+# 走廊远头: planning), looking at each (it looked once, from the corridor's middle)
+PATROL_CORRIDOR = re.compile(r"(?:(?:在|沿着|沿)(走廊|过道|楼道)(?:里|上|中|内)?(?:来回)?巡逻(?:一下|一遍|一圈|一趟)?"
+                             r"|(?:来回)?巡逻(?:一下|一遍|一圈|一趟)?(走廊|过道|楼道))(?=$|,|然后|再)")
+# 走到走廊的另一头: the corridor's end farther from the robot (走廊远头; a thing 另一头 was looked for)
+OTHER_END = re.compile(r"(走廊|过道|楼道)(?:的)?(?:另一头|另一端|另外一头|另一侧尽头|那一头|那头)")
 # 慢慢走过去, 快速走过去: a walk over there at that speed, the way left to a pointing (it was a
 # change of speed alone)
 PACED_OVER = re.compile(r"^(慢慢|缓慢|快速|快点|赶紧|迅速)(?:地)?(?:走|跑|移动|爬)?过去$")
@@ -598,6 +604,8 @@ def normalise(text: str) -> str:
     t = SPEED_VERB_FIRST.sub(r"把速度\1", FRONT_HEAD.sub(r"\1\2", t))
     t = START_SPOT.sub("起点", AROUND_TO.sub("", PAST_OBSTACLE.sub("", t)))
     t = WHICH_WAY.sub("", t)
+    t = PATROL_CORRIDOR.sub(lambda m: "走到{0}近头,观察,然后走到{0}远头,观察".format(m.group(1) or m.group(2)), t)
+    t = OTHER_END.sub(r"\1远头", t)
     t = BEHIND_THING.sub(r"走到\1\2", GO_PAST.sub(lambda m: f"走到{m.group(1)}后面" + (
         "," if t[m.end():m.end() + 1] not in ("", ",") else ""), t))
     t = CLOSELY.sub("", RETREAT_FAST.sub("快速撤退", WALK_AND_LOOK.sub("向前走,观察", t)))

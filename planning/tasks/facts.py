@@ -356,6 +356,7 @@ def timed_pauses(actions: list[dict[str, Any]], origin: list[int]) -> tuple[list
 # in `in` (去a306房间门口: 门口 in a306)
 ENTRANCE_WORDS = ("大门口", "门口", "门前", "门外", "入口", "大门", "门", "口")
 END_WORDS = ("东头", "西头", "南头", "北头")     # the ends of a corridor (planning.world)
+NEAR_END, FAR_END = "近头", "远头"     # the language stage's words for a corridor's nearer end and its other end
 COMPASS_ENDS = {"east": "东头", "west": "西头", "south": "南头", "north": "北头"}
 ROOM_WORDS = ("房间", "屋子", "屋", "屋里", "室", "这间屋")   # "the room", with no name
 # 去隔壁房间, 检查对面房间 (preprocess: 隔壁的房间, 对面的房间): beside the room the robot is in (or at);
@@ -897,6 +898,21 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             return None
         return max(ends, key=lambda el: (el[1].x - at.x) * math.cos(yaw) + (el[1].y - at.y) * math.sin(yaw))[0]
 
+    def end_by_distance(corridor: Optional[str], at: SideView, far: bool):
+        """The end of ``corridor`` (None: the one the robot is in) nearest the robot, or with
+        ``far`` the farthest (走廊远头: the other end)."""
+        if corridor is None:
+            corridor = next((p for p in wv.places_at(at.x, at.y, at.floor)
+                             if wv.world.place(p).entry.category == "corridor"), None)
+        wp = wv.world.place(wv.canonical(corridor)) if corridor else None
+        ends = [(e, e.location_on(at.floor)) for e in (wv.world.place(wp.name + w) for w in END_WORDS)
+                if e is not None] if wp is not None else []
+        ends = [(e, loc) for e, loc in ends if loc is not None]
+        if not ends:
+            return None
+        pick = max if far else min
+        return pick(ends, key=lambda el: math.hypot(el[1].x - at.x, el[1].y - at.y))[0]
+
     def room_beside(word: str, room: Optional[str], at: SideView, side: Optional[str] = None,
                     nth: int = 1) -> Optional[str]:
         """The room next door to ``room`` (隔壁: their walls touch along one side; of two, the one
@@ -1056,6 +1072,8 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
             named = wv.world.place(wv.canonical(name))
             if name == "尽头" or (name.endswith("尽头") and named is None):
                 wp = end_ahead(inside.pop() if inside else name[:-2] or None, at)
+            elif name.endswith((NEAR_END, FAR_END)) and named is None:
+                wp = end_by_distance(inside.pop() if inside else name[:-2] or None, at, name.endswith(FAR_END))
             elif named is not None and named.entry.category == "corridor" and a.get("direction") in COMPASS_ENDS:
                 wp = wv.world.place(named.name + COMPASS_ENDS[a["direction"]])     # 去走廊西头: its west end
                 if wp is not None:

@@ -573,6 +573,24 @@ def test_the_end_of_the_corridor_is_the_one_ahead(world):
         assert got[-1]["waypoints"][-1][:2] == pytest.approx([want.x, want.y]), said
 
 
+def test_a_patrol_of_the_corridor_walks_it_end_to_end(world):
+    """在走廊里巡逻, 巡逻一下走廊: to the corridor's nearer end, a look, to the other end, a look
+    (from the start at its west end's side: west first; from a306, east first); 走到走廊的另一头
+    is the end farther from the robot."""
+    from interaction.language import parse
+
+    east, west = (world.place(n).location_on(3) for n in ("走廊东头", "走廊西头"))
+    in_a306 = {"pose": {"x": 47.0, "y": 4.0, "z": 0, "yaw": 90.0}, "floor": 3}
+    for text in ("在走廊里巡逻", "巡逻一下走廊", "沿着过道来回巡逻"):
+        for state, first, then in ((None, west, east), (in_a306, east, west)):
+            got = actions(parse(text).to_json(), state, world)
+            assert [a["type"] for a in got] == ["follow_path", "observe", "follow_path", "observe"], text
+            assert got[0]["waypoints"][-1][:2] == pytest.approx([first.x, first.y]), (text, state)
+            assert got[2]["waypoints"][-1][:2] == pytest.approx([then.x, then.y]), (text, state)
+    (a,) = actions(parse("走到走廊的另一头").to_json(), None, world)
+    assert a["waypoints"][-1][:2] == pytest.approx([east.x, east.y])
+
+
 def test_a_room_on_a_side_is_seen_as_the_robot_will_stand(world):
     """左转然后进入右边的房间, 去走廊东头然后进入左边的房间: the side of the robot once it has turned or
     arrived (it was the side as it stood at the start); 走廊东头, which the parser can take for a
