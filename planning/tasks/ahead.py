@@ -6,7 +6,8 @@ the latest telemetry. Otherwise a route starts where the robot stood when the co
 a turn to face a thing is measured from the way it faced then, and a walk is checked against the
 walls from the wrong spot, and 放下包裹 right after 拿起包裹 was refused as holding nothing.
 ``after`` plays the actions still to run over the telemetry state: the pose and floor, the gait,
-the limbs, where their tool tips are, the tools, the body height and what the clamp holds.
+the limbs, where their tool tips are, the tools, the body height and what the clamp holds (and
+where it lay: 放回原处 behind a pick-up still queued).
 """
 from __future__ import annotations
 
@@ -15,9 +16,27 @@ import math
 from typing import Any, Iterable, Optional
 
 from .facts import end_legs, norm_deg
+from .robot import robot_data
+
+TIP_OVER_THING_M = 0.05     # a clamp closing on a thing: its tip this far over where the thing stands
 
 # a tool's op and the state it leaves the tool in (robot.TOOL_STATES)
 _TOOL_AFTER = {"open": "open", "close": "closed", "extend": "extended", "retract": "retracted"}
+
+
+def _tip_on_the_map(state: dict[str, Any], x: float, y: float, yaw: float) -> Optional[dict[str, Any]]:
+    """Where the clamp's tip (the left limb's, body frame: the state's ``reach``) is on the map,
+    as a spot a thing taken there lay on (its height: the tip's, less TIP_OVER_THING_M, over the
+    floor); None when the tip is not known."""
+    tip = (state.get("reach") or {}).get("left_limb") if isinstance(state.get("reach"), dict) else None
+    if not tip:
+        return None
+    tx, ty, tz = (float(v) for v in tip)
+    level = (state.get("body") or {}).get("height", "stand")
+    body_z = robot_data()["body_height_m"].get(level, robot_data()["body_height_m"]["stand"])
+    c, s = math.cos(math.radians(yaw)), math.sin(math.radians(yaw))
+    return {"x": round(x + tx * c - ty * s, 4), "y": round(y + tx * s + ty * c, 4),
+            "z": round(max(body_z + tz - TIP_OVER_THING_M, 0.0), 4), "floor": state.get("floor")}
 
 
 def after(state: Optional[dict[str, Any]], pending: Iterable[tuple],
@@ -78,7 +97,8 @@ def after(state: Optional[dict[str, Any]], pending: Iterable[tuple],
                     out["holding"], out["holding_from"] = None, None     # let go
                 elif action["tool"] == "clamp" and action["op"] == "close" and about and about[0] and not out.get("holding"):
                     out["holding"] = about[0]
-                    out.pop("holding_from", None)       # where it lay: the agent says once it has it
+                    # where it lay: where the clamp's tip closes (the agent says exactly once it has it)
+                    out["holding_from"] = _tip_on_the_map(out, x, y, yaw)
             elif kind == "body_height" and action.get("level"):
                 out.setdefault("body", {})["height"] = action["level"]
         except (TypeError, ValueError, KeyError):

@@ -64,3 +64,23 @@ def test_a_command_planned_after_others_starts_where_they_leave_the_robot(world)
     face = [a for a in plan(to_face, turned, world).to_json()["actions"] if a["type"] == "turn"]
     straight = [a for a in plan(to_face, here, world).to_json()["actions"] if a["type"] == "turn"]
     assert face and straight and face[0]["angle_deg"] == pytest.approx(straight[0]["angle_deg"] - 90.0, abs=0.2)
+
+
+def test_a_thing_taken_by_a_plan_still_queued_is_put_back_where_it_lay(world):
+    """拿起可疑包裹 still queued, then 放回原处: the prediction has the clamp holding the package, and
+    where it lay is where the clamp's tip closed on it (the agent reports it only once it has it),
+    so the put-back plans a route back there (it had no place to put it back on)."""
+    from helpers_tasks import in_front_of
+
+    here = in_front_of(world, "可疑包裹", floor=3)
+    parcel = next(o for o in world.objects if o["name"] == "可疑包裹" and o["floor"] == 3)
+    taken = plan(parse("拿起可疑包裹").to_json(), here, world).to_json()["actions"]
+    st = after(here, [(a, 1.0, "可疑包裹") for a in taken])
+    assert st["holding"] == "可疑包裹" and st["holding_from"]["floor"] == 3
+    assert math.hypot(st["holding_from"]["x"] - parcel["x"], st["holding_from"]["y"] - parcel["y"]) < 0.25
+    assert st["holding_from"]["z"] < 0.1          # it lay on the floor
+    walked = after(st, [({"type": "walk", "heading_deg": 180.0, "distance_m": 2.0}, 1.0)])
+    back = plan(parse("放回原处").to_json(), walked, world).to_json()["actions"]
+    kinds = [a["type"] for a in back]
+    assert "tool" in kinds and any(a["type"] == "tool" and a["op"] == "open" for a in back), kinds
+    assert kinds[0] in ("walk", "turn", "follow_path"), kinds       # back to where it lay first
