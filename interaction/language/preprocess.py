@@ -486,6 +486,9 @@ WHICH_WAY = re.compile(r"(?:朝|往|向)(?:哪一边|哪边|哪个方向|哪个�
 # 走廊远头: planning), looking at each (it looked once, from the corridor's middle)
 PATROL_CORRIDOR = re.compile(r"(?:(?:在|沿着|沿)(走廊|过道|楼道)(?:里|上|中|内)?(?:来回)?巡逻(?:一下|一遍|一圈|一趟)?"
                              r"|(?:来回)?巡逻(?:一下|一遍|一圈|一趟)?(走廊|过道|楼道))(?=$|,|然后|再)")
+# 走到走廊中间, 回到走廊中央: the middle of the corridor (走廊半程, planning.world's 走廊中间; 中间 is a
+# locative, so the walk went to the corridor the robot was in already)
+CORRIDOR_MIDDLE = re.compile(r"(去|到|走到|回到|来到|移动到|前往|退到|停在)(走廊|过道|楼道)(?:的)?(?:正中间|正中央|中间|中央|中部|中段|正中)")
 # 走到走廊的另一头: the corridor's end farther from the robot (走廊远头; a thing 另一头 was looked for)
 OTHER_END = re.compile(r"(走廊|过道|楼道)(?:的)?(?:另一头|另一端|另外一头|另一侧尽头|那一头|那头)")
 # 慢慢走过去, 快速走过去: a walk over there at that speed, the way left to a pointing (it was a
@@ -605,7 +608,7 @@ def normalise(text: str) -> str:
     t = START_SPOT.sub("起点", AROUND_TO.sub("", PAST_OBSTACLE.sub("", t)))
     t = WHICH_WAY.sub("", t)
     t = PATROL_CORRIDOR.sub(lambda m: "走到{0}近头,观察,然后走到{0}远头,观察".format(m.group(1) or m.group(2)), t)
-    t = OTHER_END.sub(r"\1远头", t)
+    t = CORRIDOR_MIDDLE.sub(r"\1\2半程", OTHER_END.sub(r"\1远头", t))
     t = BEHIND_THING.sub(r"走到\1\2", GO_PAST.sub(lambda m: f"走到{m.group(1)}后面" + (
         "," if t[m.end():m.end() + 1] not in ("", ",") else ""), t))
     t = CLOSELY.sub("", RETREAT_FAST.sub("快速撤退", WALK_AND_LOOK.sub("向前走,观察", t)))

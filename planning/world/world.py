@@ -331,13 +331,15 @@ def _entrances(places: dict[str, WorldPlace], floors: dict[int, Floor]) -> dict[
 
 
 END_INSET_M = 1.0      # how far in from the end of a corridor its 东头/西头 … is
+MIDDLE_WORD = "中间"    # 走廊中间: the middle of its centre line
+MIDDLE_SAID = ("半程",)  # ... as the language stage says it (走到走廊中间: 中间 is a locative there)
 _ENDS = {"x": (("西头", -1), ("东头", 1)), "y": (("南头", -1), ("北头", 1))}
 
 
 def _corridor_ends(places: dict[str, WorldPlace], floors: dict[int, Floor]) -> dict[str, WorldPlace]:
     """The two ends of each corridor along its length (走廊东头 and 走廊西头, 过道东头 by its
     alias …; 北头/南头 for one that runs north-south), END_INSET_M in from each end on its centre
-    line, on every floor it is on. A lexicon place of that name wins."""
+    line, and its middle (走廊中间), on every floor it is on. A lexicon place of that name wins."""
     out: dict[str, WorldPlace] = {}
     for wp in places.values():
         if wp.entry.category != "corridor":
@@ -351,6 +353,10 @@ def _corridor_ends(places: dict[str, WorldPlace], floors: dict[int, Floor]) -> d
             if max(x1 - x0, y1 - y0) < 3 * min(x1 - x0, y1 - y0):
                 continue        # not long enough to have ends
             f = floors[loc.floor]
+            h = ENTRANCE_HALF_M
+            x, y = (x0 + x1) / 2, (y0 + y1) / 2
+            ends.setdefault(MIDDLE_WORD, []).append(Location(loc.floor, x, y, (x - h, y - h, x + h, y + h), None,
+                                                             _cell(f.origin_xy, f.resolution_m, (x, y))))
             for word, sign in _ENDS[axis]:
                 if axis == "x":
                     x, y = (x0 + END_INSET_M if sign < 0 else x1 - END_INSET_M), (y0 + y1) / 2
@@ -363,8 +369,9 @@ def _corridor_ends(places: dict[str, WorldPlace], floors: dict[int, Floor]) -> d
             name = wp.name + word
             if name not in places:
                 e = wp.entry
-                entry = PlaceEntry(name=name, kind=e.kind, aliases=tuple(a + word for a in e.aliases), in_=e.in_,
-                                   floor=e.floor, category="end")
+                aliases = tuple(a + w for a in (wp.name, *e.aliases) for w in MIDDLE_SAID) if word == MIDDLE_WORD else ()
+                entry = PlaceEntry(name=name, kind=e.kind, aliases=tuple(a + word for a in e.aliases) + aliases,
+                                   in_=e.in_, floor=e.floor, category="end")
                 out[name] = WorldPlace(entry, locs)
     return out
 

@@ -576,7 +576,7 @@ def test_the_end_of_the_corridor_is_the_one_ahead(world):
 def test_a_patrol_of_the_corridor_walks_it_end_to_end(world):
     """在走廊里巡逻, 巡逻一下走廊: to the corridor's nearer end, a look, to the other end, a look
     (from the start at its west end's side: west first; from a306, east first); 走到走廊的另一头
-    is the end farther from the robot."""
+    is the end farther from the robot, 走到走廊中间 its middle."""
     from interaction.language import parse
 
     east, west = (world.place(n).location_on(3) for n in ("走廊东头", "走廊西头"))
@@ -589,6 +589,11 @@ def test_a_patrol_of_the_corridor_walks_it_end_to_end(world):
             assert got[2]["waypoints"][-1][:2] == pytest.approx([then.x, then.y]), (text, state)
     (a,) = actions(parse("走到走廊的另一头").to_json(), None, world)
     assert a["waypoints"][-1][:2] == pytest.approx([east.x, east.y])
+    # 走到走廊中间: the middle of the corridor the robot is in (it was there already: the corridor)
+    middle = world.place("走廊中间").location_on(3)
+    for text in ("走到走廊中间", "回到走廊中央", "去过道的正中间"):
+        (a,) = actions(parse(text).to_json(), None, world)
+        assert a["waypoints"][-1][:2] == pytest.approx([middle.x, middle.y]), text
 
 
 def test_a_room_on_a_side_is_seen_as_the_robot_will_stand(world):

@@ -56,7 +56,7 @@ def test_places_come_from_the_one_lexicon(world):
     doors = {n + "门口" for n, wp in world.places.items() if any(loc.doors for loc in wp.locations)}
     # and each floor the elevator comes out on is a place: anywhere on it, gone to at the elevator
     floors = {f"{n}楼" for n in world.floors}
-    ends = {"走廊东头", "走廊西头"}       # floors 3 and 5 have a long corridor (floor 1's is a stub)
+    ends = {"走廊东头", "走廊西头", "走廊中间"}       # floors 3 and 5 have a long corridor (floor 1's is a stub)
     assert set(world.places) == names | doors | floors | ends and not names & (doors | floors | ends)
     east, west = world.place("过道东头"), world.place("走廊西头")
     assert east.name == "走廊东头" and [loc.floor for loc in east.locations] == [3, 5]
@@ -68,6 +68,12 @@ def test_places_come_from_the_one_lexicon(world):
             f = world.floors[loc.floor]
             assert not f.inflated[f.to_cell(loc.x, loc.y)]
     assert east.locations[0].x > west.locations[0].x
+    # its middle, by the language stage's word for it too (走到走廊中间: 走廊半程)
+    middle = world.place("走廊半程")
+    assert middle is world.place("走廊中间") and middle is world.place("过道半程")
+    for loc in middle.locations:
+        x0, y0, x1, y1 = world.place("走廊").location_on(loc.floor).rect
+        assert (loc.x, loc.y) == (pytest.approx((x0 + x1) / 2), pytest.approx((y0 + y1) / 2))
     for n in world.floors:
         wp, lift = world.place(f"{n}楼"), world.place("电梯门口").location_on(n)
         assert [(loc.floor, loc.x, loc.y) for loc in wp.locations] == [(n, lift.x, lift.y)]
