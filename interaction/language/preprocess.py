@@ -527,6 +527,10 @@ def _robot_default(key: str):
 # little past where it first came into sight
 UNTIL_SEEN = re.compile(r"(?:一直)?((?:往|向|朝)(?:前|左|右|后))?(?:走|前进|行走)(?:,)?(?:直到|到|一直到)(?:能)?"
                         r"(?:看到|看见|发现)([^,]{1,8}?)(?:为止|就停下?|再停下?|停下|时停下?)?(?=$|,)")
+# 往前走直到碰到墙, 前进直到遇到障碍物: as far as the way is free (走到墙边; a thing named 碰到墙 was
+# walked to)
+UNTIL_WALL = re.compile(r"(?:,)?(?:直到|一直到)(?:碰到|遇到|撞到|接近|靠近|走到|到达|到)?(?:前面的|前方的)?"
+                        r"(?:墙边|墙壁|墙根|墙|障碍物|障碍)(?:为止|就停下?|再停下?|停下|时停下?)?(?=$|,|然后|再)")
 # 那是什么, 有几个危险品, 包裹是什么颜色: a look (no action); 那 is the pointing's (这是什么 stays
 # small talk, as the corpus has it)
 WHAT_THERE = re.compile(r"^(?:那|那个|那边|那里|那儿)(?:的)?(?:是|有)(?:什么|啥)(?:东西)?(?:呀|啊|呢)?,?$")
@@ -591,6 +595,7 @@ def normalise(text: str) -> str:
     t = t.lower().translate(_PUNCT_MAP)
     t = ORDINAL_STEP.sub("", LIST_MARK.sub(",", t))
     t = REPORT_WHEN_DONE.sub(lambda m: "完" + m.group(1) if m.group(1) else "", t)
+    t = UNTIL_WALL.sub("到墙边", t)
     t = UNTIL_SEEN.sub(lambda m: (m.group(1) or "") + "走到" + m.group(2), t)
     t = BEFORE_CLAUSE.sub("之前", AFTER_CLAUSE.sub("以后", t))
     # 挪一挪, 转一转, 看一看: a reduplicated verb is the verb done a little.

@@ -1136,3 +1136,12 @@ def test_a_walk_number_and_this_or_that_room():
         c = parse(text)
         assert ([(a.verb, a.target.name) for a in c.actions], c.needs) == ([(verb, room)], ["target.dir"]), text
         assert c.deixis.pos == "adjective", text
+
+
+def test_a_walk_until_the_wall_is_as_far_as_the_way_is_free():
+    """往前走直到碰到墙, 前进直到遇到障碍物: a walk to the wall (墙边: planning walks as far as the way is
+    free); it walked to a thing named 碰到墙."""
+    for text, way in (("往前走直到碰到墙", "forward"), ("往左走直到碰到墙为止", "left"), ("前进直到遇到障碍物", "forward")):
+        (a,) = parse(text).actions
+        assert (a.verb, a.direction, a.target.name) == ("Move", way, "墙边"), text
+    assert [a.verb for a in parse("往前走直到碰到墙然后左转").actions] == ["Move", "Turn"]
