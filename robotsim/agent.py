@@ -34,6 +34,9 @@ from . import link
 log = logging.getLogger("robotsim.agent")
 
 # Closes after which retrying cannot help; a replaced agent must not fight its successor.
+LOOKS = ("observe",)     # actions whose failure (nothing in view) is no failure of their plan
+PLAN_OF_KEPT = 5000      # the plans of this many actions are kept (an action's plan: the rest of it)
+RESEND_PLAN = "resend"   # the id of the plan a host resends undone actions in after a reconnect
 FATAL_CLOSE = {link.CLOSE_BAD_TOKEN: "bad token", link.CLOSE_UNKNOWN_ROBOT: "unknown robot",
                link.CLOSE_REPLACED: "another agent connected as this robot"}
 
@@ -65,6 +68,13 @@ class ActionQueue:
             items = list(self._items)
             self._items.clear()
             return items
+
+    def drop(self, ids: set[str]) -> list[dict]:
+        """Take the actions whose ids are in ``ids`` out of the queue; returns them, in order."""
+        with self._cond:
+            gone = [a for a in self._items if a["id"] in ids]
+            self._items = collections.deque(a for a in self._items if a["id"] not in ids)
+            return gone
 
     def drop_ephemeral(self) -> None:
         with self._cond:
@@ -129,6 +139,8 @@ class Agent:
         self.camera_period = 1.0 / camera_hz if camera_hz > 0 else 0
         self.state_file = state_file
         self.queue = ActionQueue()
+        self.plan_of: dict[str, str] = {}       # action id -> the id of the plan it came in
+        self._plan_lock = threading.Lock()      # plan_of: the network loop writes, the executor reads
         self.running: dict | None = None
         self.cancel = threading.Event()
         self.cancel_reason: str | None = None
@@ -196,6 +208,39 @@ class Agent:
                 log.warning("action %s %s failed: %s", aid, action.get("type"), reason)
             self.running = None
             report(aid, status, 1.0 if status == "done" else None, result)
+            if status == "failed" and action.get("type") not in LOOKS:
+                self._rest_of_plan_cancelled(aid, result.get("reason"))
+
+    def _remember_plan(self, plan_id, actions) -> None:
+        """Which plan each action came in. The host resends what a lost link left undone as one
+        plan of its own (``resend``): an action the agent knows keeps its plan, and one it does
+        not is of the plan its id names (the host's ids are ``<plan>-<n>``)."""
+        if not isinstance(plan_id, str):
+            return
+        with self._plan_lock:
+            for a in actions:
+                if a.get("ephemeral") or not isinstance(a["id"], str):
+                    continue
+                if plan_id == RESEND_PLAN:
+                    self.plan_of.setdefault(a["id"], a["id"].rsplit("-", 1)[0])
+                else:
+                    self.plan_of[a["id"]] = plan_id
+            while len(self.plan_of) > PLAN_OF_KEPT:
+                self.plan_of.pop(next(iter(self.plan_of)))
+
+    def _rest_of_plan_cancelled(self, aid: str, reason) -> None:
+        """After an action of a plan failed, the rest of that plan is not run: it was planned from
+        where the action would have left the robot (a cut after a walk that never got there).
+        They are reported cancelled, with why. A look that saw nothing (observe) is no failure of
+        the plan: a round of the rooms looks on in the next one."""
+        with self._plan_lock:
+            plan = self.plan_of.get(aid)
+            rest = {a for a, p in self.plan_of.items() if p == plan and a != aid} if plan is not None else set()
+        if not rest:
+            return
+        why = f"an earlier step failed: {reason}" if reason else "an earlier step failed"
+        for a in self.queue.drop(rest):
+            self._report_threadsafe(a["id"], "cancelled", None, {"status": "cancelled", "reason": why})
 
     def _report_threadsafe(self, aid, status, progress, result, reliable=True):
         self.loop.call_soon_threadsafe(self._report, aid, status, progress, result, reliable)
@@ -325,6 +370,7 @@ class Agent:
             plan = body.get("plan") or {}
             actions = [a for a in plan.get("actions") or [] if isinstance(a, dict) and "id" in a and "type" in a]
             self._send({"type": "ack", "ack": body.get("seq"), "actions": [a["id"] for a in actions]})
+            self._remember_plan(plan.get("id"), actions)
             if body.get("preempt") or any(a["type"] == "stop" for a in actions):
                 self._preempt("pre-empted by an immediate command")
             self._enqueue(actions)

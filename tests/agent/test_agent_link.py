@@ -213,3 +213,37 @@ def test_follow_targets_are_latest_wins(sim):
 
     agent = asyncio.run(go())
     assert agent.queue.ids() == ["keep", "f4"]   # only the newest hand position is still waiting
+
+
+def test_a_failed_step_cancels_the_rest_of_its_plan_but_not_the_next_plan(sim):
+    """A plan's action that fails (a reach out of the workspace) leaves the rest of that plan
+    undone, reported cancelled with why: it was planned from where the failed step would have left
+    the robot. A look that saw nothing does not; nor is the next plan touched. Actions resent after
+    a reconnect keep the plan they came in."""
+    async def go():
+        agent = Recorder(sim)
+        agent.loop = asyncio.get_running_loop()
+        bad = {"id": "p1-1", "type": "limb_reach", "limb": "left_limb", "x": 9.0, "y": 0.0, "z": 0.0}
+        agent._on_message(link.Envelope("plan", {"type": "plan", "seq": 1, "plan": {"id": "p1", "actions": [
+            bad, {"id": "p1-2", "type": "tool", "tool": "clamp", "op": "close"}, {"id": "p1-3", "type": "wait", "duration_s": 0.1}]}}))
+        agent._on_message(link.Envelope("plan", {"type": "plan", "seq": 2, "plan": {"id": "p2", "actions": [
+            {"id": "p2-1", "type": "observe", "object": "火星"}, {"id": "p2-2", "type": "wait", "duration_s": 0.1}]}}))
+        agent._on_message(link.Envelope("plan", {"type": "plan", "seq": 3, "plan": {"id": "resend", "actions": [
+            {"id": "p1-3", "type": "wait", "duration_s": 0.1}, {"id": "p9-1", "type": "wait", "duration_s": 0.1}]}}))
+        assert agent.plan_of["p1-3"] == "p1" and agent.plan_of["p9-1"] == "p9"
+        agent.loop_thread = asyncio.get_running_loop().run_in_executor(None, agent.executor_loop)
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and len({m["action_id"] for m in agent.sent
+                                                  if m["type"] == "report" and m["status"] in link.FINAL_STATUSES}) < 5:
+            await asyncio.sleep(0.05)
+        agent.stopping = True
+        await agent.loop_thread
+        return agent
+
+    agent = asyncio.run(go())
+    final = {m["action_id"]: m for m in agent.sent if m["type"] == "report" and m["status"] in link.FINAL_STATUSES}
+    assert final["p1-1"]["status"] == "failed"
+    for aid in ("p1-2", "p1-3"):
+        assert final[aid]["status"] == "cancelled" and final[aid]["result"]["reason"].startswith("an earlier step failed"), aid
+    assert final["p2-1"]["status"] == "failed" and final["p2-2"]["status"] == "done"     # nothing in view: the plan goes on
+    assert final["p9-1"]["status"] == "done"
