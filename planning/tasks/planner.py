@@ -42,6 +42,8 @@ PUBLIC_REASON = {"not_faster": "bad_value", "not_slower": "bad_value", "object_n
                  "limb_move": "bad_use"}
 
 
+AT_THING_ZH = {"beside": "旁边", "on": "上", "under": "下面", "in": "里"}   # a thing said to be at another
+
 HINTS = {"floors": ("the building's floors: {0}", "楼层只有 {1}"),
          "rooms": ("the rooms are {0}", "房间有 {1}"),
          "similar": ("did you mean {0}?", "是不是 {1}？"),
@@ -85,7 +87,12 @@ def reason_error(source: int, reason: Symbol, actions: list[dict[str, Any]], wv:
         args.append(f"{args[0].removeprefix('leg_')}号腿")
     template = _reasons().get(code, code)
     verb = actions[source]["verb"] if 0 <= source < len(actions) else "?"
-    said = zh_reason(code, args)
+    zh_args = args
+    at = ((actions[source].get("object") or {}).get("at") or {}) if 0 <= source < len(actions) else {}
+    if code == "object_not_at" and len(args) > 1 and at.get("kind") == "object" and at.get("relation") in AT_THING_ZH:
+        # 把防爆罐旁边的东西拿起来: none beside the 防爆罐 (not none at it)
+        zh_args = [args[0], args[1] + AT_THING_ZH[at["relation"]]]
+    said = zh_reason(code, zh_args)
     en_hint, zh_hint = place_hint(wv, args[0], code == "object_not_found") \
         if code in ("unknown_place", "object_not_found") and args else ("", "")
     if code == "object_not_at" and args:

@@ -1611,6 +1611,11 @@ def test_a_thing_carried_from_a_place_is_the_one_there(world):
     with pytest.raises(PlanningError) as e:
         plan(parse("把包裹从a305搬到a301").to_json(), None, world)
     assert e.value.zh.startswith("第1步（放置）：a305没有包裹：包裹在别处（在 a302、大厅）")
+    # said to be on or beside a thing: none there, so said (it was 桌子没有包裹)
+    for said, zh in (("把桌子上的包裹拿起来", "桌子上没有包裹："), ("把防爆罐旁边的东西拿起来", "防爆罐旁边没有东西：")):
+        with pytest.raises(PlanningError) as e:
+            plan(parse(said).to_json(), None, world)
+        assert e.value.zh.startswith("第1步（拿起）：" + zh), e.value.zh
     # a thing said to be in a container is taken from over its rim, as 从箱子里取出钥匙 (it was
     # "object not found: 钥匙"); one said to be on a thing is still looked for there
     a302 = world.place("a302").location_on(3)
