@@ -32,7 +32,9 @@ BARE_SEEN = re.compile(r"^(?P<pre>.*?),?(?P<neg>没有|没)?(?:发现|看到|看
                        r"(?P<thing>[^,就则那便]{1,12}?)(?:的话)?,?(?:就|则|便|(?=立即|马上|立刻))(?P<then>[^,].*)$")
 
 # 去a306看看有没有人,没有就回来, 检查有没有包裹,有的话就拿起来: the answer to the look's question, no 如果
-ANSWERED = re.compile(r"^(?P<pre>.*?有没有[^,]{1,12}?),(?:(?P<neg>没有|没)|有)(?:的话)?,?(?:就|则|那就|那么)(?P<then>[^,].*)$")
+# (有人就停下: the thing said again)
+ANSWERED = re.compile(r"^(?P<pre>.*?有没有[^,]{1,12}?),(?:(?P<neg>没有|没)|有)(?P<again>[^,就则]{0,12}?)(?:的话)?,?"
+                      r"(?:就|则|那就|那么)(?P<then>[^,].*)$")
 
 # 如果有人就停下,否则继续前进; …,没有就回来: what to do when the look finds the opposite
 OTHERWISE = re.compile(r",?(?:否则|不然|要不然|要不|反之)(?:的话)?,?(?:就|则|那就|那么)?(?=[^,])"
@@ -44,6 +46,8 @@ OTHERWISE = re.compile(r",?(?:否则|不然|要不然|要不|反之)(?:的话)?,
 _REPORT = re.compile(r"^(?:立即|马上|立刻)?(?:报告|汇报|通知我|告诉我|提醒我|报警)(?:一下)?$")
 # 回来, 返回, 撤回来 said alone after the look (…,没有就回来)
 _COME_BACK = re.compile(r"^(?:马上|立即|立刻|就)?(?:走|退|撤)?(?:回来|回去|返回)(?:吧)?$")
+# 绕过去, 绕开它 said of the thing the look saw
+_AROUND_IT = re.compile(r"^(?:马上|立即|立刻)?(?:绕过去|绕开|绕过|绕过它|绕开它)(?=$|,|然后|再)")
 # the verbs whose action is about a thing: 有危险品的话就拿起来 picks up the 危险品
 _ON_A_THING = ("PickUp", "Take", "Cut", "Clamp", "TakeOut")
 
@@ -72,6 +76,8 @@ class Condition:
 
         if not self.then or self.absent:
             return self.then
+        if _AROUND_IT.match(self.then):     # 看到防爆罐就绕过去: past the thing seen
+            return _AROUND_IT.sub("绕过" + self.thing, self.then)
         if PRONOUN.search(self.then):
             return PRONOUN.sub(self.thing, self.then)
         for said in (self.then, "把" + self.thing + self.then, self.then + self.thing):
@@ -97,8 +103,8 @@ def condition(text: str) -> Optional[Condition]:
     where = re.sub(r"^(?:你|您|机器人)", "", parts.get("where") or "")      # 如果你看到了…: the robot
     if not thing:
         thing = _looked_for(pre)        # 去a306检查有没有危险品,如果有就…: the thing the check looks for
-        if not thing:
-            return None
+        if not thing or (parts.get("again") or thing) != thing:
+            return None                 # (…有没有人，有车就停下: another thing than the look's)
     if len(thing) > 1 and thing[0] == "有" and thing[1] not in "害毒机效用关名趣利线":
         thing = thing[1:]               # 要是看到有人，马上停下: 人 (it looked for a thing named 有人); 有害气体 stays
     if thing in ("什么", "什么东西", "任何东西"):     # 要是没发现什么就回来: any thing at all

@@ -106,6 +106,14 @@ def test_the_answer_to_the_looks_question_and_coming_back_after_the_check_went_s
     assert condition("如果a306有人就停下，否则撤回来").otherwise == "回到刚才的位置"
     assert condition("看看有没有人，没有就回来").then == "回来"
     assert condition("如果前面有人就回来").then == "回来"
+    # the thing said again (有人就, 没有人就); another thing is no answer to this look
+    c = condition("去a305看看有没有人，有人就躲到桌子后面")
+    assert (c.check, c.thing, c.then, c.absent) == ("去a305看看有没有人", "人", "躲到桌子后面", False)
+    assert condition("去a306看看有没有人，没有人就回来").then == "回到刚才的位置"
+    assert condition("看看有没有人，有车就停下") is None
+    # 看到防爆罐就绕过去: past the thing seen (绕过去 asked which way)
+    assert condition("看到防爆罐就绕过去然后前进两米").consequence() == "绕过防爆罐然后前进两米"
+    assert condition("如果前面有防爆罐就绕开它").consequence() == "走到防爆罐后面"
 
 
 def test_backing_off_on_sight_and_a_when_without_then():
