@@ -31,6 +31,13 @@ def test_homophones_are_repaired(heard, meant):
     assert r.raw == heard
 
 
+@pytest.mark.parametrize("said", ["躲到桌子后面", "藏到箱子后面", "绕到桌子后面去", "朝哪边走", "在走廊里巡逻"])
+def test_words_the_language_stage_rewrites_are_kept_as_heard(said):
+    """躲到桌子后面 became 过到桌子后面 and 朝哪边走 朝那边走: the words the preprocess rules read
+    (the lexicon's ``rewritten``) are kept."""
+    assert correct(said).text == said
+
+
 @pytest.mark.parametrize("heard,meant", [
     ("检查A506房间有没有危险品", "检查a506房间有没有危险品"),
     ("检查506房间有没有危险品", "检查a506房间有没有危险品"),
