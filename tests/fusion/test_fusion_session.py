@@ -233,6 +233,25 @@ def test_asking_for_help_lists_what_to_say(clock):
         assert "向前走1米" in h.text and "你在哪里" in h.text
 
 
+def test_every_example_the_help_gives_is_understood():
+    """Each example the help lists is a command the parser reads with nothing asked (the pointing
+    one asks for its pointing), a question the host answers, or a dialogue act."""
+    from interaction.fusion.session import help_text
+    from interaction.language import condition, parse, route_query, status_query, where_query
+
+    said = help_text("帮助").split("：", 1)[1].split("；")[0]
+    examples = [e.strip() for e in said.split("·")]
+    assert len(examples) > 15
+    for ex in examples:
+        pointing = ex.endswith("（同时指向）")
+        ex = ex.removesuffix("（同时指向）")
+        if route_query(ex) or where_query(ex) or status_query(ex) or condition(ex) or ex in ("停止", "继续", "还要多久") \
+                or ex.startswith("不对"):
+            continue
+        c = parse(ex)
+        assert c.actions and not c.error and (c.needs in (["target.dir"], ["object.dir"]) if pointing else not c.needs), (ex, c)
+
+
 def test_a_rule_for_walks_to_come_is_answered_not_sent(clock):
     """遇到障碍就停下 said alone (a walk to a thing named 障碍, then a stop): the robot's walks are
     checked against the map anyway, so an info event says so; after a walk it is part of it."""
