@@ -475,8 +475,12 @@ PAST_OBSTACLE = re.compile(r"(?:绕开|绕过|绕着|避开|躲开|躲避|避让
 # 绕过防爆罐, 绕开那个箱子, 绕到桌子后面, 去桌子的后面看看: to the thing's far side, 走到X后面 (a Move
 # up to it, backward; planning finds the far side), 绕过防爆罐继续前进 on from there. 绕过X走到门口 is
 # the way there (AROUND_TO); 绕着桌子走 goes round it, and 绕过去 has no thing.
-GO_PAST = re.compile(r"(?:从(?:左边|右边|左侧|右侧|旁边))?(?:绕开|绕过|绕到)(?![去来过回])((?:(?!然后|再)[^,]){1,8}?)"
+GO_PAST = re.compile(r"(?:从(?P<side>左边|右边|左侧|右侧|旁边))?(?:绕开|绕过|绕到)(?![去来过回])((?:(?!然后|再)[^,]){1,8}?)"
                      r"(?:的)?(?:后面|后边|后方|背后)?(?:去)?(?=$|,|然后|再|看|检查|观察|继续|前进)")
+# 走到箱子左边, 去防爆罐的右侧: beside the thing on that side (走到箱子旁边的左边: planning finds the
+# side as the robot comes up to it); 向左走到箱子 is a walk leftward up to it
+SIDE_OF_THING = re.compile(r"(去|到|走到|走去|躲到|藏到|移动到|绕到|站到)([^,]{1,8}?)(?:的)?(左边|左侧|右边|右侧)"
+                           r"(?=$|,|然后|再|看|检查|观察|去)")
 BEHIND_THING = re.compile(r"(?:去|到|走到|走去|躲到|藏到|移动到|绕到)([^,]{1,8}?)的(后面|后边|背后)(?=$|,|然后|再|看|检查|观察|去)")
 # 朝哪边走, 往哪边转, 往哪里走: the way asked back (a thing or a place named 哪边 was gone to)
 WHICH_WAY = re.compile(r"(?:朝|往|向)(?:哪一边|哪边|哪个方向|哪个方位|哪里|哪儿)(?:去)?(?=走|转|移|挪|看|去|前进|后退)"
@@ -514,6 +518,14 @@ PER_SECOND_WALK = re.compile(r"(?<![米分厘毫\d.])每秒(?:钟)?(走|前进|�
 
 # 换回原来的步态, 恢复默认步态: the gait the robot walks in by default (回 was a walk back)
 GAIT_BACK = re.compile(r"(?:换回|恢复|回到|改回|切回|调回|变回)(?:到|成|为)?(?:原来|默认|正常|平常|之前|以前|最初|初始)(?:的)?(?:步态|走法)")
+
+
+def _go_past(m: re.Match) -> str:
+    """GO_PAST: to the thing's far side, by the side said first (从左边绕过防爆罐)."""
+    thing, side = m.group(2), m.group("side")
+    by = f"走到{thing}旁边的{side[0]}边," if side and side[0] in "左右" else ""
+    rest = m.string[m.end():m.end() + 1]
+    return f"{by}走到{thing}后面" + ("," if rest not in ("", ",") else "")
 
 
 def _robot_default(key: str):
@@ -614,8 +626,8 @@ def normalise(text: str) -> str:
     t = WHICH_WAY.sub("", t)
     t = PATROL_CORRIDOR.sub(lambda m: "走到{0}近头,观察,然后走到{0}远头,观察".format(m.group(1) or m.group(2)), t)
     t = CORRIDOR_MIDDLE.sub(r"\1\2半程", OTHER_END.sub(r"\1远头", t))
-    t = BEHIND_THING.sub(r"走到\1\2", GO_PAST.sub(lambda m: f"走到{m.group(1)}后面" + (
-        "," if t[m.end():m.end() + 1] not in ("", ",") else ""), t))
+    t = BEHIND_THING.sub(r"走到\1\2", GO_PAST.sub(_go_past, t))
+    t = SIDE_OF_THING.sub(lambda m: f"{m.group(1)}{m.group(2)}旁边的{m.group(3)[0]}边", t)
     t = CLOSELY.sub("", RETREAT_FAST.sub("快速撤退", WALK_AND_LOOK.sub("向前走,观察", t)))
     t = TURN_BOTH_WAYS.sub("左转一点,然后右转一点", LOOK_BOTH_WAYS.sub("环顾四周", NEXT_STEP.sub("接下来", t)))
     t = WALK_BACK.sub(r"\1", WAY_THEN_AGAIN.sub(r"\2\1", HAND_SIDE.sub(r"\1\2边", t)))

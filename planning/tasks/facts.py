@@ -584,27 +584,32 @@ def away_from_things(actions: list[dict[str, Any]], origin: list[int], wv: Any) 
 
 
 BEHIND = "后面"      # 走到桌子后面, 躲到箱子后面, 绕过防爆罐: the point place of a thing's far side
+SIDE_WORDS = {"backward": BEHIND, "left": "左边", "right": "右边"}   # ... and of its sides (走到箱子旁边的左边)
 
 
 def behind_things(actions: list[dict[str, Any]], wv: Any) -> tuple[list[dict[str, Any]], dict[str, dict[str, Any]]]:
     """走到桌子后面, 躲到箱子后面, 绕过防爆罐 (a Move up to a thing, backward: the language stage's
-    reading of the thing's 后面): a Move to the point place NAME后面, the thing's far side as the
-    robot comes up to it, which the realiser finds when its turn comes (realise.behind_route), and
-    the pose track follows (marked ``behind``, the target said). A Move
-    backward up to a thing the world has nowhere stays as it is (the thing is not found). Returns
-    the actions and, by place name, the target said."""
+    reading of the thing's 后面), and 走到箱子左边 (beside it, on the left: 走到箱子旁边的左边; 从左边
+    绕过防爆罐 goes there first): a Move to the point place NAME后面 (NAME左边, NAME右边), that side of
+    the thing as the robot comes up to it, which the realiser finds when its turn comes
+    (realise.behind_route), and the pose track follows (marked ``behind``: the target said, and
+    ``side``). A Move up to a thing the world has nowhere stays as it is (it is not found); 向左走到
+    箱子 (up to it, leftward) stays an approach. Returns the actions and, by place name, the target
+    said and its side."""
     if wv is None:
         return actions, {}
     out: list[dict[str, Any]] = []
     behinds: dict[str, dict[str, Any]] = {}
     for a in actions:
         tgt = a.get("target") or {}
-        if a["verb"] == "Move" and a.get("direction") == "backward" and tgt.get("kind") == "object" \
-                and tgt.get("relation") in ("to", "beside") and not a.get("distance") \
+        side = a.get("direction")
+        if a["verb"] == "Move" and tgt.get("kind") == "object" and not a.get("distance") \
+                and (side == "backward" and tgt.get("relation") in ("to", "beside")
+                     or side in ("left", "right") and tgt.get("relation") == "beside") \
                 and any(names_thing(tgt["name"], o) for o in wv.objects()):
-            name = f"{tgt['name']}{BEHIND}"
-            behinds[name] = tgt
-            a = {**a, "direction": None, "behind": tgt,
+            name = f"{tgt['name']}{SIDE_WORDS[side]}"
+            behinds[name] = {**tgt, "side": side}
+            a = {**a, "direction": None, "behind": behinds[name],
                  "target": {**tgt, "name": name, "kind": "indoor", "relation": "to", "in": []}}
         out.append(a)
     return out, behinds

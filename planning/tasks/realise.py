@@ -26,6 +26,8 @@ SHORT_LEG_M = 0.5    # a route's last leg shorter than this is walked before the
 LEAVE_SPOT_M = 10.0  # leaving an outdoor spot: this far along a road (a spot is the 5 m around it)
 SPREAD_M = 0.6       # a thing carried to a place is set down this far from one set down there before
 BEHIND_CLEAR_M = 0.2  # a thing's far side (走到桌子后面): the robot's centre this much beyond its radius off it
+NEAR_AHEAD_DEG = 120.0   # a thing near the robot within this of its heading is one it is going past
+SIDE_DEG = {"backward": 0.0, "left": 90.0, "right": -90.0}   # a thing's side, off the way up to it
 BEHIND_VIEW_M = 2.0   # ... beyond it as seen from this far back along the way up to it
 ONWARD_FREE_M = 1.0   # ... facing on the way it went there when this much is free ahead, else away from it
 
@@ -111,8 +113,9 @@ def behind_route(wv: Any, tgt: dict[str, Any], place: str, pose: Pose, held: Opt
     robot turns to there (绕过防爆罐然后前进两米 goes on the way it was going).
 
     The point is BEHIND_CLEAR_M beyond the robot's radius off the thing's footprint, on the line
-    through its centre from BEHIND_VIEW_M back along the way up to it (or from where the robot
-    stands, when near), turned up to 75° either way where that point is blocked. A thing that is
+    through its centre from BEHIND_VIEW_M back along the way up to it (when near, back along the
+    way the robot faces if the thing is ahead or beside, else from where it stands), turned up to 75° either way where that point is blocked; for a side
+    (``tgt["side"]``: left, right), square to that line on that side, turned up to 45°. A thing that is
     not furniture is on no map: it is gone round by its side, never nearer than the robot's
     radius. A last leg shorter than SHORT_LEG_M (the snap onto the point) is not walked. The
     thing is the nearest of that name that the clamp does not hold, on the robot's floor before
@@ -135,10 +138,18 @@ def behind_route(wv: Any, tgt: dict[str, Any], place: str, pose: Pose, held: Opt
         raise PlanningError("no_route", f"no route to {place}: {tgt['name']} is on no floor with a map",
                             source, zh=said + zh_reason("no_route", [place]))
     r = approach_route(wv, o, pose.x, pose.y, pose.floor)
-    vx, vy = _came_from(r.waypoints, o["floor"]) if r is not None else (pose.x, pose.y)
+    hc, hs = math.cos(math.radians(pose.yaw)), math.sin(math.radians(pose.yaw))
+    if r is not None:
+        vx, vy = _came_from(r.waypoints, o["floor"])
+    elif abs(norm_deg(math.degrees(math.atan2(o["y"] - pose.y, o["x"] - pose.x)) - pose.yaw)) <= NEAR_AHEAD_DEG:
+        # near, ahead or beside: as the way the robot is going comes up to it (从右侧绕过: beside it already)
+        vx, vy = pose.x - BEHIND_VIEW_M * hc, pose.y - BEHIND_VIEW_M * hs
+    else:
+        vx, vy = pose.x, pose.y
     if math.hypot(o["x"] - vx, o["y"] - vy) < 1e-3:
-        vx, vy = vx - math.cos(math.radians(pose.yaw)), vy - math.sin(math.radians(pose.yaw))
+        vx, vy = vx - hc, vy - hs
     base = math.atan2(o["y"] - vy, o["x"] - vx)
+    side = SIDE_DEG[tgt.get("side") or "backward"]
     hx, hy = (o.get("size") or [0.1, 0.1])[0] / 2, (o.get("size") or [0.1, 0.1])[1] / 2
     radius = wv.world.robot_radius_m
     clear = radius + BEHIND_CLEAR_M
@@ -155,8 +166,8 @@ def behind_route(wv: Any, tgt: dict[str, Any], place: str, pose: Pose, held: Opt
             return None
 
     here = (pose.x, pose.y, pose.floor)
-    for turn in (0, 15, -15, 30, -30, 45, -45, 60, -60, 75, -75):
-        ux, uy = math.cos(base + math.radians(turn)), math.sin(base + math.radians(turn))
+    for turn in (0, 15, -15, 30, -30, 45, -45, 60, -60, 75, -75)[:11 if not side else 7]:
+        ux, uy = math.cos(base + math.radians(side + turn)), math.sin(base + math.radians(side + turn))
         edge = min(hx / abs(ux) if abs(ux) > 1e-9 else math.inf, hy / abs(uy) if abs(uy) > 1e-9 else math.inf)
         bx, by = o["x"] + ux * (edge + clear), o["y"] + uy * (edge + clear)
         way = route(here, bx, by) if free(bx, by) else None
@@ -165,7 +176,7 @@ def behind_route(wv: Any, tgt: dict[str, Any], place: str, pose: Pose, held: Opt
         # on the way it was going where that is free (along a corridor), else away from the thing
         onward = math.degrees(base)
         if free_walk_m(floor, bx, by, onward) < ONWARD_FREE_M:
-            onward += turn
+            onward += side + turn
         if o.get("obstacle") or not _crosses(way, o, radius):
             return _unsnapped(way), onward
         for side in (1, -1):
@@ -176,8 +187,8 @@ def behind_route(wv: Any, tgt: dict[str, Any], place: str, pose: Pose, held: Opt
                 joined = RouteView(first.waypoints + then.waypoints[1:], first.length_m + then.length_m)
                 if not _crosses(joined, o, radius):
                     return _unsnapped(joined), onward
-    raise PlanningError("no_route", f"no route to {place}: no free spot beyond the {tgt['name']}", source,
-                        zh=said + f"{tgt['name']}后面没有能站的地方")
+    raise PlanningError("no_route", f"no route to {place}: no free spot on that side of the {tgt['name']}", source,
+                        zh=said + f"{place}没有能站的地方")
 
 
 def _came_from(waypoints, floor: int) -> tuple[float, float]:

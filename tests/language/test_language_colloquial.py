@@ -1145,3 +1145,16 @@ def test_a_walk_until_the_wall_is_as_far_as_the_way_is_free():
         (a,) = parse(text).actions
         assert (a.verb, a.direction, a.target.name) == ("Move", way, "墙边"), text
     assert [a.verb for a in parse("往前走直到碰到墙然后左转").actions] == ["Move", "Turn"]
+
+
+def test_a_things_side_and_going_past_it_by_a_side():
+    """走到箱子左边 is beside it, on its left (relation beside, left: planning finds the side); 向左走到
+    箱子 stays a walk leftward up to it; 从右侧绕过防爆罐 goes by its right side, then past it."""
+    (a,) = parse("走到箱子左边").actions
+    assert (a.target.name, a.target.relation, a.direction) == ("箱子", "beside", "left")
+    (a,) = parse("去防爆罐的右侧").actions
+    assert (a.target.relation, a.direction) == ("beside", "right")
+    (a,) = parse("向左走到箱子").actions
+    assert (a.target.relation, a.direction) == ("to", "left")
+    by, past = parse("从右侧绕过防爆罐").actions
+    assert (by.target.relation, by.direction, past.target.name, past.direction) == ("beside", "right", "防爆罐", "backward")

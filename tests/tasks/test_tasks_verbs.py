@@ -787,6 +787,19 @@ def test_behind_a_thing_is_its_far_side(world):
         end = a["waypoints"][-1]
         assert _nearest_m(a["waypoints"], thing) >= radius - 0.05, text
         assert _nearest_m([end, end], thing) < 1.0 and end[1] < thing["y"], text      # the door is north of it
+    # 从右侧绕过: by its right (the corridor's south side) first; its left is against the wall
+    got = actions(parse("从右侧绕过防爆罐然后前进两米").to_json(), corridor, world)
+    assert [g["type"] for g in got] == ["follow_path", "turn", "follow_path", "turn", "walk"]
+    by, past = got[0]["waypoints"][-1], got[2]["waypoints"][-1]
+    assert by[1] < can["y"] - can["size"][1] / 2 and past[0] > can["x"] + can["size"][0] / 2 + radius
+    with pytest.raises(PlanningError) as e:
+        plan(parse("从左边绕过防爆罐").to_json(), corridor, world)
+    assert e.value.reason == "no_route" and e.value.zh == "第1步（移动）：防爆罐左边没有能站的地方"
+    # 走到箱子左边 is beside it on the left as the robot comes up to it; 向左走到箱子 goes up to it
+    box = next(o for o in world.objects if o["name"] == "箱子")
+    left = actions(parse("走到箱子左边").to_json(), corridor, world)[0]["waypoints"][-1]
+    up = actions(parse("向左走到箱子").to_json(), corridor, world)[0]["waypoints"][-1]
+    assert left != up and _nearest_m([left, left], box) >= radius - 0.05
     # a spot is no place things are looked for in: the 危险品 after it is the nearest one
     got = actions(parse("绕过防爆罐然后拿起危险品").to_json(), corridor, world)
     assert got[2]["type"] == "follow_path" and got[2]["source"] == 1
