@@ -1108,6 +1108,13 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
                                        f"没有楼层，电梯只到 {'、'.join(map(str, floors))} 楼")
             a = {**a, "direction": None,
                  "target": {"name": f"{to}楼", "kind": "indoor", "relation": "to", "in": [], "dir": None}}
+        at_door = (a.get("object") or {}).get("at") or {}
+        if at_door.get("name") in ("门口", "门") and not wv.world.objects_named(at_door["name"]):
+            # 把a306门口的东西拿起来, 去a306把门口的东西拿起来: the door of the room said, or gone to
+            room = (at_door.get("in") or [None])[-1] or here
+            door = wv.world.place(wv.canonical(room) + ENTRANCE) if room else None
+            if door is not None:
+                a = {**a, "object": {**a["object"], "at": {**at_door, "name": door.name, "kind": "indoor", "in": []}}}
         tgt = a.get("target")
         if tgt and a["verb"] in PLACE_VISITS and tgt.get("kind") != "object":
             went = wv.world.place(wv.canonical(tgt["name"]))
@@ -1563,8 +1570,8 @@ def limbs_reaching(state: dict[str, Any], o: dict[str, Any]) -> list[str]:
 
 
 def _around(wv: Any, o: dict[str, Any]) -> list[str]:
-    """The places an object is in besides its own: its floor (五楼的电线, 去五楼剪断电线), and the
-    places that hold its room (新主楼)."""
+    """The places an object is in besides its own: its floor (五楼的电线, 去五楼剪断电线), the
+    places that hold its room (新主楼), and the doors it lies at (a306门口)."""
     out = []
     floor = o.get("floor")
     if floor is not None and floor != OUTDOOR and wv.world.place(f"{floor}楼") is not None:
@@ -1572,6 +1579,10 @@ def _around(wv: Any, o: dict[str, Any]) -> list[str]:
     room = wv.world.place(wv.canonical(o["place"])) if o.get("place") and not o.get("inside") else None
     if room is not None:
         out += [p for p in room.entry.in_ if wv.world.place(p) is not None]
+    if floor is not None and floor != OUTDOOR and not o.get("inside") and "x" in o:
+        # set down at a room's door (把包裹放到a306门口): it lies there, as well as in the corridor
+        out += [p for p in wv.places_at(o["x"], o["y"], floor)
+                if p != o.get("place") and wv.world.place(p).entry.category == "entrance"]
     return out
 
 

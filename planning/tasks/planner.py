@@ -89,7 +89,8 @@ def reason_error(source: int, reason: Symbol, actions: list[dict[str, Any]], wv:
     verb = actions[source]["verb"] if 0 <= source < len(actions) else "?"
     zh_args = args
     at = ((actions[source].get("object") or {}).get("at") or {}) if 0 <= source < len(actions) else {}
-    if code == "object_not_at" and len(args) > 1 and at.get("kind") == "object" and at.get("relation") in AT_THING_ZH:
+    if code == "object_not_at" and len(args) > 1 and at.get("kind") == "object" and at.get("relation") in AT_THING_ZH \
+            and (wv is None or wv.world.place(wv.canonical(args[1])) is None):
         # 把防爆罐旁边的东西拿起来: none beside the 防爆罐 (not none at it)
         zh_args = [args[0], args[1] + AT_THING_ZH[at["relation"]]]
     said = zh_reason(code, zh_args)

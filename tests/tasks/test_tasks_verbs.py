@@ -552,6 +552,27 @@ def test_places_joined_in_one_target_are_visited_in_turn(world):
     assert err.value.source == 1
 
 
+def test_a_thing_at_a_rooms_door(world):
+    """把a306门口的东西拿起来, 去a306把门口的东西拿起来: the door of the room said, or gone to (it was an
+    unknown place 门口, said whose already); none there says so; one set down there (telemetry
+    ``moved``) lies at the door as well as in the corridor, and is taken."""
+    from interaction.language import parse
+
+    for said in ("把a306门口的东西拿起来", "去a306把门口的东西拿起来"):
+        with pytest.raises(PlanningError) as e:
+            plan(parse(said).to_json(), None, world)
+        assert e.value.reason == "object_not_found" and "a306门口没有东西：" in e.value.zh, e.value.zh
+    door = world.place("a306门口").location_on(3)
+    st = {"pose": {"x": 30.0, "y": 8.0, "z": 0, "yaw": 0.0}, "floor": 3,
+          "moved": [{"name": "可疑包裹", "from": {"x": 20.0, "y": 13.5, "floor": 3},
+                     "to": {"x": door.x, "y": door.y - 0.3, "floor": 3}}]}
+    for said in ("把a306门口的包裹拿起来", "去a306把门口的包裹拿起来"):
+        got = actions(parse(said).to_json(), st, world)
+        assert ("tool", "close") in [(a["type"], a.get("op")) for a in got], said
+        end = [a for a in got if a["type"] == "follow_path"][-1]["waypoints"][-1]
+        assert math.hypot(end[0] - door.x, end[1] - (door.y - 0.3)) < 1.0, said
+
+
 def test_the_end_of_the_corridor_is_the_one_ahead(world):
     """走廊尽头, 沿着走廊走到尽头 (尽头 in the corridor the robot is in): the end ahead of the robot;
     去走廊西头 (the corridor, west): its west end, whichever way the robot faces."""
