@@ -88,6 +88,7 @@ class Scene:
     seen: dict[int, "SideView"] = field(default_factory=dict)      # side_views, by action
     aways: dict[int, dict[str, Any]] = field(default_factory=dict)  # away_from_things, by action
     behinds: dict[str, dict[str, Any]] = field(default_factory=dict)  # behind_things, by place name
+    looks: set[int] = field(default_factory=set)     # looks for a thing that face it first, by action
 
     @property
     def floor(self) -> Optional[int]:

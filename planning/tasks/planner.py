@@ -193,6 +193,9 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
         raise PlanningError("no_plan", f"no plan of at most {MAX_STEPS} actions reaches every goal",
                             zh=zh_reason("no_plan", [MAX_STEPS]))
     scene.aways = {i: a["away_from"] for i, a in enumerate(actions) if a.get("away_from")}
+    # 检查a308的爆炸物: a look for a thing, no side or tool said, faces the one in sight first
+    scene.looks = {i for i, a in enumerate(actions) if a["verb"] == "Observe" and a.get("object")
+                   and not a.get("direction") and not a["object"].get("dir") and a.get("use") in (None, "camera")}
     realiser = Realiser(scene)
     for _, prim, source in sol.acts:
         if prim.name == "refuse":

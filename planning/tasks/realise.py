@@ -26,6 +26,8 @@ SHORT_LEG_M = 0.5    # a route's last leg shorter than this is walked before the
 LEAVE_SPOT_M = 10.0  # leaving an outdoor spot: this far along a road (a spot is the 5 m around it)
 SPREAD_M = 0.6       # a thing carried to a place is set down this far from one set down there before
 BEHIND_CLEAR_M = 0.2  # a thing's far side (走到桌子后面): the robot's centre this much beyond its radius off it
+LOOK_RANGE_M = 8.0        # a thing this near, in sight, is turned to before a look for it (the camera's range)
+LOOK_HALF_FOV_DEG = 25.0   # ... when it is farther off the heading than this (the camera sees ±37°)
 NEAR_AHEAD_DEG = 120.0   # a thing near the robot within this of its heading is one it is going past
 SIDE_DEG = {"backward": 0.0, "left": 90.0, "right": -90.0}   # a thing's side, off the way up to it
 BEHIND_VIEW_M = 2.0   # ... beyond it as seen from this far back along the way up to it
@@ -226,6 +228,22 @@ def _crosses(route, o: dict[str, Any], r: float) -> bool:
     return False
 
 
+def _in_sight(floor: Any, x: float, y: float, o: dict[str, Any]) -> bool:
+    """Whether nothing on the floor's map (walls, furniture) stands between (x, y) and the
+    nearest point of a thing's footprint (its own cells, and the robot's, are no hindrance)."""
+    qx, qy = footprint_point(o, x, y)
+    d = math.hypot(qx - x, qy - y)
+    n = int(d / (floor.resolution_m / 2))
+    for k in range(1, n):
+        px, py = x + (qx - x) * k / n, y + (qy - y) * k / n
+        if math.hypot(px - x, py - y) < 0.3 or math.hypot(px - qx, py - qy) < 0.1:
+            continue
+        row, col = floor.to_cell(px, py)
+        if floor.in_bounds(row, col) and floor.grid[row, col]:
+            return False
+    return True
+
+
 def _in_workspace(limb: str, x: float, y: float, z: float) -> tuple[float, float, float]:
     """A limb target kept inside the limb's workspace (robot.json: reach.workspace_m, reach.z_m)."""
     r = robot_data()["reach"]
@@ -255,10 +273,34 @@ class Realiser:
         # the clamp let it go (the one held at the start has no place of its own till then)
         self.reached: dict[str, str] = {}
         self.held: Optional[str] = "held" if "held" in scene.objects else None
+        self.gait: str = st.get("gait") or robot_data()["preferred_gait"]
 
     # -- emitting ------------------------------------------------------------------------
     def emit(self, kind: str, params: dict[str, Any], source: int, est: Optional[float] = None) -> None:
         self.out.append((kind, params, source, estimate_s(kind, params) if est is None else est))
+        if params.get("gait"):
+            self.gait = params["gait"]      # the gait the robot walks in from here on
+
+    def face_to_look(self, what: str, source: int) -> None:
+        """Before a look for a thing (检查a308的爆炸物, 看看电线): turn to face the nearest one the
+        world has in sight (on this floor, within the camera's range, nothing on the map between)
+        when it lies outside the camera's view; none in sight, the look is as the robot stands."""
+        wv, p = self.scene.world, self.pose
+        floor = wv.world.floors.get(p.floor) if p.floor is not None else None
+        if floor is None:
+            return
+        held = self.scene.objects.get(self.held, {}).get("name") if self.held else None
+        seen = []
+        for o in wv.objects():
+            if o.get("floor") != p.floor or o.get("inside") or o["name"] == held or not names_thing(what, o):
+                continue
+            d, b = self._bearing(o["x"], o["y"])
+            if d <= LOOK_RANGE_M and _in_sight(floor, p.x, p.y, o):
+                seen.append((d, b))
+        if seen:
+            _, b = min(seen)
+            if abs(b) > LOOK_HALF_FOV_DEG:
+                self.turn(b, self.gait, source)
 
     def walk(self, heading: float, dist_m: float, speed: int, gait: str, source: int) -> None:
         self.emit("walk", {"heading_deg": round(heading, 1), "distance_m": round(dist_m, 3),
@@ -503,6 +545,8 @@ class Realiser:
             self.emit("wait", {"duration_s": args[0].number / 1000}, source)
         elif name == "observe":
             what = _str(args[0])
+            if what and index in self.scene.looks and self.scene.world is not None:
+                self.face_to_look(what, source)
             self.emit("observe", {"object": what or None}, source)
         elif name == "stop":
             self.emit("stop", {}, source)

@@ -552,6 +552,27 @@ def test_places_joined_in_one_target_are_visited_in_turn(world):
     assert err.value.source == 1
 
 
+def test_a_look_for_a_thing_faces_the_one_in_sight(world):
+    """检查a308的爆炸物 goes in and turns to face the 爆炸物 before looking (the camera sees ±37°; it
+    looked the way the route ended); one behind a wall, or beyond the camera's 8 m, is not turned
+    to, nor is one when a side is said (看看左边有没有爆炸物 looks left)."""
+    from interaction.language import parse
+
+    bomb = next(o for o in world.objects if o["name"] == "爆炸物")
+    got = actions(parse("检查a308的爆炸物").to_json(), None, world)
+    assert [a["type"] for a in got] == ["follow_path", "turn", "observe"]
+    *_, (_, x, y, yaw) = _poses(got)
+    bearing = math.degrees(math.atan2(bomb["y"] - y, bomb["x"] - x))
+    assert abs((bearing - yaw + 180) % 360 - 180) < 5.0
+    in_room = {"pose": {"x": 27.5, "y": 3.5, "z": 0, "yaw": 90.0}, "floor": 3}
+    turn, look = actions(parse("看看有没有爆炸物").to_json(), in_room, world)
+    assert turn["type"] == "turn" and look == {**look, "type": "observe", "object": "爆炸物"}
+    corridor = {"pose": {"x": 27.0, "y": 8.0, "z": 0, "yaw": 0.0}, "floor": 3}     # a308's wall between
+    assert [a["type"] for a in actions(parse("看看有没有爆炸物").to_json(), corridor, world)] == ["observe"]
+    left = actions(parse("看看左边有没有爆炸物").to_json(), in_room, world)
+    assert [(a["type"], a.get("angle_deg")) for a in left][0] == ("turn", 90)
+
+
 def test_a_thing_at_a_rooms_door(world):
     """把a306门口的东西拿起来, 去a306把门口的东西拿起来: the door of the room said, or gone to (it was an
     unknown place 门口, said whose already); none there says so; one set down there (telemetry
@@ -743,7 +764,8 @@ def test_leaving_a_thing_walks_away_from_it(world):
     assert (turn["angle_deg"], walk["type"]) == (90, "walk")
     assert walk["heading_deg"] == pytest.approx(away - 90.0, abs=0.2)
     got = actions(parse("去a509然后看看火焰然后远离火焰").to_json(), None, world)
-    assert [g["type"] for g in got] == ["follow_path", "observe", "walk"] and got[-1]["source"] == 2
+    # (the look turns to face the fire first: a look for a thing faces the one in sight)
+    assert [g["type"] for g in got] == ["follow_path", "turn", "observe", "walk"] and got[-1]["source"] == 2
     end = got[0]["waypoints"][-1]           # in a509, nearer the fire than 2 m: away until 2 m (1 m at least)
     d = math.hypot(end[0] - fire["x"], end[1] - fire["y"])
     assert d < 2.0 and got[-1]["distance_m"] == pytest.approx(max(1.0, 2.0 - d), abs=0.01)
