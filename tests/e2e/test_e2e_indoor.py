@@ -344,3 +344,20 @@ def test_going_past_a_thing_ends_on_its_far_side(indoor):
     assert ahead < 0, (p, back, can)
     gap = max(abs(p["x"] - can["x"]) - can["size"][0] / 2, abs(p["y"] - can["y"]) - can["size"][1] / 2)
     assert gap > 0.2, (p, can)
+
+
+def test_a_look_for_a_thing_in_a_room_sees_it(indoor):
+    """检查a308的爆炸物: the robot goes into a308, turns to the 爆炸物 the world has there and looks;
+    the agent's camera finds it (the look faced the way the route ended, and could miss it)."""
+    host = indoor
+    if host.request("GET", "/api/robots/indoor-1")[1].get("holding"):
+        # the test above ends holding the parcel, which the camera would see and little else
+        status, rec = host.request("POST", "/api/commands", {"text": "放下可疑包裹", "robot": "indoor-1"})
+        assert status == 201 and host.wait_status(rec["id"], timeout=120)["status"] == "done"
+    status, rec = host.request("POST", "/api/commands", {"text": "检查a308的爆炸物", "robot": "indoor-1"})
+    # (the turn to it comes when the route ends facing more than 25° off it: tests/tasks)
+    assert status == 201 and [a["type"] for a in rec["plan"]["actions"]][-1] == "observe", rec["plan"]
+    final = host.wait_status(rec["id"], timeout=300)
+    assert final["status"] == "done", (final["reason"], host.request("GET", "/api/robots/indoor-1")[1]["pose"])
+    look = next(a for a in final["actions"] if a["type"] == "observe")
+    assert look["result"]["found"] and any(d["object"] == "爆炸物" for d in look["result"]["matches"]), look
