@@ -693,8 +693,8 @@ async def answer_route(robot_id: str, command: Command, *, source: str = "text",
 def thing_whereabouts(name: str, plan: dict, state: dict | None) -> str | None:
     """危险品：最近的在 a306（3楼）；另有 a506（5楼）。: where the thing a route question's plan goes
     up to lies (the world's one nearest the plan's end, where the robot has set things down too:
-    telemetry ``moved``), and the places of the others the word names; None when the plan ends
-    near none (it goes nowhere: the robot is at it)."""
+    telemetry ``moved``; where the robot stands when the plan has no route), and the places of
+    the others the word names; None when the world has no such thing."""
     from planning.tasks.facts import names_thing
     from planning.tasks.worldview import default_world, view_of
 

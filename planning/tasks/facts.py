@@ -1486,7 +1486,7 @@ class PoseTrack:
 
 
     def _behind(self, tgt: dict[str, Any], place: str) -> None:
-        """To a thing's far side, as the realiser goes (realise.behind_route)."""
+        """To a thing's far side (or the side said), as the realiser goes (realise.behind_route)."""
         from .realise import Pose, behind_route
 
         try:
