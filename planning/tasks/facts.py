@@ -888,18 +888,22 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
                 best = (d, wp)
         return best[1] if best else None
 
-    def end_ahead(corridor: Optional[str], at: SideView):
-        """The end of ``corridor`` (None: the one the robot is in) that lies ahead of the robot."""
+    def corridor_ends(corridor: Optional[str], at: SideView) -> list:
+        """The ends of ``corridor`` (None: the one the robot is in) on the robot's floor, with
+        their locations there."""
         if corridor is None:
             corridor = next((p for p in wv.places_at(at.x, at.y, at.floor)
                              if wv.world.place(p).entry.category == "corridor"), None)
         wp = wv.world.place(wv.canonical(corridor)) if corridor else None
         if wp is None:
-            return None
-        yaw = math.radians(at.yaw)
+            return []
         ends = [(e, e.location_on(at.floor)) for e in (wv.world.place(wp.name + w) for w in END_WORDS)
                 if e is not None]
-        ends = [(e, loc) for e, loc in ends if loc is not None]
+        return [(e, loc) for e, loc in ends if loc is not None]
+
+    def end_ahead(corridor: Optional[str], at: SideView):
+        """The end of ``corridor`` (None: the one the robot is in) that lies ahead of the robot."""
+        ends, yaw = corridor_ends(corridor, at), math.radians(at.yaw)
         if not ends:
             return None
         return max(ends, key=lambda el: (el[1].x - at.x) * math.cos(yaw) + (el[1].y - at.y) * math.sin(yaw))[0]
@@ -907,17 +911,10 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
     def end_by_distance(corridor: Optional[str], at: SideView, far: bool):
         """The end of ``corridor`` (None: the one the robot is in) nearest the robot, or with
         ``far`` the farthest (走廊远头: the other end)."""
-        if corridor is None:
-            corridor = next((p for p in wv.places_at(at.x, at.y, at.floor)
-                             if wv.world.place(p).entry.category == "corridor"), None)
-        wp = wv.world.place(wv.canonical(corridor)) if corridor else None
-        ends = [(e, e.location_on(at.floor)) for e in (wv.world.place(wp.name + w) for w in END_WORDS)
-                if e is not None] if wp is not None else []
-        ends = [(e, loc) for e, loc in ends if loc is not None]
+        ends = corridor_ends(corridor, at)
         if not ends:
             return None
-        pick = max if far else min
-        return pick(ends, key=lambda el: math.hypot(el[1].x - at.x, el[1].y - at.y))[0]
+        return (max if far else min)(ends, key=lambda el: math.hypot(el[1].x - at.x, el[1].y - at.y))[0]
 
     def room_beside(word: str, room: Optional[str], at: SideView, side: Optional[str] = None,
                     nth: int = 1) -> Optional[str]:
