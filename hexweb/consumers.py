@@ -122,7 +122,7 @@ class RobotConsumer(AsyncWebsocketConsumer):
         await self._send({"type": "welcome", "robot": self.robot_id, "protocol": link.PROTOCOL_VERSION,
                           "heartbeat_s": settings.HEX_HEARTBEAT_S})
         if resend:
-            await self._send_reliable({"type": "plan", "plan": {"id": "resend", "immediate": False,
+            await self._send_reliable({"type": "plan", "plan": {"id": link.RESEND_PLAN, "immediate": False,
                                                                "actions": resend}, "preempt": False})
         self._tasks.append(asyncio.create_task(self._heartbeat()))
         await dispatch.broadcast({"type": "link", "robot": self.robot_id, "connected": True})

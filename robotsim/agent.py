@@ -33,10 +33,9 @@ from . import link
 
 log = logging.getLogger("robotsim.agent")
 
-# Closes after which retrying cannot help; a replaced agent must not fight its successor.
 LOOKS = ("observe",)     # actions whose failure (nothing in view) is no failure of their plan
 PLAN_OF_KEPT = 5000      # the plans of this many actions are kept (an action's plan: the rest of it)
-RESEND_PLAN = "resend"   # the id of the plan a host resends undone actions in after a reconnect
+# Closes after which retrying cannot help; a replaced agent must not fight its successor.
 FATAL_CLOSE = {link.CLOSE_BAD_TOKEN: "bad token", link.CLOSE_UNKNOWN_ROBOT: "unknown robot",
                link.CLOSE_REPLACED: "another agent connected as this robot"}
 
@@ -221,7 +220,7 @@ class Agent:
             for a in actions:
                 if a.get("ephemeral") or not isinstance(a["id"], str):
                     continue
-                if plan_id == RESEND_PLAN:
+                if plan_id == link.RESEND_PLAN:
                     self.plan_of.setdefault(a["id"], a["id"].rsplit("-", 1)[0])
                 else:
                     self.plan_of[a["id"]] = plan_id

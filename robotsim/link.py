@@ -33,6 +33,8 @@ MAX_MESSAGE_BYTES = 4 * 1024 * 1024
 
 REPORT_STATUSES = ("running", "done", "failed", "stopped", "cancelled")
 FINAL_STATUSES = ("done", "failed", "stopped", "cancelled")
+# the plan id the host resends the actions a lost link left undone in (each keeps its own plan)
+RESEND_PLAN = "resend"
 
 
 class LinkError(Exception):
