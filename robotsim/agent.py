@@ -33,8 +33,8 @@ from . import link
 
 log = logging.getLogger("robotsim.agent")
 
-LOOKS = ("observe",)     # actions whose failure (nothing in view) is no failure of their plan
 PLAN_OF_KEPT = 5000      # the plans of this many actions are kept (an action's plan: the rest of it)
+UNSUCCEEDED_KEPT = 1000  # the actions that did not succeed, kept for the plans planned to follow them
 # Closes after which retrying cannot help; a replaced agent must not fight its successor.
 FATAL_CLOSE = {link.CLOSE_BAD_TOKEN: "bad token", link.CLOSE_UNKNOWN_ROBOT: "unknown robot",
                link.CLOSE_REPLACED: "another agent connected as this robot"}
@@ -139,7 +139,11 @@ class Agent:
         self.state_file = state_file
         self.queue = ActionQueue()
         self.plan_of: dict[str, str] = {}       # action id -> the id of the plan it came in
-        self._plan_lock = threading.Lock()      # plan_of: the network loop writes, the executor reads
+        self.plan_after: dict[str, str] = {}    # plan id -> the action the host planned it to follow
+        # actions that did not succeed (failed other than a look, stopped, cancelled): a plan that was
+        # to follow one of them is not run (link.REPLAN)
+        self.unsucceeded: collections.OrderedDict[str, None] = collections.OrderedDict()
+        self._plan_lock = threading.Lock()      # the three: the network loop writes, the executor reads
         self.running: dict | None = None
         self.cancel = threading.Event()
         self.cancel_reason: str | None = None
@@ -185,6 +189,8 @@ class Agent:
             if action is None:
                 self.robot.idle(0.02)
                 continue
+            if self._follows_what_did_not_succeed(action):
+                continue
             self.running = action
             self.cancel.clear()
             self.cancel_reason = None
@@ -205,15 +211,19 @@ class Agent:
                 reason = getattr(exc, "reason", None) or str(exc) or type(exc).__name__
                 status, result = "failed", {"status": "failed", "reason": reason}
                 log.warning("action %s %s failed: %s", aid, action.get("type"), reason)
+            failed = status == "failed" and action.get("type") not in link.LOOKS
+            if failed or status in ("stopped", "cancelled"):
+                self._did_not_succeed([aid])
             self.running = None
             report(aid, status, 1.0 if status == "done" else None, result)
-            if status == "failed" and action.get("type") not in LOOKS:
+            if failed:
                 self._rest_of_plan_cancelled(aid, result.get("reason"))
 
-    def _remember_plan(self, plan_id, actions) -> None:
-        """Which plan each action came in. The host resends what a lost link left undone as one
-        plan of its own (``resend``): an action the agent knows keeps its plan, and one it does
-        not is of the plan its id names (the host's ids are ``<plan>-<n>``)."""
+    def _remember_plan(self, plan_id, actions, after=None, afters=None) -> None:
+        """Which plan each action came in, and which action the plan was planned to follow
+        (``after``; for a resent plan, ``afters`` by plan). The host resends what a lost link left
+        undone as one plan of its own (``resend``): an action the agent knows keeps its plan, and
+        one it does not is of the plan its id names (the host's ids are ``<plan>-<n>``)."""
         if not isinstance(plan_id, str):
             return
         with self._plan_lock:
@@ -224,8 +234,43 @@ class Agent:
                     self.plan_of.setdefault(a["id"], a["id"].rsplit("-", 1)[0])
                 else:
                     self.plan_of[a["id"]] = plan_id
+            if plan_id == link.RESEND_PLAN:
+                pairs = afters.items() if isinstance(afters, dict) else ()
+            else:
+                pairs = [(plan_id, after)]
+            for p, a in pairs:
+                if isinstance(p, str) and isinstance(a, str):
+                    self.plan_after.setdefault(p, a)
             while len(self.plan_of) > PLAN_OF_KEPT:
                 self.plan_of.pop(next(iter(self.plan_of)))
+            while len(self.plan_after) > PLAN_OF_KEPT:
+                self.plan_after.pop(next(iter(self.plan_after)))
+
+    def _did_not_succeed(self, ids) -> None:
+        with self._plan_lock:
+            for a in ids:
+                self.unsucceeded[a] = None
+            while len(self.unsucceeded) > UNSUCCEEDED_KEPT:
+                self.unsucceeded.popitem(last=False)
+
+    def _follows_what_did_not_succeed(self, action: dict) -> bool:
+        """A plan the host planned to follow an action that did not succeed was planned from where
+        that action would have left the robot (a route from a door it never reached): none of it is
+        run. Its actions are reported cancelled with ``link.REPLAN``, and the host plans the command
+        again from where the robot is. Its actions then did not succeed either: a plan planned to
+        follow it goes the same way."""
+        with self._plan_lock:
+            plan = self.plan_of.get(action["id"])
+            after = self.plan_after.get(plan) if plan is not None else None
+            if after is None or after not in self.unsucceeded:
+                return False
+            rest = {a for a, p in self.plan_of.items() if p == plan}
+        dropped = [action] + self.queue.drop(rest - {action["id"]})
+        self._did_not_succeed([a["id"] for a in dropped])
+        log.info("plan %s was to follow %s, which did not succeed: not run", plan, after)
+        for a in dropped:
+            self._report_threadsafe(a["id"], "cancelled", None, {"status": "cancelled", "reason": link.REPLAN})
+        return True
 
     def _rest_of_plan_cancelled(self, aid: str, reason) -> None:
         """After an action of a plan failed, the rest of that plan is not run: it was planned from
@@ -238,7 +283,9 @@ class Agent:
         if not rest:
             return
         why = f"an earlier step failed: {reason}" if reason else "an earlier step failed"
-        for a in self.queue.drop(rest):
+        dropped = self.queue.drop(rest)
+        self._did_not_succeed([a["id"] for a in dropped])
+        for a in dropped:
             self._report_threadsafe(a["id"], "cancelled", None, {"status": "cancelled", "reason": why})
 
     def _report_threadsafe(self, aid, status, progress, result, reliable=True):
@@ -369,7 +416,7 @@ class Agent:
             plan = body.get("plan") or {}
             actions = [a for a in plan.get("actions") or [] if isinstance(a, dict) and "id" in a and "type" in a]
             self._send({"type": "ack", "ack": body.get("seq"), "actions": [a["id"] for a in actions]})
-            self._remember_plan(plan.get("id"), actions)
+            self._remember_plan(plan.get("id"), actions, plan.get("after"), plan.get("afters"))
             if body.get("preempt") or any(a["type"] == "stop" for a in actions):
                 self._preempt("pre-empted by an immediate command")
             self._enqueue(actions)
@@ -391,7 +438,9 @@ class Agent:
                 self.queue.put(a)
 
     def _preempt(self, reason):
-        for a in self.queue.drain():
+        drained = self.queue.drain()
+        self._did_not_succeed([a["id"] for a in drained])
+        for a in drained:
             self._report(a["id"], "cancelled", None, {"status": "cancelled", "reason": reason})
         if self.running is not None:
             self.cancel_reason = reason
@@ -441,6 +490,9 @@ def main(argv=None):
     p.add_argument("--no-render", action="store_true", help="no offscreen rendering (no camera)")
     p.add_argument("--world", default=None,
                    help="the simulated world: flat, indoor, floorN or outdoor (default: the default world)")
+    p.add_argument("--debris", action="append", default=[], metavar="X,Y[,W,D[,FLOOR]]",
+                   help="rubble the host's map does not show: a box W × D m (default 1 × 1) centred on "
+                        "X,Y (map frame) on floor FLOOR (default: the start floor); may be repeated")
     p.add_argument("--state", type=Path, help="file that remembers finished actions across restarts")
     p.add_argument("--log-level", default="INFO")
     args = p.parse_args(argv)
@@ -455,8 +507,10 @@ def main(argv=None):
             raise ValueError(f"realtime factor must be a number ≥ 0, got {args.realtime_factor!r}")
         if not isinstance(logging.getLevelName(args.log_level.upper()), int):
             raise ValueError(f"unknown log level {args.log_level!r}; use DEBUG, INFO, WARNING or ERROR")
+        from .model import Debris
         from .world import load_world
         scene = load_world(args.world)
+        debris = tuple(Debris.parse(d) for d in args.debris)
     except ValueError as exc:
         p.error(str(exc))
     logging.basicConfig(level=args.log_level.upper(), format="%(asctime)s %(levelname)s %(name)s: %(message)s")
@@ -465,7 +519,7 @@ def main(argv=None):
     from .executor import Robot
 
     robot = Robot(scene, render=not args.no_render and args.camera_hz > 0,
-                  realtime_factor=args.realtime_factor)
+                  realtime_factor=args.realtime_factor, debris=debris)
     agent = Agent(args.host, args.robot, args.token, robot, watchdog_s=args.watchdog,
                   telemetry_hz=args.telemetry_hz, camera_hz=0 if args.no_render else args.camera_hz,
                   state_file=args.state)

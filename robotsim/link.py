@@ -13,6 +13,13 @@ Agent → host: ``hello`` {robot, token, last_done, held, boot}, ``ack`` {ack, a
 another ``boot`` than the last one is a new agent: the actions an earlier one acknowledged and
 had not finished are cancelled, not sent again (they were planned for a robot as it stood then);
 those never acknowledged are still delivered.
+
+A plan the host planned to run after actions still to run (from where they would leave the robot)
+names the last of them, ``after``. When that action does not succeed (it failed, other than a look
+that saw nothing, or was stopped or cancelled), the plan no longer fits the robot: the agent runs
+none of it and reports each of its actions ``cancelled`` with the reason ``REPLAN``, and the host
+plans the command again from where the robot is. A resent plan carries each plan's ``after`` in
+``afters`` {plan id: action id}.
 """
 from __future__ import annotations
 
@@ -35,6 +42,10 @@ REPORT_STATUSES = ("running", "done", "failed", "stopped", "cancelled")
 FINAL_STATUSES = ("done", "failed", "stopped", "cancelled")
 # the plan id the host resends the actions a lost link left undone in (each keeps its own plan)
 RESEND_PLAN = "resend"
+# actions whose failure (nothing in view) is no failure of their plan, nor of a plan after it
+LOOKS = ("observe",)
+# why the agent cancels a plan whose ``after`` did not succeed (the host re-plans it)
+REPLAN = "planned to follow an action that did not succeed"
 
 
 class LinkError(Exception):

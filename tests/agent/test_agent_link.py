@@ -247,3 +247,49 @@ def test_a_failed_step_cancels_the_rest_of_its_plan_but_not_the_next_plan(sim):
         assert final[aid]["status"] == "cancelled" and final[aid]["result"]["reason"].startswith("an earlier step failed"), aid
     assert final["p2-1"]["status"] == "failed" and final["p2-2"]["status"] == "done"     # nothing in view: the plan goes on
     assert final["p9-1"]["status"] == "done"
+
+
+def test_a_plan_planned_to_follow_a_step_that_did_not_succeed_is_not_run(sim):
+    """The host plans a command sent while others are still to run from where they would leave the
+    robot, and names the last of them (``after``). When that step failed, or was cancelled because
+    one before it failed, the plan is not run: each of its actions is reported cancelled with
+    link.REPLAN (the host plans it again), and a plan planned to follow that one goes the same way.
+    A plan after a look that saw nothing runs, as does one after a step that was done, and one
+    resent after a reconnect keeps the step it was to follow."""
+    def plan(seq, pid, after, *actions):
+        return link.Envelope("plan", {"type": "plan", "seq": seq, "plan": {"id": pid, "after": after,
+                                                                          "actions": list(actions)}})
+
+    def wait(aid):
+        return {"id": aid, "type": "wait", "duration_s": 0.05}
+
+    async def go():
+        agent = Recorder(sim)
+        agent.loop = asyncio.get_running_loop()
+        bad = {"id": "p1-1", "type": "limb_reach", "limb": "left_limb", "x": 9.0, "y": 0.0, "z": 0.0}
+        agent._on_message(plan(1, "p1", None, bad, wait("p1-2")))
+        agent._on_message(plan(2, "p2", "p1-2", wait("p2-1"), wait("p2-2")))      # after the cancelled rest
+        agent._on_message(plan(3, "p3", "p2-2", wait("p3-1")))                    # after a plan not run
+        agent._on_message(plan(4, "p4", None, {"id": "p4-1", "type": "observe", "object": "火星"}))
+        agent._on_message(plan(5, "p5", "p4-1", wait("p5-1")))                    # after a look that saw none
+        agent._on_message(plan(6, "p6", "p5-1", wait("p6-1")))                    # after a step done
+        agent._on_message(link.Envelope("plan", {"type": "plan", "seq": 7, "plan": {
+            "id": link.RESEND_PLAN, "afters": {"p7": "p1-1"}, "actions": [wait("p7-1")]}}))
+        agent.loop_thread = asyncio.get_running_loop().run_in_executor(None, agent.executor_loop)
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and len({m["action_id"] for m in agent.sent
+                                                  if m["type"] == "report" and m["status"] in link.FINAL_STATUSES}) < 9:
+            await asyncio.sleep(0.05)
+        agent.stopping = True
+        await agent.loop_thread
+        return agent
+
+    agent = asyncio.run(go())
+    final = {m["action_id"]: m for m in agent.sent if m["type"] == "report" and m["status"] in link.FINAL_STATUSES}
+    assert final["p1-1"]["status"] == "failed" and final["p1-2"]["status"] == "cancelled"
+    for aid in ("p2-1", "p2-2", "p3-1", "p7-1"):
+        assert final[aid]["status"] == "cancelled" and final[aid]["result"]["reason"] == link.REPLAN, aid
+    assert not [m for m in agent.sent if m["type"] == "report" and m["status"] == "running"
+                and m["action_id"] in ("p2-1", "p2-2", "p3-1", "p7-1")]       # none of them began
+    assert final["p4-1"]["status"] == "failed"
+    assert final["p5-1"]["status"] == "done" and final["p6-1"]["status"] == "done"
