@@ -115,7 +115,7 @@ class RobotConsumer(AsyncWebsocketConsumer):
         await self.channel_layer.group_add(dispatch.robot_group(self.robot_id), self.channel_name)
         held = [str(x) for x in body.get("held") or []]
         boot = body.get("boot")
-        resend, dropped = await dispatch.resend_list(self.robot_id, held, body.get("last_done"),
+        resend, dropped, afters = await dispatch.resend_list(self.robot_id, held, body.get("last_done"),
                                                      boot if isinstance(boot, str) else None)
         for rec in dropped:
             await dispatch.broadcast({"type": "interaction", "interaction": rec})
@@ -123,7 +123,8 @@ class RobotConsumer(AsyncWebsocketConsumer):
                           "heartbeat_s": settings.HEX_HEARTBEAT_S})
         if resend:
             await self._send_reliable({"type": "plan", "plan": {"id": link.RESEND_PLAN, "immediate": False,
-                                                               "actions": resend}, "preempt": False})
+                                                               "actions": resend, "afters": afters},
+                                       "preempt": False})
         self._tasks.append(asyncio.create_task(self._heartbeat()))
         await dispatch.broadcast({"type": "link", "robot": self.robot_id, "connected": True})
         log.info("robot %s connected (resent %d actions)", self.robot_id, len(resend))
@@ -165,6 +166,10 @@ class RobotConsumer(AsyncWebsocketConsumer):
             await dispatch.broadcast({"type": "interaction", "interaction": rec})
             if rec.get("condition"):        # 如果发现…就…: what follows the look, once it has ended
                 in_background(dispatch.after_check(self.robot_id, rec), f"following check {rec['id']}")
+            result = body.get("result")
+            if body.get("status") == "cancelled" and isinstance(result, dict) and result.get("reason") == link.REPLAN:
+                # planned to follow an action that did not succeed: planned again from where the robot is
+                in_background(dispatch.replan_waiting(self.robot_id), f"planning again for {self.robot_id}")
 
     async def _on_telemetry(self, body):
         tel = body.get("telemetry") or {}

@@ -20,12 +20,13 @@ from channels.db import database_sync_to_async
 from channels.layers import get_channel_layer
 from django.core.cache import cache
 from django.db import transaction
+from django.db.models import Min
 from django.utils import timezone
 
 from interaction.command import V2_VERBS, Command, Place
 from planning.tasks.ahead import after
 from planning.tasks.errors import zh_step, zh_word
-from robotsim.link import FINAL_STATUSES
+from robotsim.link import FINAL_STATUSES, LOOKS, REPLAN
 
 from .models import ActionOutcome, Interaction, Robot
 from .workers import run_cpu
@@ -286,13 +287,23 @@ def still_to_run(robot_id: str) -> list[tuple]:
     """The executable actions of the robot's commands sent and not ended (queued or under way), in
     the order it will run them, each with the share of it left (1.0 for one not begun, what its
     progress leaves for the running one) and the thing its Command action is about, as
-    planning.tasks.ahead.after takes them. Those ended (done, failed, stopped, cancelled) are not."""
+    planning.tasks.ahead.after takes them. Those ended (done, failed, stopped, cancelled) are not,
+    nor those of a plan the robot will not run: planned to follow an action that did not succeed
+    (robotsim.link.REPLAN), it is planned again. The order is the order they were sent in (a
+    command planned again is sent again, after what was sent meanwhile)."""
     out = []
-    rows = (Interaction.objects
-            .filter(robot_id=robot_id, plan__isnull=False,
-                    status__in=(Interaction.Status.QUEUED, Interaction.Status.RUNNING))
-            .order_by("id").prefetch_related("outcomes")[:QUEUE_AHEAD])
+    rows = list(Interaction.objects
+                .filter(robot_id=robot_id, plan__isnull=False,
+                        status__in=(Interaction.Status.QUEUED, Interaction.Status.RUNNING))
+                .annotate(sent=Min("outcomes__id")).order_by("sent", "id")
+                .prefetch_related("outcomes")[:QUEUE_AHEAD])
+    afters = {row.plan.get("after") for row in rows} - {None}
+    failed = {o.action_id for o in ActionOutcome.objects.filter(robot_id=robot_id, action_id__in=afters)
+              if _did_not_succeed(o)}
     for row in rows:
+        if row.plan.get("after") in failed:
+            failed.update(o.action_id for o in row.outcomes.all())
+            continue
         if row.plan.get("immediate"):
             out = []        # it cuts short what was sent before it
         outs = {o.index: o for o in row.outcomes.all()}
@@ -306,6 +317,18 @@ def still_to_run(robot_id: str) -> list[tuple]:
                      if isinstance(src, int) and 0 <= src < len(said) and isinstance(said[src], dict) else None)
             out.append((a, 1.0 - _progress(o) if o is not None and o.status == "running" else 1.0, thing))
     return out
+
+
+def _did_not_succeed(o: ActionOutcome) -> bool:
+    """An action a plan planned to follow it does not fit after (the agent's rule, robotsim.link)."""
+    return o.status in ("stopped", "cancelled") or (o.status == "failed" and o.action.get("type") not in LOOKS)
+
+
+def _waits_to_be_planned_again(outcomes) -> bool:
+    """Every action of the plan was cancelled by the agent unbegun, as planned to follow one that
+    did not succeed: the command is planned again (``replan_waiting``)."""
+    return bool(outcomes) and all(o.status == "cancelled" and (o.result or {}).get("reason") == REPLAN
+                                  for o in outcomes)
 
 
 def is_connected(robot_id: str) -> bool:
@@ -474,7 +497,6 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
     whole, not carried out in part. ``then``: what follows it when it is the check of an order on
     a condition (``submit_conditional``), kept in its record when it is sent."""
     executable = fused or command
-    cmd_json = executable.to_json()
     plan_json, reason = None, None
     beyond = await run_cpu(_asked, "beyond_repertoire", command.text or "") if command.error != "empty" else None
     nonpositive = await run_cpu(_asked, "nonpositive_measure", command.text or "") if not beyond else None
@@ -499,17 +521,7 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
             reason = ("没有可以转回的转向（还没有发过左转或右转），请说往哪边转。"
                       "no turn was sent to turn back from; say which way")
     else:
-        state = await planning_state(robot_id)
-        if not (executable.actions and executable.actions[0].verb in V2_VERBS):
-            # it runs after what the robot has yet to do (an immediate one cuts that short): from there
-            ahead = await still_to_run(robot_id)
-            if ahead:
-                state = await run_cpu(_after, state, ahead)
-        if await run_cpu(_asked_previous_room, cmd_json):       # 回到上一个房间: which, from where it has been
-            state = {**(state or {}), "previous_room": await _room_before(robot_id, state)}
-        if _asked_other_rooms(cmd_json):                         # 检查其他房间: not those it has been in
-            state = {**(state or {}), "visited_rooms": await _visited_rooms(robot_id)}
-        plan_json, reason = await run_cpu(make_plan, cmd_json, state)
+        state, plan_json, reason = await _plan_now(robot_id, executable)
     record = await _record(robot_id, text if text is not None else command.text, source, mode,
                            command.to_json(), fused.to_json() if fused else None, posture,
                            transcript, plan_json, reason, then=then)
@@ -518,6 +530,29 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
         await remember(robot_id, state, plan_json, executable)
     await broadcast({"type": "interaction", "interaction": record})
     return record
+
+
+async def _plan_now(robot_id: str, executable: Command) -> tuple[dict | None, dict | None, str | None]:
+    """The state the robot will be in when ``executable`` runs, its plan and why there is none.
+    A command runs after what the robot has yet to do (an immediate one cuts that short), so it is
+    planned from where that leaves the robot, and its plan names the last action it follows
+    (``after``, robotsim.link)."""
+    cmd_json = executable.to_json()
+    state = await planning_state(robot_id)
+    last = None
+    if not (executable.actions and executable.actions[0].verb in V2_VERBS):
+        ahead = await still_to_run(robot_id)
+        if ahead:
+            state = await run_cpu(_after, state, ahead)
+            last = ahead[-1][0]["id"]
+    if await run_cpu(_asked_previous_room, cmd_json):       # 回到上一个房间: which, from where it has been
+        state = {**(state or {}), "previous_room": await _room_before(robot_id, state)}
+    if _asked_other_rooms(cmd_json):                         # 检查其他房间: not those it has been in
+        state = {**(state or {}), "visited_rooms": await _visited_rooms(robot_id)}
+    plan_json, reason = await run_cpu(make_plan, cmd_json, state)
+    if plan_json is not None and last is not None:
+        plan_json["after"] = last
+    return state, plan_json, reason
 
 
 async def answer_where(robot_id: str, command: Command, *, source: str = "text", mode: str = "combined",
@@ -989,6 +1024,13 @@ def _cancel_pending(robot_id: str, reason: str) -> list[int]:
         touched.add(o.interaction_id)
     for iid in touched:
         _refresh_interaction_status(iid)
+    # a command waiting to be planned again is not planned again
+    for rec in Interaction.objects.filter(robot_id=robot_id, status=Interaction.Status.QUEUED,
+                                          plan__isnull=False).prefetch_related("outcomes"):
+        if _waits_to_be_planned_again(list(rec.outcomes.all())):
+            rec.status, rec.reason = Interaction.Status.CANCELLED, reason
+            rec.save(update_fields=["status", "reason", "updated"])
+            touched.add(rec.id)
     return sorted(touched)
 
 
@@ -1011,6 +1053,75 @@ async def stop_robot(robot_id: str, reason: str = "operator stop") -> list[dict]
     return records
 
 
+REPLANNED = ("前面的动作没有完成，已按机器人现在的位置重新规划。"
+             "planned again from where the robot is: an action before it did not succeed")
+_replanning: dict[str, asyncio.Lock] = {}
+
+
+async def replan_waiting(robot_id: str) -> list[dict]:
+    """Plan again, from where the robot is now, each command whose plan the agent did not run
+    because it was planned to follow an action that did not succeed (robotsim.link.REPLAN): a walk
+    that never reached the door its route was to go on from. They are sent in the order they were
+    first sent. One whose goal cannot be planned from there is cancelled with why. Returns the
+    records changed."""
+    lock = _replanning.setdefault(robot_id, asyncio.Lock())
+    out = []
+    async with lock:
+        for iid in await _waiting_to_be_planned_again(robot_id):
+            rec = await _plan_again(robot_id, iid)
+            if rec is not None:
+                out.append(rec)
+    return out
+
+
+@database_sync_to_async
+def _waiting_to_be_planned_again(robot_id: str) -> list[int]:
+    rows = (Interaction.objects.filter(robot_id=robot_id, status=Interaction.Status.QUEUED, plan__isnull=False)
+            .annotate(sent=Min("outcomes__id")).order_by("sent", "id").prefetch_related("outcomes"))
+    return [row.id for row in rows if _waits_to_be_planned_again(list(row.outcomes.all()))]
+
+
+async def _plan_again(robot_id: str, iid: int) -> dict | None:
+    row = await database_sync_to_async(Interaction.objects.filter(pk=iid).first)()
+    if row is None:
+        return None
+    executable = Command.from_json(row.fused_command or row.command)
+    state, plan_json, reason = await _plan_now(robot_id, executable)
+    rec = await database_sync_to_async(_put_plan_again)(iid, plan_json, reason)
+    if rec is None:         # stopped meanwhile, or planned again already
+        return None
+    if rec["status"] == Interaction.Status.QUEUED:
+        await send_plan(robot_id, plan_json)
+        await remember(robot_id, state, plan_json, executable)
+        log.info("interaction %s planned again as plan %s", iid, plan_json["id"])
+    await broadcast({"type": "interaction", "interaction": rec})
+    if rec.get("condition") and rec["status"] != Interaction.Status.QUEUED:
+        await after_check(robot_id, rec)
+    return rec
+
+
+def _put_plan_again(iid: int, plan: dict | None, reason: str | None) -> dict | None:
+    with transaction.atomic():
+        rec = Interaction.objects.select_for_update().filter(pk=iid).first()
+        if rec is None or rec.status != Interaction.Status.QUEUED \
+                or not _waits_to_be_planned_again(list(rec.outcomes.all())):
+            return None
+        if plan is None:
+            rec.status = Interaction.Status.CANCELLED
+            rec.reason = (f"前面的动作没有完成，从机器人现在的位置无法执行：{reason}"
+                          f"（planned again from where the robot is: an action before it did not succeed）")
+        elif not plan.get("actions"):
+            rec.plan, rec.status, rec.reason = plan, Interaction.Status.DONE, NOTHING_TO_DO
+        else:
+            rec.outcomes.all().delete()
+            rec.plan, rec.reason = plan, REPLANNED
+            ActionOutcome.objects.bulk_create([
+                ActionOutcome(interaction=rec, robot_id=rec.robot_id, action_id=a["id"], index=i, action=a)
+                for i, a in enumerate(plan["actions"])])
+        rec.save(update_fields=["plan", "status", "reason", "updated"])
+        return rec.to_json()
+
+
 @database_sync_to_async
 def get_interaction(iid: int) -> dict | None:
     rec = Interaction.objects.filter(pk=iid).first()
@@ -1026,9 +1137,10 @@ AGENT_RESTARTED = "机器人代理已重启，未完成的动作不再执行。t
 
 @database_sync_to_async
 def resend_list(robot_id: str, held: list[str], last_done: str | None,
-                boot: str | None = None) -> tuple[list[dict], list[dict]]:
-    """After a hello: the actions to (re)send (not final, not already held by the agent) and the
-    interactions changed by cancelling the rest. An agent that says it is another process than
+                boot: str | None = None) -> tuple[list[dict], list[dict], dict]:
+    """After a hello: the actions to (re)send (not final, not already held by the agent), the
+    interactions changed by cancelling the rest, and the action each resent action's plan was
+    planned to follow (``afters`` by plan id, robotsim.link). An agent that says it is another process than
     the last (``boot``) gets no action an earlier one acknowledged: they were planned for the robot
     as it stood then, and a restarted robot would do them again from wherever it is; they are
     cancelled with the reason. What no agent acknowledged (sent while the robot was offline) is
@@ -1045,6 +1157,7 @@ def resend_list(robot_id: str, held: list[str], last_done: str | None,
     robot.last_seen = timezone.now()
     robot.save(update_fields=["last_done_action", "last_seen", "agent_boot"])
     out: list[dict] = []
+    afters: dict[str, str] = {}
     dropped: dict[int, str] = {}
     for o in ActionOutcome.objects.filter(robot_id=robot_id).exclude(status__in=FINAL_STATUSES) \
             .select_related("interaction"):
@@ -1054,6 +1167,9 @@ def resend_list(robot_id: str, held: list[str], last_done: str | None,
             STALE_COMMAND if o.status == "pending" and o.interaction.created < oldest else None
         if why is None:
             out.append(o.action)
+            plan = o.interaction.plan or {}
+            if isinstance(plan.get("id"), str) and isinstance(plan.get("after"), str):
+                afters[plan["id"]] = plan["after"]
             continue
         o.status, o.result = "cancelled", {"status": "cancelled", "reason": why}
         o.save(update_fields=["status", "result", "updated"])
@@ -1066,7 +1182,7 @@ def resend_list(robot_id: str, held: list[str], last_done: str | None,
             rec.reason = why
             rec.save(update_fields=["reason", "updated"])
         recs.append(rec.to_json())
-    return out, recs
+    return out, recs, afters
 
 
 @database_sync_to_async
@@ -1134,8 +1250,9 @@ def agent_reason(reason: str, action: dict | None, command: dict | None) -> str:
 
 def _refresh_interaction_status(iid: int) -> None:
     rec = Interaction.objects.get(pk=iid)
-    statuses = list(rec.outcomes.values_list("status", flat=True))
-    if not statuses:
+    outcomes = list(rec.outcomes.all())
+    statuses = [o.status for o in outcomes]
+    if not statuses or _waits_to_be_planned_again(outcomes):     # it stays queued
         return
     if any(s == "failed" for s in statuses):
         new = "failed"

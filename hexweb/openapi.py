@@ -33,6 +33,9 @@ def schema() -> dict:
         "Error": {"type": "object", "required": ["error"], "properties": {"error": {"type": "string"}}},
         "Plan": {"type": ["object", "null"], "properties": {
             "id": {"type": "string"}, "immediate": {"type": "boolean"}, "estimate_s": {"type": "number"},
+            "after": {"type": "string", "description": "the action still to run when it was planned, "
+                      "the last of them: it is planned from where they leave the robot, and planned "
+                      "again if that action does not succeed"},
             "actions": {"type": "array", "items": {"type": "object", "required": ["id", "type"], "properties": {
                 "id": {"type": "string"}, "type": {"enum": [
                     "walk", "turn", "set_gait", "body_height", "body_rotate", "limb_lift", "limb_lower",

@@ -472,3 +472,82 @@ def test_parse_alone_gives_the_command_and_for_a_condition_what_waits(host):
     assert status == 413 and got["error"]
     status, _ = host_get("/api/parse?text=x", auth=False)
     assert status == 401
+
+
+def test_commands_planned_after_a_step_that_failed_are_planned_again_in_order(host):
+    """Over the link, as the agent speaks it: 向前走两米, then 左转30度 and 去a306 said while it runs.
+    Each later plan names the action it was planned to follow (``after``). The walk fails half a
+    metre on and the agent cancels the two that follow it (link.REPLAN). The host plans them again,
+    from the pose the robot reports, in the order they were said: the turn from the robot as it is,
+    and the route after the new turn, from where the robot stopped. 放下可疑包裹 after a failed
+    拿起可疑包裹 cannot be planned holding nothing: it is cancelled, saying why."""
+    from hostproc import manage
+
+    token = manage(host.env, "add_robot", "link-1")
+    start = {"x": 7.0, "y": 8.0, "z": 0.12, "yaw": 0.0}
+
+    async def go():
+        async with connect(host.ws + "/ws/robot/") as ws:
+            await ws.send(json.dumps({"type": "hello", "robot": "link-1", "token": token, "boot": "b1",
+                                      "protocol": link.PROTOCOL_VERSION, "held": [], "last_done": None}))
+            assert json.loads(await ws.recv())["type"] == "welcome"
+            await ws.send(json.dumps({"type": "telemetry", "telemetry": {"pose": start, "floor": 3}}))
+            plans = []
+
+            async def next_plan():
+                while True:
+                    msg = json.loads(await asyncio.wait_for(ws.recv(), timeout=20))
+                    if msg["type"] == "plan":
+                        await ws.send(json.dumps({"type": "ack", "ack": msg["seq"],
+                                                  "actions": [a["id"] for a in msg["plan"]["actions"]]}))
+                        plans.append(msg["plan"])
+                        return msg["plan"]
+
+            async def report(aid, status, result=None):
+                await ws.send(json.dumps({"type": "report", "action_id": aid, "status": status,
+                                          "progress": None, "result": result}))
+
+            async def say(text):
+                status, rec = await asyncio.to_thread(host.request, "POST", "/api/commands",
+                                                      {"text": text, "robot": "link-1"})
+                assert status == 201 and rec["plan"], rec
+                return rec, await next_plan()
+
+            walk_rec, walk = await say("向前走两米")
+            turn_rec, turn = await say("左转30度")
+            go_rec, route = await say("去a306")
+            assert "after" not in walk and turn["after"] == walk["actions"][-1]["id"]
+            assert route["after"] == turn["actions"][-1]["id"]
+            stopped = {**start, "x": 7.5}
+            await ws.send(json.dumps({"type": "telemetry", "telemetry": {"pose": stopped, "floor": 3}}))
+            await report(walk["actions"][0]["id"], "running")
+            await report(walk["actions"][0]["id"], "failed", {"status": "failed", "reason": "walked 0.5 m of 2.0 m",
+                                                              "pose": stopped})
+            for a in turn["actions"] + route["actions"]:
+                await report(a["id"], "cancelled", {"status": "cancelled", "reason": link.REPLAN})
+            turn2, route2 = await next_plan(), await next_plan()
+
+            take_rec, take = await say("拿起可疑包裹")
+            down_rec, down = await say("放下可疑包裹")
+            for a in route2["actions"] + turn2["actions"]:
+                await report(a["id"], "done", {"status": "done"})
+            assert down["after"] == take["actions"][-1]["id"]
+            await report(take["actions"][0]["id"], "failed", {"status": "failed", "reason": "walked 0.1 m of 9.0 m"})
+            for a in take["actions"][1:]:
+                await report(a["id"], "cancelled", {"status": "cancelled", "reason": "an earlier step failed"})
+            for a in down["actions"]:
+                await report(a["id"], "cancelled", {"status": "cancelled", "reason": link.REPLAN})
+            await asyncio.sleep(1.0)
+            return walk_rec, turn_rec, go_rec, turn, route, turn2, route2, down_rec
+
+    walk_rec, turn_rec, go_rec, turn, route, turn2, route2, down_rec = asyncio.run(go())
+    assert turn2["id"] != turn["id"] and "after" not in turn2, turn2
+    assert [a["type"] for a in turn2["actions"]] == ["turn"] and turn2["actions"][0]["angle_deg"] == 30
+    assert route2["id"] != route["id"] and route2["after"] == turn2["actions"][-1]["id"], route2
+    first = route2["actions"][0]["waypoints"][0]
+    assert math.hypot(first[0] - 7.5, first[1] - 8.0) < 0.5, first         # from where the walk stopped
+    recs = [host.request("GET", f"/api/commands/{r['id']}")[1] for r in (walk_rec, turn_rec, go_rec)]
+    assert [r["status"] for r in recs] == ["failed", "done", "done"], recs
+    assert recs[2]["plan"]["id"] == route2["id"] and "重新规划" in recs[2]["reason"]
+    down = host.request("GET", f"/api/commands/{down_rec['id']}")[1]
+    assert down["status"] == "cancelled" and "前面的动作没有完成，从机器人现在的位置无法执行" in down["reason"], down
