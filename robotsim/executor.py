@@ -21,7 +21,7 @@ import numpy as np
 from . import gaits, stability
 from .controller import TOOL_CTRL, TOOL_REACH, Controller
 from .gaits import Gait, GaitError, IKError
-from .model import LIMB_LEGS, HexapodDimensions, WorldScene, build_mjcf, joint_names
+from .model import LIMB_LEGS, Debris, HexapodDimensions, WorldScene, build_mjcf, joint_names
 from .world import load_world, scene_exists
 
 log = logging.getLogger(__name__)
@@ -82,7 +82,8 @@ class Robot:
 
     CONTROL_DT = 0.01
 
-    def __init__(self, world=None, *, render: bool = True, realtime_factor: float = 1.0, seed: int = 0):
+    def __init__(self, world=None, *, render: bool = True, realtime_factor: float = 1.0, seed: int = 0,
+                 debris: tuple[Debris, ...] = ()):
         import mujoco
         self._mj = mujoco
         self.dims = HexapodDimensions()
@@ -91,6 +92,7 @@ class Robot:
         # left, on whichever floor; _spawn: each such thing as the world first has it
         self.moved: dict[tuple[Optional[int], int], dict] = {}
         self._spawn: dict[tuple[Optional[int], int], Any] = {}
+        self.debris = tuple(debris)
         self._load_scene(load_world(world))
         self.realtime_factor = float(realtime_factor)
         self._seed = int(seed)
@@ -134,6 +136,10 @@ class Robot:
             if key[0] != scene.floor and m["to"]["floor"] == scene.floor:
                 objects.append(dataclasses.replace(self._spawn[key], x=m["to"]["x"], y=m["to"]["y"]))
                 self._origin.append(key)
+        for i, d in enumerate(self.debris):     # on this floor, and on no map the host plans with
+            if d.floor is None or d.floor == scene.floor:
+                objects.append(d.scene_object())
+                self._origin.append(("debris", i))
         scene = dataclasses.replace(scene, objects=objects)
         self.world = scene
         self.model = mujoco.MjModel.from_xml_string(build_mjcf(self.dims, scene))

@@ -84,6 +84,41 @@ class SceneObject:
 
 
 @dataclass(frozen=True)
+class Debris:
+    """Rubble the maps do not show (the agent's ``--debris``): a box the robot bumps into, the
+    camera sees as 障碍物, the clamp cannot lift. On floor ``floor`` (None: the world's own)."""
+
+    x: float
+    y: float
+    hx: float = 0.5
+    hy: float = 0.5
+    floor: Optional[int] = None
+
+    NAME = "障碍物"
+    HEIGHT_M = 0.25
+    RGBA = (0.45, 0.38, 0.3, 1.0)
+
+    @classmethod
+    def parse(cls, text: str) -> "Debris":
+        """``X,Y[,W,D[,FLOOR]]``: the centre and the width (x) and depth (y) in metres (1 m square
+        unless given), on floor FLOOR (default: the floor the robot starts on)."""
+        try:
+            parts = [float(v) for v in text.split(",")]
+        except ValueError:
+            parts = []
+        if len(parts) not in (2, 4, 5) or not all(math.isfinite(v) for v in parts):
+            raise ValueError(f"debris is X,Y[,W,D[,FLOOR]] in metres, got {text!r}")
+        x, y, w, d = (parts + [1.0, 1.0])[:4]
+        if not (0 < w <= 50 and 0 < d <= 50):
+            raise ValueError(f"debris width and depth must be > 0 and ≤ 50 m, got {w:g} × {d:g}")
+        floor = int(parts[4]) if len(parts) == 5 else None
+        return cls(x, y, w / 2, d / 2, floor)
+
+    def scene_object(self) -> SceneObject:
+        return SceneObject(self.NAME, self.x, self.y, self.hx, self.hy, self.HEIGHT_M / 2, self.RGBA, obstacle=True)
+
+
+@dataclass(frozen=True)
 class Wall:
     """An axis-aligned wall box: centre (x, y), half sizes (hx, hy), height h."""
 

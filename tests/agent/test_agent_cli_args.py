@@ -22,6 +22,10 @@ ROOT = Path(__file__).resolve().parents[2]
     (["--host", "ws://127.0.0.1:9", "--world", "bogus"], "unknown world 'bogus'"),
     (["--host", "ws://127.0.0.1:9", "--world", "floor99"], "no floor 99"),
     (["--host", "ws://127.0.0.1:9", "--log-level", "LOUD"], "unknown log level"),
+    (["--host", "ws://127.0.0.1:9", "--debris", "10"], "debris is X,Y[,W,D[,FLOOR]]"),
+    (["--host", "ws://127.0.0.1:9", "--debris", "10,8,1"], "debris is X,Y[,W,D[,FLOOR]]"),
+    (["--host", "ws://127.0.0.1:9", "--debris", "10,8,nan,1"], "debris is X,Y[,W,D[,FLOOR]]"),
+    (["--host", "ws://127.0.0.1:9", "--debris", "10,8,0,1"], "must be > 0"),
     # a token that starts with "-" still parses in the --token=VALUE form (and gets as far as the world check)
     (["--token=-Xy_z", "--host", "ws://127.0.0.1:9", "--world", "bogus"], "unknown world 'bogus'"),
 ])

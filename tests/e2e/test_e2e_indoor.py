@@ -361,3 +361,47 @@ def test_a_look_for_a_thing_in_a_room_sees_it(indoor):
     assert final["status"] == "done", (final["reason"], host.request("GET", "/api/robots/indoor-1")[1]["pose"])
     look = next(a for a in final["actions"] if a["type"] == "observe")
     assert look["result"]["found"] and any(d["object"] == "爆炸物" for d in look["result"]["matches"]), look
+
+
+
+@pytest.fixture(scope="module")
+def blocked(host):
+    """A second robot on the default floor, with rubble across the corridor 3 m east of the start
+    that the host's map does not show."""
+    from hostproc import manage
+
+    host.robot_tokens["blocked-1"] = manage(host.env, "add_robot", "blocked-1")
+    proc = host.start_agent("blocked-1", "--camera-hz", "0", "--no-render", "--debris", "10,8,0.8,1.8")
+    yield host
+    proc.terminate()
+    proc.wait(timeout=15)
+
+
+def test_a_command_said_behind_one_that_fails_is_planned_again_from_where_the_robot_is(blocked):
+    """去a306's route east along the corridor runs into rubble the map does not show, and fails.
+    回到出发点, said at once, was planned from a306, where that route would have ended. The agent
+    does not run it; the host plans it again from where the robot stopped, and the robot walks the
+    few metres back."""
+    from planning.world import load_world
+
+    host = blocked
+    start, a306 = load_world().start, load_world().place("a306")
+    status, go = host.request("POST", "/api/commands", {"text": "去a306", "robot": "blocked-1"})
+    assert status == 201 and go["plan"] and "after" not in go["plan"], go
+    status, back = host.request("POST", "/api/commands", {"text": "回到出发点", "robot": "blocked-1"})
+    assert status == 201 and back["plan"]["after"] == go["plan"]["actions"][-1]["id"], back
+    first = back["plan"]["actions"][0]["waypoints"][0]
+    assert math.hypot(first[0] - a306.x, first[1] - a306.y) < 5, first      # from a306
+
+    failed = host.wait_status(go["id"], timeout=120)
+    assert failed["status"] == "failed", failed
+    stopped = next(a for a in failed["actions"] if a["status"] == "failed")["result"]["pose"]
+    assert stopped["x"] < 9.8, stopped
+    done = host.wait_status(back["id"], timeout=120)
+    assert done["status"] == "done" and done["reason"].startswith("前面的动作没有完成，已按机器人现在的位置重新规划"), done
+    assert done["plan"]["id"] != back["plan"]["id"] and "after" not in done["plan"], done["plan"]
+    again = done["plan"]["actions"][0]["waypoints"]
+    assert math.hypot(again[0][0] - stopped["x"], again[0][1] - stopped["y"]) < 0.6, (again, stopped)
+    time.sleep(1.0)
+    p = host.request("GET", "/api/robots/blocked-1")[1]["pose"]
+    assert math.hypot(p["x"] - start["x"], p["y"] - start["y"]) < 0.5, p
