@@ -44,6 +44,30 @@ MAX_SPEED_BY_LEGS = {6: 200.0, 5: 100.0, 4: 20.0}
 PROGRESS_PERIOD_S = 0.25
 # Actions whose result says how long (sim time) they took.
 TIMED_ACTIONS = ("walk", "turn", "follow_path")
+# A route on which the robot makes less headway than STALL_M in STALL_S of sim time is blocked: it
+# fails there (rather than pushing at the obstacle until its time is up) and says what it met.
+STALL_S = 6.0
+STALL_M = 0.03
+# What the robot senses when blocked: rays at body height, a fan this wide either side of its way,
+# this long (m), a ray every SENSE_STEP_DEG; their hits are the result's ``blocked`` points.
+SENSE_FAN_DEG = 60.0
+SENSE_STEP_DEG = 4.0
+SENSE_RANGE_M = 1.2
+
+
+class _Headway:
+    """Whether a walk or a route still gets on: less than STALL_M (or, walking slowly, 30 % of what
+    its speed covers) in STALL_S of sim time, short of the last 0.1 m, is being blocked."""
+
+    def __init__(self, t: float, v: float):
+        self.need = min(STALL_M, 0.3 * v * STALL_S)
+        self.t, self.s = t, 0.0
+
+    def blocked(self, t: float, s: float, left: float) -> bool:
+        if s - self.s >= self.need or left < 0.1:
+            self.t, self.s = t, max(s, self.s)
+            return False
+        return t - self.t > STALL_S
 
 
 class ActionRefused(Exception):
@@ -92,8 +116,10 @@ class Robot:
         # left, on whichever floor; _spawn: each such thing as the world first has it
         self.moved: dict[tuple[Optional[int], int], dict] = {}
         self._spawn: dict[tuple[Optional[int], int], Any] = {}
-        self.debris = tuple(debris)
-        self._load_scene(load_world(world))
+        scene = load_world(world)
+        # rubble said for no floor is on the floor the robot starts on, and on no other
+        self.debris = tuple(d if d.floor is not None else dataclasses.replace(d, floor=scene.floor) for d in debris)
+        self._load_scene(scene)
         self.realtime_factor = float(realtime_factor)
         self._seed = int(seed)
         self._rng = np.random.default_rng(seed)
@@ -546,11 +572,16 @@ class Robot:
             # The crawl's sway uses up the legs' reach: no overspeed, hardly any steering.
             speed_cap, lat_cap, w_cap = v_max, 0.1 * v_max, TURN_RATE[Gait.CRAWL]
 
+        headway = _Headway(float(self.data.time), v)
+
         def done() -> bool:
             x, y, yaw = self._gait_pose()
             rel = np.array([x, y]) - p0
             s, lat = float(rel @ u), float(rel @ n)
             state["s"], state["lat"] = s, lat
+            if headway.blocked(float(self.data.time), s, dist - s):
+                state["stalled"] = True         # pushing at something: blocked here
+                return True
             t = self.data.time - t0
             if t_acc <= t <= t_acc + t_cruise:
                 first = state["cruise"][0] if state["cruise"] else (t, s)
@@ -583,8 +614,13 @@ class Robot:
         x, y, _, yaw = self._pose()
         moved = float(np.hypot(x - p0[0], y - p0[1]))
         err = abs(dist - state["s"])
-        status = "done" if ok and err <= max(0.015, 0.05 * dist) else "failed"
-        return {"status": status, "reason": None if status == "done" else f"walked {state['s']:.3f} m of {dist:.3f} m",
+        status = "done" if ok and err <= max(0.015, 0.05 * dist) and not state.get("stalled") else "failed"
+        reason = None if status == "done" else f"walked {state['s']:.3f} m of {dist:.3f} m"
+        blocked = {}
+        if state.get("stalled"):
+            reason = f"blocked: no headway for {STALL_S:g} s, {reason}"
+            blocked = {"blocked": {"floor": self.world.floor, "points": self._sense(direction)}}
+        return {"status": status, "reason": reason, **blocked,
                 "distance_m": round(moved, 4), "along_m": round(state["s"], 4), "lateral_m": round(state["lat"], 4),
                 "speed_mm_s": round(1000 * _measured_speed(state["cruise"], state["s"], t_moving), 1),
                 "commanded_speed_mm_s": round(v * 1000, 1), "gait": self.ctl.gait.value, **self._pose_result()}
@@ -1095,12 +1131,17 @@ class Robot:
         path = [np.array([x0, y0])] + [np.array(p) for p in wps]
         seg_len = [float(np.linalg.norm(b - a)) for a, b in zip(path, path[1:])]
         total = sum(seg_len)
-        state = {"seg": 0, "walked": 0.0, "last": np.array([x0, y0]), "progress": 0.0}
+        state = {"seg": 0, "walked": 0.0, "last": np.array([x0, y0]), "progress": 0.0, "stalled": False}
+        headway = _Headway(float(self.data.time), v)
         look = 0.25
 
         def done() -> bool:
             x, y, _, yaw = self._pose()
             p = np.array([x, y])
+            if headway.blocked(float(self.data.time), state["progress"] * total,
+                               float(np.linalg.norm(path[-1] - p))):
+                state["stalled"] = True         # pushing at something: blocked here
+                return True
             state["walked"] += float(np.linalg.norm(p - state["last"]))
             state["last"] = p
             # Advance past waypoints whose segment we have run to the end of.
@@ -1146,14 +1187,39 @@ class Robot:
         t_moving = self.data.time - t0
         self._settle(cancel)
         legs = [b - a for a, b in zip(path, path[1:]) if float(np.linalg.norm(b - a)) > 1e-6]
-        if ok and face_end and legs:
+        if ok and face_end and legs and not state["stalled"]:
             self._face(math.atan2(legs[-1][1], legs[-1][0]), cancel, progress, lambda: frac0 + frac_span)
         x, y, _, _ = self._pose()
         err = float(np.linalg.norm(path[-1] - np.array([x, y])))
-        status = "done" if ok and err < 0.1 else "failed"
-        return {"status": status, "reason": None if status == "done" else f"ended {err:.2f} m from the last waypoint",
-                "distance_m": round(state["walked"], 4), "error_m": round(err, 4), "waypoints": len(wps),
-                "moving_s": t_moving, **self._pose_result()}
+        status = "done" if ok and err < 0.1 and not state["stalled"] else "failed"
+        reason = None if status == "done" else f"ended {err:.2f} m from the last waypoint"
+        blocked = None
+        if state["stalled"]:
+            reason = f"blocked: no headway for {STALL_S:g} s, {err:.2f} m from the last waypoint"
+            a, b = path[state["seg"]], path[state["seg"] + 1]
+            blocked = {"floor": self.world.floor, "points": self._sense(math.atan2(b[1] - a[1], b[0] - a[0]))}
+        return {"status": status, "reason": reason, "distance_m": round(state["walked"], 4),
+                "error_m": round(err, 4), "waypoints": len(wps), "moving_s": t_moving,
+                **({"blocked": blocked} if blocked else {}), **self._pose_result()}
+
+    def _sense(self, heading_rad: float) -> list[list[float]]:
+        """Where rays from the body, at its height, along ``heading_rad`` and SENSE_FAN_DEG either
+        side of it, first meet the world (walls, furniture, rubble; not the robot nor the floor):
+        map-frame points, at most SENSE_RANGE_M away (a range finder's view of what blocks it)."""
+        mujoco = self._mj
+        x, y, z, _ = self._pose()
+        groups = np.array([1, 0, 0, 0, 0, 0], dtype=np.uint8)      # the world's geoms; the robot's are group 1
+        gid = np.zeros(1, dtype=np.int32)
+        points = []
+        n = int(SENSE_FAN_DEG // SENSE_STEP_DEG)
+        for k in range(-n, n + 1):
+            a = heading_rad + math.radians(k * SENSE_STEP_DEG)
+            vec = np.array([math.cos(a), math.sin(a), 0.0])
+            with self._lock:
+                d = mujoco.mj_ray(self.model, self.data, np.array([x, y, z]), vec, groups, 1, -1, gid)
+            if 0 <= d <= SENSE_RANGE_M and gid[0] >= 0:
+                points.append([round(float(x + d * vec[0]), 3), round(float(y + d * vec[1]), 3)])
+        return points
 
     def _turn_twist(self, err: float, rate: float, ex: float, ey: float, yaw_deg: float) -> None:
         """Turn by the ``err`` rad left, decelerating so the ramp-limited twist stops on it, while

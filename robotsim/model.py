@@ -86,7 +86,7 @@ class SceneObject:
 @dataclass(frozen=True)
 class Debris:
     """Rubble the maps do not show (the agent's ``--debris``): a box the robot bumps into, the
-    camera sees as 障碍物, the clamp cannot lift. On floor ``floor`` (None: the world's own)."""
+    camera sees as 障碍物, the clamp cannot lift. On floor ``floor`` (None: the one the robot starts on)."""
 
     x: float
     y: float
