@@ -24,6 +24,7 @@ plans the command again from where the robot is. A resent plan carries each plan
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 
 PROTOCOL_VERSION = 1
@@ -66,12 +67,24 @@ class Envelope:
         if len(raw) > MAX_MESSAGE_BYTES:
             raise LinkError("message too large")
         try:
-            body = json.loads(raw)
+            body = json.loads(raw, parse_constant=_not_finite, parse_float=_finite_float)
         except ValueError as exc:
             raise LinkError(f"not JSON: {exc}") from None
         if not isinstance(body, dict) or not isinstance(body.get("type"), str):
             raise LinkError("an envelope is a JSON object with a string 'type'")
         return cls(body["type"], body)
+
+
+def _not_finite(word: str):
+    raise ValueError(f"{word} is no number JSON has")
+
+
+def _finite_float(text: str) -> float:
+    """Numbers on the link are finite: NaN or 1e999 (inf) would be stored as JSON no reader takes."""
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"{text} is out of range")
+    return value
 
 
 def dumps(msg: dict) -> str:
