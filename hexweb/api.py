@@ -274,7 +274,41 @@ async def world(request):
     from planning.world import load_world
 
     w = await run_cpu(load_world)
-    return JsonResponse(w.to_json())
+    return JsonResponse({**w.to_json(), "blockages": await sync_to_async(_blockages)(False)})
+
+
+def _blockages(cleared: bool) -> list[dict]:
+    from .models import Blockage
+
+    rows = Blockage.objects.all() if cleared else Blockage.objects.filter(cleared__isnull=True)
+    return [b.to_json() for b in rows.order_by("id")[:1000]]
+
+
+@api_view(["GET"])
+async def blockages(request):
+    """What robots found in the way that the map does not show; ``?all=1`` with those cleared."""
+    return JsonResponse({"results": await sync_to_async(_blockages)(request.GET.get("all") == "1")})
+
+
+@api_view(["DELETE"])
+async def blockage_detail(request, bid: int):
+    """The way is clear again (the rubble was taken away): routes may go there once more."""
+    from django.utils import timezone
+
+    from .models import Blockage
+
+    def clear():
+        b = Blockage.objects.filter(pk=bid).first()
+        if b is not None and b.cleared is None:
+            b.cleared = timezone.now()
+            b.save(update_fields=["cleared"])
+        return b
+
+    b = await sync_to_async(clear)()
+    if b is None:
+        raise ApiError(404, f"no blockage {bid}")
+    await dispatch.broadcast({"type": "blockage", "blockage": b.to_json()})
+    return JsonResponse(b.to_json())
 
 
 @api_view(["GET"], auth=False)

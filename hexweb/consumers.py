@@ -167,6 +167,9 @@ class RobotConsumer(AsyncWebsocketConsumer):
             if rec.get("condition"):        # 如果发现…就…: what follows the look, once it has ended
                 in_background(dispatch.after_check(self.robot_id, rec), f"following check {rec['id']}")
             result = body.get("result")
+            if body.get("status") == "failed" and isinstance(result, dict) and result.get("blocked"):
+                # something the map does not show was in the way: round it (before what follows)
+                in_background(dispatch.detour(self.robot_id, rec["id"]), f"a detour for {rec['id']}")
             if body.get("status") == "cancelled" and isinstance(result, dict) and result.get("reason") == link.REPLAN:
                 # planned to follow an action that did not succeed: planned again from where the robot is
                 in_background(dispatch.replan_waiting(self.robot_id), f"planning again for {self.robot_id}")

@@ -134,8 +134,11 @@ def make_plan(command_json: dict, state: dict | None) -> tuple[dict | None, str 
     """The Plan JSON for a Command, or ``(None, reason)`` when it cannot be planned."""
     from planning.tasks import PlanningError, plan
 
+    from . import blockages
+
     try:
-        return plan(command_json, state).to_json(), None
+        with blockages.planning():      # what robots found in the way is on the map
+            return plan(command_json, state).to_json(), None
     except PlanningError as exc:
         return None, exc.text
     except Exception as exc:  # a planner fault must reject this command, never the service
@@ -938,43 +941,48 @@ def _last_said(robot_id: str) -> dict | None:
 
 @database_sync_to_async
 def _stopped_remainder(robot_id: str) -> Command | None:
-    """What the robot's latest non-immediate command had not done, if a stop cut it short.
-
-    Its Command actions whose planned actions are all done are dropped. A walk or a turn cut in
-    the middle keeps what was left of it (the metres the robot had not walked, the degrees it had
-    not turned); any other action is planned again as said (a place, a thing: from where the robot
-    now is, and what already holds is nothing to do)."""
+    """What the robot's latest non-immediate command had not done, if a stop cut it short
+    (``_rest_of``: a place, a thing is planned again from where the robot now is, and what
+    already holds is nothing to do)."""
     for row in Interaction.objects.filter(robot_id=robot_id, plan__isnull=False).exclude(
             status__in=[Interaction.Status.ANSWERED, Interaction.Status.REJECTED]).order_by("-id")[:50]:
         if (row.plan or {}).get("immediate"):
             continue
         if row.status != Interaction.Status.CANCELLED:
             return None         # the last command ran to its end, or is still running
-        said = Command.from_json(row.fused_command or row.command)
-        by_source = _by_source(row.id)
-        rest = []
-        for i, a in enumerate(said.actions):
-            outs = by_source.get(i, [])
-            if outs and all(o.status == "done" for o in outs):
-                continue
-            if len(outs) == 1 and outs[0].status in ("stopped", "failed", "cancelled"):
-                o = outs[0]
-                left = 1.0 - _progress(o)
-                if o.action.get("type") == "walk" and a.target is None:
-                    left_m = float(o.action.get("distance_m") or 0.0) * left
-                    if left_m < 0.02:
-                        continue
-                    a = dataclasses.replace(a, distance={"m": round(left_m, 2)}, duration_s=None)
-                elif o.action.get("type") == "turn" and a.verb == "Turn":
-                    left_deg = abs(float(o.action.get("angle_deg") or 0.0)) * left
-                    if left_deg < 1.0:
-                        continue
-                    a = dataclasses.replace(a, angle_deg=round(left_deg, 1))
-            rest.append(a)
-        if not rest:
-            return None
-        return Command(text=said.text, actions=rest, deixis=said.deixis, needs=[])
+        return _rest_of(row)
     return None
+
+
+def _rest_of(row: Interaction) -> Command | None:
+    """The Command of ``row`` less what it has done: its actions whose planned actions are all
+    done are dropped; a walk or a turn cut in the middle keeps what was left of it (the metres
+    the robot had not walked, the degrees it had not turned); any other action is planned again
+    as said. None when nothing is left."""
+    said = Command.from_json(row.fused_command or row.command)
+    by_source = _by_source(row.id)
+    rest = []
+    for i, a in enumerate(said.actions):
+        outs = by_source.get(i, [])
+        if outs and all(o.status == "done" for o in outs):
+            continue
+        if len(outs) == 1 and outs[0].status in ("stopped", "failed", "cancelled"):
+            o = outs[0]
+            left = 1.0 - _progress(o)
+            if o.action.get("type") == "walk" and a.target is None:
+                left_m = float(o.action.get("distance_m") or 0.0) * left
+                if left_m < 0.02:
+                    continue
+                a = dataclasses.replace(a, distance={"m": round(left_m, 2)}, duration_s=None)
+            elif o.action.get("type") == "turn" and a.verb == "Turn":
+                left_deg = abs(float(o.action.get("angle_deg") or 0.0)) * left
+                if left_deg < 1.0:
+                    continue
+                a = dataclasses.replace(a, angle_deg=round(left_deg, 1))
+        rest.append(a)
+    if not rest:
+        return None
+    return Command(text=said.text, actions=rest, deixis=said.deixis, needs=[])
 
 
 @database_sync_to_async
@@ -1072,6 +1080,53 @@ async def replan_waiting(robot_id: str) -> list[dict]:
             if rec is not None:
                 out.append(rec)
     return out
+
+
+BLOCKED_DETOUR = ("路线被地图上没有的东西挡住了：它已记入地图，已从机器人现在的位置绕行。"
+                  "the way was blocked by something the map does not show: it is on the map now, "
+                  "and the robot goes round it")
+
+
+async def detour(robot_id: str, iid: int) -> dict | None:
+    """After a route of interaction ``iid`` was blocked by something the map did not show (its
+    points are on the map now, hexweb.blockages): what the command had still to do, planned from
+    where the robot is, round it, and sent as a record of its own. At most HEX_DETOURS times for
+    one command (a detour blocked in turn counts on); a goal with no way round is recorded as
+    refused, saying so. Runs before the commands behind it are planned again (the same lock)."""
+    from django.conf import settings
+
+    from .models import Blockage
+
+    lock = _replanning.setdefault(robot_id, asyncio.Lock())
+    async with lock:
+        row = await database_sync_to_async(Interaction.objects.filter(pk=iid).first)()
+        if row is None or not row.plan or row.plan.get("detoured"):     # a report resent: one detour
+            return None
+        found = await database_sync_to_async(lambda: [b.to_json() for b in Blockage.objects.filter(interaction_id=iid)])()
+        for b in found:         # the consoles draw it on their maps
+            await broadcast({"type": "blockage", "blockage": b})
+        row.plan = {**row.plan, "detoured": True}
+        await database_sync_to_async(row.save)(update_fields=["plan"])
+        count = int(row.plan.get("detour") or 0) + 1
+        if count > settings.HEX_DETOURS:
+            return None
+        rest = await database_sync_to_async(_rest_of)(row)
+        if rest is None:
+            return None
+        state, plan_json, reason = await _plan_now(robot_id, rest)
+        if plan_json is not None:
+            plan_json["detour"] = count
+            reason = BLOCKED_DETOUR
+        else:
+            reason = f"路线被地图上没有的东西挡住了，绕不过去：{reason}"
+        record = await _record(robot_id, row.text, row.source, row.mode, rest.to_json(), None, row.posture,
+                               None, plan_json, reason)
+        if plan_json and plan_json.get("actions"):
+            await send_plan(robot_id, plan_json)
+            await remember(robot_id, state, plan_json, rest)
+            log.info("interaction %s blocked: detour %s as %s", iid, count, record["id"])
+        await broadcast({"type": "interaction", "interaction": record})
+        return record
 
 
 @database_sync_to_async
@@ -1211,6 +1266,13 @@ def apply_report(robot_id: str, report: dict) -> dict | None:
         if report.get("result") is not None:
             o.result = report["result"]
         o.save()
+        if status == "failed" and isinstance(o.result, dict) and o.result.get("blocked"):
+            from . import blockages
+
+            b = blockages.record(robot_id, o.interaction_id, o.result["blocked"])
+            if b is not None:
+                o.result = {**o.result, "blockage": b.id}
+                o.save(update_fields=["result"])
         if status in FINAL_STATUSES:
             Robot.objects.filter(pk=robot_id).update(last_done_action=o.action_id)
         _refresh_interaction_status(o.interaction_id)
@@ -1222,6 +1284,7 @@ _AGENT_REASONS_ZH = (
     (r"^no (.+) in view$", "视野里没有{0}"),
     (r"^(clamp|scissors|speculum) did not reach (open|closed|extended|retracted)$", "{0}没能{1}"),
     (r"^stop requested$", "已停下"),
+    (r"^blocked: no headway for (\S+) s, .*$", "路被挡住了（{0} 秒没有前进）"),
     (r"^unstable: (.+)$", "不稳定：{0}"),
     (r"^over limits: (.+)$", "超出限制：{0}"),
     (r"^bad params: (.+)$", "参数有误：{0}"),

@@ -147,3 +147,24 @@ class ActionOutcome(models.Model):
         return {"id": self.action_id, "index": self.index, "type": self.action.get("type"),
                 "action": self.action, "status": self.status, "progress": self.progress,
                 "result": self.result}
+
+
+class Blockage(models.Model):
+    """Something in the way that the map does not show, as a robot met it: where its range finder
+    saw it when a route was blocked (``points``, map frame). Planning keeps routes off it
+    (hexweb.blockages) until it is cleared."""
+
+    created = models.DateTimeField(auto_now_add=True)
+    floor = models.IntegerField()
+    points = models.JSONField()
+    robot = models.ForeignKey(Robot, null=True, blank=True, on_delete=models.SET_NULL, related_name="+")
+    interaction = models.ForeignKey(Interaction, null=True, blank=True, on_delete=models.SET_NULL, related_name="+")
+    cleared = models.DateTimeField(null=True, blank=True)
+
+    class Meta:
+        ordering = ["id"]
+
+    def to_json(self) -> dict:
+        return {"id": self.id, "floor": self.floor, "points": self.points, "robot": self.robot_id,
+                "interaction": self.interaction_id, "created": self.created.isoformat(),
+                "cleared": self.cleared.isoformat() if self.cleared else None}

@@ -40,6 +40,11 @@ def schema() -> dict:
                 "id": {"type": "string"}, "type": {"enum": [
                     "walk", "turn", "set_gait", "body_height", "body_rotate", "limb_lift", "limb_lower",
                     "limb_reach", "tool", "observe", "follow_path", "wait", "stop", "set_speed"]}}}}}},
+        "Blockage": {"type": "object", "properties": {
+            "id": {"type": "integer"}, "floor": {"type": "integer"},
+            "points": {"type": "array", "items": {"type": "array", "items": {"type": "number"}}},
+            "robot": {"type": ["string", "null"]}, "interaction": {"type": ["integer", "null"]},
+            "created": {"type": "string"}, "cleared": {"type": ["string", "null"]}}},
         "ActionOutcome": {"type": "object", "properties": {
             "id": {"type": "string"}, "index": {"type": "integer"}, "type": {"type": "string"},
             "status": {"enum": ["pending", "acked", "running", "done", "failed", "stopped", "cancelled"]},
@@ -172,7 +177,18 @@ def schema() -> dict:
                                                      "follows when it is seen (then; absent: when it is not) or "
                                                      "not (otherwise); null otherwise"},
                               **AUTH_ERRORS}}},
-            "/api/world": {"get": {"summary": "The world: floors, places, objects, roads",
+            "/api/world": {"get": {"summary": "The world: floors, places, objects, roads, and the "
+                                              "blockages robots found (blockages)",
                                    "responses": {"200": {"description": "the world"}, **AUTH_ERRORS}}},
+            "/api/blockages": {"get": {
+                "summary": "What robots found in the way that the map does not show: where a route was "
+                           "blocked, the points the robot's range finder saw (map frame); routes keep off "
+                           "them. ?all=1 lists those cleared too",
+                "responses": {"200": _ok("{results: [Blockage]}, oldest first", "Blockage"), **AUTH_ERRORS}}},
+            "/api/blockages/{id}": {"delete": {
+                "summary": "The way is clear again: routes may go there once more",
+                "parameters": [{"name": "id", "in": "path", "required": True, "schema": {"type": "integer"}}],
+                "responses": {"200": {"description": "the blockage, cleared"}, "404": _err("unknown blockage"),
+                              **AUTH_ERRORS}}},
         },
     }

@@ -129,6 +129,9 @@ HEX_ROBOT_STALE_S = float(os.environ.get("HEX_ROBOT_STALE_S", 3.0))
 # a command sent while its robot was offline is delivered when it connects, unless it is older
 # than this: then it is cancelled with the reason (yesterday's orders are not carried out today)
 HEX_RESEND_MAX_AGE_S = float(os.environ.get("HEX_RESEND_MAX_AGE_S", 3600.0))
+# A route blocked by something the map does not show is planned again round it, at most this
+# many times for one command (0: never; the operator says what next)
+HEX_DETOURS = int(os.environ.get("HEX_DETOURS", 2))
 # CPU work (parsing, planning, inference) runs on a bounded pool, never on the event loop.
 HEX_WORKERS = int(os.environ.get("HEX_WORKERS", 2))
 # Interaction: mode at start, fusion window, dialogue timeouts.

@@ -18,6 +18,8 @@ urlpatterns = [
     path("api/postures", api.postures),
     path("api/parse", api.parse_text),
     path("api/world", api.world),
+    path("api/blockages", api.blockages),
+    path("api/blockages/<int:bid>", api.blockage_detail),
 ]
 
 handler404 = "hexweb.views.not_found"

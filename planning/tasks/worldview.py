@@ -191,6 +191,10 @@ class WorldView:
         return view
 
     # -- routes --------------------------------------------------------------------------
+    def forget_routes(self) -> None:
+        """Drop the routes found so far (the floors' occupancy changed: a map update)."""
+        self._routes.clear()
+
     def route(self, start: Point, goal: Union[str, Point], goal_name: str) -> RouteView:
         """The route planning.paths finds from ``start`` to ``goal`` (a place name, resolved on the
         start's floor, or a point); PlanningError when there is none."""

@@ -192,6 +192,7 @@ link.on("state", (m) => {
 });
 link.on("link", (m) => { if (m.robot === state.robot) setLink(m.connected); });
 link.on("telemetry", (m) => { if (m.robot === state.robot) { setLink(true); showTelemetry(m.telemetry); } });
+link.on("blockage", (m) => map.setBlockage(m.blockage));
 link.on("camera", (m) => { if (m.robot === state.robot) $("camera").src = `data:image/jpeg;base64,${m.jpeg}`; });
 // 剪断那边的电线 waits for a pointing (or 确认): the panel shows that command, not the last one sent,
 // until it is sent, refused or dropped; the running one's reports only update the history meanwhile

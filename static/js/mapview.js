@@ -1,6 +1,8 @@
 // Top-down view: the walls and the things of the floor the robot is on (when the world is known),
 // the planned path and the robot. The things are where the robot left them (telemetry "moved"); the
-// one in the clamp goes with the robot. The canvas's data-floor and data-things say what it shows.
+// one in the clamp goes with the robot. What robots found in the way that the map does not show
+// (blockages) is drawn in red until cleared. The canvas's data-floor, data-things and data-blockages
+// say what it shows.
 const NEAR_M = 0.3; // a moved thing is the world's one of its name within this of where it lay
 
 export class MapView {
@@ -17,8 +19,17 @@ export class MapView {
     this.world = null;
     this.background = null;
     this.view = null; // {x0, y0, scale}
+    this.blockages = new Map(); // id -> {floor, points, cleared}
   }
-  setWorld(world) { this.world = world; this.background = null; this.draw(); }
+  setWorld(world) {
+    this.world = world; this.background = null;
+    for (const b of world.blockages || []) this.blockages.set(b.id, b);
+    this.draw();
+  }
+  setBlockage(b) {
+    if (b.cleared) this.blockages.delete(b.id); else this.blockages.set(b.id, b);
+    this.draw();
+  }
   setPath(waypoints) { this.path = waypoints; this.draw(); }
   // the robot's telemetry: its pose, floor (null on a world with no floors: no map drawn under it),
   // what it holds and what it has moved
@@ -73,6 +84,7 @@ export class MapView {
       const [, py] = this.toPx(0, g); ctx.beginPath(); ctx.moveTo(0, py); ctx.lineTo(canvas.width, py); ctx.stroke();
     }
     this.drawWalls();
+    this.drawBlockages();
     this.drawThings();
     if (this.path && this.path.length) {
       ctx.strokeStyle = "#d29922"; ctx.lineWidth = 2; ctx.setLineDash([6, 4]); ctx.beginPath();
@@ -142,6 +154,16 @@ export class MapView {
       const [px, py] = this.toPx(this.pose.x, this.pose.y);
       ctx.fillStyle = "#f0883e";
       ctx.fillText(`夹着 ${this.holding}`, px + 10, py + 14);
+    }
+  }
+  drawBlockages() {
+    const here = [...this.blockages.values()].filter((b) => b.floor === this.floor);
+    this.canvas.dataset.blockages = String(here.length);
+    const r = Math.max(0.05 * this.view.scale, 2);
+    this.ctx.fillStyle = "#f85149";
+    for (const b of here) for (const [x, y] of b.points) {
+      const [px, py] = this.toPx(x, y);
+      this.ctx.fillRect(px - r, py - r, 2 * r, 2 * r);
     }
   }
   drawWalls() {

@@ -1,5 +1,6 @@
 """The default world end to end: a room named in Chinese → HPA* route → follow_path on the MuJoCo floor."""
 import asyncio
+import json
 import math
 import time
 
@@ -172,12 +173,12 @@ def test_the_other_rooms_are_those_the_robot_has_not_been_in(indoor):
     assert host.wait_status(rec["id"], timeout=60)["status"] in ("cancelled", "failed", "done")
 
 
-def _at_rest(host, timeout_s: float = 10.0) -> None:
+def _at_rest(host, timeout_s: float = 10.0, robot: str = "indoor-1") -> None:
     """Wait for the robot to come to rest: a stop mid-walk or mid-turn (the round of the rooms
     above) reported a pose still changing for a moment."""
     deadline, last = time.monotonic() + timeout_s, None
     while time.monotonic() < deadline:
-        p = host.request("GET", "/api/robots/indoor-1")[1]["pose"]
+        p = host.request("GET", f"/api/robots/{robot}")[1]["pose"]
         if last is not None and abs(p["yaw"] - last["yaw"]) < 0.2 and \
                 math.hypot(p["x"] - last["x"], p["y"] - last["y"]) < 0.01:
             return
@@ -364,44 +365,65 @@ def test_a_look_for_a_thing_in_a_room_sees_it(indoor):
 
 
 
+
 @pytest.fixture(scope="module")
 def blocked(host):
-    """A second robot on the default floor, with rubble across the corridor 3 m east of the start
-    that the host's map does not show."""
+    """A second robot on the default floor, with rubble that the host's map does not show across
+    the south half of the corridor, 3 m east of the start."""
     from hostproc import manage
 
     host.robot_tokens["blocked-1"] = manage(host.env, "add_robot", "blocked-1")
-    proc = host.start_agent("blocked-1", "--camera-hz", "0", "--no-render", "--debris", "10,8,0.8,1.8")
+    proc = host.start_agent("blocked-1", "--camera-hz", "0", "--no-render", "--debris", "10,7.6,0.8,0.6")
     yield host
     proc.terminate()
     proc.wait(timeout=15)
 
 
-def test_a_command_said_behind_one_that_fails_is_planned_again_from_where_the_robot_is(blocked):
-    """去a306's route east along the corridor runs into rubble the map does not show, and fails.
-    回到出发点, said at once, was planned from a306, where that route would have ended. The agent
-    does not run it; the host plans it again from where the robot stopped, and the robot walks the
-    few metres back."""
+def test_a_route_blocked_by_rubble_goes_round_it_and_what_was_said_behind_is_planned_again(blocked):
+    """去a302门口's route runs along the corridor into rubble the map does not show. The robot stops
+    pushing at it and reports what its range finder saw; the host puts that on the map and sends
+    the rest of the command again, round the rubble's north side. 回到出发点, said at once, had been
+    planned from a302's door; it is planned again after the detour, from the same door, and the
+    robot comes back, round the rubble again. Cleared over the API, the rubble is off the map."""
     from planning.world import load_world
 
     host = blocked
-    start, a306 = load_world().start, load_world().place("a306")
-    status, go = host.request("POST", "/api/commands", {"text": "去a306", "robot": "blocked-1"})
+    world = load_world()
+    start, door = world.start, world.place("a302门口").locations[0]
+    status, go = host.request("POST", "/api/commands", {"text": "去a302门口", "robot": "blocked-1"})
     assert status == 201 and go["plan"] and "after" not in go["plan"], go
     status, back = host.request("POST", "/api/commands", {"text": "回到出发点", "robot": "blocked-1"})
     assert status == 201 and back["plan"]["after"] == go["plan"]["actions"][-1]["id"], back
-    first = back["plan"]["actions"][0]["waypoints"][0]
-    assert math.hypot(first[0] - a306.x, first[1] - a306.y) < 5, first      # from a306
 
     failed = host.wait_status(go["id"], timeout=120)
-    assert failed["status"] == "failed", failed
-    stopped = next(a for a in failed["actions"] if a["status"] == "failed")["result"]["pose"]
-    assert stopped["x"] < 9.8, stopped
+    assert failed["status"] == "failed" and "路被挡住了" in failed["reason"], failed
+    walk = next(a for a in failed["actions"] if a["status"] == "failed")
+    assert walk["result"]["pose"]["x"] < 9.7 and walk["result"]["blockage"], walk["result"]
+    deadline, detour = time.monotonic() + 30, None
+    while detour is None and time.monotonic() < deadline:
+        rows = host.request("GET", "/api/commands?robot=blocked-1")[1]["results"]
+        detour = next((r for r in rows if r["id"] > back["id"] and r["plan"] and r["plan"].get("detour")), None)
+        time.sleep(0.2)
+    assert detour is not None and detour["reason"].startswith("路线被地图上没有的东西挡住了：它已记入地图"), rows
+    path = detour["plan"]["actions"][0]["waypoints"]
+    assert any(9.3 < x < 10.6 and y > 8.1 for x, y, *_ in path), path        # north of the rubble
+    assert host.wait_status(detour["id"], timeout=120)["status"] == "done", detour
+
     done = host.wait_status(back["id"], timeout=120)
     assert done["status"] == "done" and done["reason"].startswith("前面的动作没有完成，已按机器人现在的位置重新规划"), done
-    assert done["plan"]["id"] != back["plan"]["id"] and "after" not in done["plan"], done["plan"]
     again = done["plan"]["actions"][0]["waypoints"]
-    assert math.hypot(again[0][0] - stopped["x"], again[0][1] - stopped["y"]) < 0.6, (again, stopped)
-    time.sleep(1.0)
+    assert math.hypot(again[0][0] - door.x, again[0][1] - door.y) < 0.6, again     # from the door
+    assert any(9.3 < x < 10.6 and y > 8.1 for x, y, *_ in again), again
+    _at_rest(host, robot="blocked-1")
     p = host.request("GET", "/api/robots/blocked-1")[1]["pose"]
     assert math.hypot(p["x"] - start["x"], p["y"] - start["y"]) < 0.5, p
+
+    found = [b for b in host.request("GET", "/api/blockages")[1]["results"] if b["interaction"] == go["id"]]
+    assert len(found) == 1 and found[0]["floor"] == 3 and found[0]["robot"] == "blocked-1", found
+    # the rubble's west face and its north edge (x 9.6–10.4, y 7.3–7.9); the walls seen too are on the map
+    assert all(9.55 < x < 10.45 and 7.25 < y < 7.95 for x, y in found[0]["points"]), json.dumps(found[0]["points"])
+    status, cleared = host.request("DELETE", f"/api/blockages/{found[0]['id']}")
+    assert status == 200 and cleared["cleared"], cleared
+    assert found[0]["id"] not in [b["id"] for b in host.request("GET", "/api/blockages")[1]["results"]]
+    status, ask = host.request("POST", "/api/commands", {"text": "去a302门口怎么走", "robot": "blocked-1"})
+    assert status == 201 and not any(y > 8.1 for x, y, *_ in ask["plan"]["actions"][0]["waypoints"]), ask

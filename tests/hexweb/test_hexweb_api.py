@@ -551,3 +551,44 @@ def test_commands_planned_after_a_step_that_failed_are_planned_again_in_order(ho
     assert recs[2]["plan"]["id"] == route2["id"] and "重新规划" in recs[2]["reason"]
     down = host.request("GET", f"/api/commands/{down_rec['id']}")[1]
     assert down["status"] == "cancelled" and "前面的动作没有完成，从机器人现在的位置无法执行" in down["reason"], down
+
+
+def test_a_blocked_route_report_with_bad_points_stores_nothing_and_the_link_goes_on(host):
+    """A report with a number no JSON column takes (1e999, inf: it broke the link with a database
+    error) is refused with an error, and the link goes on. A failed route whose ``blocked`` holds
+    no usable point (text, a bare number, a floor that is no number) is stored as reported and puts
+    nothing on the map. An unknown blockage is a 404."""
+    from hostproc import manage
+
+    token = manage(host.env, "add_robot", "bad-block-1")
+    before = host.request("GET", "/api/blockages?all=1")[1]["results"]
+
+    async def go():
+        async with connect(host.ws + "/ws/robot/") as ws:
+            await ws.send(json.dumps({"type": "hello", "robot": "bad-block-1", "token": token, "boot": "b",
+                                      "protocol": link.PROTOCOL_VERSION, "held": [], "last_done": None}))
+            assert json.loads(await ws.recv())["type"] == "welcome"
+            status, rec = await asyncio.to_thread(host.request, "POST", "/api/commands",
+                                                  {"text": "去a302门口", "robot": "bad-block-1"})
+            assert status == 201 and rec["plan"], rec
+            aid = rec["plan"]["actions"][0]["id"]
+            for n, blocked in enumerate([{"floor": 3, "points": [["a", 1], [float("nan"), 2], 7]},
+                                         {"floor": "3", "points": [[9.6, 7.7]]}, "rubble", [[9.6, 7.7]]]):
+                await ws.send(json.dumps({"type": "report", "seq": n + 1, "action_id": aid, "status": "failed",
+                                          "result": {"status": "failed", "reason": "blocked: no headway for 6 s",
+                                                     "blocked": blocked}}).replace("NaN", "1e999"))
+            answers = []
+            while len(answers) < 4:
+                msg = json.loads(await asyncio.wait_for(ws.recv(), timeout=10))
+                if msg["type"] in ("ack", "error"):
+                    answers.append(msg)
+            # the first is refused whole (1e999 is no finite number); the others are taken
+            assert answers[0]["type"] == "error" and "out of range" in answers[0]["reason"], answers
+            assert [m["type"] for m in answers[1:]] == ["ack"] * 3, answers
+            return rec
+
+    rec = asyncio.run(go())
+    assert host.request("GET", f"/api/commands/{rec['id']}")[1]["status"] == "failed"
+    assert host.request("GET", "/api/blockages?all=1")[1]["results"] == before
+    assert host.request("DELETE", "/api/blockages/987654")[0] == 404
+    assert host.request("GET", "/api/health", auth=False)[0] == 200
