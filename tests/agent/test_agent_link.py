@@ -215,6 +215,17 @@ def test_follow_targets_are_latest_wins(sim):
     assert agent.queue.ids() == ["keep", "f4"]   # only the newest hand position is still waiting
 
 
+async def run_until_final(agent, n: int, timeout_s: float = 30.0) -> None:
+    """Run the agent's executor until ``n`` actions have a final report (or the time is up)."""
+    loop_thread = asyncio.get_running_loop().run_in_executor(None, agent.executor_loop)
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline and len({m["action_id"] for m in agent.sent
+                                              if m["type"] == "report" and m["status"] in link.FINAL_STATUSES}) < n:
+        await asyncio.sleep(0.05)
+    agent.stopping = True
+    await loop_thread
+
+
 def test_a_failed_step_cancels_the_rest_of_its_plan_but_not_the_next_plan(sim):
     """A plan's action that fails (a reach out of the workspace) leaves the rest of that plan
     undone, reported cancelled with why: it was planned from where the failed step would have left
@@ -231,13 +242,7 @@ def test_a_failed_step_cancels_the_rest_of_its_plan_but_not_the_next_plan(sim):
         agent._on_message(link.Envelope("plan", {"type": "plan", "seq": 3, "plan": {"id": "resend", "actions": [
             {"id": "p1-3", "type": "wait", "duration_s": 0.1}, {"id": "p9-1", "type": "wait", "duration_s": 0.1}]}}))
         assert agent.plan_of["p1-3"] == "p1" and agent.plan_of["p9-1"] == "p9"
-        agent.loop_thread = asyncio.get_running_loop().run_in_executor(None, agent.executor_loop)
-        deadline = time.monotonic() + 30
-        while time.monotonic() < deadline and len({m["action_id"] for m in agent.sent
-                                                  if m["type"] == "report" and m["status"] in link.FINAL_STATUSES}) < 5:
-            await asyncio.sleep(0.05)
-        agent.stopping = True
-        await agent.loop_thread
+        await run_until_final(agent, 5)
         return agent
 
     agent = asyncio.run(go())
@@ -275,13 +280,7 @@ def test_a_plan_planned_to_follow_a_step_that_did_not_succeed_is_not_run(sim):
         agent._on_message(plan(6, "p6", "p5-1", wait("p6-1")))                    # after a step done
         agent._on_message(link.Envelope("plan", {"type": "plan", "seq": 7, "plan": {
             "id": link.RESEND_PLAN, "afters": {"p7": "p1-1"}, "actions": [wait("p7-1")]}}))
-        agent.loop_thread = asyncio.get_running_loop().run_in_executor(None, agent.executor_loop)
-        deadline = time.monotonic() + 30
-        while time.monotonic() < deadline and len({m["action_id"] for m in agent.sent
-                                                  if m["type"] == "report" and m["status"] in link.FINAL_STATUSES}) < 9:
-            await asyncio.sleep(0.05)
-        agent.stopping = True
-        await agent.loop_thread
+        await run_until_final(agent, 9)
         return agent
 
     agent = asyncio.run(go())
