@@ -164,12 +164,14 @@ class RobotConsumer(AsyncWebsocketConsumer):
             await self._send({"type": "ack", "ack": body["seq"]})
         if rec:
             await dispatch.broadcast({"type": "interaction", "interaction": rec})
-            if rec.get("condition"):        # 如果发现…就…: what follows the look, once it has ended
-                in_background(dispatch.after_check(self.robot_id, rec), f"following check {rec['id']}")
             result = body.get("result")
             if body.get("status") == "failed" and isinstance(result, dict) and result.get("blocked"):
-                # something the map does not show was in the way: round it (before what follows)
+                # something the map does not show was in the way: round it (before the commands said
+                # after it; a check hands what follows it to the detour)
                 in_background(dispatch.detour(self.robot_id, rec["id"]), f"a detour for {rec['id']}")
+            elif rec.get("condition") and not dispatch.was_blocked(rec):
+                # 如果发现…就…: what follows the look, once it has ended
+                in_background(dispatch.after_check(self.robot_id, rec), f"following check {rec['id']}")
             if body.get("status") == "cancelled" and isinstance(result, dict) and result.get("reason") == link.REPLAN:
                 # planned to follow an action that did not succeed: planned again from where the robot is
                 in_background(dispatch.replan_waiting(self.robot_id), f"planning again for {self.robot_id}")

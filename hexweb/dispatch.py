@@ -413,6 +413,13 @@ async def submit_conditional(robot_id: str, cond, *, text: str, source: str = "t
                                 fused=fused, posture=posture, then=then)
 
 
+def was_blocked(record: dict) -> bool:
+    """Whether a step of the record failed blocked by something the map did not show (``detour``
+    takes what follows it, then)."""
+    return any(a.get("status") == "failed" and isinstance(a.get("result"), dict) and a["result"].get("blocked")
+               for a in record.get("actions") or [])
+
+
 def _seen(record: dict) -> bool:
     """Whether the record's last look found what it looked for."""
     looks = [a for a in record.get("actions") or [] if a.get("type") == "observe"]
@@ -1092,7 +1099,9 @@ async def detour(robot_id: str, iid: int) -> dict | None:
     points are on the map now, hexweb.blockages): what the command had still to do, planned from
     where the robot is, round it, and sent as a record of its own. At most HEX_DETOURS times for
     one command (a detour blocked in turn counts on); a goal with no way round is recorded as
-    refused, saying so. Runs before the commands behind it are planned again (the same lock)."""
+    refused, saying so. Runs before the commands behind it are planned again (the same lock).
+    The check of an order on a condition (去a305看看有没有人，有人就…) hands what follows it to its
+    detour; with no detour, what follows is refused as for any check that did not finish."""
     from django.conf import settings
 
     from .models import Blockage
@@ -1108,25 +1117,32 @@ async def detour(robot_id: str, iid: int) -> dict | None:
         row.plan = {**row.plan, "detoured": True}
         await database_sync_to_async(row.save)(update_fields=["plan"])
         count = int(row.plan.get("detour") or 0) + 1
-        if count > settings.HEX_DETOURS:
-            return None
-        rest = await database_sync_to_async(_rest_of)(row)
-        if rest is None:
-            return None
-        state, plan_json, reason = await _plan_now(robot_id, rest)
-        if plan_json is not None:
-            plan_json["detour"] = count
-            reason = BLOCKED_DETOUR
-        else:
-            reason = f"路线被地图上没有的东西挡住了，绕不过去：{reason}"
-        record = await _record(robot_id, row.text, row.source, row.mode, rest.to_json(), None, row.posture,
-                               None, plan_json, reason)
-        if plan_json and plan_json.get("actions"):
-            await send_plan(robot_id, plan_json)
-            await remember(robot_id, state, plan_json, rest)
-            log.info("interaction %s blocked: detour %s as %s", iid, count, record["id"])
-        await broadcast({"type": "interaction", "interaction": record})
-        return record
+        rest = await database_sync_to_async(_rest_of)(row) if count <= settings.HEX_DETOURS else None
+        taken = await _take_then(iid) if row.then is not None else None
+        record = None
+        if rest is not None:
+            state, plan_json, reason = await _plan_now(robot_id, rest)
+            sent = bool(plan_json and plan_json.get("actions"))
+            if plan_json is not None:
+                plan_json["detour"] = count
+                reason = BLOCKED_DETOUR
+            else:
+                reason = f"路线被地图上没有的东西挡住了，绕不过去：{reason}"
+            record = await _record(robot_id, row.text, row.source, row.mode, rest.to_json(), None, row.posture,
+                                   None, plan_json, reason, then=taken[0] if taken and sent else None)
+            if taken and sent:          # the detour's look is the check now
+                await _link_followup(iid, record["id"])
+                taken = None
+            if sent:
+                await send_plan(robot_id, plan_json)
+                await remember(robot_id, state, plan_json, rest)
+                log.info("interaction %s blocked: detour %s as %s", iid, count, record["id"])
+            await broadcast({"type": "interaction", "interaction": record})
+        if taken:           # no detour looks: what followed the check is refused, as the check did not finish
+            failed = await get_interaction(iid)
+            followup = await _follow(robot_id, failed, *taken)
+            await _link_followup(iid, followup["id"])
+    return record
 
 
 @database_sync_to_async

@@ -384,7 +384,8 @@ def test_a_route_blocked_by_rubble_goes_round_it_and_what_was_said_behind_is_pla
     pushing at it and reports what its range finder saw; the host puts that on the map and sends
     the rest of the command again, round the rubble's north side. 回到出发点, said at once, had been
     planned from a302's door; it is planned again after the detour, from the same door, and the
-    robot comes back, round the rubble again. Cleared over the API, the rubble is off the map."""
+    robot comes back, round the rubble again. The console's map shows the rubble; cleared over the
+    API, it is off the map and off the console's."""
     from planning.world import load_world
 
     host = blocked
@@ -422,8 +423,54 @@ def test_a_route_blocked_by_rubble_goes_round_it_and_what_was_said_behind_is_pla
     assert len(found) == 1 and found[0]["floor"] == 3 and found[0]["robot"] == "blocked-1", found
     # the rubble's west face and its north edge (x 9.6–10.4, y 7.3–7.9); the walls seen too are on the map
     assert all(9.55 < x < 10.45 and 7.25 < y < 7.95 for x, y in found[0]["points"]), json.dumps(found[0]["points"])
-    status, cleared = host.request("DELETE", f"/api/blockages/{found[0]['id']}")
-    assert status == 200 and cleared["cleared"], cleared
+    from playwright.sync_api import sync_playwright
+    from test_e2e_console import ARGS, CHROMIUM, login
+
+    with sync_playwright() as pw:       # the console's map draws it, and takes it off when cleared
+        browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        page = browser.new_page()
+        login(page, host)
+        page.select_option("#robot", "blocked-1")
+        page.wait_for_function("document.getElementById('map').dataset.floor === '3' && "
+                               "document.getElementById('map').dataset.blockages === '1'", timeout=30000)
+        status, cleared = host.request("DELETE", f"/api/blockages/{found[0]['id']}")
+        assert status == 200 and cleared["cleared"], cleared
+        page.wait_for_function("document.getElementById('map').dataset.blockages === '0'", timeout=10000)
+        browser.close()
     assert found[0]["id"] not in [b["id"] for b in host.request("GET", "/api/blockages")[1]["results"]]
     status, ask = host.request("POST", "/api/commands", {"text": "去a302门口怎么走", "robot": "blocked-1"})
     assert status == 201 and not any(y > 8.1 for x, y, *_ in ask["plan"]["actions"][0]["waypoints"]), ask
+
+
+def test_a_check_blocked_on_its_way_hands_what_follows_it_to_its_detour(blocked):
+    """去a302门口看看有没有人，没有人就回到出发点, with the rubble back off the map (cleared in the test
+    before): the check's route runs into it again and fails. Its detour goes round and looks, and
+    what follows the look (nobody there: 回到出发点) is sent after the detour's look, not refused
+    because the first route did not finish."""
+    from planning.world import load_world
+
+    host = blocked
+    start = load_world().start
+    status, check = host.request("POST", "/api/commands",
+                                 {"text": "去a302门口看看有没有人，没有人就回到出发点", "robot": "blocked-1"})
+    assert status == 201 and check["condition"]["then"] == "回到出发点", check
+    failed = host.wait_status(check["id"], timeout=120)
+    assert failed["status"] == "failed" and "路被挡住了" in failed["reason"], failed
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and failed["condition"]["followup"] is None:
+        time.sleep(0.2)
+        failed = host.request("GET", f"/api/commands/{check['id']}")[1]
+    detour = host.request("GET", f"/api/commands/{failed['condition']['followup']}")[1]
+    assert detour["plan"]["detour"] == 1 and detour["condition"]["then"] == "回到出发点", detour
+    assert [a["type"] for a in detour["plan"]["actions"]][-1] == "observe", detour["plan"]
+    assert host.wait_status(detour["id"], timeout=120)["status"] == "failed"      # nobody at a302's door
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and detour["condition"]["followup"] is None:
+        time.sleep(0.2)
+        detour = host.request("GET", f"/api/commands/{detour['id']}")[1]
+    back = host.request("GET", f"/api/commands/{detour['condition']['followup']}")[1]
+    assert back["command"]["actions"][0]["target"]["name"] == "出发点", back
+    assert host.wait_status(back["id"], timeout=120)["status"] == "done", back
+    _at_rest(host, robot="blocked-1")
+    p = host.request("GET", "/api/robots/blocked-1")[1]["pose"]
+    assert math.hypot(p["x"] - start["x"], p["y"] - start["y"]) < 0.5, p
