@@ -11,6 +11,7 @@ from channels.db import database_sync_to_async
 from channels.generic.websocket import AsyncWebsocketConsumer
 from django.conf import settings
 from django.core.cache import cache
+from django.db import DatabaseError
 
 from robotsim import link
 
@@ -96,6 +97,9 @@ class RobotConsumer(AsyncWebsocketConsumer):
             await handler(env.body)
         except (KeyError, TypeError, ValueError) as exc:
             await self._send({"type": "error", "reason": f"malformed {env.type}: {exc}"[:200]})
+        except DatabaseError as exc:    # content the database will not store (PostgreSQL: a NUL in text)
+            log.warning("robot %s: %s not stored: %s", self.robot_id, env.type, exc)
+            await self._send({"type": "error", "reason": f"{env.type} not stored: {type(exc).__name__}"})
 
     async def _hello(self, body):
         robot_id, token = body.get("robot"), body.get("token")

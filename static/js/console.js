@@ -192,7 +192,34 @@ link.on("state", (m) => {
 });
 link.on("link", (m) => { if (m.robot === state.robot) setLink(m.connected); });
 link.on("telemetry", (m) => { if (m.robot === state.robot) { setLink(true); showTelemetry(m.telemetry); } });
-link.on("blockage", (m) => map.setBlockage(m.blockage));
+// What robots found in the way that the map does not show: drawn on the map in red and listed
+// under it, each with a button that clears it when the way is open again.
+function showBlockages() {
+  const ul = $("blockages");
+  ul.replaceChildren();
+  for (const b of map.blockages.values()) {
+    const n = b.points.length || 1;
+    const x = b.points.reduce((s, p) => s + p[0], 0) / n, y = b.points.reduce((s, p) => s + p[1], 0) / n;
+    const li = document.createElement("li");
+    li.dataset.id = b.id;
+    const text = document.createElement("span");
+    text.textContent = `障碍：${b.floor}楼 (${x.toFixed(1)}, ${y.toFixed(1)}) 附近${b.robot ? `，${b.robot} 遇到` : ""}`;
+    const clear = document.createElement("button");
+    clear.type = "button";
+    clear.textContent = "已清除";
+    clear.title = "路已经通了：路线可以再从这里走";
+    clear.addEventListener("click", () => {
+      clear.disabled = true;
+      fetch(`/api/blockages/${b.id}`, { method: "DELETE", credentials: "same-origin" })
+        .then((r) => { if (!r.ok) { clear.disabled = false; say("没能清除这个障碍", "error"); } })
+        .catch(() => { clear.disabled = false; say("没能清除这个障碍", "error"); });
+    });
+    li.append(text, clear);
+    ul.append(li);
+  }
+  ul.hidden = map.blockages.size === 0;
+}
+link.on("blockage", (m) => { map.setBlockage(m.blockage); showBlockages(); });
 link.on("camera", (m) => { if (m.robot === state.robot) $("camera").src = `data:image/jpeg;base64,${m.jpeg}`; });
 // 剪断那边的电线 waits for a pointing (or 确认): the panel shows that command, not the last one sent,
 // until it is sent, refused or dropped; the running one's reports only update the history meanwhile
@@ -293,5 +320,6 @@ micBtn.addEventListener("mousedown", startMic);
 micBtn.addEventListener("mouseup", stopMic);
 micBtn.addEventListener("mouseleave", () => mic.recording && stopMic());
 
-fetch("/api/world", { credentials: "same-origin" }).then((r) => (r.ok ? r.json() : null)).then((w) => w && map.setWorld(w)).catch(() => {});
+fetch("/api/world", { credentials: "same-origin" }).then((r) => (r.ok ? r.json() : null))
+  .then((w) => { if (w) { map.setWorld(w); showBlockages(); } }).catch(() => {});
 link.connect();

@@ -2,6 +2,7 @@
 import asyncio
 import json
 import math
+import re
 import time
 
 import pytest
@@ -384,8 +385,8 @@ def test_a_route_blocked_by_rubble_goes_round_it_and_what_was_said_behind_is_pla
     pushing at it and reports what its range finder saw; the host puts that on the map and sends
     the rest of the command again, round the rubble's north side. 回到出发点, said at once, had been
     planned from a302's door; it is planned again after the detour, from the same door, and the
-    robot comes back, round the rubble again. The console's map shows the rubble; cleared over the
-    API, it is off the map and off the console's."""
+    robot comes back, round the rubble again. The console's map shows the rubble and lists it;
+    cleared there (已清除), it is off the host's map and off the console's."""
     from planning.world import load_world
 
     host = blocked
@@ -433,10 +434,14 @@ def test_a_route_blocked_by_rubble_goes_round_it_and_what_was_said_behind_is_pla
         page.select_option("#robot", "blocked-1")
         page.wait_for_function("document.getElementById('map').dataset.floor === '3' && "
                                "document.getElementById('map').dataset.blockages === '1'", timeout=30000)
-        status, cleared = host.request("DELETE", f"/api/blockages/{found[0]['id']}")
-        assert status == 200 and cleared["cleared"], cleared
-        page.wait_for_function("document.getElementById('map').dataset.blockages === '0'", timeout=10000)
+        item = page.locator(f"#blockages li[data-id='{found[0]['id']}']")
+        assert re.search(r"3楼 \((9\.\d|10\.[0-4]), 7\.\d\) 附近，blocked-1 遇到", item.text_content()), item.text_content()
+        item.locator("button").click()      # 已清除: the way is open again
+        page.wait_for_function("document.getElementById('map').dataset.blockages === '0' && "
+                               "document.getElementById('blockages').hidden", timeout=10000)
         browser.close()
+    cleared = host.request("GET", "/api/blockages?all=1")[1]["results"]
+    assert [b["cleared"] is not None for b in cleared if b["id"] == found[0]["id"]] == [True], cleared
     assert found[0]["id"] not in [b["id"] for b in host.request("GET", "/api/blockages")[1]["results"]]
     status, ask = host.request("POST", "/api/commands", {"text": "去a302门口怎么走", "robot": "blocked-1"})
     assert status == 201 and not any(y > 8.1 for x, y, *_ in ask["plan"]["actions"][0]["waypoints"]), ask
