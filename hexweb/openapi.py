@@ -36,6 +36,8 @@ def schema() -> dict:
             "after": {"type": "string", "description": "the action still to run when it was planned, "
                       "the last of them: it is planned from where they leave the robot, and planned "
                       "again if that action does not succeed"},
+            "detour": {"type": "integer", "description": "for the plan of a detour: which one (1, 2 …) "
+                       "for the command whose route something the map did not show blocked"},
             "actions": {"type": "array", "items": {"type": "object", "required": ["id", "type"], "properties": {
                 "id": {"type": "string"}, "type": {"enum": [
                     "walk", "turn", "set_gait", "body_height", "body_rotate", "limb_lift", "limb_lower",
