@@ -543,6 +543,11 @@ UNTIL_SEEN = re.compile(r"(?:一直)?((?:往|向|朝)(?:前|左|右|后))?(?:走
 # walked to)
 UNTIL_WALL = re.compile(r"(?:,)?(?:直到|一直到)(?:碰到|遇到|撞到|接近|靠近|走到|到达|到)?(?:前面的|前方的)?"
                         r"(?:墙边|墙壁|墙根|墙|障碍物|障碍)(?:为止|就停下?|再停下?|停下|时停下?)?(?=$|,|然后|再)")
+# 沿着墙走, 贴着左边的墙往前走, 靠墙走: along the wall, forward, beside it (往前走到左边的墙旁边: the
+# planner keeps the robot beside the wall and walks on as far as the way is free; it walked up to
+# the wall ahead, or to a thing named 靠墙)
+ALONG_WALL = re.compile(r"(?:沿着|沿|贴着|贴|顺着|顺|靠着|靠)(?:(左|右)(?:边|侧|手边)?(?:的)?)?(?:墙边|墙壁|墙根|墙面|墙)"
+                        r"(?:往前|向前|朝前|一直)?(?:走|前进|行走|移动|行进)(?!到|过|进|去|向|往)")
 # 那是什么, 有几个危险品, 包裹是什么颜色: a look (no action); 那 is the pointing's (这是什么 stays
 # small talk, as the corpus has it)
 WHAT_THERE = re.compile(r"^(?:那|那个|那边|那里|那儿)(?:的)?(?:是|有)(?:什么|啥)(?:东西)?(?:呀|啊|呢)?,?$")
@@ -608,6 +613,7 @@ def normalise(text: str) -> str:
     t = ORDINAL_STEP.sub("", LIST_MARK.sub(",", t))
     t = REPORT_WHEN_DONE.sub(lambda m: "完" + m.group(1) if m.group(1) else "", t)
     t = UNTIL_WALL.sub("到墙边", t)
+    t = ALONG_WALL.sub(lambda m: f"往前走到{m.group(1) + '边的' if m.group(1) else ''}墙旁边", t)
     t = UNTIL_SEEN.sub(lambda m: (m.group(1) or "") + "走到" + m.group(2), t)
     t = BEFORE_CLAUSE.sub("之前", AFTER_CLAUSE.sub("以后", t))
     # 挪一挪, 转一转, 看一看: a reduplicated verb is the verb done a little.

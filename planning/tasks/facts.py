@@ -595,8 +595,9 @@ def behind_things(actions: list[dict[str, Any]], wv: Any) -> tuple[list[dict[str
     the thing as the robot comes up to it, which the realiser finds when its turn comes
     (realise.behind_route), and the pose track follows (marked ``behind``: the target said, and
     ``side``). A Move up to a thing the world has nowhere stays as it is (it is not found); 向左走到
-    箱子 (up to it, leftward) stays an approach. Returns the actions and, by place name, the target
-    said and its side."""
+    箱子 (up to it, leftward) stays an approach. 沿着墙走 (a Move forward beside a wall) is a Move
+    to the point place 沿墙 (沿左边墙, 沿右边墙), side ``along`` (realise.along_wall_route). Returns
+    the actions and, by place name, the target said and its side."""
     if wv is None:
         return actions, {}
     out: list[dict[str, Any]] = []
@@ -604,6 +605,15 @@ def behind_things(actions: list[dict[str, Any]], wv: Any) -> tuple[list[dict[str
     for a in actions:
         tgt = a.get("target") or {}
         side = a.get("direction")
+        if a["verb"] == "Move" and tgt.get("name") in WALL_WORDS and tgt.get("relation") == "beside" \
+                and side == "forward" and not a.get("distance") and not wv.world.objects_named(tgt["name"]):
+            # 沿着墙走 (往前走到墙旁边): along the wall said (left, right) or the nearer one, as far as
+            # the way is free (realise.along_wall_route)
+            name = f"沿{SIDE_WORDS.get(tgt.get('dir'), '')}墙"
+            behinds[name] = {**tgt, "side": "along"}
+            out.append({**a, "direction": None, "behind": behinds[name],
+                        "target": {**tgt, "name": name, "kind": "indoor", "relation": "to", "in": [], "dir": None}})
+            continue
         if a["verb"] == "Move" and tgt.get("kind") == "object" and not a.get("distance") \
                 and (side == "backward" and tgt.get("relation") in ("to", "beside")
                      or side in ("left", "right") and tgt.get("relation") == "beside") \

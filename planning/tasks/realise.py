@@ -15,8 +15,8 @@ from clingo import Symbol
 from planning.world.world import OUTDOOR
 
 from .errors import PlanningError, zh_reason, zh_step
-from .facts import (AWAY_M, Scene, _sides, body_frame, end_legs, footprint_point, free_walk_m, names_thing, norm_deg,
-                    spot_of)
+from .facts import (AWAY_M, WALL_GAP_M, Scene, _sides, body_frame, end_legs, footprint_point, free_walk_m, names_thing,
+                    norm_deg, spot_of)
 from .robot import robot_data
 from .worldview import RouteView
 
@@ -32,6 +32,9 @@ NEAR_AHEAD_DEG = 120.0   # a thing near the robot within this of its heading is 
 SIDE_DEG = {"backward": 0.0, "left": 90.0, "right": -90.0}   # a thing's side, off the way up to it
 BEHIND_VIEW_M = 2.0   # ... beyond it as seen from this far back along the way up to it
 ONWARD_FREE_M = 1.0   # ... facing on the way it went there when this much is free ahead, else away from it
+ALONG_GAP_M = 0.15    # 沿着墙走: the robot's body this far off the wall
+ALONG_NEAR_M = 2.5    # ... a wall at most this far from its body to walk along
+ALONG_MIN_M = 0.3     # ... and at least this much free ahead
 
 
 @dataclass
@@ -109,6 +112,42 @@ def approach_route(wv: Any, o: dict[str, Any], x: float, y: float, floor: Option
     return _cut_short(wv.route((x, y, floor), goal, o["name"]), o, reach["standoff_m"])
 
 
+def along_wall_route(wv: Any, tgt: dict[str, Any], place: str, pose: Pose, source: int):
+    """沿着墙走 (facts.behind_things, side ``along``): the route beside a wall, ALONG_GAP_M off it,
+    as far ahead as the way is free, and the heading along it. The way is the map axis nearest the
+    robot's heading (the building's walls run along its axes); the wall is the one said (left,
+    right: ``tgt["dir"]``) or the nearer one on either side, within ALONG_NEAR_M of the robot's
+    body. The robot steps sideways to it, then walks on. No map here, no wall near or no way ahead
+    is refused, saying which."""
+    said = f"{zh_step('Move', source)}："
+    floor = wv.world.floors.get(pose.floor) if pose.floor is not None else None
+    if floor is None:
+        raise PlanningError("no_route", f"Move (action {source + 1}): no map here to find a wall on", source,
+                            zh=said + "这里没有地图，不知道墙在哪里")
+    axis = round(pose.yaw / 90.0) * 90.0
+    sides = {"left": free_walk_m(floor, pose.x, pose.y, axis + 90.0),
+             "right": free_walk_m(floor, pose.x, pose.y, axis - 90.0)}
+    side = tgt.get("dir") if tgt.get("dir") in sides else min(sides, key=sides.get)
+    if sides[side] > ALONG_NEAR_M:
+        where = {"left": "左边", "right": "右边"}[side] if tgt.get("dir") in sides else "附近"
+        raise PlanningError("no_route", f"Move (action {source + 1}): no wall within {ALONG_NEAR_M:g} m "
+                                        f"{side if tgt.get('dir') in sides else 'on either side'}", source,
+                            zh=said + f"{where} {ALONG_NEAR_M:g} 米内没有墙可以沿着走")
+    shift = max(0.0, sides[side] - ALONG_GAP_M)
+    lat = math.radians(axis + (90.0 if side == "left" else -90.0))
+    x1, y1 = pose.x + shift * math.cos(lat), pose.y + shift * math.sin(lat)
+    ahead = free_walk_m(floor, x1, y1, axis) - WALL_GAP_M
+    if ahead < ALONG_MIN_M:
+        raise PlanningError("no_route", f"Move (action {source + 1}): no way ahead along the wall", source,
+                            zh=said + "沿着墙往前已经没有路了")
+    a = math.radians(axis)
+    x2, y2 = x1 + ahead * math.cos(a), y1 + ahead * math.sin(a)
+    points = [[pose.x, pose.y], [x1, y1]] if shift > 0.02 else [[pose.x, pose.y]]
+    points.append([x2, y2])
+    waypoints = [[round(x, 3), round(y, 3), pose.floor] for x, y in points]
+    return RouteView(waypoints, shift + ahead), norm_deg(axis)
+
+
 def behind_route(wv: Any, tgt: dict[str, Any], place: str, pose: Pose, held: Optional[str], source: int):
     """The route from ``pose`` to a thing's far side (facts.behind_things: 走到桌子后面, 绕过防爆罐,
     the Command's ``tgt``, the point place ``place``) and the heading on past the thing, which the
@@ -121,7 +160,10 @@ def behind_route(wv: Any, tgt: dict[str, Any], place: str, pose: Pose, held: Opt
     not furniture is on no map: it is gone round by its side, never nearer than the robot's
     radius. A last leg shorter than SHORT_LEG_M (the snap onto the point) is not walked. The
     thing is the nearest of that name that the clamp does not hold, on the robot's floor before
-    others (and in the place said, if one is); none, or no free point beyond it, is refused."""
+    others (and in the place said, if one is); none, or no free point beyond it, is refused.
+    Along a wall (side ``along``, 沿着墙走) is ``along_wall_route``."""
+    if tgt.get("side") == "along":
+        return along_wall_route(wv, tgt, place, pose, source)
     rooms = {wv.canonical(p) for p in tgt.get("in") or ()}
     things = [o for o in wv.objects() if names_thing(tgt["name"], o) and o["name"] != held
               and not o.get("inside") and (not rooms or wv.canonical(o.get("place") or "") in rooms)]

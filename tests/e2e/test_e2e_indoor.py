@@ -479,3 +479,26 @@ def test_a_check_blocked_on_its_way_hands_what_follows_it_to_its_detour(blocked)
     _at_rest(host, robot="blocked-1")
     p = host.request("GET", "/api/robots/blocked-1")[1]["pose"]
     assert math.hypot(p["x"] - start["x"], p["y"] - start["y"]) < 0.5, p
+
+
+def test_walking_along_the_wall_stops_short_of_the_rubble_on_the_map(blocked):
+    """Back at the start (the test before) and facing east, 贴着右边的墙往前走: a step to the
+    corridor's south wall, then east beside it, as far as the way is free. The rubble the check
+    before found is on the map by now, so the walk ends short of it instead of running into it."""
+    host = blocked
+    turn = (0 - host.request("GET", "/api/robots/blocked-1")[1]["pose"]["yaw"] + 180) % 360 - 180
+    if abs(turn) > 3:       # facing east, along the corridor
+        status, rec = host.request("POST", "/api/commands", {
+            "text": f"{'左' if turn > 0 else '右'}转{abs(turn):.0f}度", "robot": "blocked-1"})
+        assert status == 201 and host.wait_status(rec["id"], timeout=60)["status"] == "done", rec
+    status, rec = host.request("POST", "/api/commands", {"text": "贴着右边的墙往前走", "robot": "blocked-1"})
+    assert status == 201 and rec["plan"], rec
+    (path,) = rec["plan"]["actions"]
+    (x0, y0, _), (x1, y1, _), (x2, y2, _) = path["waypoints"]
+    assert y1 == y2 and 7.45 < y1 < 7.65 and 8.6 < x2 < 9.3, path["waypoints"]     # the rubble's face: x 9.6
+    assert host.wait_status(rec["id"], timeout=120)["status"] == "done"
+    _at_rest(host, robot="blocked-1")
+    p = host.request("GET", "/api/robots/blocked-1")[1]["pose"]
+    assert math.hypot(p["x"] - x2, p["y"] - y2) < 0.2 and abs(p["yaw"]) < 10, p
+    for b in host.request("GET", "/api/blockages")[1]["results"]:
+        assert host.request("DELETE", f"/api/blockages/{b['id']}")[0] == 200

@@ -1147,6 +1147,21 @@ def test_a_walk_until_the_wall_is_as_far_as_the_way_is_free():
     assert [a.verb for a in parse("往前走直到碰到墙然后左转").actions] == ["Move", "Turn"]
 
 
+def test_along_the_wall_is_a_walk_forward_beside_it():
+    """沿着墙走, 贴着左边的墙往前走, 靠墙走: a Move forward beside the wall, on the side said (planning
+    keeps the robot beside it); it walked up to the wall ahead, or to a thing named 靠墙. 沿着墙走到
+    a305 is not one (the way to a305); speech correction keeps the words as heard (墙 had become 前)."""
+    from interaction.speech.correction import correct
+
+    for text, side in (("沿着墙走", None), ("贴着左边的墙往前走", "left"), ("靠墙走", None),
+                       ("顺着右侧的墙一直走", "right"), ("靠着墙走然后观察", None)):
+        a = parse(text).actions[0]
+        assert (a.verb, a.direction, a.target.name, a.target.relation, a.target.dir) == \
+            ("Move", "forward", "墙", "beside", side), text
+        assert correct(text).text == text
+    assert [(a.verb, a.target.relation) for a in parse("沿着墙走到a305").actions][-1] == ("Move", "to")
+
+
 def test_a_things_side_and_going_past_it_by_a_side():
     """走到箱子左边 is beside it, on its left (relation beside, left: planning finds the side); 向左走到
     箱子 stays a walk leftward up to it; 从右侧绕过防爆罐 goes by its right side, then past it."""

@@ -992,6 +992,36 @@ def test_walking_to_the_wall_goes_as_far_as_the_way_is_free(world):
     assert (e.value.reason, e.value.source, e.value.zh) == ("no_route", 1, "第2步（移动）：右边已经是墙了")
 
 
+def test_walking_along_the_wall_keeps_beside_it_as_far_as_the_way_is_free(world):
+    """沿着墙走 in the corridor (it walked up to the wall ahead): a step to the nearer wall, the body
+    0.15 m off it, then on along the corridor as far as the way is free. 贴着右边的墙往前走 takes
+    the south wall, and goes past where the 防爆罐 (against the north wall) stops the north side;
+    靠着左边的墙走 the north one (靠墙 was a thing). In a302's middle no wall is near; facing the
+    corridor's east end there is no way on."""
+    from interaction.language import parse
+
+    corridor = {"pose": {"x": 20.0, "y": 8.0, "z": 0, "yaw": 5.0}, "floor": 3}
+    (north,) = actions(parse("靠着左边的墙走").to_json(), corridor, world)
+    (south,) = actions(parse("贴着右边的墙往前走").to_json(), corridor, world)
+    (near,) = actions(parse("沿着墙走").to_json(), corridor, world)
+    assert near["type"] == "follow_path" and near["waypoints"] in (north["waypoints"], south["waypoints"])
+    radius = world.robot_radius_m
+    for got, wall_y, sign in ((north, 8.9, 1), (south, 7.1, -1)):      # the walls' faces
+        (x0, y0, _), (x1, y1, _), (x2, y2, f) = got["waypoints"]
+        assert (x0, y0, x1, f) == (20.0, 8.0, 20.0, 3) and y2 == y1           # sideways, then along the map's x
+        assert abs(wall_y - y1) == pytest.approx(radius + 0.15, abs=0.06), got["waypoints"]
+        assert sign * (y1 - 8.0) > 0
+    assert north["waypoints"][-1][0] < 38.0 - 0.12 - radius < south["waypoints"][-1][0]
+    room = {"pose": {"x": 18.5, "y": 12.5, "z": 0, "yaw": 0.0}, "floor": 3}
+    with pytest.raises(PlanningError) as e:
+        plan(parse("沿着墙走").to_json(), room, world)
+    assert e.value.zh == "第1步（移动）：附近 2.5 米内没有墙可以沿着走", e.value.zh
+    end = {"pose": {"x": 49.5, "y": 8.0, "z": 0, "yaw": 0.0}, "floor": 3}
+    with pytest.raises(PlanningError) as e:
+        plan(parse("沿着左边的墙走").to_json(), end, world)
+    assert e.value.zh == "第1步（移动）：沿着墙往前已经没有路了", e.value.zh
+
+
 def test_a_walk_longer_than_the_free_way_is_refused_before_it_starts(world):
     """向前走二十米 with the 防爆罐 17 m ahead, 右转然后向前走两米 facing the corridor wall: refused with
     how far the way is free and what to say instead (the robot walked into them until its walk timed
