@@ -1,5 +1,6 @@
 """The default world end to end: a room named in Chinese → HPA* route → follow_path on the MuJoCo floor."""
 import asyncio
+import contextlib
 import json
 import math
 import re
@@ -174,6 +175,23 @@ def test_the_other_rooms_are_those_the_robot_has_not_been_in(indoor):
     assert host.wait_status(rec["id"], timeout=60)["status"] in ("cancelled", "failed", "done")
 
 
+@contextlib.contextmanager
+def console_of(host, robot: str):
+    """The operator console in the real browser, logged in, with ``robot`` picked."""
+    from playwright.sync_api import sync_playwright
+    from test_e2e_console import ARGS, CHROMIUM, login
+
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        try:
+            page = browser.new_page()
+            login(page, host)
+            page.select_option("#robot", robot)
+            yield page
+        finally:
+            browser.close()
+
+
 def _at_rest(host, timeout_s: float = 10.0, robot: str = "indoor-1") -> None:
     """Wait for the robot to come to rest: a stop mid-walk or mid-turn (the round of the rooms
     above) reported a pose still changing for a moment."""
@@ -223,22 +241,14 @@ def test_the_console_map_shows_the_robots_floor_and_its_things(indoor):
     """The console's map is of the floor the robot is on (it drew floor 1's walls under a robot on
     floor 3), with that floor's things on it (test_e2e_console: the flat world's robot gets none).
     It runs before the things are moved below."""
-    from playwright.sync_api import sync_playwright
-    from test_e2e_console import ARGS, CHROMIUM, login
-
     from planning.world import load_world
 
     on3 = sorted(o["name"] for o in load_world().objects if o["floor"] == 3)
-    with sync_playwright() as pw:
-        browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-        page = browser.new_page()
-        login(page, indoor)
-        page.select_option("#robot", "indoor-1")
+    with console_of(indoor, "indoor-1") as page:
         page.wait_for_function("document.getElementById('map').dataset.floor === '3' && "
                                "document.getElementById('map').dataset.things !== ''", timeout=30000)
         assert sorted(page.get_attribute("#map", "data-things").split(",")) == on3
         assert "夹着" not in page.text_content("#tools")
-        browser.close()
 
 
 def test_a_thing_taken_in_one_command_is_put_back_in_the_next(indoor):
@@ -424,14 +434,7 @@ def test_a_route_blocked_by_rubble_goes_round_it_and_what_was_said_behind_is_pla
     assert len(found) == 1 and found[0]["floor"] == 3 and found[0]["robot"] == "blocked-1", found
     # the rubble's west face and its north edge (x 9.6–10.4, y 7.3–7.9); the walls seen too are on the map
     assert all(9.55 < x < 10.45 and 7.25 < y < 7.95 for x, y in found[0]["points"]), json.dumps(found[0]["points"])
-    from playwright.sync_api import sync_playwright
-    from test_e2e_console import ARGS, CHROMIUM, login
-
-    with sync_playwright() as pw:       # the console's map draws it, and takes it off when cleared
-        browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-        page = browser.new_page()
-        login(page, host)
-        page.select_option("#robot", "blocked-1")
+    with console_of(host, "blocked-1") as page:      # the console's map draws it, and drops it when cleared
         page.wait_for_function("document.getElementById('map').dataset.floor === '3' && "
                                "document.getElementById('map').dataset.blockages === '1'", timeout=30000)
         item = page.locator(f"#blockages li[data-id='{found[0]['id']}']")
@@ -439,7 +442,6 @@ def test_a_route_blocked_by_rubble_goes_round_it_and_what_was_said_behind_is_pla
         item.locator("button").click()      # 已清除: the way is open again
         page.wait_for_function("document.getElementById('map').dataset.blockages === '0' && "
                                "document.getElementById('blockages').hidden", timeout=10000)
-        browser.close()
     cleared = host.request("GET", "/api/blockages?all=1")[1]["results"]
     assert [b["cleared"] is not None for b in cleared if b["id"] == found[0]["id"]] == [True], cleared
     assert found[0]["id"] not in [b["id"] for b in host.request("GET", "/api/blockages")[1]["results"]]
