@@ -1039,13 +1039,10 @@ def _cancel_pending(robot_id: str, reason: str) -> list[int]:
         touched.add(o.interaction_id)
     for iid in touched:
         _refresh_interaction_status(iid)
-    # a command waiting to be planned again is not planned again
-    for rec in Interaction.objects.filter(robot_id=robot_id, status=Interaction.Status.QUEUED,
-                                          plan__isnull=False).prefetch_related("outcomes"):
-        if _waits_to_be_planned_again(list(rec.outcomes.all())):
-            rec.status, rec.reason = Interaction.Status.CANCELLED, reason
-            rec.save(update_fields=["status", "reason", "updated"])
-            touched.add(rec.id)
+    for rec in _waiting_for_a_plan(robot_id):      # a command waiting to be planned again is not
+        rec.status, rec.reason = Interaction.Status.CANCELLED, reason
+        rec.save(update_fields=["status", "reason", "updated"])
+        touched.add(rec.id)
     return sorted(touched)
 
 
@@ -1145,11 +1142,17 @@ async def detour(robot_id: str, iid: int) -> dict | None:
     return record
 
 
-@database_sync_to_async
-def _waiting_to_be_planned_again(robot_id: str) -> list[int]:
+def _waiting_for_a_plan(robot_id: str) -> list[Interaction]:
+    """The robot's commands waiting to be planned again (``_waits_to_be_planned_again``), in the
+    order they were first sent."""
     rows = (Interaction.objects.filter(robot_id=robot_id, status=Interaction.Status.QUEUED, plan__isnull=False)
             .annotate(sent=Min("outcomes__id")).order_by("sent", "id").prefetch_related("outcomes"))
-    return [row.id for row in rows if _waits_to_be_planned_again(list(row.outcomes.all()))]
+    return [row for row in rows if _waits_to_be_planned_again(list(row.outcomes.all()))]
+
+
+@database_sync_to_async
+def _waiting_to_be_planned_again(robot_id: str) -> list[int]:
+    return [row.id for row in _waiting_for_a_plan(robot_id)]
 
 
 async def _plan_again(robot_id: str, iid: int) -> dict | None:
