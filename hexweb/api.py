@@ -293,20 +293,13 @@ async def blockages(request):
 @api_view(["DELETE"])
 async def blockage_detail(request, bid: int):
     """The way is clear again (the rubble was taken away): routes may go there once more."""
-    from django.utils import timezone
-
+    from . import blockages
     from .models import Blockage
 
-    def clear():
-        b = Blockage.objects.filter(pk=bid).first()
-        if b is not None and b.cleared is None:
-            b.cleared = timezone.now()
-            b.save(update_fields=["cleared"])
-        return b
-
-    b = await sync_to_async(clear)()
-    if b is None:
+    found = await sync_to_async(lambda: blockages.clear(Blockage.objects.filter(pk=bid)))()
+    if not found:
         raise ApiError(404, f"no blockage {bid}")
+    b = found[0]
     await dispatch.broadcast({"type": "blockage", "blockage": b.to_json()})
     return JsonResponse(b.to_json())
 

@@ -7,11 +7,16 @@ around each point are blocked, so the grown grid keeps routes a robot's radius o
 floor's HPA* planner is repaired where they changed it. A cleared blockage frees its cells again
 (those the map itself has blocked stay blocked). Each host process keeps the world in step with
 the table, so a blockage one worker stored is on every worker's map at its next plan.
+
+The operator clears them: one at a time in the console or the API, or by saying the way is
+clear (路通了 near the robot, a302门口的路通了 at a place, 清除所有障碍记录: ``near_robot``,
+``at_place``, ``clear``; hexweb.dispatch.answer_cleared).
 """
 from __future__ import annotations
 
 import logging
 import math
+import re
 import threading
 from contextlib import contextmanager
 
@@ -160,3 +165,66 @@ def _on_the_map(f, n: int, point) -> bool:
     mine = _marked.get(n, set())
     return any(f.in_bounds(r + dr, c + dc) and f.grid[r + dr, c + dc] and (r + dr, c + dc) not in mine
                for dr in (-1, 0, 1) for dc in (-1, 0, 1))
+
+
+NEAR_M = 3.0        # 路通了: the blockages with a point this close to the robot
+AT_PLACE_M = 1.5    # a302门口的路通了: those with a point this close to the place's area
+_FLOOR_SAID = re.compile(r"^(\d{1,2}|[一二两三四五六七八九十]{1,3})(?:楼|层)(?:的)?")
+
+
+def clear(rows) -> list[Blockage]:
+    """Mark ``rows`` cleared (those not cleared yet); the rows, as they are now."""
+    from django.utils import timezone
+
+    now = timezone.now()
+    out = []
+    for b in rows:
+        if b.cleared is None:
+            b.cleared = now
+            b.save(update_fields=["cleared"])
+        out.append(b)
+    return out
+
+
+def centre(b: Blockage) -> tuple[float, float]:
+    xs, ys = zip(*b.points)
+    return sum(xs) / len(xs), sum(ys) / len(ys)
+
+
+def _gap(p, loc) -> float:
+    """How far point ``p`` is from a place's location (its area, else its point)."""
+    if loc.rect:
+        x0, y0, x1, y1 = loc.rect
+        return math.hypot(max(x0 - p[0], 0.0, p[0] - x1), max(y0 - p[1], 0.0, p[1] - y1))
+    return math.hypot(p[0] - loc.x, p[1] - loc.y)
+
+
+def near_robot(rows, floor: int, x: float, y: float, radius: float = NEAR_M) -> list[Blockage]:
+    """The blockages of ``rows`` on ``floor`` with a point within ``radius`` of (x, y)."""
+    return [b for b in rows if b.floor == floor and min(math.hypot(px - x, py - y) for px, py in b.points) <= radius]
+
+
+def at_place(rows, said: str, robot_floor: int | None) -> tuple[list[Blockage], str | None]:
+    """The blockages of ``rows`` at the place ``said`` (3楼走廊, a302门口), and None; or [] and
+    why the place is not known. A place on several floors (走廊) is taken on the floor said, else
+    on the robot's floor when it has one there, else on each."""
+    from interaction.language.numbers import cn_int
+    from planning.tasks.worldview import default_world
+
+    floor = None
+    m = _FLOOR_SAID.match(said)
+    if m:
+        floor = int(m.group(1)) if m.group(1).isdigit() else cn_int(m.group(1))
+        said = said[m.end():] or said
+    place = default_world().place(said)
+    if place is None or not place.locations:
+        return [], f"不知道「{said}」在地图上的哪里"
+    locs = place.locations
+    if floor is not None:
+        locs = [loc for loc in locs if loc.floor == floor]
+        if not locs:
+            return [], f"{floor}楼没有{said}"
+    elif robot_floor is not None and any(loc.floor == robot_floor for loc in locs):
+        locs = [loc for loc in locs if loc.floor == robot_floor]
+    return [b for b in rows if any(loc.floor == b.floor and min(_gap(p, loc) for p in b.points) <= AT_PLACE_M
+                                   for loc in locs)], None

@@ -355,10 +355,11 @@ async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: s
                       transcript: dict | None = None) -> dict:
     """Parse ``text``, plan it and send it to ``robot_id``; returns the interaction record. A
     question for the way (去a306怎么走) is answered with the route, one for the robot's place
-    (你在哪里) or state (报告状态, 现在速度是多少) from its telemetry, 帮助 with what to say; nothing is
-    sent for any of them. 重复 (再来一次) sends the robot's last sent command again, as the Rock
-    posture does in a console session; 继续 (接着走) what a stop cut short (``resume``); 不对，是a307
-    the command before, put right (``correct``)."""
+    (你在哪里) or state (报告状态, 现在速度是多少) from its telemetry, 帮助 with what to say, and 路通了
+    clears the blockages robots met there (``answer_cleared``); nothing is sent for any of them.
+    重复 (再来一次) sends the robot's last sent command again, as the Rock posture does in a console
+    session; 继续 (接着走) what a stop cut short (``resume``); 不对，是a307 the command before, put
+    right (``correct``)."""
     from interaction.fusion import help_text, repeat_asked, resume_asked
 
     reply = help_text(text)
@@ -376,6 +377,9 @@ async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: s
             return await answer(robot_id, await run_cpu(understand, text), "没有可重复的指令。nothing to repeat",
                                 source=source, mode=mode, transcript=transcript)
         return await submit_command(robot_id, last, text=text, source=source, mode=mode, transcript=transcript)
+    if await run_cpu(_asked, "cleared_statement", text) is not None:     # 路通了: the map, not the robot
+        return await answer_cleared(robot_id, Command(text=text, error="no_action"), source=source, mode=mode,
+                                    transcript=transcript)
     if await run_cpu(_asked, "where_query", text) or await run_cpu(_asked, "status_query", text):
         return await answer_where(robot_id, await run_cpu(understand, text), source=source, mode=mode,
                                   transcript=transcript)
@@ -579,6 +583,72 @@ async def answer_where(robot_id: str, command: Command, *, source: str = "text",
     return await answer(robot_id, command, reply, source=source, mode=mode, transcript=transcript)
 
 
+async def answer_cleared(robot_id: str, command: Command, *, source: str = "text", mode: str = "combined",
+                         transcript: dict | None = None) -> dict:
+    """路通了, a302门口的障碍物搬走了, 清除所有障碍记录 (``command``: the statement, parsed; it holds no
+    action): the blockages robots met there are cleared (hexweb.blockages), so routes may go that
+    way again; stored as ``answered`` with what was cleared, or why nothing was, in the reason.
+    The robot is sent nothing."""
+    said = await run_cpu(_asked, "cleared_statement", command.text or "")
+    reply, cleared = await database_sync_to_async(_clear_said)(said, latest_telemetry(robot_id))
+    for b in cleared:
+        await broadcast({"type": "blockage", "blockage": b})
+    return await answer(robot_id, command, reply, source=source, mode=mode, transcript=transcript)
+
+
+def _clear_said(said, telemetry: dict | None) -> tuple[str, list[dict]]:
+    """(the reply, the blockages cleared as JSON) for what ``cleared_statement`` heard. 路通了 clears
+    those within ``NEAR_M`` of the robot, or the only one there is; with several elsewhere it
+    clears none and says where they are."""
+    from planning.tasks.worldview import default_world
+
+    from . import blockages
+    from .models import Blockage
+
+    rows = list(Blockage.objects.filter(cleared__isnull=True).order_by("id")[:1000])
+    if not rows:
+        return "地图上没有记录的障碍，没有要清除的", []
+    pose = (telemetry or {}).get("pose") or {}
+    x, y = pose.get("x"), pose.get("y")
+    located = isinstance(x, (int, float)) and isinstance(y, (int, float))
+    floor = (telemetry or {}).get("floor")
+    if floor is None:
+        floor = default_world().start.get("floor")
+    scope = said.scope if said is not None else "near"
+    why = None
+    if scope == "all":
+        chosen = rows
+    elif scope == "place":
+        chosen, why = blockages.at_place(rows, said.place, floor if located else None)
+        if why is None and not chosen:
+            why = f"{said.place}附近没有记录的障碍"
+    else:
+        chosen = blockages.near_robot(rows, floor, float(x), float(y)) if located else []
+        if not chosen and len(rows) == 1:       # the only one there is: the way the operator means
+            chosen = rows
+        elif not chosen:
+            why = (f"机器人附近 {blockages.NEAR_M:g} 米内没有记录的障碍" if located else
+                   "还没有收到机器人的位置，不知道它附近是哪里")
+    if not chosen:
+        def off(b):         # those on the robot's floor first, the nearest first
+            bx, by = blockages.centre(b)
+            return b.floor != floor, math.hypot(bx - x, by - y) if located else 0.0
+
+        left = sorted(rows, key=off)
+        where = "；".join(place_phrase(*blockages.centre(b), b.floor) for b in left[:3])
+        more = f"等 {len(rows)} 处" if len(rows) > 3 else f"共 {len(rows)} 处"
+        named = telling_place(*blockages.centre(left[0]), left[0].floor) or "a302门口"
+        return (f"{why}，没有清除。地图上的障碍：{where}（{more}）。"
+                f"说「{named}的路通了」清除那里的，「清除所有障碍记录」清除全部，或在控制台地图下逐处清除"), []
+    done = blockages.clear(chosen)
+    where = "；".join(place_phrase(*blockages.centre(b), b.floor) for b in done[:3])
+    if len(done) > 3:
+        where += " 等"
+    left = len(rows) - len(done)
+    return (f"已清除 {len(done)} 处障碍记录：{where}。之后的路线可以再从那里经过"
+            + (f"；地图上还有 {left} 处" if left else "")), [b.to_json() for b in done]
+
+
 def _minutes(seconds: float) -> str:
     seconds = max(0, round(seconds))
     return f"{seconds // 60} 分 {seconds % 60} 秒" if seconds >= 60 else f"{seconds} 秒"
@@ -625,26 +695,38 @@ WHERE_ORDER = ("room", "elevator", "stairs", "entrance", "end", "corridor")   # 
 def where_summary(telemetry: dict | None) -> str:
     """在3楼 a301（x 9.5 m，y 12.5 m），朝北: the place the robot is in, its floor, its position
     and heading, what its clamp holds."""
-    from planning.tasks.worldview import default_world, view_of
+    from planning.tasks.worldview import default_world
 
     pose = (telemetry or {}).get("pose") or {}
     x, y, yaw = pose.get("x"), pose.get("y"), pose.get("yaw") or 0.0
     if not isinstance(x, (int, float)) or not isinstance(y, (int, float)):
         return "还没有收到机器人的位置（未连接或尚未上报）"
-    world = default_world()
     floor = telemetry.get("floor")
     if floor is None:
-        floor = world.start.get("floor")
-    wv = view_of(world)
-    names = wv.places_at(float(x), float(y), floor)
-    rank = {c: k for k, c in enumerate(WHERE_ORDER)}
-    named = sorted((n for n in names if (world.place(n).entry.category or "spot") in rank or floor == 0),
-                   key=lambda n: rank.get(world.place(n).entry.category, len(rank)))
-    level = "室外" if floor == 0 else f"{floor}楼"
-    spot = f" {named[0]}{'附近' if floor == 0 else ''}" if named else ""
+        floor = default_world().start.get("floor")
     heading = COMPASS_ZH[round(((float(yaw) % 360) / 45)) % 8]
     held = f"，夹着{telemetry['holding']}" if telemetry.get("holding") else ""
-    return f"在{level}{spot}（x {float(x):.1f} m，y {float(y):.1f} m），朝{heading}{held}"
+    return f"在{place_phrase(float(x), float(y), floor)}，朝{heading}{held}"
+
+
+def place_phrase(x: float, y: float, floor: int) -> str:
+    """3楼 a301（x 9.5 m，y 12.5 m）: the floor, the most telling place there, the point."""
+    named = telling_place(x, y, floor)
+    level = "室外" if floor == 0 else f"{floor}楼"
+    spot = f" {named}{'附近' if floor == 0 else ''}" if named else ""
+    return f"{level}{spot}（x {x:.1f} m，y {y:.1f} m）"
+
+
+def telling_place(x: float, y: float, floor: int) -> str | None:
+    """The most telling place the point is in (a room before the corridor it opens on), or None."""
+    from planning.tasks.worldview import default_world, view_of
+
+    world = default_world()
+    rank = {c: k for k, c in enumerate(WHERE_ORDER)}
+    named = sorted((n for n in view_of(world).places_at(x, y, floor)
+                    if (world.place(n).entry.category or "spot") in rank or floor == 0),
+                   key=lambda n: rank.get(world.place(n).entry.category, len(rank)))
+    return named[0] if named else None
 
 
 STATE_ZH = {"down": "放下", "lifted": "抬起", "open": "张开", "closed": "闭合", "extended": "伸出",

@@ -298,6 +298,11 @@ class ConsoleSession:
                 record = await dispatch.correct(self.robot_id, text or "", source=_source(ev, source),
                                                 mode=ev.mode.value, transcript=transcript)
                 await self.send({"type": "dispatched", "interaction": record, "event": data})
+            elif ev.kind == "cleared":        # 路通了: what robots found in the way there is cleared
+                await self._require_robot()
+                record = await dispatch.answer_cleared(self.robot_id, ev.command, source=_source(ev, source),
+                                                       mode=ev.mode.value, transcript=transcript)
+                await self.send({"type": "route", "interaction": record, "event": data})
             elif ev.kind == "where":
                 await self._require_robot()
                 record = await dispatch.answer_where(self.robot_id, ev.command, source=_source(ev, source),

@@ -10,7 +10,9 @@ event (去a306怎么走, a306在哪里: ``interaction.language.route_query``) ca
 route answers the question, to plan and show, never to send; a pending command stays pending.
 A ``where`` event (你在哪里, 报告位置: ``interaction.language.where_query``; 报告状态, 现在速度是多少:
 ``status_query``) asks the host for the robot's position, or its state, answered from its
-telemetry; nothing is sent either. A ``resume`` event (继续, 接着走) asks the host to plan again, from
+telemetry; nothing is sent either. A ``cleared`` event (路通了, a302门口的障碍物搬走了, 清除所有障碍记录:
+``interaction.language.cleared_statement``) asks the host to clear what robots found in the way
+there (hexweb.blockages); nothing is sent. A ``resume`` event (继续, 接着走) asks the host to plan again, from
 where the robot is, what the robot's last command had not done when a stop cut it short.
 
 Behaviour
@@ -95,7 +97,7 @@ _DIALOGUE = json.loads((Path(__file__).with_name("data") / "dialogue.json").read
 _MSG = _DIALOGUE["messages"]
 
 EVENT_KINDS = ("dispatch", "ask", "confirm_request", "rejected", "cancelled", "mode", "ack", "info", "query",
-               "where", "resume", "conditional", "correct")
+               "where", "resume", "conditional", "correct", "cleared")
 DESTRUCTIVE_VERBS = tuple(_DIALOGUE["confirm"]["verbs"])
 
 # Replies are matched whole, after dropping punctuation and polite fillers.
@@ -248,6 +250,10 @@ class InteractionSession:
             return events + self._act("repeat", "speech")
         if reply == "resume":       # 继续: the host knows what the stop cut short, and plans the rest
             return events + [self._event("resume", _MSG["walk_on" if walks_on(text) else "resume"], source="speech")]
+        if _language().cleared_statement(text) is not None:
+            # 路通了, 清除所有障碍记录: the host clears the blockages robots met; a pending command stays pending
+            return events + [self._event("cleared", _MSG["cleared"], command=Command(text=text, error="no_action"),
+                                         source="speech")]
         asked = "where_query" if _language().where_query(text) else \
             "status_query" if _language().status_query(text) else None
         if asked:

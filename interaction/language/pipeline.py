@@ -14,7 +14,7 @@ import re
 import threading
 import unicodedata
 from pathlib import Path
-from typing import Callable, Optional
+from typing import Callable, NamedTuple, Optional
 
 from interaction.command import Command
 
@@ -240,6 +240,57 @@ def status_query(text: str) -> bool:
 def where_query(text: str) -> bool:
     """True when ``text`` asks where the robot is (你在哪里, 报告位置, 机器人现在在什么位置)."""
     return bool(_ASK_WHERE.match(normalise(text).replace(" ", "").replace(",", "")))
+
+
+# 路通了, 障碍物搬走了, 清除障碍记录: the operator says what blocked the way is gone (a statement to the
+# host, which clears the blockages robots met there: hexweb.blockages); a302门口的路通了 those at a
+# place; 清除所有障碍记录 all of them. The completed form only: 把障碍物搬走 is an order to the robot,
+# which it cannot carry out.
+_GONE = "(?:清除|清理|清走|清掉|移走|移开|移除|搬走|搬开|搬掉|挪开|挪走|拿走|推开|排除|清)(?:干净|好|完|掉|完毕)?"
+_BLOCKER = "(?:障碍物?|路障|杂物|废墟|瓦砾|碎石|石头|倒塌物|堵塞物|挡路的东西|路上的东西|那些东西|那个东西|东西)"
+_WAY = "(?:路|道路|通道|过道|楼道|这条路|那条路)"
+_HERE = "(?:那边|这边|前面|这里|那里|这儿|那儿|附近|眼前)"
+_AT = "(?:里面|里|上|边|旁边|附近|那边|这边|前面|外面)"
+_NOT_AT = {"路上", "地上", "路面", "路中间", "地面", "刚才", "现在"}
+_CLEARED_ALL = re.compile(
+    r"^(?:(?:清除|清空|删除|去掉)(?:所有|全部|一切)(?:的)?(?:障碍物?|路障)(?:的)?(?:记录|纪录)?"
+    rf"|(?:所有|全部)(?:的)?{_BLOCKER}(?:都|全)?(?:已经|已)?(?:被)?(?:{_GONE}了|{_GONE}|没有了|没了)"
+    r"|(?:所有的?)?路都(?:已经)?(?:通了|畅通了|能走了|可以走了))"
+    r"(?:吧|啊|呀|啦)?$")
+_CLEARED = re.compile(
+    rf"^(?:报告)?(?:{_HERE}(?:的)?|(?P<place>[a-z0-9\u4e00-\u9fff]{{1,12}}?)(?P<at>{_AT})?的)?(?:"
+    rf"{_WAY}?(?:已经|现在|又|已)*(?:通了|畅通了|可以走了|能走了|可以通过了|能通过了|打通了|{_GONE}了)"
+    rf"|{_BLOCKER}(?:都|全)?(?:已经|已|现在)?(?:被)?(?:人)?(?:{_GONE}了|没有了|没了|不在了|不见了)"
+    rf"|(?:障碍物?|路障)(?:已经|已)(?:被)?{_GONE}"
+    r"|(?:现在)?(?:已经)?没有(?:障碍物?|路障|东西挡着?)了"
+    r"|(?:清除|删除|去掉)(?:这个|那个)?(?:障碍物?|路障)(?:的)?(?:记录|纪录))"
+    r"(?:吧|啊|呀|啦)?$")
+
+
+class Cleared(NamedTuple):
+    """What ``cleared_statement`` heard: ``scope`` "near" (where the robot is), "place" (at
+    ``place``, as said) or "all"."""
+    scope: str
+    place: Optional[str] = None
+
+
+def cleared_statement(text: str) -> Optional[Cleared]:
+    """What ``text`` says is clear again: 路通了, 障碍物搬走了, 清除障碍记录 near the robot;
+    a302门口的路通了 at a place; 清除所有障碍记录 everywhere; else None. The host clears the
+    blockages robots found there (hexweb.blockages) and sends the robot nothing; the order
+    把障碍物搬走 is none."""
+    t = re.sub(r"[\s,，。.!！~～]+", "", normalise(text or ""))
+    if not t:
+        return None
+    if _CLEARED_ALL.match(t):
+        return Cleared("all")
+    m = _CLEARED.match(t)
+    if m is None:
+        return None
+    place = m.group("place")
+    if place and not {place, place + (m.group("at") or "")} & (_NOT_AT | _NOT_A_PLACE):
+        return Cleared("place", place)
+    return Cleared("near")
 
 
 def guard_only(text: str) -> bool:

@@ -486,7 +486,8 @@ def test_a_check_blocked_on_its_way_hands_what_follows_it_to_its_detour(blocked)
 def test_walking_along_the_wall_stops_short_of_the_rubble_on_the_map(blocked):
     """Back at the start (the test before) and facing east, 贴着右边的墙往前走: a step to the
     corridor's south wall, then east beside it, as far as the way is free. The rubble the check
-    before found is on the map by now, so the walk ends short of it instead of running into it."""
+    before found is on the map by now, so the walk ends short of it instead of running into it. There,
+    路通了 typed in the console clears it."""
     host = blocked
     turn = (0 - host.request("GET", "/api/robots/blocked-1")[1]["pose"]["yaw"] + 180) % 360 - 180
     if abs(turn) > 3:       # facing east, along the corridor
@@ -502,5 +503,17 @@ def test_walking_along_the_wall_stops_short_of_the_rubble_on_the_map(blocked):
     _at_rest(host, robot="blocked-1")
     p = host.request("GET", "/api/robots/blocked-1")[1]["pose"]
     assert math.hypot(p["x"] - x2, p["y"] - y2) < 0.2 and abs(p["yaw"]) < 10, p
-    for b in host.request("GET", "/api/blockages")[1]["results"]:
-        assert host.request("DELETE", f"/api/blockages/{b['id']}")[0] == 200
+    # there, 路通了 typed in the console clears the rubble it stands by, on the host's map and the console's
+    near = [b["id"] for b in host.request("GET", "/api/blockages")[1]["results"]]
+    assert near, "the check before left its rubble on the map"
+    with console_of(host, "blocked-1") as page:
+        page.wait_for_function("document.getElementById('map').dataset.floor === '3' && "
+                               f"document.getElementById('map').dataset.blockages === '{len(near)}'", timeout=30000)
+        page.fill("#command-text", "路通了")
+        page.press("#command-text", "Enter")
+        page.wait_for_function("document.getElementById('command-status').dataset.status === 'answered'",
+                               timeout=30000)
+        page.wait_for_function("document.getElementById('map').dataset.blockages === '0' && "
+                               "document.getElementById('blockages').hidden", timeout=10000)
+        assert f"路通了：已清除 {len(near)} 处障碍记录：3楼 走廊" in page.text_content("#messages")
+    assert host.request("GET", "/api/blockages")[1]["results"] == []

@@ -216,6 +216,19 @@ def test_asking_where_the_robot_is_is_a_where_event(clock):
     assert s.pending["stage"] == "ask"
 
 
+def test_saying_the_way_is_clear_is_a_cleared_event(clock):
+    """路通了, 那边的路又可以走了, 清除所有障碍记录: a cleared event (the host clears the blockages
+    robots met), its command the words said with no action (那边 is asked for no pointing); a
+    pending question stays pending; in posture mode speech is ignored as ever."""
+    s = session(clock)
+    only(s.on_text("去那边"), "ask")
+    for text in ("路通了", "那边的路又可以走了", "清除所有障碍记录"):
+        c = only(s.on_text(text), "cleared")
+        assert c.command.text == text and c.command.actions == [] and not c.command.needs and "障碍" in c.text
+    assert s.pending["stage"] == "ask"
+    only(session(clock, mode=Mode.POSTURE).on_text("路通了"), "info")
+
+
 def test_asking_for_the_robots_state_is_a_where_event_too(clock):
     """报告状态, 你拿着什么: a where event as 你在哪里 is (the host answers it with the state), with
     its own message; nothing is dispatched."""
@@ -235,9 +248,10 @@ def test_asking_for_help_lists_what_to_say(clock):
 
 def test_every_example_the_help_gives_is_understood():
     """Each example the help lists is a command the parser reads with nothing asked (the pointing
-    one asks for its pointing), a question the host answers, or a dialogue act."""
+    one asks for its pointing), a question the host answers, a statement to it (路通了), or a dialogue
+    act."""
     from interaction.fusion.session import help_text
-    from interaction.language import condition, parse, route_query, status_query, where_query
+    from interaction.language import cleared_statement, condition, parse, route_query, status_query, where_query
 
     said = help_text("帮助").split("：", 1)[1].split("；")[0]
     examples = [e.strip() for e in said.split("·")]
@@ -245,7 +259,8 @@ def test_every_example_the_help_gives_is_understood():
     for ex in examples:
         pointing = ex.endswith("（同时指向）")
         ex = ex.removesuffix("（同时指向）")
-        if route_query(ex) or where_query(ex) or status_query(ex) or condition(ex) or ex in ("停止", "继续", "还要多久") \
+        if route_query(ex) or where_query(ex) or status_query(ex) or cleared_statement(ex) or condition(ex) \
+                or ex in ("停止", "继续", "还要多久") \
                 or ex.startswith("不对"):
             continue
         c = parse(ex)

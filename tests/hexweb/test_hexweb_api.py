@@ -592,3 +592,84 @@ def test_a_blocked_route_report_with_bad_points_stores_nothing_and_the_link_goes
     assert host.request("GET", "/api/blockages?all=1")[1]["results"] == before
     assert host.request("DELETE", "/api/blockages/987654")[0] == 404
     assert host.request("GET", "/api/health", auth=False)[0] == 200
+
+
+def test_the_operator_says_the_way_is_clear_and_the_blockages_there_are_cleared(host):
+    """路通了 clears the blockages within 3 m of the robot, a302门口的路通了 those at that place (on
+    the floor said), 清除所有障碍记录 every one; with several elsewhere and none near, 路通了 clears
+    none and says where they are, and with only one it clears that one. Each is answered, the robot
+    is sent nothing, and the map's blockages follow."""
+    from hostproc import manage
+
+    token = manage(host.env, "add_robot", "clear-way-1")
+
+    def say(text):
+        status, rec = host.request("POST", "/api/commands", {"text": text, "robot": "clear-way-1"})
+        assert status == 201, rec
+        return rec
+
+    def open_ids():
+        return {b["id"] for b in host.request("GET", "/api/blockages")[1]["results"]}
+
+    async def go():
+        async with connect(host.ws + "/ws/robot/") as ws:
+            await ws.send(json.dumps({"type": "hello", "robot": "clear-way-1", "token": token, "boot": "b",
+                                      "protocol": link.PROTOCOL_VERSION, "held": [], "last_done": None}))
+            assert json.loads(await ws.recv())["type"] == "welcome"
+            await ws.send(json.dumps({"type": "telemetry", "telemetry": {
+                "pose": {"x": 8.0, "y": 8.0, "yaw": 0.0}, "floor": 3}}))
+            seq = iter(range(1, 100))
+
+            async def block(points):
+                """A blockage as a robot reports one: a step failed, with what its rays met."""
+                had = await asyncio.to_thread(open_ids)
+                rec = await asyncio.to_thread(say, "左转30度")
+                assert rec["plan"], (rec["status"], rec["reason"])
+                await ws.send(json.dumps({"type": "report", "seq": next(seq), "action_id": rec["plan"]["actions"][0]["id"],
+                                          "status": "failed",
+                                          "result": {"status": "failed", "reason": "blocked: no headway for 6 s",
+                                                     "blocked": {"floor": 3, "points": points}}}))
+                for _ in range(100):
+                    new = await asyncio.to_thread(open_ids) - had
+                    if new:
+                        return new.pop()
+                    await asyncio.sleep(0.1)
+                raise AssertionError(f"no blockage stored for {points}")
+
+            def said(text):
+                return asyncio.to_thread(say, text)
+
+            ids = {"near": await block([[9.0, 8.0], [9.0, 8.2]]), "door": await block([[15.6, 8.2], [15.7, 8.3]]),
+                   "far": await block([[30.0, 8.0]]), "farther": await block([[40.0, 8.1]]),
+                   "twin": await block([[40.6, 8.1]])}
+            recs = {"near": await said("路通了"), "door": await said("a302门口的障碍物搬走了"),
+                    "unknown": await said("a399门口的路通了")}
+            left_open = await asyncio.to_thread(open_ids)
+            recs["elsewhere"] = await said("前面的路通了")
+            recs["floor"] = await said("3楼a308门口的路通了")
+            recs["all"] = await said("清除所有障碍记录")
+            recs["none"] = await said("路通了")
+            ids["alone"] = await block([[45.0, 8.0]])
+            recs["alone"] = await said("路通了")
+            return ids, recs, left_open
+
+    try:
+        ids, recs, left_open = asyncio.run(go())
+    finally:
+        for b in host.request("GET", "/api/blockages")[1]["results"]:
+            host.request("DELETE", f"/api/blockages/{b['id']}")
+    for rec in recs.values():
+        assert rec["status"] == "answered" and not rec.get("plan"), rec
+    why = {k: r["reason"] for k, r in recs.items()}
+    assert why["near"].startswith("已清除 1 处障碍记录：3楼 走廊（x 9.0 m") and "还有 4 处" in why["near"], why
+    assert why["door"].startswith("已清除 1 处障碍记录：3楼 a302门口") and "还有 3 处" in why["door"], why
+    assert "不知道「a399门口」" in why["unknown"] and "没有清除" in why["unknown"], why
+    assert left_open == {ids["far"], ids["farther"], ids["twin"]}, (left_open, ids)
+    assert "附近 3 米内没有记录的障碍，没有清除" in why["elsewhere"] and "x 30.0 m" in why["elsewhere"], why
+    assert "说「a308门口的路通了」" in why["elsewhere"], why
+    assert why["floor"].startswith("已清除 1 处障碍记录：3楼 a308门口") and "还有 2 处" in why["floor"], why
+    assert why["all"].startswith("已清除 2 处障碍记录：") and "还有" not in why["all"], why
+    assert why["none"] == "地图上没有记录的障碍，没有要清除的", why
+    assert why["alone"].startswith("已清除 1 处障碍记录：3楼") and "x 45.0 m" in why["alone"], why
+    every = {b["id"]: b for b in host.request("GET", "/api/blockages?all=1")[1]["results"]}
+    assert all(every[i]["cleared"] for i in ids.values()) and not open_ids() & set(ids.values())

@@ -1173,3 +1173,25 @@ def test_a_things_side_and_going_past_it_by_a_side():
     assert (a.target.relation, a.direction) == ("to", "left")
     by, past = parse("从右侧绕过防爆罐").actions
     assert (by.target.relation, by.direction, past.target.name, past.direction) == ("beside", "right", "防爆罐", "backward")
+
+
+def test_saying_the_way_is_clear_again_is_a_statement_not_an_order():
+    """路通了, 障碍物搬走了, 清除障碍记录: the way near the robot is clear again; a302门口的路通了 at a
+    place (3楼走廊 with its floor); 清除所有障碍记录 everywhere (the host reads them before it parses
+    an instruction). 把障碍物搬走 (an order to the robot) and 路通了吗 (a question) are no such statement; speech correction keeps
+    the words as heard (路都通了 had become 路抖动了)."""
+    from interaction.language import Cleared, cleared_statement
+    from interaction.speech.correction import correct
+
+    for text in ("路通了", "路已经通了。", "前面的路通了", "那边的路又可以走了", "障碍物搬走了", "障碍物已经被清理干净了",
+                 "障碍已清除", "路障清理干净了", "清除障碍记录", "现在没有障碍了", "路上的东西搬走了", "这里的路通了"):
+        assert cleared_statement(text) == Cleared("near"), text
+    for text, place in (("a302门口的路通了", "a302门口"), ("A302门口的障碍物没有了", "a302门口"),
+                        ("走廊里的障碍物搬走了", "走廊"), ("三楼走廊的路通了", "三楼走廊")):
+        assert cleared_statement(text) == Cleared("place", place), text
+    for text in ("清除所有障碍记录", "所有障碍都清除了", "路都通了", "清空全部障碍纪录"):
+        assert cleared_statement(text) == Cleared("all"), text
+    for text in ("把障碍物搬走", "搬走障碍物", "清除障碍", "路通了吗", "这条路通向哪里", "去a306", "向前走"):
+        assert cleared_statement(text) is None, text
+    for text in ("路都通了", "障碍已清除", "清除所有障碍记录", "a302门口的路通了"):
+        assert correct(text).text == text
