@@ -128,7 +128,7 @@ class RobotConsumer(AsyncWebsocketConsumer):
         if resend:
             await self._send_reliable({"type": "plan", "plan": {"id": link.RESEND_PLAN, "immediate": False,
                                                                "actions": resend, "afters": afters},
-                                       "preempt": False})
+                                       "preempt": False, "watch": await dispatch.watch_list()})
         self._tasks.append(asyncio.create_task(self._heartbeat()))
         await dispatch.broadcast({"type": "link", "robot": self.robot_id, "connected": True})
         log.info("robot %s connected (resent %d actions)", self.robot_id, len(resend))
@@ -169,6 +169,9 @@ class RobotConsumer(AsyncWebsocketConsumer):
         if rec:
             await dispatch.broadcast({"type": "interaction", "interaction": rec})
             result = body.get("result")
+            if body.get("status") in link.FINAL_STATUSES and isinstance(result, dict) and result.get("seen_clear"):
+                # blockages the robot saw gone on its way: off the map
+                await dispatch.seen_clear(self.robot_id, result["seen_clear"])
             if body.get("status") == "failed" and isinstance(result, dict) and result.get("blocked"):
                 # something the map does not show was in the way: round it (before the commands said
                 # after it; a check hands what follows it to the detour)
@@ -202,7 +205,9 @@ class RobotConsumer(AsyncWebsocketConsumer):
     # --- from the host (channel layer) ---
 
     async def link_plan(self, event):
-        await self._send_reliable({"type": "plan", "plan": event["plan"], "preempt": event["preempt"]})
+        # with the blockages on the map as it is now, for the robot to look at on the way
+        await self._send_reliable({"type": "plan", "plan": event["plan"], "preempt": event["preempt"],
+                                   "watch": await dispatch.watch_list()})
 
     async def link_stop(self, event):
         await self._send_reliable({"type": "stop"})

@@ -649,6 +649,47 @@ def _clear_said(said, telemetry: dict | None) -> tuple[str, list[dict]]:
             + (f"；地图上还有 {left} 处" if left else "")), [b.to_json() for b in done]
 
 
+WATCHED_MAX = 100       # the blockages a plan message carries for the robot to look at (the newest)
+
+
+@database_sync_to_async
+def watch_list() -> list[dict]:
+    """The blockages not cleared, as a plan message's ``watch`` (robotsim.link)."""
+    from django.db import DatabaseError
+
+    from .models import Blockage
+
+    try:
+        rows = list(Blockage.objects.filter(cleared__isnull=True).order_by("-id")[:WATCHED_MAX])
+    except DatabaseError:        # no table yet: nothing to watch
+        return []
+    return [{"id": b.id, "floor": b.floor, "points": b.points} for b in rows]
+
+
+async def seen_clear(robot_id: str, ids) -> list[dict]:
+    """Clear the blockages ``robot_id`` saw gone on its way (a report's ``seen_clear``); each
+    cleared one is broadcast with a note the console shows. Unknown or cleared ids are left alone."""
+    wanted = [i for i in ids if isinstance(i, int) and not isinstance(i, bool)][:WATCHED_MAX] \
+        if isinstance(ids, list) else []
+    if not wanted:
+        return []
+
+    def clear():
+        from . import blockages
+        from .models import Blockage
+
+        done = blockages.clear(Blockage.objects.filter(pk__in=wanted, cleared__isnull=True))
+        return [(b.to_json(), place_phrase(*blockages.centre(b), b.floor)) for b in done]
+
+    out = []
+    for b, where in await database_sync_to_async(clear)():
+        log.info("robot %s saw blockage %s gone", robot_id, b["id"])
+        await broadcast({"type": "blockage", "blockage": b,
+                         "note": f"{robot_id} 经过时看见{where}的障碍已经不在了，已从地图上清除"})
+        out.append(b)
+    return out
+
+
 def _minutes(seconds: float) -> str:
     seconds = max(0, round(seconds))
     return f"{seconds // 60} 分 {seconds % 60} 秒" if seconds >= 60 else f"{seconds} 秒"

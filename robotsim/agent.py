@@ -205,6 +205,9 @@ class Agent:
             try:
                 result = dict(self.robot.execute(action, progress=progress, cancel=self.cancel))
                 status = result.get("status", "done")
+                seen = self.robot.take_seen_clear()
+                if seen:        # blockages on the host's map the robot saw gone on the way
+                    result["seen_clear"] = seen
                 if status == "stopped" and self.cancel_reason:
                     result["reason"] = self.cancel_reason
             except Exception as exc:  # ActionRefused and any executor fault: the robot reports, never dies
@@ -417,6 +420,8 @@ class Agent:
             actions = [a for a in plan.get("actions") or [] if isinstance(a, dict) and "id" in a and "type" in a]
             self._send({"type": "ack", "ack": body.get("seq"), "actions": [a["id"] for a in actions]})
             self._remember_plan(plan.get("id"), actions, plan.get("after"), plan.get("afters"))
+            if "watch" in body:     # the blockages on the host's map, to look at on the way
+                self.robot.watch(body["watch"])
             if body.get("preempt") or any(a["type"] == "stop" for a in actions):
                 self._preempt("pre-empted by an immediate command")
             self._enqueue(actions)
@@ -492,7 +497,8 @@ def main(argv=None):
                    help="the simulated world: flat, indoor, floorN or outdoor (default: the default world)")
     p.add_argument("--debris", action="append", default=[], metavar="X,Y[,W,D[,FLOOR]]",
                    help="rubble the host's map does not show: a box W × D m (default 1 × 1) centred on "
-                        "X,Y (map frame) on floor FLOOR (default: the start floor); may be repeated")
+                        "X,Y (map frame) on floor FLOOR (default: the start floor); may be repeated. "
+                        "SIGUSR1 takes it away")
     p.add_argument("--state", type=Path, help="file that remembers finished actions across restarts")
     p.add_argument("--log-level", default="INFO")
     args = p.parse_args(argv)
@@ -529,6 +535,8 @@ def main(argv=None):
         task = asyncio.current_task()
         for sig in (signal.SIGINT, signal.SIGTERM):
             loop.add_signal_handler(sig, task.cancel)
+        # a rehearsal's rubble taken away (kill -USR1): the robot finds the way clear when it passes
+        loop.add_signal_handler(signal.SIGUSR1, lambda: log.info("rubble taken away: %d boxes", robot.clear_debris()))
         try:
             await agent.run()
         except asyncio.CancelledError:

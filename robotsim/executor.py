@@ -53,6 +53,17 @@ STALL_M = 0.03
 SENSE_FAN_DEG = 60.0
 SENSE_STEP_DEG = 4.0
 SENSE_RANGE_M = 1.2
+# What the robot watches for the host (``watch``: the blockages on its map): as it moves, every
+# WATCH_PERIOD_S of sim time, a ray to each of their points within WATCH_RANGE_M and the fan
+# above. A ray that passes the point by more than WATCH_TOL_M sees it free; one that ends within
+# WATCH_TOL_M of it sees the thing still there; one that ends short of it, something in front.
+WATCH_PERIOD_S = 0.5
+WATCH_RANGE_M = 1.5
+WATCH_TOL_M = 0.1
+# A blockage is seen gone when at least this share of its points was last seen free, and at most
+# WATCH_THERE_SHARE still there (a point at the fan's edge, seen before and out of view since).
+WATCH_CLEAR_SHARE = 0.5
+WATCH_THERE_SHARE = 0.1
 
 
 class _Headway:
@@ -137,6 +148,8 @@ class Robot:
         self._report = stability.StabilityReport(True, 0.0, (0.0, 0.0, 0.0))
         self._pace_wall = time.perf_counter()
         self._pace_sim = 0.0
+        self._watched: dict[int, dict] = {}    # blockage id -> {"floor", "points", "seen"} (see watch)
+        self._watch_lock = threading.Lock()
         self._place_standing()
         self.camera = None
         if render:
@@ -233,7 +246,7 @@ class Robot:
              info: Callable[[], dict]) -> bool:
         """Step until ``until()`` is true (True) or ``timeout_s`` of sim time passes (False)."""
         t_end = self.data.time + timeout_s
-        last_sim, last_wall = -1e9, 0.0
+        last_sim, last_wall, last_look = -1e9, 0.0, self.data.time
         while True:
             try:
                 self._check_stop(cancel)
@@ -256,6 +269,9 @@ class Robot:
                     (self.realtime_factor == 0 or time.perf_counter() - last_wall >= 0.1):
                 last_sim, last_wall = self.data.time, time.perf_counter()
                 progress(float(min(1.0, max(0.0, fraction()))), info())
+            if self._watched and self.data.time - last_look >= WATCH_PERIOD_S:
+                last_look = self.data.time
+                self._look_at_watched()
 
     def _settle(self, cancel, timeout_s: float = 3.0) -> bool:
         """Zero the twist and step until the feet are still."""
@@ -1220,6 +1236,78 @@ class Robot:
             if 0 <= d <= SENSE_RANGE_M and gid[0] >= 0:
                 points.append([round(float(x + d * vec[0]), 3), round(float(y + d * vec[1]), 3)])
         return points
+
+    # --- what the host's map has in the way ----------------------------------------------------
+    def watch(self, blockages) -> int:
+        """The blockages on the host's map (robotsim.link: a plan's ``watch``, each ``{"id", "floor",
+        "points"}``), to look at while moving: they replace those watched before (what was seen of
+        one kept stays). Returns how many are watched; malformed entries are left out."""
+        fresh: dict[int, dict] = {}
+        for b in blockages if isinstance(blockages, list) else []:
+            if not isinstance(b, dict) or isinstance(b.get("id"), bool) or not isinstance(b.get("id"), int) \
+                    or isinstance(b.get("floor"), bool) or not isinstance(b.get("floor"), int):
+                continue
+            pts = [p for p in b.get("points") or [] if isinstance(p, (list, tuple)) and len(p) == 2 and all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in p)]
+            if pts:
+                fresh[b["id"]] = {"floor": b["floor"], "points": np.array(pts[:400], dtype=float),
+                                  "seen": np.zeros(min(len(pts), 400), dtype=np.int8)}
+        with self._watch_lock:
+            for bid, w in fresh.items():
+                old = self._watched.get(bid)
+                if old is not None and old["points"].shape == w["points"].shape \
+                        and np.array_equal(old["points"], w["points"]):
+                    w["seen"] = old["seen"]
+            self._watched = fresh
+            return len(fresh)
+
+    def _look_at_watched(self) -> None:
+        """Cast a ray to each watched point near enough and inside the fan ahead; note what it saw
+        (1 free, -1 still there; a ray stopped short of the point notes nothing)."""
+        mujoco = self._mj
+        x, y, z, yaw = self._pose()
+        here = np.array([x, y])
+        groups = np.array([1, 0, 0, 0, 0, 0], dtype=np.uint8)
+        gid = np.zeros(1, dtype=np.int32)
+        with self._watch_lock:
+            watched = [w for w in self._watched.values() if w["floor"] == self.world.floor]
+        for w in watched:
+            rel = w["points"] - here
+            dist = np.hypot(rel[:, 0], rel[:, 1])
+            off = np.abs((np.degrees(np.arctan2(rel[:, 1], rel[:, 0])) - yaw + 180.0) % 360.0 - 180.0)
+            for k in np.nonzero((dist <= WATCH_RANGE_M) & (dist > 0.05) & (off <= SENSE_FAN_DEG))[0]:
+                vec = np.array([rel[k, 0] / dist[k], rel[k, 1] / dist[k], 0.0])
+                with self._lock:
+                    d = mujoco.mj_ray(self.model, self.data, np.array([x, y, z]), vec, groups, 1, -1, gid)
+                if d < 0 or d > dist[k] + WATCH_TOL_M:
+                    w["seen"][k] = 1
+                elif d >= dist[k] - WATCH_TOL_M:
+                    w["seen"][k] = -1
+
+    def take_seen_clear(self) -> list[int]:
+        """The watched blockages seen gone (WATCH_CLEAR_SHARE of their points last seen free, at most
+        WATCH_THERE_SHARE still there), each once: they are watched no more."""
+        with self._watch_lock:
+            gone = [bid for bid, w in self._watched.items()
+                    if (w["seen"] < 0).sum() <= WATCH_THERE_SHARE * len(w["seen"])
+                    and (w["seen"] > 0).sum() >= max(1.0, WATCH_CLEAR_SHARE * len(w["seen"]))]
+            for bid in gone:
+                del self._watched[bid]
+        return gone
+
+    def clear_debris(self) -> int:
+        """The rubble of ``debris`` is taken away (a rehearsal: the agent does this on SIGUSR1): out
+        of the scene now, and out of every floor built again. Returns how many boxes left the scene."""
+        n = 0
+        with self._lock:
+            for k, key in enumerate(self._origin):
+                if isinstance(key, tuple) and key[0] == "debris":
+                    mocap = int(self.model.body_mocapid[self._objects[k][1]])
+                    self.data.mocap_pos[mocap][2] = -10.0      # under the floor: no ray, contact or camera meets it
+                    n += 1
+            self.debris = ()
+            self._mj.mj_forward(self.model, self.data)
+        return n
 
     def _turn_twist(self, err: float, rate: float, ex: float, ey: float, yaw_deg: float) -> None:
         """Turn by the ``err`` rad left, decelerating so the ramp-limited twist stops on it, while

@@ -5,7 +5,7 @@ WebSocket, JSON envelopes ``{"type": ..., "seq": n, ...}``. Reliable messages
 ``{"type": "ack", "ack": seq}``; telemetry and camera frames carry none and may
 be dropped (latest wins). Actions are idempotent by id.
 
-Host → agent: ``welcome``, ``plan`` {plan, preempt}, ``stop``, ``heartbeat``, ``ack``.
+Host → agent: ``welcome``, ``plan`` {plan, preempt, watch}, ``stop``, ``heartbeat``, ``ack``.
 Agent → host: ``hello`` {robot, token, last_done, held, boot}, ``ack`` {ack, actions},
 ``report`` {action_id, status, progress, result}, ``telemetry``, ``camera``.
 
@@ -20,6 +20,10 @@ that saw nothing, or was stopped or cancelled), the plan no longer fits the robo
 none of it and reports each of its actions ``cancelled`` with the reason ``REPLAN``, and the host
 plans the command again from where the robot is. A resent plan carries each plan's ``after`` in
 ``afters`` {plan id: action id}.
+
+A plan message also carries ``watch``: the blockages on the host's map (things robots found in the
+way), each ``{"id", "floor", "points"}``. The robot looks at them as it moves; a report's result
+lists in ``seen_clear`` those it saw gone on the way (the host then clears them).
 """
 from __future__ import annotations
 

@@ -219,7 +219,11 @@ function showBlockages() {
   }
   ul.hidden = map.blockages.size === 0;
 }
-link.on("blockage", (m) => { map.setBlockage(m.blockage); showBlockages(); });
+link.on("blockage", (m) => {
+  map.setBlockage(m.blockage);
+  showBlockages();
+  if (m.note) say(m.note);      // a robot saw it gone on its way
+});
 link.on("camera", (m) => { if (m.robot === state.robot) $("camera").src = `data:image/jpeg;base64,${m.jpeg}`; });
 // 剪断那边的电线 waits for a pointing (or 确认): the panel shows that command, not the last one sent,
 // until it is sent, refused or dropped; the running one's reports only update the history meanwhile

@@ -385,7 +385,9 @@ def blocked(host):
 
     host.robot_tokens["blocked-1"] = manage(host.env, "add_robot", "blocked-1")
     proc = host.start_agent("blocked-1", "--camera-hz", "0", "--no-render", "--debris", "10,7.6,0.8,0.6")
+    host.blocked_agent = proc           # SIGUSR1 takes its rubble away
     yield host
+    del host.blocked_agent
     proc.terminate()
     proc.wait(timeout=15)
 
@@ -517,3 +519,40 @@ def test_walking_along_the_wall_stops_short_of_the_rubble_on_the_map(blocked):
                                "document.getElementById('blockages').hidden", timeout=10000)
         assert f"路通了：已清除 {len(near)} 处障碍记录：3楼 走廊" in page.text_content("#messages")
     assert host.request("GET", "/api/blockages")[1]["results"] == []
+
+
+def test_rubble_taken_away_is_seen_gone_on_the_way_back_and_leaves_the_map(blocked):
+    """From beside the rubble (the test before), 去a302门口 runs into it once more: a blockage, and
+    a detour north of it to the door. Then the rubble is taken away (the agent's SIGUSR1). 回到出发点
+    is planned round the blockage still on the map; on the way the robot looks at it (each plan
+    carries the map's blockages), sees it gone and says so, and the host clears it: it leaves the
+    map, and the console says which robot saw it gone."""
+    import signal
+
+    host = blocked
+    status, go = host.request("POST", "/api/commands", {"text": "去a302门口", "robot": "blocked-1"})
+    assert status == 201 and go["plan"], go
+    failed = host.wait_status(go["id"], timeout=120)
+    assert failed["status"] == "failed" and "路被挡住了" in failed["reason"], failed
+    deadline, detour = time.monotonic() + 30, None
+    while detour is None and time.monotonic() < deadline:
+        rows = host.request("GET", "/api/commands?robot=blocked-1")[1]["results"]
+        detour = next((r for r in rows if r["id"] > go["id"] and r["plan"] and r["plan"].get("detour")), None)
+        time.sleep(0.2)
+    assert detour is not None and host.wait_status(detour["id"], timeout=120)["status"] == "done", detour
+    (found,) = [b for b in host.request("GET", "/api/blockages")[1]["results"] if b["interaction"] == go["id"]]
+    with console_of(host, "blocked-1") as page:
+        page.wait_for_function("document.getElementById('map').dataset.blockages === '1'", timeout=30000)
+        host.blocked_agent.send_signal(signal.SIGUSR1)
+        time.sleep(0.5)         # (the agent takes it away between two control steps)
+        status, back = host.request("POST", "/api/commands", {"text": "回到出发点", "robot": "blocked-1"})
+        assert status == 201 and any(9.3 < x < 10.6 and y > 8.1 for x, y, *_ in back["plan"]["actions"][0]["waypoints"])
+        done = host.wait_status(back["id"], timeout=120)
+        assert done["status"] == "done", done
+        page.wait_for_function("document.getElementById('map').dataset.blockages === '0' && "
+                               "document.getElementById('blockages').hidden", timeout=10000)
+        assert "blocked-1 经过时看见3楼 走廊" in page.text_content("#messages"), page.text_content("#messages")
+    seen = [a["result"].get("seen_clear") for a in done["actions"] if a["result"]]
+    assert [found["id"]] in seen, seen
+    cleared = {b["id"]: b for b in host.request("GET", "/api/blockages?all=1")[1]["results"]}
+    assert cleared[found["id"]]["cleared"] and host.request("GET", "/api/blockages")[1]["results"] == []

@@ -673,3 +673,60 @@ def test_the_operator_says_the_way_is_clear_and_the_blockages_there_are_cleared(
     assert why["alone"].startswith("已清除 1 处障碍记录：3楼") and "x 45.0 m" in why["alone"], why
     every = {b["id"]: b for b in host.request("GET", "/api/blockages?all=1")[1]["results"]}
     assert all(every[i]["cleared"] for i in ids.values()) and not open_ids() & set(ids.values())
+
+
+def test_plans_carry_the_blockages_to_watch_and_those_seen_gone_are_cleared(host):
+    """Each plan message carries the blockages on the map (``watch``: id, floor, points) for the
+    robot to look at on its way; a report whose result lists one in ``seen_clear`` clears it
+    (unknown ids and ones that are no number are left alone, and the link goes on)."""
+    from hostproc import manage
+
+    token = manage(host.env, "add_robot", "watch-1")
+
+    async def go():
+        async with connect(host.ws + "/ws/robot/") as ws:
+            await ws.send(json.dumps({"type": "hello", "robot": "watch-1", "token": token, "boot": "b",
+                                      "protocol": link.PROTOCOL_VERSION, "held": [], "last_done": None}))
+            assert json.loads(await ws.recv())["type"] == "welcome"
+
+            async def plan_of(text):
+                status, rec = await asyncio.to_thread(host.request, "POST", "/api/commands",
+                                                      {"text": text, "robot": "watch-1"})
+                assert status == 201 and rec["plan"], rec
+                while True:
+                    msg = json.loads(await asyncio.wait_for(ws.recv(), timeout=10))
+                    if msg["type"] == "plan" and msg["plan"]["id"] == rec["plan"]["id"]:
+                        return rec, msg
+
+            rec, msg = await plan_of("左转30度")
+            aid = rec["plan"]["actions"][0]["id"]
+            await ws.send(json.dumps({"type": "report", "seq": 1, "action_id": aid, "status": "failed",
+                                      "result": {"status": "failed", "reason": "blocked: no headway for 6 s",
+                                                 "blocked": {"floor": 3, "points": [[20.0, 8.0], [20.0, 8.2]]}}}))
+            stored = None
+            for _ in range(100):
+                stored = next((b for b in (await asyncio.to_thread(host.request, "GET", "/api/blockages"))[1]["results"]
+                               if b["interaction"] == rec["id"]), None)
+                if stored:
+                    break
+                await asyncio.sleep(0.1)
+            assert stored, "no blockage stored"
+            rec2, msg2 = await plan_of("右转30度")
+            watched = {b["id"]: b for b in msg2["watch"]}
+            assert watched[stored["id"]] == {"id": stored["id"], "floor": 3, "points": [[20.0, 8.0], [20.0, 8.2]]}
+            assert stored["id"] not in {b["id"] for b in msg["watch"]}       # not yet, when the first was sent
+            await ws.send(json.dumps({"type": "report", "seq": 2, "action_id": rec2["plan"]["actions"][0]["id"],
+                                      "status": "done", "result": {"status": "done",
+                                                                   "seen_clear": [stored["id"], 987654, "x", True]}}))
+            for _ in range(100):
+                left = (await asyncio.to_thread(host.request, "GET", "/api/blockages"))[1]["results"]
+                if stored["id"] not in {b["id"] for b in left}:
+                    break
+                await asyncio.sleep(0.1)
+            return stored, rec2
+
+    stored, rec2 = asyncio.run(go())
+    every = {b["id"]: b for b in host.request("GET", "/api/blockages?all=1")[1]["results"]}
+    assert every[stored["id"]]["cleared"], every[stored["id"]]
+    assert host.request("GET", f"/api/commands/{rec2['id']}")[1]["status"] == "done"
+    assert host.request("GET", "/api/health", auth=False)[0] == 200

@@ -42,6 +42,27 @@ def test_a_walk_and_a_route_on_a_clear_floor_say_nothing_is_in_the_way():
     assert math.hypot(res["pose"]["x"] - (x0 + 2.0), res["pose"]["y"] - y0) < 0.1, res["pose"]
 
 
+def test_watched_rubble_is_seen_gone_once_taken_away_and_not_while_it_is_there():
+    """The robot watches a blockage (the points a blocked walk saw) as the host's map has it. Walking
+    back towards it while it is there sees it still there; once the rubble is taken away
+    (clear_debris, the agent's SIGUSR1) the same walk sees it gone, once: it is watched no more.
+    A floor built again has no rubble either."""
+    robot = Robot("indoor", render=False, realtime_factor=0, debris=(Debris.parse("8.5,8,0.4,1.8"),))
+    blocked = robot.execute({"id": "w", "type": "walk", "distance_m": 3.0})["blocked"]
+    assert robot.watch([{"id": 7, **blocked}, {"id": "x", "floor": 3, "points": [[1, 1]]},
+                        {"id": 8, "floor": 3, "points": [["a", 1]]}]) == 1       # malformed ones left out
+    robot.execute({"id": "b", "type": "walk", "distance_m": 0.5, "direction": "backward"})
+    robot.execute({"id": "f", "type": "walk", "distance_m": 0.3})
+    assert robot.take_seen_clear() == []
+    assert robot.clear_debris() == 1
+    robot.execute({"id": "b2", "type": "walk", "distance_m": 0.3, "direction": "backward"})
+    robot.execute({"id": "f2", "type": "walk", "distance_m": 0.3})
+    assert robot.take_seen_clear() == [7] and robot.take_seen_clear() == []
+    res = robot.execute({"id": "w2", "type": "walk", "distance_m": 1.5})     # the way is clear now
+    assert res["status"] == "done" and "blocked" not in res, res
+    assert robot.debris == ()
+
+
 def test_debris_is_on_its_floor_only():
     robot = Robot("indoor", render=False, realtime_factor=0,
                   debris=(Debris.parse("10,8,0.8,1.8,5"), Debris.parse("12,8")))
