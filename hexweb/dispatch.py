@@ -380,7 +380,8 @@ async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: s
     if await run_cpu(_asked, "cleared_statement", text) is not None:     # 路通了: the map, not the robot
         return await answer_cleared(robot_id, Command(text=text, error="no_action"), source=source, mode=mode,
                                     transcript=transcript)
-    if await run_cpu(_asked, "where_query", text) or await run_cpu(_asked, "status_query", text):
+    if await run_cpu(_asked, "where_query", text) or await run_cpu(_asked, "status_query", text) \
+            or await run_cpu(_asked, "ahead_query", text):
         return await answer_where(robot_id, await run_cpu(understand, text), source=source, mode=mode,
                                   transcript=transcript)
     place = await run_cpu(_asked, "route_query", text)
@@ -574,6 +575,8 @@ async def answer_where(robot_id: str, command: Command, *, source: str = "text",
     """你在哪里 (``command``: the question, parsed; it holds no action): the robot's position from
     its latest telemetry, stored as ``answered`` with the answer in the reason; the robot is sent
     nothing. A question for its state (报告状态, 你拿着什么) has its state after the position."""
+    if await run_cpu(_asked, "ahead_query", command.text or ""):
+        return await answer_ahead(robot_id, command, source=source, mode=mode, transcript=transcript)
     summary = status_summary if await run_cpu(_asked, "status_query", command.text or "") else where_summary
     reply = await run_cpu(summary, latest_telemetry(robot_id))
     if summary is status_summary:       # 你在干什么, 还要多久: what it is doing, how far on, how long left
@@ -688,6 +691,49 @@ async def seen_clear(robot_id: str, ids) -> list[dict]:
                          "note": f"{robot_id} 经过时看见{where}的障碍已经不在了，已从地图上清除"})
         out.append(b)
     return out
+
+
+async def answer_ahead(robot_id: str, command: Command, *, source: str = "text", mode: str = "combined",
+                       transcript: dict | None = None) -> dict:
+    """前面的路通吗 (``command``: the question; it holds no action): how far the robot could walk
+    straight ahead on the map (its walls and furniture, and the blockages robots met), planned as
+    往前走到墙边 from its telemetry, and what comes after; stored as ``answered``, nothing sent."""
+    state = await planning_state(robot_id)
+    plan_json, reason = await run_cpu(make_plan, (await run_cpu(understand, "往前走到墙边")).to_json(), state)
+    if plan_json is None:
+        reply = f"前方走不通：{reason}"
+    else:
+        metres = sum(float(a.get("distance_m") or 0.0) for a in plan_json["actions"] if a["type"] == "walk")
+        what = await database_sync_to_async(_what_ends)(state, metres)
+        reply = f"前方约 {metres:.1f} 米可以走，再往前是{what}（仅查询，未发送）"
+    return await answer(robot_id, command, reply, source=source, mode=mode, transcript=transcript)
+
+
+def _what_ends(state: dict | None, metres: float) -> str:
+    """What stops a walk of ``metres`` straight ahead: a blockage robots met (where it is), or the
+    map's walls and furniture."""
+    from planning.tasks.worldview import default_world
+
+    from . import blockages
+    from .models import Blockage
+
+    world = default_world()
+    pose = (state or {}).get("pose") or {}
+    x, y = pose.get("x"), pose.get("y")
+    if not isinstance(x, (int, float)) or not isinstance(y, (int, float)):
+        x, y, yaw = world.start.get("x", 0.0), world.start.get("y", 0.0), world.start.get("yaw", 0.0)
+    else:
+        yaw = pose.get("yaw") or 0.0
+    floor = (state or {}).get("floor")
+    if floor is None:
+        floor = world.start.get("floor")
+    ahead = metres + 0.4        # the walk ends this far short of what it walks up to, and less
+    ex, ey = x + ahead * math.cos(math.radians(yaw)), y + ahead * math.sin(math.radians(yaw))
+    rows = Blockage.objects.filter(cleared__isnull=True, floor=floor)[:1000]
+    near = blockages.near_robot(rows, floor, ex, ey, radius=0.6)
+    if near:
+        return f"记录的障碍：{place_phrase(*blockages.centre(near[0]), floor)}"
+    return "墙或地图上的障碍物"
 
 
 def _minutes(seconds: float) -> str:
@@ -852,6 +898,8 @@ async def answer_route(robot_id: str, command: Command, *, source: str = "text",
         thing = next((a.target.name for a in command.actions if a.target and a.target.kind == "object"), None)
         if thing is not None:       # 危险品在哪里, 哪里有爆炸物: where the nearest is, and the others
             reason = (await run_cpu(thing_whereabouts, thing, plan_json, state) or "") + reason
+    if plan_json is not None and _asks_if_passable(command.text or ""):      # 去a306的路通吗: yes first
+        reason = "能走通：" + reason
     record = await _record(robot_id, command.text, source, mode, command.to_json(), None, None,
                            transcript, plan_json, reason, answered=True)
     await broadcast({"type": "interaction", "interaction": record})
@@ -886,6 +934,13 @@ def thing_whereabouts(name: str, plan: dict, state: dict | None) -> str | None:
     others = list(dict.fromkeys(where(o) for o in things if o is not near and where(o) != where(near)))
     more = f"；另有 {'、'.join(others[:4])}{'…' if len(others) > 4 else ''}" if others else ""
     return f"{name}：最近的在 {where(near)}{more}。"
+
+
+def _asks_if_passable(text: str) -> bool:
+    """去a306的路通吗, 到电梯走得通吗: a route question that asks whether the way is open."""
+    from interaction.language.pipeline import PASSABLE_ASKED
+
+    return bool(PASSABLE_ASKED.search(text))
 
 
 def route_summary(plan: dict) -> str:

@@ -9,8 +9,9 @@ and send to the robot; the session decides what is dispatched and when. A ``quer
 event (去a306怎么走, a306在哪里: ``interaction.language.route_query``) carries the Move whose
 route answers the question, to plan and show, never to send; a pending command stays pending.
 A ``where`` event (你在哪里, 报告位置: ``interaction.language.where_query``; 报告状态, 现在速度是多少:
-``status_query``) asks the host for the robot's position, or its state, answered from its
-telemetry; nothing is sent either. A ``cleared`` event (路通了, a302门口的障碍物搬走了, 清除所有障碍记录:
+``status_query``; 前面的路通吗: ``ahead_query``) asks the host for the robot's position, its state,
+or how far the way ahead is open, answered from its telemetry and the map; nothing is sent either.
+A ``cleared`` event (路通了, a302门口的障碍物搬走了, 清除所有障碍记录:
 ``interaction.language.cleared_statement``) asks the host to clear what robots found in the way
 there (hexweb.blockages); nothing is sent. A ``resume`` event (继续, 接着走) asks the host to plan again, from
 where the robot is, what the robot's last command had not done when a stop cut it short.
@@ -255,7 +256,8 @@ class InteractionSession:
             return events + [self._event("cleared", _MSG["cleared"], command=Command(text=text, error="no_action"),
                                          source="speech")]
         asked = "where_query" if _language().where_query(text) else \
-            "status_query" if _language().status_query(text) else None
+            "status_query" if _language().status_query(text) else \
+            "ahead_query" if _language().ahead_query(text) else None
         if asked:
             # 你在哪里, 报告状态: the host answers from the robot's telemetry; a pending command stays pending
             return events + [self._event("where", _MSG[asked], command=self._parse_text(text), source="speech")]

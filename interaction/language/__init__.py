@@ -8,7 +8,8 @@
 which are not robot actions and so never appear as Command verbs; ``route_query`` detects
 questions for the way (去a306怎么走), which the host answers with a route and sends nothing;
 ``where_query`` questions for where the robot is (你在哪里) and ``status_query`` for how it is
-(报告状态, 现在速度是多少), answered from its telemetry; ``beyond_repertoire`` finds what the robot
+(报告状态, 现在速度是多少), answered from its telemetry, and ``ahead_query`` for how far the way
+ahead is open (前面的路通吗), answered from the map; ``beyond_repertoire`` finds what the robot
 cannot do (灭火, 推开, 开门), for which the host refuses the command; ``cleared_statement`` the
 operator saying the way is clear again (路通了, 清除所有障碍记录), for which the host clears the
 blockages robots met; ``antecedent`` and ``refer_back``
@@ -21,10 +22,10 @@ and ``corrected`` writes that into it (corrections.py).
 from .anaphora import antecedent, refer_back, same_way, turn_back
 from .conditions import Condition, condition
 from .corrections import corrected, correction
-from .pipeline import (Cleared, Language, ParseError, beyond_repertoire, cleared_statement, default_language, guard_only, mode_switch,
+from .pipeline import (Cleared, Language, ParseError, ahead_query, beyond_repertoire, cleared_statement, default_language, guard_only, mode_switch,
                        nonpositive_measure, parse, route_query, status_query, where_query)
 from .utterance import Utterance
 
-__all__ = ["Cleared", "Condition", "Language", "ParseError", "Utterance", "antecedent", "beyond_repertoire", "cleared_statement", "condition",
+__all__ = ["Cleared", "Condition", "Language", "ParseError", "Utterance", "ahead_query", "antecedent", "beyond_repertoire", "cleared_statement", "condition",
            "corrected", "correction", "default_language", "guard_only", "mode_switch", "nonpositive_measure", "parse", "refer_back",
            "route_query", "same_way", "status_query", "turn_back", "where_query"]

@@ -216,6 +216,15 @@ def test_asking_where_the_robot_is_is_a_where_event(clock):
     assert s.pending["stage"] == "ask"
 
 
+def test_asking_whether_the_way_ahead_is_open_is_a_where_event(clock):
+    """前面的路通吗: a where event (the host answers from its map); 去a306的路通吗 a route query."""
+    s = session(clock)
+    w = only(s.on_text("前面的路通吗"), "where")
+    assert w.command.text == "前面的路通吗" and w.command.actions == [] and "前方" in w.text
+    q = only(s.on_text("去a306的路通吗"), "query")
+    assert q.command.actions[0].target.name == "a306"
+
+
 def test_saying_the_way_is_clear_is_a_cleared_event(clock):
     """路通了, 那边的路又可以走了, 清除所有障碍记录: a cleared event (the host clears the blockages
     robots met), its command the words said with no action (那边 is asked for no pointing); a
@@ -251,7 +260,8 @@ def test_every_example_the_help_gives_is_understood():
     one asks for its pointing), a question the host answers, a statement to it (路通了), or a dialogue
     act."""
     from interaction.fusion.session import help_text
-    from interaction.language import cleared_statement, condition, parse, route_query, status_query, where_query
+    from interaction.language import (ahead_query, cleared_statement, condition, parse, route_query, status_query,
+                                      where_query)
 
     said = help_text("帮助").split("：", 1)[1].split("；")[0]
     examples = [e.strip() for e in said.split("·")]
@@ -259,7 +269,8 @@ def test_every_example_the_help_gives_is_understood():
     for ex in examples:
         pointing = ex.endswith("（同时指向）")
         ex = ex.removesuffix("（同时指向）")
-        if route_query(ex) or where_query(ex) or status_query(ex) or cleared_statement(ex) or condition(ex) \
+        if route_query(ex) or where_query(ex) or status_query(ex) or ahead_query(ex) or cleared_statement(ex) \
+                or condition(ex) \
                 or ex in ("停止", "继续", "还要多久") \
                 or ex.startswith("不对"):
             continue

@@ -2,6 +2,7 @@
 import asyncio
 import json
 import math
+import re
 
 import jsonschema
 import pytest
@@ -730,3 +731,63 @@ def test_plans_carry_the_blockages_to_watch_and_those_seen_gone_are_cleared(host
     assert every[stored["id"]]["cleared"], every[stored["id"]]
     assert host.request("GET", f"/api/commands/{rec2['id']}")[1]["status"] == "done"
     assert host.request("GET", "/api/health", auth=False)[0] == 200
+
+
+def test_asking_whether_the_way_is_open_is_answered_from_the_map(host):
+    """前面的路通吗: how far the robot could walk straight ahead on the map, and what comes after,
+    a blockage robots met (where it is) or the map's walls; facing a wall, that it cannot. 去a301门口
+    的路通吗 is the route, said to be open; 去a302门口的路通吗, beyond a blockage across the corridor,
+    that there is none. Nothing is sent for any of them."""
+    from hostproc import manage
+
+    token = manage(host.env, "add_robot", "ahead-1")
+
+    def say(text):
+        status, rec = host.request("POST", "/api/commands", {"text": text, "robot": "ahead-1"})
+        assert status == 201 and not rec["actions"], rec       # nothing sent
+        return rec["status"], rec["reason"]
+
+    async def go():
+        async with connect(host.ws + "/ws/robot/") as ws:
+            await ws.send(json.dumps({"type": "hello", "robot": "ahead-1", "token": token, "boot": "b",
+                                      "protocol": link.PROTOCOL_VERSION, "held": [], "last_done": None}))
+            assert json.loads(await ws.recv())["type"] == "welcome"
+
+            async def at(x, y, yaw):
+                await ws.send(json.dumps({"type": "telemetry", "telemetry": {
+                    "pose": {"x": x, "y": y, "yaw": yaw}, "floor": 3}}))
+                await asyncio.sleep(0.3)
+
+            await at(8.0, 8.0, 0.0)
+            clear = await asyncio.to_thread(say, "前面的路通吗")
+            status, rec = await asyncio.to_thread(host.request, "POST", "/api/commands",
+                                                  {"text": "左转30度", "robot": "ahead-1"})
+            await ws.send(json.dumps({"type": "report", "seq": 1, "action_id": rec["plan"]["actions"][0]["id"],
+                                      "status": "failed", "result": {
+                                          "status": "failed", "reason": "blocked: no headway for 6 s",
+                                          "blocked": {"floor": 3, "points": [[12.0, 7.7 + 0.1 * k] for k in range(7)]}}}))
+            for _ in range(100):
+                if (await asyncio.to_thread(host.request, "GET", "/api/blockages"))[1]["results"]:
+                    break
+                await asyncio.sleep(0.1)
+            blocked = await asyncio.to_thread(say, "前方有障碍吗")
+            door = await asyncio.to_thread(say, "去a301门口的路通吗")
+            beyond = await asyncio.to_thread(say, "去a302门口的路通吗")
+            await at(7.0, 8.6, 90.0)
+            wall = await asyncio.to_thread(say, "这条路走得通吗")
+            return clear, blocked, door, beyond, wall
+
+    try:
+        clear, blocked, door, beyond, wall = asyncio.run(go())
+    finally:
+        for b in host.request("GET", "/api/blockages")[1]["results"]:
+            host.request("DELETE", f"/api/blockages/{b['id']}")
+    for status, _ in (clear, blocked, door, wall):
+        assert status == "answered"
+    m = re.match(r"前方约 (\d+\.\d) 米可以走，再往前是墙或地图上的障碍物", clear[1])
+    assert m and float(m.group(1)) > 10, clear
+    m = re.match(r"前方约 (\d+\.\d) 米可以走，再往前是记录的障碍：3楼 \S+（x 12\.0 m", blocked[1])
+    assert m and 3.0 < float(m.group(1)) < 4.0, blocked
+    assert door[1].startswith("能走通：路线 "), door
+    assert beyond[1].startswith("无法到达a302门口"), beyond
+    assert wall[1].startswith("前方走不通：") and "墙" in wall[1], wall

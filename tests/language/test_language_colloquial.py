@@ -1195,3 +1195,18 @@ def test_saying_the_way_is_clear_again_is_a_statement_not_an_order():
         assert cleared_statement(text) is None, text
     for text in ("路都通了", "障碍已清除", "清除所有障碍记录", "a302门口的路通了"):
         assert correct(text).text == text
+
+
+def test_asking_whether_the_way_is_open_is_a_question():
+    """前面的路通吗, 前方有障碍吗, 路通了吗: a question for the way ahead (the host answers from its map);
+    去a306的路通吗, 到电梯走得通吗: a route question (it walked to a thing named 路通). 能去a306吗 stays a
+    polite order, and 前面怎么走 names no place."""
+    from interaction.language import ahead_query, route_query
+
+    for text in ("前面的路通吗", "前方有障碍吗", "路通了吗", "这条路走得通吗", "前面能走吗", "前面有没有障碍物？"):
+        assert ahead_query(text) and route_query(text) is None, text
+    for text, place in (("去a306的路通吗", "a306"), ("到电梯走得通吗", "电梯"), ("a302门口的路通不通", "a302门口"),
+                        ("去a306的路通了吗", "a306"), ("到a305过得去吗", "a305")):
+        assert route_query(text) == place and not ahead_query(text), text
+    assert route_query("能去a306吗") is None and verbs("能去a306吗") == ["Move"]
+    assert route_query("前面怎么走") is None and not ahead_query("往前走") and not ahead_query("路通了")
