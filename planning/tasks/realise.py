@@ -33,7 +33,7 @@ SIDE_DEG = {"backward": 0.0, "left": 90.0, "right": -90.0}   # a thing's side, o
 BEHIND_VIEW_M = 2.0   # ... beyond it as seen from this far back along the way up to it
 ONWARD_FREE_M = 1.0   # ... facing on the way it went there when this much is free ahead, else away from it
 ALONG_GAP_M = 0.15    # 沿着墙走: the robot's body this far off the wall
-ALONG_NEAR_M = 2.5    # ... a wall at most this far from its body to walk along
+ALONG_NEAR_M = 5.0    # ... a wall at most this far from its body to walk along (a room's side wall from its middle)
 ALONG_MIN_M = 0.3     # ... and at least this much free ahead
 
 

@@ -996,7 +996,8 @@ def test_walking_along_the_wall_keeps_beside_it_as_far_as_the_way_is_free(world)
     """沿着墙走 in the corridor (it walked up to the wall ahead): a step to the nearer wall, the body
     0.15 m off it, then on along the corridor as far as the way is free. 贴着右边的墙往前走 takes
     the south wall, and goes past where the 防爆罐 (against the north wall) stops the north side;
-    靠着左边的墙走 the north one (靠墙 was a thing). In a302's middle no wall is near; facing the
+    靠着左边的墙走 the north one (靠墙 was a thing). In a302's middle it steps to the nearer side wall,
+    3 m off, and walks on beside it; in the 1楼 lobby's middle no wall is near (7.6 m); facing the
     corridor's east end there is no way on."""
     from interaction.language import parse
 
@@ -1012,10 +1013,15 @@ def test_walking_along_the_wall_keeps_beside_it_as_far_as_the_way_is_free(world)
         assert abs(wall_y - y1) == pytest.approx(radius + 0.15, abs=0.06), got["waypoints"]
         assert sign * (y1 - 8.0) > 0
     assert north["waypoints"][-1][0] < 38.0 - 0.12 - radius < south["waypoints"][-1][0]
-    room = {"pose": {"x": 18.5, "y": 12.5, "z": 0, "yaw": 0.0}, "floor": 3}
+    room = {"pose": {"x": 18.5, "y": 12.5, "z": 0, "yaw": 0.0}, "floor": 3}       # a302: y 9–16, x 14–23
+    (inside,) = actions(parse("沿着墙走").to_json(), room, world)
+    (x0, y0, _), (x1, y1, _), (x2, y2, _) = inside["waypoints"]
+    assert x1 == x0 and y2 == y1 and min(abs(15.9 - y1), abs(y1 - 9.1)) == pytest.approx(radius + 0.15, abs=0.06)
+    assert 21.5 < x2 < 23.0, inside["waypoints"]                                  # on to the east wall
+    lobby = {"pose": {"x": 27.5, "y": 8.0, "z": 0, "yaw": 0.0}, "floor": 1}
     with pytest.raises(PlanningError) as e:
-        plan(parse("沿着墙走").to_json(), room, world)
-    assert e.value.zh == "第1步（移动）：附近 2.5 米内没有墙可以沿着走", e.value.zh
+        plan(parse("沿着墙走").to_json(), lobby, world)
+    assert e.value.zh == "第1步（移动）：附近 5 米内没有墙可以沿着走", e.value.zh
     end = {"pose": {"x": 49.5, "y": 8.0, "z": 0, "yaw": 0.0}, "floor": 3}
     with pytest.raises(PlanningError) as e:
         plan(parse("沿着左边的墙走").to_json(), end, world)
