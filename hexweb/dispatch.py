@@ -652,7 +652,8 @@ def _clear_said(said, telemetry: dict | None) -> tuple[str, list[dict]]:
             + (f"；地图上还有 {left} 处" if left else "")), [b.to_json() for b in done]
 
 
-WATCHED_MAX = 100       # the blockages a plan message carries for the robot to look at (the newest)
+WATCHED_MAX = 100       # the blockages a plan message carries for the robot to look at (the newest) ...
+WATCHED_POINTS = 5000   # ... and their points at most (a ray fan gives 31 a blockage)
 
 
 @database_sync_to_async
@@ -666,7 +667,13 @@ def watch_list() -> list[dict]:
         rows = list(Blockage.objects.filter(cleared__isnull=True).order_by("-id")[:WATCHED_MAX])
     except DatabaseError:        # no table yet: nothing to watch
         return []
-    return [{"id": b.id, "floor": b.floor, "points": b.points} for b in rows]
+    out, points = [], 0
+    for b in rows:
+        points += len(b.points)
+        if points > WATCHED_POINTS:
+            break
+        out.append({"id": b.id, "floor": b.floor, "points": b.points})
+    return out
 
 
 async def seen_clear(robot_id: str, ids) -> list[dict]:
