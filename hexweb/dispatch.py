@@ -734,7 +734,7 @@ def _what_ends(state: dict | None, metres: float) -> str:
     floor = (state or {}).get("floor")
     if floor is None:
         floor = world.start.get("floor")
-    ahead = metres + 0.4        # the walk ends this far short of what it walks up to, and less
+    ahead = metres + 0.4        # the walk stops its radius and a gap short of what ends it: look there
     ex, ey = x + ahead * math.cos(math.radians(yaw)), y + ahead * math.sin(math.radians(yaw))
     rows = Blockage.objects.filter(cleared__isnull=True, floor=floor)[:1000]
     near = blockages.near_robot(rows, floor, ex, ey, radius=0.6)
@@ -944,10 +944,12 @@ def thing_whereabouts(name: str, plan: dict, state: dict | None) -> str | None:
 
 
 def _asks_if_passable(text: str) -> bool:
-    """去a306的路通吗, 到电梯走得通吗: a route question that asks whether the way is open."""
+    """去a306的路通吗, 到电梯走得通吗: a route question that asks whether the way is open (去通道怎么走
+    does not)."""
     from interaction.language.pipeline import PASSABLE_ASKED
+    from interaction.language.preprocess import normalise
 
-    return bool(PASSABLE_ASKED.search(text))
+    return bool(PASSABLE_ASKED.search(normalise(text).replace(" ", "")))
 
 
 def route_summary(plan: dict) -> str:

@@ -178,7 +178,8 @@ _ASK_WAY = re.compile(
     r"能不能走通|通不通|过得去|能过去|能不能过去))"
     r"(?:呢|啊|呀|吗|不)?[?？]?$")
 # 去a306的路通吗, 走得通吗: a route question that asks whether the way is open
-PASSABLE_ASKED = re.compile(r"通|过得去|能过去|能不能过去|能走吗|能不能走|好走吗")
+PASSABLE_ASKED = re.compile(r"(?:的路(?:还)?(?:通吗|通不通|通了吗|通没通|能走吗|能不能走|好走吗)|走得通|能走通|走不走得通|"
+                            r"能不能走通|通不通|过得去|能过去|能不能过去)(?:呢|啊|呀|吗|不)?[?？]?$")
 # 哪里有危险品, 哪个房间有爆炸物: where such a thing is, answered as the way to the nearest one
 _ASK_WHERE_THING = re.compile(
     r"^(?:请问|请|帮我|麻烦)?(?:告诉我|查一下|看看)?(?:一下)?(?:哪里|哪儿|什么地方|哪个房间|哪间屋子?|哪个屋子?|哪层楼?)"

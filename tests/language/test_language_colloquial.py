@@ -1210,3 +1210,7 @@ def test_asking_whether_the_way_is_open_is_a_question():
         assert route_query(text) == place and not ahead_query(text), text
     assert route_query("能去a306吗") is None and verbs("能去a306吗") == ["Move"]
     assert route_query("前面怎么走") is None and not ahead_query("往前走") and not ahead_query("路通了")
+    from interaction.language.pipeline import PASSABLE_ASKED      # the host answers these 能走通 first
+
+    assert all(PASSABLE_ASKED.search(t) for t in ("去a306的路通吗", "到电梯走得通吗", "到a305过得去吗"))
+    assert not any(PASSABLE_ASKED.search(t) for t in ("去通道怎么走", "去a306怎么走", "通道在哪里"))
