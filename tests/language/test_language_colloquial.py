@@ -1191,10 +1191,15 @@ def test_saying_the_way_is_clear_again_is_a_statement_not_an_order():
         assert cleared_statement(text) == Cleared("place", place), text
     for text in ("清除所有障碍记录", "所有障碍都清除了", "路都通了", "清空全部障碍纪录"):
         assert cleared_statement(text) == Cleared("all"), text
-    for text in ("把障碍物搬走", "搬走障碍物", "清除障碍", "路通了吗", "这条路通向哪里", "去a306", "向前走"):
+    for text in ("把障碍物搬走", "搬走障碍物", "清除障碍", "路通了吗", "这条路通向哪里", "去a306", "向前走",
+                 "可以走了", "清除了"):       # 可以走了 alone is "go on"
         assert cleared_statement(text) is None, text
     for text in ("路都通了", "障碍已清除", "清除所有障碍记录", "a302门口的路通了"):
         assert correct(text).text == text
+    # homophones put right: 清楚 (qīngchu) for 清除, 路同 for 路通
+    for heard, said in (("障碍已经清楚了", "障碍已经清除了"), ("陆通了", "路通了"), ("前面的路同吗", "前面的路通吗")):
+        assert correct(heard).text == said, heard
+    assert cleared_statement("障碍已经清除了") == Cleared("near")
 
 
 def test_asking_whether_the_way_is_open_is_a_question():
