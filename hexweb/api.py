@@ -281,7 +281,7 @@ def _blockages(cleared: bool) -> list[dict]:
     from .models import Blockage
 
     rows = Blockage.objects.all() if cleared else Blockage.objects.filter(cleared__isnull=True)
-    return [b.to_json() for b in rows.order_by("id")[:1000]]
+    return [dispatch.blockage_json(b) for b in rows.order_by("id")[:1000]]
 
 
 @api_view(["GET"])
@@ -299,9 +299,9 @@ async def blockage_detail(request, bid: int):
     found = await sync_to_async(lambda: blockages.clear(Blockage.objects.filter(pk=bid)))()
     if not found:
         raise ApiError(404, f"no blockage {bid}")
-    b = found[0]
-    await dispatch.broadcast({"type": "blockage", "blockage": b.to_json()})
-    return JsonResponse(b.to_json())
+    b = await sync_to_async(dispatch.blockage_json)(found[0])
+    await dispatch.broadcast({"type": "blockage", "blockage": b})
+    return JsonResponse(b)
 
 
 @api_view(["GET"], auth=False)

@@ -649,7 +649,7 @@ def _clear_said(said, telemetry: dict | None) -> tuple[str, list[dict]]:
         where += " 等"
     left = len(rows) - len(done)
     return (f"已清除 {len(done)} 处障碍记录：{where}。之后的路线可以再从那里经过"
-            + (f"；地图上还有 {left} 处" if left else "")), [b.to_json() for b in done]
+            + (f"；地图上还有 {left} 处" if left else "")), [blockage_json(b) for b in done]
 
 
 WATCHED_MAX = 100       # the blockages a plan message carries for the robot to look at (the newest) ...
@@ -689,13 +689,13 @@ async def seen_clear(robot_id: str, ids) -> list[dict]:
         from .models import Blockage
 
         done = blockages.clear(Blockage.objects.filter(pk__in=wanted, cleared__isnull=True))
-        return [(b.to_json(), place_phrase(*blockages.centre(b), b.floor)) for b in done]
+        return [blockage_json(b) for b in done]
 
     out = []
-    for b, where in await database_sync_to_async(clear)():
+    for b in await database_sync_to_async(clear)():
         log.info("robot %s saw blockage %s gone", robot_id, b["id"])
         await broadcast({"type": "blockage", "blockage": b,
-                         "note": f"{robot_id} 经过时看见{where}的障碍已经不在了，已从地图上清除"})
+                         "note": f"{robot_id} 经过时看见{b['where']}的障碍已经不在了，已从地图上清除"})
         out.append(b)
     return out
 
@@ -809,6 +809,13 @@ def place_phrase(x: float, y: float, floor: int) -> str:
     level = "室外" if floor == 0 else f"{floor}楼"
     spot = f" {named}{'附近' if floor == 0 else ''}" if named else ""
     return f"{level}{spot}（x {x:.1f} m，y {y:.1f} m）"
+
+
+def blockage_json(b) -> dict:
+    """A blockage as the API and the consoles have it: its fields and ``where`` it is (place_phrase)."""
+    from . import blockages
+
+    return {**b.to_json(), "where": place_phrase(*blockages.centre(b), b.floor)}
 
 
 def telling_place(x: float, y: float, floor: int) -> str | None:
@@ -1295,7 +1302,7 @@ async def detour(robot_id: str, iid: int) -> dict | None:
         row = await database_sync_to_async(Interaction.objects.filter(pk=iid).first)()
         if row is None or not row.plan or row.plan.get("detoured"):     # a report resent: one detour
             return None
-        found = await database_sync_to_async(lambda: [b.to_json() for b in Blockage.objects.filter(interaction_id=iid)])()
+        found = await database_sync_to_async(lambda: [blockage_json(b) for b in Blockage.objects.filter(interaction_id=iid)])()
         for b in found:         # the consoles draw it on their maps
             await broadcast({"type": "blockage", "blockage": b})
         row.plan = {**row.plan, "detoured": True}

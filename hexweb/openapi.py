@@ -46,7 +46,9 @@ def schema() -> dict:
             "id": {"type": "integer"}, "floor": {"type": "integer"},
             "points": {"type": "array", "items": {"type": "array", "items": {"type": "number"}}},
             "robot": {"type": ["string", "null"]}, "interaction": {"type": ["integer", "null"]},
-            "created": {"type": "string"}, "cleared": {"type": ["string", "null"]}}},
+            "created": {"type": "string"}, "cleared": {"type": ["string", "null"]},
+            "where": {"type": "string", "description": "the floor, the place and the point of its middle: "
+                                                       "3楼 走廊（x 9.7 m，y 7.8 m）"}}},
         "ActionOutcome": {"type": "object", "properties": {
             "id": {"type": "string"}, "index": {"type": "integer"}, "type": {"type": "string"},
             "status": {"enum": ["pending", "acked", "running", "done", "failed", "stopped", "cancelled"]},

@@ -203,7 +203,8 @@ function showBlockages() {
     const li = document.createElement("li");
     li.dataset.id = b.id;
     const text = document.createElement("span");
-    text.textContent = `障碍：${b.floor}楼 (${x.toFixed(1)}, ${y.toFixed(1)}) 附近${b.robot ? `，${b.robot} 遇到` : ""}`;
+    const where = b.where || `${b.floor}楼 (${x.toFixed(1)}, ${y.toFixed(1)})`;
+    text.textContent = `障碍：${where}附近${b.robot ? `，${b.robot} 遇到` : ""}`;
     const clear = document.createElement("button");
     clear.type = "button";
     clear.textContent = "已清除";

@@ -434,13 +434,15 @@ def test_a_route_blocked_by_rubble_goes_round_it_and_what_was_said_behind_is_pla
 
     found = [b for b in host.request("GET", "/api/blockages")[1]["results"] if b["interaction"] == go["id"]]
     assert len(found) == 1 and found[0]["floor"] == 3 and found[0]["robot"] == "blocked-1", found
+    assert found[0]["where"].startswith("3楼 走廊（x "), found[0]
     # the rubble's west face and its north edge (x 9.6–10.4, y 7.3–7.9); the walls seen too are on the map
     assert all(9.55 < x < 10.45 and 7.25 < y < 7.95 for x, y in found[0]["points"]), json.dumps(found[0]["points"])
     with console_of(host, "blocked-1") as page:      # the console's map draws it, and drops it when cleared
         page.wait_for_function("document.getElementById('map').dataset.floor === '3' && "
                                "document.getElementById('map').dataset.blockages === '1'", timeout=30000)
         item = page.locator(f"#blockages li[data-id='{found[0]['id']}']")
-        assert re.search(r"3楼 \((9\.\d|10\.[0-4]), 7\.\d\) 附近，blocked-1 遇到", item.text_content()), item.text_content()
+        assert re.fullmatch(r"障碍：3楼 走廊（x (9\.\d|10\.[0-4]) m，y 7\.\d m）附近，blocked-1 遇到已清除",
+                            item.text_content()), item.text_content()
         item.locator("button").click()      # 已清除: the way is open again
         page.wait_for_function("document.getElementById('map').dataset.blockages === '0' && "
                                "document.getElementById('blockages').hidden", timeout=10000)
