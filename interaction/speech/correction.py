@@ -6,7 +6,8 @@ command lexicon by sound: every span that sounds like a lexicon term (same
 syllables up to confusable initials/finals and tones) is rewritten as that term;
 a dynamic programme picks the cheapest cover of the whole transcript, so exact
 lexicon words hold their place and near-homophones are replaced only where the
-sound is close. Terms come from the language package's lexicon
+sound is close. A clause said by itself that sounds like 不对, 停下 or 继续 is that
+word first, even a common word (部队，是a307). Terms come from the language package's lexicon
 (``interaction/language/data/lexicon.json``, read-only), the place lexicon
 (``planning.world.load_places()``) and numeral × unit pairs; thresholds and the
 confusion table are in ``data/correction.json``.
@@ -45,6 +46,7 @@ _ZERO_CN = re.compile(r"(?<![\d零一二两三四五六七八九十百点.])零(
 _ZERO_DIGIT = re.compile(r"(?<![\d.])0[-‐–—]?(\d+)(?=米|毫米|厘米|公尺)")
 _ZHE = re.compile(r"(?<![显卓昭土巨原名编论])著(?![名作称述书录者])")
 _t2s_lock = threading.Lock()
+_CLAUSE_PIECE = re.compile(r"([^，。、！？,;；:：\s]*)([，。、！？,;；:：\s]+|$)")
 _DIGIT_NUMBER = re.compile(r"\d+(?:\.\d+)?")
 _CN_DIGITS = "零一二三四五六七八九"
 
@@ -258,6 +260,12 @@ class Corrector:
         self.motion_words = sorted({w for w, cat in words if cat in ("verbs", "directions", "speeds")
                                     and _CJK_TERM.match(w)}, key=len, reverse=True)
         self.unit_sylls = [(u, syllables(u)[0]) for u in self.units if len(u) == 1]
+        # 不对 heard as 部队: a clause that is one of these words by its sound is that word
+        self.whole_clause = {}
+        for w in self.data.get("whole_clause_words", ()):
+            sylls = syllables(w)
+            if all(sylls):
+                self.whole_clause.setdefault(tuple(s.toneless for s in sylls), w)
         self.numeral_by_sound = {}
         for n in self.numerals:
             s = syllables(n)[0]
@@ -277,7 +285,9 @@ class Corrector:
         text = normalise(raw)
         # Room codes first: the spoken letter (诶/为) must not be taken for part of a word.
         text = self._rooms_pass(text)
+        text, whole = self._whole_clause_pass(text)
         text, fixes = self._lexicon_pass(text)
+        fixes = whole + fixes
         text, first = self._clause_verb_pass(text)
         text, more = self._numbers_pass(text)
         more = first + more
@@ -392,6 +402,24 @@ class Corrector:
                     fixes.append(Correction(i, span, term.text, term.category, d))
             j = i
         return "".join(reversed(pieces)), list(reversed(fixes))
+
+    def _whole_clause_pass(self, text: str) -> tuple[str, list[Correction]]:
+        """A clause said by itself that sounds just like 不对, 停下, 继续… (``whole_clause_words``) is
+        that word. Such a clause is never a thing or a place of a command, so a common word heard in
+        its place (部队，是a307) is put right, which the lexicon pass would protect."""
+        if not self.whole_clause:
+            return text, []
+        pieces, fixes = [], []
+        for m in _CLAUSE_PIECE.finditer(text):
+            clause, start = m.group(1), m.start(1)
+            sylls = syllables(clause) if clause else []
+            word = self.whole_clause.get(tuple(s.toneless for s in sylls)) if sylls and all(sylls) else None
+            if word and word != clause:
+                d = sum(self.distance(a, b) for a, b in zip(sylls, syllables(word)))
+                fixes.append(Correction(start, clause, word, "whole_clause", d))
+                clause = word
+            pieces.append(clause + m.group(2))
+        return "".join(pieces), fixes
 
     def _after_motion(self, text: str) -> list[bool]:
         """For each position of ``text``: whether its clause has said a motion word (a verb, a

@@ -57,6 +57,26 @@ def test_room_codes_come_back_from_the_place_lexicon(heard, meant):
     assert correct(heard).text == meant
 
 
+@pytest.mark.parametrize("heard,meant", [
+    ("部队，是a307", "不对，是a307"),        # Whisper base on 不对，是a307
+    ("部队。", "不对。"),
+    ("向前走五米，部队，三米", "向前走五米，不对，三米"),
+    ("停滞", "停止"),
+    ("急需", "继续"),
+    # a word inside a clause is not one said by itself
+    ("跟着部队走", "跟着部队走"),
+    ("部队是a307", "部队是a307"),
+    ("不对，是a307", "不对，是a307"),
+])
+def test_a_clause_said_by_itself_is_the_word_it_sounds_like(heard, meant):
+    """部队 is a common word the protection keeps, but a clause of its own that sounds like 不对
+    is the correction word (``whole_clause_words``)."""
+    r = correct(heard)
+    assert r.text == meant
+    if heard != meant:
+        assert [c.category for c in r.corrections] == ["whole_clause"]
+
+
 def test_each_replacement_is_reported():
     r = correct("燃後向前走物迷")
     assert [(c.heard, c.written, c.category) for c in r.corrections] == \
