@@ -515,6 +515,8 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
     plan_json, reason = None, None
     beyond = await run_cpu(_asked, "beyond_repertoire", command.text or "") if command.error != "empty" else None
     nonpositive = await run_cpu(_asked, "nonpositive_measure", command.text or "") if not beyond else None
+    times = await run_cpu(_asked, "repeats_out_of_range", command.text or "") \
+        if not (beyond or nonpositive) else None
     if beyond:      # 去a509灭火: not the walk there alone
         reason = (f"机器人不会{beyond}，指令未发送（说“帮助”听听它能做什么）。"
                   f"the robot cannot do {beyond}; nothing was sent")
@@ -522,6 +524,9 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
         reason = (f"数值有误：{nonpositive}（距离、角度、时间和速度都要大于 0，方向请说左右前后），指令未发送。"
                   f"{nonpositive}: a measure must be more than 0 (say the way as left, right, forward or back); "
                   f"nothing was sent")
+    elif times:         # 左转二十次: not once, nor ten times
+        reason = (f"次数有误：{times}（重复的次数可以是 1 到 {_repeat_max()} 次），指令未发送。"
+                  f"{times}: a command may be done 1 to {_repeat_max()} times; nothing was sent")
     elif command.error:
         reason = {"empty": "输入为空。empty input",
                   "no_action": "没有识别到机器人指令。no robot instruction understood"}.get(command.error, command.error)
@@ -883,6 +888,12 @@ def _turns_back(text: str) -> bool:
     from interaction.language.anaphora import TURNED_BACK
 
     return bool(TURNED_BACK.search(text))
+
+
+def _repeat_max() -> int:
+    from interaction.language.preprocess import REPEAT_MAX
+
+    return REPEAT_MAX
 
 
 def _asked(query: str, text: str):

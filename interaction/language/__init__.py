@@ -23,9 +23,9 @@ from .anaphora import antecedent, refer_back, same_way, turn_back
 from .conditions import Condition, condition
 from .corrections import corrected, correction
 from .pipeline import (Cleared, Language, ParseError, ahead_query, beyond_repertoire, cleared_statement, default_language, guard_only, mode_switch,
-                       nonpositive_measure, parse, route_query, status_query, where_query)
+                       nonpositive_measure, parse, repeats_out_of_range, route_query, status_query, where_query)
 from .utterance import Utterance
 
 __all__ = ["Cleared", "Condition", "Language", "ParseError", "Utterance", "ahead_query", "antecedent", "beyond_repertoire", "cleared_statement", "condition",
-           "corrected", "correction", "default_language", "guard_only", "mode_switch", "nonpositive_measure", "parse", "refer_back",
+           "corrected", "correction", "default_language", "guard_only", "mode_switch", "nonpositive_measure", "parse", "refer_back", "repeats_out_of_range",
            "route_query", "same_way", "status_query", "turn_back", "where_query"]

@@ -23,7 +23,8 @@ from .classes import lexicon_spans, pos_nouns
 from .frames import FrameBuilder
 from .lexicon import Lexicon, default_lexicon
 from .numbers import GAIT_RE
-from .preprocess import GUARD_STOP, HAN, Preprocessor, normalise
+from .preprocess import (GUARD_STOP, HAN, PATROL_CORRIDOR, REPEAT_ALL, REPEAT_CLAUSE, REPEAT_MAX, Preprocessor,
+                         normalise, repeat_count)
 from .relations import RelationModel
 from .utterance import Utterance
 
@@ -362,6 +363,21 @@ def nonpositive_measure(text: str) -> Optional[str]:
     or the whole measure changes the order, so the host refuses it whole."""
     m = NONPOSITIVE.search(normalise(text or "").replace(" ", ""))
     return m.group(0) if m else None
+
+
+def repeats_out_of_range(text: str) -> Optional[str]:
+    """The first count of times in ``text`` that is not 1 to ``REPEAT_MAX`` (左转二十次 → "二十次",
+    巡逻走廊零次), else None. Such a count is left unread by the preprocessing (a thing named 二十次),
+    so the host refuses the whole order with it rather than do it once or ten times."""
+    t = normalise(text or "").replace(" ", "")
+    for rx, groups in ((PATROL_CORRIDOR, ("n1", "n2")), (REPEAT_ALL, ("n",)), (REPEAT_CLAUSE, ("n",))):
+        for m in rx.finditer(t):
+            for g in groups:
+                if m.group(g):
+                    n = repeat_count(m.group(g))
+                    if n is None or not 1 <= n <= REPEAT_MAX:
+                        return t[m.start(g):m.end()]
+    return None
 
 
 def beyond_repertoire(text: str) -> Optional[str]:

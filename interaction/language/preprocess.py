@@ -488,8 +488,62 @@ WHICH_WAY = re.compile(r"(?:朝|往|向)(?:哪一边|哪边|哪个方向|哪个�
                        r"|(?<=看)(?:哪一边|哪边|哪个方向)(?=$|,|呢|啊|\?)")
 # 在走廊里巡逻, 巡逻一下走廊, 沿着走廊巡逻: from the corridor's nearer end to the other (走廊近头,
 # 走廊远头: planning), looking at each (it looked once, from the corridor's middle)
-PATROL_CORRIDOR = re.compile(r"(?:(?:在|沿着|沿)(走廊|过道|楼道)(?:里|上|中|内)?(?:来回)?巡逻(?:一下|一遍|一圈|一趟)?"
-                             r"|(?:来回)?巡逻(?:一下|一遍|一圈|一趟)?(走廊|过道|楼道))(?=$|,|然后|再)")
+# 巡逻走廊三次, 在走廊里来回巡逻两趟, 去走廊巡逻: that many walks from end to end (来回: there and
+# back, two walks a time); at most REPEAT_MAX
+_PATROL_COUNT = r"(?:一下|(?P<n{0}>\d+|[零一二两三四五六七八九十百千万]+)(?:次|遍|圈|趟|回|个来回))?"
+PATROL_CORRIDOR = re.compile(r"(?:(?:在|沿着|沿|去|到)(?P<c1>走廊|过道|楼道)(?:里|上|中|内)?(?:去)?(?P<r1>来回)?巡逻"
+                             + _PATROL_COUNT.format(1)
+                             + r"|(?P<r2>来回)?巡逻(?:一下)?(?P<c2>走廊|过道|楼道)" + _PATROL_COUNT.format(2)
+                             + r")(?=$|,|然后|再)")
+# 左转三次, 向前走两米三次: the clause done that many times, one after the other (a thing named 三次
+# was looked for); 向前走一米然后左转，重复三次 (反复两遍): all that was said before it. 重复一次 is
+# once more. At most REPEAT_MAX times: a count above it is refused (pipeline.too_many_repeats).
+REPEAT_MAX = 10
+_TIMES = r"(?P<n>\d+|[零一二两三四五六七八九十百千万]+)(?:次|遍)"
+REPEAT_ALL = re.compile(r"(?:,|然后|再)*(?:重复|反复)(?:做|执行)?(?:以上|上面|上述|这些|这个|这样|刚才)?(?:的)?"
+                        r"(?:动作|操作|步骤|过程|指令)?" + _TIMES + r"(?=$|,)")
+REPEAT_CLAUSE = re.compile(r"(?:^|(?<=,))(?P<body>(?!再来|再做|重复|反复|再试|再说|来|做)[^,]*?[\u4e00-\u9fff\dm°])"
+                           r"(?<![第每这那上下几多另前后])" + _TIMES + r"(?=$|,)")
+_LEAD = re.compile(r"^(?:然后|接着|之后|再|并且|并)+")
+
+
+def repeat_count(word: str) -> Optional[int]:
+    """The number of ``REPEAT_ALL``/``REPEAT_CLAUSE``'s group ``n`` (三 → 3, 10 → 10), None if none."""
+    from .numbers import cn_int
+
+    return int(word) if word.isdigit() else cn_int(word)
+
+
+def _patrol(m: re.Match) -> str:
+    """PATROL_CORRIDOR: from the corridor's nearer end to the other, looking at each, that many times."""
+    corridor = m.group("c1") or m.group("c2")
+    word = m.group("n1") or m.group("n2")
+    n = repeat_count(word) if word else 1
+    if n is None or n > REPEAT_MAX or n < 1:
+        return m.group(0)       # refused whole: too_many_repeats
+    if (m.group("r1") or m.group("r2")) and word:
+        n *= 2
+    return f"走到{corridor}近头,观察" + f",然后走到{corridor}远头,观察" * n
+
+
+def _repeated(t: str) -> str:
+    """REPEAT_ALL, then REPEAT_CLAUSE: what is said that many times, joined by 然后."""
+    m = REPEAT_ALL.search(t)
+    if m:
+        before, n = t[:m.start()].strip(","), repeat_count(m.group("n"))
+        if before and n is not None and 1 <= n <= REPEAT_MAX:
+            core = _LEAD.sub("", before) or before
+            t = before + f",然后{core}" * max(n - 1, 1) + t[m.end():]
+
+    def clause(c: re.Match) -> str:
+        n = repeat_count(c.group("n"))
+        if n is None or n < 2 or n > REPEAT_MAX:
+            return c.group(0)
+        body = c.group("body")
+        core = _LEAD.sub("", body) or body
+        return body + f",然后{core}" * (n - 1)
+
+    return REPEAT_CLAUSE.sub(clause, t)
 # 走到走廊中间, 回到走廊中央: the middle of the corridor (走廊半程, planning.world's 走廊中间; 中间 is a
 # locative, so the walk went to the corridor the robot was in already)
 CORRIDOR_MIDDLE = re.compile(r"(去|到|走到|回到|来到|移动到|前往|退到|停在)(走廊|过道|楼道)(?:的)?(?:正中间|正中央|中间|中央|中部|中段|正中)")
@@ -630,7 +684,7 @@ def normalise(text: str) -> str:
     t = SPEED_VERB_FIRST.sub(r"把速度\1", FRONT_HEAD.sub(r"\1\2", t))
     t = START_SPOT.sub("起点", AROUND_TO.sub("", PAST_OBSTACLE.sub("", t)))
     t = WHICH_WAY.sub("", t)
-    t = PATROL_CORRIDOR.sub(lambda m: "走到{0}近头,观察,然后走到{0}远头,观察".format(m.group(1) or m.group(2)), t)
+    t = _repeated(PATROL_CORRIDOR.sub(_patrol, t))
     t = CORRIDOR_MIDDLE.sub(r"\1\2半程", OTHER_END.sub(r"\1远头", t))
     t = BEHIND_THING.sub(r"走到\1\2", GO_PAST.sub(_go_past, t))
     t = SIDE_OF_THING.sub(lambda m: f"{m.group(1)}{m.group(2)}旁边的{m.group(3)[0]}边", t)

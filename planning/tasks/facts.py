@@ -858,6 +858,7 @@ def place_targets(actions: list[dict[str, Any]], wv: Any, state: dict[str, Any],
 
     track = PoseTrack(state, wv, floor) if any(
         i > 0 and a.get("target") and (a["target"].get("dir") or "尽头" in a["target"]["name"] or room_ahead(i, a)
+                                       or a["target"]["name"].endswith((NEAR_END, FAR_END))
                                        or a["target"]["name"] in WALL_WORDS or neighbour_word(a["target"]["name"])[0])
         or i > 0 and a.get("distance") and not a.get("target") and a["verb"] in ("Move", "MoveBack")
         for i, a in enumerate(actions)) else None

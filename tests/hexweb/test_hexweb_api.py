@@ -154,6 +154,18 @@ def test_a_measure_of_zero_or_less_is_refused_whole(host, offline_robot, text, s
     assert host.request("POST", "/api/commands", {"text": "向前走3-5米", "robot": offline_robot})[1]["status"] == "queued"
 
 
+@pytest.mark.parametrize("text, said", [("左转二十次", "二十次"), ("向前走一米，重复十一遍", "十一遍"),
+                                        ("巡逻走廊零次", "零次")])
+def test_a_count_of_times_beyond_the_limit_is_refused_whole(host, offline_robot, text, said):
+    """左转三次 turns three times; 左转二十次 is neither done once (a thing named 二十次) nor cut to ten:
+    it is refused with the count as said, and nothing is sent."""
+    status, rec = host.request("POST", "/api/commands", {"text": text, "robot": offline_robot})
+    assert status == 201 and rec["status"] == "rejected" and rec["plan"] is None
+    assert rec["reason"].startswith(f"次数有误：{said}（重复的次数可以是 1 到 10 次），指令未发送"), rec["reason"]
+    status, rec = host.request("POST", "/api/commands", {"text": "左转三次", "robot": offline_robot})
+    assert rec["status"] == "queued" and [a["type"] for a in rec["plan"]["actions"]] == ["turn"] * 3
+
+
 def test_command_record_matches_the_contract(host, offline_robot):
     schema = json.loads((__import__("pathlib").Path(__file__).resolve().parents[2]
                          / "hexweb" / "data" / "commands.schema.json").read_text())

@@ -196,3 +196,38 @@ def test_a_measure_of_zero_or_less_is_found_for_the_host_to_refuse():
         assert nonpositive_measure(text) == said, text
     for text in ("向前走3-5米", "1/0米", "向前走一百零五米", "向前走0.5米", "向前走零点五米", "去302", "左转三十度", ""):
         assert nonpositive_measure(text) is None, text
+
+
+@pytest.mark.parametrize("text, verbs", [
+    ("左转三次", ["Turn"] * 3),
+    ("右转90度两次", ["Turn"] * 2),
+    ("向左走两米三次", ["Move"] * 3),
+    ("向前走一米，重复三次", ["Move"] * 3),
+    ("向前走一米然后左转，反复两遍", ["Move", "Turn"] * 2),
+    ("向前走两米，再重复一次", ["Move"] * 2),       # 重复一次: once more
+    ("向前走一米，然后左转两次，然后停下", ["Move", "Turn", "Turn", "Stop"]),
+    ("拍照三次", ["Observe"] * 3),
+    ("把房间都检查一遍", ["Observe"]),
+])
+def test_a_count_of_times_repeats_what_it_follows(text, verbs):
+    """左转三次 was a turn to a thing named 三次: the clause is done that many times; 重复三次 (反复两遍)
+    after a comma repeats all said before it; each repeat keeps its measure."""
+    from interaction.language import parse, repeats_out_of_range
+
+    c = parse(text)
+    assert [a.verb for a in c.actions] == verbs, text
+    assert not c.needs and repeats_out_of_range(text) is None
+    if text.startswith("右转90度"):
+        assert [a.angle_deg for a in c.actions] == [90, 90]
+    if text.startswith("向左走两米"):
+        assert all(a.direction == "left" and a.distance == {"m": 2.0} for a in c.actions)
+
+
+def test_a_count_of_times_out_of_range_is_found_for_the_host_to_refuse():
+    from interaction.language import repeats_out_of_range
+
+    for text, said in (("左转二十次", "二十次"), ("左转0次", "0次"), ("巡逻走廊十一遍", "十一遍"),
+                       ("向前走一米，重复30次", "30次")):
+        assert repeats_out_of_range(text) == said, text
+    for text in ("左转十次", "再来一次", "第三次", "把房间都检查一遍", "向前走三米", ""):
+        assert repeats_out_of_range(text) is None, text

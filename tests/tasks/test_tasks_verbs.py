@@ -638,6 +638,22 @@ def test_a_patrol_of_the_corridor_walks_it_end_to_end(world):
         assert a["waypoints"][-1][:2] == pytest.approx([middle.x, middle.y]), text
 
 
+def test_a_patrol_said_so_many_times_walks_the_corridor_that_often(world):
+    """巡逻走廊三次: the nearer end, then three walks to the other end, turn about, each with a look
+    (a second 走廊远头 is farther from where the first left the robot); 来回 is there and back, two
+    walks a time; 去走廊巡逻 is one walk."""
+    from interaction.language import parse
+
+    east, west = (world.place(n).location_on(3) for n in ("走廊东头", "走廊西头"))
+    for text, walks in (("巡逻走廊三次", 3), ("在走廊里巡逻两遍", 2), ("在走廊里来回巡逻两趟", 4),
+                        ("去走廊巡逻", 1), ("沿着走廊巡逻一次", 1)):
+        got = actions(parse(text).to_json(), None, world)
+        assert [a["type"] for a in got] == ["follow_path", "observe"] * (walks + 1), text
+        ends = [a["waypoints"][-1][:2] for a in got if a["type"] == "follow_path"]
+        want = [west, east, west, east, west][:walks + 1]
+        assert ends == [pytest.approx([w.x, w.y]) for w in want], text
+
+
 def test_a_room_on_a_side_is_seen_as_the_robot_will_stand(world):
     """左转然后进入右边的房间, 去走廊东头然后进入左边的房间: the side of the robot once it has turned or
     arrived (it was the side as it stood at the start); 走廊东头, which the parser can take for a
