@@ -518,7 +518,7 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
     times = await run_cpu(_asked, "repeats_out_of_range", command.text or "") \
         if not (beyond or nonpositive) else None
     if beyond:      # 去a509灭火: not the walk there alone
-        reason = (f"机器人不会{beyond}，指令未发送（说“帮助”听听它能做什么）。"
+        reason = (f"机器人不会{beyond}，指令未发送（{_beyond_hint(beyond)}）。"
                   f"the robot cannot do {beyond}; nothing was sent")
     elif nonpositive:   # 左转-30度 turned the default 90°, 向前走负五米 walked 5 m
         reason = (f"数值有误：{nonpositive}（距离、角度、时间和速度都要大于 0，方向请说左右前后），指令未发送。"
@@ -888,6 +888,13 @@ def _turns_back(text: str) -> bool:
     from interaction.language.anaphora import TURNED_BACK
 
     return bool(TURNED_BACK.search(text))
+
+
+def _beyond_hint(word: str) -> str:
+    """What to say instead of ``word`` (lexicon ``beyond.hints``: 走楼梯 → 坐电梯去五楼), or the help."""
+    from interaction.language.lexicon import default_lexicon
+
+    return default_lexicon().beyond_hints.get(word) or "说“帮助”听听它能做什么"
 
 
 def _repeat_max() -> int:

@@ -158,6 +158,7 @@ class Lexicon:
                 by_digits.setdefault(m.group(2), []).append(e.name.lower())
         self.room_by_number = {k: v[0] for k, v in by_digits.items() if len(v) == 1}
         self.beyond = sorted(raw.get("beyond", {}).get("words", []), key=len, reverse=True)
+        self.beyond_hints: dict[str, str] = dict(raw.get("beyond", {}).get("hints", {}))
         self.mode_phrases = raw["mode_switch"]
         self.mode_verbs = raw["mode_switch_verbs"]
         self.max_len = max(len(w) for w in self.entries)

@@ -142,6 +142,24 @@ def test_what_the_robot_cannot_do_is_refused_whole_with_the_word(host, offline_r
     assert rec["command"]["actions"][0]["verb"] == "PickUp"
 
 
+@pytest.mark.parametrize("text, word, hint", [("从楼梯上五楼", "走楼梯", "上下楼坐电梯，如“坐电梯去五楼”"),
+                                              ("爬楼梯去三楼", "爬楼梯", "上下楼坐电梯，如“坐电梯去五楼”"),
+                                              ("跨过障碍物", "跨过", "路线会绕开障碍物，如“绕过障碍物继续前进”")])
+def test_a_refusal_says_what_to_say_instead(host, offline_robot, text, word, hint):
+    """从楼梯上五楼 walked to the stairs, then took the elevator; 跨过障碍物 was no instruction. The
+    robot climbs no stairs and steps over nothing: refused, with the lexicon's hint; the way it does
+    go (坐电梯去五楼, 去楼梯口) is sent."""
+    status, rec = host.request("POST", "/api/commands", {"text": text, "robot": offline_robot})
+    assert status == 201 and rec["status"] == "rejected" and rec["plan"] is None
+    assert rec["reason"].startswith(f"机器人不会{word}，指令未发送（{hint}）。"), rec["reason"]
+    from hostproc import manage
+
+    robot = f"stairs-{sum(map(ord, text))}"
+    manage(host.env, "add_robot", robot)      # its own: what it queues leaves the shared robot alone
+    for ok in ("坐电梯去五楼", "去楼梯口"):
+        assert host.request("POST", "/api/commands", {"text": ok, "robot": robot})[1]["status"] == "queued"
+
+
 @pytest.mark.parametrize("text, said", [("左转-30度", "-30度"), ("向前走负五米", "负五米"), ("向前走0米", "0米"),
                                         ("加速到-50", "-50")])
 def test_a_measure_of_zero_or_less_is_refused_whole(host, offline_robot, text, said):
