@@ -381,7 +381,7 @@ async def submit_text(robot_id: str, text: str, *, source: str = "text", mode: s
         return await answer_cleared(robot_id, Command(text=text, error="no_action"), source=source, mode=mode,
                                     transcript=transcript)
     if await run_cpu(_asked, "where_query", text) or await run_cpu(_asked, "status_query", text) \
-            or await run_cpu(_asked, "ahead_query", text):
+            or await run_cpu(_asked, "ahead_query", text) or await run_cpu(_asked, "blockages_query", text):
         return await answer_where(robot_id, await run_cpu(understand, text), source=source, mode=mode,
                                   transcript=transcript)
     place = await run_cpu(_asked, "route_query", text)
@@ -582,6 +582,9 @@ async def answer_where(robot_id: str, command: Command, *, source: str = "text",
     nothing. A question for its state (报告状态, 你拿着什么) has its state after the position."""
     if await run_cpu(_asked, "ahead_query", command.text or ""):
         return await answer_ahead(robot_id, command, source=source, mode=mode, transcript=transcript)
+    if await run_cpu(_asked, "blockages_query", command.text or ""):     # 地图上有哪些障碍
+        reply = await database_sync_to_async(_blockages_told)(latest_telemetry(robot_id))
+        return await answer(robot_id, command, reply, source=source, mode=mode, transcript=transcript)
     summary = status_summary if await run_cpu(_asked, "status_query", command.text or "") else where_summary
     reply = await run_cpu(summary, latest_telemetry(robot_id))
     if summary is status_summary:       # 你在干什么, 还要多久: what it is doing, how far on, how long left
@@ -655,6 +658,48 @@ def _clear_said(said, telemetry: dict | None) -> tuple[str, list[dict]]:
     left = len(rows) - len(done)
     return (f"已清除 {len(done)} 处障碍记录：{where}。之后的路线可以再从那里经过"
             + (f"；地图上还有 {left} 处" if left else "")), [blockage_json(b) for b in done]
+
+
+BLOCKAGES_TOLD = 5      # 地图上有哪些障碍: the nearest this many, by place
+
+
+def _blockages_told(telemetry: dict | None) -> str:
+    """地图上有哪些障碍: how many blockages the map keeps routes off, the nearest ``BLOCKAGES_TOLD``
+    (those on the robot's floor first) with where each is, which robot met it and when."""
+    from django.utils import timezone
+    from planning.tasks.worldview import default_world
+
+    from . import blockages
+    from .models import Blockage
+
+    rows = list(Blockage.objects.filter(cleared__isnull=True).order_by("id")[:1000])
+    if not rows:
+        return "地图上没有记录的障碍：路线可以走地图上所有的路"
+    pose = (telemetry or {}).get("pose") or {}
+    x, y = pose.get("x"), pose.get("y")
+    located = isinstance(x, (int, float)) and isinstance(y, (int, float))
+    floor = (telemetry or {}).get("floor")
+    if floor is None:
+        floor = default_world().start.get("floor")
+
+    def off(b):         # those on the robot's floor first, the nearest first
+        bx, by = blockages.centre(b)
+        return b.floor != floor, math.hypot(bx - x, by - y) if located else 0.0
+
+    now = timezone.now()
+
+    def told(b) -> str:
+        minutes = max(0, int((now - b.created).total_seconds() // 60))
+        when = "刚才" if minutes < 1 else f"{minutes} 分钟前" if minutes < 60 else f"{minutes // 60} 小时前"
+        who = f"{b.robot_id} " if b.robot_id else ""
+        bx, by = blockages.centre(b)
+        near = f"，离机器人约 {math.hypot(bx - x, by - y):.0f} 米" if located and b.floor == floor else ""
+        return f"{place_phrase(bx, by, b.floor)}，{who}{when}遇到{near}"
+
+    shown = sorted(rows, key=off)[:BLOCKAGES_TOLD]
+    more = f"，最近的 {len(shown)} 处" if len(rows) > len(shown) else ""
+    return (f"地图上记录了 {len(rows)} 处障碍{more}：" + "；".join(told(b) for b in shown)
+            + "。路线会绕开它们；路通了就说「路通了」或「a302门口的路通了」")
 
 
 WATCHED_MAX = 100       # the blockages a plan message carries for the robot to look at (the newest) ...

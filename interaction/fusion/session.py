@@ -257,7 +257,8 @@ class InteractionSession:
                                          source="speech")]
         asked = "where_query" if _language().where_query(text) else \
             "status_query" if _language().status_query(text) else \
-            "ahead_query" if _language().ahead_query(text) else None
+            "ahead_query" if _language().ahead_query(text) else \
+            "blockages_query" if _language().blockages_query(text) else None
         if asked:
             # 你在哪里, 报告状态: the host answers from the robot's telemetry; a pending command stays pending
             return events + [self._event("where", _MSG[asked], command=self._parse_text(text), source="speech")]

@@ -22,10 +22,10 @@ and ``corrected`` writes that into it (corrections.py).
 from .anaphora import antecedent, refer_back, same_way, turn_back
 from .conditions import Condition, condition
 from .corrections import corrected, correction
-from .pipeline import (Cleared, Language, ParseError, ahead_query, beyond_repertoire, cleared_statement, default_language, guard_only, mode_switch,
+from .pipeline import (Cleared, Language, ParseError, ahead_query, beyond_repertoire, blockages_query, cleared_statement, default_language, guard_only, mode_switch,
                        nonpositive_measure, parse, repeats_out_of_range, route_query, status_query, where_query)
 from .utterance import Utterance
 
-__all__ = ["Cleared", "Condition", "Language", "ParseError", "Utterance", "ahead_query", "antecedent", "beyond_repertoire", "cleared_statement", "condition",
+__all__ = ["Cleared", "Condition", "Language", "ParseError", "Utterance", "ahead_query", "antecedent", "beyond_repertoire", "blockages_query", "cleared_statement", "condition",
            "corrected", "correction", "default_language", "guard_only", "mode_switch", "nonpositive_measure", "parse", "refer_back", "repeats_out_of_range",
            "route_query", "same_way", "status_query", "turn_back", "where_query"]

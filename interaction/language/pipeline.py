@@ -246,6 +246,25 @@ _ASK_AHEAD = re.compile(
     r"(?:呢|啊|呀|吗)?[?？]?$")
 
 
+# 地图上有哪些障碍, 哪里有障碍, 障碍在哪里, 记录了几处障碍, 哪些路不通: the blockages robots met,
+# answered from the map (it was no instruction)
+_BLOCK = r"(?:障碍物|障碍|路障|堵塞|阻挡)"
+_ASK_BLOCKAGES = re.compile(
+    r"^(?:请问)?(?:现在)?(?:地图上|地图里|图上|路上|楼里|这层楼?|这一层)?(?:还)?(?:都)?"
+    rf"(?:(?:有|记录了|记了|标了|标记了)(?:哪些|什么|几处|几个|多少处?|多少个)(?:的)?{_BLOCK}(?:记录)?"
+    rf"|(?:哪里|哪儿|哪些地方|什么地方)(?:还)?(?:有|记录了|标了)?{_BLOCK}"
+    rf"|{_BLOCK}(?:记录)?(?:都)?(?:在)?(?:哪里|哪儿|哪些地方|什么地方|在哪)|(?:列出|显示|报告|说说|说一下)(?:一下)?(?:所有的?)?{_BLOCK}(?:记录|列表)?"
+    r"|(?:哪些|哪条|哪几条)(?:路)?(?:不通|走不通|被堵了|堵了))"
+    r"(?:呢|啊|呀|吗)?[?？]?$")
+
+
+def blockages_query(text: str) -> bool:
+    """True when ``text`` asks where the map's blockages are (地图上有哪些障碍, 哪些路不通)."""
+    # as said too: 有多少处障碍 is rewritten as a look (看看有没有障碍)
+    return any(_ASK_BLOCKAGES.match(t.replace(" ", "").replace(",", "").replace("，", ""))
+               for t in (normalise(text), unicodedata.normalize("NFKC", text or "").strip()))
+
+
 def ahead_query(text: str) -> bool:
     """True when ``text`` asks whether the way ahead is open (前面的路通吗, 前方有障碍吗, 路通了吗)."""
     return bool(_ASK_AHEAD.match(normalise(text).replace(" ", "").replace(",", "")))

@@ -221,6 +221,11 @@ GOODS_WORD = re.compile(r"(危险|易燃|易爆|爆炸)物品")
 # 报告前方情况, 汇报一下周围的情况: look there and let the camera show it (报告位置 and 报告状态
 # are questions the host answers from telemetry)
 REPORT_SCENE = re.compile(r"(?:报告|汇报|说说|讲讲)(?:一下)?((?:前方|前面|周围|四周|左边|右边|后面|后方|现场|房间里|室内)?)(?:的)?(?:情况|状况|环境)")
+# 报告一下你看到了什么, 告诉我你看见了什么, 汇报你发现的东西: a look, the camera showing it (a thing
+# named 报告 was looked for, or nothing understood)
+REPORT_SEEN = re.compile(r"(?:请)?(?:报告|汇报|告诉我|说说|说一下|讲讲|描述)(?:一下)?(?:你|机器人)?(?:都)?"
+                         r"(?:看到|看见|发现|拍到|观察到)(?:了)?(?:些)?(?:的)?(?:什么|啥|哪些|东西|情况)?(?:东西)?(?=$|,)"
+                         r"|(?:^|(?<=,))(?:你|机器人)(?:都)?(?:发现|拍到|观察到)(?:了)?(?:些)?(?:什么|啥)(?:东西)?(?=$|,)")
 # 一直往前走, 一直后退: on that way as far as it is free (it walked 1 m); 一直走到电梯 keeps its place
 # 向前走十米，遇到障碍就停下, 往前走，碰到墙就停: the robot never walks into a wall (the planner
 # refuses a walk longer than the way is free), so after a walk of a measure the guard says nothing
@@ -710,7 +715,7 @@ def normalise(text: str) -> str:
     t = BOTH_ARMS.sub("两只手臂", LIMB_SIDE.sub(r"\1臂", WALKING_MODE.sub("放下两只手臂", t)))
     t = ABOUT.sub("", t)
     t = BACK_TO_REPORT.sub(r"\1", t)
-    t = REPORT_SCENE.sub(lambda m: "观察" + (m.group(1) or "周围") + "情况", t)
+    t = REPORT_SCENE.sub(lambda m: "观察" + (m.group(1) or "周围") + "情况", REPORT_SEEN.sub("观察", t))
     t = DELAY_FIRST.sub(r"等待\1,", t)
     t = MIDDLE_OF.sub(r"\1", t)
     t = GOODS_WORD.sub(lambda m: "危险品" if m.group(1) == "危险" else m.group(1) + "物", t)

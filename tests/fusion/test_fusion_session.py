@@ -223,6 +223,10 @@ def test_asking_whether_the_way_ahead_is_open_is_a_where_event(clock):
     assert w.command.text == "前面的路通吗" and w.command.actions == [] and "前方" in w.text
     q = only(s.on_text("去a306的路通吗"), "query")
     assert q.command.actions[0].target.name == "a306"
+    # 地图上有哪些障碍: where too (the host answers from the blockages), not a route to 障碍
+    for text in ("地图上有哪些障碍", "障碍在哪里"):
+        w = only(s.on_text(text), "where")
+        assert w.command.actions == [] and "障碍" in w.text, text
 
 
 def test_saying_the_way_is_clear_is_a_cleared_event(clock):
@@ -260,8 +264,8 @@ def test_every_example_the_help_gives_is_understood():
     one asks for its pointing), a question the host answers, a statement to it (路通了), or a dialogue
     act."""
     from interaction.fusion.session import help_text
-    from interaction.language import (ahead_query, cleared_statement, condition, parse, route_query, status_query,
-                                      where_query)
+    from interaction.language import (ahead_query, blockages_query, cleared_statement, condition, parse, route_query,
+                                      status_query, where_query)
 
     said = help_text("帮助").split("：", 1)[1].split("；")[0]
     examples = [e.strip() for e in said.split("·")]
@@ -270,6 +274,7 @@ def test_every_example_the_help_gives_is_understood():
         pointing = ex.endswith("（同时指向）")
         ex = ex.removesuffix("（同时指向）")
         if route_query(ex) or where_query(ex) or status_query(ex) or ahead_query(ex) or cleared_statement(ex) \
+                or blockages_query(ex) \
                 or condition(ex) \
                 or ex in ("停止", "继续", "还要多久") \
                 or ex.startswith("不对"):

@@ -673,13 +673,15 @@ def test_the_operator_says_the_way_is_clear_and_the_blockages_there_are_cleared(
             ids = {"near": await block([[9.0, 8.0], [9.0, 8.2]]), "door": await block([[15.6, 8.2], [15.7, 8.3]]),
                    "far": await block([[30.0, 8.0]]), "farther": await block([[40.0, 8.1]]),
                    "twin": await block([[40.6, 8.1]])}
-            recs = {"near": await said("路通了"), "door": await said("a302门口的障碍物搬走了"),
-                    "unknown": await said("a399门口的路通了")}
+            recs = {"list": await said("地图上有哪些障碍")}
+            recs.update({"near": await said("路通了"), "door": await said("a302门口的障碍物搬走了"),
+                    "unknown": await said("a399门口的路通了")})
             left_open = await asyncio.to_thread(open_ids)
             recs["elsewhere"] = await said("前面的路通了")
             recs["floor"] = await said("3楼a308门口的路通了")
             recs["all"] = await said("清除所有障碍记录")
             recs["none"] = await said("路通了")
+            recs["list_none"] = await said("哪里有障碍")
             ids["alone"] = await block([[45.0, 8.0]])
             recs["alone"] = await said("路通了")
             return ids, recs, left_open
@@ -692,6 +694,11 @@ def test_the_operator_says_the_way_is_clear_and_the_blockages_there_are_cleared(
     for rec in recs.values():
         assert rec["status"] == "answered" and not rec.get("plan"), rec
     why = {k: r["reason"] for k, r in recs.items()}
+    # 地图上有哪些障碍: every one, the nearest first, who met it and how far it is from the robot
+    assert why["list"].startswith("地图上记录了 5 处障碍：3楼 走廊（x 9.0 m"), why
+    assert "y 8.1 m），clear-way-1 刚才遇到，离机器人约 1 米；" in why["list"] and "路线会绕开它们" in why["list"], why
+    assert why["list"].index("x 15.") < why["list"].index("x 30.0 m") < why["list"].index("x 40.0 m"), why
+    assert why["list_none"] == "地图上没有记录的障碍：路线可以走地图上所有的路", why
     assert why["near"].startswith("已清除 1 处障碍记录：3楼 走廊（x 9.0 m") and "还有 4 处" in why["near"], why
     assert why["door"].startswith("已清除 1 处障碍记录：3楼 a302门口") and "还有 3 处" in why["door"], why
     assert "不知道「a399门口」" in why["unknown"] and "没有清除" in why["unknown"], why

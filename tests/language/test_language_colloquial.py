@@ -362,6 +362,10 @@ def test_a_report_of_the_scene_looks_and_a_thing_is_held_up_in_the_arms():
 
     for text in ("报告前方情况", "报告情况", "汇报一下周围的情况"):
         assert verbs(text) == ["Observe"], text
+    # 报告一下你看到了什么 looked for a thing named 报告; 告诉我你看到了什么 and 你发现了什么 were no order
+    for text in ("报告一下你看到了什么", "告诉我你看到了什么", "汇报你看到的东西", "你发现了什么"):
+        assert [(a.verb, a.object) for a in parse(text).actions] == [("Observe", None)], text
+    assert verbs("去a306，然后告诉我你发现了什么") == ["Move", "Observe"]
     assert where_query("报告位置") and status_query("报告状态")
     assert [(a.verb, a.object.name) for a in parse("抱起包裹").actions] == [("PickUp", "包裹")]
     assert [(a.verb, a.use) for a in parse("把左手举起来").actions] == [("PutUp", "left_limb")]
@@ -1202,6 +1206,19 @@ def test_saying_the_way_is_clear_again_is_a_statement_not_an_order():
     for heard, said in (("障碍已经清楚了", "障碍已经清除了"), ("陆通了", "路通了"), ("前面的路同吗", "前面的路通吗")):
         assert correct(heard).text == said, heard
     assert cleared_statement("障碍已经清除了") == Cleared("near")
+
+
+def test_asking_where_the_blockages_are_is_a_question():
+    """地图上有哪些障碍, 哪里有障碍, 哪些路不通: a question for the map's blockages (it was no
+    instruction, and 障碍在哪里 a route to a place named 障碍); the way ahead, an order to look for
+    one and 路通了 are not it."""
+    from interaction.language import ahead_query, blockages_query, cleared_statement
+
+    for text in ("地图上有哪些障碍", "哪里有障碍", "障碍在哪里", "障碍物都在哪儿？", "记录了几处障碍", "有多少处障碍",
+                 "哪些路不通", "列出所有障碍", "地图上有什么障碍物"):
+        assert blockages_query(text) and not ahead_query(text) and cleared_statement(text) is None, text
+    for text in ("前面有障碍吗", "看看有没有障碍物", "路通了", "绕过障碍物", "去a306", "有障碍就停下"):
+        assert not blockages_query(text), text
 
 
 def test_asking_whether_the_way_is_open_is_a_question():
