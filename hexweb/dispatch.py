@@ -607,24 +607,41 @@ async def answer_cleared(robot_id: str, command: Command, *, source: str = "text
     return await answer(robot_id, command, reply, source=source, mode=mode, transcript=transcript)
 
 
-def _clear_said(said, telemetry: dict | None) -> tuple[str, list[dict]]:
-    """(the reply, the blockages cleared as JSON) for what ``cleared_statement`` heard. 路通了 clears
-    those within ``NEAR_M`` of the robot, or the only one there is; with several elsewhere it
-    clears none and says where they are."""
+def _open_blockages(telemetry: dict | None) -> tuple[list, list, tuple]:
+    """The blockages not cleared (by id, at most 1000), the same nearest first (those on the robot's
+    floor first), and (floor, x, y) of the robot by ``telemetry``: x and y None when it has sent no
+    pose, the floor the world's start floor when it has sent none."""
     from planning.tasks.worldview import default_world
 
     from . import blockages
     from .models import Blockage
 
     rows = list(Blockage.objects.filter(cleared__isnull=True).order_by("id")[:1000])
-    if not rows:
-        return "地图上没有记录的障碍，没有要清除的", []
     pose = (telemetry or {}).get("pose") or {}
     x, y = pose.get("x"), pose.get("y")
-    located = isinstance(x, (int, float)) and isinstance(y, (int, float))
+    if not (isinstance(x, (int, float)) and isinstance(y, (int, float))):
+        x = y = None
     floor = (telemetry or {}).get("floor")
     if floor is None:
         floor = default_world().start.get("floor")
+
+    def off(b):
+        bx, by = blockages.centre(b)
+        return b.floor != floor, math.hypot(bx - x, by - y) if x is not None else 0.0
+
+    return rows, sorted(rows, key=off), (floor, x, y)
+
+
+def _clear_said(said, telemetry: dict | None) -> tuple[str, list[dict]]:
+    """(the reply, the blockages cleared as JSON) for what ``cleared_statement`` heard. 路通了 clears
+    those within ``NEAR_M`` of the robot, or the only one there is; with several elsewhere it
+    clears none and says where they are."""
+    from . import blockages
+
+    rows, nearest_first, (floor, x, y) = _open_blockages(telemetry)
+    if not rows:
+        return "地图上没有记录的障碍，没有要清除的", []
+    located = x is not None
     scope = said.scope if said is not None else "near"
     why = None
     if scope == "all":
@@ -641,14 +658,10 @@ def _clear_said(said, telemetry: dict | None) -> tuple[str, list[dict]]:
             why = (f"机器人附近 {blockages.NEAR_M:g} 米内没有记录的障碍" if located else
                    "还没有收到机器人的位置，不知道它附近是哪里")
     if not chosen:
-        def off(b):         # those on the robot's floor first, the nearest first
-            bx, by = blockages.centre(b)
-            return b.floor != floor, math.hypot(bx - x, by - y) if located else 0.0
-
-        left = sorted(rows, key=off)
-        where = "；".join(place_phrase(*blockages.centre(b), b.floor) for b in left[:3])
+        where = "；".join(place_phrase(*blockages.centre(b), b.floor) for b in nearest_first[:3])
         more = f"等 {len(rows)} 处" if len(rows) > 3 else f"共 {len(rows)} 处"
-        named = telling_place(*blockages.centre(left[0]), left[0].floor) or "a302门口"
+        nearest = nearest_first[0]
+        named = telling_place(*blockages.centre(nearest), nearest.floor) or "a302门口"
         return (f"{why}，没有清除。地图上的障碍：{where}（{more}）。"
                 f"说「{named}的路通了」清除那里的，「清除所有障碍记录」清除全部，或在控制台地图下逐处清除"), []
     done = blockages.clear(chosen)
@@ -667,25 +680,12 @@ def _blockages_told(telemetry: dict | None) -> str:
     """地图上有哪些障碍: how many blockages the map keeps routes off, the nearest ``BLOCKAGES_TOLD``
     (those on the robot's floor first) with where each is, which robot met it and when."""
     from django.utils import timezone
-    from planning.tasks.worldview import default_world
 
     from . import blockages
-    from .models import Blockage
 
-    rows = list(Blockage.objects.filter(cleared__isnull=True).order_by("id")[:1000])
+    rows, nearest_first, (floor, x, y) = _open_blockages(telemetry)
     if not rows:
         return "地图上没有记录的障碍：路线可以走地图上所有的路"
-    pose = (telemetry or {}).get("pose") or {}
-    x, y = pose.get("x"), pose.get("y")
-    located = isinstance(x, (int, float)) and isinstance(y, (int, float))
-    floor = (telemetry or {}).get("floor")
-    if floor is None:
-        floor = default_world().start.get("floor")
-
-    def off(b):         # those on the robot's floor first, the nearest first
-        bx, by = blockages.centre(b)
-        return b.floor != floor, math.hypot(bx - x, by - y) if located else 0.0
-
     now = timezone.now()
 
     def told(b) -> str:
@@ -693,10 +693,10 @@ def _blockages_told(telemetry: dict | None) -> str:
         when = "刚才" if minutes < 1 else f"{minutes} 分钟前" if minutes < 60 else f"{minutes // 60} 小时前"
         who = f"{b.robot_id} " if b.robot_id else ""
         bx, by = blockages.centre(b)
-        near = f"，离机器人约 {math.hypot(bx - x, by - y):.0f} 米" if located and b.floor == floor else ""
+        near = f"，离机器人约 {math.hypot(bx - x, by - y):.0f} 米" if x is not None and b.floor == floor else ""
         return f"{place_phrase(bx, by, b.floor)}，{who}{when}遇到{near}"
 
-    shown = sorted(rows, key=off)[:BLOCKAGES_TOLD]
+    shown = nearest_first[:BLOCKAGES_TOLD]
     more = f"，最近的 {len(shown)} 处" if len(rows) > len(shown) else ""
     return (f"地图上记录了 {len(rows)} 处障碍{more}：" + "；".join(told(b) for b in shown)
             + "。路线会绕开它们；路通了就说「路通了」或「a302门口的路通了」")

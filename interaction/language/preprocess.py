@@ -502,7 +502,8 @@ PATROL_CORRIDOR = re.compile(r"(?:(?:在|沿着|沿|去|到)(?P<c1>走廊|过道
                              + r")(?=$|,|然后|再)")
 # 左转三次, 向前走两米三次: the clause done that many times, one after the other (a thing named 三次
 # was looked for); 向前走一米然后左转，重复三次 (反复两遍): all that was said before it. 重复一次 is
-# once more. At most REPEAT_MAX times: a count above it is refused (pipeline.too_many_repeats).
+# once more. 1 to REPEAT_MAX times: another count is left as said, for the host to refuse
+# (pipeline.repeats_out_of_range).
 REPEAT_MAX = 10
 _TIMES = r"(?P<n>\d+|[零一二两三四五六七八九十百千万]+)(?:次|遍)"
 REPEAT_ALL = re.compile(r"(?:,|然后|再)*(?:重复|反复)(?:做|执行)?(?:以上|上面|上述|这些|这个|这样|刚才)?(?:的)?"
@@ -525,7 +526,7 @@ def _patrol(m: re.Match) -> str:
     word = m.group("n1") or m.group("n2")
     n = repeat_count(word) if word else 1
     if n is None or n > REPEAT_MAX or n < 1:
-        return m.group(0)       # refused whole: too_many_repeats
+        return m.group(0)       # refused whole: repeats_out_of_range
     if (m.group("r1") or m.group("r2")) and word:
         n *= 2
     return f"走到{corridor}近头,观察" + f",然后走到{corridor}远头,观察" * n
@@ -549,6 +550,8 @@ def _repeated(t: str) -> str:
         return body + f",然后{core}" * (n - 1)
 
     return REPEAT_CLAUSE.sub(clause, t)
+
+
 # 走到走廊中间, 回到走廊中央: the middle of the corridor (走廊半程, planning.world's 走廊中间; 中间 is a
 # locative, so the walk went to the corridor the robot was in already)
 CORRIDOR_MIDDLE = re.compile(r"(去|到|走到|回到|来到|移动到|前往|退到|停在)(走廊|过道|楼道)(?:的)?(?:正中间|正中央|中间|中央|中部|中段|正中)")
