@@ -1588,30 +1588,92 @@ def agent_reason(reason: str, action: dict | None, command: dict | None) -> str:
 
 
 def _refresh_interaction_status(iid: int) -> None:
+    """The record's status from its actions' outcomes. In a round of looks (two or more: 检查所有
+    房间有没有危险品) a look that found nothing is an answer, not a failure: the round goes on
+    ``running`` and ends ``done``, and its reason, once it has ended, is what each look found
+    (``round_summary``)."""
     rec = Interaction.objects.get(pk=iid)
-    outcomes = list(rec.outcomes.all())
+    outcomes = sorted(rec.outcomes.all(), key=lambda o: o.index)
     statuses = [o.status for o in outcomes]
     if not statuses or _waits_to_be_planned_again(outcomes):     # it stays queued
         return
-    if any(s == "failed" for s in statuses):
+    looks_round = sum((o.action or {}).get("type") in LOOKS for o in outcomes) >= 2
+    failed = [o for o in outcomes if o.status == "failed"
+              and not (looks_round and (o.action or {}).get("type") in LOOKS)]
+    ended = all(s in FINAL_STATUSES for s in statuses)
+    summary = round_summary(outcomes) if looks_round and ended else None
+    if failed:
         new = "failed"
         command = rec.fused_command or rec.command
         reasons = [agent_reason(o.result.get("reason"), o.action, command)
-                   for o in rec.outcomes.filter(status="failed") if o.result and o.result.get("reason")]
+                   for o in failed if o.result and o.result.get("reason")]
         rec.reason = "; ".join(r for r in reasons if r) or rec.reason
-    elif all(s == "done" for s in statuses):
+        if summary:
+            rec.reason = f"{rec.reason}；{summary}" if rec.reason else summary
+    elif all(s in ("done", "failed") for s in statuses):      # (failed: looks of a round that found nothing)
         new = "done"
-    elif all(s in FINAL_STATUSES for s in statuses):
+        if summary:
+            rec.reason = summary
+    elif ended:
         new = "cancelled" if any(s in ("stopped", "cancelled") for s in statuses) else "done"
         if new == "cancelled" and not rec.reason:
             rec.reason = "stopped"
-    elif any(s in ("running", "done", "stopped") for s in statuses):
+        if summary and new == "cancelled" and ROUND_PREFIX not in (rec.reason or ""):
+            rec.reason = f"{rec.reason}；{summary}"
+    elif any(s in ("running", "done", "stopped", "failed") for s in statuses):
         new = "running"
     else:
         new = "queued"
     if new != rec.status:
         rec.status = new
         rec.save(update_fields=["status", "reason", "updated"])
+
+
+ROUND_PREFIX = "侦察结果"
+ROUND_NAMES = 4         # the things named for a place a look for nothing in particular saw
+
+
+def round_summary(outcomes) -> str | None:
+    """What a round of looks found, by place (each look is where the walk before it ended): 侦察结果
+    （10 处）：a306 发现危险品；a301、a302、… 没有发现危险品, or for looks for nothing in particular
+    a301 看到桌子、箱子. None when fewer than two looks ended."""
+    at, looks = None, []
+    for o in sorted(outcomes, key=lambda o: o.index):
+        a = o.action or {}
+        if a.get("type") == "follow_path" and a.get("waypoints"):
+            at = a["waypoints"][-1]
+        elif a.get("type") in LOOKS and o.status in ("done", "failed"):
+            looks.append((o, _look_place(at)))
+    if len(looks) < 2:
+        return None
+    by_thing: dict[str, tuple[list, list]] = {}
+    parts = []
+    for o, place in looks:
+        result, thing = o.result or {}, (o.action or {}).get("object")
+        if thing:
+            found, none = by_thing.setdefault(thing, ([], []))
+            (found if result.get("found") else none).append(place)
+            continue
+        names = list(dict.fromkeys(d.get("object") for d in result.get("detections") or []
+                                   if isinstance(d, dict) and d.get("object")))
+        parts.append(f"{place} 看到{'、'.join(names[:ROUND_NAMES])}{' 等' if len(names) > ROUND_NAMES else ''}"
+                     if names else f"{place} 没有看到东西")
+    for thing, (found, none) in by_thing.items():
+        if found:
+            parts.append(f"{'、'.join(dict.fromkeys(found))} 发现{thing}")
+        if none:
+            parts.append(f"{'、'.join(dict.fromkeys(none))} 没有发现{thing}")
+    return f"{ROUND_PREFIX}（{len(looks)} 处）：" + "；".join(parts)
+
+
+def _look_place(at) -> str:
+    """Where a look was: the place a walk ended at (``at``: its last waypoint), or 出发处."""
+    if not isinstance(at, (list, tuple)) or len(at) < 2:
+        return "出发处"
+    x, y, floor = float(at[0]), float(at[1]), at[2] if len(at) > 2 else None
+    if floor is None:
+        return f"（x {x:.1f} m，y {y:.1f} m）"
+    return telling_place(x, y, int(floor)) or place_phrase(x, y, int(floor))
 
 
 async def broadcast(event: dict) -> None:

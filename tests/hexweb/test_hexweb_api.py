@@ -828,3 +828,85 @@ def test_asking_whether_the_way_is_open_is_answered_from_the_map(host):
     assert door[1].startswith("能走通：路线 "), door
     assert beyond[1].startswith("无法到达a302门口"), beyond
     assert wall[1].startswith("前方走不通：") and "墙" in wall[1], wall
+
+
+def test_a_round_of_looks_ends_done_with_what_each_look_found_by_place(host):
+    """检查a301和a302有没有危险品: a look that finds nothing is the round's answer, not its failure:
+    the record stays running after it and ends done, its reason what each look found where
+    (it was failed, with "视野里没有危险品" once per room). A round stopped part way says what the
+    looks so far found; a single look that finds nothing still fails (tests/e2e)."""
+    from hostproc import manage
+
+    token = manage(host.env, "add_robot", "round-1")
+
+    def record(rid):
+        return host.request("GET", f"/api/commands/{rid}")[1]
+
+    async def go():
+        async with connect(host.ws + "/ws/robot/") as ws:
+            await ws.send(json.dumps({"type": "hello", "robot": "round-1", "token": token, "boot": "b",
+                                      "protocol": link.PROTOCOL_VERSION, "held": [], "last_done": None}))
+            assert json.loads(await ws.recv())["type"] == "welcome"
+            await ws.send(json.dumps({"type": "telemetry", "telemetry": {
+                "pose": {"x": 8.0, "y": 8.0, "yaw": 0.0}, "floor": 3}}))
+            seq = iter(range(1, 1000))
+
+            async def plan_of(text):
+                status, rec = await asyncio.to_thread(host.request, "POST", "/api/commands",
+                                                      {"text": text, "robot": "round-1"})
+                assert status == 201 and rec["plan"], rec
+                while True:
+                    msg = json.loads(await asyncio.wait_for(ws.recv(), timeout=10))
+                    if msg["type"] == "plan" and msg["plan"]["id"] == rec["plan"]["id"]:
+                        return rec
+
+            async def report(action, status, result):
+                await ws.send(json.dumps({"type": "report", "seq": next(seq), "action_id": action["id"],
+                                          "status": status, "result": {"status": status, **result}}))
+
+            async def settled(rid, want):
+                for _ in range(100):
+                    rec = await asyncio.to_thread(record, rid)
+                    if rec["status"] == want:
+                        return rec
+                    await asyncio.sleep(0.05)
+                raise AssertionError(f"record {rid} is {rec['status']}, not {want}")
+
+            rec = await plan_of("检查a301和a302有没有危险品")
+            looks = [a for a in rec["plan"]["actions"] if a["type"] == "observe"]
+            assert len(looks) == 2, rec["plan"]
+            middle = None
+            for a in rec["plan"]["actions"]:
+                if a is looks[0]:
+                    await report(a, "failed", {"reason": "no 危险品 in view", "object": "危险品", "found": False,
+                                               "detections": [], "matches": []})
+                    middle = await settled(rec["id"], "running")
+                elif a is looks[1]:
+                    thing = {"object": "危险品", "position": [17.0, 4.0, 0.2]}
+                    await report(a, "done", {"reason": None, "object": "危险品", "found": True,
+                                             "detections": [thing], "matches": [thing]})
+                else:
+                    await report(a, "done", {"reason": None})
+            done = await settled(rec["id"], "done")
+
+            tour = await plan_of("检查所有房间")
+            acts = tour["plan"]["actions"]
+            seen = 0
+            for a in acts:
+                if seen == 2:
+                    await report(a, "stopped" if a["type"] == "follow_path" else "cancelled", {"reason": "stop requested"})
+                    continue
+                if a["type"] == "observe":
+                    seen += 1
+                    await report(a, "done", {"reason": None, "object": None, "found": seen == 1,
+                                             "detections": [{"object": "桌子"}, {"object": "箱子"}] if seen == 1 else []})
+                else:
+                    await report(a, "done", {"reason": None})
+            stopped = await settled(tour["id"], "cancelled")
+            return middle, done, stopped
+
+    middle, done, stopped = asyncio.run(go())
+    assert middle["reason"] is None, middle
+    assert done["reason"] == "侦察结果（2 处）：a302 发现危险品；a301 没有发现危险品", done["reason"]
+    assert stopped["reason"].startswith("stopped；侦察结果（2 处）："), stopped["reason"]
+    assert " 看到桌子、箱子；" in stopped["reason"] and stopped["reason"].endswith(" 没有看到东西"), stopped["reason"]
