@@ -518,7 +518,8 @@ async def submit_command(robot_id: str, command: Command, *, text: str | None = 
     times = await run_cpu(_asked, "repeats_out_of_range", command.text or "") \
         if not (beyond or nonpositive) else None
     if beyond:      # 去a509灭火: not the walk there alone
-        reason = (f"机器人不会{beyond}，指令未发送（{_beyond_hint(beyond)}）。"
+        called, hint = _beyond_said(beyond)
+        reason = (f"机器人不会{called}，指令未发送（{hint}）。"
                   f"the robot cannot do {beyond}; nothing was sent")
     elif nonpositive:   # 左转-30度 turned the default 90°, 向前走负五米 walked 5 m
         reason = (f"数值有误：{nonpositive}（距离、角度、时间和速度都要大于 0，方向请说左右前后），指令未发送。"
@@ -935,11 +936,13 @@ def _turns_back(text: str) -> bool:
     return bool(TURNED_BACK.search(text))
 
 
-def _beyond_hint(word: str) -> str:
-    """What to say instead of ``word`` (lexicon ``beyond.hints``: 走楼梯 → 坐电梯去五楼), or the help."""
+def _beyond_said(word: str) -> tuple[str, str]:
+    """How a refusal names ``word`` (lexicon ``beyond.called``: 每隔 → 定时执行) and what it says to
+    say instead (``beyond.hints``: 走楼梯 → 坐电梯去五楼), else the help."""
     from interaction.language.lexicon import default_lexicon
 
-    return default_lexicon().beyond_hints.get(word) or "说“帮助”听听它能做什么"
+    lex = default_lexicon()
+    return lex.beyond_called.get(word, word), lex.beyond_hints.get(word) or "说“帮助”听听它能做什么"
 
 
 def _repeat_max() -> int:

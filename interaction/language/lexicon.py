@@ -159,6 +159,7 @@ class Lexicon:
         self.room_by_number = {k: v[0] for k, v in by_digits.items() if len(v) == 1}
         self.beyond = sorted(raw.get("beyond", {}).get("words", []), key=len, reverse=True)
         self.beyond_hints: dict[str, str] = dict(raw.get("beyond", {}).get("hints", {}))
+        self.beyond_called: dict[str, str] = dict(raw.get("beyond", {}).get("called", {}))
         self.mode_phrases = raw["mode_switch"]
         self.mode_verbs = raw["mode_switch_verbs"]
         self.max_len = max(len(w) for w in self.entries)

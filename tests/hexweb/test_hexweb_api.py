@@ -144,11 +144,14 @@ def test_what_the_robot_cannot_do_is_refused_whole_with_the_word(host, offline_r
 
 @pytest.mark.parametrize("text, word, hint", [("从楼梯上五楼", "走楼梯", "上下楼坐电梯，如“坐电梯去五楼”"),
                                               ("爬楼梯去三楼", "爬楼梯", "上下楼坐电梯，如“坐电梯去五楼”"),
-                                              ("跨过障碍物", "跨过", "路线会绕开障碍物，如“绕过障碍物继续前进”")])
+                                              ("跨过障碍物", "跨过", "路线会绕开障碍物，如“绕过障碍物继续前进”"),
+                                              ("每隔十秒报告一次位置", "定时执行",
+                                               "控制台一直显示机器人的位置、状态和画面，随时可以问“你在哪里”“报告状态”")])
 def test_a_refusal_says_what_to_say_instead(host, offline_robot, text, word, hint):
-    """从楼梯上五楼 walked to the stairs, then took the elevator; 跨过障碍物 was no instruction. The
-    robot climbs no stairs and steps over nothing: refused, with the lexicon's hint; the way it does
-    go (坐电梯去五楼, 去楼梯口) is sent."""
+    """从楼梯上五楼 walked to the stairs, then took the elevator; 跨过障碍物 was no instruction, and
+    每隔五分钟拍一张照片 looked once. The robot climbs no stairs, steps over nothing and repeats
+    nothing on a timer: refused, with the lexicon's hint; the way it does go (坐电梯去五楼, 去楼梯口)
+    is sent."""
     status, rec = host.request("POST", "/api/commands", {"text": text, "robot": offline_robot})
     assert status == 201 and rec["status"] == "rejected" and rec["plan"] is None
     assert rec["reason"].startswith(f"机器人不会{word}，指令未发送（{hint}）。"), rec["reason"]
