@@ -119,7 +119,7 @@ class RobotConsumer(AsyncWebsocketConsumer):
         await self.channel_layer.group_add(dispatch.robot_group(self.robot_id), self.channel_name)
         held = [str(x) for x in body.get("held") or []]
         boot = body.get("boot")
-        resend, dropped, afters = await dispatch.resend_list(self.robot_id, held, body.get("last_done"),
+        resend, dropped, afters, aims = await dispatch.resend_list(self.robot_id, held, body.get("last_done"),
                                                      boot if isinstance(boot, str) else None)
         for rec in dropped:
             await dispatch.broadcast({"type": "interaction", "interaction": rec})
@@ -127,7 +127,7 @@ class RobotConsumer(AsyncWebsocketConsumer):
                           "heartbeat_s": settings.HEX_HEARTBEAT_S})
         if resend:
             await self._send_reliable({"type": "plan", "plan": {"id": link.RESEND_PLAN, "immediate": False,
-                                                               "actions": resend, "afters": afters},
+                                                               "actions": resend, "afters": afters, "aims": aims},
                                        "preempt": False, "watch": await dispatch.watch_list()})
         self._tasks.append(asyncio.create_task(self._heartbeat()))
         await dispatch.broadcast({"type": "link", "robot": self.robot_id, "connected": True})

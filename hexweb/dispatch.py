@@ -1471,10 +1471,11 @@ AGENT_RESTARTED = "机器人代理已重启，未完成的动作不再执行。t
 
 @database_sync_to_async
 def resend_list(robot_id: str, held: list[str], last_done: str | None,
-                boot: str | None = None) -> tuple[list[dict], list[dict], dict]:
+                boot: str | None = None) -> tuple[list[dict], list[dict], dict, dict]:
     """After a hello: the actions to (re)send (not final, not already held by the agent), the
-    interactions changed by cancelling the rest, and the action each resent action's plan was
-    planned to follow (``afters`` by plan id, robotsim.link). An agent that says it is another process than
+    interactions changed by cancelling the rest, the action each resent action's plan was
+    planned to follow (``afters`` by plan id, robotsim.link) and the map points of the resent
+    reaches on things (``aims`` by action id). An agent that says it is another process than
     the last (``boot``) gets no action an earlier one acknowledged: they were planned for the robot
     as it stood then, and a restarted robot would do them again from wherever it is; they are
     cancelled with the reason. What no agent acknowledged (sent while the robot was offline) is
@@ -1492,6 +1493,7 @@ def resend_list(robot_id: str, held: list[str], last_done: str | None,
     robot.save(update_fields=["last_done_action", "last_seen", "agent_boot"])
     out: list[dict] = []
     afters: dict[str, str] = {}
+    aims: dict[str, list] = {}
     dropped: dict[int, str] = {}
     for o in ActionOutcome.objects.filter(robot_id=robot_id).exclude(status__in=FINAL_STATUSES) \
             .select_related("interaction"):
@@ -1504,6 +1506,8 @@ def resend_list(robot_id: str, held: list[str], last_done: str | None,
             plan = o.interaction.plan or {}
             if isinstance(plan.get("id"), str) and isinstance(plan.get("after"), str):
                 afters[plan["id"]] = plan["after"]
+            if isinstance(plan.get("aims"), dict) and o.action_id in plan["aims"]:
+                aims[o.action_id] = plan["aims"][o.action_id]
             continue
         o.status, o.result = "cancelled", {"status": "cancelled", "reason": why}
         o.save(update_fields=["status", "result", "updated"])
@@ -1516,7 +1520,7 @@ def resend_list(robot_id: str, held: list[str], last_done: str | None,
             rec.reason = why
             rec.save(update_fields=["reason", "updated"])
         recs.append(rec.to_json())
-    return out, recs, afters
+    return out, recs, afters, aims
 
 
 @database_sync_to_async

@@ -418,6 +418,10 @@ class Agent:
         elif env.type == "plan":
             plan = body.get("plan") or {}
             actions = [a for a in plan.get("actions") or [] if isinstance(a, dict) and "id" in a and "type" in a]
+            aims = plan.get("aims") if isinstance(plan.get("aims"), dict) else {}
+            # a reach on a thing goes to its map point from where the robot stands (link ``aims``)
+            actions = [dict(a, aim=aims[a["id"]]) if a["type"] == "limb_reach" and a["id"] in aims else a
+                       for a in actions]
             self._send({"type": "ack", "ack": body.get("seq"), "actions": [a["id"] for a in actions]})
             self._remember_plan(plan.get("id"), actions, plan.get("after"), plan.get("afters"))
             if "watch" in body:     # the blockages on the host's map, to look at on the way

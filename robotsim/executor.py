@@ -37,6 +37,7 @@ MAX_WALK_M = 1000.0
 MAX_TURN_DEG = 3600.0
 MAX_PATH_M = 10000.0
 MAX_REACH_M = 2.0
+AIM_MAX_M = 0.15          # a limb_reach's aim further than this from its planned point is not taken
 PUT_BACK_M = 0.3          # set down within this of where it lay: back in its place, not moved
 TURN_RATE = {Gait.TRIPOD: 0.45, Gait.TETRAPOD: 0.4, Gait.WAVE: 0.35, Gait.CRAWL: 0.03}
 # The fastest each stance walks: beyond it the swing legs cannot keep up (mm/s).
@@ -868,6 +869,9 @@ class Robot:
     def _do_limb_reach(self, action: dict) -> Callable:
         name, leg = self._limb(action)
         target = tuple(_num(action, k, required=True) for k in ("x", "y", "z"))
+        planned, aim = target, self._aim(action, target)
+        if aim is not None:
+            target = aim
         if max(abs(c) for c in target) > MAX_REACH_M:
             raise ActionRefused(f"over limits: {name} cannot reach {target}: beyond {MAX_REACH_M:g} m of the body")
         # The tools have no contacts: a target under the floor is reached at the floor instead.
@@ -889,10 +893,39 @@ class Robot:
             pose = self._limb_pose(leg)
             err = float(np.linalg.norm(np.subtract(pose["tip"], target)))
             status = "done" if ok and err < 0.03 else "failed"
-            return {"status": status, "reason": None if status == "done" else f"tool tip {err * 1000:.0f} mm from target",
-                    "limb": name, "limb_pose": pose, "target": list(target), "at_floor": clamped,
-                    "error_m": round(err, 4)}
+            result = {"status": status, "reason": None if status == "done" else f"tool tip {err * 1000:.0f} mm from target",
+                      "limb": name, "limb_pose": pose, "target": list(target), "at_floor": clamped,
+                      "error_m": round(err, 4)}
+            if aim is not None:     # how far the robot stood off where the plan had it
+                result["aimed_m"] = round(math.hypot(target[0] - planned[0], target[1] - planned[1]), 4)
+            return result
         return run
+
+    def _aim(self, action: dict, planned: tuple) -> Optional[tuple]:
+        """A reach with ``aim`` (the map-frame point the plan means the tip to go to, on the thing
+        it works on): the body-frame point it is from where the robot stands now, at the height
+        planned. The planner's x and y are from where it expected the robot to stand, and a walk
+        ends a few centimetres off that, enough for the clamp to miss a small parcel. None when
+        there is no aim, or when the point aimed at is out of the limb's reach or more than
+        ``AIM_MAX_M`` off the planned one (the plan's point is reached then)."""
+        aim = action.get("aim")
+        if aim is None:
+            return None
+        if not (isinstance(aim, (list, tuple)) and len(aim) == 2 and all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(float(v)) for v in aim)):
+            raise ActionRefused(f"bad params: aim must be a map point [x, y] in metres, got {aim!r}")
+        x, y, _, yaw = self._pose()
+        c, s = math.cos(math.radians(yaw)), math.sin(math.radians(yaw))
+        dx, dy = float(aim[0]) - x, float(aim[1]) - y
+        point = (dx * c + dy * s, -dx * s + dy * c, planned[2])
+        if math.hypot(point[0] - planned[0], point[1] - planned[1]) > AIM_MAX_M:
+            return None
+        leg = self._limb(action)[1]
+        try:
+            gaits.leg_ik(leg, point, self.dims, tool=TOOL_REACH[leg])
+        except IKError:
+            return None
+        return point
 
     def _do_tool(self, action: dict) -> Callable:
         tool, op = action.get("tool"), action.get("op")

@@ -24,6 +24,13 @@ plans the command again from where the robot is. A resent plan carries each plan
 A plan message also carries ``watch``: the blockages on the host's map (things robots found in the
 way), each ``{"id", "floor", "points"}``. The robot looks at them as it moves; a report's result
 lists in ``seen_clear`` those it saw gone on the way (the host then clears them).
+
+A plan may carry ``aims`` {action id: [x, y]}: for a ``limb_reach`` on a thing, the map point its
+body-frame x and y were worked out for, from the pose the planner expected the robot to have by
+then. The agent reaches that map point from where the robot actually stands (a walk ends a few
+centimetres off, enough for the clamp to miss a small parcel), at the z planned; an aim more than
+15 cm off the planned point, or out of the limb's reach, is not taken. The reach's result says by
+how much it corrected (``aimed_m``). An agent that knows no aims reaches the planned point.
 """
 from __future__ import annotations
 

@@ -29,12 +29,18 @@ class Plan:
     immediate: bool
     actions: list[PlannedAction] = field(default_factory=list)
     text: str = ""
+    # the map point each limb_reach on a thing goes to, by action id: the agent reaches it from
+    # where the robot stands (robotsim.link ``aims``); the actions keep spec/robot.md's params
+    aims: dict[str, list[float]] = field(default_factory=dict)
 
     @property
     def estimate_s(self) -> float:
         return sum(a.estimate_s for a in self.actions)
 
     def to_json(self) -> dict[str, Any]:
-        return {"id": self.id, "immediate": self.immediate,
-                "actions": [a.to_json() for a in self.actions],
-                "estimate_s": round(self.estimate_s, 2), "text": self.text}
+        out = {"id": self.id, "immediate": self.immediate,
+               "actions": [a.to_json() for a in self.actions],
+               "estimate_s": round(self.estimate_s, 2), "text": self.text}
+        if self.aims:
+            out["aims"] = dict(self.aims)
+        return out

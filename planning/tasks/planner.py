@@ -208,7 +208,7 @@ def plan(command: Any, state: Optional[dict[str, Any]] = None, world: Any = None
     # a command that begins with a v2 verb (停下然后后退, 加速) pre-empts what runs; one that begins
     # with a walk (前进两米后停下来拍照) waits its turn, its stop and speed changes in their place
     immediate = bool(said) and said[0]["verb"] in V2_VERBS
-    return Plan(pid, immediate, planned, text)
+    return Plan(pid, immediate, planned, text, aims={planned[k].id: aim for k, aim in realiser.aims.items()})
 
 
 def warm_up(world: Any = None) -> float:

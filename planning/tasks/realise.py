@@ -309,6 +309,7 @@ class Realiser:
         z = st["pose"].get("z") or 0.0
         self.body_z = z if z > 0.05 else robot_data()["body_height_m"][st["body"].get("height", "stand")]
         self.out: list[tuple[str, dict[str, Any], int, float]] = []
+        self.aims: dict[int, list[float]] = {}      # index in ``out`` → the map point a reach goes to
         # where each limb's tool tip is (body frame), for a nudge: the telemetry's, then each reach's
         self.tips: dict[str, tuple[float, float, float]] = dict(st.get("reach") or {})
         # what each limb last reached, and the object the clamp holds: a thing let go lies where
@@ -533,6 +534,7 @@ class Realiser:
 
     def reach(self, limb: str, target: str, source: int) -> None:
         r = robot_data()
+        on_thing = False
         if target in self.scene.nudges:
             # a nudge (右臂往左移一点): from where the tip is (else from the front point), kept
             # inside the limb's workspace
@@ -552,8 +554,13 @@ class Realiser:
             else:                                      # work low on it, where a limb gets
                 z_world = o["z"] + min(size[2] / 2, 0.15)
             x, y, z = _in_workspace(limb, x, y, z_world - self.body_z)
-        self.emit("limb_reach", {"limb": limb, "x": round(x, 3), "y": round(y, 3), "z": round(z, 3)},
-                  source)
+            on_thing = True
+        if on_thing:
+            # the same point on the map, for the robot to reach from where it stands (a walk ends a
+            # few centimetres off where it was planned to; robotsim.link ``aims``)
+            c, s = math.cos(math.radians(self.pose.yaw)), math.sin(math.radians(self.pose.yaw))
+            self.aims[len(self.out)] = [round(self.pose.x + x * c - y * s, 3), round(self.pose.y + x * s + y * c, 3)]
+        self.emit("limb_reach", {"limb": limb, "x": round(x, 3), "y": round(y, 3), "z": round(z, 3)}, source)
         self.tips[limb] = (x, y, z)
         self.reached[limb] = target
 

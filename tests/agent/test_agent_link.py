@@ -66,6 +66,26 @@ def test_the_same_action_twice_is_queued_once(sim):
     assert asyncio.run(go()).queue.ids() == ["x1"]
 
 
+def test_a_reach_is_queued_with_the_aim_its_plan_gives_it(sim):
+    """A plan's ``aims`` (robotsim.link) go with the reaches they name, and with no other action;
+    an aims that is no mapping is ignored."""
+    async def go():
+        agent = Recorder(sim)
+        agent.loop = asyncio.get_running_loop()
+        reach = {"id": "r1", "type": "limb_reach", "limb": "left_limb", "x": 0.36, "y": 0.15, "z": -0.2}
+        wait = {"id": "w1", "type": "wait", "duration_s": 0.1}
+        agent._on_message(link.Envelope("plan", {"type": "plan", "seq": 1, "plan": {
+            "id": "p", "actions": [reach, wait], "aims": {"r1": [9.5, 12.4], "w1": [1.0, 1.0]}}}))
+        agent._on_message(link.Envelope("plan", {"type": "plan", "seq": 2, "plan": {
+            "id": "q", "actions": [dict(reach, id="r2")], "aims": ["r2"]}}))
+        return [agent.queue.get(0.1) for _ in range(3)]
+
+    first, then, other = asyncio.run(go())
+    assert first["aim"] == [9.5, 12.4] and first["id"] == "r1"
+    assert "aim" not in then and then["id"] == "w1"
+    assert "aim" not in other and other["id"] == "r2"
+
+
 def test_stop_cancels_everything_queued(sim):
     async def go():
         agent = Recorder(sim)

@@ -266,10 +266,13 @@ def test_a_thing_taken_in_one_command_is_put_back_in_the_next(indoor):
         final = host.wait_status(rec["id"], timeout=300)
         assert final["status"] == "done", final
         time.sleep(0.5)
-        return rec, host.request("GET", "/api/robots/indoor-1")[1]
+        return final, host.request("GET", "/api/robots/indoor-1")[1]
 
-    _, tel = run("去a302拿起可疑包裹然后去a301")
+    took, tel = run("去a302拿起可疑包裹然后去a301")
     assert tel["holding"] == "可疑包裹"
+    # the reach for it went to its point on the map from where the walk ended (the plan's aims)
+    reach = next(a for a in took["actions"] if a["type"] == "limb_reach" and a["id"] in took["plan"]["aims"])
+    assert 0 <= reach["result"]["aimed_m"] < 0.15, reach["result"]
     lay = tel["holding_from"]
     assert math.hypot(lay["x"] - parcel["x"], lay["y"] - parcel["y"]) < 0.05 and lay["floor"] == 3
     rec, tel = run("放回去")

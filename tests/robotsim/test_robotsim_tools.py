@@ -166,3 +166,28 @@ def test_what_is_only_looked_at_is_neither_gripped_nor_cut():
     assert run(robot, type="limb_reach", limb="right_limb", x=0.36, y=0.0, z=-0.08)["status"] == "done"
     assert run(robot, type="tool", tool="scissors", op="close")["cut"] is None
     assert robot.telemetry()["holding"] is None
+
+
+def test_a_reach_with_an_aim_goes_to_the_map_point_from_where_the_robot_stands():
+    """A plan's reach for the parcel, worked out for a robot 6 cm to the side of where it stands: the
+    clamp closes on air. With the plan's ``aim`` (the parcel's point on the map, robotsim.link) the
+    reach is corrected by those 6 cm and the clamp takes it; an aim far off, or out of reach, is
+    not taken, and one that is no point is refused."""
+    scene = WorldScene(name="bench", objects=[SceneObject("可疑包裹", 0.36, 0.15, 0.02, 0.02, 0.02)])
+    for aim, holding in ((None, None), ([0.36, 0.15 + 0.02], "可疑包裹")):
+        robot = Robot(scene, render=False, realtime_factor=0)
+        run(robot, type="set_gait", gait="1+5")
+        run(robot, type="limb_lift", limb="left_limb")
+        run(robot, type="tool", tool="clamp", op="open")
+        reach = {"type": "limb_reach", "limb": "left_limb", "x": 0.36, "y": 0.15 + 0.02 + 0.06, "z": -0.20}
+        res = run(robot, **reach, **({"aim": aim} if aim else {}))
+        assert res["status"] == "done"
+        assert res.get("aimed_m") == (pytest.approx(0.06, abs=0.01) if aim else None), res
+        assert run(robot, type="tool", tool="clamp", op="close")["holding"] == holding, aim
+    robot = Robot(scene, render=False, realtime_factor=0)
+    run(robot, type="set_gait", gait="1+5")
+    run(robot, type="limb_lift", limb="left_limb")
+    far = run(robot, type="limb_reach", limb="left_limb", x=0.36, y=0.15, z=-0.20, aim=[3.0, 0.15])
+    assert far["status"] == "done" and "aimed_m" not in far and far["target"][:2] == [0.36, 0.15]
+    with pytest.raises(ActionRefused, match="aim must be a map point"):
+        run(robot, type="limb_reach", limb="left_limb", x=0.36, y=0.15, z=-0.20, aim=[0.3, "x"])

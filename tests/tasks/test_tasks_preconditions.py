@@ -108,6 +108,25 @@ def test_action_params_are_exactly_those_of_robot_md(world):
     assert p["text"]
 
 
+def test_a_reach_on_a_thing_names_its_map_point_for_the_agent(world):
+    """拿起可疑包裹: the reach for the parcel keeps spec/robot.md's params, and the plan's ``aims``
+    give the map point its x and y were worked out for (robotsim.link), which is on the parcel;
+    a reach to a point of the body's own (抬起左臂 then 左臂向前伸) has none."""
+    from interaction.language import parse
+
+    parcel = next(o for o in world.objects if o["name"] == "可疑包裹" and o["place"] == "a302")
+    st = {"pose": {"x": parcel["x"] - 0.8, "y": parcel["y"], "z": 0, "yaw": 0.0}, "floor": 3}
+    p = plan(parse("拿起可疑包裹").to_json(), st, world).to_json()
+    reaches = {a["id"]: a for a in p["actions"] if a["type"] == "limb_reach"}
+    assert p["aims"] and set(p["aims"]) <= set(reaches), p
+    (aid, (ax, ay)), *_ = p["aims"].items()
+    hx, hy = (s / 2 for s in parcel["size"][:2])
+    assert abs(ax - parcel["x"]) <= hx + 0.01 and abs(ay - parcel["y"]) <= hy + 0.01, (ax, ay, parcel)
+    assert set(reaches[aid]) - {"id", "type", "source", "estimate_s"} == SPEC_PARAMS["limb_reach"]
+    lifted = {"gait": "1+5", "limbs": {"left_limb": "lifted", "right_limb": "down"}}
+    assert "aims" not in plan(cmd(act("Stretch", use="left_limb")), lifted, world).to_json()
+
+
 # ---- reasons ----------------------------------------------------------------------------------
 
 def test_unknown_place(world):
