@@ -875,7 +875,7 @@ class Robot:
         if max(abs(c) for c in target) > MAX_REACH_M:
             raise ActionRefused(f"over limits: {name} cannot reach {target}: beyond {MAX_REACH_M:g} m of the body")
         # The tools have no contacts: a target under the floor is reached at the floor instead.
-        floor_z = -(self.ctl.height + self.dims.foot_radius) + 0.015
+        floor_z = self._reach_floor_z()
         clamped = target[2] < floor_z
         target = (target[0], target[1], max(target[2], floor_z))
         if not self.ctl.limbs[leg].lifted:
@@ -901,6 +901,10 @@ class Robot:
             return result
         return run
 
+    def _reach_floor_z(self) -> float:
+        """The lowest a tool tip goes (body frame): just above the floor."""
+        return -(self.ctl.height + self.dims.foot_radius) + 0.015
+
     def _aim(self, action: dict, planned: tuple) -> Optional[tuple]:
         """A reach with ``aim`` (the map-frame point the plan means the tip to go to, on the thing
         it works on): the body-frame point it is from where the robot stands now, at the height
@@ -922,7 +926,8 @@ class Robot:
             return None
         leg = self._limb(action)[1]
         try:
-            gaits.leg_ik(leg, point, self.dims, tool=TOOL_REACH[leg])
+            gaits.leg_ik(leg, (point[0], point[1], max(point[2], self._reach_floor_z())), self.dims,
+                         tool=TOOL_REACH[leg])
         except IKError:
             return None
         return point
