@@ -202,6 +202,28 @@ def test_command_record_matches_the_contract(host, offline_robot):
     assert host.request("GET", f"/api/commands/{rec['id']}")[1]["status"] == "cancelled"
 
 
+async def _say_hello(ws, robot: str, token: str, pose: tuple | None = None) -> None:
+    """Open the robot link as ``robot`` (a fresh agent, nothing held) and, with ``pose`` (x, y),
+    send one telemetry with the robot there on floor 3, facing east."""
+    await ws.send(json.dumps({"type": "hello", "robot": robot, "token": token, "boot": "b",
+                              "protocol": link.PROTOCOL_VERSION, "held": [], "last_done": None}))
+    assert json.loads(await ws.recv())["type"] == "welcome"
+    if pose is not None:
+        await ws.send(json.dumps({"type": "telemetry", "telemetry": {
+            "pose": {"x": pose[0], "y": pose[1], "yaw": 0.0}, "floor": 3}}))
+
+
+async def _plan_sent(host, ws, robot: str, text: str) -> tuple[dict, dict]:
+    """Say ``text`` to ``robot`` over the REST API: its record, and the plan message the link then
+    carries for it (other messages on the way are skipped)."""
+    status, rec = await asyncio.to_thread(host.request, "POST", "/api/commands", {"text": text, "robot": robot})
+    assert status == 201 and rec["plan"], rec
+    while True:
+        msg = json.loads(await asyncio.wait_for(ws.recv(), timeout=10))
+        if msg["type"] == "plan" and msg["plan"]["id"] == rec["plan"]["id"]:
+            return rec, msg
+
+
 async def _close_of(url, first_message):
     async with connect(url) as ws:
         if first_message is not None:
@@ -599,9 +621,7 @@ def test_a_blocked_route_report_with_bad_points_stores_nothing_and_the_link_goes
 
     async def go():
         async with connect(host.ws + "/ws/robot/") as ws:
-            await ws.send(json.dumps({"type": "hello", "robot": "bad-block-1", "token": token, "boot": "b",
-                                      "protocol": link.PROTOCOL_VERSION, "held": [], "last_done": None}))
-            assert json.loads(await ws.recv())["type"] == "welcome"
+            await _say_hello(ws, "bad-block-1", token)
             status, rec = await asyncio.to_thread(host.request, "POST", "/api/commands",
                                                   {"text": "去a302门口", "robot": "bad-block-1"})
             assert status == 201 and rec["plan"], rec
@@ -647,11 +667,7 @@ def test_the_operator_says_the_way_is_clear_and_the_blockages_there_are_cleared(
 
     async def go():
         async with connect(host.ws + "/ws/robot/") as ws:
-            await ws.send(json.dumps({"type": "hello", "robot": "clear-way-1", "token": token, "boot": "b",
-                                      "protocol": link.PROTOCOL_VERSION, "held": [], "last_done": None}))
-            assert json.loads(await ws.recv())["type"] == "welcome"
-            await ws.send(json.dumps({"type": "telemetry", "telemetry": {
-                "pose": {"x": 8.0, "y": 8.0, "yaw": 0.0}, "floor": 3}}))
+            await _say_hello(ws, "clear-way-1", token, (8.0, 8.0))
             seq = iter(range(1, 100))
 
             async def block(points):
@@ -726,18 +742,10 @@ def test_plans_carry_the_blockages_to_watch_and_those_seen_gone_are_cleared(host
 
     async def go():
         async with connect(host.ws + "/ws/robot/") as ws:
-            await ws.send(json.dumps({"type": "hello", "robot": "watch-1", "token": token, "boot": "b",
-                                      "protocol": link.PROTOCOL_VERSION, "held": [], "last_done": None}))
-            assert json.loads(await ws.recv())["type"] == "welcome"
+            await _say_hello(ws, "watch-1", token)
 
-            async def plan_of(text):
-                status, rec = await asyncio.to_thread(host.request, "POST", "/api/commands",
-                                                      {"text": text, "robot": "watch-1"})
-                assert status == 201 and rec["plan"], rec
-                while True:
-                    msg = json.loads(await asyncio.wait_for(ws.recv(), timeout=10))
-                    if msg["type"] == "plan" and msg["plan"]["id"] == rec["plan"]["id"]:
-                        return rec, msg
+            def plan_of(text):
+                return _plan_sent(host, ws, "watch-1", text)
 
             rec, msg = await plan_of("左转30度")
             aid = rec["plan"]["actions"][0]["id"]
@@ -789,9 +797,7 @@ def test_asking_whether_the_way_is_open_is_answered_from_the_map(host):
 
     async def go():
         async with connect(host.ws + "/ws/robot/") as ws:
-            await ws.send(json.dumps({"type": "hello", "robot": "ahead-1", "token": token, "boot": "b",
-                                      "protocol": link.PROTOCOL_VERSION, "held": [], "last_done": None}))
-            assert json.loads(await ws.recv())["type"] == "welcome"
+            await _say_hello(ws, "ahead-1", token)
 
             async def at(x, y, yaw):
                 await ws.send(json.dumps({"type": "telemetry", "telemetry": {
@@ -847,21 +853,11 @@ def test_a_round_of_looks_ends_done_with_what_each_look_found_by_place(host):
 
     async def go():
         async with connect(host.ws + "/ws/robot/") as ws:
-            await ws.send(json.dumps({"type": "hello", "robot": "round-1", "token": token, "boot": "b",
-                                      "protocol": link.PROTOCOL_VERSION, "held": [], "last_done": None}))
-            assert json.loads(await ws.recv())["type"] == "welcome"
-            await ws.send(json.dumps({"type": "telemetry", "telemetry": {
-                "pose": {"x": 8.0, "y": 8.0, "yaw": 0.0}, "floor": 3}}))
+            await _say_hello(ws, "round-1", token, (8.0, 8.0))
             seq = iter(range(1, 1000))
 
             async def plan_of(text):
-                status, rec = await asyncio.to_thread(host.request, "POST", "/api/commands",
-                                                      {"text": text, "robot": "round-1"})
-                assert status == 201 and rec["plan"], rec
-                while True:
-                    msg = json.loads(await asyncio.wait_for(ws.recv(), timeout=10))
-                    if msg["type"] == "plan" and msg["plan"]["id"] == rec["plan"]["id"]:
-                        return rec
+                return (await _plan_sent(host, ws, "round-1", text))[0]
 
             async def report(action, status, result):
                 await ws.send(json.dumps({"type": "report", "seq": next(seq), "action_id": action["id"],
